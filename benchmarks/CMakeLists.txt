@@ -28,3 +28,9 @@ foreach(_t osd_bench openmesh_bench cgal_bench)
     target_compile_features(${_t} PRIVATE cxx_std_17)
   endif()
 endforeach()
+
+# Not an anchor: the phases of our own implicit surface methods (bench_implicit.py prints them).
+if(TARGET lisse_core)
+  add_executable(implicit_phases implicit_phases.cpp)
+  target_link_libraries(implicit_phases PRIVATE lisse_core)
+endif()

@@ -2,13 +2,20 @@
 
 - surface(method="uniform", resolution=256) vs numpy evaluation of the same field +
   skimage.measure.marching_cubes (goal <= 0.33)
-- surface(method="interval") vs our own uniform on the sphere (goal <= 0.1)
+- surface(method="interval") vs our own uniform on the sphere (goal <= 0.1), and where the
+  uniform time goes (implicit_phases, built by `make bench`): evaluation is a small part of it,
+  the marching cubes output and the Mesh build -- which the interval method must produce
+  identically -- are most of it
 - rigorous interval evaluation vs the same evaluator without outward rounding (goal <= 2)
 - evaluation counts of every curve and surface method
 """
 from __future__ import annotations
 
+import json
+import os
+import subprocess
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -38,7 +45,7 @@ def surfaces(n=256):
     from skimage import measure
 
     print(f"== surfaces, {n}^3 cells: ours (evaluation + meshing) vs numpy field + skimage MC")
-    uniform_times = {}
+    uniform_times, anchor_times = {}, {}
     for name, (expr, npf, box) in FIELDS.items():
         f = I.Function(expr, "xyz")
         t_ours, (m, st) = best(lambda: I.surface(f, box, resolution=n, return_stats=True))
@@ -51,6 +58,7 @@ def surfaces(n=256):
             return measure.marching_cubes(vol, 0.0)
 
         t_ref, _ = best(anchor)
+        anchor_times[name] = t_ref
         print(f"{name:8s} ours {t_ours * 1e3:8.1f} ms  anchor {t_ref * 1e3:8.1f} ms  "
               f"ratio {t_ours / t_ref:5.3f} (goal <= 0.33)  V={m.n_vertices} F={m.n_faces} "
               f"point evals={st['point_evaluations']}")
@@ -62,7 +70,27 @@ def surfaces(n=256):
         print(f"{name:8s} interval {t_iv * 1e3:8.1f} ms  uniform {uniform_times[name] * 1e3:8.1f} ms"
               f"  ratio {t_iv / uniform_times[name]:5.3f}{' (goal <= 0.1)' if name == 'sphere' else ''}"
               f"  interval evals={st['interval_evaluations']} point evals={st['point_evaluations']}"
-              f" (uniform {(n + 1) ** 3})")
+              f" (uniform {(n + 1) ** 3}); vs numpy + skimage {t_iv / anchor_times[name]:5.3f}")
+
+
+def phases(n=256):
+    root = Path(__file__).resolve().parents[1]
+    build = Path(os.environ.get("LISSE_BUILD_DIR", root / "build" / "dev"))
+    exe = (build if build.is_absolute() else root / build) / "benchmarks" / "implicit_phases"
+    if not exe.exists():
+        print("  (implicit_phases not built: run `make bench`)")
+        return
+    out = subprocess.run([str(exe), "--n", str(n), "--runs", "5"], capture_output=True, text=True,
+                         check=True)
+    p = json.loads(out.stdout.strip().splitlines()[-1])
+    total = p["uniform_marching_cubes"] + p["mesh_build"]
+    print(f"== where the sphere's time goes, {n}^3 ({p['triangles']} triangles), C++ best of 5")
+    print(f"uniform: grid evaluation alone {p['uniform_evaluation'] * 1e3:6.1f} ms "
+          f"({p['uniform_evaluation'] / total:5.3f} of the uniform total), marching cubes "
+          f"{p['uniform_marching_cubes'] * 1e3:6.1f} ms, Mesh build {p['mesh_build'] * 1e3:6.1f} ms")
+    print(f"interval: marching cubes {p['interval_marching_cubes'] * 1e3:6.1f} ms + the same Mesh "
+          f"build; the Mesh build alone is {p['mesh_build'] / total:5.3f} of the uniform total "
+          "(a floor for any method returning this mesh)")
 
 
 def rounding(nboxes=400_000):
@@ -125,3 +153,4 @@ if __name__ == "__main__":
     rounding()
     counts()
     surfaces()
+    phases()

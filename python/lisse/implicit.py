@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -763,8 +764,9 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     """Triangle Mesh of f(x, y, z) = 0 by marching cubes on resolution cells per axis (an int
     or three). Ambiguous faces by the asymptotic decider (closed, manifold output for surfaces
     inside the box); normals point towards f > 0; vertices by linear interpolation on grid
-    edges. method="interval" prunes with a rigorous interval octree and meshes only the
-    surviving finest cells: the same mesh as "uniform", far fewer evaluations.
+    edges. method="interval" prunes with a rigorous interval octree down to blocks of 2x2x2
+    cells and meshes only the cells of the surviving blocks: the same mesh as "uniform", far
+    fewer evaluations.
     return_stats=True -> (mesh, {point_evaluations, interval_evaluations, cells_meshed})."""
     f = _as_function(f, "xyz")
     if f.dims != 3:
@@ -779,8 +781,13 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
         raise ValueError(f"resolution: a {res[0]}x{res[1]}x{res[2]} grid needs {need / 2**30:.1f} GiB "
                          f"of values (limit {MAX_GRID_BYTES >> 30} GiB); use method='interval' or a "
                          "smaller resolution")
-    if method == "interval" and res[0] * res[1] * res[2] >= 2 ** 62:
-        raise ValueError("resolution: too many cells")
+    # both methods keep two planes of values, signs and vertex ids per thread (about 40 bytes
+    # per grid point of a layer)
+    plane = (res[0] + 1) * (res[1] + 1) * 40 * (os.cpu_count() or 1)
+    if plane > MAX_GRID_BYTES or res[0] * res[1] >= 2 ** 31:
+        raise ValueError(f"resolution: the working planes of a {res[0]}x{res[1]} layer need "
+                         f"{plane / 2**30:.1f} GiB (limit {MAX_GRID_BYTES >> 30} GiB); use fewer "
+                         "cells along x and y")
     mesh, stats = _lisse.implicit_surface(f._tape, b, np.array(res, np.int32),
                                           method == "interval")
     return (mesh, dict(stats)) if return_stats else mesh

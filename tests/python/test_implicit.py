@@ -220,6 +220,37 @@ def test_random_blobs_closed_and_manifold():
             check_closed_manifold(m)
 
 
+@pytest.mark.parametrize("res", [(1, 1, 1), (2, 3, 1), (63, 5, 4), (64, 9, 3), (65, 17, 33),
+                                 (130, 7, 12), (5, 129, 6), (37, 50, 23)])
+def test_interval_surface_equals_uniform_on_any_grid(res):
+    # Row bitmaps span several 64-bit words, axes of one or two cells, surfaces cut by the box:
+    # the pruned mesh must still be the uniform one, vertex for vertex and triangle for triangle.
+    rng = np.random.default_rng(sum(res))
+    c = rng.uniform(-0.6, 0.6, (4, 3))
+    terms = " + ".join(f"exp(-((x-{a})^2 + (y-{b})^2 + (z-{d})^2)/0.08)" for a, b, d in c)
+    f = I.Function(f"0.45 - ({terms})", "xyz")
+    box = (-0.9, 0.93, -0.8, 0.9, -0.7, 0.75)
+    mu = I.surface(f, box, resolution=res)
+    mi, st = I.surface(f, box, method="interval", resolution=res, return_stats=True)
+    assert mu.n_faces > 0 or min(res) < 3  # coarse grids may miss the blobs
+    np.testing.assert_array_equal(np.asarray(mi.points), np.asarray(mu.points))
+    np.testing.assert_array_equal(np.asarray(mi.face_vertices), np.asarray(mu.face_vertices))
+    assert st["cells_meshed"] == I.surface(f, box, resolution=res, return_stats=True)[1]["cells_meshed"]
+
+
+@pytest.mark.parametrize("x0", [0.635, 0.645, 1.275, 1.285])
+def test_interval_surface_equals_uniform_across_bitmap_words(x0):
+    # A wavy sheet through cell 63, 64, 127 or 128 of every row: the corners on both sides of a
+    # 64-bit word boundary must be evaluated in every plane.
+    f = I.Function(f"x - {x0} - 0.004*sin(5*y + 7*z)", "xyz")
+    box = (0.0, 1.3, -1.0, 1.0, -1.0, 1.0)
+    mu = I.surface(f, box, resolution=(130, 20, 24))
+    mi = I.surface(f, box, method="interval", resolution=(130, 20, 24))
+    assert mu.n_faces > 0
+    np.testing.assert_array_equal(np.asarray(mi.points), np.asarray(mu.points))
+    np.testing.assert_array_equal(np.asarray(mi.face_vertices), np.asarray(mu.face_vertices))
+
+
 def test_solids_and_csg():
     s = I.sphere((0.1, 0, 0), 0.8)
     m = I.surface(s, (-1, 1) * 3, resolution=48)
@@ -347,6 +378,8 @@ def test_bad_input():
         I.curve(CIRCLE, (np.nan, 1, -1, 1))
     with pytest.raises(ValueError, match="GiB"):
         I.surface("x+y+z", resolution=100000)
+    with pytest.raises(ValueError, match="layer need"):  # the interval method's planes too
+        I.surface("x+y+z", method="interval", resolution=(60000, 60000, 2))
     with pytest.raises(ValueError, match="method"):
         I.curve(CIRCLE, BOX2, method="magic")
     with pytest.raises(ValueError, match="depth"):

@@ -16,4 +16,4 @@ set_source_files_properties(
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-O3")
 set_source_files_properties(
   ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/eval_interval.cpp
-  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-frounding-math;-O2")
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-frounding-math;-O3")

@@ -43,12 +43,41 @@ struct PlaneState {
   int32_t nxy = 0;
 };
 
-// Sparse: only the cells listed per layer (within-layer index j * nx + i, sorted) are meshed and
-// only their corners evaluated; their edges are the candidates for vertices.
+// Sparse: only the cells listed per layer (within-layer index j * nx + i, any order) are meshed
+// and only their corners evaluated; their edges are the candidates for vertices. The lists are
+// turned into row bitmaps of the layers in flight, so corners, edges and cells come out in the
+// uniform method's (j, i) order by scanning words, without sorting or hashing.
+
+// Bit rows of one layer: row j of cells (bit i = cell (i, j)), one spare bit for the shifts.
+struct LayerBits {
+  int64_t layer = -1;
+  std::vector<uint64_t> w;  // rows * wpr
+};
+
+// out = a | b over n words
+inline void orRows(const uint64_t* a, const uint64_t* b, uint64_t* out, int64_t n) {
+  for (int64_t t = 0; t < n; ++t) out[t] = a[t] | b[t];
+}
+// out = a | (a << 1) over n words: cell bit i marks the corners (or y-edges) i and i + 1
+inline void dilateRow(const uint64_t* a, uint64_t* out, int64_t n) {
+  uint64_t carry = 0;
+  for (int64_t t = 0; t < n; ++t) {
+    out[t] = a[t] | (a[t] << 1) | carry;
+    carry = a[t] >> 63;
+  }
+}
+template <class F>
+inline void forBits(const uint64_t* row, int64_t n, int64_t limit, F&& f) {
+  for (int64_t t = 0; t < n; ++t)
+    for (uint64_t b = row[t]; b; b &= b - 1) {
+      const int64_t i = 64 * t + __builtin_ctzll(b);
+      if (i < limit) f(i);
+    }
+}
 template <bool Sparse>
 SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>& xs,
                       const std::vector<double>& ys, const std::vector<double>& zs,
-                      const std::vector<std::vector<int64_t>>* cells) {
+                      const std::vector<std::vector<int32_t>>* cells) {
   const mc::Table& T = mc::table();
   const int64_t nx = g.nx, ny = g.ny, nz = g.nz, W = nx + 1, P = g.P();
   std::unique_ptr<GridEvaluator> ev;
@@ -63,12 +92,14 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
   struct ChunkState {
     GridEvaluator::Scratch scratch;
     PlaneState st[2];
-    std::vector<int32_t> idz, stamp, estamp;
+    std::vector<int32_t> idz;
     std::vector<double> zpts, kpts, kvals;
     std::vector<uint8_t> cs;
-    std::vector<int64_t> keys, cand;
-    int32_t epoch = 0;
+    std::vector<int64_t> keys;
+    LayerBits layers[2];                 // bitmaps of the two layers in use
+    std::vector<uint64_t> zero, edgeRows, cornerRows;
   };
+  const int64_t wpr = (nx + 1) / 64 + 1;  // words per bit row: nx + 1 bits plus a spare
   tbb::enumerable_thread_specific<ChunkState> tls;
   auto work = [&](int64_t c) {
     const int64_t k0 = c * CH, k1 = std::min(nz, k0 + CH);
@@ -82,25 +113,64 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       }
       cst.idz.assign(P, 0);
       cst.cs.resize(nx);
-      if (Sparse) cst.stamp.assign(P, -1), cst.estamp.assign(2 * P, -1);
+      if (Sparse) {
+        for (auto& L : cst.layers) L.w.assign(ny * wpr, 0), L.layer = -1;
+        cst.zero.assign(wpr, 0);
+        cst.edgeRows.resize((ny + 1) * wpr), cst.cornerRows.resize((ny + 1) * wpr);
+      }
     }
+    auto release = [&](LayerBits& L) {  // clear a slot through its layer's list
+      if (L.layer >= 0)
+        for (int32_t cc : (*cells)[L.layer]) L.w[(cc / nx) * wpr + (cc % nx) / 64] = 0;
+      L.layer = -1;
+    };
     auto& scratch = cst.scratch;
     auto& st = cst.st;
     auto& idz = cst.idz;
     auto& zpts = cst.zpts;
     auto& cs = cst.cs;
-    auto& stamp = cst.stamp;
     auto& keys = cst.keys;
-    auto& cand = cst.cand;
     auto& kpts = cst.kpts;
     auto& kvals = cst.kvals;
-    // the corners (or edges) of the listed cells of layers l0..l1 that lie in plane p
-    auto gather = [&](int64_t l0, int64_t l1, auto&& emit) {
-      for (int64_t layer = std::max<int64_t>(l0, 0); layer <= std::min(l1, nz - 1); ++layer)
-        for (int64_t cc : (*cells)[layer]) {
-          const int64_t i = cc % nx, j = cc / nx;
-          emit(j * W + i, layer);
+    // The bitmaps of layers a and b in the two slots (a slot keeps its layer until it
+    // is needed for another: the bits of a layer never change).
+    auto ensure = [&](int64_t a, int64_t b) {
+      for (int64_t layer : {a, b}) {
+        if (layer < 0 || layer >= nz) continue;
+        LayerBits* slot = nullptr;
+        for (auto& L : cst.layers)
+          if (L.layer == layer) slot = &L;
+        if (slot) continue;
+        for (auto& L : cst.layers)
+          if (L.layer < 0 || (L.layer != a && L.layer != b)) slot = &L;
+        release(*slot);
+        slot->layer = layer;
+        for (int32_t cc : (*cells)[layer]) {
+          const int64_t i = cc % nx;
+          slot->w[(cc / nx) * wpr + i / 64] |= uint64_t(1) << (i % 64);
         }
+      }
+    };
+    // row j of the bitmap of a layer made present by ensure (zeros outside the grid)
+    auto cellRow = [&](int64_t layer, int64_t j) -> const uint64_t* {
+      if (layer < 0 || layer >= nz || j < 0 || j >= ny) return cst.zero.data();
+      for (auto& L : cst.layers)
+        if (L.layer == layer) return L.w.data() + j * wpr;
+      throw std::logic_error("surface: layer bitmap not loaded");
+    };
+    // Rows j = 0..ny of plane p's candidates: x-edges (cells i of rows j - 1, j in layers k - 1,
+    // k: edgeRows) and corners (their dilation: cornerRows); or, with one layer, the corners
+    // whose z-edges belong to that layer's cells.
+    auto planeRows = [&](int64_t l0, int64_t l1) {
+      uint64_t *E = cst.edgeRows.data(), *K = cst.cornerRows.data();
+      for (int64_t j = 0; j <= ny; ++j, E += wpr, K += wpr) {
+        orRows(cellRow(l0, j), cellRow(l0, j - 1), E, wpr);
+        if (l1 != l0) {
+          orRows(E, cellRow(l1, j), E, wpr);
+          orRows(E, cellRow(l1, j - 1), E, wpr);
+        }
+        dilateRow(E, K, wpr);
+      }
     };
     auto load = [&](PlaneState& q, int64_t p) {
       const double* f = q.f.data();
@@ -114,12 +184,11 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         q.pts.insert(q.pts.end(), {xa + sc * (xb - xa), ya + sc * (yb - ya), z + sc * (z - z)});
       };
       if constexpr (Sparse) {
+        ensure(p - 1, p);
+        planeRows(p - 1, p);
         keys.clear();
-        const int32_t epoch = ++cst.epoch;  // stamps of earlier planes (any chunk) differ
-        gather(p - 1, p, [&](int64_t r0, int64_t) {
-          for (int64_t r : {r0, r0 + 1, r0 + W, r0 + W + 1})
-            if (stamp[r] != epoch) stamp[r] = epoch, keys.push_back(r);
-        });
+        for (int64_t j = 0; j <= ny; ++j)
+          forBits(&cst.cornerRows[j * wpr], wpr, W, [&](int64_t i) { keys.push_back(j * W + i); });
         const size_t nk = keys.size();
         kpts.resize(3 * nk);
         kvals.resize(nk);
@@ -132,20 +201,25 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           q.f[keys[t]] = kvals[t];
           q.s[keys[t]] = kvals[t] < 0;
         }
-        cand.clear();
-        gather(p - 1, p, [&](int64_t r0, int64_t) {
-          for (int64_t e : {r0, r0 + W, P + r0, P + r0 + 1})
-            if (cst.estamp[e] != epoch) cst.estamp[e] = epoch, cand.push_back(e);
-        });
-        std::sort(cand.begin(), cand.end());
-        for (int64_t code : cand) {
-          const bool ty = code >= P;
-          const int64_t r = ty ? code - P : code, r2 = r + (ty ? W : 1);
-          if (sg[r] == sg[r2]) continue;
-          q.id[code] = cnt++;
-          const int64_t i = r % W, j = r / W;
-          if (ty) push(r, r2, xs[i], ys[j], xs[i], ys[j + 1]);
-          else push(r, r2, xs[i], ys[j], xs[i + 1], ys[j]);
+        // x-edges of row j: cells i of rows j - 1, j; then y-edges of row j: cells i - 1, i of
+        // row j, i.e. the dilated cells of row j (recomputed into the spare corner rows)
+        for (int64_t j = 0; j <= ny; ++j)
+          forBits(&cst.edgeRows[j * wpr], wpr, nx, [&](int64_t i) {
+            const int64_t r = j * W + i;
+            if (sg[r] == sg[r + 1]) return;
+            q.id[r] = cnt++;
+            push(r, r + 1, xs[i], ys[j], xs[i + 1], ys[j]);
+          });
+        uint64_t* Y = cst.cornerRows.data();
+        for (int64_t j = 0; j < ny; ++j) {
+          orRows(cellRow(p - 1, j), cellRow(p, j), cst.edgeRows.data(), wpr);
+          dilateRow(cst.edgeRows.data(), Y, wpr);
+          forBits(Y, wpr, W, [&](int64_t i) {
+            const int64_t r = j * W + i;
+            if (sg[r] == sg[r + W]) return;
+            q.id[P + r] = cnt++;
+            push(r, r + W, xs[i], ys[j], xs[i], ys[j + 1]);
+          });
         }
         q.nxy = cnt;
         return;
@@ -202,15 +276,12 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         zpts.insert(zpts.end(), {x + sc * (x - x), y + sc * (y - y), za + sc * (zb - za)});
       };
       if constexpr (Sparse) {
-        cand.clear();
-        const int32_t epoch = ++cst.epoch;
-        gather(k, k, [&](int64_t r0, int64_t) {
-          for (int64_t r : {r0, r0 + 1, r0 + W, r0 + W + 1})
-            if (stamp[r] != epoch) stamp[r] = epoch, cand.push_back(r);
-        });
-        std::sort(cand.begin(), cand.end());
-        for (int64_t r : cand)
-          if (A.s[r] != B.s[r]) zedge(r);
+        ensure(k, k);
+        planeRows(k, k);
+        for (int64_t j = 0; j <= ny; ++j)
+          forBits(&cst.cornerRows[j * wpr], wpr, W, [&](int64_t i) {
+            if (A.s[j * W + i] != B.s[j * W + i]) zedge(j * W + i);
+          });
       } else {
         for (int64_t j = 0; j <= ny; ++j) {
           if (A.row[j] != 2 && A.row[j] == B.row[j]) continue;
@@ -279,10 +350,8 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
             for (int cc = 0; cc < 3; ++cc) out.push_back(gid[en.tri[t][cc]]);
       };
       if constexpr (Sparse) {
-        for (int64_t cc : (*cells)[k]) {
-          const int64_t i = cc % nx, j = cc / nx;
-          cell(i, j, caseOf(j * W + i));
-        }
+        for (int64_t j = 0; j < ny; ++j)
+          forBits(cellRow(k, j), wpr, nx, [&](int64_t i) { cell(i, j, caseOf(j * W + i)); });
       } else {
         for (int64_t j = 0; j < ny; ++j) {
           const uint8_t ra = A.row[j];
@@ -348,54 +417,71 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   if (!interval) {
     return fusedMC<false>(tape, g, xs, ys, zs, nullptr);
   }
-  // Interval octree over index ranges; leaves are single cells whose enclosure holds 0.
+  // Interval octree over index ranges, level by level (large batches for the evaluator). A range
+  // of at most 2 x 2 x 2 cells whose enclosure holds 0 is a leaf: its cells are listed per layer
+  // and the sparse pass evaluates their corners (27 points cost less than 8 more boxes; a cell
+  // whose corners agree in sign yields nothing, as on the uniform grid).
+  if (g.nx * g.ny > std::numeric_limits<int32_t>::max())
+    throw std::length_error("resolution: more than 2^31 - 1 cells per layer");
   struct Range { int32_t i0, i1, j0, j1, k0, k1; };
   std::vector<Range> level{{0, static_cast<int32_t>(g.nx), 0, static_cast<int32_t>(g.ny), 0,
                             static_cast<int32_t>(g.nz)}};
-  std::vector<std::vector<int64_t>> cells(g.nz);
+  std::vector<std::vector<int32_t>> cells(g.nz);
   int64_t ivEvals = 0;
+  constexpr size_t kChunk = 4096;
+  struct Batch {
+    std::vector<double> lo, hi, rlo, rhi;
+    std::vector<Range> next;
+    std::vector<std::pair<int32_t, int32_t>> leaves;  // (layer, j * nx + i)
+  };
+  std::vector<Batch> batches;
   while (!level.empty()) {
-    const size_t n = level.size();
-    std::vector<double> lo(3 * n), hi(3 * n), rlo(n), rhi(n);
-    for (size_t q = 0; q < n; ++q) {
-      const Range& b = level[q];
-      lo[3 * q] = xs[b.i0], hi[3 * q] = xs[b.i1];
-      lo[3 * q + 1] = ys[b.j0], hi[3 * q + 1] = ys[b.j1];
-      lo[3 * q + 2] = zs[b.k0], hi[3 * q + 2] = zs[b.k1];
-    }
-    const size_t chunk = 4096;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, (n + chunk - 1) / chunk),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                        for (size_t c = r.begin(); c != r.end(); ++c) {
-                          size_t a = c * chunk, m = std::min(n, a + chunk) - a;
-                          evalIntervals(tape, &lo[3 * a], &hi[3 * a], m, &rlo[a], &rhi[a]);
-                        }
-                      });
+    const size_t n = level.size(), nb = (n + kChunk - 1) / kChunk;
+    if (batches.size() < nb) batches.resize(nb);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nb), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t c = r.begin(); c != r.end(); ++c) {
+        const size_t a = c * kChunk, m = std::min(n, a + kChunk) - a;
+        Batch& bt = batches[c];
+        bt.lo.resize(3 * m), bt.hi.resize(3 * m), bt.rlo.resize(m), bt.rhi.resize(m);
+        bt.next.clear(), bt.leaves.clear();
+        for (size_t q = 0; q < m; ++q) {
+          const Range& b = level[a + q];
+          bt.lo[3 * q] = xs[b.i0], bt.hi[3 * q] = xs[b.i1];
+          bt.lo[3 * q + 1] = ys[b.j0], bt.hi[3 * q + 1] = ys[b.j1];
+          bt.lo[3 * q + 2] = zs[b.k0], bt.hi[3 * q + 2] = zs[b.k1];
+        }
+        evalIntervals(tape, bt.lo.data(), bt.hi.data(), m, bt.rlo.data(), bt.rhi.data());
+        for (size_t q = 0; q < m; ++q) {
+          if (bt.rlo[q] > 0 || bt.rhi[q] < 0) continue;
+          const Range& b = level[a + q];
+          if (b.i1 - b.i0 <= 2 && b.j1 - b.j0 <= 2 && b.k1 - b.k0 <= 2) {
+            for (int32_t k = b.k0; k < b.k1; ++k)
+              for (int32_t j = b.j0; j < b.j1; ++j)
+                for (int32_t i = b.i0; i < b.i1; ++i)
+                  bt.leaves.emplace_back(k, static_cast<int32_t>(j * g.nx + i));
+            continue;
+          }
+          const int32_t is[3] = {b.i0, b.i1 - b.i0 > 1 ? (b.i0 + b.i1) / 2 : b.i1, b.i1};
+          const int32_t js[3] = {b.j0, b.j1 - b.j0 > 1 ? (b.j0 + b.j1) / 2 : b.j1, b.j1};
+          const int32_t ks[3] = {b.k0, b.k1 - b.k0 > 1 ? (b.k0 + b.k1) / 2 : b.k1, b.k1};
+          for (int ch = 0; ch < 8; ++ch) {
+            const int dx = ch & 1, dy = (ch >> 1) & 1, dz = ch >> 2;
+            const Range sub{is[dx], is[dx + 1], js[dy], js[dy + 1], ks[dz], ks[dz + 1]};
+            if (sub.i0 < sub.i1 && sub.j0 < sub.j1 && sub.k0 < sub.k1) bt.next.push_back(sub);
+          }
+        }
+      }
+    });
     ivEvals += static_cast<int64_t>(n);
     std::vector<Range> next;
-    for (size_t q = 0; q < n; ++q) {
-      if (rlo[q] > 0 || rhi[q] < 0) continue;
-      const Range& b = level[q];
-      if (b.i1 - b.i0 == 1 && b.j1 - b.j0 == 1 && b.k1 - b.k0 == 1) {
-        cells[b.k0].push_back(static_cast<int64_t>(b.j0) * g.nx + b.i0 +
-                              static_cast<int64_t>(b.k0) * g.nx * g.ny);
-        continue;
-      }
-      int32_t im = (b.i0 + b.i1) / 2, jm = (b.j0 + b.j1) / 2, km = (b.k0 + b.k1) / 2;
-      int32_t is[3] = {b.i0, b.i1 - b.i0 > 1 ? im : b.i1, b.i1};
-      int32_t js[3] = {b.j0, b.j1 - b.j0 > 1 ? jm : b.j1, b.j1};
-      int32_t ks[3] = {b.k0, b.k1 - b.k0 > 1 ? km : b.k1, b.k1};
-      for (int c = 0; c < 8; ++c) {
-        int dx = c & 1, dy = (c >> 1) & 1, dz = c >> 2;
-        Range ch{is[dx], is[dx + 1], js[dy], js[dy + 1], ks[dz], ks[dz + 1]};
-        if (ch.i0 < ch.i1 && ch.j0 < ch.j1 && ch.k0 < ch.k1) next.push_back(ch);
-      }
+    size_t total = 0;
+    for (size_t c = 0; c < nb; ++c) total += batches[c].next.size();
+    next.reserve(total);
+    for (size_t c = 0; c < nb; ++c) {
+      next.insert(next.end(), batches[c].next.begin(), batches[c].next.end());
+      for (auto [layer, idx] : batches[c].leaves) cells[layer].push_back(idx);
     }
     level = std::move(next);
-  }
-  for (auto& c : cells) {
-    std::sort(c.begin(), c.end());
-    for (auto& v : c) v %= g.nx * g.ny;  // within-layer index
   }
   SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &cells);
   r.intervalEvals = ivEvals;

@@ -49,8 +49,11 @@ struct CurveResult {
 CurveResult enumerateCurve(const Tape& tape, const double box[4], const CurveOptions& options);
 
 /// Marching cubes on a grid of res[0] x res[1] x res[2] cells over box {x0,x1,y0,y1,z0,z1}.
-/// interval = true prunes with a rigorous interval octree and meshes only the surviving finest
-/// cells; the mesh is the same as the uniform one (same vertices, triangles and order).
+/// interval = true prunes with a rigorous interval octree down to blocks of at most 2x2x2 cells
+/// (their 27 corners cost less as points than 8 more boxes) and meshes only the cells of the
+/// surviving blocks; the mesh is the same as the uniform one (same vertices, triangles and
+/// order): an enclosure without 0 also excludes 0 from the rounded point values, so a pruned
+/// block holds no sign change the uniform grid would see.
 /// Ambiguous faces are decided by the asymptotic decider (ties: separated), so the output is
 /// closed and manifold where the surface does not leave the box; triangles are oriented with
 /// normals towards f > 0.
