@@ -211,15 +211,13 @@ GridEvaluator::GridEvaluator(const Tape& tape, const double* xs, size_t nx, cons
   }
 }
 
-void GridEvaluator::plane(double z, double* o, Scratch& s) const {
+// z-dependent clauses without both x and y: whole-plane arrays (at most one axis long)
+void GridEvaluator::prepare(double z, Scratch& s) const {
   const auto& cl = tape_.clauses();
   const auto& mask = tape_.masks();
-  const size_t m = cl.size(), nx = nx_, ny = ny_;
+  const size_t m = cl.size();
   auto& dyn = s.dyn;
-  auto& rows = s.rows;
   dyn.resize(m);
-  rows.resize(m * nx);
-  // z-dependent clauses without both x and y: whole-plane arrays (at most one axis long)
   for (size_t q = 0; q < m; ++q) {
     if (!(mask[q] & 4) || ((mask[q] & 3) == 3)) continue;
     const Clause& c = cl[q];
@@ -239,6 +237,16 @@ void GridEvaluator::plane(double z, double* o, Scratch& s) const {
       runClause(c, pa, sa, pb, sb, st.data() + j * sx, sx);
     }
   }
+}
+
+void GridEvaluator::plane(double z, double* o, Scratch& s) const {
+  const auto& cl = tape_.clauses();
+  const auto& mask = tape_.masks();
+  const size_t m = cl.size(), nx = nx_, ny = ny_;
+  prepare(z, s);
+  const auto& dyn = s.dyn;
+  auto& rows = s.rows;
+  rows.resize(m * nx);
   const size_t outK = m - 1;
   for (size_t j = 0; j < ny; ++j) {
     for (size_t q = 0; q < m; ++q) {
@@ -265,6 +273,43 @@ void GridEvaluator::plane(double z, double* o, Scratch& s) const {
       if (st) std::copy(src, src + nx, dst);
       else std::fill(dst, dst + nx, src[0]);
     }
+  }
+}
+
+void GridEvaluator::points(double z, const int64_t* index, size_t n, double* out,
+                           Scratch& s) const {
+  const auto& cl = tape_.clauses();
+  const auto& mask = tape_.masks();
+  const size_t m = cl.size(), outK = m - 1;
+  prepare(z, s);
+  const auto& dyn = s.dyn;
+  auto& rows = s.rows;
+  rows.resize((m + 2) * kLanes);
+  double *ga = &rows[m * kLanes], *gb = &rows[(m + 1) * kLanes];  // gathered operands
+  size_t ii[kLanes], jj[kLanes];
+  // operand op at the L points: the full-dimensional rows, or gathered from its axes' arrays
+  auto access = [&](size_t op, size_t L, double* buf) -> const double* {
+    const uint8_t mk = mask[op];
+    if ((mk & 7) == 7) return &rows[op * kLanes];
+    const double* v = ((mk & 4) ? dyn[op] : stat_[op]).data();
+    const size_t sx = sxOf(mk);
+    for (size_t t = 0; t < L; ++t)
+      buf[t] = v[((mk & 2) ? jj[t] * sx : 0) + ((mk & 1) ? ii[t] : 0)];
+    return buf;
+  };
+  for (size_t base = 0; base < n; base += kLanes) {
+    const size_t L = std::min(kLanes, n - base);
+    for (size_t t = 0; t < L; ++t)
+      ii[t] = static_cast<size_t>(index[base + t]) % nx_, jj[t] = static_cast<size_t>(index[base + t]) / nx_;
+    for (size_t q = 0; q < m; ++q) {
+      if ((mask[q] & 7) != 7) continue;
+      const Clause& c = cl[q];
+      const double* pa = access(c.a, L, ga);
+      const double* pb = isUnary(c.op) ? pa : access(c.b, L, gb);
+      runClause(c, pa, 1, pb, 1, &rows[q * kLanes], L);
+    }
+    const double* r = access(outK, L, ga);
+    std::copy(r, r + L, out + base);
   }
 }
 

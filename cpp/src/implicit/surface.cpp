@@ -80,8 +80,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
                       const std::vector<std::vector<int32_t>>* cells) {
   const mc::Table& T = mc::table();
   const int64_t nx = g.nx, ny = g.ny, nz = g.nz, W = nx + 1, P = g.P();
-  std::unique_ptr<GridEvaluator> ev;
-  if (!Sparse) ev = std::make_unique<GridEvaluator>(tape, xs.data(), xs.size(), ys.data(), ys.size());
+  const GridEvaluator ev(tape, xs.data(), xs.size(), ys.data(), ys.size());
   std::vector<std::vector<double>> slotPts(nz + 1), extras(nz);
   std::vector<std::vector<int32_t>> tris(nz);
   std::vector<int64_t> slotSize(nz + 1, 0), cellsMeshed(nz, 0), evals;
@@ -93,7 +92,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
     GridEvaluator::Scratch scratch;
     PlaneState st[2];
     std::vector<int32_t> idz;
-    std::vector<double> zpts, kpts, kvals;
+    std::vector<double> zpts, kvals;
     std::vector<uint8_t> cs;
     std::vector<int64_t> keys;
     LayerBits layers[2];                 // bitmaps of the two layers in use
@@ -130,7 +129,6 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
     auto& zpts = cst.zpts;
     auto& cs = cst.cs;
     auto& keys = cst.keys;
-    auto& kpts = cst.kpts;
     auto& kvals = cst.kvals;
     // The bitmaps of layers a and b in the two slots (a slot keeps its layer until it
     // is needed for another: the bits of a layer never change).
@@ -190,12 +188,8 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         for (int64_t j = 0; j <= ny; ++j)
           forBits(&cst.cornerRows[j * wpr], wpr, W, [&](int64_t i) { keys.push_back(j * W + i); });
         const size_t nk = keys.size();
-        kpts.resize(3 * nk);
         kvals.resize(nk);
-        for (size_t t = 0; t < nk; ++t) {
-          kpts[3 * t] = xs[keys[t] % W], kpts[3 * t + 1] = ys[keys[t] / W], kpts[3 * t + 2] = z;
-        }
-        evalPoints(tape, kpts.data(), nk, kvals.data());
+        ev.points(z, keys.data(), nk, kvals.data(), scratch);
         evals[c] += static_cast<int64_t>(nk);
         for (size_t t = 0; t < nk; ++t) {
           q.f[keys[t]] = kvals[t];
@@ -224,7 +218,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         q.nxy = cnt;
         return;
       }
-      ev->plane(zs[p], q.f.data(), scratch);
+      ev.plane(zs[p], q.f.data(), scratch);
       evals[c] += P;
       for (int64_t j = 0; j <= ny; ++j) {
         uint8_t any = 0, all = 1;

@@ -34,8 +34,12 @@ class GridEvaluator {
     std::vector<double> rows;
   };
   void plane(double z, double* out, Scratch& scratch) const;
+  /// f at n points of the plane z given by flat indices j * nx + i, same bits as `plane`
+  /// (for sparse grids: the clauses over fewer axes are looked up, not recomputed).
+  void points(double z, const int64_t* index, size_t n, double* out, Scratch& scratch) const;
 
  private:
+  void prepare(double z, Scratch& scratch) const;  // the z-dependent clauses below 3-D
   size_t sxOf(uint8_t mk) const { return (mk & 1) ? nx_ : size_t(1); }
   size_t syOf(uint8_t mk) const { return (mk & 2) ? ny_ : size_t(1); }
   void operand(size_t k, size_t j, const std::vector<double>& store, const double** p,
