@@ -17,6 +17,9 @@ lisse_cpp_test(test_opensubdiv_backend)
 if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_subdiv.cpp")
   lisse_cpp_test(test_subdiv)
 endif()
+if("implicit" IN_LIST LISSE_LAYERS)
+  lisse_cpp_test(test_implicit)
+endif()
 
 # Embedding: install the C++ package, then configure, build and run examples/cpp against it
 # with find_package(lisse), exactly as a C++ pipeline would.

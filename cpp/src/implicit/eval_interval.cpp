@@ -267,9 +267,24 @@ Iv apply(const Clause& c, Iv a, Iv b, uint8_t& flag, uint8_t& choice) {
 
 constexpr size_t kLanes = 32;
 
+// Boxes of a lattice (IntervalLattice): a clause over the one variable a is not computed but
+// read, with its flag, from row keys[box * d + a] of that axis's table (#ranges by m).
+struct AxisTables {
+  const double* values[3] = {};  // lo, hi pairs
+  const uint8_t* flags[3] = {};
+  const int32_t* keys = nullptr;
+};
+
+// The one axis variable a clause depends on, or -1 (none, or several).
+inline int soleAxis(uint8_t mask) { return mask == 1 ? 0 : mask == 2 ? 1 : mask == 4 ? 2 : -1; }
+
+// tables: read one-axis clauses from them (lo, hi unused then); clauseOut (n by m lo, hi
+// pairs) / clauseFlags (n by m), optional: every clause's interval and flag, to build them.
 template <bool R>
 void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t n, double* outLo,
-                   double* outHi, uint8_t* flags, uint8_t* choices) {
+                   double* outHi, uint8_t* flags, uint8_t* choices,
+                   const AxisTables* tables = nullptr, double* clauseOut = nullptr,
+                   uint8_t* clauseFlags = nullptr) {
   const auto& cl = tape.clauses();
   const size_t m = cl.size(), d = static_cast<size_t>(tape.dims());
   thread_local std::vector<Iv> regs;
@@ -282,6 +297,14 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
       const Clause& c = cl[k];
       Iv* r = &regs[k * kLanes];
       uint8_t* f = &fl[k * kLanes];
+      if (const int a = tables ? soleAxis(tape.masks()[k]) : -1; a >= 0) {
+        for (size_t l = 0; l < L; ++l) {
+          const size_t row = static_cast<size_t>(tables->keys[(base + l) * d + a]) * m + k;
+          r[l] = {tables->values[a][2 * row], tables->values[a][2 * row + 1]};
+          f[l] = tables->flags[a][row];
+        }
+        continue;
+      }
       if (c.op == Op::Const) {
         Iv v{tape.constLo()[c.a], tape.constHi()[c.a]};
         for (size_t l = 0; l < L; ++l) r[l] = v, f[l] = 0;
@@ -363,6 +386,13 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
       outHi[base + l] = out[l].hi;
       if (flags) flags[base + l] = fl[(m - 1) * kLanes + l];
     }
+    if (clauseOut)
+      for (size_t k = 0; k < m; ++k)
+        for (size_t l = 0; l < L; ++l) {
+          clauseOut[2 * ((base + l) * m + k)] = regs[k * kLanes + l].lo;
+          clauseOut[2 * ((base + l) * m + k) + 1] = regs[k * kLanes + l].hi;
+          clauseFlags[(base + l) * m + k] = fl[k * kLanes + l];
+        }
   }
 }
 
@@ -506,6 +536,40 @@ void evalIntervals(const Tape& tape, const double* lo, const double* hi, size_t 
   UpwardScope scope(rounded);
   if (rounded) intervalsImpl<true>(tape, lo, hi, n, outLo, outHi, flags, choices);
   else intervalsImpl<false>(tape, lo, hi, n, outLo, outHi, flags, choices);
+}
+
+IntervalLattice::IntervalLattice(const Tape& tape, const std::vector<double> axisLo[3],
+                                 const std::vector<double> axisHi[3])
+    : tape_(tape) {
+  const size_t m = tape.size(), d = static_cast<size_t>(tape.dims());
+  UpwardScope scope(true);
+  // per range: a box that is the range along its axis and a point (the first range's lower
+  // end) along the others; all clause intervals kept
+  for (size_t a = 0; a < d; ++a) {
+    const size_t na = axisLo[a].size();
+    std::vector<double> lo(na * d), hi(na * d), rlo(na), rhi(na);
+    for (size_t r = 0; r < na; ++r)
+      for (size_t b = 0; b < d; ++b) {
+        lo[r * d + b] = b == a ? axisLo[a][r] : axisLo[b][0];
+        hi[r * d + b] = b == a ? axisHi[a][r] : axisLo[b][0];
+      }
+    values_[a].resize(2 * na * m);
+    flags_[a].resize(na * m);
+    intervalsImpl<true>(tape, lo.data(), hi.data(), na, rlo.data(), rhi.data(), nullptr, nullptr,
+                        nullptr, values_[a].data(), flags_[a].data());
+  }
+}
+
+void IntervalLattice::eval(const int32_t* keys, size_t n, double* outLo, double* outHi,
+                           uint8_t* flags) const {
+  UpwardScope scope(true);
+  AxisTables tables;
+  tables.keys = keys;
+  for (int a = 0; a < 3; ++a) {
+    tables.values[a] = values_[a].data();
+    tables.flags[a] = flags_[a].data();
+  }
+  intervalsImpl<true>(tape_, nullptr, nullptr, n, outLo, outHi, flags, nullptr, &tables);
 }
 
 void evalAffine(const Tape& tape, const double* lo, const double* hi, size_t n, double* outLo,

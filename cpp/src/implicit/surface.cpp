@@ -418,33 +418,53 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   if (g.nx * g.ny > std::numeric_limits<int32_t>::max())
     throw std::length_error("resolution: more than 2^31 - 1 cells per layer");
   struct Range { int32_t i0, i1, j0, j1, k0, k1; };
+  // where a box splits along an axis (a range of one cell stays whole)
+  auto halfway = [](int32_t a, int32_t b) { return b - a > 1 ? (a + b) / 2 : b; };
   std::vector<Range> level{{0, static_cast<int32_t>(g.nx), 0, static_cast<int32_t>(g.ny), 0,
                             static_cast<int32_t>(g.nz)}};
   std::vector<std::vector<int32_t>> cells(g.nz);
   int64_t ivEvals = 0;
   constexpr size_t kChunk = 4096;
   struct Batch {
-    std::vector<double> lo, hi, rlo, rhi;
+    std::vector<int32_t> keys;
+    std::vector<double> rlo, rhi;
     std::vector<Range> next;
     std::vector<std::pair<int32_t, int32_t>> leaves;  // (layer, j * nx + i)
   };
   std::vector<Batch> batches;
+  // The ranges every box of the current level takes along each axis (all boxes of a level come
+  // from the same halvings), and each range's number by its first index.
+  const std::vector<double>* axis[3] = {&xs, &ys, &zs};
+  std::vector<std::pair<int32_t, int32_t>> ranges[3];
+  std::vector<int32_t> rangeOf[3];
+  for (int a = 0; a < 3; ++a) {
+    ranges[a] = {{0, static_cast<int32_t>(axis[a]->size() - 1)}};
+    rangeOf[a].assign(axis[a]->size(), 0);
+  }
   while (!level.empty()) {
+    std::vector<double> rangeLo[3], rangeHi[3];
+    for (int a = 0; a < 3; ++a)
+      for (size_t r = 0; r < ranges[a].size(); ++r) {
+        rangeLo[a].push_back((*axis[a])[ranges[a][r].first]);
+        rangeHi[a].push_back((*axis[a])[ranges[a][r].second]);
+        rangeOf[a][ranges[a][r].first] = static_cast<int32_t>(r);
+      }
+    const IntervalLattice lattice(tape, rangeLo, rangeHi);
     const size_t n = level.size(), nb = (n + kChunk - 1) / kChunk;
     if (batches.size() < nb) batches.resize(nb);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nb), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t c = r.begin(); c != r.end(); ++c) {
         const size_t a = c * kChunk, m = std::min(n, a + kChunk) - a;
         Batch& bt = batches[c];
-        bt.lo.resize(3 * m), bt.hi.resize(3 * m), bt.rlo.resize(m), bt.rhi.resize(m);
+        bt.keys.resize(3 * m), bt.rlo.resize(m), bt.rhi.resize(m);
         bt.next.clear(), bt.leaves.clear();
         for (size_t q = 0; q < m; ++q) {
           const Range& b = level[a + q];
-          bt.lo[3 * q] = xs[b.i0], bt.hi[3 * q] = xs[b.i1];
-          bt.lo[3 * q + 1] = ys[b.j0], bt.hi[3 * q + 1] = ys[b.j1];
-          bt.lo[3 * q + 2] = zs[b.k0], bt.hi[3 * q + 2] = zs[b.k1];
+          bt.keys[3 * q] = rangeOf[0][b.i0];
+          bt.keys[3 * q + 1] = rangeOf[1][b.j0];
+          bt.keys[3 * q + 2] = rangeOf[2][b.k0];
         }
-        evalIntervals(tape, bt.lo.data(), bt.hi.data(), m, bt.rlo.data(), bt.rhi.data());
+        lattice.eval(bt.keys.data(), m, bt.rlo.data(), bt.rhi.data());
         for (size_t q = 0; q < m; ++q) {
           if (bt.rlo[q] > 0 || bt.rhi[q] < 0) continue;
           const Range& b = level[a + q];
@@ -455,9 +475,9 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
                   bt.leaves.emplace_back(k, static_cast<int32_t>(j * g.nx + i));
             continue;
           }
-          const int32_t is[3] = {b.i0, b.i1 - b.i0 > 1 ? (b.i0 + b.i1) / 2 : b.i1, b.i1};
-          const int32_t js[3] = {b.j0, b.j1 - b.j0 > 1 ? (b.j0 + b.j1) / 2 : b.j1, b.j1};
-          const int32_t ks[3] = {b.k0, b.k1 - b.k0 > 1 ? (b.k0 + b.k1) / 2 : b.k1, b.k1};
+          const int32_t is[3] = {b.i0, halfway(b.i0, b.i1), b.i1};
+          const int32_t js[3] = {b.j0, halfway(b.j0, b.j1), b.j1};
+          const int32_t ks[3] = {b.k0, halfway(b.k0, b.k1), b.k1};
           for (int ch = 0; ch < 8; ++ch) {
             const int dx = ch & 1, dy = (ch >> 1) & 1, dz = ch >> 2;
             const Range sub{is[dx], is[dx + 1], js[dy], js[dy + 1], ks[dz], ks[dz + 1]};
@@ -476,6 +496,14 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
       for (auto [layer, idx] : batches[c].leaves) cells[layer].push_back(idx);
     }
     level = std::move(next);
+    for (auto& rs : ranges) {
+      std::vector<std::pair<int32_t, int32_t>> finer;
+      for (auto [r0, r1] : rs) {
+        finer.push_back({r0, halfway(r0, r1)});
+        if (halfway(r0, r1) < r1) finer.push_back({halfway(r0, r1), r1});
+      }
+      rs = std::move(finer);
+    }
   }
   SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &cells);
   r.intervalEvals = ivEvals;

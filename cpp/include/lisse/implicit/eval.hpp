@@ -71,6 +71,24 @@ void evalIntervals(const Tape& tape, const double* lo, const double* hi, size_t 
                    double* outHi, uint8_t* flags = nullptr, uint8_t* choices = nullptr,
                    bool rounded = true);
 
+/// evalIntervals (rounded, no choices) for boxes of a lattice: along axis a a box is one of the
+/// ranges [axisLo[a][r], axisHi[a][r]]. The clauses over one variable (sin(x), y^2, ...) are
+/// evaluated once per range of their axis (constructor) and looked up, so a box costs only its
+/// mixed clauses; the results have the same bits as evalIntervals on the boxes' corners.
+class IntervalLattice {
+ public:
+  IntervalLattice(const Tape& tape, const std::vector<double> axisLo[3],
+                  const std::vector<double> axisHi[3]);
+  /// n boxes, box q being range keys[q * dims + a] along axis a. Thread-safe.
+  void eval(const int32_t* keys, size_t n, double* outLo, double* outHi,
+            uint8_t* flags = nullptr) const;
+
+ private:
+  const Tape& tape_;
+  std::vector<double> values_[3];  // per axis: #ranges by #clauses intervals (lo, hi)
+  std::vector<uint8_t> flags_[3];
+};
+
 /// Rigorous affine-arithmetic range of f over n boxes (AF1 forms: one noise symbol per variable
 /// plus one accumulated error term, with every rounding error added to it). Polynomial clauses
 /// keep the correlation (x - x = 0); other functions go through the interval evaluator.

@@ -1,0 +1,89 @@
+// The lattice shortcuts of the implicit evaluators against the plain ones, bit for bit: a
+// surface method may take either path and must produce the same mesh.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "lisse/implicit/eval.hpp"
+
+using namespace lisse::implicit;
+
+namespace {
+
+const char* kExpressions[] = {
+    "sin(x)*cos(y) + sin(y)*cos(z) + sin(z)*cos(x)",
+    "(sqrt(x^2 + y^2) - 0.7)^2 + z^2 - 0.09",
+    "log(x) + sqrt(y - 0.2) - exp(z) / (x - 0.1)",  // domains and a pole: flags
+    "min(x^3 - y, max(abs(z) - 0.5, 1 / y)) + tan(x * z)",
+    "x - 0.3",  // the output clause over one axis
+};
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+std::vector<double> grid(int n, double x0, double x1) {
+  std::vector<double> v(n + 1);
+  for (int i = 0; i <= n; ++i) v[i] = lattice(x0, x1, i, n);
+  return v;
+}
+
+}  // namespace
+
+TEST(IntervalLattice, SameBitsAsBoxEvaluation) {
+  std::mt19937 rng(7);
+  for (const char* e : kExpressions) {
+    const TapePtr tape = compile(e, "xyz");
+    std::vector<double> axisLo[3], axisHi[3];
+    const int counts[3] = {5, 64, 3};
+    for (int a = 0; a < 3; ++a) {
+      const int steps = 2 * counts[a];
+      const std::vector<double> xs = grid(steps, -1.3 + 0.2 * a, 1.1);
+      for (int r = 0; r < counts[a]; ++r) {  // ranges of one or two steps, some overlapping
+        const int i0 = static_cast<int>(rng() % (steps - 1));
+        axisLo[a].push_back(xs[i0]);
+        axisHi[a].push_back(xs[i0 + 1 + static_cast<int>(rng() % 2)]);
+      }
+    }
+    const size_t n = 3000;
+    std::vector<int32_t> keys(3 * n);
+    std::vector<double> lo(3 * n), hi(3 * n);
+    for (size_t q = 0; q < n; ++q)
+      for (int a = 0; a < 3; ++a) {
+        keys[3 * q + a] = static_cast<int32_t>(rng() % counts[a]);
+        lo[3 * q + a] = axisLo[a][keys[3 * q + a]];
+        hi[3 * q + a] = axisHi[a][keys[3 * q + a]];
+      }
+    std::vector<double> l1(n), h1(n), l2(n), h2(n);
+    std::vector<uint8_t> f1(n), f2(n);
+    evalIntervals(*tape, lo.data(), hi.data(), n, l1.data(), h1.data(), f1.data());
+    const IntervalLattice lat(*tape, axisLo, axisHi);
+    lat.eval(keys.data(), n, l2.data(), h2.data(), f2.data());
+    for (size_t q = 0; q < n; ++q) {
+      ASSERT_TRUE(sameBits(l1[q], l2[q]) && sameBits(h1[q], h2[q])) << e << " box " << q;
+      ASSERT_EQ(f1[q], f2[q]) << e << " box " << q;
+    }
+  }
+}
+
+TEST(GridEvaluator, PointsSameBitsAsPlane) {
+  std::mt19937 rng(11);
+  for (const char* e : kExpressions) {
+    const TapePtr tape = compile(e, "xyz");
+    const std::vector<double> xs = grid(70, -1.2, 1.3), ys = grid(9, -0.8, 1.0);
+    const GridEvaluator ev(*tape, xs.data(), xs.size(), ys.data(), ys.size());
+    GridEvaluator::Scratch scratch;
+    for (double z : {-0.35, 0.0, 0.9}) {
+      std::vector<double> plane(xs.size() * ys.size());
+      ev.plane(z, plane.data(), scratch);
+      std::vector<int64_t> index;
+      for (size_t i = 0; i < plane.size(); ++i)
+        if (rng() % 3 == 0) index.push_back(static_cast<int64_t>(i));
+      std::vector<double> some(index.size());
+      ev.points(z, index.data(), index.size(), some.data(), scratch);
+      for (size_t t = 0; t < index.size(); ++t)
+        ASSERT_TRUE(sameBits(some[t], plane[index[t]])) << e << " point " << index[t] << " z " << z;
+    }
+  }
+}
