@@ -16,6 +16,7 @@ Convention everywhere: inside <=> f < 0, outside <=> f >= 0.
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import os
 from dataclasses import dataclass, field
@@ -492,20 +493,31 @@ class Bintree(_Tree):
 
 # ---- curves and regions -----------------------------------------------------------------------
 
+class _LazyQuadtree:
+    """.quadtree built from .df and .box on first use (a deep uniform enumeration has millions
+    of nodes: parsing them in Python is not worth paying for unless the tree is asked for)."""
+
+    @functools.cached_property
+    def quadtree(self) -> Quadtree | None:
+        return None if self.df is None else Quadtree(self.df, 2, self.box)
+
+
 @dataclass
-class CurveResult:
+class CurveResult(_LazyQuadtree):
     """polylines: list of (k, 2) arrays (a closed chain repeats its first point); closed: list
-    of bool; quadtree: Quadtree of the enumeration (W empty, B full, X boundary, U undecided);
-    cells (K, 4) leaf boxes x0 x1 y0 y1 with cell_class (K,) 0 W 1 B 2 X 3 U; ambiguous (A, 4)
-    saddle cells; triangles (T, 3, 2) for four-eight; stats: evaluation counts."""
+    of bool; quadtree: Quadtree of the enumeration (W empty, B full, X boundary, U undecided),
+    built from its DF-expression df on first use (None for four-eight); cells (K, 4) leaf boxes
+    x0 x1 y0 y1 with cell_class (K,) 0 W 1 B 2 X 3 U; ambiguous (A, 4) saddle cells; triangles
+    (T, 3, 2) for four-eight; stats: evaluation counts; box: the enumerated box."""
     polylines: list
     closed: list
-    quadtree: Quadtree | None
+    df: str | None
     cells: np.ndarray
     cell_class: np.ndarray
     ambiguous: np.ndarray
     stats: dict
     triangles: np.ndarray | None = None
+    box: tuple | None = None
 
     @property
     def length(self) -> float:
@@ -545,22 +557,24 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
         return _four_eight(f, b, depth, locate, tolerance)
     d = _lisse.implicit_curve(f._tape, b, method, depth, coarse, locate, float(tolerance), False)
     polys, closed = _chains(d)
-    return CurveResult(polys, closed, Quadtree(d["df"], 2, b), d["cells"], d["cell_class"],
-                       d["ambiguous"], d["stats"])
+    return CurveResult(polys, closed, d["df"], d["cells"], d["cell_class"], d["ambiguous"],
+                       d["stats"], box=b)
 
 
 @dataclass
-class RegionResult:
+class RegionResult(_LazyQuadtree):
     """inside / outside / boundary: (K, 4) cell boxes (x0, x1, y0, y1) proven inside (f < 0),
     proven outside (f > 0) and unresolved at the finest level; area_bounds: rigorous
-    (lower, upper) bounds on the area of {f < 0} within the box."""
+    (lower, upper) bounds on the area of {f < 0} within the box; quadtree: the classification
+    tree, built from its DF-expression df on first use."""
     inside: np.ndarray
     outside: np.ndarray
     boundary: np.ndarray
     area_bounds: tuple
-    quadtree: Quadtree
+    df: str
     stats: dict
     f: Function = field(repr=False, default=None)
+    box: tuple | None = None
 
     def classify(self, points):
         """-1 inside, +1 outside, 0 boundary / undecided for points (N, 2), by the cells."""
@@ -602,7 +616,7 @@ def region(f, box, depth: int = 8) -> RegionResult:
     lo = _area_exact(inside)
     hi = lo + _area_exact(boundary)
     return RegionResult(inside, outside, boundary, (_round(lo, False), _round(hi, True)),
-                        Quadtree(d["df"], 2, b), d["stats"], f)
+                        d["df"], d["stats"], f, b)
 
 
 # ---- 4-8 meshes -------------------------------------------------------------------------------

@@ -28,6 +28,7 @@ class Corners {
   double x(int64_t I) const { return lattice(box_[0], box_[1], I, n_); }
   double y(int64_t J) const { return lattice(box_[2], box_[3], J, n_); }
   void request(int64_t I, int64_t J) {
+    if (!dense_.empty()) return;  // every lattice value is known
     uint64_t k = key(I, J);
     if (map_.count(k)) return;
     map_.emplace(k, 0.0);
@@ -45,17 +46,18 @@ class Corners {
     pending_.clear();
     return static_cast<int64_t>(n);
   }
-  double at(int64_t I, int64_t J) const { return map_.at(key(I, J)); }
-  void setDense(std::vector<double>&& v) {
-    for (int64_t J = 0; J <= n_; ++J)
-      for (int64_t I = 0; I <= n_; ++I) map_.emplace(key(I, J), v[J * (n_ + 1) + I]);
+  double at(int64_t I, int64_t J) const {
+    return dense_.empty() ? map_.at(key(I, J)) : dense_[key(I, J)];
   }
+  // all values of the lattice, row by row (the uniform method): looked up without the map
+  void setDense(std::vector<double>&& v) { dense_ = std::move(v); }
 
  private:
   const Tape& tape_;
   int64_t n_;
   double box_[4];
   std::unordered_map<uint64_t, double> map_;
+  std::vector<double> dense_;
   std::vector<uint64_t> pendingKeys_;
   std::vector<double> pending_;
 };
@@ -234,7 +236,9 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
 
   // Leaves and the DF-expression (condensed: four equal W/B children become one symbol).
   st.nodes = static_cast<int64_t>(nodes.size());
-  std::function<std::string(int32_t)> df = [&](int32_t id) -> std::string {
+  // written in place: a grey node whose four children came out as one equal W or B each is
+  // rewound to that symbol
+  std::function<void(int32_t)> emit = [&](int32_t id) {
     const Node& n = nodes[id];
     if (n.child < 0) {
       int64_t I0, J0, s;
@@ -247,16 +251,20 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
       st.leafTapeSum += static_cast<int64_t>(tapes[n.tape]->size());
       if (n.cls == kBoundary) st.boundaryCells++;
       if (n.cls == kUndecided) st.undecidedCells++;
-      return std::string(1, "WBXU"[n.cls]);
+      res.df += "WBXU"[n.cls];
+      return;
     }
-    std::string parts[4];
-    for (int c = 0; c < 4; ++c) parts[c] = df(n.child + c);
-    if (parts[0].size() == 1 && (parts[0] == "W" || parts[0] == "B") && parts[1] == parts[0] &&
-        parts[2] == parts[0] && parts[3] == parts[0])
-      return parts[0];
-    return "G" + parts[0] + parts[1] + parts[2] + parts[3];
+    const size_t at = res.df.size();
+    res.df += 'G';
+    for (int c = 0; c < 4; ++c) emit(n.child + c);
+    const char first = res.df[at + 1];
+    if (res.df.size() == at + 5 && (first == 'W' || first == 'B') && res.df[at + 2] == first &&
+        res.df[at + 3] == first && res.df[at + 4] == first) {
+      res.df.resize(at);
+      res.df += first;
+    }
   };
-  res.df = df(0);
+  emit(0);
   if (o.region) return res;
 
   // Marching squares on the finest boundary cells; saddles decided by the centre value.
