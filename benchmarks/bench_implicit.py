@@ -45,11 +45,12 @@ def surfaces(n=256):
     from skimage import measure
 
     print(f"== surfaces, {n}^3 cells: ours (evaluation + meshing) vs numpy field + skimage MC")
-    uniform_times, anchor_times = {}, {}
+    uniform_times, anchor_times, uniform_evals = {}, {}, {}
     for name, (expr, npf, box) in FIELDS.items():
         f = I.Function(expr, "xyz")
         t_ours, (m, st) = best(lambda: I.surface(f, box, resolution=n, return_stats=True))
         uniform_times[name] = t_ours
+        uniform_evals[name] = st["point_evaluations"]
 
         def anchor():
             xs = [np.linspace(box[2 * a], box[2 * a + 1], n + 1) for a in range(3)]
@@ -70,7 +71,7 @@ def surfaces(n=256):
         print(f"{name:8s} interval {t_iv * 1e3:8.1f} ms  uniform {uniform_times[name] * 1e3:8.1f} ms"
               f"  ratio {t_iv / uniform_times[name]:5.3f}{' (goal <= 0.1)' if name == 'sphere' else ''}"
               f"  interval evals={st['interval_evaluations']} point evals={st['point_evaluations']}"
-              f" (uniform {(n + 1) ** 3}); vs numpy + skimage {t_iv / anchor_times[name]:5.3f}")
+              f" (uniform {uniform_evals[name]}); vs numpy + skimage {t_iv / anchor_times[name]:5.3f}")
 
 
 def phases(n=256):
