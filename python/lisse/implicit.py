@@ -790,13 +790,8 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     r = np.broadcast_to(np.asarray(resolution), (3,))
     res = [_int("resolution", int(v) if isinstance(v, (np.integer,)) else v.item()
                 if hasattr(v, "item") else v, 1, 1 << 20) for v in r]
-    need = (res[0] + 1) * (res[1] + 1) * (res[2] + 1) * 8
-    if method == "uniform" and need > MAX_GRID_BYTES:
-        raise ValueError(f"resolution: a {res[0]}x{res[1]}x{res[2]} grid needs {need / 2**30:.1f} GiB "
-                         f"of values (limit {MAX_GRID_BYTES >> 30} GiB); use method='interval' or a "
-                         "smaller resolution")
-    # both methods keep two planes of values, signs and vertex ids per thread (about 40 bytes
-    # per grid point of a layer)
+    # neither method holds the 3-D grid: both keep two planes of values, signs and vertex ids
+    # per thread (about 40 bytes per grid point of a layer)
     plane = (res[0] + 1) * (res[1] + 1) * 40 * (os.cpu_count() or 1)
     if plane > MAX_GRID_BYTES or res[0] * res[1] >= 2 ** 31:
         raise ValueError(f"resolution: the working planes of a {res[0]}x{res[1]} layer need "
