@@ -72,10 +72,14 @@ def surfaces(n=256):
               f"  ratio {t_iv / uniform_times[name]:5.3f}{' (goal <= 0.1)' if name == 'sphere' else ''}"
               f"  interval evals={st['interval_evaluations']} point evals={st['point_evaluations']}"
               f" (uniform {uniform_evals[name]}); vs numpy + skimage {t_iv / anchor_times[name]:5.3f}")
-        if name == "sphere":  # writing the output alone, by any method
+        if name == "sphere":  # writing the output alone, by any method; a finer grid
             t_copy, _ = best(lambda: m.copy(), 7)
             print(f"         copying the finished Mesh alone {t_copy * 1e3:6.1f} ms "
                   f"({t_copy / uniform_times[name]:5.3f} of the uniform time)")
+            fine = {meth: best(lambda: I.surface(f, box, method=meth, resolution=2 * n), 3)[0]
+                    for meth in ("uniform", "interval")}
+            print(f"         at {2 * n}^3 (context): interval {fine['interval'] * 1e3:7.1f} ms  uniform "
+                  f"{fine['uniform'] * 1e3:7.1f} ms  ratio {fine['interval'] / fine['uniform']:5.3f}")
 
 
 def phases(n=256):
