@@ -38,7 +38,7 @@ CURVE_METHODS = ("uniform", "semi-adaptive", "pruned", "interval", "affine", "hy
                  "optimistic", "four-eight")
 LOCATE = ("midpoint", "linear", "bisection")
 SURFACE_METHODS = ("uniform", "interval")
-MAX_GRID_BYTES = 4 << 30  # refuse grids whose values alone would need more than this
+MAX_GRID_BYTES = 4 << 30  # refuse working arrays (a curve's 2-D grid, a surface's planes) beyond this
 
 
 # ---- expressions ------------------------------------------------------------------------------

@@ -299,8 +299,10 @@ void GridEvaluator::points(double z, const int64_t* index, size_t n, double* out
   };
   for (size_t base = 0; base < n; base += kLanes) {
     const size_t L = std::min(kLanes, n - base);
-    for (size_t t = 0; t < L; ++t)
-      ii[t] = static_cast<size_t>(index[base + t]) % nx_, jj[t] = static_cast<size_t>(index[base + t]) / nx_;
+    for (size_t t = 0; t < L; ++t) {
+      const size_t at = static_cast<size_t>(index[base + t]);
+      ii[t] = at % nx_, jj[t] = at / nx_;
+    }
     for (size_t q = 0; q < m; ++q) {
       if ((mask[q] & 7) != 7) continue;
       const Clause& c = cl[q];
