@@ -554,3 +554,18 @@ def test_semi_sharp_is_refused_naming_the_edge(scheme):
     m.set_vertex_sharpness([3], [1.0])
     with pytest.raises(ValueError, match="vertex 3 has semi-sharp"):
         schemes.subdivide(m, scheme, 1)
+
+
+@pytest.mark.parametrize("scheme", ["loop-warren", "sqrt3", "doo-sabin", "butterfly", "midpoint"])
+def test_non_manifold_vertex_named(scheme):
+    # two closed fans meeting at vertex 0 (two tetrahedra), and two open ones (a bow tie)
+    p = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [-1, 0, 0], [0, -1, 0], [0, 0, -1]],
+                 float)
+    tets = lisse.Mesh(p, [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3],
+                          [0, 5, 4], [0, 4, 6], [0, 6, 5], [4, 5, 6]])
+    with pytest.raises(lisse.TopologyError, match="vertex 0 .*more than one fan"):
+        schemes.subdivide(tets, scheme, 1)
+    bow = lisse.Mesh(np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [-1, 0, 0], [-1, -1, 0]], float),
+                     [[0, 1, 2], [0, 3, 4]])
+    with pytest.raises(lisse.TopologyError, match="vertex 0 .*two boundary fans"):
+        schemes.subdivide(bow, scheme, 1)

@@ -6,6 +6,7 @@
 // boundary vertices move to (4 s' + 19 s + 4 t) / 27 and their face gets no centroid; on the
 // other steps boundary vertices stay and boundary edges are kept.
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <string>
 
@@ -34,45 +35,13 @@ void triangleRings(Topo& t) {
   const int32_t nv = t.nv;
   t.ringOff = freshVector<int32_t>(static_cast<size_t>(nv) + 1);
   parallelFor(nv, [&](int64_t v) {
-    const int32_t c0 = t.vstart[v];
-    int32_t n = 0;
-    if (c0 >= 0) {
-      int32_t c = c0, lowest = c0;
-      bool closed = false;
-      while (true) {
-        ++n;
-        lowest = std::min(lowest, c);
-        const int32_t q = t.twin[tprev(c)];
-        if (q < 0) {
-          ++n;
-          break;
-        }
-        if (q == c0) {
-          closed = true;
-          break;
-        }
-        c = q;
-      }
-      if (closed) t.vstart[v] = lowest;
-    }
-    t.ringOff[v + 1] = n;
+    t.ringOff[v + 1] = ringSizeFromStart(t, static_cast<int32_t>(v), tprev);
   });
   for (int32_t v = 0; v < nv; ++v) t.ringOff[v + 1] += t.ringOff[v];
   t.ringV = freshVector<int32_t>(t.ringOff[nv]);
   parallelFor(nv, [&](int64_t v) {
-    const int32_t c0 = t.vstart[v];
-    if (c0 < 0) return;
-    int32_t k = t.ringOff[v], c = c0;
-    while (true) {
-      t.ringV[k++] = t.fv[tnext(c)];
-      const int32_t p = tprev(c), q = t.twin[p];
-      if (q < 0) {
-        t.ringV[k] = t.fv[p];
-        break;
-      }
-      if (q == c0) break;
-      c = q;
-    }
+    if (t.vstart[v] >= 0)
+      writeRing<false>(t, static_cast<int32_t>(v), t.vstart[v], INT32_MAX, tnext, tprev);
   });
 }
 

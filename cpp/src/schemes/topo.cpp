@@ -1,6 +1,7 @@
 // Corner-based half-edges for the scheme kernels: twins found through per-vertex buckets of
 // outgoing corners (linear time), edges numbered in corner order, rings by corner walks.
 #include <algorithm>
+#include <climits>
 #include <string>
 
 #include "lisse/core/errors.hpp"
@@ -85,29 +86,12 @@ Topo buildTopo(int32_t nv, std::vector<int32_t> off, std::vector<int32_t> fv, bo
   t.ringV.resize(t.ringOff[nv]);
   t.ringC.resize(t.ringOff[nv]);
   t.ringE.resize(t.ringOff[nv]);
+  auto next = [&t](int32_t c) { return t.next(c); };
+  auto prev = [&t](int32_t c) { return t.prev(c); };
   parallelFor(nv, [&](int64_t v) {
-    const int32_t c0 = start[v];
-    if (c0 < 0) return;
-    int32_t k = t.ringOff[v], c = c0, visited = 0;
-    while (true) {
-      t.ringV[k] = t.fv[t.next(c)];
-      t.ringC[k] = c;
-      t.ringE[k] = t.cedge[c];
-      t.ringPos[c] = k - t.ringOff[v];
-      ++k;
-      ++visited;
-      const int32_t p = t.prev(c), n = t.twin[p];
-      if (n < 0) {
-        t.ringV[k] = t.fv[p];
-        t.ringC[k] = -1;
-        t.ringE[k] = t.cedge[p];
-        ++k;
-        break;
-      }
-      if (n == c0 || visited > outOff[v + 1] - outOff[v]) break;
-      c = n;
-    }
-    if (visited != outOff[v + 1] - outOff[v])
+    if (start[v] < 0) return;
+    const int32_t outgoing = outOff[v + 1] - outOff[v];
+    if (writeRing<true>(t, static_cast<int32_t>(v), start[v], outgoing, next, prev) != outgoing)
       throw TopologyError("vertex " + std::to_string(v) +
                           " is non-manifold (its faces form more than one fan)");
   });
@@ -121,31 +105,11 @@ void finishTopo(Topo& t, bool rings) {
   });
   if (!rings) return;
   const int32_t nv = t.nv;
+  auto next = [&t](int32_t c) { return t.next(c); };
+  auto prev = [&t](int32_t c) { return t.prev(c); };
   t.ringOff.assign(static_cast<size_t>(nv) + 1, 0);
-  // Ring sizes by walking (outgoing corners, plus the closing neighbour on a boundary).
   parallelFor(nv, [&](int64_t v) {
-    const int32_t c0 = t.vstart[v];
-    if (c0 < 0) return;
-    int32_t n = 0, c = c0, lowest = c0;
-    bool closed = false;
-    while (true) {
-      ++n;
-      lowest = std::min(lowest, c);
-      const int32_t q = t.twin[t.prev(c)];
-      if (q < 0) {
-        ++n;
-        break;
-      }
-      if (q == c0) {
-        closed = true;
-        break;
-      }
-      c = q;
-    }
-    t.ringOff[v + 1] = n;
-    // An interior ring starts at the vertex's lowest corner, as buildTopo's do (so a mesh
-    // refined in one call or level by level has the same rings and faces).
-    if (closed) t.vstart[v] = lowest;
+    t.ringOff[v + 1] = ringSizeFromStart(t, static_cast<int32_t>(v), prev);
   });
   for (int32_t v = 0; v < nv; ++v) t.ringOff[v + 1] += t.ringOff[v];
   t.ringV.resize(t.ringOff[nv]);
@@ -153,25 +117,8 @@ void finishTopo(Topo& t, bool rings) {
   t.ringE.resize(t.ringOff[nv]);
   t.ringPos.assign(t.fv.size(), -1);
   parallelFor(nv, [&](int64_t v) {
-    const int32_t c0 = t.vstart[v];
-    if (c0 < 0) return;
-    int32_t k = t.ringOff[v], c = c0;
-    while (true) {
-      t.ringV[k] = t.fv[t.next(c)];
-      t.ringC[k] = c;
-      t.ringE[k] = t.cedge[c];
-      t.ringPos[c] = k - t.ringOff[v];
-      ++k;
-      const int32_t p = t.prev(c), q = t.twin[p];
-      if (q < 0) {
-        t.ringV[k] = t.fv[p];
-        t.ringC[k] = -1;
-        t.ringE[k] = t.cedge[p];
-        break;
-      }
-      if (q == c0) break;
-      c = q;
-    }
+    if (t.vstart[v] >= 0)
+      writeRing<true>(t, static_cast<int32_t>(v), t.vstart[v], INT32_MAX, next, prev);
   });
 }
 
@@ -300,27 +247,13 @@ Topo buildTopo(const Mesh& mesh, bool rings, bool ringExtras) {
     t.ringE = freshVector<int32_t>(t.ringOff[nv]);
     t.ringPos = freshVector<int32_t>(nc, -1);
   }
+  auto next = [&t](int32_t c) { return t.next(c); };
+  auto prev = [&t](int32_t c) { return t.prev(c); };
   parallelFor(nv, [&](int64_t v) {
-    const int32_t c0 = t.vstart[v];
+    const int32_t c0 = t.vstart[v], u = static_cast<int32_t>(v);
     if (c0 < 0) return;
-    int32_t k = t.ringOff[v];
-    for (int32_t c = c0;;) {
-      t.ringV[k] = t.fv[t.next(c)];
-      if (ringExtras) {
-        t.ringC[k] = c;
-        t.ringE[k] = t.cedge[c];
-        t.ringPos[c] = k - t.ringOff[v];
-      }
-      ++k;
-      const int32_t p = t.prev(c), q = t.twin[p];
-      if (q < 0) {
-        t.ringV[k] = t.fv[p];
-        if (ringExtras) t.ringC[k] = -1, t.ringE[k] = t.cedge[p];
-        break;
-      }
-      if (q == c0) break;
-      c = q;
-    }
+    if (ringExtras) writeRing<true>(t, u, c0, INT32_MAX, next, prev);
+    else writeRing<false>(t, u, c0, INT32_MAX, next, prev);
   });
   return t;
 }

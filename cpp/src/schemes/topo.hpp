@@ -58,6 +58,54 @@ Topo buildTopo(const Mesh& mesh, bool rings, bool ringExtras);
 /// fan of faces is then a TopologyError naming it). The faces must be manifold along edges.
 Topo buildTopo(int32_t nv, std::vector<int32_t> off, std::vector<int32_t> fv, bool rings);
 Topo buildTopo(const Mesh& mesh, bool rings);
+/// Writes vertex v's ring (ringOff set) from its start corner c0: the neighbour across each
+/// outgoing corner of the walk c -> twin(prev(c)), then on a boundary the closing neighbour;
+/// with Extras also ringC, ringE and ringPos. Walks at most maxCorners outgoing corners and
+/// returns how many it walked, or maxCorners + 1 when the fan goes on (a non-manifold vertex).
+template <bool Extras, typename Next, typename Prev>
+int32_t writeRing(Topo& t, int32_t v, int32_t c0, int32_t maxCorners, Next next, Prev prev) {
+  int32_t k = t.ringOff[v], visited = 0;
+  for (int32_t c = c0;; ++visited) {
+    if (visited == maxCorners) return maxCorners + 1;
+    t.ringV[k] = t.fv[next(c)];
+    if constexpr (Extras) {
+      t.ringC[k] = c;
+      t.ringE[k] = t.cedge[c];
+      t.ringPos[c] = k - t.ringOff[v];
+    }
+    ++k;
+    const int32_t p = prev(c), q = t.twin[p];
+    if (q < 0) {
+      t.ringV[k] = t.fv[p];
+      if constexpr (Extras) t.ringC[k] = -1, t.ringE[k] = t.cedge[p];
+      return visited + 1;
+    }
+    if (q == c0) return visited + 1;
+    c = q;
+  }
+}
+
+/// The ring size of vertex v walked from vstart (its outgoing corners, plus the closing
+/// neighbour on a boundary); an interior ring's vstart moves to its lowest corner, where
+/// buildTopo starts it (so a mesh refined in one call or level by level has the same rings).
+template <typename Prev>
+int32_t ringSizeFromStart(Topo& t, int32_t v, Prev prev) {
+  const int32_t c0 = t.vstart[v];
+  if (c0 < 0) return 0;
+  int32_t n = 0, lowest = c0;
+  for (int32_t c = c0;;) {
+    ++n;
+    lowest = std::min(lowest, c);
+    const int32_t q = t.twin[prev(c)];
+    if (q < 0) return n + 1;
+    if (q == c0) {
+      t.vstart[v] = lowest;
+      return n;
+    }
+    c = q;
+  }
+}
+
 /// For a child made by construction (off, fv, twin, cedge, edgeV, edgeC, vboundary, vstart
 /// set): fills cface and, when `rings`, the rings (walks from vstart; no manifold checks).
 void finishTopo(Topo& t, bool rings);
