@@ -105,16 +105,7 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
     const bool cutIn = cut(L.prev(c)), cutOut = cut(c);
     const uint8_t rule = L.vertRule[V];
     if (!cutIn && !cutOut) {
-      if (rule != rules::kRuleSmooth || edges.size() != 4) return false;
-      const int32_t c1 = L.cornerTwin[L.prev(c)];
-      if (c1 < 0 || !quad(c1)) return false;
-      const int32_t c2 = L.cornerTwin[L.prev(c1)];
-      if (c2 < 0 || !quad(c2)) return false;
-      const int32_t c3 = L.cornerTwin[L.prev(c2)];
-      if (c3 < 0 || !quad(c3) || L.cornerTwin[L.prev(c3)] != c) return false;
-      set(oppA[k][0], oppA[k][1], L.cornerVert[L.prev(c1)]);
-      set(oppB[k][0], oppB[k][1], L.cornerVert[L.prev(c2)]);
-      set(diag[k][0], diag[k][1], L.cornerVert[L.next(L.next(c2))]);
+      return false;  // not smooth (handled above), yet neither of this face's edges is cut
     } else if (cutIn && !cutOut) {
       if (rule != rules::kRuleCrease || vs > 0) return false;
       const int32_t t = L.cornerTwin[c];
