@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -62,3 +64,14 @@ def assert_same_mesh(a, b, exact=True):
     np.testing.assert_array_equal(a.edge_sharpness, b.edge_sharpness)
     np.testing.assert_array_equal(a.vertex_sharpness, b.vertex_sharpness)
     np.testing.assert_array_equal(a.holes, b.holes)
+
+
+def on_one_core_and_on_all(script: str, tmp_path, suffix: str = ".npy"):
+    """Runs `script` (python -c; it saves its arrays to sys.argv[1]) pinned to one core, then
+    free on all; returns the two loaded results, for thread-count independence tests."""
+    runs = []
+    for name, prefix in (("one", ["taskset", "-c", "0"]), ("all", [])):
+        path = tmp_path / f"{name}{suffix}"
+        subprocess.run(prefix + [sys.executable, "-c", script, str(path)], check=True)
+        runs.append(np.load(path))
+    return runs

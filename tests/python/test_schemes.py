@@ -3,7 +3,6 @@ OpenMesh (sqrt3, modified butterfly), libigl (Warren Loop, midpoint), computed i
 properties where no library is a reference (4-8)."""
 from __future__ import annotations
 
-import subprocess
 
 import numpy as np
 import pytest
@@ -13,7 +12,7 @@ from scipy.spatial import cKDTree
 import lisse
 from lisse import schemes, shapes
 
-from conftest import CORPUS_FILES, NOT_HALF_EDGE, read_quiet
+from conftest import CORPUS_FILES, NOT_HALF_EDGE, on_one_core_and_on_all, read_quiet
 from subdiv_helpers import assert_same_as_reference, cycles, faces_of, run_reference
 
 def diagonal(points):
@@ -314,7 +313,6 @@ def test_plan_matrix_and_refine(scheme, cage):
 
 @pytest.mark.parametrize("scheme,cage", ALL, ids=[s for s, _ in ALL])
 def test_thread_count_does_not_change_results(scheme, cage, tmp_path):
-    import sys
     script = ("import sys, numpy as np, lisse.schemes as S, lisse.shapes as sh\n"
               f"m = sh.torus(96, 64) if '{scheme}' in ('doo-sabin', 'four-eight') else None\n"
               "if m is None:\n"
@@ -323,15 +321,8 @@ def test_thread_count_does_not_change_results(scheme, cage, tmp_path):
               "    m = lisse.Mesh(t.points, np.vstack([f[:, [0, 1, 2]], f[:, [0, 2, 3]]]))\n"
               f"r = S.subdivide(m, '{scheme}', 2)\n"
               "np.save(sys.argv[1], np.asarray(r.points))\n")
-    outs = []
-    for cpus in ("0", None):
-        out = tmp_path / f"{cpus}.npy"
-        cmd = [sys.executable, "-c", script, str(out)]
-        if cpus is not None:
-            cmd = ["taskset", "-c", cpus] + cmd
-        subprocess.run(cmd, check=True)
-        outs.append(np.load(out))
-    np.testing.assert_array_equal(outs[0], outs[1])
+    one, every = on_one_core_and_on_all(script, tmp_path)
+    np.testing.assert_array_equal(one, every)
 
 
 @pytest.mark.parametrize("scheme", ["doo-sabin", "sqrt3", "four-eight", "midpoint"])

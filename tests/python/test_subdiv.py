@@ -1,14 +1,12 @@
 """lisse.subdivide against OpenSubdiv (the whole corpus and generated cases), CGAL, stencil
 tables, properties and bad input."""
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 
 import lisse
 from lisse import shapes
-from conftest import CORPUS_FILES, NOT_HALF_EDGE, read_quiet
+from conftest import CORPUS_FILES, NOT_HALF_EDGE, on_one_core_and_on_all, read_quiet
 from subdiv_helpers import (assert_same_as_reference, compare_refined, corpus_options, diagonal,
                             faces_of, fan, mixed_cage, run_reference, valence2_cage)
 
@@ -201,15 +199,8 @@ def test_same_output_whatever_the_thread_count(tmp_path):
         "m = lisse.shapes.torus(64, 48, crease_ring=2.5)\n"
         "r = lisse.subdivide(m, levels=3)\n"
         "np.save(sys.argv[1], np.asarray(r.points))\n")
-    outs = []
-    for cpus, name in (("0", "one"), (None, "all")):
-        out = tmp_path / f"{name}.npy"
-        cmd = [sys.executable, "-c", script, str(out)]
-        if cpus is not None:
-            cmd = ["taskset", "-c", cpus] + cmd
-        subprocess.run(cmd, check=True)
-        outs.append(np.load(out))
-    np.testing.assert_array_equal(outs[0], outs[1])
+    one, every = on_one_core_and_on_all(script, tmp_path)
+    np.testing.assert_array_equal(one, every)
 
 
 # --- CGAL ---------------------------------------------------------------------------------

@@ -1,10 +1,9 @@
 """Results must not depend on the thread count: implicit meshing and curve evaluation, run on one
 core and on all cores, give bit-identical arrays (subdivision and the other schemes have theirs
 in test_subdiv.py and test_schemes.py)."""
-import subprocess
-import sys
-
 import numpy as np
+
+from conftest import on_one_core_and_on_all
 
 SCRIPT = r"""
 import sys, numpy as np, lisse
@@ -22,12 +21,7 @@ np.savez(sys.argv[1], **out)
 
 
 def test_same_results_on_one_core_and_on_all(tmp_path):
-    runs = []
-    for name, prefix in (("one", ["taskset", "-c", "0"]), ("all", [])):
-        path = tmp_path / f"{name}.npz"
-        subprocess.run(prefix + [sys.executable, "-c", SCRIPT, str(path)], check=True)
-        runs.append(np.load(path))
-    one, every = runs
+    one, every = on_one_core_and_on_all(SCRIPT, tmp_path, ".npz")
     assert sorted(one.files) == sorted(every.files)
     for key in one.files:
         np.testing.assert_array_equal(one[key], every[key], err_msg=key)
