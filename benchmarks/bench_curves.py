@@ -9,21 +9,18 @@ is faster) or the speed-up for geomdl. Goals (issue 7): B-spline <= 0.5x scipy, 
 from __future__ import annotations
 
 import sys
-import time
 
 import numpy as np
 
 from lisse import curves as C
 from lisse import surfaces as S
 
+from bench_common import best as timed  # (fastest seconds, result)
+
 
 def best(f, repeat=5):
-    t = float("inf")
-    for _ in range(repeat):
-        s = time.perf_counter()
-        f()
-        t = min(t, time.perf_counter() - s)
-    return t
+    """Fastest seconds of `repeat` calls."""
+    return timed(f, repeat)[0]
 
 
 def row(name, ours, anchor, anchor_name, goal):

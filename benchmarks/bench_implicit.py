@@ -12,23 +12,13 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import time
-from pathlib import Path
 
 import numpy as np
 
 from lisse import implicit as I
 
-
-def best(fn, repeat=2):
-    t = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        t = min(t, time.perf_counter() - t0)
-    return t, out
+from bench_common import best, find_program
 
 
 FIELDS = {
@@ -83,10 +73,8 @@ def surfaces(n=256):
 
 
 def phases(n=256):
-    root = Path(__file__).resolve().parents[1]
-    build = Path(os.environ.get("LISSE_BUILD_DIR", root / "build" / "dev"))
-    exe = (build if build.is_absolute() else root / build) / "benchmarks" / "implicit_phases"
-    if not exe.exists():
+    exe = find_program("implicit_phases")
+    if exe is None:
         print("  (implicit_phases not built: run `make bench`)")
         return
     out = subprocess.run([str(exe), "--n", str(n), "--runs", "5"], capture_output=True, text=True,

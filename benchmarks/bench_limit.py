@@ -17,30 +17,13 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import statistics
-import time
 
 import numpy as np
 
 import lisse
 from lisse import shapes
 
-
-def median_time(fn, runs: int) -> float:
-    fn()  # warm-up
-    times = []
-    for _ in range(runs):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
-
-
-def row(label, ours, theirs, goal):
-    ratio = ours / theirs
-    verdict = "  ok" if ratio <= goal else f"  MISSES goal <= {goal}"
-    print(f"  {label:<58} {ours * 1e3:9.1f} ms vs {theirs * 1e3:9.1f} ms   ratio {ratio:5.2f}{verdict}")
-    return ratio
+from bench_common import median_time, row
 
 
 def main(argv=None) -> int:
@@ -57,16 +40,16 @@ def main(argv=None) -> int:
     print(f"torus 256x256, crease ring 2.5, Catmull-Clark: {args.points:,} random (face, u, v)")
     ratios = {}
     for d in (0, 1):
-        ours = median_time(lambda: surf.evaluate(faces, uv, derivatives=d), args.runs)
+        ours = median_time(lambda: surf.evaluate(faces, uv, derivatives=d), args.runs, True)
         bfr = median_time(lambda: surf.evaluate(faces, uv, derivatives=d, backend="opensubdiv"),
-                          args.runs)
+                          args.runs, True)
         what = "positions" if d == 0 else "positions + first derivatives"
         ratios[f"evaluate{d}"] = row(f"evaluate ({what}) vs Bfr", ours, bfr, 0.5)
     a = surf.evaluate(faces[:100000], uv[:100000])
     b = surf.evaluate(faces[:100000], uv[:100000], backend="opensubdiv")
     print(f"  (max |ours - Bfr| over 100,000 of the points: {np.abs(a.positions - b.positions).max():.1e})")
-    ours = median_time(lambda: surf.limit_points(3), args.runs)
-    far = median_time(lambda: surf.limit_points(3, backend="opensubdiv"), args.runs)
+    ours = median_time(lambda: surf.limit_points(3), args.runs, True)
+    far = median_time(lambda: surf.limit_points(3, backend="opensubdiv"), args.runs, True)
     ratios["limit_points"] = row("limit_points(3) vs Far RefineUniform+Interpolate+Limit", ours,
                                  far, 0.5)
     print("ratios: " + ", ".join(f"{k} {v:.2f}" for k, v in ratios.items()))

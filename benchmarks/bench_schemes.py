@@ -7,8 +7,8 @@
   vs igl.upsample.
 
 Usage: python benchmarks/bench_schemes.py [--runs N] [--anchors DIR] [--build-dir BUILD]
-The anchors are found in DIR, BUILD/benchmarks, $LISSE_BENCH_DIR, build/bench/benchmarks or
-build/dev/benchmarks (configure with -DLISSE_BENCH=ON and build the cgal_bench target).
+The anchors are found in DIR, BUILD/benchmarks, $LISSE_BENCH_DIR, $LISSE_BUILD_DIR/benchmarks,
+build/bench/benchmarks or build/dev/benchmarks (configure with -DLISSE_BENCH=ON and build the cgal_bench target).
 Timing is like for like: ours is the median wall time of one subdivide call (the returned mesh
 is released after the clock stops, as cgal_bench frees its mesh outside the timed region), the
 anchor's the median it reports for the same input mesh and the same number of runs.
@@ -17,10 +17,8 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -28,40 +26,9 @@ import numpy as np
 import lisse
 from lisse import schemes, shapes
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def find_anchor(name, given, build_dir=None):
-    dirs = [Path(given)] if given else []
-    if build_dir:
-        dirs.append(Path(build_dir) / "benchmarks")
-    if os.environ.get("LISSE_BENCH_DIR"):
-        dirs.append(Path(os.environ["LISSE_BENCH_DIR"]))
-    dirs += [ROOT / "build" / "bench" / "benchmarks", ROOT / "build" / "dev" / "benchmarks"]
-    for d in dirs:
-        if (d / name).exists():
-            return d / name
-    return None
-
-
-def text(mesh):
-    fv = np.asarray(mesh.face_vertices)
-    k = np.asarray(mesh.face_sizes)
-    lines = [f"{mesh.n_vertices} {mesh.n_faces}"]
-    lines += [f"{x!r} {y!r} {z!r}" for x, y, z in np.asarray(mesh.points).tolist()]
-    off = np.asarray(mesh.face_offsets)
-    lines += [" ".join(map(str, [k[f], *fv[off[f]:off[f + 1]]])) for f in range(mesh.n_faces)]
-    return "\n".join(lines) + "\n"
-
-
-def median_time(fn, runs):
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-        del out  # freeing the result is not part of the call being timed
-    return float(np.median(times))
+from bench_common import ROOT, find_program, median_time
+sys.path.insert(0, str(ROOT / "tests" / "python"))
+from subdiv_helpers import simple_text  # noqa: E402  (the anchors' text format)
 
 
 def cases():
@@ -80,13 +47,15 @@ def main(argv=None):
     args = ap.parse_args(argv)
     quads, tris = cases()
     rows = []
-    cgal = find_anchor("cgal_bench", args.anchors, args.build_dir)
+    cgal = find_program("cgal_bench", args.anchors,
+                        Path(args.build_dir) / "benchmarks" if args.build_dir else None)
     for scheme, mesh in (("doo-sabin", quads), ("sqrt3", tris)):
         ours = median_time(lambda: schemes.subdivide(mesh, scheme, 2), args.runs)
         anchor = None
         if cgal is not None:
-            res = subprocess.run([str(cgal), scheme, "2", "--runs", str(args.runs)], input=text(mesh),
-                                 capture_output=True, text=True, check=True)
+            res = subprocess.run([str(cgal), scheme, "2", "--runs", str(args.runs)],
+                                 input=simple_text(mesh), capture_output=True, text=True,
+                                 check=True)
             anchor = json.loads(res.stdout)["subdivide"]
         rows.append((f"{scheme} 65,536 faces L2", "CGAL", ours, anchor, 0.33))
     try:

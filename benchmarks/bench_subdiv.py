@@ -16,11 +16,9 @@ import argparse
 import json
 import os
 import platform
-import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -28,28 +26,20 @@ import numpy as np
 import lisse
 from lisse import shapes
 
-ROOT = Path(__file__).resolve().parents[1]
+from bench_common import ROOT, find_program, median_time, row
 sys.path.insert(0, str(ROOT / "tests" / "python"))
 from subdiv_helpers import simple_text  # noqa: E402  (the reference programs' text format)
 
 
 def anchor(build: Path, name: str, args: list[str], mesh_file: Path) -> dict | None:
-    exe = build / "benchmarks" / name
-    if not exe.exists():
+    exe = find_program(name, build / "benchmarks")
+    if exe is None:
         print(f"  ({name} not built: run `make bench`)")
         return None
     with open(mesh_file) as fh:
         res = subprocess.run([str(exe), *args], stdin=fh, capture_output=True, text=True, check=True)
     return json.loads(res.stdout.strip().splitlines()[-1])
 
-
-def median_time(fn, runs: int) -> float:
-    times = []
-    for _ in range(runs):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
-    return statistics.median(times)
 
 
 def output_bytes(m) -> int:
@@ -78,12 +68,6 @@ out = sum(np.asarray(a).nbytes for a in arrays) + r.n_faces
 print(peak - base, out)
 """
 
-
-def row(label, ours, theirs, goal=None):
-    ratio = ours / theirs if theirs else float("nan")
-    verdict = "" if goal is None else ("  ok" if ratio <= goal else f"  MISSES goal <= {goal}")
-    print(f"  {label:<52} {ours * 1e3:9.1f} ms vs {theirs * 1e3:9.1f} ms   ratio {ratio:5.2f}{verdict}")
-    return ratio
 
 
 def main(argv=None) -> int:
