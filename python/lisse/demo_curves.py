@@ -254,35 +254,36 @@ def _mesh48(path):
     _save(fig, path)
 
 
+def glyph_path_data(text: str = "g&S") -> str:
+    """SVG path data of a text's outline (DejaVu Sans via matplotlib's TextPath: moves, lines,
+    quadratic and cubic Béziers, closes); also the SVG tests' input."""
+    from matplotlib.path import Path as MPath
+    from matplotlib.textpath import TextPath
+
+    tp = TextPath((0, 0), text, size=100)
+    v, codes = tp.vertices.tolist(), tp.codes
+    letters = {MPath.MOVETO: "M", MPath.LINETO: "L", MPath.CURVE3: "Q", MPath.CURVE4: "C"}
+    points = {MPath.MOVETO: 1, MPath.LINETO: 1, MPath.CURVE3: 2, MPath.CURVE4: 3}
+    out, i = [], 0
+    while i < len(codes):
+        c = codes[i]
+        if c in letters:
+            k = points[c]
+            out.append(letters[c] + " ".join(f"{x!r} {y!r}" for x, y in v[i:i + k]))
+            i += k
+        else:
+            if c == MPath.CLOSEPOLY:
+                out.append("Z")
+            i += 1
+    return " ".join(out)
+
+
 @figure("svg-glyph", "An SVG glyph flattened",
         "The outline of 'g&S' (DejaVu Sans via matplotlib's TextPath) written as SVG path data, "
         "parsed into quadratic and cubic Bézier segments and flattened to tolerances 2 and 0.05.")
 def _glyph(path):
     plt = _plt()
-    from matplotlib.path import Path as MPath
-    from matplotlib.textpath import TextPath
-
-    tp = TextPath((0, 0), "g&S", size=100)
-    v, codes = tp.vertices.tolist(), tp.codes
-    out, i = [], 0
-    while i < len(codes):
-        c = codes[i]
-        if c == MPath.MOVETO:
-            out.append(f"M{v[i][0]} {v[i][1]}")
-            i += 1
-        elif c == MPath.LINETO:
-            out.append(f"L{v[i][0]} {v[i][1]}")
-            i += 1
-        elif c == MPath.CURVE3:
-            out.append(f"Q{v[i][0]} {v[i][1]} {v[i + 1][0]} {v[i + 1][1]}")
-            i += 2
-        elif c == MPath.CURVE4:
-            out.append("C" + " ".join(f"{v[i + k][0]} {v[i + k][1]}" for k in range(3)))
-            i += 3
-        else:
-            out.append("Z") if c == MPath.CLOSEPOLY else None
-            i += 1
-    p = svg.parse_path(" ".join(out))
+    p = svg.parse_path(glyph_path_data("g&S"))
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     for a, tol in zip(ax, (2.0, 0.05)):
         lines = svg.flatten_path(p, tol)

@@ -9,6 +9,7 @@ import pytest
 
 from lisse import curves as C
 from lisse import svg
+from lisse.demo_curves import glyph_path_data  # test input: a text outline as SVG path data
 
 import svgpathtools  # noqa: E402  (a test requirement: third_party/requirements.txt)
 
@@ -60,34 +61,6 @@ def check_against_svgpathtools(d, tol=1e-12):
 ])
 def test_parse_matches_svgpathtools(d):
     check_against_svgpathtools(d)
-
-
-def glyph_path_data(text="g&S"):
-    from matplotlib.path import Path as MPath
-    from matplotlib.textpath import TextPath
-    tp = TextPath((0, 0), text, size=100)
-    v, codes = tp.vertices.tolist(), tp.codes
-    out, i = [], 0
-    while i < len(codes):
-        c = codes[i]
-        if c == MPath.MOVETO:
-            out.append(f"M{v[i][0]!r} {v[i][1]!r}")
-            i += 1
-        elif c == MPath.LINETO:
-            out.append(f"L{v[i][0]!r} {v[i][1]!r}")
-            i += 1
-        elif c == MPath.CURVE3:
-            out.append(f"Q{v[i][0]!r} {v[i][1]!r} {v[i + 1][0]!r} {v[i + 1][1]!r}")
-            i += 2
-        elif c == MPath.CURVE4:
-            out.append("C" + " ".join(f"{v[i + k][0]!r} {v[i + k][1]!r}" for k in range(3)))
-            i += 3
-        elif c == MPath.CLOSEPOLY:
-            out.append("Z")
-            i += 1
-        else:
-            i += 1
-    return " ".join(out)
 
 
 def test_glyph_outlines_parse_write_and_flatten():
