@@ -19,22 +19,14 @@ namespace lisse::subdiv {
 Plan::Plan(const Mesh& cage, const Options& options, int levels, int64_t maxBytes)
     : options_(options), numBase_(cage.numVertices()) {
   checkRequest(cage, options, levels, maxBytes);
-  Level level = buildBaseLevel(cage, options);
+  Level base = buildBaseLevel(cage, options);
   if (levels == 0) {
     mesh_ = cage;
     return;
   }
-  std::vector<double> points = cage.points();
-  for (int l = 1; l <= levels; ++l) {
-    std::vector<double> next;
-    Level child = refineLevel(level, options, l == levels, &next, 3);
-    interpolate(level, child, options, points.data(), next.data(), 3);
-    points.swap(next);
-    levels_.push_back(std::move(level));
-    level = std::move(child);
-  }
-  last_.parentCrease = level.parentCrease;
-  mesh_ = toMesh(std::move(level), std::move(points));
+  Refined r = refineLevels(std::move(base), cage.points(), options, levels, &levels_);
+  last_.parentCrease = r.last.parentCrease;
+  mesh_ = toMesh(std::move(r.last), std::move(r.points));
   mesh_.tags() = cage.tags();
 }
 

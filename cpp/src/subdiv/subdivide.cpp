@@ -61,19 +61,25 @@ void checkRequest(const Mesh& cage, const Options& options, int levels, int64_t 
                                 " MiB; ask for fewer levels or raise the memory limit");
 }
 
-Mesh subdivide(const Mesh& cage, const Options& options, int levels, int64_t maxBytes) {
-  checkRequest(cage, options, levels, maxBytes);
-  Level level = buildBaseLevel(cage, options);
-  if (levels == 0) return cage;
-  std::vector<double> points = cage.points();
+Refined refineLevels(Level level, std::vector<double> points, const Options& options, int levels,
+                     std::vector<Level>* parents) {
   for (int l = 1; l <= levels; ++l) {
     std::vector<double> next;
     Level child = refineLevel(level, options, l == levels, &next, 3);
     interpolate(level, child, options, points.data(), next.data(), 3);
     points.swap(next);
+    if (parents) parents->push_back(std::move(level));
     level = std::move(child);
   }
-  Mesh out = toMesh(std::move(level), std::move(points));
+  return {std::move(level), std::move(points)};
+}
+
+Mesh subdivide(const Mesh& cage, const Options& options, int levels, int64_t maxBytes) {
+  checkRequest(cage, options, levels, maxBytes);
+  Level base = buildBaseLevel(cage, options);
+  if (levels == 0) return cage;
+  Refined r = refineLevels(std::move(base), cage.points(), options, levels);
+  Mesh out = toMesh(std::move(r.last), std::move(r.points));
   out.tags() = cage.tags();  // the file's option tags travel with the mesh, as in the backend
   return out;
 }

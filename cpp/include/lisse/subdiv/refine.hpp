@@ -33,6 +33,15 @@ LevelCounts childCounts(const LevelCounts& parent, Scheme scheme);
 Level refineLevel(const Level& parent, const Options& options, bool last,
                   std::vector<double>* points = nullptr, int width = 3);
 
+/// `base` refined `levels` >= 1 times with its points (#V by 3): the last level (refined with
+/// last = true) and its points. parents, when given, receives every parent level in order.
+struct Refined {
+  Level last;
+  std::vector<double> points;
+};
+Refined refineLevels(Level base, std::vector<double> points, const Options& options, int levels,
+                     std::vector<Level>* parents = nullptr);
+
 /// The output Mesh of a last level (refineLevel(..., last = true)), its arrays moved in: faces,
 /// edges in the kernel's numbering, sharpness widened to double, holes. points: #V by 3.
 Mesh toMesh(Level&& last, std::vector<double> points);
