@@ -22,12 +22,12 @@ def figure(stem, title, caption):
 
 
 def _corpus_dir():
-    """OpenSubdiv's regression shapes when this checkout sits beside them (they are data under
-    Pixar's licence, not part of lisse)."""
+    """OpenSubdiv's regression shapes: LISSE_CORPUS, else the copy in a checkout's tests/data
+    (a wheel does not carry them)."""
     env = os.environ.get("LISSE_CORPUS")
     candidates = [Path(env)] if env else []
     here = Path(__file__).resolve()
-    candidates += [p / "shared" / "corpus" / "opensubdiv" for p in here.parents]
+    candidates += [p / "tests" / "data" / "opensubdiv" for p in here.parents]
     for c in candidates:
         if (c / "catmark_cube.obj").exists():
             return c

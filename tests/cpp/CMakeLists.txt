@@ -1,11 +1,14 @@
 # C++ tests of the core without Python (GoogleTest from Debian's libgtest-dev).
 find_package(GTest REQUIRED)
-set(LISSE_CORPUS "${PROJECT_SOURCE_DIR}/../shared/corpus/opensubdiv" CACHE PATH
-    "OpenSubdiv regression shapes")
+# The OpenSubdiv regression shapes, carried in tests/data (-DLISSE_CORPUS=... points elsewhere).
+if(NOT LISSE_CORPUS)
+  set(LISSE_CORPUS "${PROJECT_SOURCE_DIR}/tests/data/opensubdiv")
+endif()
 
 function(lisse_cpp_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE lisse_core lisse::opensubdiv lisse::tbb GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE LISSE_CORPUS_DIR="${LISSE_CORPUS}")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "LISSE_CORPUS=${LISSE_CORPUS}")
 endfunction()

@@ -28,7 +28,7 @@ namespace {
 
 std::string corpusDir() {
   const char* env = std::getenv("LISSE_CORPUS");
-  return env && *env ? env : "/work/shared/corpus/opensubdiv";
+  return env && *env ? env : LISSE_CORPUS_DIR;
 }
 
 std::vector<std::string> corpusFiles() {

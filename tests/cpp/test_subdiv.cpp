@@ -205,7 +205,7 @@ TEST(Subdivide, IsolatedAndBowtieVertices) {
 
 std::string corpusDir() {
   const char* env = std::getenv("LISSE_CORPUS");
-  return env ? env : "../shared/corpus/opensubdiv";
+  return env && *env ? env : LISSE_CORPUS_DIR;
 }
 
 Options optionsFromTags(const Mesh& m, Scheme s) {

@@ -17,7 +17,7 @@ def corpus_dir() -> Path:
     env = os.environ.get("LISSE_CORPUS")
     if env:
         return Path(env)
-    return Path(__file__).resolve().parents[3] / "shared" / "corpus" / "opensubdiv"
+    return Path(__file__).resolve().parents[1] / "data" / "opensubdiv"
 
 
 CORPUS = corpus_dir()
