@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.18...4.5)
-project(lisse VERSION 0.1.0 LANGUAGES CXX)
+# The version has one source, python/lisse/__init__.py (the wheel's metadata reads it too).
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/python/lisse/__init__.py" _lisse_version_line
+     REGEX "^__version__ = \"[0-9]+\\.[0-9]+\\.[0-9]+\"")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" _lisse_version "${_lisse_version_line}")
+project(lisse VERSION ${_lisse_version} LANGUAGES CXX)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS python/lisse/__init__.py)
 
 # lisse: smooth shapes in C++17 with a Python face. One static core library (lisse_core),
 # linked by the Python extension (lisse._lisse), the C++ tests and any C++ pipeline through the

@@ -1,10 +1,12 @@
 # lisse._lisse: the nanobind extension over lisse_core.
-find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+# SKBUILD_SABI_COMPONENT is Development.SABIModule when scikit-build-core builds the stable-ABI
+# (cp312-abi3) wheel, empty otherwise; STABLE_ABI below takes effect only then.
+find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module ${SKBUILD_SABI_COMPONENT})
 execute_process(COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
                 OUTPUT_STRIP_TRAILING_WHITESPACE OUTPUT_VARIABLE nanobind_ROOT)
 find_package(nanobind CONFIG REQUIRED)
 
-nanobind_add_module(_lisse NB_STATIC NOMINSIZE
+nanobind_add_module(_lisse NB_STATIC NOMINSIZE STABLE_ABI
   module.cpp
   bind_mesh.cpp
   bind_io.cpp

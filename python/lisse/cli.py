@@ -7,6 +7,8 @@ import warnings
 
 import numpy as np
 
+from . import __version__
+
 
 def _info(args) -> int:
     import lisse
@@ -73,6 +75,7 @@ def _demo(args) -> int:
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="lisse", description="Smooth shapes: meshes, files, subdivision.")
+    p.add_argument("--version", action="version", version=f"lisse {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     s = sub.add_parser("info", help="counts, face sizes, boundary, manifoldness, genus, sharpness")
