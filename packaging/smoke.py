@@ -44,7 +44,7 @@ def results(shape: Path) -> dict[str, np.ndarray]:
 
     tri = lisse.icosphere(1)
     out["loop_points"] = lisse.subdivide(tri, scheme="loop", levels=2).points
-    out["doo_sabin_points"] = lisse.subdivide(cage, scheme="doo-sabin", levels=1).points
+    out["doo_sabin_points"] = lisse.subdivide(lisse.shapes.torus(8, 6), scheme="doo-sabin", levels=2).points
 
     sphere = lisse.implicit.surface("x^2 + y^2 + z^2 - 1", resolution=32)
     out["implicit_points"] = sphere.points
@@ -55,8 +55,8 @@ def results(shape: Path) -> dict[str, np.ndarray]:
 
     with tempfile.TemporaryDirectory() as tmp:
         target = Path(tmp) / "fine.obj"
-        cmd = [sys.executable, "-m", "lisse.cli"] if "--module-cli" in sys.argv else ["lisse"]
-        subprocess.run(cmd + ["subdivide", str(shape), "-o", str(target), "--levels", "1"],
+        script = Path(sys.executable).parent / "lisse"   # the console script the wheel installed
+        subprocess.run([str(script), "subdivide", str(shape), "-o", str(target), "--levels", "1"],
                        check=True, capture_output=True)
         out["cli_points"] = lisse.read(str(target)).points
     return out
