@@ -3,6 +3,8 @@
 # LISSE_CORE_SOURCES relative to src/.
 set(LISSE_CORE_SOURCES
   core/options.cpp
+  mesh/crease_angle.cpp
+  mesh/crease_chains.cpp
   mesh/half_edges.cpp
   mesh/io.cpp
   mesh/io_obj.cpp

@@ -8,6 +8,8 @@
 
 #include "arrays.hpp"
 #include "lisse/core/options.hpp"
+#include "lisse/mesh/crease_angle.hpp"
+#include "lisse/mesh/crease_chains.hpp"
 #include "lisse/mesh/mesh.hpp"
 
 namespace lisse::py {
@@ -45,6 +47,63 @@ Mesh construct(nb::handle points, nb::handle faces, nb::handle faceSizes, nb::ha
   return Mesh(toVector(p), toVector(s), toVector(v));
 }
 
+// Pickle state: the arrays of the public constructor plus what a Mesh carries beyond them,
+// including its edge numbering (kernel outputs keep the kernel's), so a restored mesh is equal
+// array for array. Restoring validates like the constructor does.
+nb::tuple stateOf(const Mesh& m) {
+  const MeshTags& t = m.tags();
+  const auto& fv = m.faceVarying();
+  nb::object uv = nb::none(), uvIndices = nb::none();
+  if (fv) {
+    uv = owned(std::vector<double>(fv->values), {fv->values.size() / fv->width, n(fv->width)});
+    uvIndices = owned(std::vector<int32_t>(fv->indices), {fv->indices.size()});
+  }
+  return nb::make_tuple(
+      owned(std::vector<double>(m.points()), {n(m.numVertices()), 3}),
+      owned(std::vector<int32_t>(m.faceSizes()), {n(m.numFaces())}),
+      owned(std::vector<int32_t>(m.faceVertices()), {n(m.numCorners())}),
+      owned(std::vector<int32_t>(m.edgeVertices()), {n(m.numEdges()), 2}),
+      owned(std::vector<int32_t>(m.faceEdges()), {n(m.numCorners())}),
+      owned(std::vector<double>(m.edgeSharpness()), {n(m.numEdges())}),
+      owned(std::vector<double>(m.vertexSharpness()), {n(m.numVertices())}),
+      owned(std::vector<uint8_t>(m.holes()), {n(m.numFaces())}),
+      nb::make_tuple(word(t.boundary), word(t.fvarBoundary), word(t.creaseMethod),
+                     word(t.triangleRule), t.unknown, t.scheme),
+      uv, uvIndices);
+}
+
+Mesh fromState(const nb::tuple& state) {
+  if (state.size() != 11) throw std::invalid_argument("Mesh state: expected 11 items");
+  Mesh m = construct(state[0], nb::none(), state[1], state[2]);
+  auto edges = nb::cast<CArray<int32_t>>(state[3]);
+  auto faceEdges = nb::cast<CArray<int32_t>>(state[4]);
+  if (!std::equal(edges.data(), edges.data() + edges.size(), m.edgeVertices().begin(),
+                  m.edgeVertices().end()) ||
+      !std::equal(faceEdges.data(), faceEdges.data() + faceEdges.size(), m.faceEdges().begin(),
+                  m.faceEdges().end()))
+    m.adoptEdgeNumbering(toVector(edges), toVector(faceEdges));
+  m.setAllEdgeSharpness(toVector(nb::cast<CArray<double>>(state[5])));
+  m.setAllVertexSharpness(toVector(nb::cast<CArray<double>>(state[6])));
+  m.setAllHoles(toVector(nb::cast<CArray<uint8_t>>(state[7])));
+  nb::tuple tags = nb::borrow<nb::tuple>(state[8]);
+  auto opt = [&](size_t i) { return nb::cast<std::optional<std::string>>(tags[i]); };
+  if (auto w = opt(0)) m.tags().boundary = parseBoundary(*w);
+  if (auto w = opt(1)) m.tags().fvarBoundary = parseFVarLinear(*w);
+  if (auto w = opt(2)) m.tags().creaseMethod = parseCreaseMethod(*w);
+  if (auto w = opt(3)) m.tags().triangleRule = parseTriangleRule(*w);
+  m.tags().unknown = nb::cast<std::vector<std::string>>(tags[4]);
+  if (auto w = opt(5)) m.tags().scheme = parseSchemeTag(*w);
+  if (!state[9].is_none()) {
+    auto values = nb::cast<CArray<double>>(state[9]);
+    FaceVarying fv;
+    fv.width = static_cast<int>(values.shape(1));
+    fv.values = toVector(values);
+    fv.indices = toVector(nb::cast<CArray<int32_t>>(state[10]));
+    m.setFaceVarying(std::move(fv));
+  }
+  return m;
+}
+
 }  // namespace
 
 void bindMesh(nb::module_& m) {
@@ -68,6 +127,8 @@ void bindMesh(nb::module_& m) {
   cls.def("copy", [](const Mesh& self) { return Mesh(self); }, "A deep copy.");
   cls.def("__copy__", [](const Mesh& self) { return Mesh(self); });
   cls.def("__deepcopy__", [](const Mesh& self, nb::handle) { return Mesh(self); }, "memo"_a);
+  cls.def("__getstate__", &stateOf);
+  cls.def("__setstate__", [](Mesh* self, const nb::tuple& state) { new (self) Mesh(fromState(state)); });
 
   cls.def_prop_ro("n_vertices", &Mesh::numVertices);
   cls.def_prop_ro("n_faces", &Mesh::numFaces);
@@ -190,6 +251,13 @@ void bindMesh(nb::module_& m) {
         self.tags().fvarBoundary = w ? std::optional(parseFVarLinear(*w)) : std::nullopt;
       },
       "Face-varying interpolation from the file's tags or None.");
+  cls.def_prop_rw(
+      "scheme", [](const Mesh& self) { return self.tags().scheme; },
+      [](Mesh& self, std::optional<std::string> w) {
+        self.tags().scheme = w ? std::optional(parseSchemeTag(*w)) : std::nullopt;
+      },
+      "Subdivision scheme the file states (USD's subdivisionScheme: 'catmull-clark', 'loop',\n"
+      "'bilinear', or 'none' for plain polygons) or None (OBJ and the other formats).");
   cls.def_prop_ro("unknown_tags", [](const Mesh& self) { return self.tags().unknown; },
                   "Tag lines the reader did not interpret, kept verbatim for writing.");
 
@@ -272,6 +340,37 @@ void bindMesh(nb::module_& m) {
   cls.def_prop_ro("is_triangle_mesh", &Mesh::isTriangleMesh);
   cls.def_prop_ro("is_quad_mesh", &Mesh::isQuadMesh);
   cls.def_prop_ro("has_sharpness", &Mesh::hasSharpness);
+  cls.def(
+      "crease_by_angle",
+      [](Mesh& self, double degrees, double sharpness, bool keepExisting, nb::handle corners) {
+        // corners: True -> the edges' sharpness, False -> none, a number -> that sharpness.
+        double cornerSharpness = 0.0;
+        if (nb::isinstance<nb::bool_>(corners)) cornerSharpness = nb::cast<bool>(corners) ? sharpness : 0.0;
+        else if (PyNumber_Check(corners.ptr())) cornerSharpness = nb::cast<double>(nb::float_(corners));
+        else throw std::invalid_argument("corners: expected True, False or a sharpness");
+        CreaseByAngleResult r;
+        {
+          nb::gil_scoped_release release;
+          r = creaseByAngle(self, degrees, sharpness, keepExisting, cornerSharpness);
+        }
+        return nb::make_tuple(r.edges, r.corners);
+      },
+      "degrees"_a, "sharpness"_a = 10.0, nb::kw_only(), "keep_existing"_a = true,
+      "corners"_a = true,
+      "Creases from the geometry: sets `sharpness` on every interior edge whose dihedral angle\n"
+      "(between its faces' Newell normals; 0 = flat) exceeds `degrees`. Boundary edges are\n"
+      "untouched. keep_existing=True keeps sharpness already set (a selected edge gets the\n"
+      "larger value); False clears edge and corner sharpness first. corners: True gives the\n"
+      "vertices where >= 3 selected edges meet or a chain of them ends the same sharpness,\n"
+      "a number gives them that sharpness, False none. Returns (edges, corners) counts.\n\n"
+      ">>> lisse.shapes.cube().crease_by_angle(30)\n(12, 8)");
+  cls.def("crease_chains", [](const Mesh& self) {
+    CreaseChains c = creaseChains(self);
+    const size_t ni = c.indices.size(), nl = c.lengths.size();
+    return nb::make_tuple(owned(std::move(c.indices), {ni}), owned(std::move(c.lengths), {nl}),
+                          owned(std::move(c.sharpness), {nl}));
+  }, "The sharp edges as crease chains (USD's form): (indices, lengths, sharpness), chain i\n"
+     "being lengths[i] vertices of equal sharpness[i]; every sharp edge exactly once.");
   cls.def("find_edge", &Mesh::findEdge, "a"_a, "b"_a, "The edge joining a and b, or -1.");
   cls.def("__repr__", [](const Mesh& self) {
     return "lisse.Mesh(" + std::to_string(self.numVertices()) + " vertices, " +

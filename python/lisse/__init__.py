@@ -9,8 +9,9 @@ semi-sharp creases, from our own kernels or through OpenSubdiv for cross-validat
 >>> fine = lisse.subdivide(m, levels=3)
 >>> fine.points.shape, fine.edge_sharpness.max()
 """
-from . import _lisse, curves, implicit, schemes, shapes, surfaces, svg
-from ._lisse import Mesh, TopologyError, read, write
+from . import _lisse, curves, implicit, schemes, shapes, surfaces, svg, usd
+from ._lisse import Mesh, TopologyError
+from .files import read, write
 from .convert import from_pyvista, from_soup, from_trimesh, to_pyvista, to_soup, to_trimesh, triangulate
 from .schemes import icosphere, icosphere_table, limit_points, subdivide_curve
 from .subdivision import SubdivisionPlan, subdivide
@@ -27,5 +28,5 @@ Mesh.from_pyvista = staticmethod(from_pyvista)
 Mesh.from_trimesh = staticmethod(from_trimesh)
 
 __all__ = ["Mesh", "TopologyError", "read", "write", "subdivide", "SubdivisionPlan", "shapes",
-           "schemes", "curves", "surfaces", "svg", "implicit", "subdivide_curve", "limit_points", "icosphere", "icosphere_table", "from_soup", "to_soup", "to_pyvista",
+           "schemes", "usd", "curves", "surfaces", "svg", "implicit", "subdivide_curve", "limit_points", "icosphere", "icosphere_table", "from_soup", "to_soup", "to_pyvista",
            "from_pyvista", "to_trimesh", "from_trimesh", "triangulate"]

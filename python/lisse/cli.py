@@ -50,17 +50,46 @@ def _convert(args) -> int:
     return 0
 
 
+def _scheme_of(args, mesh) -> str:
+    """--scheme, else the file's own (USD's subdivisionScheme), else Catmull-Clark."""
+    if args.scheme is not None:
+        return args.scheme
+    if mesh.scheme == "none":
+        raise ValueError(f"{args.input}: the file's subdivisionScheme is 'none' (plain polygons); "
+                         f"pass --scheme to subdivide it anyway")
+    return mesh.scheme or "catmull-clark"
+
+
 def _subdivide(args) -> int:
     import lisse
 
     m = lisse.read(args.input)
-    r = lisse.subdivide(m, scheme=args.scheme, levels=args.levels, boundary=args.boundary,
+    if args.crease_angle is not None:
+        m.crease_by_angle(args.crease_angle)
+    scheme = _scheme_of(args, m)
+    r = lisse.subdivide(m, scheme=scheme, levels=args.levels, boundary=args.boundary,
                         crease_method=args.crease_method, triangle_rule=args.triangle_rule,
                         backend=args.backend)
     lisse.write(args.output, r, binary=args.binary)
-    print(f"{args.input}: {m.n_faces} faces -> {r.n_faces} faces ({args.scheme}, "
+    print(f"{args.input}: {m.n_faces} faces -> {r.n_faces} faces ({scheme}, "
           f"{args.levels} levels, {args.backend}) -> {args.output}")
     return 0
+
+
+def _batch_or_one(args) -> int:
+    """One file as before, or (several inputs, or -o a folder) one run per file on --jobs
+    processes."""
+    from .batch import is_batch, run_batch
+
+    inputs, output = list(args.input), args.output
+    if args.command == "convert" and output is None:  # the classic `lisse convert IN OUT`
+        if len(inputs) != 2:
+            raise ValueError("convert: give INPUT OUTPUT, or inputs and -o FOLDER")
+        inputs, output = inputs[:1], inputs[1]
+    if not is_batch(inputs, output):
+        args.input, args.output = inputs[0], output
+        return args.run_one(args)
+    return run_batch(args.run_one, args, inputs, output, getattr(args, "to", None))
 
 
 def _demo(args) -> int:
@@ -72,6 +101,8 @@ def _demo(args) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
+    from .batch import add_batch_arguments
+
     p = argparse.ArgumentParser(prog="lisse", description="Smooth shapes: meshes, files, subdivision.")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -79,23 +110,33 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("file")
     s.set_defaults(run=_info)
 
-    s = sub.add_parser("convert", help="convert between .obj .off .ply .stl")
-    s.add_argument("input")
-    s.add_argument("output")
+    s = sub.add_parser("convert", help="convert between .obj .off .ply .stl .usd .usda .usdc",
+                       description="lisse convert IN OUT, or lisse convert IN... -o FOLDER "
+                                   "[--to .EXT] [--jobs N]")
+    s.add_argument("input", nargs="+")
+    s.add_argument("-o", "--output", help="output folder (batch); or give IN OUT")
+    s.add_argument("--to", help="batch: extension of the outputs (default: the input's)")
     s.add_argument("--binary", action="store_true", help="binary PLY / STL")
-    s.set_defaults(run=_convert)
+    add_batch_arguments(s)
+    s.set_defaults(run=_batch_or_one, run_one=_convert)
 
     s = sub.add_parser("subdivide", help="uniform subdivision (options default to the file's tags)")
-    s.add_argument("input")
-    s.add_argument("-o", "--output", required=True)
-    s.add_argument("--scheme", default="catmull-clark", choices=["catmull-clark", "loop", "bilinear"])
+    s.add_argument("input", nargs="+", help="one file, or several with -o FOLDER")
+    s.add_argument("-o", "--output", required=True, help="output file, or a folder for a batch")
+    s.add_argument("--to", help="batch: extension of the outputs (default: the input's)")
+    s.add_argument("--scheme", choices=["catmull-clark", "loop", "bilinear"],
+                   help="default: the file's (USD's subdivisionScheme), else catmull-clark")
+    s.add_argument("--crease-angle", type=float, metavar="DEGREES",
+                   help="first crease every edge whose dihedral angle exceeds DEGREES "
+                        "(Mesh.crease_by_angle)")
     s.add_argument("--levels", type=int, default=1)
     s.add_argument("--boundary", choices=["none", "edge-only", "edge-and-corner"])
     s.add_argument("--crease-method", choices=["uniform", "chaikin"])
     s.add_argument("--triangle-rule", choices=["catmull-clark", "smooth"])
     s.add_argument("--backend", default="lisse", choices=["lisse", "opensubdiv"])
     s.add_argument("--binary", action="store_true", help="binary PLY / STL")
-    s.set_defaults(run=_subdivide)
+    add_batch_arguments(s)
+    s.set_defaults(run=_batch_or_one, run_one=_subdivide)
 
     from .implicit import add_implicit_parser
     add_implicit_parser(sub)

@@ -66,6 +66,10 @@ class Function:
         self.variables = variables
         self._tape = _lisse.implicit_compile(expression, variables)
 
+    def __reduce__(self):
+        # The compiled tape is a C++ object: travel as the source, compiled again on arrival.
+        return (Function, (self.expression, self.variables))
+
     @classmethod
     def _from_tape(cls, tape):
         f = cls.__new__(cls)

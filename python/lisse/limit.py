@@ -630,20 +630,25 @@ def refine_face_varying(mesh, values=None, indices=None, *, level: int = 1, mode
 
 def add_limit_command(sub) -> None:
     """Adds `lisse limit IN -o OUT --rate N` to the CLI's subparsers."""
+    from .batch import add_batch_arguments
+
     s = sub.add_parser("limit", help="write the tessellated limit surface")
-    s.add_argument("input")
-    s.add_argument("-o", "--output", required=True)
+    s.add_argument("input", nargs="+", help="one file, or several with -o FOLDER")
+    s.add_argument("-o", "--output", required=True, help="output file, or a folder for a batch")
+    s.add_argument("--to", help="batch: extension of the outputs (default: the input's)")
+    add_batch_arguments(s)
     s.add_argument("--rate", type=int, default=4)
     s.add_argument("--scheme", default="catmull-clark", choices=["catmull-clark", "loop"])
     s.add_argument("--boundary", choices=["none", "edge-only", "edge-and-corner"])
     s.add_argument("--crease-method", choices=["uniform", "chaikin"])
     s.add_argument("--triangle-rule", choices=["catmull-clark", "smooth"])
     s.add_argument("--backend", default="lisse", choices=["lisse", "opensubdiv"])
-    s.set_defaults(run=_limit_command)
+    from .cli import _batch_or_one
+    s.set_defaults(run=_batch_or_one, run_one=_limit_command)
 
 
 def _limit_command(args) -> int:
-    from ._lisse import read, write
+    from .files import read, write
     mesh = read(args.input)
     surf = SubdivisionSurface(mesh, args.scheme, boundary=args.boundary,
                               crease_method=args.crease_method, triangle_rule=args.triangle_rule,

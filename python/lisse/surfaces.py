@@ -22,6 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
+from ._pickling import ByConstructorArguments
 from .curves import (BSpline, _outside, _params, _points, _weights, circular_arc, nurbs_circle)
 
 _k = _lisse.curves
@@ -232,7 +233,7 @@ def _curve_on_unit(c):
     raise ValueError("expected a curve (with .evaluate) or a function of t in [0, 1]")
 
 
-class CoonsPatch(_Surface):
+class CoonsPatch(ByConstructorArguments, _Surface):
     """Bilinearly blended Coons patch from four boundary curves, each over [0, 1] (curves are
     reparametrised from their domains): bottom c0(u) = S(u, 0), top c1(u) = S(u, 1),
     left d0(v) = S(0, v), right d1(v) = S(1, v). The corners must agree (ValueError otherwise).
@@ -266,7 +267,7 @@ class CoonsPatch(_Surface):
         return S[0] if scalar else S
 
 
-class RevolutionSurface(_Surface):
+class RevolutionSurface(ByConstructorArguments, _Surface):
     """Surface of revolution about the z axis: u along the profile, v in [0, 2 pi] around.
     profile is a 2-D curve in (r, z) (anything with evaluate/domain), or a function r = g(z)
     with z over `interval`. Example: g(x) = -4/9 x^6 + 17/9 x^4 - 22/9 x^2 + 1 on [-1, 1]
@@ -298,7 +299,7 @@ class RevolutionSurface(_Surface):
         return S[0] if scalar else S
 
 
-class RuledSurface(_Surface):
+class RuledSurface(ByConstructorArguments, _Surface):
     """Ruled surface S(u, v) = (1 - v) a(u) + v b(u) between two curves (over [0, 1] each)."""
 
     def __init__(self, a, b):

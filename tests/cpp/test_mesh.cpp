@@ -4,6 +4,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include "lisse/core/errors.hpp"
+#include "lisse/mesh/crease_angle.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/mesh/openmesh.hpp"
 
@@ -162,4 +163,38 @@ TEST(Mesh, FromOpenMesh) {
   Mesh back = lisse::fromOpenMesh(m.openMesh());
   EXPECT_EQ(back.faceVertices(), m.faceVertices());
   EXPECT_EQ(back.points(), m.points());
+}
+
+TEST(CreaseByAngle, CubeGetsTwelveEdgesAndEightCorners) {
+  Mesh m = cube();
+  const auto r = lisse::creaseByAngle(m, 30.0, 10.0, true, 10.0);
+  EXPECT_EQ(r.edges, 12);
+  EXPECT_EQ(r.corners, 8);
+  for (double s : m.edgeSharpness()) EXPECT_EQ(s, 10.0);
+  for (double s : m.vertexSharpness()) EXPECT_EQ(s, 10.0);
+  Mesh flat = grid();
+  EXPECT_EQ(lisse::creaseByAngle(flat, 0.0, 1.0, true, 1.0).edges, 0);  // flat: no angle > 0
+  EXPECT_THROW(lisse::creaseByAngle(flat, 180.0, 1.0, true, 0.0), std::invalid_argument);
+  EXPECT_THROW(lisse::creaseByAngle(flat, 10.0, -1.0, true, 0.0), std::invalid_argument);
+}
+
+TEST(AdoptEdgeNumbering, MovesSharpnessWithItsEdgesAndRefusesAWrongOne) {
+  Mesh m = cube();
+  m.setEdgeSharpness(0, 3, 2.5);
+  std::vector<int32_t> edges = m.edgeVertices(), faceEdges = m.faceEdges();
+  // Reverse the edge order and flip every edge: the same edges, numbered another way.
+  const int32_t ne = m.numEdges();
+  std::vector<int32_t> newEdges(2 * ne);
+  for (int32_t e = 0; e < ne; ++e) {
+    newEdges[2 * (ne - 1 - e)] = edges[2 * e + 1];
+    newEdges[2 * (ne - 1 - e) + 1] = edges[2 * e];
+  }
+  for (auto& e : faceEdges) e = ne - 1 - e;
+  Mesh copy = m;
+  copy.adoptEdgeNumbering(newEdges, faceEdges);
+  EXPECT_EQ(copy.edgeSharpness()[copy.findEdge(0, 3)], 2.5);
+  EXPECT_EQ(copy.halfEdges().numEdges(), ne);
+  std::vector<int32_t> wrong = faceEdges;
+  std::swap(wrong[0], wrong[1]);
+  EXPECT_THROW(copy.adoptEdgeNumbering(newEdges, wrong), std::invalid_argument);
 }

@@ -20,6 +20,7 @@ const char* const kCrease[] = {"uniform", "chaikin"};
 const char* const kTriangle[] = {"catmull-clark", "smooth"};
 const char* const kFVar[] = {"none", "corners-only", "corners-plus1", "corners-plus2", "boundaries",
                              "all"};
+const char* const kSchemeTag[] = {"catmull-clark", "loop", "bilinear", "none"};
 
 }  // namespace
 
@@ -34,6 +35,9 @@ TriangleRule parseTriangleRule(const std::string& w, const std::string& what) {
 }
 FVarLinear parseFVarLinear(const std::string& w, const std::string& what) {
   return parseWord<FVarLinear>(w, what, kFVar);
+}
+std::string parseSchemeTag(const std::string& w, const std::string& what) {
+  return kSchemeTag[parseWord<int>(w, what, kSchemeTag)];
 }
 std::string toString(Boundary v) { return kBoundary[static_cast<int>(v)]; }
 std::string toString(CreaseMethod v) { return kCrease[static_cast<int>(v)]; }

@@ -174,6 +174,46 @@ MeshData Mesh::toData() const {
   return d;
 }
 
+void Mesh::adoptEdgeNumbering(std::vector<int32_t> edgeVertices, std::vector<int32_t> faceEdges) {
+  const size_t ne = static_cast<size_t>(numEdges());
+  if (edgeVertices.size() != 2 * ne)
+    throw std::invalid_argument("edges: expected " + std::to_string(ne) + " edges, got " +
+                                std::to_string(edgeVertices.size() / 2));
+  if (faceEdges.size() != faceVertices_.size())
+    throw std::invalid_argument("face_edges: expected one edge per corner (" +
+                                std::to_string(faceVertices_.size()) + "), got " +
+                                std::to_string(faceEdges.size()));
+  // ours[e] -> theirs: defined by the corners, and one-to-one.
+  std::vector<int32_t> toTheirs(ne, -1), toOurs(ne, -1);
+  for (int32_t f = 0; f < numFaces(); ++f)
+    for (int32_t c = faceOffsets_[f]; c < faceOffsets_[f + 1]; ++c) {
+      const int32_t a = faceVertices_[c];
+      const int32_t b = faceVertices_[c + 1 < faceOffsets_[f + 1] ? c + 1 : faceOffsets_[f]];
+      const int32_t theirs = faceEdges[c], ours = faceEdges_[c];
+      const auto bad = [&](const std::string& why) {
+        return std::invalid_argument("face_edges: corner " + std::to_string(c) + " (edge " +
+                                     std::to_string(theirs) + "): " + why);
+      };
+      if (theirs < 0 || static_cast<size_t>(theirs) >= ne) throw bad("out of range");
+      const int32_t u = edgeVertices[2 * theirs], v = edgeVertices[2 * theirs + 1];
+      if (!((u == a && v == b) || (u == b && v == a)))
+        throw bad("does not join vertices " + std::to_string(a) + " and " + std::to_string(b));
+      if ((toTheirs[ours] >= 0 && toTheirs[ours] != theirs) ||
+          (toOurs[theirs] >= 0 && toOurs[theirs] != ours))
+        throw bad("numbers two edges alike");
+      toTheirs[ours] = theirs;
+      toOurs[theirs] = ours;
+    }
+  std::vector<double> sharpness(ne, 0.0);
+  for (size_t e = 0; e < ne; ++e)
+    if (toTheirs[e] >= 0) sharpness[toTheirs[e]] = edgeSharpness_[e];
+  edgeVertices_ = std::move(edgeVertices);
+  faceEdges_ = std::move(faceEdges);
+  edgeSharpness_ = std::move(sharpness);
+  std::atomic_store(&halfEdges_, std::shared_ptr<const HalfEdges>());
+  std::atomic_store(&openMesh_, std::shared_ptr<PolyMesh>());
+}
+
 void Mesh::setPoints(std::vector<double> points) {
   checkPoints(points);
   if (points.size() != points_.size())

@@ -27,12 +27,18 @@ std::string toString(CreaseMethod);
 std::string toString(TriangleRule);
 std::string toString(FVarLinear);
 
+/// The scheme words a file may state: "catmull-clark", "loop", "bilinear", "none".
+std::string parseSchemeTag(const std::string& word, const std::string& what = "scheme");
+
 /// Subdivision options read from a file's tags; an option the file does not give stays empty.
 struct MeshTags {
   std::optional<Boundary> boundary;          ///< `t interpolateboundary` (0 none, 1 e&c, 2 edge)
   std::optional<FVarLinear> fvarBoundary;    ///< `t facevaryinginterpolateboundary` 0..5
   std::optional<CreaseMethod> creaseMethod;  ///< `t creasemethod` normal | chaikin
   std::optional<TriangleRule> triangleRule;  ///< `t smoothtriangles` catmark | smooth
+  /// The subdivision scheme a file states (USD's subdivisionScheme; OBJ has no such tag): one of
+  /// kSchemeWords. Kept as a word because "none" (plain polygons) is no subdiv::Scheme.
+  std::optional<std::string> scheme;
   std::vector<std::string> unknown;          ///< other `t ...` lines, verbatim, kept for writing
 };
 

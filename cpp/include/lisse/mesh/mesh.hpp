@@ -53,6 +53,13 @@ class Mesh {
   Mesh& operator=(Mesh&&) noexcept;
   ~Mesh();
 
+  /// Takes another numbering (and orientation) of this mesh's own edges, such as a kernel
+  /// output's, e.g. to restore a pickled mesh exactly. edgeVertices #E by 2, faceEdges one per
+  /// corner (the edge from corner c to c+1). Throws std::invalid_argument naming the first
+  /// corner whose edge does not join its two vertices or that breaks the one-to-one mapping.
+  /// Edge sharpness moves with its edge; the half-edges are rebuilt on next use.
+  void adoptEdgeNumbering(std::vector<int32_t> edgeVertices, std::vector<int32_t> faceEdges);
+
   /// Back to the file view (creases as vertex pairs with non-zero sharpness, etc.).
   MeshData toData() const;
 

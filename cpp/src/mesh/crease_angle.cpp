@@ -1,0 +1,88 @@
+#include "lisse/mesh/crease_angle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/glm.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace lisse {
+namespace {
+
+void checkSharpness(double s, const char* name) {
+  if (!std::isfinite(s) || s < 0)
+    throw std::invalid_argument(std::string(name) + ": expected a finite number >= 0, got " +
+                                std::to_string(s));
+}
+
+// Newell's normal of every face: twice the vector area, exact for planar polygons and a stated,
+// orientation-consistent choice for non-planar ones. Not normalised (a zero vector marks a
+// degenerate face).
+std::vector<glm::dvec3> newellNormals(const Mesh& mesh) {
+  const auto& p = mesh.points();
+  const auto& offsets = mesh.faceOffsets();
+  const auto& fv = mesh.faceVertices();
+  std::vector<glm::dvec3> normals(mesh.numFaces());
+  for (int32_t f = 0; f < mesh.numFaces(); ++f) {
+    glm::dvec3 n(0.0);
+    const int32_t begin = offsets[f], end = offsets[f + 1];
+    for (int32_t c = begin; c < end; ++c) {
+      const int32_t a = fv[c], b = fv[c + 1 < end ? c + 1 : begin];
+      const glm::dvec3 pa(p[3 * a], p[3 * a + 1], p[3 * a + 2]);
+      const glm::dvec3 pb(p[3 * b], p[3 * b + 1], p[3 * b + 2]);
+      n += glm::cross(pa, pb);
+    }
+    normals[f] = n;
+  }
+  return normals;
+}
+
+}  // namespace
+
+CreaseByAngleResult creaseByAngle(Mesh& mesh, double degrees, double sharpness,
+                                  bool keepExisting, double cornerSharpness) {
+  if (!std::isfinite(degrees) || degrees < 0 || degrees >= 180)
+    throw std::invalid_argument("degrees: expected an angle in [0, 180), got " +
+                                std::to_string(degrees));
+  checkSharpness(sharpness, "sharpness");
+  checkSharpness(cornerSharpness, "corners");
+
+  const HalfEdges& he = mesh.halfEdges();
+  const std::vector<glm::dvec3> normals = newellNormals(mesh);
+  const double threshold = glm::radians(degrees);
+
+  std::vector<double> edgeSharp = mesh.edgeSharpness();
+  std::vector<double> vertexSharp = mesh.vertexSharpness();
+  if (!keepExisting) {
+    std::fill(edgeSharp.begin(), edgeSharp.end(), 0.0);
+    std::fill(vertexSharp.begin(), vertexSharp.end(), 0.0);
+  }
+
+  CreaseByAngleResult result;
+  std::vector<int32_t> selectedAt(mesh.numVertices(), 0);
+  for (int32_t e = 0; e < mesh.numEdges(); ++e) {
+    const int32_t f0 = he.face[2 * e], f1 = he.face[2 * e + 1];
+    if (f0 < 0 || f1 < 0) continue;  // boundary edges are the boundary rule's business
+    const glm::dvec3 &n0 = normals[f0], &n1 = normals[f1];
+    const double sine = glm::length(glm::cross(n0, n1)), cosine = glm::dot(n0, n1);
+    if (sine == 0.0 && cosine == 0.0) continue;  // a degenerate face: no angle to speak of
+    // atan2 keeps small and near-180 angles accurate where acos of a dot product would not.
+    if (std::atan2(sine, cosine) <= threshold) continue;
+    edgeSharp[e] = std::max(edgeSharp[e], sharpness);
+    ++result.edges;
+    ++selectedAt[he.edgeVertices[2 * e]];
+    ++selectedAt[he.edgeVertices[2 * e + 1]];
+  }
+  if (cornerSharpness > 0)
+    for (int32_t v = 0; v < mesh.numVertices(); ++v)
+      if (selectedAt[v] == 1 || selectedAt[v] >= 3) {
+        vertexSharp[v] = std::max(vertexSharp[v], cornerSharpness);
+        ++result.corners;
+      }
+  mesh.setAllEdgeSharpness(std::move(edgeSharp));
+  mesh.setAllVertexSharpness(std::move(vertexSharp));
+  return result;
+}
+
+}  // namespace lisse
