@@ -13,12 +13,14 @@ from pathlib import Path
 
 from bench_common import ROOT, row
 
-SHAPES = ["catmark_car", "catmark_bishop", "catmark_pawn", "catmark_rook", "catmark_king",
-          "catmark_torus_creases0", "catmark_cube_creases1", "catmark_pyramid_creases0"]
+SHAPES = ["catmark_car", "catmark_bishop", "catmark_pawn", "catmark_rook", "catmark_torus_creases0",
+          "catmark_torus_creases1", "catmark_cube_creases1", "catmark_pyramid_creases0",
+          "catmark_tent_creases0", "catmark_quadstrips"]
 
 
 def run(jobs: int, inputs, out: Path, levels: int) -> float:
-    cmd = [sys.executable, "-m", "lisse.cli", "subdivide", *inputs, "-o", str(out),
+    lisse = Path(sys.executable).with_name("lisse")  # the console script, as a user runs it
+    cmd = [str(lisse), "subdivide", *inputs, "-o", str(out),
            "--levels", str(levels), "--jobs", str(jobs)]
     t = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -29,11 +31,11 @@ def main() -> None:
     corpus = ROOT / "tests" / "data" / "opensubdiv"
     inputs = [str(corpus / f"{s}.obj") for s in SHAPES]
     jobs = max(2, os.cpu_count() or 2)
-    levels = int(os.environ.get("LISSE_BENCH_BATCH_LEVELS", "3"))
+    levels = int(os.environ.get("LISSE_BENCH_BATCH_LEVELS", "4"))
     print(f"batch: {len(inputs)} corpus shapes, {levels} Catmull-Clark levels, .obj out")
     with tempfile.TemporaryDirectory() as d:
-        serial = min(run(1, inputs, Path(d) / "serial", levels) for _ in range(2))
-        parallel = min(run(jobs, inputs, Path(d) / "parallel", levels) for _ in range(2))
+        serial = min(run(1, inputs, Path(d) / "serial", levels) for _ in range(3))
+        parallel = min(run(jobs, inputs, Path(d) / "parallel", levels) for _ in range(3))
     ratio = row(f"--jobs {jobs} vs --jobs 1 (anchor)", parallel, serial, goal=0.75)
     print(f"  speed-up {1 / ratio:.2f}x on {os.cpu_count()} cores")
 

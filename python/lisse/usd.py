@@ -112,15 +112,17 @@ def _check_sharpness(values, where, name):
         raise ValueError(f"{where}: {name}[{i}] = {values[i]}: a sharpness must be finite and >= 0")
 
 
-def _faces(counts, indices, n_points, where):
-    if counts.size and counts.min() < 3:
-        i = _first_bad(counts < 3)
-        raise ValueError(f"{where}: faceVertexCounts[{i}] = {int(counts[i])}: a face needs at "
-                         f"least 3 vertices")
-    if int(counts.sum()) != indices.size:
-        raise ValueError(f"{where}: faceVertexCounts sum to {int(counts.sum())} but "
-                         f"faceVertexIndices has {indices.size} entries")
-    _check_indices(indices, n_points, where, "faceVertexIndices", "points")
+def _check_runs(lengths, indices, n_points, where, names, minimum, what):
+    """CSR runs (faces, crease chains): every length >= minimum, lengths summing to the number
+    of indices, every index one of the points. names: (lengths attribute, indices attribute)."""
+    if lengths.size and lengths.min() < minimum:
+        i = _first_bad(lengths < minimum)
+        raise ValueError(f"{where}: {names[0]}[{i}] = {int(lengths[i])}: {what} needs at least "
+                         f"{minimum} vertices")
+    if int(lengths.sum()) != indices.size:
+        raise ValueError(f"{where}: {names[0]} sum to {int(lengths.sum())} but {names[1]} has "
+                         f"{indices.size} entries")
+    _check_indices(indices, n_points, where, names[1], "points")
 
 
 def _reversal(counts):
@@ -134,14 +136,7 @@ def _reversal(counts):
 
 def _crease_edges(indices, lengths, sharpness, n_points, where):
     """Crease chains -> (edge vertex pairs (K, 2), sharpness (K,))."""
-    if lengths.size and lengths.min() < 2:
-        i = _first_bad(lengths < 2)
-        raise ValueError(f"{where}: creaseLengths[{i}] = {int(lengths[i])}: a crease needs at least "
-                         f"2 vertices")
-    if int(lengths.sum()) != indices.size:
-        raise ValueError(f"{where}: creaseLengths sum to {int(lengths.sum())} but creaseIndices has "
-                         f"{indices.size} entries")
-    _check_indices(indices, n_points, where, "creaseIndices", "points")
+    _check_runs(lengths, indices, n_points, where, ("creaseLengths", "creaseIndices"), 2, "a crease")
     n_edges = int((lengths - 1).sum())
     if sharpness.size == lengths.size:
         per_edge = np.repeat(sharpness, lengths - 1)
@@ -195,7 +190,8 @@ def _mesh_of(prim, time, world_space, where):
     points = _get(g.GetPointsAttr(), t, np.float64, (3,))
     counts = _get(g.GetFaceVertexCountsAttr(), t, np.int64)
     face_vertices = _get(g.GetFaceVertexIndicesAttr(), t, np.int64)
-    _faces(counts, face_vertices, len(points), where)
+    _check_runs(counts, face_vertices, len(points), where,
+                ("faceVertexCounts", "faceVertexIndices"), 3, "a face")
 
     mirrored = False
     if world_space:

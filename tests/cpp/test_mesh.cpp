@@ -5,6 +5,7 @@
 
 #include "lisse/core/errors.hpp"
 #include "lisse/mesh/crease_angle.hpp"
+#include "lisse/mesh/crease_chains.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/mesh/openmesh.hpp"
 
@@ -197,4 +198,23 @@ TEST(AdoptEdgeNumbering, MovesSharpnessWithItsEdgesAndRefusesAWrongOne) {
   std::vector<int32_t> wrong = faceEdges;
   std::swap(wrong[0], wrong[1]);
   EXPECT_THROW(copy.adoptEdgeNumbering(newEdges, wrong), std::invalid_argument);
+}
+
+TEST(CreaseChains, LoopsAndRunsOfEqualSharpness) {
+  Mesh m = cube();
+  // The top face's four edges: one closed loop of equal sharpness.
+  m.setEdgeSharpness(4, 5, 2.0);
+  m.setEdgeSharpness(5, 6, 2.0);
+  m.setEdgeSharpness(6, 7, 2.0);
+  m.setEdgeSharpness(7, 4, 2.0);
+  auto c = lisse::creaseChains(m);
+  ASSERT_EQ(c.lengths, std::vector<int32_t>({5}));
+  EXPECT_EQ(c.indices.front(), c.indices.back());
+  EXPECT_EQ(c.sharpness, std::vector<double>({2.0}));
+  // A different sharpness on one edge splits the loop at its two ends.
+  m.setEdgeSharpness(6, 7, 3.0);
+  c = lisse::creaseChains(m);
+  ASSERT_EQ(c.lengths, std::vector<int32_t>({4, 2}));
+  EXPECT_EQ(c.indices, std::vector<int32_t>({6, 5, 4, 7, 6, 7}));
+  EXPECT_EQ(c.sharpness, std::vector<double>({2.0, 3.0}));
 }

@@ -69,7 +69,10 @@ def test_batch_errors(folder, tmp_path, capsys):
     assert main(["subdivide", *inputs, "-o", str(tmp_path / "o"), "--jobs", "0"]) == 1
     assert "--jobs" in capsys.readouterr().err
     # the classic two-argument convert still works, and a single file is not a batch
-    assert main(["convert", inputs[0], str(tmp_path / "one.off")]) == 0
+    good = [i for i in inputs if "broken" not in i]
+    with pytest.warns(UserWarning):  # OFF cannot keep the creases: said, as ever
+        assert main(["convert", good[0], str(tmp_path / "one.off")]) == 0
+    assert (tmp_path / "one.off").exists()
     assert main(["convert", *inputs[:3]]) == 1
     assert "-o FOLDER" in capsys.readouterr().err
 
