@@ -1,7 +1,7 @@
 """lisse: smooth shapes from Python at native speed.
 
 Meshes on OpenMesh half-edges with crease sharpness, corners, holes and UVs; mesh files (OBJ with
-OpenSubdiv's tags, OFF, PLY, STL); Catmull-Clark, Loop and bilinear subdivision with OpenSubdiv's
+OpenSubdiv's tags, OFF, PLY, STL, and USD through lisse.usd with usd-core); Catmull-Clark, Loop and bilinear subdivision with OpenSubdiv's
 semi-sharp creases, from our own kernels or through OpenSubdiv for cross-validation.
 
 >>> import lisse

@@ -59,9 +59,8 @@ def _run_one(run, args) -> tuple[int, str]:
 
 
 def run_batch(run, args, inputs, folder, extension=None, stderr=None) -> int:
-    """For the command line (a process that has run no kernel yet): runs `run(args)` for every
-    input with args.input / args.output set per file (outputs in `folder`), on args.jobs
-    processes. Prints each file's line in input order; failures go to
+    """Runs `run(args)` for every input with args.input / args.output set per file (outputs in
+    `folder`), on args.jobs processes. Prints each file's line in input order; failures go to
     stderr. Returns 0 when every file succeeded, else 1."""
     import sys
 
@@ -82,11 +81,11 @@ def run_batch(run, args, inputs, folder, extension=None, stderr=None) -> int:
     if jobs == 1 or len(tasks) == 1:
         results = [_run_one(run, a) for a in tasks]
     else:
-        # The command's own process has run no kernel yet, so no thread pool (TBB) exists that
-        # fork could copy half-alive: fork gives workers with lisse already imported, where
-        # spawn would import it again in each (seconds on a busy machine).
-        method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
-        context = multiprocessing.get_context(method)
+        # forkserver: workers forked from a clean server process that has imported lisse once
+        # (fast start-up, where spawn imports it again in each), never from this process,
+        # whose thread pools (TBB) fork would copy half-alive.
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(["lisse"])
         with concurrent.futures.ProcessPoolExecutor(min(jobs, len(tasks)), mp_context=context) as pool:
             results = list(pool.map(_run_one, [run] * len(tasks), tasks))
     failed = 0

@@ -312,6 +312,24 @@ def test_several_meshes_need_a_prim(tmp_path):
         lisse.usd.read(str(path), prim="/World/Moved")
 
 
+def test_a_mirroring_transform_reverses_the_faces(tmp_path):
+    stage = Usd.Stage.CreateNew(str(tmp_path / "mirror.usda"))
+    xf = UsdGeom.Xform.Define(stage, "/M")
+    xf.AddScaleOp().Set((-1.0, 1.0, 1.0))
+    _author_cube(stage, "/M/cube", per_edge=False, left_handed=False)
+    stage.GetRootLayer().Save()
+    local = lisse.usd.read(str(tmp_path / "mirror.usda"))
+    world = lisse.usd.read(str(tmp_path / "mirror.usda"), world_space=True)
+    np.testing.assert_array_equal(world.points, np.asarray(local.points) * [-1, 1, 1])
+    expected = [v for f in CUBE_FACES for v in _reverse_keep_first(f)]
+    np.testing.assert_array_equal(world.face_vertices, expected)
+    # still outward: the signed volume of the mirrored cube is that of the original
+    def volume(m):
+        p, f = np.asarray(m.points), np.asarray(lisse.triangulate(m))
+        return np.einsum("ij,ij->i", p[f[:, 0]], np.cross(p[f[:, 1]], p[f[:, 2]])).sum() / 6
+    assert volume(world) == pytest.approx(volume(local)) and volume(local) != 0
+
+
 def test_time_samples(tmp_path):
     stage = Usd.Stage.CreateNew(str(tmp_path / "anim.usda"))
     g, _ = _author_cube(stage, "/c", per_edge=False, left_handed=False)
