@@ -313,6 +313,9 @@ class Bezier(_Curve):
     dimension = property(lambda self: self.control_points.shape[1])
     is_rational = property(lambda self: self.weights is not None)
 
+    def __reduce__(self):  # pickle / copy: the public constructor's arrays
+        return (type(self), (self.control_points, self.weights))
+
     def __repr__(self):
         kind = "rational " if self.is_rational else ""
         return f"<lisse.curves.Bezier {kind}degree {self.degree} in {self.dimension}-D>"
@@ -688,6 +691,9 @@ class BSpline(_Curve):
     dimension = property(lambda self: self.control_points.shape[1])
     is_rational = property(lambda self: self.weights is not None)
     n_control = property(lambda self: len(self.control_points))
+
+    def __reduce__(self):  # pickle / copy: the public constructor's arrays
+        return (type(self), (self.control_points, self.knots, self.degree, self.weights))
 
     def __repr__(self):
         kind = "NURBS" if self.is_rational else "BSpline"

@@ -121,6 +121,10 @@ class BSplineSurface(_Surface):
     dimension = property(lambda self: self.control_points.shape[2])
     is_rational = property(lambda self: self.weights is not None)
 
+    def __reduce__(self):  # pickle / copy: the public constructor's arrays
+        return (type(self), (self.control_points, self.knots_u, self.knots_v, self.degree_u,
+                             self.degree_v, self.weights, self.closed_u, self.closed_v))
+
     def evaluate(self, u, v, outside="error"):
         """Points at (u, v) pairs: (N,) each -> (N, d)."""
         return self.derivative(u, v, 0, 0, outside)
@@ -144,6 +148,9 @@ class BezierPatch(BSplineSurface):
         ku = np.r_[np.zeros(m + 1), np.ones(m + 1)]
         kv = np.r_[np.zeros(n + 1), np.ones(n + 1)]
         super().__init__(P, ku, kv, m, n, weights)
+
+    def __reduce__(self):
+        return (type(self), (self.control_points, self.weights))
 
 
 def nurbs_revolve(profile, closed_ends=None):
@@ -202,6 +209,9 @@ class BezierTriangle:
         self.weights = _weights(weights, (m,))
 
     dimension = property(lambda self: self.control_points.shape[1])
+
+    def __reduce__(self):  # pickle / copy: the public constructor's arrays
+        return (type(self), (self.control_points, self.degree, self.weights))
 
     @staticmethod
     def index(n, i, j):
