@@ -39,8 +39,10 @@ def test_the_corpus_is_what_the_skip_list_says():
     assert len(CORPUS_FILES) == 122 and len(HALF_EDGE_SHAPES) == 112
 
 
-@pytest.mark.parametrize("path", HALF_EDGE_SHAPES, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", CORPUS_FILES, ids=lambda p: p.stem)
 def test_corpus_shape_round_trips_through_usda(path, tmp_path):
+    if path.stem in NOT_HALF_EDGE:
+        pytest.skip("non-manifold: a Mesh cannot hold it (conftest.NOT_HALF_EDGE)")
     m = read_quiet(path)
     m.scheme = scheme_of(path)
     out = tmp_path / (path.stem + ".usda")
