@@ -58,9 +58,13 @@ def _run_one(run, args) -> tuple[int, str]:
         return 1, f"{args.input}: error: {type(exc).__name__}: {exc}"
 
 
-def run_batch(run, args, inputs, folder, extension=None, stderr=None) -> int:
+def run_batch(run, args, inputs, folder, extension=None, stderr=None,
+              start_method: str = "forkserver") -> int:
     """Runs `run(args)` for every input with args.input / args.output set per file (outputs in
-    `folder`), on args.jobs processes. Prints each file's line in input order; failures go to
+    `folder`), on args.jobs processes. start_method: 'forkserver' (workers forked from a clean
+    server that imported lisse once) wherever this process may already have run kernels, whose
+    thread pools (TBB) a plain fork would copy half-alive; 'fork' (no start-up cost) only from a
+    process that has run none, such as the `lisse` command itself. Prints each file's line in input order; failures go to
     stderr. Returns 0 when every file succeeded, else 1."""
     import sys
 
@@ -81,11 +85,9 @@ def run_batch(run, args, inputs, folder, extension=None, stderr=None) -> int:
     if jobs == 1 or len(tasks) == 1:
         results = [_run_one(run, a) for a in tasks]
     else:
-        # forkserver: workers forked from a clean server process that has imported lisse once
-        # (fast start-up, where spawn imports it again in each), never from this process,
-        # whose thread pools (TBB) fork would copy half-alive.
-        context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload(["lisse"])
+        context = multiprocessing.get_context(start_method)
+        if start_method == "forkserver":
+            context.set_forkserver_preload(["lisse"])  # imported once, in the server
         with concurrent.futures.ProcessPoolExecutor(min(jobs, len(tasks)), mp_context=context) as pool:
             results = list(pool.map(_run_one, [run] * len(tasks), tasks))
     failed = 0

@@ -89,7 +89,8 @@ def _batch_or_one(args) -> int:
     if not is_batch(inputs, output):
         args.input, args.output = inputs[0], output
         return args.run_one(args)
-    return run_batch(args.run_one, args, inputs, output, getattr(args, "to", None))
+    return run_batch(args.run_one, args, inputs, output, getattr(args, "to", None),
+                     start_method=args.start_method)
 
 
 def _demo(args) -> int:
@@ -152,6 +153,11 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
+    # Run as the `lisse` command (no argv given), this process has run no kernel, so batch
+    # workers may be forked from it directly; called from Python, they come from a forkserver.
+    import multiprocessing
+    fork = argv is None and "fork" in multiprocessing.get_all_start_methods()
+    args.start_method = "fork" if fork else "forkserver"
     with warnings.catch_warnings():
         warnings.simplefilter("default")
         try:
