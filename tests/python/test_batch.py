@@ -124,3 +124,20 @@ def test_dask_distributed_recipe_equals_serial():
         futures = client.map(refine, client.map(lisse.read, paths))
         refined = client.gather(futures)
     _assert_same(refined, _serial(paths))
+
+
+def test_the_console_script_batch_forks_and_reports(folder, tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    lisse_cmd = Path(sys.executable).with_name("lisse")
+    out = tmp_path / "cli"
+    r = subprocess.run([str(lisse_cmd), "subdivide", *_inputs(folder), "-o", str(out),
+                        "--jobs", "2"], capture_output=True, text=True)
+    assert r.returncode == 1
+    assert "broken.obj" in r.stderr and "1 of 7 files failed" in r.stderr
+    for name in SHAPES:
+        got = lisse.read(str(out / f"{name}.obj"))
+        expected = lisse.subdivide(read_quiet(CORPUS / f"{name}.obj"), levels=1)
+        np.testing.assert_allclose(got.points, expected.points, rtol=0, atol=1e-12)
