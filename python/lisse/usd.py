@@ -157,7 +157,11 @@ def _uv(prim, t, counts, face_vertices, n_points, where):
     pv = UsdGeom.PrimvarsAPI(prim).GetPrimvar("st")
     if not pv or not pv.HasValue():
         return None
-    values = np.asarray(pv.Get(t), dtype=np.float64)
+    try:
+        values = np.asarray(pv.Get(t), dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"{where}: primvars:st: expected numeric values, got "
+                         f"{pv.GetTypeName()}") from None
     if values.ndim == 1:
         values = values.reshape(-1, 1)
     indexed = pv.IsIndexed()

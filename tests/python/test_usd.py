@@ -428,6 +428,15 @@ def test_bad_usd_names_attribute_and_element(tmp_path, edit, message):
         lisse.read(path)
 
 
+def test_non_numeric_st_is_named(tmp_path):
+    def edit(g):
+        pv = UsdGeom.PrimvarsAPI(g.GetPrim())
+        pv.RemovePrimvar("st")
+        pv.CreatePrimvar("st", Sdf.ValueTypeNames.StringArray, UsdGeom.Tokens.constant).Set(["a"])
+    with pytest.raises(ValueError, match="primvars:st: expected numeric values"):
+        lisse.read(_bad(tmp_path, edit))
+
+
 def test_unreadable_usd_is_an_os_error(tmp_path):
     (tmp_path / "junk.usda").write_text("#usda 1.0\n def Mesh \"m\" { int[] = \n")
     with pytest.raises(OSError, match="junk.usda"):
