@@ -2,14 +2,14 @@
 runs one command per file, each independent, on a process pool. A file that fails is reported by
 name and the others go on; the exit status is non-zero if any failed.
 
-The same from Python, with a pool or Dask (the objects pickle, so results travel back)::
+The same from Python, with a pool or Dask (Meshes pickle, so they travel both ways)::
 
-    from concurrent.futures import ProcessPoolExecutor
+    refine = functools.partial(lisse.subdivide, levels=2)
     with ProcessPoolExecutor() as pool:
-        refined = list(pool.map(refine_file, paths))
+        fine = list(pool.map(refine, pool.map(lisse.read, paths)))
 
     import dask.bag as db
-    refined = db.from_sequence(paths).map(refine_file).compute(scheduler="processes")
+    fine = db.from_sequence(paths).map(lisse.read).map(refine).compute(scheduler="processes")
 """
 from __future__ import annotations
 
