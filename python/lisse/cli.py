@@ -37,7 +37,7 @@ def _info(args) -> int:
         f"holes           {int(np.asarray(m.holes).sum())} faces",
         f"uv              {'none' if m.uv is None else f'{len(m.uv)} values'}",
         f"tags            boundary={m.boundary} crease_method={m.crease_method} "
-        f"triangle_rule={m.triangle_rule}",
+        f"triangle_rule={m.triangle_rule}" + (f" scheme={m.scheme}" if m.scheme else ""),
     ]
     print("\n".join(lines))
     return 0
