@@ -13,6 +13,9 @@ nanobind_add_module(_lisse NB_STATIC NOMINSIZE
 foreach(layer ${LISSE_LAYERS})
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bind_${layer}.cpp")
     target_sources(_lisse PRIVATE bind_${layer}.cpp)
+    # A large layer splits its binding into bind_<layer>_<part>.cpp files.
+    file(GLOB parts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bind_${layer}_*.cpp)
+    target_sources(_lisse PRIVATE ${parts})
     string(TOUPPER ${layer} LAYER)
     target_compile_definitions(_lisse PRIVATE LISSE_BIND_${LAYER})
   endif()

@@ -63,6 +63,8 @@ curves::PolyMethod polyMethod(const std::string& m) {
 
 }  // namespace
 
+void bindCurveGeometry(nb::module_& m);  // bind_curves_geometry.cpp
+
 void bindCurves(nb::module_& root) {
   nb::module_ m = root.def_submodule("curves", "Batched curve and surface kernels (lisse.curves)");
 
@@ -217,6 +219,7 @@ void bindCurves(nb::module_& root) {
 
   m.attr("KNOT_TOLERANCE") = curves::kKnotTolerance;
   m.attr("MAX_DEGREE") = curves::kMaxDegree;
+  bindCurveGeometry(m);
 }
 
 }  // namespace lisse::py

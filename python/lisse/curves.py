@@ -20,6 +20,7 @@ array([[0. , 0. ],
 """
 from __future__ import annotations
 
+import warnings
 from collections import namedtuple
 from math import comb
 
@@ -40,7 +41,30 @@ ClosestPoint.__doc__ = """Closest points on a curve: t (K,), point (K, d), dista
 residual (K,): |C'(t) . (C(t) - P)| / (|C'(t)| |C(t) - P|), the cosine of the angle left between
 the tangent and the connecting line (0 at an exact interior foot point; end points report 0)."""
 
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(16)
+#: Tolerances below this times the size of the data cannot be resolved in double precision;
+#: adaptive algorithms raise them to that floor with a warning.
+MIN_RELATIVE_TOLERANCE = _k.MIN_RELATIVE_TOLERANCE
+#: Default bound on the points flatten / sample_adaptive / flatten_path return (ValueError past it).
+DEFAULT_MAX_POINTS = _k.DEFAULT_MAX_POINTS
+
+
+def _warn_clamped(asked, used, what):
+    if used > asked:
+        warnings.warn(f"{what}: tolerance {asked:g} is below what double precision resolves for "
+                      f"this data; using {used:g}", RuntimeWarning, stacklevel=3)
+
+
+def _tolerance(tolerance):
+    tolerance = float(tolerance)
+    if not tolerance > 0:
+        raise ValueError(f"tolerance must be > 0, got {tolerance}")
+    return tolerance
+
+
+def _count(value, name, lo=0):
+    if int(value) != value or value < lo:
+        raise ValueError(f"{name}: expected an integer >= {lo}, got {value!r}")
+    return int(value)
 
 
 # ----------------------------------------------------------------------------- validation helpers
@@ -154,7 +178,8 @@ def bernstein_basis(n, t):
 # ------------------------------------------------------------------------------ the curve base
 
 class _Curve:
-    """Shared geometry for curves that provide evaluate(t), derivative(t, order) and a domain."""
+    """Shared geometry of Bezier and BSpline, computed in C++ (lisse/curves/geometry.hpp) from
+    the curve's arrays (`_arrays()`: control points, weights, knots or None, degree)."""
 
     domain = (0.0, 1.0)
 
@@ -164,59 +189,17 @@ class _Curve:
     def _breaks(self):
         return np.array(self.domain, float)
 
-    def _speed(self, t):
-        return np.linalg.norm(self.derivative(t, 1, outside="clamp"), axis=1)
-
     # -- arc length ----------------------------------------------------------------------------
-    def _pieces(self, tolerance):
-        """A partition of the domain fine enough for 16-point Gauss-Legendre to converge to the
-        relative tolerance, with the length of each piece."""
-        b = self._breaks()
-        edges = b
-        prev = None
-        for _ in range(14):
-            a0, a1 = edges[:-1], edges[1:]
-            h = (a1 - a0) / 2
-            x = (a0 + a1)[:, None] / 2 + h[:, None] * _GL_X
-            lengths = (self._speed(x.ravel()).reshape(x.shape) @ _GL_W) * h
-            total = lengths.sum()
-            if prev is not None and abs(total - prev) <= tolerance * max(total, 1e-300):
-                return edges, lengths
-            prev = total
-            mid = (a0 + a1) / 2
-            edges = np.sort(np.concatenate([edges, mid]))
-        return edges, lengths
-
     def length(self, tolerance=1e-13):
         """Arc length over the whole domain (adaptive 16-point Gauss-Legendre, relative
         tolerance)."""
-        return float(self._pieces(tolerance)[1].sum())
+        return _k.length(*self._arrays(), _tolerance(tolerance))
 
     def arc_length_parameter(self, s, tolerance=1e-13):
         """Inverse arc length: parameters t (N,) at which the arc length from the domain start is
         s (N,), 0 <= s <= length (ValueError otherwise). Newton on the Gauss-Legendre integral."""
         s, scalar = _params(s, "s")
-        edges, lengths = self._pieces(tolerance)
-        cum = np.concatenate([[0.0], np.cumsum(lengths)])
-        L = cum[-1]
-        bad = ~((s >= -1e-12 * L) & (s <= L * (1 + 1e-12)))
-        if bad.any():
-            i = int(np.argmax(bad))
-            raise ValueError(f"s[{i}] = {s[i]} is outside [0, length = {L}]")
-        s = np.clip(s, 0, L)
-        j = np.clip(np.searchsorted(cum, s, side="right") - 1, 0, len(lengths) - 1)
-        a, b = edges[j], edges[j + 1]
-        t = a + (b - a) * np.where(lengths[j] > 0, (s - cum[j]) / np.where(lengths[j] > 0, lengths[j], 1), 0)
-        for _ in range(8):
-            h = (t - a) / 2
-            x = (a + t)[:, None] / 2 + h[:, None] * _GL_X
-            partial = (self._speed(x.ravel()).reshape(x.shape) @ _GL_W) * h
-            f = cum[j] + partial - s
-            sp = self._speed(t)
-            step = np.where(sp > 0, f / np.where(sp > 0, sp, 1), 0)
-            t = np.clip(t - step, a, b)
-            if np.all(np.abs(f) <= 1e-15 * max(L, 1e-300) + 1e-300):
-                break
+        t = _k.arc_length_parameter(*self._arrays(), s, _tolerance(tolerance))
         return t[0] if scalar else t
 
     # -- sampling ------------------------------------------------------------------------------
@@ -225,71 +208,32 @@ class _Curve:
         t = np.linspace(*self.domain, int(n))
         return t, self.evaluate(t)
 
-    def sample_adaptive(self, tolerance, seed=0, initial=4, max_depth=30):
+    def sample_adaptive(self, tolerance, seed=0, initial=4, max_depth=30,
+                        max_samples=DEFAULT_MAX_POINTS):
         """Adaptive sampling to a chord tolerance (see `sample_adaptive`): (t, points)."""
         return sample_adaptive(self.evaluate, self.domain, tolerance, seed=seed, initial=initial,
-                               max_depth=max_depth)
+                               max_depth=max_depth, max_samples=max_samples)
 
-    def flatten(self, tolerance):
+    def flatten(self, tolerance, max_points=DEFAULT_MAX_POINTS):
         """A polyline (M, d) within `tolerance` of the curve."""
-        return self.sample_adaptive(tolerance)[1]
+        return self.sample_adaptive(tolerance, max_samples=max_points)[1]
 
     # -- closest point ------------------------------------------------------------------------
     def closest_point(self, points, samples_per_piece=16, seeds=3, iterations=30):
-        """Closest points on the curve to query points (K, d): multi-seed (the `seeds` nearest of
-        a dense sampling) then safeguarded Newton on C'(t).(C(t) - P) = 0, clamped to the domain.
-        Returns ClosestPoint(t, point, distance, residual)."""
+        """Closest points on the curve to query points (K, d): multi-seed (the `seeds` deepest
+        local minima of a dense sampling) then safeguarded Newton on C'(t).(C(t) - P) = 0,
+        clamped to the domain. Returns ClosestPoint(t, point, distance, residual)."""
         q = _points(points, "points")
-        d = self.evaluate(self.domain[0]).shape[-1]
-        if q.shape[1] != d:
-            raise ValueError(f"points: expected (K, {d}) for a {d}-D curve, got {q.shape}")
-        b = self._breaks()
-        ts = np.unique(np.concatenate([np.linspace(b[i], b[i + 1], samples_per_piece + 1)
-                                       for i in range(len(b) - 1)]))
-        ps = self.evaluate(ts)
-        K = len(q)
-        seeds = min(seeds, len(ts))
-        cand = np.empty((K, seeds), int)
-        for lo in range(0, K, 2048):
-            d2 = ((q[lo:lo + 2048, None, :] - ps[None]) ** 2).sum(-1)
-            cand[lo:lo + 2048] = np.argpartition(d2, seeds - 1, axis=1)[:, :seeds]
-        lo_t, hi_t = self.domain
-        qq = np.repeat(q, seeds, axis=0)
-        t = ts[cand.ravel()]
-        best = ((self.evaluate(t) - qq) ** 2).sum(1)
-        for _ in range(iterations):
-            c0 = self.evaluate(t)
-            c1 = self.derivative(t, 1, outside="clamp")
-            c2 = self.derivative(t, 2, outside="clamp")
-            r = c0 - qq
-            f = (c1 * r).sum(1)
-            fp = (c2 * r).sum(1) + (c1 * c1).sum(1)
-            step = np.where(fp > 0, f / np.where(fp > 0, fp, 1), np.sign(f) * 1e-3 * (hi_t - lo_t))
-            tn = np.clip(t - step, lo_t, hi_t)
-            dn = ((self.evaluate(tn) - qq) ** 2).sum(1)
-            ok = dn <= best
-            # A step that increased the distance is halved and retried next round.
-            t = np.where(ok, tn, np.clip(t - step / 4, lo_t, hi_t))
-            best = np.where(ok, dn, ((self.evaluate(t) - qq) ** 2).sum(1))
-            if np.all(np.abs(step) <= 1e-16 * (hi_t - lo_t) + 1e-300):
-                break
-        best = best.reshape(K, seeds)
-        pick = np.argmin(best, axis=1)
-        t = t.reshape(K, seeds)[np.arange(K), pick]
-        pt = self.evaluate(t)
-        r = pt - q
-        dist = np.linalg.norm(r, axis=1)
-        c1 = self.derivative(t, 1, outside="clamp")
-        denom = np.linalg.norm(c1, axis=1) * dist
-        res = np.where(denom > 0, np.abs((c1 * r).sum(1)) / np.where(denom > 0, denom, 1), 0.0)
-        at_end = (t <= lo_t) | (t >= hi_t)
-        res = np.where(at_end, 0.0, res)
-        return ClosestPoint(t, pt, dist, res)
+        if q.shape[1] != self.dimension:
+            raise ValueError(f"points: expected (K, {self.dimension}) for a {self.dimension}-D "
+                             f"curve, got {q.shape}")
+        return ClosestPoint(*_k.closest_point(
+            *self._arrays(), q, samples_per_piece=_count(samples_per_piece, "samples_per_piece", 1),
+            seeds=_count(seeds, "seeds", 1), iterations=_count(iterations, "iterations")))
 
     def bounding_box(self):
         """Exact axis-aligned bounding box (lo (d,), hi (d,)) from the Bézier pieces' extremes."""
-        boxes = [p.bounding_box() for p in self.to_bezier()]
-        return (np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0))
+        return _k.bounding_box(*self._arrays())
 
 
 # -------------------------------------------------------------------------------------- Bézier
@@ -307,7 +251,16 @@ class Bezier(_Curve):
     def __init__(self, control_points, weights=None):
         self.control_points = _points(control_points)
         self.weights = _weights(weights, (len(self.control_points),))
-        self._knots = None
+
+    @classmethod
+    def _trusted(cls, control_points, weights=None):
+        """From arrays the C++ core produced (already checked): no validation pass."""
+        c = cls.__new__(cls)
+        c.control_points, c.weights = control_points, weights
+        return c
+
+    def _arrays(self):
+        return self.control_points, self.weights, None, self.degree
 
     degree = property(lambda self: len(self.control_points) - 1)
     dimension = property(lambda self: self.control_points.shape[1])
@@ -387,42 +340,14 @@ class Bezier(_Curve):
 
     def elevate(self, times=1):
         """Degree elevation (same curve, degree + times)."""
-        h = self.homogeneous()
-        for _ in range(int(times)):
-            n = len(h) - 1
-            a = np.arange(1, n + 1)[:, None] / (n + 1)
-            mid = a * h[:-1] + (1 - a) * h[1:]
-            h = np.vstack([h[:1], mid, h[-1:]])
-        return Bezier._from_h(h, self.is_rational)
-
-    @staticmethod
-    def _elevation_matrix(n):
-        """(n+2, n+1): degree n control points -> degree n+1."""
-        E = np.zeros((n + 2, n + 1))
-        for i in range(n + 2):
-            if i <= n:
-                E[i, i] += 1 - i / (n + 1)
-            if i >= 1:
-                E[i, i - 1] += i / (n + 1)
-        return E
+        p, w, _ = _k.bezier_elevate(self.control_points, self.weights, _count(times, "times"))
+        return Bezier._trusted(p, w)
 
     def reduce_degree(self):
         """Least-squares degree reduction: the degree n-1 curve whose elevation is nearest to
         these control points (exact when the curve was elevated). End points are kept."""
-        n = self.degree
-        if n < 1:
-            raise ValueError("reduce_degree: degree 0 cannot be reduced")
-        h = self.homogeneous()
-        E = self._elevation_matrix(n - 1)
-        if n == 1:
-            q = h[:1] * 0 + (h[0] + h[1]) / 2
-        else:
-            # Interpolate the ends, least squares for the interior.
-            A = E[1:-1, 1:-1]
-            rhs = h[1:-1] - np.outer(E[1:-1, 0], h[0]) - np.outer(E[1:-1, -1], h[-1])
-            inner = np.linalg.lstsq(A, rhs, rcond=None)[0]
-            q = np.vstack([h[:1], inner, h[-1:]])
-        return Bezier._from_h(q, self.is_rational)
+        p, w, _ = _k.bezier_reduce(self.control_points, self.weights)
+        return Bezier._trusted(p, w)
 
     def to_power(self):
         """Power-basis coefficients (n+1, d) of a polynomial curve."""
@@ -439,60 +364,21 @@ class Bezier(_Curve):
         return [self]
 
     def bounding_box(self):
-        """Exact axis-aligned box (lo (d,), hi (d,)) from the end points and the real roots of
-        each coordinate's derivative (numerator, for rational curves) inside (0, 1)."""
-        ts = [0.0, 1.0]
-        h = self.homogeneous()
-        if self.is_rational:
-            hp = bernstein_to_power(h)
-            w = hp[:, -1]
-            wd = np.polynomial.polynomial.polyder(w)
-        else:
-            hp = bernstein_to_power(self.control_points)
-        P = np.polynomial.polynomial
-        for c in range(self.dimension):
-            a = hp[:, c]
-            num = (P.polysub(P.polymul(P.polyder(a), w), P.polymul(a, wd))
-                   if self.is_rational else P.polyder(a))
-            num = np.trim_zeros(np.asarray(num, float), "b")
-            if len(num) > 1:
-                r = P.polyroots(num)
-                r = r[np.abs(r.imag) < 1e-9].real
-                ts.extend(r[(r > 0) & (r < 1)])
-        pts = self.evaluate(np.clip(np.array(ts), 0, 1), method="de-casteljau")
-        return pts.min(axis=0), pts.max(axis=0)
+        """Exact axis-aligned box (lo (d,), hi (d,)) from the end points and the zeros of each
+        coordinate's derivative (numerator, for rational curves) inside (0, 1)."""
+        return _k.bounding_box(*self._arrays())
 
-    def _flat(self, tolerance):
-        """Max distance of the control points from the chord <= tolerance (the curve then lies
-        within tolerance of the chord: convex hull)."""
-        p = self.control_points
-        a, b = p[0], p[-1]
-        ab = b - a
-        L2 = ab @ ab
-        v = p[1:-1] - a
-        if L2 > 0:
-            s = np.clip(v @ ab / L2, 0, 1)
-            dist = np.linalg.norm(v - s[:, None] * ab, axis=1)
-        else:
-            dist = np.linalg.norm(v, axis=1)
-        return dist.max(initial=0.0) <= tolerance
-
-    def flatten(self, tolerance, max_depth=40):
+    def flatten(self, tolerance, max_depth=40, max_points=DEFAULT_MAX_POINTS):
         """Adaptive flattening: recursive halving until each piece's control polygon is within
-        tolerance of its chord, which bounds the curve-polyline distance. -> (M, d) polyline."""
-        if not tolerance > 0:
-            raise ValueError(f"tolerance must be > 0, got {tolerance}")
-        out = [self.control_points[0]]
-        stack = [(self, 0)]
-        while stack:
-            c, depth = stack.pop()
-            if depth >= max_depth or c._flat(tolerance):
-                out.append(c.control_points[-1])
-                continue
-            l, r = c.split(0.5)
-            stack.append((r, depth + 1))
-            stack.append((l, depth + 1))
-        return np.array(out)
+        tolerance of its chord, which bounds the curve-polyline distance. -> (M, d) polyline.
+        Bounded: ValueError past max_depth halvings or max_points points; a tolerance below
+        double precision's resolution of the control points is raised to it with a warning."""
+        tol = _tolerance(tolerance)
+        floor = MIN_RELATIVE_TOLERANCE * float(np.abs(self.control_points).max())
+        _warn_clamped(tol, floor, "flatten")
+        pts, used = _k.bezier_flatten(self.control_points, self.weights, tol,
+                                      _count(max_depth, "max_depth"), _count(max_points, "max_points", 2))
+        return pts
 
     def intersect(self, other, tolerance=1e-10):
         """Intersections with another curve: see `intersect`."""
@@ -715,30 +601,21 @@ class BSpline(_Curve):
         banded collocation system solved by LAPACK gbsv. The curve passes through point i at
         parameter params[i]; returns (curve, params)."""
         Q = _points(points, "points", min_rows=2)
-        n = len(Q)
-        p = min(int(degree), n - 1)
         if parametrization not in ("chord", "centripetal", "uniform"):
             raise ValueError("parametrization: expected 'chord', 'centripetal' or 'uniform'")
-        seg = np.linalg.norm(np.diff(Q, axis=0), axis=1)
-        if parametrization == "centripetal":
-            seg = np.sqrt(seg)
-        if parametrization == "uniform" or seg.sum() == 0:
-            seg = np.ones(n - 1)
-        if np.any(seg == 0):
-            raise ValueError("points: consecutive points coincide; chord-length parameters need "
-                             "distinct neighbours")
-        u = np.r_[0, np.cumsum(seg)] / seg.sum()
-        inner = np.array([u[j:j + p].mean() for j in range(1, n - p)])
-        knots = np.r_[np.zeros(p + 1), inner, np.ones(p + 1)]
-        vals, spans = bspline_basis(knots, p, u)
-        # Band storage for scipy.linalg.solve_banded: bandwidth p on each side.
-        from scipy.linalg import solve_banded
-        ab = np.zeros((2 * p + 1, n))
-        for j in range(p + 1):
-            col = spans - p + j
-            ab[p + np.arange(n) - col, col] = vals[:, j]
-        P = solve_banded((p, p), ab, Q)
-        return cls(P, knots, p), u
+        P, knots, p, u = _k.interpolate(Q, _count(degree, "degree"), parametrization)
+        return cls._trusted(P, knots, p), u
+
+    @classmethod
+    def _trusted(cls, control_points, knots, degree, weights=None):
+        """From arrays the C++ core produced (already checked): no validation pass."""
+        c = cls.__new__(cls)
+        c.control_points, c.knots, c.degree, c.weights = control_points, knots, int(degree), weights
+        c.domain = (float(knots[c.degree]), float(knots[len(control_points)]))
+        return c
+
+    def _arrays(self):
+        return self.control_points, self.weights, self.knots, self.degree
 
     def homogeneous(self):
         return _homogeneous(self.control_points, self.weights)
@@ -768,55 +645,15 @@ class BSpline(_Curve):
     def insert_knot(self, u, times=1):
         """Boehm's algorithm: the same curve with knot u (domain[0] <= u < domain[1]) inserted
         `times` times; the multiplicity may not exceed the degree."""
-        u = float(u)
-        lo, hi = self.domain
-        if not lo <= u < hi:
-            raise ValueError(f"u = {u} must be in [{lo}, {hi}) to insert a knot")
-        U = self.knots
-        mult = int(np.sum(U == u))
-        if mult + times > self.degree:
-            raise ValueError(f"insert_knot: multiplicity {mult} + {times} would exceed the degree "
-                             f"{self.degree}")
-        h = self.homogeneous()
-        p = self.degree
-        for _ in range(int(times)):
-            k = int(np.searchsorted(U, u, side="right")) - 1
-            new = np.empty((len(h) + 1, h.shape[1]))
-            new[:k - p + 1] = h[:k - p + 1]
-            new[k + 1:] = h[k:]
-            for i in range(k - p + 1, k + 1):
-                a = (u - U[i]) / (U[i + p] - U[i])
-                new[i] = (1 - a) * h[i - 1] + a * h[i]
-            h = new
-            U = np.insert(U, k + 1, u)
-        return BSpline._from_h(h, U, p, self.is_rational)
-
-    @staticmethod
-    def _from_h(h, knots, degree, rational):
-        if rational:
-            return BSpline(h[:, :-1] / h[:, -1:], knots, degree, h[:, -1])
-        return BSpline(h, knots, degree)
+        P, w, U = _k.insert_knot(self.control_points, self.weights, self.knots, self.degree,
+                                 float(u), _count(times, "times"))
+        return BSpline._trusted(P, U, self.degree, w)
 
     def refine(self, new_knots):
         """Knot refinement: inserts every value of new_knots (repeats allowed)."""
-        c = self
-        for u in np.sort(np.asarray(new_knots, float).reshape(-1)):
-            c = c.insert_knot(u)
-        return c
-
-    def _clamped(self):
-        """An equal curve whose knot vector is clamped (end knots inserted to multiplicity p)."""
-        p = self.degree
-        lo, hi = self.domain
-        c = self
-        m = int(np.sum(c.knots[:p + 1] == lo))
-        if m < p + 1 and np.sum(c.knots == lo) < p:
-            c = c.insert_knot(lo, p - int(np.sum(c.knots == lo)))
-        if np.sum(c.knots == hi) < p:
-            r = c.reversed()
-            r = r.insert_knot(-hi, p - int(np.sum(r.knots == -hi)))
-            c = r.reversed()
-        return c
+        x = np.ascontiguousarray(np.asarray(new_knots, dtype=np.float64).reshape(-1))
+        P, w, U = _k.refine_knots(self.control_points, self.weights, self.knots, self.degree, x)
+        return BSpline._trusted(P, U, self.degree, w)
 
     def reversed(self):
         """The same point set traversed backwards on [-hi, -lo]."""
@@ -826,22 +663,8 @@ class BSpline(_Curve):
     def to_bezier(self):
         """Decomposition into Bézier pieces: one (rational) Bezier per non-empty knot span, each
         over [0, 1]."""
-        p = self.degree
-        c = self._clamped()
-        lo, hi = self.domain
-        for u in np.unique(c.knots[(c.knots > lo) & (c.knots < hi)]):
-            m = int(np.sum(c.knots == u))
-            if m < p:
-                c = c.insert_knot(u, p - m)
-        # Now every distinct knot in the domain has multiplicity p: pieces share end points.
-        h = c.homogeneous()
-        start = int(np.searchsorted(c.knots, lo, side="right")) - 1 - p
-        spans = len(np.unique(c.knots[(c.knots >= lo) & (c.knots <= hi)])) - 1
-        pieces = []
-        for s in range(spans):
-            seg = h[start + s * p:start + s * p + p + 1]
-            pieces.append(Bezier._from_h(seg, self.is_rational))
-        return pieces
+        P, W, _ = _k.to_bezier(*self._arrays())
+        return [Bezier._trusted(P[i], None if W is None else W[i]) for i in range(len(P))]
 
     def intersect(self, other, tolerance=1e-10):
         return intersect(self, other, tolerance)
@@ -849,167 +672,90 @@ class BSpline(_Curve):
 
 # ------------------------------------------------------------------------- adaptive sampling
 
-def sample_adaptive(f, domain, tolerance, seed=0, initial=4, max_depth=30, probes=3):
+def sample_adaptive(f, domain, tolerance, seed=0, initial=4, max_depth=30, probes=3,
+                    max_samples=DEFAULT_MAX_POINTS):
     """Adaptive sampling of a parametric curve f(t (N,)) -> (N, d) over domain (a, b): an
     interval is accepted when `probes` random points inside it (one near the middle, where it
     is split otherwise) lie within `tolerance` of its chord; else it is split at that randomised
-    middle (45-55 %), so symmetric features cannot hide between probes. Level by level, batched.
-    Deterministic for a given seed. -> (t (M,), points (M, d))."""
-    if not tolerance > 0:
-        raise ValueError(f"tolerance must be > 0, got {tolerance}")
-    rng = np.random.default_rng(seed)
-    a0, b0 = map(float, domain)
-    edges = np.linspace(a0, b0, int(initial) + 1)
-    a, b = edges[:-1], edges[1:]
-    accepted = [np.array([a0, b0])]
-    fa, fb = f(a), f(b)
-    for depth in range(max_depth):
-        if len(a) == 0:
-            break
-        h = b - a
-        r = rng.random((len(a), probes))
-        r[:, 0] = 0.45 + 0.1 * r[:, 0]
-        r[:, 1:] = 0.05 + 0.9 * r[:, 1:]
-        ts = a[:, None] + h[:, None] * r
-        pts = f(ts.ravel()).reshape(len(a), probes, -1)
-        ab = fb - fa
-        L2 = (ab * ab).sum(1)
-        v = pts - fa[:, None, :]
-        s = np.clip((v * ab[:, None, :]).sum(2) / np.where(L2 > 0, L2, 1)[:, None], 0, 1)
-        dist = np.linalg.norm(v - s[..., None] * ab[:, None, :], axis=2).max(1)
-        ok = (dist <= tolerance) | (depth == max_depth - 1)
-        accepted.append(b[ok])
-        split = ~ok
-        m = ts[split, 0]
-        fm = pts[split, 0]
-        a, b = np.concatenate([a[split], m]), np.concatenate([m, b[split]])
-        fa, fb = np.concatenate([fa[split], fm]), np.concatenate([fm, fb[split]])
-    t = np.unique(np.concatenate(accepted))
-    return t, f(t)
+    middle (45-55 %), so symmetric features cannot hide between probes. Level by level, batched
+    (f is called once per level). Deterministic for a given seed. -> (t (M,), points (M, d)).
+
+    Bounded: ValueError when intervals are still not within tolerance after `max_depth` levels
+    or more than `max_samples` samples would be needed; a tolerance below what double precision
+    resolves at the scale of the curve is raised to that floor with a RuntimeWarning."""
+    tol = _tolerance(tolerance)
+    try:
+        a0, b0 = map(float, domain)
+    except (TypeError, ValueError):
+        raise ValueError(f"domain: expected two numbers (a, b), got {domain!r}") from None
+    if not (np.isfinite(a0) and np.isfinite(b0) and a0 < b0):
+        raise ValueError(f"domain: expected finite a < b, got ({a0}, {b0})")
+    probe = np.asarray(f(np.array([a0, b0])), dtype=np.float64)
+    if probe.ndim not in (1, 2) or len(probe) != 2:
+        raise ValueError(f"f: expected an (N, d) array for N parameters, got shape {probe.shape}")
+    dim = 1 if probe.ndim == 1 else probe.shape[1]
+    seed = int(seed) % 2 ** 64
+    # Warned before the work, which may end in a bound's error; the core applies the floor.
+    floor = MIN_RELATIVE_TOLERANCE * float(np.abs(probe).max(initial=0.0))
+    _warn_clamped(tol, floor, "sample_adaptive")
+    t, pts, used = _k.sample_adaptive(f, dim, a0, b0, tol, seed, _count(initial, "initial", 1),
+                                      _count(max_depth, "max_depth"), _count(probes, "probes", 1),
+                                      _count(max_samples, "max_samples", 2))
+    if floor < tol:
+        _warn_clamped(tol, used, "sample_adaptive")
+    return t, pts
 
 
 def polyline_distance(points, polyline):
     """Distance of each point (K, d) to a polyline (M, d): (K,). Used to measure flattening."""
-    q = np.asarray(points, float)
-    P = np.asarray(polyline, float)
-    a, b = P[:-1], P[1:]
-    ab = b - a
-    L2 = np.maximum((ab * ab).sum(1), 1e-300)
-    out = np.empty(len(q))
-    for lo in range(0, len(q), 512):
-        v = q[lo:lo + 512, None, :] - a[None]
-        s = np.clip((v * ab[None]).sum(2) / L2, 0, 1)
-        out[lo:lo + 512] = np.linalg.norm(v - s[..., None] * ab[None], axis=2).min(1)
-    return out
+    q = _points(points, "points")
+    P = _points(polyline, "polyline")
+    if q.shape[1] != P.shape[1]:
+        raise ValueError(f"points {q.shape} and polyline {P.shape} differ in dimension")
+    return _k.polyline_distance(q, P)
 
 
 # ------------------------------------------------------------------------------- intersection
 
-def _pieces_of(curve):
-    """(Bezier pieces, their parameter intervals in the curve's domain)."""
-    if isinstance(curve, Bezier):
-        return [curve], [(0.0, 1.0)]
-    if isinstance(curve, BSpline):
-        b = curve._breaks()
-        return curve.to_bezier(), list(zip(b[:-1], b[1:]))
-    raise ValueError("intersect: expected lisse.curves.Bezier or BSpline curves")
+class Intersections(tuple):
+    """(s (K,), t (K,), points (K, d)): a(s) = b(t), sorted by s; unpacks as a 3-tuple. The
+    attribute `overlaps` (M, 4) holds rows (s0, s1, t0, t1): parameter intervals on which the two
+    curves coincide (t1 < t0 when b runs the other way); points inside them are not repeated."""
+
+    def __new__(cls, s, t, points, overlaps):
+        self = super().__new__(cls, (s, t, points))
+        self.overlaps = overlaps
+        return self
+
+    s = property(lambda self: self[0])
+    t = property(lambda self: self[1])
+    points = property(lambda self: self[2])
 
 
-def intersect(a, b, tolerance=1e-10, max_depth=64):
-    """Intersections of two Bézier / B-spline / NURBS curves (same dimension): (s (K,), t (K,),
-    points (K, d)) with a(s) = b(t), sorted by s.
+def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
+    """Intersections of two Bézier / B-spline / NURBS curves (same dimension): an
+    `Intersections` (s (K,), t (K,), points (K, d)) with a(s) = b(t), sorted by s, and
+    `.overlaps` (M, 4): the parameter intervals (s0, s1, t0, t1) on which the curves coincide.
 
     Recursive subdivision prunes piece pairs whose control-point boxes do not overlap (convex
     hull property, also for positive weights) until the pieces are flat within a fraction of the
     tolerance; each surviving pair's chord intersection (or, for nearly parallel chords, its
     closest approach) seeds Gauss-Newton on |a(s) - b(t)|^2, which also converges at tangencies
     where the Jacobian is singular. Candidates closer than sqrt(tolerance) in both parameters
-    and whose refined points agree are merged, so a tangency is reported once."""
-    pa, ia = _pieces_of(a)
-    pb, ib = _pieces_of(b)
-    if pa[0].dimension != pb[0].dimension:
+    and whose refined points agree are merged, so a tangency is reported once. When far more
+    candidate pairs survive than isolated intersections can explain, the curves are checked for
+    coincidence (piece ends of one lying on the other with the curves agreeing between) and the
+    coincident stretches are reported as overlaps. Bounded by max_depth halvings and max_pairs
+    live piece pairs (ValueError)."""
+    for c in (a, b):
+        if not isinstance(c, (Bezier, BSpline)):
+            raise ValueError("intersect: expected lisse.curves.Bezier or BSpline curves")
+    if a.dimension != b.dimension:
         raise ValueError("intersect: curves of different dimensions")
-    scale = max(np.ptp(np.vstack([p.control_points for p in pa + pb]), axis=0).max(), 1e-300)
-    flat_tol = 1e-3 * np.sqrt(tolerance) * scale
-    seeds = []
-
-    def box(c):
-        p = c.control_points
-        return p.min(0), p.max(0)
-
-    stack = []
-    for i, x in enumerate(pa):
-        for j, y in enumerate(pb):
-            stack.append((x, ia[i][0], ia[i][1], y, ib[j][0], ib[j][1], 0))
-    slack = 1e-9 * scale
-    while stack:
-        x, s0, s1, y, t0, t1, depth = stack.pop()
-        (xl, xh), (yl, yh) = box(x), box(y)
-        if np.any(xl > yh + slack) or np.any(yl > xh + slack):
-            continue
-        xf, yf = x._flat(flat_tol), y._flat(flat_tol)
-        if (xf and yf) or depth >= max_depth:
-            # Chord-chord closest approach as the seed.
-            p0, p1 = x.control_points[0], x.control_points[-1]
-            q0, q1 = y.control_points[0], y.control_points[-1]
-            u, v = p1 - p0, q1 - q0
-            A = np.array([[u @ u, -u @ v], [-u @ v, v @ v]])
-            r = q0 - p0
-            rhs = np.array([u @ r, -v @ r])
-            try:
-                su, tv = np.linalg.solve(A, rhs)
-            except np.linalg.LinAlgError:
-                su, tv = 0.5, 0.5
-            if not (np.isfinite(su) and np.isfinite(tv)):
-                su, tv = 0.5, 0.5
-            su, tv = np.clip(su, 0, 1), np.clip(tv, 0, 1)
-            seeds.append((s0 + su * (s1 - s0), t0 + tv * (t1 - t0)))
-            continue
-        xs = x.split(0.5) if not xf else (x,)
-        ys = y.split(0.5) if not yf else (y,)
-        sm, tm = (s0 + s1) / 2, (t0 + t1) / 2
-        xr = [(xs[0], s0, sm), (xs[1], sm, s1)] if len(xs) == 2 else [(x, s0, s1)]
-        yr = [(ys[0], t0, tm), (ys[1], tm, t1)] if len(ys) == 2 else [(y, t0, t1)]
-        for (cx, a0, a1) in xr:
-            for (cy, b0, b1) in yr:
-                stack.append((cx, a0, a1, cy, b0, b1, depth + 1))
-    if not seeds:
-        d = pa[0].dimension
-        return np.empty(0), np.empty(0), np.empty((0, d))
-    S = np.array(seeds)
-    s, t = S[:, 0].copy(), S[:, 1].copy()
-    (alo, ahi), (blo, bhi) = a.domain, b.domain
-    for _ in range(60):
-        r = a.evaluate(s) - b.evaluate(t)
-        da = a.derivative(s, 1, outside="clamp")
-        db = -b.derivative(t, 1, outside="clamp")
-        # Gauss-Newton with a tiny Levenberg term (singular at tangencies).
-        g11, g12, g22 = (da * da).sum(1), (da * db).sum(1), (db * db).sum(1)
-        lam = 1e-14 * (g11 + g22) + 1e-300
-        g11, g22 = g11 + lam, g22 + lam
-        r1, r2 = (da * r).sum(1), (db * r).sum(1)
-        det = g11 * g22 - g12 * g12
-        ds = (g22 * r1 - g12 * r2) / det
-        dt = (g11 * r2 - g12 * r1) / det
-        s = np.clip(s - ds, alo, ahi)
-        t = np.clip(t - dt, blo, bhi)
-        if np.all(np.abs(ds) + np.abs(dt) < 1e-15):
-            break
-    p = a.evaluate(s)
-    err = np.linalg.norm(p - b.evaluate(t), axis=1)
-    keep = err <= tolerance * max(scale, 1.0)
-    s, t, p = s[keep], t[keep], p[keep]
-    order = np.argsort(s)
-    s, t, p = s[order], t[order], p[order]
-    out = []
-    merge = np.sqrt(tolerance)
-    for i in range(len(s)):
-        # Same parameters, or the same point (a closed curve's seam gives two parameters).
-        if any((abs(s[i] - s[j]) < merge and abs(t[i] - t[j]) < merge)
-               or np.linalg.norm(p[i] - p[j]) < merge * scale for j in out):
-            continue
-        out.append(i)
-    return s[out], t[out], p[out]
+    tol = _tolerance(tolerance)
+    s, t, p, overlaps = _k.intersect(*a._arrays(), *b._arrays(), tol,
+                                     _count(max_depth, "max_depth"), _count(max_pairs, "max_pairs", 1))
+    return Intersections(s, t, p, overlaps)
 
 
 # --------------------------------------------------------------------------------- continuity
@@ -1046,7 +792,8 @@ def continuity_report(segments, tolerance=1e-9):
     return [continuity(segments[i], segments[i + 1], tolerance) for i in range(len(segments) - 1)]
 
 
-__all__ = ["Bezier", "BSpline", "ClosestPoint", "KNOT_TOLERANCE", "bernstein_basis",
+__all__ = ["Bezier", "BSpline", "ClosestPoint", "DEFAULT_MAX_POINTS", "Intersections",
+           "KNOT_TOLERANCE", "MIN_RELATIVE_TOLERANCE", "bernstein_basis",
            "bernstein_to_power", "bspline_basis", "bspline_basis_matrix", "circular_arc", "conic",
            "continuity", "continuity_report", "geometric_hermite", "hermite", "hermite_spline",
            "hermite_to_bezier", "intersect", "knot_vector_kind", "nurbs_circle", "poly_evaluate",

@@ -13,16 +13,17 @@ polylines within a tolerance. Malformed data raises ValueError with the position
 """
 from __future__ import annotations
 
-import math
-import re
-
 import numpy as np
 
-from .curves import Bezier
+from . import _lisse
+from .curves import DEFAULT_MAX_POINTS, Bezier, _tolerance, _warn_clamped
 
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-_COMMANDS = "MmLlHhVvQqTtCcSsAaZz"
-_ARGS = {"M": 2, "L": 2, "H": 1, "V": 1, "Q": 4, "T": 2, "C": 6, "S": 4, "A": 7, "Z": 0}
+_k = _lisse.curves
+# The flat arrays a parsed path is kept in (lisse/curves/svg.hpp): per segment kind (1 line,
+# 2 quadratic, 3 cubic, 4 arc piece), points (S, 4, 2), weight, arc (rx, ry, phi, sweep),
+# closing; per subpath offsets (P+1,), starts (P, 2), closed.
+_FIELDS = ("kind", "points", "weight", "arc", "closing", "offsets", "starts", "closed")
+_DTYPES = (np.int8, np.float64, np.float64, np.float64, np.uint8, np.int64, np.float64, np.uint8)
 
 
 class Subpath:
@@ -37,274 +38,145 @@ class Subpath:
         return f"<Subpath {len(self.segments)} segments{' closed' if self.closed else ''}>"
 
 
+def _segment(arrays, i):
+    k = int(arrays["kind"][i])
+    n = 3 if k == 4 else k + 1
+    P = arrays["points"][i, :n]
+    if k == 4:
+        seg = Bezier._trusted(P, np.array([1.0, arrays["weight"][i], 1.0]))
+        rx, ry, phi, sweep = arrays["arc"][i]
+        seg.svg_arc = (float(rx), float(ry), float(phi), bool(sweep))
+    else:
+        seg = Bezier._trusted(P)
+        if arrays["closing"][i]:
+            seg.svg_close = True
+    return seg
+
+
 class Path:
-    """A parsed path: a list of Subpath."""
+    """A parsed path: a list of Subpath. A path from `parse_path` keeps the parser's flat arrays
+    and builds its Subpath / Bezier objects only when `subpaths` or `segments()` is first used;
+    write_path and flatten_path work on the arrays directly until then."""
 
     def __init__(self, subpaths=None):
-        self.subpaths = list(subpaths or [])
+        self._subpaths = list(subpaths or [])
+        self._arrays = None
+
+    @classmethod
+    def _from_arrays(cls, arrays):
+        p = cls()
+        p._subpaths, p._arrays = None, arrays
+        return p
+
+    @property
+    def subpaths(self):
+        if self._subpaths is None:
+            A = self._arrays
+            off = A["offsets"]
+            out = []
+            for j in range(len(A["closed"])):
+                sp = Subpath(A["starts"][j])
+                sp.segments = [_segment(A, i) for i in range(off[j], off[j + 1])]
+                sp.closed = bool(A["closed"][j])
+                out.append(sp)
+            # The objects may now be edited: they, not the arrays, are the path from here on.
+            self._subpaths, self._arrays = out, None
+        return self._subpaths
+
+    @subpaths.setter
+    def subpaths(self, value):
+        self._subpaths, self._arrays = list(value), None
 
     def segments(self):
         return [s for sp in self.subpaths for s in sp.segments]
 
+    def __len__(self):
+        return len(self._arrays["closed"]) if self._arrays is not None else len(self._subpaths)
+
     def __repr__(self):
-        return f"<lisse.svg.Path {len(self.subpaths)} subpaths, {len(self.segments())} segments>"
+        n = len(self._arrays["kind"]) if self._arrays is not None else len(self.segments())
+        return f"<lisse.svg.Path {len(self)} subpaths, {n} segments>"
 
-
-def _error(pos, what):
-    return ValueError(f"malformed SVG path data at position {pos}: {what}")
-
-
-class _Scanner:
-    def __init__(self, d):
-        self.d, self.i = d, 0
-
-    def skip(self, commas=True):
-        d = self.d
-        while self.i < len(d) and (d[self.i].isspace() or (commas and d[self.i] == ",")):
-            self.i += 1
-
-    def done(self):
-        self.skip()
-        return self.i >= len(self.d)
-
-    def peek_number(self):
-        self.skip()
-        return self.i < len(self.d) and (self.d[self.i] in "+-." or self.d[self.i].isdigit())
-
-    def number(self, cmd):
-        self.skip()
-        m = _NUMBER.match(self.d, self.i)
-        if not m:
-            found = repr(self.d[self.i]) if self.i < len(self.d) else "the end"
-            raise _error(self.i, f"expected a number for '{cmd}', found {found}")
-        self.i = m.end()
-        return float(m.group())
-
-    def flag(self, cmd):
-        self.skip()
-        if self.i < len(self.d) and self.d[self.i] in "01":
-            self.i += 1
-            return self.d[self.i - 1] == "1"
-        found = repr(self.d[self.i]) if self.i < len(self.d) else "the end"
-        raise _error(self.i, f"expected an arc flag 0 or 1 for '{cmd}', found {found}")
-
-
-def _arc(p0, rx, ry, phi_deg, large, sweep, p1):
-    """Endpoint arc (SVG implementation notes F.6.5) -> list of exact rational quadratics."""
-    if np.allclose(p0, p1, rtol=0, atol=0):
-        return []
-    rx, ry = abs(rx), abs(ry)
-    if rx == 0 or ry == 0:
-        return [Bezier([p0, p1])]
-    phi = math.radians(phi_deg % 360)
-    c, s = math.cos(phi), math.sin(phi)
-    dx, dy = (p0[0] - p1[0]) / 2, (p0[1] - p1[1]) / 2
-    x1, y1 = c * dx + s * dy, -s * dx + c * dy
-    lam = x1 * x1 / (rx * rx) + y1 * y1 / (ry * ry)
-    if lam >= 1:  # radii too small: scaled up, the centre is the chord's midpoint exactly
-        rx, ry = rx * math.sqrt(lam), ry * math.sqrt(lam)
-        coef = 0.0
-    else:
-        num = rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1
-        den = rx * rx * y1 * y1 + ry * ry * x1 * x1
-        coef = math.sqrt(max(0.0, num / den)) if den > 0 else 0.0
-    if large == sweep:
-        coef = -coef
-    cxp, cyp = coef * rx * y1 / ry, -coef * ry * x1 / rx
-    cx = c * cxp - s * cyp + (p0[0] + p1[0]) / 2
-    cy = s * cxp + c * cyp + (p0[1] + p1[1]) / 2
-    t1 = math.atan2((y1 - cyp) / ry, (x1 - cxp) / rx)
-    t2 = math.atan2((-y1 - cyp) / ry, (-x1 - cxp) / rx)
-    dt = t2 - t1
-    if sweep and dt < 0:
-        dt += 2 * math.pi
-    elif not sweep and dt > 0:
-        dt -= 2 * math.pi
-    k = max(1, math.ceil(abs(dt) / (math.pi / 2) - 1e-12))
-    step = dt / k
-    M = np.array([[c * rx, -s * ry], [s * rx, c * ry]])
-    center = np.array([cx, cy])
-    out = []
-    for i in range(k):
-        a = t1 + i * step
-        q0 = center + M @ [math.cos(a), math.sin(a)]
-        q1 = center + M @ (np.array([math.cos(a + step / 2), math.sin(a + step / 2)]) / math.cos(step / 2))
-        q2 = center + M @ [math.cos(a + step), math.sin(a + step)]
-        if i == 0:
-            q0 = np.asarray(p0, float)
-        if i == k - 1:
-            q2 = np.asarray(p1, float)
-        b = Bezier([q0, q1, q2], [1.0, math.cos(step / 2), 1.0])
-        b.svg_arc = (rx, ry, phi_deg, bool(sweep))
-        out.append(b)
-    return out
+    def _flat(self):
+        """The path as the flat arrays (packed from the objects when they were built)."""
+        if self._arrays is not None:
+            return [self._arrays[f] for f in _FIELDS]
+        segs = [(s, sp.closed) for sp in self._subpaths for s in sp.segments]
+        S = len(segs)
+        kind = np.empty(S, np.int8)
+        points = np.zeros((S, 4, 2))
+        weight = np.ones(S)
+        arc = np.zeros((S, 4))
+        closing = np.zeros(S, np.uint8)
+        for i, (s, closed) in enumerate(segs):
+            P = np.asarray(s.control_points, float)
+            if P.ndim != 2 or P.shape[1] != 2:
+                raise ValueError(f"path: segment {i} is not a 2-D curve")
+            if s.is_rational:
+                a = getattr(s, "svg_arc", None)
+                w = np.asarray(s.weights, float)
+                if a is None or s.degree != 2 or w[0] != 1 or w[2] != 1:
+                    raise ValueError("write_path: rational segments other than arc pieces cannot "
+                                     "be written as SVG")
+                kind[i], weight[i], arc[i] = 4, w[1], (a[0], a[1], a[2], float(a[3]))
+            elif 1 <= s.degree <= 3:
+                kind[i] = s.degree
+            else:
+                raise ValueError(f"write_path: SVG has no degree-{s.degree} segments")
+            points[i, :len(P)] = P
+            closing[i] = bool(closed and getattr(s, "svg_close", False))
+        sizes = [len(sp.segments) for sp in self._subpaths]
+        offsets = np.r_[0, np.cumsum(sizes)].astype(np.int64)
+        starts = np.array([sp.start for sp in self._subpaths], float).reshape(-1, 2)
+        closed = np.array([sp.closed for sp in self._subpaths], np.uint8)
+        return [np.ascontiguousarray(a, dtype=t) for a, t in
+                zip((kind, points, weight, arc, closing, offsets, starts, closed), _DTYPES)]
 
 
 def parse_path(d):
-    """SVG path data -> Path. ValueError names the position of the first malformed token."""
-    if not isinstance(d, str):
+    """SVG path data -> Path. ValueError names the position (in characters) of the first
+    malformed token; any character is safe (non-ASCII ones are shown as U+XXXX)."""
+    if isinstance(d, (bytes, bytearray)):
+        data = bytes(d)
+    elif isinstance(d, str):
+        data = d.encode("utf-8", "surrogatepass")
+    else:
         raise ValueError("d: expected a string of SVG path data")
-    sc = _Scanner(d)
-    path = Path()
-    sub = None
-    cur = np.zeros(2)
-    start = np.zeros(2)
-    prev_cmd, prev_ctrl = None, None
-    cmd = None
-    while not sc.done():
-        ch = d[sc.i]
-        if ch in _COMMANDS:
-            cmd = ch
-            sc.i += 1
-        elif cmd is None:
-            raise _error(sc.i, f"path data must start with a command (M or m), found {ch!r}")
-        elif cmd in "Zz":
-            raise _error(sc.i, f"unexpected {ch!r} after 'Z'")
-        elif not sc.peek_number():
-            raise _error(sc.i, f"unknown command {ch!r}")
-        # else: implicit repetition of cmd
-        if sub is None and cmd not in "Mm":
-            raise _error(sc.i - 1, "path data must start with a move (M or m)")
-        C = cmd.upper()
-        rel = cmd.islower()
-        if C == "Z":
-            if sub is not None:
-                if not np.array_equal(cur, start):
-                    seg = Bezier([cur, start])
-                    seg.svg_close = True
-                    sub.segments.append(seg)
-                sub.closed = True
-                path.subpaths.append(sub)
-                sub = None
-                cur = start.copy()
-            prev_cmd, prev_ctrl = "Z", None
-            continue
-        if sub is None and C != "M":
-            sub = Subpath(cur)
-            start = cur.copy()
-        base = cur if rel else np.zeros(2)
-
-        def pt():
-            x = sc.number(cmd)
-            y = sc.number(cmd)
-            return base + [x, y]
-
-        if C == "M":
-            p = pt()
-            if sub is not None:
-                path.subpaths.append(sub)
-            sub = Subpath(p)
-            cur, start = p, p.copy()
-            cmd = "l" if rel else "L"  # following pairs are line-tos
-            prev_cmd, prev_ctrl = "M", None
-            continue
-        if C == "L":
-            p = pt()
-            sub.segments.append(Bezier([cur, p]))
-            cur, prev_ctrl = p, None
-        elif C == "H":
-            x = sc.number(cmd) + (cur[0] if rel else 0.0)
-            p = np.array([x, cur[1]])
-            sub.segments.append(Bezier([cur, p]))
-            cur, prev_ctrl = p, None
-        elif C == "V":
-            y = sc.number(cmd) + (cur[1] if rel else 0.0)
-            p = np.array([cur[0], y])
-            sub.segments.append(Bezier([cur, p]))
-            cur, prev_ctrl = p, None
-        elif C == "Q":
-            q1 = pt()
-            p = pt()
-            sub.segments.append(Bezier([cur, q1, p]))
-            cur, prev_ctrl = p, q1
-        elif C == "T":
-            q1 = 2 * cur - prev_ctrl if prev_cmd in ("Q", "T") else cur.copy()
-            p = pt()
-            sub.segments.append(Bezier([cur, q1, p]))
-            cur, prev_ctrl = p, q1
-        elif C == "C":
-            c1 = pt()
-            c2 = pt()
-            p = pt()
-            sub.segments.append(Bezier([cur, c1, c2, p]))
-            cur, prev_ctrl = p, c2
-        elif C == "S":
-            c1 = 2 * cur - prev_ctrl if prev_cmd in ("C", "S") else cur.copy()
-            c2 = pt()
-            p = pt()
-            sub.segments.append(Bezier([cur, c1, c2, p]))
-            cur, prev_ctrl = p, c2
-        elif C == "A":
-            rx = sc.number(cmd)
-            ry = sc.number(cmd)
-            phi = sc.number(cmd)
-            large = sc.flag(cmd)
-            sweep = sc.flag(cmd)
-            p = pt()
-            sub.segments.extend(_arc(cur, rx, ry, phi, large, sweep, p))
-            cur, prev_ctrl = p, None
-        prev_cmd = C
-    if sub is not None:
-        path.subpaths.append(sub)
-    return path
-
-
-def _fmt(x):
-    return repr(float(x)) if x != int(x) or abs(x) > 1e15 else str(int(x))
+    return Path._from_arrays(_k.svg_parse(data))
 
 
 def write_path(path):
     """Path -> SVG path data (absolute commands M L Q C A Z, shortest round-trip numbers):
     parse_path(write_path(p)) has the same segments."""
-    out = []
-    for sp in path.subpaths:
-        out.append(f"M{_fmt(sp.start[0])} {_fmt(sp.start[1])}")
-        for s in sp.segments:
-            if sp.closed and getattr(s, "svg_close", False):
-                continue
-            P = s.control_points
-            end = f"{_fmt(P[-1][0])} {_fmt(P[-1][1])}"
-            if s.is_rational:
-                arc = getattr(s, "svg_arc", None)
-                if arc is None or s.degree != 2:
-                    raise ValueError("write_path: rational segments other than arc pieces cannot "
-                                     "be written as SVG")
-                rx, ry, phi, sweep = arc
-                out.append(f"A{_fmt(rx)} {_fmt(ry)} {_fmt(phi)} 0 {int(sweep)} {end}")
-            elif s.degree == 1:
-                out.append(f"L{end}")
-            elif s.degree == 2:
-                out.append(f"Q{_fmt(P[1][0])} {_fmt(P[1][1])} {end}")
-            elif s.degree == 3:
-                out.append(f"C{_fmt(P[1][0])} {_fmt(P[1][1])} {_fmt(P[2][0])} {_fmt(P[2][1])} {end}")
-            else:
-                raise ValueError(f"write_path: SVG has no degree-{s.degree} segments")
-        if sp.closed:
-            out.append("Z")
-    return " ".join(out)
+    return _k.svg_write(*path._flat())
 
 
-def flatten_path(path, tolerance):
+def flatten_path(path, tolerance, max_points=DEFAULT_MAX_POINTS):
     """Path -> list of polylines (M, 2), one per subpath, each within `tolerance` of the curves
-    (adaptive flattening of every segment); closed subpaths end at their start point."""
-    if isinstance(path, str):
+    (adaptive flattening of every segment); closed subpaths end at their start point.
+    Bounded: ValueError past max_points points in all; a tolerance below double precision's
+    resolution of a segment is raised to it with a RuntimeWarning."""
+    if isinstance(path, (str, bytes, bytearray)):
         path = parse_path(path)
-    lines = []
-    for sp in path.subpaths:
-        pts = [sp.start[None, :]]
-        for s in sp.segments:
-            pts.append(s.flatten(tolerance)[1:])
-        lines.append(np.vstack(pts))
-    return lines
+    tol = _tolerance(tolerance)
+    if int(max_points) != max_points or max_points < 1:
+        raise ValueError(f"max_points: expected an integer >= 1, got {max_points!r}")
+    pts, offsets, used = _k.svg_flatten(*path._flat(), tol, int(max_points))
+    _warn_clamped(tol, used, "flatten_path")
+    return np.split(pts, offsets[1:-1])
 
 
 def polygon_area(polylines):
     """Signed area enclosed by closed polylines (shoelace; counter-clockwise positive)."""
-    total = 0.0
-    for p in polylines:
-        x, y = p[:, 0], p[:, 1]
-        total += 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
-    return total
+    if len(polylines) == 0:
+        return 0.0
+    p = np.vstack(polylines)
+    sizes = np.array([len(x) for x in polylines])
+    nxt = np.arange(len(p)) + 1
+    ends = np.cumsum(sizes) - 1
+    nxt[ends[sizes > 0]] = (ends - sizes + 1)[sizes > 0]
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * float(np.sum(x * y[nxt] - x[nxt] * y))
 
 
 __all__ = ["Path", "Subpath", "flatten_path", "parse_path", "polygon_area", "write_path"]

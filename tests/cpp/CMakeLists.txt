@@ -23,6 +23,9 @@ endif()
 if("implicit" IN_LIST LISSE_LAYERS)
   lisse_cpp_test(test_implicit)
 endif()
+if("curves" IN_LIST LISSE_LAYERS)
+  lisse_cpp_test(test_curves)
+endif()
 
 # Embedding: install the C++ package, then configure, build and run examples/cpp against it
 # with find_package(lisse), exactly as a C++ pipeline would.

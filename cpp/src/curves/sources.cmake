@@ -6,4 +6,16 @@ list(APPEND LISSE_CORE_SOURCES
   curves/bezier_triangle.cpp
   curves/bspline.cpp
   curves/bspline_surface.cpp
+  curves/curve.cpp
+  curves/knot_insertion.cpp
+  curves/degree.cpp
+  curves/interpolate.cpp
+  curves/arc_length.cpp
+  curves/closest_point.cpp
+  curves/bounding_box.cpp
+  curves/flatten.cpp
+  curves/sample_adaptive.cpp
+  curves/intersect.cpp
+  curves/svg_parse.cpp
+  curves/svg_write.cpp
 )

@@ -1,0 +1,54 @@
+#pragma once
+// Inline Bézier pieces shared by flattening and intersection: halving by de Casteljau in
+// homogeneous coordinates, projection, chord deviation and boxes of control points.
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace lisse::curves::detail {
+
+/// De Casteljau at 1/2 of h (n1 rows of dh): left and right halves, n1 rows each.
+inline void halve(const double* h, int n1, int dh, double* left, double* right) {
+  std::vector<double> w(h, h + static_cast<size_t>(n1) * dh);
+  for (int k = 0; k < n1; ++k) {
+    for (int j = 0; j < dh; ++j) {
+      left[k * dh + j] = w[j];
+      right[(n1 - 1 - k) * dh + j] = w[(n1 - 1 - k) * dh + j];
+    }
+    for (int i = 0; i + 1 < n1 - k; ++i)
+      for (int j = 0; j < dh; ++j) w[i * dh + j] = 0.5 * (w[i * dh + j] + w[(i + 1) * dh + j]);
+  }
+}
+
+/// Projected points (divided by the last homogeneous coordinate when rational): n1 by d.
+inline void project(const double* h, int n1, int dh, bool rational, double* P) {
+  const int d = rational ? dh - 1 : dh;
+  for (int i = 0; i < n1; ++i)
+    for (int k = 0; k < d; ++k) P[i * d + k] = rational ? h[i * dh + k] / h[i * dh + d] : h[i * dh + k];
+}
+
+/// Largest distance of the points P (n1 by d) from the segment P[0] P[n1-1].
+inline double chordDeviation(const double* P, int n1, int d) {
+  const double* a = P;
+  const double* b = P + static_cast<size_t>(n1 - 1) * d;
+  double L2 = 0.0;
+  for (int k = 0; k < d; ++k) L2 += (b[k] - a[k]) * (b[k] - a[k]);
+  double worst = 0.0;
+  for (int i = 1; i + 1 < n1; ++i) {
+    const double* v = P + static_cast<size_t>(i) * d;
+    double s = 0.0;
+    if (L2 > 0) {
+      for (int k = 0; k < d; ++k) s += (v[k] - a[k]) * (b[k] - a[k]);
+      s = std::clamp(s / L2, 0.0, 1.0);
+    }
+    double e = 0.0;
+    for (int k = 0; k < d; ++k) {
+      const double x = v[k] - a[k] - s * (b[k] - a[k]);
+      e += x * x;
+    }
+    worst = std::max(worst, e);
+  }
+  return std::sqrt(worst);
+}
+
+}  // namespace lisse::curves::detail

@@ -1,0 +1,272 @@
+// SVG path data parser: a byte scanner with positions, and endpoint arcs as rational quadratics.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include <glm/glm.hpp>
+
+#include "lisse/curves/svg.hpp"
+
+namespace lisse::curves {
+namespace {
+
+constexpr std::string_view kCommands = "MmLlHhVvQqTtCcSsAaZz";
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f'; }
+bool isDigit(char c) { return c >= '0' && c <= '9'; }
+
+class Scanner {
+ public:
+  explicit Scanner(std::string_view d) : d_(d) {}
+  size_t i = 0;
+
+  void skip() {
+    while (i < d_.size() && (isSpace(d_[i]) || d_[i] == ',')) ++i;
+  }
+  bool done() {
+    skip();
+    return i >= d_.size();
+  }
+  char at() const { return d_[i]; }
+  bool peekNumber() {
+    skip();
+    return i < d_.size() && (d_[i] == '+' || d_[i] == '-' || d_[i] == '.' || isDigit(d_[i]));
+  }
+  [[noreturn]] void fail(size_t pos, const std::string& what) const {
+    throw SvgSyntaxError(characterIndex(pos), what);
+  }
+  /// The character at byte pos, quoted and printable ("the end" past the data).
+  std::string found(size_t pos) const {
+    if (pos >= d_.size()) return "the end";
+    const unsigned char c = d_[pos];
+    if (c >= 0x20 && c < 0x7f) return c == '\'' ? "\"'\"" : "'" + std::string(1, char(c)) + "'";
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "U+%04X", codePoint(pos));
+    return buf;
+  }
+  double number(char cmd) {
+    skip();
+    const size_t b = i;
+    size_t k = i;
+    if (k < d_.size() && (d_[k] == '+' || d_[k] == '-')) ++k;
+    const size_t digits0 = k;
+    while (k < d_.size() && isDigit(d_[k])) ++k;
+    bool any = k > digits0;
+    if (k < d_.size() && d_[k] == '.') {
+      const size_t f0 = ++k;
+      while (k < d_.size() && isDigit(d_[k])) ++k;
+      any = any || k > f0;
+    }
+    if (!any) fail(b, std::string("expected a number for '") + cmd + "', found " + found(b));
+    if (k < d_.size() && (d_[k] == 'e' || d_[k] == 'E')) {
+      size_t e = k + 1;
+      if (e < d_.size() && (d_[e] == '+' || d_[e] == '-')) ++e;
+      const size_t e0 = e;
+      while (e < d_.size() && isDigit(d_[e])) ++e;
+      if (e > e0) k = e;  // an exponent only with digits ("1e" is 1 then the command e)
+    }
+    const size_t from = d_[b] == '+' ? b + 1 : b;
+    double v = 0.0;
+    const auto r = std::from_chars(d_.data() + from, d_.data() + k, v);
+    if (r.ec != std::errc() || !std::isfinite(v))
+      fail(b, "the number " + std::string(d_.substr(b, k - b)) + " is out of the range of a double");
+    i = k;
+    return v;
+  }
+  bool flag(char cmd) {
+    skip();
+    if (i < d_.size() && (d_[i] == '0' || d_[i] == '1')) return d_[i++] == '1';
+    fail(i, std::string("expected an arc flag 0 or 1 for '") + cmd + "', found " + found(i));
+  }
+
+ private:
+  std::string_view d_;
+  size_t characterIndex(size_t pos) const {
+    size_t n = 0;
+    for (size_t k = 0; k < pos && k < d_.size(); ++k) n += (static_cast<unsigned char>(d_[k]) & 0xC0) != 0x80;
+    return n;
+  }
+  unsigned codePoint(size_t pos) const {
+    const unsigned char c = d_[pos];
+    int extra = c >= 0xF0 ? 3 : c >= 0xE0 ? 2 : c >= 0xC0 ? 1 : 0;
+    unsigned cp = extra == 3 ? c & 0x07 : extra == 2 ? c & 0x0F : extra == 1 ? c & 0x1F : c;
+    for (int k = 1; k <= extra; ++k) {
+      if (pos + k >= d_.size() || (static_cast<unsigned char>(d_[pos + k]) & 0xC0) != 0x80) return c;
+      cp = (cp << 6) | (static_cast<unsigned char>(d_[pos + k]) & 0x3F);
+    }
+    return cp;
+  }
+};
+
+struct Builder {
+  SvgPath path;
+  void segment(SvgSegment k, std::initializer_list<glm::dvec2> pts, double w = 1.0,
+               glm::dvec4 arc = glm::dvec4(0.0), bool closing = false) {
+    path.kind.push_back(static_cast<int8_t>(k));
+    size_t n = 0;
+    for (glm::dvec2 p : pts) path.points.insert(path.points.end(), {p.x, p.y}), ++n;
+    for (; n < 4; ++n) path.points.insert(path.points.end(), {0.0, 0.0});
+    path.weight.push_back(w);
+    path.arc.insert(path.arc.end(), {arc.x, arc.y, arc.z, arc.w});
+    path.closing.push_back(closing);
+  }
+  void openSubpath(glm::dvec2 start) {
+    path.starts.insert(path.starts.end(), {start.x, start.y});
+    path.closed.push_back(0);
+  }
+  void endSubpath(bool closed) {
+    path.closed.back() = closed;
+    path.offsets.push_back(static_cast<int64_t>(path.kind.size()));
+  }
+};
+
+/// Endpoint arc (SVG implementation notes F.6.5) as exact rational quadratic pieces.
+void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool large, bool sweep,
+         glm::dvec2 p1) {
+  if (p0 == p1) return;
+  rx = std::abs(rx);
+  ry = std::abs(ry);
+  if (rx == 0 || ry == 0) {
+    out.segment(SvgSegment::Line, {p0, p1});
+    return;
+  }
+  const double pi = std::acos(-1.0);
+  double deg = std::fmod(phiDeg, 360.0);
+  if (deg < 0) deg += 360.0;
+  const double phi = deg * pi / 180, c = std::cos(phi), s = std::sin(phi);
+  const glm::dvec2 h = (p0 - p1) / 2.0;
+  const double x1 = c * h.x + s * h.y, y1 = -s * h.x + c * h.y;
+  const double lam = x1 * x1 / (rx * rx) + y1 * y1 / (ry * ry);
+  double coef = 0.0;
+  if (lam >= 1) {  // radii too small: scaled up, the centre is the chord's midpoint exactly
+    rx *= std::sqrt(lam);
+    ry *= std::sqrt(lam);
+  } else {
+    const double num = rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1;
+    const double den = rx * rx * y1 * y1 + ry * ry * x1 * x1;
+    coef = den > 0 ? std::sqrt(std::max(0.0, num / den)) : 0.0;
+  }
+  if (large == sweep) coef = -coef;
+  const double cxp = coef * rx * y1 / ry, cyp = -coef * ry * x1 / rx;
+  const glm::dvec2 center(c * cxp - s * cyp + (p0.x + p1.x) / 2, s * cxp + c * cyp + (p0.y + p1.y) / 2);
+  const double t1 = std::atan2((y1 - cyp) / ry, (x1 - cxp) / rx);
+  const double t2 = std::atan2((-y1 - cyp) / ry, (-x1 - cxp) / rx);
+  double dt = t2 - t1;
+  if (sweep && dt < 0)
+    dt += 2 * pi;
+  else if (!sweep && dt > 0)
+    dt -= 2 * pi;
+  const int k = std::max(1, static_cast<int>(std::ceil(std::abs(dt) / (pi / 2) - 1e-12)));
+  const double step = dt / k;
+  const glm::dmat2 M(c * rx, s * rx, -s * ry, c * ry);  // columns: the ellipse's axes
+  auto on = [&](double a, double r) { return center + M * (glm::dvec2(std::cos(a), std::sin(a)) * r); };
+  for (int i = 0; i < k; ++i) {
+    const double a = t1 + i * step;
+    const glm::dvec2 q0 = i == 0 ? p0 : on(a, 1.0);
+    const glm::dvec2 q1 = on(a + step / 2, 1.0 / std::cos(step / 2));
+    const glm::dvec2 q2 = i == k - 1 ? p1 : on(a + step, 1.0);
+    out.segment(SvgSegment::ArcPiece, {q0, q1, q2}, std::cos(step / 2),
+                glm::dvec4(rx, ry, phiDeg, sweep ? 1.0 : 0.0));
+  }
+}
+
+}  // namespace
+
+SvgSyntaxError::SvgSyntaxError(size_t pos, const std::string& what)
+    : std::invalid_argument("malformed SVG path data at position " + std::to_string(pos) + ": " + what),
+      position(pos) {}
+
+SvgPath parseSvgPath(std::string_view d) {
+  Scanner sc(d);
+  Builder out;
+  bool open = false;  // a subpath is being built
+  glm::dvec2 cur(0.0), start(0.0), prevCtrl(0.0);
+  char prevCmd = 0, cmd = 0;
+  while (!sc.done()) {
+    const char ch = sc.at();
+    if (kCommands.find(ch) != std::string_view::npos) {
+      cmd = ch;
+      ++sc.i;
+    } else if (cmd == 0) {
+      sc.fail(sc.i, "path data must start with a command (M or m), found " + sc.found(sc.i));
+    } else if (cmd == 'Z' || cmd == 'z') {
+      sc.fail(sc.i, "unexpected " + sc.found(sc.i) + " after 'Z'");
+    } else if (!sc.peekNumber()) {
+      sc.fail(sc.i, "unknown command " + sc.found(sc.i));
+    }  // else: implicit repetition of cmd
+    if (!open && cmd != 'M' && cmd != 'm') sc.fail(sc.i - 1, "path data must start with a move (M or m)");
+    const char C = static_cast<char>(std::toupper(static_cast<unsigned char>(cmd)));
+    const bool rel = cmd >= 'a';
+    if (C == 'Z') {
+      if (cur != start) out.segment(SvgSegment::Line, {cur, start}, 1.0, glm::dvec4(0.0), true);
+      out.endSubpath(true);
+      open = false;
+      cur = start;
+      prevCmd = 'Z';
+      continue;
+    }
+    const glm::dvec2 base = rel ? cur : glm::dvec2(0.0);
+    auto pt = [&]() {
+      const double x = sc.number(cmd);
+      const double y = sc.number(cmd);
+      return base + glm::dvec2(x, y);
+    };
+    if (C == 'M') {
+      const glm::dvec2 p = pt();
+      if (open) out.endSubpath(false);
+      out.openSubpath(p);
+      open = true;
+      cur = start = p;
+      cmd = rel ? 'l' : 'L';  // following pairs are line-tos
+      prevCmd = 'M';
+      continue;
+    }
+    switch (C) {
+      case 'L': {
+        const glm::dvec2 p = pt();
+        out.segment(SvgSegment::Line, {cur, p});
+        cur = p;
+        break;
+      }
+      case 'H': case 'V': {
+        const double v = sc.number(cmd);
+        const glm::dvec2 p = C == 'H' ? glm::dvec2(v + (rel ? cur.x : 0.0), cur.y)
+                                      : glm::dvec2(cur.x, v + (rel ? cur.y : 0.0));
+        out.segment(SvgSegment::Line, {cur, p});
+        cur = p;
+        break;
+      }
+      case 'Q': case 'T': {
+        const glm::dvec2 q1 = C == 'Q' ? pt() : (prevCmd == 'Q' || prevCmd == 'T') ? 2.0 * cur - prevCtrl : cur;
+        const glm::dvec2 p = pt();
+        out.segment(SvgSegment::Quadratic, {cur, q1, p});
+        cur = p;
+        prevCtrl = q1;
+        break;
+      }
+      case 'C': case 'S': {
+        const glm::dvec2 c1 = C == 'C' ? pt() : (prevCmd == 'C' || prevCmd == 'S') ? 2.0 * cur - prevCtrl : cur;
+        const glm::dvec2 c2 = pt();
+        const glm::dvec2 p = pt();
+        out.segment(SvgSegment::Cubic, {cur, c1, c2, p});
+        cur = p;
+        prevCtrl = c2;
+        break;
+      }
+      case 'A': {
+        const double rx = sc.number(cmd), ry = sc.number(cmd), phi = sc.number(cmd);
+        const bool large = sc.flag(cmd), sweep = sc.flag(cmd);
+        const glm::dvec2 p = pt();
+        arc(out, cur, rx, ry, phi, large, sweep, p);
+        cur = p;
+        break;
+      }
+    }
+    prevCmd = C;
+  }
+  if (open) out.endSubpath(false);
+  return std::move(out.path);
+}
+
+}  // namespace lisse::curves
