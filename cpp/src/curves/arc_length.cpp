@@ -176,11 +176,12 @@ double ArcLengthTable::parameterAt(double s) const {
     legendreIntegral(c, x, integral, value);
     const double f = h * integral - target;
     if (f > 0) hi = x; else lo = x;
-    if (std::abs(f) <= 1e-16 * len) break;
+    if (std::abs(f) <= 2e-16 * len) break;
     double next = value > 0 ? x - f / (h * value) : (lo + hi) / 2;
     if (!(next > lo && next < hi)) next = (lo + hi) / 2;
-    if (std::abs(next - x) <= 1e-17) break;
+    const bool settled = std::abs(next - x) <= 1e-15;
     x = next;
+    if (settled) break;
   }
   return std::clamp(a + h * (x + 1), a, b);
 }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "lisse/curves/geometry.hpp"
+#include "lisse/curves/knots.hpp"
 #include "parallel.hpp"
 
 namespace lisse::curves {
@@ -16,38 +17,128 @@ double squaredDistance(const double* a, const double* b, int d) {
   return s;
 }
 
-}  // namespace
+/// The curve as its Bézier pieces with their first and second hodographs (homogeneous), for
+/// point + two derivatives at a parameter in O(degree^2) without the B-spline basis machinery.
+class PieceEvaluator {
+ public:
+  explicit PieceEvaluator(const Curve& c)
+      : n_(c.degree), d_(c.dim), dh_(c.homogeneousDim()), rational_(c.rational()), breaks_(c.breaks()) {
+    for (const Curve& piece : toBezier(c)) {
+      const std::vector<double> h = piece.homogeneous();
+      h0_.insert(h0_.end(), h.begin(), h.end());
+      for (int i = 0; i < n_; ++i)
+        for (int k = 0; k < dh_; ++k) h1_.push_back(n_ * (h[(i + 1) * dh_ + k] - h[i * dh_ + k]));
+      for (int i = 0; i + 1 < n_; ++i)
+        for (int k = 0; k < dh_; ++k)
+          h2_.push_back(n_ * (n_ - 1) * (h[(i + 2) * dh_ + k] - 2 * h[(i + 1) * dh_ + k] + h[i * dh_ + k]));
+    }
+    basis_.resize(3 * static_cast<size_t>(n_ + 1));
+  }
+  /// out: (order+1) by dim, order <= 2.
+  void derivatives(double t, int order, double* out) {
+    const size_t pieces = breaks_.size() - 1;
+    size_t j = std::upper_bound(breaks_.begin(), breaks_.end(), t) - breaks_.begin();
+    j = std::min(std::max<size_t>(j, 1), pieces) - 1;
+    const double a = breaks_[j], len = breaks_[j + 1] - a, u = (t - a) / len;
+    // Bernstein bases of degrees n-2, n-1, n by the triangle recursion.
+    double* B[3] = {&basis_[0], &basis_[n_ + 1], &basis_[2 * (n_ + 1)]};  // degrees n, n-1, n-2
+    std::vector<double>& w = work_;
+    w.assign(n_ + 1, 0.0);
+    w[0] = 1.0;
+    for (int m = 1; m <= n_; ++m) {
+      double saved = 0.0;
+      for (int i = 0; i < m; ++i) {
+        const double temp = w[i];
+        w[i] = saved + (1 - u) * temp;
+        saved = u * temp;
+      }
+      w[m] = saved;
+      if (m == n_ - 2) std::copy(w.begin(), w.begin() + m + 1, B[2]);
+      if (m == n_ - 1) std::copy(w.begin(), w.begin() + m + 1, B[1]);
+    }
+    std::copy(w.begin(), w.end(), B[0]);
+    if (n_ == 2) B[2][0] = 1.0;  // degree-0 bases the recursion above does not reach
+    if (n_ == 1) B[1][0] = 1.0;
+    if (n_ == 0) B[0][0] = 1.0;
+    acc_.assign(3 * static_cast<size_t>(dh_), 0.0);
+    double* A[3] = {&acc_[0], &acc_[dh_], &acc_[2 * dh_]};
+    const double* rows[3] = {&h0_[j * (n_ + 1) * dh_], h1_.empty() ? nullptr : &h1_[j * n_ * dh_],
+                             h2_.empty() ? nullptr : &h2_[j * (n_ - 1) * dh_]};
+    const double scale[3] = {1.0, 1.0 / len, 1.0 / (len * len)};
+    for (int k = 0; k <= 2; ++k) {
+      const int terms = n_ + 1 - k;
+      if (k > order && !rational_) break;
+      if (terms <= 0 || !rows[k]) continue;
+      for (int i = 0; i < terms; ++i)
+        for (int c = 0; c < dh_; ++c) A[k][c] += B[k][i] * rows[k][i * dh_ + c];
+      for (int c = 0; c < dh_; ++c) A[k][c] *= scale[k];
+    }
+    const int d = d_;
+    if (!rational_) {
+      for (int k = 0; k <= order; ++k)
+        for (int c = 0; c < d; ++c) out[k * d + c] = A[k][c];
+      return;
+    }
+    const double w0 = A[0][d], w1 = A[1][d], w2 = A[2][d];
+    for (int c = 0; c < d; ++c) {
+      const double c0 = A[0][c] / w0, c1 = (A[1][c] - w1 * c0) / w0;
+      out[c] = c0;
+      if (order >= 1) out[d + c] = c1;
+      if (order >= 2) out[2 * d + c] = (A[2][c] - 2 * w1 * c1 - w2 * c0) / w0;
+    }
+  }
+  void point(double t, double* out) { derivatives(t, 0, out); }
 
-double closestParameterFrom(CurveEvaluator& e, const double* q, double t, int iterations) {
-  const Curve& c = e.curve();
-  const int d = c.dim;
-  const double lo = c.lo(), hi = c.hi();
-  std::vector<double> D(3 * static_cast<size_t>(d)), P(d);
-  e.point(t, P.data());
-  double best = squaredDistance(P.data(), q, d);
+ private:
+  int n_, d_, dh_;
+  bool rational_;
+  std::vector<double> breaks_, h0_, h1_, h2_, basis_, work_, acc_;
+};
+
+/// Safeguarded Newton on C'(t).(C(t) - q) = 0 from t (E: CurveEvaluator or PieceEvaluator).
+template <class E>
+double footFrom(E& e, int d, double lo, double hi, const double* q, double t, int iterations) {
+  const double range = hi - lo;
+  thread_local std::vector<double> D, Dn;  // scratch: this runs once per query and seed
+  D.resize(3 * static_cast<size_t>(d));
+  Dn.resize(3 * static_cast<size_t>(d));
+  e.derivatives(t, 2, D.data());
+  double best = squaredDistance(D.data(), q, d);
   for (int it = 0; it < iterations; ++it) {
-    e.derivatives(t, 2, D.data());
     double f = 0.0, fp = 0.0;
     for (int k = 0; k < d; ++k) {
       const double r = D[k] - q[k];
       f += D[d + k] * r;
       fp += D[2 * d + k] * r + D[d + k] * D[d + k];
     }
-    const double step = fp > 0 ? f / fp : (f > 0 ? 1e-3 : (f < 0 ? -1e-3 : 0.0)) * (hi - lo);
-    double tn = std::clamp(t - step, lo, hi);
-    e.point(tn, P.data());
-    double dn = squaredDistance(P.data(), q, d);
+    const double step = fp > 0 ? f / fp : (f > 0 ? 1e-3 : (f < 0 ? -1e-3 : 0.0)) * range;
+    const double tn = std::clamp(t - step, lo, hi);
+    if (tn == t) break;
+    e.derivatives(tn, 2, Dn.data());
+    const double dn = squaredDistance(Dn.data(), q, d);
+    // Newton converges quadratically: after a step of 1e-12 of the domain the foot point is
+    // settled to rounding.
+    const bool settled = std::abs(tn - t) <= 1e-12 * range;
     if (dn <= best) {
       t = tn;
       best = dn;
-    } else {  // a step that increased the distance is shortened and retried next round
+      D.swap(Dn);
+      if (settled) break;
+    } else {  // a step that increased the distance is shortened and retried
+      if (settled) break;
       t = std::clamp(t - step / 4, lo, hi);
-      e.point(t, P.data());
-      best = squaredDistance(P.data(), q, d);
+      e.derivatives(t, 2, D.data());
+      best = squaredDistance(D.data(), q, d);
     }
-    if (std::abs(step) <= 1e-16 * (hi - lo) + 1e-300) break;
   }
   return t;
+}
+
+}  // namespace
+
+double closestParameterFrom(CurveEvaluator& e, const double* q, double t, int iterations) {
+  const Curve& c = e.curve();
+  return footFrom(e, c.dim, c.lo(), c.hi(), q, t, iterations);
 }
 
 ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int samplesPerPiece,
@@ -64,17 +155,29 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
   if (seeds < 1) throw std::invalid_argument("seeds must be >= 1");
   if (iterations < 0 || iterations > 10000)
     throw std::invalid_argument("iterations must be in [0, 10000]");
+  // Samples: piece i holds samples i*S .. i*S + S (its end shared with the next piece).
   const std::vector<double> br = c.breaks();
-  std::vector<double> ts;
-  for (size_t i = 0; i + 1 < br.size(); ++i)
-    for (int k = 0; k < samplesPerPiece; ++k)
-      ts.push_back(br[i] + (br[i + 1] - br[i]) * k / samplesPerPiece);
-  ts.push_back(br.back());
-  const size_t S = ts.size();
-  std::vector<double> ps(S * d);
+  const size_t pieces = br.size() - 1, S = samplesPerPiece, count = pieces * S + 1;
+  std::vector<double> ts(count), ps(count * d);
+  for (size_t i = 0; i < pieces; ++i)
+    for (size_t k = 0; k < S; ++k) ts[i * S + k] = br[i] + (br[i + 1] - br[i]) * double(k) / S;
+  ts[count - 1] = br.back();
+  // Per piece the box of the control points that shape it (the convex hull property, which
+  // holds for positive weights too): no point of the piece is nearer than the box.
+  std::vector<double> boxLo(pieces * d, INFINITY), boxHi(pieces * d, -INFINITY);
   {
     CurveEvaluator e(c);
-    for (size_t i = 0; i < S; ++i) e.point(ts[i], &ps[i * d]);
+    for (size_t i = 0; i < count; ++i) e.point(ts[i], &ps[i * d]);
+    const int n = c.count(), p = c.degree;
+    for (size_t i = 0; i < pieces; ++i) {
+      const int span = findSpan(c.knots.data(), n, p, br[i], p);
+      for (int j = span - p; j <= span; ++j)
+        for (int k = 0; k < d; ++k) {
+          const double x = c.points[static_cast<size_t>(j) * d + k];
+          boxLo[i * d + k] = std::min(boxLo[i * d + k], x);
+          boxHi[i * d + k] = std::max(boxHi[i * d + k], x);
+        }
+    }
   }
   ClosestPoints out;
   out.t.resize(K);
@@ -83,21 +186,49 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
   out.residual.resize(K);
   const double lo = c.lo(), hi = c.hi();
   detail::parallelChunks(K, [&](size_t b, size_t e) {
-    CurveEvaluator ev(c);
-    std::vector<double> d2(S), D(2 * static_cast<size_t>(d));
+    PieceEvaluator ev(c);
+    std::vector<double> d2(count), lb(pieces), D(2 * static_cast<size_t>(d));
+    std::vector<size_t> order(pieces);
     std::vector<std::pair<double, size_t>> minima;
     for (size_t k = b; k < e; ++k) {
       const double* x = q + k * d;
-      for (size_t i = 0; i < S; ++i) d2[i] = squaredDistance(&ps[i * d], x, d);
+      for (size_t i = 0; i < pieces; ++i) {
+        double s = 0.0;
+        for (int j = 0; j < d; ++j) {
+          const double g = std::max({boxLo[i * d + j] - x[j], 0.0, x[j] - boxHi[i * d + j]});
+          s += g * g;
+        }
+        lb[i] = s;
+      }
+      for (size_t i = 0; i < pieces; ++i) order[i] = i;
+      std::sort(order.begin(), order.end(), [&](size_t x, size_t y) { return lb[x] < lb[y]; });
       minima.clear();
-      for (size_t i = 0; i < S; ++i)
-        if ((i == 0 || d2[i] <= d2[i - 1]) && (i + 1 == S || d2[i] <= d2[i + 1]))
-          minima.emplace_back(d2[i], i);
-      const size_t m = std::min<size_t>(seeds, minima.size());
-      std::partial_sort(minima.begin(), minima.begin() + m, minima.end());
+      double nearest = INFINITY;
+      for (size_t next : order) {  // by increasing lower bound, until none can hold a nearer sample
+        if (lb[next] > nearest) break;
+        const size_t first = next * S;
+        for (size_t i = first; i <= first + S; ++i) {
+          d2[i] = squaredDistance(&ps[i * d], x, d);
+          nearest = std::min(nearest, d2[i]);
+        }
+        for (size_t i = first; i <= first + S; ++i)
+          if ((i == first || d2[i] <= d2[i - 1]) && (i == first + S || d2[i] <= d2[i + 1]))
+            minima.emplace_back(d2[i], i);
+      }
+      std::sort(minima.begin(), minima.end());
+      minima.erase(std::unique(minima.begin(), minima.end()), minima.end());
       double bestT = ts[minima[0].second], best = INFINITY;
-      for (size_t j = 0; j < m; ++j) {
-        const double t = closestParameterFrom(ev, x, ts[minima[j].second], iterations);
+      int refined = 0;
+      for (const auto& [sampleD2, i] : minima) {
+        if (refined == seeds) break;
+        // A local minimum between the neighbouring samples is at most about a chord away from
+        // this sample: skip it when even that cannot beat the best foot point found.
+        double reach = 0.0;
+        if (i > 0) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i - 1) * d], d));
+        if (i + 1 < count) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i + 1) * d], d));
+        if (refined > 0 && std::sqrt(sampleD2) - 1.5 * std::sqrt(reach) > std::sqrt(best)) continue;
+        ++refined;
+        const double t = footFrom(ev, d, lo, hi, x, ts[i], iterations);
         ev.point(t, D.data());
         const double dd = squaredDistance(D.data(), x, d);
         if (dd < best) {

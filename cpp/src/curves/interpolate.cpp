@@ -73,7 +73,7 @@ Curve interpolatePoints(const double* Q, size_t n, int d, int degree, Parametriz
   const int nc = static_cast<int>(n);
   int span = p;
   for (size_t i = 0; i < n; ++i) {
-    span = findSpan(U.data(), nc, p, u[i], span);
+    while (span < nc - 1 && U[span + 1] <= u[i]) ++span;  // sites increase: scan forward
     basisFunctions(U.data(), p, span, u[i], Nb.data());
     for (int j = 0; j <= p; ++j) {
       const long offset = long(span) - p + j - long(i) + p;

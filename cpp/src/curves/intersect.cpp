@@ -6,6 +6,7 @@
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include <glm/glm.hpp>
 
@@ -16,25 +17,50 @@
 namespace lisse::curves {
 namespace {
 
-/// A Bézier piece in the subdivision: homogeneous points, projected points, parameter interval.
-struct Segment {
-  std::vector<double> h, P;
-  double t0, t1;
-};
-
-struct Side {
+/// The Bézier pieces of one curve met in the subdivision, in one flat pool (no allocation per
+/// piece): homogeneous points, and cached per piece its parameter interval, control-point box
+/// and whether it is flat (control points within flatTol of the chord).
+struct Pool {
   int n1, dh, d;
   bool rational;
-  Segment make(std::vector<double> h, double t0, double t1) const {
-    Segment s{std::move(h), std::vector<double>(static_cast<size_t>(n1) * d), t0, t1};
-    detail::project(s.h.data(), n1, dh, rational, s.P.data());
-    return s;
+  double flatTol = 0;
+  std::vector<double> h, box;  // pieces by n1*dh; pieces by 2d (lo, hi)
+  std::vector<double> t0, t1;
+  std::vector<char> flat;
+  std::vector<double> scratch;
+
+  size_t size() const { return t0.size(); }
+  const double* points(size_t i) const { return &h[i * n1 * dh]; }
+  size_t add(const double* hp, double a, double b) {
+    const size_t i = size();
+    h.insert(h.end(), hp, hp + static_cast<size_t>(n1) * dh);
+    t0.push_back(a);
+    t1.push_back(b);
+    scratch.resize(static_cast<size_t>(n1) * d);
+    detail::project(hp, n1, dh, rational, scratch.data());
+    for (int k = 0; k < d; ++k) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int j = 0; j < n1; ++j) lo = std::min(lo, scratch[j * d + k]), hi = std::max(hi, scratch[j * d + k]);
+      box.push_back(lo);
+      box.push_back(hi);
+    }
+    flat.push_back(detail::chordDeviation(scratch.data(), n1, d) <= flatTol);
+    return i;
   }
-  std::pair<Segment, Segment> halve(const Segment& s) const {
-    std::vector<double> l(s.h.size()), r(s.h.size());
-    detail::halve(s.h.data(), n1, dh, l.data(), r.data());
-    const double m = (s.t0 + s.t1) / 2;
-    return {make(std::move(l), s.t0, m), make(std::move(r), m, s.t1)};
+  std::pair<size_t, size_t> halve(size_t i) {
+    std::vector<double> l(static_cast<size_t>(n1) * dh), r(l.size());
+    detail::halve(points(i), n1, dh, l.data(), r.data());
+    const double a = t0[i], b = t1[i], m = (a + b) / 2;
+    const size_t li = add(l.data(), a, m);
+    return {li, add(r.data(), m, b)};
+  }
+  /// End points (projected) of piece i.
+  void ends(size_t i, double* first, double* last) const {
+    const double* p = points(i);
+    for (int k = 0; k < d; ++k) {
+      first[k] = rational ? p[k] / p[d] : p[k];
+      last[k] = rational ? p[(n1 - 1) * dh + k] / p[(n1 - 1) * dh + d] : p[(n1 - 1) * dh + k];
+    }
   }
 };
 
@@ -46,28 +72,29 @@ struct Overlap {
   }
 };
 
-bool boxesApart(const Segment& x, const Segment& y, int n1x, int n1y, int d, double slack) {
-  for (int k = 0; k < d; ++k) {
-    double xl = INFINITY, xh = -INFINITY, yl = INFINITY, yh = -INFINITY;
-    for (int i = 0; i < n1x; ++i) xl = std::min(xl, x.P[i * d + k]), xh = std::max(xh, x.P[i * d + k]);
-    for (int i = 0; i < n1y; ++i) yl = std::min(yl, y.P[i * d + k]), yh = std::max(yh, y.P[i * d + k]);
+bool boxesApart(const Pool& A, size_t x, const Pool& B, size_t y, double slack) {
+  for (int k = 0; k < A.d; ++k) {
+    const double xl = A.box[2 * (x * A.d + k)], xh = A.box[2 * (x * A.d + k) + 1];
+    const double yl = B.box[2 * (y * B.d + k)], yh = B.box[2 * (y * B.d + k) + 1];
     if (xl > yh + slack || yl > xh + slack) return true;
   }
   return false;
 }
 
 /// Parameters (su, tv) in [0, 1]^2 of the closest approach of the chords of x and y.
-glm::dvec2 chordSeed(const Segment& x, const Segment& y, int n1x, int n1y, int d) {
+glm::dvec2 chordSeed(const Pool& A, size_t x, const Pool& B, size_t y) {
+  const int d = A.d;
+  std::vector<double> p0(d), p1(d), q0(d), q1(d);
+  A.ends(x, p0.data(), p1.data());
+  B.ends(y, q0.data(), q1.data());
   double uu = 0, uv = 0, vv = 0, ur = 0, vr = 0;
   for (int k = 0; k < d; ++k) {
-    const double u = x.P[(n1x - 1) * d + k] - x.P[k], v = y.P[(n1y - 1) * d + k] - y.P[k];
-    const double r = y.P[k] - x.P[k];
+    const double u = p1[k] - p0[k], v = q1[k] - q0[k], r = q0[k] - p0[k];
     uu += u * u, uv += u * v, vv += v * v, ur += u * r, vr += v * r;
   }
-  const glm::dmat2 A(uu, -uv, -uv, vv);  // symmetric: column order does not matter
-  const double det = glm::determinant(A);
+  const glm::dmat2 M(uu, -uv, -uv, vv);  // symmetric: column order does not matter
   glm::dvec2 st(0.5, 0.5);
-  if (det != 0.0) st = glm::inverse(A) * glm::dvec2(ur, -vr);
+  if (glm::determinant(M) != 0.0) st = glm::inverse(M) * glm::dvec2(ur, -vr);
   if (!std::isfinite(st.x) || !std::isfinite(st.y)) st = glm::dvec2(0.5, 0.5);
   return glm::clamp(st, 0.0, 1.0);
 }
@@ -77,8 +104,8 @@ struct Problem {
   double tolerance, scale, keep, merge;
   int maxDepth;
   size_t maxPairs;
-  std::vector<Segment> pa, pb;
-  Side sa, sb;
+  Pool pa, pb;
+  size_t piecesA = 0, piecesB = 0;
 
   Problem(const Curve& A, const Curve& B, double tol, int depth, size_t pairs)
       : a(A), b(B), tolerance(tol), maxDepth(depth), maxPairs(pairs) {
@@ -93,49 +120,60 @@ struct Problem {
     for (int k = 0; k < d; ++k) scale = std::max(scale, hi[k] - lo[k]);
     keep = tolerance * std::max(scale, 1.0);
     merge = std::sqrt(tolerance);
-    sa = {a.degree + 1, a.homogeneousDim(), d, a.rational()};
-    sb = {b.degree + 1, b.homogeneousDim(), d, b.rational()};
-    pieces(a, sa, pa);
-    pieces(b, sb, pb);
+    const double flatTol = 1e-3 * std::sqrt(tolerance) * scale;
+    pa = Pool{a.degree + 1, a.homogeneousDim(), d, a.rational(), flatTol, {}, {}, {}, {}, {}, {}};
+    pb = Pool{b.degree + 1, b.homogeneousDim(), d, b.rational(), flatTol, {}, {}, {}, {}, {}, {}};
+    piecesA = pieces(a, pa);
+    piecesB = pieces(b, pb);
   }
 
-  static void pieces(const Curve& c, const Side& side, std::vector<Segment>& out) {
+  static size_t pieces(const Curve& c, Pool& out) {
     const std::vector<double> br = c.breaks();
     const std::vector<Curve> bz = toBezier(c);
-    for (size_t i = 0; i < bz.size(); ++i) out.push_back(side.make(bz[i].homogeneous(), br[i], br[i + 1]));
+    for (size_t i = 0; i < bz.size(); ++i) out.add(bz[i].homogeneous().data(), br[i], br[i + 1]);
+    return bz.size();
   }
 
   /// Seeds (s, t) from the subdivision; false when it stopped at `budget` pairs.
   bool subdivide(const std::vector<Overlap>& overlaps, size_t budget, std::vector<glm::dvec2>& seeds) {
-    const int d = a.dim;
-    const double flatTol = 1e-3 * std::sqrt(tolerance) * scale, slack = 1e-9 * scale;
-    struct Pair { Segment x, y; int depth; };
+    const double slack = 1e-9 * scale;
+    struct Pair { size_t x, y; int depth; };
+    // Pieces made by an earlier run are dropped (the pools keep only the curves' own pieces).
+    auto trim = [](Pool& p, size_t n) {
+      p.h.resize(n * p.n1 * p.dh);
+      p.box.resize(n * 2 * p.d);
+      p.t0.resize(n);
+      p.t1.resize(n);
+      p.flat.resize(n);
+    };
+    trim(pa, piecesA);
+    trim(pb, piecesB);
     std::vector<Pair> stack;
-    for (const Segment& x : pa)
-      for (const Segment& y : pb) stack.push_back({x, y, 0});
+    for (size_t x = 0; x < piecesA; ++x)
+      for (size_t y = 0; y < piecesB; ++y) stack.push_back({x, y, 0});
     size_t processed = 0;
     while (!stack.empty()) {
-      Pair pr = std::move(stack.back());
+      const Pair pr = stack.back();
       stack.pop_back();
       if (++processed > budget) return false;
-      const Segment &x = pr.x, &y = pr.y;
-      if (boxesApart(x, y, sa.n1, sb.n1, d, slack)) continue;
+      if (boxesApart(pa, pr.x, pb, pr.y, slack)) continue;
       if (std::any_of(overlaps.begin(), overlaps.end(), [&](const Overlap& o) {
-            return o.contains(x.t0, x.t1, y.t0, y.t1, merge);
+            return o.contains(pa.t0[pr.x], pa.t1[pr.x], pb.t0[pr.y], pb.t1[pr.y], merge);
           }))
         continue;
-      const bool xf = detail::chordDeviation(x.P.data(), sa.n1, d) <= flatTol;
-      const bool yf = detail::chordDeviation(y.P.data(), sb.n1, d) <= flatTol;
+      const bool xf = pa.flat[pr.x], yf = pb.flat[pr.y];
       if ((xf && yf) || pr.depth >= maxDepth) {
-        const glm::dvec2 st = chordSeed(x, y, sa.n1, sb.n1, d);
-        seeds.emplace_back(x.t0 + st.x * (x.t1 - x.t0), y.t0 + st.y * (y.t1 - y.t0));
+        const glm::dvec2 st = chordSeed(pa, pr.x, pb, pr.y);
+        seeds.emplace_back(pa.t0[pr.x] + st.x * (pa.t1[pr.x] - pa.t0[pr.x]),
+                           pb.t0[pr.y] + st.y * (pb.t1[pr.y] - pb.t0[pr.y]));
         continue;
       }
-      std::vector<Segment> xs, ys;
-      if (xf) xs.push_back(x); else { auto h = sa.halve(x); xs.push_back(std::move(h.first)); xs.push_back(std::move(h.second)); }
-      if (yf) ys.push_back(y); else { auto h = sb.halve(y); ys.push_back(std::move(h.first)); ys.push_back(std::move(h.second)); }
-      for (const Segment& cx : xs)
-        for (const Segment& cy : ys) stack.push_back({cx, cy, pr.depth + 1});
+      size_t xs[2] = {pr.x, pr.x}, ys[2] = {pr.y, pr.y};
+      const int nx = xf ? 1 : 2, ny = yf ? 1 : 2;
+      if (!xf) std::tie(xs[0], xs[1]) = pa.halve(pr.x);
+      if (!yf) std::tie(ys[0], ys[1]) = pb.halve(pr.y);
+      for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < ny; ++j) stack.push_back({xs[i], ys[j], pr.depth + 1});
       if (stack.size() > maxPairs) {
         std::ostringstream s;
         s << "intersect: more than max_pairs = " << maxPairs << " piece pairs are live at depth "
@@ -195,7 +233,18 @@ struct Problem {
     std::vector<double> A(2 * static_cast<size_t>(d)), B(2 * static_cast<size_t>(d));
     struct Hit { double s, t; std::vector<double> p; };
     std::vector<Hit> hits;
-    for (glm::dvec2 st : seeds) {
+    // Seeds closer than the merge distance in both parameters refine to one answer: keep one.
+    std::vector<glm::dvec2> unique = seeds;
+    std::sort(unique.begin(), unique.end(), [](glm::dvec2 p, glm::dvec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
+    size_t distinct = 0;
+    for (size_t i = 0; i < unique.size(); ++i) {
+      bool dup = false;
+      for (size_t j = distinct; j-- > 0 && unique[i].x - unique[j].x < merge * 1e-3;)
+        if (std::abs(unique[i].y - unique[j].y) < merge * 1e-3) { dup = true; break; }
+      if (!dup) unique[distinct++] = unique[i];
+    }
+    unique.resize(distinct);
+    for (glm::dvec2 st : unique) {
       double s = st.x, t = st.y;
       for (int it = 0; it < 60; ++it) {
         ea.derivatives(s, 1, A.data());
@@ -211,7 +260,7 @@ struct Problem {
         if (!std::isfinite(step.x) || !std::isfinite(step.y)) break;
         s = std::clamp(s - step.x, a.lo(), a.hi());
         t = std::clamp(t - step.y, b.lo(), b.hi());
-        if (std::abs(step.x) + std::abs(step.y) < 1e-15) break;
+        if (std::abs(step.x) + std::abs(step.y) <= 1e-15 * (a.hi() - a.lo() + b.hi() - b.lo())) break;
       }
       ea.point(s, A.data());
       eb.point(t, B.data());
