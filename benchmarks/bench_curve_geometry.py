@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 import sys
+import time
 
 import numpy as np
 
@@ -21,11 +22,23 @@ from lisse import curves as C
 from lisse import svg
 
 
-def per_query(label, seconds, n, goal_us):
-    us = seconds / n * 1e6
-    verdict = "  ok" if us <= goal_us else f"  MISSES goal <= {goal_us} us"
-    print(f"  {label:<52} {seconds * 1e3:9.1f} ms for {n} = {us:6.3f} us per query{verdict}")
-    return us
+def cpu_seconds(fn, repeat=3):
+    """Fastest process CPU time of `repeat` calls: on a shared machine wall time also counts the
+    other jobs' turns, CPU time only ours (summed over our threads)."""
+    out = float("inf")
+    for _ in range(repeat):
+        c = time.process_time()
+        fn()
+        out = min(out, time.process_time() - c)
+    return out
+
+
+def per_query(label, fn, n, goal_us):
+    wall = best(fn, 3)[0] / n * 1e6
+    cpu = cpu_seconds(fn) / n * 1e6
+    verdict = "  ok" if cpu <= goal_us else f"  MISSES goal <= {goal_us} us"
+    print(f"  {label:<52} {wall:7.3f} us wall, {cpu:7.3f} us CPU per query ({n}){verdict}")
+    return cpu
 
 
 def main(quick=False):
@@ -72,10 +85,17 @@ def main(quick=False):
     q = rng.random((K, 3)) * 1.4 - 0.2
     res = spline.closest_point(q)
     assert res.residual.max() < 1e-6
-    per_query("closest_point, cubic 60 control points, 3-D", best(lambda: spline.closest_point(q), 3)[0], K, 2.0)
+    per_query("closest_point, random 60-point cubic (tangled), 3-D", lambda: spline.closest_point(q), K, 2.0)
+    th = np.linspace(0, 6 * np.pi, 60)
+    helix, _ = C.BSpline.interpolate(np.column_stack([np.cos(th), np.sin(th), th / 6]), 3)
+    qh = rng.normal(size=(K, 3)) * 0.5 + [0, 0, 1.5]
+    per_query("closest_point, helix through 60 points, 3-D", lambda: helix.closest_point(qh), K, 2.0)
+    cubic = C.Bezier(rng.random((4, 2)))
+    q2 = rng.random((K, 2))
+    per_query("closest_point, cubic Bezier, 2-D", lambda: cubic.closest_point(q2), K, 2.0)
     L = spline.length()
     s = rng.random(K) * L
-    per_query("arc_length_parameter, same curve", best(lambda: spline.arc_length_parameter(s), 3)[0], K, 2.0)
+    per_query("arc_length_parameter, random 60-point cubic", lambda: spline.arc_length_parameter(s), K, 2.0)
     t_len = best(lambda: spline.length(), 5)[0]
     print(f"  {'BSpline.length(), 60 control points':<52} {t_len * 1e3:9.3f} ms (the Python version: 56 ms)")
 

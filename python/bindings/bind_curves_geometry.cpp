@@ -236,8 +236,15 @@ void bindCurveGeometry(nb::module_& m) {
             nb::gil_scoped_release g;
             r = curves::intersect(a, b, tol, maxDepth, maxPairs);
           }
-          return nb::make_tuple(array1(std::move(r.s)), array1(std::move(r.t)),
-                                array2(std::move(r.points), a.dim), array2(std::move(r.overlaps), 4));
+          // One (K, 2 + d) array of rows (s, t, point) and the overlaps: fewer arrays to make.
+          const size_t K = r.s.size(), cols = 2 + size_t(a.dim);
+          std::vector<double> rows(K * cols);
+          for (size_t i = 0; i < K; ++i) {
+            rows[i * cols] = r.s[i];
+            rows[i * cols + 1] = r.t[i];
+            std::copy(r.points.begin() + i * a.dim, r.points.begin() + (i + 1) * a.dim, rows.begin() + i * cols + 2);
+          }
+          return nb::make_tuple(array2(std::move(rows), cols), array2(std::move(r.overlaps), 4));
         },
         "a_control_points"_a, "a_weights"_a.none(), "a_knots"_a.none(), "a_degree"_a,
         "b_control_points"_a, "b_weights"_a.none(), "b_knots"_a.none(), "b_degree"_a,

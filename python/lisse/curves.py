@@ -747,15 +747,15 @@ def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
     coincidence (piece ends of one lying on the other with the curves agreeing between) and the
     coincident stretches are reported as overlaps. Bounded by max_depth halvings and max_pairs
     live piece pairs (ValueError)."""
-    for c in (a, b):
-        if not isinstance(c, (Bezier, BSpline)):
-            raise ValueError("intersect: expected lisse.curves.Bezier or BSpline curves")
-    if a.dimension != b.dimension:
+    if not (isinstance(a, (Bezier, BSpline)) and isinstance(b, (Bezier, BSpline))):
+        raise ValueError("intersect: expected lisse.curves.Bezier or BSpline curves")
+    if a.control_points.shape[1] != b.control_points.shape[1]:
         raise ValueError("intersect: curves of different dimensions")
     tol = _tolerance(tolerance)
-    s, t, p, overlaps = _k.intersect(*a._arrays(), *b._arrays(), tol,
-                                     _count(max_depth, "max_depth"), _count(max_pairs, "max_pairs", 1))
-    return Intersections(s, t, p, overlaps)
+    if max_depth != 64 or max_pairs != 1 << 22:
+        max_depth, max_pairs = _count(max_depth, "max_depth"), _count(max_pairs, "max_pairs", 1)
+    rows, overlaps = _k.intersect(*a._arrays(), *b._arrays(), tol, max_depth, max_pairs)
+    return Intersections(rows[:, 0], rows[:, 1], rows[:, 2:], overlaps)
 
 
 # --------------------------------------------------------------------------------- continuity

@@ -26,7 +26,8 @@ struct Pool {
   double flatTol = 0;
   std::vector<double> h, box;  // pieces by n1*dh; pieces by 2d (lo, hi)
   std::vector<double> t0, t1;
-  std::vector<char> flat;
+  std::vector<char> flat, straight;  // flat: within flatTol; straight: within 1 % of the chord
+  std::vector<double> chord;          // pieces by d: last - first control point
   std::vector<double> scratch;
 
   size_t size() const { return t0.size(); }
@@ -44,7 +45,15 @@ struct Pool {
       box.push_back(lo);
       box.push_back(hi);
     }
-    flat.push_back(detail::chordDeviation(scratch.data(), n1, d) <= flatTol);
+    const double deviation = detail::chordDeviation(scratch.data(), n1, d);
+    flat.push_back(deviation <= flatTol);
+    double length2 = 0.0;
+    for (int k = 0; k < d; ++k) {
+      const double c = scratch[(n1 - 1) * d + k] - scratch[k];
+      chord.push_back(c);
+      length2 += c * c;
+    }
+    straight.push_back(deviation <= 1e-2 * std::sqrt(length2));
     return i;
   }
   std::pair<size_t, size_t> halve(size_t i) {
@@ -121,13 +130,17 @@ struct Problem {
     keep = tolerance * std::max(scale, 1.0);
     merge = std::sqrt(tolerance);
     const double flatTol = 1e-3 * std::sqrt(tolerance) * scale;
-    pa = Pool{a.degree + 1, a.homogeneousDim(), d, a.rational(), flatTol, {}, {}, {}, {}, {}, {}};
-    pb = Pool{b.degree + 1, b.homogeneousDim(), d, b.rational(), flatTol, {}, {}, {}, {}, {}, {}};
+    pa = Pool{a.degree + 1, a.homogeneousDim(), d, a.rational(), flatTol, {}, {}, {}, {}, {}, {}, {}, {}};
+    pb = Pool{b.degree + 1, b.homogeneousDim(), d, b.rational(), flatTol, {}, {}, {}, {}, {}, {}, {}, {}};
     piecesA = pieces(a, pa);
     piecesB = pieces(b, pb);
   }
 
   static size_t pieces(const Curve& c, Pool& out) {
+    if (c.isBezier()) {
+      out.add(c.homogeneous().data(), 0.0, 1.0);
+      return 1;
+    }
     const std::vector<double> br = c.breaks();
     const std::vector<Curve> bz = toBezier(c);
     for (size_t i = 0; i < bz.size(); ++i) out.add(bz[i].homogeneous().data(), br[i], br[i + 1]);
@@ -145,6 +158,8 @@ struct Problem {
       p.t0.resize(n);
       p.t1.resize(n);
       p.flat.resize(n);
+      p.straight.resize(n);
+      p.chord.resize(n * p.d);
     };
     trim(pa, piecesA);
     trim(pb, piecesB);
@@ -162,7 +177,7 @@ struct Problem {
           }))
         continue;
       const bool xf = pa.flat[pr.x], yf = pb.flat[pr.y];
-      if ((xf && yf) || pr.depth >= maxDepth) {
+      if ((xf && yf) || pr.depth >= maxDepth || crossing(pr.x, pr.y)) {
         const glm::dvec2 st = chordSeed(pa, pr.x, pb, pr.y);
         seeds.emplace_back(pa.t0[pr.x] + st.x * (pa.t1[pr.x] - pa.t0[pr.x]),
                            pb.t0[pr.y] + st.y * (pb.t1[pr.y] - pb.t0[pr.y]));
@@ -182,6 +197,18 @@ struct Problem {
       }
     }
     return true;
+  }
+
+  /// Two nearly straight pieces whose chords cross at more than ~11 degrees meet at most once,
+  /// near the chords' crossing: Gauss-Newton converges from there, no need to subdivide on.
+  bool crossing(size_t x, size_t y) const {
+    if (!pa.straight[x] || !pb.straight[y]) return false;
+    double uu = 0, vv = 0, uv = 0;
+    for (int k = 0; k < a.dim; ++k) {
+      const double u = pa.chord[x * a.dim + k], v = pb.chord[y * a.dim + k];
+      uu += u * u, vv += v * v, uv += u * v;
+    }
+    return uu > 0 && vv > 0 && uv * uv <= 0.96 * uu * vv;  // sin^2(angle) >= 0.04
   }
 
   /// Piece ends of each curve that lie on the other, joined where the curves agree between.
