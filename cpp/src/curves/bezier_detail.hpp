@@ -1,6 +1,6 @@
 #pragma once
-// Inline Bézier pieces shared by flattening and intersection: halving by de Casteljau in
-// homogeneous coordinates, projection, chord deviation and boxes of control points.
+// Inline pieces shared by flattening, sampling, intersection and polyline distances: halving by
+// de Casteljau in homogeneous coordinates, projection, point-segment distance, chord deviation.
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -27,27 +27,27 @@ inline void project(const double* h, int n1, int dh, bool rational, double* P) {
     for (int k = 0; k < d; ++k) P[i * d + k] = rational ? h[i * dh + k] / h[i * dh + d] : h[i * dh + k];
 }
 
+/// Squared distance of v from the segment a b (all d coordinates).
+inline double segmentDistance2(const double* v, const double* a, const double* b, int d) {
+  double L2 = 0.0, s = 0.0;
+  for (int k = 0; k < d; ++k) {
+    L2 += (b[k] - a[k]) * (b[k] - a[k]);
+    s += (v[k] - a[k]) * (b[k] - a[k]);
+  }
+  s = L2 > 0 ? std::clamp(s / L2, 0.0, 1.0) : 0.0;
+  double e = 0.0;
+  for (int k = 0; k < d; ++k) {
+    const double x = v[k] - a[k] - s * (b[k] - a[k]);
+    e += x * x;
+  }
+  return e;
+}
+
 /// Largest distance of the points P (n1 by d) from the segment P[0] P[n1-1].
 inline double chordDeviation(const double* P, int n1, int d) {
-  const double* a = P;
   const double* b = P + static_cast<size_t>(n1 - 1) * d;
-  double L2 = 0.0;
-  for (int k = 0; k < d; ++k) L2 += (b[k] - a[k]) * (b[k] - a[k]);
   double worst = 0.0;
-  for (int i = 1; i + 1 < n1; ++i) {
-    const double* v = P + static_cast<size_t>(i) * d;
-    double s = 0.0;
-    if (L2 > 0) {
-      for (int k = 0; k < d; ++k) s += (v[k] - a[k]) * (b[k] - a[k]);
-      s = std::clamp(s / L2, 0.0, 1.0);
-    }
-    double e = 0.0;
-    for (int k = 0; k < d; ++k) {
-      const double x = v[k] - a[k] - s * (b[k] - a[k]);
-      e += x * x;
-    }
-    worst = std::max(worst, e);
-  }
+  for (int i = 1; i + 1 < n1; ++i) worst = std::max(worst, segmentDistance2(P + static_cast<size_t>(i) * d, P, b, d));
   return std::sqrt(worst);
 }
 

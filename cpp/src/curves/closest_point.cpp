@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bezier_detail.hpp"
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/knots.hpp"
 #include "parallel.hpp"
@@ -116,16 +117,16 @@ double footFrom(E& e, int d, double lo, double hi, const double* q, double t, in
     if (tn == t) break;
     e.derivatives(tn, 2, Dn.data());
     const double dn = squaredDistance(Dn.data(), q, d);
-    // Newton converges quadratically: after a step of 1e-12 of the domain the foot point is
-    // settled to rounding.
+    // Newton converges quadratically: a step below 1e-12 of the domain lands on the foot point
+    // to rounding, and is taken even if the distance (flat there: it changes by the square of
+    // the step) rounds the other way.
     const bool settled = std::abs(tn - t) <= 1e-12 * range;
-    if (dn <= best) {
+    if (dn <= best || settled) {
       t = tn;
       best = dn;
       D.swap(Dn);
       if (settled) break;
     } else {  // a step that increased the distance is shortened and retried
-      if (settled) break;
       t = std::clamp(t - step / 4, lo, hi);
       e.derivatives(t, 2, D.data());
       best = squaredDistance(D.data(), q, d);
@@ -195,16 +196,22 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
       for (size_t i = 0; i < pieces; ++i) {
         double s = 0.0;
         for (int j = 0; j < d; ++j) {
-          const double g = std::max({boxLo[i * d + j] - x[j], 0.0, x[j] - boxHi[i * d + j]});
+          const double below = boxLo[i * d + j] - x[j], above = x[j] - boxHi[i * d + j];
+          const double g = below > 0 ? below : (above > 0 ? above : 0.0);
           s += g * g;
         }
         lb[i] = s;
       }
+      // A heap of pieces by lower bound: popped in increasing order until none can hold a
+      // nearer sample (usually a few pops: cheaper than sorting every piece).
       for (size_t i = 0; i < pieces; ++i) order[i] = i;
-      std::sort(order.begin(), order.end(), [&](size_t x, size_t y) { return lb[x] < lb[y]; });
+      const auto further = [&](size_t x, size_t y) { return lb[x] > lb[y]; };
+      std::make_heap(order.begin(), order.end(), further);
       minima.clear();
       double nearest = INFINITY;
-      for (size_t next : order) {  // by increasing lower bound, until none can hold a nearer sample
+      for (size_t left = pieces; left > 0; --left) {
+        std::pop_heap(order.begin(), order.begin() + left, further);
+        const size_t next = order[left - 1];
         if (lb[next] > nearest) break;
         const size_t first = next * S;
         for (size_t i = first; i <= first + S; ++i) {
@@ -260,22 +267,7 @@ void polylineDistance(const double* q, size_t K, const double* P, size_t M, int 
     for (size_t k = b; k < e; ++k) {
       const double* x = q + k * d;
       double best = squaredDistance(x, P, d);
-      for (size_t i = 0; i + 1 < M; ++i) {
-        const double* a = P + i * d;
-        const double* c = a + d;
-        double L2 = 0.0, s = 0.0;
-        for (int j = 0; j < d; ++j) {
-          L2 += (c[j] - a[j]) * (c[j] - a[j]);
-          s += (x[j] - a[j]) * (c[j] - a[j]);
-        }
-        s = L2 > 0 ? std::clamp(s / L2, 0.0, 1.0) : 0.0;
-        double e2 = 0.0;
-        for (int j = 0; j < d; ++j) {
-          const double r = x[j] - a[j] - s * (c[j] - a[j]);
-          e2 += r * r;
-        }
-        best = std::min(best, e2);
-      }
+      for (size_t i = 0; i + 1 < M; ++i) best = std::min(best, detail::segmentDistance2(x, P + i * d, P + (i + 1) * d, d));
       out[k] = std::sqrt(best);
     }
   });

@@ -242,7 +242,8 @@ struct Problem {
       const double t0 = closestParameterFrom(eb, P.data(), mid.t[0]);
       ea.point(s1, P.data());
       const double t1 = closestParameterFrom(eb, P.data(), mid.t[4]);
-      if (!out.empty() && out.back().s1 == s0 && std::abs(out.back().t1 - t0) <= merge &&
+      if (!out.empty() && std::abs(out.back().s1 - s0) <= 1e-9 * (a.hi() - a.lo()) &&
+          std::abs(out.back().t1 - t0) <= merge &&
           (out.back().t1 - out.back().t0) * (t1 - t0) > 0) {
         out.back().s1 = s1;
         out.back().t1 = t1;

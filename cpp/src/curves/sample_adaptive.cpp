@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bezier_detail.hpp"
 #include "lisse/curves/geometry.hpp"
 
 namespace lisse::curves {
@@ -81,19 +82,9 @@ Samples sampleAdaptive(const CurveFunction& f, int dim, double a0, double b0, do
     for (size_t i = 0; i < n; ++i) {
       const double* fa = &FA[i * d];
       const double* fb = &FB[i * d];
-      double L2 = 0.0;
-      for (int k = 0; k < d; ++k) L2 += (fb[k] - fa[k]) * (fb[k] - fa[k]);
       double worst = 0.0;
       for (int j = 0; j < probes; ++j) {
-        const double* v = &pts[(i * probes + j) * d];
-        double s = 0.0;
-        for (int k = 0; k < d; ++k) s += (v[k] - fa[k]) * (fb[k] - fa[k]);
-        s = std::clamp(L2 > 0 ? s / L2 : 0.0, 0.0, 1.0);
-        double e = 0.0;
-        for (int k = 0; k < d; ++k) {
-          const double x = v[k] - fa[k] - s * (fb[k] - fa[k]);
-          e += x * x;
-        }
+        const double e = detail::segmentDistance2(&pts[(i * probes + j) * d], fa, fb, d);
         if (!std::isfinite(e)) throw std::invalid_argument("sample_adaptive: f returned a non-finite value");
         worst = std::max(worst, e);
       }
