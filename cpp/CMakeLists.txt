@@ -1,6 +1,8 @@
 # lisse_core: the whole C++ library, compiled once and linked by everything else.
-# Each layer lists its sources in src/<layer>/sources.cmake (owned by that layer), appended to
-# LISSE_CORE_SOURCES relative to src/.
+# core/ and mesh/ are always built; each layer of LISSE_LAYERS lists its sources in
+# src/<layer>/sources.cmake (owned by that layer, relative to src/) and declares the layers it
+# needs with lisse_layer_needs().
+set(LISSE_KNOWN_LAYERS subdiv schemes limit curves implicit)
 set(LISSE_CORE_SOURCES
   core/options.cpp
   mesh/half_edges.cpp
@@ -12,14 +14,20 @@ set(LISSE_CORE_SOURCES
   mesh/weld.cpp
   mesh/mesh.cpp
   mesh/openmesh.cpp
-  subdiv/opensubdiv_backend.cpp
-  subdiv/opensubdiv_refiner.cpp
-  subdiv/options.cpp
 )
+set(_lisse_needs "")
+macro(lisse_layer_needs layer)
+  foreach(_need ${ARGN})
+    if(NOT _need IN_LIST LISSE_LAYERS)
+      message(FATAL_ERROR "LISSE_LAYERS: layer '${layer}' needs '${_need}' (add it to LISSE_LAYERS)")
+    endif()
+  endforeach()
+endmacro()
 foreach(layer ${LISSE_LAYERS})
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/sources.cmake")
-    include("${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/sources.cmake")
+  if(NOT layer IN_LIST LISSE_KNOWN_LAYERS)
+    message(FATAL_ERROR "LISSE_LAYERS: unknown layer '${layer}' (known: ${LISSE_KNOWN_LAYERS})")
   endif()
+  include("${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/sources.cmake")
 endforeach()
 list(TRANSFORM LISSE_CORE_SOURCES PREPEND src/)
 add_library(lisse_core STATIC ${LISSE_CORE_SOURCES})
@@ -28,6 +36,9 @@ set_target_properties(lisse_core PROPERTIES EXPORT_NAME lisse OUTPUT_NAME lisse)
 target_include_directories(lisse_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
+# The kernels' internal headers (e.g. subdiv/topology.hpp, shared by subdiv and limit), never
+# installed.
+target_include_directories(lisse_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(lisse_core PUBLIC lisse::openmesh lisse::glm PRIVATE lisse::opensubdiv lisse::tbb)
 # Static library: its private dependencies must still be linked by consumers.
 target_link_libraries(lisse_core INTERFACE $<INSTALL_INTERFACE:lisse::opensubdiv;lisse::tbb>)
@@ -39,7 +50,10 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS lisse_core EXPORT lisseTargets COMPONENT cpp
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/lisse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT cpp)
+# The headers of core/, mesh/ and the built layers only.
+foreach(dir core mesh ${LISSE_LAYERS})
+  install(DIRECTORY include/lisse/${dir} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/lisse COMPONENT cpp)
+endforeach()
 install(EXPORT lisseTargets NAMESPACE lisse:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lisse
         COMPONENT cpp)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/lisseConfig.cmake.in

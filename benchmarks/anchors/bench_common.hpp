@@ -50,7 +50,7 @@ inline Args parse(int argc, char** argv, const std::vector<std::string>& schemes
     else if (opt == "--boundary" && i + 1 < argc) a.boundary = argv[++i];
     else fail(usage);
   }
-  if (a.levels < 1 || a.levels > 15) fail("LEVELS must be 1..15");
+  if (a.levels < 1 || a.levels > 64) fail("LEVELS (a rate for osd_tessellate_bench) must be 1..64");
   if (torus) {
     a.mesh = simple_mesh::torus(256, 1.0, 0.3, 2.5f, a.scheme == "loop");
   } else {

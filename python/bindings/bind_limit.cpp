@@ -4,7 +4,10 @@
 #include <nanobind/stl/tuple.h>
 
 #include "arrays.hpp"
+#include "lisse/limit/closest_point.hpp"
 #include "lisse/limit/limit.hpp"
+#include "lisse/limit/tessellate.hpp"
+#include "lisse/subdiv/face_varying.hpp"
 #include "lisse/mesh/mesh.hpp"
 
 namespace lisse::py {
@@ -38,6 +41,12 @@ nb::object rows3(limit::Buffer&& v) {
   nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<limit::Buffer*>(p); });
   return nb::cast(nb::ndarray<nb::numpy, double>(heap->data(), 2, shape, owner),
                   nb::rv_policy::take_ownership);
+}
+
+limit::Backend parseBackend(const std::string& word) {
+  if (word == "lisse") return limit::Backend::Lisse;
+  if (word == "opensubdiv") return limit::Backend::OpenSubdiv;
+  throw std::invalid_argument("backend: expected 'lisse' or 'opensubdiv', got '" + word + "'");
 }
 
 }  // namespace
@@ -128,6 +137,89 @@ void bindLimit(nb::module_& m) {
       "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a, "mode"_a,
       "values"_a.noconvert(), "indices"_a.noconvert(), "faces"_a.noconvert(),
       "uv"_a.noconvert());
+  m.def(
+      "_refine_face_varying_lisse",
+      [](const Mesh& cage, const std::string& scheme, int level, const std::string& boundary,
+         const std::string& creaseMethod, const std::string& triangleRule, int mode,
+         CArray<double> values, CArray<int32_t> indices) {
+        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
+        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
+        std::vector<double> vals = toVector(values);
+        std::vector<int32_t> idx = toVector(indices);
+        subdiv::FaceVaryingLevel r;
+        {
+          nb::gil_scoped_release release;
+          r = subdiv::refineFaceVarying(cage, o, level, vals, width, idx);
+        }
+        const size_t rows = r.values.size() / width, ni = r.indices.size();
+        return nb::make_tuple(owned(std::move(r.values), {rows, static_cast<size_t>(width)}),
+                              owned(std::move(r.indices), {ni}));
+      },
+      "mesh"_a, "scheme"_a, "level"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
+      "mode"_a, "values"_a.noconvert(), "indices"_a.noconvert());
+  m.def(
+      "_evaluate_face_varying_lisse",
+      [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
+         const std::string& creaseMethod, const std::string& triangleRule, int mode,
+         CArray<double> values, CArray<int32_t> indices, CArray<int32_t> faces, CArray<double> uv) {
+        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
+        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
+        const int64_t n = static_cast<int64_t>(faces.size());
+        if (static_cast<int64_t>(uv.size()) != 2 * n)
+          throw std::invalid_argument("uv: expected shape (" + std::to_string(n) + ", 2)");
+        std::vector<double> vals = toVector(values);
+        std::vector<int32_t> idx = toVector(indices);
+        std::vector<double> r;
+        {
+          nb::gil_scoped_release release;
+          r = limit::evaluateFaceVarying(cage, o, vals, width, idx, faces.data(), uv.data(), n);
+        }
+        return owned(std::move(r), {static_cast<size_t>(n), static_cast<size_t>(width)});
+      },
+      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a, "mode"_a,
+      "values"_a.noconvert(), "indices"_a.noconvert(), "faces"_a.noconvert(),
+      "uv"_a.noconvert());
+  m.def(
+      "_tessellate",
+      [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
+         const std::string& creaseMethod, const std::string& triangleRule,
+         CArray<int32_t> rates, const std::string& backend) {
+        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule);
+        if (static_cast<int64_t>(rates.size()) != cage.numFaces())
+          throw std::invalid_argument("rate: expected one per face (" +
+                                      std::to_string(cage.numFaces()) + ")");
+        const limit::Backend b = parseBackend(backend);
+        limit::Tessellation t;
+        {
+          nb::gil_scoped_release release;
+          t = limit::tessellate(cage, o, rates.data(), 0, b);
+        }
+        return nb::make_tuple(std::move(t.mesh), rows3(std::move(t.normals)));
+      },
+      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
+      "rates"_a.noconvert(), "backend"_a);
+  m.def(
+      "_closest_point",
+      [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
+         const std::string& creaseMethod, const std::string& triangleRule, CArray<double> points,
+         int rate, int iterations, int candidates, const std::string& backend) {
+        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule);
+        const int64_t n = static_cast<int64_t>(points.size() / 3);
+        limit::ClosestPointOptions s;
+        s.rate = rate, s.iterations = iterations, s.candidates = candidates;
+        s.backend = parseBackend(backend);
+        limit::ClosestPoints r;
+        {
+          nb::gil_scoped_release release;
+          r = limit::closestPoints(cage, o, points.data(), n, s);
+        }
+        const size_t N = static_cast<size_t>(n);
+        return nb::make_tuple(owned(std::move(r.faces), {N}), owned(std::move(r.uv), {N, 2}),
+                              owned(std::move(r.positions), {N, 3}),
+                              owned(std::move(r.distances), {N}));
+      },
+      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
+      "points"_a.noconvert(), "rate"_a, "iterations"_a, "candidates"_a, "backend"_a);
 }
 
 }  // namespace lisse::py

@@ -12,9 +12,14 @@ semi-sharp creases, from our own kernels or through OpenSubdiv for cross-validat
 from . import _lisse, curves, implicit, schemes, shapes, surfaces, svg
 from ._lisse import Mesh, TopologyError, read, write
 from .convert import from_pyvista, from_soup, from_trimesh, to_pyvista, to_soup, to_trimesh, triangulate
-from .schemes import icosphere, icosphere_table, limit_points, subdivide_curve
-from .subdivision import SubdivisionPlan, subdivide
-from .limit import SubdivisionSurface, refine_face_varying
+from .schemes import icosphere, icosphere_table, subdivide_curve
+from .schemes import limit_points as curve_limit_points
+from .subdivision import SubdivisionPlan, refine_face_varying, subdivide
+from .limit import SubdivisionSurface
+
+# The curve schemes' limit points under their former name (an alias of curve_limit_points; the
+# limit of a subdivision surface's vertices is SubdivisionSurface.vertex_limits).
+limit_points = curve_limit_points
 
 __version__ = "0.1.0"
 
@@ -27,5 +32,5 @@ Mesh.from_pyvista = staticmethod(from_pyvista)
 Mesh.from_trimesh = staticmethod(from_trimesh)
 
 __all__ = ["Mesh", "TopologyError", "read", "write", "subdivide", "SubdivisionPlan", "shapes",
-           "schemes", "curves", "surfaces", "svg", "implicit", "subdivide_curve", "limit_points", "icosphere", "icosphere_table", "from_soup", "to_soup", "to_pyvista",
-           "from_pyvista", "to_trimesh", "from_trimesh", "triangulate"]
+           "schemes", "curves", "surfaces", "svg", "implicit", "subdivide_curve", "curve_limit_points", "limit_points", "icosphere", "icosphere_table", "from_soup", "to_soup", "to_pyvista",
+           "from_pyvista", "to_trimesh", "from_trimesh", "triangulate", "SubdivisionSurface", "refine_face_varying"]

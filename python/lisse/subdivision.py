@@ -21,6 +21,7 @@ BOUNDARIES = ("none", "edge-only", "edge-and-corner")
 CREASE_METHODS = ("uniform", "chaikin")
 TRIANGLE_RULES = ("catmull-clark", "smooth")
 BACKENDS = ("lisse", "opensubdiv")
+FVAR_MODES = ("none", "corners-only", "corners-plus1", "corners-plus2", "boundaries", "all")
 DEFAULTS = {"boundary": "edge-and-corner", "crease_method": "uniform", "triangle_rule": "catmull-clark"}
 
 
@@ -184,7 +185,6 @@ class SubdivisionPlan:
         one per corner of ``plan.mesh``'s faces). mode: one of OpenSubdiv's six
         linear-interpolation modes ("none", "corners-only", "corners-plus1", "corners-plus2",
         "boundaries", "all"); backend="opensubdiv" runs Far's InterpolateFaceVarying."""
-        from .limit import refine_face_varying
         if not isinstance(self._plan, _lisse._Plan):
             raise ValueError(f"refine_face_varying: for {', '.join(OPENSUBDIV_SCHEMES)} "
                              f"(OpenSubdiv's weights), not this plan's {self.scheme!r}")
@@ -222,3 +222,59 @@ def opensubdiv_stencils(mesh, scheme: str = "catmull-clark", levels: int = 1, *,
     indptr, indices, data, shape = _lisse._opensubdiv_stencils(
         mesh, scheme, levels, o["boundary"], o["crease_method"], o["triangle_rule"])
     return scipy.sparse.csr_matrix((data, indices, indptr), shape=shape)
+
+
+def _fvar_mode(mode) -> int:
+    """One of FVAR_MODES (or its index 0..5) -> its index."""
+    if isinstance(mode, (int, np.integer)) and not isinstance(mode, bool) and 0 <= mode < 6:
+        return int(mode)
+    return FVAR_MODES.index(option_word(mode, "mode", FVAR_MODES))
+
+
+def _fvar_data(mesh, values, indices):
+    """(values (T,d) float64, indices (corners,) int32): the arguments, or the mesh's OBJ vt."""
+    if values is None:
+        values, indices = mesh.uv, mesh.uv_indices
+        if values is None:
+            raise ValueError("values: the mesh has no face-varying data (OBJ vt)")
+    v = np.ascontiguousarray(values, dtype=np.float64)
+    if v.ndim == 1:
+        v = v[:, None]
+    if v.ndim != 2 or v.shape[1] < 1:
+        raise ValueError(f"values: expected shape (T, d), got {v.shape}")
+    idx = indices
+    if isinstance(idx, (list, tuple)) and idx and not np.isscalar(idx[0]):
+        idx = np.concatenate([np.asarray(x).ravel() for x in idx])
+    idx = np.asarray(idx).ravel()
+    if idx.size and not np.issubdtype(idx.dtype, np.integer):
+        raise ValueError(f"indices: expected integers, got dtype {idx.dtype}")
+    if idx.size and (idx.min() < 0 or idx.max() >= len(v)):
+        raise ValueError(f"indices: values out of range 0..{len(v) - 1}")
+    return v, np.ascontiguousarray(idx, dtype=np.int32)
+
+
+def refine_face_varying(mesh, values=None, indices=None, *, level: int = 1, mode="all",
+                        scheme: str = "catmull-clark", boundary=None, crease_method=None,
+                        triangle_rule=None, backend: str = "lisse"):
+    """Face-varying data (e.g. UVs) refined `level` times: returns (values (T',d), indices (one
+    per corner of the refined faces, in the face order of ``lisse.subdivide``)).
+
+    values (T,d) and indices (one per base corner) default to the mesh's OBJ ``vt`` data.
+    mode: one of FVAR_MODES (OpenSubdiv's linear-interpolation modes). Our kernel refines the
+    channel as a cage of its own (C++ ``lisse::subdiv::refineFaceVarying``); backend="opensubdiv"
+    runs Far's PrimvarRefiner::InterpolateFaceVarying instead. Values are numbered differently
+    by the two backends; ``values[indices]`` (per corner) agree.
+
+    >>> uv, idx = lisse.refine_face_varying(mesh, level=2, mode="corners-only")
+    """
+    scheme, level, o = _resolve(mesh, scheme, level, boundary, crease_method, triangle_rule, None)
+    if scheme not in OPENSUBDIV_SCHEMES:
+        raise ValueError(f"scheme: face-varying refinement is for {', '.join(OPENSUBDIV_SCHEMES)}, "
+                         f"not {scheme!r}")
+    backend = option_word(backend, "backend", BACKENDS)
+    v, idx = _fvar_data(mesh, values, indices)
+    m = _fvar_mode(mode)
+    if scheme == "bilinear":
+        m = FVAR_MODES.index("all")
+    fn = _lisse._refine_face_varying_lisse if backend == "lisse" else _lisse._refine_face_varying
+    return fn(mesh, scheme, level, o["boundary"], o["crease_method"], o["triangle_rule"], m, v, idx)

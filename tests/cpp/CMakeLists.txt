@@ -16,16 +16,20 @@ endfunction()
 # One line per test program; a layer adds its own once it compiles.
 lisse_cpp_test(test_mesh)
 lisse_cpp_test(test_io)
-lisse_cpp_test(test_opensubdiv_backend)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_subdiv.cpp")
+if("subdiv" IN_LIST LISSE_LAYERS)
+  lisse_cpp_test(test_opensubdiv_backend)
   lisse_cpp_test(test_subdiv)
 endif()
 if("implicit" IN_LIST LISSE_LAYERS)
   lisse_cpp_test(test_implicit)
 endif()
+if("limit" IN_LIST LISSE_LAYERS)
+  lisse_cpp_test(test_limit)
+endif()
 
 # Embedding: install the C++ package, then configure, build and run examples/cpp against it
 # with find_package(lisse), exactly as a C++ pipeline would.
+if("limit" IN_LIST LISSE_LAYERS)  # the examples use subdiv and limit
 add_test(NAME cpp_example_find_package
   COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -33,3 +37,4 @@ add_test(NAME cpp_example_find_package
     -DWORK_DIR=${PROJECT_BINARY_DIR}/example-cpp
     -DCORPUS=${LISSE_CORPUS}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cpp_example.cmake)
+endif()

@@ -11,3 +11,4 @@ run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -G Ninja
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
 run(${WORK_DIR}/build/lisse_example ${CORPUS}/catmark_cube_creases1.obj)
+run(${WORK_DIR}/build/lisse_limit_example ${CORPUS}/catmark_cube_creases1.obj)

@@ -81,10 +81,62 @@ def _parallel(a, b, scale):
     return float(np.abs(1 - cos).max()) if live.any() else 0.0
 
 
-@pytest.mark.parametrize("path", SHAPES, ids=IDS)
-def test_limit_points_match_far(path):
-    m, surf = _surface(path)
-    level = _decayed_level(m)
+# Faces a limit-points comparison may refine to (both backends and the refined mesh side by
+# side stay well below 1 GB there).
+REFINED_FACE_BUDGET = 1_000_000
+
+
+def _refined_faces(m, scheme, level):
+    """Faces of `m` refined `level` times (an n-gon gives n quads at the first level)."""
+    if level == 0:
+        return m.n_faces
+    sizes = np.asarray(m.face_sizes, dtype=np.int64)
+    first = 4 * m.n_faces if scheme != "catmull-clark" else int(np.where(sizes == 4, 4, sizes).sum())
+    return first * 4 ** (level - 1)
+
+
+def _sharpest_one_ring(m, ring=True):
+    """The faces sharing a vertex with the faces at the slowest-decaying semi-sharp value (the
+    one that sets the decayed level; with ring=False those faces only), as a cage of their own
+    with their creases, corners and holes: the property holds on any cage, and this one reaches
+    the decayed level cheaply."""
+    es, vs = np.asarray(m.edge_sharpness), np.asarray(m.vertex_sharpness)
+    semi_e = np.where(es < 10, es, 0)
+    semi_v = np.where(vs < 10, vs, 0)
+    fv = np.asarray(m.face_vertices)
+    sizes = np.asarray(m.face_sizes)
+    face_of_corner = np.repeat(np.arange(m.n_faces), sizes)
+    if semi_e.max(initial=0) >= semi_v.max(initial=0):
+        seed_vertices = np.asarray(m.edges)[int(np.argmax(semi_e))]
+    else:
+        seed_vertices = np.array([int(np.argmax(semi_v))])
+    hits = np.bincount(face_of_corner[np.isin(fv, seed_vertices)], minlength=m.n_faces)
+    seeds = np.flatnonzero(hits == len(seed_vertices))  # the faces on that edge (at that vertex)
+    ring = np.unique(face_of_corner[np.isin(fv, fv[np.isin(face_of_corner, seeds)])]) if ring \
+        else seeds
+    keep = np.isin(face_of_corner, ring)
+    used, local = np.unique(fv[keep], return_inverse=True)
+    off = np.concatenate([[0], np.cumsum(sizes[ring])])
+    faces = [local[off[i]:off[i + 1]].tolist() for i in range(len(ring))]
+    sub = lisse.Mesh(np.asarray(m.points)[used], faces)
+    e = np.asarray(m.edges)
+    inside = np.isin(e, used).all(axis=1) & (es > 0)
+    lookup = {int(v): i for i, v in enumerate(used)}
+    pairs = np.array([[lookup[int(a)], lookup[int(b)]] for a, b in e[inside]], dtype=np.int64)
+    sub_edges = {tuple(sorted(x)) for x in np.asarray(sub.edges).tolist()}
+    present = np.array([tuple(sorted(p)) in sub_edges for p in pairs.tolist()], dtype=bool)
+    if present.any():
+        sub.set_edge_sharpness(pairs[present], es[inside][present])
+    sharp = np.flatnonzero(vs[used] > 0)
+    if sharp.size:
+        sub.set_vertex_sharpness(sharp, vs[used][sharp])
+    holes = np.asarray(m.holes, dtype=bool)
+    if holes.size and holes[ring].any():
+        sub.holes = holes[ring]
+    return sub
+
+
+def _compare_limit_points(m, surf, level, label):
     ours = surf.limit_points(level)
     ref = surf.limit_points(level, backend="opensubdiv")
     refined = lisse.subdivide(m, surf.scheme, level, **{k: surf.options[k] for k in
@@ -95,9 +147,31 @@ def test_limit_points_match_far(path):
     # Tangents: the same pair as Far's (parallel, same sense; magnitudes are not promised)
     t1 = _parallel(ours.du, ref.du, d)
     t2 = _parallel(ours.dv, ref.dv, d)
-    print(f"{path.stem}: level {level} positions {dev:.1e}, 1-cos du {t1:.1e} dv {t2:.1e}")
+    print(f"{label}: level {level} positions {dev:.1e}, 1-cos du {t1:.1e} dv {t2:.1e}")
     assert dev <= 1e-12
     assert t1 < 1e-12 and t2 < 1e-12
+
+
+@pytest.mark.parametrize("path", SHAPES, ids=IDS)
+def test_limit_points_match_far(path):
+    """Our limit points equal Far's at the level where every semi-sharp value has decayed. Where
+    that level of the whole shape is beyond the budget (catmark_rook: 51 million faces), the
+    whole shape is compared at the deepest level within it, and the one-ring of its sharpest
+    feature (a cage of its own, a few faces) at the decayed level."""
+    m, surf = _surface(path)
+    level = _decayed_level(m)
+    if _refined_faces(m, surf.scheme, level) <= REFINED_FACE_BUDGET:
+        _compare_limit_points(m, surf, level, path.stem)
+        return
+    within = max(k for k in range(level) if _refined_faces(m, surf.scheme, k) <= REFINED_FACE_BUDGET)
+    _compare_limit_points(m, surf, within, path.stem)
+    sub = _sharpest_one_ring(m)
+    if _refined_faces(sub, surf.scheme, level) > REFINED_FACE_BUDGET:
+        sub = _sharpest_one_ring(m, ring=False)
+    assert _decayed_level(sub) == level
+    assert _refined_faces(sub, surf.scheme, level) <= REFINED_FACE_BUDGET
+    sub_surf = SubdivisionSurface(sub, surf.scheme, **surf.options)
+    _compare_limit_points(sub, sub_surf, level, f"{path.stem} (one-ring of its sharpest feature)")
 
 
 @pytest.mark.parametrize("path", BFR_SHAPES, ids=[p.stem for p in BFR_SHAPES])

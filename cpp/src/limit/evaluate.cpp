@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "lisse/limit/limit.hpp"
-#include "lisse/limit/masks.hpp"
-#include "lisse/subdiv/interpolate.hpp"
-#include "lisse/subdiv/refine.hpp"
-#include "lisse/subdiv/rules.hpp"
-#include "lisse/subdiv/topology.hpp"
+#include "limit/masks.hpp"
+#include "subdiv/interpolate.hpp"
+#include "subdiv/refine.hpp"
+#include "subdiv/rules.hpp"
+#include "subdiv/topology.hpp"
 
 namespace lisse::limit {
 namespace {

@@ -6,14 +6,14 @@
 #include <vector>
 
 #include "lisse/limit/limit.hpp"
-#include "lisse/limit/masks.hpp"
+#include "limit/masks.hpp"
 #include <tbb/parallel_for.h>
 
-#include "lisse/subdiv/interpolate.hpp"
+#include "subdiv/interpolate.hpp"
 #include "lisse/subdiv/plan.hpp"
-#include "lisse/subdiv/refine.hpp"
-#include "lisse/subdiv/rules.hpp"
-#include "lisse/subdiv/topology.hpp"
+#include "subdiv/refine.hpp"
+#include "subdiv/rules.hpp"
+#include "subdiv/topology.hpp"
 
 namespace lisse::limit {
 

@@ -15,7 +15,7 @@
 
 #include "lisse/core/errors.hpp"
 #include "lisse/limit/limit.hpp"
-#include "../subdiv/opensubdiv_refiner.hpp"
+#include "backend/opensubdiv_refiner.hpp"
 
 namespace lisse::limit {
 namespace {

@@ -1,14 +1,14 @@
 // One level of vertex data. Dense loops take the smooth fast paths and skip sharp components;
 // sparse loops over the sharp edges and special vertices apply the general masks. Each output
 // row is written by one task, so results do not depend on the thread count.
-#include "lisse/subdiv/interpolate.hpp"
+#include "subdiv/interpolate.hpp"
 
 #include <tbb/parallel_for.h>
 
 #include <vector>
 
-#include "lisse/subdiv/refine.hpp"
-#include "lisse/subdiv/rules.hpp"
+#include "subdiv/refine.hpp"
+#include "subdiv/rules.hpp"
 #include "parallel.hpp"
 
 namespace lisse::subdiv {

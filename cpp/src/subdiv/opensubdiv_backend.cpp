@@ -12,7 +12,7 @@
 
 #include "lisse/core/errors.hpp"
 #include "lisse/subdiv/subdivide.hpp"
-#include "opensubdiv_refiner.hpp"
+#include "backend/opensubdiv_refiner.hpp"
 
 namespace lisse::subdiv {
 namespace {

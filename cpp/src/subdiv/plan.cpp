@@ -3,6 +3,7 @@
 #include "lisse/subdiv/plan.hpp"
 
 #include <memory>
+#include <mutex>
 
 #include <tbb/parallel_for.h>
 
@@ -10,41 +11,56 @@
 #include <stdexcept>
 #include <utility>
 
-#include "lisse/subdiv/interpolate.hpp"
-#include "lisse/subdiv/refine.hpp"
-#include "lisse/subdiv/rules.hpp"
+#include "subdiv/interpolate.hpp"
+#include "subdiv/refine.hpp"
+#include "subdiv/rules.hpp"
 
 namespace lisse::subdiv {
 
+struct Plan::Kernel {
+  std::vector<Level> levels;  // parents: levels 0 .. L-1
+  Level last;  // the last level, reduced to what interpolate() reads: its parentCrease flags
+  // Intermediate levels' values, kept between refine() calls: fresh pages for them cost as much
+  // as the interpolation (the kernel zero-fills them). A concurrent caller that finds them in
+  // use allocates its own.
+  std::mutex scratchMutex;
+  std::vector<double> scratchA, scratchB;
+};
+
+Plan::~Plan() = default;
+Plan::Plan(Plan&&) noexcept = default;
+Plan& Plan::operator=(Plan&&) noexcept = default;
+int Plan::levels() const { return static_cast<int>(kernel_->levels.size()); }
+
 Plan::Plan(const Mesh& cage, const Options& options, int levels, int64_t maxBytes)
-    : options_(options), numBase_(cage.numVertices()) {
+    : options_(options), numBase_(cage.numVertices()), kernel_(std::make_unique<Kernel>()) {
   checkRequest(cage, options, levels, maxBytes);
   Level base = buildBaseLevel(cage, options);
   if (levels == 0) {
     mesh_ = cage;
     return;
   }
-  Refined r = refineLevels(std::move(base), cage.points(), options, levels, &levels_);
-  last_.parentCrease = r.last.parentCrease;
+  Refined r = refineLevels(std::move(base), cage.points(), options, levels, &kernel_->levels);
+  kernel_->last.parentCrease = r.last.parentCrease;
   mesh_ = toMesh(std::move(r.last), std::move(r.points));
   mesh_.tags() = cage.tags();
 }
 
 void Plan::refine(const double* in, int64_t width, double* out) const {
   if (width <= 0) throw std::invalid_argument("refine: width must be positive");
-  if (levels_.empty()) {
+  if (kernel_->levels.empty()) {
     std::copy(in, in + numBase_ * width, out);
     return;
   }
-  std::unique_lock<std::mutex> lock(scratchMutex_, std::try_to_lock);
+  std::unique_lock<std::mutex> lock(kernel_->scratchMutex, std::try_to_lock);
   std::vector<double> ownA, ownB;
-  std::vector<double>& a = lock.owns_lock() ? scratchA_ : ownA;
-  std::vector<double>& b = lock.owns_lock() ? scratchB_ : ownB;
+  std::vector<double>& a = lock.owns_lock() ? kernel_->scratchA : ownA;
+  std::vector<double>& b = lock.owns_lock() ? kernel_->scratchB : ownB;
   const double* src = in;
-  for (size_t l = 0; l < levels_.size(); ++l) {
-    const bool isLast = l + 1 == levels_.size();
-    const Level& child = isLast ? last_ : levels_[l + 1];
-    const int64_t n = isLast ? numVertices() : levels_[l + 1].numVertices;
+  for (size_t l = 0; l < kernel_->levels.size(); ++l) {
+    const bool isLast = l + 1 == kernel_->levels.size();
+    const Level& child = isLast ? kernel_->last : kernel_->levels[l + 1];
+    const int64_t n = isLast ? numVertices() : kernel_->levels[l + 1].numVertices;
     double* dst;
     if (isLast) {
       dst = out;
@@ -52,7 +68,7 @@ void Plan::refine(const double* in, int64_t width, double* out) const {
       if (b.size() < static_cast<size_t>(n * width)) b.resize(static_cast<size_t>(n * width));
       dst = b.data();
     }
-    interpolate(levels_[l], child, options_, src, dst, static_cast<int>(width));
+    interpolate(kernel_->levels[l], child, options_, src, dst, static_cast<int>(width));
     if (!isLast) {
       a.swap(b);
       src = a.data();
@@ -174,16 +190,16 @@ Csr buildLevelMatrix(const Level& P, const std::vector<uint8_t>& parentCrease, c
 }  // namespace
 
 SparseMatrix Plan::levelMatrix(int level) const {
-  if (level < 0 || level >= static_cast<int>(levels_.size()))
-    throw std::invalid_argument("level: expected 0.." + std::to_string(levels_.size() - 1) +
+  if (level < 0 || level >= static_cast<int>(kernel_->levels.size()))
+    throw std::invalid_argument("level: expected 0.." + std::to_string(kernel_->levels.size() - 1) +
                                 ", got " + std::to_string(level));
   const size_t l = static_cast<size_t>(level);
   const std::vector<uint8_t>& crease =
-      l + 1 == levels_.size() ? last_.parentCrease : levels_[l + 1].parentCrease;
-  Csr m = buildLevelMatrix(levels_[l], crease, options_);
+      l + 1 == kernel_->levels.size() ? kernel_->last.parentCrease : kernel_->levels[l + 1].parentCrease;
+  Csr m = buildLevelMatrix(kernel_->levels[l], crease, options_);
   SparseMatrix s;
   s.rows = static_cast<int64_t>(m.offsets.size()) - 1;
-  s.cols = levels_[l].numVertices;
+  s.cols = kernel_->levels[l].numVertices;
   s.rowOffsets = std::move(m.offsets);
   s.columns = std::move(m.cols);
   s.weights = std::move(m.w);
@@ -198,7 +214,7 @@ SparseMatrix Plan::matrix() const {
   acc.w.assign(numBase_, 1.0);
   for (int64_t i = 0; i <= numBase_; ++i) acc.offsets[i] = i;
   for (int64_t i = 0; i < numBase_; ++i) acc.cols[i] = static_cast<int32_t>(i);
-  for (size_t l = 0; l < levels_.size(); ++l) {
+  for (size_t l = 0; l < kernel_->levels.size(); ++l) {
     const SparseMatrix m = levelMatrix(static_cast<int>(l));
     const int64_t rows = m.rows;
     std::vector<Row> out(rows);

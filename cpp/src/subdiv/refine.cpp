@@ -10,14 +10,14 @@
 // stored at positions (rot + role) & 3 with rot = j for quads and 0 otherwise (Vtr keeps a
 // quad's children in the parent's orientation). Twins follow from the roles:
 //   V(c) <-> EP(next(twin c)),  EN(c) <-> F(next c).
-#include "lisse/subdiv/refine.hpp"
+#include "subdiv/refine.hpp"
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include <stdexcept>
 
-#include "lisse/subdiv/rules.hpp"
+#include "subdiv/rules.hpp"
 #include "parallel.hpp"
 
 namespace lisse::subdiv {

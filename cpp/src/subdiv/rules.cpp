@@ -1,7 +1,7 @@
 // Crease logic and masks, transcribed from the behaviour of OpenSubdiv 3.5's Sdc. Float
 // sharpness arithmetic keeps Sdc's operation order: the sums run over the incident edges in
 // OpenSubdiv's vertex-edge order, which the topology reproduces.
-#include "lisse/subdiv/rules.hpp"
+#include "subdiv/rules.hpp"
 
 #include <cmath>
 #include <vector>

@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "lisse/subdiv/interpolate.hpp"
+#include "subdiv/interpolate.hpp"
 #include "lisse/subdiv/plan.hpp"
-#include "lisse/subdiv/refine.hpp"
+#include "subdiv/refine.hpp"
 
 namespace lisse::subdiv {
 

@@ -1,13 +1,13 @@
 // Level 0 of the hierarchy from a Mesh, with the base-level tagging of Far's
 // TopologyRefinerFactoryBase::prepareComponentTagsAndSharpness, and the vertex rules.
-#include "lisse/subdiv/topology.hpp"
+#include "subdiv/topology.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 
 #include "lisse/core/errors.hpp"
-#include "lisse/subdiv/rules.hpp"
+#include "subdiv/rules.hpp"
 
 namespace lisse::subdiv {
 

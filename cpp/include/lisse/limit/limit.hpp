@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lisse/mesh/mesh.hpp"
+#include "lisse/subdiv/face_varying.hpp"
 #include "lisse/subdiv/options.hpp"
 
 namespace lisse::limit {
@@ -61,7 +62,7 @@ struct Evaluation {
 /// triangles (interior, 12 points). Elsewhere the face's one-ring is refined locally with our
 /// kernel until the point lies in a regular sub-patch (at most maxDepth levels; points within
 /// 2^-maxDepth of an irregular vertex take the (bi)linear blend of the limit points of their
-/// sub-face). Face-varying data is evaluated by the Python layer as a cage of its own.
+/// sub-face). Face-varying data: evaluateFaceVarying.
 /// faces: #N; uv: #N by 2; derivatives 0, 1 or 2. Throws std::invalid_argument for a face out of
 /// range, a hole, or (u,v) outside the face's domain.
 Evaluation evaluate(const Mesh& cage, const subdiv::Options& options, const int32_t* faces,
@@ -75,17 +76,20 @@ Evaluation evaluateOpenSubdiv(const Mesh& cage, const subdiv::Options& options,
 void checkLocations(const Mesh& cage, const subdiv::Options& options, const int32_t* faces,
                     const double* uv, int64_t n);
 
-/// Face-varying data refined `level` times: values (#T' by width) and their per-corner
-/// indices of the refined faces.
-struct FaceVaryingLevel {
-  std::vector<double> values;
-  std::vector<int32_t> indices;
-};
+/// Face-varying data refined `level` times (ours: subdiv::refineFaceVarying).
+using subdiv::FaceVaryingLevel;
 /// Through Far: PrimvarRefinerReal<double>::InterpolateFaceVarying with options.fvarLinear.
 /// values: #T by width; indices: one per base corner.
 FaceVaryingLevel refineFaceVaryingOpenSubdiv(const Mesh& cage, const subdiv::Options& options,
                                              int level, const std::vector<double>& values,
                                              int width, const std::vector<int32_t>& indices);
+/// Face-varying limit at (face, u, v) by our kernel: subdiv::faceVaryingCage (mode =
+/// options.fvarLinear) evaluated as a surface, three columns at a time: #N by width. Checks the
+/// locations against the mesh (its holes, boundary "none"'s implicit holes) as evaluate() does.
+std::vector<double> evaluateFaceVarying(const Mesh& cage, const subdiv::Options& options,
+                                        const std::vector<double>& values, int width,
+                                        const std::vector<int32_t>& indices, const int32_t* faces,
+                                        const double* uv, int64_t n);
 /// Face-varying limit at (face, u, v) through Bfr's InitFaceVaryingSurface: #N by width.
 std::vector<double> evaluateFaceVaryingOpenSubdiv(const Mesh& cage, const subdiv::Options& options,
                                                   const std::vector<double>& values, int width,

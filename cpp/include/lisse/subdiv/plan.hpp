@@ -4,13 +4,12 @@
 /// The per-level topology is the factorised stencil: applying it costs one gather per mask
 /// weight, and it is far smaller than an explicit stencil table.
 #include <cstdint>
-#include <mutex>
+#include <memory>
 #include <vector>
 
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/subdiv/options.hpp"
 #include "lisse/subdiv/subdivide.hpp"
-#include "lisse/subdiv/topology.hpp"
 
 namespace lisse::subdiv {
 
@@ -20,10 +19,13 @@ class Plan {
   /// Throws like subdivide() (including the memory estimate check against maxBytes; 0 means
   /// defaultMemoryLimit()).
   Plan(const Mesh& cage, const Options& options, int levels, int64_t maxBytes = 0);
+  ~Plan();
+  Plan(Plan&&) noexcept;
+  Plan& operator=(Plan&&) noexcept;
 
   /// The refined mesh (points = the refined cage points, child sharpness, holes).
   const Mesh& mesh() const { return mesh_; }
-  int levels() const { return static_cast<int>(levels_.size()); }
+  int levels() const;
   int64_t numBaseVertices() const { return numBase_; }
   int64_t numVertices() const { return mesh_.numVertices(); }
 
@@ -37,16 +39,11 @@ class Plan {
   SparseMatrix levelMatrix(int level) const;
 
  private:
+  struct Kernel;  // the kept levels (the kernel's internal topology) and scratch buffers
   Options options_;
   int64_t numBase_ = 0;
-  std::vector<Level> levels_;      // parents: levels 0 .. L-1
-  Level last_;  // the last level, reduced to what interpolate() reads: its parentCrease flags
+  std::unique_ptr<Kernel> kernel_;
   Mesh mesh_;
-  // Intermediate levels' values, kept between refine() calls: fresh pages for them cost as much
-  // as the interpolation (the kernel zero-fills them). A concurrent caller that finds them in
-  // use allocates its own.
-  mutable std::mutex scratchMutex_;
-  mutable std::vector<double> scratchA_, scratchB_;
 };
 
 /// Bytes that subdivide(cage, options, levels) needs at its peak (the output mesh plus the last

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "lisse/subdiv/options.hpp"
-#include "lisse/subdiv/topology.hpp"
+#include "subdiv/topology.hpp"
 
 namespace lisse::limit {
 

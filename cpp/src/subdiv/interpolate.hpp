@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "lisse/subdiv/options.hpp"
-#include "lisse/subdiv/rules.hpp"
-#include "lisse/subdiv/topology.hpp"
+#include "subdiv/rules.hpp"
+#include "subdiv/topology.hpp"
 
 namespace lisse::subdiv {
 

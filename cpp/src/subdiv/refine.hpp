@@ -16,7 +16,7 @@
 #include "lisse/mesh/mesh.hpp"
 
 #include "lisse/subdiv/options.hpp"
-#include "lisse/subdiv/topology.hpp"
+#include "subdiv/topology.hpp"
 
 namespace lisse::subdiv {
 

@@ -1,4 +1,4 @@
-#include "opensubdiv_refiner.hpp"
+#include "backend/opensubdiv_refiner.hpp"
 
 #include <opensubdiv/far/error.h>
 #include <opensubdiv/far/topologyDescriptor.h>

@@ -1,0 +1,36 @@
+#pragma once
+/// Closest points of the limit surface to query points.
+#include <cstdint>
+#include <vector>
+
+#include "lisse/limit/tessellate.hpp"
+#include "lisse/mesh/mesh.hpp"
+#include "lisse/subdiv/options.hpp"
+
+namespace lisse::limit {
+
+struct ClosestPointOptions {
+  int rate = 8;         ///< tessellation rate of the initial guesses (1..256)
+  int iterations = 20;  ///< Newton steps at most per candidate (0..1000)
+  int candidates = 4;   ///< Newton runs at most per query (1..64)
+  Backend backend = Backend::Lisse;
+};
+
+/// The nearest limit point to each query: faces #N, uv #N by 2, positions #N by 3, distances #N.
+struct ClosestPoints {
+  std::vector<int32_t> faces;
+  std::vector<double> uv, positions, distances;
+};
+
+/// points: #N by 3, finite (a NaN or infinite coordinate is refused with std::invalid_argument
+/// naming the row). The limit is tessellated at options.rate (as tessellate(); its deviation from
+/// the limit, eps, is measured at the cells' centres) and held in a bounding-volume hierarchy;
+/// every cell within (distance to the tessellation + 2 eps) of a query may hold the exact answer,
+/// so Newton's method on the squared distance runs from the nearest point of each of the
+/// (at most options.candidates) nearest such cells, inside that cell's (sub-)face domain; the
+/// nearest result is kept. Newton stops when a step is below 1e-15 in (u, v).
+/// Results do not depend on the thread count.
+ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, const double* points,
+                            int64_t n, const ClosestPointOptions& settings = {});
+
+}  // namespace lisse::limit

@@ -1,0 +1,227 @@
+// Closest points on the limit surface: candidates from a tessellation (held in a BVH), then
+// Newton's method on the squared distance inside each candidate cell's (sub-)face domain.
+#include "lisse/limit/closest_point.hpp"
+
+#include <glm/glm.hpp>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "triangle_bvh.hpp"
+
+namespace lisse::limit {
+namespace {
+
+using glm::dvec2;
+using glm::dvec3;
+
+dvec3 row3(const Buffer& b, size_t i) { return {b[3 * i], b[3 * i + 1], b[3 * i + 2]}; }
+
+void checkSettings(const ClosestPointOptions& s) {
+  if (s.rate < 1 || s.rate > 256)
+    throw std::invalid_argument("rate: expected 1..256, got " + std::to_string(s.rate));
+  if (s.iterations < 0 || s.iterations > 1000)
+    throw std::invalid_argument("iterations: expected 0..1000, got " + std::to_string(s.iterations));
+  if (s.candidates < 1 || s.candidates > 64)
+    throw std::invalid_argument("candidates: expected 1..64, got " + std::to_string(s.candidates));
+}
+
+// One Newton run: a query, its (sub-)face domain box and the current (u, v).
+struct Run {
+  int32_t query, face;
+  dvec2 uv, lo, hi;
+  bool done = false;
+};
+
+// uv clamped into the run's domain: its box, and for Loop the triangle u + v <= 1.
+dvec2 intoDomain(dvec2 uv, const Run& run, bool loop) {
+  uv = glm::clamp(uv, run.lo, run.hi);
+  if (loop && uv.x + uv.y > 1.0) {
+    uv /= uv.x + uv.y;
+    uv.y = std::min(uv.y, std::nextafter(1.0 - uv.x, 0.0));
+  }
+  return uv;
+}
+
+}  // namespace
+
+ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, const double* points,
+                            int64_t n, const ClosestPointOptions& settings) {
+  checkSettings(settings);
+  for (int64_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(points[3 * i + k]))
+        throw std::invalid_argument("points: row " + std::to_string(i) +
+                                    " is not finite (NaN or infinite coordinate)");
+  const bool loop = options.scheme == subdiv::Scheme::Loop;
+  const Backend backend = settings.backend;
+
+  // The tessellation, its points, and its polygons as triangle fans (uv of each triangle corner
+  // in its polygon's face).
+  TessellationPattern pat = tessellationPattern(cage, options, nullptr, settings.rate);
+  const int64_t np = static_cast<int64_t>(pat.faces.size());
+  const Evaluation pe = evaluateWith(backend, cage, options, pat.faces.data(), pat.uv.data(), np, 0);
+  const size_t npoly = pat.polySizes.size();
+  std::vector<int64_t> polyStart(npoly + 1, 0), triStart(npoly + 1, 0);
+  for (size_t p = 0; p < npoly; ++p) {
+    polyStart[p + 1] = polyStart[p] + pat.polySizes[p];
+    triStart[p + 1] = triStart[p] + pat.polySizes[p] - 2;
+  }
+  const int64_t nt = triStart[npoly];
+  std::vector<int32_t> tri(3 * nt), triPoly(nt);
+  std::vector<dvec2> triUv(3 * nt);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, npoly, 4096), [&](const auto& r) {
+    for (size_t p = r.begin(); p < r.end(); ++p) {
+      const int64_t c0 = polyStart[p];
+      for (int64_t k = 0; k + 2 < pat.polySizes[p]; ++k) {
+        const int64_t t = triStart[p] + k;
+        const int64_t c[3] = {c0, c0 + k + 1, c0 + k + 2};
+        for (int j = 0; j < 3; ++j) {
+          tri[3 * t + j] = pat.polyVertices[c[j]];
+          triUv[3 * t + j] = {pat.polyUv[2 * c[j]], pat.polyUv[2 * c[j] + 1]};
+        }
+        triPoly[t] = static_cast<int32_t>(p);
+      }
+    }
+  });
+
+  // eps: how far the tessellation strays from the limit, measured at each polygon's centre
+  // (the centroid of its corners' uv against the centroid of its corners' points), doubled.
+  double eps = 0;
+  {
+    std::vector<int32_t> cf(npoly);
+    std::vector<double> cuv(2 * npoly);
+    for (size_t p = 0; p < npoly; ++p) {
+      dvec2 s(0.0);
+      for (int64_t c = polyStart[p]; c < polyStart[p + 1]; ++c)
+        s += dvec2(pat.polyUv[2 * c], pat.polyUv[2 * c + 1]);
+      s /= static_cast<double>(pat.polySizes[p]);
+      cf[p] = pat.polyFaces[p], cuv[2 * p] = s.x, cuv[2 * p + 1] = s.y;
+    }
+    const Evaluation ce = evaluateWith(backend, cage, options, cf.data(), cuv.data(),
+                                       static_cast<int64_t>(npoly), 0);
+    for (size_t p = 0; p < npoly; ++p) {
+      dvec3 m(0.0);
+      for (int64_t c = polyStart[p]; c < polyStart[p + 1]; ++c)
+        m += row3(pe.positions, pat.polyVertices[c]);
+      m /= static_cast<double>(pat.polySizes[p]);
+      eps = std::max(eps, glm::length(row3(ce.positions, p) - m));
+    }
+    eps *= 2;
+  }
+  std::vector<double> pts(pe.positions.begin(), pe.positions.end());
+  detail::TriangleBvh bvh(pts.data(), tri.data(), static_cast<int32_t>(nt));
+
+  // Candidates: the nearest cells within (distance + 2 eps), at most settings.candidates each.
+  const int K = settings.candidates;
+  std::vector<int32_t> runCount(n, 0);
+  std::vector<Run> runs(static_cast<size_t>(n) * K);
+  const auto& sizes = cage.faceSizes();
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 256), [&](const auto& r) {
+    std::vector<std::pair<int32_t, double>> near;
+    for (int64_t i = r.begin(); i < r.end(); ++i) {
+      const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+      const double d = std::sqrt(bvh.nearestSquared(q));
+      near.clear();
+      bvh.within(q, (d + 2 * eps) * (d + 2 * eps), near);
+      // nearest first; ties by triangle number (a deterministic order)
+      std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) {
+        return a.second < b.second || (a.second == b.second && a.first < b.first);
+      });
+      int count = 0;
+      int32_t lastPolys[64];
+      for (const auto& [t, d2] : near) {
+        if (count == K) break;
+        const int32_t p = triPoly[t];
+        if (std::find(lastPolys, lastPolys + count, p) != lastPolys + count) continue;
+        lastPolys[count] = p;
+        double wb, wc;
+        detail::closestOnTriangle(q, bvh.corner(t, 0), bvh.corner(t, 1), bvh.corner(t, 2), wb, wc);
+        Run& run = runs[static_cast<size_t>(i) * K + count++];
+        run.query = static_cast<int32_t>(i);
+        run.face = pat.polyFaces[p];
+        run.uv = (1 - wb - wc) * triUv[3 * t] + wb * triUv[3 * t + 1] + wc * triUv[3 * t + 2];
+        // the domain: a quad's [0,1]^2, an n-gon sub-face's tile, Loop's triangle (box [0,1]^2)
+        const dvec2 centre = (triUv[3 * t] + triUv[3 * t + 1] + triUv[3 * t + 2]) / 3.0;
+        if (loop || sizes[run.face] == 4) {
+          run.lo = dvec2(0.0), run.hi = dvec2(1.0);
+        } else {
+          run.lo = glm::floor(centre), run.hi = run.lo + 0.5;
+        }
+        run.uv = intoDomain(run.uv, run, loop);
+      }
+      runCount[i] = count;
+    }
+  });
+  // compact the runs (query order, nearest candidate first)
+  {
+    size_t w = 0;
+    for (int64_t i = 0; i < n; ++i)
+      for (int k = 0; k < runCount[i]; ++k) runs[w++] = runs[static_cast<size_t>(i) * K + k];
+    runs.resize(w);
+  }
+
+  // Newton on |S(u,v) - q|^2, every active run evaluated together per iteration.
+  std::vector<size_t> active(runs.size());
+  for (size_t j = 0; j < runs.size(); ++j) active[j] = j;
+  std::vector<int32_t> af;
+  std::vector<double> auv;
+  for (int it = 0; it < settings.iterations && !active.empty(); ++it) {
+    af.resize(active.size()), auv.resize(2 * active.size());
+    for (size_t j = 0; j < active.size(); ++j) {
+      const Run& run = runs[active[j]];
+      af[j] = run.face, auv[2 * j] = run.uv.x, auv[2 * j + 1] = run.uv.y;
+    }
+    const Evaluation ev = evaluateWith(backend, cage, options, af.data(), auv.data(),
+                                       static_cast<int64_t>(af.size()), 2);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1024), [&](const auto& r) {
+      for (size_t j = r.begin(); j < r.end(); ++j) {
+        Run& run = runs[active[j]];
+        const dvec3 q(points[3 * run.query], points[3 * run.query + 1], points[3 * run.query + 2]);
+        const dvec3 e = row3(ev.positions, j) - q;
+        const dvec3 du = row3(ev.du, j), dv = row3(ev.dv, j);
+        const double gu = glm::dot(e, du), gv = glm::dot(e, dv);
+        const double huu = glm::dot(du, du) + glm::dot(e, row3(ev.duu, j));
+        const double huv = glm::dot(du, dv) + glm::dot(e, row3(ev.duv, j));
+        const double hvv = glm::dot(dv, dv) + glm::dot(e, row3(ev.dvv, j));
+        const double det = huu * hvv - huv * huv;
+        dvec2 step(0.0);
+        if (det > 1e-300 && huu > 0) step = dvec2(hvv * gu - huv * gv, huu * gv - huv * gu) / det;
+        const dvec2 uv = intoDomain(run.uv - step, run, loop);
+        run.done = glm::length(uv - run.uv) <= 1e-15;
+        run.uv = uv;
+      }
+    });
+    active.erase(std::remove_if(active.begin(), active.end(), [&](size_t j) { return runs[j].done; }),
+                 active.end());
+  }
+
+  // The nearest of each query's runs.
+  af.resize(runs.size()), auv.resize(2 * runs.size());
+  for (size_t j = 0; j < runs.size(); ++j)
+    af[j] = runs[j].face, auv[2 * j] = runs[j].uv.x, auv[2 * j + 1] = runs[j].uv.y;
+  const Evaluation fin = evaluateWith(backend, cage, options, af.data(), auv.data(),
+                                      static_cast<int64_t>(af.size()), 0);
+  ClosestPoints out;
+  out.faces.resize(n), out.uv.resize(2 * n), out.positions.resize(3 * n), out.distances.resize(n);
+  size_t j = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+    size_t best = j;
+    double bestD = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < runCount[i]; ++k, ++j) {
+      const double d = glm::length(row3(fin.positions, j) - q);
+      if (d < bestD) bestD = d, best = j;
+    }
+    out.faces[i] = runs[best].face;
+    out.uv[2 * i] = runs[best].uv.x, out.uv[2 * i + 1] = runs[best].uv.y;
+    for (int k = 0; k < 3; ++k) out.positions[3 * i + k] = fin.positions[3 * best + k];
+    out.distances[i] = bestD;
+  }
+  return out;
+}
+
+}  // namespace lisse::limit

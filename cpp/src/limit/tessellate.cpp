@@ -1,0 +1,557 @@
+// Tessellation of the limit surface: the sampling pattern (points shared along cage edges and
+// vertices, exact fractions along each edge so faces of different rates meet where their points
+// coincide, stitched cells), then one evaluation of all points.
+#include "lisse/limit/tessellate.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "limit/masks.hpp"
+#include "lisse/subdiv/subdivide.hpp"
+
+namespace lisse::limit {
+namespace {
+
+constexpr int kMaxRate = 1 << 14;
+
+// A point along an edge: num/den of the way from the edge's first vertex (edgeVertices order).
+struct Sample {
+  int32_t num, den, owner;
+};
+inline bool less(int64_t n1, int64_t d1, int64_t n2, int64_t d2) { return n1 * d2 < n2 * d1; }
+
+struct Builder {
+  const Mesh& cage;
+  const bool loop;
+  std::vector<int32_t> rate;  // per face (0 for a face without surface)
+  std::vector<int32_t> edgeFaces;  // #E by 2, live faces only, -1 where none
+  std::vector<int64_t> sampleOffset;  // #E + 1
+  std::vector<Sample> samples;
+  std::vector<int32_t> sampleId;
+  std::vector<int32_t> vertexOwner, vertexId;
+  std::vector<int64_t> faceBase;  // first point of each face (#F + 1)
+
+  Builder(const Mesh& c, bool isLoop) : cage(c), loop(isLoop) {}
+
+  int size(int32_t f) const { return cage.faceSizes()[f]; }
+  // The edge from corner k of face f to corner k+1, and whether it runs the edge's own way.
+  int32_t edgeOf(int32_t f, int k, bool& forward) const {
+    const int32_t c = cage.faceOffsets()[f] + k;
+    const int32_t e = cage.faceEdges()[c];
+    forward = cage.edgeVertices()[2 * e] == cage.faceVertices()[c];
+    return e;
+  }
+  int32_t vertexOf(int32_t f, int k) const {
+    const int n = size(f);
+    return cage.faceVertices()[cage.faceOffsets()[f] + ((k % n) + n) % n];
+  }
+
+  // Merged samples of every edge (the union of i / rate over its live faces), with owners.
+  void buildEdges() {
+    const int32_t ne = cage.numEdges(), nf = cage.numFaces();
+    edgeFaces.assign(2 * static_cast<size_t>(ne), -1);
+    const auto& off = cage.faceOffsets();
+    const auto& fe = cage.faceEdges();
+    for (int32_t f = 0; f < nf; ++f) {
+      if (!rate[f]) continue;
+      for (int32_t c = off[f]; c < off[f + 1]; ++c) {
+        int32_t* slot = &edgeFaces[2 * static_cast<size_t>(fe[c])];
+        (slot[0] < 0 ? slot[0] : slot[1]) = f;
+      }
+    }
+    sampleOffset.assign(static_cast<size_t>(ne) + 1, 0);
+    for (int32_t e = 0; e < ne; ++e) {
+      const int32_t a = edgeFaces[2 * e], b = edgeFaces[2 * e + 1];
+      int64_t n = 0;
+      if (a >= 0 && b >= 0) {
+        n = rate[a] - 1 + rate[b] - 1 - (std::gcd(rate[a], rate[b]) - 1);
+      } else if (a >= 0 || b >= 0) {
+        n = rate[a >= 0 ? a : b] - 1;
+      }
+      sampleOffset[e + 1] = sampleOffset[e] + n;
+    }
+    samples.resize(static_cast<size_t>(sampleOffset[ne]));
+    sampleId.assign(samples.size(), -1);
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, ne, 1024), [&](const auto& range) {
+      for (int32_t e = range.begin(); e < range.end(); ++e) mergeEdge(e);
+    });
+  }
+
+  void mergeEdge(int32_t e) {
+    int32_t a = edgeFaces[2 * e], b = edgeFaces[2 * e + 1];
+    if (a < 0) std::swap(a, b);
+    if (a < 0) return;
+    if (b >= 0 && b < a) std::swap(a, b);  // a: the lower face, which owns shared samples
+    Sample* out = samples.data() + sampleOffset[e];
+    const int32_t ra = rate[a], rb = b >= 0 ? rate[b] : 0;
+    int32_t i = 1, j = 1;
+    while (i < ra || (b >= 0 && j < rb)) {
+      const bool takeA = i < ra && (!(b >= 0 && j < rb) || !less(j, rb, i, ra));
+      const bool takeB = b >= 0 && j < rb && (!(i < ra) || !less(i, ra, j, rb));
+      if (takeA) {
+        *out++ = {i, ra, a};
+        ++i;
+        if (takeB) ++j;  // the same fraction: one point, owned by a
+      } else {
+        *out++ = {j, rb, b};
+        ++j;
+      }
+    }
+  }
+
+  // The id of the sample num/den (along the edge's own direction) on edge e.
+  int32_t edgePoint(int32_t e, int64_t num, int64_t den) const {
+    const Sample* lo = samples.data() + sampleOffset[e];
+    const Sample* hi = samples.data() + sampleOffset[e + 1];
+    const Sample* s = std::lower_bound(lo, hi, 0, [&](const Sample& x, int) {
+      return less(x.num, x.den, num, den);
+    });
+    return s < hi && s->num * den == num * s->den ? sampleId[s - samples.data()] : -1;
+  }
+  // The point i / r of the way along side k of face f (from corner k to corner k+1).
+  int32_t sidePoint(int32_t f, int k, int64_t i, int64_t r) const {
+    const int n = size(f);
+    k = ((k % n) + n) % n;
+    if (i == 0) return vertexId[vertexOf(f, k)];
+    if (i == r) return vertexId[vertexOf(f, k + 1)];
+    bool forward;
+    const int32_t e = edgeOf(f, k, forward);
+    return forward ? edgePoint(e, i, r) : edgePoint(e, r - i, r);
+  }
+};
+
+// Rates per face: 0 where the face has no surface; even for Catmull-Clark / bilinear cages with
+// any non-quad (an n-gon's quad sub-faces take half the rate along each half of their edges).
+std::vector<int32_t> faceRates(const Mesh& cage, const subdiv::Options& options,
+                               const int32_t* rates, int rate) {
+  const int32_t nf = cage.numFaces();
+  std::vector<int32_t> r(nf);
+  for (int32_t f = 0; f < nf; ++f) {
+    const int32_t x = rates ? rates[f] : rate;
+    if (x < 1 || x > kMaxRate)
+      throw std::invalid_argument("rate: expected integers 1.." + std::to_string(kMaxRate) +
+                                  ", got " + std::to_string(x) + (rates ? " for face " +
+                                  std::to_string(f) : std::string()));
+    r[f] = x;
+  }
+  const auto& sizes = cage.faceSizes();
+  if (options.scheme != subdiv::Scheme::Loop &&
+      std::any_of(sizes.begin(), sizes.end(), [](int32_t s) { return s != 4; }))
+    for (auto& x : r) x += x % 2;
+  const auto bad = unevaluableFaces(cage, options);
+  bool any = false;
+  for (int32_t f = 0; f < nf; ++f) {
+    if (bad[f]) r[f] = 0;
+    any |= r[f] > 0;
+  }
+  if (!any) throw std::invalid_argument("tessellate: every face is a hole");
+  return r;
+}
+
+// Where face f's own points go (each row: the uv it is evaluated at).
+struct FaceGrid {
+  int n, r, d;  // face size, rate, n-gon sub-face grid width
+  bool loop;
+  int half() const { return r / 2; }
+  // uv of the point at fraction s along side k (from corner k).
+  void sideUv(int k, double s, double* uv) const {
+    if (loop) {
+      const double t[3][2] = {{s, 0}, {1 - s, s}, {0, 1 - s}};
+      uv[0] = t[k][0], uv[1] = t[k][1];
+    } else if (n == 4) {
+      const double t[4][2] = {{s, 0}, {1, s}, {1 - s, 1}, {0, 1 - s}};
+      uv[0] = t[k][0], uv[1] = t[k][1];
+    } else if (s <= 0.5) {  // sub-face k, along its u side
+      uv[0] = k % d + s, uv[1] = k / d;
+    } else {  // sub-face k+1, along its v side (from corner k+1)
+      const int k1 = (k + 1) % n;
+      uv[0] = k1 % d, uv[1] = k1 / d + (1 - s);
+    }
+  }
+  double cornerU(int k) const { return loop ? (k == 1) : n == 4 ? (k == 1 || k == 2) : k % d; }
+  double cornerV(int k) const { return loop ? (k == 2) : n == 4 ? (k >= 2) : k / d; }
+  int64_t interiorCount() const {
+    if (loop) return static_cast<int64_t>(r - 1) * (r - 2) / 2;
+    if (n == 4) return static_cast<int64_t>(r - 1) * (r - 1);
+    const int64_t h = half();
+    return 1 + n * (h - 1) + n * (h - 1) * (h - 1);
+  }
+};
+
+struct Cell {
+  std::vector<int32_t> sizes, verts;
+  std::vector<double> uv;
+};
+
+// One polygon: its corners (point id, uv in this face), each side along a cage edge passing
+// through the neighbour's points between its ends.
+struct PolygonWriter {
+  const Builder& B;
+  int32_t f;
+  Cell& out;
+  int32_t start = 0;
+  void begin() { start = static_cast<int32_t>(out.verts.size()); }
+  void corner(int32_t id, double u, double v) {
+    out.verts.push_back(id);
+    out.uv.push_back(u), out.uv.push_back(v);
+  }
+  // The side from fraction (i0 / r) to (i1 / r) of face side k, whose corner uvs are uv0, uv1:
+  // the edge points strictly between (in that order).
+  void along(int k, int64_t i0, int64_t i1, int64_t r, const double* uv0, const double* uv1) {
+    const int n = B.size(f);
+    k = ((k % n) + n) % n;
+    bool forward;
+    const int32_t e = B.edgeOf(f, k, forward);
+    const int64_t lo = B.sampleOffset[e], hi = B.sampleOffset[e + 1];
+    if (hi - lo <= 0) return;
+    // fractions along the edge's own direction
+    int64_t a = forward ? i0 : r - i0, b = forward ? i1 : r - i1;
+    const bool up = a < b;
+    if (!up) std::swap(a, b);
+    const Sample* first = B.samples.data() + lo;
+    const Sample* last = B.samples.data() + hi;
+    const Sample* s0 = std::upper_bound(first, last, 0, [&](int, const Sample& x) {
+      return less(a, r, x.num, x.den);
+    });
+    const Sample* s1 = std::lower_bound(first, last, 0, [&](const Sample& x, int) {
+      return less(x.num, x.den, b, r);
+    });
+    if (s1 <= s0) return;
+    const double ta = static_cast<double>(a) / r, tb = static_cast<double>(b) / r;
+    auto put = [&](const Sample* s) {
+      const double t = static_cast<double>(s->num) / s->den;
+      const double w = up ? (t - ta) / (tb - ta) : (tb - t) / (tb - ta);
+      corner(B.sampleId[s - B.samples.data()], uv0[0] + w * (uv1[0] - uv0[0]),
+             uv0[1] + w * (uv1[1] - uv0[1]));
+    };
+    if (up) {
+      for (const Sample* s = s0; s < s1; ++s) put(s);
+    } else {
+      for (const Sample* s = s1; s-- > s0;) put(s);
+    }
+  }
+  void end() { out.sizes.push_back(static_cast<int32_t>(out.verts.size()) - start); }
+};
+
+// The tessellation as a Mesh without the general validation (a manifold by construction: every
+// polygon side is a cell side of at most two cells): edges numbered in the order of their first
+// corner, pointing the way that corner goes.
+Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::vector<int32_t> verts) {
+  const int32_t nv = static_cast<int32_t>(points.size() / 3);
+  const size_t nc = verts.size();
+  std::vector<int32_t> offsets(sizes.size() + 1, 0);
+  for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
+  std::vector<int32_t> next(nc);
+  for (size_t f = 0; f < sizes.size(); ++f)
+    for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c) next[c] = c + 1 < offsets[f + 1] ? c + 1 : offsets[f];
+  // corners bucketed by their side's lower vertex, in corner order
+  std::vector<int32_t> start(static_cast<size_t>(nv) + 1, 0), bucket(nc);
+  for (size_t c = 0; c < nc; ++c) ++start[std::min(verts[c], verts[next[c]]) + 1];
+  for (int32_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  {
+    std::vector<int32_t> fill(start.begin(), start.end() - 1);
+    for (size_t c = 0; c < nc; ++c) bucket[fill[std::min(verts[c], verts[next[c]])]++] = static_cast<int32_t>(c);
+  }
+  // the first corner of each side, then edge numbers in corner order
+  std::vector<int32_t> first(nc);
+  for (int32_t v = 0; v < nv; ++v)
+    for (int32_t i = start[v]; i < start[v + 1]; ++i) {
+      const int32_t c = bucket[i], hi = std::max(verts[c], verts[next[c]]);
+      first[c] = c;
+      for (int32_t j = start[v]; j < i; ++j) {
+        const int32_t d = bucket[j];
+        if (std::max(verts[d], verts[next[d]]) == hi) {
+          first[c] = first[d];
+          break;
+        }
+      }
+    }
+  std::vector<int32_t> faceEdges(nc), edgeVerts;
+  edgeVerts.reserve(nc);
+  for (size_t c = 0; c < nc; ++c) {
+    if (first[c] == static_cast<int32_t>(c)) {
+      faceEdges[c] = static_cast<int32_t>(edgeVerts.size() / 2);
+      edgeVerts.push_back(verts[c]), edgeVerts.push_back(verts[next[c]]);
+    } else {
+      faceEdges[c] = faceEdges[first[c]];
+    }
+  }
+  return Mesh::fromTrusted(std::move(points), std::move(sizes), std::move(offsets), std::move(verts),
+                           std::move(edgeVerts), std::move(faceEdges), {}, {}, {});
+}
+
+}  // namespace
+
+TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options& options,
+                                        const int32_t* rates, int rate) {
+  const bool loop = options.scheme == subdiv::Scheme::Loop;
+  const int32_t nf = cage.numFaces(), nv = cage.numVertices();
+  if (loop)
+    for (int32_t f = 0; f < nf; ++f)
+      if (cage.faceSizes()[f] != 3)
+        throw std::invalid_argument("tessellate: face " + std::to_string(f) +
+                                    " is not a triangle (Loop)");
+  Builder B(cage, loop);
+  B.rate = faceRates(cage, options, rates, rate);
+  B.buildEdges();
+  const auto& off = cage.faceOffsets();
+  const auto& fv = cage.faceVertices();
+  auto grid = [&](int32_t f) {
+    const int n = cage.faceSizes()[f];
+    return FaceGrid{n, B.rate[f], subfaceGrid(n), loop};
+  };
+
+  // Owners: a vertex belongs to its lowest live face; then the number of points of each face.
+  B.vertexOwner.assign(nv, -1);
+  for (int32_t f = nf - 1; f >= 0; --f)
+    if (B.rate[f])
+      for (int32_t c = off[f]; c < off[f + 1]; ++c) B.vertexOwner[fv[c]] = f;
+  std::vector<int64_t> count(nf, 0);
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 256), [&](const auto& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      if (!B.rate[f]) continue;
+      int64_t k = grid(f).interiorCount();
+      for (int32_t c = off[f]; c < off[f + 1]; ++c) {
+        k += B.vertexOwner[fv[c]] == f;
+        const int32_t e = cage.faceEdges()[c];
+        for (int64_t s = B.sampleOffset[e]; s < B.sampleOffset[e + 1]; ++s)
+          k += B.samples[s].owner == f;
+      }
+      count[f] = k;
+    }
+  });
+  B.faceBase.assign(static_cast<size_t>(nf) + 1, 0);
+  for (int32_t f = 0; f < nf; ++f) B.faceBase[f + 1] = B.faceBase[f] + count[f];
+  const int64_t np = B.faceBase[nf];
+  if (np > INT32_MAX) throw std::invalid_argument("rate: the tessellation would exceed 2^31 points");
+  // points, uv, polygons, positions, tangents and normals: about 160 bytes a point
+  const double need = 160.0 * static_cast<double>(np), limit = static_cast<double>(subdiv::defaultMemoryLimit());
+  if (need > limit)
+    throw std::invalid_argument("rate: tessellating " + std::to_string(np) + " points needs about " +
+                                std::to_string(need / (1 << 30)) + " GiB, over the limit of " +
+                                std::to_string(limit / (1 << 30)) + " GiB");
+
+  // Each face writes its own points: vertices it owns, edge samples it owns, its interior.
+  TessellationPattern out;
+  out.faces.resize(np);
+  out.uv.resize(2 * np);
+  B.vertexId.assign(nv, -1);
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 64), [&](const auto& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      if (!B.rate[f]) continue;
+      const FaceGrid g = grid(f);
+      int64_t id = B.faceBase[f];
+      auto put = [&](double u, double v) {
+        out.faces[id] = f;
+        out.uv[2 * id] = u, out.uv[2 * id + 1] = v;
+        return static_cast<int32_t>(id++);
+      };
+      for (int k = 0; k < g.n; ++k)
+        if (B.vertexOwner[fv[off[f] + k]] == f)
+          B.vertexId[fv[off[f] + k]] = put(g.cornerU(k), g.cornerV(k));
+      for (int k = 0; k < g.n; ++k) {
+        bool forward;
+        const int32_t e = B.edgeOf(f, k, forward);
+        for (int64_t s = B.sampleOffset[e]; s < B.sampleOffset[e + 1]; ++s) {
+          if (B.samples[s].owner != f) continue;
+          const double t = static_cast<double>(B.samples[s].num) / B.samples[s].den;
+          double uv[2];
+          g.sideUv(k, forward ? t : 1 - t, uv);
+          B.sampleId[s] = put(uv[0], uv[1]);
+        }
+      }
+      const int r = g.r;
+      if (loop) {
+        for (int j = 1; j < r; ++j)
+          for (int i = 1; i + j < r; ++i) put(static_cast<double>(i) / r, static_cast<double>(j) / r);
+      } else if (g.n == 4) {
+        for (int j = 1; j < r; ++j)
+          for (int i = 1; i < r; ++i) put(static_cast<double>(i) / r, static_cast<double>(j) / r);
+      } else {
+        const int h = g.half();
+        put(0.5, 0.5);  // the centre: corner (1/2, 1/2) of sub-face 0
+        for (int k = 0; k < g.n; ++k)  // spoke k: sub-face k's v = 1/2 line
+          for (int i = 1; i < h; ++i) put(k % g.d + 0.5 * i / h, k / g.d + 0.5);
+        for (int k = 0; k < g.n; ++k)
+          for (int j = 1; j < h; ++j)
+            for (int i = 1; i < h; ++i) put(k % g.d + 0.5 * i / h, k / g.d + 0.5 * j / h);
+      }
+    }
+  });
+
+  // Polygons, face by face (cells in rows), then concatenated in face order.
+  std::vector<Cell> cells(nf);
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 16), [&](const auto& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f) {
+      if (!B.rate[f]) continue;
+      const FaceGrid g = grid(f);
+      const int r = g.r;
+      const int64_t interior = B.faceBase[f + 1] - g.interiorCount();
+      Cell& cell = cells[f];
+      const size_t ncell = loop ? static_cast<size_t>(r) * r : g.n == 4 ? static_cast<size_t>(r) * r
+                                                                       : static_cast<size_t>(g.n) * (r / 2) * (r / 2);
+      cell.sizes.reserve(ncell), cell.verts.reserve(4 * ncell + 4 * r), cell.uv.reserve(8 * ncell + 8 * r);
+      PolygonWriter W{B, f, cell};
+      if (loop) {
+        auto id = [&](int i, int j) -> int32_t {
+          if (j == 0) return B.sidePoint(f, 0, i, r);
+          if (i + j == r) return B.sidePoint(f, 1, j, r);
+          if (i == 0) return B.sidePoint(f, 2, r - j, r);
+          // interior row j holds i = 1 .. r - j - 1
+          const int64_t before = static_cast<int64_t>(j - 1) * (r - 2) - static_cast<int64_t>(j - 1) * (j - 2) / 2;
+          return static_cast<int32_t>(interior + before + (i - 1));
+        };
+        for (int j = 0; j < r; ++j)
+          for (int i = 0; i + j < r; ++i) {
+            const double p0[2] = {double(i) / r, double(j) / r}, p1[2] = {double(i + 1) / r, double(j) / r},
+                         p2[2] = {double(i) / r, double(j + 1) / r};
+            W.begin();
+            W.corner(id(i, j), p0[0], p0[1]);
+            if (j == 0) W.along(0, i, i + 1, r, p0, p1);
+            W.corner(id(i + 1, j), p1[0], p1[1]);
+            if (i + j + 1 == r) W.along(1, j, j + 1, r, p1, p2);
+            W.corner(id(i, j + 1), p2[0], p2[1]);
+            if (i == 0) W.along(2, r - j - 1, r - j, r, p2, p0);
+            W.end();
+            if (i + j < r - 1) {
+              W.begin();
+              W.corner(id(i + 1, j), p1[0], p1[1]);
+              W.corner(id(i + 1, j + 1), double(i + 1) / r, double(j + 1) / r);
+              W.corner(id(i, j + 1), p2[0], p2[1]);
+              W.end();
+            }
+          }
+      } else if (g.n == 4) {
+        auto id = [&](int i, int j) -> int32_t {
+          if (j == 0) return B.sidePoint(f, 0, i, r);
+          if (i == r) return B.sidePoint(f, 1, j, r);
+          if (j == r) return B.sidePoint(f, 2, r - i, r);
+          if (i == 0) return B.sidePoint(f, 3, r - j, r);
+          return static_cast<int32_t>(interior + static_cast<int64_t>(j - 1) * (r - 1) + (i - 1));
+        };
+        for (int j = 0; j < r; ++j)
+          for (int i = 0; i < r; ++i) {
+            const double p[4][2] = {{double(i) / r, double(j) / r}, {double(i + 1) / r, double(j) / r},
+                                    {double(i + 1) / r, double(j + 1) / r}, {double(i) / r, double(j + 1) / r}};
+            W.begin();
+            W.corner(id(i, j), p[0][0], p[0][1]);
+            if (j == 0) W.along(0, i, i + 1, r, p[0], p[1]);
+            W.corner(id(i + 1, j), p[1][0], p[1][1]);
+            if (i + 1 == r) W.along(1, j, j + 1, r, p[1], p[2]);
+            W.corner(id(i + 1, j + 1), p[2][0], p[2][1]);
+            if (j + 1 == r) W.along(2, r - i - 1, r - i, r, p[2], p[3]);
+            W.corner(id(i, j + 1), p[3][0], p[3][1]);
+            if (i == 0) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
+            W.end();
+          }
+      } else {
+        // sub-face k at corner k: u along side k (first half), v along side k-1 reversed (first
+        // half); (h, h) is the centre, the line i = h is spoke k+1, the line j = h spoke k.
+        const int h = g.half(), n = g.n;
+        auto id = [&](int k, int i, int j) -> int32_t {
+          if (j == 0) return B.sidePoint(f, k, i, r);
+          if (i == 0) return B.sidePoint(f, k - 1, r - j, r);
+          if (i == h && j == h) return static_cast<int32_t>(interior);
+          if (i == h) return static_cast<int32_t>(interior + 1 + static_cast<int64_t>((k + 1) % n) * (h - 1) + (j - 1));
+          if (j == h) return static_cast<int32_t>(interior + 1 + static_cast<int64_t>(k) * (h - 1) + (i - 1));
+          return static_cast<int32_t>(interior + 1 + static_cast<int64_t>(n) * (h - 1) +
+                                      static_cast<int64_t>(k) * (h - 1) * (h - 1) +
+                                      static_cast<int64_t>(j - 1) * (h - 1) + (i - 1));
+        };
+        for (int k = 0; k < n; ++k) {
+          const double cu = k % g.d, cv = k / g.d;
+          for (int j = 0; j < h; ++j)
+            for (int i = 0; i < h; ++i) {
+              const double p[4][2] = {{cu + 0.5 * i / h, cv + 0.5 * j / h}, {cu + 0.5 * (i + 1) / h, cv + 0.5 * j / h},
+                                      {cu + 0.5 * (i + 1) / h, cv + 0.5 * (j + 1) / h}, {cu + 0.5 * i / h, cv + 0.5 * (j + 1) / h}};
+              W.begin();
+              W.corner(id(k, i, j), p[0][0], p[0][1]);
+              if (j == 0) W.along(k, i, i + 1, r, p[0], p[1]);
+              W.corner(id(k, i + 1, j), p[1][0], p[1][1]);
+              W.corner(id(k, i + 1, j + 1), p[2][0], p[2][1]);
+              W.corner(id(k, i, j + 1), p[3][0], p[3][1]);
+              if (i == 0) W.along(k - 1, r - j - 1, r - j, r, p[3], p[0]);
+              W.end();
+            }
+        }
+      }
+    }
+  });
+  size_t npoly = 0, ncorner = 0;
+  for (const Cell& c : cells) npoly += c.sizes.size(), ncorner += c.verts.size();
+  out.polySizes.reserve(npoly), out.polyFaces.reserve(npoly);
+  out.polyVertices.reserve(ncorner), out.polyUv.reserve(2 * ncorner);
+  for (int32_t f = 0; f < nf; ++f) {
+    Cell& c = cells[f];
+    out.polySizes.insert(out.polySizes.end(), c.sizes.begin(), c.sizes.end());
+    out.polyFaces.insert(out.polyFaces.end(), c.sizes.size(), f);
+    out.polyVertices.insert(out.polyVertices.end(), c.verts.begin(), c.verts.end());
+    out.polyUv.insert(out.polyUv.end(), c.uv.begin(), c.uv.end());
+    Cell().sizes.swap(c.sizes);
+  }
+  return out;
+}
+
+Evaluation evaluateWith(Backend backend, const Mesh& cage, const subdiv::Options& options,
+                        const int32_t* faces, const double* uv, int64_t n, int derivatives) {
+  return backend == Backend::OpenSubdiv
+             ? evaluateOpenSubdiv(cage, options, faces, uv, n, derivatives)
+             : evaluate(cage, options, faces, uv, n, derivatives);
+}
+
+Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const int32_t* rates,
+                        int rate, Backend backend) {
+  TessellationPattern pat = tessellationPattern(cage, options, rates, rate);
+  const int64_t np = static_cast<int64_t>(pat.faces.size());
+  Evaluation ev = evaluateWith(backend, cage, options, pat.faces.data(), pat.uv.data(), np, 1);
+  Buffer normals(3 * np);
+  double scale = 1.0;
+  for (double x : ev.positions) scale = std::max(scale, std::abs(x));
+  scale *= scale;
+  std::vector<int32_t> bad;
+  auto cross = [&](const double* a, const double* b, double* c) {
+    c[0] = a[1] * b[2] - a[2] * b[1], c[1] = a[2] * b[0] - a[0] * b[2], c[2] = a[0] * b[1] - a[1] * b[0];
+  };
+  auto unit = [](double* c) {
+    const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
+    return l;
+  };
+  for (int64_t i = 0; i < np; ++i) {
+    double* c = &normals[3 * i];
+    cross(&ev.du[3 * i], &ev.dv[3 * i], c);
+    if (unit(c) <= 1e-14 * scale) bad.push_back(static_cast<int32_t>(i));
+  }
+  // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
+  if (!bad.empty()) {
+    std::vector<int32_t> f(bad.size());
+    std::vector<double> uv(2 * bad.size());
+    for (size_t k = 0; k < bad.size(); ++k) {
+      const int32_t i = bad[k];
+      f[k] = pat.faces[i];
+      const double u = pat.uv[2 * i], v = pat.uv[2 * i + 1];
+      double cu, cv;
+      if (options.scheme == subdiv::Scheme::Loop) cu = cv = 1.0 / 3.0;
+      else if (cage.faceSizes()[f[k]] == 4) cu = cv = 0.5;
+      else cu = std::floor(u) + 0.25, cv = std::floor(v) + 0.25;
+      uv[2 * k] = u + 1e-7 * (cu - u), uv[2 * k + 1] = v + 1e-7 * (cv - v);
+    }
+    Evaluation in = evaluateWith(backend, cage, options, f.data(), uv.data(),
+                                 static_cast<int64_t>(f.size()), 1);
+    for (size_t k = 0; k < bad.size(); ++k) {
+      double* c = &normals[3 * static_cast<size_t>(bad[k])];
+      cross(&in.du[3 * k], &in.dv[3 * k], c);
+      unit(c);
+    }
+  }
+  std::vector<double> pts(ev.positions.begin(), ev.positions.end());
+  return Tessellation{polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices)),
+                      std::move(normals)};
+}
+
+}  // namespace lisse::limit

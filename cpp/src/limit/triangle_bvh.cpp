@@ -1,0 +1,139 @@
+// Bounding-volume hierarchy over triangles: median splits along the widest axis of the centres,
+// leaves of up to 4 triangles; queries descend the nearer child first.
+#include "triangle_bvh.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace lisse::limit::detail {
+
+glm::dvec3 closestOnTriangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                             const glm::dvec3& c, double& wb, double& wc) {
+  const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return wb = 0, wc = 0, a;
+  const glm::dvec3 bp = p - b;
+  const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return wb = 1, wc = 0, b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    const double v = d1 / (d1 - d3);
+    return wb = v, wc = 0, a + v * ab;
+  }
+  const glm::dvec3 cp = p - c;
+  const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return wb = 0, wc = 1, c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    const double w = d2 / (d2 - d6);
+    return wb = 0, wc = w, a + w * ac;
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return wb = 1 - w, wc = w, b + w * (c - b);
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  const double v = vb * denom, w = vc * denom;
+  return wb = v, wc = w, a + ab * v + ac * w;
+}
+
+namespace {
+double boxSquared(const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& p) {
+  const glm::dvec3 d = glm::max(glm::max(lo - p, p - hi), glm::dvec3(0.0));
+  return glm::dot(d, d);
+}
+}  // namespace
+
+TriangleBvh::TriangleBvh(const double* points, const int32_t* corners, int32_t numTriangles)
+    : points_(points), corners_(corners), order_(numTriangles) {
+  std::vector<glm::dvec3> centres(numTriangles);
+  for (int32_t t = 0; t < numTriangles; ++t) {
+    order_[t] = t;
+    centres[t] = (corner(t, 0) + corner(t, 1) + corner(t, 2)) / 3.0;
+  }
+  nodes_.reserve(2 * static_cast<size_t>(numTriangles / 4 + 1));
+  if (numTriangles) build(0, numTriangles, centres, 0);
+}
+
+int32_t TriangleBvh::build(int32_t first, int32_t count, std::vector<glm::dvec3>& centres,
+                           int depth) {
+  const int32_t index = static_cast<int32_t>(nodes_.size());
+  nodes_.push_back({});
+  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+  glm::dvec3 clo = lo, chi = hi;
+  for (int32_t i = first; i < first + count; ++i) {
+    const int32_t t = order_[i];
+    for (int k = 0; k < 3; ++k) lo = glm::min(lo, corner(t, k)), hi = glm::max(hi, corner(t, k));
+    clo = glm::min(clo, centres[t]), chi = glm::max(chi, centres[t]);
+  }
+  nodes_[index].lo = lo, nodes_[index].hi = hi;
+  if (count <= 4 || depth > 60) {  // depth bound: a split always halves the count anyway
+    nodes_[index].first = first, nodes_[index].count = count, nodes_[index].right = -1;
+    return index;
+  }
+  const glm::dvec3 ext = chi - clo;
+  const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
+  const int32_t half = count / 2;
+  // ties broken by triangle index: the tree (and so every result) is deterministic
+  std::nth_element(order_.begin() + first, order_.begin() + first + half,
+                   order_.begin() + first + count, [&](int32_t a, int32_t b) {
+                     return centres[a][axis] < centres[b][axis] ||
+                            (centres[a][axis] == centres[b][axis] && a < b);
+                   });
+  const int32_t left = build(first, half, centres, depth + 1);
+  const int32_t right = build(first + half, count - half, centres, depth + 1);
+  nodes_[index].first = left, nodes_[index].count = -1, nodes_[index].right = right;
+  return index;
+}
+
+double TriangleBvh::triangleSquared(int32_t t, const glm::dvec3& p) const {
+  double wb, wc;
+  const glm::dvec3 q = closestOnTriangle(p, corner(t, 0), corner(t, 1), corner(t, 2), wb, wc);
+  return glm::dot(q - p, q - p);
+}
+
+double TriangleBvh::nearestSquared(const glm::dvec3& p) const {
+  double best = std::numeric_limits<double>::infinity();
+  if (nodes_.empty()) return best;
+  int32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top) {
+    const Node& node = nodes_[stack[--top]];
+    if (boxSquared(node.lo, node.hi, p) >= best) continue;
+    if (node.count >= 0) {
+      for (int32_t i = node.first; i < node.first + node.count; ++i)
+        best = std::min(best, triangleSquared(order_[i], p));
+      continue;
+    }
+    const double dl = boxSquared(nodes_[node.first].lo, nodes_[node.first].hi, p);
+    const double dr = boxSquared(nodes_[node.right].lo, nodes_[node.right].hi, p);
+    // the nearer child is searched first (pushed last)
+    if (dl < dr) stack[top++] = node.right, stack[top++] = node.first;
+    else stack[top++] = node.first, stack[top++] = node.right;
+  }
+  return best;
+}
+
+void TriangleBvh::within(const glm::dvec3& p, double r2,
+                         std::vector<std::pair<int32_t, double>>& out) const {
+  if (nodes_.empty()) return;
+  int32_t stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top) {
+    const Node& node = nodes_[stack[--top]];
+    if (boxSquared(node.lo, node.hi, p) > r2) continue;
+    if (node.count >= 0) {
+      for (int32_t i = node.first; i < node.first + node.count; ++i) {
+        const double d = triangleSquared(order_[i], p);
+        if (d <= r2) out.emplace_back(order_[i], d);
+      }
+      continue;
+    }
+    stack[top++] = node.right, stack[top++] = node.first;
+  }
+}
+
+}  // namespace lisse::limit::detail

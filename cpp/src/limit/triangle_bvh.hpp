@@ -1,0 +1,46 @@
+#pragma once
+// A bounding-volume hierarchy over triangles (axis-aligned boxes, median splits), for nearest
+// and within-radius queries. Internal to the limit layer (closest points).
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace lisse::limit::detail {
+
+/// The point of triangle (a, b, c) nearest p, with its barycentric weights of b and c
+/// (Ericson, Real-Time Collision Detection, 5.1.5).
+glm::dvec3 closestOnTriangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b,
+                             const glm::dvec3& c, double& wb, double& wc);
+
+class TriangleBvh {
+ public:
+  /// corners: #T by 3 point indices into points (#P by 3 doubles).
+  TriangleBvh(const double* points, const int32_t* corners, int32_t numTriangles);
+
+  /// Squared distance from p to the nearest triangle.
+  double nearestSquared(const glm::dvec3& p) const;
+  /// Triangles whose squared distance to p is at most r2, appended to out as (triangle, squared
+  /// distance), in tree order.
+  void within(const glm::dvec3& p, double r2, std::vector<std::pair<int32_t, double>>& out) const;
+
+  glm::dvec3 corner(int32_t t, int k) const { return vertex(corners_[3 * t + k]); }
+
+ private:
+  struct Node {
+    glm::dvec3 lo, hi;
+    int32_t first, count;  // leaf: triangles order_[first, first + count); inner: count = -1,
+                           // children first and first + 1... stored as left = first, right = count2
+    int32_t right;
+  };
+  glm::dvec3 vertex(int32_t i) const { return {points_[3 * i], points_[3 * i + 1], points_[3 * i + 2]}; }
+  double triangleSquared(int32_t t, const glm::dvec3& p) const;
+  int32_t build(int32_t first, int32_t count, std::vector<glm::dvec3>& centres, int depth);
+
+  const double* points_;
+  const int32_t* corners_;
+  std::vector<int32_t> order_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace lisse::limit::detail

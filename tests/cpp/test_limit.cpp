@@ -1,0 +1,148 @@
+// The limit layer without Python: tessellation (watertight, per-face rates, points on the limit
+// as Bfr evaluates them), closest points (offset points recovered, NaN refused), limit points and
+// face-varying refinement / evaluation against OpenSubdiv's Far and Bfr.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "lisse/limit/closest_point.hpp"
+#include "lisse/limit/limit.hpp"
+#include "lisse/limit/tessellate.hpp"
+#include "lisse/mesh/io.hpp"
+#include "lisse/subdiv/face_varying.hpp"
+#include "test_meshes.hpp"
+
+namespace {
+
+using lisse::Mesh;
+using namespace lisse::limit;
+using lisse::subdiv::Options;
+using lisse::subdiv::Scheme;
+
+std::string corpusDir() {
+  const char* env = std::getenv("LISSE_CORPUS");
+  return env && *env ? env : LISSE_CORPUS_DIR;
+}
+Mesh corpus(const std::string& name) {
+  return Mesh::fromData(lisse::io::readMesh(corpusDir() + "/" + name + ".obj"));
+}
+
+double maxAbsDiff(const double* a, const double* b, size_t n) {
+  double m = 0;
+  for (size_t i = 0; i < n; ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+TEST(Tessellate, WatertightAndOnTheLimitAsBfrEvaluatesIt) {
+  for (const char* name : {"catmark_cube", "catmark_pyramid", "catmark_hole_test1", "loop_icosahedron"}) {
+    const Mesh cage = corpus(name);
+    Options o;
+    o.boundary = lisse::Boundary::EdgeOnly;
+    if (std::string(name).rfind("loop", 0) == 0) o.scheme = Scheme::Loop;
+    const Tessellation t = tessellate(cage, o, nullptr, 4);
+    EXPECT_TRUE(t.mesh.isManifold()) << name;
+    if (!cage.hasHoles()) {
+      EXPECT_EQ(t.mesh.isClosed(), cage.isClosed()) << name;
+      EXPECT_EQ(t.mesh.boundaryLoops().size(), cage.boundaryLoops().size()) << name;
+    }
+    // the points are Bfr's limit at the pattern's (face, u, v)
+    const TessellationPattern pat = tessellationPattern(cage, o, nullptr, 4);
+    ASSERT_TRUE(std::is_sorted(pat.faces.begin(), pat.faces.end()));
+    const Evaluation bfr = evaluateOpenSubdiv(cage, o, pat.faces.data(), pat.uv.data(),
+                                              static_cast<int64_t>(pat.faces.size()), 0);
+    EXPECT_LT(maxAbsDiff(t.mesh.points().data(), bfr.positions.data(), bfr.positions.size()), 1e-10)
+        << name;
+    for (size_t i = 0; i < t.normals.size(); i += 3) {
+      const double l = std::hypot(t.normals[i], t.normals[i + 1], t.normals[i + 2]);
+      ASSERT_NEAR(l, 1.0, 1e-12) << name << " normal " << i / 3;
+    }
+  }
+}
+
+TEST(Tessellate, PerFaceRatesLeaveNoTJunction) {
+  const Mesh cage = corpus("catmark_nonquads");
+  std::mt19937 rng(3);
+  std::vector<int32_t> rates(cage.numFaces());
+  for (auto& r : rates) r = 1 + static_cast<int32_t>(rng() % 6);
+  const Tessellation t = tessellate(cage, Options{}, rates.data());
+  EXPECT_TRUE(t.mesh.isManifold());
+  EXPECT_EQ(t.mesh.isClosed(), cage.isClosed());
+  EXPECT_EQ(t.mesh.boundaryLoops().size(), cage.boundaryLoops().size());
+  const Tessellation uniform = tessellate(cage, Options{}, nullptr, 6);
+  EXPECT_LT(t.mesh.numVertices(), uniform.mesh.numVertices());
+  std::vector<int32_t> bad(cage.numFaces(), 0);
+  EXPECT_THROW(tessellate(cage, Options{}, bad.data()), std::invalid_argument);
+}
+
+TEST(ClosestPoint, RecoversOffsetPointsAndRefusesNaN) {
+  const Mesh cage = lisse::test::cube();
+  const Options o;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(0.02, 0.98);
+  const int n = 200;
+  std::vector<int32_t> faces(n);
+  std::vector<double> uv(2 * n);
+  for (int i = 0; i < n; ++i) faces[i] = i % 6, uv[2 * i] = U(rng), uv[2 * i + 1] = U(rng);
+  const Evaluation e = evaluate(cage, o, faces.data(), uv.data(), n, 1);
+  const double h = 0.05;
+  std::vector<double> q(3 * n);
+  for (int i = 0; i < n; ++i) {
+    const double* du = &e.du[3 * i];
+    const double* dv = &e.dv[3 * i];
+    double nrm[3] = {du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
+                     du[0] * dv[1] - du[1] * dv[0]};
+    const double l = std::hypot(nrm[0], nrm[1], nrm[2]);
+    for (int k = 0; k < 3; ++k) q[3 * i + k] = e.positions[3 * i + k] + h * nrm[k] / l;
+  }
+  const ClosestPoints cp = closestPoints(cage, o, q.data(), n);
+  for (int i = 0; i < n; ++i) {
+    ASSERT_NEAR(cp.distances[i], h, 1e-9) << i;
+    for (int k = 0; k < 3; ++k) ASSERT_NEAR(cp.positions[3 * i + k], e.positions[3 * i + k], 1e-7);
+  }
+  q[4] = std::nan("");
+  EXPECT_THROW(closestPoints(cage, o, q.data(), n), std::invalid_argument);
+}
+
+TEST(LimitPoints, MatchFar) {
+  const Mesh cage = corpus("catmark_cube_creases1");
+  const Options o;
+  const LimitPoints ours = limitPoints(cage, o, 3), far = limitPointsOpenSubdiv(cage, o, 3);
+  ASSERT_EQ(ours.positions.size(), far.positions.size());
+  EXPECT_LT(maxAbsDiff(ours.positions.data(), far.positions.data(), ours.positions.size()), 1e-12);
+}
+
+TEST(FaceVarying, RefinementAndEvaluationMatchOpenSubdivInEveryMode) {
+  const Mesh cage = corpus("catmark_fvar_bound1");
+  ASSERT_TRUE(cage.faceVarying().has_value());
+  const auto& fvar = *cage.faceVarying();
+  const int width = fvar.width;
+  for (int mode = 0; mode < 6; ++mode) {
+    Options o;
+    o.boundary = lisse::Boundary::EdgeOnly;
+    o.fvarLinear = static_cast<lisse::FVarLinear>(mode);
+    const auto ours = lisse::subdiv::refineFaceVarying(cage, o, 2, fvar.values, width, fvar.indices);
+    const auto far = refineFaceVaryingOpenSubdiv(cage, o, 2, fvar.values, width, fvar.indices);
+    ASSERT_EQ(ours.indices.size(), far.indices.size());
+    double worst = 0;
+    for (size_t c = 0; c < ours.indices.size(); ++c)
+      for (int k = 0; k < width; ++k)
+        worst = std::max(worst, std::abs(ours.values[ours.indices[c] * width + k] -
+                                         far.values[far.indices[c] * width + k]));
+    EXPECT_LT(worst, 1e-12) << "mode " << mode;
+    std::vector<int32_t> faces;
+    std::vector<double> uv;
+    for (int32_t f = 0; f < cage.numFaces(); ++f) faces.push_back(f), uv.push_back(0.3), uv.push_back(0.4);
+    const int64_t n = static_cast<int64_t>(faces.size());
+    const auto a = evaluateFaceVarying(cage, o, fvar.values, width, fvar.indices, faces.data(), uv.data(), n);
+    const auto b = evaluateFaceVaryingOpenSubdiv(cage, o, fvar.values, width, fvar.indices,
+                                                 faces.data(), uv.data(), n);
+    EXPECT_LT(maxAbsDiff(a.data(), b.data(), a.size()), 1e-12) << "mode " << mode;
+  }
+}
+
+}  // namespace
