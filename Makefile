@@ -21,7 +21,7 @@ test-python:
 
 bench: setup
 	cmake -S . -B build/dev -DLISSE_BENCH=ON > /dev/null
-	cmake --build build/dev --target osd_bench openmesh_bench cgal_bench implicit_phases
+	cmake --build build/dev --target osd_bench osd_tessellate_bench openmesh_bench cgal_bench implicit_phases
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; .venv/bin/python $$b || exit 1; done
 
 clean:

@@ -4,6 +4,7 @@
 #include "lisse/limit/tessellate.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include <algorithm>
 #include <cmath>
@@ -183,32 +184,30 @@ struct FaceGrid {
   }
 };
 
-struct Cell {
-  std::vector<int32_t> sizes, verts;
-  std::vector<double> uv;
-};
-
-// One polygon: its corners (point id, uv in this face), each side along a cage edge passing
-// through the neighbour's points between its ends.
+// One polygon after another into the output arrays (from a face's first polygon and corner):
+// corners (point id, uv in this face); a side along a cage edge also passes through the
+// neighbour's points between its ends.
 struct PolygonWriter {
   const Builder& B;
   int32_t f;
-  Cell& out;
-  int32_t start = 0;
-  void begin() { start = static_cast<int32_t>(out.verts.size()); }
+  int32_t* sizes;
+  int32_t* verts;
+  double* uv;
+  size_t poly = 0, at = 0, start = 0;
+  void begin() { start = at; }
   void corner(int32_t id, double u, double v) {
-    out.verts.push_back(id);
-    out.uv.push_back(u), out.uv.push_back(v);
+    verts[at] = id, uv[2 * at] = u, uv[2 * at + 1] = v;
+    ++at;
   }
-  // The side from fraction (i0 / r) to (i1 / r) of face side k, whose corner uvs are uv0, uv1:
-  // the edge points strictly between (in that order).
+  // The side from fraction (i0 / r) to (i1 / r) of face side k (r: this face's rate), whose
+  // corner uvs are uv0, uv1: the edge points strictly between (in that order).
   void along(int k, int64_t i0, int64_t i1, int64_t r, const double* uv0, const double* uv1) {
     const int n = B.size(f);
     k = ((k % n) + n) % n;
     bool forward;
     const int32_t e = B.edgeOf(f, k, forward);
     const int64_t lo = B.sampleOffset[e], hi = B.sampleOffset[e + 1];
-    if (hi - lo <= 0) return;
+    if (hi - lo <= r - 1) return;  // the edge carries this face's points only
     // fractions along the edge's own direction
     int64_t a = forward ? i0 : r - i0, b = forward ? i1 : r - i1;
     const bool up = a < b;
@@ -235,7 +234,7 @@ struct PolygonWriter {
       for (const Sample* s = s1; s-- > s0;) put(s);
     }
   }
-  void end() { out.sizes.push_back(static_cast<int32_t>(out.verts.size()) - start); }
+  void end() { sizes[poly++] = static_cast<int32_t>(at - start); }
 };
 
 // The tessellation as a Mesh without the general validation (a manifold by construction: every
@@ -257,20 +256,22 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
     std::vector<int32_t> fill(start.begin(), start.end() - 1);
     for (size_t c = 0; c < nc; ++c) bucket[fill[std::min(verts[c], verts[next[c]])]++] = static_cast<int32_t>(c);
   }
-  // the first corner of each side, then edge numbers in corner order
+  // the first corner of each side (buckets are independent), then edge numbers in corner order
   std::vector<int32_t> first(nc);
-  for (int32_t v = 0; v < nv; ++v)
-    for (int32_t i = start[v]; i < start[v + 1]; ++i) {
-      const int32_t c = bucket[i], hi = std::max(verts[c], verts[next[c]]);
-      first[c] = c;
-      for (int32_t j = start[v]; j < i; ++j) {
-        const int32_t d = bucket[j];
-        if (std::max(verts[d], verts[next[d]]) == hi) {
-          first[c] = first[d];
-          break;
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nv, 4096), [&](const auto& range) {
+    for (int32_t v = range.begin(); v < range.end(); ++v)
+      for (int32_t i = start[v]; i < start[v + 1]; ++i) {
+        const int32_t c = bucket[i], hi = std::max(verts[c], verts[next[c]]);
+        first[c] = c;
+        for (int32_t j = start[v]; j < i; ++j) {
+          const int32_t d = bucket[j];
+          if (std::max(verts[d], verts[next[d]]) == hi) {
+            first[c] = first[d];
+            break;
+          }
         }
       }
-    }
+  });
   std::vector<int32_t> faceEdges(nc), edgeVerts;
   edgeVerts.reserve(nc);
   for (size_t c = 0; c < nc; ++c) {
@@ -384,97 +385,126 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
     }
   });
 
-  // Polygons, face by face (cells in rows), then concatenated in face order.
-  std::vector<Cell> cells(nf);
+  // Polygons, face by face (cells in rows), written in place: first their counts (a side along
+  // a cage edge takes the neighbour's extra points there), then the polygons.
+  std::vector<int64_t> polyBase(static_cast<size_t>(nf) + 1, 0), cornerBase(static_cast<size_t>(nf) + 1, 0);
+  for (int32_t f = 0; f < nf; ++f) {
+    int64_t polys = 0, corners = 0;
+    if (B.rate[f]) {
+      const FaceGrid g = grid(f);
+      const int64_t r = g.r, h = g.half();
+      polys = loop || g.n == 4 ? r * r : g.n * h * h;
+      corners = (loop ? 3 : 4) * polys;
+      for (int32_t c = off[f]; c < off[f + 1]; ++c) {
+        const int32_t e = cage.faceEdges()[c];
+        corners += B.sampleOffset[e + 1] - B.sampleOffset[e] - (r - 1);
+      }
+    }
+    polyBase[f + 1] = polyBase[f] + polys;
+    cornerBase[f + 1] = cornerBase[f] + corners;
+  }
+  out.polySizes.resize(polyBase[nf]), out.polyFaces.resize(polyBase[nf]);
+  out.polyVertices.resize(cornerBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 16), [&](const auto& range) {
+    std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
       const FaceGrid g = grid(f);
       const int r = g.r;
       const int64_t interior = B.faceBase[f + 1] - g.interiorCount();
-      Cell& cell = cells[f];
-      const size_t ncell = loop ? static_cast<size_t>(r) * r : g.n == 4 ? static_cast<size_t>(r) * r
-                                                                       : static_cast<size_t>(g.n) * (r / 2) * (r / 2);
-      cell.sizes.reserve(ncell), cell.verts.reserve(4 * ncell + 4 * r), cell.uv.reserve(8 * ncell + 8 * r);
-      PolygonWriter W{B, f, cell};
+      std::fill(out.polyFaces.begin() + polyBase[f], out.polyFaces.begin() + polyBase[f + 1], f);
+      PolygonWriter W{B, f, out.polySizes.data() + polyBase[f], out.polyVertices.data() + cornerBase[f],
+                      out.polyUv.data() + 2 * cornerBase[f]};
+      const int w = r + 1;
       if (loop) {
-        auto id = [&](int i, int j) -> int32_t {
-          if (j == 0) return B.sidePoint(f, 0, i, r);
-          if (i + j == r) return B.sidePoint(f, 1, j, r);
-          if (i == 0) return B.sidePoint(f, 2, r - j, r);
-          // interior row j holds i = 1 .. r - j - 1
-          const int64_t before = static_cast<int64_t>(j - 1) * (r - 2) - static_cast<int64_t>(j - 1) * (j - 2) / 2;
-          return static_cast<int32_t>(interior + before + (i - 1));
-        };
+        gid.assign(static_cast<size_t>(w) * w, -1);
+        int64_t next = interior;
+        for (int j = 0; j <= r; ++j)
+          for (int i = 0; i + j <= r; ++i) {
+            int32_t& id = gid[j * w + i];
+            if (j == 0) id = B.sidePoint(f, 0, i, r);
+            else if (i + j == r) id = B.sidePoint(f, 1, j, r);
+            else if (i == 0) id = B.sidePoint(f, 2, r - j, r);
+            else id = static_cast<int32_t>(next++);  // interior points in row order
+          }
         for (int j = 0; j < r; ++j)
           for (int i = 0; i + j < r; ++i) {
             const double p0[2] = {double(i) / r, double(j) / r}, p1[2] = {double(i + 1) / r, double(j) / r},
                          p2[2] = {double(i) / r, double(j + 1) / r};
             W.begin();
-            W.corner(id(i, j), p0[0], p0[1]);
+            W.corner(gid[j * w + i], p0[0], p0[1]);
             if (j == 0) W.along(0, i, i + 1, r, p0, p1);
-            W.corner(id(i + 1, j), p1[0], p1[1]);
+            W.corner(gid[j * w + i + 1], p1[0], p1[1]);
             if (i + j + 1 == r) W.along(1, j, j + 1, r, p1, p2);
-            W.corner(id(i, j + 1), p2[0], p2[1]);
+            W.corner(gid[(j + 1) * w + i], p2[0], p2[1]);
             if (i == 0) W.along(2, r - j - 1, r - j, r, p2, p0);
             W.end();
             if (i + j < r - 1) {
               W.begin();
-              W.corner(id(i + 1, j), p1[0], p1[1]);
-              W.corner(id(i + 1, j + 1), double(i + 1) / r, double(j + 1) / r);
-              W.corner(id(i, j + 1), p2[0], p2[1]);
+              W.corner(gid[j * w + i + 1], p1[0], p1[1]);
+              W.corner(gid[(j + 1) * w + i + 1], double(i + 1) / r, double(j + 1) / r);
+              W.corner(gid[(j + 1) * w + i], p2[0], p2[1]);
               W.end();
             }
           }
       } else if (g.n == 4) {
-        auto id = [&](int i, int j) -> int32_t {
-          if (j == 0) return B.sidePoint(f, 0, i, r);
-          if (i == r) return B.sidePoint(f, 1, j, r);
-          if (j == r) return B.sidePoint(f, 2, r - i, r);
-          if (i == 0) return B.sidePoint(f, 3, r - j, r);
-          return static_cast<int32_t>(interior + static_cast<int64_t>(j - 1) * (r - 1) + (i - 1));
-        };
+        gid.resize(static_cast<size_t>(w) * w);
+        for (int j = 0; j <= r; ++j)
+          for (int i = 0; i <= r; ++i) {
+            int32_t& id = gid[j * w + i];
+            if (j == 0) id = B.sidePoint(f, 0, i, r);
+            else if (i == r) id = B.sidePoint(f, 1, j, r);
+            else if (j == r) id = B.sidePoint(f, 2, r - i, r);
+            else if (i == 0) id = B.sidePoint(f, 3, r - j, r);
+            else id = static_cast<int32_t>(interior + static_cast<int64_t>(j - 1) * (r - 1) + (i - 1));
+          }
+        const double step = 1.0 / r;
         for (int j = 0; j < r; ++j)
           for (int i = 0; i < r; ++i) {
-            const double p[4][2] = {{double(i) / r, double(j) / r}, {double(i + 1) / r, double(j) / r},
-                                    {double(i + 1) / r, double(j + 1) / r}, {double(i) / r, double(j + 1) / r}};
+            const double p[4][2] = {{i * step, j * step}, {(i + 1) * step, j * step},
+                                    {(i + 1) * step, (j + 1) * step}, {i * step, (j + 1) * step}};
+            const int32_t* row = &gid[j * w + i];
             W.begin();
-            W.corner(id(i, j), p[0][0], p[0][1]);
+            W.corner(row[0], p[0][0], p[0][1]);
             if (j == 0) W.along(0, i, i + 1, r, p[0], p[1]);
-            W.corner(id(i + 1, j), p[1][0], p[1][1]);
+            W.corner(row[1], p[1][0], p[1][1]);
             if (i + 1 == r) W.along(1, j, j + 1, r, p[1], p[2]);
-            W.corner(id(i + 1, j + 1), p[2][0], p[2][1]);
+            W.corner(row[w + 1], p[2][0], p[2][1]);
             if (j + 1 == r) W.along(2, r - i - 1, r - i, r, p[2], p[3]);
-            W.corner(id(i, j + 1), p[3][0], p[3][1]);
+            W.corner(row[w], p[3][0], p[3][1]);
             if (i == 0) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
             W.end();
           }
       } else {
         // sub-face k at corner k: u along side k (first half), v along side k-1 reversed (first
         // half); (h, h) is the centre, the line i = h is spoke k+1, the line j = h spoke k.
-        const int h = g.half(), n = g.n;
-        auto id = [&](int k, int i, int j) -> int32_t {
-          if (j == 0) return B.sidePoint(f, k, i, r);
-          if (i == 0) return B.sidePoint(f, k - 1, r - j, r);
-          if (i == h && j == h) return static_cast<int32_t>(interior);
-          if (i == h) return static_cast<int32_t>(interior + 1 + static_cast<int64_t>((k + 1) % n) * (h - 1) + (j - 1));
-          if (j == h) return static_cast<int32_t>(interior + 1 + static_cast<int64_t>(k) * (h - 1) + (i - 1));
-          return static_cast<int32_t>(interior + 1 + static_cast<int64_t>(n) * (h - 1) +
-                                      static_cast<int64_t>(k) * (h - 1) * (h - 1) +
-                                      static_cast<int64_t>(j - 1) * (h - 1) + (i - 1));
-        };
+        const int h = g.half(), n = g.n, hw = h + 1;
+        gid.resize(static_cast<size_t>(hw) * hw);
         for (int k = 0; k < n; ++k) {
+          for (int j = 0; j <= h; ++j)
+            for (int i = 0; i <= h; ++i) {
+              int32_t& id = gid[j * hw + i];
+              if (j == 0) id = B.sidePoint(f, k, i, r);
+              else if (i == 0) id = B.sidePoint(f, k - 1, r - j, r);
+              else if (i == h && j == h) id = static_cast<int32_t>(interior);
+              else if (i == h) id = static_cast<int32_t>(interior + 1 + static_cast<int64_t>((k + 1) % n) * (h - 1) + (j - 1));
+              else if (j == h) id = static_cast<int32_t>(interior + 1 + static_cast<int64_t>(k) * (h - 1) + (i - 1));
+              else id = static_cast<int32_t>(interior + 1 + static_cast<int64_t>(n) * (h - 1) +
+                                             static_cast<int64_t>(k) * (h - 1) * (h - 1) +
+                                             static_cast<int64_t>(j - 1) * (h - 1) + (i - 1));
+            }
           const double cu = k % g.d, cv = k / g.d;
           for (int j = 0; j < h; ++j)
             for (int i = 0; i < h; ++i) {
               const double p[4][2] = {{cu + 0.5 * i / h, cv + 0.5 * j / h}, {cu + 0.5 * (i + 1) / h, cv + 0.5 * j / h},
                                       {cu + 0.5 * (i + 1) / h, cv + 0.5 * (j + 1) / h}, {cu + 0.5 * i / h, cv + 0.5 * (j + 1) / h}};
+              const int32_t* row = &gid[j * hw + i];
               W.begin();
-              W.corner(id(k, i, j), p[0][0], p[0][1]);
+              W.corner(row[0], p[0][0], p[0][1]);
               if (j == 0) W.along(k, i, i + 1, r, p[0], p[1]);
-              W.corner(id(k, i + 1, j), p[1][0], p[1][1]);
-              W.corner(id(k, i + 1, j + 1), p[2][0], p[2][1]);
-              W.corner(id(k, i, j + 1), p[3][0], p[3][1]);
+              W.corner(row[1], p[1][0], p[1][1]);
+              W.corner(row[hw + 1], p[2][0], p[2][1]);
+              W.corner(row[hw], p[3][0], p[3][1]);
               if (i == 0) W.along(k - 1, r - j - 1, r - j, r, p[3], p[0]);
               W.end();
             }
@@ -482,18 +512,6 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
       }
     }
   });
-  size_t npoly = 0, ncorner = 0;
-  for (const Cell& c : cells) npoly += c.sizes.size(), ncorner += c.verts.size();
-  out.polySizes.reserve(npoly), out.polyFaces.reserve(npoly);
-  out.polyVertices.reserve(ncorner), out.polyUv.reserve(2 * ncorner);
-  for (int32_t f = 0; f < nf; ++f) {
-    Cell& c = cells[f];
-    out.polySizes.insert(out.polySizes.end(), c.sizes.begin(), c.sizes.end());
-    out.polyFaces.insert(out.polyFaces.end(), c.sizes.size(), f);
-    out.polyVertices.insert(out.polyVertices.end(), c.verts.begin(), c.verts.end());
-    out.polyUv.insert(out.polyUv.end(), c.uv.begin(), c.uv.end());
-    Cell().sizes.swap(c.sizes);
-  }
   return out;
 }
 
@@ -510,11 +528,15 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   const int64_t np = static_cast<int64_t>(pat.faces.size());
   Evaluation ev = evaluateWith(backend, cage, options, pat.faces.data(), pat.uv.data(), np, 1);
   Buffer normals(3 * np);
-  double scale = 1.0;
-  for (double x : ev.positions) scale = std::max(scale, std::abs(x));
-  scale *= scale;
-  std::vector<int32_t> bad;
-  auto cross = [&](const double* a, const double* b, double* c) {
+  const double big = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, ev.positions.size(), 16384), 1.0,
+      [&](const tbb::blocked_range<size_t>& r, double m) {
+        for (size_t i = r.begin(); i < r.end(); ++i) m = std::max(m, std::abs(ev.positions[i]));
+        return m;
+      },
+      [](double a, double b) { return std::max(a, b); });
+  const double scale = big * big;
+  auto cross = [](const double* a, const double* b, double* c) {
     c[0] = a[1] * b[2] - a[2] * b[1], c[1] = a[2] * b[0] - a[0] * b[2], c[2] = a[0] * b[1] - a[1] * b[0];
   };
   auto unit = [](double* c) {
@@ -522,11 +544,17 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
     for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
     return l;
   };
-  for (int64_t i = 0; i < np; ++i) {
-    double* c = &normals[3 * i];
-    cross(&ev.du[3 * i], &ev.dv[3 * i], c);
-    if (unit(c) <= 1e-14 * scale) bad.push_back(static_cast<int32_t>(i));
-  }
+  std::vector<uint8_t> degenerate(np);
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 8192), [&](const auto& r) {
+    for (int64_t i = r.begin(); i < r.end(); ++i) {
+      double* c = &normals[3 * i];
+      cross(&ev.du[3 * i], &ev.dv[3 * i], c);
+      degenerate[i] = unit(c) <= 1e-14 * scale;
+    }
+  });
+  std::vector<int32_t> bad;
+  for (int64_t i = 0; i < np; ++i)
+    if (degenerate[i]) bad.push_back(static_cast<int32_t>(i));
   // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
   if (!bad.empty()) {
     std::vector<int32_t> f(bad.size());
