@@ -120,11 +120,38 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   std::vector<int32_t> runCount(n, 0);
   std::vector<Run> runs(static_cast<size_t>(n) * K);
   const auto& sizes = cage.faceSizes();
+  // Queries in Morton order of their position: each starts its nearest search bounded by the
+  // triangle its predecessor found (a bound only prunes: the distances found are the same).
+  std::vector<int64_t> byPlace(n);
+  {
+    dvec3 lo(INFINITY), hi(-INFINITY);
+    for (int64_t i = 0; i < n; ++i) {
+      const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+      lo = glm::min(lo, q), hi = glm::max(hi, q);
+    }
+    const dvec3 ext = glm::max(hi - lo, dvec3(1e-300));
+    std::vector<uint64_t> code(n);
+    for (int64_t i = 0; i < n; ++i) {
+      const dvec3 t = (dvec3(points[3 * i], points[3 * i + 1], points[3 * i + 2]) - lo) / ext;
+      uint64_t c = 0;
+      const uint32_t x = static_cast<uint32_t>(t.x * 1023.0), y = static_cast<uint32_t>(t.y * 1023.0),
+                     z = static_cast<uint32_t>(t.z * 1023.0);
+      for (int b = 9; b >= 0; --b) c = (c << 3) | (((x >> b) & 1) << 2) | (((y >> b) & 1) << 1) | ((z >> b) & 1);
+      code[i] = c;
+      byPlace[i] = i;
+    }
+    std::sort(byPlace.begin(), byPlace.end(), [&](int64_t a, int64_t b) {
+      return code[a] < code[b] || (code[a] == code[b] && a < b);
+    });
+  }
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 256), [&](const auto& r) {
     std::vector<std::pair<int32_t, double>> near;
-    for (int64_t i = r.begin(); i < r.end(); ++i) {
+    int32_t previous = -1;
+    for (int64_t k = r.begin(); k < r.end(); ++k) {
+      const int64_t i = byPlace[k];
       const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
-      const double d = std::sqrt(bvh.nearestSquared(q));
+      const double bound = previous >= 0 ? bvh.squaredTo(previous, q) : INFINITY;
+      const double d = std::sqrt(bvh.nearestSquared(q, bound, &previous));
       near.clear();
       bvh.within(q, (d + 2 * eps) * (d + 2 * eps), near);
       // nearest first; ties by triangle number (a deterministic order)

@@ -54,6 +54,9 @@ TriangleBvh::TriangleBvh(const double* points, const int32_t* corners, int32_t n
   }
   nodes_.reserve(2 * static_cast<size_t>(numTriangles / 4 + 1));
   if (numTriangles) build(0, numTriangles, centres, 0);
+  leafCorners_.resize(3 * static_cast<size_t>(numTriangles));
+  for (int32_t i = 0; i < numTriangles; ++i)
+    for (int k = 0; k < 3; ++k) leafCorners_[3 * i + k] = corner(order_[i], k);
 }
 
 int32_t TriangleBvh::build(int32_t first, int32_t count, std::vector<glm::dvec3>& centres,
@@ -87,14 +90,23 @@ int32_t TriangleBvh::build(int32_t first, int32_t count, std::vector<glm::dvec3>
   return index;
 }
 
-double TriangleBvh::triangleSquared(int32_t t, const glm::dvec3& p) const {
+// Squared distance from p to the triangle at tree position i.
+double TriangleBvh::triangleSquared(int32_t i, const glm::dvec3& p) const {
+  double wb, wc;
+  const glm::dvec3* c = &leafCorners_[3 * static_cast<size_t>(i)];
+  const glm::dvec3 q = closestOnTriangle(p, c[0], c[1], c[2], wb, wc);
+  return glm::dot(q - p, q - p);
+}
+
+double TriangleBvh::squaredTo(int32_t t, const glm::dvec3& p) const {
   double wb, wc;
   const glm::dvec3 q = closestOnTriangle(p, corner(t, 0), corner(t, 1), corner(t, 2), wb, wc);
   return glm::dot(q - p, q - p);
 }
 
-double TriangleBvh::nearestSquared(const glm::dvec3& p) const {
-  double best = std::numeric_limits<double>::infinity();
+double TriangleBvh::nearestSquared(const glm::dvec3& p, double bound, int32_t* which) const {
+  double best = std::nextafter(bound, INFINITY);  // a triangle at exactly the bound is found
+  int32_t found = -1;
   if (nodes_.empty()) return best;
   int32_t stack[128];
   int top = 0;
@@ -104,7 +116,10 @@ double TriangleBvh::nearestSquared(const glm::dvec3& p) const {
     if (boxSquared(node.lo, node.hi, p) >= best) continue;
     if (node.count >= 0) {
       for (int32_t i = node.first; i < node.first + node.count; ++i)
-        best = std::min(best, triangleSquared(order_[i], p));
+      {
+        const double d = triangleSquared(i, p);
+        if (d < best) best = d, found = i;
+      }
       continue;
     }
     const double dl = boxSquared(nodes_[node.first].lo, nodes_[node.first].hi, p);
@@ -113,6 +128,7 @@ double TriangleBvh::nearestSquared(const glm::dvec3& p) const {
     if (dl < dr) stack[top++] = node.right, stack[top++] = node.first;
     else stack[top++] = node.first, stack[top++] = node.right;
   }
+  if (which && found >= 0) *which = order_[found];
   return best;
 }
 
@@ -127,7 +143,7 @@ void TriangleBvh::within(const glm::dvec3& p, double r2,
     if (boxSquared(node.lo, node.hi, p) > r2) continue;
     if (node.count >= 0) {
       for (int32_t i = node.first; i < node.first + node.count; ++i) {
-        const double d = triangleSquared(order_[i], p);
+        const double d = triangleSquared(i, p);
         if (d <= r2) out.emplace_back(order_[i], d);
       }
       continue;

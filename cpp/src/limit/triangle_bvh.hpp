@@ -3,6 +3,7 @@
 // and within-radius queries. Internal to the limit layer (closest points).
 #include <glm/glm.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -18,8 +19,12 @@ class TriangleBvh {
   /// corners: #T by 3 point indices into points (#P by 3 doubles).
   TriangleBvh(const double* points, const int32_t* corners, int32_t numTriangles);
 
-  /// Squared distance from p to the nearest triangle.
-  double nearestSquared(const glm::dvec3& p) const;
+  /// Squared distance from p to the nearest triangle; `bound` (an upper bound of it, e.g. the
+  /// squared distance to any one triangle) only prunes the search. The nearest triangle is
+  /// written to *which when given.
+  double nearestSquared(const glm::dvec3& p, double bound = INFINITY, int32_t* which = nullptr) const;
+  /// Squared distance from p to triangle t.
+  double squaredTo(int32_t t, const glm::dvec3& p) const;
   /// Triangles whose squared distance to p is at most r2, appended to out as (triangle, squared
   /// distance), in tree order.
   void within(const glm::dvec3& p, double r2, std::vector<std::pair<int32_t, double>>& out) const;
@@ -30,8 +35,7 @@ class TriangleBvh {
   struct Node {
     glm::dvec3 lo, hi;
     int32_t first, count;  // leaf: triangles order_[first, first + count); inner: count = -1,
-                           // children first and first + 1... stored as left = first, right = count2
-    int32_t right;
+    int32_t right;         // and its children are nodes first (left) and right
   };
   glm::dvec3 vertex(int32_t i) const { return {points_[3 * i], points_[3 * i + 1], points_[3 * i + 2]}; }
   double triangleSquared(int32_t t, const glm::dvec3& p) const;
@@ -41,6 +45,7 @@ class TriangleBvh {
   const int32_t* corners_;
   std::vector<int32_t> order_;
   std::vector<Node> nodes_;
+  std::vector<glm::dvec3> leafCorners_;  // the triangles' corners in tree order (3 each)
 };
 
 }  // namespace lisse::limit::detail
