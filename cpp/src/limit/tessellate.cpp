@@ -78,7 +78,7 @@ struct Builder {
     }
     samples.resize(static_cast<size_t>(sampleOffset[ne]));
     sampleId.assign(samples.size(), -1);
-    tbb::parallel_for(tbb::blocked_range<int32_t>(0, ne, 1024), [&](const auto& range) {
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, ne, 4096), [&](const auto& range) {
       for (int32_t e = range.begin(); e < range.end(); ++e) mergeEdge(e);
     });
   }
@@ -258,7 +258,7 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
   }
   // the first corner of each side (buckets are independent), then edge numbers in corner order
   std::vector<int32_t> first(nc);
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nv, 4096), [&](const auto& range) {
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nv, 16384), [&](const auto& range) {
     for (int32_t v = range.begin(); v < range.end(); ++v)
       for (int32_t i = start[v]; i < start[v + 1]; ++i) {
         const int32_t c = bucket[i], hi = std::max(verts[c], verts[next[c]]);
@@ -300,6 +300,10 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   Builder B(cage, loop);
   B.rate = faceRates(cage, options, rates, rate);
   B.buildEdges();
+  // Faces per task: about 16,384 points' work each, so that a small tessellation runs in one
+  // task (every parallel phase has its cost of waking the other threads).
+  const int32_t maxRate = *std::max_element(B.rate.begin(), B.rate.end());
+  const int32_t grain = std::max<int32_t>(1, 16384 / (maxRate * maxRate));
   const auto& off = cage.faceOffsets();
   const auto& fv = cage.faceVertices();
   auto grid = [&](int32_t f) {
@@ -313,7 +317,7 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
     if (B.rate[f])
       for (int32_t c = off[f]; c < off[f + 1]; ++c) B.vertexOwner[fv[c]] = f;
   std::vector<int64_t> count(nf, 0);
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 256), [&](const auto& range) {
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 4 * grain), [&](const auto& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
       int64_t k = grid(f).interiorCount();
@@ -342,7 +346,7 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   out.faces.resize(np);
   out.uv.resize(2 * np);
   B.vertexId.assign(nv, -1);
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 64), [&](const auto& range) {
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
       const FaceGrid g = grid(f);
@@ -405,7 +409,7 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   }
   out.polySizes.resize(polyBase[nf]), out.polyFaces.resize(polyBase[nf]);
   out.polyVertices.resize(cornerBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 16), [&](const auto& range) {
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
@@ -529,7 +533,7 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   Evaluation ev = evaluateWith(backend, cage, options, pat.faces.data(), pat.uv.data(), np, 1);
   Buffer normals(3 * np);
   const double big = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, ev.positions.size(), 16384), 1.0,
+      tbb::blocked_range<size_t>(0, ev.positions.size(), 65536), 1.0,
       [&](const tbb::blocked_range<size_t>& r, double m) {
         for (size_t i = r.begin(); i < r.end(); ++i) m = std::max(m, std::abs(ev.positions[i]));
         return m;
@@ -545,7 +549,7 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
     return l;
   };
   std::vector<uint8_t> degenerate(np);
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 8192), [&](const auto& r) {
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 16384), [&](const auto& r) {
     for (int64_t i = r.begin(); i < r.end(); ++i) {
       double* c = &normals[3 * i];
       cross(&ev.du[3 * i], &ev.dv[3 * i], c);
