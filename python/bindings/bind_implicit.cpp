@@ -31,6 +31,7 @@ nb::dict statsDict(const CurveStats& s) {
   d["point_evaluations"] = s.pointEvals;
   d["interval_evaluations"] = s.intervalEvals;
   d["affine_evaluations"] = s.affineEvals;
+  d["oracle_evaluations"] = s.oracleEvals;
   d["boundary_cells"] = s.boundaryCells;
   d["undecided_cells"] = s.undecidedCells;
   d["leaves"] = s.leaves;
@@ -103,6 +104,42 @@ void bindImplicit(nb::module_& m) {
              return nb::make_tuple(owned(std::move(a), {n}), owned(std::move(b), {n}));
            },
            "lo"_a.noconvert(), "hi"_a.noconvert(), "rounded"_a = true)
+      .def("enclose",
+           [](const Tape& t, const CArray<double>& lo, const CArray<double>& hi,
+              const std::string& oracle, bool rounded) {
+             size_t n = rowsOf(lo, t, "lo");
+             if (rowsOf(hi, t, "hi") != n) throw std::invalid_argument("hi: shape differs from lo");
+             const Oracle o = oracleFromName(oracle);
+             std::vector<double> a(n), b(n);
+             {
+               nb::gil_scoped_release r;
+               enclose(t, lo.data(), hi.data(), n, o, a.data(), b.data(), nullptr, rounded);
+             }
+             return nb::make_tuple(owned(std::move(a), {n}), owned(std::move(b), {n}));
+           },
+           "lo"_a.noconvert(), "hi"_a.noconvert(), "oracle"_a, "rounded"_a = true,
+           "box corners (N, d) each -> (lo (N,), hi (N,)) by the named oracle")
+      .def("derivatives",
+           [](const Tape& t, const CArray<double>& lo, const CArray<double>& hi, int order,
+              bool rounded) {
+             size_t n = rowsOf(lo, t, "lo");
+             if (rowsOf(hi, t, "hi") != n) throw std::invalid_argument("hi: shape differs from lo");
+             const size_t d = static_cast<size_t>(t.dims());
+             std::vector<double> v(2 * n), g(2 * n * d), h(order == 2 ? 2 * n * d * d : 0);
+             std::vector<uint8_t> f(n);
+             {
+               nb::gil_scoped_release r;
+               evalIntervalDerivatives(t, lo.data(), hi.data(), n, order, v.data(), g.data(),
+                                       h.empty() ? nullptr : h.data(), f.data(), nullptr,
+                                       rounded);
+             }
+             return nb::make_tuple(owned(std::move(v), {n, 2}), owned(std::move(g), {n, d, 2}),
+                                   owned(std::move(h), {order == 2 ? n : 0, d, d, 2}),
+                                   owned(std::move(f), {n}));
+           },
+           "lo"_a.noconvert(), "hi"_a.noconvert(), "order"_a, "rounded"_a = true,
+           "box corners -> (value (N, 2), gradient (N, d, 2), Hessian (N, d, d, 2) or empty, "
+           "flags (N,)) interval enclosures")
       .def("shorten",
            [](const Tape& t, const CArray<double>& lo, const CArray<double>& hi) -> TapePtr {
              if (rowsOf(lo, t, "lo") != 1 || rowsOf(hi, t, "hi") != 1)
@@ -123,7 +160,8 @@ void bindImplicit(nb::module_& m) {
   m.def(
       "implicit_curve",
       [](const Tape& t, const CArray<double>& box, const std::string& method, int depth,
-         int coarse, const std::string& locate, double tolerance, bool region) {
+         int coarse, const std::string& locate, double tolerance, bool region,
+         const std::string& oracle) {
         if (box.size() != 4) throw std::invalid_argument("box: expected (x0, x1, y0, y1)");
         CurveOptions o;
         static const char* names[] = {"uniform", "semi-adaptive", "pruned", "interval",
@@ -140,6 +178,7 @@ void bindImplicit(nb::module_& m) {
                                            : Locate::Linear;
         o.tolerance = tolerance;
         o.region = region;
+        o.oracle = oracleFromName(oracle);
         CurveResult r;
         {
           nb::gil_scoped_release rel;
@@ -161,31 +200,50 @@ void bindImplicit(nb::module_& m) {
         return d;
       },
       "tape"_a, "box"_a, "method"_a, "depth"_a, "coarse"_a, "locate"_a, "tolerance"_a,
-      "region"_a);
+      "region"_a, "oracle"_a = "interval");
 
   m.def(
       "implicit_surface",
-      [](const Tape& t, const CArray<double>& box, const CArray<int32_t>& res, bool interval) {
+      [](const Tape& t, const CArray<double>& box, const CArray<int32_t>& res, bool interval,
+         const std::string& oracle, bool shorten) {
         if (box.size() != 6) throw std::invalid_argument("box: expected (x0, x1, y0, y1, z0, z1)");
         if (res.size() != 3) throw std::invalid_argument("resolution: expected 3 values");
         int rr[3] = {res.data()[0], res.data()[1], res.data()[2]};
+        SurfaceOptions o;
+        o.interval = interval;
+        o.oracle = oracleFromName(oracle);
+        o.shorten = shorten;
         SurfaceResult r;
         Mesh mesh;
         {
           nb::gil_scoped_release rel;
-          r = marchingCubes(t, box.data(), rr, interval);
+          r = marchingCubes(t, box.data(), rr, o);
         }
         nb::dict d;
         d["point_evaluations"] = r.pointEvals;
         d["interval_evaluations"] = r.intervalEvals;
         d["cells_meshed"] = r.cellsMeshed;
+        d["root_tape_length"] = r.rootTape;
+        // per octree level: boxes tested and mean clauses per box; the leaf blocks' corners
+        nb::list boxes, clauses;
+        for (size_t l = 0; l < r.levelBoxes.size(); ++l) {
+          boxes.append(r.levelBoxes[l]);
+          clauses.append(r.levelBoxes[l] ? double(r.levelClauses[l]) / double(r.levelBoxes[l])
+                                         : 0.0);
+        }
+        d["level_boxes"] = boxes;
+        d["level_clauses_per_box"] = clauses;
+        d["leaf_points"] = r.leafPoints;
+        d["leaf_clauses_per_point"] =
+            r.leafPoints ? double(r.leafPointClauses) / double(r.leafPoints) : 0.0;
         {
           nb::gil_scoped_release rel;
           mesh = surfaceMesh(std::move(r));
         }
         return nb::make_tuple(std::move(mesh), d);
       },
-      "tape"_a, "box"_a, "resolution"_a, "interval"_a);
+      "tape"_a, "box"_a, "resolution"_a, "interval"_a, "oracle"_a = "interval",
+      "shorten"_a = true);
 }
 
 }  // namespace lisse::py

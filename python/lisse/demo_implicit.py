@@ -149,3 +149,55 @@ def _surfaces(path):
         m = I.surface(expr, box, method="interval", resolution=n)
         items.append((m, f"{name}: chi = {m.euler_characteristic}"))
     panels(path, items, cols=4, wire=False, creases=False)
+
+
+_ORACLE_CASES = [
+    ("x^3 - 3 x y^2 + 0.7", "x^3 - 3*x*y^2 + 0.7", (0.6, 0.35)),
+    ("Cassini oval", "(x^2 + y^2)^2 - 2*(x^2 - y^2) - 0.5", (0.9, 0.4)),
+    ("sin(3x + y) + cos(xy)", "sin(3*x + y) + cos(x*y)", (0.3, -0.4)),
+]
+
+
+@figure("implicit-oracle-convergence", "Overestimation of the four range oracles",
+        "w(F(X)) / w(f(X)) - 1 on boxes c +- h shrinking around a point (w(f) from dense "
+        "sampling), log-log, with the fitted convergence order of the excess width: Moore's "
+        "intervals keep a constant ratio above 1 (order 1), affine, mean-value and Taylor forms "
+        "tend to 1 (order 2).")
+def _oracle_convergence(path):
+    plt = _plt()
+    sizes = np.geomspace(0.2, 3e-4, 9)
+    fig, axs = plt.subplots(1, len(_ORACLE_CASES), figsize=(4.2 * len(_ORACLE_CASES), 4))
+    styles = {"interval": "o-", "affine": "s-", "mean-value": "^-", "taylor": "v-", "best": "k--"}
+    for ax, (name, expr, c) in zip(axs, _ORACLE_CASES):
+        q = I.overestimation(expr, c, sizes)
+        for o in I.ORACLES:
+            ax.loglog(sizes, np.maximum(q["ratio"][o] - 1, 1e-7), styles[o], ms=4,
+                      label=f"{o} (order {q['order'][o]:.2f})")
+        ax.set_xlabel("half-width h")
+        ax.set_title(f"{name} at {c}", fontsize=9)
+        ax.legend(fontsize=7)
+        ax.grid(True, which="both", lw=0.3)
+    axs[0].set_ylabel("w(F) / w(f) - 1")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+@figure("implicit-oracle-cells", "Cells each oracle keeps",
+        "The same Cassini oval at the same depth (6) on the interval quadtree, with each range "
+        "oracle: the finest cells it cannot exclude (red: boundary, yellow: undecided), and "
+        "their counts; the centred forms and affine arithmetic keep fewer than Moore's intervals.")
+def _oracle_cells(path):
+    plt = _plt()
+    f = "(x^2 + y^2)^2 - 2*(x^2 - y^2) - 0.5"
+    palette = np.array([[1, 1, 1, 1], [0.6, 0.75, 1, 1], [1, 0.45, 0.4, 1], [1, 0.9, 0.3, 1]])
+    fig, axs = plt.subplots(1, len(I.ORACLES), figsize=(3.3 * len(I.ORACLES), 3.6))
+    for ax, o in zip(axs, I.ORACLES):
+        r = I.curve(f, _BOX, method="interval", depth=6, oracle=o)
+        _cells(ax, r.cells, palette[r.cell_class], lw=0.2)
+        _lines(ax, r)
+        kept = int((r.cell_class >= 2).sum())
+        _frame(ax, _BOX, f"{o}: {kept} cells kept, {r.stats['oracle_evaluations']} boxes tested")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -28,16 +28,21 @@ from . import _lisse
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
-    "RegionResult", "sphere", "box", "cylinder", "cone", "torus", "plane", "union",
+    "RegionResult", "overestimation", "sphere", "box", "cylinder", "cone", "torus", "plane", "union",
     "intersection", "difference", "point_in_polygon", "classify", "bisect", "sqrt", "exp", "log",
-    "sin", "cos", "tan", "minimum", "maximum", "CURVE_METHODS", "LOCATE", "main_implicit",
-    "add_implicit_parser",
+    "sin", "cos", "tan", "minimum", "maximum", "CURVE_METHODS", "LOCATE", "ORACLES",
+    "main_implicit", "add_implicit_parser", "capsule", "smooth_union", "smooth_intersection",
+    "smooth_difference",
 ]
 
 CURVE_METHODS = ("uniform", "semi-adaptive", "pruned", "interval", "affine", "hybrid",
                  "optimistic", "four-eight")
 LOCATE = ("midpoint", "linear", "bisection")
 SURFACE_METHODS = ("uniform", "interval")
+# range oracles: Moore's natural interval extension, affine arithmetic, the mean-value form,
+# the second-order Taylor form (both centred forms on interval automatic differentiation), and the
+# intersection of all four
+ORACLES = ("interval", "affine", "mean-value", "taylor", "best")
 MAX_GRID_BYTES = 4 << 30  # refuse working arrays (a curve's 2-D grid, a surface's planes) beyond this
 
 
@@ -53,6 +58,8 @@ class Function:
     - ``f.gradient(points)``: (N, d) -> (N, d)
     - ``f.interval(lo, hi)``: box corners (N, d) each -> (lo (N,), hi (N,)) rigorous bounds
     - ``f.affine(lo, hi)``: the same from affine arithmetic
+    - ``f.enclose(lo, hi, oracle)``: the same from any of ORACLES
+    - ``f.derivative_enclosures(lo, hi, order)``: rigorous gradient (and Hessian) enclosures
     """
 
     def __init__(self, expression, variables: str = "xy"):
@@ -129,6 +136,40 @@ class Function:
         if (a > b).any():
             raise ValueError("lo, hi: a box has lo > hi")
         return self._tape.affine(a, b, rounded)
+
+    def _boxes(self, lo, hi):
+        a, b = self._points(lo, "lo"), self._points(hi, "hi")
+        if a.shape != b.shape:
+            raise ValueError(f"hi: shape {b.shape} differs from lo {a.shape}")
+        if np.isnan(a).any() or np.isnan(b).any():
+            raise ValueError("lo, hi: NaN in a box corner")
+        if (a > b).any():
+            raise ValueError("lo, hi: a box has lo > hi")
+        return a, b
+
+    def enclose(self, lo, hi, oracle: str = "interval", rounded: bool = True):
+        """Rigorous enclosures over boxes by a range oracle: lo, hi (N, d) -> (lo (N,), hi (N,)).
+
+        oracle: interval (Moore's natural extension, = f.interval), affine (= f.affine),
+        mean-value (f(c) + G(X).(X - c), G the interval gradient), taylor (f(c) + grad f(c).(X - c)
+        + (X - c)^T H(X) (X - c) / 2, H the interval Hessian), best (the intersection of all).
+        The centred forms are intersected with the natural extension and fall back to it where f
+        may be undefined in the box. rounded=False: not rigorous (the mutation tests)."""
+        _choice("oracle", oracle, ORACLES)
+        a, b = self._boxes(lo, hi)
+        return self._tape.enclose(a, b, oracle, rounded)
+
+    def derivative_enclosures(self, lo, hi, order: int = 1, rounded: bool = True):
+        """Interval automatic differentiation over boxes lo, hi (N, d): a dict with value (N, 2),
+        gradient (N, d, 2) and, for order=2, hessian (N, d, d, 2) enclosures ([..., 0] lower,
+        [..., 1] upper bounds), and undefined (N,) bool where f may be undefined in the box."""
+        order = _int("order", order, 1, 2)
+        a, b = self._boxes(lo, hi)
+        v, g, h, fl = self._tape.derivatives(a, b, order, rounded)
+        out = {"value": v, "gradient": g, "undefined": fl.astype(bool)}
+        if order == 2:
+            out["hessian"] = h
+        return out
 
     def shorten(self, lo, hi) -> "Function":
         """The tape specialised to one box: min/max branches that the interval decides inside
@@ -530,7 +571,7 @@ def _chains(d):
 
 
 def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linear",
-          tolerance: float = 1e-12, coarse: int = 3) -> CurveResult:
+          tolerance: float = 1e-12, coarse: int = 3, oracle: str = "interval") -> CurveResult:
     """Polylines of f(x, y) = 0 in box = (x0, x1, y0, y1) on a 2^depth lattice.
 
     method: uniform (grid + marching squares; saddles decided by the centre value),
@@ -540,13 +581,16 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     arithmetic), hybrid (interval test, then corner signs), optimistic (corner signs first,
     intervals only to prove same-sign cells empty), four-eight (adaptive 4-8 triangle mesh,
     crack-free by conforming bisection). locate: midpoint, linear or bisection (until
-    |f| <= tolerance)."""
+    |f| <= tolerance). oracle: the range oracle of the methods that consult one (interval,
+    pruned, hybrid, optimistic, four-eight), one of ORACLES; method="affine" is interval with
+    oracle="affine"."""
     f = _as_function(f, "xy")
     if f.dims != 2:
         raise ValueError(f"f: a curve needs 2 variables, got {f.variables!r}")
     b = _box(box, 2)
     _choice("method", method, CURVE_METHODS)
     _choice("locate", locate, LOCATE)
+    _choice("oracle", oracle, ORACLES)
     depth = _int("depth", depth, 0, 16)
     coarse = _int("coarse", coarse, 0, 16)
     if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
@@ -554,8 +598,9 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     if method == "uniform" and (2 ** depth + 1) ** 2 * 8 > MAX_GRID_BYTES:
         raise ValueError(f"depth: a {2 ** depth}^2 grid would need more than {MAX_GRID_BYTES >> 30} GiB")
     if method == "four-eight":
-        return _four_eight(f, b, depth, locate, tolerance)
-    d = _lisse.implicit_curve(f._tape, b, method, depth, coarse, locate, float(tolerance), False)
+        return _four_eight(f, b, depth, locate, tolerance, oracle)
+    d = _lisse.implicit_curve(f._tape, b, method, depth, coarse, locate, float(tolerance), False,
+                              oracle)
     polys, closed = _chains(d)
     return CurveResult(polys, closed, d["df"], d["cells"], d["cell_class"], d["ambiguous"],
                        d["stats"], box=b)
@@ -602,15 +647,17 @@ def _round(q: Fraction, up: bool) -> float:
     return v
 
 
-def region(f, box, depth: int = 8) -> RegionResult:
-    """Cells proven inside f < 0, proven outside and boundary on an interval quadtree, and
-    rigorous bounds on the area of {f < 0} in the box (cell areas summed exactly)."""
+def region(f, box, depth: int = 8, oracle: str = "interval") -> RegionResult:
+    """Cells proven inside f < 0, proven outside and boundary on a quadtree of enclosures by
+    `oracle` (one of ORACLES), and rigorous bounds on the area of {f < 0} in the box (cell
+    areas summed exactly)."""
     f = _as_function(f, "xy")
     if f.dims != 2:
         raise ValueError(f"f: a region needs 2 variables, got {f.variables!r}")
     b = _box(box, 2)
     depth = _int("depth", depth, 0, 16)
-    d = _lisse.implicit_curve(f._tape, b, "interval", depth, 0, "linear", 0.0, True)
+    _choice("oracle", oracle, ORACLES)
+    d = _lisse.implicit_curve(f._tape, b, "interval", depth, 0, "linear", 0.0, True, oracle)
     cells, cls = d["cells"], d["cell_class"]
     inside, outside, boundary = cells[cls == 1], cells[cls == 0], cells[cls == 2]
     lo = _area_exact(inside)
@@ -621,7 +668,7 @@ def region(f, box, depth: int = 8) -> RegionResult:
 
 # ---- 4-8 meshes -------------------------------------------------------------------------------
 
-def _four_eight(f, b, depth, locate, tolerance):
+def _four_eight(f, b, depth, locate, tolerance, oracle="interval"):
     """Adaptive 4-8 mesh: longest-edge bisection of right triangles with forced splits of the
     hypotenuse neighbour (ROAM), so the leaves are conforming; marching triangles on them."""
     N = 2 ** depth
@@ -638,7 +685,8 @@ def _four_eight(f, b, depth, locate, tolerance):
     t0 = new((0, 0), (N, 0), (0, N), 0)
     t1 = new((N, N), (0, N), (N, 0), 0)
     tri["bn"][t0], tri["bn"][t1] = t1, t0
-    stats = {"point_evaluations": 0, "interval_evaluations": 0, "affine_evaluations": 0}
+    stats = {"point_evaluations": 0, "interval_evaluations": 0, "affine_evaluations": 0,
+             "oracle_evaluations": 0}
     x = lambda I: b[0] + (b[1] - b[0]) * (I / N) if I != N else b[1]
     y = lambda J: b[2] + (b[3] - b[2]) * (J / N) if J != N else b[3]
     ln, rn, bn, kids = tri["ln"], tri["rn"], tri["bn"], tri["kids"]
@@ -689,8 +737,8 @@ def _four_eight(f, b, depth, locate, tolerance):
                        for t in batch])
         hi = np.array([[x(max(p[0] for p in tri["v"][t])), y(max(p[1] for p in tri["v"][t]))]
                        for t in batch])
-        l, h = f.interval(lo, hi)
-        stats["interval_evaluations"] += len(batch)
+        l, h = f.enclose(lo, hi, oracle)
+        stats["interval_evaluations" if oracle == "interval" else "oracle_evaluations"] += len(batch)
         for t, a_, b_ in zip(batch, l, h):
             if tri["lev"][t] < 4 or (a_ <= 0 <= b_):
                 split(t)
@@ -774,19 +822,28 @@ def _locate(f, pa, pb, fa, fb, locate, tol, stats):
 # ---- surfaces ---------------------------------------------------------------------------------
 
 def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", resolution=64,
-            return_stats: bool = False):
+            return_stats: bool = False, oracle: str = "interval", shorten: bool = True):
     """Triangle Mesh of f(x, y, z) = 0 by marching cubes on resolution cells per axis (an int
     or three). Ambiguous faces by the asymptotic decider (closed, manifold output for surfaces
     inside the box); normals point towards f > 0; vertices by linear interpolation on grid
     edges. method="interval" prunes with a rigorous interval octree down to blocks of 2x2x2
     cells and meshes only the cells of the surviving blocks: the same mesh as "uniform", far
-    fewer evaluations.
-    return_stats=True -> (mesh, {point_evaluations, interval_evaluations, cells_meshed})."""
+    fewer evaluations. oracle (method="interval"): the range oracle of the octree, one of
+    ORACLES; only "interval" guarantees the uniform mesh exactly (the others enclose exact
+    values, not rounded ones). shorten: each octree box drops the min/max branches its
+    enclosure proves inactive, for its whole sub-tree, and the leaf blocks' corners are
+    evaluated on their shortened tapes (same values, bit for bit).
+    return_stats=True -> (mesh, {point_evaluations, interval_evaluations, cells_meshed,
+    root_tape_length, level_boxes, level_clauses_per_box (per octree level), leaf_points,
+    leaf_clauses_per_point})."""
     f = _as_function(f, "xyz")
     if f.dims != 3:
         raise ValueError(f"f: a surface needs 3 variables, got {f.variables!r}")
     b = _box(box, 3)
     _choice("method", method, SURFACE_METHODS)
+    _choice("oracle", oracle, ORACLES)
+    if not isinstance(shorten, (bool, np.bool_)):
+        raise ValueError(f"shorten: expected True or False, got {shorten!r}")
     r = np.broadcast_to(np.asarray(resolution), (3,))
     res = [_int("resolution", int(v) if isinstance(v, (np.integer,)) else v.item()
                 if hasattr(v, "item") else v, 1, 1 << 20) for v in r]
@@ -798,7 +855,7 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
                          f"{plane / 2**30:.1f} GiB (limit {MAX_GRID_BYTES >> 30} GiB); use fewer "
                          "cells along x and y")
     mesh, stats = _lisse.implicit_surface(f._tape, b, np.array(res, np.int32),
-                                          method == "interval")
+                                          method == "interval", oracle, bool(shorten))
     return (mesh, dict(stats)) if return_stats else mesh
 
 
@@ -857,6 +914,46 @@ def torus(major=1.0, minor=0.3, center=(0, 0, 0)) -> Function:
                     f"{_num(minor)}^2", "xyz")
 
 
+def capsule(a=(0, 0, -1), b=(0, 0, 1), radius=0.5) -> Function:
+    """Signed distance to the segment a-b minus radius (a capsule, negative inside); a != b."""
+    A, B = np.asarray(a, float).ravel(), np.asarray(b, float).ravel()
+    pa, d = _vec(A, name="a"), B - A
+    if d.size != 3 or not np.isfinite(d).all() or not (d @ d) > 0:
+        raise ValueError(f"a, b: expected two distinct finite points, got {a!r}, {b!r}")
+    dd = [_num(v) for v in d]
+    # t = clamp(((p - a) . d) / (d . d), 0, 1); distance |p - a - t d|
+    t = (f"min(max(((x-{pa[0]})*{dd[0]} + (y-{pa[1]})*{dd[1]} + (z-{pa[2]})*{dd[2]})"
+         f"/{_num(d @ d)}, 0), 1)")
+    return Function(f"sqrt((x-{pa[0]}-{t}*{dd[0]})^2 + (y-{pa[1]}-{t}*{dd[1]})^2 + "
+                    f"(z-{pa[2]}-{t}*{dd[2]})^2) - {_num(radius)}", "xyz")
+
+
+def _smooth(a, b, k, sign):
+    k = float(k)
+    if not (math.isfinite(k) and k > 0):
+        raise ValueError(f"k: expected a blend radius > 0, got {k!r}")
+    a = _as_function(a, "xyz")
+    # polynomial smooth min (Quilez): min(a, b) - max(k - |a - b|, 0)^2 / (4 k); max likewise
+    op, s = ("min", "-") if sign < 0 else ("max", "+")
+    return a._bin(b, f"{op}({{a}}, {{b}}) {s} max({_num(k)} - abs(({{a}}) - ({{b}})), 0)^2/"
+                     f"{_num(4 * k)}")
+
+
+def smooth_union(a, b, k=0.1) -> Function:
+    """Union with a fillet of radius about k (polynomial smooth minimum)."""
+    return _smooth(a, b, k, -1)
+
+
+def smooth_intersection(a, b, k=0.1) -> Function:
+    """Intersection with a blend of radius about k (polynomial smooth maximum)."""
+    return _smooth(a, b, k, +1)
+
+
+def smooth_difference(a, b, k=0.1) -> Function:
+    """a minus b with a blend of radius about k."""
+    return _smooth(a, -_as_function(b, "xyz"), k, +1)
+
+
 def plane(normal=(0, 0, 1), offset=0.0) -> Function:
     """Half-space n . p <= offset."""
     n = _vec(normal, name="normal")
@@ -912,6 +1009,44 @@ def classify(f, lo, hi=None, rounded=True):
     hi = lo if hi is None else hi
     l, h = f.interval(lo, hi, rounded=rounded)
     return np.where(h < 0, -1, np.where(l > 0, 1, 0)).astype(np.int8)
+
+
+def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
+    """Quality of the range oracles on boxes shrinking around `point`: for each half-width h in
+    `sizes`, the box point +- h and the ratio w(F(X)) / w(f(X)) of each oracle's enclosure width
+    to the true range width, the latter from a samples^d grid of point values (an
+    underestimate of the range by O(h^2 / samples^2), so the ratios are slightly high).
+    Returns {"sizes": (S,), "true": (S,), "ratio": {oracle: (S,)}, "order": {oracle: float}}
+    where order is the least-squares slope of log(w(F) - w(f)) against log(h) (1 for Moore's
+    form, 2 for the centred forms in theory)."""
+    f = _as_function(f)
+    c = np.asarray(point, float).ravel()
+    if c.size != f.dims or not np.isfinite(c).all():
+        raise ValueError(f"point: expected {f.dims} finite coordinates, got {point!r}")
+    hs = np.asarray(sizes, float).ravel()
+    if not (hs.size >= 2 and np.isfinite(hs).all() and (hs > 0).all()):
+        raise ValueError("sizes: expected at least two positive half-widths")
+    samples = _int("samples", samples, 3, 4001 if f.dims <= 2 else 201)
+    for o in oracles:
+        _choice("oracle", o, ORACLES)
+    t = np.linspace(-1.0, 1.0, samples)
+    grid = np.stack(np.meshgrid(*([t] * f.dims), indexing="ij"), axis=-1).reshape(-1, f.dims)
+    true = np.empty(hs.size)
+    widths = {o: np.empty(hs.size) for o in oracles}
+    for k, h in enumerate(hs):
+        v = f(c + h * grid)
+        true[k] = v.max() - v.min()
+        for o in oracles:
+            a, b = f.enclose((c - h)[None], (c + h)[None], o)
+            widths[o][k] = b[0] - a[0]
+    ratio = {o: widths[o] / true for o in oracles}
+    order = {}
+    for o in oracles:
+        excess = widths[o] - true
+        ok = excess > 0
+        order[o] = (float(np.polyfit(np.log(hs[ok]), np.log(excess[ok]), 1)[0])
+                    if ok.sum() >= 2 else float("nan"))
+    return {"sizes": hs, "true": true, "ratio": ratio, "order": order}
 
 
 def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int = 200) -> float:

@@ -115,8 +115,9 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
       if (!nodes[id].sign) nodes[id].cls = neg == 4 ? kFull : kEmpty;  // by samples only
     }
   };
-  // Interval (or affine) test of the nodes `ids`; returns the ones not excluded. Shortens tapes.
+  // Oracle test of the nodes `ids`; returns the ones not excluded. Shortens tapes.
   auto oracle = [&](const std::vector<int32_t>& ids, bool affine) {
+    const Oracle which = affine ? Oracle::Affine : o.oracle;
     std::vector<int32_t> keep;
     size_t g = 0;
     while (g < ids.size()) {
@@ -132,15 +133,13 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
         lo[2 * q + 1] = corners.y(J0), hi[2 * q + 1] = corners.y(J0 + s);
       }
       std::vector<uint8_t> choices;
-      if (affine) {
-        evalAffine(t, lo.data(), hi.data(), n, rlo.data(), rhi.data());
-        st.affineEvals += static_cast<int64_t>(n);
-      } else {
-        if (t.numChoices()) choices.assign(n * t.size(), 0);
-        evalIntervals(t, lo.data(), hi.data(), n, rlo.data(), rhi.data(), nullptr,
-                      choices.empty() ? nullptr : choices.data());
-        st.intervalEvals += static_cast<int64_t>(n);
-      }
+      // (affine forms decide no min/max: the tape stays whole, as it always has for them)
+      if (t.numChoices() && which != Oracle::Affine) choices.assign(n * t.size(), 0);
+      enclose(t, lo.data(), hi.data(), n, which, rlo.data(), rhi.data(),
+              choices.empty() ? nullptr : choices.data());
+      st.oracleEvals += static_cast<int64_t>(n);
+      if (which == Oracle::Interval) st.intervalEvals += static_cast<int64_t>(n);
+      if (which == Oracle::Affine) st.affineEvals += static_cast<int64_t>(n);
       for (size_t q = 0; q < n; ++q) {
         Node& nd = nodes[ids[g + q]];
         if (rlo[q] > 0) nd.cls = kEmpty;

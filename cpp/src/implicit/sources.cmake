@@ -3,6 +3,8 @@ list(APPEND LISSE_CORE_SOURCES
   implicit/tape.cpp
   implicit/eval_point.cpp
   implicit/eval_interval.cpp
+  implicit/eval_interval_ad.cpp
+  implicit/enclose.cpp
   implicit/curve.cpp
   implicit/mc_table.cpp
   implicit/surface.cpp
@@ -16,4 +18,6 @@ set_source_files_properties(
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-O3")
 set_source_files_properties(
   ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/eval_interval.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/eval_interval_ad.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/enclose.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-frounding-math;-O3")

@@ -74,13 +74,20 @@ inline void forBits(const uint64_t* row, int64_t n, int64_t limit, F&& f) {
       if (i < limit) f(i);
     }
 }
+// Corner values computed before meshing (the leaf blocks of a shortened octree), per plane
+// sorted by within-plane index j * (nx + 1) + i.
+using KnownCorners = std::vector<std::vector<std::pair<int64_t, double>>>;
+
 template <bool Sparse>
 SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>& xs,
                       const std::vector<double>& ys, const std::vector<double>& zs,
-                      const std::vector<std::vector<int32_t>>* cells) {
+                      const std::vector<std::vector<int32_t>>* cells,
+                      const KnownCorners* known = nullptr) {
   const mc::Table& T = mc::table();
   const int64_t nx = g.nx, ny = g.ny, nz = g.nz, W = nx + 1, P = g.P();
-  const GridEvaluator ev(tape, xs.data(), xs.size(), ys.data(), ys.size());
+  // (with known corners nothing is evaluated here: no plane of hoisted clauses either)
+  std::unique_ptr<GridEvaluator> evp;
+  if (!known) evp = std::make_unique<GridEvaluator>(tape, xs.data(), xs.size(), ys.data(), ys.size());
   std::vector<std::vector<double>> slotPts(nz + 1), extras(nz);
   std::vector<std::vector<int32_t>> tris(nz);
   std::vector<int64_t> slotSize(nz + 1, 0), cellsMeshed(nz, 0), evals;
@@ -189,8 +196,19 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           forBits(&cst.cornerRows[j * wpr], wpr, W, [&](int64_t i) { keys.push_back(j * W + i); });
         const size_t nk = keys.size();
         kvals.resize(nk);
-        ev.points(z, keys.data(), nk, kvals.data(), scratch);
-        evals[c] += static_cast<int64_t>(nk);
+        if (known) {  // merge the sorted requests with the plane's sorted known values
+          const auto& kv = (*known)[p];
+          size_t at = 0;
+          for (size_t t = 0; t < nk; ++t) {
+            while (at < kv.size() && kv[at].first < keys[t]) ++at;
+            if (at == kv.size() || kv[at].first != keys[t])
+              throw std::logic_error("surface: a leaf corner was not evaluated");
+            kvals[t] = kv[at].second;
+          }
+        } else {
+          evp->points(z, keys.data(), nk, kvals.data(), scratch);
+          evals[c] += static_cast<int64_t>(nk);
+        }
         for (size_t t = 0; t < nk; ++t) {
           q.f[keys[t]] = kvals[t];
           q.s[keys[t]] = kvals[t] < 0;
@@ -218,7 +236,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         q.nxy = cnt;
         return;
       }
-      ev.plane(zs[p], q.f.data(), scratch);
+      evp->plane(zs[p], q.f.data(), scratch);
       evals[c] += P;
       for (int64_t j = 0; j <= ny; ++j) {
         uint8_t any = 0, all = 1;
@@ -398,7 +416,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
 }  // namespace
 
 SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res[3],
-                            bool interval) {
+                            const SurfaceOptions& options) {
   if (tape.dims() != 3) throw std::invalid_argument("f: a surface needs a function of 3 variables");
   Grid g{res[0], res[1], res[2], {}};
   std::copy(box, box + 6, g.box);
@@ -408,28 +426,41 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   for (int64_t i = 0; i <= g.nx; ++i) xs[i] = g.x(i);
   for (int64_t j = 0; j <= g.ny; ++j) ys[j] = g.y(j);
   for (int64_t k = 0; k <= g.nz; ++k) zs[k] = g.z(k);
-  if (!interval) {
-    return fusedMC<false>(tape, g, xs, ys, zs, nullptr);
+  if (!options.interval) {
+    SurfaceResult r = fusedMC<false>(tape, g, xs, ys, zs, nullptr);
+    r.rootTape = static_cast<int64_t>(tape.size());
+    return r;
   }
-  // Interval octree over index ranges, level by level (large batches for the evaluator). A range
-  // of at most 2 x 2 x 2 cells whose enclosure holds 0 is a leaf: its cells are listed per layer
-  // and the sparse pass evaluates their corners (27 points cost less than 8 more boxes; a cell
-  // whose corners agree in sign yields nothing, as on the uniform grid).
+  // Octree over index ranges, level by level (large batches for the evaluator). A range of at
+  // most 2 x 2 x 2 cells whose enclosure holds 0 is a leaf: its cells are listed per layer and
+  // the sparse pass meshes them (27 points cost less than 8 more boxes; a cell whose corners
+  // agree in sign yields nothing, as on the uniform grid).
+  // Two ways to evaluate a level: one tape for all boxes with the one-variable clauses looked up
+  // per range (IntervalLattice; the Interval oracle on a tape without min/max), or each box on
+  // its own shortened tape by the chosen oracle, the leaves' corners on the leaves' tapes.
   if (g.nx * g.ny > std::numeric_limits<int32_t>::max())
     throw std::length_error("resolution: more than 2^31 - 1 cells per layer");
-  struct Range { int32_t i0, i1, j0, j1, k0, k1; };
+  const bool perBox = options.oracle != Oracle::Interval ||
+                      (options.shorten && tape.numChoices() > 0);
+  struct Range { int32_t i0, i1, j0, j1, k0, k1, tape; };
   // where a box splits along an axis (a range of one cell stays whole)
   auto halfway = [](int32_t a, int32_t b) { return b - a > 1 ? (a + b) / 2 : b; };
   std::vector<Range> level{{0, static_cast<int32_t>(g.nx), 0, static_cast<int32_t>(g.ny), 0,
-                            static_cast<int32_t>(g.nz)}};
+                            static_cast<int32_t>(g.nz), 0}};
+  std::vector<TapePtr> tapes{TapePtr(TapePtr(), &tape)};  // non-owning alias of the root
   std::vector<std::vector<int32_t>> cells(g.nz);
-  int64_t ivEvals = 0;
+  KnownCorners known(perBox ? g.nz + 1 : 0);
+  SurfaceResult out;
   constexpr size_t kChunk = 4096;
   struct Batch {
     std::vector<int32_t> keys;
-    std::vector<double> rlo, rhi;
+    std::vector<double> lo, hi, rlo, rhi, pts, vals;
+    std::vector<uint8_t> choices;
     std::vector<Range> next;
+    std::vector<TapePtr> newTapes;                     // referred to as -1 - index by `next`
     std::vector<std::pair<int32_t, int32_t>> leaves;  // (layer, j * nx + i)
+    std::vector<std::pair<int32_t, std::pair<int64_t, double>>> corners;  // (plane, (index, f))
+    int64_t clauses = 0, points = 0, pointClauses = 0;
   };
   std::vector<Batch> batches;
   // The ranges every box of the current level takes along each axis (all boxes of a level come
@@ -441,30 +472,70 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     ranges[a] = {{0, static_cast<int32_t>(axis[a]->size() - 1)}};
     rangeOf[a].assign(axis[a]->size(), 0);
   }
+  const int64_t W = g.nx + 1;
   while (!level.empty()) {
-    std::vector<double> rangeLo[3], rangeHi[3];
-    for (int a = 0; a < 3; ++a)
-      for (size_t r = 0; r < ranges[a].size(); ++r) {
-        rangeLo[a].push_back((*axis[a])[ranges[a][r].first]);
-        rangeHi[a].push_back((*axis[a])[ranges[a][r].second]);
-        rangeOf[a][ranges[a][r].first] = static_cast<int32_t>(r);
-      }
-    const IntervalLattice lattice(tape, rangeLo, rangeHi);
+    std::unique_ptr<IntervalLattice> lattice;
+    if (!perBox) {
+      std::vector<double> rangeLo[3], rangeHi[3];
+      for (int a = 0; a < 3; ++a)
+        for (size_t r = 0; r < ranges[a].size(); ++r) {
+          rangeLo[a].push_back((*axis[a])[ranges[a][r].first]);
+          rangeHi[a].push_back((*axis[a])[ranges[a][r].second]);
+          rangeOf[a][ranges[a][r].first] = static_cast<int32_t>(r);
+        }
+      lattice = std::make_unique<IntervalLattice>(tape, rangeLo, rangeHi);
+    }
     const size_t n = level.size(), nb = (n + kChunk - 1) / kChunk;
     if (batches.size() < nb) batches.resize(nb);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nb), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t c = r.begin(); c != r.end(); ++c) {
         const size_t a = c * kChunk, m = std::min(n, a + kChunk) - a;
         Batch& bt = batches[c];
-        bt.keys.resize(3 * m), bt.rlo.resize(m), bt.rhi.resize(m);
-        bt.next.clear(), bt.leaves.clear();
-        for (size_t q = 0; q < m; ++q) {
-          const Range& b = level[a + q];
-          bt.keys[3 * q] = rangeOf[0][b.i0];
-          bt.keys[3 * q + 1] = rangeOf[1][b.j0];
-          bt.keys[3 * q + 2] = rangeOf[2][b.k0];
+        bt.rlo.resize(m), bt.rhi.resize(m);
+        bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.corners.clear();
+        bt.clauses = bt.points = bt.pointClauses = 0;
+        std::vector<int32_t> boxTape(m, 0);  // the tape each surviving box hands down
+        if (!perBox) {
+          bt.keys.resize(3 * m);
+          for (size_t q = 0; q < m; ++q) {
+            const Range& b = level[a + q];
+            bt.keys[3 * q] = rangeOf[0][b.i0];
+            bt.keys[3 * q + 1] = rangeOf[1][b.j0];
+            bt.keys[3 * q + 2] = rangeOf[2][b.k0];
+          }
+          lattice->eval(bt.keys.data(), m, bt.rlo.data(), bt.rhi.data());
+          bt.clauses += static_cast<int64_t>(m * tape.size());
+        } else {
+          // runs of boxes sharing a tape (siblings are contiguous), one oracle call per run
+          for (size_t q0 = 0; q0 < m;) {
+            size_t q1 = q0;
+            while (q1 < m && level[a + q1].tape == level[a + q0].tape) ++q1;
+            const int32_t tid = level[a + q0].tape;
+            const Tape& t = *tapes[tid];
+            const size_t len = q1 - q0, ts = t.size();
+            bt.lo.resize(3 * len), bt.hi.resize(3 * len);
+            for (size_t q = 0; q < len; ++q) {
+              const Range& b = level[a + q0 + q];
+              bt.lo[3 * q] = xs[b.i0], bt.hi[3 * q] = xs[b.i1];
+              bt.lo[3 * q + 1] = ys[b.j0], bt.hi[3 * q + 1] = ys[b.j1];
+              bt.lo[3 * q + 2] = zs[b.k0], bt.hi[3 * q + 2] = zs[b.k1];
+            }
+            const bool choose = options.shorten && t.numChoices() > 0;
+            if (choose) bt.choices.assign(len * ts, 0);
+            enclose(t, bt.lo.data(), bt.hi.data(), len, options.oracle, bt.rlo.data() + q0,
+                    bt.rhi.data() + q0, choose ? bt.choices.data() : nullptr);
+            bt.clauses += static_cast<int64_t>(len * ts);
+            for (size_t q = 0; q < len; ++q) {
+              boxTape[q0 + q] = tid;
+              if (!choose || bt.rlo[q0 + q] > 0 || bt.rhi[q0 + q] < 0) continue;
+              if (TapePtr sh = t.shorten(&bt.choices[q * ts])) {
+                bt.newTapes.push_back(std::move(sh));
+                boxTape[q0 + q] = -static_cast<int32_t>(bt.newTapes.size());
+              }
+            }
+            q0 = q1;
+          }
         }
-        lattice.eval(bt.keys.data(), m, bt.rlo.data(), bt.rhi.data());
         for (size_t q = 0; q < m; ++q) {
           if (bt.rlo[q] > 0 || bt.rhi[q] < 0) continue;
           const Range& b = level[a + q];
@@ -473,6 +544,24 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
               for (int32_t j = b.j0; j < b.j1; ++j)
                 for (int32_t i = b.i0; i < b.i1; ++i)
                   bt.leaves.emplace_back(k, static_cast<int32_t>(j * g.nx + i));
+            if (perBox) {  // the block's corners on the block's tape
+              const int32_t tid = boxTape[q];
+              const Tape& t = tid >= 0 ? *tapes[tid] : *bt.newTapes[-1 - tid];
+              bt.pts.clear();
+              for (int32_t k = b.k0; k <= b.k1; ++k)
+                for (int32_t j = b.j0; j <= b.j1; ++j)
+                  for (int32_t i = b.i0; i <= b.i1; ++i) bt.pts.insert(bt.pts.end(), {xs[i], ys[j], zs[k]});
+              const size_t np = bt.pts.size() / 3;
+              bt.vals.resize(np);
+              evalPoints(t, bt.pts.data(), np, bt.vals.data());
+              size_t v = 0;
+              for (int32_t k = b.k0; k <= b.k1; ++k)
+                for (int32_t j = b.j0; j <= b.j1; ++j)
+                  for (int32_t i = b.i0; i <= b.i1; ++i)
+                    bt.corners.push_back({k, {j * W + i, bt.vals[v++]}});
+              bt.points += static_cast<int64_t>(np);
+              bt.pointClauses += static_cast<int64_t>(np * t.size());
+            }
             continue;
           }
           const int32_t is[3] = {b.i0, halfway(b.i0, b.i1), b.i1};
@@ -480,21 +569,42 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
           const int32_t ks[3] = {b.k0, halfway(b.k0, b.k1), b.k1};
           for (int ch = 0; ch < 8; ++ch) {
             const int dx = ch & 1, dy = (ch >> 1) & 1, dz = ch >> 2;
-            const Range sub{is[dx], is[dx + 1], js[dy], js[dy + 1], ks[dz], ks[dz + 1]};
+            const Range sub{is[dx], is[dx + 1], js[dy], js[dy + 1], ks[dz], ks[dz + 1], boxTape[q]};
             if (sub.i0 < sub.i1 && sub.j0 < sub.j1 && sub.k0 < sub.k1) bt.next.push_back(sub);
           }
         }
       }
     });
-    ivEvals += static_cast<int64_t>(n);
+    out.intervalEvals += static_cast<int64_t>(n);
+    out.levelBoxes.push_back(static_cast<int64_t>(n));
+    out.levelClauses.push_back(0);
     std::vector<Range> next;
     size_t total = 0;
     for (size_t c = 0; c < nb; ++c) total += batches[c].next.size();
     next.reserve(total);
+    // the tapes still in use: those the next level refers to (older ones are released)
+    std::vector<TapePtr> nextTapes;
+    std::vector<int32_t> renumber(tapes.size(), -1);
     for (size_t c = 0; c < nb; ++c) {
-      next.insert(next.end(), batches[c].next.begin(), batches[c].next.end());
-      for (auto [layer, idx] : batches[c].leaves) cells[layer].push_back(idx);
+      Batch& bt = batches[c];
+      out.levelClauses.back() += bt.clauses;
+      out.leafPoints += bt.points;
+      out.leafPointClauses += bt.pointClauses;
+      std::vector<int32_t> local(bt.newTapes.size(), -1);
+      for (Range sub : bt.next) {
+        int32_t& slot = sub.tape >= 0 ? renumber[sub.tape] : local[-1 - sub.tape];
+        if (slot < 0) {
+          slot = static_cast<int32_t>(nextTapes.size());
+          nextTapes.push_back(sub.tape >= 0 ? tapes[sub.tape] : bt.newTapes[-1 - sub.tape]);
+        }
+        sub.tape = slot;
+        next.push_back(sub);
+      }
+      bt.newTapes.clear();
+      for (auto [layer, idx] : bt.leaves) cells[layer].push_back(idx);
+      for (const auto& [plane, kv] : bt.corners) known[plane].push_back(kv);
     }
+    tapes = std::move(nextTapes);
     level = std::move(next);
     for (auto& rs : ranges) {
       std::vector<std::pair<int32_t, int32_t>> finer;
@@ -505,8 +615,22 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
       rs = std::move(finer);
     }
   }
-  SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &cells);
-  r.intervalEvals = ivEvals;
+  if (perBox)  // corners shared by neighbouring blocks come twice, with the same value
+    tbb::parallel_for(size_t(0), known.size(), [&](size_t p) {
+      auto& v = known[p];
+      std::sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      v.erase(std::unique(v.begin(), v.end(),
+                          [](const auto& x, const auto& y) { return x.first == y.first; }),
+              v.end());
+    });
+  SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &cells, perBox ? &known : nullptr);
+  r.intervalEvals = out.intervalEvals;
+  r.levelBoxes = std::move(out.levelBoxes);
+  r.levelClauses = std::move(out.levelClauses);
+  r.leafPoints = out.leafPoints;
+  r.leafPointClauses = out.leafPointClauses;
+  r.pointEvals += out.leafPoints;
+  r.rootTape = static_cast<int64_t>(tape.size());
   return r;
 }
 

@@ -293,9 +293,6 @@ std::shared_ptr<const Tape> Tape::shorten(const uint8_t* choices) const {
   auto t = std::make_shared<Tape>();
   t->variables_ = variables_;
   t->source_ = source_;
-  t->constValue_ = constValue_;
-  t->constLo_ = constLo_;
-  t->constHi_ = constHi_;
   std::vector<int32_t> remap(n, -1);
   for (int32_t i = 0; i < n; ++i) {
     if (!live[i]) continue;
@@ -315,6 +312,18 @@ std::shared_ptr<const Tape> Tape::shorten(const uint8_t* choices) const {
   // A decided min/max at the output aliases an earlier clause: nothing after it is needed.
   t->clauses_.resize(static_cast<size_t>(remap[n - 1]) + 1);
   t->finish();
+  // only the constants still used, in order of first use
+  std::vector<int32_t> cmap(constValue_.size(), -1);
+  for (Clause& c : t->clauses_) {
+    if (c.op != Op::Const) continue;
+    if (cmap[c.a] < 0) {
+      cmap[c.a] = static_cast<int32_t>(t->constValue_.size());
+      t->constValue_.push_back(constValue_[c.a]);
+      t->constLo_.push_back(constLo_[c.a]);
+      t->constHi_.push_back(constHi_[c.a]);
+    }
+    c.a = cmap[c.a];
+  }
   return t;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "lisse/implicit/eval.hpp"
 #include "lisse/implicit/tape.hpp"
 #include "lisse/mesh/mesh.hpp"
 
@@ -24,10 +25,15 @@ struct CurveOptions {
   Locate locate = Locate::Linear;
   double tolerance = 1e-12;  ///< bisection stops once |f| <= tolerance (or the bracket is 1 ulp)
   bool region = false;       ///< classify only (no polylines); finest undecided cells -> X
+  /// The range oracle of every method that consults one (interval, pruned, hybrid,
+  /// optimistic, region); method Affine always uses Oracle::Affine. Tapes are shortened by the
+  /// min/max choices of the natural extension each oracle computes.
+  Oracle oracle = Oracle::Interval;
 };
 
 struct CurveStats {
   int64_t pointEvals = 0, intervalEvals = 0, affineEvals = 0;
+  int64_t oracleEvals = 0;  ///< boxes tested by the oracle, whichever it is
   int64_t boundaryCells = 0, undecidedCells = 0, leaves = 0, nodes = 0;
   int64_t rootTape = 0, leafTapeSum = 0;  ///< tape length at the root and summed over leaves
 };
@@ -49,21 +55,43 @@ struct CurveResult {
 CurveResult enumerateCurve(const Tape& tape, const double box[4], const CurveOptions& options);
 
 /// Marching cubes on a grid of res[0] x res[1] x res[2] cells over box {x0,x1,y0,y1,z0,z1}.
-/// interval = true prunes with a rigorous interval octree down to blocks of at most 2x2x2 cells
-/// (their 27 corners cost less as points than 8 more boxes) and meshes only the cells of the
-/// surviving blocks; the mesh is the same as the uniform one (same vertices, triangles and
-/// order): an enclosure without 0 also excludes 0 from the rounded point values, so a pruned
-/// block holds no sign change the uniform grid would see.
+/// interval = true prunes with a rigorous octree of enclosures down to blocks of at most 2x2x2
+/// cells (their 27 corners cost less as points than 8 more boxes) and meshes only the cells of
+/// the surviving blocks. With the Interval oracle the mesh is the same as the uniform one (same
+/// vertices, triangles and order): an interval enclosure without 0 also excludes 0 from the
+/// rounded point values, so a pruned block holds no sign change the uniform grid would see. The
+/// other oracles enclose the exact values only: their mesh can differ from the uniform one where
+/// a grid value lies within rounding error of 0.
+/// Tape shortening (options.shorten, tapes with min/max): every box carries the tape of its
+/// parent with the min/max branches its enclosure proves inactive removed, for its whole
+/// sub-tree; the corners of a leaf block are evaluated on the leaf's tape (the same bits as the
+/// whole tape: a decided min/max returns its chosen operand exactly).
 /// Ambiguous faces are decided by the asymptotic decider (ties: separated), so the output is
 /// closed and manifold where the surface does not leave the box; triangles are oriented with
 /// normals towards f > 0.
+struct SurfaceOptions {
+  bool interval = false;
+  Oracle oracle = Oracle::Interval;
+  bool shorten = true;
+};
 struct SurfaceResult {
   std::vector<double> points;     ///< #V by 3
   std::vector<int32_t> triangles; ///< #T by 3
   int64_t pointEvals = 0, intervalEvals = 0, cellsMeshed = 0;
+  /// Per octree level (0 = the whole box): boxes tested and the clauses of their tapes summed;
+  /// then the corner points of the leaf blocks and the clauses of their tapes summed over them.
+  std::vector<int64_t> levelBoxes, levelClauses;
+  int64_t leafPoints = 0, leafPointClauses = 0;
+  int64_t rootTape = 0;
 };
 SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res[3],
-                            bool interval);
+                            const SurfaceOptions& options);
+inline SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res[3],
+                                   bool interval) {
+  SurfaceOptions o;
+  o.interval = interval;
+  return marchingCubes(tape, box, res, o);
+}
 /// The triangles as a lisse::Mesh (edges numbered by their lower vertex; no re-validation:
 /// marching cubes output is manifold by construction).
 Mesh surfaceMesh(SurfaceResult&& r);

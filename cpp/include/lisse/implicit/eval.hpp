@@ -4,6 +4,7 @@
 /// rigorous affine forms. Arrays are row-major: points #N by dims.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "lisse/implicit/tape.hpp"
@@ -94,6 +95,39 @@ class IntervalLattice {
 /// keep the correlation (x - x = 0); other functions go through the interval evaluator.
 void evalAffine(const Tape& tape, const double* lo, const double* hi, size_t n, double* outLo,
                 double* outHi, bool rounded = true);
+
+/// Rigorous enclosures of f and of its derivatives over n boxes by interval automatic
+/// differentiation: forward mode on (value, gradient[, Hessian]) whose every entry is an
+/// outward-rounded interval (the operations of evalIntervals), so that for every point x of a box
+/// where f is twice differentiable, f(x), grad f(x) and Hess f(x) lie in the enclosures. At a kink
+/// the box may hold (abs, min, max with both branches possible) the gradient enclosure is the
+/// hull of the branches' (it contains Clarke's generalised gradient, which is what the mean-value
+/// theorem of a Lipschitz function needs) and the Hessian enclosure is (-inf, inf).
+/// lo, hi n by dims; value n by 2 (lo, hi); grad n by dims by 2; hess (order 2, else unused)
+/// n by dims by dims by 2 (symmetric, both halves written). flags (optional, n): kUndefined when
+/// f may be undefined somewhere in the box; choices as evalIntervals.
+void evalIntervalDerivatives(const Tape& tape, const double* lo, const double* hi, size_t n,
+                             int order, double* value, double* grad, double* hess,
+                             uint8_t* flags = nullptr, uint8_t* choices = nullptr,
+                             bool rounded = true);
+
+/// The range oracles of implicit enumeration (each a rigorous enclosure of f over a box):
+/// Interval = Moore's natural interval extension (evalIntervals); Affine = evalAffine;
+/// MeanValue = f(c) + sum_i G_i(X) (X_i - c_i) with c the box centre, f(c) a rounded interval and
+/// G the gradient enclosure; Taylor = f(c) + grad f(c).(X - c) + 1/2 (X - c)^T H(X) (X - c)
+/// with grad f(c) and H(X) enclosed rigorously. Both centred forms are intersected with the
+/// natural extension, and fall back to it where f may be undefined in the box (the forms need
+/// f continuous on it). Best = the intersection of all four.
+enum class Oracle : uint8_t { Interval, Affine, MeanValue, Taylor, Best };
+/// "interval", "affine", "mean-value", "taylor", "best"; std::invalid_argument otherwise.
+Oracle oracleFromName(const std::string& name);
+
+/// Enclosures of f over n boxes by `oracle`: lo, hi n by dims -> outLo, outHi n. choices
+/// (optional, n by tape.size()) as evalIntervals, from the natural extension the oracle computes
+/// (for Affine: from the interval evaluator, run for them only when asked). rounded = false: the
+/// same arithmetic without outward rounding (not rigorous; the mutation tests).
+void enclose(const Tape& tape, const double* lo, const double* hi, size_t n, Oracle oracle,
+             double* outLo, double* outHi, uint8_t* choices = nullptr, bool rounded = true);
 
 /// x0 + (x1 - x0) * i / n, exactly x1 at i = n: the one formula every grid and tree uses so
 /// that neighbouring cells and methods agree bit for bit.

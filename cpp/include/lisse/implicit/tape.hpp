@@ -52,7 +52,7 @@ class Tape {
   /// Number of min/max clauses (choice sites).
   int numChoices() const { return numChoices_; }
   /// The source text (canonical for tapes built by `compile`).
-  const std::string& source() const { return source_; }
+  const std::string& source() const { return *source_; }
   std::string toString() const;  ///< one clause per line, for debugging and docs
 
   /// A shorter tape for a region where the interval evaluator recorded `choices` (one byte per
@@ -64,12 +64,14 @@ class Tape {
   int32_t add(Clause c);  ///< hash-consed: an equal clause returns the existing index
   int32_t addConst(double value, double lo, double hi);
   void setVariables(std::string v) { variables_ = std::move(v); }
-  void setSource(std::string s) { source_ = std::move(s); }
+  void setSource(std::string s) { source_ = std::make_shared<const std::string>(std::move(s)); }
   void truncate(size_t n) { clauses_.resize(n); }
   void finish();  ///< drops clauses the output does not use, computes masks
 
  private:
-  std::string variables_, source_;
+  std::string variables_;
+  // shared by the shortened tapes (an octree makes many; CSG sources are long)
+  std::shared_ptr<const std::string> source_ = std::make_shared<const std::string>();
   std::vector<Clause> clauses_;
   std::vector<double> constValue_, constLo_, constHi_;
   std::vector<uint8_t> masks_;

@@ -1,0 +1,268 @@
+#pragma once
+// Outward-rounded interval primitives shared by the interval, affine and derivative evaluators
+// (private to cpp/src/implicit). Every translation unit that includes this header must be
+// compiled with -frounding-math -ffp-contract=off (sources.cmake) and call the evaluators inside
+// an UpwardScope: upper bounds are plain operations in the upward rounding mode, lower bounds
+// come by negation (-((-a) - b) rounds a + b down), the Boost `rounded_arith_opp` scheme. libm
+// results are widened by a few ulps. R = false gives the same operations without rounding (the
+// mutation / cost baseline).
+#include <algorithm>
+#include <cfenv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "lisse/implicit/eval.hpp"
+#include "lisse/implicit/tape.hpp"
+
+namespace lisse::implicit::detail {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct UpwardScope {
+  int old;
+  bool on;
+  explicit UpwardScope(bool enable) : old(std::fegetround()), on(enable) {
+    if (on) std::fesetround(FE_UPWARD);
+  }
+  ~UpwardScope() {
+    if (on) std::fesetround(old);
+  }
+};
+
+inline double nextUp(double x) {
+  if (x != x || x == kInf) return x;
+  if (x == 0) return std::numeric_limits<double>::denorm_min();
+  uint64_t b;
+  std::memcpy(&b, &x, 8);
+  b = x > 0 ? b + 1 : b - 1;
+  std::memcpy(&x, &b, 8);
+  return x;
+}
+inline double nextDown(double x) { return -nextUp(-x); }
+// x moved `ulps` representable numbers up (down): the same as that many nextUp (nextDown) calls,
+// in one step when no zero, subnormal or infinity is near.
+template <bool R>
+inline double widenUp(double x, int ulps) {
+  if constexpr (R) {
+    const double ax = std::fabs(x);
+    if (ax > 1e-300 && ax < 1e300) {
+      uint64_t b;
+      std::memcpy(&b, &x, 8);
+      b = x > 0 ? b + static_cast<uint64_t>(ulps) : b - static_cast<uint64_t>(ulps);
+      std::memcpy(&x, &b, 8);
+      return x;
+    }
+    for (int i = 0; i < ulps; ++i) x = nextUp(x);
+  }
+  return x;
+}
+template <bool R>
+inline double widenDown(double x, int ulps) {
+  if constexpr (R) return -widenUp<R>(-x, ulps);
+  return x;
+}
+
+// Lower-bound arithmetic under upward rounding (R) or plain (not R). Upper bounds: plain ops.
+template <bool R> inline double addD(double a, double b) {
+  if constexpr (R) return -((-a) - b); else return a + b;
+}
+template <bool R> inline double subD(double a, double b) {
+  if constexpr (R) return -(b - a); else return a - b;
+}
+inline double mulU(double a, double b) {
+  double p = a * b;
+  return p != p ? 0.0 : p;  // 0 * inf = 0 for interval bounds
+}
+template <bool R> inline double mulD(double a, double b) {
+  double p;
+  if constexpr (R) p = -((-a) * b); else p = a * b;
+  return p != p ? 0.0 : p;
+}
+template <bool R> inline double divD(double a, double b) {
+  if constexpr (R) return -((-a) / b); else return a / b;
+}
+template <bool R> inline double sqrtD(double a) {
+  double s = std::sqrt(a);  // correctly rounded in the current (upward) mode
+  if constexpr (R) {
+    return std::max(nextDown(s), 0.0);  // s >= sqrt(a), so one ulp below is <= sqrt(a)
+  }
+  return s;
+}
+
+struct Iv {
+  double lo, hi;
+};
+
+constexpr int kUlps = 4;  // libm error allowance (glibc documents <= 2-3 ulps in all modes)
+
+template <bool R>
+Iv ivMul(Iv a, Iv b) {
+  double h = std::max(std::max(mulU(a.lo, b.lo), mulU(a.lo, b.hi)),
+                      std::max(mulU(a.hi, b.lo), mulU(a.hi, b.hi)));
+  double l = std::min(std::min(mulD<R>(a.lo, b.lo), mulD<R>(a.lo, b.hi)),
+                      std::min(mulD<R>(a.hi, b.lo), mulD<R>(a.hi, b.hi)));
+  return {l, h};
+}
+
+template <bool R>
+Iv ivSquare(Iv a) {
+  double mig = a.lo > 0 ? a.lo : (a.hi < 0 ? -a.hi : 0.0);
+  double mag = std::max(-a.lo, a.hi);
+  return {mulD<R>(mig, mig), mulU(mag, mag)};
+}
+
+template <bool R>
+Iv ivDiv(Iv a, Iv b, uint8_t& flag) {
+  if (b.lo <= 0 && b.hi >= 0) {
+    flag |= kUndefined;
+    return {-kInf, kInf};
+  }
+  double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
+  double h = std::max(std::max(q[0], q[1]), std::max(q[2], q[3]));
+  double l = std::min(std::min(divD<R>(a.lo, b.lo), divD<R>(a.lo, b.hi)),
+                      std::min(divD<R>(a.hi, b.lo), divD<R>(a.hi, b.hi)));
+  if (h != h) h = kInf;  // inf / inf
+  if (l != l) l = -kInf;
+  return {l, h};
+}
+
+template <bool R>
+Iv ivPowInt(Iv a, int n) {
+  auto powU = [](double x, int k) {  // x >= 0, rounded up
+    double r = 1.0, b = x;
+    while (k) {
+      if (k & 1) r = mulU(r, b);
+      k >>= 1;
+      if (k) b = mulU(b, b);
+    }
+    return r;
+  };
+  auto powD = [](double x, int k) {  // x >= 0, rounded down
+    double r = 1.0, b = x;
+    while (k) {
+      if (k & 1) r = mulD<R>(r, b);
+      k >>= 1;
+      if (k) b = mulD<R>(b, b);
+    }
+    return r;
+  };
+  if (n % 2 == 0) {
+    double mig = a.lo > 0 ? a.lo : (a.hi < 0 ? -a.hi : 0.0);
+    double mag = std::max(-a.lo, a.hi);
+    return {powD(mig, n), powU(mag, n)};
+  }
+  double l = a.lo >= 0 ? powD(a.lo, n) : -powU(-a.lo, n);
+  double h = a.hi >= 0 ? powU(a.hi, n) : -powD(-a.hi, n);
+  return {l, h};
+}
+
+template <bool R>
+Iv ivExp(Iv a) {
+  double l = std::max(0.0, widenDown<R>(std::exp(a.lo), kUlps));
+  double h = a.hi == kInf ? kInf : widenUp<R>(std::exp(a.hi), kUlps);
+  return {l, h};
+}
+
+template <bool R>
+Iv ivLog(Iv a, uint8_t& flag) {
+  if (a.lo <= 0) flag |= kUndefined;
+  if (a.hi <= 0) return {-kInf, kInf};  // undefined everywhere: no information
+  double l = a.lo <= 0 ? -kInf : widenDown<R>(std::log(a.lo), kUlps);
+  double h = a.hi == kInf ? kInf : widenUp<R>(std::log(a.hi), kUlps);
+  return {l, h};
+}
+
+template <bool R>
+Iv ivSqrt(Iv a, uint8_t& flag) {
+  if (a.lo < 0) flag |= kUndefined;
+  if (a.hi < 0) return {-kInf, kInf};
+  double l = a.lo <= 0 ? 0.0 : sqrtD<R>(a.lo);
+  return {l, std::sqrt(a.hi)};
+}
+
+// Whether some t in [ta, tb] is an integer, decided conservatively (may say yes when no).
+template <bool R>
+bool hitsInteger(double ta, double tb) {
+  double m = R ? 1e-9 * (1.0 + std::max(std::fabs(ta), std::fabs(tb))) : 0.0;
+  return std::floor(tb + m) >= std::ceil(ta - m);
+}
+
+// sin or cos: extrema located by the phase t = (x - phase) / (2 pi); the maximum at phase
+// pMax, the minimum at pMin.
+template <bool R>
+Iv ivTrig(Iv a, bool cosine) {
+  const double twoPi = 2 * M_PI;
+  if (!(std::fabs(a.lo) < 1e15 && std::fabs(a.hi) < 1e15) || a.hi - a.lo >= 6.2)
+    return {-1.0, 1.0};
+  double pMax = cosine ? 0.0 : M_PI / 2, pMin = cosine ? M_PI : -M_PI / 2;
+  double fa = cosine ? std::cos(a.lo) : std::sin(a.lo);
+  double fb = cosine ? std::cos(a.hi) : std::sin(a.hi);
+  bool hasMax = hitsInteger<R>((a.lo - pMax) / twoPi, (a.hi - pMax) / twoPi);
+  bool hasMin = hitsInteger<R>((a.lo - pMin) / twoPi, (a.hi - pMin) / twoPi);
+  double h = hasMax ? 1.0 : std::min(1.0, widenUp<R>(std::max(fa, fb), kUlps));
+  double l = hasMin ? -1.0 : std::max(-1.0, widenDown<R>(std::min(fa, fb), kUlps));
+  return {l, h};
+}
+
+template <bool R>
+Iv ivTan(Iv a, uint8_t& flag) {
+  if (!(std::fabs(a.lo) < 1e15 && std::fabs(a.hi) < 1e15) || a.hi - a.lo >= 3.1 ||
+      hitsInteger<R>((a.lo - M_PI / 2) / M_PI, (a.hi - M_PI / 2) / M_PI)) {
+    flag |= kUndefined;
+    return {-kInf, kInf};
+  }
+  return {widenDown<R>(std::tan(a.lo), 2 * kUlps), widenUp<R>(std::tan(a.hi), 2 * kUlps)};
+}
+
+template <bool R>
+Iv ivPow(Iv a, Iv b, uint8_t& flag) {
+  // a^b = exp(b log a) for a > 0; 0^b = 0 for b > 0; undefined for a < 0 or 0^(b <= 0).
+  if (a.lo < 0) flag |= kUndefined;
+  if (a.hi < 0) return {-kInf, kInf};
+  Iv base{std::max(a.lo, 0.0), a.hi};
+  if (base.hi == 0) {
+    if (b.lo > 0) return {0.0, 0.0};
+    flag |= kUndefined;
+    return {-kInf, kInf};
+  }
+  if (base.lo == 0 && b.lo <= 0) flag |= kUndefined;
+  uint8_t ignored = 0;
+  Iv p = ivMul<R>(b, ivLog<R>(base, ignored));
+  Iv r = ivExp<R>(p);
+  if (base.lo == 0) r.lo = 0.0;
+  return r;
+}
+
+template <bool R>
+Iv apply(const Clause& c, Iv a, Iv b, uint8_t& flag, uint8_t& choice) {
+  switch (c.op) {
+    case Op::Add: return {addD<R>(a.lo, b.lo), a.hi + b.hi};
+    case Op::Sub: return {subD<R>(a.lo, b.hi), a.hi - b.lo};
+    case Op::Mul: return ivMul<R>(a, b);
+    case Op::Div: return ivDiv<R>(a, b, flag);
+    case Op::Neg: return {-a.hi, -a.lo};
+    case Op::Square: return ivSquare<R>(a);
+    case Op::Sqrt: return ivSqrt<R>(a, flag);
+    case Op::Exp: return ivExp<R>(a);
+    case Op::Log: return ivLog<R>(a, flag);
+    case Op::Sin: return ivTrig<R>(a, false);
+    case Op::Cos: return ivTrig<R>(a, true);
+    case Op::Tan: return ivTan<R>(a, flag);
+    case Op::Abs:
+      if (a.lo >= 0) return a;
+      if (a.hi <= 0) return {-a.hi, -a.lo};
+      return {0.0, std::max(-a.lo, a.hi)};
+    case Op::Min:
+      choice = a.hi < b.lo ? 1 : (b.hi < a.lo ? 2 : 0);
+      return {std::min(a.lo, b.lo), std::min(a.hi, b.hi)};
+    case Op::Max:
+      choice = a.lo > b.hi ? 1 : (b.lo > a.hi ? 2 : 0);
+      return {std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+    case Op::PowInt: return ivPowInt<R>(a, c.b);
+    case Op::Pow: return ivPow<R>(a, b, flag);
+    default: return a;
+  }
+}
+
+}  // namespace lisse::implicit::detail
