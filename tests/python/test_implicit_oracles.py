@@ -105,7 +105,7 @@ def test_every_oracle_at_domain_edges(expr):
     lo, hi = _edge_boxes()
     pts = _points(lo, hi, np.random.default_rng(5), extra=4)
     ref_lo, ref_hi = _exact(expr, pts)
-    assert sum(isinstance(v, mpmath.mpf) for v in ref_lo.ravel()) > 1000  # enough defined points
+    assert sum(not isinstance(v, float) for v in ref_lo.ravel()) > 1000  # enough defined points
     f = I.Function(expr, "xy")
     for oracle in ORACLES:
         assert _misses(f, oracle, lo, hi, ref_lo, ref_hi) == 0, oracle
@@ -156,14 +156,16 @@ def test_derivative_enclosures_contain_mpmath_derivatives(expr):
     f = I.Function(expr, "xy")
     d = f.derivative_enclosures(lo, hi, order=2)
     G, H = d["gradient"], d["hessian"]
+    eps = mpf("1e-60")  # mpmath.diff's own error at 60 digits (an exact 0 comes out as ~1e-76)
     for k in range(len(lo)):
         for _ in range(3):
             p = lo[k] + rng.random(2) * (hi[k] - lo[k])
             g, h = _mp_derivatives(expr, *p)
             for i in range(2):
-                assert mpf(G[k, i, 0]) <= g[i] <= mpf(G[k, i, 1]), (expr, k, i)
+                assert mpf(G[k, i, 0]) - eps <= g[i] <= mpf(G[k, i, 1]) + eps, (expr, k, i)
                 for j in range(2):
-                    assert mpf(H[k, i, j, 0]) <= h[i][j] <= mpf(H[k, i, j, 1]), (expr, k, i, j)
+                    assert mpf(H[k, i, j, 0]) - eps <= h[i][j] <= mpf(H[k, i, j, 1]) + eps, \
+                        (expr, k, i, j)
 
 
 def test_centred_forms_converge_quadratically():

@@ -86,23 +86,26 @@ void evalPoints(const Tape& tape, const double* points, size_t n, double* out) {
   const auto& cl = tape.clauses();
   const size_t m = cl.size(), d = static_cast<size_t>(tape.dims());
   auto body = [&](size_t begin, size_t end) {
-    std::vector<double> regs(m * kLanes);
-    for (size_t base = begin; base < end; base += kLanes) {
-      const size_t L = std::min(kLanes, end - base);
+    // registers of `lanes` points per clause (few points, e.g. an octree leaf's corners, need
+    // few: no large zero-filled block per call)
+    const size_t lanes = std::min(kLanes, end - begin);
+    std::vector<double> regs(m * lanes);
+    for (size_t base = begin; base < end; base += lanes) {
+      const size_t L = std::min(lanes, end - base);
       for (size_t k = 0; k < m; ++k) {
         const Clause& c = cl[k];
-        double* r = &regs[k * kLanes];
+        double* r = &regs[k * lanes];
         if (c.op == Op::Const) {
           std::fill(r, r + L, tape.constValue()[c.a]);
         } else if (c.op == Op::Var) {
           for (size_t l = 0; l < L; ++l) r[l] = points[(base + l) * d + c.a];
         } else {
-          const double* a = &regs[c.a * kLanes];
-          const double* b = isUnary(c.op) ? a : &regs[c.b * kLanes];
+          const double* a = &regs[c.a * lanes];
+          const double* b = isUnary(c.op) ? a : &regs[c.b * lanes];
           runClause(c, a, 1, b, 1, r, L);
         }
       }
-      std::copy(&regs[(m - 1) * kLanes], &regs[(m - 1) * kLanes] + L, out + base);
+      std::copy(&regs[(m - 1) * lanes], &regs[(m - 1) * lanes] + L, out + base);
     }
   };
   if (n < 4 * kLanes) {
@@ -246,24 +249,35 @@ void GridEvaluator::plane(double z, double* o, Scratch& s) const {
   prepare(z, s);
   const auto& dyn = s.dyn;
   auto& rows = s.rows;
-  rows.resize(m * nx);
+  // rows of at most kTile points: the registers of a long tape (a CSG model has thousands of
+  // clauses) stay in cache instead of streaming m * nx doubles per row
+  constexpr size_t kTile = 64;
+  const size_t T = std::min(nx, kTile);
+  rows.resize(m * T);
   const size_t outK = m - 1;
   for (size_t j = 0; j < ny; ++j) {
-    for (size_t q = 0; q < m; ++q) {
-      if ((mask[q] & 7) != 7) continue;
-      const Clause& c = cl[q];
-      auto access = [&](size_t op, const double** p, int* st) {
-        if ((mask[op] & 7) == 7) *p = &rows[op * nx], *st = 1;
-        else operand(op, j, (mask[op] & 4) ? dyn[op] : stat_[op], p, st);
-      };
-      const double *pa, *pb;
-      int sa, sb;
-      access(c.a, &pa, &sa);
-      if (isUnary(c.op)) pb = pa, sb = sa;
-      else access(c.b, &pb, &sb);
-      // the output clause writes straight into the plane
-      double* dst = q == outK ? o + j * nx : &rows[q * nx];
-      runClause(c, pa, sa, pb, sb, dst, nx);
+    for (size_t i0 = 0; i0 < nx; i0 += T) {
+      const size_t len = std::min(T, nx - i0);
+      for (size_t q = 0; q < m; ++q) {
+        if ((mask[q] & 7) != 7) continue;
+        const Clause& c = cl[q];
+        auto access = [&](size_t op, const double** p, int* st) {
+          if ((mask[op] & 7) == 7) {
+            *p = &rows[op * T], *st = 1;
+          } else {
+            operand(op, j, (mask[op] & 4) ? dyn[op] : stat_[op], p, st);
+            if (*st) *p += i0;
+          }
+        };
+        const double *pa, *pb;
+        int sa, sb;
+        access(c.a, &pa, &sa);
+        if (isUnary(c.op)) pb = pa, sb = sa;
+        else access(c.b, &pb, &sb);
+        // the output clause writes straight into the plane
+        double* dst = q == outK ? o + j * nx + i0 : &rows[q * T];
+        runClause(c, pa, sa, pb, sb, dst, len);
+      }
     }
     if ((mask[outK] & 7) != 7) {
       const double* src;

@@ -294,6 +294,7 @@ std::shared_ptr<const Tape> Tape::shorten(const uint8_t* choices) const {
   t->variables_ = variables_;
   t->source_ = source_;
   std::vector<int32_t> remap(n, -1);
+  t->clauses_.reserve(static_cast<size_t>(std::count(live.begin(), live.end(), 1)));
   for (int32_t i = 0; i < n; ++i) {
     if (!live[i]) continue;
     Clause c = clauses_[i];
