@@ -160,9 +160,11 @@ _ORACLE_CASES = [
 
 @figure("implicit-oracle-convergence", "Overestimation of the four range oracles",
         "w(F(X)) / w(f(X)) - 1 on boxes c +- h shrinking around a point (w(f) from dense "
-        "sampling), log-log, with the fitted convergence order of the excess width: Moore's "
-        "intervals keep a constant ratio above 1 (order 1), affine, mean-value and Taylor forms "
-        "tend to 1 (order 2).")
+        "sampling), log-log; the legend gives each oracle's convergence order, the fitted slope of "
+        "the excess width w(F) - w(f) against h (the plotted ratio - 1 falls with slope order - "
+        "1): Moore's intervals keep a constant ratio above 1 (order 1), affine, mean-value and "
+        "Taylor forms tend to 1 (order 2; affine arithmetic only where f is polynomial, as its "
+        "sin and cos go through intervals).")
 def _oracle_convergence(path):
     plt = _plt()
     sizes = np.geomspace(0.2, 3e-4, 9)
@@ -197,7 +199,7 @@ def _oracle_cells(path):
         _cells(ax, r.cells, palette[r.cell_class], lw=0.2)
         _lines(ax, r)
         kept = int((r.cell_class >= 2).sum())
-        _frame(ax, _BOX, f"{o}: {kept} cells kept, {r.stats['oracle_evaluations']} boxes tested")
+        _frame(ax, _BOX, f"{o}\n{kept} cells kept, {r.stats['oracle_evaluations']} boxes tested")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -86,4 +87,63 @@ TEST(GridEvaluator, PointsSameBitsAsPlane) {
         ASSERT_TRUE(sameBits(some[t], plane[index[t]])) << e << " point " << index[t] << " z " << z;
     }
   }
+}
+
+// Every oracle encloses the point values of f in a box (smooth expressions, so the centred forms
+// apply); the intersection is inside each; a tape shortened to a box gives the same bits there.
+TEST(Enclose, OraclesContainPointValuesAndBestIsNarrowest) {
+  const char* smooth[] = {"x^3 - 3*x*y^2 + z*0.7", "sin(3*x + y) + cos(x*z)",
+                          "(x^2 + y^2)^2 - 2*(x^2 - y^2) + exp(z) / (2 + y^2)"};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), w(1e-4, 0.3);
+  const Oracle all[] = {Oracle::Interval, Oracle::Affine, Oracle::MeanValue, Oracle::Taylor,
+                        Oracle::Best};
+  for (const char* e : smooth) {
+    const TapePtr tape = compile(e, "xyz");
+    for (int b = 0; b < 200; ++b) {
+      double lo[3], hi[3];
+      for (int a = 0; a < 3; ++a) {
+        const double c = u(rng), h = w(rng);
+        lo[a] = c - h, hi[a] = c + h;
+      }
+      double elo[5], ehi[5];
+      for (int o = 0; o < 5; ++o) enclose(*tape, lo, hi, 1, all[o], &elo[o], &ehi[o]);
+      for (int o = 0; o < 4; ++o) EXPECT_TRUE(elo[4] >= elo[o] && ehi[4] <= ehi[o]) << e;
+      std::vector<double> pts;
+      for (int s = 0; s < 64; ++s)
+        for (int a = 0; a < 3; ++a)
+          pts.push_back(lo[a] + (hi[a] - lo[a]) * (0.5 + 0.5 * u(rng)));
+      std::vector<double> v(64);
+      evalPoints(*tape, pts.data(), 64, v.data());
+      for (int s = 0; s < 64; ++s)
+        for (int o = 0; o < 5; ++o)
+          ASSERT_TRUE(elo[o] <= v[s] && v[s] <= ehi[o]) << e << " oracle " << o;
+    }
+  }
+}
+
+TEST(Enclose, UnknownOracleNameThrows) {
+  EXPECT_THROW(oracleFromName("moore"), std::invalid_argument);
+  EXPECT_EQ(oracleFromName("mean-value"), Oracle::MeanValue);
+}
+
+TEST(Tape, ShortenedTapeSameBitsInsideTheBox) {
+  const TapePtr tape = compile(
+      "min(min(sqrt(x^2 + y^2 + z^2) - 0.3, sqrt((x - 2)^2 + y^2 + z^2) - 0.3), "
+      "max(abs(x + 2) - 0.2, abs(y) - 0.2))", "xyz");
+  const double lo[3] = {-0.5, -0.5, -0.5}, hi[3] = {0.5, 0.5, 0.5};
+  std::vector<uint8_t> choices(tape->size(), 0);
+  double a, b;
+  evalIntervals(*tape, lo, hi, 1, &a, &b, nullptr, choices.data());
+  const TapePtr s = tape->shorten(choices.data());
+  ASSERT_TRUE(s);
+  EXPECT_LT(s->size(), tape->size() / 2);
+  EXPECT_LT(s->constValue().size(), tape->constValue().size());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  std::vector<double> pts(3 * 500), v1(500), v2(500);
+  for (double& p : pts) p = u(rng);
+  evalPoints(*tape, pts.data(), 500, v1.data());
+  evalPoints(*s, pts.data(), 500, v2.data());
+  for (int i = 0; i < 500; ++i) ASSERT_TRUE(sameBits(v1[i], v2[i]));
 }
