@@ -1094,6 +1094,8 @@ def add_implicit_parser(sub):
     s.add_argument("--depth", type=int, default=8, help="curve: 2^depth cells per axis")
     s.add_argument("--resolution", type=int, default=64, help="surface: cells per axis")
     s.add_argument("--locate", default="linear", choices=LOCATE)
+    s.add_argument("--oracle", default="interval", choices=ORACLES,
+                   help="range oracle of the methods that prune")
     s.add_argument("-o", "--output", required=True)
     s.set_defaults(run=_run_cli)
     return s
@@ -1104,7 +1106,7 @@ def _run_cli(args) -> int:
 
     if len(args.box) == 4:
         r = curve(Function(args.expression, "xy"), args.box, method=args.method or "interval",
-                  depth=args.depth, locate=args.locate)
+                  depth=args.depth, locate=args.locate, oracle=args.oracle)
         if args.output.endswith(".svg"):
             _write_svg(args.output, r, args.box)
         elif args.output.endswith(".obj"):
@@ -1120,7 +1122,7 @@ def _run_cli(args) -> int:
         print(f"{len(r.polylines)} polylines ({sum(r.closed)} closed), {r.stats} -> {args.output}")
     elif len(args.box) == 6:
         m = surface(Function(args.expression, "xyz"), args.box, method=args.method or "uniform",
-                    resolution=args.resolution)
+                    resolution=args.resolution, oracle=args.oracle)
         L.write(args.output, m)
         print(f"{m.n_vertices} vertices, {m.n_faces} triangles -> {args.output}")
     else:
