@@ -120,24 +120,17 @@ class Function:
         """Rigorous enclosures over boxes: lo, hi (N, d) -> (lo (N,), hi (N,)) [, flags (N,)
         uint8, 1 where f is undefined somewhere in the box]. rounded=False is the same evaluator
         without outward rounding (not rigorous; for measurements and the mutation test)."""
-        a, b = self._points(lo, "lo"), self._points(hi, "hi")
-        if a.shape != b.shape:
-            raise ValueError(f"hi: shape {b.shape} differs from lo {a.shape}")
-        if np.isnan(a).any() or np.isnan(b).any():
-            raise ValueError("lo, hi: NaN in a box corner")
-        if (a > b).any():
-            raise ValueError("lo, hi: a box has lo > hi")
+        a, b = self._boxes(lo, hi)
         l, h, fl = self._tape.interval(a, b, rounded)
         return (l, h, fl) if flags else (l, h)
 
     def affine(self, lo, hi, rounded: bool = True):
         """Rigorous affine-arithmetic ranges over boxes: lo, hi (N, d) -> (lo (N,), hi (N,))."""
-        a, b = self._points(lo, "lo"), self._points(hi, "hi")
-        if (a > b).any():
-            raise ValueError("lo, hi: a box has lo > hi")
+        a, b = self._boxes(lo, hi)
         return self._tape.affine(a, b, rounded)
 
     def _boxes(self, lo, hi):
+        """Validated box corners (N, d) each."""
         a, b = self._points(lo, "lo"), self._points(hi, "hi")
         if a.shape != b.shape:
             raise ValueError(f"hi: shape {b.shape} differs from lo {a.shape}")
