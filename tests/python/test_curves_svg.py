@@ -9,7 +9,7 @@ import pytest
 
 from lisse import curves as C
 from lisse import svg
-from lisse.demo_curves import glyph_path_data  # test input: a text outline as SVG path data
+from lisse.demo.curves import glyph_path_data  # test input: a text outline as SVG path data
 
 import svgpathtools  # noqa: E402  (a test requirement: third_party/requirements.txt)
 

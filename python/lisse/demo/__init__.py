@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import shapes
+from .. import shapes
 
 FIGURES = []  # (file stem, title, caption, function(path))
 
@@ -36,7 +36,7 @@ def _corpus_dir():
 
 def _shade(mesh, view_dir):
     """Per-triangle colours from a headlight, plus the fan triangles."""
-    from .convert import triangulate
+    from ..convert import triangulate
 
     p = np.asarray(mesh.points)
     tris = triangulate(mesh)
@@ -107,7 +107,7 @@ def panels(path, items, cols=None, size=3.0, **kw):
         "OpenSubdiv regression shapes read from OBJ with their `t crease` / `t corner` tags: "
         "crease edges in red (thicker = sharper), corners in orange.")
 def _control_meshes(path):
-    from . import read
+    from .. import read
 
     corpus = _corpus_dir()
     names = ["catmark_cube_creases1", "catmark_torus_creases0", "catmark_pyramid_creases0",
@@ -121,7 +121,7 @@ def _control_meshes(path):
 
 
 # The figures of each area register themselves when their module is imported.
-FIGURE_MODULES = ["demo_subdiv", "demo_schemes", "demo_curves", "demo_implicit", "demo_limit"]
+FIGURE_MODULES = ["subdiv", "schemes", "curves", "implicit", "limit"]
 
 
 def build_gallery(out_dir="gallery") -> Path:

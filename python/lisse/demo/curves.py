@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import curves as C
-from . import surfaces as S
-from . import svg
-from .demo import draw_mesh, figure
+from .. import curves as C
+from .. import surfaces as S
+from .. import svg
+from . import draw_mesh, figure
 
 
 def _plt():

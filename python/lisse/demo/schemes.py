@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _lisse, schemes
-from .demo import figure, panels
+from .. import _lisse, schemes
+from . import figure, panels
 
 
 def _triangulated_cube():
     """The unit cube as 12 triangles, stretched a little so the schemes' differences show."""
-    from . import shapes
+    from .. import shapes
 
     c = shapes.cube()
     f = np.asarray(c.face_vertices).reshape(-1, 4)
@@ -71,7 +71,7 @@ def _icosphere(path):
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from .demo import draw_mesh
+    from . import draw_mesh
 
     rows = schemes.icosphere_table(range(5))
     fig = plt.figure(figsize=(15, 4.2))

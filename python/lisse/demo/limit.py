@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _lisse, shapes
-from .demo import draw_mesh, figure, panels
-from .limit import FVAR_MODES, SubdivisionSurface, refine_face_varying
-from .subdivision import subdivide
+from .. import _lisse, shapes
+from . import draw_mesh, figure, panels
+from ..limit import FVAR_MODES, SubdivisionSurface, refine_face_varying
+from ..subdivision import subdivide
 
 
 def _creased_cube():

@@ -1,9 +1,9 @@
 """Gallery figures of subdivision surfaces with semi-sharp creases."""
 from __future__ import annotations
 
-from . import shapes
-from .demo import figure, panels
-from .subdivision import subdivide
+from .. import shapes
+from . import figure, panels
+from ..subdivision import subdivide
 
 
 @figure("chess-king", "A chess king at levels 0-4",

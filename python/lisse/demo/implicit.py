@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import implicit as I
-from .demo import figure, panels
+from .. import implicit as I
+from . import figure, panels
 
 _CASSINI = "(x^2 + y^2)^2 - 2*(x^2 - y^2) - (1.02^4 - 1)"
 _BOX = (-1.8, 1.8, -1.8, 1.8)
