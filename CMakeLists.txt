@@ -8,7 +8,7 @@ project(lisse VERSION 0.1.0 LANGUAGES CXX)
 option(LISSE_PYTHON "Build the Python extension" ON)
 option(LISSE_TESTS "Build the C++ tests and reference programs" OFF)
 option(LISSE_BENCH "Build the benchmark anchor programs" OFF)
-set(LISSE_LAYERS "subdiv;schemes;limit;curves;implicit" CACHE STRING
+set(LISSE_LAYERS "subdiv;schemes;limit;curves;implicit;surfaces" CACHE STRING
     "Layers beyond mesh/ to build (each adds src/<layer>/sources.cmake and bind_<layer>.cpp)")
 
 set(CMAKE_CXX_STANDARD 17)

@@ -1,9 +1,12 @@
 // lisse::schemes for Python: _scheme_subdivide (-> Mesh), _SchemePlan (topology once, the
-// per-level matrices, refine and the total matrix as CSR arrays), _scheme_estimate_bytes.
+// per-level matrices, refine and the total matrix as CSR arrays), _scheme_estimate_bytes; the
+// submodule _lisse.schemes: curve subdivision, curve limit points, the icosphere and its fit.
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
 #include "arrays.hpp"
+#include "lisse/schemes/curves.hpp"
+#include "lisse/schemes/icosphere.hpp"
 #include "lisse/schemes/schemes.hpp"
 
 namespace lisse::py {
@@ -35,6 +38,78 @@ struct SchemePlan {
   ls::Result result;
   int32_t baseVertices = 0;
 };
+
+// (n, d) float64 rows -> CurveOptions-driven kernels; results (m, d).
+nb::object rows(std::vector<double> v, size_t d) {
+  const size_t n = v.size() / d;
+  return owned(std::move(v), {n, d});
+}
+
+ls::CurveOptions curveOptions(bool closed, std::vector<int64_t> corners, int degree, double ratio,
+                              double tension) {
+  ls::CurveOptions o;
+  o.closed = closed, o.corners = std::move(corners), o.degree = degree;
+  o.ratio = ratio, o.tension = tension;
+  return o;
+}
+
+void needRows(const CArray<double>& p) {
+  if (p.ndim() != 2 || p.shape(1) < 1)
+    throw std::invalid_argument("points: expected shape (N, d) with N >= 2");
+}
+
+void bindCurveSchemes(nb::module_ m) {
+  m.def(
+      "subdivide_curve",
+      [](const CArray<double>& p, const std::string& scheme, int levels, bool closed,
+         std::vector<int64_t> corners, int degree, double ratio, double tension) {
+        needRows(p);
+        const ls::CurveScheme s = ls::curveSchemeFromString(scheme);
+        const ls::CurveOptions o = curveOptions(closed, std::move(corners), degree, ratio, tension);
+        std::vector<double> out;
+        {
+          nb::gil_scoped_release g;
+          out = ls::subdivideCurve(p.data(), p.shape(0), int(p.shape(1)), s, levels, o);
+        }
+        return rows(std::move(out), p.shape(1));
+      },
+      "points"_a, "scheme"_a, "levels"_a, "closed"_a = false, "corners"_a = std::vector<int64_t>{},
+      "degree"_a = 3, "ratio"_a = 0.25, "tension"_a = 1.0 / 16,
+      "(N, d) float64 C-contiguous -> the refined (M, d) points.");
+  m.def(
+      "curve_limit_points",
+      [](const CArray<double>& p, const std::string& scheme, bool closed, int degree,
+         double ratio) {
+        needRows(p);
+        const ls::CurveScheme s = ls::curveSchemeFromString(scheme);
+        const ls::CurveOptions o = curveOptions(closed, {}, degree, ratio, 1.0 / 16);
+        return rows(ls::curveLimitPoints(p.data(), p.shape(0), int(p.shape(1)), s, o), p.shape(1));
+      },
+      "points"_a, "scheme"_a, "closed"_a = false, "degree"_a = 3, "ratio"_a = 0.25,
+      "Exact limit points of the B-spline curve schemes (see lisse.schemes.limit_points).");
+  m.def(
+      "icosphere",
+      [](int level, double radius) {
+        nb::gil_scoped_release g;
+        return ls::icosphere(level, radius);
+      },
+      "level"_a, "radius"_a = 1.0, "20 * 4**level triangles, vertices on the sphere.");
+  m.def(
+      "sphere_fit",
+      [](const Mesh& mesh, double radius) {
+        const ls::SphereFit f = ls::sphereFit(mesh, radius);
+        nb::dict d;
+        d["triangles"] = f.triangles;
+        d["edge_min"] = f.edgeMin;
+        d["edge_mean"] = f.edgeMean;
+        d["edge_max"] = f.edgeMax;
+        d["deviation"] = f.deviation;
+        d["vertex_deviation"] = f.vertexDeviation;
+        return d;
+      },
+      "mesh"_a, "radius"_a,
+      "dict(triangles, edge_min, edge_mean, edge_max, deviation, vertex_deviation).");
+}
 
 }  // namespace
 
@@ -105,6 +180,8 @@ void bindSchemes(nb::module_& m) {
             return csr(p.result.levels[level]);
           },
           "level"_a, "(indptr, indices, data, shape) of level `level`'s matrix.");
+
+  bindCurveSchemes(m.def_submodule("schemes", "Curve schemes and the icosphere (lisse::schemes)"));
 }
 
 }  // namespace lisse::py

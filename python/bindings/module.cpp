@@ -13,6 +13,7 @@ void bindSchemes(nb::module_& m);
 void bindLimit(nb::module_& m);
 void bindCurves(nb::module_& m);
 void bindImplicit(nb::module_& m);
+void bindSurfaces(nb::module_& m);
 }  // namespace lisse::py
 
 NB_MODULE(_lisse, m) {
@@ -41,6 +42,9 @@ NB_MODULE(_lisse, m) {
 #endif
 #ifdef LISSE_BIND_CURVES
   lisse::py::bindCurves(m);
+#endif
+#ifdef LISSE_BIND_SURFACES
+  lisse::py::bindSurfaces(m);
 #endif
 #ifdef LISSE_BIND_IMPLICIT
   lisse::py::bindImplicit(m);

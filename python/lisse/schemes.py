@@ -13,7 +13,7 @@ sharpness >= 10 fixed; butterfly: the 4-point rule along the curve); children of
 stay creases in the output. Semi-sharp values (0 < s < 10) are refused naming the edge or
 vertex; the other schemes have no crease rule and refuse any sharpness.
 
-Curves (numpy): ``chaikin``, ``de-rham`` (corner cutting with a ratio), ``lane-riesenfeld``
+Curves (C++ kernels in lisse::schemes, lisse/schemes/curves.hpp): ``chaikin``, ``de-rham`` (corner cutting with a ratio), ``lane-riesenfeld``
 (uniform B-spline of any degree), ``cubic-bspline``, ``four-point`` (Dyn-Levin-Gregory with
 tension); open and closed polylines; tagged corners stay sharp; ``limit_points`` for the
 B-spline schemes.
@@ -103,64 +103,6 @@ def _corner_set(corners, n):
     return [int(i) for i in c]
 
 
-def _lr_closed(p, degree):
-    """One Lane-Riesenfeld level on a closed polygon: duplicate, then `degree` averagings."""
-    q = np.repeat(p, 2, axis=0)
-    for _ in range(degree):
-        q = 0.5 * (q + np.roll(q, -1, axis=0))
-    return q
-
-
-def _lr_open(p, degree):
-    """Open polygon, ends interpolated: the uniform B-spline of the polygon extended by ghost
-    points (degree 2: doubled ends; degree 3: reflected ends 2 p0 - p1); degree 1 keeps ends."""
-    if degree == 1:
-        q = np.empty((2 * len(p) - 1, p.shape[1]))
-        q[0::2] = p
-        q[1::2] = 0.5 * (p[:-1] + p[1:])
-        return q
-    if degree == 2:
-        q = np.empty((2 * len(p), p.shape[1]))
-        q[0], q[-1] = p[0], p[-1]
-        q[1:-1:2] = 0.75 * p[:-1] + 0.25 * p[1:]
-        q[2:-1:2] = 0.25 * p[:-1] + 0.75 * p[1:]
-        return q
-    if degree == 3:
-        q = np.empty((2 * len(p) - 1, p.shape[1]))
-        q[1::2] = 0.5 * (p[:-1] + p[1:])
-        q[2:-1:2] = 0.125 * p[:-2] + 0.75 * p[1:-1] + 0.125 * p[2:]
-        q[0], q[-1] = p[0], p[-1]
-        return q
-    raise ValueError(f"lane-riesenfeld of degree {degree}: open curves and corners need "
-                     f"degree <= 3 (closed curves take any degree)")
-
-
-def _de_rham(p, ratio, closed):
-    nxt = np.roll(p, -1, axis=0) if closed else p[1:]
-    cur = p if closed else p[:-1]
-    q = np.empty((2 * len(cur), p.shape[1]))
-    q[0::2] = (1 - ratio) * cur + ratio * nxt
-    q[1::2] = ratio * cur + (1 - ratio) * nxt
-    if closed:
-        return q
-    return np.vstack([p[:1], q, p[-1:]])
-
-
-def _four_point(p, tension, closed):
-    if closed:
-        pm, p0, p1, p2 = np.roll(p, 1, 0), p, np.roll(p, -1, 0), np.roll(p, -2, 0)
-        new = -tension * (pm + p2) + (0.5 + tension) * (p0 + p1)
-        q = np.empty((2 * len(p), p.shape[1]))
-        q[0::2], q[1::2] = p, new
-        return q
-    # Reflected ghost points at the ends: p[-1] = 2 p0 - p1, p[n+1] = 2 pn - p(n-1).
-    e = np.vstack([2 * p[0] - p[1], p, 2 * p[-1] - p[-2]])
-    new = -tension * (e[:-3] + e[3:]) + (0.5 + tension) * (e[1:-2] + e[2:-1])
-    q = np.empty((2 * len(p) - 1, p.shape[1]))
-    q[0::2], q[1::2] = p, new
-    return q
-
-
 def _degree(scheme, degree):
     if scheme == "chaikin":
         return 2
@@ -169,14 +111,6 @@ def _degree(scheme, degree):
     if isinstance(degree, bool) or not isinstance(degree, numbers.Integral) or not 1 <= degree <= 15:
         raise ValueError(f"degree: expected an integer 1..15, got {degree!r}")
     return int(degree)
-
-
-def _one_level(p, scheme, closed, degree, ratio, tension):
-    if scheme in ("chaikin", "cubic-bspline", "lane-riesenfeld"):
-        return _lr_closed(p, degree) if closed else _lr_open(p, degree)
-    if scheme == "de-rham":
-        return _de_rham(p, ratio, closed)
-    return _four_point(p, tension, closed)
 
 
 def subdivide_curve(points, scheme: str = "chaikin", levels: int = 1, *, closed: bool = False,
@@ -208,34 +142,9 @@ def subdivide_curve(points, scheme: str = "chaikin", levels: int = 1, *, closed:
     if closed and len(p) < 3:
         raise ValueError("points: a closed curve needs at least 3 points")
     cs = _corner_set(corners, len(p))
-    if not cs:
-        for _ in range(levels):
-            p = _one_level(p, scheme, closed, d, float(ratio), float(tension))
-        return p
-    # Split at the corners into open pieces.
-    if closed:
-        order = np.r_[np.arange(cs[0], len(p)), np.arange(0, cs[0] + 1)]
-        p = p[order]
-        cs = sorted({(c - cs[0]) % (len(p) - 1) for c in cs} | {len(p) - 1})
-    else:
-        cs = sorted(set(cs) | {0, len(p) - 1})
-    pieces = []
-    for a, b in zip(cs[:-1], cs[1:]):
-        q = p[a:b + 1]
-        for _ in range(levels):
-            q = _one_level(q, scheme, False, d, float(ratio), float(tension))
-        pieces.append(q if not pieces else q[1:])
-    out = np.vstack(pieces)
-    return out[:-1] if closed else out
-
-
-def _cardinal_bspline(degree, x):
-    """The uniform B-spline of `degree` with support [0, degree + 1], at x (closed form)."""
-    x = np.asarray(x, dtype=np.float64)
-    total = np.zeros_like(x)
-    for k in range(degree + 2):
-        total += (-1) ** k * math.comb(degree + 1, k) * np.maximum(x - k, 0.0) ** degree
-    return total / math.factorial(degree)
+    return _lisse.schemes.subdivide_curve(np.ascontiguousarray(p), scheme, levels,
+                                          closed=bool(closed), corners=cs, degree=d or 3,
+                                          ratio=float(ratio), tension=float(tension))
 
 
 def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False, degree: int = 3,
@@ -251,33 +160,10 @@ def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False,
     """
     scheme = _word(scheme, "scheme", CURVE_SCHEMES)
     p = _curve_points(points)
-    if scheme == "four-point":
-        return p.copy()
-    if scheme == "de-rham":
-        if float(ratio) != 0.25:
-            raise ValueError("limit_points: de-rham has a closed-form limit only at ratio 0.25 "
-                             "(chaikin)")
-        scheme = "chaikin"
-    d = _degree(scheme, degree)
-    if not closed:
-        if d > 3:
-            raise ValueError("limit_points: open curves need degree <= 3")
-        if d == 1:
-            return p.copy()
-        if d == 2:
-            mids = 0.5 * (p[:-1] + p[1:])
-            return np.vstack([p[:1], mids, p[-1:]])
-        inner = (p[:-2] + 4 * p[1:-1] + p[2:]) / 6.0
-        return np.vstack([p[:1], inner, p[-1:]])
-    # Closed: S(u) = sum_j p[j] N(u - j); point i is S at u = i + c, the centre of p[i]'s
-    # B-spline (odd degree) or the knot after it (even degree: the middle of edge i).
-    c = (d + 1) // 2 if d % 2 else d // 2 + 1
-    out = np.zeros_like(p)
-    for o in range(c - d, c + 1):
-        wk = float(_cardinal_bspline(d, c - o))
-        if wk != 0.0:
-            out += wk * np.roll(p, -o, axis=0)
-    return out
+    spline = scheme in ("chaikin", "cubic-bspline", "lane-riesenfeld")
+    d = _degree(scheme, degree) if spline else 3
+    return _lisse.schemes.curve_limit_points(np.ascontiguousarray(p), scheme, closed=bool(closed),
+                                             degree=d, ratio=float(ratio))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -291,38 +177,10 @@ def icosphere(level: int = 0, radius: float = 1.0) -> "_lisse.Mesh":
     >>> lisse.icosphere(3).n_faces
     1280
     """
-    from . import shapes
-
     level = _levels(level, limit=10)
     if not (float(radius) > 0 and math.isfinite(float(radius))):
         raise ValueError(f"radius: expected a positive number, got {radius!r}")
-    m = shapes.icosahedron(1.0)
-    for _ in range(level):
-        m = _lisse._scheme_subdivide(m, "midpoint", 1, 0)
-        p = np.asarray(m.points)
-        m.points = p / np.linalg.norm(p, axis=1, keepdims=True)
-    m.points = np.asarray(m.points) * float(radius)
-    return m
-
-
-def _triangle_min_distance(a, b, c):
-    """Smallest distance from the origin to each triangle (a, b, c: (T, 3)), exactly: the
-    closest point of the triangle (interior, edge or vertex) to the origin."""
-    def seg(p, q):
-        d = q - p
-        t = np.clip(-(p * d).sum(1) / np.maximum((d * d).sum(1), 1e-300), 0, 1)
-        return np.linalg.norm(p + t[:, None] * d, axis=1)
-
-    n = np.cross(b - a, c - a)
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    h = (a * n).sum(1)
-    foot = h[:, None] * n
-    # Barycentric test of the plane foot.
-    inside = np.ones(len(a), bool)
-    for p, q in ((a, b), (b, c), (c, a)):
-        inside &= (np.cross(q - p, foot - p) * n).sum(1) >= -1e-15
-    d = np.minimum(np.minimum(seg(a, b), seg(b, c)), seg(c, a))
-    return np.where(inside, np.abs(h), d)
+    return _lisse.schemes.icosphere(level, float(radius))
 
 
 def icosphere_table(levels=range(5), radius: float = 1.0):
@@ -330,19 +188,9 @@ def icosphere_table(levels=range(5), radius: float = 1.0):
     vertex_deviation). deviation = the largest distance of the flat triangles from the sphere
     over the whole surface (radius minus the closest approach of any triangle to the centre);
     vertex_deviation = the same measured only at vertices (0: they are on the sphere)."""
-    rows = []
-    for level in levels:
-        m = icosphere(level, radius)
-        p = np.asarray(m.points)
-        e = np.asarray(m.edges)
-        lengths = np.linalg.norm(p[e[:, 0]] - p[e[:, 1]], axis=1)
-        f = np.asarray(m.face_vertices).reshape(-1, 3)
-        dmin = _triangle_min_distance(p[f[:, 0]], p[f[:, 1]], p[f[:, 2]])
-        rows.append(dict(level=int(level), triangles=int(m.n_faces), edge_min=float(lengths.min()),
-                         edge_mean=float(lengths.mean()), edge_max=float(lengths.max()),
-                         deviation=float(radius - dmin.min()),
-                         vertex_deviation=float(np.abs(np.linalg.norm(p, axis=1) - radius).max())))
-    return rows
+    return [dict(level=int(level), **_lisse.schemes.sphere_fit(icosphere(level, radius),
+                                                               float(radius)))
+            for level in levels]
 
 
 __all__ = ["SURFACE_SCHEMES", "CURVE_SCHEMES", "subdivide", "subdivide_curve",

@@ -345,47 +345,38 @@ def continuity(a, b, along="u", samples=17, tolerance=1e-9):
 
 
 # ------------------------------------------------------------------------------ tessellation
+# The tessellators are lisse::surfaces (C++). A B-spline / NURBS surface is handed over as its
+# arrays and evaluated by the kernel; any other surface through its evaluate(u, v), called from
+# C++ once per batch (one batch per refinement level of the adaptive tessellators).
 
-def _mesh(points, faces):
-    """Mesh from points (V, 3) and a list of index tuples: repeated vertices inside a face are
-    removed (welded seams / poles), faces left with < 3 vertices dropped, unused points dropped."""
-    from . import _lisse as L
-
-    clean = []
-    for f in faces:
-        g = []
-        for x in f:
-            if not g or g[-1] != x:
-                g.append(x)
-        while len(g) > 1 and g[0] == g[-1]:
-            g.pop()
-        if len(set(g)) == len(g) >= 3:
-            clean.append(g)
-    if not clean:
-        raise ValueError("tessellation produced no faces")
-    sizes = np.array([len(f) for f in clean], np.int32)
-    verts = np.concatenate([np.asarray(f, np.int64) for f in clean])
-    used, inverse = np.unique(verts, return_inverse=True)
-    P = np.ascontiguousarray(np.asarray(points, float)[used])
-    if P.shape[1] == 2:
-        P = np.column_stack([P, np.zeros(len(P))])
-    return L.Mesh(P, face_sizes=sizes, face_vertices=inverse.astype(np.int32)), used
+_ks = _lisse.surfaces
+MAX_CELLS = 1 << 22  # the adaptive tessellators' default output budget (leaves / triangles)
 
 
-def _degenerate(surface, side, samples=9):
-    """Is the boundary u=lo/u=hi/v=lo/v=hi (side 0..3) a single point (a pole)?"""
-    s = np.linspace(0, 1, samples)
+def _kernel(surface):
+    """The lisse::surfaces::Surface that evaluates `surface`."""
+    if isinstance(surface, BSplineSurface) and type(surface).evaluate is BSplineSurface.evaluate:
+        w = surface.weights
+        return _ks.BSplineSurface(np.ascontiguousarray(surface.control_points, float),
+                                  None if w is None else np.ascontiguousarray(w, float),
+                                  surface.knots_u, surface.degree_u, surface.knots_v,
+                                  surface.degree_v, closed_u=bool(surface.closed_u),
+                                  closed_v=bool(surface.closed_v))
+    if not callable(getattr(surface, "evaluate", None)):
+        raise ValueError(f"surface: expected an object with evaluate(u, v), got "
+                         f"{type(surface).__name__}")
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
-    if side < 2:
-        u = np.full(samples, (u0, u1)[side])
-        v = v0 + s * (v1 - v0)
-    else:
-        v = np.full(samples, (v0, v1)[side - 2])
-        u = u0 + s * (u1 - u0)
-    p = surface.evaluate(u, v)
-    corners = surface.evaluate(np.array([u0, u1, u0, u1]), np.array([v0, v0, v1, v1]))
-    scale = max(np.ptp(corners, axis=0).max(), np.ptp(p, axis=0).max(), 1.0)
-    return bool(np.ptp(p, axis=0).max() <= 1e-12 * scale)
+    dim = np.asarray(surface.evaluate(np.array([float(u0)]), np.array([float(v0)]))).shape[-1]
+    return _ks.CallbackSurface(surface.evaluate, (float(u0), float(u1)), (float(v0), float(v1)),
+                               closed_u=bool(getattr(surface, "closed_u", False)),
+                               closed_v=bool(getattr(surface, "closed_v", False)),
+                               dimension=int(dim))
+
+
+def _depth(value, name):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name}: expected an integer, got {value!r}")
+    return int(value)
 
 
 def tessellate(surface, nu=32, nv=32, triangles=False, return_uv=False):
@@ -396,320 +387,70 @@ def tessellate(surface, nu=32, nv=32, triangles=False, return_uv=False):
     nu, nv = int(nu), int(nv)
     if nu < 1 or nv < 1:
         raise ValueError(f"nu, nv must be >= 1, got {nu}, {nv}")
-    us = np.linspace(*surface.domain_u, nu + 1)
-    vs = np.linspace(*surface.domain_v, nv + 1)
-    U, V = np.meshgrid(us, vs, indexing="ij")
-    P = surface.evaluate(U.ravel(), V.ravel())
-    idx = np.arange((nu + 1) * (nv + 1)).reshape(nu + 1, nv + 1)
-    if getattr(surface, "closed_u", False):
-        idx[nu, :] = idx[0, :]
-    if getattr(surface, "closed_v", False):
-        idx[:, nv] = idx[:, 0]
-    for side in range(4):
-        if _degenerate(surface, side):
-            if side == 0:
-                idx[0, :] = idx[0, 0]
-            elif side == 1:
-                idx[nu, :] = idx[nu, 0]
-            elif side == 2:
-                idx[:, 0] = idx[0, 0]
-            else:
-                idx[:, nv] = idx[0, nv]
-    a, b, c, d = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel(), idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
-    if triangles:
-        faces = list(zip(a, b, c)) + list(zip(a, c, d))
-    else:
-        faces = list(zip(a, b, c, d))
-    mesh, used = _mesh(P, faces)
-    if return_uv:
-        return mesh, np.column_stack([U.ravel(), V.ravel()])[used]
-    return mesh
-
-
-def _flatness(surface, u0, u1, v0, v1):
-    """Max distance between the surface and both the bilinear interpolation of its cell corners
-    and the two flat triangles of the cell's diagonal split, on a 5 x 5 grid of each cell."""
-    g = np.linspace(0, 1, 5)
-    fr, fs = [a.ravel() for a in np.meshgrid(g, g, indexing="ij")]
-    n = len(u0)
-    cu = np.concatenate([u0, u1, u0, u1])
-    cv = np.concatenate([v0, v0, v1, v1])
-    C = surface.evaluate(cu, cv).reshape(4, n, -1)
-    uu = (u0[:, None] + (u1 - u0)[:, None] * fr).ravel()
-    vv = (v0[:, None] + (v1 - v0)[:, None] * fs).ravel()
-    S = surface.evaluate(uu, vv).reshape(n, len(fr), -1)
-    r, s = fr[None, :, None], fs[None, :, None]
-    c00, c10, c01, c11 = (C[i][:, None] for i in range(4))
-    B = (1 - r) * (1 - s) * c00 + r * (1 - s) * c10 + (1 - r) * s * c01 + r * s * c11
-    # Triangles (00, 10, 11) below the diagonal r >= s and (00, 11, 01) above it.
-    T = np.where(r >= s, c00 + r * (c10 - c00) + s * (c11 - c10),
-                 c00 + s * (c01 - c00) + r * (c11 - c01))
-    return np.maximum(np.linalg.norm(S - B, axis=2), np.linalg.norm(S - T, axis=2)).max(1)
-
-
-def _quadtree_leaves(surface, tolerance, max_depth, min_depth):
-    """Leaves (x, y, size) in integer coordinates on a 2^(max_depth+1) grid."""
-    R = 1 << (max_depth + 1)
-    (ua, ub), (va, vb) = surface.domain_u, surface.domain_v
-    cells = np.array([[0, 0]], np.int64)
-    size = R
-    leaves = []
-    for depth in range(max_depth + 1):
-        x, y = cells[:, 0], cells[:, 1]
-        u0 = ua + (ub - ua) * x / R
-        u1 = ua + (ub - ua) * (x + size) / R
-        v0 = va + (vb - va) * y / R
-        v1 = va + (vb - va) * (y + size) / R
-        if depth < min_depth:
-            flat = np.zeros(len(cells), bool)
-        elif depth == max_depth:
-            flat = np.ones(len(cells), bool)
-        else:
-            flat = _flatness(surface, u0, u1, v0, v1) <= 0.5 * tolerance
-        for cx, cy in cells[flat]:
-            leaves.append((int(cx), int(cy), size))
-        split = cells[~flat]
-        if len(split) == 0:
-            break
-        h = size // 2
-        cells = np.concatenate([split, split + [h, 0], split + [0, h], split + [h, h]])
-        size = h
-    return leaves, R
-
-
-def _key_mapper(surface, R, collapse_poles=True):
-    """Canonical integer vertex keys: seams of closed directions welded, poles collapsed."""
-    cu, cv = getattr(surface, "closed_u", False), getattr(surface, "closed_v", False)
-    poles = [collapse_poles and _degenerate(surface, s) for s in range(4)]
-
-    def canon(x, y):
-        if cu and x == R:
-            x = 0
-        if cv and y == R:
-            y = 0
-        if poles[0] and x == 0:
-            return (0, -1)
-        if poles[1] and x == R:
-            return (R, -1)
-        if poles[2] and y == 0:
-            return (-1, 0)
-        if poles[3] and y == R:
-            return (-1, R)
-        return (x, y)
-
-    return canon, cu, cv
-
-
-def _finish(surface, R, faces_xy, return_uv):
-    """Faces given by integer (x, y) vertices -> Mesh (+ uv)."""
-    canon, _, _ = _key_mapper(surface, R)
-    keys, pos = {}, []
-    faces = []
-    for f in faces_xy:
-        g = []
-        for (x, y) in f:
-            k = canon(x, y)
-            if k not in keys:
-                keys[k] = len(pos)
-                pos.append(k if -1 not in k else (x, y))  # seams: the u = 0 / v = 0 copy
-            g.append(keys[k])
-        faces.append(g)
-    xy = np.array(pos, float)
-    (ua, ub), (va, vb) = surface.domain_u, surface.domain_v
-    uv = np.column_stack([ua + (ub - ua) * xy[:, 0] / R, va + (vb - va) * xy[:, 1] / R])
-    P = surface.evaluate(uv[:, 0], uv[:, 1])
-    mesh, used = _mesh(P, faces)
-    return (mesh, uv[used]) if return_uv else mesh
+    mesh, uv = _ks.tessellate(_kernel(surface), nu, nv, bool(triangles))
+    return (mesh, uv) if return_uv else mesh
 
 
 def tessellate_quadtree(surface, tolerance, max_depth=8, min_depth=1, conforming=True,
-                        return_uv=False):
-    """Adaptive quadtree over the parameter domain: a cell is split while the surface departs
-    from its corners' bilinear interpolation by more than `tolerance` (measured at 9 interior
-    points, against half the tolerance, a safety factor for the
-    points in between). conforming=False returns the leaves as quads (T-junctions, so cracks are possible);
+                        return_uv=False, *, max_cells=MAX_CELLS):
+    """Adaptive quadtree over the parameter domain: a cell is split while the surface at its
+    four edge midpoints and its centre departs by more than half the `tolerance` (a safety
+    factor for the points in between) from the cell's flat pieces, the bilinear interpolation of
+    its corners and the two triangles of its diagonal. Those five points are the corners the
+    split makes, so each evaluation is an output vertex or the certificate of a leaf; where the
+    surface is quadratic over a cell the flat pieces are within 2/3 of the tolerance.
+    conforming=False returns the leaves as quads (T-junctions, so cracks are possible);
     conforming=True (default) triangulates each leaf as a fan through the corners and every
     neighbour vertex on its edges (plus its centre when it has such hanging vertices), which is
-    crack-free and watertight on closed surfaces."""
+    crack-free and watertight on closed surfaces.
+    Bounds: 0 <= min_depth <= max_depth <= 24; at most `max_cells` leaves (ValueError beyond,
+    naming the depth reached)."""
     if not tolerance > 0:
         raise ValueError(f"tolerance must be > 0, got {tolerance}")
-    leaves, R = _quadtree_leaves(surface, tolerance, int(max_depth), int(min_depth))
-    if not conforming:
-        faces = [[(x, y), (x + s, y), (x + s, y + s), (x, y + s)] for x, y, s in leaves]
-        return _finish(surface, R, faces, return_uv)
-    cu, cv = getattr(surface, "closed_u", False), getattr(surface, "closed_v", False)
-    horiz, vert = {}, {}  # y -> xs on that line; x -> ys
-    for x, y, s in leaves:
-        for (px, py) in ((x, y), (x + s, y), (x + s, y + s), (x, y + s)):
-            horiz.setdefault(py, set()).add(px)
-            vert.setdefault(px, set()).add(py)
-    if cu:  # u = 0 and u = R are the same line
-        both = vert.get(0, set()) | vert.get(R, set())
-        vert[0], vert[R] = set(both), set(both)
-    if cv:
-        both = horiz.get(0, set()) | horiz.get(R, set())
-        horiz[0], horiz[R] = set(both), set(both)
-    horiz = {k: np.array(sorted(v)) for k, v in horiz.items()}
-    vert = {k: np.array(sorted(v)) for k, v in vert.items()}
-
-    def inside(arr, a, b):
-        i, j = np.searchsorted(arr, a, side="right"), np.searchsorted(arr, b, side="left")
-        return arr[i:j]
-
-    faces = []
-    for x, y, s in leaves:
-        ring = [(x, y)]
-        ring += [(int(px), y) for px in inside(horiz[y], x, x + s)]
-        ring.append((x + s, y))
-        ring += [(x + s, int(py)) for py in inside(vert[x + s], y, y + s)]
-        ring.append((x + s, y + s))
-        ring += [(int(px), y + s) for px in inside(horiz[y + s], x, x + s)[::-1]]
-        ring.append((x, y + s))
-        ring += [(x, int(py)) for py in inside(vert[x], y, y + s)[::-1]]
-        if len(ring) == 4:
-            faces += [[ring[0], ring[1], ring[2]], [ring[0], ring[2], ring[3]]]
-        else:
-            c = (x + s // 2, y + s // 2)
-            faces += [[c, ring[i], ring[(i + 1) % len(ring)]] for i in range(len(ring))]
-    return _finish(surface, R, faces, return_uv)
+    mesh, uv = _ks.tessellate_quadtree(_kernel(surface), float(tolerance),
+                                       _depth(max_depth, "max_depth"),
+                                       _depth(min_depth, "min_depth"), bool(conforming),
+                                       _depth(max_cells, "max_cells"))
+    return (mesh, uv) if return_uv else mesh
 
 
-def tessellate_48(surface, tolerance, max_depth=16, min_depth=2, return_uv=False):
+def tessellate_48(surface, tolerance, max_depth=16, min_depth=2, return_uv=False, *,
+                  max_cells=MAX_CELLS):
     """Adaptive 4-8 mesh: the domain square is cut along a diagonal and triangles are bisected
-    at their hypotenuse while the surface at the hypotenuse midpoint or the centroid departs from
-    the flat triangle by more than half the `tolerance` (7 test points; the factor covers the
-    points in between); a triangle whose hypotenuse neighbour is coarser
-    forces that neighbour's split first (diamonds), so the mesh is always conforming. Closed
-    directions and poles are welded as in `tessellate`."""
+    at their hypotenuse while the surface at the midpoint of one of their three edges departs
+    from the edge's chord by more than half the `tolerance` (those points are the vertices the
+    next two bisections make; where the surface is quadratic over a triangle the flat triangle
+    is within 2/3 of the tolerance); a triangle whose hypotenuse neighbour is coarser forces
+    that neighbour's split first (diamonds), so the mesh is always conforming. Closed
+    directions and poles are welded as in `tessellate`.
+    Bounds: 0 <= min_depth <= max_depth <= 40; at most `max_cells` triangles (ValueError
+    beyond)."""
     if not tolerance > 0:
         raise ValueError(f"tolerance must be > 0, got {tolerance}")
-    max_depth = int(max_depth)
-    K = max_depth // 2 + 2
-    R = 1 << K
-    # Neighbours are found through seam-welded keys; poles collapse only in the output (an
-    # edge along a pole is degenerate and must not pair triangles).
-    canon, _, _ = _key_mapper(surface, R, collapse_poles=False)
-    (ua, ub), (va, vb) = surface.domain_u, surface.domain_v
-
-    tris = {}  # id -> (apex, b, c, depth), vertices as integer (x, y); hypotenuse b-c
-    edges = {}  # canonical edge -> set of triangle ids
-    next_id = [0]
-
-    def ekey(p, q):
-        a, b = canon(*p), canon(*q)
-        return (a, b) if a <= b else (b, a)
-
-    def add(t):
-        i = next_id[0]
-        next_id[0] += 1
-        tris[i] = t
-        a, b, c, _ = t
-        for e in (ekey(a, b), ekey(b, c), ekey(c, a)):
-            edges.setdefault(e, set()).add(i)
-        return i
-
-    def remove(i):
-        a, b, c, _ = tris.pop(i)
-        for e in (ekey(a, b), ekey(b, c), ekey(c, a)):
-            edges[e].discard(i)
-
-    def bisect(i):
-        a, b, c, d = tris[i]
-        m = ((b[0] + c[0]) // 2, (b[1] + c[1]) // 2)
-        remove(i)
-        return [add((m, a, b, d + 1)), add((m, c, a, d + 1))]
-
-    def split(i):
-        """Splits triangle i and its hypotenuse neighbour (forcing coarser neighbours first)."""
-        a, b, c, d = tris[i]
-        e = ekey(b, c)
-        nbrs = [j for j in edges.get(e, ()) if j != i]
-        if nbrs:
-            j = nbrs[0]
-            ja, jb, jc, _ = tris[j]
-            if ekey(jb, jc) != e:
-                split(j)
-                nbrs = [k for k in edges.get(e, ()) if k != i]
-                j = nbrs[0]
-            return bisect(i) + bisect(j)
-        return bisect(i)
-
-    A, B, C, D = (0, 0), (R, 0), (R, R), (0, R)
-    pending = [add((B, C, A, 0)), add((D, A, C, 0))]
-    while pending:
-        live = [i for i in pending if i in tris]
-        if not live:
-            break
-        T = np.array([tris[i][:3] for i in live], float)  # (n, 3, 2)
-        depth = np.array([tris[i][3] for i in live])
-        # Flat-triangle error at 7 barycentric points (hypotenuse midpoint, centroid, ...).
-        bary = np.array([[0, .5, .5], [1 / 3, 1 / 3, 1 / 3], [.5, .5, 0], [.5, 0, .5],
-                         [.6, .2, .2], [.2, .6, .2], [.2, .2, .6]])
-        q = np.einsum("kj,njc->nkc", bary, T).reshape(-1, 2)
-        pts = np.concatenate([T.reshape(-1, 2), q])
-        uv = np.column_stack([ua + (ub - ua) * pts[:, 0] / R, va + (vb - va) * pts[:, 1] / R])
-        S = surface.evaluate(uv[:, 0], uv[:, 1])
-        n = len(live)
-        Sv = S[:3 * n].reshape(n, 3, -1)
-        Sq = S[3 * n:].reshape(n, len(bary), -1)
-        flat = np.einsum("kj,njc->nkc", bary, Sv)
-        err = np.linalg.norm(Sq - flat, axis=2).max(1)
-        want = ((err > 0.5 * tolerance) | (depth < min_depth)) & (depth < max_depth)
-        pending = []
-        for i, w in zip(live, want):
-            if w and i in tris:
-                pending += split(i)
-    faces = [[a, b, c] for (a, b, c, _) in tris.values()]
-    return _finish(surface, R, faces, return_uv)
+    mesh, uv = _ks.tessellate_48(_kernel(surface), float(tolerance),
+                                 _depth(max_depth, "max_depth"), _depth(min_depth, "min_depth"),
+                                 _depth(max_cells, "max_cells"))
+    return (mesh, uv) if return_uv else mesh
 
 
 def tessellate_triangle(tri, n=16):
     """A Bézier triangle on a uniform triangular grid of n^2 triangles -> Mesh."""
-    n = int(n)
-    ij = [(i, j) for j in range(n + 1) for i in range(n + 1 - j)]
-    index = {p: k for k, p in enumerate(ij)}
-    st = np.array(ij, float) / n
-    P = tri.evaluate(st[:, 0], st[:, 1])
-    faces = []
-    for j in range(n):
-        for i in range(n - j):
-            faces.append((index[(i, j)], index[(i + 1, j)], index[(i, j + 1)]))
-            if i + j + 2 <= n:
-                faces.append((index[(i + 1, j)], index[(i + 1, j + 1)], index[(i, j + 1)]))
-    return _mesh(P, faces)[0]
+    if isinstance(tri, BezierTriangle) and type(tri).evaluate is BezierTriangle.evaluate:
+        w = tri.weights
+        k = _ks.BezierTriangleSurface(np.ascontiguousarray(tri.control_points, float), tri.degree,
+                                      None if w is None else np.ascontiguousarray(w, float))
+    else:
+        dim = np.asarray(tri.evaluate(np.array([0.0]), np.array([0.0]))).shape[-1]
+        k = _ks.CallbackSurface(tri.evaluate, (0.0, 1.0), (0.0, 1.0), dimension=int(dim))
+    return _ks.tessellate_triangle(k, int(n))[0]
 
 
 def parametric_deviation(surface, mesh, uv, samples=4):
     """Max distance between the surface and the mesh's flat faces, measured at barycentric
     sample points of every triangle (fan-triangulated faces) mapped through the parameters:
     |S(sum b_i uv_i) - sum b_i P_i|. The measure the adaptive tessellators' tolerance bounds."""
-    P = np.asarray(mesh.points)
-    sizes, fv = np.asarray(mesh.face_sizes), np.asarray(mesh.face_vertices)
-    off = np.r_[0, np.cumsum(sizes)]
-    tri = []
-    for f in range(len(sizes)):
-        v = fv[off[f]:off[f + 1]]
-        tri += [(v[0], v[k], v[k + 1]) for k in range(1, len(v) - 1)]
-    tri = np.array(tri)
-    bs = [(a / samples, b / samples) for a in range(samples + 1) for b in range(samples + 1 - a)]
-    worst = 0.0
-    # A welded seam vertex carries u = 0; use the other end in faces that wrap around.
-    for (b1, b2) in bs:
-        b0 = 1 - b1 - b2
-        UV = uv[tri]  # (T, 3, 2)
-        for axis, closed, dom in ((0, getattr(surface, "closed_u", False), surface.domain_u),
-                                  (1, getattr(surface, "closed_v", False), surface.domain_v)):
-            if closed:
-                span = dom[1] - dom[0]
-                c = UV[:, :, axis]
-                wrap = (c.max(1) - c.min(1)) > span / 2
-                UV[:, :, axis] = np.where(wrap[:, None] & (c == dom[0]), dom[1], c)
-        q = b0 * UV[:, 0] + b1 * UV[:, 1] + b2 * UV[:, 2]
-        q = np.column_stack([np.clip(q[:, 0], *surface.domain_u), np.clip(q[:, 1], *surface.domain_v)])
-        lin = b0 * P[tri[:, 0]] + b1 * P[tri[:, 1]] + b2 * P[tri[:, 2]]
-        S = surface.evaluate(q[:, 0], q[:, 1])
-        worst = max(worst, float(np.linalg.norm(S - lin, axis=1).max()))
-    return worst
+    return _ks.parametric_deviation(_kernel(surface), mesh,
+                                    np.ascontiguousarray(uv, dtype=np.float64), int(samples))
 
 
 __all__ = ["BSplineSurface", "BezierPatch", "BezierTriangle", "CoonsPatch", "RevolutionSurface",

@@ -23,6 +23,12 @@ endif()
 if("implicit" IN_LIST LISSE_LAYERS)
   lisse_cpp_test(test_implicit)
 endif()
+if("schemes" IN_LIST LISSE_LAYERS)
+  lisse_cpp_test(test_schemes)
+endif()
+if("surfaces" IN_LIST LISSE_LAYERS)
+  lisse_cpp_test(test_surfaces)
+endif()
 
 # Embedding: install the C++ package, then configure, build and run examples/cpp against it
 # with find_package(lisse), exactly as a C++ pipeline would.
@@ -33,3 +39,14 @@ add_test(NAME cpp_example_find_package
     -DWORK_DIR=${PROJECT_BINARY_DIR}/example-cpp
     -DCORPUS=${LISSE_CORPUS}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cpp_example.cmake)
+if("schemes" IN_LIST LISSE_LAYERS)
+  add_test(NAME cpp_example_schemes_find_package
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/cpp/schemes
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/example-cpp-schemes
+      -DCORPUS=${LISSE_CORPUS}
+      -DEXE=lisse_example_schemes
+      -DARG=${LISSE_CORPUS}/loop_toroidal_tet.obj
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cpp_example.cmake)
+endif()

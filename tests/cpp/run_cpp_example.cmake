@@ -1,5 +1,12 @@
 # Installs lisse's C++ package into WORK_DIR/prefix, builds examples/cpp with find_package(lisse)
-# and runs it. Fails on any step's non-zero exit.
+# and runs it (EXE, default lisse_example, with the argument ARG, default the creased cube of the
+# corpus). Fails on any step's non-zero exit.
+if(NOT EXE)
+  set(EXE lisse_example)
+endif()
+if(NOT ARG)
+  set(ARG ${CORPUS}/catmark_cube_creases1.obj)
+endif()
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
@@ -10,4 +17,4 @@ run(${CMAKE_COMMAND} --install ${BUILD_DIR} --component cpp --prefix ${WORK_DIR}
 run(${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${WORK_DIR}/build -G Ninja
     -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release)
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/build)
-run(${WORK_DIR}/build/lisse_example ${CORPUS}/catmark_cube_creases1.obj)
+run(${WORK_DIR}/build/${EXE} ${ARG})

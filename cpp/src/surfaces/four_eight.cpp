@@ -1,0 +1,180 @@
+// The adaptive 4-8 tessellator (see tessellate.hpp): a bintree of right triangles on the
+// lattice with ROAM-style neighbour links (Duchaineau et al. 1997), so the neighbour across a
+// hypotenuse is found in O(1) and a split forces the coarser neighbour's split first.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "lattice_mesh.hpp"
+#include "lisse/surfaces/tessellate.hpp"
+
+namespace lisse::surfaces {
+namespace {
+
+// Triangle (a, b, c): apex a, hypotenuse b-c. Edge slots: 0 = b-c, 1 = a-b, 2 = c-a. Each slot
+// holds the neighbour across it and the neighbour's slot for the same edge (-1: domain boundary).
+// On a closed direction the links cross the seam; a triangle's coordinates stay its own.
+struct Tri {
+  int32_t x[3], y[3];
+  int32_t nb[3] = {-1, -1, -1};
+  int8_t nbSlot[3] = {-1, -1, -1};
+  int8_t depth = 0;
+  bool alive = true;
+};
+
+class Bintree {
+ public:
+  Bintree(int64_t R, const Domain& d, int64_t maxCells) : maxCells_(maxCells) {
+    const int32_t r = static_cast<int32_t>(R);
+    // (B, C, A) and (D, A, C) for the corners A = (0,0), B = (R,0), C = (R,R), D = (0,R).
+    add({{r, r, 0}, {0, r, 0}});
+    add({{0, 0, r}, {r, 0, r}});
+    link(0, 0, 1, 0);                  // the diagonal
+    if (d.closedU) link(0, 1, 1, 1);   // B-C (u = u1) is D-A (u = u0)
+    if (d.closedV) link(0, 2, 1, 2);   // A-B (v = v0) is C-D (v = v1)
+  }
+
+  std::vector<Tri> tris;
+
+  /// Splits t, first splitting its hypotenuse neighbour while that one is coarser; appends every
+  /// triangle made. Recursion depth <= t's depth (each step goes one level coarser).
+  void split(int32_t t, std::vector<int32_t>& made) {
+    if (tris[t].nb[0] >= 0 && tris[t].nbSlot[0] != 0) split(tris[t].nb[0], made);
+    const int32_t u = tris[t].nb[0];  // now absent or sharing the hypotenuse (a diamond)
+    const auto [t0, t1] = bisect(t);
+    made.push_back(t0), made.push_back(t1);
+    if (u < 0) return;
+    const auto [u0, u1] = bisect(u);
+    made.push_back(u0), made.push_back(u1);
+    link(t0, 2, u1, 1);
+    link(t1, 1, u0, 2);
+  }
+
+  int64_t alive() const { return alive_; }
+
+ private:
+  int32_t add(Tri t) {
+    if (alive_ + 1 > maxCells_)
+      throw std::length_error("tessellate_48: more than max_cells = " + std::to_string(maxCells_) +
+                              " triangles needed (raise tolerance or max_cells)");
+    tris.push_back(t);
+    ++alive_;
+    return static_cast<int32_t>(tris.size() - 1);
+  }
+  void link(int32_t a, int sa, int32_t b, int sb) {
+    tris[a].nb[sa] = b, tris[a].nbSlot[sa] = static_cast<int8_t>(sb);
+    tris[b].nb[sb] = a, tris[b].nbSlot[sb] = static_cast<int8_t>(sa);
+  }
+  // Hands t's outer link in slot s to (child, slot 0).
+  void inherit(int32_t t, int s, int32_t child) {
+    const int32_t n = tris[t].nb[s];
+    if (n >= 0) link(child, 0, n, tris[t].nbSlot[s]);
+  }
+  // (a, b, c) -> (m, a, b), (m, c, a) with m the hypotenuse midpoint; their links: the first's
+  // hypotenuse is a-b, the second's c-a, and they share m-a.
+  std::pair<int32_t, int32_t> bisect(int32_t t) {
+    const Tri p = tris[t];
+    const int32_t mx = (p.x[1] + p.x[2]) / 2, my = (p.y[1] + p.y[2]) / 2;
+    Tri c0, c1;
+    c0.x[0] = mx, c0.y[0] = my, c0.x[1] = p.x[0], c0.y[1] = p.y[0], c0.x[2] = p.x[1], c0.y[2] = p.y[1];
+    c1.x[0] = mx, c1.y[0] = my, c1.x[1] = p.x[2], c1.y[1] = p.y[2], c1.x[2] = p.x[0], c1.y[2] = p.y[0];
+    c0.depth = c1.depth = static_cast<int8_t>(p.depth + 1);
+    const int32_t i0 = add(c0), i1 = add(c1);
+    tris[t].alive = false;
+    alive_ -= 1;
+    inherit(t, 1, i0);
+    inherit(t, 2, i1);
+    link(i0, 1, i1, 2);
+    return {i0, i1};
+  }
+
+  int64_t maxCells_;
+  int64_t alive_ = 0;
+};
+
+void validate(const FourEightOptions& o) {
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
+    throw std::invalid_argument("tolerance must be > 0, got " + std::to_string(o.tolerance));
+  if (o.maxDepth < 0 || o.maxDepth > kFourEightMaxDepth)
+    throw std::invalid_argument("max_depth: expected 0.." + std::to_string(kFourEightMaxDepth) +
+                                ", got " + std::to_string(o.maxDepth));
+  if (o.minDepth < 0 || o.minDepth > o.maxDepth)
+    throw std::invalid_argument("min_depth: expected 0..max_depth = " +
+                                std::to_string(o.maxDepth) + ", got " + std::to_string(o.minDepth));
+  if (o.maxCells < 2) throw std::invalid_argument("max_cells: expected >= 2");
+}
+
+}  // namespace
+
+Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
+  detail::requirePlanarOrSpatial(s, "tessellate_48");
+  validate(o);
+  const int64_t R = int64_t(1) << (o.maxDepth / 2 + 2);
+  detail::LatticePoints points(s, R, R);
+  Bintree tree(R, s.domain(), o.maxCells);
+  std::vector<int32_t> pending{0, 1}, next, tested, rows;
+  std::vector<int64_t> ij;
+  std::vector<uint8_t> want;
+  while (!pending.empty()) {
+    // The triangles to test: corners and the three edge midpoints (b-c, a-b, c-a) of each.
+    tested.clear();
+    for (const int32_t t : pending) {
+      const Tri& T = tree.tris[t];
+      if (T.alive && T.depth >= o.minDepth && T.depth < o.maxDepth) tested.push_back(t);
+    }
+    ij.resize(12 * tested.size());
+    for (size_t k = 0; k < tested.size(); ++k) {
+      const Tri& T = tree.tris[tested[k]];
+      int64_t* q = &ij[12 * k];
+      for (int v = 0; v < 3; ++v) q[2 * v] = T.x[v], q[2 * v + 1] = T.y[v];
+      const int edges[3][2] = {{1, 2}, {0, 1}, {2, 0}};
+      for (int e = 0; e < 3; ++e) {
+        q[6 + 2 * e] = (T.x[edges[e][0]] + T.x[edges[e][1]]) / 2;
+        q[7 + 2 * e] = (T.y[edges[e][0]] + T.y[edges[e][1]]) / 2;
+      }
+    }
+    rows.resize(6 * tested.size());
+    points.ensure(ij.data(), 6 * tested.size(), rows.data());
+    want.assign(tested.size(), 0);
+    const double limit = 0.5 * o.tolerance;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, tested.size(), 1024),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t k = r.begin(); k < r.end(); ++k) {
+                          auto P = [&](int q) -> const glm::dvec3& { return points.point(rows[6 * k + q]); };
+                          double e = glm::distance(P(3), 0.5 * (P(1) + P(2)));
+                          e = std::max(e, glm::distance(P(4), 0.5 * (P(0) + P(1))));
+                          e = std::max(e, glm::distance(P(5), 0.5 * (P(2) + P(0))));
+                          want[k] = e > limit;
+                        }
+                      });
+    // Split in order: the untested shallow ones always, the tested ones that are not flat.
+    next.clear();
+    size_t k = 0;
+    for (const int32_t t : pending) {
+      const Tri& T = tree.tris[t];
+      const bool isTested = k < tested.size() && tested[k] == t;
+      const bool split = isTested ? want[k] != 0 : (T.alive && T.depth < o.minDepth);
+      if (isTested) ++k;
+      if (split && tree.tris[t].alive) tree.split(t, next);
+    }
+    pending.swap(next);
+  }
+  std::vector<int32_t> sizes;
+  std::vector<int64_t> corners;
+  sizes.reserve(tree.alive());
+  corners.reserve(6 * tree.alive());
+  for (const Tri& T : tree.tris) {
+    if (!T.alive) continue;
+    sizes.push_back(3);
+    for (int v = 0; v < 3; ++v) corners.push_back(T.x[v]), corners.push_back(T.y[v]);
+  }
+  return detail::assemble(points, poleSides(s), sizes, corners);
+}
+
+}  // namespace lisse::surfaces

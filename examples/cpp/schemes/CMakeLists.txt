@@ -1,0 +1,8 @@
+# A C++ pipeline using lisse's other subdivision schemes: find the installed package, link one
+# target.
+cmake_minimum_required(VERSION 3.18...4.5)
+project(lisse_example_schemes LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 17)
+find_package(lisse REQUIRED)
+add_executable(lisse_example_schemes main.cpp)
+target_link_libraries(lisse_example_schemes PRIVATE lisse::lisse)
