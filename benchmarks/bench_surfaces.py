@@ -37,11 +37,11 @@ def cases():
     yield "quadtree, bumpy bicubic sheet, tol 1e-4", sheet, \
         lambda s: S.tessellate_quadtree(s, 1e-4, max_depth=10, return_uv=True), 2.0
     yield "4-8, bumpy bicubic sheet, tol 1e-4", sheet, \
-        lambda s: S.tessellate_48(s, 1e-4, max_depth=22, return_uv=True), 2.0
-    yield "quadtree, NURBS torus, tol 1e-5", torus, \
-        lambda s: S.tessellate_quadtree(s, 1e-5, max_depth=10, return_uv=True), 2.0
-    yield "4-8, NURBS torus, tol 1e-5", torus, \
-        lambda s: S.tessellate_48(s, 1e-5, max_depth=22, return_uv=True), 2.0
+        lambda s: S.tessellate_48(s, 1e-4, max_depth=20, return_uv=True), 2.0
+    yield "quadtree, NURBS torus, tol 1e-4", torus, \
+        lambda s: S.tessellate_quadtree(s, 1e-4, max_depth=10, return_uv=True), 2.0
+    yield "4-8, NURBS torus, tol 1e-4", torus, \
+        lambda s: S.tessellate_48(s, 1e-4, max_depth=20, return_uv=True), 2.0
     yield "uniform 256 x 256, bumpy sheet (context)", sheet, \
         lambda s: S.tessellate(s, 256, 256, triangles=True, return_uv=True), None
 

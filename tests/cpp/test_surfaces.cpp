@@ -209,6 +209,31 @@ TEST(Adaptive, ClosedSurfacesAreWatertight) {
   EXPECT_FALSE(tessellateQuadtree(t, q).mesh.isClosed());
 }
 
+TEST(Adaptive, EdgeTablesAgreeWithTheValidatingMeshConstructor) {
+  // The tessellators number edges themselves (Mesh::fromTrusted): the validating constructor
+  // must find the same edges, closedness and Euler characteristic from the faces alone.
+  const BSplineSurface t = torus(1.0, 0.4), s = sphere(), b = bumpySheet();
+  QuadtreeOptions q;
+  q.tolerance = 3e-3;
+  FourEightOptions f;
+  f.tolerance = 3e-3;
+  for (const BSplineSurface* surface : {&t, &s, &b})
+    for (bool conforming : {true, false}) {
+      q.conforming = conforming;
+      const Tessellation all[3] = {tessellateQuadtree(*surface, q), tessellateFourEight(*surface, f),
+                                   tessellateUniform(*surface, 9, 7, conforming)};
+      for (int k = 0; k < 3; ++k) {
+        const Mesh& m = all[k].mesh;
+        const Mesh checked(m.points(), m.faceSizes(), m.faceVertices());
+        EXPECT_EQ(checked.numEdges(), m.numEdges());
+        EXPECT_EQ(checked.isClosed(), m.isClosed());
+        EXPECT_EQ(checked.eulerCharacteristic(), m.eulerCharacteristic());
+        // T-junctions (quadtree leaves as quads) may leave a vertex with two fans.
+        if (k > 0 || conforming) EXPECT_TRUE(checked.isManifold());
+      }
+    }
+}
+
 TEST(Adaptive, LatticePointsAreDirectEvaluationsBitForBit) {
   const BSplineSurface s = torus(1.0, 0.3);
   QuadtreeOptions q;

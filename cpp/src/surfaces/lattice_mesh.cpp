@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdlib>
+#include <new>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -23,28 +25,26 @@ KeyIndex::KeyIndex(size_t expected) {
     cap *= 2;
     --shift_;
   }
-  keys_.assign(cap, kEmpty);
-  values_.assign(cap, -1);
+  slots_.assign(cap, Slot{kEmpty, -1});
 }
 
 int32_t KeyIndex::find(int64_t key) const {
   const uint64_t k = static_cast<uint64_t>(key + kKeyOffset);
-  const size_t mask = keys_.size() - 1;
+  const size_t mask = slots_.size() - 1;
   for (size_t s = slot(k);; s = (s + 1) & mask) {
-    if (keys_[s] == k) return values_[s];
-    if (keys_[s] == kEmpty) return -1;
+    if (slots_[s].key == k) return slots_[s].value;
+    if (slots_[s].key == kEmpty) return -1;
   }
 }
 
 int32_t KeyIndex::insert(int64_t key, int32_t value) {
-  if (2 * (size_ + 1) > keys_.size()) grow();
+  if (2 * (size_ + 1) > slots_.size()) grow();
   const uint64_t k = static_cast<uint64_t>(key + kKeyOffset);
-  const size_t mask = keys_.size() - 1;
+  const size_t mask = slots_.size() - 1;
   for (size_t s = slot(k);; s = (s + 1) & mask) {
-    if (keys_[s] == k) return values_[s];
-    if (keys_[s] == kEmpty) {
-      keys_[s] = k;
-      values_[s] = value;
+    if (slots_[s].key == k) return slots_[s].value;
+    if (slots_[s].key == kEmpty) {
+      slots_[s] = Slot{k, value};
       ++size_;
       return value;
     }
@@ -52,25 +52,34 @@ int32_t KeyIndex::insert(int64_t key, int32_t value) {
 }
 
 void KeyIndex::grow() {
-  std::vector<uint64_t> keys(keys_.size() * 2, kEmpty);
-  std::vector<int32_t> values(keys.size(), -1);
-  keys.swap(keys_);
-  values.swap(values_);
+  std::vector<Slot> old(slots_.size() * 2, Slot{kEmpty, -1});
+  old.swap(slots_);
   --shift_;
-  const size_t mask = keys_.size() - 1;
-  for (size_t i = 0; i < keys.size(); ++i) {
-    if (keys[i] == kEmpty) continue;
-    size_t s = slot(keys[i]);
-    while (keys_[s] != kEmpty) s = (s + 1) & mask;
-    keys_[s] = keys[i];
-    values_[s] = values[i];
+  const size_t mask = slots_.size() - 1;
+  for (const Slot& o : old) {
+    if (o.key == kEmpty) continue;
+    size_t s = slot(o.key);
+    while (slots_[s].key != kEmpty) s = (s + 1) & mask;
+    slots_[s] = o;
   }
 }
+
+// -------------------------------------------------------------------------------- LatticeMap
+
+LatticeMap::LatticeMap(int64_t Ru, int64_t Rv) : Rv_(Rv) {
+  if ((Ru + 1) <= (int64_t(1) << 26) / (Rv + 1)) {
+    void* p = std::calloc(static_cast<size_t>((Ru + 1) * (Rv + 1)), sizeof(int32_t));
+    if (!p) throw std::bad_alloc();
+    dense_.reset(static_cast<int32_t*>(p));
+  }
+}
+
+void LatticeMap::Free::operator()(int32_t* p) const { std::free(p); }
 
 // ----------------------------------------------------------------------------- LatticePoints
 
 LatticePoints::LatticePoints(const Surface& s, int64_t Ru, int64_t Rv)
-    : surface_(s), eval_(s.lattice(Ru, Rv)), Ru_(Ru), Rv_(Rv) {}
+    : surface_(s), eval_(s.lattice(Ru, Rv)), Ru_(Ru), Rv_(Rv), index_(Ru, Rv) {}
 
 void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
   // New points get the next rows; duplicates inside the batch resolve to the first.
@@ -81,7 +90,7 @@ void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
     const size_t next = first + pending_.size() / 2;
     if (next > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
       throw std::length_error("tessellation: more than 2^31 evaluated points");
-    const int32_t row = index_.insert(key(i, j), static_cast<int32_t>(next));
+    const int32_t row = index_.insert(i, j, static_cast<int32_t>(next));
     if (static_cast<size_t>(row) == next) {
       pending_.push_back(i);
       pending_.push_back(j);
@@ -126,60 +135,107 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
   const Domain& dom = points.surface().domain();
   const int64_t Ru = points.Ru(), Rv = points.Rv();
   const std::array<int, 4> group = poleGroups(poles, dom);
-  // The vertex key of a corner: seams first (the far side is the near one), then poles.
-  auto canonical = [&](int64_t x, int64_t y) -> int64_t {
+  // A corner's vertex: seams first (the far side is the near one), then poles (-1 - group).
+  LatticeMap vertexOf(Ru, Rv);
+  int32_t poleVertex[4] = {-1, -1, -1, -1};
+  auto seam = [&](int64_t& x, int64_t& y) {
     if (dom.closedU && x == Ru) x = 0;
     if (dom.closedV && y == Rv) y = 0;
-    if (poles[0] && x == 0) return -1 - group[0];
-    if (poles[1] && x == Ru) return -1 - group[1];
-    if (poles[2] && y == 0) return -1 - group[2];
-    if (poles[3] && y == Rv) return -1 - group[3];
-    return points.key(x, y);
+  };
+  auto poleOf = [&](int64_t x, int64_t y) -> int {
+    if (poles[0] && x == 0) return group[0];
+    if (poles[1] && x == Ru) return group[1];
+    if (poles[2] && y == 0) return group[2];
+    if (poles[3] && y == Rv) return group[3];
+    return -1;
+  };
+  std::vector<int64_t> vertexIJ;  // 2 per vertex: its lattice point
+  auto vertex = [&](int64_t x, int64_t y) -> int32_t {
+    int64_t cx = x, cy = y;
+    seam(cx, cy);
+    const int p = poleOf(cx, cy);
+    const int32_t next = static_cast<int32_t>(vertexIJ.size() / 2);
+    const int32_t v = p >= 0 ? (poleVertex[p] < 0 ? (poleVertex[p] = next) : poleVertex[p])
+                             : vertexOf.insert(cx, cy, next);
+    if (v == next) {
+      // Welded seams keep the near side's parameters; a pole its first corner's.
+      vertexIJ.push_back(p >= 0 ? x : cx);
+      vertexIJ.push_back(p >= 0 ? y : cy);
+    }
+    return v;
   };
 
-  // Faces cleaned: consecutive repeats merged (also around the end), then kept only with >= 3
-  // distinct vertices. Vertices numbered by first appearance; each remembers its lattice point.
-  KeyIndex vertexOf(ij.size() / 4 + 16);
-  std::vector<int64_t> vertexIJ;  // 2 per vertex
+  // Faces cleaned: consecutive repeats merged (also around the end), kept only with >= 3
+  // distinct vertices. Each kept corner remembers its lattice point for the edge numbering.
   std::vector<int32_t> sizes, corners;
+  std::vector<int64_t> cornerIJ;
   sizes.reserve(faceSizes.size());
   corners.reserve(ij.size() / 2);
-  std::vector<int64_t> keys, raw;
+  cornerIJ.reserve(ij.size());
   size_t c = 0;
   for (const int32_t n : faceSizes) {
-    keys.clear();
-    raw.clear();
+    const size_t first = corners.size();
     for (int32_t k = 0; k < n; ++k, ++c) {
-      const int64_t x = ij[2 * c], y = ij[2 * c + 1];
-      const int64_t key = canonical(x, y);
-      if (!keys.empty() && keys.back() == key) continue;
-      keys.push_back(key);
-      // Welded seams keep the near side's parameters; poles keep their first corner's.
-      raw.push_back(key >= 0 ? key / (Rv + 1) : x);
-      raw.push_back(key >= 0 ? key % (Rv + 1) : y);
-    }
-    while (keys.size() > 1 && keys.front() == keys.back()) {
-      keys.pop_back();
-      raw.resize(raw.size() - 2);
-    }
-    if (keys.size() < 3) continue;
-    std::vector<int64_t> sorted(keys);
-    std::sort(sorted.begin(), sorted.end());
-    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) continue;
-    for (size_t k = 0; k < keys.size(); ++k) {
-      const int32_t next = static_cast<int32_t>(vertexIJ.size() / 2);
-      const int32_t v = vertexOf.insert(keys[k], next);
-      if (v == next) {
-        vertexIJ.push_back(raw[2 * k]);
-        vertexIJ.push_back(raw[2 * k + 1]);
-      }
+      const int32_t v = vertex(ij[2 * c], ij[2 * c + 1]);
+      if (corners.size() > first && corners.back() == v) continue;
       corners.push_back(v);
+      cornerIJ.push_back(ij[2 * c]);
+      cornerIJ.push_back(ij[2 * c + 1]);
     }
-    sizes.push_back(static_cast<int32_t>(keys.size()));
+    while (corners.size() > first + 1 && corners[first] == corners.back()) {
+      corners.pop_back();
+      cornerIJ.resize(cornerIJ.size() - 2);
+    }
+    bool keep = corners.size() >= first + 3;
+    for (size_t a = first; keep && a < corners.size(); ++a)
+      for (size_t b = a + 1; keep && b < corners.size(); ++b) keep = corners[a] != corners[b];
+    if (!keep) {
+      corners.resize(first);
+      cornerIJ.resize(2 * first);
+      continue;
+    }
+    sizes.push_back(static_cast<int32_t>(corners.size() - first));
   }
   if (sizes.empty()) throw std::invalid_argument("tessellation produced no faces");
 
-  const size_t nv = vertexIJ.size() / 2;
+  // Edges: the corners' (vertex, next vertex) pairs grouped by their smaller vertex; within a
+  // group (a few entries) equal larger vertices are one edge. Numbered in group order.
+  const size_t nv = vertexIJ.size() / 2, nc = corners.size();
+  std::vector<int32_t> offsets(sizes.size() + 1, 0);
+  for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
+  std::vector<int32_t> other(nc), start(nv + 1, 0), byCorner(nc);
+  for (size_t f = 0; f < sizes.size(); ++f)
+    for (int32_t k = offsets[f]; k < offsets[f + 1]; ++k) {
+      const int32_t l = k + 1 < offsets[f + 1] ? k + 1 : offsets[f];
+      const int32_t a = std::min(corners[k], corners[l]);
+      other[k] = std::max(corners[k], corners[l]);
+      ++start[a + 1];
+    }
+  for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  {
+    std::vector<int32_t> fill(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < sizes.size(); ++f)
+      for (int32_t k = offsets[f]; k < offsets[f + 1]; ++k) {
+        const int32_t l = k + 1 < offsets[f + 1] ? k + 1 : offsets[f];
+        byCorner[fill[std::min(corners[k], corners[l])]++] = k;
+      }
+  }
+  std::vector<int32_t> edgeVertices, faceEdges(nc);
+  edgeVertices.reserve(nc + 16);
+  for (size_t v = 0; v < nv; ++v)
+    for (int32_t p = start[v]; p < start[v + 1]; ++p) {
+      const int32_t k = byCorner[p];
+      int32_t e = -1;
+      for (int32_t q = start[v]; q < p && e < 0; ++q)
+        if (other[byCorner[q]] == other[k]) e = faceEdges[byCorner[q]];
+      if (e < 0) {
+        e = static_cast<int32_t>(edgeVertices.size() / 2);
+        edgeVertices.insert(edgeVertices.end(), {static_cast<int32_t>(v), other[k]});
+      }
+      faceEdges[k] = e;
+    }
+  (void)cornerIJ;
+
   std::vector<int32_t> rows(nv);
   points.ensure(vertexIJ.data(), nv, rows.data());
   std::vector<double> xyz(3 * nv), uv(2 * nv);
@@ -189,7 +245,10 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
     uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, vertexIJ[2 * v], Ru);
     uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, vertexIJ[2 * v + 1], Rv);
   }
-  return Tessellation{Mesh(std::move(xyz), std::move(sizes), std::move(corners)), std::move(uv)};
+  Mesh mesh = Mesh::fromTrusted(std::move(xyz), std::move(sizes), std::move(offsets),
+                                std::move(corners), std::move(edgeVertices), std::move(faceEdges),
+                                {}, {}, {});
+  return Tessellation{std::move(mesh), std::move(uv)};
 }
 
 void requirePlanarOrSpatial(const Surface& s, const char* what) {

@@ -3,6 +3,7 @@
 // batches) and the assembly of faces given by lattice corners into a Mesh (seams welded, poles
 // collapsed, faces cleaned). Private to src/surfaces.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -26,10 +27,41 @@ class KeyIndex {
  private:
   void grow();
   size_t slot(uint64_t k) const { return static_cast<size_t>((k * 0x9E3779B97F4A7C15ull) >> shift_); }
-  std::vector<uint64_t> keys_;
-  std::vector<int32_t> values_;
+  struct Slot {
+    uint64_t key;
+    int32_t value;
+  };
+  std::vector<Slot> slots_;  // key and value side by side: one cache line per probe
   int shift_ = 64;
   size_t size_ = 0;
+};
+
+/// One int32 per point of the lattice [0, Ru] x [0, Rv] (-1 when unset): a dense array when the
+/// lattice has at most 2^26 points (zero pages from calloc, so only the parts touched take
+/// memory), else a hash of the points used. Not thread-safe.
+class LatticeMap {
+ public:
+  LatticeMap(int64_t Ru, int64_t Rv);
+  int32_t get(int64_t i, int64_t j) const {
+    return dense_ ? dense_.get()[i * (Rv_ + 1) + j] - 1 : sparse_.find(i * (Rv_ + 1) + j);
+  }
+  /// Stores value (>= 0) at (i, j) unless one is stored; returns the value stored there.
+  int32_t insert(int64_t i, int64_t j, int32_t value) {
+    if (dense_) {
+      int32_t& v = dense_.get()[i * (Rv_ + 1) + j];  // value + 1; 0 = unset
+      if (v == 0) v = value + 1;
+      return v - 1;
+    }
+    return sparse_.insert(i * (Rv_ + 1) + j, value);
+  }
+
+ private:
+  struct Free {
+    void operator()(int32_t* p) const;
+  };
+  int64_t Rv_;
+  std::unique_ptr<int32_t, Free> dense_;
+  KeyIndex sparse_;
 };
 
 /// Surface points on one lattice Ru x Rv, evaluated on demand in batches.
@@ -39,7 +71,6 @@ class LatticePoints {
   const Surface& surface() const { return surface_; }
   int64_t Ru() const { return Ru_; }
   int64_t Rv() const { return Rv_; }
-  int64_t key(int64_t i, int64_t j) const { return i * (Rv_ + 1) + j; }
   /// ij: n by 2 lattice points; rows: n row indices of their evaluated points. The points not
   /// yet known are evaluated in one batch.
   void ensure(const int64_t* ij, size_t n, int32_t* rows);
@@ -50,7 +81,7 @@ class LatticePoints {
   const Surface& surface_;
   std::unique_ptr<LatticeEvaluator> eval_;
   int64_t Ru_, Rv_;
-  KeyIndex index_;
+  LatticeMap index_;
   std::vector<glm::dvec3> points_;
   std::vector<int64_t> pending_;
   std::vector<double> scratch_;
@@ -61,6 +92,9 @@ class LatticePoints {
 /// pole (adjacent poles are one vertex). Per face, repeated consecutive vertices are merged; a
 /// face left with fewer than 3 or with repeated vertices is dropped. Vertices are numbered in
 /// order of first appearance; a pole vertex takes the parameters of its first corner.
+/// The faces must form a mesh whose edges each lie in at most two faces, consistently oriented
+/// (all the tessellators' outputs are, by construction): edges are numbered here by their vertex
+/// pairs (grouped by the smaller vertex) and the Mesh is not re-validated.
 Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
                       const std::vector<int32_t>& faceSizes, const std::vector<int64_t>& ij);
 

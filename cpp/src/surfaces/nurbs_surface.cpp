@@ -116,16 +116,29 @@ void BSplineSurface::evaluate(const double* uv, size_t n, double* out) const {
                                  curves::Outside::Clamp, out);
 }
 
+// Column curves: for lattice line j (v fixed) the nu homogeneous points
+// D_j[a] = sum_b N_b(v_j) Pw[a][b], so a point (i, j) is sum_a N_a(u_i) D_j[a], (pu + 1)
+// multiply-adds per coordinate. Kept for every line met while (Rv + 1) nu dh <= 2^22 doubles.
+constexpr size_t kMaxColumnDoubles = size_t(1) << 22;
+
 class BSplineLattice : public LatticeEvaluator {
  public:
   BSplineLattice(const BSplineSurface& s, int64_t Ru, int64_t Rv)
       : s_(s),
         U_(s.knotsU_, s.nu_, s.pu_, s.domain().u0, s.domain().u1, Ru),
-        V_(s.knotsV_, s.nv_, s.pv_, s.domain().v0, s.domain().v1, Rv) {}
+        V_(s.knotsV_, s.nv_, s.pv_, s.domain().v0, s.domain().v1, Rv),
+        dh_(s.weights_.empty() ? s.dimension() : s.dimension() + 1),
+        columns_(V_.dense && static_cast<size_t>(Rv + 1) * s.nu_ * dh_ <= kMaxColumnDoubles) {
+    if (columns_) {
+      columnDone_.assign(static_cast<size_t>(Rv + 1), 0);
+      column_.resize(static_cast<size_t>(Rv + 1) * s.nu_ * dh_);
+    }
+  }
 
   void evaluate(const int64_t* ij, size_t n, double* out) override {
     U_.prepare(ij, n, 0);
     V_.prepare(ij, n, 1);
+    if (columns_) prepareColumns(ij, n);
     const size_t grain = 2048;
     if (n < 2 * grain) {
       run(ij, 0, n, out);
@@ -136,24 +149,57 @@ class BSplineLattice : public LatticeEvaluator {
   }
 
  private:
-  // Points [b, e): the weighted sum of the (pu+1)(pv+1) homogeneous control points, v inner.
+  // The column curves of the lines the batch meets and that are not known yet.
+  void prepareColumns(const int64_t* ij, size_t n) {
+    std::vector<int64_t> missing;
+    for (size_t k = 0; k < n; ++k) {
+      const int64_t j = ij[2 * k + 1];
+      if (!columnDone_[j]) columnDone_[j] = 1, missing.push_back(j);
+    }
+    const int nu = s_.nu_, nv = s_.nv_, pv = s_.pv_, dh = dh_;
+    const double* Pw = s_.homogeneous_.data();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, missing.size(), 64),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t k = r.begin(); k < r.end(); ++k) {
+                          const int64_t j = missing[k];
+                          const int32_t sv = V_.span[j];
+                          const double* Nv = &V_.basis[static_cast<size_t>(j) * (pv + 1)];
+                          double* D = &column_[static_cast<size_t>(j) * nu * dh];
+                          for (int a = 0; a < nu; ++a) {
+                            const double* row = &Pw[(static_cast<size_t>(a) * nv + (sv - pv)) * dh];
+                            double* t = D + a * dh;
+                            for (int c = 0; c < dh; ++c) t[c] = 0.0;
+                            for (int b = 0; b <= pv; ++b)
+                              for (int c = 0; c < dh; ++c) t[c] += Nv[b] * row[b * dh + c];
+                          }
+                        }
+                      });
+  }
+
+  // Points [b, e): the weighted sum of the (pu+1)(pv+1) homogeneous control points, v inner
+  // (the curves kernel's order), through the column curves when they are kept.
   void run(const int64_t* ij, size_t b, size_t e, double* out) const {
-    const int pu = s_.pu_, pv = s_.pv_, nv = s_.nv_, d = s_.dimension();
+    const int pu = s_.pu_, pv = s_.pv_, nu = s_.nu_, nv = s_.nv_, d = s_.dimension(), dh = dh_;
     const bool rational = !s_.weights_.empty();
-    const int dh = rational ? d + 1 : d;
     const double* Pw = s_.homogeneous_.data();
     double Nu[curves::kMaxDegree + 1], Nv[curves::kMaxDegree + 1], acc[8], tmp[8];
     for (size_t k = b; k < e; ++k) {
       int32_t su, sv;
       const double* bu = line(U_, ij[2 * k], su, Nu);
-      const double* bv = line(V_, ij[2 * k + 1], sv, Nv);
       for (int c = 0; c < dh; ++c) acc[c] = 0.0;
-      for (int i = 0; i <= pu; ++i) {
-        for (int c = 0; c < dh; ++c) tmp[c] = 0.0;
-        const double* row = &Pw[(static_cast<size_t>(su - pu + i) * nv + (sv - pv)) * dh];
-        for (int j = 0; j <= pv; ++j)
-          for (int c = 0; c < dh; ++c) tmp[c] += bv[j] * row[j * dh + c];
-        for (int c = 0; c < dh; ++c) acc[c] += bu[i] * tmp[c];
+      if (columns_) {
+        const double* D = &column_[(static_cast<size_t>(ij[2 * k + 1]) * nu + (su - pu)) * dh];
+        for (int i = 0; i <= pu; ++i)
+          for (int c = 0; c < dh; ++c) acc[c] += bu[i] * D[i * dh + c];
+      } else {
+        const double* bv = line(V_, ij[2 * k + 1], sv, Nv);
+        for (int i = 0; i <= pu; ++i) {
+          for (int c = 0; c < dh; ++c) tmp[c] = 0.0;
+          const double* row = &Pw[(static_cast<size_t>(su - pu + i) * nv + (sv - pv)) * dh];
+          for (int j = 0; j <= pv; ++j)
+            for (int c = 0; c < dh; ++c) tmp[c] += bv[j] * row[j * dh + c];
+          for (int c = 0; c < dh; ++c) acc[c] += bu[i] * tmp[c];
+        }
       }
       double* res = out + k * d;
       if (rational)
@@ -174,6 +220,10 @@ class BSplineLattice : public LatticeEvaluator {
 
   const BSplineSurface& s_;
   LineCache U_, V_;
+  int dh_;
+  bool columns_;
+  std::vector<uint8_t> columnDone_;
+  std::vector<double> column_;
 };
 
 std::unique_ptr<LatticeEvaluator> BSplineSurface::lattice(int64_t Ru, int64_t Rv) const {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -92,33 +93,44 @@ std::vector<Cell> leaves(detail::LatticePoints& points, const QuadtreeOptions& o
   return out;
 }
 
-// Sorted keys (line * (R + 1) + position) of the leaf corners on each horizontal line (y) and
-// each vertical line (x); a closed direction's two end lines share their points.
-struct Lines {
-  int64_t R;
-  std::vector<int64_t> horizontal, vertical;
-  Lines(const std::vector<Cell>& L, int64_t R, const Domain& d) : R(R) {
+// The leaf corners, a closed direction's far side stored as its near side.
+class Corners {
+ public:
+  Corners(const std::vector<Cell>& L, int64_t R, const Domain& d) : R_(R), d_(d), at_(R, R) {
     for (const Cell& c : L)
-      for (const auto& [px, py] : {std::pair{c.x, c.y}, {c.x + c.size, c.y},
-                                   {c.x + c.size, c.y + c.size}, {c.x, c.y + c.size}}) {
-        horizontal.push_back(py * (R + 1) + px);
-        vertical.push_back(px * (R + 1) + py);
-        if (d.closedV && (py == 0 || py == R)) horizontal.push_back((R - py) * (R + 1) + px);
-        if (d.closedU && (px == 0 || px == R)) vertical.push_back((R - px) * (R + 1) + py);
-      }
-    for (auto* v : {&horizontal, &vertical}) {
-      std::sort(v->begin(), v->end());
-      v->erase(std::unique(v->begin(), v->end()), v->end());
-    }
+      for (const auto& [x, y] : {std::pair{c.x, c.y}, {c.x + c.size, c.y},
+                                 {c.x + c.size, c.y + c.size}, {c.x, c.y + c.size}})
+        mark(x, y);
   }
-  // Positions strictly between a and b on `line`, ascending.
-  static std::pair<const int64_t*, const int64_t*> between(const std::vector<int64_t>& keys,
-                                                           int64_t R, int64_t line, int64_t a,
-                                                           int64_t b) {
-    const int64_t* lo = std::upper_bound(keys.data(), keys.data() + keys.size(), line * (R + 1) + a);
-    const int64_t* hi = std::lower_bound(lo, keys.data() + keys.size(), line * (R + 1) + b);
-    return {lo, hi};
+  /// Appends the leaf corners strictly inside the axis-parallel segment a-b, in order from a.
+  /// In a quadtree a corner lies inside a leaf's edge only if the edge's midpoint is one (the
+  /// cell across was split there), so halving finds them all; depth <= log2 |b - a|.
+  void between(int64_t ax, int64_t ay, int64_t bx, int64_t by, std::vector<int64_t>& out) const {
+    const int64_t len = std::abs(bx - ax) + std::abs(by - ay);
+    if (len < 2) return;
+    const int64_t mx = (ax + bx) / 2, my = (ay + by) / 2;
+    if (!has(mx, my)) return;
+    between(ax, ay, mx, my, out);
+    out.push_back(mx), out.push_back(my);
+    between(mx, my, bx, by, out);
   }
+
+ private:
+  void mark(int64_t x, int64_t y) {
+    wrap(x, y);
+    at_.insert(x, y, 1);
+  }
+  bool has(int64_t x, int64_t y) const {
+    wrap(x, y);
+    return at_.get(x, y) >= 0;
+  }
+  void wrap(int64_t& x, int64_t& y) const {
+    if (d_.closedU && x == R_) x = 0;
+    if (d_.closedV && y == R_) y = 0;
+  }
+  int64_t R_;
+  Domain d_;
+  detail::LatticeMap at_;
 };
 
 }  // namespace
@@ -140,24 +152,18 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
           corner(c.x, c.y + c.size);
     return detail::assemble(points, poles, sizes, ij);
   }
-  const Lines lines(L, R, s.domain());
+  const Corners leafCorners(L, R, s.domain());
   std::vector<int64_t> ring;  // 2 per ring vertex, counter-clockwise from the lower-left corner
   for (const Cell& c : L) {
     const int64_t x0 = c.x, y0 = c.y, x1 = c.x + c.size, y1 = c.y + c.size;
-    ring.clear();
-    auto add = [&](int64_t x, int64_t y) { ring.push_back(x), ring.push_back(y); };
-    add(x0, y0);
-    auto [b0, b1] = Lines::between(lines.horizontal, R, y0, x0, x1);
-    for (auto p = b0; p != b1; ++p) add(*p % (R + 1), y0);
-    add(x1, y0);
-    auto [r0, r1] = Lines::between(lines.vertical, R, x1, y0, y1);
-    for (auto p = r0; p != r1; ++p) add(x1, *p % (R + 1));
-    add(x1, y1);
-    auto [t0, t1] = Lines::between(lines.horizontal, R, y1, x0, x1);
-    for (auto p = t1; p != t0; --p) add(p[-1] % (R + 1), y1);
-    add(x0, y1);
-    auto [l0, l1] = Lines::between(lines.vertical, R, x0, y0, y1);
-    for (auto p = l1; p != l0; --p) add(x0, p[-1] % (R + 1));
+    ring.assign({x0, y0});
+    leafCorners.between(x0, y0, x1, y0, ring);
+    ring.insert(ring.end(), {x1, y0});
+    leafCorners.between(x1, y0, x1, y1, ring);
+    ring.insert(ring.end(), {x1, y1});
+    leafCorners.between(x1, y1, x0, y1, ring);
+    ring.insert(ring.end(), {x0, y1});
+    leafCorners.between(x0, y1, x0, y0, ring);
     const size_t n = ring.size() / 2;
     if (n == 4) {
       for (int k : {0, 1, 2, 0, 2, 3}) corner(ring[2 * k], ring[2 * k + 1]);
