@@ -43,8 +43,8 @@ constexpr int kMaxCurveLevels = 20;
 constexpr int64_t kMaxCurvePoints = int64_t(1) << 26;
 
 /// Refines `points` (n by d, n >= 2, finite) `levels` times: returns m by d. Closed: m = n 2^L
-/// (no corners); open: see the rules above (chaikin open: 2 (m - 1) per level, degree 1 and 3
-/// and four-point open: 2 m - 1).
+/// (no corners); open, per level: degree 2 (chaikin) and de-rham m -> 2 m, degree 1 and 3 and
+/// four-point m -> 2 m - 1. The output size is checked against kMaxCurvePoints first.
 std::vector<double> subdivideCurve(const double* points, size_t n, int d, CurveScheme scheme,
                                    int levels, const CurveOptions& options = CurveOptions());
 

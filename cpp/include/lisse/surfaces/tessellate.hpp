@@ -10,7 +10,11 @@
 ///     are those of u = u0 (their uv carries u0), so closed surfaces give closed meshes;
 ///   * a side that collapses to one point (poleSides) becomes one vertex; faces that lose
 ///     vertices there lose them (a quad at a pole becomes a triangle; fewer than 3 left: dropped).
-///   * faces are counter-clockwise in (u, v). Results do not depend on the thread count.
+///   * faces are counter-clockwise in (u, v); vertices are numbered in order of first appearance
+///     in the faces; the Mesh's edges are numbered by the tessellator (Mesh::fromTrusted: the
+///     faces are conforming by construction). Results do not depend on the thread count.
+///   * points are the surface's own values at the returned parameters (for BSplineSurface, bit
+///     for bit those of evaluate()).
 /// Errors: std::invalid_argument naming the argument (tolerance, depths, sizes, dimension), and
 /// std::length_error when an adaptive tessellation would exceed its cell budget (maxCells).
 #include <cstdint>
@@ -34,7 +38,7 @@ constexpr int64_t kMaxGridPoints = int64_t(1) << 26;
 
 /// nu x nv cells of the uniform parameter grid (nu, nv >= 1): quads (a, b, c, d) per cell or two
 /// triangles (a, b, c), (a, c, d) (all first triangles, then all second ones); cells are ordered
-/// i-major (u), vertices by grid index (i (nv + 1) + j).
+/// i-major (u); vertices in order of first appearance in the faces.
 Tessellation tessellateUniform(const Surface& s, int64_t nu, int64_t nv, bool triangles);
 
 struct QuadtreeOptions {
