@@ -135,13 +135,8 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
   const Domain& dom = points.surface().domain();
   const int64_t Ru = points.Ru(), Rv = points.Rv();
   const std::array<int, 4> group = poleGroups(poles, dom);
-  // A corner's vertex: seams first (the far side is the near one), then poles (-1 - group).
-  LatticeMap vertexOf(Ru, Rv);
-  int32_t poleVertex[4] = {-1, -1, -1, -1};
-  auto seam = [&](int64_t& x, int64_t& y) {
-    if (dom.closedU && x == Ru) x = 0;
-    if (dom.closedV && y == Rv) y = 0;
-  };
+  // A corner's lattice point: a closed direction's far side is the near one. Its vertex: the
+  // pole's when it lies on a pole side, else its evaluated point's (one vertex per point).
   auto poleOf = [&](int64_t x, int64_t y) -> int {
     if (poles[0] && x == 0) return group[0];
     if (poles[1] && x == Ru) return group[1];
@@ -149,54 +144,75 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
     if (poles[3] && y == Rv) return group[3];
     return -1;
   };
+  const size_t nIn = ij.size() / 2;
+  std::vector<int64_t> canon(ij);
+  for (size_t k = 0; k < nIn; ++k) {
+    if (dom.closedU && canon[2 * k] == Ru) canon[2 * k] = 0;
+    if (dom.closedV && canon[2 * k + 1] == Rv) canon[2 * k + 1] = 0;
+  }
+  std::vector<int32_t> cornerRow(nIn);
+  points.ensure(canon.data(), nIn, cornerRow.data());  // one batch for the points not known yet
+  std::vector<int32_t> vertexOfRow(points.evaluations(), -1), vertexRow;
+  int32_t poleVertex[4] = {-1, -1, -1, -1};
   std::vector<int64_t> vertexIJ;  // 2 per vertex: its lattice point
-  auto vertex = [&](int64_t x, int64_t y) -> int32_t {
-    int64_t cx = x, cy = y;
-    seam(cx, cy);
-    const int p = poleOf(cx, cy);
-    const int32_t next = static_cast<int32_t>(vertexIJ.size() / 2);
-    const int32_t v = p >= 0 ? (poleVertex[p] < 0 ? (poleVertex[p] = next) : poleVertex[p])
-                             : vertexOf.insert(cx, cy, next);
-    if (v == next) {
-      // Welded seams keep the near side's parameters; a pole its first corner's.
-      vertexIJ.push_back(p >= 0 ? x : cx);
-      vertexIJ.push_back(p >= 0 ? y : cy);
+  auto vertex = [&](size_t k) -> int32_t {
+    const int64_t x = canon[2 * k], y = canon[2 * k + 1];
+    const int p = poleOf(x, y);
+    int32_t& v = p >= 0 ? poleVertex[p] : vertexOfRow[cornerRow[k]];
+    if (v < 0) {  // a pole takes its first corner's point and parameters
+      v = static_cast<int32_t>(vertexRow.size());
+      vertexRow.push_back(cornerRow[k]);
+      vertexIJ.push_back(x);
+      vertexIJ.push_back(y);
     }
     return v;
   };
 
   // Faces cleaned: consecutive repeats merged (also around the end), kept only with >= 3
-  // distinct vertices. Each kept corner remembers its lattice point for the edge numbering.
+  // distinct vertices.
   std::vector<int32_t> sizes, corners;
-  std::vector<int64_t> cornerIJ;
   sizes.reserve(faceSizes.size());
   corners.reserve(ij.size() / 2);
-  cornerIJ.reserve(ij.size());
   size_t c = 0;
   for (const int32_t n : faceSizes) {
     const size_t first = corners.size();
     for (int32_t k = 0; k < n; ++k, ++c) {
-      const int32_t v = vertex(ij[2 * c], ij[2 * c + 1]);
+      const int32_t v = vertex(c);
       if (corners.size() > first && corners.back() == v) continue;
       corners.push_back(v);
-      cornerIJ.push_back(ij[2 * c]);
-      cornerIJ.push_back(ij[2 * c + 1]);
     }
     while (corners.size() > first + 1 && corners[first] == corners.back()) {
       corners.pop_back();
-      cornerIJ.resize(cornerIJ.size() - 2);
     }
     bool keep = corners.size() >= first + 3;
     for (size_t a = first; keep && a < corners.size(); ++a)
       for (size_t b = a + 1; keep && b < corners.size(); ++b) keep = corners[a] != corners[b];
     if (!keep) {
       corners.resize(first);
-      cornerIJ.resize(2 * first);
       continue;
     }
     sizes.push_back(static_cast<int32_t>(corners.size() - first));
   }
   if (sizes.empty()) throw std::invalid_argument("tessellation produced no faces");
+  // Vertices met only in dropped faces (collapsed at a pole) are removed.
+  {
+    std::vector<int32_t> renumber(vertexRow.size(), -1);
+    for (const int32_t v : corners) renumber[v] = 0;
+    int32_t used = 0;
+    for (int32_t& r : renumber)
+      if (r == 0) r = used++;
+    if (static_cast<size_t>(used) < vertexRow.size()) {
+      for (int32_t& v : corners) v = renumber[v];
+      for (size_t v = 0; v < renumber.size(); ++v)
+        if (renumber[v] >= 0) {
+          vertexRow[renumber[v]] = vertexRow[v];
+          vertexIJ[2 * renumber[v]] = vertexIJ[2 * v];
+          vertexIJ[2 * renumber[v] + 1] = vertexIJ[2 * v + 1];
+        }
+      vertexRow.resize(used);
+      vertexIJ.resize(2 * static_cast<size_t>(used));
+    }
+  }
 
   // Edges: the corners' (vertex, next vertex) pairs grouped by their smaller vertex; within a
   // group (a few entries) equal larger vertices are one edge. Numbered in group order.
@@ -234,13 +250,10 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
       }
       faceEdges[k] = e;
     }
-  (void)cornerIJ;
 
-  std::vector<int32_t> rows(nv);
-  points.ensure(vertexIJ.data(), nv, rows.data());
   std::vector<double> xyz(3 * nv), uv(2 * nv);
   for (size_t v = 0; v < nv; ++v) {
-    const glm::dvec3& p = points.point(rows[v]);
+    const glm::dvec3& p = points.point(vertexRow[v]);
     xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
     uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, vertexIJ[2 * v], Ru);
     uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, vertexIJ[2 * v + 1], Rv);
