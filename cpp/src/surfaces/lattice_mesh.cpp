@@ -1,0 +1,273 @@
+#include "lattice_mesh.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <new>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace lisse::surfaces::detail {
+
+// ---------------------------------------------------------------------------------- KeyIndex
+
+namespace {
+constexpr uint64_t kEmpty = std::numeric_limits<uint64_t>::max();
+constexpr int64_t kKeyOffset = 16;  // keys >= -16 are stored as key + 16
+}  // namespace
+
+KeyIndex::KeyIndex(size_t expected) {
+  size_t cap = 16;
+  shift_ = 60;
+  while (cap < 2 * expected) {
+    cap *= 2;
+    --shift_;
+  }
+  slots_.assign(cap, Slot{kEmpty, -1});
+}
+
+int32_t KeyIndex::find(int64_t key) const {
+  const uint64_t k = static_cast<uint64_t>(key + kKeyOffset);
+  const size_t mask = slots_.size() - 1;
+  for (size_t s = slot(k);; s = (s + 1) & mask) {
+    if (slots_[s].key == k) return slots_[s].value;
+    if (slots_[s].key == kEmpty) return -1;
+  }
+}
+
+int32_t KeyIndex::insert(int64_t key, int32_t value) {
+  if (2 * (size_ + 1) > slots_.size()) grow();
+  const uint64_t k = static_cast<uint64_t>(key + kKeyOffset);
+  const size_t mask = slots_.size() - 1;
+  for (size_t s = slot(k);; s = (s + 1) & mask) {
+    if (slots_[s].key == k) return slots_[s].value;
+    if (slots_[s].key == kEmpty) {
+      slots_[s] = Slot{k, value};
+      ++size_;
+      return value;
+    }
+  }
+}
+
+void KeyIndex::grow() {
+  std::vector<Slot> old(slots_.size() * 2, Slot{kEmpty, -1});
+  old.swap(slots_);
+  --shift_;
+  const size_t mask = slots_.size() - 1;
+  for (const Slot& o : old) {
+    if (o.key == kEmpty) continue;
+    size_t s = slot(o.key);
+    while (slots_[s].key != kEmpty) s = (s + 1) & mask;
+    slots_[s] = o;
+  }
+}
+
+// -------------------------------------------------------------------------------- LatticeMap
+
+LatticeMap::LatticeMap(int64_t Ru, int64_t Rv) : Rv_(Rv) {
+  if ((Ru + 1) <= (int64_t(1) << 26) / (Rv + 1)) {
+    void* p = std::calloc(static_cast<size_t>((Ru + 1) * (Rv + 1)), sizeof(int32_t));
+    if (!p) throw std::bad_alloc();
+    dense_.reset(static_cast<int32_t*>(p));
+  }
+}
+
+void LatticeMap::Free::operator()(int32_t* p) const { std::free(p); }
+
+// ----------------------------------------------------------------------------- LatticePoints
+
+LatticePoints::LatticePoints(const Surface& s, int64_t Ru, int64_t Rv)
+    : surface_(s), eval_(s.lattice(Ru, Rv)), Ru_(Ru), Rv_(Rv), index_(Ru, Rv) {}
+
+void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
+  // New points get the next rows; duplicates inside the batch resolve to the first.
+  const size_t first = points_.size();
+  pending_.clear();
+  for (size_t k = 0; k < n; ++k) {
+    const int64_t i = ij[2 * k], j = ij[2 * k + 1];
+    const size_t next = first + pending_.size() / 2;
+    if (next > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
+      throw std::length_error("tessellation: more than 2^31 evaluated points");
+    const int32_t row = index_.insert(i, j, static_cast<int32_t>(next));
+    if (static_cast<size_t>(row) == next) {
+      pending_.push_back(i);
+      pending_.push_back(j);
+    }
+    rows[k] = row;
+  }
+  const size_t m = pending_.size() / 2;
+  if (m == 0) return;
+  const int d = surface_.dimension();
+  scratch_.resize(m * d);
+  eval_->evaluate(pending_.data(), m, scratch_.data());
+  points_.resize(first + m);
+  for (size_t k = 0; k < m; ++k) {
+    const double* p = &scratch_[k * d];
+    points_[first + k] = glm::dvec3(p[0], p[1], d == 3 ? p[2] : 0.0);
+  }
+}
+
+// ---------------------------------------------------------------------------------- assemble
+
+namespace {
+
+// Union of adjacent pole sides (they share a corner, so they are one point).
+std::array<int, 4> poleGroups(const std::vector<bool>& poles, const Domain& d) {
+  std::array<int, 4> g{0, 1, 2, 3};
+  auto join = [&](int a, int b) {
+    if (!poles[a] || !poles[b]) return;
+    const int lo = std::min(g[a], g[b]), hi = std::max(g[a], g[b]);
+    for (int& x : g)
+      if (x == hi) x = lo;
+  };
+  join(0, 2), join(0, 3), join(1, 2), join(1, 3);
+  if (d.closedU) join(0, 1);
+  if (d.closedV) join(2, 3);
+  return g;
+}
+
+}  // namespace
+
+Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
+                      const std::vector<int32_t>& faceSizes, const std::vector<int64_t>& ij) {
+  const Domain& dom = points.surface().domain();
+  const int64_t Ru = points.Ru(), Rv = points.Rv();
+  const std::array<int, 4> group = poleGroups(poles, dom);
+  // A corner's lattice point: a closed direction's far side is the near one. Its vertex: the
+  // pole's when it lies on a pole side, else its evaluated point's (one vertex per point).
+  auto poleOf = [&](int64_t x, int64_t y) -> int {
+    if (poles[0] && x == 0) return group[0];
+    if (poles[1] && x == Ru) return group[1];
+    if (poles[2] && y == 0) return group[2];
+    if (poles[3] && y == Rv) return group[3];
+    return -1;
+  };
+  const size_t nIn = ij.size() / 2;
+  std::vector<int64_t> canon(ij);
+  for (size_t k = 0; k < nIn; ++k) {
+    if (dom.closedU && canon[2 * k] == Ru) canon[2 * k] = 0;
+    if (dom.closedV && canon[2 * k + 1] == Rv) canon[2 * k + 1] = 0;
+  }
+  std::vector<int32_t> cornerRow(nIn);
+  points.ensure(canon.data(), nIn, cornerRow.data());  // one batch for the points not known yet
+  std::vector<int32_t> vertexOfRow(points.evaluations(), -1), vertexRow;
+  int32_t poleVertex[4] = {-1, -1, -1, -1};
+  std::vector<int64_t> vertexIJ;  // 2 per vertex: its lattice point
+  auto vertex = [&](size_t k) -> int32_t {
+    const int64_t x = canon[2 * k], y = canon[2 * k + 1];
+    const int p = poleOf(x, y);
+    int32_t& v = p >= 0 ? poleVertex[p] : vertexOfRow[cornerRow[k]];
+    if (v < 0) {  // a pole takes its first corner's point and parameters
+      v = static_cast<int32_t>(vertexRow.size());
+      vertexRow.push_back(cornerRow[k]);
+      vertexIJ.push_back(x);
+      vertexIJ.push_back(y);
+    }
+    return v;
+  };
+
+  // Faces cleaned: consecutive repeats merged (also around the end), kept only with >= 3
+  // distinct vertices.
+  std::vector<int32_t> sizes, corners;
+  sizes.reserve(faceSizes.size());
+  corners.reserve(ij.size() / 2);
+  size_t c = 0;
+  for (const int32_t n : faceSizes) {
+    const size_t first = corners.size();
+    for (int32_t k = 0; k < n; ++k, ++c) {
+      const int32_t v = vertex(c);
+      if (corners.size() > first && corners.back() == v) continue;
+      corners.push_back(v);
+    }
+    while (corners.size() > first + 1 && corners[first] == corners.back()) {
+      corners.pop_back();
+    }
+    bool keep = corners.size() >= first + 3;
+    for (size_t a = first; keep && a < corners.size(); ++a)
+      for (size_t b = a + 1; keep && b < corners.size(); ++b) keep = corners[a] != corners[b];
+    if (!keep) {
+      corners.resize(first);
+      continue;
+    }
+    sizes.push_back(static_cast<int32_t>(corners.size() - first));
+  }
+  if (sizes.empty()) throw std::invalid_argument("tessellation produced no faces");
+  // Vertices met only in dropped faces (collapsed at a pole) are removed.
+  {
+    std::vector<int32_t> renumber(vertexRow.size(), -1);
+    for (const int32_t v : corners) renumber[v] = 0;
+    int32_t used = 0;
+    for (int32_t& r : renumber)
+      if (r == 0) r = used++;
+    if (static_cast<size_t>(used) < vertexRow.size()) {
+      for (int32_t& v : corners) v = renumber[v];
+      for (size_t v = 0; v < renumber.size(); ++v)
+        if (renumber[v] >= 0) {
+          vertexRow[renumber[v]] = vertexRow[v];
+          vertexIJ[2 * renumber[v]] = vertexIJ[2 * v];
+          vertexIJ[2 * renumber[v] + 1] = vertexIJ[2 * v + 1];
+        }
+      vertexRow.resize(used);
+      vertexIJ.resize(2 * static_cast<size_t>(used));
+    }
+  }
+
+  // Edges: the corners' (vertex, next vertex) pairs grouped by their smaller vertex; within a
+  // group (a few entries) equal larger vertices are one edge. Numbered in group order.
+  const size_t nv = vertexIJ.size() / 2, nc = corners.size();
+  std::vector<int32_t> offsets(sizes.size() + 1, 0);
+  for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
+  std::vector<int32_t> other(nc), start(nv + 1, 0), byCorner(nc);
+  for (size_t f = 0; f < sizes.size(); ++f)
+    for (int32_t k = offsets[f]; k < offsets[f + 1]; ++k) {
+      const int32_t l = k + 1 < offsets[f + 1] ? k + 1 : offsets[f];
+      const int32_t a = std::min(corners[k], corners[l]);
+      other[k] = std::max(corners[k], corners[l]);
+      ++start[a + 1];
+    }
+  for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  {
+    std::vector<int32_t> fill(start.begin(), start.end() - 1);
+    for (size_t f = 0; f < sizes.size(); ++f)
+      for (int32_t k = offsets[f]; k < offsets[f + 1]; ++k) {
+        const int32_t l = k + 1 < offsets[f + 1] ? k + 1 : offsets[f];
+        byCorner[fill[std::min(corners[k], corners[l])]++] = k;
+      }
+  }
+  std::vector<int32_t> edgeVertices, faceEdges(nc);
+  edgeVertices.reserve(nc + 16);
+  for (size_t v = 0; v < nv; ++v)
+    for (int32_t p = start[v]; p < start[v + 1]; ++p) {
+      const int32_t k = byCorner[p];
+      int32_t e = -1;
+      for (int32_t q = start[v]; q < p && e < 0; ++q)
+        if (other[byCorner[q]] == other[k]) e = faceEdges[byCorner[q]];
+      if (e < 0) {
+        e = static_cast<int32_t>(edgeVertices.size() / 2);
+        edgeVertices.insert(edgeVertices.end(), {static_cast<int32_t>(v), other[k]});
+      }
+      faceEdges[k] = e;
+    }
+
+  std::vector<double> xyz(3 * nv), uv(2 * nv);
+  for (size_t v = 0; v < nv; ++v) {
+    const glm::dvec3& p = points.point(vertexRow[v]);
+    xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
+    uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, vertexIJ[2 * v], Ru);
+    uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, vertexIJ[2 * v + 1], Rv);
+  }
+  Mesh mesh = Mesh::fromTrusted(std::move(xyz), std::move(sizes), std::move(offsets),
+                                std::move(corners), std::move(edgeVertices), std::move(faceEdges),
+                                {}, {}, {});
+  return Tessellation{std::move(mesh), std::move(uv)};
+}
+
+void requirePlanarOrSpatial(const Surface& s, const char* what) {
+  if (s.dimension() != 2 && s.dimension() != 3)
+    throw std::invalid_argument(std::string(what) + ": the surface must have 2 or 3 coordinates, "
+                                "got " + std::to_string(s.dimension()));
+}
+
+}  // namespace lisse::surfaces::detail
