@@ -2,6 +2,7 @@
 # Each layer lists its sources in src/<layer>/sources.cmake (owned by that layer), appended to
 # LISSE_CORE_SOURCES relative to src/.
 set(LISSE_CORE_SOURCES
+  core/memory.cpp
   core/options.cpp
   mesh/half_edges.cpp
   mesh/io.cpp

@@ -16,7 +16,33 @@ using namespace nb::literals;
 void warnAll(const std::vector<std::string>& warnings) {
   if (warnings.empty()) return;
   auto warn = nb::module_::import_("warnings").attr("warn");
-  for (const auto& w : warnings) warn(w, nb::handle(PyExc_UserWarning), 3);
+  for (const auto& w : warnings) {
+    // Warnings quote file content, which may be any bytes.
+    nb::object text = nb::steal(PyUnicode_DecodeUTF8(w.data(), static_cast<Py_ssize_t>(w.size()),
+                                                     "backslashreplace"));
+    warn(text, nb::handle(PyExc_UserWarning), 3);
+  }
+}
+
+// A path as the file system's bytes: str (encoded as os.fsencode does, so names with
+// undecodable bytes survive), bytes or os.PathLike. Raises TypeError naming the argument.
+std::string fsPath(nb::handle path) {
+  PyObject* fs = PyOS_FSPath(path.ptr());
+  if (!fs) {
+    PyErr_Clear();
+    throw nb::type_error(("path: expected str, bytes or os.PathLike, got " +
+                          std::string(nb::type_name(path.type()).c_str())).c_str());
+  }
+  PyObject* bytes = fs;
+  if (!PyBytes_Check(fs)) {
+    bytes = PyUnicode_EncodeFSDefault(fs);
+    Py_DECREF(fs);
+    if (!bytes) throw nb::python_error();
+  }
+  std::string s(PyBytes_AS_STRING(bytes), static_cast<size_t>(PyBytes_GET_SIZE(bytes)));
+  Py_DECREF(bytes);
+  if (s.find('\0') != std::string::npos) throw nb::value_error("path: contains a NUL byte");
+  return s;
 }
 
 }  // namespace
@@ -24,7 +50,8 @@ void warnAll(const std::vector<std::string>& warnings) {
 void bindIo(nb::module_& m) {
   m.def(
       "read",
-      [](const std::string& path) {
+      [](nb::handle pathArg) {
+        const std::string path = fsPath(pathArg);
         std::vector<std::string> warnings;
         Mesh mesh;
         {
@@ -41,7 +68,8 @@ void bindIo(nb::module_& m) {
       "lisse.TopologyError for connectivity a half-edge mesh cannot hold.");
   m.def(
       "write",
-      [](const std::string& path, const Mesh& mesh, bool binary) {
+      [](nb::handle pathArg, const Mesh& mesh, bool binary) {
+        const std::string path = fsPath(pathArg);
         std::vector<std::string> warnings;
         {
           nb::gil_scoped_release release;

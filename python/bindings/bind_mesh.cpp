@@ -190,8 +190,14 @@ void bindMesh(nb::module_& m) {
         self.tags().fvarBoundary = w ? std::optional(parseFVarLinear(*w)) : std::nullopt;
       },
       "Face-varying interpolation from the file's tags or None.");
-  cls.def_prop_ro("unknown_tags", [](const Mesh& self) { return self.tags().unknown; },
-                  "Tag lines the reader did not interpret, kept verbatim for writing.");
+  cls.def_prop_ro("unknown_tags", [](const Mesh& self) {
+        nb::list out;  // file bytes: any byte that is not UTF-8 shows as \xNN
+        for (const std::string& line : self.tags().unknown)
+          out.append(nb::steal(PyUnicode_DecodeUTF8(
+              line.data(), static_cast<Py_ssize_t>(line.size()), "backslashreplace")));
+        return out;
+      },
+      "Tag lines the reader did not interpret, kept verbatim for writing.");
 
   // Face-varying data (UVs).
   cls.def_prop_ro("uv", [](const Mesh& self) -> nb::object {

@@ -4,6 +4,7 @@
 #include <nanobind/stl/vector.h>
 
 #include "arrays.hpp"
+#include "interrupt.hpp"
 #include "lisse/schemes/schemes.hpp"
 
 namespace lisse::py {
@@ -22,9 +23,11 @@ nb::tuple csr(ls::SparseMatrix s) {
 }
 
 ls::Result run(const Mesh& mesh, const std::string& scheme, int levels, int sqrt3FirstStep,
-              bool matrices = true) {
+              bool matrices = true, int64_t maxBytes = 0) {
   const ls::Scheme s = ls::schemeFromString(scheme);
   ls::SchemeOptions o;
+  o.maxBytes = maxBytes;
+  InterruptScope interruptible;
   o.sqrt3FirstStep = sqrt3FirstStep;
   o.buildMatrices = matrices;
   nb::gil_scoped_release release;
@@ -41,10 +44,11 @@ struct SchemePlan {
 void bindSchemes(nb::module_& m) {
   m.def(
       "_scheme_subdivide",
-      [](const Mesh& mesh, const std::string& scheme, int levels, int sqrt3FirstStep) {
-        return run(mesh, scheme, levels, sqrt3FirstStep, /*matrices=*/false).mesh;
+      [](const Mesh& mesh, const std::string& scheme, int levels, int sqrt3FirstStep,
+         int64_t maxBytes) {
+        return run(mesh, scheme, levels, sqrt3FirstStep, /*matrices=*/false, maxBytes).mesh;
       },
-      "mesh"_a, "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0,
+      "mesh"_a, "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0, "max_bytes"_a = 0,
       "Subdivides with one of the schemes OpenSubdiv lacks: 'doo-sabin', 'sqrt3', 'four-eight',\n"
       "'butterfly', 'midpoint', 'loop-warren'. Returns the refined Mesh.");
   m.def(
@@ -70,10 +74,11 @@ void bindSchemes(nb::module_& m) {
       .def(
           "__init__",
           [](SchemePlan* self, const Mesh& mesh, const std::string& scheme, int levels,
-             int sqrt3FirstStep) {
-            new (self) SchemePlan{run(mesh, scheme, levels, sqrt3FirstStep), mesh.numVertices()};
+             int sqrt3FirstStep, int64_t maxBytes) {
+            new (self) SchemePlan{run(mesh, scheme, levels, sqrt3FirstStep, true, maxBytes),
+                                  mesh.numVertices()};
           },
-          "mesh"_a, "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0)
+          "mesh"_a, "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0, "max_bytes"_a = 0)
       .def_prop_ro("mesh", [](const SchemePlan& p) { return p.result.mesh; })
       .def_prop_ro("n_base_vertices", [](const SchemePlan& p) { return p.baseVertices; })
       .def_prop_ro("n_vertices", [](const SchemePlan& p) { return p.result.mesh.numVertices(); })

@@ -5,6 +5,7 @@
 #include <nanobind/stl/tuple.h>
 
 #include "arrays.hpp"
+#include "interrupt.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "lisse/subdiv/subdivide.hpp"
@@ -38,14 +39,15 @@ void bindSubdiv(nb::module_& m) {
       "_subdivide",
       [](const Mesh& cage, const std::string& scheme, int levels, const std::string& boundary,
          const std::string& creaseMethod, const std::string& triangleRule,
-         const std::string& backend) {
+         const std::string& backend, int64_t maxBytes) {
         const Options o = makeOptions(scheme, boundary, creaseMethod, triangleRule);
+        InterruptScope interruptible;
         nb::gil_scoped_release release;
         if (backend == "opensubdiv") return subdiv::subdivideOpenSubdiv(cage, o, levels);
-        return subdiv::subdivide(cage, o, levels);
+        return subdiv::subdivide(cage, o, levels, maxBytes);
       },
       "mesh"_a, "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "backend"_a);
+      "backend"_a, "max_bytes"_a = 0);
   m.def(
       "_estimate_bytes",
       [](const Mesh& cage, const std::string& scheme, int levels) {
@@ -72,12 +74,14 @@ void bindSubdiv(nb::module_& m) {
       .def("__init__",
            [](subdiv::Plan* self, const Mesh& cage, const std::string& scheme, int levels,
               const std::string& boundary, const std::string& creaseMethod,
-              const std::string& triangleRule) {
+              const std::string& triangleRule, int64_t maxBytes) {
              const Options o = makeOptions(scheme, boundary, creaseMethod, triangleRule);
+             InterruptScope interruptible;
              nb::gil_scoped_release release;
-             new (self) subdiv::Plan(cage, o, levels);
+             new (self) subdiv::Plan(cage, o, levels, maxBytes);
            },
-           "mesh"_a, "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a)
+           "mesh"_a, "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
+           "max_bytes"_a = 0)
       .def_prop_ro("mesh", [](const subdiv::Plan& p) { return p.mesh(); })
       .def_prop_ro("n_base_vertices", &subdiv::Plan::numBaseVertices)
       .def_prop_ro("n_vertices", &subdiv::Plan::numVertices)
@@ -91,6 +95,7 @@ void bindSubdiv(nb::module_& m) {
                  throw std::invalid_argument("out: expected " + std::to_string(rows) + " x " +
                                              std::to_string(width) + " float64 values");
                {
+                 InterruptScope interruptible;
                  nb::gil_scoped_release release;
                  p.refine(values.data(), width, out->data());
                }
@@ -100,6 +105,7 @@ void bindSubdiv(nb::module_& m) {
              double* buffer = new double[rows * static_cast<size_t>(width)];
              nb::capsule owner(buffer, [](void* q) noexcept { delete[] static_cast<double*>(q); });
              {
+               InterruptScope interruptible;
                nb::gil_scoped_release release;
                p.refine(values.data(), width, buffer);
              }

@@ -15,6 +15,7 @@ from .convert import from_pyvista, from_soup, from_trimesh, to_pyvista, to_soup,
 from .schemes import icosphere, icosphere_table, limit_points, subdivide_curve
 from .subdivision import SubdivisionPlan, subdivide
 from .limit import SubdivisionSurface, refine_face_varying
+from .memory import MemoryLimitError, get_memory_limit, set_memory_limit
 
 __version__ = "0.1.0"
 
@@ -28,4 +29,5 @@ Mesh.from_trimesh = staticmethod(from_trimesh)
 
 __all__ = ["Mesh", "TopologyError", "read", "write", "subdivide", "SubdivisionPlan", "shapes",
            "schemes", "curves", "surfaces", "svg", "implicit", "subdivide_curve", "limit_points", "icosphere", "icosphere_table", "from_soup", "to_soup", "to_pyvista",
-           "from_pyvista", "to_trimesh", "from_trimesh", "triangulate"]
+           "from_pyvista", "to_trimesh", "from_trimesh", "triangulate",
+           "MemoryLimitError", "set_memory_limit", "get_memory_limit"]

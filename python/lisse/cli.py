@@ -115,8 +115,11 @@ def main(argv=None) -> int:
         warnings.simplefilter("default")
         try:
             return args.run(args)
-        except (OSError, ValueError, RuntimeError) as exc:
-            print(f"lisse {args.command}: error: {exc}", file=sys.stderr)
+        except (OSError, ValueError, RuntimeError, MemoryError) as exc:
+            # MemoryError: lisse.MemoryLimitError (a refused request) or an allocation that
+            # failed anyway; either way a message, not a traceback
+            text = str(exc) or "out of memory"
+            print(f"lisse {args.command}: error: {text}", file=sys.stderr)
             return 1
 
 

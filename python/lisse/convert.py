@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
+from ._validate import _int_array
 
 
 def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh":
@@ -24,7 +25,7 @@ def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh"
         c = c.reshape(-1, 3)
     elif c.ndim != 2 or c.shape[1] != 3 or face_sizes is None:
         raise ValueError(f"corners: expected (F, k, 3), or (C, 3) with face_sizes; got {c.shape}")
-    sizes = np.asarray(face_sizes, dtype=np.int32).reshape(-1)
+    sizes = _int_array(face_sizes, "face_sizes").reshape(-1)  # checked at full width
     if int(sizes.sum()) != c.shape[0]:
         raise ValueError(f"face_sizes: sum {int(sizes.sum())} != {c.shape[0]} corners")
     if not np.isfinite(tolerance) or tolerance < 0:

@@ -25,6 +25,7 @@ from fractions import Fraction
 import numpy as np
 
 from . import _lisse
+from .memory import check_memory
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -38,7 +39,6 @@ CURVE_METHODS = ("uniform", "semi-adaptive", "pruned", "interval", "affine", "hy
                  "optimistic", "four-eight")
 LOCATE = ("midpoint", "linear", "bisection")
 SURFACE_METHODS = ("uniform", "interval")
-MAX_GRID_BYTES = 4 << 30  # refuse working arrays (a curve's 2-D grid, a surface's planes) beyond this
 
 
 # ---- expressions ------------------------------------------------------------------------------
@@ -62,6 +62,11 @@ class Function:
             raise ValueError(f"expression: expected a string or Function, got {type(expression).__name__}")
         if not isinstance(variables, str):
             raise ValueError("variables: expected a string of 1-3 letters such as 'xy'")
+        try:  # lone surrogates (os.fsdecode of undecodable bytes) cannot reach the parser
+            expression.encode("utf-8")
+        except UnicodeEncodeError as exc:
+            raise ValueError(f"expression: character {expression[exc.start]!r} at column "
+                             f"{exc.start + 1} is not valid text") from None
         self.expression = expression
         self.variables = variables
         self._tape = _lisse.implicit_compile(expression, variables)
@@ -551,8 +556,9 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     coarse = _int("coarse", coarse, 0, 16)
     if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
         raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance!r}")
-    if method == "uniform" and (2 ** depth + 1) ** 2 * 8 > MAX_GRID_BYTES:
-        raise ValueError(f"depth: a {2 ** depth}^2 grid would need more than {MAX_GRID_BYTES >> 30} GiB")
+    if method == "uniform":  # the 2-D grid of values (lisse's one memory limit)
+        check_memory((2 ** depth + 1) ** 2 * 8, f"depth: a {2 ** depth}^2 grid",
+                     "; use a lower depth or an adaptive method")
     if method == "four-eight":
         return _four_eight(f, b, depth, locate, tolerance)
     d = _lisse.implicit_curve(f._tape, b, method, depth, coarse, locate, float(tolerance), False)
@@ -793,10 +799,11 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     # neither method holds the 3-D grid: both keep two planes of values, signs and vertex ids
     # per thread (about 40 bytes per grid point of a layer)
     plane = (res[0] + 1) * (res[1] + 1) * 40 * (os.cpu_count() or 1)
-    if plane > MAX_GRID_BYTES or res[0] * res[1] >= 2 ** 31:
-        raise ValueError(f"resolution: the working planes of a {res[0]}x{res[1]} layer need "
-                         f"{plane / 2**30:.1f} GiB (limit {MAX_GRID_BYTES >> 30} GiB); use fewer "
-                         "cells along x and y")
+    check_memory(plane, f"resolution: the working planes of a {res[0]}x{res[1]} layer",
+                 "; use fewer cells along x and y")
+    if res[0] * res[1] >= 2 ** 31:
+        raise ValueError(f"resolution: a {res[0]}x{res[1]} layer has more than 2^31 grid points; "
+                         "use fewer cells along x and y")
     mesh, stats = _lisse.implicit_surface(f._tape, b, np.array(res, np.int32),
                                           method == "interval")
     return (mesh, dict(stats)) if return_stats else mesh

@@ -15,8 +15,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _lisse
-from ._validate import option_word
-from .subdivision import BACKENDS, _resolve
+from ._validate import _int_array, option_word
+from .memory import check_memory
+from .subdivision import BACKENDS, MAX_LEVELS, _resolve
 
 FVAR_MODES = ("none", "corners-only", "corners-plus1", "corners-plus2", "boundaries", "all")
 
@@ -132,8 +133,9 @@ class SubdivisionSurface:
         """Limit position, tangents and unit normal of every vertex of the mesh refined `level`
         times, in the vertex order of ``lisse.subdivide(mesh, levels=level)``. Exact once all
         semi-sharp values have decayed at that level (OpenSubdiv's Limit has the same rule)."""
-        if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or level < 0:
-            raise ValueError(f"level: expected a non-negative integer, got {level!r}")
+        if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not \
+                0 <= level <= MAX_LEVELS:
+            raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {level!r}")
         m, s, b, c, t = self._args()
         p, du, dv = _lisse._limit_points(m, s, int(level), b, c, t, self._backend(backend))
         return LimitPoints(p, du, dv)
@@ -145,6 +147,12 @@ class SubdivisionSurface:
         a = np.asarray(uv, dtype=np.float64)
         if a.ndim != 2 or a.shape != (f.shape[0], 2):
             raise ValueError(f"uv: expected shape ({f.shape[0]}, 2), got {a.shape}")
+        # range-checked at full width (int64 / uint64) before the int32 the kernel takes
+        outside = (f < 0) | (f >= self.mesh.n_faces)
+        if outside.any():
+            bad = int(np.argmax(outside))
+            raise ValueError(f"faces: face {f[bad]} at position {bad} is out of range "
+                             f"(the mesh has {self.mesh.n_faces} faces)")
         return np.ascontiguousarray(f, dtype=np.int32), np.ascontiguousarray(a)
 
     def evaluate(self, faces, uv, derivatives: int = 0, *, backend: str | None = None,
@@ -197,9 +205,13 @@ class SubdivisionSurface:
         >>> tess, normals = lisse.SubdivisionSurface(lisse.shapes.cube()).tessellate(8)"""
         mesh = self.mesh
         nf = mesh.n_faces
-        rates = np.broadcast_to(np.asarray(rate), (nf,)).astype(int)
+        rates = np.broadcast_to(_int_array(rate, "rate"), (nf,)).astype(np.int64)
         if (rates < 1).any():
             raise ValueError("rate: expected integers >= 1")
+        # the samples, their keys and the output mesh: about 400 bytes per sample point
+        samples = ((rates.astype(np.float64) + 1) ** 2 * np.asarray(mesh.face_sizes)).sum()
+        check_memory(min(samples * 400, 2.0 ** 62), f"tessellate at rate {int(rates.max())}",
+                     "; use a lower rate")
         if self.scheme != "loop" and (np.asarray(mesh.face_sizes) != 4).any():
             rates = rates + (rates % 2)  # n-gon sub-faces take half the rate: keep it even
         holes = np.asarray(mesh.holes, dtype=bool)
@@ -485,8 +497,7 @@ class SubdivisionSurface:
         idx = indices
         if isinstance(idx, (list, tuple)) and idx and not np.isscalar(idx[0]):
             idx = np.concatenate([np.asarray(x).ravel() for x in idx])
-        idx = np.ascontiguousarray(np.asarray(idx).ravel(), dtype=np.int32)
-        return v, idx
+        return v, _int_array(np.asarray(idx).ravel(), "indices")
 
 
 def _fvar_cage(mesh, values, indices, mode: int, boundary: str):

@@ -6,12 +6,12 @@ Loop) through the same calls."""
 from __future__ import annotations
 
 import numbers
-import os
 
 import numpy as np
 
 from . import _lisse
 from ._validate import option_word
+from .memory import check_memory
 
 OPENSUBDIV_SCHEMES = ("catmull-clark", "loop", "bilinear")
 OTHER_SCHEMES = ("doo-sabin", "sqrt3", "four-eight", "butterfly", "midpoint")
@@ -24,12 +24,14 @@ BACKENDS = ("lisse", "opensubdiv")
 DEFAULTS = {"boundary": "edge-and-corner", "crease_method": "uniform", "triangle_rule": "catmull-clark"}
 
 
-def _default_memory_limit() -> int:
-    """Half the machine's physical memory: a request estimated above it is refused up front."""
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 2
-    except (ValueError, OSError, AttributeError):
-        return 8 << 30
+MAX_LEVELS = 64  # beyond any mesh's reach (one quad has 4^levels faces); see kMaxRefineLevels
+
+
+def _required_word(value, name, accepted):
+    if value is None:
+        raise ValueError(f"{name}: expected one of " + ", ".join(repr(a) for a in accepted)
+                         + ", got None")
+    return option_word(value, name, accepted)
 
 
 def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_memory,
@@ -39,14 +41,21 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
     lisse.schemes word ('loop-warren' for Loop with Warren's weights)."""
     if not isinstance(mesh, _lisse.Mesh):
         raise ValueError(f"mesh: expected a lisse.Mesh, got {type(mesh).__name__}")
-    scheme = option_word(scheme, "scheme", SCHEMES)
-    loop_weights = option_word(loop_weights, "loop_weights", LOOP_WEIGHTS)
+    scheme = _required_word(scheme, "scheme", SCHEMES)
+    loop_weights = _required_word(loop_weights, "loop_weights", LOOP_WEIGHTS)
     if loop_weights == "warren" and scheme != "loop":
         raise ValueError(f"loop_weights: only for scheme='loop', not {scheme!r}")
     if isinstance(levels, bool) or not isinstance(levels, numbers.Integral):
         raise ValueError(f"levels: expected a non-negative integer, got {levels!r}")
     if levels < 0:
         raise ValueError(f"levels: expected a non-negative integer, got {levels}")
+    if levels > MAX_LEVELS:
+        raise ValueError(f"levels: {levels} is more than {MAX_LEVELS}; no mesh can be refined "
+                         "that far (one quad would have 4^levels faces)")
+    if max_memory is not None and (isinstance(max_memory, bool)
+                                   or not isinstance(max_memory, numbers.Integral)
+                                   or max_memory <= 0):
+        raise ValueError(f"max_memory: expected a positive number of bytes, got {max_memory!r}")
     kernel = "loop-warren" if loop_weights == "warren" else scheme
     if kernel in OPENSUBDIV_SCHEMES:
         chosen = {
@@ -65,12 +74,9 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
                              f"{', '.join(repr(s) for s in OPENSUBDIV_SCHEMES)})")
         chosen = {}
         need = _lisse._scheme_estimate_bytes(mesh, kernel, int(levels))
-    limit = _default_memory_limit() if max_memory is None else max_memory
-    if need > limit:
-        raise ValueError(
-            f"subdividing {mesh.n_faces} faces {levels} levels ({scheme}) needs about "
-            f"{need / 2**30:.2f} GiB, over the limit of {limit / 2**30:.2f} GiB; pass max_memory= "
-            f"(bytes) to allow it")
+    check_memory(need, f"subdividing {mesh.n_faces} faces {levels} levels ({scheme})",
+                 "; pass max_memory= (bytes) or raise lisse.set_memory_limit to allow it",
+                 max_memory)
     return kernel, int(levels), chosen
 
 
@@ -94,8 +100,8 @@ def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary:
     by one level equals subdividing the input by one more level.
     Non-manifold input: a Mesh cannot hold an edge in more than two faces (lisse.TopologyError
     when it is built or read); non-manifold vertices are sharpened as OpenSubdiv does.
-    max_memory: bytes; a request estimated above it (default: half the physical memory) is
-    refused before anything is allocated.
+    max_memory: bytes; a request estimated above it (default: lisse.get_memory_limit()) is
+    refused before anything is allocated with lisse.MemoryLimitError.
 
     >>> cube = lisse.shapes.creased_cube(2.5)
     >>> lisse.subdivide(cube, levels=2).n_faces
@@ -103,14 +109,15 @@ def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary:
     """
     kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
                                  max_memory, loop_weights)
-    backend = option_word(backend, "backend", BACKENDS)
+    max_bytes = max_memory or 0
+    backend = _required_word(backend, "backend", BACKENDS)
     if kernel not in OPENSUBDIV_SCHEMES:
         if backend == "opensubdiv":
             raise ValueError(f"backend: OpenSubdiv has no {kernel!r} scheme; use backend='lisse'")
         from . import schemes
-        return schemes.subdivide(mesh, kernel, levels)
+        return _lisse._scheme_subdivide(mesh, kernel, levels, 0, max_bytes)
     return _lisse._subdivide(mesh, kernel, levels, o["boundary"], o["crease_method"],
-                             o["triangle_rule"], backend)
+                             o["triangle_rule"], backend, max_bytes)
 
 
 class SubdivisionPlan:
@@ -128,13 +135,14 @@ class SubdivisionPlan:
                  max_memory: int | None = None):
         kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
                                      max_memory, loop_weights)
+        max_bytes = max_memory or 0
         self.scheme, self.levels, self.options = scheme, levels, dict(o)
         self._cage = mesh
         if kernel in OPENSUBDIV_SCHEMES:
             self._plan = _lisse._Plan(mesh, kernel, levels, o["boundary"], o["crease_method"],
-                                      o["triangle_rule"])
+                                      o["triangle_rule"], max_bytes)
         else:
-            self._plan = _lisse._SchemePlan(mesh, kernel, levels, 0)
+            self._plan = _lisse._SchemePlan(mesh, kernel, levels, 0, max_bytes)
         self._mesh = None
 
     @property

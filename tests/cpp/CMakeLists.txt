@@ -22,6 +22,7 @@ if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_subdiv.cpp")
 endif()
 if("implicit" IN_LIST LISSE_LAYERS)
   lisse_cpp_test(test_implicit)
+  lisse_cpp_test(test_hostile)
 endif()
 
 # Embedding: install the C++ package, then configure, build and run examples/cpp against it

@@ -222,3 +222,64 @@ def test_operators_build_the_same_tape():
     p = np.random.default_rng(1).uniform(-2, 2, (50, 2))
     np.testing.assert_array_equal(f(p), g(p))
     assert f.tape_length == g.tape_length
+
+
+# ---- boundaries: negative bases with integer exponents, zero, overflow beside zero ------------
+
+def _pow_values(x0, x1, y0, y1):
+    """mpmath's exact x^y at the points of the box where pow is defined with a real value and
+    the extremes sit: the corners, x = 0 and x = +-1, y at every integer of [y0, y1] (the only
+    exponents a negative base has) and at the ends. x^n for integer n is exact in mpmath."""
+    xs = {x0, x1} | {x for x in (-1.0, 0.0, 1.0) if x0 <= x <= x1}
+    ys = {y0, y1} | set(range(int(np.ceil(y0)), int(np.floor(y1)) + 1))
+    out = []
+    for x in xs:
+        for y in ys:
+            if x < 0 and y != int(y):
+                continue  # not a real number
+            if x == 0 and y <= 0:
+                continue  # pole / 0^0 handled by the flag
+            out.append((x, y, mpf(x) ** (int(y) if y == int(y) else mpf(y))))
+    return out
+
+
+POW_BOXES = [(-2, 2, -2, 2), (-3, -1, 2, 3), (-2, -0.5, -3, -1), (-1.5, 0.5, 0.5, 3.5),
+             (-0.25, 0, 1, 4), (-4, 4, 3, 3), (-2, -2, -2, 2), (0, 2, -1, 1), (-8, -0.125, -2, 5)]
+
+
+@pytest.mark.parametrize("box", POW_BOXES, ids=[str(b) for b in POW_BOXES])
+def test_pow_encloses_negative_bases_with_integer_exponents(box):
+    """x^y with y a variable: pow gives +-|x|^n at negative x and integer n; the enclosure must
+    hold those values (mpmath, exact) and every finite value of the point evaluator."""
+    x0, x1, y0, y1 = box
+    f = I.Function("x^y", "xy")
+    lo, hi, fl = f.interval([[x0, y0]], [[x1, y1]], flags=True)
+    if x0 < 0:
+        assert fl[0] == 1  # undefined at the box's non-integer exponents of negative bases
+    for x, y, v in _pow_values(x0, x1, y0, y1):
+        assert mpf(lo[0]) <= v <= mpf(hi[0]), (box, x, y, v, lo[0], hi[0])
+    rng = np.random.default_rng(7)
+    p = np.column_stack([rng.uniform(x0, x1, 4000),
+                         np.round(rng.uniform(y0, y1, 4000))])  # integer exponents
+    p[:, 1] = np.clip(p[:, 1], y0, y1)
+    v = f(p)
+    ok = np.isfinite(v)
+    assert ((v[ok] >= lo[0]) & (v[ok] <= hi[0])).all()
+    # the affine evaluator takes pow through the same interval rule
+    alo, ahi = f.affine([[x0, y0]], [[x1, y1]])
+    for x, y, val in _pow_values(x0, x1, y0, y1):
+        assert mpf(alo[0]) <= val <= mpf(ahi[0])
+
+
+def test_zero_times_overflow_is_not_claimed_defined():
+    """0*exp(x) is NaN in doubles once exp overflows (x > 709.78): the box that holds such
+    points is flagged, and the bounds still hold the exact value 0 (mpmath)."""
+    f = I.Function("0*exp(x) + y", "xy")
+    for x0, x1 in [(700.0, 720.0), (709.0, 709.5), (-1.0, 1000.0)]:
+        lo, hi, fl = f.interval([[x0, 0.0]], [[x1, 0.0]], flags=True)
+        with _dps60():
+            exact = (iv.mpf(0) * iv.exp(iv.mpf([x0, x1]))).b
+        assert mpf(lo[0]) <= exact <= mpf(hi[0])
+        overflows = x1 > 709.78
+        assert fl[0] == (1 if overflows else 0), (x0, x1)
+        assert np.isnan(f([[x1, 0.0]])[0]) == overflows

@@ -105,6 +105,14 @@ Iv ivMul(Iv a, Iv b) {
   return {l, h};
 }
 
+// kUndefined when a product can be 0 * inf: its bound is 0, but the point evaluator gives NaN
+// there (exp overflowing beside a zero factor), so the box is not one where f is defined.
+inline uint8_t zeroTimesInfinity(Iv a, Iv b) {
+  const bool r = (a.lo <= 0 && a.hi >= 0 && (b.lo == -kInf || b.hi == kInf)) ||
+                 (b.lo <= 0 && b.hi >= 0 && (a.lo == -kInf || a.hi == kInf));
+  return r ? static_cast<uint8_t>(kUndefined) : static_cast<uint8_t>(0);
+}
+
 template <bool R>
 Iv ivSquare(Iv a) {
   double mig = a.lo > 0 ? a.lo : (a.hi < 0 ? -a.hi : 0.0);
@@ -215,23 +223,35 @@ Iv ivTan(Iv a, uint8_t& flag) {
   return {widenDown<R>(std::tan(a.lo), 2 * kUlps), widenUp<R>(std::tan(a.hi), 2 * kUlps)};
 }
 
+// x^y for x in a >= 0: exp(y log x) for x > 0; 0^y = 0 for y > 0; undefined at 0^(y <= 0).
 template <bool R>
-Iv ivPow(Iv a, Iv b, uint8_t& flag) {
-  // a^b = exp(b log a) for a > 0; 0^b = 0 for b > 0; undefined for a < 0 or 0^(b <= 0).
-  if (a.lo < 0) flag |= kUndefined;
-  if (a.hi < 0) return {-kInf, kInf};
-  Iv base{std::max(a.lo, 0.0), a.hi};
-  if (base.hi == 0) {
+Iv ivPowNonNegative(Iv a, Iv b, uint8_t& flag) {
+  if (a.hi == 0) {
     if (b.lo > 0) return {0.0, 0.0};
     flag |= kUndefined;
     return {-kInf, kInf};
   }
-  if (base.lo == 0 && b.lo <= 0) flag |= kUndefined;
+  if (a.lo == 0 && b.lo <= 0) flag |= kUndefined;
   uint8_t ignored = 0;
-  Iv p = ivMul<R>(b, ivLog<R>(base, ignored));
-  Iv r = ivExp<R>(p);
-  if (base.lo == 0) r.lo = 0.0;
+  Iv r = ivExp<R>(ivMul<R>(b, ivLog<R>(a, ignored)));
+  if (a.lo == 0) r.lo = 0.0;
   return r;
+}
+
+template <bool R>
+Iv ivPow(Iv a, Iv b, uint8_t& flag) {
+  if (a.lo >= 0) return ivPowNonNegative<R>(a, b, flag);
+  // A negative base: undefined (NaN) for non-integer y, but pow(x, n) = +-|x|^n for an integer n,
+  // which the point evaluator returns. When b holds an integer, +-(the bound of |x|^y over the
+  // negative part) encloses those values.
+  flag |= kUndefined;
+  Iv r{kInf, -kInf};  // empty
+  if (a.hi >= 0) r = ivPowNonNegative<R>({0.0, a.hi}, b, flag);
+  if (!hitsInteger<R>(b.lo, b.hi)) return a.hi < 0 ? Iv{-kInf, kInf} : r;
+  const Iv magnitude{a.hi < 0 ? -a.hi : 0.0, -a.lo};
+  uint8_t ignored = 0;
+  const double m = ivPowNonNegative<R>(magnitude, b, ignored).hi;
+  return {std::min(r.lo, -m), std::max(r.hi, m)};
 }
 
 template <bool R>
@@ -239,7 +259,9 @@ Iv apply(const Clause& c, Iv a, Iv b, uint8_t& flag, uint8_t& choice) {
   switch (c.op) {
     case Op::Add: return {addD<R>(a.lo, b.lo), a.hi + b.hi};
     case Op::Sub: return {subD<R>(a.lo, b.hi), a.hi - b.lo};
-    case Op::Mul: return ivMul<R>(a, b);
+    case Op::Mul:
+      flag |= zeroTimesInfinity(a, b);
+      return ivMul<R>(a, b);
     case Op::Div: return ivDiv<R>(a, b, flag);
     case Op::Neg: return {-a.hi, -a.lo};
     case Op::Square: return ivSquare<R>(a);
@@ -349,7 +371,7 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
       if (c.op == Op::Mul) {
         for (size_t l = 0; l < L; ++l) {
           r[l] = ivMul<R>(a[l], b[l]);
-          f[l] = fa[l] | fb[l];
+          f[l] = fa[l] | fb[l] | zeroTimesInfinity(a[l], b[l]);
         }
         continue;
       }

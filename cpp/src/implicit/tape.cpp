@@ -1,6 +1,8 @@
 // Parser and tape construction: recursive descent straight into a hash-consed SSA tape.
 #include "lisse/implicit/tape.hpp"
 
+#include <pthread.h>
+
 #include <cfenv>
 #include <cmath>
 #include <cstdlib>
@@ -24,10 +26,28 @@ const char* opName(Op op) {
 
 bool binary(Op op) { return !isUnary(op) && op != Op::Const && op != Op::Var; }
 
+// The parser recurses once per nesting level (parentheses, unary signs, powers, function
+// arguments). Two bounds keep it off the end of the stack: a fixed depth, and the stack the
+// calling thread has left (threads may have small stacks; 64 KiB are kept for the error path).
+constexpr int kMaxNesting = 2000;
+constexpr size_t kStackReserve = 64 << 10;
+
+// Lowest address the parser may reach on this thread's stack (0 if unknown: depth bound only).
+uintptr_t stackFloor() {
+  pthread_attr_t attr;
+  if (pthread_getattr_np(pthread_self(), &attr) != 0) return 0;
+  void* base = nullptr;
+  size_t size = 0;
+  const int rc = pthread_attr_getstack(&attr, &base, &size);
+  pthread_attr_destroy(&attr);
+  if (rc != 0 || size <= kStackReserve) return 0;
+  return reinterpret_cast<uintptr_t>(base) + kStackReserve;
+}
+
 class Parser {
  public:
   Parser(const std::string& text, const std::string& vars, Tape& tape)
-      : s_(text), vars_(vars), tape_(tape) {}
+      : s_(text), vars_(vars), tape_(tape), stackFloor_(stackFloor()) {}
 
   int32_t parse() {
     skip();
@@ -83,7 +103,23 @@ class Parser {
       else return a;
     }
   }
+  // Counts one nesting level for the lifetime of a factor() call.
+  struct Nesting {
+    explicit Nesting(Parser& p) : p_(p) {
+      // The frame address, not a local's: sanitizers may move locals off the stack.
+      const bool stackLow = reinterpret_cast<uintptr_t>(__builtin_frame_address(0)) < p.stackFloor_;
+      if (++p.depth_ > kMaxNesting || stackLow)
+        p.fail("nested too deeply (more than " +
+                   std::to_string(stackLow ? p.depth_ : kMaxNesting) +
+                   " levels of parentheses, signs, powers or function calls)",
+               p.pos_);
+    }
+    ~Nesting() { --p_.depth_; }
+    Parser& p_;
+  };
+
   int32_t factor() {
+    Nesting nesting(*this);
     skip();
     if (accept("-")) return neg(factor());
     if (accept("+")) return factor();
@@ -214,6 +250,8 @@ class Parser {
   const std::string& s_;
   const std::string& vars_;
   Tape& tape_;
+  uintptr_t stackFloor_;
+  int depth_ = 0;
   size_t pos_ = 0;
 };
 

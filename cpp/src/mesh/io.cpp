@@ -1,6 +1,7 @@
 // Mesh file dispatch by extension, atomic writes and the helpers shared by the format files.
 #include "lisse/mesh/io.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <stdexcept>
 
 #include "io_common.hpp"
+#include "lisse/core/memory.hpp"
 
 namespace lisse::io {
 namespace detail {
@@ -25,6 +27,18 @@ std::string readFile(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw IoError("cannot open '" + path + "': " + std::strerror(errno));
   std::string bytes;
+  // The whole file is held in memory: its size is a request like any other (regular files
+  // only: a directory or a pipe has no meaningful size).
+  struct stat st;
+  if (::fstat(::fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+    try {
+      core::checkMemory(static_cast<int64_t>(st.st_size), "reading '" + path + "'", "");
+    } catch (...) {
+      std::fclose(f);
+      throw;
+    }
+    bytes.reserve(static_cast<size_t>(st.st_size));
+  }
   char buf[1 << 16];
   size_t n;
   while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.append(buf, n);
@@ -214,7 +228,8 @@ Format formatOf(const std::string& path) {
 void writeAtomically(const std::string& path, const std::string& bytes) {
   std::string tmp = path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw IoError("cannot open '" + tmp + "' for writing: " + std::strerror(errno));
+  // Errors name the target the caller asked for; the temporary file is an implementation detail.
+  if (!f) throw IoError("cannot open '" + path + "' for writing: " + std::strerror(errno));
   int err = 0;
   if (std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size()) err = errno ? errno : EIO;
   if (std::fflush(f) != 0 && !err) err = errno;
@@ -222,7 +237,7 @@ void writeAtomically(const std::string& path, const std::string& bytes) {
   if (!err && std::rename(tmp.c_str(), path.c_str()) != 0) {
     err = errno;
     std::remove(tmp.c_str());
-    throw IoError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(err));
+    throw IoError("cannot rename the written file to '" + path + "': " + std::strerror(err));
   }
   if (err) {
     std::remove(tmp.c_str());

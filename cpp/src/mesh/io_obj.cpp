@@ -158,11 +158,12 @@ class ObjParser {
       if (nc[k] < 0) fail(name_, line_, "tag '" + name + "': negative count");
       counts = k < 2 ? counts.substr(slash + 1) : counts;
     }
-    int64_t have = static_cast<int64_t>(words_.size()) - 3;
-    if (nc[0] + nc[1] + nc[2] != have)
-      fail(name_, line_, "tag '" + name + "' declares " + std::string(words_[2]) + " (" +
-                             std::to_string(nc[0] + nc[1] + nc[2]) + " arguments) but has " +
-                             std::to_string(have));
+    // Each count is compared with the words present before they are added: counts near
+    // INT64_MAX would wrap the sum into the number of words and index far past them.
+    const int64_t have = static_cast<int64_t>(words_.size()) - 3;
+    if (nc[0] > have || nc[1] > have || nc[2] > have || nc[0] + nc[1] + nc[2] != have)
+      fail(name_, line_, "tag '" + name + "' declares " + std::string(words_[2]) +
+                             " arguments but has " + std::to_string(have));
     ints_.clear();
     floats_.clear();
     for (int64_t i = 0; i < nc[0]; ++i)

@@ -44,9 +44,15 @@ MeshData parseOff(std::string_view text, const std::string& name) {
   int64_t nf = integer(words[first + 1], name, reader.lineNumber(), "face count");
   if (nv < 0 || nf < 0 || nv > INT32_MAX || nf > INT32_MAX)
     fail(name, reader.lineNumber(), "bad counts");
+  // The counts are only a hint for reserving, capped by what the bytes left can hold (a vertex
+  // line takes at least 6 bytes, "0 0 0\n", a face line at least 8): a header claiming
+  // billions of vertices in a small file allocates nothing, and reading stops at the end of the
+  // file with the usual message.
+  const int64_t left = static_cast<int64_t>(text.size() - reader.offset());
+  const int64_t vertexHint = std::min(nv, left / 6 + 1), faceHint = std::min(nf, left / 8 + 1);
 
   MeshData d;
-  d.points.reserve(static_cast<size_t>(nv) * 3);
+  d.points.reserve(static_cast<size_t>(vertexHint) * 3);
   for (int64_t v = 0; v < nv; ++v) {
     if (!nextWords())
       fail(name, lastLine(), "unexpected end of file: expected " + std::to_string(nv) +
@@ -55,7 +61,7 @@ MeshData parseOff(std::string_view text, const std::string& name) {
     for (int k = 0; k < 3; ++k)
       d.points.push_back(finiteNumber(words[k], name, reader.lineNumber(), "vertex coordinate"));
   }
-  d.faceSizes.reserve(static_cast<size_t>(nf));
+  d.faceSizes.reserve(static_cast<size_t>(faceHint));
   for (int64_t f = 0; f < nf; ++f) {
     if (!nextWords())
       fail(name, lastLine(), "unexpected end of file: expected " + std::to_string(nf) +

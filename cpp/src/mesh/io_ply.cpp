@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "io_common.hpp"
+#include "lisse/core/memory.hpp"
 
 namespace lisse::io::detail {
 namespace {
@@ -199,6 +200,23 @@ MeshData parsePly(std::string_view text, const std::string& name, Warnings& warn
                    "unexpected end of file in the header (no 'end_header')");
   if (!haveFormat) fail(name, header.lineNumber(), "no 'format' line in the header");
 
+  // The counts size the arrays: check them against the bytes of the body first. Each scalar
+  // takes at least its size in binary, at least one character plus a separator in ASCII (the
+  // last one of the file may lack the separator, hence the +1).
+  const int64_t bodyBytes = static_cast<int64_t>(text.size() - header.offset());
+  int64_t least = 0;
+  for (const Element& e : elements) {
+    int64_t perElement = 0;
+    for (const Property& p : e.props)
+      perElement += format == Format::Ascii ? 2 : sizeOf(p.list ? p.countType : p.type);
+    least = core::saturatingAdd(least, core::saturatingMul(e.count, perElement));
+    if (least > bodyBytes + 1)
+      fail(name, 0, "the header declares " + std::to_string(e.count) + " '" + e.name +
+                        "' elements needing at least " + std::to_string(least) +
+                        " bytes in all, but the body has " + std::to_string(bodyBytes) +
+                        " bytes (truncated file or bad counts?)");
+  }
+
   // Which properties matter: x y z of "vertex", the index list of "face".
   int64_t nv = 0;
   for (const Element& e : elements)
@@ -222,6 +240,7 @@ MeshData parsePly(std::string_view text, const std::string& name, Warnings& warn
     if (!isVertex && !isFace) warn.once("element " + e.name, name + ": skipping PLY element '" +
                                                                  e.name + "'");
     if (isVertex) d.points.resize(static_cast<size_t>(e.count) * 3);
+    if (e.props.empty()) continue;  // nothing to read, however large the count
     for (int64_t i = 0; i < e.count; ++i) {
       body.setContext(&e, i);
       for (size_t k = 0; k < e.props.size(); ++k) {
@@ -237,6 +256,7 @@ MeshData parsePly(std::string_view text, const std::string& name, Warnings& warn
         }
         double count = body.value(p.countType);
         if (count < 0) body.failHere("negative list length");
+        if (count > INT32_MAX) body.failHere("list length " + std::to_string(count) + " too large");
         const bool faceList = static_cast<int>(k) == list;
         if (faceList && count < 3)
           body.failHere("face with " + std::to_string(static_cast<int64_t>(count)) +

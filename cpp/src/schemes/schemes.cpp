@@ -2,12 +2,14 @@
 // products for SubdivisionPlan, and the refined lisse::Mesh.
 #include "lisse/schemes/schemes.hpp"
 
+#include <cstdint>
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "lisse/core/errors.hpp"
+#include "lisse/core/memory.hpp"
 #include "topo.hpp"
 
 namespace lisse::schemes {
@@ -183,11 +185,14 @@ int64_t estimateBytes(const Mesh& mesh, Scheme scheme, int levels) {
   if (scheme == Scheme::DooSabin && levels > 0) corners *= 1.5;  // E- and V-faces of level 1
   // Topology (~12 ints per corner), points and matrix rows (~10 entries of 12 bytes per vertex).
   const double bytes = corners * 48 + (corners / 3) * (24 + 120) + mesh.numCorners() * 64.0;
-  return static_cast<int64_t>(bytes);
+  return bytes < 9e18 ? static_cast<int64_t>(bytes) : INT64_MAX;  // no overflow for absurd levels
 }
 
 Result subdivide(const Mesh& mesh, Scheme scheme, int levels, const SchemeOptions& options) {
   validate(mesh, scheme, levels);
+  core::checkMemory(estimateBytes(mesh, scheme, levels),
+                    toString(scheme) + ": " + std::to_string(levels) + " levels of this mesh",
+                    "; ask for fewer levels or raise the memory limit", options.maxBytes);
   Topo topo = buildTopo(mesh, true, /*ringExtras=*/scheme != Scheme::Sqrt3);
   if (hasCreaseRule(scheme) && mesh.hasSharpness()) {
     // Sharpness in our edge numbering (corner by corner: each writes its edge's value).

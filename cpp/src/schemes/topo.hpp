@@ -13,6 +13,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "lisse/core/interrupt.hpp"
 #include "lisse/schemes/schemes.hpp"
 
 namespace lisse::schemes::detail {
@@ -172,12 +173,14 @@ std::vector<T> freshVector(size_t n, T value = T()) {
 
 template <typename F>
 void parallelFor(int64_t n, F f) {
+  core::pollInterrupt();
   if (n < static_cast<int64_t>(kGrain)) {
     for (int64_t i = 0; i < n; ++i) f(i);
     return;
   }
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, kGrain),
                     [&](const tbb::blocked_range<int64_t>& r) {
+                      core::pollInterrupt();  // per block: a stop request ends the loop (Ctrl-C)
                       for (int64_t i = r.begin(); i < r.end(); ++i) f(i);
                     });
 }

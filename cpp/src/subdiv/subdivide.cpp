@@ -3,22 +3,17 @@
 #include "lisse/subdiv/subdivide.hpp"
 
 #include <tbb/parallel_for.h>
-#include <unistd.h>
 
 #include <stdexcept>
 #include <string>
 
+#include "lisse/core/interrupt.hpp"
+#include "lisse/core/memory.hpp"
 #include "lisse/subdiv/interpolate.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "lisse/subdiv/refine.hpp"
 
 namespace lisse::subdiv {
-
-int64_t defaultMemoryLimit() {
-  const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGE_SIZE);
-  if (pages <= 0 || size <= 0) return int64_t(8) << 30;
-  return static_cast<int64_t>(pages) * size / 10 * 8;
-}
 
 int64_t estimateBytes(const Mesh& cage, const Options& options, int levels) {
   if (levels < 0) throw std::invalid_argument("levels must be >= 0, got " + std::to_string(levels));
@@ -52,18 +47,18 @@ Mesh toMesh(Level&& L, std::vector<double> points) {
 
 void checkRequest(const Mesh& cage, const Options& options, int levels, int64_t maxBytes) {
   if (levels < 0) throw std::invalid_argument("levels must be >= 0, got " + std::to_string(levels));
-  const int64_t limit = maxBytes > 0 ? maxBytes : defaultMemoryLimit();
-  const int64_t need = estimateBytes(cage, options, levels);
-  if (need > limit)
-    throw std::invalid_argument("subdivide: " + std::to_string(levels) + " levels of this mesh need about " +
-                                std::to_string(need >> 20) + " MiB, more than the limit of " +
-                                std::to_string(limit >> 20) +
-                                " MiB; ask for fewer levels or raise the memory limit");
+  if (levels > kMaxRefineLevels)
+    throw std::invalid_argument("levels: " + std::to_string(levels) + " is more than " +
+                                std::to_string(kMaxRefineLevels) + " (no mesh can be refined that far)");
+  core::checkMemory(estimateBytes(cage, options, levels),
+                    "subdivide: " + std::to_string(levels) + " levels of this mesh",
+                    "; ask for fewer levels or raise the memory limit", maxBytes);
 }
 
 Refined refineLevels(Level level, std::vector<double> points, const Options& options, int levels,
                      std::vector<Level>* parents) {
   for (int l = 1; l <= levels; ++l) {
+    core::pollInterrupt();  // between levels; the kernels' loops poll per block too
     std::vector<double> next;
     Level child = refineLevel(level, options, l == levels, &next, 3);
     interpolate(level, child, options, points.data(), next.data(), 3);

@@ -43,6 +43,9 @@ struct SchemeOptions {
   /// Build Result::levels (the per-level matrices SubdivisionPlan needs). When false only the
   /// mesh is made: each level's points are computed from the stencils directly.
   bool buildMatrices = true;
+  /// Memory limit in bytes for this request (0: lisse::core::memoryLimit()); an estimate above
+  /// it (estimateBytes) is refused with core::MemoryLimitError before anything is allocated.
+  int64_t maxBytes = 0;
 };
 
 /// A sparse matrix in CSR form: rows x cols, rowOffsets rows+1, columns and weights per entry.

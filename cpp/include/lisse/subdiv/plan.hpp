@@ -18,7 +18,7 @@ class Plan {
  public:
   /// Refines the cage's topology `levels` times (levels >= 0) and its points once.
   /// Throws like subdivide() (including the memory estimate check against maxBytes; 0 means
-  /// defaultMemoryLimit()).
+  /// lisse::core::memoryLimit()).
   Plan(const Mesh& cage, const Options& options, int levels, int64_t maxBytes = 0);
 
   /// The refined mesh (points = the refined cage points, child sharpness, holes).

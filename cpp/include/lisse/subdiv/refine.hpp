@@ -46,7 +46,11 @@ Refined refineLevels(Level base, std::vector<double> points, const Options& opti
 /// edges in the kernel's numbering, sharpness widened to double, holes. points: #V by 3.
 Mesh toMesh(Level&& last, std::vector<double> points);
 
-/// Throws std::invalid_argument for negative levels or an estimate above maxBytes (0: default).
+/// More levels than any mesh can be refined to (a single quad would have 4^kMaxRefineLevels faces).
+constexpr int kMaxRefineLevels = 64;
+
+/// Throws std::invalid_argument for levels outside 0..kMaxRefineLevels, core::MemoryLimitError for an
+/// estimate above maxBytes (0: lisse::core::memoryLimit()).
 void checkRequest(const Mesh& cage, const Options& options, int levels, int64_t maxBytes);
 
 /// First index of the child vertices of faces and of edges in the child level.

@@ -33,12 +33,10 @@ struct SparseMatrix {
 /// std::invalid_argument for bad options or levels, TopologyError for faces a scheme cannot take
 /// (Loop: non-triangles, naming the face).
 Mesh subdivide(const Mesh& cage, const Options& options, int levels);
-/// The same with an explicit memory limit in bytes (0 = defaultMemoryLimit()): a request whose
-/// estimate (estimateBytes in plan.hpp) exceeds it is refused up front with
-/// std::invalid_argument stating the estimate.
+/// The same with an explicit memory limit in bytes (0 = lisse::core::memoryLimit()): a request
+/// whose estimate (estimateBytes in plan.hpp) exceeds it is refused up front with
+/// core::MemoryLimitError (a std::invalid_argument) stating the estimate and the limit.
 Mesh subdivide(const Mesh& cage, const Options& options, int levels, int64_t maxBytes);
-/// 80% of the machine's physical memory.
-int64_t defaultMemoryLimit();
 
 /// The same request through OpenSubdiv's Far (TopologyDescriptor -> TopologyRefiner ->
 /// PrimvarRefinerReal<double>), returning OpenSubdiv's faces and child sharpness.

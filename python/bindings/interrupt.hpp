@@ -1,0 +1,42 @@
+#pragma once
+// Ctrl-C during a long call. Python handles SIGINT only between bytecodes, so a call that has
+// released the GIL would run to its end. While an InterruptScope is alive (made with the GIL
+// held, around the gil_scoped_release), SIGINT instead requests a stop that the kernels poll
+// (lisse/core/interrupt.hpp); their core::Interrupted reaches Python as KeyboardInterrupt
+// (module.cpp's translator). Python's own handler is restored afterwards.
+#include <Python.h>
+
+#include <csignal>
+
+#include "lisse/core/interrupt.hpp"
+
+namespace lisse::py {
+
+class InterruptScope {
+ public:
+  InterruptScope() {
+    core::clearInterrupt();
+    // Only the main thread's calls: Python delivers SIGINT there, and a worker thread's call
+    // must not take Ctrl-C away from the main thread.
+    if (PyThread_get_thread_ident() != mainThread()) return;
+    previous_ = PyOS_setsig(SIGINT, [](int) { core::requestInterrupt(); });
+    installed_ = true;
+  }
+  ~InterruptScope() {
+    if (installed_) PyOS_setsig(SIGINT, previous_);
+  }
+  InterruptScope(const InterruptScope&) = delete;
+  InterruptScope& operator=(const InterruptScope&) = delete;
+
+  /// The thread that imported the module (the main thread); set once in module.cpp.
+  static unsigned long& mainThread() {
+    static unsigned long id = 0;
+    return id;
+  }
+
+ private:
+  PyOS_sighandler_t previous_ = nullptr;
+  bool installed_ = false;
+};
+
+}  // namespace lisse::py

@@ -1,0 +1,291 @@
+"""Hostile input through the public API: each case once crashed, hung, allocated gigabytes,
+answered wrongly or raised a raw binding error (issue 13). Now each gives lisse's own exception,
+naming the file, line, column or argument."""
+from __future__ import annotations
+
+import os
+import resource
+import subprocess
+import sys
+import threading
+
+import numpy as np
+import pytest
+
+import lisse
+from lisse import implicit as I
+from lisse import shapes
+from lisse.cli import main
+
+
+def _peak_rss_mb():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+@pytest.fixture
+def memory_limit():
+    """Restores the process's memory limit after a test that sets it."""
+    yield lisse.set_memory_limit
+    lisse.set_memory_limit(None)
+
+
+# ---- files ------------------------------------------------------------------------------------
+
+def test_obj_tag_counts_that_overflow(tmp_path):
+    path = tmp_path / "t.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+                    "t x 2/9223372036854775807/9223372036854775807\n")
+    with pytest.raises(OSError, match=r"t\.obj:5: tag 'x'"):
+        lisse.read(str(path))
+    assert main(["info", str(path)]) == 1
+
+
+@pytest.mark.parametrize("count", [100_000_000, 2_147_483_647])
+def test_ply_header_counts_checked_before_allocating(tmp_path, count):
+    path = tmp_path / "h.ply"
+    path.write_bytes(b"ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\n"
+                     b"property float y\nproperty float z\nend_header\n0 0 0\n" % count)
+    assert path.stat().st_size < 200
+    before = _peak_rss_mb()
+    with pytest.raises(OSError, match=r"h\.ply: the header declares %d 'vertex'" % count):
+        lisse.read(str(path))
+    assert _peak_rss_mb() - before < 200  # was 2.3 GB (and a 51 GB request)
+
+
+def test_binary_ply_off_and_stl_counts(tmp_path):
+    ply = tmp_path / "b.ply"
+    ply.write_bytes(b"ply\nformat binary_little_endian 1.0\nelement vertex 1000000000\n"
+                    b"property double x\nproperty double y\nproperty double z\nend_header\n"
+                    + bytes(24))
+    with pytest.raises(OSError, match="body has 24 bytes"):
+        lisse.read(str(ply))
+    off = tmp_path / "c.off"
+    off.write_text("OFF\n2000000000 2000000000 0\n0 0 0\n")
+    before = _peak_rss_mb()
+    with pytest.raises(OSError, match=r"c\.off:3: unexpected end of file: expected 2000000000 "
+                                      r"vertices, found 1"):
+        lisse.read(str(off))
+    assert _peak_rss_mb() - before < 200
+    stl = tmp_path / "c.stl"
+    stl.write_bytes(bytes(80) + (2**31 - 1).to_bytes(4, "little") + bytes(50))
+    with pytest.raises(OSError, match="truncated binary STL"):
+        lisse.read(str(stl))
+
+
+def test_non_utf8_bytes_keep_file_and_line(tmp_path):
+    obj = tmp_path / "u.obj"
+    obj.write_bytes(b"v 0 0 0\nv 1 0 \xff\xfe\n")
+    with pytest.raises(OSError, match=r"u\.obj:2: bad vertex coordinate '\\xff\\xfe'"):
+        lisse.read(str(obj))
+    ply = tmp_path / "u.ply"
+    ply.write_bytes(b"ply\nformat ascii 1.0\n\xc3(bad\nend_header\n")
+    with pytest.raises(OSError, match=r"u\.ply:3: unknown header line"):
+        lisse.read(str(ply))
+    tag = tmp_path / "t.obj"
+    tag.write_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nt creasemethod 0/0/1 \xe9\n")
+    with pytest.raises(OSError, match=r"t\.obj:5: creasemethod '\\xe9'"):
+        lisse.read(str(tag))
+
+
+def test_reading_is_bounded_by_the_memory_limit(tmp_path, memory_limit):
+    path = tmp_path / "big.obj"
+    lisse.write(str(path), shapes.torus(40, 40))
+    memory_limit(1000)
+    with pytest.raises(lisse.MemoryLimitError, match="reading '.*big.obj' needs about"):
+        lisse.read(str(path))
+
+
+# ---- expressions ------------------------------------------------------------------------------
+
+DEEP = ["(" * 10000 + "x" + ")" * 10000, "-" * 10000 + "x", "x" + "^x" * 10000,
+        "sqrt(" * 10000 + "x" + ")" * 10000]
+
+
+@pytest.mark.parametrize("text", DEEP, ids=["parens", "signs", "powers", "calls"])
+def test_expression_nesting_is_bounded(text):
+    with pytest.raises(ValueError, match="nested too deeply .* at column"):
+        I.Function(text, "xy")
+
+
+def test_expression_nesting_on_a_small_thread_stack():
+    results = []
+
+    def run():
+        for text in DEEP[:2] + ["(" * 3000 + "x" + ")" * 3000]:
+            try:
+                I.Function(text, "xy")
+                results.append("compiled")
+            except ValueError as exc:
+                results.append("nested too deeply" in str(exc))
+
+    old = threading.stack_size(256 << 10)
+    try:
+        t = threading.Thread(target=run)
+        t.start()
+        t.join()
+    finally:
+        threading.stack_size(old)
+    assert results == [True, True, True]
+    assert I.Function("(" * 300 + "x" + ")" * 300, "xy")([[2.0, 0.0]])[0] == 2.0
+
+
+def test_expression_errors_survive_any_text():
+    with pytest.raises(ValueError, match="column 5"):
+        I.Function("x + \u00e9", "xy")  # a multi-byte letter the parser stops inside
+    with pytest.raises(ValueError, match="expression: .*column 5"):
+        I.Function("x + \udcff", "xy")  # a lone surrogate (os.fsdecode of a bad byte)
+
+
+# ---- numbers ----------------------------------------------------------------------------------
+
+def test_indices_are_checked_at_full_width():
+    surf = lisse.SubdivisionSurface(shapes.cube())
+    for faces in (np.array([2**32 + 3]), np.array([2**63 - 1], np.int64),
+                  np.array([2**64 - 1], np.uint64), np.array([-(2**32) + 3])):
+        with pytest.raises(ValueError, match="out of range"):
+            surf.evaluate(faces, [[0.3, 0.6]])
+    assert surf.evaluate(np.array([3], np.uint64), [[0.3, 0.6]]).positions.shape == (1, 3)
+    with pytest.raises(ValueError, match="int32"):
+        lisse.from_soup(np.zeros((3, 3)), face_sizes=[2**32 + 3])
+    with pytest.raises(ValueError, match="level"):
+        surf.limit_points(2**40)
+    m = shapes.cube()
+    with pytest.raises(ValueError, match="int32|out of range"):
+        m.set_vertex_sharpness([2**32], 1.0)
+
+
+def test_pow_interval_contains_point_values_at_negative_bases():
+    f = I.Function("x^y", "xy")
+    lo, hi = f.interval([[-2, -2]], [[2, 2]])
+    assert f([[-2, 1]])[0] == -2.0
+    assert lo[0] <= -2.0 and hi[0] >= 4.0
+
+
+# ---- arguments --------------------------------------------------------------------------------
+
+def test_arguments_get_lisse_messages_not_binding_errors():
+    cube = shapes.cube()
+    with pytest.raises(ValueError, match="levels: 1099511627776 is more than"):
+        lisse.subdivide(cube, levels=2**40)
+    with pytest.raises(ValueError, match="scheme: expected one of"):
+        lisse.subdivide(cube, scheme=None)
+    with pytest.raises(ValueError, match="backend: expected one of"):
+        lisse.subdivide(cube, backend=None)
+    with pytest.raises(ValueError, match="levels"):
+        lisse.SubdivisionPlan(cube, levels=2**40)
+    with pytest.raises(ValueError, match="max_memory"):
+        lisse.subdivide(cube, max_memory="lots")
+    with pytest.raises(lisse.MemoryLimitError):  # huge, but few enough levels for the kernel
+        lisse.subdivide(cube, levels=40)
+
+
+# ---- the memory policy ------------------------------------------------------------------------
+
+def test_one_memory_limit(memory_limit):
+    default = lisse.get_memory_limit()
+    page, pages = os.sysconf("SC_PAGE_SIZE"), os.sysconf("SC_PHYS_PAGES")
+    if "LISSE_MEMORY_LIMIT" not in os.environ:
+        assert default == page * pages // 10 * 8
+    memory_limit(10**6)
+    assert lisse.get_memory_limit() == 10**6
+    torus = shapes.torus(32, 32)
+    for call in (lambda: lisse.subdivide(torus, levels=3),
+                 lambda: lisse.SubdivisionPlan(torus, levels=3),
+                 lambda: lisse.subdivide(torus, "doo-sabin", levels=3),
+                 lambda: I.surface("x^2 + y^2 + z^2 - 1", resolution=200),
+                 lambda: lisse.SubdivisionSurface(torus).tessellate(64)):
+        with pytest.raises(lisse.MemoryLimitError,
+                           match=r"needs about .*, more than the memory limit of 1000000 bytes") as e:
+            call()
+        assert isinstance(e.value, MemoryError) and isinstance(e.value, ValueError)
+    # max_memory= overrides the limit for one call, both ways
+    assert lisse.subdivide(torus, levels=1, max_memory=10**9).n_faces == 4 * torus.n_faces
+    memory_limit(None)
+    assert lisse.get_memory_limit() == default
+    with pytest.raises(ValueError, match="max_memory"):
+        lisse.subdivide(torus, levels=2, max_memory=1000)
+    with pytest.raises(ValueError, match="nbytes"):
+        lisse.set_memory_limit(-1)
+
+
+@pytest.mark.parametrize("value,expected", [("1M", 1 << 20), ("4096", 4096), ("3G", 3 << 30)])
+def test_memory_limit_from_the_environment(value, expected):
+    out = subprocess.run([sys.executable, "-c", "import lisse; print(lisse.get_memory_limit())"],
+                         env=dict(os.environ, LISSE_MEMORY_LIMIT=value), capture_output=True,
+                         text=True, check=True).stdout
+    assert int(out) == expected
+    bad = subprocess.run([sys.executable, "-c", "import lisse; lisse.get_memory_limit()"],
+                         env=dict(os.environ, LISSE_MEMORY_LIMIT="lots"), capture_output=True,
+                         text=True)
+    assert bad.returncode != 0 and "LISSE_MEMORY_LIMIT" in bad.stderr
+
+
+# ---- the command line -------------------------------------------------------------------------
+
+def test_cli_refuses_cleanly(tmp_path, capsys):
+    cube = tmp_path / "cube.obj"
+    lisse.write(str(cube), shapes.cube())
+    assert main(["limit", str(cube), "-o", str(tmp_path / "l.obj"), "--rate", "100000"]) == 1
+    err = capsys.readouterr().err
+    assert "lisse limit: error: tessellate at rate 100000 needs about" in err
+    assert "Traceback" not in err and not (tmp_path / "l.obj").exists()
+    target = tmp_path / "no" / "such" / "x.obj"
+    assert main(["convert", str(cube), str(target)]) == 1
+    err = capsys.readouterr().err
+    assert f"cannot open '{target}' for writing" in err and ".tmp-" not in err
+    assert main(["subdivide", str(cube), "-o", str(tmp_path / "s.obj"), "--levels", "40"]) == 1
+    assert "memory limit" in capsys.readouterr().err
+
+
+def test_non_utf8_in_warnings_tags_and_paths(tmp_path):
+    obj = tmp_path / "w.obj"
+    obj.write_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n\xffstatement 1\nt \xe9dit 0/0/0\n")
+    with pytest.warns(UserWarning) as caught:
+        m = lisse.read(str(obj))
+    assert any("'\\xffstatement'" in str(w.message) for w in caught), [str(w.message) for w in caught]
+    assert m.unknown_tags == ["t \\xe9dit 0/0/0"]
+    # a file name with an undecodable byte (os.fsdecode gives a lone surrogate)
+    odd = os.fsdecode(bytes(tmp_path) + b"/odd\xff.obj")
+    lisse.write(odd, shapes.cube())
+    assert lisse.read(odd).n_faces == 6
+    with pytest.warns(UserWarning):
+        assert lisse.read(tmp_path / "w.obj").n_faces == 1  # os.PathLike too
+    with pytest.raises(TypeError, match="path: expected str, bytes or os.PathLike"):
+        lisse.read(42)
+
+
+# ---- Ctrl-C -----------------------------------------------------------------------------------
+
+_INTERRUPT_SCRIPT = r"""
+import os, signal, sys, threading, time
+import lisse
+m = lisse.shapes.torus(64, 64)
+t0 = time.perf_counter()
+lisse.subdivide(m, levels=4)                 # the uninterrupted call, for comparison
+full = time.perf_counter() - t0
+sent = []
+def interrupt():
+    sent.append(time.perf_counter())
+    os.kill(os.getpid(), signal.SIGINT)
+for call in (lambda: lisse.subdivide(m, levels=4), lambda: lisse.SubdivisionPlan(m, levels=4)):
+    threading.Timer(full / 10, interrupt).start()
+    t0 = time.perf_counter()
+    try:
+        call()
+        print("finished", full)
+    except KeyboardInterrupt:
+        print("interrupted", full, time.perf_counter() - sent[-1])
+    time.sleep(0.05)
+"""
+
+
+def test_ctrl_c_stops_subdivide_and_plans():
+    out = subprocess.run([sys.executable, "-c", _INTERRUPT_SCRIPT], capture_output=True,
+                         text=True, timeout=300)
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.split("\n")[:2]
+    for line in lines:
+        word, full, *after = line.split()
+        assert word == "interrupted", out.stdout
+        # stopped well before the call would have ended (it had 90 % of its work left)
+        assert float(after[0]) < 0.5 * float(full), out.stdout
