@@ -1,6 +1,6 @@
 # The README's two commands. Each sets everything up first (third_party/install-deps is
 # idempotent and incremental), so either works alone on a fresh clone.
-.PHONY: setup demo test test-cpp test-python bench clean
+.PHONY: setup demo test test-cpp test-python bench clean sanitize-build test-sanitize fuzz fuzz-short
 
 setup:
 	@third_party/install-deps
@@ -23,6 +23,32 @@ bench: setup
 	cmake -S . -B build/dev -DLISSE_BENCH=ON > /dev/null
 	cmake --build build/dev --target osd_bench openmesh_bench cgal_bench implicit_phases
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; .venv/bin/python $$b || exit 1; done
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the C++ tests and the fuzz targets, with
+# Debian's clang (installed when missing), in its own folder build/sanitize.
+SANITIZE_FLAGS = -fsanitize=address,undefined,fuzzer-no-link -fno-sanitize-recover=undefined \
+                 -fno-omit-frame-pointer -g
+sanitize-build: setup
+	@command -v clang++ >/dev/null && [ -e /usr/lib/llvm-14/lib/clang/14.0.6/lib/linux/libclang_rt.fuzzer-x86_64.a ] || \
+	  { echo "make: installing clang and its sanitizer runtimes"; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends clang libclang-rt-14-dev >/dev/null; }
+	@[ -f build/sanitize/CMakeCache.txt ] || CC=clang CXX=clang++ cmake -S . -B build/sanitize -G Ninja \
+	  -DCMAKE_BUILD_TYPE=Release -DLISSE_PYTHON=OFF -DLISSE_TESTS=ON -DLISSE_FUZZ=ON \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" > /dev/null
+	cmake --build build/sanitize
+
+# The C++ tests under the sanitizers (the find_package example builds without them: skipped).
+test-sanitize: sanitize-build
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir build/sanitize --output-on-failure -E cpp_example_find_package
+
+# Every fuzz target for FUZZ_SECONDS each (default 300; CI runs fuzz-short, 15 s each).
+FUZZ_SECONDS ?= 300
+fuzz: sanitize-build
+	fuzz/run $(FUZZ_SECONDS)
+
+fuzz-short:
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=15
 
 clean:
 	rm -rf build .venv gallery
