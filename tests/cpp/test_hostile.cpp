@@ -222,3 +222,29 @@ TEST(Interrupt, AStopRequestEndsTheKernels) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(HostileExpressions, DivisionOfInfiniteBoundsKeepsItsInfiniteSide) {
+  // Found by fuzz_expression: [490000*222, inf] / [-inf, -1.0000125] lost -inf (inf/inf = NaN
+  // dropped by min), so f(700, -1) = -1.146e8 fell below the enclosure's -1.088e8.
+  const std::string text = "x*x^x^ x^ y^y^ -08*222/- x^  x^y";
+  auto tape = lisse::implicit::compile(text, "xy");
+  const double lo[2] = {700, -2}, hi[2] = {720, 2}, p[2] = {700, -1};
+  double l, h, v;
+  lisse::implicit::evalIntervals(*tape, lo, hi, 1, &l, &h);
+  lisse::implicit::evalPoints(*tape, p, 1, &v);
+  EXPECT_NEAR(v, -114613557.27985072, 1.0);
+  EXPECT_LE(l, v);
+  EXPECT_GE(h, v);
+  // the bare division, every sign of infinite corners
+  auto q = lisse::implicit::compile("(exp(x) + 1e8) / (-exp(y) - 1)", "xy");
+  const double qlo[2] = {700, 700}, qhi[2] = {720, 720}, qp[2] = {709, 700};
+  lisse::implicit::evalIntervals(*q, qlo, qhi, 1, &l, &h);
+  lisse::implicit::evalPoints(*q, qp, 1, &v);
+  EXPECT_TRUE(std::isfinite(v));
+  EXPECT_LE(l, v);
+  EXPECT_GE(h, v);
+}
+
+}  // namespace

@@ -126,12 +126,22 @@ Iv ivDiv(Iv a, Iv b, uint8_t& flag) {
     flag |= kUndefined;
     return {-kInf, kInf};
   }
-  double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
-  double h = std::max(std::max(q[0], q[1]), std::max(q[2], q[3]));
-  double l = std::min(std::min(divD<R>(a.lo, b.lo), divD<R>(a.lo, b.hi)),
-                      std::min(divD<R>(a.hi, b.lo), divD<R>(a.hi, b.hi)));
-  if (h != h) h = kInf;  // inf / inf
-  if (l != l) l = -kInf;
+  // inf / inf is NaN, which std::min / std::max may silently drop (found by fuzz_expression:
+  // [1e8, inf] / [-inf, -1] lost its -inf). Such a corner stands for quotients of any size with
+  // the sign of the product of its operands' signs.
+  const double as[2] = {a.lo, a.hi}, bs[2] = {b.lo, b.hi};
+  double h = -kInf, l = kInf;
+  for (double x : as)
+    for (double y : bs) {
+      const double up = x / y, down = divD<R>(x, y);
+      if (up != up || down != down) {  // any quotient of that sign: (-inf, 0] or [0, inf)
+        if ((x < 0) != (y < 0)) l = -kInf, h = std::max(h, 0.0);
+        else h = kInf, l = std::min(l, 0.0);
+        continue;
+      }
+      h = std::max(h, up);
+      l = std::min(l, down);
+    }
   return {l, h};
 }
 
