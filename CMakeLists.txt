@@ -13,6 +13,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS python/lisse/__in
 option(LISSE_PYTHON "Build the Python extension" ON)
 option(LISSE_TESTS "Build the C++ tests and reference programs" OFF)
 option(LISSE_BENCH "Build the benchmark anchor programs" OFF)
+option(LISSE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 set(LISSE_LAYERS "subdiv;schemes;limit;curves;implicit;surfaces" CACHE STRING
     "Layers beyond mesh/ to build (each adds src/<layer>/sources.cmake and bind_<layer>.cpp)")
 
@@ -42,6 +43,9 @@ if(LISSE_TESTS)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/tests/reference/CMakeLists.txt")
     add_subdirectory(tests/reference)
   endif()
+endif()
+if(LISSE_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(LISSE_BENCH AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt")
   add_subdirectory(benchmarks)

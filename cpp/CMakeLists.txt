@@ -4,6 +4,7 @@
 # needs with lisse_layer_needs().
 set(LISSE_KNOWN_LAYERS subdiv schemes limit curves implicit)
 set(LISSE_CORE_SOURCES
+  core/memory.cpp
   core/options.cpp
   mesh/crease_angle.cpp
   mesh/crease_chains.cpp

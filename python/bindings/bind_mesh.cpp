@@ -258,8 +258,14 @@ void bindMesh(nb::module_& m) {
       },
       "Subdivision scheme the file states (USD's subdivisionScheme: 'catmull-clark', 'loop',\n"
       "'bilinear', or 'none' for plain polygons) or None (OBJ and the other formats).");
-  cls.def_prop_ro("unknown_tags", [](const Mesh& self) { return self.tags().unknown; },
-                  "Tag lines the reader did not interpret, kept verbatim for writing.");
+  cls.def_prop_ro("unknown_tags", [](const Mesh& self) {
+        nb::list out;  // file bytes: any byte that is not UTF-8 shows as \xNN
+        for (const std::string& line : self.tags().unknown)
+          out.append(nb::steal(PyUnicode_DecodeUTF8(
+              line.data(), static_cast<Py_ssize_t>(line.size()), "backslashreplace")));
+        return out;
+      },
+      "Tag lines the reader did not interpret, kept verbatim for writing.");
 
   // Face-varying data (UVs).
   cls.def_prop_ro("uv", [](const Mesh& self) -> nb::object {

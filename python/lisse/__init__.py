@@ -17,6 +17,7 @@ from .schemes import icosphere, icosphere_table, subdivide_curve
 from .schemes import limit_points as curve_limit_points
 from .subdivision import SubdivisionPlan, refine_face_varying, subdivide
 from .limit import SubdivisionSurface
+from .memory import MemoryLimitError, get_memory_limit, set_memory_limit
 
 # The curve schemes' limit points under their former name (an alias of curve_limit_points; the
 # limit of a subdivision surface's vertices is SubdivisionSurface.vertex_limits).
@@ -34,4 +35,5 @@ Mesh.from_trimesh = staticmethod(from_trimesh)
 
 __all__ = ["Mesh", "TopologyError", "read", "write", "subdivide", "SubdivisionPlan", "shapes",
            "schemes", "usd", "curves", "surfaces", "svg", "implicit", "subdivide_curve", "curve_limit_points", "limit_points", "icosphere", "icosphere_table", "from_soup", "to_soup", "to_pyvista",
-           "from_pyvista", "to_trimesh", "from_trimesh", "triangulate", "SubdivisionSurface", "refine_face_varying"]
+           "from_pyvista", "to_trimesh", "from_trimesh", "triangulate", "SubdivisionSurface", "refine_face_varying",
+           "MemoryLimitError", "set_memory_limit", "get_memory_limit"]

@@ -14,7 +14,8 @@ import numpy as np
 
 from . import _lisse
 from ._validate import option_word
-from .subdivision import (BACKENDS, FVAR_MODES, _fvar_data, _fvar_mode, _resolve,
+from .memory import check_memory
+from .subdivision import (BACKENDS, FVAR_MODES, MAX_LEVELS, _fvar_data, _fvar_mode, _resolve,
                           refine_face_varying)
 
 __all__ = ["SubdivisionSurface", "LimitPoints", "SurfacePoints", "FVAR_MODES",
@@ -83,8 +84,9 @@ class SubdivisionSurface:
         semi-sharp values have decayed at that level (OpenSubdiv's Limit has the same rule).
         Also available as ``limit_points`` (its former name; not ``lisse.curve_limit_points``,
         the limit of the curve schemes)."""
-        if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or level < 0:
-            raise ValueError(f"level: expected a non-negative integer, got {level!r}")
+        if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not \
+                0 <= level <= MAX_LEVELS:
+            raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {level!r}")
         m, s, b, c, t = self._args()
         p, du, dv = _lisse._limit_points(m, s, int(level), b, c, t, self._backend(backend))
         return LimitPoints(p, du, dv)
@@ -98,6 +100,12 @@ class SubdivisionSurface:
         a = np.asarray(uv, dtype=np.float64)
         if a.ndim != 2 or a.shape != (f.shape[0], 2):
             raise ValueError(f"uv: expected shape ({f.shape[0]}, 2), got {a.shape}")
+        # range-checked at full width (int64 / uint64) before the int32 the kernel takes
+        outside = (f < 0) | (f >= self.mesh.n_faces)
+        if outside.any():
+            bad = int(np.argmax(outside))
+            raise ValueError(f"faces: face {f[bad]} at position {bad} is out of range "
+                             f"(the mesh has {self.mesh.n_faces} faces)")
         return np.ascontiguousarray(f, dtype=np.int32), np.ascontiguousarray(a)
 
     def evaluate(self, faces, uv, derivatives: int = 0, *, backend: str | None = None,
@@ -139,6 +147,9 @@ class SubdivisionSurface:
         if (r < 1).any() or (r > 1 << 14).any():
             raise ValueError(f"rate: expected integers 1..{1 << 14}")
         rates = np.ascontiguousarray(np.broadcast_to(r, (nf,)), dtype=np.int32)
+        # the samples and the output mesh: about 400 bytes per sample point
+        samples = ((rates.astype(np.float64) + 1) ** 2 * np.asarray(self.mesh.face_sizes)).sum()
+        check_memory(samples * 400, f"tessellate at rate {int(rates.max())}", "; use a lower rate")
         m, s, b, c, t = self._args()
         return _lisse._tessellate(m, s, b, c, t, rates, self._backend(backend))
 

@@ -101,7 +101,7 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
       if (c.op == Op::Mul) {
         for (size_t l = 0; l < L; ++l) {
           r[l] = ivMul<R>(a[l], b[l]);
-          f[l] = fa[l] | fb[l];
+          f[l] = fa[l] | fb[l] | zeroTimesInfinity(a[l], b[l]);
         }
         continue;
       }
