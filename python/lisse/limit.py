@@ -144,12 +144,16 @@ class SubdivisionSurface:
         if r.dtype == object or not (np.issubdtype(r.dtype, np.integer) or r.size == 0) \
                 or r.ndim > 1 or (r.ndim == 1 and r.shape[0] != nf):
             raise ValueError(f"rate: expected an integer or one per face ({nf}), got {rate!r}")
-        if (r < 1).any() or (r > 1 << 14).any():
-            raise ValueError(f"rate: expected integers 1..{1 << 14}")
-        rates = np.ascontiguousarray(np.broadcast_to(r, (nf,)), dtype=np.int32)
-        # the samples and the output mesh: about 400 bytes per sample point
-        samples = ((rates.astype(np.float64) + 1) ** 2 * np.asarray(self.mesh.face_sizes)).sum()
+        if (r < 1).any():
+            raise ValueError("rate: expected integers >= 1")
+        rates = np.broadcast_to(r, (nf,)).astype(np.float64)
+        # the samples and the output mesh: about 400 bytes per sample point (the memory limit
+        # speaks first, so a huge rate is told what it would cost)
+        samples = ((rates + 1) ** 2 * np.asarray(self.mesh.face_sizes)).sum()
         check_memory(samples * 400, f"tessellate at rate {int(rates.max())}", "; use a lower rate")
+        if (rates > 1 << 14).any():
+            raise ValueError(f"rate: expected integers 1..{1 << 14}")
+        rates = np.ascontiguousarray(rates, dtype=np.int32)
         m, s, b, c, t = self._args()
         return _lisse._tessellate(m, s, b, c, t, rates, self._backend(backend))
 
