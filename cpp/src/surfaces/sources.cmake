@@ -1,8 +1,6 @@
 # lisse::surfaces: parametric surfaces (B-spline / NURBS, Bézier triangles, callbacks) and their
 # tessellation (uniform, adaptive quadtree, adaptive 4-8, triangle grids). Needs curves.
-if(NOT "curves" IN_LIST LISSE_LAYERS)
-  message(FATAL_ERROR "LISSE_LAYERS: the surfaces layer needs the curves layer")
-endif()
+lisse_layer_needs(surfaces curves)
 list(APPEND LISSE_CORE_SOURCES
   surfaces/surface.cpp
   surfaces/nurbs_surface.cpp
