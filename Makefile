@@ -37,10 +37,10 @@ sanitize-build: setup
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" > /dev/null
 	cmake --build build/sanitize
 
-# The C++ tests under the sanitizers (the find_package example builds without them: skipped).
+# The C++ tests under the sanitizers (the find_package examples build without them: left out).
 test-sanitize: sanitize-build
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-	  ctest --test-dir build/sanitize --output-on-failure -E cpp_example_find_package
+	  ctest --test-dir build/sanitize --output-on-failure -E '^cpp_example'
 
 # Every fuzz target for FUZZ_SECONDS each (default 300; CI runs fuzz-short, 15 s each).
 FUZZ_SECONDS ?= 300

@@ -1,6 +1,7 @@
 // Tessellation of the limit surface: the sampling pattern (points shared along cage edges and
 // vertices, exact fractions along each edge so faces of different rates meet where their points
 // coincide, stitched cells), then one evaluation of all points.
+#include "lisse/core/memory.hpp"
 #include "lisse/limit/tessellate.hpp"
 
 #include <tbb/parallel_for.h>
@@ -335,11 +336,8 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   const int64_t np = B.faceBase[nf];
   if (np > INT32_MAX) throw std::invalid_argument("rate: the tessellation would exceed 2^31 points");
   // points, uv, polygons, positions, tangents and normals: about 160 bytes a point
-  const double need = 160.0 * static_cast<double>(np), limit = static_cast<double>(subdiv::defaultMemoryLimit());
-  if (need > limit)
-    throw std::invalid_argument("rate: tessellating " + std::to_string(np) + " points needs about " +
-                                std::to_string(need / (1 << 30)) + " GiB, over the limit of " +
-                                std::to_string(limit / (1 << 30)) + " GiB");
+  core::checkMemory(core::saturatingMul(160, np),
+                    "tessellate: " + std::to_string(np) + " points", "; use a lower rate");
 
   // Each face writes its own points: vertices it owns, edge samples it owns, its interior.
   TessellationPattern out;
