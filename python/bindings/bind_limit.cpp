@@ -49,6 +49,57 @@ limit::Backend parseBackend(const std::string& word) {
   throw std::invalid_argument("backend: expected 'lisse' or 'opensubdiv', got '" + word + "'");
 }
 
+// Binds `refineName` (values, indices) -> (values, indices) at a level and `evaluateName`
+// (values, indices, faces, uv) -> (N, width) with the given kernels, which take the same
+// arguments whichever backend they are.
+template <class Refine, class Evaluate>
+void defFaceVarying(nb::module_& m, const char* refineName, const char* evaluateName,
+                    Refine refine, Evaluate evaluate) {
+  m.def(
+      refineName,
+      [refine](const Mesh& cage, const std::string& scheme, int level, const std::string& boundary,
+               const std::string& creaseMethod, const std::string& triangleRule, int mode,
+               CArray<double> values, CArray<int32_t> indices) {
+        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
+        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
+        std::vector<double> vals = toVector(values);
+        std::vector<int32_t> idx = toVector(indices);
+        subdiv::FaceVaryingLevel r;
+        {
+          nb::gil_scoped_release release;
+          r = refine(cage, o, level, vals, width, idx);
+        }
+        const size_t rows = r.values.size() / width, ni = r.indices.size();
+        return nb::make_tuple(owned(std::move(r.values), {rows, static_cast<size_t>(width)}),
+                              owned(std::move(r.indices), {ni}));
+      },
+      "mesh"_a, "scheme"_a, "level"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
+      "mode"_a, "values"_a.noconvert(), "indices"_a.noconvert());
+  m.def(
+      evaluateName,
+      [evaluate](const Mesh& cage, const std::string& scheme, const std::string& boundary,
+                 const std::string& creaseMethod, const std::string& triangleRule, int mode,
+                 CArray<double> values, CArray<int32_t> indices, CArray<int32_t> faces,
+                 CArray<double> uv) {
+        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
+        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
+        const int64_t n = static_cast<int64_t>(faces.size());
+        if (static_cast<int64_t>(uv.size()) != 2 * n)
+          throw std::invalid_argument("uv: expected shape (" + std::to_string(n) + ", 2)");
+        std::vector<double> vals = toVector(values);
+        std::vector<int32_t> idx = toVector(indices);
+        std::vector<double> r;
+        {
+          nb::gil_scoped_release release;
+          r = evaluate(cage, o, vals, width, idx, faces.data(), uv.data(), n);
+        }
+        return owned(std::move(r), {static_cast<size_t>(n), static_cast<size_t>(width)});
+      },
+      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a, "mode"_a,
+      "values"_a.noconvert(), "indices"_a.noconvert(), "faces"_a.noconvert(),
+      "uv"_a.noconvert());
+}
+
 }  // namespace
 
 void bindLimit(nb::module_& m) {
@@ -94,91 +145,13 @@ void bindLimit(nb::module_& m) {
       "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
       "faces"_a.noconvert(), "uv"_a.noconvert(), "derivatives"_a, "backend"_a,
       "approx_smooth"_a = 10, "approx_sharp"_a = 10);
-  m.def(
-      "_refine_face_varying",
-      [](const Mesh& cage, const std::string& scheme, int level, const std::string& boundary,
-         const std::string& creaseMethod, const std::string& triangleRule, int mode,
-         CArray<double> values, CArray<int32_t> indices) {
-        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
-        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
-        std::vector<double> vals = toVector(values);
-        std::vector<int32_t> idx = toVector(indices);
-        limit::FaceVaryingLevel r;
-        {
-          nb::gil_scoped_release release;
-          r = limit::refineFaceVaryingOpenSubdiv(cage, o, level, vals, width, idx);
-        }
-        const size_t rows = r.values.size() / width, ni = r.indices.size();
-        return nb::make_tuple(owned(std::move(r.values), {rows, static_cast<size_t>(width)}),
-                              owned(std::move(r.indices), {ni}));
-      },
-      "mesh"_a, "scheme"_a, "level"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "mode"_a, "values"_a.noconvert(), "indices"_a.noconvert());
-  m.def(
-      "_evaluate_face_varying",
-      [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
-         const std::string& creaseMethod, const std::string& triangleRule, int mode,
-         CArray<double> values, CArray<int32_t> indices, CArray<int32_t> faces, CArray<double> uv) {
-        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
-        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
-        const int64_t n = static_cast<int64_t>(faces.size());
-        if (static_cast<int64_t>(uv.size()) != 2 * n)
-          throw std::invalid_argument("uv: expected shape (" + std::to_string(n) + ", 2)");
-        std::vector<double> vals = toVector(values);
-        std::vector<int32_t> idx = toVector(indices);
-        std::vector<double> r;
-        {
-          nb::gil_scoped_release release;
-          r = limit::evaluateFaceVaryingOpenSubdiv(cage, o, vals, width, idx, faces.data(),
-                                                   uv.data(), n);
-        }
-        return owned(std::move(r), {static_cast<size_t>(n), static_cast<size_t>(width)});
-      },
-      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a, "mode"_a,
-      "values"_a.noconvert(), "indices"_a.noconvert(), "faces"_a.noconvert(),
-      "uv"_a.noconvert());
-  m.def(
-      "_refine_face_varying_lisse",
-      [](const Mesh& cage, const std::string& scheme, int level, const std::string& boundary,
-         const std::string& creaseMethod, const std::string& triangleRule, int mode,
-         CArray<double> values, CArray<int32_t> indices) {
-        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
-        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
-        std::vector<double> vals = toVector(values);
-        std::vector<int32_t> idx = toVector(indices);
-        subdiv::FaceVaryingLevel r;
-        {
-          nb::gil_scoped_release release;
-          r = subdiv::refineFaceVarying(cage, o, level, vals, width, idx);
-        }
-        const size_t rows = r.values.size() / width, ni = r.indices.size();
-        return nb::make_tuple(owned(std::move(r.values), {rows, static_cast<size_t>(width)}),
-                              owned(std::move(r.indices), {ni}));
-      },
-      "mesh"_a, "scheme"_a, "level"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "mode"_a, "values"_a.noconvert(), "indices"_a.noconvert());
-  m.def(
-      "_evaluate_face_varying_lisse",
-      [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
-         const std::string& creaseMethod, const std::string& triangleRule, int mode,
-         CArray<double> values, CArray<int32_t> indices, CArray<int32_t> faces, CArray<double> uv) {
-        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
-        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
-        const int64_t n = static_cast<int64_t>(faces.size());
-        if (static_cast<int64_t>(uv.size()) != 2 * n)
-          throw std::invalid_argument("uv: expected shape (" + std::to_string(n) + ", 2)");
-        std::vector<double> vals = toVector(values);
-        std::vector<int32_t> idx = toVector(indices);
-        std::vector<double> r;
-        {
-          nb::gil_scoped_release release;
-          r = limit::evaluateFaceVarying(cage, o, vals, width, idx, faces.data(), uv.data(), n);
-        }
-        return owned(std::move(r), {static_cast<size_t>(n), static_cast<size_t>(width)});
-      },
-      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a, "mode"_a,
-      "values"_a.noconvert(), "indices"_a.noconvert(), "faces"_a.noconvert(),
-      "uv"_a.noconvert());
+  // The face-varying pair through Far / Bfr, and through our kernels: the same arguments.
+  defFaceVarying(m, "_refine_face_varying", "_evaluate_face_varying",
+                 [](auto&&... a) { return limit::refineFaceVaryingOpenSubdiv(a...); },
+                 [](auto&&... a) { return limit::evaluateFaceVaryingOpenSubdiv(a...); });
+  defFaceVarying(m, "_refine_face_varying_lisse", "_evaluate_face_varying_lisse",
+                 [](auto&&... a) { return subdiv::refineFaceVarying(a...); },
+                 [](auto&&... a) { return limit::evaluateFaceVarying(a...); });
   m.def(
       "_tessellate",
       [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
