@@ -94,3 +94,11 @@ def test_svg_lazy_path_round_trip_and_area():
     assert svg.parse_path(svg.write_path(p))._flat()[1].tolist() == p._flat()[1].tolist()
     assert svg.polygon_area(svg.flatten_path(p, 1e-3)) == pytest.approx(150.0)
     assert [s.degree for s in p.subpaths[0].segments] == [1, 1, 1, 1] and p.subpaths[0].closed
+
+
+def test_svg_write_refuses_numbers_it_cannot_spell():
+    # found by fuzz/fuzz_svg_path.py: the SVG rules scale these radii up to inf; writing "inf"
+    # gave path data that parse_path (rightly) refuses
+    path = svg.parse_path("M 0 0 A 0 0 0 0 0 1 1 A 1e300 1e-300 90 1 1 2 2")
+    with pytest.raises(ValueError, match="not finite"):
+        svg.write_path(path)

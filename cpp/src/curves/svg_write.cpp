@@ -1,6 +1,8 @@
 // SVG path data out of the flat arrays: writing it back, and flattening into polylines.
 #include <charconv>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/svg.hpp"
@@ -11,6 +13,12 @@ namespace {
 /// Integers as integers (up to 1e15), everything else as the shortest round-trip form.
 void number(std::string& out, double x) {
   char buf[64];
+  // An arc whose radii the SVG rules scaled past the doubles (rx 1e300 with ry 1e-300, found by
+  // the svg_path fuzz target) has no spelling a reader would take back: refuse it.
+  if (!std::isfinite(x))
+    throw std::invalid_argument("write_path: a segment holds a number that is not finite (" +
+                                std::string(std::isnan(x) ? "nan" : "inf") +
+                                "); SVG path data cannot spell it");
   if (x == 0.0) {
     out += '0';
     return;
