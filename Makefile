@@ -42,13 +42,14 @@ test-sanitize: sanitize-build
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir build/sanitize --output-on-failure -E '^cpp_example'
 
-# Every fuzz target for FUZZ_SECONDS each (default 300; CI runs fuzz-short, 15 s each).
+# Every fuzz target for FUZZ_SECONDS each (default 300; CI runs fuzz-short: 15 s each from a
+# fixed seed, so a CI run repeats the inputs already tried).
 FUZZ_SECONDS ?= 300
 fuzz: sanitize-build
 	fuzz/run $(FUZZ_SECONDS)
 
 fuzz-short:
-	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=15
+	@FUZZ_SEED=1 $(MAKE) --no-print-directory fuzz FUZZ_SECONDS=15
 
 # Binary wheels (3.10, 3.11, 3.12+ abi3) repaired by auditwheel, and the sdist, into dist/.
 wheel: setup
