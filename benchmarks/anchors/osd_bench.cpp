@@ -12,7 +12,7 @@
 
 #include <memory>
 
-#include "bench_common.hpp"
+#include "osd_input.hpp"
 
 namespace Far = OpenSubdiv::Far;
 namespace Sdc = OpenSubdiv::Sdc;
@@ -37,28 +37,13 @@ int main(int argc, char** argv) {
   bench::Args a = bench::parse(argc, argv, {"catmull-clark", "loop", "bilinear"});
   const simple_mesh::Mesh& m = a.mesh;
 
-  Far::TopologyDescriptor desc;
-  desc.numVertices = m.numVertices();
-  desc.numFaces = m.numFaces();
-  desc.numVertsPerFace = m.faceSizes.data();
-  desc.vertIndicesPerFace = m.faceVertices.data();
-  desc.numCreases = static_cast<int>(m.creaseSharpness.size());
-  desc.creaseVertexIndexPairs = m.creaseVertices.data();
-  desc.creaseWeights = m.creaseSharpness.data();
-
-  Sdc::Options sdc;
-  sdc.SetVtxBoundaryInterpolation(a.boundary == "none" ? Sdc::Options::VTX_BOUNDARY_NONE
-                                  : a.boundary == "edge-and-corner"
-                                      ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
-                                      : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-  const Sdc::SchemeType type = a.scheme == "loop"       ? Sdc::SCHEME_LOOP
-                               : a.scheme == "bilinear" ? Sdc::SCHEME_BILINEAR
-                                                        : Sdc::SCHEME_CATMARK;
+  const bench::OsdInput in = bench::osdInput(a);
   Far::TopologyRefiner::UniformOptions uniform(a.levels);
   uniform.fullTopologyInLastLevel = true;
 
   auto createAndRefine = [&] {
-    std::unique_ptr<Far::TopologyRefiner> r(Factory::Create(desc, Factory::Options(type, sdc)));
+    std::unique_ptr<Far::TopologyRefiner> r(
+        Factory::Create(in.desc, Factory::Options(in.scheme, in.sdc)));
     if (!r) bench::fail("OpenSubdiv rejected the mesh");
     r->RefineUniform(uniform);
     return r;

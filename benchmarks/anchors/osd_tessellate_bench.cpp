@@ -15,7 +15,7 @@
 #include <memory>
 #include <vector>
 
-#include "bench_common.hpp"
+#include "osd_input.hpp"
 
 namespace Bfr = OpenSubdiv::Bfr;
 namespace Far = OpenSubdiv::Far;
@@ -25,22 +25,10 @@ int main(int argc, char** argv) {
   bench::Args a = bench::parse(argc, argv, {"catmull-clark"});
   const int rate = a.levels;
   const simple_mesh::Mesh& m = a.mesh;
-  Far::TopologyDescriptor desc;
-  desc.numVertices = m.numVertices();
-  desc.numFaces = m.numFaces();
-  desc.numVertsPerFace = m.faceSizes.data();
-  desc.vertIndicesPerFace = m.faceVertices.data();
-  desc.numCreases = static_cast<int>(m.creaseSharpness.size());
-  desc.creaseVertexIndexPairs = m.creaseVertices.data();
-  desc.creaseWeights = m.creaseSharpness.data();
-  Sdc::Options sdc;
-  sdc.SetVtxBoundaryInterpolation(a.boundary == "none" ? Sdc::Options::VTX_BOUNDARY_NONE
-                                  : a.boundary == "edge-and-corner"
-                                      ? Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
-                                      : Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+  const bench::OsdInput in = bench::osdInput(a);
   using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
   std::unique_ptr<Far::TopologyRefiner> refiner(
-      Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, sdc)));
+      Factory::Create(in.desc, Factory::Options(in.scheme, in.sdc)));
   if (!refiner) bench::fail("OpenSubdiv rejected the mesh");
 
   std::vector<double> coords, patch, pos, du, dv;
