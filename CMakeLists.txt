@@ -14,8 +14,22 @@ option(LISSE_PYTHON "Build the Python extension" ON)
 option(LISSE_TESTS "Build the C++ tests and reference programs" OFF)
 option(LISSE_BENCH "Build the benchmark anchor programs" OFF)
 option(LISSE_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
-set(LISSE_LAYERS "subdiv;schemes;limit;curves;implicit;surfaces" CACHE STRING
-    "Layers beyond mesh/ to build (each adds src/<layer>/sources.cmake and bind_<layer>.cpp)")
+set(LISSE_KNOWN_LAYERS subdiv schemes limit curves implicit surfaces)
+# "all" (the default) follows LISSE_KNOWN_LAYERS, so a build folder configured before a layer was
+# added still builds it; an explicit list is for C++ pipelines that embed only some layers.
+set(LISSE_LAYERS "all" CACHE STRING
+    "Layers beyond mesh/ to build: all, or a list of ${LISSE_KNOWN_LAYERS}")
+if(LISSE_LAYERS STREQUAL "all")
+  set(LISSE_LAYERS ${LISSE_KNOWN_LAYERS})
+endif()
+if(LISSE_PYTHON)
+  foreach(layer ${LISSE_KNOWN_LAYERS})
+    if(NOT layer IN_LIST LISSE_LAYERS)
+      message(FATAL_ERROR "LISSE_LAYERS: the Python package needs every layer ('${layer}' is "
+                          "missing); build a subset with -DLISSE_PYTHON=OFF")
+    endif()
+  endforeach()
+endif()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -2,7 +2,6 @@
 # core/ and mesh/ are always built; each layer of LISSE_LAYERS lists its sources in
 # src/<layer>/sources.cmake (owned by that layer, relative to src/) and declares the layers it
 # needs with lisse_layer_needs().
-set(LISSE_KNOWN_LAYERS subdiv schemes limit curves implicit surfaces)
 set(LISSE_CORE_SOURCES
   core/memory.cpp
   core/options.cpp
