@@ -54,12 +54,12 @@ def _convert(args) -> int:
 
 def _scheme_of(args, mesh) -> str:
     """--scheme, else the file's own (USD's subdivisionScheme), else Catmull-Clark."""
-    if args.scheme is not None:
-        return args.scheme
-    if mesh.scheme == "none":
+    from .subdivision import scheme_of
+
+    if args.scheme is None and mesh.scheme == "none":
         raise ValueError(f"{args.input}: the file's subdivisionScheme is 'none' (plain polygons); "
                          f"pass --scheme to subdivide it anyway")
-    return mesh.scheme or "catmull-clark"
+    return scheme_of(mesh, args.scheme)
 
 
 def _subdivide(args) -> int:

@@ -57,14 +57,15 @@ def _unit(v):
 
 
 class SubdivisionSurface:
-    """The limit surface of `mesh` under a subdivision scheme.
+    """The limit surface of `mesh` under a subdivision scheme (not given: the mesh's own
+    ``mesh.scheme``, else 'catmull-clark').
 
     >>> surf = lisse.SubdivisionSurface(lisse.shapes.cube())
     >>> surf.evaluate([0, 1], [[0.5, 0.5], [0.0, 0.0]], derivatives=1).normals.shape
     (2, 3)
     """
 
-    def __init__(self, mesh, scheme: str = "catmull-clark", *, boundary: str | None = None,
+    def __init__(self, mesh, scheme: str | None = None, *, boundary: str | None = None,
                  crease_method: str | None = None, triangle_rule: str | None = None,
                  backend: str = "lisse"):
         scheme, _, o = _resolve(mesh, scheme, 0, boundary, crease_method, triangle_rule, None)

@@ -35,6 +35,17 @@ def _required_word(value, name, accepted):
     return option_word(value, name, accepted)
 
 
+def scheme_of(mesh, scheme):
+    """`scheme` when given, else the mesh's own (a file's tag, USD's subdivisionScheme), else
+    Catmull-Clark. A mesh whose file says 'none' (plain polygons) needs an explicit scheme."""
+    if scheme is not None:
+        return scheme
+    if mesh.scheme == "none":
+        raise ValueError("scheme: the mesh's own subdivision scheme is 'none' (plain polygons); "
+                         "pass scheme= to subdivide it anyway")
+    return mesh.scheme or "catmull-clark"
+
+
 def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_memory,
              loop_weights="loop"):
     """Arguments override the mesh's tags, which override the defaults; every word checked.
@@ -42,7 +53,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
     lisse.schemes word ('loop-warren' for Loop with Warren's weights)."""
     if not isinstance(mesh, _lisse.Mesh):
         raise ValueError(f"mesh: expected a lisse.Mesh, got {type(mesh).__name__}")
-    scheme = _required_word(scheme, "scheme", SCHEMES)
+    scheme = _required_word(scheme_of(mesh, scheme), "scheme", SCHEMES)
     loop_weights = _required_word(loop_weights, "loop_weights", LOOP_WEIGHTS)
     if loop_weights == "warren" and scheme != "loop":
         raise ValueError(f"loop_weights: only for scheme='loop', not {scheme!r}")
@@ -81,7 +92,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
     return kernel, int(levels), chosen
 
 
-def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary: str | None = None,
+def subdivide(mesh, scheme: str | None = None, levels: int = 1, *, boundary: str | None = None,
               crease_method: str | None = None, triangle_rule: str | None = None,
               backend: str = "lisse", loop_weights: str = "loop",
               max_memory: int | None = None) -> "_lisse.Mesh":
@@ -90,6 +101,8 @@ def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary:
     scheme: 'catmull-clark' (any polygons), 'loop' (triangles only), 'bilinear' -- with
     OpenSubdiv's semantics -- or one of lisse.schemes': 'doo-sabin', 'sqrt3', 'four-eight',
     'butterfly', 'midpoint' (these take no boundary/crease options and refuse sharpness).
+    Not given: the mesh's own scheme (``mesh.scheme``, e.g. USD's subdivisionScheme), else
+    'catmull-clark'.
     loop_weights: 'loop' (Loop's, as OpenSubdiv) or 'warren' (Warren's, as libigl's igl.loop).
     boundary: 'none' | 'edge-only' | 'edge-and-corner'; crease_method: 'uniform' | 'chaikin';
     triangle_rule: 'catmull-clark' | 'smooth'. An option not given comes from the mesh's file
@@ -130,14 +143,14 @@ class SubdivisionPlan:
     >>> plan.mesh                    # the refined Mesh (points = the cage's refined points)
     """
 
-    def __init__(self, mesh, scheme: str = "catmull-clark", levels: int = 1, *,
+    def __init__(self, mesh, scheme: str | None = None, levels: int = 1, *,
                  boundary: str | None = None, crease_method: str | None = None,
                  triangle_rule: str | None = None, loop_weights: str = "loop",
                  max_memory: int | None = None):
         kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
                                      max_memory, loop_weights)
         max_bytes = max_memory or 0
-        self.scheme, self.levels, self.options = scheme, levels, dict(o)
+        self.scheme, self.levels, self.options = scheme_of(mesh, scheme), levels, dict(o)
         self._cage = mesh
         if kernel in OPENSUBDIV_SCHEMES:
             self._plan = _lisse._Plan(mesh, kernel, levels, o["boundary"], o["crease_method"],

@@ -301,3 +301,22 @@ def test_cli_subdivide(tmp_path):
     assert main(["subdivide", str(src), "-o", str(out), "--levels", "2"]) == 0
     r = lisse.read(str(out))
     compare_refined(r, lisse.subdivide(lisse.read(str(src)), levels=2))
+
+
+def test_scheme_defaults_to_the_meshs_own():
+    """A mesh that states its scheme (a USD subdivisionScheme, an OBJ tag) is subdivided with it
+    when no scheme is passed; the result equals OpenSubdiv's Loop refinement of the same mesh."""
+    tri = lisse.Mesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
+                     [[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]])
+    tri.scheme = "loop"
+    ref = lisse.subdivide(tri, "loop", 2, backend="opensubdiv")
+    got = lisse.subdivide(tri, levels=2)
+    np.testing.assert_allclose(got.points, ref.points, atol=1e-14)
+    assert lisse.SubdivisionPlan(tri, levels=1).scheme == "loop"
+    assert lisse.SubdivisionSurface(tri).scheme == "loop"
+    tri.scheme = "none"
+    with pytest.raises(ValueError, match="scheme"):
+        lisse.subdivide(tri)
+    np.testing.assert_allclose(lisse.subdivide(tri, "catmull-clark").points,
+                               lisse.subdivide(tri, "catmull-clark", backend="opensubdiv").points,
+                               atol=1e-14)
