@@ -59,3 +59,13 @@ if("schemes" IN_LIST LISSE_LAYERS)
       -DARG=${LISSE_CORPUS}/loop_toroidal_tet.obj
       -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cpp_example.cmake)
 endif()
+if("implicit" IN_LIST LISSE_LAYERS)
+  add_test(NAME cpp_example_implicit_find_package
+    COMMAND ${CMAKE_COMMAND}
+      -DBUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/cpp/implicit
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/example-cpp-implicit
+      -DCORPUS=${LISSE_CORPUS}
+      -DEXE=lisse_example_implicit
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_cpp_example.cmake)
+endif()
