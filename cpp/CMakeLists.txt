@@ -8,7 +8,9 @@ set(LISSE_CORE_SOURCES
   core/options.cpp
   mesh/crease_angle.cpp
   mesh/crease_chains.cpp
+  mesh/edges.cpp
   mesh/half_edges.cpp
+  mesh/manifold.cpp
   mesh/io.cpp
   mesh/io_obj.cpp
   mesh/io_off.cpp
@@ -17,6 +19,7 @@ set(LISSE_CORE_SOURCES
   mesh/weld.cpp
   mesh/mesh.cpp
   mesh/openmesh.cpp
+  mesh/split_non_manifold.cpp
 )
 set(_lisse_needs "")
 macro(lisse_layer_needs layer)

@@ -10,6 +10,8 @@
 #include "lisse/core/options.hpp"
 #include "lisse/mesh/crease_angle.hpp"
 #include "lisse/mesh/crease_chains.hpp"
+#include "lisse/mesh/manifold.hpp"
+#include "lisse/mesh/split_non_manifold.hpp"
 #include "lisse/mesh/mesh.hpp"
 
 namespace lisse::py {
@@ -342,7 +344,38 @@ void bindMesh(nb::module_& m) {
   cls.def_prop_ro("n_components", &Mesh::numConnectedComponents);
   cls.def_prop_ro("is_closed", &Mesh::isClosed);
   cls.def_prop_ro("is_manifold", &Mesh::isManifold,
-                  "Every edge in at most two faces and every vertex with a single fan.");
+                  "No non-manifold edge and no non-manifold vertex (see non_manifold_edges and\n"
+                  "non_manifold_vertices): every edge in one face or in two faces running along\n"
+                  "it in opposite directions, and every vertex with a single fan of faces.");
+  cls.def("non_manifold_edges", [](const Mesh& self) {
+    std::vector<int32_t> e = nonManifoldEdges(self);
+    const size_t k = e.size();
+    return owned(std::move(e), {k});
+  }, "(k,) int32, increasing: the edges OpenSubdiv tags non-manifold: in more than two faces;\n"
+     "in two faces running along it in the same direction; degenerate (a face repeating a\n"
+     "vertex consecutively); or one of the several edges OpenSubdiv makes on a vertex pair a\n"
+     "face runs along twice.");
+  cls.def("split_non_manifold", [](const Mesh& self) {
+    SplitNonManifold r;
+    {
+      nb::gil_scoped_release release;
+      r = splitNonManifold(self);
+    }
+    const size_t k = r.vertexMap.size();
+    return nb::make_tuple(std::move(r.mesh), owned(std::move(r.vertexMap), {k}));
+  }, "A manifold copy for those who need half-edges: (mesh, vertex_map). Vertices are\n"
+     "duplicated (one per fan of faces, and where needed one per corner) so that every edge has\n"
+     "one face or two running along it in opposite directions and every vertex one fan; faces\n"
+     "and their corner order are kept (out.faces == vertex_map[out.faces] are this mesh's faces\n"
+     "mapped back). vertex_map (V_out,) int32 gives each output vertex's original; sharpness,\n"
+     "corners, holes, tags and UVs are carried over. A manifold mesh comes back unchanged.");
+  cls.def("non_manifold_vertices", [](const Mesh& self) {
+    std::vector<int32_t> v = nonManifoldVertices(self);
+    const size_t k = v.size();
+    return owned(std::move(v), {k});
+  }, "(k,) int32, increasing: the vertices OpenSubdiv tags non-manifold: ends of non-manifold\n"
+     "edges; visited twice by one face; or whose faces form more than one fan (joined across\n"
+     "manifold edges: two solids sharing a vertex, a bow tie). Vertices in no face are not listed.");
   cls.def_prop_ro("is_triangle_mesh", &Mesh::isTriangleMesh);
   cls.def_prop_ro("is_quad_mesh", &Mesh::isQuadMesh);
   cls.def_prop_ro("has_sharpness", &Mesh::hasSharpness);
@@ -365,7 +398,8 @@ void bindMesh(nb::module_& m) {
       "corners"_a = true,
       "Creases from the geometry: sets `sharpness` on every interior edge whose dihedral angle\n"
       "(between its faces' Newell normals; 0 = flat) exceeds `degrees`. Boundary edges are\n"
-      "untouched. keep_existing=True keeps sharpness already set (a selected edge gets the\n"
+      "untouched, and so are non-manifold edges (no dihedral angle). keep_existing=True keeps\n"
+      "sharpness already set (a selected edge gets the\n"
       "larger value); False clears edge and corner sharpness first. corners: True gives the\n"
       "vertices where >= 3 selected edges meet or a chain of them ends the same sharpness,\n"
       "a number gives them that sharpness, False none. Returns (edges, corners) counts.\n\n"
@@ -377,7 +411,8 @@ void bindMesh(nb::module_& m) {
                           owned(std::move(c.sharpness), {nl}));
   }, "The sharp edges as crease chains (USD's form): (indices, lengths, sharpness), chain i\n"
      "being lengths[i] vertices of equal sharpness[i]; every sharp edge exactly once.");
-  cls.def("find_edge", &Mesh::findEdge, "a"_a, "b"_a, "The edge joining a and b, or -1.");
+  cls.def("find_edge", &Mesh::findEdge, "a"_a, "b"_a,
+          "The edge joining a and b, or -1 (the lowest-numbered where OpenSubdiv made several).");
   cls.def("__repr__", [](const Mesh& self) {
     return "lisse.Mesh(" + std::to_string(self.numVertices()) + " vertices, " +
            std::to_string(self.numFaces()) + " faces, " + std::to_string(self.numEdges()) +

@@ -18,20 +18,38 @@ def _info(args) -> int:
     kinds, counts = np.unique(sizes, return_counts=True)
     sharp = np.asarray(m.edge_sharpness)
     corners = np.asarray(m.vertex_sharpness)
-    loops = m.boundary_loops
+    nm_edges, nm_verts = m.non_manifold_edges(), m.non_manifold_vertices()
+    manifold = not len(nm_edges) and not len(nm_verts)
+    try:  # boundary loops and genus need half-edges, which a non-manifold mesh may not have
+        loops, genus = m.boundary_loops, str(m.genus)
+    except lisse.TopologyError as exc:
+        loops, genus = None, f"undefined ({exc})"
+
+    def listed(ids):
+        ids = np.asarray(ids)
+        return "" if not len(ids) else "  (" + ", ".join(str(i) for i in ids[:8]) + (
+            ", ..." if len(ids) > 8 else "") + ")"
+
+    if loops is None:
+        loop_line = "boundary loops  undefined (non-manifold)"
+    else:
+        loop_line = f"boundary loops  {len(loops)}" + (
+            f"  (lengths {', '.join(str(len(l)) for l in loops[:8])}"
+            + (", ..." if len(loops) > 8 else "") + ")" if loops else "")
     lines = [
         f"file            {args.file}",
         f"vertices        {m.n_vertices}",
         f"faces           {m.n_faces}  ("
         + ", ".join(f"{c} with {k} sides" for k, c in zip(kinds, counts)) + ")",
         f"edges           {m.n_edges}",
-        f"boundary loops  {len(loops)}" + (f"  (lengths {', '.join(str(len(l)) for l in loops[:8])}"
-                                           + (", ..." if len(loops) > 8 else "") + ")" if loops else ""),
+        loop_line,
         f"closed          {m.is_closed}",
-        f"manifold        {m.is_manifold}",
+        f"manifold        {manifold}",
+        f"non-manifold    {len(nm_edges)} edges{listed(nm_edges)}, "
+        f"{len(nm_verts)} vertices{listed(nm_verts)}",
         f"components      {m.n_components}",
         f"euler char.     {m.euler_characteristic}",
-        f"genus           {m.genus}",
+        f"genus           {genus}",
         f"creases         {int((sharp > 0).sum())} edges"
         + (f"  (sharpness {sharp[sharp > 0].min():g} .. {sharp.max():g}, "
            f"{int((sharp >= 10).sum())} infinite)" if (sharp > 0).any() else ""),

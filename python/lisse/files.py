@@ -10,8 +10,10 @@ def read(path) -> "_lisse.Mesh":
     """Reads a mesh by extension: .obj (with OpenSubdiv's `t` crease/corner/hole/option tags
     and vt UVs), .off, .ply (ASCII or binary), .stl (ASCII or binary; welded), and
     .usd/.usda/.usdc (the stage's one UsdGeomMesh; lisse.usd.read picks one of several).
-    Raises OSError naming the file and line for unreadable or malformed files, ValueError for
-    bad USD attributes, and lisse.TopologyError for connectivity a half-edge mesh cannot hold."""
+    Any connectivity OpenSubdiv takes is read as it is (edges in three or more faces, several
+    fans at a vertex, faces repeating a vertex: see Mesh.non_manifold_edges).
+    Raises OSError naming the file and line for unreadable or malformed files and ValueError
+    for bad USD attributes."""
     if is_usd_path(path):
         from . import usd
         return usd.read(path)

@@ -16,6 +16,7 @@ endfunction()
 # One line per test program; a layer adds its own once it compiles.
 lisse_cpp_test(test_mesh)
 lisse_cpp_test(test_io)
+lisse_cpp_test(test_mesh_topology)
 if("subdiv" IN_LIST LISSE_LAYERS)
   lisse_cpp_test(test_opensubdiv_backend)
   lisse_cpp_test(test_subdiv)

@@ -110,16 +110,19 @@ TEST(Mesh, NonManifoldVertexIsHeldAndCirculated) {
   EXPECT_EQ(m.boundaryLoops().size(), 1u);  // the fans are linked into one loop through 0
 }
 
-TEST(Mesh, RefusesWhatHalfEdgesCannotHold) {
+TEST(Mesh, HoldsWhatHalfEdgesCannotAndTheirViewsRefuse) {
   std::vector<double> p(5 * 3, 0.0);
   for (int i = 0; i < 5; ++i) p[3 * i] = i;
-  EXPECT_THROW(Mesh(p, {3, 3, 3}, {0, 1, 2, 1, 0, 3, 0, 1, 4}), lisse::TopologyError);  // 3 faces
-  EXPECT_THROW(Mesh(p, {3, 3}, {0, 1, 2, 0, 1, 3}), lisse::TopologyError);  // same direction
-  EXPECT_THROW(Mesh(p, {3}, {0, 1, 1}), lisse::TopologyError);              // repeated vertex
+  // Held (OpenSubdiv takes them); only the half-edges refuse, when asked for.
+  EXPECT_THROW(Mesh(p, {3, 3, 3}, {0, 1, 2, 1, 0, 3, 0, 1, 4}).halfEdges(),
+               lisse::TopologyError);                                                 // 3 faces
+  EXPECT_THROW(Mesh(p, {3, 3}, {0, 1, 2, 0, 1, 3}).halfEdges(), lisse::TopologyError);  // same way
+  EXPECT_THROW(Mesh(p, {3}, {0, 1, 1}).halfEdges(), lisse::TopologyError);  // repeated vertex
   EXPECT_THROW(Mesh(p, {3}, {0, 1, 7}), std::invalid_argument);             // out of range
   EXPECT_THROW(Mesh(p, {2}, {0, 1}), std::invalid_argument);                // too small
   try {
-    Mesh(p, {3, 3, 3}, {0, 1, 2, 1, 0, 3, 0, 1, 4});
+    Mesh(p, {3, 3, 3}, {0, 1, 2, 1, 0, 3, 0, 1, 4}).openMesh();
+    ADD_FAILURE() << "the OpenMesh view of a three-face edge was built";
   } catch (const lisse::TopologyError& e) {
     EXPECT_NE(std::string(e.what()).find("edge (0, 1)"), std::string::npos) << e.what();
   }

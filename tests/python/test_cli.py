@@ -21,6 +21,21 @@ def test_info_reports_counts_and_sharpness(capsys):
     assert f"creases         {int((np.asarray(m.edge_sharpness) > 0).sum())} edges" in out
 
 
+def test_info_reports_non_manifold_parts(capsys):
+    path = CORPUS / "catmark_nonman_edges.obj"
+    assert main(["info", str(path)]) == 0
+    out = capsys.readouterr().out
+    m = lisse.read(str(path))
+    edges, verts = m.non_manifold_edges(), m.non_manifold_vertices()
+    assert len(edges) > 0 and len(verts) > 0
+    assert "manifold        False" in out
+    assert f"non-manifold    {len(edges)} edges  ({', '.join(str(e) for e in edges[:8])}" in out
+    assert f"{len(verts)} vertices  ({', '.join(str(v) for v in verts[:8])}" in out
+    assert "genus           undefined (" in out  # the half-edge error is quoted
+    main(["info", str(CORPUS / "catmark_cube.obj")])
+    assert "non-manifold    0 edges, 0 vertices" in capsys.readouterr().out
+
+
 def test_convert_between_formats(tmp_path):
     src = CORPUS / "catmark_pawn.obj"
     for name in ("pawn.ply", "pawn.off", "pawn.obj"):

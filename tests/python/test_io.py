@@ -54,11 +54,22 @@ def test_corpus_faces_are_the_files(path):
 
 
 @pytest.mark.parametrize("path", NOT_HELD, ids=[p.stem for p in NOT_HELD])
-def test_corpus_shapes_a_half_edge_mesh_cannot_hold(path):
+def test_corpus_shapes_a_half_edge_mesh_cannot_hold(path, tmp_path):
+    # Read and held as they are (OpenSubdiv takes them); only the half-edge views refuse, when
+    # asked, naming the first offending face, edge or vertex.
+    m = read_quiet(path)
+    faces = _obj_faces(path)
+    assert m.n_faces == len(faces)
+    np.testing.assert_array_equal(m.face_vertices, np.concatenate(faces))
+    assert not m.is_manifold
+    assert len(m.non_manifold_edges()) + len(m.non_manifold_vertices()) > 0
     with pytest.raises(lisse.TopologyError, match=r"(edge \(\d+, \d+\) is shared by \d+ faces|"
-                                                  r"face \d+ repeats vertex \d+|same direction)") as e:
-        read_quiet(path)
-    assert path.name in str(e.value)  # the file is named
+                                                  r"face \d+ repeats vertex \d+|same direction|"
+                                                  r"vertex \d+: its faces form several fans)"):
+        m.halfedge_next
+    out = tmp_path / "back.obj"
+    lisse.write(str(out), m)
+    assert_same_mesh(m, read_quiet(out))
 
 
 def test_corpus_tags_reach_the_mesh():

@@ -206,10 +206,6 @@ P4 = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
     (P4, [[0, 1, 4]], ValueError, r"face 0 uses vertex 4, out of range \[0, 4\)"),
     (P4, [[0, -1, 2]], ValueError, "negative index -1"),
     (P4, [[0, 1]], ValueError, "face 0 has 2 vertices; at least 3 needed"),
-    (P4, [[0, 1, 1]], lisse.TopologyError, "face 0 repeats vertex 1"),
-    (P4, [[0, 1, 2], [0, 1, 3]], lisse.TopologyError, r"edge \(0, 1\)"),
-    (np.vstack([P4, [[0, 0, 1]]]), [[0, 1, 2], [1, 0, 3], [0, 1, 4]], lisse.TopologyError,
-     r"edge \(0, 1\) is shared by 3 faces"),
     (P4, [[0.5, 1, 2]], ValueError, "non-integral"),
     (P4, [["a", "b", "c"]], ValueError, "integer"),
     (P4, np.zeros((2, 3, 1), int), ValueError, r"faces: expected shape \(F, k\)"),
@@ -218,6 +214,23 @@ P4 = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
 def test_bad_input(points, faces, exc, match):
     with pytest.raises(exc, match=match):
         lisse.Mesh(points, faces)
+
+
+@pytest.mark.parametrize("points,faces,match", [
+    (P4, [[0, 1, 1]], "face 0 repeats vertex 1"),
+    (P4, [[0, 1, 2], [0, 1, 3]], r"faces 0, 1 both run along edge \(0, 1\) in the same direction"),
+    (np.vstack([P4, [[0, 0, 1]]]), [[0, 1, 2], [1, 0, 3], [0, 1, 4]],
+     r"edge \(0, 1\) is shared by 3 faces \(0, 1, 2\)"),
+])
+def test_non_manifold_is_held_and_half_edges_refuse_when_asked(points, faces, match):
+    # What a half-edge mesh cannot hold is still a Mesh (OpenSubdiv takes it); the half-edge
+    # views raise naming the element, only when asked for.
+    m = lisse.Mesh(points, faces)
+    assert m.n_faces == len(faces) and not m.is_manifold
+    for view in ("halfedge_next", "halfedge_origin", "halfedge_face", "vertex_halfedge",
+                 "face_halfedge", "boundary_loops", "face_adjacency", "genus"):
+        with pytest.raises(lisse.TopologyError, match=match):
+            getattr(m, view)
 
 
 def test_topology_error_is_a_value_error():

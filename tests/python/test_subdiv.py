@@ -24,12 +24,18 @@ def test_corpus_against_opensubdiv(path, level):
     DEVIATIONS[(path.stem, level)] = compare_refined(ours, ref)
 
 
-def test_non_half_edge_corpus_shapes_are_refused_with_the_edge_named():
-    # Documented behaviour: these cannot be held by a half-edge Mesh, so they never reach a
-    # kernel; the error names the first offending edge or face.
+def test_non_half_edge_corpus_shapes_are_held_and_refine_with_opensubdiv():
+    # Issue 16: a Mesh holds them as OpenSubdiv does (its edges are Far's, see
+    # tests/cpp/test_mesh_topology.cpp); the OpenSubdiv backend refines them. (Our kernels'
+    # rules for non-manifold parts are compared in their own tests.)
     for path in (p for p in CORPUS_FILES if p.stem in NOT_HALF_EDGE):
-        with pytest.raises(lisse.TopologyError, match=r"edge \(\d+, \d+\)|face \d+ repeats"):
-            read_quiet(path)
+        m = read_quiet(path)
+        assert not m.is_manifold
+        o = corpus_options(path.stem, m)
+        r = lisse.subdivide(m, levels=1, backend="opensubdiv", **o)
+        # one level splits a triangle into 4 (Loop), an n-gon into n quads (the others)
+        sizes = np.asarray(m.face_sizes)
+        assert r.n_faces == (4 * len(sizes) if o["scheme"] == "loop" else int(sizes.sum()))
 
 
 OPTIONS = [(c, b, t) for c in ("uniform", "chaikin") for b in ("none", "edge-only", "edge-and-corner")

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "lisse/mesh/manifold.hpp"
+
 namespace lisse {
 namespace {
 
@@ -48,7 +50,16 @@ CreaseByAngleResult creaseByAngle(Mesh& mesh, double degrees, double sharpness,
   checkSharpness(sharpness, "sharpness");
   checkSharpness(cornerSharpness, "corners");
 
-  const HalfEdges& he = mesh.halfEdges();
+  // Each manifold edge's faces from its corners (no half-edges needed: any connectivity works).
+  const std::vector<uint8_t> manifold = manifoldEdgeFlags(mesh);
+  std::vector<int32_t> faceA(mesh.numEdges(), -1), faceB(mesh.numEdges(), -1);
+  const auto& offsets = mesh.faceOffsets();
+  for (int32_t f = 0; f < mesh.numFaces(); ++f)
+    for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c) {
+      const int32_t e = mesh.faceEdges()[c];
+      (faceA[e] < 0 ? faceA[e] : faceB[e]) = f;
+    }
+  const auto& ev = mesh.edgeVertices();
   const std::vector<glm::dvec3> normals = newellNormals(mesh);
   const double threshold = glm::radians(degrees);
 
@@ -62,8 +73,10 @@ CreaseByAngleResult creaseByAngle(Mesh& mesh, double degrees, double sharpness,
   CreaseByAngleResult result;
   std::vector<int32_t> selectedAt(mesh.numVertices(), 0);
   for (int32_t e = 0; e < mesh.numEdges(); ++e) {
-    const int32_t f0 = he.face[2 * e], f1 = he.face[2 * e + 1];
-    if (f0 < 0 || f1 < 0) continue;  // boundary edges are the boundary rule's business
+    const int32_t f0 = faceA[e], f1 = faceB[e];
+    // Boundary edges are the boundary rule's business; a non-manifold edge (more than two
+    // faces, or two inconsistently oriented ones) has no dihedral angle: both are untouched.
+    if (!manifold[e] || f1 < 0) continue;
     const glm::dvec3 &n0 = normals[f0], &n1 = normals[f1];
     const double sine = glm::length(glm::cross(n0, n1)), cosine = glm::dot(n0, n1);
     if (sine == 0.0 && cosine == 0.0) continue;  // a degenerate face: no angle to speak of
@@ -71,8 +84,8 @@ CreaseByAngleResult creaseByAngle(Mesh& mesh, double degrees, double sharpness,
     if (std::atan2(sine, cosine) <= threshold) continue;
     edgeSharp[e] = std::max(edgeSharp[e], sharpness);
     ++result.edges;
-    ++selectedAt[he.edgeVertices[2 * e]];
-    ++selectedAt[he.edgeVertices[2 * e + 1]];
+    ++selectedAt[ev[2 * e]];
+    ++selectedAt[ev[2 * e + 1]];
   }
   if (cornerSharpness > 0)
     for (int32_t v = 0; v < mesh.numVertices(); ++v)

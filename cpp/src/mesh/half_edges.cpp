@@ -5,6 +5,7 @@
 #include <string>
 
 #include "lisse/core/errors.hpp"
+#include "lisse/mesh/edges.hpp"
 
 namespace lisse {
 namespace {
@@ -17,24 +18,13 @@ int32_t nextCorner(const std::vector<int32_t>& faceOffsets, int32_t face, int32_
   return corner + 1 < faceOffsets[face + 1] ? corner + 1 : faceOffsets[face];
 }
 
-void checkFaces(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
-                const std::vector<int32_t>& faceVertices) {
+// A half-edge mesh visits each vertex of a face once.
+void checkFacesVisitVerticesOnce(const std::vector<int32_t>& faceOffsets,
+                                 const std::vector<int32_t>& faceVertices) {
   const int32_t numFaces = static_cast<int32_t>(faceOffsets.size()) - 1;
-  if (numFaces < 0 || static_cast<size_t>(faceOffsets.back()) != faceVertices.size())
-    throw std::invalid_argument("face_vertices: length does not match the sum of face_sizes");
   std::vector<int32_t> sorted;
   for (int32_t f = 0; f < numFaces; ++f) {
     const int32_t begin = faceOffsets[f], end = faceOffsets[f + 1];
-    if (end - begin < 3)
-      throw std::invalid_argument("face " + std::to_string(f) + " has " +
-                                  std::to_string(end - begin) + " vertices; at least 3 needed");
-    for (int32_t c = begin; c < end; ++c) {
-      const int32_t v = faceVertices[c];
-      if (v < 0 || v >= numVertices)
-        throw std::invalid_argument("face " + std::to_string(f) + " uses vertex " +
-                                    std::to_string(v) + ", out of range [0, " +
-                                    std::to_string(numVertices) + ")");
-    }
     sorted.assign(faceVertices.begin() + begin, faceVertices.begin() + end);
     std::sort(sorted.begin(), sorted.end());
     auto dup = std::adjacent_find(sorted.begin(), sorted.end());
@@ -42,6 +32,37 @@ void checkFaces(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
       throw TopologyError("face " + std::to_string(f) + " repeats vertex " + std::to_string(*dup) +
                           "; a half-edge mesh cannot hold it");
   }
+}
+
+// Each edge in at most two faces, running along it in opposite directions. Faces visit each
+// vertex once (checked before), so there are no degenerate or duplicated edges here.
+void checkEdgesHaveTwoOppositeFaces(const std::vector<int32_t>& faceOffsets,
+                                    const std::vector<int32_t>& faceVertices,
+                                    const std::vector<int32_t>& faceEdges,
+                                    const std::vector<int32_t>& edgeVertices) {
+  const int32_t numEdges = static_cast<int32_t>(edgeVertices.size() / 2);
+  const int32_t numFaces = static_cast<int32_t>(faceOffsets.size()) - 1;
+  std::vector<uint8_t> along(numEdges, 0), against(numEdges, 0);  // saturating counts
+  for (size_t c = 0; c < faceVertices.size(); ++c) {
+    const int32_t e = faceEdges[c];
+    uint8_t& n = edgeVertices[2 * e] == faceVertices[c] ? along[e] : against[e];
+    if (n < 3) ++n;
+  }
+  int32_t bad = -1;
+  for (int32_t e = 0; e < numEdges && bad < 0; ++e)
+    if (along[e] + against[e] > 2 || along[e] > 1 || against[e] > 1) bad = e;
+  if (bad < 0) return;
+  const int32_t a = edgeVertices[2 * bad], b = edgeVertices[2 * bad + 1];
+  std::string list;
+  int count = 0;
+  for (int32_t f = 0; f < numFaces; ++f)
+    for (int32_t c = faceOffsets[f]; c < faceOffsets[f + 1]; ++c)
+      if (faceEdges[c] == bad) list += (count++ ? ", " : "") + std::to_string(f);
+  if (count > 2)
+    throw TopologyError("edge " + edgeName(a, b) + " is shared by " + std::to_string(count) +
+                        " faces (" + list + "); a half-edge mesh holds at most two");
+  throw TopologyError("faces " + list + " both run along edge " + edgeName(a, b) +
+                      " in the same direction (inconsistent orientation)");
 }
 
 // Given edgeVertices and cornerHalfedge, derives origin, face, next (boundary loops included),
@@ -102,81 +123,42 @@ void finish(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
     }
     for (int32_t k = 0; k < count; ++k) he.next[fanEnd[k]] = boundaryOut[first + (k + 1) % count];
   }
+
+  // Circulation from vertexHalfedge must reach every face at the vertex. It does not when one of
+  // several fans is closed (no boundary half-edge links it to the others): two solids sharing a
+  // vertex, or a closed fan touching an open one.
+  std::vector<int32_t> incident(numVertices, 0);
+  for (int32_t v : faceVertices) ++incident[v];
+  for (int32_t v = 0; v < numVertices; ++v) {
+    const int32_t h0 = he.vertexHalfedge[v];
+    if (h0 < 0) continue;
+    int32_t reached = 0, h = h0;
+    do {
+      if (he.face[h] >= 0) ++reached;
+      h = he.next[HalfEdges::twin(h)];
+    } while (h != h0 && reached <= incident[v]);
+    if (reached != incident[v])
+      throw TopologyError("vertex " + std::to_string(v) +
+                          ": its faces form several fans, one of them closed; a half-edge mesh "
+                          "cannot hold it");
+  }
 }
 
 }  // namespace
 
 HalfEdges buildHalfEdges(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
                          const std::vector<int32_t>& faceVertices) {
-  checkFaces(numVertices, faceOffsets, faceVertices);
-  const int32_t numFaces = static_cast<int32_t>(faceOffsets.size()) - 1;
-  const int32_t numCorners = static_cast<int32_t>(faceVertices.size());
-
-  std::vector<int32_t> cornerFace(numCorners), dest(numCorners);
-  for (int32_t f = 0; f < numFaces; ++f)
-    for (int32_t c = faceOffsets[f]; c < faceOffsets[f + 1]; ++c) {
-      cornerFace[c] = f;
-      dest[c] = faceVertices[nextCorner(faceOffsets, f, c)];
-    }
-  // Corners bucketed by the vertex they leave.
-  std::vector<int32_t> outStart(numVertices + 1, 0), outCorners(numCorners);
-  for (int32_t c = 0; c < numCorners; ++c) ++outStart[faceVertices[c] + 1];
-  for (int32_t v = 0; v < numVertices; ++v) outStart[v + 1] += outStart[v];
-  {
-    std::vector<int32_t> fill(outStart.begin(), outStart.end() - 1);
-    for (int32_t c = 0; c < numCorners; ++c) outCorners[fill[faceVertices[c]]++] = c;
-  }
-  auto facesOnEdge = [&](int32_t a, int32_t b) {
-    std::string list;
-    int count = 0;
-    for (int32_t i = outStart[a]; i < outStart[a + 1]; ++i)
-      if (dest[outCorners[i]] == b) list += (count++ ? ", " : "") + std::to_string(cornerFace[outCorners[i]]);
-    for (int32_t i = outStart[b]; i < outStart[b + 1]; ++i)
-      if (dest[outCorners[i]] == a) list += (count++ ? ", " : "") + std::to_string(cornerFace[outCorners[i]]);
-    return std::make_pair(count, list);
-  };
-
-  HalfEdges he;
-  he.cornerHalfedge.assign(numCorners, -1);
-  for (int32_t c = 0; c < numCorners; ++c) {
-    if (he.cornerHalfedge[c] >= 0) continue;
-    const int32_t a = faceVertices[c], b = dest[c];
-    int32_t twinCorner = -1;
-    for (int32_t i = outStart[a]; i < outStart[a + 1]; ++i) {
-      const int32_t other = outCorners[i];
-      if (other != c && dest[other] == b) {
-        auto [count, list] = facesOnEdge(a, b);
-        if (count > 2)
-          throw TopologyError("edge " + edgeName(a, b) + " is shared by " + std::to_string(count) +
-                              " faces (" + list + "); a half-edge mesh holds at most two");
-        throw TopologyError("faces " + list + " both run along edge " + edgeName(a, b) +
-                            " in the same direction (inconsistent orientation)");
-      }
-    }
-    for (int32_t i = outStart[b]; i < outStart[b + 1]; ++i) {
-      const int32_t other = outCorners[i];
-      if (dest[other] != a) continue;
-      if (twinCorner >= 0) {
-        auto [count, list] = facesOnEdge(a, b);
-        throw TopologyError("edge " + edgeName(a, b) + " is shared by " + std::to_string(count) +
-                            " faces (" + list + "); a half-edge mesh holds at most two");
-      }
-      twinCorner = other;
-    }
-    const int32_t e = he.numEdges();
-    he.edgeVertices.push_back(a);
-    he.edgeVertices.push_back(b);
-    he.cornerHalfedge[c] = 2 * e;
-    if (twinCorner >= 0) he.cornerHalfedge[twinCorner] = 2 * e + 1;
-  }
-  finish(numVertices, faceOffsets, faceVertices, he);
-  return he;
+  EdgeNumbering edges = numberEdges(numVertices, faceOffsets, faceVertices);
+  return buildHalfEdgesFromEdges(numVertices, faceOffsets, faceVertices, edges.faceEdges,
+                                 std::move(edges.edgeVertices));
 }
 
 HalfEdges buildHalfEdgesFromEdges(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
                                   const std::vector<int32_t>& faceVertices,
                                   const std::vector<int32_t>& faceEdges,
                                   std::vector<int32_t> edgeVertices) {
+  checkFacesVisitVerticesOnce(faceOffsets, faceVertices);
+  checkEdgesHaveTwoOppositeFaces(faceOffsets, faceVertices, faceEdges, edgeVertices);
   HalfEdges he;
   he.edgeVertices = std::move(edgeVertices);
   he.cornerHalfedge.resize(faceVertices.size());

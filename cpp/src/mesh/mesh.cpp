@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lisse/core/errors.hpp"
+#include "lisse/mesh/manifold.hpp"
 #include "lisse/mesh/openmesh.hpp"
 
 namespace lisse {
@@ -30,10 +31,19 @@ void checkSharpness(double s, const std::string& what) {
                                 std::to_string(s));
 }
 
-std::vector<int32_t> faceEdgesOf(const HalfEdges& he) {
-  std::vector<int32_t> faceEdges(he.cornerHalfedge.size());
-  for (size_t c = 0; c < faceEdges.size(); ++c) faceEdges[c] = he.cornerHalfedge[c] >> 1;
-  return faceEdges;
+void checkFaceVertices(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
+                       const std::vector<int32_t>& faceVertices) {
+  if (static_cast<size_t>(faceOffsets.back()) != faceVertices.size())
+    throw std::invalid_argument("face_vertices: length does not match the sum of face_sizes");
+  const int32_t numFaces = static_cast<int32_t>(faceOffsets.size()) - 1;
+  for (int32_t f = 0; f < numFaces; ++f)
+    for (int32_t c = faceOffsets[f]; c < faceOffsets[f + 1]; ++c) {
+      const int32_t v = faceVertices[c];
+      if (v < 0 || v >= numVertices)
+        throw std::invalid_argument("face " + std::to_string(f) + " uses vertex " +
+                                    std::to_string(v) + ", out of range [0, " +
+                                    std::to_string(numVertices) + ")");
+    }
 }
 
 }  // namespace
@@ -69,10 +79,12 @@ Mesh::Mesh(std::vector<double> points, std::vector<int32_t> faceSizes,
   if (points_.size() / 3 > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
     throw std::invalid_argument("points: more than 2^31-1 vertices");
   faceOffsets_ = faceOffsetsOf(faceSizes_);
-  auto he = std::make_shared<HalfEdges>(buildHalfEdges(numVertices(), faceOffsets_, faceVertices_));
-  edgeVertices_ = he->edgeVertices;
-  faceEdges_ = faceEdgesOf(*he);
-  halfEdges_ = std::move(he);
+  checkFaceVertices(numVertices(), faceOffsets_, faceVertices_);
+  // Any connectivity OpenSubdiv takes, numbered as it numbers it; the half-edges (which need a
+  // manifold) are built only when asked for.
+  EdgeNumbering edges = numberEdges(numVertices(), faceOffsets_, faceVertices_);
+  edgeVertices_ = std::move(edges.edgeVertices);
+  faceEdges_ = std::move(edges.faceEdges);
   edgeSharpness_.assign(numEdges(), 0.0);
   vertexSharpness_.assign(numVertices(), 0.0);
   holes_.assign(numFaces(), 0);
@@ -211,6 +223,7 @@ void Mesh::adoptEdgeNumbering(std::vector<int32_t> edgeVertices, std::vector<int
   faceEdges_ = std::move(faceEdges);
   edgeSharpness_ = std::move(sharpness);
   std::atomic_store(&halfEdges_, std::shared_ptr<const HalfEdges>());
+  std::atomic_store(&vertexEdges_, std::shared_ptr<const VertexEdges>());
   std::atomic_store(&openMesh_, std::shared_ptr<PolyMesh>());
 }
 
@@ -244,17 +257,22 @@ const HalfEdges& Mesh::halfEdges() const {
   return *he;
 }
 
+const VertexEdges& Mesh::vertexEdges() const {
+  std::shared_ptr<const VertexEdges> ve = std::atomic_load(&vertexEdges_);
+  if (!ve) {
+    std::lock_guard<std::mutex> lock(lazyViewMutex);
+    ve = std::atomic_load(&vertexEdges_);
+    if (!ve) {
+      ve = std::make_shared<VertexEdges>(vertexEdgesOf(numVertices(), edgeVertices_));
+      std::atomic_store(&vertexEdges_, ve);
+    }
+  }
+  return *ve;
+}
+
 int32_t Mesh::findEdge(int32_t a, int32_t b) const {
   if (a < 0 || a >= numVertices() || b < 0 || b >= numVertices()) return -1;
-  const HalfEdges& he = halfEdges();
-  const int32_t start = he.vertexHalfedge[a];
-  if (start < 0) return -1;
-  int32_t h = start;
-  do {  // circulate the half-edges leaving a
-    if (he.target(h) == b) return h >> 1;
-    h = he.next[HalfEdges::twin(h)];
-  } while (h != start);
-  return -1;
+  return findEdgeIn(vertexEdges(), edgeVertices_, a, b);
 }
 
 void Mesh::setEdgeSharpness(int32_t edge, double sharpness) {
@@ -382,32 +400,15 @@ int64_t Mesh::eulerCharacteristic() const {
 }
 
 bool Mesh::isClosed() const {
-  const HalfEdges& he = halfEdges();
-  return std::none_of(he.face.begin(), he.face.end(), [](int32_t f) { return f < 0; });
+  // No edge in exactly one face (for a manifold: no boundary half-edge).
+  std::vector<uint8_t> uses(numEdges(), 0);
+  for (int32_t e : faceEdges_)
+    if (uses[e] < 2) ++uses[e];
+  return std::none_of(uses.begin(), uses.end(), [](uint8_t n) { return n == 1; });
 }
 
 bool Mesh::isManifold() const {
-  // Edges are manifold by construction; a vertex is manifold when it has at most one fan, i.e. at
-  // most one boundary half-edge leaves it.
-  const HalfEdges& he = halfEdges();
-  std::vector<int32_t> boundaryOut(numVertices(), 0);
-  for (int32_t h = 0; h < he.numHalfedges(); ++h)
-    if (he.isBoundary(h) && ++boundaryOut[he.origin[h]] > 1) return false;
-  // A closed fan plus a boundary fan, or two closed fans, at one vertex: count faces reached by
-  // circulation against faces incident to the vertex.
-  std::vector<int32_t> incident(numVertices(), 0);
-  for (int32_t v : faceVertices_) ++incident[v];
-  for (int32_t v = 0; v < numVertices(); ++v) {
-    const int32_t start = he.vertexHalfedge[v];
-    if (start < 0) continue;
-    int32_t reached = 0, h = start;
-    do {
-      if (!he.isBoundary(h)) ++reached;
-      h = he.next[HalfEdges::twin(h)];
-    } while (h != start);
-    if (reached != incident[v]) return false;
-  }
-  return true;
+  return nonManifoldEdges(*this).empty() && nonManifoldVertices(*this).empty();
 }
 
 bool Mesh::isTriangleMesh() const {

@@ -10,6 +10,7 @@
 
 #include "lisse/core/errors.hpp"
 #include "lisse/core/memory.hpp"
+#include "lisse/mesh/manifold.hpp"
 #include "topo.hpp"
 
 namespace lisse::schemes {
@@ -121,6 +122,38 @@ std::string edgeName(const Mesh& mesh, int32_t e) {
          std::to_string(mesh.edgeVertices()[2 * e + 1]) + ")";
 }
 
+// These schemes' rules are written for manifold meshes (two faces per interior edge, one fan
+// per vertex): a non-manifold edge or a face visiting a vertex twice is refused by name (the
+// vertices with several fans are named by the topology builder).
+void requireManifoldEdges(const Mesh& mesh, const std::string& name) {
+  const std::string advice = ": scheme '" + name +
+                             "' needs a manifold mesh; use mesh.split_non_manifold() first, or "
+                             "catmull-clark / loop / bilinear, which take any connectivity";
+  const std::vector<int32_t> bad = nonManifoldEdges(mesh);
+  if (!bad.empty()) {
+    const int32_t e = bad[0];
+    const auto& ev = mesh.edgeVertices();
+    int32_t faces = 0, along = 0;
+    for (size_t c = 0; c < mesh.faceEdges().size(); ++c)
+      if (mesh.faceEdges()[c] == e) ++faces, along += mesh.faceVertices()[c] == ev[2 * e];
+    const std::string why = ev[2 * e] == ev[2 * e + 1] ? "joins a vertex to itself"
+                            : faces > 2 ? "is in " + std::to_string(faces) + " faces"
+                            : faces == 2 && along != 1 ? "two faces run along it the same way"
+                                                       : "a face runs along its vertices twice";
+    throw TopologyError(edgeName(mesh, e) + " is non-manifold (" + why + ")" + advice);
+  }
+  const auto& off = mesh.faceOffsets();
+  const auto& fv = mesh.faceVertices();
+  std::vector<int32_t> lastFace(mesh.numVertices(), -1);
+  for (int32_t f = 0; f < mesh.numFaces(); ++f)
+    for (int32_t c = off[f]; c < off[f + 1]; ++c) {
+      if (lastFace[fv[c]] == f)
+        throw TopologyError("face " + std::to_string(f) + " visits vertex " +
+                            std::to_string(fv[c]) + " twice" + advice);
+      lastFace[fv[c]] = f;
+    }
+}
+
 void validate(const Mesh& mesh, Scheme scheme, int levels) {
   const std::string name = toString(scheme);
   if (levels < 0 || levels > 15)
@@ -156,6 +189,7 @@ void validate(const Mesh& mesh, Scheme scheme, int levels) {
                                     std::to_string(v) + " has sharpness " + std::to_string(vs[v]) +
                                     ": clear it or use catmull-clark / loop");
   }
+  requireManifoldEdges(mesh, name);
   const auto& holes = mesh.holes();
   for (int32_t f = 0; f < mesh.numFaces(); ++f)
     if (holes[f])

@@ -16,7 +16,9 @@ struct CreaseByAngleResult {
 /// Sets `sharpness` on every interior edge whose dihedral angle exceeds `degrees`: the angle
 /// between the normals of its two faces (0 for a flat pair, up to 180 for a fold). Each face's
 /// normal is Newell's normal (the vector area), so non-planar polygons have one stated normal;
-/// an edge next to a face of zero area is never selected. Boundary edges are untouched.
+/// an edge next to a face of zero area is never selected. Boundary edges are untouched, and so
+/// are non-manifold edges (lisse::nonManifoldEdges: more than two faces or two inconsistently
+/// oriented ones have no dihedral angle); any connectivity is accepted.
 ///
 /// keepExisting: true keeps every sharpness already on the mesh (a selected edge gets the larger
 /// of its own and `sharpness`); false first clears all edge and corner sharpness.

@@ -1,6 +1,8 @@
 #pragma once
-/// Flat half-edge connectivity. For a mesh built from a face list the numbering is OpenMesh's:
-/// edges in the order they first appear when walking the faces in order (corner c to corner c+1),
+/// Flat half-edge connectivity, for the meshes a half-edge structure can hold (see
+/// buildHalfEdges). For a mesh built from a face list the numbering is OpenMesh's (and
+/// OpenSubdiv's): edges in the order they first appear when walking the faces in order (corner c
+/// to corner c+1),
 /// half-edge 2e runs the way edge e first appears and 2e+1 is its twin. Kernel outputs keep the
 /// kernel's edge numbering. Either way the OpenMesh PolyMesh filled from these arrays
 /// (lisse::fillOpenMesh) has the same vertex, edge, half-edge and face indices.
@@ -29,16 +31,19 @@ struct HalfEdges {
   bool isBoundaryEdge(int32_t e) const { return face[2 * e] < 0 || face[2 * e + 1] < 0; }
 };
 
-/// Builds the half-edges of a face list and checks that a half-edge mesh can hold it.
-/// faceOffsets: #F+1 prefix sums of the face sizes. Throws lisse::TopologyError naming the first
-/// edge used by more than two faces or twice in one direction, or the first face repeating a
-/// vertex; std::invalid_argument for out-of-range indices or faces with fewer than 3 vertices.
+/// Builds the half-edges of a face list (edges numbered by lisse::numberEdges, i.e. as OpenSubdiv
+/// and OpenMesh number them). faceOffsets: #F+1 prefix sums of the face sizes; indices must be
+/// in range. Throws lisse::TopologyError when a half-edge mesh cannot hold the connectivity,
+/// naming the first offending element: a face repeating a vertex (first by face), then an edge
+/// used by more than two faces or twice in one direction (first by edge number), then a vertex
+/// whose faces form several fans one of which is closed (several open fans are held: circulation
+/// links them through their boundary half-edges, as OpenMesh does).
 HalfEdges buildHalfEdges(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
                          const std::vector<int32_t>& faceVertices);
 
-/// For kernels that already number their edges (faceEdges: one edge per corner, the edge from
-/// corner c to c+1; edgeVertices #E by 2): keeps that numbering, with half-edge 2e running
-/// edgeVertices[2e] -> [2e+1]. No searching and no validation (the input must be manifold).
+/// The same for a given edge numbering (faceEdges: one edge per corner, the edge from corner c to
+/// c+1; edgeVertices #E by 2, e.g. a kernel's or lisse::numberEdges'): keeps it, with half-edge
+/// 2e running edgeVertices[2e] -> [2e+1]. Same checks and errors as buildHalfEdges.
 HalfEdges buildHalfEdgesFromEdges(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
                                   const std::vector<int32_t>& faceVertices,
                                   const std::vector<int32_t>& faceEdges,

@@ -1,9 +1,13 @@
 #pragma once
 /// lisse::Mesh: the polygon mesh a user holds. Flat arrays (points, faces in CSR form) with their
-/// half-edge connectivity, per-edge crease sharpness, per-vertex corner sharpness, per-face hole
-/// flags, the subdivision options read from a file's tags and optional face-varying (UV) data.
-/// The OpenMesh PolyMesh (double points) is built from the same arrays on first use, with the
-/// same indices, so a C++ pipeline can walk it with OpenMesh's API.
+/// edges, per-edge crease sharpness, per-vertex corner sharpness, per-face hole flags, the
+/// subdivision options read from a file's tags and optional face-varying (UV) data.
+/// A Mesh holds any connectivity OpenSubdiv accepts: edges in one, two or more faces, faces
+/// running along an edge in either direction, vertices whose faces form several fans, faces
+/// repeating a vertex. Its edges are numbered as OpenSubdiv numbers them (lisse/mesh/edges.hpp).
+/// The half-edge arrays and the OpenMesh PolyMesh (double points) are built from the same arrays
+/// on first use, with the same indices, for the meshes a half-edge structure can hold; asking
+/// for them on another mesh throws TopologyError naming the first offending face, edge or vertex.
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -11,6 +15,7 @@
 #include <vector>
 
 #include "lisse/core/options.hpp"
+#include "lisse/mesh/edges.hpp"
 #include "lisse/mesh/half_edges.hpp"
 #include "lisse/mesh/mesh_data.hpp"
 
@@ -29,16 +34,17 @@ class Mesh {
  public:
   Mesh();
   /// points: #V by 3 (row-major); faceSizes: #F; faceVertices: sum(faceSizes).
-  /// Validates all of it (finite points, indices in range, faces of >= 3 distinct vertices,
-  /// connectivity a half-edge mesh can hold). Throws std::invalid_argument or TopologyError.
+  /// Validates all of it (finite points, indices in range, faces of >= 3 vertices) and numbers
+  /// the edges (lisse::numberEdges). Throws std::invalid_argument; any connectivity is held.
   Mesh(std::vector<double> points, std::vector<int32_t> faceSizes,
        std::vector<int32_t> faceVertices);
   /// From what a file or caller states: creases by vertex pairs (an edge that does not exist is
   /// an error naming it), corners, holes, tags and UVs, all validated.
   static Mesh fromData(MeshData data);
 
-  /// For kernels whose output is valid (manifold edges) by construction: no validation, and the
-  /// kernel's edge numbering is kept. edgeVertices #E by 2; faceEdges one per corner (the edge
+  /// For kernels whose output is valid by construction: no validation, and the kernel's edge
+  /// numbering is kept (one edge per vertex pair except where OpenSubdiv makes more, as in
+  /// lisse::numberEdges). edgeVertices #E by 2; faceEdges one per corner (the edge
   /// from corner c to c+1); edgeSharpness #E, vertexSharpness #V, holes #F (empty = all zero).
   /// The half-edge arrays are derived on first use.
   static Mesh fromTrusted(std::vector<double> points, std::vector<int32_t> faceSizes,
@@ -76,10 +82,15 @@ class Mesh {
   const std::vector<int32_t>& faceVertices() const { return faceVertices_; }
   const std::vector<int32_t>& edgeVertices() const { return edgeVertices_; }  ///< #E by 2
   const std::vector<int32_t>& faceEdges() const { return faceEdges_; }  ///< per corner
-  /// Half-edge arrays (same edge numbering), derived on first use for kernel outputs.
+  /// Half-edge arrays (same edge numbering), derived on first use. Throws TopologyError naming
+  /// the first offending face, edge or vertex when a half-edge mesh cannot hold this one
+  /// (lisse::buildHalfEdges).
   const HalfEdges& halfEdges() const;
+  /// Each vertex's edges (increasing), derived on first use.
+  const VertexEdges& vertexEdges() const;
 
-  /// The edge joining a and b (either direction), or -1.
+  /// The edge joining a and b (either direction), or -1; where OpenSubdiv made several edges on
+  /// one vertex pair, the lowest-numbered (the one Far's findEdge, hence its creases, takes).
   int32_t findEdge(int32_t a, int32_t b) const;
 
   const std::vector<double>& edgeSharpness() const { return edgeSharpness_; }      ///< #E
@@ -103,22 +114,29 @@ class Mesh {
   bool hasHoles() const;
 
   // Topological queries.
-  std::vector<int32_t> valences() const;  ///< #V: number of incident edges
-  /// Boundary loops, each the vertices in order along its boundary half-edges.
+  /// #V: number of incident edges (a degenerate edge counts twice, as in OpenSubdiv).
+  std::vector<int32_t> valences() const;
+  /// Boundary loops, each the vertices in order along its boundary half-edges. Needs the
+  /// half-edges (TopologyError otherwise).
   std::vector<std::vector<int32_t>> boundaryLoops() const;
-  /// Per corner: the face across that corner's edge, or -1 (the classic adjacency table).
+  /// Per corner: the face across that corner's edge, or -1 (the classic adjacency table). Needs
+  /// the half-edges (TopologyError otherwise): with three faces on an edge there is no "the".
   std::vector<int32_t> faceAdjacency() const;
-  int64_t eulerCharacteristic() const;  ///< V - E + F over the vertices used by faces
-  bool isClosed() const;
-  bool isManifold() const;  ///< also every vertex has a single fan of faces
+  /// V - E + F over the vertices used by faces, with this mesh's edges (any connectivity).
+  int64_t eulerCharacteristic() const;
+  bool isClosed() const;  ///< no edge in exactly one face (any connectivity)
+  /// No non-manifold edge or vertex (lisse/mesh/manifold.hpp).
+  bool isManifold() const;
   bool isTriangleMesh() const;
   bool isQuadMesh() const;
   int32_t numConnectedComponents() const;  ///< of faces (isolated vertices not counted)
   /// Genus of a closed orientable manifold: (2*components - chi)/2; with boundaries the loops
-  /// are counted as discs: (2*components - chi - loops)/2.
+  /// are counted as discs: (2*components - chi - loops)/2. Needs the half-edges (boundary
+  /// loops): TopologyError naming the offending element otherwise.
   int64_t genus() const;
 
-  /// The OpenMesh half-edge mesh with the same indices, built on first use.
+  /// The OpenMesh half-edge mesh with the same indices, built on first use; TopologyError as
+  /// halfEdges() when a half-edge mesh cannot hold this one.
   const PolyMesh& openMesh() const;
 
  private:
@@ -126,6 +144,7 @@ class Mesh {
   std::vector<int32_t> faceSizes_, faceOffsets_, faceVertices_;
   std::vector<int32_t> edgeVertices_, faceEdges_;
   mutable std::shared_ptr<const HalfEdges> halfEdges_;  // shared: immutable once built
+  mutable std::shared_ptr<const VertexEdges> vertexEdges_;  // for findEdge, built on first use
   std::vector<double> edgeSharpness_, vertexSharpness_;
   std::vector<uint8_t> holes_;
   MeshTags tags_;

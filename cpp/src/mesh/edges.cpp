@@ -1,0 +1,91 @@
+#include "lisse/mesh/edges.hpp"
+
+#include <stdexcept>
+
+namespace lisse {
+
+EdgeNumbering numberEdges(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
+                          const std::vector<int32_t>& faceVertices) {
+  const int32_t numFaces = static_cast<int32_t>(faceOffsets.size()) - 1;
+  const size_t numCorners = faceVertices.size();
+  // Each vertex v gets at most 2 * (its corners) edge slots: every edge at v is created by a
+  // corner leaving v or entering v. Each slot keeps the edge and its other end, so the search for
+  // an existing edge reads one contiguous run.
+  std::vector<int64_t> start(static_cast<size_t>(numVertices) + 1, 0);
+  for (int32_t v : faceVertices) start[v + 1] += 2;
+  for (int32_t v = 0; v < numVertices; ++v) start[v + 1] += start[v];
+  std::vector<int64_t> fill(numVertices, 0);
+  std::vector<int32_t> slotEdge(2 * numCorners), slotOther(2 * numCorners);
+  std::vector<int32_t> lastFace;  // per edge: the last face that used it
+  lastFace.reserve(numCorners / 2 + 16);
+
+  EdgeNumbering out;
+  out.edgeVertices.reserve(numCorners + 32);
+  out.faceEdges.resize(numCorners);
+  auto add = [&](int32_t v, int32_t e, int32_t other) {
+    const int64_t s = start[v] + fill[v]++;
+    slotEdge[s] = e;
+    slotOther[s] = other;
+  };
+  for (int32_t f = 0; f < numFaces; ++f) {
+    const int32_t begin = faceOffsets[f], end = faceOffsets[f + 1];
+    for (int32_t c = begin; c < end; ++c) {
+      const int32_t a = faceVertices[c], b = faceVertices[c + 1 < end ? c + 1 : begin];
+      int32_t e = -1;
+      if (a != b) {
+        const int32_t* other = slotOther.data() + start[a];
+        for (int64_t i = 0, n = fill[a]; i < n; ++i)
+          if (other[i] == b) {
+            e = slotEdge[start[a] + i];
+            break;
+          }
+        if (e >= 0 && lastFace[e] == f) e = -1;  // this face runs along a, b again
+      }
+      if (e < 0) {
+        e = static_cast<int32_t>(lastFace.size());
+        out.edgeVertices.push_back(a);
+        out.edgeVertices.push_back(b);
+        lastFace.push_back(f);
+        add(a, e, b);
+        add(b, e, a);
+      }
+      lastFace[e] = f;
+      out.faceEdges[c] = e;
+    }
+  }
+  return out;
+}
+
+VertexEdges vertexEdgesOf(int32_t numVertices, const std::vector<int32_t>& edgeVertices) {
+  const int32_t numEdges = static_cast<int32_t>(edgeVertices.size() / 2);
+  VertexEdges ve;
+  ve.offsets.assign(static_cast<size_t>(numVertices) + 1, 0);
+  for (int32_t e = 0; e < numEdges; ++e) {
+    const int32_t a = edgeVertices[2 * e], b = edgeVertices[2 * e + 1];
+    ++ve.offsets[a + 1];
+    if (b != a) ++ve.offsets[b + 1];
+  }
+  for (int32_t v = 0; v < numVertices; ++v) ve.offsets[v + 1] += ve.offsets[v];
+  ve.edges.resize(static_cast<size_t>(ve.offsets.back()));
+  std::vector<int64_t> fill(ve.offsets.begin(), ve.offsets.end() - 1);
+  for (int32_t e = 0; e < numEdges; ++e) {  // increasing e: each vertex's list comes out sorted
+    const int32_t a = edgeVertices[2 * e], b = edgeVertices[2 * e + 1];
+    ve.edges[fill[a]++] = e;
+    if (b != a) ve.edges[fill[b]++] = e;
+  }
+  return ve;
+}
+
+int32_t findEdgeIn(const VertexEdges& ve, const std::vector<int32_t>& edgeVertices, int32_t a,
+                   int32_t b) {
+  const int32_t numVertices = static_cast<int32_t>(ve.offsets.size()) - 1;
+  if (a < 0 || a >= numVertices || b < 0 || b >= numVertices) return -1;
+  for (int64_t i = ve.offsets[a]; i < ve.offsets[a + 1]; ++i) {
+    const int32_t e = ve.edges[i];
+    const int32_t u = edgeVertices[2 * e], v = edgeVertices[2 * e + 1];
+    if ((u == a && v == b) || (u == b && v == a)) return e;
+  }
+  return -1;
+}
+
+}  // namespace lisse
