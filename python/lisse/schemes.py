@@ -72,7 +72,11 @@ def subdivide(mesh, scheme: str, levels: int = 1, *, sqrt3_first_step: int = 0) 
     keeps them). UVs are not carried. Errors: ValueError for sharpness the scheme has no rule
 for (any on doo-sabin / sqrt3 / four-eight / midpoint, semi-sharp on loop-warren / butterfly),
 holes or bad words;
-    lisse.TopologyError for non-triangles under a triangle scheme or a non-manifold vertex.
+    lisse.TopologyError for non-triangles under a triangle scheme, or for non-manifold input:
+    these schemes' rules are for manifold meshes, so the first non-manifold edge (in three or
+    more faces, two faces along it the same way, degenerate), face visiting a vertex twice, or
+    vertex whose faces form several fans is named. mesh.split_non_manifold() gives a manifold
+    copy they take; catmull-clark / loop / bilinear (lisse.subdivide) take any connectivity.
 
     >>> lisse.schemes.subdivide(lisse.shapes.icosahedron(), "sqrt3", 2).n_faces
     180

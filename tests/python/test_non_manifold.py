@@ -328,3 +328,37 @@ def test_usd_round_trip(name, make, tmp_path):
     np.testing.assert_array_equal(back.edge_sharpness, f32(m.edge_sharpness))
     np.testing.assert_array_equal(back.vertex_sharpness, f32(m.vertex_sharpness))
     np.testing.assert_array_equal(back.holes, m.holes)
+
+
+# --- other consumers on non-manifold input ----------------------------------------------------
+
+def test_crease_by_angle_leaves_non_manifold_edges_alone():
+    m, faces, nm_edges, _ = cage("cube_with_flap", creases=False)
+    edges, corners = m.crease_by_angle(30)
+    # the cube's 12 edges are at 90 degrees; (0, 1) also carries the flap (3 faces: no dihedral
+    # angle) and the flap's other edges are boundary
+    assert edges == 11
+    sharp = edge_pairs(m, np.flatnonzero(np.asarray(m.edge_sharpness) > 0))
+    cube_edges = {tuple(sorted((f[i], f[(i + 1) % 4]))) for f in cube_faces(0) for i in range(4)}
+    assert sharp == cube_edges - nm_edges
+
+
+def test_crease_chains_cover_sharp_non_manifold_edges_once():
+    m, _, nm_edges, _ = cage("box_with_inner_wall", creases=False)
+    ids = [m.find_edge(a, b) for a, b in sorted(nm_edges)]
+    m.set_edge_sharpness(np.asarray(m.edges)[ids], [3.0] * len(ids))
+    indices, lengths, sharpness = m.crease_chains()
+    chained = []
+    start = 0
+    for n in lengths:
+        run = indices[start:start + n]
+        chained += [tuple(sorted((int(run[i]), int(run[i + 1])))) for i in range(n - 1)]
+        start += n
+    assert sorted(chained) == sorted(nm_edges) and set(sharpness.tolist()) == {3.0}
+
+
+def test_welded_soup_keeps_its_non_manifold_edge():
+    pts, faces, nm_edges, nm_verts = book(3, quads=False)
+    m = lisse.from_soup(pts[np.array(faces)])
+    assert m.n_faces == 3 and m.n_vertices == 5
+    assert edge_pairs(m, m.non_manifold_edges()) == nm_edges  # the welder keeps first-seen order

@@ -547,6 +547,28 @@ def test_semi_sharp_is_refused_naming_the_edge(scheme):
         schemes.subdivide(m, scheme, 1)
 
 
+@pytest.mark.parametrize("scheme", schemes.SURFACE_SCHEMES)
+def test_non_manifold_edge_and_pinched_face_named(scheme):
+    # Three triangles on edge (0, 1) (edge 0), two triangles along (0, 1) the same way, and a
+    # face visiting vertex 0 twice: refused by name, and split_non_manifold's copy is taken.
+    p = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [1, 1, 1]], float)
+    book = lisse.Mesh(p, [[0, 1, 2], [1, 0, 3], [0, 1, 4]])
+    with pytest.raises(lisse.TopologyError, match=r"edge 0 \(0-1\) is non-manifold \(is in 3 faces\)"
+                                                  r".*split_non_manifold"):
+        schemes.subdivide(book, scheme, 1)
+    same_way = lisse.Mesh(p, [[0, 1, 2], [0, 1, 3]])
+    with pytest.raises(lisse.TopologyError, match=r"edge 0 \(0-1\) is non-manifold \(two faces run"):
+        schemes.subdivide(same_way, scheme, 1)
+    pinched = lisse.Mesh(p, [[0, 1, 2, 0, 3, 4]])  # manifold edges, but vertex 0 twice
+    with pytest.raises(lisse.TopologyError, match="face 0 visits vertex 0 twice"):
+        schemes.subdivide(pinched, scheme, 1)
+    split, vmap = book.split_non_manifold()
+    if scheme == "four-eight":  # a 4-8 mesh needs its bisection structure, not just manifoldness
+        return
+    out = schemes.subdivide(split, scheme, 1)
+    assert out.n_faces >= split.n_faces and out.is_manifold
+
+
 @pytest.mark.parametrize("scheme", ["loop-warren", "sqrt3", "doo-sabin", "butterfly", "midpoint"])
 def test_non_manifold_vertex_named(scheme):
     # two closed fans meeting at vertex 0 (two tetrahedra), and two open ones (a bow tie)
