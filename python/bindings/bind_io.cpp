@@ -64,8 +64,8 @@ void bindIo(nb::module_& m) {
       "path"_a,
       "Reads a mesh by extension: .obj (with OpenSubdiv's `t` crease/corner/hole/option tags\n"
       "and vt UVs), .off, .ply (ASCII or binary), .stl (ASCII or binary; welded).\n"
-      "Raises OSError naming the file and line for unreadable or malformed files, and\n"
-      "lisse.TopologyError for connectivity a half-edge mesh cannot hold.");
+      "Any connectivity OpenSubdiv takes is read as it is (see Mesh.non_manifold_edges).\n"
+      "Raises OSError naming the file and line for unreadable or malformed files.");
   m.def(
       "write",
       [](nb::handle pathArg, const Mesh& mesh, bool binary) {

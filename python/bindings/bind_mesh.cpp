@@ -123,9 +123,11 @@ void bindMesh(nb::module_& m) {
           },
           "points"_a, "faces"_a = nb::none(), nb::kw_only(), "face_sizes"_a = nb::none(),
           "face_vertices"_a = nb::none(),
-          "Validates everything: finite points, indices in range, faces of >= 3 distinct\n"
-          "vertices, at most two faces per edge with consistent orientation (else\n"
-          "lisse.TopologyError naming the edge or face).");
+          "Validates everything: finite points, indices in range, faces of >= 3 vertices.\n"
+          "Any connectivity OpenSubdiv accepts is held (edges in three or more faces,\n"
+          "inconsistent orientation, several fans at a vertex, faces repeating a vertex), with\n"
+          "its edges numbered as OpenSubdiv numbers them; the half-edge views raise\n"
+          "lisse.TopologyError naming the offending face, edge or vertex when asked for.");
   cls.def("copy", [](const Mesh& self) { return Mesh(self); }, "A deep copy.");
   cls.def("__copy__", [](const Mesh& self) { return Mesh(self); });
   cls.def("__deepcopy__", [](const Mesh& self, nb::handle) { return Mesh(self); }, "memo"_a);
@@ -297,7 +299,8 @@ void bindMesh(nb::module_& m) {
       "Sets face-varying data: values (T, d), indices one per corner (flat or (F, k)).\n"
       "set_uv(None) removes it.");
 
-  // Half-edges (OpenMesh's numbering: half-edge 2e runs along edges[e], 2e+1 is its twin).
+  // Half-edges (OpenMesh's numbering: half-edge 2e runs along edges[e], 2e+1 is its twin). On a
+  // mesh a half-edge structure cannot hold, each raises TopologyError naming the element.
   auto he = [](nb::handle_t<Mesh> h, auto member, size_t count) {
     const Mesh& self = nb::cast<const Mesh&>(h);
     return view(self.halfEdges().*member, {count}, h);
@@ -330,7 +333,7 @@ void bindMesh(nb::module_& m) {
       loops.append(owned(std::move(loop), {k}));
     }
     return loops;
-  }, "List of (k,) int32 arrays: each boundary loop's vertices in order.");
+  }, "List of (k,) int32 arrays: each boundary loop's vertices in order (needs half-edges).");
   cls.def_prop_ro("face_adjacency", [](const Mesh& self) { return perCorner(self, self.faceAdjacency()); },
                   "Per corner: the face across that corner's edge (to the next corner), or -1;\n"
                   "(F, k) when all faces have k corners (the classic triangle adjacency table).");
@@ -340,9 +343,10 @@ void bindMesh(nb::module_& m) {
   cls.def_prop_ro("euler_characteristic", &Mesh::eulerCharacteristic,
                   "V - E + F, counting only vertices used by faces.");
   cls.def_prop_ro("genus", &Mesh::genus,
-                  "(2 * components - chi - boundary loops) / 2 (boundary loops count as discs).");
+                  "(2 * components - chi - boundary loops) / 2 (boundary loops count as discs);\n"
+                  "needs half-edges (TopologyError naming the element on other meshes).");
   cls.def_prop_ro("n_components", &Mesh::numConnectedComponents);
-  cls.def_prop_ro("is_closed", &Mesh::isClosed);
+  cls.def_prop_ro("is_closed", &Mesh::isClosed, "No edge in exactly one face (any connectivity).");
   cls.def_prop_ro("is_manifold", &Mesh::isManifold,
                   "No non-manifold edge and no non-manifold vertex (see non_manifold_edges and\n"
                   "non_manifold_vertices): every edge in one face or in two faces running along\n"

@@ -39,8 +39,9 @@ NB_MODULE(_lisse, m) {
   m.doc() = "lisse core (C++): meshes, files, subdivision";
   static nb::exception<lisse::TopologyError> topologyError(m, "TopologyError", PyExc_ValueError);
   topologyError.doc() =
-      "The connectivity cannot be held by a half-edge mesh or accepted by a scheme; the message "
-      "names the first offending edge, vertex or face. A subclass of ValueError.";
+      "The connectivity cannot be held by a half-edge structure (asked of a non-manifold Mesh) "
+      "or accepted by a scheme; the message names the first offending edge, vertex or face. A "
+      "subclass of ValueError.";
   // A refused request is both a MemoryError (what it is about) and a ValueError (an argument
   // was too big, nothing was allocated); nb::exception takes one base, so the type is made here.
   static PyObject* memoryLimitError = [] {

@@ -18,6 +18,7 @@
 #include "lisse/mesh/io.hpp"
 #include "lisse/mesh/manifold.hpp"
 #include "lisse/mesh/mesh.hpp"
+#include "lisse/mesh/split_non_manifold.hpp"
 
 using lisse::Mesh;
 namespace Far = OpenSubdiv::Far;
@@ -194,4 +195,30 @@ TEST(MeshTopology, HalfEdgeViewsRefuseOnlyWhenAskedAndNameTheElement) {
   EXPECT_NE(message(tets).find("vertex 0: its faces form several fans"), std::string::npos)
       << message(tets);
   EXPECT_TRUE(tets.isClosed());
+}
+
+TEST(MeshTopology, SplitNonManifoldIsManifoldForFarAndKeepsTheFaces) {
+  int split = 0;
+  for (const auto& f : corpusFiles()) {
+    lisse::MeshData d = lisse::io::readMesh(f);
+    const Mesh m = Mesh::fromData(d);
+    if (m.isManifold()) continue;
+    ++split;
+    const lisse::SplitNonManifold r = lisse::splitNonManifold(m);
+    const Mesh& out = r.mesh;
+    EXPECT_NO_THROW(out.halfEdges()) << f;
+    EXPECT_NO_THROW(out.openMesh()) << f;
+    ASSERT_EQ(out.faceSizes(), m.faceSizes()) << f;
+    for (size_t c = 0; c < out.faceVertices().size(); ++c)
+      ASSERT_EQ(r.vertexMap[out.faceVertices()[c]], m.faceVertices()[c]) << f << " corner " << c;
+    // OpenSubdiv finds nothing non-manifold in the copy.
+    lisse::MeshData od = out.toData();
+    auto refiner = farOf(out, od);
+    ASSERT_TRUE(refiner) << f;
+    const Far::TopologyLevel& level = refiner->GetLevel(0);
+    for (int e = 0; e < level.GetNumEdges(); ++e) EXPECT_FALSE(level.IsEdgeNonManifold(e)) << f;
+    for (int v = 0; v < level.GetNumVertices(); ++v)
+      if (level.GetVertexFaces(v).size() > 0) EXPECT_FALSE(level.IsVertexNonManifold(v)) << f << v;
+  }
+  EXPECT_EQ(split, 13);
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lisse/core/errors.hpp"
+#include "lisse/mesh/manifold.hpp"
 #include "lisse/mesh/io.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "lisse/subdiv/subdivide.hpp"
@@ -232,12 +233,10 @@ TEST(Subdivide, OpenSubdivCorpus) {
     const Scheme s = name.rfind("loop_", 0) == 0       ? Scheme::Loop
                      : name.rfind("bilinear_", 0) == 0 ? Scheme::Bilinear
                                                        : Scheme::CatmullClark;
-    Mesh m;
-    try {
-      m = Mesh::fromData(lisse::io::readMesh(corpusDir() + "/" + name));
-    } catch (const std::exception&) {
-      continue;  // non-manifold edges: a half-edge Mesh refuses them
-    }
+    Mesh m = Mesh::fromData(lisse::io::readMesh(corpusDir() + "/" + name));
+    // Non-manifold edges: the Mesh holds them (issue 16); the kernels' rules for them are
+    // compared once they have them.
+    if (!lisse::nonManifoldEdges(m).empty()) continue;
     const Options o = optionsFromTags(m, s);
     for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, o, l, name);
     ++compared;

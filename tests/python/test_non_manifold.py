@@ -362,3 +362,23 @@ def test_welded_soup_keeps_its_non_manifold_edge():
     m = lisse.from_soup(pts[np.array(faces)])
     assert m.n_faces == 3 and m.n_vertices == 5
     assert edge_pairs(m, m.non_manifold_edges()) == nm_edges  # the welder keeps first-seen order
+
+
+def test_airplane_like_ply_with_a_three_face_edge_is_read(tmp_path, capsys):
+    # VTK's airplane.ply has one edge shared by three triangles; a file like it, written by hand.
+    pts = [[0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, -1, 0], [0.5, 0, 1], [0.5, 0.5, -1]]
+    tris = [[0, 1, 2], [1, 0, 3], [0, 1, 4], [2, 1, 5]]
+    text = ("ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\n"
+            "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
+            + "".join(f"{x} {y} {z}\n" for x, y, z in pts) + "".join(f"3 {a} {b} {c}\n" for a, b, c in tris))
+    path = tmp_path / "plane.ply"
+    path.write_text(text)
+    m = lisse.read(str(path))
+    np.testing.assert_array_equal(m.faces, tris)
+    assert edge_pairs(m, m.non_manifold_edges()) == {(0, 1)}
+    assert set(m.non_manifold_vertices().tolist()) == {0, 1}
+    from lisse.cli import main
+    assert main(["info", str(path)]) == 0
+    assert "non-manifold    1 edges  (0)" in capsys.readouterr().out
+    r = lisse.subdivide(m, levels=2, scheme="loop", backend="opensubdiv")
+    assert r.n_faces == 4 * 4 * 4
