@@ -19,6 +19,7 @@
 #include "lisse/core/errors.hpp"
 #include "lisse/mesh/io.hpp"
 #include "lisse/mesh/weld.hpp"
+#include "test_corpus.hpp"
 
 using lisse::IoError;
 using lisse::MeshData;
@@ -26,23 +27,8 @@ namespace io = lisse::io;
 
 namespace {
 
-std::string corpusDir() {
-  const char* env = std::getenv("LISSE_CORPUS");
-  return env && *env ? env : LISSE_CORPUS_DIR;
-}
-
-std::vector<std::string> corpusFiles() {
-  std::vector<std::string> files;
-  if (DIR* d = opendir(corpusDir().c_str())) {
-    while (dirent* e = readdir(d)) {
-      std::string n = e->d_name;
-      if (n.size() > 4 && n.substr(n.size() - 4) == ".obj") files.push_back(corpusDir() + "/" + n);
-    }
-    closedir(d);
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
+using lisse::test::corpusDir;
+using lisse::test::corpusFiles;
 
 std::vector<std::string> listDir(const std::string& dir) {
   std::vector<std::string> names;

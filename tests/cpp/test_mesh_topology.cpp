@@ -1,8 +1,6 @@
 // The Mesh's edges and non-manifold tags against OpenSubdiv's own: Far::TopologyRefinerFactory
 // builds its base level from the same face-vertices (Vtr's completeTopologyFromFaceVertices), and
 // our numbering, orientation, creases by vertex pair and non-manifold classes must be its.
-#include <dirent.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <memory>
@@ -19,6 +17,7 @@
 #include "lisse/mesh/manifold.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/mesh/split_non_manifold.hpp"
+#include "test_corpus.hpp"
 
 using lisse::Mesh;
 namespace Far = OpenSubdiv::Far;
@@ -26,23 +25,8 @@ namespace Sdc = OpenSubdiv::Sdc;
 
 namespace {
 
-std::string corpusDir() {
-  const char* env = std::getenv("LISSE_CORPUS");
-  return env && *env ? env : LISSE_CORPUS_DIR;
-}
-
-std::vector<std::string> corpusFiles() {
-  std::vector<std::string> files;
-  if (DIR* d = opendir(corpusDir().c_str())) {
-    while (dirent* e = readdir(d)) {
-      std::string n = e->d_name;
-      if (n.size() > 4 && n.substr(n.size() - 4) == ".obj") files.push_back(corpusDir() + "/" + n);
-    }
-    closedir(d);
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
+using lisse::test::corpusDir;
+using lisse::test::corpusFiles;
 
 // Far's base level from the mesh's faces and its creases/corners stated by vertex pair (as a
 // file states them), Catmull-Clark rules (edge numbering does not depend on the scheme).
