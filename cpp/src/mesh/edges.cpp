@@ -1,6 +1,7 @@
 #include "lisse/mesh/edges.hpp"
 
 #include <stdexcept>
+#include <utility>
 
 namespace lisse {
 
@@ -33,10 +34,14 @@ EdgeNumbering numberEdges(int32_t numVertices, const std::vector<int32_t>& faceO
       const int32_t a = faceVertices[c], b = faceVertices[c + 1 < end ? c + 1 : begin];
       int32_t e = -1;
       if (a != b) {
-        const int32_t* other = slotOther.data() + start[a];
-        for (int64_t i = 0, n = fill[a]; i < n; ++i)
-          if (other[i] == b) {
-            e = slotEdge[start[a] + i];
+        // Both ends list the edge in creation order, so the first match in either list is the
+        // first edge on the pair (Far searches a's); the shorter list keeps a vertex of huge
+        // valence (a fan of a million faces) from making this quadratic.
+        const int32_t s = fill[a] <= fill[b] ? a : b, t = s == a ? b : a;
+        const int32_t* other = slotOther.data() + start[s];
+        for (int64_t i = 0, n = fill[s]; i < n; ++i)
+          if (other[i] == t) {
+            e = slotEdge[start[s] + i];
             break;
           }
         if (e >= 0 && lastFace[e] == f) e = -1;  // this face runs along a, b again
@@ -80,6 +85,8 @@ int32_t findEdgeIn(const VertexEdges& ve, const std::vector<int32_t>& edgeVertic
                    int32_t b) {
   const int32_t numVertices = static_cast<int32_t>(ve.offsets.size()) - 1;
   if (a < 0 || a >= numVertices || b < 0 || b >= numVertices) return -1;
+  // Each list is increasing: the first match in the shorter one is the lowest edge on the pair.
+  if (ve.offsets[b + 1] - ve.offsets[b] < ve.offsets[a + 1] - ve.offsets[a]) std::swap(a, b);
   for (int64_t i = ve.offsets[a]; i < ve.offsets[a + 1]; ++i) {
     const int32_t e = ve.edges[i];
     const int32_t u = edgeVertices[2 * e], v = edgeVertices[2 * e + 1];
