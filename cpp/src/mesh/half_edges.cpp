@@ -1,6 +1,5 @@
 #include "lisse/mesh/half_edges.hpp"
 
-#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -19,19 +18,18 @@ int32_t nextCorner(const std::vector<int32_t>& faceOffsets, int32_t face, int32_
 }
 
 // A half-edge mesh visits each vertex of a face once.
-void checkFacesVisitVerticesOnce(const std::vector<int32_t>& faceOffsets,
+void checkFacesVisitVerticesOnce(int32_t numVertices, const std::vector<int32_t>& faceOffsets,
                                  const std::vector<int32_t>& faceVertices) {
   const int32_t numFaces = static_cast<int32_t>(faceOffsets.size()) - 1;
-  std::vector<int32_t> sorted;
-  for (int32_t f = 0; f < numFaces; ++f) {
-    const int32_t begin = faceOffsets[f], end = faceOffsets[f + 1];
-    sorted.assign(faceVertices.begin() + begin, faceVertices.begin() + end);
-    std::sort(sorted.begin(), sorted.end());
-    auto dup = std::adjacent_find(sorted.begin(), sorted.end());
-    if (dup != sorted.end())
-      throw TopologyError("face " + std::to_string(f) + " repeats vertex " + std::to_string(*dup) +
-                          "; a half-edge mesh cannot hold it");
-  }
+  std::vector<int32_t> lastFace(numVertices, -1);
+  for (int32_t f = 0; f < numFaces; ++f)
+    for (int32_t c = faceOffsets[f]; c < faceOffsets[f + 1]; ++c) {
+      const int32_t v = faceVertices[c];
+      if (lastFace[v] == f)
+        throw TopologyError("face " + std::to_string(f) + " repeats vertex " + std::to_string(v) +
+                            "; a half-edge mesh cannot hold it");
+      lastFace[v] = f;
+    }
 }
 
 // Each edge in at most two faces, running along it in opposite directions. Faces visit each
@@ -157,7 +155,7 @@ HalfEdges buildHalfEdgesFromEdges(int32_t numVertices, const std::vector<int32_t
                                   const std::vector<int32_t>& faceVertices,
                                   const std::vector<int32_t>& faceEdges,
                                   std::vector<int32_t> edgeVertices) {
-  checkFacesVisitVerticesOnce(faceOffsets, faceVertices);
+  checkFacesVisitVerticesOnce(numVertices, faceOffsets, faceVertices);
   checkEdgesHaveTwoOppositeFaces(faceOffsets, faceVertices, faceEdges, edgeVertices);
   HalfEdges he;
   he.edgeVertices = std::move(edgeVertices);
