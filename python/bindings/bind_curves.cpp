@@ -64,6 +64,7 @@ curves::PolyMethod polyMethod(const std::string& m) {
 }  // namespace
 
 void bindCurveGeometry(nb::module_& m);  // bind_curves_geometry.cpp
+void bindCurveObjects(nb::module_& m);   // bind_curves_objects.cpp
 
 void bindCurves(nb::module_& root) {
   nb::module_ m = root.def_submodule("curves", "Batched curve and surface kernels (lisse.curves)");
@@ -220,6 +221,7 @@ void bindCurves(nb::module_& root) {
   m.attr("KNOT_TOLERANCE") = curves::kKnotTolerance;
   m.attr("MAX_DEGREE") = curves::kMaxDegree;
   bindCurveGeometry(m);
+  bindCurveObjects(m);
 }
 
 }  // namespace lisse::py

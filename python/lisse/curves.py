@@ -670,7 +670,7 @@ class BSpline(_Curve):
         """Decomposition into Bézier pieces: one (rational) Bezier per non-empty knot span, each
         over [0, 1]."""
         P, W, _ = _k.to_bezier(*self._arrays())
-        return [Bezier._trusted(P[i], None if W is None else W[i]) for i in range(len(P))]
+        return _k.bezier_list(Bezier, P, W)
 
     def intersect(self, other, tolerance=1e-10):
         return intersect(self, other, tolerance)

@@ -38,21 +38,6 @@ class Subpath:
         return f"<Subpath {len(self.segments)} segments{' closed' if self.closed else ''}>"
 
 
-def _segment(arrays, i):
-    k = int(arrays["kind"][i])
-    n = 3 if k == 4 else k + 1
-    P = arrays["points"][i, :n]
-    if k == 4:
-        seg = Bezier._trusted(P, np.array([1.0, arrays["weight"][i], 1.0]))
-        rx, ry, phi, sweep = arrays["arc"][i]
-        seg.svg_arc = (float(rx), float(ry), float(phi), bool(sweep))
-    else:
-        seg = Bezier._trusted(P)
-        if arrays["closing"][i]:
-            seg.svg_close = True
-    return seg
-
-
 class Path:
     """A parsed path: a list of Subpath. A path from `parse_path` keeps the parser's flat arrays
     and builds its Subpath / Bezier objects only when `subpaths` or `segments()` is first used;
@@ -71,14 +56,9 @@ class Path:
     @property
     def subpaths(self):
         if self._subpaths is None:
-            A = self._arrays
-            off = A["offsets"]
-            out = []
-            for j in range(len(A["closed"])):
-                sp = Subpath(A["starts"][j])
-                sp.segments = [_segment(A, i) for i in range(off[j], off[j + 1])]
-                sp.closed = bool(A["closed"][j])
-                out.append(sp)
+            # Segments are Bezier objects over views of the flat arrays; arc pieces carry
+            # svg_arc (rx, ry, phi, sweep), the line a Z adds carries svg_close = True.
+            out = _k.svg_subpaths(Bezier, Subpath, self._arrays)
             # The objects may now be edited: they, not the arrays, are the path from here on.
             self._subpaths, self._arrays = out, None
         return self._subpaths
@@ -88,7 +68,7 @@ class Path:
         self._subpaths, self._arrays = list(value), None
 
     def segments(self):
-        return [s for sp in self.subpaths for s in sp.segments]
+        return _k.svg_segments(self.subpaths)
 
     def __len__(self):
         return len(self._arrays["closed"]) if self._arrays is not None else len(self._subpaths)

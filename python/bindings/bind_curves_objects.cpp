@@ -1,0 +1,106 @@
+// lisse._lisse.curves, part 3 (bind_curves.cpp calls bindCurveObjects): the Python objects built
+// from flat kernel arrays — the Bézier pieces of to_bezier and the Subpath / Bezier objects of a
+// parsed SVG path — so that python/lisse has no loop per piece or segment. The classes are passed
+// in (lisse.curves.Bezier, lisse.svg.Subpath); objects are made without their constructors'
+// validation (the arrays come from the C++ core), exactly as Bezier._trusted does, and their
+// arrays are views of the flat arrays.
+#include <cstdint>
+#include <stdexcept>
+
+#include "arrays.hpp"
+#include "lisse/curves/svg.hpp"
+
+namespace lisse::py {
+namespace {
+
+using namespace nb::literals;
+
+/// cls.__new__(cls) with control_points and weights set (Bezier._trusted).
+nb::object trustedBezier(nb::handle cls, nb::handle points, nb::handle weights) {
+  nb::object b = cls.attr("__new__")(cls);
+  nb::setattr(b, "control_points", points);
+  nb::setattr(b, "weights", weights);
+  return b;
+}
+
+size_t length(nb::handle array) { return nb::len(array); }
+
+}  // namespace
+
+void bindCurveObjects(nb::module_& m) {
+  m.def("bezier_list",
+        [](nb::handle cls, nb::object points, nb::object weights) {
+          const size_t n = length(points);
+          const bool rational = !weights.is_none();
+          if (rational && length(weights) != n)
+            throw std::invalid_argument("weights: expected one row per piece");
+          nb::list out;
+          for (size_t i = 0; i < n; ++i) {
+            nb::int_ k(i);
+            out.append(trustedBezier(cls, points[k], rational ? nb::object(weights[k]) : nb::none()));
+          }
+          return out;
+        },
+        "cls"_a, "points"_a, "weights"_a.none(),
+        "Bezier objects of pieces (P, r, d) with weights (P, r) | None; each holds views of row i.");
+
+  m.def("svg_subpaths",
+        [](nb::handle bezier, nb::handle subpath, nb::dict arrays) {
+          const auto kind = nb::cast<CArray<int8_t>>(arrays["kind"]);
+          const auto weight = nb::cast<CArray<double>>(arrays["weight"]);
+          const auto arc = nb::cast<CArray<double>>(arrays["arc"]);
+          const auto closing = nb::cast<CArray<uint8_t>>(arrays["closing"]);
+          const auto offsets = nb::cast<CArray<int64_t>>(arrays["offsets"]);
+          const auto closed = nb::cast<CArray<uint8_t>>(arrays["closed"]);
+          nb::object points = arrays["points"], starts = arrays["starts"];
+          const size_t S = kind.size(), P = closed.size();
+          if (offsets.size() != P + 1 || offsets.data()[0] != 0 || offsets.data()[P] != int64_t(S) ||
+              weight.size() != S || arc.size() != 4 * S || closing.size() != S || length(points) != S ||
+              length(starts) != P)
+            throw std::invalid_argument("path: inconsistent flat arrays");
+          nb::module_ np = nb::module_::import_("numpy");
+          nb::object array = np.attr("array");
+          nb::list out;
+          for (size_t j = 0; j < P; ++j) {
+            const int64_t lo = offsets.data()[j], hi = offsets.data()[j + 1];
+            if (lo > hi) throw std::invalid_argument("path: bad subpath offsets");
+            nb::list segments;
+            for (int64_t i = lo; i < hi; ++i) {
+              const int8_t k = kind.data()[i];
+              if (k < 1 || k > 4) throw std::invalid_argument("path: bad segment kind");
+              const auto sk = static_cast<curves::SvgSegment>(k);
+              const int n = curves::SvgPath::degree(sk) + 1;
+              nb::object P_i = points[nb::make_tuple(i, nb::slice(0, n))];
+              if (sk == curves::SvgSegment::ArcPiece) {
+                const double* a = arc.data() + 4 * i;
+                nb::object w = array(nb::make_tuple(1.0, weight.data()[i], 1.0));
+                nb::object seg = trustedBezier(bezier, P_i, w);
+                nb::setattr(seg, "svg_arc", nb::make_tuple(a[0], a[1], a[2], a[3] != 0.0));
+                segments.append(seg);
+              } else {
+                nb::object seg = trustedBezier(bezier, P_i, nb::none());
+                if (closing.data()[i]) nb::setattr(seg, "svg_close", nb::bool_(true));
+                segments.append(seg);
+              }
+            }
+            nb::object sp = subpath(starts[nb::int_(j)]);
+            nb::setattr(sp, "segments", segments);
+            nb::setattr(sp, "closed", nb::bool_(closed.data()[j] != 0));
+            out.append(sp);
+          }
+          return out;
+        },
+        "bezier"_a, "subpath"_a, "arrays"_a,
+        "Subpath objects (of Bezier segments) of a parsed path's flat arrays (svg_parse's dict).");
+
+  m.def("svg_segments",
+        [](nb::handle subpaths) {
+          nb::list out;
+          for (nb::handle sp : subpaths)
+            for (nb::handle s : sp.attr("segments")) out.append(s);
+          return out;
+        },
+        "subpaths"_a, "All segments of a list of Subpath objects, in order.");
+}
+
+}  // namespace lisse::py
