@@ -193,11 +193,14 @@ struct PolygonWriter {
   int32_t f;
   int32_t* sizes;
   int32_t* verts;
-  double* uv;
+  double* uv;      // nullptr: corner uvs not wanted
+  int32_t* first;  // nullptr, or -1 per corner (the grid formulas fill in what they know)
   size_t poly = 0, at = 0, start = 0;
   void begin() { start = at; }
   void corner(int32_t id, double u, double v) {
-    verts[at] = id, uv[2 * at] = u, uv[2 * at + 1] = v;
+    verts[at] = id;
+    if (uv) uv[2 * at] = u, uv[2 * at + 1] = v;
+    if (first) first[at] = -1;
     ++at;
   }
   // The side from fraction (i0 / r) to (i1 / r) of face side k (r: this face's rate), whose
@@ -240,57 +243,80 @@ struct PolygonWriter {
 
 // The tessellation as a Mesh without the general validation (a manifold by construction: every
 // polygon side is a cell side of at most two cells): edges numbered in the order of their first
-// corner, pointing the way that corner goes.
-Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::vector<int32_t> verts) {
+// corner, pointing the way that corner goes. first[c] is the first corner of corner c's side
+// where the grid already tells (-1 elsewhere: those sides are matched here, by their points).
+Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::vector<int32_t> verts,
+                 std::vector<int32_t> first) {
   const int32_t nv = static_cast<int32_t>(points.size() / 3);
   const size_t nc = verts.size();
   std::vector<int32_t> offsets(sizes.size() + 1, 0);
   for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
-  std::vector<int32_t> next(nc);
+  // the corners left open, with the corner after each (in its polygon)
+  std::vector<int32_t> open, after;
   for (size_t f = 0; f < sizes.size(); ++f)
-    for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c) next[c] = c + 1 < offsets[f + 1] ? c + 1 : offsets[f];
-  // corners bucketed by their side's lower vertex, in corner order
-  std::vector<int32_t> start(static_cast<size_t>(nv) + 1, 0), bucket(nc);
-  for (size_t c = 0; c < nc; ++c) ++start[std::min(verts[c], verts[next[c]]) + 1];
+    for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c)
+      if (first[c] < 0) open.push_back(c), after.push_back(c + 1 < offsets[f + 1] ? c + 1 : offsets[f]);
+  const size_t no = open.size();
+  // open corners bucketed by their side's lower vertex, in corner order
+  auto lower = [&](size_t k) { return std::min(verts[open[k]], verts[after[k]]); };
+  auto upper = [&](size_t k) { return std::max(verts[open[k]], verts[after[k]]); };
+  std::vector<int32_t> start(static_cast<size_t>(nv) + 1, 0), bucket(no);
+  for (size_t k = 0; k < no; ++k) ++start[lower(k) + 1];
   for (int32_t v = 0; v < nv; ++v) start[v + 1] += start[v];
   {
     std::vector<int32_t> fill(start.begin(), start.end() - 1);
-    for (size_t c = 0; c < nc; ++c) bucket[fill[std::min(verts[c], verts[next[c]])]++] = static_cast<int32_t>(c);
+    for (size_t k = 0; k < no; ++k) bucket[fill[lower(k)]++] = static_cast<int32_t>(k);
   }
-  // the first corner of each side (buckets are independent), then edge numbers in corner order
-  std::vector<int32_t> first(nc);
+  // the first corner of each open side (buckets are independent)
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nv, 16384), [&](const auto& range) {
     for (int32_t v = range.begin(); v < range.end(); ++v)
       for (int32_t i = start[v]; i < start[v + 1]; ++i) {
-        const int32_t c = bucket[i], hi = std::max(verts[c], verts[next[c]]);
-        first[c] = c;
-        for (int32_t j = start[v]; j < i; ++j) {
-          const int32_t d = bucket[j];
-          if (std::max(verts[d], verts[next[d]]) == hi) {
-            first[c] = first[d];
+        const int32_t k = bucket[i], hi = upper(k);
+        first[open[k]] = open[k];
+        for (int32_t j = start[v]; j < i; ++j)
+          if (upper(bucket[j]) == hi) {
+            first[open[k]] = first[open[bucket[j]]];
             break;
           }
-        }
       }
   });
-  std::vector<int32_t> faceEdges(nc), edgeVerts;
-  edgeVerts.reserve(nc);
-  for (size_t c = 0; c < nc; ++c) {
-    if (first[c] == static_cast<int32_t>(c)) {
-      faceEdges[c] = static_cast<int32_t>(edgeVerts.size() / 2);
-      edgeVerts.push_back(verts[c]), edgeVerts.push_back(verts[next[c]]);
-    } else {
-      faceEdges[c] = faceEdges[first[c]];
-    }
-  }
+  // edge numbers in corner order: blocks count their first corners, then number them
+  constexpr size_t kBlock = 65536;
+  const size_t blocks = (nc + kBlock - 1) / kBlock;
+  std::vector<int32_t> blockBase(blocks + 1, 0);
+  tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+    int32_t k = 0;
+    for (size_t c = b * kBlock; c < std::min(nc, (b + 1) * kBlock); ++c) k += first[c] == int32_t(c);
+    blockBase[b + 1] = k;
+  });
+  for (size_t b = 0; b < blocks; ++b) blockBase[b + 1] += blockBase[b];
+  std::vector<int32_t> faceEdges(nc), edgeVerts(2 * static_cast<size_t>(blockBase[blocks]));
+  tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+    int32_t e = blockBase[b];
+    for (size_t c = b * kBlock; c < std::min(nc, (b + 1) * kBlock); ++c)
+      if (first[c] == int32_t(c)) faceEdges[c] = e++;
+  });
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, static_cast<int32_t>(sizes.size()), 4096), [&](const auto& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f)
+      for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c) {
+        if (first[c] != c) {
+          faceEdges[c] = faceEdges[first[c]];
+          continue;
+        }
+        const int32_t e = faceEdges[c];
+        edgeVerts[2 * e] = verts[c], edgeVerts[2 * e + 1] = verts[c + 1 < offsets[f + 1] ? c + 1 : offsets[f]];
+      }
+  });
   return Mesh::fromTrusted(std::move(points), std::move(sizes), std::move(offsets), std::move(verts),
                            std::move(edgeVerts), std::move(faceEdges), {}, {}, {});
 }
 
-}  // namespace
-
-TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options& options,
-                                        const int32_t* rates, int rate) {
+// The pattern; without polygon uvs and faces when polygonUv is false (tessellate needs neither),
+// and with, in *first (when given), each corner's first corner of its side where the cell grid
+// tells (-1 elsewhere; see polygonMesh).
+TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& options,
+                                 const int32_t* rates, int rate, bool polygonUv,
+                                 std::vector<int32_t>* first) {
   const bool loop = options.scheme == subdiv::Scheme::Loop;
   const int32_t nf = cage.numFaces(), nv = cage.numVertices();
   if (loop)
@@ -405,18 +431,23 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
     polyBase[f + 1] = polyBase[f] + polys;
     cornerBase[f + 1] = cornerBase[f] + corners;
   }
-  out.polySizes.resize(polyBase[nf]), out.polyFaces.resize(polyBase[nf]);
-  out.polyVertices.resize(cornerBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
+  out.polySizes.resize(polyBase[nf]);
+  out.polyVertices.resize(cornerBase[nf]);
+  if (polygonUv) out.polyFaces.resize(polyBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
+  if (first) first->resize(cornerBase[nf]);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
+    std::vector<int32_t> rightCorner, topCorner;  // per cell of a quad face (local corner index)
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
       const FaceGrid g = grid(f);
       const int r = g.r;
       const int64_t interior = B.faceBase[f + 1] - g.interiorCount();
-      std::fill(out.polyFaces.begin() + polyBase[f], out.polyFaces.begin() + polyBase[f + 1], f);
+      if (polygonUv)
+        std::fill(out.polyFaces.begin() + polyBase[f], out.polyFaces.begin() + polyBase[f + 1], f);
+      int32_t* firstHere = first ? first->data() + cornerBase[f] : nullptr;
       PolygonWriter W{B, f, out.polySizes.data() + polyBase[f], out.polyVertices.data() + cornerBase[f],
-                      out.polyUv.data() + 2 * cornerBase[f]};
+                      polygonUv ? out.polyUv.data() + 2 * cornerBase[f] : nullptr, firstHere};
       const int w = r + 1;
       if (loop) {
         gid.assign(static_cast<size_t>(w) * w, -1);
@@ -461,21 +492,36 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
             else id = static_cast<int32_t>(interior + static_cast<int64_t>(j - 1) * (r - 1) + (i - 1));
           }
         const double step = 1.0 / r;
+        if (first) rightCorner.resize(static_cast<size_t>(r) * r), topCorner.resize(rightCorner.size());
         for (int j = 0; j < r; ++j)
           for (int i = 0; i < r; ++i) {
             const double p[4][2] = {{i * step, j * step}, {(i + 1) * step, j * step},
                                     {(i + 1) * step, (j + 1) * step}, {i * step, (j + 1) * step}};
             const int32_t* row = &gid[j * w + i];
             W.begin();
+            const auto c0 = static_cast<int32_t>(W.at);
             W.corner(row[0], p[0][0], p[0][1]);
             if (j == 0) W.along(0, i, i + 1, r, p[0], p[1]);
+            const auto c1 = static_cast<int32_t>(W.at);
             W.corner(row[1], p[1][0], p[1][1]);
             if (i + 1 == r) W.along(1, j, j + 1, r, p[1], p[2]);
+            const auto c2 = static_cast<int32_t>(W.at);
             W.corner(row[w + 1], p[2][0], p[2][1]);
             if (j + 1 == r) W.along(2, r - i - 1, r - i, r, p[2], p[3]);
+            const auto c3 = static_cast<int32_t>(W.at);
             W.corner(row[w], p[3][0], p[3][1]);
             if (i == 0) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
             W.end();
+            if (!first) continue;
+            // Sides inside the face's grid: the bottom one is the top of the cell below, the
+            // left one the right of the cell before (both written earlier); the right and top
+            // ones come first here. Sides on the face's border are left to polygonMesh.
+            const int32_t base = static_cast<int32_t>(cornerBase[f]), cell = j * r + i;
+            rightCorner[cell] = c1, topCorner[cell] = c2;
+            if (j > 0) firstHere[c0] = base + topCorner[cell - r];
+            if (i + 1 < r) firstHere[c1] = base + c1;
+            if (j + 1 < r) firstHere[c2] = base + c2;
+            if (i > 0) firstHere[c3] = base + rightCorner[cell - 1];
           }
       } else {
         // sub-face k at corner k: u along side k (first half), v along side k-1 reversed (first
@@ -517,6 +563,13 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   return out;
 }
 
+}  // namespace
+
+TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options& options,
+                                        const int32_t* rates, int rate) {
+  return buildPattern(cage, options, rates, rate, true, nullptr);
+}
+
 Evaluation evaluateWith(Backend backend, const Mesh& cage, const subdiv::Options& options,
                         const int32_t* faces, const double* uv, int64_t n, int derivatives) {
   return backend == Backend::OpenSubdiv
@@ -526,7 +579,8 @@ Evaluation evaluateWith(Backend backend, const Mesh& cage, const subdiv::Options
 
 Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const int32_t* rates,
                         int rate, Backend backend) {
-  TessellationPattern pat = tessellationPattern(cage, options, rates, rate);
+  std::vector<int32_t> first;
+  TessellationPattern pat = buildPattern(cage, options, rates, rate, false, &first);
   const int64_t np = static_cast<int64_t>(pat.faces.size());
   Evaluation ev = evaluateWith(backend, cage, options, pat.faces.data(), pat.uv.data(), np, 1);
   Buffer normals(3 * np);
@@ -580,7 +634,8 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
     }
   }
   std::vector<double> pts(ev.positions.begin(), ev.positions.end());
-  return Tessellation{polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices)),
+  return Tessellation{polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
+                                  std::move(first)),
                       std::move(normals)};
 }
 
