@@ -18,6 +18,7 @@
 
 #include "lisse/limit/limit.hpp"
 #include "limit/masks.hpp"
+#include "limit/regular_patches.hpp"
 #include "subdiv/interpolate.hpp"
 #include "subdiv/refine.hpp"
 #include "subdiv/rules.hpp"
@@ -699,6 +700,31 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
     }
   });
   return out;
+}
+
+}  // namespace lisse::limit
+
+namespace lisse::limit {
+
+void regularQuadPatches(const Mesh& cage, const Options& options, std::vector<double>& grids,
+                        std::vector<uint8_t>& regular) {
+  const int32_t nf = cage.numFaces();
+  regular.assign(static_cast<size_t>(nf), 0);
+  grids.resize(48 * static_cast<size_t>(nf));
+  if (options.scheme != Scheme::CatmullClark) return;
+  Stage base;
+  base.L = subdiv::buildBaseLevel(cage, options);
+  base.pts = cage.points();
+  const auto bad = unevaluableFaces(cage, options);
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 1024), [&](const tbb::blocked_range<int32_t>& r) {
+    std::array<Vec3, 16> G;
+    for (int32_t f = r.begin(); f < r.end(); ++f) {
+      if (bad[f] || !regularGrid(base, f, G)) continue;
+      regular[f] = 1;
+      double* g = &grids[48 * static_cast<size_t>(f)];
+      for (int k = 0; k < 16; ++k) g[3 * k] = G[k].x, g[3 * k + 1] = G[k].y, g[3 * k + 2] = G[k].z;
+    }
+  });
 }
 
 }  // namespace lisse::limit

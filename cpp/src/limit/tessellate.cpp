@@ -13,7 +13,10 @@
 #include <stdexcept>
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "limit/masks.hpp"
+#include "limit/regular_patches.hpp"
 #include "lisse/subdiv/subdivide.hpp"
 
 namespace lisse::limit {
@@ -106,8 +109,11 @@ struct Builder {
     }
   }
 
-  // The id of the sample num/den (along the edge's own direction) on edge e.
+  // The id of the sample num/den (along the edge's own direction) on edge e, den the rate of a
+  // face on e.
   int32_t edgePoint(int32_t e, int64_t num, int64_t den) const {
+    // Only that face's den - 1 samples on the edge: sample k is (k + 1) / den.
+    if (sampleOffset[e + 1] - sampleOffset[e] == den - 1) return sampleId[sampleOffset[e] + num - 1];
     const Sample* lo = samples.data() + sampleOffset[e];
     const Sample* hi = samples.data() + sampleOffset[e + 1];
     const Sample* s = std::lower_bound(lo, hi, 0, [&](const Sample& x, int) {
@@ -280,43 +286,58 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
           }
       }
   });
-  // edge numbers in corner order: blocks count their first corners, then number them
+  // Edge numbers in corner order, in place of `first`: blocks of corners count their first
+  // corners; each first corner takes its number, stored as ~number so that the others can still
+  // tell it from a corner index; the others copy theirs from their first corner; last the first
+  // corners write their edge's ends.
   constexpr size_t kBlock = 65536;
   const size_t blocks = (nc + kBlock - 1) / kBlock;
+  auto blockEnd = [&](size_t b) { return std::min(nc, (b + 1) * kBlock); };
   std::vector<int32_t> blockBase(blocks + 1, 0);
   tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
     int32_t k = 0;
-    for (size_t c = b * kBlock; c < std::min(nc, (b + 1) * kBlock); ++c) k += first[c] == int32_t(c);
+    for (size_t c = b * kBlock; c < blockEnd(b); ++c) k += first[c] == int32_t(c);
     blockBase[b + 1] = k;
   });
   for (size_t b = 0; b < blocks; ++b) blockBase[b + 1] += blockBase[b];
-  std::vector<int32_t> faceEdges(nc), edgeVerts(2 * static_cast<size_t>(blockBase[blocks]));
+  std::vector<int32_t>& faceEdges = first;
   tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
     int32_t e = blockBase[b];
-    for (size_t c = b * kBlock; c < std::min(nc, (b + 1) * kBlock); ++c)
-      if (first[c] == int32_t(c)) faceEdges[c] = e++;
+    for (size_t c = b * kBlock; c < blockEnd(b); ++c)
+      if (first[c] == int32_t(c)) faceEdges[c] = ~e++;
   });
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, static_cast<int32_t>(sizes.size()), 4096), [&](const auto& range) {
+  tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+    for (size_t c = b * kBlock; c < blockEnd(b); ++c)
+      if (first[c] >= 0) faceEdges[c] = ~first[first[c]];
+  });
+  std::vector<int32_t> edgeVerts(2 * static_cast<size_t>(blockBase[blocks]));
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, static_cast<int32_t>(sizes.size()), 16384),
+                    [&](const auto& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f)
-      for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c) {
-        if (first[c] != c) {
-          faceEdges[c] = faceEdges[first[c]];
-          continue;
+      for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c)
+        if (faceEdges[c] < 0) {
+          const int32_t e = faceEdges[c] = ~faceEdges[c];
+          edgeVerts[2 * e] = verts[c], edgeVerts[2 * e + 1] = verts[c + 1 < offsets[f + 1] ? c + 1 : offsets[f]];
         }
-        const int32_t e = faceEdges[c];
-        edgeVerts[2 * e] = verts[c], edgeVerts[2 * e + 1] = verts[c + 1 < offsets[f + 1] ? c + 1 : offsets[f]];
-      }
   });
   return Mesh::fromTrusted(std::move(points), std::move(sizes), std::move(offsets), std::move(verts),
-                           std::move(edgeVerts), std::move(faceEdges), {}, {}, {});
+                           std::move(edgeVerts), std::move(first), {}, {}, {});
 }
+
+// Where each face's points are (from begin[f] to begin[f + 1]), and for quad faces where their
+// interior grid points are: (i / r, j / r) for 1 <= i, j < r, row by row (i fastest) from point
+// start[f] to begin[f + 1] (-1 for the other faces).
+struct QuadGrids {
+  std::vector<int64_t> begin, start;
+  std::vector<int32_t> rate;
+};
 
 // The pattern; without polygon uvs and faces when polygonUv is false (tessellate needs neither),
 // and with, in *first (when given), each corner's first corner of its side where the cell grid
-// tells (-1 elsewhere; see polygonMesh).
+// tells (-1 elsewhere; see polygonMesh), and in *grids (when given) the quad faces' grids.
 TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& options,
                                  const int32_t* rates, int rate, bool polygonUv,
-                                 std::vector<int32_t>* first) {
+                                 std::vector<int32_t>* first, QuadGrids* grids = nullptr) {
   const bool loop = options.scheme == subdiv::Scheme::Loop;
   const int32_t nf = cage.numFaces(), nv = cage.numVertices();
   if (loop)
@@ -359,6 +380,13 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   });
   B.faceBase.assign(static_cast<size_t>(nf) + 1, 0);
   for (int32_t f = 0; f < nf; ++f) B.faceBase[f + 1] = B.faceBase[f] + count[f];
+  if (grids) {
+    grids->begin = B.faceBase;
+    grids->start.assign(nf, -1), grids->rate.assign(B.rate.begin(), B.rate.end());
+    for (int32_t f = 0; f < nf; ++f)
+      if (B.rate[f] && !loop && cage.faceSizes()[f] == 4)
+        grids->start[f] = B.faceBase[f + 1] - grid(f).interiorCount();
+  }
   const int64_t np = B.faceBase[nf];
   if (np > INT32_MAX) throw std::invalid_argument("rate: the tessellation would exceed 2^31 points");
   // points, uv, polygons, positions, tangents and normals: about 160 bytes a point
@@ -577,24 +605,127 @@ Evaluation evaluateWith(Backend backend, const Mesh& cage, const subdiv::Options
              : evaluate(cage, options, faces, uv, n, derivatives);
 }
 
+namespace {
+
+// The bicubic B-spline basis and its derivative at t (as limit::evaluate has them).
+void basis(double t, double* b, double* d) {
+  const double s = 1 - t, t2 = t * t, t3 = t2 * t;
+  b[0] = s * s * s / 6, b[1] = (3 * t3 - 6 * t2 + 4) / 6, b[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6,
+  b[3] = t3 / 6;
+  d[0] = -s * s / 2, d[1] = (3 * t2 - 4 * t) / 2, d[2] = (-3 * t2 + 2 * t + 1) / 2, d[3] = t2 / 2;
+}
+
+// A regular bicubic patch (16 control points, row by row, u fastest), evaluated in
+// tensor-product order: the rows first contracted with the v basis, then the u basis.
+struct Patch {
+  glm::dvec3 G[16];
+  explicit Patch(const double* g) {
+    for (int k = 0; k < 16; ++k) G[k] = glm::dvec3(g[3 * k], g[3 * k + 1], g[3 * k + 2]);
+  }
+  // The v basis b and its derivative d applied down each column.
+  void columns(const double* b, const double* d, glm::dvec3* C, glm::dvec3* E) const {
+    for (int c = 0; c < 4; ++c) {
+      C[c] = b[0] * G[c] + b[1] * G[4 + c] + b[2] * G[8 + c] + b[3] * G[12 + c];
+      E[c] = d[0] * G[c] + d[1] * G[4 + c] + d[2] * G[8 + c] + d[3] * G[12 + c];
+    }
+  }
+  // The position and du x dv from the columns and the u basis.
+  static void point(const glm::dvec3* C, const glm::dvec3* E, const double* b, const double* d,
+                    double* position, double* cross) {
+    const glm::dvec3 p = b[0] * C[0] + b[1] * C[1] + b[2] * C[2] + b[3] * C[3];
+    const glm::dvec3 pu = d[0] * C[0] + d[1] * C[1] + d[2] * C[2] + d[3] * C[3];
+    const glm::dvec3 pv = b[0] * E[0] + b[1] * E[1] + b[2] * E[2] + b[3] * E[3];
+    const glm::dvec3 n = glm::cross(pu, pv);
+    for (int k = 0; k < 3; ++k) position[k] = p[k], cross[k] = n[k];
+  }
+  void at(double u, double v, double* position, double* cross) const {
+    double bu[4], du[4], bv[4], dv[4];
+    basis(u, bu, du), basis(v, bv, dv);
+    glm::dvec3 C[4], E[4];
+    columns(bv, dv, C, E);
+    point(C, E, bu, du, position, cross);
+  }
+  // The interior grid points (i / r, j / r), 1 <= i, j < r, row by row: each row's columns are
+  // shared by its points, so a point costs about a quarter of a general evaluation.
+  void interior(int r, double* positions, double* crosses) const {
+    thread_local std::vector<double> B, D;  // the basis at k / r, k = 1..r-1, 4 per k
+    B.resize(4 * static_cast<size_t>(r)), D.resize(B.size());
+    for (int k = 1; k < r; ++k) basis(static_cast<double>(k) / r, &B[4 * (k - 1)], &D[4 * (k - 1)]);
+    size_t at = 0;
+    for (int j = 1; j < r; ++j) {
+      glm::dvec3 C[4], E[4];
+      columns(&B[4 * (j - 1)], &D[4 * (j - 1)], C, E);
+      for (int i = 1; i < r; ++i, ++at)
+        point(C, E, &B[4 * (i - 1)], &D[4 * (i - 1)], positions + 3 * at, crosses + 3 * at);
+    }
+  }
+};
+
+// Positions and du x dv (#P by 3 each) of the pattern's points: on regular quad faces (our
+// backend) from the face's patch, the others through evaluateWith.
+void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
+                     const TessellationPattern& pat, const QuadGrids& q, double* positions,
+                     double* crosses) {
+  const int32_t nf = cage.numFaces();
+  std::vector<double> patches;
+  std::vector<uint8_t> regular(nf, 0);
+  if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches, regular);
+  auto onPatch = [&](int32_t f) { return regular[f] && q.start[f] >= 0; };
+  // the other points, in order
+  std::vector<int32_t> others;
+  for (int32_t f = 0; f < nf; ++f)
+    if (!onPatch(f))
+      for (int64_t k = q.begin[f]; k < q.begin[f + 1]; ++k) others.push_back(static_cast<int32_t>(k));
+  const int64_t no = static_cast<int64_t>(others.size());
+  if (no) {
+    std::vector<int32_t> faces(no);
+    std::vector<double> uv(2 * no);
+    for (int64_t k = 0; k < no; ++k) {
+      const int32_t i = others[k];
+      faces[k] = pat.faces[i], uv[2 * k] = pat.uv[2 * i], uv[2 * k + 1] = pat.uv[2 * i + 1];
+    }
+    const Evaluation ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, no, 16384), [&](const auto& r) {
+      for (int64_t k = r.begin(); k < r.end(); ++k) {
+        const size_t i = static_cast<size_t>(others[k]);
+        const glm::dvec3 n = glm::cross(glm::dvec3(ev.du[3 * k], ev.du[3 * k + 1], ev.du[3 * k + 2]),
+                                        glm::dvec3(ev.dv[3 * k], ev.dv[3 * k + 1], ev.dv[3 * k + 2]));
+        for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], crosses[3 * i + c] = n[c];
+      }
+    });
+  }
+  const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
+                    [&](const auto& r) {
+    for (int32_t f = r.begin(); f < r.end(); ++f) {
+      if (!onPatch(f)) continue;
+      const Patch P(&patches[48 * static_cast<size_t>(f)]);
+      for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
+        P.at(pat.uv[2 * k], pat.uv[2 * k + 1], positions + 3 * k, crosses + 3 * k);
+      P.interior(q.rate[f], positions + 3 * q.start[f], crosses + 3 * q.start[f]);
+    }
+  });
+}
+
+}  // namespace
+
 Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const int32_t* rates,
                         int rate, Backend backend) {
   std::vector<int32_t> first;
-  TessellationPattern pat = buildPattern(cage, options, rates, rate, false, &first);
+  QuadGrids grids;
+  TessellationPattern pat = buildPattern(cage, options, rates, rate, false, &first, &grids);
   const int64_t np = static_cast<int64_t>(pat.faces.size());
-  Evaluation ev = evaluateWith(backend, cage, options, pat.faces.data(), pat.uv.data(), np, 1);
-  Buffer normals(3 * np);
+  std::vector<double> pts(3 * np);
+  Buffer normals(3 * np);  // du x dv, then unit
+  evaluatePattern(backend, cage, options, pat, grids, pts.data(), normals.data());
   const double big = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, ev.positions.size(), 65536), 1.0,
+      tbb::blocked_range<size_t>(0, pts.size(), 65536), 1.0,
       [&](const tbb::blocked_range<size_t>& r, double m) {
-        for (size_t i = r.begin(); i < r.end(); ++i) m = std::max(m, std::abs(ev.positions[i]));
+        for (size_t i = r.begin(); i < r.end(); ++i) m = std::max(m, std::abs(pts[i]));
         return m;
       },
       [](double a, double b) { return std::max(a, b); });
   const double scale = big * big;
-  auto cross = [](const double* a, const double* b, double* c) {
-    c[0] = a[1] * b[2] - a[2] * b[1], c[1] = a[2] * b[0] - a[0] * b[2], c[2] = a[0] * b[1] - a[1] * b[0];
-  };
   auto unit = [](double* c) {
     const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
     for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
@@ -602,11 +733,7 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   };
   std::vector<uint8_t> degenerate(np);
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 16384), [&](const auto& r) {
-    for (int64_t i = r.begin(); i < r.end(); ++i) {
-      double* c = &normals[3 * i];
-      cross(&ev.du[3 * i], &ev.dv[3 * i], c);
-      degenerate[i] = unit(c) <= 1e-14 * scale;
-    }
+    for (int64_t i = r.begin(); i < r.end(); ++i) degenerate[i] = unit(&normals[3 * i]) <= 1e-14 * scale;
   });
   std::vector<int32_t> bad;
   for (int64_t i = 0; i < np; ++i)
@@ -629,11 +756,12 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
                                  static_cast<int64_t>(f.size()), 1);
     for (size_t k = 0; k < bad.size(); ++k) {
       double* c = &normals[3 * static_cast<size_t>(bad[k])];
-      cross(&in.du[3 * k], &in.dv[3 * k], c);
+      const glm::dvec3 n = glm::cross(glm::dvec3(in.du[3 * k], in.du[3 * k + 1], in.du[3 * k + 2]),
+                                      glm::dvec3(in.dv[3 * k], in.dv[3 * k + 1], in.dv[3 * k + 2]));
+      for (int c3 = 0; c3 < 3; ++c3) c[c3] = n[c3];
       unit(c);
     }
   }
-  std::vector<double> pts(ev.positions.begin(), ev.positions.end());
   return Tessellation{polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
                                   std::move(first)),
                       std::move(normals)};
