@@ -259,22 +259,23 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
   for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
   // the corners left open, with the corner after each (in its polygon)
   std::vector<int32_t> open, after;
-  for (size_t f = 0; f < sizes.size(); ++f)
+  const bool anyOpen = std::any_of(first.begin(), first.end(), [](int32_t x) { return x < 0; });
+  for (size_t f = 0; anyOpen && f < sizes.size(); ++f)
     for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c)
       if (first[c] < 0) open.push_back(c), after.push_back(c + 1 < offsets[f + 1] ? c + 1 : offsets[f]);
   const size_t no = open.size();
   // open corners bucketed by their side's lower vertex, in corner order
   auto lower = [&](size_t k) { return std::min(verts[open[k]], verts[after[k]]); };
   auto upper = [&](size_t k) { return std::max(verts[open[k]], verts[after[k]]); };
-  std::vector<int32_t> start(static_cast<size_t>(nv) + 1, 0), bucket(no);
+  std::vector<int32_t> start(no ? static_cast<size_t>(nv) + 1 : 1, 0), bucket(no);
   for (size_t k = 0; k < no; ++k) ++start[lower(k) + 1];
-  for (int32_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  for (int32_t v = 0; no && v < nv; ++v) start[v + 1] += start[v];
   {
     std::vector<int32_t> fill(start.begin(), start.end() - 1);
     for (size_t k = 0; k < no; ++k) bucket[fill[lower(k)]++] = static_cast<int32_t>(k);
   }
   // the first corner of each open side (buckets are independent)
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nv, 16384), [&](const auto& range) {
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, no ? nv : 0, 16384), [&](const auto& range) {
     for (int32_t v = range.begin(); v < range.end(); ++v)
       for (int32_t i = start[v]; i < start[v + 1]; ++i) {
         const int32_t k = bucket[i], hi = upper(k);
@@ -462,7 +463,26 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   out.polySizes.resize(polyBase[nf]);
   out.polyVertices.resize(cornerBase[nf]);
   if (polygonUv) out.polyFaces.resize(polyBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
-  if (first) first->resize(cornerBase[nf]);
+  // Border sides on an edge between two quad faces of the same rate (or on the boundary edge of a
+  // quad face) meet their twin through a pair of slots per edge segment: segment s (from the
+  // s-th point along the edge's own direction) of edge e is pair sampleOffset[e] + e + s; the
+  // lower face's corner goes in its first slot, the other face's in the second. Their corners
+  // hold -2 - pair until the pairs are read.
+  const int32_t ne = cage.numEdges();
+  std::vector<uint8_t> paired;
+  std::vector<int32_t> slots;
+  if (first) {
+    first->resize(cornerBase[nf]);
+    paired.assign(ne, 0);
+    slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
+    if (!loop)
+      tbb::parallel_for(tbb::blocked_range<int32_t>(0, ne, 16384), [&](const auto& range) {
+        for (int32_t e = range.begin(); e < range.end(); ++e) {
+          const int32_t a = B.edgeFaces[2 * e], b = B.edgeFaces[2 * e + 1];
+          paired[e] = a >= 0 && a != b && B.size(a) == 4 && (b < 0 || (B.size(b) == 4 && B.rate[a] == B.rate[b]));
+        }
+      });
+  }
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
     std::vector<int32_t> rightCorner, topCorner;  // per cell of a quad face (local corner index)
@@ -550,6 +570,19 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             if (i + 1 < r) firstHere[c1] = base + c1;
             if (j + 1 < r) firstHere[c2] = base + c2;
             if (i > 0) firstHere[c3] = base + rightCorner[cell - 1];
+            // border sides: side k of the face, cell m along it (from corner k)
+            auto border = [&](int k, int m, int32_t c) {
+              bool forward;
+              const int32_t e = B.edgeOf(f, k, forward);
+              if (!paired[e]) return;
+              const int64_t pair = B.sampleOffset[e] + e + (forward ? m : r - 1 - m);
+              slots[2 * pair + (f == B.edgeFaces[2 * e] ? 0 : 1)] = base + c;
+              firstHere[c] = static_cast<int32_t>(-2 - pair);
+            };
+            if (j == 0) border(0, i, c0);
+            if (i + 1 == r) border(1, j, c1);
+            if (j + 1 == r) border(2, r - 1 - i, c2);
+            if (i == 0) border(3, r - 1 - j, c3);
           }
       } else {
         // sub-face k at corner k: u along side k (first half), v along side k-1 reversed (first
@@ -588,6 +621,16 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       }
     }
   });
+  if (first) {
+    int32_t* F = first->data();
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, cornerBase[nf], 65536), [&](const auto& range) {
+      for (int64_t c = range.begin(); c < range.end(); ++c) {
+        if (F[c] > -2) continue;
+        const int32_t* pair = &slots[2 * static_cast<size_t>(-2 - static_cast<int64_t>(F[c]))];
+        F[c] = pair[1] < 0 ? pair[0] : pair[0] < 0 ? pair[1] : std::min(pair[0], pair[1]);
+      }
+    });
+  }
   return out;
 }
 
