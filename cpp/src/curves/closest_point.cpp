@@ -135,6 +135,27 @@ double footFrom(E& e, int d, double lo, double hi, const double* q, double t, in
   return t;
 }
 
+/// The homogeneous Bézier points h (n+1 by dh) restricted to [u0, u1] of [0, 1] (two de
+/// Casteljau splits), written over h.
+void restrict(double* h, int n, int dh, double u0, double u1) {
+  auto split = [&](double u, bool keepLeft) {
+    // after the triangle, h[i] is the left part's point i when keepLeft (the top of column i),
+    // else the right part's point i (the bottom of column n - i)
+    thread_local std::vector<double> left;
+    left.resize(static_cast<size_t>(n + 1) * dh);
+    for (int c = 0; c < dh; ++c) left[c] = h[c];
+    for (int m = 1; m <= n; ++m) {
+      for (int i = 0; i + m <= n; ++i)
+        for (int c = 0; c < dh; ++c) h[i * dh + c] = (1 - u) * h[i * dh + c] + u * h[(i + 1) * dh + c];
+      for (int c = 0; c < dh; ++c) left[m * dh + c] = h[c];
+    }
+    // h[i] now holds the right part's point i (the last entries of each level)
+    if (keepLeft) std::copy(left.begin(), left.end(), h);
+  };
+  if (u1 < 1) split(u1, true);
+  if (u0 > 0) split(u0 / u1, false);
+}
+
 }  // namespace
 
 double closestParameterFrom(CurveEvaluator& e, const double* q, double t, int iterations) {
@@ -180,6 +201,42 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
         }
     }
   }
+  // Finer boxes: each piece's samples in up to four runs, each run's box the box of the Bézier
+  // control points of the curve between its end samples (a point inside many piece boxes,
+  // as in a tangled curve, is inside few of these).
+  const size_t runs = std::min<size_t>(4, S);
+  std::vector<size_t> runStart(runs + 1);
+  for (size_t m = 0; m <= runs; ++m) runStart[m] = m * S / runs;
+  std::vector<double> runLo(pieces * runs * d), runHi(pieces * runs * d);
+  {
+    const int n = c.degree, dh = c.homogeneousDim();
+    const std::vector<Curve> bz = toBezier(c);
+    std::vector<double> h;
+    for (size_t i = 0; i < pieces; ++i) {
+      const std::vector<double> h0 = bz[i].homogeneous();
+      for (size_t m = 0; m < runs; ++m) {
+        h = h0;
+        restrict(h.data(), n, dh, double(runStart[m]) / S, double(runStart[m + 1]) / S);
+        double* lo = &runLo[(i * runs + m) * d];
+        double* hi = &runHi[(i * runs + m) * d];
+        for (int k = 0; k < d; ++k) lo[k] = INFINITY, hi[k] = -INFINITY;
+        for (int j = 0; j <= n; ++j)
+          for (int k = 0; k < d; ++k) {
+            const double x = dh > d ? h[j * dh + k] / h[j * dh + d] : h[j * dh + k];
+            lo[k] = std::min(lo[k], x), hi[k] = std::max(hi[k], x);
+          }
+      }
+    }
+  }
+  auto boxDistance2 = [d](const double* lo, const double* hi, const double* x) {
+    double s = 0.0;
+    for (int j = 0; j < d; ++j) {
+      const double below = lo[j] - x[j], above = x[j] - hi[j];
+      const double g = below > 0 ? below : (above > 0 ? above : 0.0);
+      s += g * g;
+    }
+    return s;
+  };
   ClosestPoints out;
   out.t.resize(K);
   out.point.resize(K * d);
@@ -188,40 +245,44 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
   const double lo = c.lo(), hi = c.hi();
   detail::parallelChunks(K, [&](size_t b, size_t e) {
     PieceEvaluator ev(c);
-    std::vector<double> d2(count), lb(pieces), D(2 * static_cast<size_t>(d));
-    std::vector<size_t> order(pieces);
+    std::vector<double> d2(count, -1.0), lb(pieces), D(2 * static_cast<size_t>(d));
+    std::vector<size_t> touched;  // samples whose d2 is set (reset to -1 after each query)
     std::vector<std::pair<double, size_t>> minima;
     for (size_t k = b; k < e; ++k) {
       const double* x = q + k * d;
-      for (size_t i = 0; i < pieces; ++i) {
-        double s = 0.0;
-        for (int j = 0; j < d; ++j) {
-          const double below = boxLo[i * d + j] - x[j], above = x[j] - boxHi[i * d + j];
-          const double g = below > 0 ? below : (above > 0 ? above : 0.0);
-          s += g * g;
-        }
-        lb[i] = s;
-      }
-      // A heap of pieces by lower bound: popped in increasing order until none can hold a
-      // nearer sample (usually a few pops: cheaper than sorting every piece).
-      for (size_t i = 0; i < pieces; ++i) order[i] = i;
-      const auto further = [&](size_t x, size_t y) { return lb[x] > lb[y]; };
-      std::make_heap(order.begin(), order.end(), further);
+      for (size_t i = 0; i < pieces; ++i) lb[i] = boxDistance2(&boxLo[i * d], &boxHi[i * d], x);
+      // The piece of the lowest bound first, then the others in order, each skipped when it
+      // cannot hold a sample nearer than the nearest so far (one pass, no ordering: a point
+      // inside many pieces' boxes, as in a tangled curve, would pop most of a heap).
+      const size_t lowest = static_cast<size_t>(std::min_element(lb.begin(), lb.end()) - lb.begin());
       minima.clear();
       double nearest = INFINITY;
-      for (size_t left = pieces; left > 0; --left) {
-        std::pop_heap(order.begin(), order.begin() + left, further);
-        const size_t next = order[left - 1];
-        if (lb[next] > nearest) break;
+      for (size_t step = 0; step < pieces; ++step) {
+        const size_t next = step == 0 ? lowest : step <= lowest ? step - 1 : step;
+        if (lb[next] > nearest) continue;
         const size_t first = next * S;
-        for (size_t i = first; i <= first + S; ++i) {
-          d2[i] = squaredDistance(&ps[i * d], x, d);
-          nearest = std::min(nearest, d2[i]);
+        auto dist2 = [&](size_t i) {
+          if (d2[i] < 0) d2[i] = squaredDistance(&ps[i * d], x, d), touched.push_back(i);
+          return d2[i];
+        };
+        // the runs that may hold a sample nearer than the nearest so far
+        uint8_t scan[4] = {};
+        for (size_t m = 0; m < runs; ++m) {
+          const size_t r = next * runs + m;
+          if (boxDistance2(&runLo[r * d], &runHi[r * d], x) > nearest) continue;
+          scan[m] = 1;
+          for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
         }
-        for (size_t i = first; i <= first + S; ++i)
-          if ((i == first || d2[i] <= d2[i - 1]) && (i == first + S || d2[i] <= d2[i + 1]))
-            minima.emplace_back(d2[i], i);
+        // their local minima along the piece (neighbours in skipped runs measured as needed)
+        for (size_t m = 0; m < runs; ++m) {
+          if (!scan[m]) continue;
+          for (size_t i = first + runStart[m] + (m > 0 && scan[m - 1]); i <= first + runStart[m + 1]; ++i)
+            if ((i == first || dist2(i) <= dist2(i - 1)) && (i == first + S || dist2(i) <= dist2(i + 1)))
+              minima.emplace_back(dist2(i), i);
+        }
       }
+      for (const size_t i : touched) d2[i] = -1.0;
+      touched.clear();
       std::sort(minima.begin(), minima.end());
       minima.erase(std::unique(minima.begin(), minima.end()), minima.end());
       double bestT = ts[minima[0].second], best = INFINITY;
