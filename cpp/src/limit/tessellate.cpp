@@ -529,14 +529,30 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             }
           }
       } else if (g.n == 4) {
+        // The face's sides, once: edge, direction, whether the edge carries only this face's
+        // r - 1 samples (then sample m / r is the edge's sample m or r - m, no search, and no
+        // side passes through extra points).
+        struct Side {
+          int32_t e;
+          bool forward, plain;
+        } side[4];
+        for (int k = 0; k < 4; ++k) {
+          side[k].e = B.edgeOf(f, k, side[k].forward);
+          side[k].plain = B.sampleOffset[side[k].e + 1] - B.sampleOffset[side[k].e] == r - 1;
+        }
+        auto sidePoint = [&](int k, int m) {
+          const Side& S = side[k];
+          if (m == 0 || m == r || !S.plain) return B.sidePoint(f, k, m, r);
+          return B.sampleId[B.sampleOffset[S.e] + (S.forward ? m : r - m) - 1];
+        };
         gid.resize(static_cast<size_t>(w) * w);
         for (int j = 0; j <= r; ++j)
           for (int i = 0; i <= r; ++i) {
             int32_t& id = gid[j * w + i];
-            if (j == 0) id = B.sidePoint(f, 0, i, r);
-            else if (i == r) id = B.sidePoint(f, 1, j, r);
-            else if (j == r) id = B.sidePoint(f, 2, r - i, r);
-            else if (i == 0) id = B.sidePoint(f, 3, r - j, r);
+            if (j == 0) id = sidePoint(0, i);
+            else if (i == r) id = sidePoint(1, j);
+            else if (j == r) id = sidePoint(2, r - i);
+            else if (i == 0) id = sidePoint(3, r - j);
             else id = static_cast<int32_t>(interior + static_cast<int64_t>(j - 1) * (r - 1) + (i - 1));
           }
         const double step = 1.0 / r;
@@ -549,16 +565,16 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             W.begin();
             const auto c0 = static_cast<int32_t>(W.at);
             W.corner(row[0], p[0][0], p[0][1]);
-            if (j == 0) W.along(0, i, i + 1, r, p[0], p[1]);
+            if (j == 0 && !side[0].plain) W.along(0, i, i + 1, r, p[0], p[1]);
             const auto c1 = static_cast<int32_t>(W.at);
             W.corner(row[1], p[1][0], p[1][1]);
-            if (i + 1 == r) W.along(1, j, j + 1, r, p[1], p[2]);
+            if (i + 1 == r && !side[1].plain) W.along(1, j, j + 1, r, p[1], p[2]);
             const auto c2 = static_cast<int32_t>(W.at);
             W.corner(row[w + 1], p[2][0], p[2][1]);
-            if (j + 1 == r) W.along(2, r - i - 1, r - i, r, p[2], p[3]);
+            if (j + 1 == r && !side[2].plain) W.along(2, r - i - 1, r - i, r, p[2], p[3]);
             const auto c3 = static_cast<int32_t>(W.at);
             W.corner(row[w], p[3][0], p[3][1]);
-            if (i == 0) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
+            if (i == 0 && !side[3].plain) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
             W.end();
             if (!first) continue;
             // Sides inside the face's grid: the bottom one is the top of the cell below, the
@@ -572,10 +588,9 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             if (i > 0) firstHere[c3] = base + rightCorner[cell - 1];
             // border sides: side k of the face, cell m along it (from corner k)
             auto border = [&](int k, int m, int32_t c) {
-              bool forward;
-              const int32_t e = B.edgeOf(f, k, forward);
+              const int32_t e = side[k].e;
               if (!paired[e]) return;
-              const int64_t pair = B.sampleOffset[e] + e + (forward ? m : r - 1 - m);
+              const int64_t pair = B.sampleOffset[e] + e + (side[k].forward ? m : r - 1 - m);
               slots[2 * pair + (f == B.edgeFaces[2 * e] ? 0 : 1)] = base + c;
               firstHere[c] = static_cast<int32_t>(-2 - pair);
             };
