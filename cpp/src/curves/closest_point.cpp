@@ -245,8 +245,8 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
   const double lo = c.lo(), hi = c.hi();
   detail::parallelChunks(K, [&](size_t b, size_t e) {
     PieceEvaluator ev(c);
-    std::vector<double> d2(count, -1.0), lb(pieces), D(2 * static_cast<size_t>(d));
-    std::vector<size_t> touched;  // samples whose d2 is set (reset to -1 after each query)
+    std::vector<double> d2(count), lb(pieces), D(2 * static_cast<size_t>(d));
+    std::vector<size_t> stamp(count, 0);  // d2[i] is this query's when stamp[i] == k + 1
     std::vector<std::pair<double, size_t>> minima;
     for (size_t k = b; k < e; ++k) {
       const double* x = q + k * d;
@@ -262,7 +262,7 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
         if (lb[next] > nearest) continue;
         const size_t first = next * S;
         auto dist2 = [&](size_t i) {
-          if (d2[i] < 0) d2[i] = squaredDistance(&ps[i * d], x, d), touched.push_back(i);
+          if (stamp[i] != k + 1) d2[i] = squaredDistance(&ps[i * d], x, d), stamp[i] = k + 1;
           return d2[i];
         };
         // the runs that may hold a sample nearer than the nearest so far
@@ -281,8 +281,6 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
               minima.emplace_back(dist2(i), i);
         }
       }
-      for (const size_t i : touched) d2[i] = -1.0;
-      touched.clear();
       std::sort(minima.begin(), minima.end());
       minima.erase(std::unique(minima.begin(), minima.end()), minima.end());
       double bestT = ts[minima[0].second], best = INFINITY;
