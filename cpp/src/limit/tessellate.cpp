@@ -259,7 +259,16 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
   for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
   // the corners left open, with the corner after each (in its polygon)
   std::vector<int32_t> open, after;
-  const bool anyOpen = std::any_of(first.begin(), first.end(), [](int32_t x) { return x < 0; });
+  auto anyBelow0 = [](const int32_t* x, size_t n) {  // parallel: a serial pass would be a long one
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, n, 65536), false,
+        [&](const tbb::blocked_range<size_t>& r, bool any) {
+          for (size_t i = r.begin(); !any && i < r.end(); ++i) any = x[i] < 0;
+          return any;
+        },
+        [](bool a, bool b) { return a || b; });
+  };
+  const bool anyOpen = anyBelow0(first.data(), nc);
   for (size_t f = 0; anyOpen && f < sizes.size(); ++f)
     for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c)
       if (first[c] < 0) open.push_back(c), after.push_back(c + 1 < offsets[f + 1] ? c + 1 : offsets[f]);
@@ -790,11 +799,16 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
     return l;
   };
   std::vector<uint8_t> degenerate(np);
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 16384), [&](const auto& r) {
-    for (int64_t i = r.begin(); i < r.end(); ++i) degenerate[i] = unit(&normals[3 * i]) <= 1e-14 * scale;
-  });
+  const bool anyDegenerate = tbb::parallel_reduce(
+      tbb::blocked_range<int64_t>(0, np, 16384), false,
+      [&](const tbb::blocked_range<int64_t>& r, bool any) {
+        for (int64_t i = r.begin(); i < r.end(); ++i)
+          any |= degenerate[i] = unit(&normals[3 * i]) <= 1e-14 * scale;
+        return any;
+      },
+      [](bool a, bool b) { return a || b; });
   std::vector<int32_t> bad;
-  for (int64_t i = 0; i < np; ++i)
+  for (int64_t i = 0; anyDegenerate && i < np; ++i)
     if (degenerate[i]) bad.push_back(static_cast<int32_t>(i));
   // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
   if (!bad.empty()) {

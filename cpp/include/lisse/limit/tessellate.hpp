@@ -44,6 +44,11 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
 /// unit normals (#P by 3). Where the tangents are degenerate (du x dv = 0, e.g. at a boundary
 /// corner or a valence-2 vertex) the normal is the limit of the normals approaching the point
 /// from inside its (sub-)face (evaluated 1e-7 of the way towards the (sub-)face's centre).
+/// With Backend::Lisse the points of quad faces whose limit is one regular bicubic patch are
+/// evaluated from that patch directly (the patch evaluate() uses, contracted row by row: equal
+/// to evaluate() at the same (face, u, v) within rounding, not bit for bit); the others, and
+/// every point with Backend::OpenSubdiv, through evaluateWith. Parallel; the result does not
+/// depend on the thread count.
 struct Tessellation {
   Mesh mesh;
   Buffer normals;
