@@ -13,7 +13,10 @@
 #include <stdexcept>
 #include <string>
 
+#include <glm/glm.hpp>
+
 #include "limit/masks.hpp"
+#include "limit/regular_patches.hpp"
 #include "lisse/subdiv/subdivide.hpp"
 
 namespace lisse::limit {
@@ -106,8 +109,11 @@ struct Builder {
     }
   }
 
-  // The id of the sample num/den (along the edge's own direction) on edge e.
+  // The id of the sample num/den (along the edge's own direction) on edge e, den the rate of a
+  // face on e.
   int32_t edgePoint(int32_t e, int64_t num, int64_t den) const {
+    // Only that face's den - 1 samples on the edge: sample k is (k + 1) / den.
+    if (sampleOffset[e + 1] - sampleOffset[e] == den - 1) return sampleId[sampleOffset[e] + num - 1];
     const Sample* lo = samples.data() + sampleOffset[e];
     const Sample* hi = samples.data() + sampleOffset[e + 1];
     const Sample* s = std::lower_bound(lo, hi, 0, [&](const Sample& x, int) {
@@ -193,11 +199,14 @@ struct PolygonWriter {
   int32_t f;
   int32_t* sizes;
   int32_t* verts;
-  double* uv;
+  double* uv;      // nullptr: corner uvs not wanted
+  int32_t* first;  // nullptr, or -1 per corner (the grid formulas fill in what they know)
   size_t poly = 0, at = 0, start = 0;
   void begin() { start = at; }
   void corner(int32_t id, double u, double v) {
-    verts[at] = id, uv[2 * at] = u, uv[2 * at + 1] = v;
+    verts[at] = id;
+    if (uv) uv[2 * at] = u, uv[2 * at + 1] = v;
+    if (first) first[at] = -1;
     ++at;
   }
   // The side from fraction (i0 / r) to (i1 / r) of face side k (r: this face's rate), whose
@@ -240,57 +249,105 @@ struct PolygonWriter {
 
 // The tessellation as a Mesh without the general validation (a manifold by construction: every
 // polygon side is a cell side of at most two cells): edges numbered in the order of their first
-// corner, pointing the way that corner goes.
-Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::vector<int32_t> verts) {
+// corner, pointing the way that corner goes. first[c] is the first corner of corner c's side
+// where the grid already tells (-1 elsewhere: those sides are matched here, by their points).
+Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::vector<int32_t> verts,
+                 std::vector<int32_t> first) {
   const int32_t nv = static_cast<int32_t>(points.size() / 3);
   const size_t nc = verts.size();
   std::vector<int32_t> offsets(sizes.size() + 1, 0);
   for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
-  std::vector<int32_t> next(nc);
-  for (size_t f = 0; f < sizes.size(); ++f)
-    for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c) next[c] = c + 1 < offsets[f + 1] ? c + 1 : offsets[f];
-  // corners bucketed by their side's lower vertex, in corner order
-  std::vector<int32_t> start(static_cast<size_t>(nv) + 1, 0), bucket(nc);
-  for (size_t c = 0; c < nc; ++c) ++start[std::min(verts[c], verts[next[c]]) + 1];
-  for (int32_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  // the corners left open, with the corner after each (in its polygon)
+  std::vector<int32_t> open, after;
+  auto anyBelow0 = [](const int32_t* x, size_t n) {  // parallel: a serial pass would be a long one
+    return tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, n, 65536), false,
+        [&](const tbb::blocked_range<size_t>& r, bool any) {
+          for (size_t i = r.begin(); !any && i < r.end(); ++i) any = x[i] < 0;
+          return any;
+        },
+        [](bool a, bool b) { return a || b; });
+  };
+  const bool anyOpen = anyBelow0(first.data(), nc);
+  for (size_t f = 0; anyOpen && f < sizes.size(); ++f)
+    for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c)
+      if (first[c] < 0) open.push_back(c), after.push_back(c + 1 < offsets[f + 1] ? c + 1 : offsets[f]);
+  const size_t no = open.size();
+  // open corners bucketed by their side's lower vertex, in corner order
+  auto lower = [&](size_t k) { return std::min(verts[open[k]], verts[after[k]]); };
+  auto upper = [&](size_t k) { return std::max(verts[open[k]], verts[after[k]]); };
+  std::vector<int32_t> start(no ? static_cast<size_t>(nv) + 1 : 1, 0), bucket(no);
+  for (size_t k = 0; k < no; ++k) ++start[lower(k) + 1];
+  for (int32_t v = 0; no && v < nv; ++v) start[v + 1] += start[v];
   {
     std::vector<int32_t> fill(start.begin(), start.end() - 1);
-    for (size_t c = 0; c < nc; ++c) bucket[fill[std::min(verts[c], verts[next[c]])]++] = static_cast<int32_t>(c);
+    for (size_t k = 0; k < no; ++k) bucket[fill[lower(k)]++] = static_cast<int32_t>(k);
   }
-  // the first corner of each side (buckets are independent), then edge numbers in corner order
-  std::vector<int32_t> first(nc);
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nv, 16384), [&](const auto& range) {
+  // the first corner of each open side (buckets are independent)
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, no ? nv : 0, 16384), [&](const auto& range) {
     for (int32_t v = range.begin(); v < range.end(); ++v)
       for (int32_t i = start[v]; i < start[v + 1]; ++i) {
-        const int32_t c = bucket[i], hi = std::max(verts[c], verts[next[c]]);
-        first[c] = c;
-        for (int32_t j = start[v]; j < i; ++j) {
-          const int32_t d = bucket[j];
-          if (std::max(verts[d], verts[next[d]]) == hi) {
-            first[c] = first[d];
+        const int32_t k = bucket[i], hi = upper(k);
+        first[open[k]] = open[k];
+        for (int32_t j = start[v]; j < i; ++j)
+          if (upper(bucket[j]) == hi) {
+            first[open[k]] = first[open[bucket[j]]];
             break;
           }
-        }
       }
   });
-  std::vector<int32_t> faceEdges(nc), edgeVerts;
-  edgeVerts.reserve(nc);
-  for (size_t c = 0; c < nc; ++c) {
-    if (first[c] == static_cast<int32_t>(c)) {
-      faceEdges[c] = static_cast<int32_t>(edgeVerts.size() / 2);
-      edgeVerts.push_back(verts[c]), edgeVerts.push_back(verts[next[c]]);
-    } else {
-      faceEdges[c] = faceEdges[first[c]];
-    }
-  }
+  // Edge numbers in corner order, in place of `first`: blocks of corners count their first
+  // corners; each first corner takes its number, stored as ~number so that the others can still
+  // tell it from a corner index; the others copy theirs from their first corner; last the first
+  // corners write their edge's ends.
+  constexpr size_t kBlock = 65536;
+  const size_t blocks = (nc + kBlock - 1) / kBlock;
+  auto blockEnd = [&](size_t b) { return std::min(nc, (b + 1) * kBlock); };
+  std::vector<int32_t> blockBase(blocks + 1, 0);
+  tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+    int32_t k = 0;
+    for (size_t c = b * kBlock; c < blockEnd(b); ++c) k += first[c] == int32_t(c);
+    blockBase[b + 1] = k;
+  });
+  for (size_t b = 0; b < blocks; ++b) blockBase[b + 1] += blockBase[b];
+  std::vector<int32_t>& faceEdges = first;
+  tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+    int32_t e = blockBase[b];
+    for (size_t c = b * kBlock; c < blockEnd(b); ++c)
+      if (first[c] == int32_t(c)) faceEdges[c] = ~e++;
+  });
+  tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+    for (size_t c = b * kBlock; c < blockEnd(b); ++c)
+      if (first[c] >= 0) faceEdges[c] = ~first[first[c]];
+  });
+  std::vector<int32_t> edgeVerts(2 * static_cast<size_t>(blockBase[blocks]));
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, static_cast<int32_t>(sizes.size()), 16384),
+                    [&](const auto& range) {
+    for (int32_t f = range.begin(); f < range.end(); ++f)
+      for (int32_t c = offsets[f]; c < offsets[f + 1]; ++c)
+        if (faceEdges[c] < 0) {
+          const int32_t e = faceEdges[c] = ~faceEdges[c];
+          edgeVerts[2 * e] = verts[c], edgeVerts[2 * e + 1] = verts[c + 1 < offsets[f + 1] ? c + 1 : offsets[f]];
+        }
+  });
   return Mesh::fromTrusted(std::move(points), std::move(sizes), std::move(offsets), std::move(verts),
-                           std::move(edgeVerts), std::move(faceEdges), {}, {}, {});
+                           std::move(edgeVerts), std::move(first), {}, {}, {});
 }
 
-}  // namespace
+// Where each face's points are (from begin[f] to begin[f + 1]), and for quad faces where their
+// interior grid points are: (i / r, j / r) for 1 <= i, j < r, row by row (i fastest) from point
+// start[f] to begin[f + 1] (-1 for the other faces).
+struct QuadGrids {
+  std::vector<int64_t> begin, start;
+  std::vector<int32_t> rate;
+};
 
-TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options& options,
-                                        const int32_t* rates, int rate) {
+// The pattern; without polygon uvs and faces when polygonUv is false (tessellate needs neither),
+// and with, in *first (when given), each corner's first corner of its side where the cell grid
+// tells (-1 elsewhere; see polygonMesh), and in *grids (when given) the quad faces' grids.
+TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& options,
+                                 const int32_t* rates, int rate, bool polygonUv,
+                                 std::vector<int32_t>* first, QuadGrids* grids = nullptr) {
   const bool loop = options.scheme == subdiv::Scheme::Loop;
   const int32_t nf = cage.numFaces(), nv = cage.numVertices();
   if (loop)
@@ -333,6 +390,13 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   });
   B.faceBase.assign(static_cast<size_t>(nf) + 1, 0);
   for (int32_t f = 0; f < nf; ++f) B.faceBase[f + 1] = B.faceBase[f] + count[f];
+  if (grids) {
+    grids->begin = B.faceBase;
+    grids->start.assign(nf, -1), grids->rate.assign(B.rate.begin(), B.rate.end());
+    for (int32_t f = 0; f < nf; ++f)
+      if (B.rate[f] && !loop && cage.faceSizes()[f] == 4)
+        grids->start[f] = B.faceBase[f + 1] - grid(f).interiorCount();
+  }
   const int64_t np = B.faceBase[nf];
   if (np > INT32_MAX) throw std::invalid_argument("rate: the tessellation would exceed 2^31 points");
   // points, uv, polygons, positions, tangents and normals: about 160 bytes a point
@@ -405,18 +469,42 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
     polyBase[f + 1] = polyBase[f] + polys;
     cornerBase[f + 1] = cornerBase[f] + corners;
   }
-  out.polySizes.resize(polyBase[nf]), out.polyFaces.resize(polyBase[nf]);
-  out.polyVertices.resize(cornerBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
+  out.polySizes.resize(polyBase[nf]);
+  out.polyVertices.resize(cornerBase[nf]);
+  if (polygonUv) out.polyFaces.resize(polyBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
+  // Border sides on an edge between two quad faces of the same rate (or on the boundary edge of a
+  // quad face) meet their twin through a pair of slots per edge segment: segment s (from the
+  // s-th point along the edge's own direction) of edge e is pair sampleOffset[e] + e + s; the
+  // lower face's corner goes in its first slot, the other face's in the second. Their corners
+  // hold -2 - pair until the pairs are read.
+  const int32_t ne = cage.numEdges();
+  std::vector<uint8_t> paired;
+  std::vector<int32_t> slots;
+  if (first) {
+    first->resize(cornerBase[nf]);
+    paired.assign(ne, 0);
+    slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
+    if (!loop)
+      tbb::parallel_for(tbb::blocked_range<int32_t>(0, ne, 16384), [&](const auto& range) {
+        for (int32_t e = range.begin(); e < range.end(); ++e) {
+          const int32_t a = B.edgeFaces[2 * e], b = B.edgeFaces[2 * e + 1];
+          paired[e] = a >= 0 && a != b && B.size(a) == 4 && (b < 0 || (B.size(b) == 4 && B.rate[a] == B.rate[b]));
+        }
+      });
+  }
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
+    std::vector<int32_t> rightCorner, topCorner;  // per cell of a quad face (local corner index)
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
       const FaceGrid g = grid(f);
       const int r = g.r;
       const int64_t interior = B.faceBase[f + 1] - g.interiorCount();
-      std::fill(out.polyFaces.begin() + polyBase[f], out.polyFaces.begin() + polyBase[f + 1], f);
+      if (polygonUv)
+        std::fill(out.polyFaces.begin() + polyBase[f], out.polyFaces.begin() + polyBase[f + 1], f);
+      int32_t* firstHere = first ? first->data() + cornerBase[f] : nullptr;
       PolygonWriter W{B, f, out.polySizes.data() + polyBase[f], out.polyVertices.data() + cornerBase[f],
-                      out.polyUv.data() + 2 * cornerBase[f]};
+                      polygonUv ? out.polyUv.data() + 2 * cornerBase[f] : nullptr, firstHere};
       const int w = r + 1;
       if (loop) {
         gid.assign(static_cast<size_t>(w) * w, -1);
@@ -450,32 +538,75 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
             }
           }
       } else if (g.n == 4) {
+        // The face's sides, once: edge, direction, whether the edge carries only this face's
+        // r - 1 samples (then sample m / r is the edge's sample m or r - m, no search, and no
+        // side passes through extra points).
+        struct Side {
+          int32_t e;
+          bool forward, plain;
+        } side[4];
+        for (int k = 0; k < 4; ++k) {
+          side[k].e = B.edgeOf(f, k, side[k].forward);
+          side[k].plain = B.sampleOffset[side[k].e + 1] - B.sampleOffset[side[k].e] == r - 1;
+        }
+        auto sidePoint = [&](int k, int m) {
+          const Side& S = side[k];
+          if (m == 0 || m == r || !S.plain) return B.sidePoint(f, k, m, r);
+          return B.sampleId[B.sampleOffset[S.e] + (S.forward ? m : r - m) - 1];
+        };
         gid.resize(static_cast<size_t>(w) * w);
         for (int j = 0; j <= r; ++j)
           for (int i = 0; i <= r; ++i) {
             int32_t& id = gid[j * w + i];
-            if (j == 0) id = B.sidePoint(f, 0, i, r);
-            else if (i == r) id = B.sidePoint(f, 1, j, r);
-            else if (j == r) id = B.sidePoint(f, 2, r - i, r);
-            else if (i == 0) id = B.sidePoint(f, 3, r - j, r);
+            if (j == 0) id = sidePoint(0, i);
+            else if (i == r) id = sidePoint(1, j);
+            else if (j == r) id = sidePoint(2, r - i);
+            else if (i == 0) id = sidePoint(3, r - j);
             else id = static_cast<int32_t>(interior + static_cast<int64_t>(j - 1) * (r - 1) + (i - 1));
           }
         const double step = 1.0 / r;
+        if (first) rightCorner.resize(static_cast<size_t>(r) * r), topCorner.resize(rightCorner.size());
         for (int j = 0; j < r; ++j)
           for (int i = 0; i < r; ++i) {
             const double p[4][2] = {{i * step, j * step}, {(i + 1) * step, j * step},
                                     {(i + 1) * step, (j + 1) * step}, {i * step, (j + 1) * step}};
             const int32_t* row = &gid[j * w + i];
             W.begin();
+            const auto c0 = static_cast<int32_t>(W.at);
             W.corner(row[0], p[0][0], p[0][1]);
-            if (j == 0) W.along(0, i, i + 1, r, p[0], p[1]);
+            if (j == 0 && !side[0].plain) W.along(0, i, i + 1, r, p[0], p[1]);
+            const auto c1 = static_cast<int32_t>(W.at);
             W.corner(row[1], p[1][0], p[1][1]);
-            if (i + 1 == r) W.along(1, j, j + 1, r, p[1], p[2]);
+            if (i + 1 == r && !side[1].plain) W.along(1, j, j + 1, r, p[1], p[2]);
+            const auto c2 = static_cast<int32_t>(W.at);
             W.corner(row[w + 1], p[2][0], p[2][1]);
-            if (j + 1 == r) W.along(2, r - i - 1, r - i, r, p[2], p[3]);
+            if (j + 1 == r && !side[2].plain) W.along(2, r - i - 1, r - i, r, p[2], p[3]);
+            const auto c3 = static_cast<int32_t>(W.at);
             W.corner(row[w], p[3][0], p[3][1]);
-            if (i == 0) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
+            if (i == 0 && !side[3].plain) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
             W.end();
+            if (!first) continue;
+            // Sides inside the face's grid: the bottom one is the top of the cell below, the
+            // left one the right of the cell before (both written earlier); the right and top
+            // ones come first here. Sides on the face's border are left to polygonMesh.
+            const int32_t base = static_cast<int32_t>(cornerBase[f]), cell = j * r + i;
+            rightCorner[cell] = c1, topCorner[cell] = c2;
+            if (j > 0) firstHere[c0] = base + topCorner[cell - r];
+            if (i + 1 < r) firstHere[c1] = base + c1;
+            if (j + 1 < r) firstHere[c2] = base + c2;
+            if (i > 0) firstHere[c3] = base + rightCorner[cell - 1];
+            // border sides: side k of the face, cell m along it (from corner k)
+            auto border = [&](int k, int m, int32_t c) {
+              const int32_t e = side[k].e;
+              if (!paired[e]) return;
+              const int64_t pair = B.sampleOffset[e] + e + (side[k].forward ? m : r - 1 - m);
+              slots[2 * pair + (f == B.edgeFaces[2 * e] ? 0 : 1)] = base + c;
+              firstHere[c] = static_cast<int32_t>(-2 - pair);
+            };
+            if (j == 0) border(0, i, c0);
+            if (i + 1 == r) border(1, j, c1);
+            if (j + 1 == r) border(2, r - 1 - i, c2);
+            if (i == 0) border(3, r - 1 - j, c3);
           }
       } else {
         // sub-face k at corner k: u along side k (first half), v along side k-1 reversed (first
@@ -514,7 +645,24 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
       }
     }
   });
+  if (first) {
+    int32_t* F = first->data();
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, cornerBase[nf], 65536), [&](const auto& range) {
+      for (int64_t c = range.begin(); c < range.end(); ++c) {
+        if (F[c] > -2) continue;
+        const int32_t* pair = &slots[2 * static_cast<size_t>(-2 - static_cast<int64_t>(F[c]))];
+        F[c] = pair[1] < 0 ? pair[0] : pair[0] < 0 ? pair[1] : std::min(pair[0], pair[1]);
+      }
+    });
+  }
   return out;
+}
+
+}  // namespace
+
+TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options& options,
+                                        const int32_t* rates, int rate) {
+  return buildPattern(cage, options, rates, rate, true, nullptr);
 }
 
 Evaluation evaluateWith(Backend backend, const Mesh& cage, const subdiv::Options& options,
@@ -524,38 +672,143 @@ Evaluation evaluateWith(Backend backend, const Mesh& cage, const subdiv::Options
              : evaluate(cage, options, faces, uv, n, derivatives);
 }
 
+namespace {
+
+// The bicubic B-spline basis and its derivative at t (as limit::evaluate has them).
+void basis(double t, double* b, double* d) {
+  const double s = 1 - t, t2 = t * t, t3 = t2 * t;
+  b[0] = s * s * s / 6, b[1] = (3 * t3 - 6 * t2 + 4) / 6, b[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6,
+  b[3] = t3 / 6;
+  d[0] = -s * s / 2, d[1] = (3 * t2 - 4 * t) / 2, d[2] = (-3 * t2 + 2 * t + 1) / 2, d[3] = t2 / 2;
+}
+
+// A regular bicubic patch (16 control points, row by row, u fastest), evaluated in
+// tensor-product order: the rows first contracted with the v basis, then the u basis.
+struct Patch {
+  glm::dvec3 G[16];
+  explicit Patch(const double* g) {
+    for (int k = 0; k < 16; ++k) G[k] = glm::dvec3(g[3 * k], g[3 * k + 1], g[3 * k + 2]);
+  }
+  // The v basis b and its derivative d applied down each column.
+  void columns(const double* b, const double* d, glm::dvec3* C, glm::dvec3* E) const {
+    for (int c = 0; c < 4; ++c) {
+      C[c] = b[0] * G[c] + b[1] * G[4 + c] + b[2] * G[8 + c] + b[3] * G[12 + c];
+      E[c] = d[0] * G[c] + d[1] * G[4 + c] + d[2] * G[8 + c] + d[3] * G[12 + c];
+    }
+  }
+  // The position and du x dv from the columns and the u basis.
+  static void point(const glm::dvec3* C, const glm::dvec3* E, const double* b, const double* d,
+                    double* position, double* cross) {
+    const glm::dvec3 p = b[0] * C[0] + b[1] * C[1] + b[2] * C[2] + b[3] * C[3];
+    const glm::dvec3 pu = d[0] * C[0] + d[1] * C[1] + d[2] * C[2] + d[3] * C[3];
+    const glm::dvec3 pv = b[0] * E[0] + b[1] * E[1] + b[2] * E[2] + b[3] * E[3];
+    const glm::dvec3 n = glm::cross(pu, pv);
+    for (int k = 0; k < 3; ++k) position[k] = p[k], cross[k] = n[k];
+  }
+  void at(double u, double v, double* position, double* cross) const {
+    double bu[4], du[4], bv[4], dv[4];
+    basis(u, bu, du), basis(v, bv, dv);
+    glm::dvec3 C[4], E[4];
+    columns(bv, dv, C, E);
+    point(C, E, bu, du, position, cross);
+  }
+  // The interior grid points (i / r, j / r), 1 <= i, j < r, row by row: each row's columns are
+  // shared by its points, so a point costs about a quarter of a general evaluation.
+  void interior(int r, double* positions, double* crosses) const {
+    thread_local std::vector<double> B, D;  // the basis at k / r, k = 1..r-1, 4 per k
+    B.resize(4 * static_cast<size_t>(r)), D.resize(B.size());
+    for (int k = 1; k < r; ++k) basis(static_cast<double>(k) / r, &B[4 * (k - 1)], &D[4 * (k - 1)]);
+    size_t at = 0;
+    for (int j = 1; j < r; ++j) {
+      glm::dvec3 C[4], E[4];
+      columns(&B[4 * (j - 1)], &D[4 * (j - 1)], C, E);
+      for (int i = 1; i < r; ++i, ++at)
+        point(C, E, &B[4 * (i - 1)], &D[4 * (i - 1)], positions + 3 * at, crosses + 3 * at);
+    }
+  }
+};
+
+// Positions and du x dv (#P by 3 each) of the pattern's points: on regular quad faces (our
+// backend) from the face's patch, the others through evaluateWith.
+void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
+                     const TessellationPattern& pat, const QuadGrids& q, double* positions,
+                     double* crosses) {
+  const int32_t nf = cage.numFaces();
+  std::vector<double> patches;
+  std::vector<uint8_t> regular(nf, 0);
+  if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches, regular);
+  auto onPatch = [&](int32_t f) { return regular[f] && q.start[f] >= 0; };
+  // the other points, in order
+  std::vector<int32_t> others;
+  for (int32_t f = 0; f < nf; ++f)
+    if (!onPatch(f))
+      for (int64_t k = q.begin[f]; k < q.begin[f + 1]; ++k) others.push_back(static_cast<int32_t>(k));
+  const int64_t no = static_cast<int64_t>(others.size());
+  if (no) {
+    std::vector<int32_t> faces(no);
+    std::vector<double> uv(2 * no);
+    for (int64_t k = 0; k < no; ++k) {
+      const int32_t i = others[k];
+      faces[k] = pat.faces[i], uv[2 * k] = pat.uv[2 * i], uv[2 * k + 1] = pat.uv[2 * i + 1];
+    }
+    const Evaluation ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, no, 16384), [&](const auto& r) {
+      for (int64_t k = r.begin(); k < r.end(); ++k) {
+        const size_t i = static_cast<size_t>(others[k]);
+        const glm::dvec3 n = glm::cross(glm::dvec3(ev.du[3 * k], ev.du[3 * k + 1], ev.du[3 * k + 2]),
+                                        glm::dvec3(ev.dv[3 * k], ev.dv[3 * k + 1], ev.dv[3 * k + 2]));
+        for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], crosses[3 * i + c] = n[c];
+      }
+    });
+  }
+  const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
+                    [&](const auto& r) {
+    for (int32_t f = r.begin(); f < r.end(); ++f) {
+      if (!onPatch(f)) continue;
+      const Patch P(&patches[48 * static_cast<size_t>(f)]);
+      for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
+        P.at(pat.uv[2 * k], pat.uv[2 * k + 1], positions + 3 * k, crosses + 3 * k);
+      P.interior(q.rate[f], positions + 3 * q.start[f], crosses + 3 * q.start[f]);
+    }
+  });
+}
+
+}  // namespace
+
 Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const int32_t* rates,
                         int rate, Backend backend) {
-  TessellationPattern pat = tessellationPattern(cage, options, rates, rate);
+  std::vector<int32_t> first;
+  QuadGrids grids;
+  TessellationPattern pat = buildPattern(cage, options, rates, rate, false, &first, &grids);
   const int64_t np = static_cast<int64_t>(pat.faces.size());
-  Evaluation ev = evaluateWith(backend, cage, options, pat.faces.data(), pat.uv.data(), np, 1);
-  Buffer normals(3 * np);
+  std::vector<double> pts(3 * np);
+  Buffer normals(3 * np);  // du x dv, then unit
+  evaluatePattern(backend, cage, options, pat, grids, pts.data(), normals.data());
   const double big = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, ev.positions.size(), 65536), 1.0,
+      tbb::blocked_range<size_t>(0, pts.size(), 65536), 1.0,
       [&](const tbb::blocked_range<size_t>& r, double m) {
-        for (size_t i = r.begin(); i < r.end(); ++i) m = std::max(m, std::abs(ev.positions[i]));
+        for (size_t i = r.begin(); i < r.end(); ++i) m = std::max(m, std::abs(pts[i]));
         return m;
       },
       [](double a, double b) { return std::max(a, b); });
   const double scale = big * big;
-  auto cross = [](const double* a, const double* b, double* c) {
-    c[0] = a[1] * b[2] - a[2] * b[1], c[1] = a[2] * b[0] - a[0] * b[2], c[2] = a[0] * b[1] - a[1] * b[0];
-  };
   auto unit = [](double* c) {
     const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
     for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
     return l;
   };
   std::vector<uint8_t> degenerate(np);
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 16384), [&](const auto& r) {
-    for (int64_t i = r.begin(); i < r.end(); ++i) {
-      double* c = &normals[3 * i];
-      cross(&ev.du[3 * i], &ev.dv[3 * i], c);
-      degenerate[i] = unit(c) <= 1e-14 * scale;
-    }
-  });
+  const bool anyDegenerate = tbb::parallel_reduce(
+      tbb::blocked_range<int64_t>(0, np, 16384), false,
+      [&](const tbb::blocked_range<int64_t>& r, bool any) {
+        for (int64_t i = r.begin(); i < r.end(); ++i)
+          any |= degenerate[i] = unit(&normals[3 * i]) <= 1e-14 * scale;
+        return any;
+      },
+      [](bool a, bool b) { return a || b; });
   std::vector<int32_t> bad;
-  for (int64_t i = 0; i < np; ++i)
+  for (int64_t i = 0; anyDegenerate && i < np; ++i)
     if (degenerate[i]) bad.push_back(static_cast<int32_t>(i));
   // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
   if (!bad.empty()) {
@@ -575,12 +828,14 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
                                  static_cast<int64_t>(f.size()), 1);
     for (size_t k = 0; k < bad.size(); ++k) {
       double* c = &normals[3 * static_cast<size_t>(bad[k])];
-      cross(&in.du[3 * k], &in.dv[3 * k], c);
+      const glm::dvec3 n = glm::cross(glm::dvec3(in.du[3 * k], in.du[3 * k + 1], in.du[3 * k + 2]),
+                                      glm::dvec3(in.dv[3 * k], in.dv[3 * k + 1], in.dv[3 * k + 2]));
+      for (int c3 = 0; c3 < 3; ++c3) c[c3] = n[c3];
       unit(c);
     }
   }
-  std::vector<double> pts(ev.positions.begin(), ev.positions.end());
-  return Tessellation{polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices)),
+  return Tessellation{polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
+                                  std::move(first)),
                       std::move(normals)};
 }
 
