@@ -6,6 +6,12 @@
 #include <cmath>
 #include <string>
 
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+
+#include <memory>
+#include <vector>
+
 #include "lisse/core/errors.hpp"
 #include "lisse/subdiv/subdivide.hpp"
 #include "test_meshes.hpp"
@@ -193,6 +199,45 @@ TEST(OpenSubdivBackend, OneLevelTwiceEqualsTwoLevels) {
   }
 }
 
+// Far's own hole tags of the last level, from a refiner built here with OpenSubdiv's API alone
+// (faces, creases by vertex pair, user holes): the reference for the output's holes.
+std::vector<uint8_t> farHoles(const Mesh& m, Boundary boundary, int levels) {
+  namespace Far = OpenSubdiv::Far;
+  namespace Sdc = OpenSubdiv::Sdc;
+  std::vector<int32_t> creases, holes;
+  std::vector<float> weights;
+  for (int32_t e = 0; e < m.numEdges(); ++e)
+    if (m.edgeSharpness()[e] > 0) {
+      creases.insert(creases.end(), {m.edgeVertices()[2 * e], m.edgeVertices()[2 * e + 1]});
+      weights.push_back(static_cast<float>(m.edgeSharpness()[e]));
+    }
+  for (int32_t f = 0; f < m.numFaces(); ++f)
+    if (m.holes()[f]) holes.push_back(f);
+  Far::TopologyDescriptor d;
+  d.numVertices = m.numVertices();
+  d.numFaces = m.numFaces();
+  d.numVertsPerFace = m.faceSizes().data();
+  d.vertIndicesPerFace = m.faceVertices().data();
+  d.numCreases = static_cast<int>(weights.size());
+  d.creaseVertexIndexPairs = creases.data();
+  d.creaseWeights = weights.data();
+  d.numHoles = static_cast<int>(holes.size());
+  d.holeIndices = holes.data();
+  Sdc::Options so;
+  so.SetVtxBoundaryInterpolation(boundary == Boundary::None ? Sdc::Options::VTX_BOUNDARY_NONE
+                                 : boundary == Boundary::EdgeOnly
+                                     ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
+                                     : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  std::unique_ptr<Far::TopologyRefiner> r(
+      Factory::Create(d, Factory::Options(Sdc::SCHEME_CATMARK, so)));
+  r->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
+  const Far::TopologyLevel& last = r->GetLevel(levels);
+  std::vector<uint8_t> out(last.GetNumFaces());
+  for (int32_t f = 0; f < last.GetNumFaces(); ++f) out[f] = last.IsFaceHole(f);
+  return out;
+}
+
 TEST(OpenSubdivBackend, DerivedTagsAreNotStored) {
   // edge-and-corner pins the grid's corners and every boundary edge is infinitely sharp inside
   // OpenSubdiv; the output keeps only the user's tags (none here), yet the corner stays put.
@@ -201,8 +246,31 @@ TEST(OpenSubdivBackend, DerivedTagsAreNotStored) {
   EXPECT_FALSE(r.hasSharpness());
   EXPECT_EQ(r.points()[0], g.points()[0]);
   EXPECT_EQ(r.points()[1], g.points()[1]);
-  // boundary none: OpenSubdiv turns the boundary faces into holes; they are not user holes.
-  EXPECT_FALSE(subdivideOpenSubdiv(g, catmark(Boundary::None), 1).hasHoles());
+}
+
+TEST(OpenSubdivBackend, BoundaryNoneHolesAreStored) {
+  // boundary none: Far excludes the faces at boundary vertices from the limit surface by
+  // tagging them as holes, at every level. Unlike derived sharpness (which any later
+  // refinement derives again), those faces must not be drawn, so the output carries Far's
+  // tags: a 3x3 grid keeps only its middle face's children. An infinitely sharp boundary
+  // edge keeps its faces (selective interpolation, OpenSubdiv >= 3.4.1).
+  Mesh g = grid(3);
+  for (int levels = 1; levels <= 2; ++levels) {
+    const Mesh r = subdivideOpenSubdiv(g, catmark(Boundary::None), levels);
+    EXPECT_EQ(r.holes(), farHoles(g, Boundary::None, levels));
+    EXPECT_EQ(std::count(r.holes().begin(), r.holes().end(), 0), 1 << (2 * levels));
+    EXPECT_EQ(subdivide(g, catmark(Boundary::None), levels).holes(), r.holes());
+  }
+  Mesh s = grid(3);
+  s.setEdgeSharpness(0, 1, 10.0);
+  s.setEdgeSharpness(1, 2, 10.0);
+  s.setEdgeSharpness(2, 3, 10.0);
+  s.setHole(4, true);
+  for (Boundary b : {Boundary::None, Boundary::EdgeOnly}) {
+    const Mesh r = subdivideOpenSubdiv(s, catmark(b), 2);
+    EXPECT_EQ(r.holes(), farHoles(s, b, 2));
+    EXPECT_EQ(subdivide(s, catmark(b), 2).holes(), r.holes());
+  }
 }
 
 TEST(OpenSubdivBackend, HolesFollowTheirFaces) {

@@ -1,5 +1,6 @@
 // Limit points: Sdc's limit masks (catmarkScheme.h / loopScheme.h limit and tangent masks, as
 // PrimvarRefiner::limit applies them) on our own refined level. Also the (face, u, v) checks.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -28,7 +29,7 @@ void limitMasks(const Level& L, Scheme scheme, int32_t v, std::vector<int32_t>& 
   corners.clear();
   subdiv::vertexEdges(L, v, edges, &corners);
   const int ne = static_cast<int>(edges.size());
-  const int nf = L.vertCorner[v] < 0 ? 0 : static_cast<int>(corners.size());
+  const int nf = static_cast<int>(corners.size());  // non-manifold: Vtr's vertex-face order
   m.edgeVerts.resize(ne);
   for (int i = 0; i < ne; ++i) {
     const int32_t e = edges[i];
@@ -213,6 +214,40 @@ inline bool smoothQuadRegular(const Level& L, int32_t v, const double* pts, doub
   return true;
 }
 
+// Far's Level::_maxValence of a base level: the largest face, vertex-face and vertex-edge count
+// (degenerate edges twice), and its largest edge-face count (kept by every child level).
+void farMaxValence(const Level& L, int& maxValence, int& maxEdgeFaces) {
+  std::vector<int32_t> vertEdges(L.numVertices, 0), vertFaces(L.numVertices, 0),
+      edgeFaces(L.numEdges, 0);
+  for (int32_t e = 0; e < L.numEdges; ++e) ++vertEdges[L.edgeVerts[2 * e]], ++vertEdges[L.edgeVerts[2 * e + 1]];
+  for (int64_t c = 0; c < L.numCorners(); ++c)
+    ++vertFaces[L.cornerVert[c]], ++edgeFaces[L.edgeOf(static_cast<int32_t>(c))];
+  maxValence = 0;
+  for (int32_t f = 0; f < L.numFaces; ++f) maxValence = std::max(maxValence, L.faceLength(f));
+  for (int32_t v = 0; v < L.numVertices; ++v)
+    maxValence = std::max({maxValence, vertEdges[v], vertFaces[v]});
+  maxEdgeFaces = 0;
+  for (int32_t n : edgeFaces) maxEdgeFaces = std::max(maxEdgeFaces, n);
+}
+
+// OpenSubdiv 3.5's PrimvarRefiner::limit keeps the three masks (position, tan1, tan2) in one
+// buffer of 1 + 2 * maxValence weights each, where a refined level's maxValence (Refinement:
+// max(parent, 4, 2 + maxEdgeFaces)) does not count vertex faces. The child of a non-manifold
+// edge with k faces has 2k faces, so its Catmull-Clark crease tangent mask can have more face
+// weights than fit: tan1's face weights from index maxValence on share memory with tan2's
+// vertex, edge and face weights, which are written after them and so are what Far applies.
+// Reproduced here so that our limit equals the installed Far bit for bit in the mask.
+void applyFarMaskOverlap(VertexLimitMask& m, int maxValence) {
+  const int nf = static_cast<int>(m.t1f.size()), ne = static_cast<int>(m.t2e.size());
+  for (int i = maxValence; i < nf; ++i) {
+    const int off = i - maxValence;
+    m.t1f[i] = off == 0                   ? m.t2v
+               : off - 1 < ne             ? m.t2e[off - 1]
+               : off - 1 < maxValence     ? 0.0
+                                          : m.t2f[off - 1 - maxValence];
+  }
+}
+
 }  // namespace
 
 LimitPoints limitPoints(const Mesh& cage, const Options& options, int level) {
@@ -221,8 +256,12 @@ LimitPoints limitPoints(const Mesh& cage, const Options& options, int level) {
   // Refine full levels with our kernel (not a base level rebuilt from the output mesh): a refined
   // level keeps Vtr's vertex-face order (where each ring starts), so the tangent pair is Far's.
   Level L = subdiv::buildBaseLevel(cage, options);
+  int maxValence = 0, maxEdgeFaces = 0;
+  const bool overlap = options.scheme == Scheme::CatmullClark && !L.nonManifoldVerts.empty();
+  if (overlap) farMaxValence(L, maxValence, maxEdgeFaces);
   std::vector<double> pts = cage.points();
   for (int l = 0; l < level; ++l) {
+    if (overlap) maxValence = std::max({maxValence, 4, 2 + maxEdgeFaces});
     std::vector<double> next;
     Level C = subdiv::refineLevel(L, options, false, &next, 3);
     subdiv::interpolate(L, C, options, pts.data(), next.data(), 3);
@@ -248,6 +287,9 @@ LimitPoints limitPoints(const Mesh& cage, const Options& options, int level) {
                                                          &out.du[3 * v], &out.dv[3 * v]))
                           continue;
                         limitMasks(L, options.scheme, v, edges, corners, m);
+                        if (overlap && static_cast<int>(m.t1f.size()) > maxValence &&
+                            L.vertRule[v] == rules::kRuleCrease)
+                          applyFarMaskOverlap(m, maxValence);
                         applyMask(m, v, pts.data(), &out.positions[3 * v], &out.du[3 * v],
                                   &out.dv[3 * v]);
                       }

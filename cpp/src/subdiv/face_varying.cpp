@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lisse/subdiv/plan.hpp"
+#include "subdiv/topology.hpp"
 
 namespace lisse::subdiv {
 namespace {
@@ -73,8 +74,22 @@ FaceVaryingCage faceVaryingCage(const Mesh& mesh, const std::vector<double>& val
     const auto range = std::equal_range(sortedKeys.begin(), sortedKeys.end(), pkey[c]);
     return static_cast<int32_t>(range.second - range.first);
   };
+  // Non-manifold edges and vertices as Vtr sees them: such an edge is infinitely sharp in the
+  // channel as in the mesh, and every value of a non-manifold vertex whose values are not all
+  // one is a corner (FVarLevel's "allCornersAreSharp" for _nonManifold vertices).
+  std::vector<uint8_t> nonManifoldCorner(C, 0), nonManifoldVertex(nv, 0);
+  {
+    Options vertexOptions;
+    vertexOptions.boundary = boundary;
+    const Level L = buildBaseLevel(mesh, vertexOptions);
+    for (int32_t v : L.nonManifoldVerts) nonManifoldVertex[v] = 1;
+    if (!L.nonManifoldEdgeList.empty())
+      for (int32_t c : L.nonManifoldEdgeCorners) nonManifoldCorner[c] = 1;
+  }
   const auto& es = mesh.edgeSharpness();
-  auto cornerSharp = [&](int64_t c) { return es.empty() ? 0.0 : es[fe[c]]; };
+  auto cornerSharp = [&](int64_t c) {
+    return nonManifoldCorner[c] ? kInfinite : es.empty() ? 0.0 : es[fe[c]];
+  };
 
   std::vector<uint8_t> mismatch(nv, 0), geoBoundary(nv, 0);
   std::vector<int32_t> infEdges(P, 0);
@@ -122,6 +137,8 @@ FaceVaryingCage faceVaryingCage(const Mesh& mesh, const std::vector<double>& val
       }
     }
   }
+  for (int32_t p = 0; p < P; ++p)
+    if (mismatch[pairVertex[p]] && nonManifoldVertex[pairVertex[p]]) inf[p] = 1;
   for (int32_t p = 0; p < P; ++p)
     if (inf[p]) sharpPair[p] = kInfinite;
 

@@ -92,28 +92,24 @@ Mesh subdivideOpenSubdiv(const Mesh& cage, const Options& options, int levels) {
   std::vector<int32_t> faceOffsets = faceOffsetsOf(faceSizes);
 
   // OpenSubdiv also stores sharpness it derives from the options and the topology at every
-  // level: boundary edges infinitely sharp, topological corners pinned by edge-and-corner,
-  // non-manifold vertices, and (boundary none) boundary faces as holes. Those are not the
-  // user's tags and every refinement derives them again, so the output keeps only what the
-  // cage's own tags became.
+  // level: boundary and non-manifold edges infinitely sharp, topological corners pinned by
+  // edge-and-corner, non-manifold vertices. Those are not the user's tags and every refinement
+  // derives them again, so the output keeps only what the cage's own tags became.
   const bool pinCorners = options.boundary == Boundary::EdgeAndCorner;
   std::vector<double> edgeSharpness(ne, 0.0), vertexSharpness(nv, 0.0);
   for (int32_t e = 0; e < ne; ++e)
-    if (!last.IsEdgeBoundary(e)) edgeSharpness[e] = last.GetEdgeSharpness(e);
+    if (!last.IsEdgeBoundary(e) && !last.IsEdgeNonManifold(e))
+      edgeSharpness[e] = last.GetEdgeSharpness(e);
   for (int32_t v = 0; v < nv; ++v) {
     const bool corner = last.GetVertexFaces(v).size() == 1 && last.GetVertexEdges(v).size() == 2;
     if (!(pinCorners && corner) && !last.IsVertexNonManifold(v))
       vertexSharpness[v] = last.GetVertexSharpness(v);
   }
-  // Hole tags follow the faces: a child face is a hole when its parent was.
-  std::vector<uint8_t> holes = cage.holes();
-  holes.resize(cage.numFaces(), 0);
-  for (int l = 1; l <= levels; ++l) {
-    const Far::TopologyLevel& level = refiner->GetLevel(l);
-    std::vector<uint8_t> child(level.GetNumFaces());
-    for (int32_t f = 0; f < level.GetNumFaces(); ++f) child[f] = holes[level.GetFaceParentFace(f)];
-    holes.swap(child);
-  }
+  // Holes as Far tags them: the user's and their children, and (boundary none) the faces at
+  // boundary vertices that Far excludes from the limit surface, at every level. A file written
+  // from the result then shows only the faces a renderer of OpenSubdiv's semantics draws.
+  std::vector<uint8_t> holes(nf, 0);
+  for (int32_t f = 0; f < nf; ++f) holes[f] = last.IsFaceHole(f) ? 1 : 0;
 
   Mesh out = Mesh::fromTrusted(std::move(points), std::move(faceSizes), std::move(faceOffsets),
                                std::move(faceVertices), std::move(edgeVertices),

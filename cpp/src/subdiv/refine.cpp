@@ -186,6 +186,99 @@ void triTopology(const Level& P, Level& C, bool last) {
   });
 }
 
+// Child corners of parent corner c in the Catmull-Clark split (role kV, kEN, kF, kEP; a quad's
+// children keep its rotation) and in Loop's (first / second half of the corner's edge, and the
+// corners of the middle face).
+int32_t quadCorner(const Level& P, int32_t c, int role) {
+  const int32_t f = P.faceOf(c);
+  const int32_t rot = P.faceLength(f) == 4 ? c - P.faceBegin(f) : 0;
+  return 4 * c + ((rot + role) & 3);
+}
+int32_t triFirstHalf(int32_t c) { return 12 * (c / 3) + 4 * (c % 3); }
+int32_t triSecondHalf(int32_t c) { return 12 * (c / 3) + 3 * ((c % 3 + 1) % 3) + c % 3; }
+
+// Non-manifold components of the child (Vtr's tags and order, quadRefinement.cpp /
+// triRefinement.cpp populateVertex{Edges,Faces}From{ParentVertices,ParentEdges}): the child of a
+// non-manifold vertex keeps the children of its edges and faces in order; the child of a
+// non-manifold edge is non-manifold, with edges [one half, the first face's interior edge(s),
+// the other half, the other faces' interior edges] and faces two (Loop: three) per parent
+// face; both halves of a non-manifold edge are non-manifold. Serial: these are few.
+void nonManifoldChildren(const Level& P, Level& C, Scheme scheme, bool last) {
+  const bool loop = scheme == Scheme::Loop;
+  const int32_t firstEdgeChild = loop ? 3 * P.numFaces : static_cast<int32_t>(P.numCorners());
+  const int32_t eBase = firstChildOfEdges(P, scheme);
+  C.nonManifoldVerts.clear();
+  C.nonManifoldOffsets.assign(1, 0);
+  C.nonManifoldCornerOffsets.assign(1, 0);
+  C.nonManifoldEdges.clear();
+  C.nonManifoldCorners.clear();
+  auto close = [&C](int32_t v) {
+    C.nonManifoldVerts.push_back(v);
+    C.nonManifoldOffsets.push_back(static_cast<int32_t>(C.nonManifoldEdges.size()));
+    C.nonManifoldCornerOffsets.push_back(static_cast<int32_t>(C.nonManifoldCorners.size()));
+  };
+  for (size_t k = 0; k < P.nonManifoldVerts.size(); ++k) {
+    const int32_t v = P.nonManifoldVerts[k];
+    for (int32_t i = P.nonManifoldOffsets[k]; i < P.nonManifoldOffsets[k + 1]; ++i) {
+      const int32_t e = P.nonManifoldEdges[i];
+      // A degenerate edge (v, v) is listed twice: its first and second child.
+      const bool second = P.edgeVerts[2 * e] != v ||
+                          (P.edgeVerts[2 * e + 1] == v && i > P.nonManifoldOffsets[k] &&
+                           P.nonManifoldEdges[i - 1] == e);
+      C.nonManifoldEdges.push_back(firstEdgeChild + 2 * e + (second ? 1 : 0));
+    }
+    for (int32_t i = P.nonManifoldCornerOffsets[k]; i < P.nonManifoldCornerOffsets[k + 1]; ++i) {
+      const int32_t c = P.nonManifoldCorners[i];
+      C.nonManifoldCorners.push_back(loop ? triFirstHalf(c) : quadCorner(P, c, kV));
+    }
+    if (!last) C.vertCorner[v] = -1;
+    close(v);
+  }
+  C.nonManifoldEdgeList.clear();
+  C.nonManifoldEdgeCornerOffsets.assign(1, 0);
+  C.nonManifoldEdgeCorners.clear();
+  for (size_t k = 0; k < P.nonManifoldEdgeList.size(); ++k) {
+    const int32_t e = P.nonManifoldEdgeList[k];
+    const int32_t b = P.nonManifoldEdgeCornerOffsets[k], n = P.nonManifoldEdgeCornerOffsets[k + 1];
+    const int32_t dir0 = P.dirOf(P.nonManifoldEdgeCorners[b]);
+    const bool degenerate = P.edgeVerts[2 * e] == P.edgeVerts[2 * e + 1];
+    // Vtr: the first half is the one at the edge's second vertex when the first face runs the
+    // edge from its first vertex.
+    const int32_t lead = degenerate ? 0 : 1 - dir0;
+    C.nonManifoldEdges.push_back(firstEdgeChild + 2 * e + lead);
+    for (int32_t i = b; i < n; ++i) {
+      const int32_t c = P.nonManifoldEdgeCorners[i];
+      if (loop) {
+        const int32_t f = c / 3, j = c % 3;
+        C.nonManifoldEdges.push_back(3 * f + (j + 1) % 3);
+        C.nonManifoldEdges.push_back(c);
+        C.nonManifoldCorners.push_back(triSecondHalf(c));
+        C.nonManifoldCorners.push_back(12 * f + 9 + (j + 2) % 3);
+        C.nonManifoldCorners.push_back(12 * f + 3 * j + (j + 1) % 3);
+      } else {
+        C.nonManifoldEdges.push_back(c);
+        C.nonManifoldCorners.push_back(quadCorner(P, P.next(c), kEP));
+        C.nonManifoldCorners.push_back(quadCorner(P, c, kEN));
+      }
+      if (i == b) C.nonManifoldEdges.push_back(firstEdgeChild + 2 * e + 1 - lead);
+    }
+    if (!last) C.vertCorner[eBase + e] = -1;
+    close(eBase + e);
+    // The halves: child edge 2e + k, one child face per parent face.
+    for (int h = 0; h < 2; ++h) {
+      C.nonManifoldEdgeList.push_back(firstEdgeChild + 2 * e + h);
+      for (int32_t i = b; i < n; ++i) {
+        const int32_t c = P.nonManifoldEdgeCorners[i];
+        const bool first = P.dirOf(c) == h;
+        C.nonManifoldEdgeCorners.push_back(loop ? (first ? triFirstHalf(c) : triSecondHalf(c))
+                                                : (first ? quadCorner(P, c, kV)
+                                                         : quadCorner(P, P.next(c), kEP)));
+      }
+      C.nonManifoldEdgeCornerOffsets.push_back(static_cast<int32_t>(C.nonManifoldEdgeCorners.size()));
+    }
+  }
+}
+
 // Fresh pages are zeroed and faulted in by the first write, which for a large last level costs
 // more than computing it; sizing the arrays concurrently spreads that over the cores.
 void allocate(Level& C, bool last, std::vector<double>* points, int width) {
@@ -277,19 +370,9 @@ Level refineLevel(const Level& P, const Options& options, bool last,
     });
   }
 
-  // Non-manifold vertices keep their (single) child and the children of their edges, in order.
   const int32_t firstEdgeChild =
       scheme == Scheme::Loop ? 3 * P.numFaces : static_cast<int32_t>(P.numCorners());
-  C.nonManifoldVerts = P.nonManifoldVerts;
-  C.nonManifoldOffsets = P.nonManifoldOffsets;
-  C.nonManifoldEdges.resize(P.nonManifoldEdges.size());
-  for (size_t k = 0; k < P.nonManifoldVerts.size(); ++k) {
-    const int32_t v = P.nonManifoldVerts[k];
-    for (int32_t i = P.nonManifoldOffsets[k]; i < P.nonManifoldOffsets[k + 1]; ++i) {
-      const int32_t e = P.nonManifoldEdges[i];
-      C.nonManifoldEdges[i] = firstEdgeChild + 2 * e + (P.edgeVerts[2 * e] == v ? 0 : 1);
-    }
-  }
+  if (!P.nonManifoldVerts.empty()) nonManifoldChildren(P, C, scheme, last);
 
   // Sharpness: children of faces are smooth; the two children of a sharp edge decay (uniform)
   // or follow Chaikin at their end vertex; child vertices of sharp vertices decay.

@@ -31,11 +31,20 @@ struct Level {
   std::vector<int32_t> edgeVerts;   ///< #E by 2
   std::vector<int32_t> edgeCorner;  ///< #E: a corner running along the edge (its first face)
   /// #V: where the walk around the vertex starts (OpenSubdiv's first face), -1 for isolated
-  /// and non-manifold vertices (several fans), which keep an explicit edge list instead.
+  /// and non-manifold vertices (several fans, or on a non-manifold edge), which keep explicit
+  /// edge and corner lists instead (Vtr's vertex-edge and vertex-face order).
   std::vector<int32_t> vertCorner;
-  std::vector<int32_t> nonManifoldVerts;    ///< ids
+  std::vector<int32_t> nonManifoldVerts;    ///< ids (ascending)
   std::vector<int32_t> nonManifoldOffsets;  ///< CSR into nonManifoldEdges (#nonManifold+1)
   std::vector<int32_t> nonManifoldEdges;    ///< incident edges, OpenSubdiv's order
+  std::vector<int32_t> nonManifoldCornerOffsets;  ///< CSR into nonManifoldCorners
+  std::vector<int32_t> nonManifoldCorners;  ///< the vertex's corners, one per incident face
+  /// Non-manifold edges (Vtr's: one of 3+ faces, 2 faces in the same direction, or repeated in
+  /// a face), ascending, with their corners in face order (CSR). Their corners have no twin;
+  /// they are infinitely sharp, so no mask needs their faces.
+  std::vector<int32_t> nonManifoldEdgeList;
+  std::vector<int32_t> nonManifoldEdgeCornerOffsets;
+  std::vector<int32_t> nonManifoldEdgeCorners;
 
   // Sharpness in single precision, as OpenSubdiv keeps it (so values and decay match it bit
   // for bit). Boundary edges are infinitely sharp (10), as in Far.
@@ -86,11 +95,15 @@ struct Level {
   bool hasHoles() const { return !holes.empty(); }
 };
 
-/// Level 0 from a Mesh, with Far's base-level tagging: boundary edges infinitely sharp,
-/// `edge-and-corner` corners (one face, two edges) and non-manifold / isolated vertices given
-/// vertex sharpness 10, and the rules tagged. (Far's `none` also tags the faces at
-/// non-sharpened boundary vertices as holes; that tag changes no vertex, and like the OpenSubdiv
-/// backend's output we carry only the user's holes.) Loop requires triangles (TopologyError naming the face).
+/// Level 0 from a Mesh, with Far's base-level tagging (prepareComponentTagsAndSharpness):
+/// boundary and non-manifold edges infinitely sharp, `edge-and-corner` corners (one face, two
+/// edges) and non-manifold / isolated vertices given vertex sharpness 10 (except OpenSubdiv
+/// 3.5's interior non-manifold crease, the "fin": two non-manifold edges, no boundary, more
+/// faces than edges), `none`'s holes (every face at a boundary vertex with a boundary edge the
+/// user did not make infinitely sharp, for Catmull-Clark and Loop), and the rules tagged. Any
+/// connectivity OpenSubdiv accepts: a mesh whose edges are not all manifold gets Vtr's edge
+/// numbering (its face-vertex order) rebuilt from the face vertices. Loop requires triangles
+/// (TopologyError naming the face).
 Level buildBaseLevel(const Mesh& cage, const Options& options);
 
 /// Fills vertRule and specialVerts from the level's sharpness (OpenSubdiv's rule is a function of
@@ -98,8 +111,8 @@ Level buildBaseLevel(const Mesh& cage, const Options& options);
 void tagRules(Level& level);
 
 /// The incident edges of a vertex in OpenSubdiv's order (ring walk, or the explicit list of a
-/// non-manifold vertex), appended to `edges`; for manifold vertices also the corners leaving the
-/// vertex (one per face, same order) to `corners` when it is not null.
+/// non-manifold vertex), appended to `edges`; also the corners leaving the vertex (one per
+/// face, Vtr's vertex-face order) to `corners` when it is not null.
 void vertexEdges(const Level& level, int32_t v, std::vector<int32_t>& edges,
                  std::vector<int32_t>* corners = nullptr);
 
