@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lisse/mesh/mesh.hpp"
+#include "lisse/mesh/mesh_data.hpp"
 
 namespace lisse::test {
 
@@ -201,6 +202,40 @@ inline std::vector<Cage> cages(bool triangles) {
   out.push_back(withCreases(flapAndFan(triangles), {{{1, 4}, 1.5}, {{4, 7}, 2.0}, {{8, 11}, 1.0}},
                             {{4, 0.5}}, "+creases"));
   return out;
+}
+
+// A file's mesh of any connectivity (creases, corners, holes, tags, UVs), through toMesh.
+inline Mesh meshFromData(const MeshData& d) {
+  Cage c;
+  c.points = d.points;
+  c.sizes = d.faceSizes;
+  c.verts = d.faceVertices;
+  for (size_t k = 0; k < d.creaseSharpness.size(); ++k)
+    c.creases.push_back({{d.creaseVertices[2 * k], d.creaseVertices[2 * k + 1]}, d.creaseSharpness[k]});
+  for (size_t k = 0; k < d.cornerSharpness.size(); ++k)
+    c.corners.push_back({d.cornerVertices[k], d.cornerSharpness[k]});
+  Mesh m = toMesh(c);
+  std::vector<uint8_t> holes(m.numFaces(), 0);
+  for (int32_t f : d.holeFaces) holes.at(f) = 1;
+  m.setAllHoles(holes);
+  m.tags() = d.tags;
+  if (!d.uvIndices.empty()) {
+    FaceVarying uv;
+    uv.width = d.uvWidth;
+    uv.values = d.uvValues;
+    uv.indices = d.uvIndices;
+    m.setFaceVarying(uv);
+  }
+  return m;
+}
+
+// The corpus shapes a half-edge mesh cannot hold (tests/python/conftest.py NOT_HALF_EDGE).
+inline const std::vector<std::string>& nonManifoldCorpus() {
+  static const std::vector<std::string> names = {
+      "catmark_fan", "catmark_nonman_edges", "catmark_nonman_edge100", "catmark_nonman_quadpole8",
+      "catmark_nonman_quadpole64", "catmark_nonman_quadpole360", "catmark_val2_nonman",
+      "loop_nonman_edges", "loop_nonman_edge100", "loop_val2_interior"};
+  return names;
 }
 
 }  // namespace lisse::test

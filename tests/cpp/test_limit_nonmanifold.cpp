@@ -2,15 +2,22 @@
 // every vertex of levels 0..3 against Far's PrimvarRefiner::Limit, and evaluation at random
 // (face, u, v) against Bfr, on the generated cages of nonmanifold_cages.hpp.
 #include <gtest/gtest.h>
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <stdexcept>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "lisse/limit/limit.hpp"
+#include "lisse/mesh/io.hpp"
 #include "nonmanifold_cages.hpp"
 
 namespace {
@@ -72,6 +79,110 @@ TEST(LimitNonManifold, LimitPointsMatchFar) {
     }
   std::printf("non-manifold limit points: %d comparisons, worst deviation %.3g of the diagonal\n",
               compared, worst);
+}
+
+// Far's limit positions alone (PrimvarRefinerReal<double>::Limit without tangents, whose
+// buffers hold any vertex), from a refiner built here with OpenSubdiv's API.
+struct FarPoint {
+  double p[3];
+  void Clear() { p[0] = p[1] = p[2] = 0; }
+  void AddWithWeight(const FarPoint& s, double w) {
+    for (int k = 0; k < 3; ++k) p[k] += w * s.p[k];
+  }
+};
+std::vector<double> farLimitPositions(const Mesh& m, const Options& o, int level) {
+  namespace Far = OpenSubdiv::Far;
+  namespace Sdc = OpenSubdiv::Sdc;
+  std::vector<int32_t> creases, corners, holes;
+  std::vector<float> cw, vw;
+  for (int32_t e = 0; e < m.numEdges(); ++e)
+    if (m.edgeSharpness()[e] > 0) {
+      creases.insert(creases.end(), {m.edgeVertices()[2 * e], m.edgeVertices()[2 * e + 1]});
+      cw.push_back(static_cast<float>(m.edgeSharpness()[e]));
+    }
+  for (int32_t v = 0; v < m.numVertices(); ++v)
+    if (m.vertexSharpness()[v] > 0) corners.push_back(v), vw.push_back(static_cast<float>(m.vertexSharpness()[v]));
+  for (int32_t f = 0; f < m.numFaces(); ++f)
+    if (m.holes()[f]) holes.push_back(f);
+  Far::TopologyDescriptor d;
+  d.numVertices = m.numVertices();
+  d.numFaces = m.numFaces();
+  d.numVertsPerFace = m.faceSizes().data();
+  d.vertIndicesPerFace = m.faceVertices().data();
+  d.numCreases = static_cast<int>(cw.size());
+  d.creaseVertexIndexPairs = creases.data();
+  d.creaseWeights = cw.data();
+  d.numCorners = static_cast<int>(vw.size());
+  d.cornerVertexIndices = corners.data();
+  d.cornerWeights = vw.data();
+  d.numHoles = static_cast<int>(holes.size());
+  d.holeIndices = holes.data();
+  Sdc::Options so;
+  so.SetVtxBoundaryInterpolation(o.boundary == Boundary::None ? Sdc::Options::VTX_BOUNDARY_NONE
+                                 : o.boundary == Boundary::EdgeOnly
+                                     ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
+                                     : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
+  so.SetCreasingMethod(o.creaseMethod == CreaseMethod::Chaikin ? Sdc::Options::CREASE_CHAIKIN
+                                                               : Sdc::Options::CREASE_UNIFORM);
+  so.SetTriangleSubdivision(o.triangleRule == TriangleRule::Smooth ? Sdc::Options::TRI_SUB_SMOOTH
+                                                                   : Sdc::Options::TRI_SUB_CATMARK);
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  std::unique_ptr<Far::TopologyRefiner> r(Factory::Create(
+      d, Factory::Options(o.scheme == Scheme::Loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, so)));
+  Far::TopologyRefiner::UniformOptions uo(level);
+  uo.fullTopologyInLastLevel = true;
+  r->RefineUniform(uo);
+  std::vector<FarPoint> pts(m.numVertices());
+  for (int32_t v = 0; v < m.numVertices(); ++v)
+    for (int k = 0; k < 3; ++k) pts[v].p[k] = m.points()[3 * v + k];
+  Far::PrimvarRefinerReal<double> pr(*r);
+  for (int l = 1; l <= level; ++l) {
+    std::vector<FarPoint> next(r->GetLevel(l).GetNumVertices());
+    pr.Interpolate(l, pts, next);
+    pts.swap(next);
+  }
+  std::vector<FarPoint> lim(pts.size());
+  pr.Limit(pts, lim);
+  std::vector<double> out;
+  for (const auto& x : lim) out.insert(out.end(), {x.p[0], x.p[1], x.p[2]});
+  return out;
+}
+
+std::string corpusDir() {
+  const char* env = std::getenv("LISSE_CORPUS");
+  return env && *env ? env : LISSE_CORPUS_DIR;
+}
+
+// The ten non-manifold corpus shapes: limit points and tangents of levels 0..3 against Far.
+TEST(LimitNonManifold, CorpusLimitPointsMatchFar) {
+  double worst = 0;
+  for (const std::string& name : lisse::test::nonManifoldCorpus()) {
+    const Mesh m = lisse::test::meshFromData(lisse::io::readMesh(corpusDir() + "/" + name + ".obj"));
+    Options o;
+    o.scheme = name.rfind("loop_", 0) == 0 ? Scheme::Loop : Scheme::CatmullClark;
+    o.boundary = m.tags().boundary.value_or(Boundary::EdgeOnly);
+    o.creaseMethod = m.tags().creaseMethod.value_or(CreaseMethod::Uniform);
+    o.triangleRule = m.tags().triangleRule.value_or(TriangleRule::CatmullClark);
+    const double diag = diagonal(m.points());
+    for (int level = 0; level <= 3; ++level) {
+      SCOPED_TRACE(name + " level=" + std::to_string(level));
+      const auto ours = lisse::limit::limitPoints(m, o, level);
+      const double dp = maxDiff(ours.positions, farLimitPositions(m, o, level)) / diag;
+      worst = std::max(worst, dp);
+      EXPECT_LE(dp, 1e-12);
+      // Tangents: Far 3.5 overruns its mask buffers on catmark_nonman_edge100 beyond level 0
+      // (200 faces at a vertex of max valence 102): our backend refuses, naming the vertex.
+      if (name == "catmark_nonman_edge100" && level > 0) {
+        EXPECT_THROW(lisse::limit::limitPointsOpenSubdiv(m, o, level), std::runtime_error);
+        continue;
+      }
+      const auto far = lisse::limit::limitPointsOpenSubdiv(m, o, level);
+      EXPECT_LE(maxDiff(ours.positions, far.positions) / diag, 1e-12);
+      const double dt = std::max(maxDiff(ours.du, far.du), maxDiff(ours.dv, far.dv)) / diag;
+      EXPECT_LE(dt, 1e-11);
+    }
+  }
+  std::printf("non-manifold corpus limit points: worst deviation %.3g of the diagonal\n", worst);
 }
 
 }  // namespace

@@ -10,11 +10,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "lisse/mesh/io.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "lisse/subdiv/subdivide.hpp"
@@ -125,6 +127,32 @@ TEST(SubdivideNonManifold, ThreeFaceEdgeInATriangleMesh) {
       for (int l = 1; l <= 3; ++l)
         expectMatches(m, opts(s, b, CreaseMethod::Uniform, TriangleRule::CatmullClark), l,
                       "airplane-like");
+}
+
+std::string corpusDir() {
+  const char* env = std::getenv("LISSE_CORPUS");
+  return env && *env ? env : LISSE_CORPUS_DIR;
+}
+
+// The ten non-manifold corpus shapes with their own tags (the regression harness's defaults:
+// boundary edge-only), levels 1-3, and also under every boundary mode.
+TEST(SubdivideNonManifold, CorpusShapesMatchOpenSubdiv) {
+  int shapes = 0;
+  for (const std::string& name : lisse::test::nonManifoldCorpus()) {
+    const Mesh m = lisse::test::meshFromData(lisse::io::readMesh(corpusDir() + "/" + name + ".obj"));
+    const Scheme s = name.rfind("loop_", 0) == 0 ? Scheme::Loop : Scheme::CatmullClark;
+    const Boundary own = m.tags().boundary.value_or(Boundary::EdgeOnly);
+    for (Boundary b : {own, Boundary::None, Boundary::EdgeAndCorner})
+      for (int l = 1; l <= 3; ++l)
+        expectMatches(m,
+                      opts(s, b, m.tags().creaseMethod.value_or(CreaseMethod::Uniform),
+                           m.tags().triangleRule.value_or(TriangleRule::CatmullClark)),
+                      l, name + " boundary=" + std::to_string(int(b)));
+    ++shapes;
+  }
+  EXPECT_EQ(shapes, 10);
+  std::printf("non-manifold corpus shapes: %d, worst deviation so far %.3g of the diagonal\n",
+              shapes, worst);
 }
 
 TEST(SubdivideNonManifold, PlanRefineAndMatrixMatchFarStencils) {

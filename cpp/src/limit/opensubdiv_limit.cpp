@@ -8,6 +8,7 @@
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
+#include <algorithm>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -29,6 +30,29 @@ using subdiv::Scheme;
 using subdiv::osd::baseRefiner;  // the cage's Far refiner, shared with the subdivision backend
 using subdiv::osd::refineUniform;
 using subdiv::osd::Rows;
+
+// OpenSubdiv 3.5's PrimvarRefiner::limit sizes its mask buffers by the level's maxValence,
+// which a refined level does not raise for vertex faces; the child of an edge with k >= 3 faces
+// has 2k faces, and its Catmull-Clark crease tangent mask writes one weight per face. When that
+// reaches past the buffers (StackBuffer<Weight, 99> of 3 (1 + 2 maxValence) weights,
+// StackBuffer<Index, 33> of 1 + 2 maxValence indices) Far corrupts the heap, so refuse instead
+// (catmark_nonman_edge100 at level 1 and beyond).
+void requireLimitBuffersFit(const Far::TopologyRefiner& refiner, int level) {
+  if (refiner.GetSchemeType() != Sdc::SCHEME_CATMARK) return;
+  const Far::TopologyLevel& L = refiner.GetLevel(level);
+  const int maxValence = refiner.GetMaxValence(), perMask = 1 + 2 * maxValence;
+  const int weights = std::max(99, 3 * perMask), indices = std::max(33, perMask);
+  for (int v = 0; v < L.GetNumVertices(); ++v) {
+    const int nf = L.GetVertexFaces(v).size(), ne = L.GetVertexEdges(v).size();
+    if (nf <= maxValence || L.GetVertexRule(v) != Sdc::Crease::RULE_CREASE) continue;
+    if (2 * perMask + maxValence + nf >= weights || ne + nf > indices)
+      throw std::runtime_error(
+          "OpenSubdiv 3.5 cannot compute limit tangents of this mesh at level " +
+          std::to_string(level) + ": vertex " + std::to_string(v) + " has " + std::to_string(nf) +
+          " faces, more than its limit-mask buffers hold (max valence " +
+          std::to_string(maxValence) + "); use the lisse backend");
+  }
+}
 
 }  // namespace
 
@@ -54,6 +78,7 @@ LimitPoints limitPointsOpenSubdiv(const Mesh& cage, const Options& options, int 
     out.positions = points;  // Far's bilinear limit is the point itself (no tangents defined)
     return out;
   }
+  requireLimitBuffersFit(*refiner, level);
   primvar.Limit(src, p, t1, t2);
   return out;
 }
