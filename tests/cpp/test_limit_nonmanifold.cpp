@@ -42,7 +42,8 @@ double diagonal(const std::vector<double>& p) {
   return std::sqrt(d);
 }
 
-double maxDiff(const std::vector<double>& a, const std::vector<double>& b) {
+template <typename A, typename B>
+double maxDiff(const A& a, const B& b) {
   EXPECT_EQ(a.size(), b.size());
   double d = 0;
   for (size_t i = 0; i < std::min(a.size(), b.size()); ++i) d = std::max(d, std::abs(a[i] - b[i]));
@@ -79,6 +80,62 @@ TEST(LimitNonManifold, LimitPointsMatchFar) {
     }
   std::printf("non-manifold limit points: %d comparisons, worst deviation %.3g of the diagonal\n",
               compared, worst);
+}
+
+// Exact evaluation at random (face, u, v) against Bfr (approximation levels 10). Bfr sees only
+// the manifold subset of faces around each corner of a face, so at a non-manifold vertex it
+// ignores semi-sharp edges of the other subsets, where Far's refinement (and so ours) decays
+// them all together: the inner wall with unequal semi-sharp edges on both sides of its fin
+// vertex is the one cage where the two disagree, and there ours equals Far's limit point.
+TEST(LimitNonManifold, EvaluateMatchesBfr) {
+  for (bool triangles : {false, true})
+    for (const auto& c : cages(triangles)) {
+      const Mesh m = toMesh(c);
+      for (Scheme s : {Scheme::CatmullClark, Scheme::Loop}) {
+        if (s == Scheme::Loop && !triangles) continue;
+        Options o;
+        o.scheme = s;
+        o.boundary = Boundary::EdgeOnly;
+        std::mt19937 rng(7);
+        std::uniform_real_distribution<double> U(0, 1);
+        std::vector<int32_t> faces;
+        std::vector<double> uv;
+        for (int i = 0; i < 300; ++i) {
+          const int32_t f = static_cast<int32_t>(rng() % m.numFaces());
+          double u = U(rng), v = U(rng);
+          if (m.faceSizes()[f] == 3 && s == Scheme::Loop) {
+            if (u + v > 1) u = 1 - u, v = 1 - v;
+          } else if (m.faceSizes()[f] != 4) {
+            u *= 0.5, v *= 0.5;  // the first quad sub-face
+          }
+          faces.push_back(f);
+          uv.insert(uv.end(), {u, v});
+        }
+        SCOPED_TRACE(c.name + " scheme=" + std::to_string(int(s)));
+        const auto a = lisse::limit::evaluate(m, o, faces.data(), uv.data(), faces.size(), 1);
+        const auto b = lisse::limit::evaluateOpenSubdiv(m, o, faces.data(), uv.data(), faces.size(), 1);
+        const double diag = diagonal(m.points());
+        const double dp = maxDiff(a.positions, b.positions) / diag;
+        const double dd = std::max(maxDiff(a.du, b.du), maxDiff(a.dv, b.dv)) / diag;
+        if (c.name.rfind("innerwall", 0) == 0 && c.name.find("+creases") != std::string::npos) {
+          EXPECT_GT(dp, 1e-4);  // Bfr's subsets (above); ours is Far's limit point:
+          // the first face at the fin vertex 1, at that corner
+          const int32_t c1 = static_cast<int32_t>(
+              std::find(m.faceVertices().begin(), m.faceVertices().end(), 1) - m.faceVertices().begin());
+          const int32_t f0 = static_cast<int32_t>(
+              std::upper_bound(m.faceOffsets().begin(), m.faceOffsets().end(), c1) - m.faceOffsets().begin() - 1);
+          const int k = c1 - m.faceOffsets()[f0];
+          const double quad[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}}, tri[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+          const double* corner = m.faceSizes()[f0] == 3 ? tri[k] : quad[k];
+          const auto at = lisse::limit::evaluate(m, o, &f0, corner, 1, 0);
+          const auto far = lisse::limit::limitPointsOpenSubdiv(m, o, 3);
+          for (int k = 0; k < 3; ++k) EXPECT_NEAR(at.positions[k], far.positions[3 + k], 1e-12 * diag);
+          continue;
+        }
+        EXPECT_LE(dp, 1e-12);
+        EXPECT_LE(dd, 1e-10);
+      }
+    }
 }
 
 // Far's limit positions alone (PrimvarRefinerReal<double>::Limit without tangents, whose
