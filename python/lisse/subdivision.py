@@ -99,8 +99,11 @@ def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary:
     faces, then of edges), so the two backends agree index by index.
     The result carries the children's edge and vertex sharpness and holes: subdividing it again
     by one level equals subdividing the input by one more level.
-    Non-manifold input: a Mesh cannot hold an edge in more than two faces (lisse.TopologyError
-    when it is built or read); non-manifold vertices are sharpened as OpenSubdiv does.
+    Non-manifold input (edges in one, three or more faces or in two faces running the same way,
+    vertices with several fans of faces) is refined with OpenSubdiv 3.5's rules and order: such
+    edges and vertices are infinitely sharp, except the vertices of an interior non-manifold
+    crease (a "fin"). With boundary='none' the faces OpenSubdiv excludes from the limit surface
+    (at boundary vertices whose boundary edges are not infinitely sharp) are the result's holes.
     max_memory: bytes; a request estimated above it (default: lisse.get_memory_limit()) is
     refused before anything is allocated with lisse.MemoryLimitError.
 

@@ -155,6 +155,30 @@ TEST(SubdivideNonManifold, CorpusShapesMatchOpenSubdiv) {
               shapes, worst);
 }
 
+// Faces that repeat a vertex, as OpenSubdiv allows: an edge twice in one face (Vtr makes a
+// second instance), a degenerate edge (v, v), a polygon touching itself at a vertex.
+TEST(SubdivideNonManifold, FacesRepeatingAVertex) {
+  Cage a, b, c, d;
+  a.name = "repeated edge";
+  a.points = {0, 0, 0, 1, 0, 0, 2, 0.5, 0, 1, 1, 0.2, 0, 1, 0.1};
+  a.sizes = {5};
+  a.verts = {0, 1, 2, 1, 3};
+  b.name = "degenerate edge";
+  b.points = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0};
+  b.sizes = {4};
+  b.verts = {0, 0, 1, 2};
+  c.name = "polygon touching itself";
+  c.points = {0, 0, 0, 1, 0, 0, 1, 1, 0, -1, 0, 0.1, -1, -1, 0.2, 2, 2, 0, -2, -2, 0};
+  c.sizes = {6, 3, 3};
+  c.verts = {0, 1, 2, 0, 3, 4, 2, 1, 5, 4, 3, 6};
+  for (const Cage& x : {a, b, c})
+    for (Scheme s : {Scheme::CatmullClark, Scheme::Bilinear})
+      for (Boundary bd : {Boundary::None, Boundary::EdgeOnly, Boundary::EdgeAndCorner})
+        for (int l = 1; l <= 3; ++l)
+          expectMatches(toMesh(x), opts(s, bd, CreaseMethod::Uniform, TriangleRule::CatmullClark), l,
+                        x.name);
+}
+
 TEST(SubdivideNonManifold, PlanRefineAndMatrixMatchFarStencils) {
   for (bool triangles : {false, true})
     for (const Cage& c : cages(triangles)) {

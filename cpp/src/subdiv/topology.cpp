@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "lisse/core/errors.hpp"
 #include "subdiv/rules.hpp"
@@ -85,21 +86,21 @@ FarEdges farEdges(const Mesh& cage) {
   const auto& fv = cage.faceVertices();
   const auto& off = cage.faceOffsets();
   const int32_t nF = cage.numFaces();
-  std::vector<std::vector<int32_t>> vertEdges(cage.numVertices());
+  const uint64_t nV = static_cast<uint64_t>(cage.numVertices());
+  // Vtr searches the first vertex's edges in creation order, so it finds the earliest edge of
+  // the pair: a hash map of the first edge per vertex pair (no quadratic search at big fans).
+  std::unordered_map<uint64_t, int32_t> firstOfPair;
+  firstOfPair.reserve(fv.size());
   std::vector<int32_t> lastFace, faceCount;
   out.cornerEdge.resize(fv.size());
   for (int32_t f = 0; f < nF; ++f)
     for (int32_t c = off[f]; c < off[f + 1]; ++c) {
       const int32_t v0 = fv[c], v1 = fv[c + 1 < off[f + 1] ? c + 1 : off[f]];
+      const uint64_t key = static_cast<uint64_t>(std::min(v0, v1)) * nV + std::max(v0, v1);
       int32_t e = -1;
       if (v0 != v1) {
-        for (int32_t x : vertEdges[v0]) {
-          const int32_t a = out.edgeVerts[2 * x], b = out.edgeVerts[2 * x + 1];
-          if (a == v1 || b == v1) {
-            e = x;
-            break;
-          }
-        }
+        auto it = firstOfPair.find(key);
+        if (it != firstOfPair.end()) e = it->second;
       }
       bool nonManifold = v0 == v1;
       if (e >= 0) {
@@ -117,8 +118,7 @@ FarEdges farEdges(const Mesh& cage) {
         out.nonManifold.push_back(nonManifold);
         lastFace.push_back(-1);
         faceCount.push_back(0);
-        vertEdges[v0].push_back(e);
-        vertEdges[v1].push_back(e);
+        if (v0 != v1) firstOfPair.emplace(key, e);  // keeps an earlier edge of the pair
       }
       lastFace[e] = f;
       ++faceCount[e];
