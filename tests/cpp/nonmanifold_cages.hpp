@@ -47,7 +47,7 @@ inline Mesh toMesh(const Cage& c) {
 // ---- generated cages -------------------------------------------------------------------------
 
 // k quads (or triangles) around the edge (0, 1) on the z axis, as fins; optionally every other
-// fin runs the edge the other way (k = 2: two faces in the same direction).
+// fin runs the edge the other way (unflipped, k = 2 is two faces in the same direction).
 inline Cage fins(int k, bool triangles, bool flipAlternate = false) {
   Cage c;
   c.name = "fins" + std::to_string(k) + (triangles ? "t" : "q") + (flipAlternate ? "f" : "");
@@ -185,7 +185,7 @@ inline Cage withCreases(Cage c, const std::vector<std::pair<std::pair<int, int>,
 inline std::vector<Cage> cages(bool triangles) {
   std::vector<Cage> out;
   for (int k = 3; k <= 6; ++k) out.push_back(fins(k, triangles));
-  out.push_back(fins(2, triangles, true));
+  out.push_back(fins(2, triangles));  // two faces running (0, 1) the same way
   out.push_back(fins(4, triangles, true));
   out.push_back(twoSolidsAtAVertex(triangles));
   out.push_back(innerWall(triangles));

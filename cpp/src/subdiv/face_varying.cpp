@@ -169,6 +169,10 @@ FaceVaryingLevel refineFaceVarying(const Mesh& mesh, const Options& options, int
   // corners are sharpened explicitly in the cage, so its own boundary rule is edge-only
   Options o = options;
   o.boundary = Boundary::EdgeOnly;
+  // All linear: Far refines the values linearly at every level (face centroids, edge midpoints,
+  // vertices kept), which the bilinear scheme is; sharpening alone does not make the smooth
+  // edges inside a refined non-quad linear from the second level on.
+  if (mode == FVarLinear::All && o.scheme == Scheme::CatmullClark) o.scheme = Scheme::Bilinear;
   const Plan plan(fc.cage, o, level);
   FaceVaryingLevel out;
   out.values = plan.refine(fc.values, width);
