@@ -10,7 +10,8 @@ from conftest import CORPUS_FILES, NOT_HALF_EDGE, on_one_core_and_on_all, read_q
 from subdiv_helpers import (assert_same_as_reference, compare_refined, corpus_options, diagonal,
                             faces_of, fan, mixed_cage, run_reference, valence2_cage)
 
-HELD = [p for p in CORPUS_FILES if p.stem not in NOT_HALF_EDGE]
+# All 122 shapes: our kernels take the non-manifold ones too (issue 16).
+HELD = list(CORPUS_FILES)
 DEVIATIONS = {}
 
 
