@@ -3,8 +3,6 @@
 // (face, u, v) against Bfr, on the generated cages of nonmanifold_cages.hpp.
 #include <gtest/gtest.h>
 #include <opensubdiv/far/primvarRefiner.h>
-#include <opensubdiv/far/topologyDescriptor.h>
-#include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,6 +16,7 @@
 
 #include "lisse/limit/limit.hpp"
 #include "lisse/mesh/io.hpp"
+#include "far_reference.hpp"
 #include "nonmanifold_cages.hpp"
 
 namespace {
@@ -29,18 +28,9 @@ using lisse::TriangleRule;
 using lisse::subdiv::Options;
 using lisse::subdiv::Scheme;
 using lisse::test::cages;
+using lisse::test::corpusDir;
+using lisse::test::diagonal;
 using lisse::test::toMesh;
-
-double diagonal(const std::vector<double>& p) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < p.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], p[i]);
-    hi[i % 3] = std::max(hi[i % 3], p[i]);
-  }
-  double d = 0;
-  for (int k = 0; k < 3; ++k) d += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-  return std::sqrt(d);
-}
 
 template <typename A, typename B>
 double maxDiff(const A& a, const B& b) {
@@ -149,43 +139,7 @@ struct FarPoint {
 };
 std::vector<double> farLimitPositions(const Mesh& m, const Options& o, int level) {
   namespace Far = OpenSubdiv::Far;
-  namespace Sdc = OpenSubdiv::Sdc;
-  std::vector<int32_t> creases, corners, holes;
-  std::vector<float> cw, vw;
-  for (int32_t e = 0; e < m.numEdges(); ++e)
-    if (m.edgeSharpness()[e] > 0) {
-      creases.insert(creases.end(), {m.edgeVertices()[2 * e], m.edgeVertices()[2 * e + 1]});
-      cw.push_back(static_cast<float>(m.edgeSharpness()[e]));
-    }
-  for (int32_t v = 0; v < m.numVertices(); ++v)
-    if (m.vertexSharpness()[v] > 0) corners.push_back(v), vw.push_back(static_cast<float>(m.vertexSharpness()[v]));
-  for (int32_t f = 0; f < m.numFaces(); ++f)
-    if (m.holes()[f]) holes.push_back(f);
-  Far::TopologyDescriptor d;
-  d.numVertices = m.numVertices();
-  d.numFaces = m.numFaces();
-  d.numVertsPerFace = m.faceSizes().data();
-  d.vertIndicesPerFace = m.faceVertices().data();
-  d.numCreases = static_cast<int>(cw.size());
-  d.creaseVertexIndexPairs = creases.data();
-  d.creaseWeights = cw.data();
-  d.numCorners = static_cast<int>(vw.size());
-  d.cornerVertexIndices = corners.data();
-  d.cornerWeights = vw.data();
-  d.numHoles = static_cast<int>(holes.size());
-  d.holeIndices = holes.data();
-  Sdc::Options so;
-  so.SetVtxBoundaryInterpolation(o.boundary == Boundary::None ? Sdc::Options::VTX_BOUNDARY_NONE
-                                 : o.boundary == Boundary::EdgeOnly
-                                     ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
-                                     : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
-  so.SetCreasingMethod(o.creaseMethod == CreaseMethod::Chaikin ? Sdc::Options::CREASE_CHAIKIN
-                                                               : Sdc::Options::CREASE_UNIFORM);
-  so.SetTriangleSubdivision(o.triangleRule == TriangleRule::Smooth ? Sdc::Options::TRI_SUB_SMOOTH
-                                                                   : Sdc::Options::TRI_SUB_CATMARK);
-  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  std::unique_ptr<Far::TopologyRefiner> r(Factory::Create(
-      d, Factory::Options(o.scheme == Scheme::Loop ? Sdc::SCHEME_LOOP : Sdc::SCHEME_CATMARK, so)));
+  const auto r = lisse::test::farRefiner(m, o);
   Far::TopologyRefiner::UniformOptions uo(level);
   uo.fullTopologyInLastLevel = true;
   r->RefineUniform(uo);
@@ -203,11 +157,6 @@ std::vector<double> farLimitPositions(const Mesh& m, const Options& o, int level
   std::vector<double> out;
   for (const auto& x : lim) out.insert(out.end(), {x.p[0], x.p[1], x.p[2]});
   return out;
-}
-
-std::string corpusDir() {
-  const char* env = std::getenv("LISSE_CORPUS");
-  return env && *env ? env : LISSE_CORPUS_DIR;
 }
 
 // The ten non-manifold corpus shapes: limit points and tangents of levels 0..3 against Far.

@@ -6,14 +6,11 @@
 #include <cmath>
 #include <string>
 
-#include <opensubdiv/far/topologyDescriptor.h>
-#include <opensubdiv/far/topologyRefinerFactory.h>
-
-#include <memory>
 #include <vector>
 
 #include "lisse/core/errors.hpp"
 #include "lisse/subdiv/subdivide.hpp"
+#include "far_reference.hpp"
 #include "test_meshes.hpp"
 
 namespace {
@@ -199,40 +196,12 @@ TEST(OpenSubdivBackend, OneLevelTwiceEqualsTwoLevels) {
   }
 }
 
-// Far's own hole tags of the last level, from a refiner built here with OpenSubdiv's API alone
-// (faces, creases by vertex pair, user holes): the reference for the output's holes.
+// Far's own hole tags of the last level, from a refiner built with OpenSubdiv's API alone (the
+// reference for the output's holes).
 std::vector<uint8_t> farHoles(const Mesh& m, Boundary boundary, int levels) {
-  namespace Far = OpenSubdiv::Far;
-  namespace Sdc = OpenSubdiv::Sdc;
-  std::vector<int32_t> creases, holes;
-  std::vector<float> weights;
-  for (int32_t e = 0; e < m.numEdges(); ++e)
-    if (m.edgeSharpness()[e] > 0) {
-      creases.insert(creases.end(), {m.edgeVertices()[2 * e], m.edgeVertices()[2 * e + 1]});
-      weights.push_back(static_cast<float>(m.edgeSharpness()[e]));
-    }
-  for (int32_t f = 0; f < m.numFaces(); ++f)
-    if (m.holes()[f]) holes.push_back(f);
-  Far::TopologyDescriptor d;
-  d.numVertices = m.numVertices();
-  d.numFaces = m.numFaces();
-  d.numVertsPerFace = m.faceSizes().data();
-  d.vertIndicesPerFace = m.faceVertices().data();
-  d.numCreases = static_cast<int>(weights.size());
-  d.creaseVertexIndexPairs = creases.data();
-  d.creaseWeights = weights.data();
-  d.numHoles = static_cast<int>(holes.size());
-  d.holeIndices = holes.data();
-  Sdc::Options so;
-  so.SetVtxBoundaryInterpolation(boundary == Boundary::None ? Sdc::Options::VTX_BOUNDARY_NONE
-                                 : boundary == Boundary::EdgeOnly
-                                     ? Sdc::Options::VTX_BOUNDARY_EDGE_ONLY
-                                     : Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
-  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  std::unique_ptr<Far::TopologyRefiner> r(
-      Factory::Create(d, Factory::Options(Sdc::SCHEME_CATMARK, so)));
-  r->RefineUniform(Far::TopologyRefiner::UniformOptions(levels));
-  const Far::TopologyLevel& last = r->GetLevel(levels);
+  const auto r = lisse::test::farRefiner(m, catmark(boundary));
+  r->RefineUniform(OpenSubdiv::Far::TopologyRefiner::UniformOptions(levels));
+  const OpenSubdiv::Far::TopologyLevel& last = r->GetLevel(levels);
   std::vector<uint8_t> out(last.GetNumFaces());
   for (int32_t f = 0; f < last.GetNumFaces(); ++f) out[f] = last.IsFaceHole(f);
   return out;

@@ -20,6 +20,7 @@
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "lisse/subdiv/subdivide.hpp"
+#include "far_reference.hpp"
 #include "nonmanifold_cages.hpp"
 
 namespace {
@@ -32,18 +33,9 @@ using namespace lisse::subdiv;
 
 using lisse::test::Cage;
 using lisse::test::cages;
+using lisse::test::corpusDir;
+using lisse::test::diagonal;
 using lisse::test::toMesh;
-
-double diagonal(const std::vector<double>& p) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < p.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], p[i]);
-    hi[i % 3] = std::max(hi[i % 3], p[i]);
-  }
-  double d = 0;
-  for (int k = 0; k < 3; ++k) d += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-  return std::sqrt(d);
-}
 
 double worst = 0;
 int compared = 0;
@@ -127,11 +119,6 @@ TEST(SubdivideNonManifold, ThreeFaceEdgeInATriangleMesh) {
       for (int l = 1; l <= 3; ++l)
         expectMatches(m, opts(s, b, CreaseMethod::Uniform, TriangleRule::CatmullClark), l,
                       "airplane-like");
-}
-
-std::string corpusDir() {
-  const char* env = std::getenv("LISSE_CORPUS");
-  return env && *env ? env : LISSE_CORPUS_DIR;
 }
 
 // The ten non-manifold corpus shapes with their own tags (the regression harness's defaults:
