@@ -6,8 +6,11 @@
 #include <cmath>
 #include <string>
 
+#include <vector>
+
 #include "lisse/core/errors.hpp"
 #include "lisse/subdiv/subdivide.hpp"
+#include "far_reference.hpp"
 #include "test_meshes.hpp"
 
 namespace {
@@ -193,6 +196,17 @@ TEST(OpenSubdivBackend, OneLevelTwiceEqualsTwoLevels) {
   }
 }
 
+// Far's own hole tags of the last level, from a refiner built with OpenSubdiv's API alone (the
+// reference for the output's holes).
+std::vector<uint8_t> farHoles(const Mesh& m, Boundary boundary, int levels) {
+  const auto r = lisse::test::farRefiner(m, catmark(boundary));
+  r->RefineUniform(OpenSubdiv::Far::TopologyRefiner::UniformOptions(levels));
+  const OpenSubdiv::Far::TopologyLevel& last = r->GetLevel(levels);
+  std::vector<uint8_t> out(last.GetNumFaces());
+  for (int32_t f = 0; f < last.GetNumFaces(); ++f) out[f] = last.IsFaceHole(f);
+  return out;
+}
+
 TEST(OpenSubdivBackend, DerivedTagsAreNotStored) {
   // edge-and-corner pins the grid's corners and every boundary edge is infinitely sharp inside
   // OpenSubdiv; the output keeps only the user's tags (none here), yet the corner stays put.
@@ -201,8 +215,31 @@ TEST(OpenSubdivBackend, DerivedTagsAreNotStored) {
   EXPECT_FALSE(r.hasSharpness());
   EXPECT_EQ(r.points()[0], g.points()[0]);
   EXPECT_EQ(r.points()[1], g.points()[1]);
-  // boundary none: OpenSubdiv turns the boundary faces into holes; they are not user holes.
-  EXPECT_FALSE(subdivideOpenSubdiv(g, catmark(Boundary::None), 1).hasHoles());
+}
+
+TEST(OpenSubdivBackend, BoundaryNoneHolesAreStored) {
+  // boundary none: Far excludes the faces at boundary vertices from the limit surface by
+  // tagging them as holes, at every level. Unlike derived sharpness (which any later
+  // refinement derives again), those faces must not be drawn, so the output carries Far's
+  // tags: a 3x3 grid keeps only its middle face's children. An infinitely sharp boundary
+  // edge keeps its faces (selective interpolation, OpenSubdiv >= 3.4.1).
+  Mesh g = grid(3);
+  for (int levels = 1; levels <= 2; ++levels) {
+    const Mesh r = subdivideOpenSubdiv(g, catmark(Boundary::None), levels);
+    EXPECT_EQ(r.holes(), farHoles(g, Boundary::None, levels));
+    EXPECT_EQ(std::count(r.holes().begin(), r.holes().end(), 0), 1 << (2 * levels));
+    EXPECT_EQ(subdivide(g, catmark(Boundary::None), levels).holes(), r.holes());
+  }
+  Mesh s = grid(3);
+  s.setEdgeSharpness(0, 1, 10.0);
+  s.setEdgeSharpness(1, 2, 10.0);
+  s.setEdgeSharpness(2, 3, 10.0);
+  s.setHole(4, true);
+  for (Boundary b : {Boundary::None, Boundary::EdgeOnly}) {
+    const Mesh r = subdivideOpenSubdiv(s, catmark(b), 2);
+    EXPECT_EQ(r.holes(), farHoles(s, b, 2));
+    EXPECT_EQ(subdivide(s, catmark(b), 2).holes(), r.holes());
+  }
 }
 
 TEST(OpenSubdivBackend, HolesFollowTheirFaces) {
