@@ -167,8 +167,8 @@ def test_arguments_get_lisse_messages_not_binding_errors():
     cube = shapes.cube()
     with pytest.raises(ValueError, match="levels: 1099511627776 is more than"):
         lisse.subdivide(cube, levels=2**40)
-    with pytest.raises(ValueError, match="scheme: expected one of"):
-        lisse.subdivide(cube, scheme=None)
+    with pytest.raises(ValueError, match="scheme: unknown value 3; accepted: 'catmull-clark'"):
+        lisse.subdivide(cube, scheme=3)  # (None is the default: the mesh's own scheme)
     with pytest.raises(ValueError, match="backend: expected one of"):
         lisse.subdivide(cube, backend=None)
     with pytest.raises(ValueError, match="levels"):
