@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -24,6 +25,10 @@ struct Tri {
   int32_t x[3], y[3];
   int32_t nb[3] = {-1, -1, -1};
   int8_t nbSlot[3] = {-1, -1, -1};
+  // Rows of the evaluated points (-1: not known here): the corners a, b, c, then the midpoints
+  // of the edges in slot order. A child inherits three from its parent (its corners and its
+  // hypotenuse's midpoint, which the parent's test evaluated), so a test looks up only the rest.
+  int32_t row[6] = {-1, -1, -1, -1, -1, -1};
   int8_t depth = 0;
   bool alive = true;
 };
@@ -84,6 +89,9 @@ class Bintree {
     Tri c0, c1;
     c0.x[0] = mx, c0.y[0] = my, c0.x[1] = p.x[0], c0.y[1] = p.y[0], c0.x[2] = p.x[1], c0.y[2] = p.y[1];
     c1.x[0] = mx, c1.y[0] = my, c1.x[1] = p.x[2], c1.y[1] = p.y[2], c1.x[2] = p.x[0], c1.y[2] = p.y[0];
+    c0.row[0] = c1.row[0] = p.row[3];
+    c0.row[1] = p.row[0], c0.row[2] = p.row[1], c0.row[3] = p.row[4];  // hypotenuse a-b
+    c1.row[1] = p.row[2], c1.row[2] = p.row[0], c1.row[3] = p.row[5];  // hypotenuse c-a
     c0.depth = c1.depth = static_cast<int8_t>(p.depth + 1);
     const int32_t i0 = add(c0), i1 = add(c1);
     tris[t].alive = false;
@@ -118,7 +126,7 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
   const int64_t R = int64_t(1) << (o.maxDepth / 2 + 2);
   detail::LatticePoints points(s, R, R);
   Bintree tree(R, s.domain(), o.maxCells);
-  std::vector<int32_t> pending{0, 1}, next, tested, rows;
+  std::vector<int32_t> pending{0, 1}, next, tested, rows, unknown;
   std::vector<int64_t> ij;
   std::vector<uint8_t> want;
   while (!pending.empty()) {
@@ -128,19 +136,35 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
       const Tri& T = tree.tris[t];
       if (T.alive && T.depth >= o.minDepth && T.depth < o.maxDepth) tested.push_back(t);
     }
-    ij.resize(12 * tested.size());
+    // Only the points whose rows the triangle does not hold yet are looked up (in the same
+    // order as all six would be, so the rows handed out are the same).
+    ij.clear();
+    unknown.clear();
+    rows.resize(6 * tested.size());
     for (size_t k = 0; k < tested.size(); ++k) {
       const Tri& T = tree.tris[tested[k]];
-      int64_t* q = &ij[12 * k];
-      for (int v = 0; v < 3; ++v) q[2 * v] = T.x[v], q[2 * v + 1] = T.y[v];
       const int edges[3][2] = {{1, 2}, {0, 1}, {2, 0}};
-      for (int e = 0; e < 3; ++e) {
-        q[6 + 2 * e] = (T.x[edges[e][0]] + T.x[edges[e][1]]) / 2;
-        q[7 + 2 * e] = (T.y[edges[e][0]] + T.y[edges[e][1]]) / 2;
+      for (int q = 0; q < 6; ++q) {
+        rows[6 * k + q] = T.row[q];
+        if (T.row[q] >= 0) continue;
+        unknown.push_back(static_cast<int32_t>(6 * k + q));
+        if (q < 3) {
+          ij.push_back(T.x[q]), ij.push_back(T.y[q]);
+        } else {
+          const int a = edges[q - 3][0], b = edges[q - 3][1];
+          ij.push_back((T.x[a] + T.x[b]) / 2), ij.push_back((T.y[a] + T.y[b]) / 2);
+        }
       }
     }
-    rows.resize(6 * tested.size());
-    points.ensure(ij.data(), 6 * tested.size(), rows.data());
+    {
+      std::vector<int32_t> found(unknown.size());
+      points.ensure(ij.data(), unknown.size(), found.data());
+      for (size_t m = 0; m < unknown.size(); ++m) {
+        const int32_t at = unknown[m];
+        rows[at] = found[m];
+        tree.tris[tested[at / 6]].row[at % 6] = found[m];
+      }
+    }
     want.assign(tested.size(), 0);
     const double limit = 0.5 * o.tolerance;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, tested.size(), 1024),
@@ -174,7 +198,7 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     sizes.push_back(3);
     for (int v = 0; v < 3; ++v) corners.push_back(T.x[v]), corners.push_back(T.y[v]);
   }
-  return detail::assemble(points, poleSides(s), sizes, corners);
+  return detail::assemble(points, poleSides(s), sizes, std::move(corners));
 }
 
 }  // namespace lisse::surfaces

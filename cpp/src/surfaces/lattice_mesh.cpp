@@ -131,7 +131,7 @@ std::array<int, 4> poleGroups(const std::vector<bool>& poles, const Domain& d) {
 }  // namespace
 
 Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
-                      const std::vector<int32_t>& faceSizes, const std::vector<int64_t>& ij) {
+                      const std::vector<int32_t>& faceSizes, std::vector<int64_t> ij) {
   const Domain& dom = points.surface().domain();
   const int64_t Ru = points.Ru(), Rv = points.Rv();
   const std::array<int, 4> group = poleGroups(poles, dom);
@@ -145,7 +145,7 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
     return -1;
   };
   const size_t nIn = ij.size() / 2;
-  std::vector<int64_t> canon(ij);
+  std::vector<int64_t>& canon = ij;  // rewritten in place: no copy of every corner
   for (size_t k = 0; k < nIn; ++k) {
     if (dom.closedU && canon[2 * k] == Ru) canon[2 * k] = 0;
     if (dom.closedV && canon[2 * k + 1] == Rv) canon[2 * k + 1] = 0;
@@ -155,6 +155,8 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
   std::vector<int32_t> vertexOfRow(points.evaluations(), -1), vertexRow;
   int32_t poleVertex[4] = {-1, -1, -1, -1};
   std::vector<int64_t> vertexIJ;  // 2 per vertex: its lattice point
+  vertexRow.reserve(points.evaluations() + 4);  // at most one vertex per point, one per pole
+  vertexIJ.reserve(2 * vertexRow.capacity());
   auto vertex = [&](size_t k) -> int32_t {
     const int64_t x = canon[2 * k], y = canon[2 * k + 1];
     const int p = poleOf(x, y);
@@ -172,7 +174,7 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
   // distinct vertices.
   std::vector<int32_t> sizes, corners;
   sizes.reserve(faceSizes.size());
-  corners.reserve(ij.size() / 2);
+  corners.reserve(nIn);
   size_t c = 0;
   for (const int32_t n : faceSizes) {
     const size_t first = corners.size();

@@ -95,8 +95,9 @@ class LatticePoints {
 /// The faces must form a mesh whose edges each lie in at most two faces, consistently oriented
 /// (all the tessellators' outputs are, by construction): edges are numbered here by their vertex
 /// pairs (grouped by the smaller vertex) and the Mesh is not re-validated.
+/// ij is taken by value (callers move it in): its closed-side corners are rewritten in place.
 Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
-                      const std::vector<int32_t>& faceSizes, const std::vector<int64_t>& ij);
+                      const std::vector<int32_t>& faceSizes, std::vector<int64_t> ij);
 
 /// Throws std::invalid_argument unless the surface has 2 or 3 coordinates.
 void requirePlanarOrSpatial(const Surface& s, const char* what);

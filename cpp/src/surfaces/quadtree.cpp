@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -147,12 +148,15 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
   auto corner = [&](int64_t x, int64_t y) { ij.push_back(x), ij.push_back(y); };
   if (!o.conforming) {
     sizes.assign(L.size(), 4);
+    ij.reserve(8 * L.size());
     for (const Cell& c : L)
       corner(c.x, c.y), corner(c.x + c.size, c.y), corner(c.x + c.size, c.y + c.size),
           corner(c.x, c.y + c.size);
-    return detail::assemble(points, poles, sizes, ij);
+    return detail::assemble(points, poles, sizes, std::move(ij));
   }
   const Corners leafCorners(L, R, s.domain());
+  sizes.reserve(2 * L.size() + L.size() / 4);  // two triangles per plain leaf, room for fans
+  ij.reserve(3 * 2 * sizes.capacity());
   std::vector<int64_t> ring;  // 2 per ring vertex, counter-clockwise from the lower-left corner
   for (const Cell& c : L) {
     const int64_t x0 = c.x, y0 = c.y, x1 = c.x + c.size, y1 = c.y + c.size;
@@ -177,7 +181,7 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
       sizes.push_back(3);
     }
   }
-  return detail::assemble(points, poles, sizes, ij);
+  return detail::assemble(points, poles, sizes, std::move(ij));
 }
 
 }  // namespace lisse::surfaces

@@ -2,6 +2,7 @@
 // n^2-triangle grid of a triangle-domain one.
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "lattice_mesh.hpp"
 #include "lisse/surfaces/tessellate.hpp"
@@ -38,7 +39,7 @@ Tessellation tessellateUniform(const Surface& s, int64_t nu, int64_t nv, bool tr
       for (int64_t j = 0; j < nv; ++j) corner(i, j), corner(i + 1, j), corner(i + 1, j + 1), corner(i, j + 1);
   }
   detail::LatticePoints points(s, nu, nv);
-  return detail::assemble(points, poleSides(s), sizes, ij);
+  return detail::assemble(points, poleSides(s), sizes, std::move(ij));
 }
 
 Tessellation tessellateTriangle(const Surface& s, int64_t n) {
