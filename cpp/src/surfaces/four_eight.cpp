@@ -189,16 +189,24 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     }
     pending.swap(next);
   }
-  std::vector<int32_t> sizes;
+  std::vector<int32_t> sizes, cornerRows;
   std::vector<int64_t> corners;
   sizes.reserve(tree.alive());
   corners.reserve(6 * tree.alive());
+  cornerRows.reserve(3 * tree.alive());
+  const Domain& dom = s.domain();
   for (const Tri& T : tree.tris) {
     if (!T.alive) continue;
     sizes.push_back(3);
-    for (int v = 0; v < 3; ++v) corners.push_back(T.x[v]), corners.push_back(T.y[v]);
+    for (int v = 0; v < 3; ++v) {
+      corners.push_back(T.x[v]), corners.push_back(T.y[v]);
+      // A row was looked up at the triangle's own coordinates; assemble wants the point with a
+      // closed direction's far side moved to the near side, which may be another row.
+      const bool seam = (dom.closedU && T.x[v] == R) || (dom.closedV && T.y[v] == R);
+      cornerRows.push_back(seam ? -1 : T.row[v]);
+    }
   }
-  return detail::assemble(points, poleSides(s), sizes, std::move(corners));
+  return detail::assemble(points, poleSides(s), sizes, std::move(corners), std::move(cornerRows));
 }
 
 }  // namespace lisse::surfaces

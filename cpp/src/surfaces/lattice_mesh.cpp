@@ -131,7 +131,8 @@ std::array<int, 4> poleGroups(const std::vector<bool>& poles, const Domain& d) {
 }  // namespace
 
 Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
-                      const std::vector<int32_t>& faceSizes, std::vector<int64_t> ij) {
+                      const std::vector<int32_t>& faceSizes, std::vector<int64_t> ij,
+                      std::vector<int32_t> knownRows) {
   const Domain& dom = points.surface().domain();
   const int64_t Ru = points.Ru(), Rv = points.Rv();
   const std::array<int, 4> group = poleGroups(poles, dom);
@@ -150,8 +151,23 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
     if (dom.closedU && canon[2 * k] == Ru) canon[2 * k] = 0;
     if (dom.closedV && canon[2 * k + 1] == Rv) canon[2 * k + 1] = 0;
   }
-  std::vector<int32_t> cornerRow(nIn);
-  points.ensure(canon.data(), nIn, cornerRow.data());  // one batch for the points not known yet
+  std::vector<int32_t> cornerRow;
+  if (knownRows.size() != nIn) {
+    cornerRow.resize(nIn);
+    points.ensure(canon.data(), nIn, cornerRow.data());  // one batch for the points not known yet
+  } else {  // look up only the corners whose rows the caller does not know
+    cornerRow = std::move(knownRows);
+    std::vector<int64_t> lookIJ;
+    std::vector<int32_t> lookAt;
+    for (size_t k = 0; k < nIn; ++k)
+      if (cornerRow[k] < 0) {
+        lookAt.push_back(static_cast<int32_t>(k));
+        lookIJ.push_back(canon[2 * k]), lookIJ.push_back(canon[2 * k + 1]);
+      }
+    std::vector<int32_t> found(lookAt.size());
+    points.ensure(lookIJ.data(), lookAt.size(), found.data());
+    for (size_t m = 0; m < lookAt.size(); ++m) cornerRow[lookAt[m]] = found[m];
+  }
   std::vector<int32_t> vertexOfRow(points.evaluations(), -1), vertexRow;
   int32_t poleVertex[4] = {-1, -1, -1, -1};
   std::vector<int64_t> vertexIJ;  // 2 per vertex: its lattice point

@@ -96,8 +96,11 @@ class LatticePoints {
 /// (all the tessellators' outputs are, by construction): edges are numbered here by their vertex
 /// pairs (grouped by the smaller vertex) and the Mesh is not re-validated.
 /// ij is taken by value (callers move it in): its closed-side corners are rewritten in place.
+/// knownRows: empty, or per corner the row of its (canonical) point from points.ensure, -1 when
+/// not known; only the corners without one are looked up.
 Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
-                      const std::vector<int32_t>& faceSizes, std::vector<int64_t> ij);
+                      const std::vector<int32_t>& faceSizes, std::vector<int64_t> ij,
+                      std::vector<int32_t> knownRows = {});
 
 /// Throws std::invalid_argument unless the surface has 2 or 3 coordinates.
 void requirePlanarOrSpatial(const Surface& s, const char* what);

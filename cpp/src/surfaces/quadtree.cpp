@@ -19,6 +19,10 @@ namespace {
 
 struct Cell {
   int64_t x, y, size;  // lower-left corner and side on the lattice
+  // Rows of the evaluated points at the corners (lower-left, lower-right, upper-right,
+  // upper-left) and at the centre, -1 when not known: a child inherits its corners from its
+  // parent's test, so a test looks up only the five points inside (and assemble none of these).
+  int32_t row[5] = {-1, -1, -1, -1, -1};
 };
 
 void validate(const QuadtreeOptions& o) {
@@ -49,22 +53,32 @@ double cellError(const glm::dvec3* p[9]) {
 std::vector<Cell> leaves(detail::LatticePoints& points, const QuadtreeOptions& o) {
   std::vector<Cell> out, cells{{0, 0, points.Ru()}}, next;
   std::vector<int64_t> ij;
-  std::vector<int32_t> rows;
+  std::vector<int32_t> rows, unknown, found;
+  constexpr int kGridOfRow[5] = {0, 2, 8, 6, 4};  // Cell::row's points in the 3 x 3 grid
   for (int depth = 0; depth <= o.maxDepth && !cells.empty(); ++depth) {
     std::vector<uint8_t> flat(cells.size(), depth == o.maxDepth ? 1 : 0);
     if (depth >= o.minDepth && depth < o.maxDepth) {
-      ij.resize(18 * cells.size());
+      // The grid points without a known row are looked up in grid order (the order in which
+      // all nine would be: the same rows are handed out).
+      ij.clear();
+      unknown.clear();
+      rows.assign(9 * cells.size(), -1);
       for (size_t k = 0; k < cells.size(); ++k) {
         const Cell& c = cells[k];
+        for (int r = 0; r < 5; ++r) rows[9 * k + kGridOfRow[r]] = c.row[r];
         const int64_t h = c.size / 2;
         for (int j = 0; j < 3; ++j)
           for (int i = 0; i < 3; ++i) {
-            ij[18 * k + 2 * (3 * j + i)] = c.x + i * h;
-            ij[18 * k + 2 * (3 * j + i) + 1] = c.y + j * h;
+            if (rows[9 * k + 3 * j + i] >= 0) continue;
+            unknown.push_back(static_cast<int32_t>(9 * k + 3 * j + i));
+            ij.push_back(c.x + i * h), ij.push_back(c.y + j * h);
           }
       }
-      rows.resize(9 * cells.size());
-      points.ensure(ij.data(), 9 * cells.size(), rows.data());
+      found.resize(unknown.size());
+      points.ensure(ij.data(), unknown.size(), found.data());
+      for (size_t m = 0; m < unknown.size(); ++m) rows[unknown[m]] = found[m];
+      for (size_t k = 0; k < cells.size(); ++k)
+        for (int r = 0; r < 5; ++r) cells[k].row[r] = rows[9 * k + kGridOfRow[r]];
       const double limit = 0.5 * o.tolerance;
       tbb::parallel_for(tbb::blocked_range<size_t>(0, cells.size(), 1024),
                         [&](const tbb::blocked_range<size_t>& r) {
@@ -83,7 +97,18 @@ std::vector<Cell> leaves(detail::LatticePoints& points, const QuadtreeOptions& o
         continue;
       }
       const int64_t h = c.size / 2;
-      next.insert(next.end(), {{c.x, c.y, h}, {c.x + h, c.y, h}, {c.x, c.y + h, h}, {c.x + h, c.y + h, h}});
+      const bool tested = depth >= o.minDepth;  // then its 3 x 3 grid's rows are this level's
+      const int32_t* g = tested ? &rows[9 * k] : nullptr;
+      auto child = [&](int64_t x, int64_t y, int i, int j) {  // (i, j): its lower-left in the grid
+        Cell n{x, y, h};
+        if (tested) {
+          n.row[0] = g[3 * j + i], n.row[1] = g[3 * j + i + 1];
+          n.row[2] = g[3 * (j + 1) + i + 1], n.row[3] = g[3 * (j + 1) + i];
+        }
+        next.push_back(n);
+      };
+      child(c.x, c.y, 0, 0), child(c.x + h, c.y, 1, 0), child(c.x, c.y + h, 0, 1),
+          child(c.x + h, c.y + h, 1, 1);
     }
     if (static_cast<int64_t>(out.size() + next.size()) > o.maxCells)
       throw std::length_error("tessellate_quadtree: more than max_cells = " +
@@ -143,45 +168,59 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
   detail::LatticePoints points(s, R, R);
   const std::vector<bool> poles = poleSides(s);
   const std::vector<Cell> L = leaves(points, o);
-  std::vector<int32_t> sizes;
+  std::vector<int32_t> sizes, rows;  // rows: per corner its known row or -1 (see assemble)
   std::vector<int64_t> ij;
-  auto corner = [&](int64_t x, int64_t y) { ij.push_back(x), ij.push_back(y); };
+  const Domain& dom = s.domain();
+  // A row known for (x, y) as the tree looked it up; a closed direction's far side is another
+  // lattice key than the near side that assemble uses, so its row is left to assemble.
+  auto corner = [&](int64_t x, int64_t y, int32_t row = -1) {
+    ij.push_back(x), ij.push_back(y);
+    rows.push_back((dom.closedU && x == R) || (dom.closedV && y == R) ? -1 : row);
+  };
   if (!o.conforming) {
     sizes.assign(L.size(), 4);
     ij.reserve(8 * L.size());
+    rows.reserve(4 * L.size());
     for (const Cell& c : L)
-      corner(c.x, c.y), corner(c.x + c.size, c.y), corner(c.x + c.size, c.y + c.size),
-          corner(c.x, c.y + c.size);
-    return detail::assemble(points, poles, sizes, std::move(ij));
+      corner(c.x, c.y, c.row[0]), corner(c.x + c.size, c.y, c.row[1]),
+          corner(c.x + c.size, c.y + c.size, c.row[2]), corner(c.x, c.y + c.size, c.row[3]);
+    return detail::assemble(points, poles, sizes, std::move(ij), std::move(rows));
   }
   const Corners leafCorners(L, R, s.domain());
   sizes.reserve(2 * L.size() + L.size() / 4);  // two triangles per plain leaf, room for fans
   ij.reserve(3 * 2 * sizes.capacity());
+  rows.reserve(3 * sizes.capacity());
   std::vector<int64_t> ring;  // 2 per ring vertex, counter-clockwise from the lower-left corner
+  std::vector<int32_t> ringRow;  // per ring vertex: the leaf's row at its corners, else -1
   for (const Cell& c : L) {
     const int64_t x0 = c.x, y0 = c.y, x1 = c.x + c.size, y1 = c.y + c.size;
-    ring.assign({x0, y0});
-    leafCorners.between(x0, y0, x1, y0, ring);
-    ring.insert(ring.end(), {x1, y0});
-    leafCorners.between(x1, y0, x1, y1, ring);
-    ring.insert(ring.end(), {x1, y1});
-    leafCorners.between(x1, y1, x0, y1, ring);
-    ring.insert(ring.end(), {x0, y1});
-    leafCorners.between(x0, y1, x0, y0, ring);
+    ringRow.clear();
+    auto side = [&](int64_t ax, int64_t ay, int64_t bx, int64_t by, int32_t rowA) {
+      ring.insert(ring.end(), {ax, ay});
+      ringRow.push_back(rowA);
+      leafCorners.between(ax, ay, bx, by, ring);
+      ringRow.resize(ring.size() / 2, -1);
+    };
+    ring.clear();
+    side(x0, y0, x1, y0, c.row[0]);
+    side(x1, y0, x1, y1, c.row[1]);
+    side(x1, y1, x0, y1, c.row[2]);
+    side(x0, y1, x0, y0, c.row[3]);
     const size_t n = ring.size() / 2;
     if (n == 4) {
-      for (int k : {0, 1, 2, 0, 2, 3}) corner(ring[2 * k], ring[2 * k + 1]);
+      for (int k : {0, 1, 2, 0, 2, 3}) corner(ring[2 * k], ring[2 * k + 1], ringRow[k]);
       sizes.insert(sizes.end(), {3, 3});
       continue;
     }
     const int64_t cx = c.x + c.size / 2, cy = c.y + c.size / 2;
     for (size_t k = 0; k < n; ++k) {
       const size_t l = (k + 1) % n;
-      corner(cx, cy), corner(ring[2 * k], ring[2 * k + 1]), corner(ring[2 * l], ring[2 * l + 1]);
+      corner(cx, cy, c.row[4]), corner(ring[2 * k], ring[2 * k + 1], ringRow[k]),
+          corner(ring[2 * l], ring[2 * l + 1], ringRow[l]);
       sizes.push_back(3);
     }
   }
-  return detail::assemble(points, poles, sizes, std::move(ij));
+  return detail::assemble(points, poles, sizes, std::move(ij), std::move(rows));
 }
 
 }  // namespace lisse::surfaces
