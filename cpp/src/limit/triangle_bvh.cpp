@@ -108,12 +108,20 @@ double TriangleBvh::nearestSquared(const glm::dvec3& p, double bound, int32_t* w
   double best = std::nextafter(bound, INFINITY);  // a triangle at exactly the bound is found
   int32_t found = -1;
   if (nodes_.empty()) return best;
-  int32_t stack[128];
+  // Each entry keeps its box's squared distance, computed once by the parent: a node is
+  // searched when that distance is below the best found by the time it is popped; a child
+  // already as far as the best is not pushed (the best only shrinks).
+  struct Entry {
+    int32_t node;
+    double box;
+  };
+  Entry stack[128];
   int top = 0;
-  stack[top++] = 0;
+  stack[top++] = {0, boxSquared(nodes_[0].lo, nodes_[0].hi, p)};
   while (top) {
-    const Node& node = nodes_[stack[--top]];
-    if (boxSquared(node.lo, node.hi, p) >= best) continue;
+    const Entry e = stack[--top];
+    if (e.box >= best) continue;
+    const Node& node = nodes_[e.node];
     if (node.count >= 0) {
       for (int32_t i = node.first; i < node.first + node.count; ++i)
       {
@@ -125,8 +133,11 @@ double TriangleBvh::nearestSquared(const glm::dvec3& p, double bound, int32_t* w
     const double dl = boxSquared(nodes_[node.first].lo, nodes_[node.first].hi, p);
     const double dr = boxSquared(nodes_[node.right].lo, nodes_[node.right].hi, p);
     // the nearer child is searched first (pushed last)
-    if (dl < dr) stack[top++] = node.right, stack[top++] = node.first;
-    else stack[top++] = node.first, stack[top++] = node.right;
+    const Entry l{node.first, dl}, r{node.right, dr};
+    const Entry& nearer = dl < dr ? l : r;
+    const Entry& farther = dl < dr ? r : l;
+    if (farther.box < best) stack[top++] = farther;
+    if (nearer.box < best) stack[top++] = nearer;
   }
   if (which && found >= 0) *which = order_[found];
   return best;
@@ -135,12 +146,12 @@ double TriangleBvh::nearestSquared(const glm::dvec3& p, double bound, int32_t* w
 void TriangleBvh::within(const glm::dvec3& p, double r2,
                          std::vector<std::pair<int32_t, double>>& out) const {
   if (nodes_.empty()) return;
-  int32_t stack[128];
+  if (boxSquared(nodes_[0].lo, nodes_[0].hi, p) > r2) return;
+  int32_t stack[128];  // nodes whose boxes are within r2 (children tested before pushing)
   int top = 0;
   stack[top++] = 0;
   while (top) {
     const Node& node = nodes_[stack[--top]];
-    if (boxSquared(node.lo, node.hi, p) > r2) continue;
     if (node.count >= 0) {
       for (int32_t i = node.first; i < node.first + node.count; ++i) {
         const double d = triangleSquared(i, p);
@@ -148,7 +159,10 @@ void TriangleBvh::within(const glm::dvec3& p, double r2,
       }
       continue;
     }
-    stack[top++] = node.right, stack[top++] = node.first;
+    if (boxSquared(nodes_[node.right].lo, nodes_[node.right].hi, p) <= r2)
+      stack[top++] = node.right;
+    if (boxSquared(nodes_[node.first].lo, nodes_[node.first].hi, p) <= r2)
+      stack[top++] = node.first;
   }
 }
 
