@@ -4,13 +4,17 @@
 #include <nanobind/stl/shared_ptr.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
 
 #include <stdexcept>
 
 #include "arrays.hpp"
+#include "interrupt.hpp"
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
+#include "lisse/implicit/region_tree.hpp"
 #include "lisse/implicit/tape.hpp"
+#include "lisse/implicit/tools.hpp"
 
 namespace lisse::py {
 namespace {
@@ -41,9 +45,131 @@ nb::dict statsDict(const CurveStats& s) {
   return d;
 }
 
+// An exact sum as (positive, negative) little-endian byte strings; the value is
+// (int(positive) - int(negative)) * 2^ExactSum::kLowExponent.
+nb::tuple exactSum(const ExactSum& s) {
+  auto bytes = [](const std::vector<uint64_t>& limbs) {
+    std::string b(limbs.size() * 8, '\0');
+    for (size_t i = 0; i < limbs.size(); ++i)
+      for (int k = 0; k < 8; ++k) b[8 * i + k] = static_cast<char>((limbs[i] >> (8 * k)) & 0xff);
+    return nb::bytes(b.data(), b.size());
+  };
+  return nb::make_tuple(bytes(s.positive()), bytes(s.negative()));
+}
+
+void bindRegionTree(nb::module_& m) {
+  nb::class_<RegionTree>(m, "ImplicitRegionTree",
+                         "A quadtree / octree / bintree as a DF-expression "
+                         "(lisse/implicit/region_tree.hpp).")
+      .def("__init__",
+           [](RegionTree* t, const std::string& df, bool bintree, int dims,
+              const CArray<double>& box) {
+             if (box.size() != static_cast<size_t>(2 * dims))
+               throw std::invalid_argument("box: expected " + std::to_string(2 * dims) +
+                                           " numbers");
+             new (t) RegionTree(df, bintree ? TreeKind::Bintree : TreeKind::Quadtree, dims,
+                                box.data());
+           },
+           "df"_a, "bintree"_a, "dims"_a, "box"_a)
+      .def_static(
+          "from_image",
+          [](const CArray<uint8_t>& image, bool bintree, const CArray<double>& box) {
+            const int dims = static_cast<int>(image.ndim());
+            if (dims < 1 || dims > 3) throw std::invalid_argument("image: expected 1-3 axes");
+            for (int a = 1; a < dims; ++a)
+              if (image.shape(a) != image.shape(0))
+                throw std::invalid_argument("image: expected 2^k cells on every axis");
+            if (box.size() != static_cast<size_t>(2 * dims))
+              throw std::invalid_argument("box: expected " + std::to_string(2 * dims) + " numbers");
+            nb::gil_scoped_release r;
+            return RegionTree::fromImage(image.data(), dims, static_cast<int64_t>(image.shape(0)),
+                                         bintree ? TreeKind::Bintree : TreeKind::Quadtree,
+                                         box.data());
+          },
+          "image"_a.noconvert(), "bintree"_a, "box"_a)
+      .def_prop_ro("df", &RegionTree::df)
+      .def_prop_ro("dims", &RegionTree::dims)
+      .def_prop_ro("arity", &RegionTree::arity)
+      .def_prop_ro("depth", &RegionTree::depth)
+      .def_prop_ro("leaf_count", &RegionTree::leafCount)
+      .def("leaves",
+           [](const RegionTree& t) {
+             const size_t L = static_cast<size_t>(t.leafCount()), d = static_cast<size_t>(t.dims());
+             std::string sym(L, ' ');
+             std::vector<double> lo(L * d), hi(L * d);
+             std::vector<int32_t> level(L);
+             t.leaves(sym.data(), lo.data(), hi.data(), level.data());
+             return nb::make_tuple(sym, owned(std::move(lo), {L, d}), owned(std::move(hi), {L, d}),
+                                   owned(std::move(level), {L}));
+           },
+           "(symbols str #L, lo (L, d), hi (L, d), level (L,)) in preorder")
+      .def("leaf",
+           [](const RegionTree& t, int64_t i) {
+             const size_t d = static_cast<size_t>(t.dims());
+             char sym;
+             std::vector<double> lo(d), hi(d);
+             int32_t level;
+             t.leaf(i, &sym, lo.data(), hi.data(), &level);
+             return nb::make_tuple(std::string(1, sym), owned(std::move(lo), {d}),
+                                   owned(std::move(hi), {d}), level);
+           },
+           "index"_a, "(symbol, lo (d,), hi (d,), level)")
+      .def("locate",
+           [](const RegionTree& t, const CArray<double>& p) {
+             if (p.size() != static_cast<size_t>(t.dims()))
+               throw std::invalid_argument("point: expected " + std::to_string(t.dims()) +
+                                           " coordinates");
+             return t.locate(p.data());
+           },
+           "point"_a.noconvert(), "leaf index or -1")
+      .def("classify",
+           [](const RegionTree& t, const CArray<double>& p) {
+             const size_t d = static_cast<size_t>(t.dims());
+             if (p.ndim() != 2 || p.shape(1) != d)
+               throw std::invalid_argument("points: expected shape (N, " + std::to_string(d) + ")");
+             const size_t n = p.shape(0);
+             std::vector<int8_t> out(n);
+             {
+               nb::gil_scoped_release r;
+               t.classify(p.data(), n, out.data());
+             }
+             return owned(std::move(out), {n});
+           },
+           "points"_a.noconvert(), "(N, d) -> (N,) int8: -1 in B, +1 in W, 0 elsewhere")
+      .def("neighbours", &RegionTree::neighbours, "leaf"_a, "axis"_a, "side"_a)
+      .def("to_image",
+           [](const RegionTree& t, int level) {
+             std::vector<uint8_t> img = t.toImage(level);
+             const int p = t.kind() == TreeKind::Quadtree ? level : level / t.dims();
+             const size_t n = size_t(1) << p;
+             if (t.dims() == 1) return owned(std::move(img), {n});
+             if (t.dims() == 2) return owned(std::move(img), {n, n});
+             return owned(std::move(img), {n, n, n});
+           },
+           "level"_a)
+      .def("black_count",
+           [](const RegionTree& t) {
+             const unsigned __int128 c = t.blackCount();
+             return nb::make_tuple(static_cast<uint64_t>(c >> 64), static_cast<uint64_t>(c),
+                                   t.countExponent());
+           },
+           "(high 64 bits, low 64 bits, exponent): measure(B) = count / 2^exponent * measure(box)")
+      .def("measure", &RegionTree::measure)
+      .def("centroid",
+           [](const RegionTree& t) {
+             std::vector<double> c(static_cast<size_t>(t.dims()));
+             t.centroid(c.data());
+             const size_t d = c.size();
+             return owned(std::move(c), {d});
+           })
+      .def("union", &RegionTree::unite, "other"_a)
+      .def("intersection", &RegionTree::intersect, "other"_a);
+}
+
 }  // namespace
 
 void bindImplicit(nb::module_& m) {
+  bindRegionTree(m);
   nb::class_<Tape>(m, "ImplicitTape",
                    "A compiled expression (straight-line program). Made by implicit_compile.")
       .def_prop_ro("dims", &Tape::dims)
@@ -154,6 +280,38 @@ void bindImplicit(nb::module_& m) {
            "lo"_a.noconvert(), "hi"_a.noconvert(),
            "The tape specialised to a box: min/max branches the interval decides are removed.");
 
+  m.def(
+      "implicit_point_in_polygon",
+      [](const CArray<double>& polygon, const CArray<double>& points) {
+        if (polygon.ndim() != 2 || polygon.shape(1) != 2 || polygon.shape(0) < 3)
+          throw std::invalid_argument("polygon: expected (n >= 3, 2)");
+        if (points.ndim() != 2 || points.shape(1) != 2)
+          throw std::invalid_argument("points: expected (m, 2)");
+        const size_t m = points.shape(0);
+        std::vector<uint8_t> in(m);
+        {
+          nb::gil_scoped_release r;
+          pointInPolygon(polygon.data(), polygon.shape(0), points.data(), m, in.data());
+        }
+        return owned(std::move(in), {m});
+      },
+      "polygon"_a.noconvert(), "points"_a.noconvert());
+  m.def(
+      "implicit_sampled_ranges",
+      [](const Tape& t, const CArray<double>& c, const CArray<double>& h, int samples) {
+        if (c.size() != static_cast<size_t>(t.dims()))
+          throw std::invalid_argument("point: expected " + std::to_string(t.dims()) + " numbers");
+        std::vector<double> out(h.size());
+        {
+          InterruptScope interruptible;
+          nb::gil_scoped_release r;
+          sampledRanges(t, c.data(), h.data(), h.size(), samples, out.data());
+        }
+        const size_t S = out.size();
+        return owned(std::move(out), {S});
+      },
+      "tape"_a, "centre"_a.noconvert(), "half_widths"_a.noconvert(), "samples"_a);
+
   m.def("implicit_compile", &compile, "expression"_a, "variables"_a,
         "Parses an infix expression into a tape (ValueError with the column on bad input).");
 
@@ -165,9 +323,9 @@ void bindImplicit(nb::module_& m) {
         if (box.size() != 4) throw std::invalid_argument("box: expected (x0, x1, y0, y1)");
         CurveOptions o;
         static const char* names[] = {"uniform", "semi-adaptive", "pruned", "interval",
-                                      "affine", "hybrid", "optimistic"};
+                                      "affine", "hybrid", "optimistic", "four-eight"};
         int k = -1;
-        for (int i = 0; i < 7; ++i)
+        for (int i = 0; i < 8; ++i)
           if (method == names[i]) k = i;
         if (k < 0) throw std::invalid_argument("method: unknown '" + method + "'");
         o.method = static_cast<CurveMethod>(k);
@@ -181,6 +339,7 @@ void bindImplicit(nb::module_& m) {
         o.oracle = oracleFromName(oracle);
         CurveResult r;
         {
+          InterruptScope interruptible;
           nb::gil_scoped_release rel;
           r = enumerateCurve(t, box.data(), o);
         }
@@ -191,7 +350,16 @@ void bindImplicit(nb::module_& m) {
         d["chain_offsets"] = owned(std::move(r.chainOffsets), {C + 1});
         d["chain_vertices"] = owned(std::move(r.chainVertices), {CV});
         d["closed"] = owned(std::move(r.closed), {C});
-        d["df"] = r.df;
+        if (o.method == CurveMethod::FourEight && !region) d["df"] = nb::none();
+        else d["df"] = r.df;
+        const size_t T = r.triangles.size() / 6;
+        if (o.method == CurveMethod::FourEight && !region)
+          d["triangles"] = owned(std::move(r.triangles), {T, 3, 2});
+        if (region) {
+          d["inside_area"] = exactSum(r.insideArea);
+          d["boundary_area"] = exactSum(r.boundaryArea);
+          d["area_exponent"] = ExactSum::kLowExponent;
+        }
         d["cells"] = owned(std::move(r.cells), {K, 4});
         d["cell_class"] = owned(std::move(r.cellClass), {K});
         d["cell_level"] = owned(std::move(r.cellLevel), {K});
@@ -216,6 +384,7 @@ void bindImplicit(nb::module_& m) {
         SurfaceResult r;
         Mesh mesh;
         {
+          InterruptScope interruptible;
           nb::gil_scoped_release rel;
           r = marchingCubes(t, box.data(), rr, o);
         }

@@ -25,7 +25,6 @@ from fractions import Fraction
 import numpy as np
 
 from . import _lisse
-from .memory import check_memory
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -293,68 +292,35 @@ class _Tree:
     of 'G' (grey, internal), 'B' (black: inside / full), 'W' (white: outside / empty) and, for
     enumeration trees, 'X' (boundary) and 'U' (undecided). Quadtrees (and octrees) split every
     axis at each level (child index = sum of bit a for the upper half along axis a); bintrees
-    split one axis per level, cycling x, y, z, ..."""
+    split one axis per level, cycling x, y, z, ... (dims 1-3, at most 40 splits per axis; the
+    tree itself is C++, lisse/implicit/region_tree.hpp: locate and neighbours cost O(depth))."""
 
     split_all = True
 
     def __init__(self, df: str, dims: int = 2, box=None):
-        self.dims = dims
+        if not isinstance(df, str):
+            raise ValueError(f"df: expected a string of G, B, W, X, U, got {type(df).__name__}")
+        dims = _int("dims", dims, 1, 3)
         self.box = _box(box if box is not None else [0.0, 1.0] * dims, dims)
-        self.df = df
-        self._root, end = self._parse(df, 0)
-        if end != len(df):
-            raise ValueError(f"df: trailing symbols after position {end}")
+        self._tree = _lisse.ImplicitRegionTree(df, not self.split_all, dims, self.box)
+
+    @classmethod
+    def _wrap(cls, tree, box):
+        t = cls.__new__(cls)
+        t._tree, t.box = tree, box
+        return t
+
+    @property
+    def dims(self) -> int:
+        return self._tree.dims
+
+    @property
+    def df(self) -> str:
+        return self._tree.df
 
     @property
     def arity(self):
-        return 2 ** self.dims if self.split_all else 2
-
-    def _parse(self, s, i):
-        if i >= len(s):
-            raise ValueError("df: truncated DF-expression")
-        c = s[i]
-        if c in "BWXU":
-            return c, i + 1
-        if c != "G":
-            raise ValueError(f"df: unknown symbol {c!r} at position {i}")
-        kids, i = [], i + 1
-        for _ in range(self.arity):
-            k, i = self._parse(s, i)
-            kids.append(k)
-        return kids, i
-
-    @staticmethod
-    def _encode(node):
-        if isinstance(node, str):
-            return node
-        return "G" + "".join(_Tree._encode(k) for k in node)
-
-    @classmethod
-    def _condense(cls, kids):
-        if all(isinstance(k, str) for k in kids) and len(set(kids)) == 1 and kids[0] in "BW":
-            return kids[0]
-        return kids
-
-    def _child_boxes(self, lo, hi, level):
-        """Children (lo, hi) in child order."""
-        mid = (lo + hi) / 2
-        out = []
-        if self.split_all:
-            for c in range(self.arity):
-                l, h = lo.copy(), hi.copy()
-                for a in range(self.dims):
-                    if (c >> a) & 1:
-                        l[a] = mid[a]
-                    else:
-                        h[a] = mid[a]
-                out.append((l, h))
-        else:
-            a = level % self.dims
-            l0, h0, l1, h1 = lo.copy(), hi.copy(), lo.copy(), hi.copy()
-            h0[a] = mid[a]
-            l1[a] = mid[a]
-            out = [(l0, h0), (l1, h1)]
-        return out
+        return self._tree.arity
 
     # construction
     @classmethod
@@ -364,35 +330,12 @@ class _Tree:
         img = np.asarray(image)
         if img.ndim < 1 or len(set(img.shape)) != 1 or img.shape[0] & (img.shape[0] - 1):
             raise ValueError(f"image: expected 2^k cells on every axis, got shape {img.shape}")
-        img = img.astype(bool)
-        d = img.ndim
-        t = cls.__new__(cls)
-        t.dims = d
-        t.box = _box(box if box is not None else [0.0, 1.0] * d, d)
-
-        def build(sub, level):
-            if sub.all():
-                return "B"
-            if not sub.any():
-                return "W"
-            if t.split_all:
-                kids = []
-                for c in range(2 ** d):
-                    sl = tuple(slice(sub.shape[a] // 2, None) if (c >> a) & 1
-                               else slice(0, sub.shape[a] // 2) for a in range(d))
-                    kids.append(build(sub[sl], level + 1))
-            else:
-                a = level % d
-                n = sub.shape[a] // 2
-                kids = [build(np.take(sub, range(0, n), axis=a), level + 1),
-                        build(np.take(sub, range(n, 2 * n), axis=a), level + 1)]
-            return kids
-
-        if not t.split_all and d > 1:
-            pass
-        t._root = build(img, 0)
-        t.df = cls._encode(t._root)
-        return t
+        if img.ndim > 3:
+            raise ValueError(f"image: expected 1-3 axes, got {img.ndim}")
+        b = _box(box if box is not None else [0.0, 1.0] * img.ndim, img.ndim)
+        tree = _lisse.ImplicitRegionTree.from_image(
+            np.ascontiguousarray(img.astype(bool), dtype=np.uint8), not cls.split_all, b)
+        return cls._wrap(tree, b)
 
     @classmethod
     def from_df(cls, df, dims=2, box=None):
@@ -402,126 +345,61 @@ class _Tree:
     # queries
     def leaves(self):
         """[(symbol, lo (d,), hi (d,), level)] in preorder."""
-        out = []
-
-        def walk(node, lo, hi, level):
-            if isinstance(node, str):
-                out.append((node, lo, hi, level))
-                return
-            for k, (l, h) in zip(node, self._child_boxes(lo, hi, level)):
-                walk(k, l, h, level + 1)
-
-        walk(self._root, self.box[0::2].copy(), self.box[1::2].copy(), 0)
-        return out
+        sym, lo, hi, level = self._tree.leaves()
+        return list(zip(sym, lo, hi, level.tolist()))
 
     def to_image(self, level: int):
         """Rasterises to 2^level cells per axis for a quadtree (2^(level) cells along each axis
         after `level` splits of every axis); for a bintree `level` splits in total must be a
         multiple of dims. Values: 0 W, 1 B, 2 X, 3 U."""
-        per_axis = level if self.split_all else level // self.dims
-        n = 2 ** per_axis
-        img = np.zeros((n,) * self.dims, np.uint8)
-        code = {"W": 0, "B": 1, "X": 2, "U": 3}
-        lo0, hi0 = self.box[0::2], self.box[1::2]
-        for sym, lo, hi, _ in self.leaves():
-            a = np.rint((lo - lo0) / (hi0 - lo0) * n).astype(int)
-            b = np.rint((hi - lo0) / (hi0 - lo0) * n).astype(int)
-            if (b <= a).any():
-                raise ValueError(f"level: the tree is finer than {level}")
-            img[tuple(slice(x, y) for x, y in zip(a, b))] = code[sym]
-        return img
+        return self._tree.to_image(_int("level", level, 0, 40 * self.dims))
 
     def locate(self, point):
         """The leaf holding `point`: (symbol, lo, hi, level), or None outside the box. Points on
         a split plane belong to the upper child."""
-        p = np.asarray(point, float)
-        lo, hi = self.box[0::2].copy(), self.box[1::2].copy()
-        if (p < lo).any() or (p > hi).any():
-            return None
-        node, level = self._root, 0
-        while not isinstance(node, str):
-            for k, (l, h) in zip(node, self._child_boxes(lo, hi, level)):
-                upper_ok = (p < h) | (h == self.box[1::2])
-                if ((p >= l) & upper_ok).all():
-                    node, lo, hi, level = k, l, h, level + 1
-                    break
-            else:
-                return None
-        return node, lo, hi, level
+        p = np.ascontiguousarray(point, dtype=np.float64).ravel()
+        if p.size != self.dims:
+            raise ValueError(f"point: expected {self.dims} coordinates, got {np.shape(point)}")
+        i = self._tree.locate(p)
+        return None if i < 0 else self._tree.leaf(i)
 
     def neighbours(self, leaf_index: int, axis: int, side: int):
         """Indices (into leaves()) of the leaves sharing a face with leaf `leaf_index` across
         its face on `axis` at side -1 (lower) or +1 (upper)."""
-        lv = self.leaves()
-        _, lo, hi, _ = lv[leaf_index]
-        face = hi[axis] if side > 0 else lo[axis]
-        out = []
-        others = [a for a in range(self.dims) if a != axis]
-        for i, (_, l, h, _) in enumerate(lv):
-            if i == leaf_index:
-                continue
-            touch = (l[axis] == face) if side > 0 else (h[axis] == face)
-            if touch and all(l[a] < hi[a] and h[a] > lo[a] for a in others):
-                out.append(i)
-        return out
+        leaf_index = _int("leaf_index", leaf_index, 0, self._tree.leaf_count - 1)
+        axis = _int("axis", axis, 0, self.dims - 1)
+        if side not in (-1, 1):
+            raise ValueError(f"side: expected -1 or +1, got {side!r}")
+        return self._tree.neighbours(leaf_index, axis, int(side))
 
     def area(self) -> float:
         """Measure (area, volume) of the B leaves."""
-        return float(sum(np.prod(h - l) for s, l, h, _ in self.leaves() if s == "B"))
+        return self._tree.measure()
 
     def centroid(self):
         """Centroid of the B leaves, (d,)."""
-        m, c = 0.0, np.zeros(self.dims)
-        for s, l, h, _ in self.leaves():
-            if s == "B":
-                w = np.prod(h - l)
-                m += w
-                c += w * (l + h) / 2
-        return c / m if m else np.full(self.dims, np.nan)
+        return self._tree.centroid()
 
     def _combine(self, other, op):
         if type(other) is not type(self) or other.dims != self.dims or not np.array_equal(other.box, self.box):
             raise ValueError("other: trees must be of the same kind, dimension and box")
-
-        def rec(a, b):
-            if isinstance(a, str) and isinstance(b, str):
-                return op(a, b)
-            if isinstance(a, str):
-                if (op is _or and a == "B") or (op is _and and a == "W"):
-                    return a
-                a = [a] * len(b)
-            if isinstance(b, str):
-                if (op is _or and b == "B") or (op is _and and b == "W"):
-                    return b
-                b = [b] * len(a)
-            return self._condense([rec(x, y) for x, y in zip(a, b)])
-
-        t = type(self).__new__(type(self))
-        t.dims, t.box = self.dims, self.box
-        t._root = rec(self._root, other._root)
-        t.df = self._encode(t._root)
-        return t
+        return self._wrap(getattr(self._tree, op)(other._tree), self.box)
 
     def union(self, other):
         """B where either is B (X/U count as not B)."""
-        return self._combine(other, _or)
+        return self._combine(other, "union")
 
     def intersection(self, other):
-        return self._combine(other, _and)
+        return self._combine(other, "intersection")
 
     def __eq__(self, other):
         return isinstance(other, _Tree) and self.df == other.df and self.dims == other.dims
 
+    def __reduce__(self):
+        return (type(self), (self.df, self.dims, self.box))
+
     def __repr__(self):
         return f"{type(self).__name__}(df={self.df[:40]!r}{'...' if len(self.df) > 40 else ''}, dims={self.dims})"
-
-
-def _or(a, b):
-    return "B" if "B" in (a, b) else ("W" if a == b == "W" else "W")
-
-
-def _and(a, b):
-    return "B" if a == b == "B" else "W"
 
 
 class Quadtree(_Tree):
@@ -564,12 +442,19 @@ class CurveResult(_LazyQuadtree):
 
     @property
     def length(self) -> float:
-        return float(sum(np.linalg.norm(np.diff(p, axis=0), axis=1).sum() for p in self.polylines))
+        if not self.polylines:
+            return 0.0
+        seg = np.linalg.norm(np.diff(np.concatenate(self.polylines), axis=0), axis=1)
+        # the differences across the joins of consecutive polylines are not segments
+        joins = np.cumsum(np.fromiter(map(len, self.polylines), np.int64))[:-1] - 1
+        return float(seg.sum() - seg[joins].sum())
 
 
 def _chains(d):
     v, off, cv = d["vertices"], d["chain_offsets"], d["chain_vertices"]
-    return [v[cv[off[i]:off[i + 1]]] for i in range(len(off) - 1)], [bool(c) for c in d["closed"]]
+    if len(off) < 2:
+        return [], []
+    return np.split(v[cv], off[1:-1]), d["closed"].astype(bool).tolist()
 
 
 def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linear",
@@ -597,16 +482,12 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     coarse = _int("coarse", coarse, 0, 16)
     if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
         raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance!r}")
-    if method == "uniform":  # the 2-D grid of values (lisse's one memory limit)
-        check_memory((2 ** depth + 1) ** 2 * 8, f"depth: a {2 ** depth}^2 grid",
-                     "; use a lower depth or an adaptive method")
-    if method == "four-eight":
-        return _four_eight(f, b, depth, locate, tolerance, oracle)
+    # memory (lisse's one limit) and Ctrl-C are checked in C++
     d = _lisse.implicit_curve(f._tape, b, method, depth, coarse, locate, float(tolerance), False,
                               oracle)
     polys, closed = _chains(d)
     return CurveResult(polys, closed, d["df"], d["cells"], d["cell_class"], d["ambiguous"],
-                       d["stats"], box=b)
+                       d["stats"], d.get("triangles"), box=None if method == "four-eight" else b)
 
 
 @dataclass
@@ -626,19 +507,16 @@ class RegionResult(_LazyQuadtree):
 
     def classify(self, points):
         """-1 inside, +1 outside, 0 boundary / undecided for points (N, 2), by the cells."""
-        out = np.zeros(len(points), np.int8)
-        for i, p in enumerate(np.asarray(points, float)):
-            leaf = self.quadtree.locate(p)
-            if leaf is not None:
-                out[i] = {"B": -1, "W": 1}.get(leaf[0], 0)
-        return out
+        p = np.ascontiguousarray(points, dtype=np.float64)
+        if p.ndim != 2 or p.shape[1] != 2:
+            raise ValueError(f"points: expected shape (N, 2), got {np.shape(points)}")
+        return self.quadtree._tree.classify(p)
 
 
-def _area_exact(cells):
-    s = Fraction(0)
-    for x0, x1, y0, y1 in cells:
-        s += (Fraction(x1) - Fraction(x0)) * (Fraction(y1) - Fraction(y0))
-    return s
+def _exact(parts, exponent) -> Fraction:
+    """An ExactSum from C++ ((positive, negative) little-endian bytes) as a Fraction."""
+    pos, neg = (int.from_bytes(b, "little") for b in parts)
+    return Fraction(pos - neg, 1 << -exponent)
 
 
 def _round(q: Fraction, up: bool) -> float:
@@ -663,163 +541,11 @@ def region(f, box, depth: int = 8, oracle: str = "interval") -> RegionResult:
     d = _lisse.implicit_curve(f._tape, b, "interval", depth, 0, "linear", 0.0, True, oracle)
     cells, cls = d["cells"], d["cell_class"]
     inside, outside, boundary = cells[cls == 1], cells[cls == 0], cells[cls == 2]
-    lo = _area_exact(inside)
-    hi = lo + _area_exact(boundary)
+    # the float cells' areas summed exactly in C++ (the cells the oracle proved)
+    lo = _exact(d["inside_area"], d["area_exponent"])
+    hi = lo + _exact(d["boundary_area"], d["area_exponent"])
     return RegionResult(inside, outside, boundary, (_round(lo, False), _round(hi, True)),
                         d["df"], d["stats"], f, b)
-
-
-# ---- 4-8 meshes -------------------------------------------------------------------------------
-
-def _four_eight(f, b, depth, locate, tolerance, oracle="interval"):
-    """Adaptive 4-8 mesh: longest-edge bisection of right triangles with forced splits of the
-    hypotenuse neighbour (ROAM), so the leaves are conforming; marching triangles on them."""
-    N = 2 ** depth
-    max_level = 2 * depth
-    # triangles: apex, left, right as lattice points; neighbours across legs and hypotenuse
-    V = [(0, 0), (N, 0), (0, N), (N, N)]
-    tri = {"v": [], "kids": [], "ln": [], "rn": [], "bn": [], "lev": []}
-
-    def new(a, l, r, lev):
-        tri["v"].append((a, l, r)), tri["kids"].append(None)
-        tri["ln"].append(-1), tri["rn"].append(-1), tri["bn"].append(-1), tri["lev"].append(lev)
-        return len(tri["v"]) - 1
-
-    t0 = new((0, 0), (N, 0), (0, N), 0)
-    t1 = new((N, N), (0, N), (N, 0), 0)
-    tri["bn"][t0], tri["bn"][t1] = t1, t0
-    stats = {"point_evaluations": 0, "interval_evaluations": 0, "affine_evaluations": 0,
-             "oracle_evaluations": 0}
-    x = lambda I: b[0] + (b[1] - b[0]) * (I / N) if I != N else b[1]
-    y = lambda J: b[2] + (b[3] - b[2]) * (J / N) if J != N else b[3]
-    ln, rn, bn, kids = tri["ln"], tri["rn"], tri["bn"], tri["kids"]
-
-    def replace(nb, old, new_):
-        if nb < 0:
-            return
-        if bn[nb] == old:
-            bn[nb] = new_
-        elif ln[nb] == old:
-            ln[nb] = new_
-        elif rn[nb] == old:
-            rn[nb] = new_
-
-    def split(t):
-        if kids[t] is not None:
-            return
-        if bn[t] >= 0 and bn[bn[t]] != t:
-            split(bn[t])
-        a, l, r = tri["v"][t]
-        m = ((l[0] + r[0]) // 2, (l[1] + r[1]) // 2)
-        lev = tri["lev"][t] + 1
-        lc, rc = new(m, a, l, lev), new(m, r, a, lev)
-        kids[t] = (lc, rc)
-        bn[lc], ln[lc] = ln[t], rc
-        bn[rc], rn[rc] = rn[t], lc
-        replace(ln[t], t, lc)
-        replace(rn[t], t, rc)
-        B = bn[t]
-        if B >= 0:
-            if kids[B] is not None:
-                blc, brc = kids[B]
-                rn[blc], ln[brc] = rc, lc
-                rn[lc], ln[rc] = brc, blc
-            else:
-                split(B)
-        else:
-            rn[lc], ln[rc] = -1, -1
-        pending.extend([lc, rc])
-
-    pending = [t0, t1]
-    while pending:
-        batch, pending = pending, []
-        batch = [t for t in batch if kids[t] is None and tri["lev"][t] < max_level]
-        if not batch:
-            continue
-        lo = np.array([[x(min(p[0] for p in tri["v"][t])), y(min(p[1] for p in tri["v"][t]))]
-                       for t in batch])
-        hi = np.array([[x(max(p[0] for p in tri["v"][t])), y(max(p[1] for p in tri["v"][t]))]
-                       for t in batch])
-        l, h = f.enclose(lo, hi, oracle)
-        stats["interval_evaluations" if oracle == "interval" else "oracle_evaluations"] += len(batch)
-        for t, a_, b_ in zip(batch, l, h):
-            if tri["lev"][t] < 4 or (a_ <= 0 <= b_):
-                split(t)
-    leaves = [t for t in range(len(tri["v"])) if kids[t] is None]
-    verts = sorted({p for t in leaves for p in tri["v"][t]})
-    index = {p: i for i, p in enumerate(verts)}
-    P = np.array([[x(p[0]), y(p[1])] for p in verts])
-    fv = f(P)
-    stats["point_evaluations"] += len(P)
-    segs = []
-    for t in leaves:
-        vs = tri["v"][t]  # counter-clockwise
-        ids = [index[p] for p in vs]
-        neg = [fv[i] < 0 for i in ids]
-        cr = []
-        for c in range(3):
-            a, bb = ids[c], ids[(c + 1) % 3]
-            if neg[c] != neg[(c + 1) % 3]:
-                cr.append(((min(a, bb), max(a, bb)), neg[c]))
-        if len(cr) == 2:
-            (k0, l0), (k1, _) = cr
-            segs.append((k0, k1) if l0 else (k1, k0))
-    keys = sorted({k for s in segs for k in s})
-    kid = {k: i for i, k in enumerate(keys)}
-    pa, pb = P[[k[0] for k in keys]], P[[k[1] for k in keys]]
-    fa, fb = fv[[k[0] for k in keys]], fv[[k[1] for k in keys]]
-    pts = _locate(f, pa, pb, fa, fb, locate, tolerance, stats)
-    nxt = {kid[a]: kid[c] for a, c in segs}
-    has_in = set(nxt.values())
-    used, polys, closed = set(), [], []
-    for start in [k for k in range(len(keys)) if k not in has_in] + list(range(len(keys))):
-        if start in used:
-            continue
-        chain, v, cl = [], start, False
-        while v is not None and v not in used:
-            used.add(v)
-            chain.append(v)
-            v = nxt.get(v)
-            if v == start:
-                chain.append(v)
-                cl = True
-                break
-        polys.append(pts[chain])
-        closed.append(cl)
-    tris = np.array([[[x(p[0]), y(p[1])] for p in tri["v"][t]] for t in leaves])
-    stats["leaves"] = len(leaves)
-    cells = np.column_stack([tris[:, :, 0].min(1), tris[:, :, 0].max(1), tris[:, :, 1].min(1),
-                             tris[:, :, 1].max(1)])
-    return CurveResult(polys, closed, None, cells, np.full(len(leaves), 3, np.uint8),
-                       np.zeros((0, 4)), stats, tris)
-
-
-def _locate(f, pa, pb, fa, fb, locate, tol, stats):
-    if len(pa) == 0:
-        return np.zeros((0, 2))
-    if locate == "midpoint":
-        return (pa + pb) / 2
-    if locate == "linear":
-        t = (fa / (fa - fb))[:, None]
-        return pa + t * (pb - pa)
-    pa, pb, fa = pa.copy(), pb.copy(), fa.copy()
-    out = (pa + pb) / 2
-    active = np.arange(len(pa))
-    for _ in range(80):
-        if not len(active):
-            break
-        m = (pa[active] + pb[active]) / 2
-        fm = f(m)
-        stats["point_evaluations"] += len(m)
-        out[active] = m
-        collapsed = (m == pa[active]).all(1) | (m == pb[active]).all(1)
-        done = (np.abs(fm) <= tol) | collapsed
-        same = (fm < 0) == (fa[active] < 0)
-        a_idx, b_idx = active[same & ~done], active[~same & ~done]
-        pa[a_idx], fa[a_idx] = m[same & ~done], fm[same & ~done]
-        pb[b_idx] = m[~same & ~done]
-        active = active[~done]
-    return out
 
 
 # ---- surfaces ---------------------------------------------------------------------------------
@@ -850,14 +576,7 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     r = np.broadcast_to(np.asarray(resolution), (3,))
     res = [_int("resolution", int(v) if isinstance(v, (np.integer,)) else v.item()
                 if hasattr(v, "item") else v, 1, 1 << 20) for v in r]
-    # neither method holds the 3-D grid: both keep two planes of values, signs and vertex ids
-    # per thread (about 40 bytes per grid point of a layer)
-    plane = (res[0] + 1) * (res[1] + 1) * 40 * (os.cpu_count() or 1)
-    check_memory(plane, f"resolution: the working planes of a {res[0]}x{res[1]} layer",
-                 "; use fewer cells along x and y")
-    if res[0] * res[1] >= 2 ** 31:
-        raise ValueError(f"resolution: a {res[0]}x{res[1]} layer has more than 2^31 grid points; "
-                         "use fewer cells along x and y")
+    # the working planes are checked against lisse's memory limit in C++; Ctrl-C stops it
     mesh, stats = _lisse.implicit_surface(f._tape, b, np.array(res, np.int32),
                                           method == "interval", oracle, bool(shorten))
     return (mesh, dict(stats)) if return_stats else mesh
@@ -993,17 +712,7 @@ def point_in_polygon(polygon, points):
         raise ValueError("polygon: expected (n >= 3, 2)")
     if not (np.isfinite(v).all() and np.isfinite(p).all()):
         raise ValueError("polygon, points: NaN or infinite coordinate")
-    inside = np.zeros(len(p), bool)
-    tx, ty = p[:, 0], p[:, 1]
-    j = len(v) - 1
-    for i in range(len(v)):
-        xi, yi, xj, yj = v[i, 0], v[i, 1], v[j, 0], v[j, 1]
-        cond = (yi > ty) != (yj > ty)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xc = (xj - xi) * (ty - yi) / (yj - yi) + xi
-        inside ^= cond & (tx < xc)
-        j = i
-    return inside
+    return _lisse.implicit_point_in_polygon(np.ascontiguousarray(v), np.ascontiguousarray(p)).view(bool)
 
 
 def classify(f, lo, hi=None, rounded=True):
@@ -1033,16 +742,12 @@ def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
     samples = _int("samples", samples, 3, 4001 if f.dims <= 2 else 201)
     for o in oracles:
         _choice("oracle", o, ORACLES)
-    t = np.linspace(-1.0, 1.0, samples)
-    grid = np.stack(np.meshgrid(*([t] * f.dims), indexing="ij"), axis=-1).reshape(-1, f.dims)
-    true = np.empty(hs.size)
-    widths = {o: np.empty(hs.size) for o in oracles}
-    for k, h in enumerate(hs):
-        v = f(c + h * grid)
-        true[k] = v.max() - v.min()
-        for o in oracles:
-            a, b = f.enclose((c - h)[None], (c + h)[None], o)
-            widths[o][k] = b[0] - a[0]
+    true = _lisse.implicit_sampled_ranges(f._tape, np.ascontiguousarray(c), np.ascontiguousarray(hs), samples)
+    lo, hi = c - hs[:, None], c + hs[:, None]
+    widths = {}
+    for o in oracles:
+        a, b = f.enclose(lo, hi, o)
+        widths[o] = b - a
     ratio = {o: widths[o] / true for o in oracles}
     order = {}
     for o in oracles:

@@ -1,15 +1,26 @@
 // Curve and region enumeration on a quadtree over the finest lattice.
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
 #include <unordered_map>
 
+#include "lisse/core/interrupt.hpp"
+#include "lisse/core/memory.hpp"
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
+#include "polylines.hpp"
 
 namespace lisse::implicit {
 namespace {
+
+// Memory estimates: the uniform method holds per finest cell a grid value (8 bytes), 4/3 nodes
+// (24 bytes each), its place in two frontiers (8) and its leaf output (box, class, level, df
+// symbol: 38); the adaptive ones per node the node, its frontier entry, a leaf's output and a
+// corner value in the hash map (about 40 bytes with the map's overhead).
+constexpr int64_t kUniformBytesPerCell = 8 + 32 + 8 + 38;
+constexpr int64_t kAdaptiveBytesPerNode = 24 + 8 + 38 + 40;
 
 struct Node {
   int32_t level, i, j;
@@ -67,9 +78,19 @@ class Corners {
 CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOptions& o) {
   if (root.dims() != 2) throw std::invalid_argument("f: a curve needs a function of 2 variables");
   if (o.depth < 0 || o.depth > 16) throw std::invalid_argument("depth: expected 0..16");
+  if (!o.region && o.method == CurveMethod::FourEight) return fourEightCurve(root, box, o);
+  for (int a = 0; a < 2; ++a)
+    if (!std::isfinite(box[2 * a + 1] - box[2 * a]))
+      throw std::invalid_argument("box: the width of axis " + std::to_string(a) +
+                                  " overflows a double");
   const int D = o.depth;
   const int64_t N = int64_t(1) << D;
   const CurveMethod M = o.region ? CurveMethod::Interval : o.method;
+  const int64_t limit = core::memoryLimit();
+  if (M == CurveMethod::Uniform)  // every node of the full tree, the grid of values, the leaves
+    core::checkMemory(core::saturatingMul(N * N, kUniformBytesPerCell),
+                      "depth: the uniform " + std::to_string(N) + "^2 grid and its quadtree",
+                      "; use a lower depth or an adaptive method", limit);
   const int start = (M == CurveMethod::SemiAdaptive || M == CurveMethod::Pruned)
                         ? std::min(o.coarse, D)
                         : (M == CurveMethod::Uniform ? D : 0);
@@ -83,7 +104,13 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
     std::vector<double> xs(N + 1), ys(N + 1), v((N + 1) * (N + 1));
     for (int64_t i = 0; i <= N; ++i) xs[i] = corners.x(i), ys[i] = corners.y(i);
     double z = 0;
-    evalGrid(root, xs.data(), N + 1, ys.data(), N + 1, &z, 1, v.data());
+    // in bands of rows, so that a Ctrl-C request is seen within one band
+    const int64_t band = std::max<int64_t>(1, (int64_t(1) << 20) / (N + 1));
+    for (int64_t j = 0; j <= N; j += band) {
+      core::pollInterrupt();
+      const int64_t rows = std::min(band, N + 1 - j);
+      evalGrid(root, xs.data(), N + 1, ys.data() + j, rows, &z, 1, v.data() + j * (N + 1));
+    }
     corners.setDense(std::move(v));
     st.pointEvals += (N + 1) * (N + 1);
   }
@@ -219,6 +246,16 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
       }
     }
     if (finest) break;
+    core::pollInterrupt();
+    // the next level's nodes (and the corner values they may ask for) within the limit
+    const int64_t grown = core::saturatingAdd(static_cast<int64_t>(nodes.size()),
+                                              4 * static_cast<int64_t>(split.size()));
+    if (grown > INT32_MAX)
+      throw std::invalid_argument("depth: more than 2^31 quadtree nodes; use a lower depth");
+    core::checkMemory(core::saturatingMul(grown, kAdaptiveBytesPerNode),
+                      "depth: a quadtree of " + std::to_string(grown) + " nodes at level " +
+                          std::to_string(level + 1),
+                      "; use a lower depth", limit);
     std::vector<int32_t> next;
     for (int32_t id : split) {
       Node p = nodes[id];
@@ -264,7 +301,13 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
     }
   };
   emit(0);
-  if (o.region) return res;
+  if (o.region) {
+    for (size_t k = 0; k < res.cellClass.size(); ++k) {
+      if (res.cellClass[k] == kFull) res.insideArea.addBox(&res.cells[4 * k]);
+      if (res.cellClass[k] == kBoundary) res.boundaryArea.addBox(&res.cells[4 * k]);
+    }
+    return res;
+  }
 
   // Marching squares on the finest boundary cells; saddles decided by the centre value.
   std::sort(finestBoundary.begin(), finestBoundary.end());
@@ -333,65 +376,12 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
     fa[q] = corners.at(I, J), fb[q] = corners.at(I2, J2);
   }
   res.vertices.resize(2 * V);
-  if (o.locate == Locate::Midpoint || o.locate == Locate::Linear) {
-    for (size_t q = 0; q < V; ++q) {
-      double t = o.locate == Locate::Midpoint ? 0.5 : fa[q] / (fa[q] - fb[q]);
-      for (int c = 0; c < 2; ++c) res.vertices[2 * q + c] = pa[2 * q + c] + t * (pb[2 * q + c] - pa[2 * q + c]);
-    }
-  } else {  // bisection on [pa, pb], all edges at once
-    std::vector<double> mid(2 * V), fm(V);
-    std::vector<char> done(V, 0);
-    std::vector<size_t> active(V);
-    for (size_t q = 0; q < V; ++q) active[q] = q;
-    for (int it = 0; it < 80 && !active.empty(); ++it) {
-      std::vector<double> pts;
-      for (size_t q : active)
-        for (int c = 0; c < 2; ++c) pts.push_back(0.5 * (pa[2 * q + c] + pb[2 * q + c]));
-      std::vector<double> fv(active.size());
-      evalPoints(root, pts.data(), active.size(), fv.data());
-      st.pointEvals += static_cast<int64_t>(active.size());
-      std::vector<size_t> next;
-      for (size_t r = 0; r < active.size(); ++r) {
-        size_t q = active[r];
-        double m0 = pts[2 * r], m1 = pts[2 * r + 1];
-        res.vertices[2 * q] = m0, res.vertices[2 * q + 1] = m1;
-        const bool collapsed = (m0 == pa[2 * q] && m1 == pa[2 * q + 1]) ||
-                               (m0 == pb[2 * q] && m1 == pb[2 * q + 1]);
-        if (std::fabs(fv[r]) <= o.tolerance || collapsed) continue;
-        if ((fv[r] < 0) == (fa[q] < 0)) pa[2 * q] = m0, pa[2 * q + 1] = m1, fa[q] = fv[r];
-        else pb[2 * q] = m0, pb[2 * q + 1] = m1, fb[q] = fv[r];
-        next.push_back(q);
-      }
-      active = std::move(next);
-    }
-  }
-  // Chains: each vertex has at most one outgoing and one incoming segment.
-  std::vector<int32_t> nextV(V, -1), hasIn(V, 0);
-  for (const Seg& s : segs) {
-    nextV[vid[s.a]] = vid[s.b];
-    hasIn[vid[s.b]] = 1;
-  }
-  std::vector<char> used(V, 0);
-  auto walk = [&](int32_t s0) {
-    int32_t v = s0;
-    bool isClosed = false;
-    while (v >= 0 && !used[v]) {
-      used[v] = 1;
-      res.chainVertices.push_back(v);
-      v = nextV[v];
-      if (v == s0) {
-        isClosed = true;
-        res.chainVertices.push_back(v);
-        break;
-      }
-    }
-    res.chainOffsets.push_back(static_cast<int32_t>(res.chainVertices.size()));
-    res.closed.push_back(isClosed);
-  };
-  for (size_t q = 0; q < V; ++q)
-    if (!hasIn[q] && !used[q]) walk(static_cast<int32_t>(q));
-  for (size_t q = 0; q < V; ++q)
-    if (!used[q]) walk(static_cast<int32_t>(q));
+  detail::locateCrossings(root, o.locate, o.tolerance, std::move(pa), std::move(pb),
+                          std::move(fa), std::move(fb), res.vertices.data(), &st.pointEvals);
+  std::vector<std::pair<int32_t, int32_t>> chained;
+  chained.reserve(segs.size());
+  for (const Seg& s : segs) chained.push_back({vid[s.a], vid[s.b]});
+  detail::chainSegments(chained, V, res);
   return res;
 }
 

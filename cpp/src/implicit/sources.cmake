@@ -6,6 +6,11 @@ list(APPEND LISSE_CORE_SOURCES
   implicit/eval_interval_ad.cpp
   implicit/enclose.cpp
   implicit/curve.cpp
+  implicit/four_eight.cpp
+  implicit/polylines.cpp
+  implicit/region_tree.cpp
+  implicit/exact_sum.cpp
+  implicit/tools.cpp
   implicit/mc_table.cpp
   implicit/surface.cpp
 )
@@ -14,6 +19,9 @@ list(APPEND LISSE_CORE_SOURCES
 set_source_files_properties(
   ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/eval_point.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/curve.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/four_eight.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/polylines.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/tools.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/surface.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-O3")
 set_source_files_properties(

@@ -2,6 +2,7 @@
 // vertices by slot p (x- and y-edges of plane p, then z-edges between planes p and p + 1),
 // each slot in (type, j, i) order; then the extra (polygon-centre) vertices in cell order.
 #include <tbb/blocked_range.h>
+#include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
 #include <tbb/enumerable_thread_specific.h>
 
@@ -11,6 +12,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "lisse/core/interrupt.hpp"
+#include "lisse/core/memory.hpp"
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "lisse/mesh/mesh.hpp"
@@ -273,6 +276,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
     load(st[0], k0);
     int a = 0;
     for (int64_t k = k0; k < k1; ++k) {
+      core::pollInterrupt();
       PlaneState& A = st[a];
       PlaneState& B = st[1 - a];
       load(B, k + 1);
@@ -422,6 +426,18 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   std::copy(box, box + 6, g.box);
   for (int a = 0; a < 3; ++a)
     if (res[a] < 1) throw std::invalid_argument("resolution: expected >= 1 cells per axis");
+  // Neither method holds the 3-D grid: each thread keeps two planes of values, signs and
+  // vertex ids (about 40 bytes per grid point of a layer).
+  const int64_t threads = std::max(1, tbb::this_task_arena::max_concurrency());
+  core::checkMemory(core::saturatingMul(core::saturatingMul(g.nx + 1, g.ny + 1), 40 * threads),
+                    "resolution: the working planes of a " + std::to_string(g.nx) + "x" +
+                        std::to_string(g.ny) + " layer",
+                    "; use fewer cells along x and y");
+  if (g.nx * g.ny >= (int64_t(1) << 31))
+    throw std::invalid_argument("resolution: a " + std::to_string(g.nx) + "x" +
+                                std::to_string(g.ny) +
+                                " layer has more than 2^31 grid points; use fewer cells along x "
+                                "and y");
   std::vector<double> xs(g.nx + 1), ys(g.ny + 1), zs(g.nz + 1);
   for (int64_t i = 0; i <= g.nx; ++i) xs[i] = g.x(i);
   for (int64_t j = 0; j <= g.ny; ++j) ys[j] = g.y(j);
@@ -474,6 +490,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   }
   const int64_t W = g.nx + 1;
   while (!level.empty()) {
+    core::pollInterrupt();
     std::unique_ptr<IntervalLattice> lattice;
     if (!perBox) {
       std::vector<double> rangeLo[3], rangeHi[3];

@@ -8,12 +8,19 @@
 #include <vector>
 
 #include "lisse/implicit/eval.hpp"
+#include "lisse/implicit/exact_sum.hpp"
 #include "lisse/implicit/tape.hpp"
 #include "lisse/mesh/mesh.hpp"
 
 namespace lisse::implicit {
 
-enum class CurveMethod { Uniform, SemiAdaptive, Pruned, Interval, Affine, Hybrid, Optimistic };
+/// FourEight: an adaptive 4-8 mesh (longest-edge bisection of right triangles with the forced
+/// splits of the hypotenuse neighbour, ROAM), so the leaves are conforming (no cracks); every
+/// triangle down to level 4 is split, deeper ones while the oracle's enclosure over the
+/// triangle's bounding box holds 0, down to level 2 * depth (the triangles of the 2^depth
+/// lattice halved); then marching triangles on the leaves (no ambiguous case).
+enum class CurveMethod { Uniform, SemiAdaptive, Pruned, Interval, Affine, Hybrid, Optimistic,
+                         FourEight };
 enum class Locate { Midpoint, Linear, Bisection };
 /// Cell classes of an enumeration tree (DF-expression symbols W, B, X, U).
 enum CellClass : uint8_t { kEmpty = 0, kFull = 1, kBoundary = 2, kUndecided = 3 };
@@ -48,10 +55,18 @@ struct CurveResult {
   std::vector<uint8_t> cellClass;  ///< #K CellClass
   std::vector<int32_t> cellLevel;  ///< #K
   std::vector<double> ambiguous;   ///< saddle cells #A by 4 (decided by the centre value)
+  std::vector<double> triangles;   ///< FourEight: the leaf triangles #K by 3 by 2 (apex, left,
+                                   ///< right; counter-clockwise); cells are their bounding boxes
+  /// options.region: the exact areas of the float cells proven inside (class B) and of the
+  /// boundary cells (X), so that inside <= area({f < 0} in the box) <= inside + boundary.
+  ExactSum insideArea, boundaryArea;
   CurveStats stats;
 };
 
-/// Curve (or region, with options.region) enumeration on box = {x0, x1, y0, y1}.
+/// Curve (or region, with options.region) enumeration on box = {x0, x1, y0, y1}. The memory
+/// limit (core/memory.hpp) is checked before the lattice of the uniform method and before each
+/// level of the adaptive ones (core::MemoryLimitError); a Ctrl-C request
+/// (core/interrupt.hpp) stops it between blocks of work (core::Interrupted).
 CurveResult enumerateCurve(const Tape& tape, const double box[4], const CurveOptions& options);
 
 /// Marching cubes on a grid of res[0] x res[1] x res[2] cells over box {x0,x1,y0,y1,z0,z1}.
@@ -95,5 +110,9 @@ inline SurfaceResult marchingCubes(const Tape& tape, const double box[6], const 
 /// The triangles as a lisse::Mesh (edges numbered by their lower vertex; no re-validation:
 /// marching cubes output is manifold by construction).
 Mesh surfaceMesh(SurfaceResult&& r);
+
+/// The 4-8 method of enumerateCurve (options.method == FourEight; locate, tolerance and oracle
+/// apply; df stays empty, cellClass is all kUndecided).
+CurveResult fourEightCurve(const Tape& tape, const double box[4], const CurveOptions& options);
 
 }  // namespace lisse::implicit
