@@ -4,6 +4,8 @@
 #include <nanobind/stl/vector.h>
 
 #include "arrays.hpp"
+#include "interrupt.hpp"
+#include "progress.hpp"
 #include "lisse/mesh/io.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/mesh/weld.hpp"
@@ -50,18 +52,21 @@ std::string fsPath(nb::handle path) {
 void bindIo(nb::module_& m) {
   m.def(
       "read",
-      [](nb::handle pathArg) {
+      [](nb::handle pathArg, nb::handle callback) {
         const std::string path = fsPath(pathArg);
         std::vector<std::string> warnings;
         Mesh mesh;
         {
+          InterruptScope interruptible;
+          ProgressBinding progress(callback);
           nb::gil_scoped_release release;
           mesh = Mesh::fromData(io::readMesh(path, &warnings));
+          progress.finish();
         }
         warnAll(warnings);
         return mesh;
       },
-      "path"_a,
+      "path"_a, "progress"_a = nb::none(),
       "Reads a mesh by extension: .obj (with OpenSubdiv's `t` crease/corner/hole/option tags\n"
       "and vt UVs), .off, .ply (ASCII or binary), .stl (ASCII or binary; welded).\n"
       "Raises OSError naming the file and line for unreadable or malformed files, and\n"
@@ -72,6 +77,7 @@ void bindIo(nb::module_& m) {
         const std::string path = fsPath(pathArg);
         std::vector<std::string> warnings;
         {
+          InterruptScope interruptible;
           nb::gil_scoped_release release;
           io::writeMesh(path, mesh.toData(), binary, &warnings);
         }

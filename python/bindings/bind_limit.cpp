@@ -4,6 +4,8 @@
 #include <nanobind/stl/tuple.h>
 
 #include "arrays.hpp"
+#include "interrupt.hpp"
+#include "progress.hpp"
 #include "lisse/limit/closest_point.hpp"
 #include "lisse/limit/limit.hpp"
 #include "lisse/limit/tessellate.hpp"
@@ -156,7 +158,7 @@ void bindLimit(nb::module_& m) {
       "_tessellate",
       [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
          const std::string& creaseMethod, const std::string& triangleRule,
-         CArray<int32_t> rates, const std::string& backend) {
+         CArray<int32_t> rates, const std::string& backend, nb::handle callback) {
         const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule);
         if (static_cast<int64_t>(rates.size()) != cage.numFaces())
           throw std::invalid_argument("rate: expected one per face (" +
@@ -164,18 +166,22 @@ void bindLimit(nb::module_& m) {
         const limit::Backend b = parseBackend(backend);
         limit::Tessellation t;
         {
+          InterruptScope interruptible;
+          ProgressBinding progress(callback);
           nb::gil_scoped_release release;
           t = limit::tessellate(cage, o, rates.data(), 0, b);
+          progress.finish();
         }
         return nb::make_tuple(std::move(t.mesh), rows3(std::move(t.normals)));
       },
       "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "rates"_a.noconvert(), "backend"_a);
+      "rates"_a.noconvert(), "backend"_a, "progress"_a = nb::none());
   m.def(
       "_closest_point",
       [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
          const std::string& creaseMethod, const std::string& triangleRule, CArray<double> points,
-         int rate, int iterations, int candidates, const std::string& backend) {
+         int rate, int iterations, int candidates, const std::string& backend,
+         nb::handle callback) {
         const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule);
         const int64_t n = static_cast<int64_t>(points.size() / 3);
         limit::ClosestPointOptions s;
@@ -183,8 +189,11 @@ void bindLimit(nb::module_& m) {
         s.backend = parseBackend(backend);
         limit::ClosestPoints r;
         {
+          InterruptScope interruptible;
+          ProgressBinding progress(callback);
           nb::gil_scoped_release release;
           r = limit::closestPoints(cage, o, points.data(), n, s);
+          progress.finish();
         }
         const size_t N = static_cast<size_t>(n);
         return nb::make_tuple(owned(std::move(r.faces), {N}), owned(std::move(r.uv), {N, 2}),
@@ -192,7 +201,8 @@ void bindLimit(nb::module_& m) {
                               owned(std::move(r.distances), {N}));
       },
       "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "points"_a.noconvert(), "rate"_a, "iterations"_a, "candidates"_a, "backend"_a);
+      "points"_a.noconvert(), "rate"_a, "iterations"_a, "candidates"_a, "backend"_a,
+      "progress"_a = nb::none());
 }
 
 }  // namespace lisse::py

@@ -6,6 +6,7 @@
 
 #include "arrays.hpp"
 #include "interrupt.hpp"
+#include "progress.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "lisse/subdiv/subdivide.hpp"
@@ -39,15 +40,18 @@ void bindSubdiv(nb::module_& m) {
       "_subdivide",
       [](const Mesh& cage, const std::string& scheme, int levels, const std::string& boundary,
          const std::string& creaseMethod, const std::string& triangleRule,
-         const std::string& backend, int64_t maxBytes) {
+         const std::string& backend, int64_t maxBytes, nb::handle callback) {
         const Options o = makeOptions(scheme, boundary, creaseMethod, triangleRule);
         InterruptScope interruptible;
+        ProgressBinding progress(callback);
         nb::gil_scoped_release release;
-        if (backend == "opensubdiv") return subdiv::subdivideOpenSubdiv(cage, o, levels);
-        return subdiv::subdivide(cage, o, levels, maxBytes);
+        Mesh out = backend == "opensubdiv" ? subdiv::subdivideOpenSubdiv(cage, o, levels)
+                                           : subdiv::subdivide(cage, o, levels, maxBytes);
+        progress.finish();
+        return out;
       },
       "mesh"_a, "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "backend"_a, "max_bytes"_a = 0);
+      "backend"_a, "max_bytes"_a = 0, "progress"_a = nb::none());
   m.def(
       "_estimate_bytes",
       [](const Mesh& cage, const std::string& scheme, int levels) {
@@ -74,20 +78,23 @@ void bindSubdiv(nb::module_& m) {
       .def("__init__",
            [](subdiv::Plan* self, const Mesh& cage, const std::string& scheme, int levels,
               const std::string& boundary, const std::string& creaseMethod,
-              const std::string& triangleRule, int64_t maxBytes) {
+              const std::string& triangleRule, int64_t maxBytes, nb::handle callback) {
              const Options o = makeOptions(scheme, boundary, creaseMethod, triangleRule);
              InterruptScope interruptible;
+             ProgressBinding progress(callback);
              nb::gil_scoped_release release;
              new (self) subdiv::Plan(cage, o, levels, maxBytes);
+             progress.finish();
            },
            "mesh"_a, "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-           "max_bytes"_a = 0)
+           "max_bytes"_a = 0, "progress"_a = nb::none())
       .def_prop_ro("mesh", [](const subdiv::Plan& p) { return p.mesh(); })
       .def_prop_ro("n_base_vertices", &subdiv::Plan::numBaseVertices)
       .def_prop_ro("n_vertices", &subdiv::Plan::numVertices)
       .def("refine",
            [](const subdiv::Plan& p, CArray<double> values,
-              std::optional<nb::ndarray<double, nb::c_contig, nb::device::cpu>> out) -> nb::object {
+              std::optional<nb::ndarray<double, nb::c_contig, nb::device::cpu>> out,
+              nb::handle callback) -> nb::object {
              const int64_t width = values.ndim() == 2 ? static_cast<int64_t>(values.shape(1)) : 1;
              const size_t rows = static_cast<size_t>(p.numVertices());
              if (out) {  // the caller's buffer, e.g. reused frame after frame: nothing allocated
@@ -96,8 +103,10 @@ void bindSubdiv(nb::module_& m) {
                                              std::to_string(width) + " float64 values");
                {
                  InterruptScope interruptible;
+                 ProgressBinding progress(callback);
                  nb::gil_scoped_release release;
                  p.refine(values.data(), width, out->data());
+                 progress.finish();
                }
                return nb::none();
              }
@@ -106,22 +115,27 @@ void bindSubdiv(nb::module_& m) {
              nb::capsule owner(buffer, [](void* q) noexcept { delete[] static_cast<double*>(q); });
              {
                InterruptScope interruptible;
+               ProgressBinding progress(callback);
                nb::gil_scoped_release release;
                p.refine(values.data(), width, buffer);
+               progress.finish();
              }
              size_t shape[2] = {rows, static_cast<size_t>(width)};
              return nb::cast(nb::ndarray<nb::numpy, double>(buffer, 2, shape, owner),
                              nb::rv_policy::take_ownership);
            },
-           "values"_a.noconvert(), "out"_a = nb::none())
-      .def("matrix", [](const subdiv::Plan& p) {
+           "values"_a.noconvert(), "out"_a = nb::none(), "progress"_a = nb::none())
+      .def("matrix", [](const subdiv::Plan& p, nb::handle callback) {
         subdiv::SparseMatrix s;
         {
+          InterruptScope interruptible;
+          ProgressBinding progress(callback);
           nb::gil_scoped_release release;
           s = p.matrix();
+          progress.finish();
         }
         return csr(std::move(s));
-      })
+      }, "progress"_a = nb::none())
       .def("level_matrix", [](const subdiv::Plan& p, int level) {
         subdiv::SparseMatrix s;
         {

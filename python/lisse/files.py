@@ -3,26 +3,33 @@ USD (.usd .usda .usdc) through lisse.usd when usd-core is installed."""
 from __future__ import annotations
 
 from . import _lisse
+from ._progress import reporter
 from .usd import is_usd_path
 
 
-def read(path) -> "_lisse.Mesh":
+def read(path, *, progress=None) -> "_lisse.Mesh":
     """Reads a mesh by extension: .obj (with OpenSubdiv's `t` crease/corner/hole/option tags
     and vt UVs), .off, .ply (ASCII or binary), .stl (ASCII or binary; welded), and
     .usd/.usda/.usdc (the stage's one UsdGeomMesh; lisse.usd.read picks one of several).
     Raises OSError naming the file and line for unreadable or malformed files, ValueError for
-    bad USD attributes, and lisse.TopologyError for connectivity a half-edge mesh cannot hold."""
-    if is_usd_path(path):
-        from . import usd
-        return usd.read(path)
-    return _lisse.read(path)
+    bad USD attributes, and lisse.TopologyError for connectivity a half-edge mesh cannot hold.
+    progress: True (tqdm bar) or a callable(done, total) counting bytes read and parsed;
+    Ctrl-C stops the read with KeyboardInterrupt."""
+    with reporter(progress, "read") as report:
+        if is_usd_path(path):
+            from . import usd
+            mesh = usd.read(path)
+            if report is not None:
+                report(1, 1)
+            return mesh
+        return _lisse.read(path, report)
 
 
 def write(path, mesh, binary: bool = False) -> None:
     """Writes a mesh by extension (.obj keeps sharpness, corners, holes, options and UVs as
     tags; .usda/.usdc/.usd keep them as UsdGeomMesh attributes, on a new stage at /mesh).
     binary=True selects binary PLY/STL (.usd is binary already). Written through a temporary
-    file renamed at the end, so a failed write leaves no partial file."""
+    file renamed at the end, so a failed or interrupted (Ctrl-C) write leaves no partial file."""
     if is_usd_path(path):
         from . import usd
         return usd.write_file(path, mesh)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _lisse
+from ._progress import reporter
 from ._validate import option_word
 from .memory import check_memory
 from .subdivision import (BACKENDS, FVAR_MODES, MAX_LEVELS, _fvar_data, _fvar_mode, _resolve,
@@ -128,7 +129,7 @@ class SubdivisionSurface:
         keep = [True, derivatives >= 1, derivatives >= 1] + [derivatives >= 2] * 3
         return SurfacePoints(*[x if k else None for x, k in zip(r, keep)])
 
-    def tessellate(self, rate=4, *, backend: str | None = None):
+    def tessellate(self, rate=4, *, backend: str | None = None, progress=None):
         """A Mesh on the limit surface and its unit normals (V,3): rate x rate quads per quad
         face, (rate/2)^2 per quad sub-face of an n-gon (rates are then made even), rate^2
         triangles per Loop triangle. rate: an int, or one per face.
@@ -137,6 +138,8 @@ class SubdivisionSurface:
         With per-face rates, a cell along an edge whose neighbour samples it more finely takes
         the neighbour's points too (it becomes a polygon), so no T-junction is left. Holes are
         skipped. Returns (mesh, normals). (C++: ``lisse::limit::tessellate``.)
+        progress: True (tqdm bar) or a callable(done, total) counting points evaluated; Ctrl-C
+        stops the call with KeyboardInterrupt.
 
         >>> tess, normals = lisse.SubdivisionSurface(lisse.shapes.cube()).tessellate(8)"""
         nf = self.mesh.n_faces
@@ -155,10 +158,11 @@ class SubdivisionSurface:
             raise ValueError(f"rate: expected integers 1..{1 << 14}")
         rates = np.ascontiguousarray(rates, dtype=np.int32)
         m, s, b, c, t = self._args()
-        return _lisse._tessellate(m, s, b, c, t, rates, self._backend(backend))
+        with reporter(progress, "tessellate") as report:
+            return _lisse._tessellate(m, s, b, c, t, rates, self._backend(backend), report)
 
     def closest_point(self, points, *, rate: int = 8, iterations: int = 20,
-                      candidates: int = 4, backend: str | None = None):
+                      candidates: int = 4, backend: str | None = None, progress=None):
         """Nearest points of the limit surface to `points` (P,3), finite.
 
         The limit is tessellated at `rate` (its deviation from the limit measured) and held in a
@@ -166,6 +170,9 @@ class SubdivisionSurface:
         (sub-)face domain of each cell that may hold the answer (at most `candidates` per point,
         nearest first), from that cell's nearest point; the nearest result is kept.
         (C++: ``lisse::limit::closestPoints``.)
+
+        progress: True (tqdm bar) or a callable(done, total); Ctrl-C stops the call with
+        KeyboardInterrupt.
 
         Returns (faces (P,), uv (P,2), positions (P,3), distances (P,))."""
         q = np.asarray(points, dtype=np.float64)
@@ -180,8 +187,10 @@ class SubdivisionSurface:
                     or not lo <= value <= hi:
                 raise ValueError(f"{name}: expected an integer {lo}..{hi}, got {value!r}")
         m, s, b, c, t = self._args()
-        return _lisse._closest_point(m, s, b, c, t, np.ascontiguousarray(q), int(rate),
-                                     int(iterations), int(candidates), self._backend(backend))
+        with reporter(progress, "closest points") as report:
+            return _lisse._closest_point(m, s, b, c, t, np.ascontiguousarray(q), int(rate),
+                                         int(iterations), int(candidates),
+                                         self._backend(backend), report)
 
     def evaluate_face_varying(self, faces, uv, values=None, indices=None, mode="all", *,
                               backend: str | None = None) -> np.ndarray:

@@ -10,6 +10,7 @@ import numbers
 import numpy as np
 
 from . import _lisse
+from ._progress import reporter
 from ._validate import option_word
 from .memory import check_memory
 
@@ -27,6 +28,12 @@ DEFAULTS = {"boundary": "edge-and-corner", "crease_method": "uniform", "triangle
 
 MAX_LEVELS = 64  # beyond any mesh's reach (one quad has 4^levels faces); see kMaxRefineLevels
 
+
+
+def _report_done(report):
+    """The one report of a call whose kernel does not tick (the other schemes): done == total."""
+    if report is not None:
+        report(1, 1)
 
 def _required_word(value, name, accepted):
     if value is None:
@@ -84,7 +91,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
 def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary: str | None = None,
               crease_method: str | None = None, triangle_rule: str | None = None,
               backend: str = "lisse", loop_weights: str = "loop",
-              max_memory: int | None = None) -> "_lisse.Mesh":
+              max_memory: int | None = None, progress=None) -> "_lisse.Mesh":
     """Uniformly subdivides `mesh` `levels` times and returns the refined Mesh.
 
     scheme: 'catmull-clark' (any polygons), 'loop' (triangles only), 'bilinear' -- with
@@ -103,6 +110,8 @@ def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary:
     when it is built or read); non-manifold vertices are sharpened as OpenSubdiv does.
     max_memory: bytes; a request estimated above it (default: lisse.get_memory_limit()) is
     refused before anything is allocated with lisse.MemoryLimitError.
+    progress: True for a tqdm bar, or a callable(done, total) (see lisse._progress); Ctrl-C
+    stops the call with KeyboardInterrupt.
 
     >>> cube = lisse.shapes.creased_cube(2.5)
     >>> lisse.subdivide(cube, levels=2).n_faces
@@ -116,9 +125,13 @@ def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary:
         if backend == "opensubdiv":
             raise ValueError(f"backend: OpenSubdiv has no {kernel!r} scheme; use backend='lisse'")
         from . import schemes
-        return _lisse._scheme_subdivide(mesh, kernel, levels, 0, max_bytes)
-    return _lisse._subdivide(mesh, kernel, levels, o["boundary"], o["crease_method"],
-                             o["triangle_rule"], backend, max_bytes)
+        with reporter(progress, "subdivide") as report:
+            out = _lisse._scheme_subdivide(mesh, kernel, levels, 0, max_bytes)
+            _report_done(report)
+        return out
+    with reporter(progress, "subdivide") as report:
+        return _lisse._subdivide(mesh, kernel, levels, o["boundary"], o["crease_method"],
+                                 o["triangle_rule"], backend, max_bytes, report)
 
 
 class SubdivisionPlan:
@@ -133,17 +146,19 @@ class SubdivisionPlan:
     def __init__(self, mesh, scheme: str = "catmull-clark", levels: int = 1, *,
                  boundary: str | None = None, crease_method: str | None = None,
                  triangle_rule: str | None = None, loop_weights: str = "loop",
-                 max_memory: int | None = None):
+                 max_memory: int | None = None, progress=None):
         kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
                                      max_memory, loop_weights)
         max_bytes = max_memory or 0
         self.scheme, self.levels, self.options = scheme, levels, dict(o)
         self._cage = mesh
-        if kernel in OPENSUBDIV_SCHEMES:
-            self._plan = _lisse._Plan(mesh, kernel, levels, o["boundary"], o["crease_method"],
-                                      o["triangle_rule"], max_bytes)
-        else:
-            self._plan = _lisse._SchemePlan(mesh, kernel, levels, 0, max_bytes)
+        with reporter(progress, "subdivision plan") as report:
+            if kernel in OPENSUBDIV_SCHEMES:
+                self._plan = _lisse._Plan(mesh, kernel, levels, o["boundary"], o["crease_method"],
+                                          o["triangle_rule"], max_bytes, report)
+            else:
+                self._plan = _lisse._SchemePlan(mesh, kernel, levels, 0, max_bytes)
+                _report_done(report)
         self._mesh = None
 
     @property
@@ -160,11 +175,12 @@ class SubdivisionPlan:
     def n_vertices(self) -> int:
         return self._plan.n_vertices
 
-    def refine(self, values, out: np.ndarray | None = None) -> np.ndarray:
+    def refine(self, values, out: np.ndarray | None = None, *, progress=None) -> np.ndarray:
         """values (V0,) or (V0, k) float -> (VL,) or (VL, k) float64.
 
         out: an optional C-contiguous float64 array of the result's shape to write into (no
-        allocation: reuse it frame after frame); it is returned."""
+        allocation: reuse it frame after frame); it is returned.
+        progress: True (tqdm bar) or a callable(done, total), as for lisse.subdivide."""
         a = np.asarray(values)
         if a.dtype == object or not np.issubdtype(a.dtype, np.number):
             raise ValueError(f"values: expected a numeric array, got dtype {a.dtype}")
@@ -178,12 +194,20 @@ class SubdivisionPlan:
             if (not isinstance(out, np.ndarray) or out.shape != shape or out.dtype != np.float64
                     or not out.flags.c_contiguous or not out.flags.writeable):
                 raise ValueError(f"out: expected a writeable C-contiguous float64 array of shape {shape}")
-            if isinstance(self._plan, _lisse._Plan):
-                self._plan.refine(a.reshape(a.shape[0], -1), out.reshape(self.n_vertices, -1))
-            else:
-                out.reshape(self.n_vertices, -1)[...] = self._plan.refine(a.reshape(a.shape[0], -1))
+            with reporter(progress, "refine") as report:
+                if isinstance(self._plan, _lisse._Plan):
+                    self._plan.refine(a.reshape(a.shape[0], -1), out.reshape(self.n_vertices, -1),
+                                      report)
+                else:
+                    out.reshape(self.n_vertices, -1)[...] = self._plan.refine(a.reshape(a.shape[0], -1))
+                    _report_done(report)
             return out
-        result = self._plan.refine(a.reshape(a.shape[0], -1))
+        with reporter(progress, "refine") as report:
+            if isinstance(self._plan, _lisse._Plan):
+                result = self._plan.refine(a.reshape(a.shape[0], -1), None, report)
+            else:
+                result = self._plan.refine(a.reshape(a.shape[0], -1))
+                _report_done(report)
         return result[:, 0] if flat else result
 
     def refine_face_varying(self, values=None, indices=None, mode="all", *,
@@ -202,14 +226,19 @@ class SubdivisionPlan:
                                    crease_method=o["crease_method"],
                                    triangle_rule=o["triangle_rule"], backend=backend)
 
-    def matrix(self, level: int | None = None):
+    def matrix(self, level: int | None = None, *, progress=None):
         """The refinement as a scipy.sparse.csr_matrix of shape (VL, V0); with `level`, that
         level's own matrix (vertices of level+1 by vertices of level), so that
         matrix() == matrix(L-1) @ ... @ matrix(0)."""
         import scipy.sparse
 
         if level is None:
-            parts = self._plan.matrix()
+            with reporter(progress, "matrix") as report:
+                if isinstance(self._plan, _lisse._Plan):
+                    parts = self._plan.matrix(report)
+                else:
+                    parts = self._plan.matrix()
+                    _report_done(report)
         else:
             if isinstance(level, bool) or not isinstance(level, numbers.Integral) or not 0 <= level < self.levels:
                 raise ValueError(f"level: expected an integer 0..{self.levels - 1}, got {level!r}")

@@ -4,16 +4,21 @@
 #include <gtest/gtest.h>
 #include <pthread.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "../../cpp/src/mesh/io_common.hpp"
 #include "lisse/core/errors.hpp"
 #include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
+#include "lisse/core/progress.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "lisse/implicit/tape.hpp"
 #include "lisse/mesh/io.hpp"
@@ -219,6 +224,51 @@ TEST(Interrupt, AStopRequestEndsTheKernels) {
                core::Interrupted);
   core::clearInterrupt();
   EXPECT_EQ(lisse::subdiv::subdivide(cube(), o, 2).numFaces(), 96);
+}
+
+TEST(Progress, ReportsOnlyOnTheOwnerMonotoneEndingAtTotal) {
+  std::vector<std::pair<int64_t, int64_t>> seen;
+  const std::thread::id owner = std::this_thread::get_id();
+  bool elsewhere = false;
+  core::Progress p(
+      [&](int64_t done, int64_t total) {
+        elsewhere |= std::this_thread::get_id() != owner;
+        seen.emplace_back(done, total);
+      },
+      std::chrono::milliseconds(0));
+  p.addTotal(4000);
+  std::vector<std::thread> workers;
+  for (int t = 0; t < 3; ++t)
+    workers.emplace_back([&] {
+      for (int i = 0; i < 1000; ++i) p.advance(1);  // workers only count
+    });
+  for (int i = 0; i < 1000; ++i) p.advance(1);  // the owner counts and reports
+  for (auto& w : workers) w.join();
+  p.finish();
+  EXPECT_FALSE(elsewhere);
+  ASSERT_FALSE(seen.empty());
+  for (size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_LE(seen[i].first, seen[i].second);
+    if (i) EXPECT_LE(seen[i - 1].first, seen[i].first);
+  }
+  EXPECT_EQ(seen.back(), std::make_pair(int64_t(4000), int64_t(4000)));
+}
+
+TEST(Progress, KernelsTickTheCurrentProgress) {
+  int64_t last = 0, reports = 0;
+  core::Progress p([&](int64_t done, int64_t) { last = done, ++reports; },
+                   std::chrono::milliseconds(0));
+  {
+    core::ProgressScope scope(&p);
+    lisse::subdiv::Options o;
+    lisse::subdiv::subdivide(cube(), o, 3);
+  }
+  EXPECT_EQ(core::currentProgress(), nullptr);
+  EXPECT_GT(p.total(), 0);
+  EXPECT_EQ(p.done(), p.total());
+  EXPECT_EQ(p.total(), 4 + 16 + 64);  // each level weighs four times its parent
+  p.finish();
+  EXPECT_EQ(last, p.total());
 }
 
 }  // namespace

@@ -5,6 +5,9 @@
 #include <glm/glm.hpp>
 #include <tbb/parallel_for.h>
 
+#include "lisse/core/interrupt.hpp"
+#include "lisse/core/progress.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -144,7 +147,11 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       return code[a] < code[b] || (code[a] == code[b] && a < b);
     });
   }
+  core::Progress* progress = core::currentProgress();  // progress=: queries searched
+  if (progress) progress->addTotal(n);
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 256), [&](const auto& r) {
+    core::pollInterrupt();
+    if (progress) progress->advance(static_cast<int64_t>(r.size()));
     std::vector<std::pair<int32_t, double>> near;
     int32_t previous = -1;
     for (int64_t k = r.begin(); k < r.end(); ++k) {
@@ -205,6 +212,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     const Evaluation ev = evaluateWith(backend, cage, options, af.data(), auv.data(),
                                        static_cast<int64_t>(af.size()), 2);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1024), [&](const auto& r) {
+      core::pollInterrupt();
       for (size_t j = r.begin(); j < r.end(); ++j) {
         Run& run = runs[active[j]];
         const dvec3 q(points[3 * run.query], points[3 * run.query + 1], points[3 * run.query + 2]);

@@ -16,6 +16,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "lisse/core/interrupt.hpp"
+#include "lisse/core/progress.hpp"
 #include "lisse/limit/limit.hpp"
 #include "limit/masks.hpp"
 #include "subdiv/interpolate.hpp"
@@ -613,6 +615,9 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
   }
   auto index = [&](size_t j) { return sorted ? j : order[j]; };
   FaceEvaluator ev{options, loop, derivatives, maxDepth, out};
+  // Ctrl-C and progress= (points evaluated): polled per chunk of both passes.
+  core::Progress* progress = core::currentProgress();
+  if (progress) progress->addTotal(static_cast<int64_t>(N));
 
   // Pass 1, in chunks of the grouped order: the regular faces, each face's patch built once for
   // its run of points (a face cut by a chunk boundary is set up in both chunks; each output is
@@ -623,7 +628,8 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
     std::array<Vec3, 16> G;
     std::array<Vec3, 12> T;
     Local loc{};
-    size_t j = r.begin();
+    core::pollInterrupt();
+    size_t j = r.begin(), deferred = 0;
     while (j < r.end()) {
       const int32_t f0 = faces[index(j)];
       size_t e = j + 1;
@@ -631,6 +637,7 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
       const int size0 = base.L.faceLength(f0);
       if (!(loop ? regularTriangle(base, f0, T) : (size0 == 4 && regularGrid(base, f0, G)))) {
         pending.local().emplace_back(j, e);
+        deferred += e - j;
       } else if (loop) {
         for (; j < e; ++j) {
           const size_t i = index(j);
@@ -650,6 +657,7 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
       }
       j = e;
     }
+    if (progress) progress->advance(static_cast<int64_t>(r.size() - deferred));
   });
   std::vector<Run> runs;
   for (auto& v : pending) runs.insert(runs.end(), v.begin(), v.end());
@@ -686,6 +694,7 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
   }
   tbb::parallel_for(tbb::blocked_range<size_t>(0, runs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t q = r.begin(); q < r.end(); ++q) {
+      core::pollInterrupt();
       const auto [j0, e] = runs[q];
       const int32_t f0 = faces[index(j0)];
       std::vector<Item> items;
@@ -696,6 +705,7 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
       }
       if (ev.levels) ev.refine(levels[0], regionFace[q], base.L.faceLength(f0), 0, items, Affine{});
       else ev.refine(base, f0, base.L.faceLength(f0), 0, items, Affine{});
+      if (progress) progress->advance(static_cast<int64_t>(e - j0));
     }
   });
   return out;

@@ -1,6 +1,7 @@
 // Tessellation of the limit surface: the sampling pattern (points shared along cage edges and
 // vertices, exact fractions along each edge so faces of different rates meet where their points
 // coincide, stitched cells), then one evaluation of all points.
+#include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
 #include "lisse/limit/tessellate.hpp"
 
@@ -345,6 +346,7 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   out.uv.resize(2 * np);
   B.vertexId.assign(nv, -1);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
+    core::pollInterrupt();
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
       const FaceGrid g = grid(f);
@@ -408,6 +410,7 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   out.polySizes.resize(polyBase[nf]), out.polyFaces.resize(polyBase[nf]);
   out.polyVertices.resize(cornerBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
+    core::pollInterrupt();
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;

@@ -13,7 +13,9 @@
 #include <stdexcept>
 
 #include "io_common.hpp"
+#include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
+#include "lisse/core/progress.hpp"
 
 namespace lisse::io {
 namespace detail {
@@ -39,9 +41,20 @@ std::string readFile(const std::string& path) {
     }
     bytes.reserve(static_cast<size_t>(st.st_size));
   }
+  // progress= counts bytes read, then bytes parsed (LineReader); Ctrl-C is polled per block.
+  core::progressAddTotal(static_cast<int64_t>(bytes.capacity()));
   char buf[1 << 16];
   size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.append(buf, n);
+  try {
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
+      bytes.append(buf, n);
+      core::pollInterrupt();
+      core::progressAdvance(static_cast<int64_t>(n));
+    }
+  } catch (...) {
+    std::fclose(f);
+    throw;
+  }
   // fopen succeeds on a directory; the read then fails (EISDIR), so check ferror too.
   bool bad = std::ferror(f);
   int err = errno;
@@ -68,6 +81,14 @@ std::string_view LineReader::rawLine() {
 
 bool LineReader::next(std::string_view& line) {
   if (pos_ >= text_.size()) return false;
+  if ((nextLine_ & 0xfff) == 0) {  // every 4096 lines: Ctrl-C and progress= (bytes parsed)
+    core::pollInterrupt();
+    if (core::Progress* p = core::currentProgress()) {
+      if (reported_ == 0) p->addTotal(static_cast<int64_t>(text_.size()));
+      p->advance(static_cast<int64_t>(pos_ - reported_));
+      reported_ = pos_;
+    }
+  }
   lineNo_ = nextLine_;
   line = rawLine();
   if (!continuation_ || line.empty() || line.back() != '\\') return true;
@@ -231,7 +252,18 @@ void writeAtomically(const std::string& path, const std::string& bytes) {
   // Errors name the target the caller asked for; the temporary file is an implementation detail.
   if (!f) throw IoError("cannot open '" + path + "' for writing: " + std::strerror(errno));
   int err = 0;
-  if (std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size()) err = errno ? errno : EIO;
+  // In blocks, polling Ctrl-C: an interrupted write removes the temporary file (nothing
+  // half-written is left, the target is untouched).
+  constexpr size_t kBlock = size_t(1) << 22;
+  for (size_t at = 0; at < bytes.size() && !err; at += kBlock) {
+    if (core::interruptRequested()) {
+      std::fclose(f);
+      std::remove(tmp.c_str());
+      throw core::Interrupted();
+    }
+    const size_t n = std::min(kBlock, bytes.size() - at);
+    if (std::fwrite(bytes.data() + at, 1, n, f) != n) err = errno ? errno : EIO;
+  }
   if (std::fflush(f) != 0 && !err) err = errno;
   if (std::fclose(f) != 0 && !err) err = errno;  // close reports delayed errors (disk full, NFS)
   if (!err && std::rename(tmp.c_str(), path.c_str()) != 0) {

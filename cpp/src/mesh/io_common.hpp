@@ -50,6 +50,7 @@ class LineReader {
   size_t pos_ = 0;
   size_t nextLine_ = 1;
   size_t lineNo_ = 0;
+  size_t reported_ = 0;  // bytes already counted as progress
   std::string joined_;  // storage for continued lines
 };
 

@@ -11,6 +11,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "lisse/core/interrupt.hpp"
+#include "lisse/core/progress.hpp"
 #include "subdiv/interpolate.hpp"
 #include "subdiv/refine.hpp"
 #include "subdiv/rules.hpp"
@@ -26,6 +28,16 @@ struct Plan::Kernel {
   std::mutex scratchMutex;
   std::vector<double> scratchA, scratchB;
 };
+
+namespace {
+// The vertices of the intermediate levels (1 .. L-1): with the last level's, the rows refine()
+// and matrix() make (progress=).
+int64_t refinedRows(const std::vector<Level>& parents) {
+  int64_t rows = 0;
+  for (size_t l = 1; l < parents.size(); ++l) rows += parents[l].numVertices;
+  return rows;
+}
+}  // namespace
 
 Plan::~Plan() = default;
 Plan::Plan(Plan&&) noexcept = default;
@@ -57,6 +69,8 @@ void Plan::refine(const double* in, int64_t width, double* out) const {
   std::vector<double>& a = lock.owns_lock() ? kernel_->scratchA : ownA;
   std::vector<double>& b = lock.owns_lock() ? kernel_->scratchB : ownB;
   const double* src = in;
+  // progress=: rows refined, level by level
+  core::progressAddTotal(numVertices() + refinedRows(kernel_->levels));
   for (size_t l = 0; l < kernel_->levels.size(); ++l) {
     const bool isLast = l + 1 == kernel_->levels.size();
     const Level& child = isLast ? kernel_->last : kernel_->levels[l + 1];
@@ -69,6 +83,7 @@ void Plan::refine(const double* in, int64_t width, double* out) const {
       dst = b.data();
     }
     interpolate(kernel_->levels[l], child, options_, src, dst, static_cast<int>(width));
+    core::progressAdvance(n);
     if (!isLast) {
       a.swap(b);
       src = a.data();
@@ -214,12 +229,16 @@ SparseMatrix Plan::matrix() const {
   acc.w.assign(numBase_, 1.0);
   for (int64_t i = 0; i <= numBase_; ++i) acc.offsets[i] = i;
   for (int64_t i = 0; i < numBase_; ++i) acc.cols[i] = static_cast<int32_t>(i);
+  // progress=: rows built, level by level
+  core::progressAddTotal(numVertices() + refinedRows(kernel_->levels));
   for (size_t l = 0; l < kernel_->levels.size(); ++l) {
+    core::pollInterrupt();
     const SparseMatrix m = levelMatrix(static_cast<int>(l));
     const int64_t rows = m.rows;
     std::vector<Row> out(rows);
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, rows, 256),
                       [&](const tbb::blocked_range<int64_t>& range) {
+      core::pollInterrupt();  // Ctrl-C: per block
       for (int64_t i = range.begin(); i < range.end(); ++i) {
         Row& r = out[i];
         for (int64_t k = m.rowOffsets[i]; k < m.rowOffsets[i + 1]; ++k) {
@@ -241,6 +260,7 @@ SparseMatrix Plan::matrix() const {
         next.w[next.offsets[i] + k] = out[i][k].second;
       }
     acc = std::move(next);
+    core::progressAdvance(rows);
   }
   SparseMatrix s;
   s.rows = static_cast<int64_t>(acc.offsets.size()) - 1;

@@ -9,6 +9,7 @@
 
 #include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
+#include "lisse/core/progress.hpp"
 #include "subdiv/interpolate.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "subdiv/refine.hpp"
@@ -57,8 +58,14 @@ void checkRequest(const Mesh& cage, const Options& options, int levels, int64_t 
 
 Refined refineLevels(Level level, std::vector<double> points, const Options& options, int levels,
                      std::vector<Level>* parents) {
+  // progress=: level l costs about 4^l (each level has about four times its parent's elements)
+  auto weight = [](int l) { return int64_t(1) << (2 * std::min(l, 24)); };
+  int64_t total = 0;
+  for (int l = 1; l <= levels; ++l) total += weight(l);
+  core::progressAddTotal(total);
   for (int l = 1; l <= levels; ++l) {
     core::pollInterrupt();  // between levels; the kernels' loops poll per block too
+    if (l > 1) core::progressAdvance(weight(l - 1));
     std::vector<double> next;
     Level child = refineLevel(level, options, l == levels, &next, 3);
     interpolate(level, child, options, points.data(), next.data(), 3);
@@ -66,6 +73,7 @@ Refined refineLevels(Level level, std::vector<double> points, const Options& opt
     if (parents) parents->push_back(std::move(level));
     level = std::move(child);
   }
+  if (levels > 0) core::progressAdvance(weight(levels));
   return {std::move(level), std::move(points)};
 }
 
