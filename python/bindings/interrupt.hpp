@@ -7,6 +7,7 @@
 #include <Python.h>
 
 #include <csignal>
+#include <exception>
 
 #include "lisse/core/interrupt.hpp"
 
@@ -23,7 +24,12 @@ class InterruptScope {
     installed_ = true;
   }
   ~InterruptScope() {
-    if (installed_) PyOS_setsig(SIGINT, previous_);
+    if (!installed_) return;
+    PyOS_setsig(SIGINT, previous_);
+    // Ctrl-C came after the kernel's last poll (the call completed, nothing was discarded):
+    // hand it to Python as if it had arrived now, so it raises KeyboardInterrupt at the next
+    // bytecode instead of being lost. When Interrupted is unwinding the call it is raised already.
+    if (core::interruptRequested() && std::uncaught_exceptions() == 0) PyErr_SetInterrupt();
   }
   InterruptScope(const InterruptScope&) = delete;
   InterruptScope& operator=(const InterruptScope&) = delete;

@@ -163,6 +163,7 @@ void appendDouble(std::string& out, double value) {
 
 void appendAsciiPointsAndFaces(const MeshData& d, std::string& out) {
   for (size_t i = 0; i < d.points.size(); i += 3) {
+    if ((i & 0x3ffff) == 0) core::pollInterrupt();  // Ctrl-C while formatting (nothing written yet)
     for (int k = 0; k < 3; ++k) {
       if (k) out += ' ';
       appendDouble(out, d.points[i + k]);
@@ -171,6 +172,7 @@ void appendAsciiPointsAndFaces(const MeshData& d, std::string& out) {
   }
   size_t c = 0;
   for (int32_t n : d.faceSizes) {
+    if ((c & 0xffff) < static_cast<size_t>(n)) core::pollInterrupt();  // about every 64K corners
     out += std::to_string(n);
     for (int32_t k = 0; k < n; ++k) out += ' ' + std::to_string(d.faceVertices[c++]);
     out += '\n';

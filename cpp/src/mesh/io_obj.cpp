@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io_common.hpp"
+#include "lisse/core/interrupt.hpp"
 #include "lisse/mesh/io.hpp"
 
 namespace lisse::io {
@@ -303,6 +304,7 @@ namespace detail {
 void formatObjTo(const MeshData& d, std::string& out) {
   out += "# written by lisse\n";
   for (size_t i = 0; i < d.points.size(); i += 3) {
+    if ((i & 0x3ffff) == 0) core::pollInterrupt();  // Ctrl-C while formatting (nothing written yet)
     out += "v";
     for (int k = 0; k < 3; ++k) {
       out += ' ';
@@ -321,6 +323,7 @@ void formatObjTo(const MeshData& d, std::string& out) {
   }
   size_t c = 0;
   for (int32_t n : d.faceSizes) {
+    if ((c & 0xffff) < static_cast<size_t>(n)) core::pollInterrupt();  // about every 64K corners
     out += 'f';
     for (int32_t k = 0; k < n; ++k, ++c) {
       out += ' ';
