@@ -10,6 +10,7 @@
 
 #include "arrays.hpp"
 #include "interrupt.hpp"
+#include "progress.hpp"
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "lisse/implicit/region_tree.hpp"
@@ -319,7 +320,7 @@ void bindImplicit(nb::module_& m) {
       "implicit_curve",
       [](const Tape& t, const CArray<double>& box, const std::string& method, int depth,
          int coarse, const std::string& locate, double tolerance, bool region,
-         const std::string& oracle) {
+         const std::string& oracle, nb::handle callback) {
         if (box.size() != 4) throw std::invalid_argument("box: expected (x0, x1, y0, y1)");
         CurveOptions o;
         static const char* names[] = {"uniform", "semi-adaptive", "pruned", "interval",
@@ -340,8 +341,12 @@ void bindImplicit(nb::module_& m) {
         CurveResult r;
         {
           InterruptScope interruptible;
-          nb::gil_scoped_release rel;
-          r = enumerateCurve(t, box.data(), o);
+          ProgressBinding progress(callback);
+          {
+            nb::gil_scoped_release rel;
+            r = enumerateCurve(t, box.data(), o);
+            progress.finish();
+          }
         }
         nb::dict d;
         size_t V = r.vertices.size() / 2, K = r.cellClass.size(), A = r.ambiguous.size() / 4;
@@ -368,12 +373,12 @@ void bindImplicit(nb::module_& m) {
         return d;
       },
       "tape"_a, "box"_a, "method"_a, "depth"_a, "coarse"_a, "locate"_a, "tolerance"_a,
-      "region"_a, "oracle"_a = "interval");
+      "region"_a, "oracle"_a = "interval", "progress"_a = nb::none());
 
   m.def(
       "implicit_surface",
       [](const Tape& t, const CArray<double>& box, const CArray<int32_t>& res, bool interval,
-         const std::string& oracle, bool shorten) {
+         const std::string& oracle, bool shorten, nb::handle callback) {
         if (box.size() != 6) throw std::invalid_argument("box: expected (x0, x1, y0, y1, z0, z1)");
         if (res.size() != 3) throw std::invalid_argument("resolution: expected 3 values");
         int rr[3] = {res.data()[0], res.data()[1], res.data()[2]};
@@ -385,8 +390,12 @@ void bindImplicit(nb::module_& m) {
         Mesh mesh;
         {
           InterruptScope interruptible;
-          nb::gil_scoped_release rel;
-          r = marchingCubes(t, box.data(), rr, o);
+          ProgressBinding progress(callback);
+          {
+            nb::gil_scoped_release rel;
+            r = marchingCubes(t, box.data(), rr, o);
+            progress.finish();
+          }
         }
         nb::dict d;
         d["point_evaluations"] = r.pointEvals;
@@ -412,7 +421,7 @@ void bindImplicit(nb::module_& m) {
         return nb::make_tuple(std::move(mesh), d);
       },
       "tape"_a, "box"_a, "resolution"_a, "interval"_a, "oracle"_a = "interval",
-      "shorten"_a = true);
+      "shorten"_a = true, "progress"_a = nb::none());
 }
 
 }  // namespace lisse::py

@@ -25,6 +25,7 @@ from fractions import Fraction
 import numpy as np
 
 from . import _lisse
+from ._progress import reporter
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -458,7 +459,8 @@ def _chains(d):
 
 
 def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linear",
-          tolerance: float = 1e-12, coarse: int = 3, oracle: str = "interval") -> CurveResult:
+          tolerance: float = 1e-12, coarse: int = 3, oracle: str = "interval",
+          progress=None) -> CurveResult:
     """Polylines of f(x, y) = 0 in box = (x0, x1, y0, y1) on a 2^depth lattice.
 
     method: uniform (grid + marching squares; saddles decided by the centre value),
@@ -470,7 +472,8 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     crack-free by conforming bisection). locate: midpoint, linear or bisection (until
     |f| <= tolerance). oracle: the range oracle of the methods that consult one (interval,
     pruned, hybrid, optimistic, four-eight), one of ORACLES; method="affine" is interval with
-    oracle="affine"."""
+    oracle="affine". progress: True for a tqdm bar, or a callable(done, total) (see
+    lisse._progress); Ctrl-C stops the call with KeyboardInterrupt."""
     f = _as_function(f, "xy")
     if f.dims != 2:
         raise ValueError(f"f: a curve needs 2 variables, got {f.variables!r}")
@@ -483,8 +486,9 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     if not (isinstance(tolerance, (int, float)) and math.isfinite(tolerance) and tolerance >= 0):
         raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance!r}")
     # memory (lisse's one limit) and Ctrl-C are checked in C++
-    d = _lisse.implicit_curve(f._tape, b, method, depth, coarse, locate, float(tolerance), False,
-                              oracle)
+    with reporter(progress, f"implicit curve ({method})") as report:
+        d = _lisse.implicit_curve(f._tape, b, method, depth, coarse, locate, float(tolerance),
+                                  False, oracle, report)
     polys, closed = _chains(d)
     return CurveResult(polys, closed, d["df"], d["cells"], d["cell_class"], d["ambiguous"],
                        d["stats"], d.get("triangles"), box=None if method == "four-eight" else b)
@@ -528,17 +532,19 @@ def _round(q: Fraction, up: bool) -> float:
     return v
 
 
-def region(f, box, depth: int = 8, oracle: str = "interval") -> RegionResult:
+def region(f, box, depth: int = 8, oracle: str = "interval", progress=None) -> RegionResult:
     """Cells proven inside f < 0, proven outside and boundary on a quadtree of enclosures by
     `oracle` (one of ORACLES), and rigorous bounds on the area of {f < 0} in the box (cell
-    areas summed exactly)."""
+    areas summed exactly). progress: True (tqdm bar) or a callable(done, total), as for curve."""
     f = _as_function(f, "xy")
     if f.dims != 2:
         raise ValueError(f"f: a region needs 2 variables, got {f.variables!r}")
     b = _box(box, 2)
     depth = _int("depth", depth, 0, 16)
     _choice("oracle", oracle, ORACLES)
-    d = _lisse.implicit_curve(f._tape, b, "interval", depth, 0, "linear", 0.0, True, oracle)
+    with reporter(progress, "implicit region") as report:
+        d = _lisse.implicit_curve(f._tape, b, "interval", depth, 0, "linear", 0.0, True, oracle,
+                                  report)
     cells, cls = d["cells"], d["cell_class"]
     inside, outside, boundary = cells[cls == 1], cells[cls == 0], cells[cls == 2]
     # the float cells' areas summed exactly in C++ (the cells the oracle proved)
@@ -551,7 +557,8 @@ def region(f, box, depth: int = 8, oracle: str = "interval") -> RegionResult:
 # ---- surfaces ---------------------------------------------------------------------------------
 
 def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", resolution=64,
-            return_stats: bool = False, oracle: str = "interval", shorten: bool = True):
+            return_stats: bool = False, oracle: str = "interval", shorten: bool = True,
+            progress=None):
     """Triangle Mesh of f(x, y, z) = 0 by marching cubes on resolution cells per axis (an int
     or three). Ambiguous faces by the asymptotic decider (closed, manifold output for surfaces
     inside the box); normals point towards f > 0; vertices by linear interpolation on grid
@@ -564,7 +571,8 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     evaluated on their shortened tapes (same values, bit for bit).
     return_stats=True -> (mesh, {point_evaluations, interval_evaluations, cells_meshed,
     root_tape_length, level_boxes, level_clauses_per_box (per octree level), leaf_points,
-    leaf_clauses_per_point})."""
+    leaf_clauses_per_point}). progress: True for a tqdm bar, or a callable(done, total) (see
+    lisse._progress); Ctrl-C stops the call with KeyboardInterrupt."""
     f = _as_function(f, "xyz")
     if f.dims != 3:
         raise ValueError(f"f: a surface needs 3 variables, got {f.variables!r}")
@@ -577,8 +585,9 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     res = [_int("resolution", int(v) if isinstance(v, (np.integer,)) else v.item()
                 if hasattr(v, "item") else v, 1, 1 << 20) for v in r]
     # the working planes are checked against lisse's memory limit in C++; Ctrl-C stops it
-    mesh, stats = _lisse.implicit_surface(f._tape, b, np.array(res, np.int32),
-                                          method == "interval", oracle, bool(shorten))
+    with reporter(progress, f"implicit surface ({method})") as report:
+        mesh, stats = _lisse.implicit_surface(f._tape, b, np.array(res, np.int32),
+                                              method == "interval", oracle, bool(shorten), report)
     return (mesh, dict(stats)) if return_stats else mesh
 
 

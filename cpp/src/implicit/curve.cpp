@@ -3,11 +3,13 @@
 #include <climits>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
+#include "lisse/core/progress.hpp"
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "polylines.hpp"
@@ -39,7 +41,7 @@ class Corners {
   double x(int64_t I) const { return lattice(box_[0], box_[1], I, n_); }
   double y(int64_t J) const { return lattice(box_[2], box_[3], J, n_); }
   void request(int64_t I, int64_t J) {
-    if (!dense_.empty()) return;  // every lattice value is known
+    if (dense_) return;  // every lattice value is known
     uint64_t k = key(I, J);
     if (map_.count(k)) return;
     map_.emplace(k, 0.0);
@@ -58,17 +60,18 @@ class Corners {
     return static_cast<int64_t>(n);
   }
   double at(int64_t I, int64_t J) const {
-    return dense_.empty() ? map_.at(key(I, J)) : dense_[key(I, J)];
+    return dense_ ? dense_[key(I, J)] : map_.at(key(I, J));
   }
   // all values of the lattice, row by row (the uniform method): looked up without the map
-  void setDense(std::vector<double>&& v) { dense_ = std::move(v); }
+  // (not zero-filled: its pages are touched by the evaluation, band by band, between polls)
+  void setDense(std::unique_ptr<double[]> v) { dense_ = std::move(v); }
 
  private:
   const Tape& tape_;
   int64_t n_;
   double box_[4];
   std::unordered_map<uint64_t, double> map_;
-  std::vector<double> dense_;
+  std::unique_ptr<double[]> dense_;
   std::vector<uint64_t> pendingKeys_;
   std::vector<double> pending_;
 };
@@ -101,21 +104,30 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
   st.rootTape = static_cast<int64_t>(root.size());
 
   if (M == CurveMethod::Uniform) {  // the whole lattice in one grid evaluation
-    std::vector<double> xs(N + 1), ys(N + 1), v((N + 1) * (N + 1));
+    std::vector<double> xs(N + 1), ys(N + 1);
+    std::unique_ptr<double[]> v(new double[static_cast<size_t>((N + 1) * (N + 1))]);
     for (int64_t i = 0; i <= N; ++i) xs[i] = corners.x(i), ys[i] = corners.y(i);
     double z = 0;
     // in bands of rows, so that a Ctrl-C request is seen within one band
-    const int64_t band = std::max<int64_t>(1, (int64_t(1) << 20) / (N + 1));
+    const int64_t band = std::max<int64_t>(1, (int64_t(1) << 18) / (N + 1));
+    core::progressAddTotal(N + 1);
     for (int64_t j = 0; j <= N; j += band) {
       core::pollInterrupt();
+      core::progressAdvance(std::min(band, N + 1 - j));
       const int64_t rows = std::min(band, N + 1 - j);
-      evalGrid(root, xs.data(), N + 1, ys.data() + j, rows, &z, 1, v.data() + j * (N + 1));
+      evalGrid(root, xs.data(), N + 1, ys.data() + j, rows, &z, 1, v.get() + j * (N + 1));
     }
     corners.setDense(std::move(v));
     st.pointEvals += (N + 1) * (N + 1);
   }
 
+  // Ctrl-C within loops over millions of cells: one poll every 2^16 steps
+  int64_t steps = 0;
+  const auto tick = [&steps] {
+    if ((++steps & 0xffff) == 0) core::pollInterrupt();
+  };
   std::vector<Node> nodes;
+  if (M == CurveMethod::Uniform) nodes.reserve(static_cast<size_t>((4 * N * N - 1) / 3));
   nodes.push_back({0, 0, 0});
   std::vector<int32_t> frontier{0};
   auto cellLattice = [&](const Node& n, int64_t* I0, int64_t* J0, int64_t* s) {
@@ -125,6 +137,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
   };
   auto sampleCorners = [&](const std::vector<int32_t>& ids) {
     for (int32_t id : ids) {
+      tick();
       int64_t I0, J0, s;
       cellLattice(nodes[id], &I0, &J0, &s);
       corners.request(I0, J0), corners.request(I0 + s, J0);
@@ -132,6 +145,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
     }
     st.pointEvals += corners.flush();
     for (int32_t id : ids) {
+      tick();
       int64_t I0, J0, s;
       cellLattice(nodes[id], &I0, &J0, &s);
       double v[4] = {corners.at(I0, J0), corners.at(I0 + s, J0), corners.at(I0, J0 + s),
@@ -190,6 +204,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
 
   std::vector<int32_t> finestBoundary;
   for (int level = 0; level <= D; ++level) {
+    core::progressAddTotal(static_cast<int64_t>(frontier.size()));
     std::vector<int32_t> split;
     const bool finest = level == D;
     if (level < start) {
@@ -245,6 +260,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
           if (nodes[id].sign) nodes[id].cls = kBoundary;
       }
     }
+    core::progressAdvance(static_cast<int64_t>(frontier.size()));
     if (finest) break;
     core::pollInterrupt();
     // the next level's nodes (and the corner values they may ask for) within the limit
@@ -258,6 +274,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
                       "; use a lower depth", limit);
     std::vector<int32_t> next;
     for (int32_t id : split) {
+      tick();
       Node p = nodes[id];
       nodes[id].child = static_cast<int32_t>(nodes.size());
       for (int c = 0; c < 4; ++c) {
@@ -277,6 +294,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
   std::function<void(int32_t)> emit = [&](int32_t id) {
     const Node& n = nodes[id];
     if (n.child < 0) {
+      tick();
       int64_t I0, J0, s;
       cellLattice(n, &I0, &J0, &s);
       res.cells.insert(res.cells.end(), {corners.x(I0), corners.x(I0 + s), corners.y(J0),
@@ -318,6 +336,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
   std::vector<int32_t> saddles;
   std::vector<double> centrePts;
   for (int32_t id : finestBoundary) {
+    tick();
     const Node& n = nodes[id];
     double v[4] = {corners.at(n.i, n.j), corners.at(n.i + 1, n.j), corners.at(n.i + 1, n.j + 1),
                    corners.at(n.i, n.j + 1)};
@@ -334,6 +353,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
   st.pointEvals += static_cast<int64_t>(saddles.size());
   size_t si = 0;
   for (int32_t id : finestBoundary) {
+    tick();
     const Node& n = nodes[id];
     const int64_t I = n.i, J = n.j;
     double v[4] = {corners.at(I, J), corners.at(I + 1, J), corners.at(I + 1, J + 1),

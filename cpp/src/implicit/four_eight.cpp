@@ -6,6 +6,7 @@
 
 #include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
+#include "lisse/core/progress.hpp"
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "polylines.hpp"
@@ -125,7 +126,9 @@ CurveResult fourEightCurve(const Tape& tape, const double box[4], const CurveOpt
       lo[2 * q + 1] = Y(std::min({t.a[1], t.l[1], t.r[1]}));
       hi[2 * q + 1] = Y(std::max({t.a[1], t.l[1], t.r[1]}));
     }
+    core::progressAddTotal(static_cast<int64_t>(n));
     enclose(tape, lo.data(), hi.data(), n, o.oracle, rlo.data(), rhi.data());
+    core::progressAdvance(static_cast<int64_t>(n));
     st.oracleEvals += static_cast<int64_t>(n);
     if (o.oracle == Oracle::Interval) st.intervalEvals += static_cast<int64_t>(n);
     if (o.oracle == Oracle::Affine) st.affineEvals += static_cast<int64_t>(n);

@@ -14,6 +14,7 @@
 
 #include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
+#include "lisse/core/progress.hpp"
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "lisse/mesh/mesh.hpp"
@@ -88,6 +89,8 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
                       const KnownCorners* known = nullptr) {
   const mc::Table& T = mc::table();
   const int64_t nx = g.nx, ny = g.ny, nz = g.nz, W = nx + 1, P = g.P();
+  core::Progress* progress = core::currentProgress();  // ticked per layer from any thread
+  if (progress) progress->addTotal(nz);
   // (with known corners nothing is evaluated here: no plane of hoisted clauses either)
   std::unique_ptr<GridEvaluator> evp;
   if (!known) evp = std::make_unique<GridEvaluator>(tape, xs.data(), xs.size(), ys.data(), ys.size());
@@ -277,6 +280,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
     int a = 0;
     for (int64_t k = k0; k < k1; ++k) {
       core::pollInterrupt();
+      if (progress) progress->advance(1);
       PlaneState& A = st[a];
       PlaneState& B = st[1 - a];
       load(B, k + 1);
@@ -491,6 +495,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   const int64_t W = g.nx + 1;
   while (!level.empty()) {
     core::pollInterrupt();
+    core::progressAddTotal(static_cast<int64_t>(level.size()));
     std::unique_ptr<IntervalLattice> lattice;
     if (!perBox) {
       std::vector<double> rangeLo[3], rangeHi[3];
@@ -506,6 +511,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     if (batches.size() < nb) batches.resize(nb);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, nb), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t c = r.begin(); c != r.end(); ++c) {
+        core::pollInterrupt();
         const size_t a = c * kChunk, m = std::min(n, a + kChunk) - a;
         Batch& bt = batches[c];
         bt.rlo.resize(m), bt.rhi.resize(m);
@@ -622,6 +628,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
       for (const auto& [plane, kv] : bt.corners) known[plane].push_back(kv);
     }
     tapes = std::move(nextTapes);
+    core::progressAdvance(static_cast<int64_t>(level.size()));
     level = std::move(next);
     for (auto& rs : ranges) {
       std::vector<std::pair<int32_t, int32_t>> finer;
