@@ -417,7 +417,7 @@ class Bintree(_Tree):
 
 class _LazyQuadtree:
     """.quadtree built from .df and .box on first use (a deep uniform enumeration has millions
-    of nodes: parsing them in Python is not worth paying for unless the tree is asked for)."""
+    of nodes: not worth parsing unless the tree is asked for)."""
 
     @functools.cached_property
     def quadtree(self) -> Quadtree | None:
@@ -828,13 +828,11 @@ def _run_cli(args) -> int:
         if args.output.endswith(".svg"):
             _write_svg(args.output, r, args.box)
         elif args.output.endswith(".obj"):
+            pts = _joined(r)
             with open(args.output, "w") as fh:
-                base = 1
-                for p in r.polylines:
-                    for q in p:
-                        fh.write(f"v {q[0]!r} {q[1]!r} 0\n")
-                    fh.write("l " + " ".join(str(base + i) for i in range(len(p))) + "\n")
-                    base += len(p)
+                fh.write("".join(map("v {!r} {!r} 0\n".format, pts[:, 0].tolist(),
+                                     pts[:, 1].tolist())))
+                fh.write(_records(r, map(str, range(1, len(pts) + 1)), "l ", " ", "\n"))
         else:
             raise ValueError("output: a curve is written as .svg or .obj")
         print(f"{len(r.polylines)} polylines ({sum(r.closed)} closed), {r.stats} -> {args.output}")
@@ -848,16 +846,36 @@ def _run_cli(args) -> int:
     return 0
 
 
+def _joined(r):
+    """All polylines' points, (sum k, 2)."""
+    return np.concatenate(r.polylines) if r.polylines else np.zeros((0, 2))
+
+
+def _records(r, tokens, start, sep, end):
+    """One text record per polyline: start, its points' tokens joined by sep, end (formatted by
+    map over the tokens, no Python loop per point)."""
+    lens = np.fromiter(map(len, r.polylines), np.int64, len(r.polylines))
+    total = int(lens.sum())
+    if not total:
+        return ""
+    last = np.cumsum(lens) - 1
+    pre = np.full(total, "", object)
+    pre[last - lens + 1] = start
+    post = np.full(total, sep, object)
+    post[last] = end
+    return "".join(map("{}{}{}".format, pre.tolist(), tokens, post.tolist()))
+
+
 def _write_svg(path, r, b):
     w, h = b[1] - b[0], b[3] - b[2]
     s = 800 / max(w, h)
-    paths = []
-    for p in r.polylines:
-        d = " ".join(f"{(q[0] - b[0]) * s:.3f},{(b[3] - q[1]) * s:.3f}" for q in p)
-        paths.append(f'<polyline points="{d}" fill="none" stroke="black" stroke-width="1"/>')
+    p = _joined(r)
+    xy = map("{:.3f},{:.3f}".format, ((p[:, 0] - b[0]) * s).tolist(), ((b[3] - p[:, 1]) * s).tolist())
+    paths = _records(r, xy, '<polyline points="', " ",
+                     '" fill="none" stroke="black" stroke-width="1"/>')
     with open(path, "w") as fh:
         fh.write(f'<svg xmlns="http://www.w3.org/2000/svg" width="{w * s:.0f}" height="{h * s:.0f}">'
-                 + "".join(paths) + "</svg>\n")
+                 + paths + "</svg>\n")
 
 
 def main_implicit(argv=None) -> int:

@@ -40,6 +40,11 @@ inline void run(F f, const double* a, int sa, const double* b, int sb, double* o
   }
 }
 
+// Compiled twice, for AVX2 and for the baseline, picked at load time: the same IEEE operations
+// (no FMA: -ffp-contract=off), four lanes per instruction instead of two.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void runClause(const Clause& c, const double* a, int sa, const double* b, int sb, double* out,
                size_t len) {
   switch (c.op) {
@@ -212,6 +217,35 @@ GridEvaluator::GridEvaluator(const Tape& tape, const double* xs, size_t nx, cons
       }
     }
   }
+  // Row slots of the full-dimensional clauses by liveness: a slot is reused once the last
+  // clause reading its value is done, so a tile's working set is the tape's widest cut, not
+  // the whole tape (a CSG model's thousands of rows would not stay in the L1 cache).
+  std::vector<size_t> lastUse(m, 0);
+  for (size_t q = 0; q < m; ++q) {
+    if ((mask[q] & 7) != 7) continue;
+    const Clause& c = cl[q];
+    lastUse[c.a] = q;
+    if (!isUnary(c.op)) lastUse[c.b] = q;
+  }
+  lastUse[m - 1] = m;  // the output stays
+  slot_.assign(m, -1);
+  std::vector<int32_t> freeSlots;
+  std::vector<std::vector<size_t>> freedAt(m);
+  for (size_t q = 0; q < m; ++q) {
+    if ((mask[q] & 7) != 7) continue;
+    if (freeSlots.empty()) slot_[q] = nSlots_++;
+    else slot_[q] = freeSlots.back(), freeSlots.pop_back();
+    // operands read for the last time by q free their slots after q is written
+    const Clause& c = cl[q];
+    for (size_t op : {static_cast<size_t>(c.a), static_cast<size_t>(c.b)}) {
+      if (op == static_cast<size_t>(c.b) && isUnary(c.op)) continue;
+      if (slot_[op] >= 0 && lastUse[op] == q) {
+        freeSlots.push_back(slot_[op]);
+        lastUse[op] = m + 1;  // freed once (a binary clause may read the same operand twice)
+      }
+    }
+    if (lastUse[q] == 0) freeSlots.push_back(slot_[q]);  // never read (dead code)
+  }
 }
 
 // z-dependent clauses without both x and y: whole-plane arrays (at most one axis long)
@@ -253,7 +287,7 @@ void GridEvaluator::plane(double z, double* o, Scratch& s) const {
   // clauses) stay in cache instead of streaming m * nx doubles per row
   constexpr size_t kTile = 64;
   const size_t T = std::min(nx, kTile);
-  rows.resize(m * T);
+  rows.resize(static_cast<size_t>(nSlots_) * T);
   const size_t outK = m - 1;
   for (size_t j = 0; j < ny; ++j) {
     for (size_t i0 = 0; i0 < nx; i0 += T) {
@@ -263,7 +297,7 @@ void GridEvaluator::plane(double z, double* o, Scratch& s) const {
         const Clause& c = cl[q];
         auto access = [&](size_t op, const double** p, int* st) {
           if ((mask[op] & 7) == 7) {
-            *p = &rows[op * T], *st = 1;
+            *p = &rows[slot_[op] * T], *st = 1;
           } else {
             operand(op, j, (mask[op] & 4) ? dyn[op] : stat_[op], p, st);
             if (*st) *p += i0;
@@ -275,7 +309,7 @@ void GridEvaluator::plane(double z, double* o, Scratch& s) const {
         if (isUnary(c.op)) pb = pa, sb = sa;
         else access(c.b, &pb, &sb);
         // the output clause writes straight into the plane
-        double* dst = q == outK ? o + j * nx + i0 : &rows[q * T];
+        double* dst = q == outK ? o + j * nx + i0 : &rows[slot_[q] * T];
         runClause(c, pa, sa, pb, sb, dst, len);
       }
     }
@@ -298,13 +332,14 @@ void GridEvaluator::points(double z, const int64_t* index, size_t n, double* out
   prepare(z, s);
   const auto& dyn = s.dyn;
   auto& rows = s.rows;
-  rows.resize((m + 2) * kLanes);
-  double *ga = &rows[m * kLanes], *gb = &rows[(m + 1) * kLanes];  // gathered operands
+  const size_t S = static_cast<size_t>(nSlots_);
+  rows.resize((S + 2) * kLanes);
+  double *ga = &rows[S * kLanes], *gb = &rows[(S + 1) * kLanes];  // gathered operands
   size_t ii[kLanes], jj[kLanes];
   // operand op at the L points: the full-dimensional rows, or gathered from its axes' arrays
   auto access = [&](size_t op, size_t L, double* buf) -> const double* {
     const uint8_t mk = mask[op];
-    if ((mk & 7) == 7) return &rows[op * kLanes];
+    if ((mk & 7) == 7) return &rows[slot_[op] * kLanes];
     const double* v = ((mk & 4) ? dyn[op] : stat_[op]).data();
     const size_t sx = sxOf(mk);
     for (size_t t = 0; t < L; ++t)
@@ -322,7 +357,7 @@ void GridEvaluator::points(double z, const int64_t* index, size_t n, double* out
       const Clause& c = cl[q];
       const double* pa = access(c.a, L, ga);
       const double* pb = isUnary(c.op) ? pa : access(c.b, L, gb);
-      runClause(c, pa, 1, pb, 1, &rows[q * kLanes], L);
+      runClause(c, pa, 1, pb, 1, &rows[slot_[q] * kLanes], L);
     }
     const double* r = access(outK, L, ga);
     std::copy(r, r + L, out + base);

@@ -52,6 +52,8 @@ class GridEvaluator {
   const Tape& tape_;
   size_t nx_, ny_;
   std::vector<std::vector<double>> stat_;
+  std::vector<int32_t> slot_;  // row slot of each full-dimensional clause (-1: others)
+  int32_t nSlots_ = 0;
 };
 
 /// Flag bits of an interval result.
