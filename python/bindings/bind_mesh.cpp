@@ -119,7 +119,7 @@ void bindMesh(nb::module_& m) {
              nb::handle faceVertices) {
             new (self) Mesh(construct(points, faces, faceSizes, faceVertices));
           },
-          "points"_a, "faces"_a = nb::none(), nb::kw_only(), "face_sizes"_a = nb::none(),
+          "points"_a.none(), "faces"_a = nb::none(), nb::kw_only(), "face_sizes"_a = nb::none(),
           "face_vertices"_a = nb::none(),
           "Validates everything: finite points, indices in range, faces of >= 3 distinct\n"
           "vertices, at most two faces per edge with consistent orientation (else\n"
@@ -190,7 +190,7 @@ void bindMesh(nb::module_& m) {
         for (size_t i = 0; i < v.shape(0); ++i)
           self.setEdgeSharpness(e.data()[2 * i], e.data()[2 * i + 1], v.data()[i]);
       },
-      "edges"_a, "values"_a,
+      "edges"_a.none(), "values"_a.none(),
       "Sets the sharpness of edges given by vertex pairs (K, 2); values (K,) or one number.\n"
       "A pair that is not an edge raises ValueError naming it.");
   cls.def_prop_rw(
@@ -212,7 +212,7 @@ void bindMesh(nb::module_& m) {
         auto v = nb::cast<CArray<double>>(t[1]);
         for (size_t i = 0; i < v.shape(0); ++i) self.setVertexSharpness(idx.data()[i], v.data()[i]);
       },
-      "vertices"_a, "values"_a, "Sets corner sharpness: vertices (K,), values (K,) or one number.");
+      "vertices"_a.none(), "values"_a.none(), "Sets corner sharpness: vertices (K,), values (K,) or one number.");
   cls.def_prop_rw(
       "holes",
       [](const Mesh& self) {
@@ -291,7 +291,7 @@ void bindMesh(nb::module_& m) {
         fv.indices = toVector(i);
         self.setFaceVarying(std::move(fv));
       },
-      "values"_a, "indices"_a = nb::none(),
+      "values"_a.none(), "indices"_a = nb::none(),
       "Sets face-varying data: values (T, d), indices one per corner (flat or (F, k)).\n"
       "set_uv(None) removes it.");
 

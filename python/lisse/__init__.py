@@ -33,6 +33,11 @@ Mesh.to_trimesh = to_trimesh
 Mesh.from_pyvista = staticmethod(from_pyvista)
 Mesh.from_trimesh = staticmethod(from_trimesh)
 
+# find_edge and crease_by_angle check their scalars in lisse's words first
+from . import _mesh_checks  # noqa: E402
+
+_mesh_checks.install()
+
 __all__ = ["Mesh", "TopologyError", "read", "write", "subdivide", "SubdivisionPlan", "shapes",
            "schemes", "usd", "curves", "surfaces", "svg", "implicit", "subdivide_curve", "curve_limit_points", "limit_points", "icosphere", "icosphere_table", "from_soup", "to_soup", "to_pyvista",
            "from_pyvista", "to_trimesh", "from_trimesh", "triangulate", "SubdivisionSurface", "refine_face_varying",

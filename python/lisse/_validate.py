@@ -108,7 +108,8 @@ def bool_vector(value, count, name):
 def _values_for(values, count, name):
     if isinstance(values, numbers.Real):
         return np.full(count, float(values))
-    v = _float_array(values, name).reshape(-1) if np.ndim(values) else np.full(count, float(values))
+    v = _float_array(values, name)  # None, strings and objects: ValueError naming `name`
+    v = v.reshape(-1) if v.ndim else np.full(count, float(v))
     if v.shape != (count,):
         raise ValueError(f"{name}: expected {count} values, got {v.shape[0]}")
     return v
@@ -144,3 +145,49 @@ def option_word(value, name, accepted):
         raise ValueError(f"{name}: unknown value {value!r}; accepted: "
                          + ", ".join(repr(a) for a in accepted))
     return value
+
+
+def mesh_argument(mesh, name="mesh"):
+    """The argument itself when it is a lisse.Mesh; TypeError naming it otherwise (before any
+    attribute access or binding call could fail in other words)."""
+    from . import _lisse
+    if not isinstance(mesh, _lisse.Mesh):
+        raise TypeError(f"{name}: expected a lisse.Mesh, got {type(mesh).__name__}")
+    return mesh
+
+
+def path_argument(path, name="path"):
+    """str, bytes or os.PathLike; TypeError naming the argument otherwise."""
+    import os
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise TypeError(f"{name}: expected str, bytes or os.PathLike, got {type(path).__name__}")
+    return path
+
+
+def shown(value, limit=80):
+    """repr for messages, bounded in length and nesting (a deeply nested input cannot make the
+    message itself fail with RecursionError)."""
+    import reprlib
+    r = reprlib.Repr()
+    r.maxlevel, r.maxstring, r.maxother = 4, limit, limit
+    try:
+        return r.repr(value)
+    except Exception:  # a hostile __repr__
+        return f"<{type(value).__name__}>"
+
+
+def count_argument(value, name, lo=0, hi=None, what="an integer"):
+    """An integer count/index/degree argument as a Python int, checked at full width (2**32 + 3
+    is not 3, 1.5 is not 1, True is not 1); ValueError in lisse's words otherwise."""
+    ok = isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
+    if not ok or value < lo or (hi is not None and value > hi):
+        span = f"{lo}..{hi}" if hi is not None else f">= {lo}"
+        raise ValueError(f"{name}: expected {what} {span}, got {shown(value)}")
+    return int(value)
+
+
+def check_elements(n, name, bytes_per_element=64):
+    """Refuses, before any allocation, a request for n elements the memory limit cannot hold
+    (lisse.MemoryLimitError naming `name`)."""
+    from .memory import check_memory
+    check_memory(int(n) * bytes_per_element, name, f"; use a smaller {name.split(':')[0]}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
-from ._validate import _int_array
+from ._validate import _int_array, mesh_argument
 
 
 def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh":
@@ -39,6 +39,7 @@ def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh"
 def to_soup(mesh):
     """-> (corners (C, 3), face_sizes (F,)): every face with its own copies of its corner
     positions; corners is (F, k, 3) when all faces have k corners."""
+    mesh_argument(mesh)
     corners = np.asarray(mesh.points)[np.asarray(mesh.face_vertices)]
     sizes = np.array(mesh.face_sizes)
     if sizes.size and np.all(sizes == sizes[0]):
@@ -48,6 +49,7 @@ def to_soup(mesh):
 
 def triangulate(mesh) -> np.ndarray:
     """(T, 3) int32 fan triangulation of every face (for renderers and trimesh)."""
+    mesh_argument(mesh)
     sizes = np.asarray(mesh.face_sizes)
     offsets = np.asarray(mesh.face_offsets)
     fv = np.asarray(mesh.face_vertices)
@@ -60,6 +62,7 @@ def triangulate(mesh) -> np.ndarray:
 
 def to_pyvista(mesh):
     """pyvista.PolyData with the same points and polygons (needs pyvista)."""
+    mesh_argument(mesh)
     import pyvista as pv
 
     sizes = np.asarray(mesh.face_sizes)
@@ -83,6 +86,7 @@ def from_pyvista(poly) -> "_lisse.Mesh":
 
 def to_trimesh(mesh):
     """trimesh.Trimesh (fan-triangulated; process=False keeps our vertex order; needs trimesh)."""
+    mesh_argument(mesh)
     import trimesh
 
     return trimesh.Trimesh(vertices=np.array(mesh.points), faces=triangulate(mesh), process=False)

@@ -27,8 +27,10 @@ from math import comb
 import numpy as np
 
 from . import _lisse
+from ._validate import check_elements, count_argument
 
 _k = _lisse.curves
+_INT32_MAX = 2**31 - 1  # the kernels take int
 
 #: Knots closer than this times the domain length are equal when a knot vector is classified.
 KNOT_TOLERANCE = _k.KNOT_TOLERANCE
@@ -61,10 +63,12 @@ def _tolerance(tolerance):
     return tolerance
 
 
-def _count(value, name, lo=0):
-    if int(value) != value or value < lo:
-        raise ValueError(f"{name}: expected an integer >= {lo}, got {value!r}")
-    return int(value)
+def _count(value, name, lo=0, hi=_INT32_MAX):
+    # checked at full width before the kernels' int (2**32 + 3 is not 3); NaN, inf, 1.5, bools
+    # and non-numbers are refused in these words
+    if isinstance(value, (float, np.floating)) and value.is_integer():
+        value = int(value)
+    return count_argument(value, name, lo, hi)
 
 
 # ----------------------------------------------------------------------------- validation helpers
@@ -119,9 +123,7 @@ def _outside(outside):
 
 
 def _order(order):
-    if int(order) != order or order < 0:
-        raise ValueError(f"order: expected an integer >= 0, got {order!r}")
-    return int(order)
+    return _count(order, "order")
 
 
 def _homogeneous(p, w):
@@ -168,8 +170,11 @@ def bernstein_to_power(coeffs):
 
 
 def bernstein_basis(n, t):
-    """The n+1 Bernstein polynomials of degree n at t (N,) -> (N, n+1)."""
+    """The n+1 Bernstein polynomials of degree n at t (N,) -> (N, n+1); n <= 1000 (beyond,
+    the binomial coefficients overflow double precision)."""
+    n = _count(n, "n", 0, 1000)
     t, _ = _params(t)
+    check_elements(t.size * (n + 1), "bernstein_basis: (N, n+1) values", 8)
     i = np.arange(n + 1)
     binom = np.array([comb(n, k) for k in i], float)
     return binom * t[:, None] ** i * (1 - t[:, None]) ** (n - i)
@@ -205,7 +210,9 @@ class _Curve:
     # -- sampling ------------------------------------------------------------------------------
     def sample_uniform(self, n):
         """n uniformly spaced parameters and their points: (t (n,), points (n, d))."""
-        t = np.linspace(*self.domain, int(n))
+        n = _count(n, "n", 0, 2**62)
+        check_elements(n * (self.dimension + 2), "sample_uniform: n points", 8)
+        t = np.linspace(*self.domain, n)
         return t, self.evaluate(t)
 
     def sample_adaptive(self, tolerance, seed=0, initial=4, max_depth=30,
@@ -405,7 +412,7 @@ def circular_arc(center, radius, start_angle, end_angle):
     sweep = end_angle - start_angle
     if not 0 < sweep <= 2 * np.pi + 1e-15:
         raise ValueError(f"end_angle - start_angle must be in (0, 2 pi], got {sweep}")
-    k = int(np.ceil(sweep / (np.pi / 2) - 1e-12))
+    k = max(1, int(np.ceil(sweep / (np.pi / 2) - 1e-12)))  # a tiny sweep is still one piece
     d = sweep / k
     ctrl, wts = [], []
     for i in range(k):
@@ -499,6 +506,8 @@ def uniform_knots(n_control, degree, clamped=True, domain=(0.0, 1.0)):
     """A knot vector for n_control points: clamped (end knots repeated degree+1 times, uniform
     interior) or uniform unclamped (all knots equally spaced), domain [a, b] in both cases."""
     a, b = map(float, domain)
+    n_control, degree = _count(n_control, "n_control", 1), _count(degree, "degree")
+    check_elements(n_control + degree + 1, "uniform_knots: knots", 8)
     if n_control < degree + 1:
         raise ValueError(f"n_control: a degree-{degree} B-spline needs >= {degree + 1} points")
     if clamped:
@@ -532,7 +541,7 @@ def bspline_basis(knots, degree, t, order=0, outside="error"):
     values[i, j] belongs to basis function spans[i] - degree + j."""
     U = np.ascontiguousarray(np.asarray(knots, float))
     t, _ = _params(t)
-    return _k.bspline_basis(U, int(degree), t, _order(order), _outside(outside))
+    return _k.bspline_basis(U, _count(degree, "degree"), t, _order(order), _outside(outside))
 
 
 def bspline_basis_matrix(knots, degree, t, order=0, outside="error"):
@@ -560,9 +569,7 @@ class BSpline(_Curve):
 
     def __init__(self, control_points, knots, degree, weights=None):
         self.control_points = _points(control_points)
-        if int(degree) != degree:
-            raise ValueError(f"degree: expected an integer, got {degree!r}")
-        self.degree = int(degree)
+        self.degree = _count(degree, "degree")
         try:
             U = np.asarray(knots, dtype=np.float64)
         except (TypeError, ValueError) as e:
@@ -770,6 +777,10 @@ def continuity(a, b, tolerance=1e-9):
     """Continuity where curve a ends and curve b begins (each parametrised over its own domain):
     a dict {"C0", "G1", "C1", "G2", "C2": bool, "level": the highest of C2 > C1 > G1 > C0 >
     "none" that holds}. Tolerances are relative to the size of the compared vectors."""
+    for name, c in (("a", a), ("b", b)):
+        if not isinstance(c, _Curve):
+            raise TypeError(f"{name}: expected a lisse.curves Bezier or BSpline, "
+                            f"got {type(c).__name__}")
     ta, tb = a.domain[1], b.domain[0]
 
     def same(x, y):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from . import _lisse
 from ._progress import reporter
+from ._validate import mesh_argument, path_argument
 from .usd import is_usd_path
 
 
@@ -15,6 +16,7 @@ def read(path, *, progress=None) -> "_lisse.Mesh":
     bad USD attributes, and lisse.TopologyError for connectivity a half-edge mesh cannot hold.
     progress: True (tqdm bar) or a callable(done, total) counting bytes read and parsed;
     Ctrl-C stops the read with KeyboardInterrupt."""
+    path_argument(path)
     with reporter(progress, "read") as report:
         if is_usd_path(path):
             from . import usd
@@ -30,6 +32,11 @@ def write(path, mesh, binary: bool = False) -> None:
     tags; .usda/.usdc/.usd keep them as UsdGeomMesh attributes, on a new stage at /mesh).
     binary=True selects binary PLY/STL (.usd is binary already). Written through a temporary
     file renamed at the end, so a failed or interrupted (Ctrl-C) write leaves no partial file."""
+    path_argument(path)
+    mesh_argument(mesh)
+    if not isinstance(binary, (bool, int)) or isinstance(binary, int) and binary not in (0, 1):
+        raise TypeError(f"binary: expected True or False, got {type(binary).__name__}")
+    binary = bool(binary)
     if is_usd_path(path):
         from . import usd
         return usd.write_file(path, mesh)

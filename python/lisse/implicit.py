@@ -67,7 +67,7 @@ class Function:
             expression = expression.expression
         if not isinstance(expression, str):
             raise ValueError(f"expression: expected a string or Function, got {type(expression).__name__}")
-        if not isinstance(variables, str):
+        if not isinstance(variables, str) or not variables.isascii():
             raise ValueError("variables: expected a string of 1-3 letters such as 'xy'")
         try:  # lone surrogates (os.fsdecode of undecodable bytes) cannot reach the parser
             expression.encode("utf-8")

@@ -181,6 +181,10 @@ class SubdivisionSurface:
         if not np.isfinite(q).all():
             bad = int(np.flatnonzero(~np.isfinite(q).all(axis=1))[0])
             raise ValueError(f"points: row {bad} is not finite (NaN or infinite coordinate)")
+        if q.size and np.abs(q).max() > 1e150:  # its squared distance would overflow to inf
+            bad = int(np.flatnonzero((np.abs(q) > 1e150).any(axis=1))[0])
+            raise ValueError(f"points: row {bad} has a coordinate beyond 1e150 (its squared "
+                             f"distance to the surface cannot be represented)")
         for name, value, lo, hi in (("rate", rate, 1, 256), ("iterations", iterations, 0, 1000),
                                     ("candidates", candidates, 1, 64)):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \

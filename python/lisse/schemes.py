@@ -78,7 +78,12 @@ holes or bad words;
     180
     """
     scheme = _word(scheme, "scheme", SURFACE_SCHEMES)
-    return _lisse._scheme_subdivide(_mesh(mesh), scheme, _levels(levels), int(sqrt3_first_step))
+    if isinstance(sqrt3_first_step, bool) or not isinstance(sqrt3_first_step, numbers.Integral) \
+            or sqrt3_first_step < 0:
+        raise ValueError(f"sqrt3_first_step: expected an integer >= 0, got {sqrt3_first_step!r}")
+    # only its parity matters (the boundary rule's odd steps), so any count fits the kernel's int
+    return _lisse._scheme_subdivide(_mesh(mesh), scheme, _levels(levels),
+                                    int(sqrt3_first_step) % 2)
 
 
 # ----------------------------------------------------------------------------------------------

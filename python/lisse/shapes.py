@@ -5,6 +5,11 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
+from ._validate import check_elements, count_argument
+
+# bytes per face of a procedural cage (its numpy arrays and the half-edge Mesh): huge counts are
+# refused by the memory limit before anything is built
+_FACE_BYTES = 400
 
 
 def cube(size: float = 1.0) -> "_lisse.Mesh":
@@ -24,6 +29,8 @@ def creased_cube(sharpness) -> "_lisse.Mesh":
 
 def grid(nx: int = 3, ny: int = 3, size: float = 1.0) -> "_lisse.Mesh":
     """Open nx x ny grid of quads in the z = 0 plane."""
+    nx, ny = count_argument(nx, "nx", 1), count_argument(ny, "ny", 1)
+    check_elements((nx + 1) * (ny + 1), f"grid: {nx} x {ny} quads", _FACE_BYTES)
     xs, ys = np.meshgrid(np.linspace(0, size, nx + 1), np.linspace(0, size, ny + 1))
     p = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)])
     i, j = np.meshgrid(np.arange(nx), np.arange(ny))
@@ -35,6 +42,8 @@ def torus(nu: int = 32, nv: int = 16, major: float = 1.0, minor: float = 0.3,
           crease_ring: float = 0.0) -> "_lisse.Mesh":
     """Closed nu x nv quad torus. crease_ring > 0 sharpens one ring of edges around the tube
     (the nv edges at u = 0) with that sharpness."""
+    nu, nv = count_argument(nu, "nu", 3), count_argument(nv, "nv", 3)
+    check_elements(nu * nv, f"torus: {nu} x {nv} quads", _FACE_BYTES)
     u = np.arange(nu) * 2 * np.pi / nu
     v = np.arange(nv) * 2 * np.pi / nv
     uu, vv = np.meshgrid(u, v, indexing="ij")
@@ -67,27 +76,34 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.Mesh
     """Surface of revolution about z of a profile polyline [(radius, z), ...] from bottom to top,
     capped by a single pole vertex at each end whose radius is 0. ring_sharpness: one value per
     profile point (0 = smooth) to sharpen the ring of edges at that height."""
+    segments = count_argument(segments, "segments", 3)
     prof = np.asarray(profile, float)
+    if prof.ndim != 2 or prof.shape[1] != 2 or not np.isfinite(prof).all():
+        raise ValueError(f"profile: expected finite (radius, z) pairs, got shape {prof.shape}")
+    check_elements(len(prof) * segments, f"revolution: {segments} segments", _FACE_BYTES)
     a = np.arange(segments) * 2 * np.pi / segments
-    points, ring_ids = [], []
+    # one ring of points per profile point (a pole: one point), whole rings at a time
+    rings, ring_ids, count = [], [], 0
     for r, z in prof:
-        if r == 0:
-            ring_ids.append([len(points)])
-            points.append([0.0, 0.0, z])
-        else:
-            ring_ids.append(list(range(len(points), len(points) + segments)))
-            points.extend(np.column_stack([r * np.cos(a), r * np.sin(a), np.full(segments, z)]))
-    faces = []
+        ring = np.array([[0.0, 0.0, z]]) if r == 0 else \
+            np.column_stack([r * np.cos(a), r * np.sin(a), np.full(segments, z)])
+        rings.append(ring)
+        ring_ids.append(np.arange(count, count + len(ring)))
+        count += len(ring)
+    k = np.arange(segments)
+    k1 = (k + 1) % segments
+    sizes, verts = [], []
     for lo, hi in zip(ring_ids[:-1], ring_ids[1:]):
-        for k in range(segments):
-            k1 = (k + 1) % segments
-            if len(lo) == 1:
-                faces.append([lo[0], hi[k1], hi[k]])
-            elif len(hi) == 1:
-                faces.append([lo[k], lo[k1], hi[0]])
-            else:
-                faces.append([lo[k], lo[k1], hi[k1], hi[k]])
-    m = _lisse.Mesh(np.array(points), faces)
+        if len(lo) == 1:
+            f = np.column_stack([np.full(segments, lo[0]), hi[k1], hi[k]])
+        elif len(hi) == 1:
+            f = np.column_stack([lo[k], lo[k1], np.full(segments, hi[0])])
+        else:
+            f = np.column_stack([lo[k], lo[k1], hi[k1], hi[k]])
+        sizes.append(np.full(segments, f.shape[1]))
+        verts.append(f.ravel())
+    m = _lisse.Mesh(np.vstack(rings), face_sizes=np.concatenate(sizes),
+                    face_vertices=np.concatenate(verts))
     if ring_sharpness is not None:
         for ids, s in zip(ring_ids, ring_sharpness):
             if s > 0 and len(ids) > 1:
@@ -110,6 +126,8 @@ def umbilic_torus(segments: int = 48) -> "_lisse.Mesh":
     2*pi/3, so its three corners join into one crease curve that wraps three times around the
     axis. Quads between consecutive cross-sections; the corner edges along the sweep are
     infinitely sharp."""
+    segments = count_argument(segments, "segments", 3)
+    check_elements(9 * segments, f"umbilic_torus: {segments} segments", _FACE_BYTES)
     per_side = 3  # points per concave side, corners included once
     t = np.linspace(0, 1, per_side, endpoint=False)
     corners = np.array([[np.cos(k * 2 * np.pi / 3), np.sin(k * 2 * np.pi / 3)] for k in range(3)])

@@ -119,7 +119,7 @@ def subdivide(mesh, scheme: str = "catmull-clark", levels: int = 1, *, boundary:
     """
     kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
                                  max_memory, loop_weights)
-    max_bytes = max_memory or 0
+    max_bytes = min(max_memory or 0, 2**63 - 1)  # the kernel's int64
     backend = _required_word(backend, "backend", BACKENDS)
     if kernel not in OPENSUBDIV_SCHEMES:
         if backend == "opensubdiv":
@@ -149,7 +149,7 @@ class SubdivisionPlan:
                  max_memory: int | None = None, progress=None):
         kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
                                      max_memory, loop_weights)
-        max_bytes = max_memory or 0
+        max_bytes = min(max_memory or 0, 2**63 - 1)  # the kernel's int64
         self.scheme, self.levels, self.options = scheme, levels, dict(o)
         self._cage = mesh
         with reporter(progress, "subdivision plan") as report:
@@ -188,6 +188,10 @@ class SubdivisionPlan:
         if a.ndim not in (1, 2) or a.shape[0] != self.n_base_vertices:
             raise ValueError(f"values: expected shape ({self.n_base_vertices},) or "
                              f"({self.n_base_vertices}, k), got {a.shape}")
+        # the result's size comes from the caller's width: checked before anything is allocated
+        check_memory(8 * self.n_vertices * (a.shape[1] if a.ndim == 2 else 1) * (1 if out is not None else 2),
+                     f"refine: {self.n_vertices} rows of {a.shape[1] if a.ndim == 2 else 1} values",
+                     "; refine fewer columns at a time")
         a = np.ascontiguousarray(a, dtype=np.float64)
         if out is not None:
             shape = (self.n_vertices,) if flat else (self.n_vertices, a.shape[1])

@@ -23,7 +23,9 @@ import numpy as np
 
 from . import _lisse
 from ._pickling import ByConstructorArguments
-from .curves import (BSpline, _outside, _params, _points, _weights, circular_arc, nurbs_circle)
+from ._validate import check_elements, mesh_argument
+from .curves import (BSpline, _count, _outside, _params, _points, _weights, circular_arc,
+                     nurbs_circle)
 
 _k = _lisse.curves
 
@@ -106,7 +108,7 @@ class BSplineSurface(_Surface):
                  closed_u=False, closed_v=False):
         self.control_points = _points(control_points, ndim=3)
         nu, nv, _ = self.control_points.shape
-        self.degree_u, self.degree_v = int(degree_u), int(degree_v)
+        self.degree_u, self.degree_v = _count(degree_u, "degree_u"), _count(degree_v, "degree_v")
         self.knots_u = np.ascontiguousarray(np.asarray(knots_u, float))
         self.knots_v = np.ascontiguousarray(np.asarray(knots_v, float))
         if self.knots_u.ndim != 1 or self.knots_v.ndim != 1:
@@ -134,7 +136,7 @@ class BSplineSurface(_Surface):
         u, v, scalar = _uv(u, v)
         out = _k.bspline_surface_evaluate(self.control_points, self.weights, self.knots_u,
                                           self.degree_u, self.knots_v, self.degree_v, u, v,
-                                          int(du), int(dv), _outside(outside))
+                                          _count(du, "du"), _count(dv, "dv"), _outside(outside))
         return out[0] if scalar else out
 
 
@@ -387,7 +389,7 @@ def _kernel(surface):
 def _depth(value, name):
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         raise ValueError(f"{name}: expected an integer, got {value!r}")
-    return int(value)
+    return _count(value, name, -2**31)  # full width before the kernel's int; its bounds follow
 
 
 def tessellate(surface, nu=32, nv=32, triangles=False, return_uv=False):
@@ -395,9 +397,8 @@ def tessellate(surface, nu=32, nv=32, triangles=False, return_uv=False):
     (surface.closed_u / closed_v, e.g. a revolution's seam) is welded, and a boundary that
     collapses to one point (a pole) becomes one vertex, its quads triangles: a closed surface
     gives a closed mesh. return_uv=True also returns the (V, 2) parameters of the vertices."""
-    nu, nv = int(nu), int(nv)
-    if nu < 1 or nv < 1:
-        raise ValueError(f"nu, nv must be >= 1, got {nu}, {nv}")
+    nu, nv = _count(nu, "nu", 1), _count(nv, "nv", 1)
+    check_elements((nu + 1) * (nv + 1), f"tessellate: {nu} x {nv} cells", 128)
     mesh, uv = _ks.tessellate(_kernel(surface), nu, nv, bool(triangles))
     return (mesh, uv) if return_uv else mesh
 
@@ -446,6 +447,11 @@ def tessellate_48(surface, tolerance, max_depth=16, min_depth=2, return_uv=False
 
 def tessellate_triangle(tri, n=16):
     """A Bézier triangle on a uniform triangular grid of n^2 triangles -> Mesh."""
+    n = _count(n, "n", 1)
+    check_elements(n * n, f"tessellate_triangle: {n}^2 triangles", 128)
+    if not callable(getattr(tri, "evaluate", None)):
+        raise TypeError(f"tri: expected a BezierTriangle or an object with evaluate(u, v), got "
+                        f"{type(tri).__name__}")
     if isinstance(tri, BezierTriangle) and type(tri).evaluate is BezierTriangle.evaluate:
         w = tri.weights
         k = _ks.BezierTriangleSurface(np.ascontiguousarray(tri.control_points, float), tri.degree,
@@ -453,15 +459,17 @@ def tessellate_triangle(tri, n=16):
     else:
         dim = np.asarray(tri.evaluate(np.array([0.0]), np.array([0.0]))).shape[-1]
         k = _ks.CallbackSurface(tri.evaluate, (0.0, 1.0), (0.0, 1.0), dimension=int(dim))
-    return _ks.tessellate_triangle(k, int(n))[0]
+    return _ks.tessellate_triangle(k, n)[0]
 
 
 def parametric_deviation(surface, mesh, uv, samples=4):
     """Max distance between the surface and the mesh's flat faces, measured at barycentric
     sample points of every triangle (fan-triangulated faces) mapped through the parameters:
     |S(sum b_i uv_i) - sum b_i P_i|. The measure the adaptive tessellators' tolerance bounds."""
+    mesh_argument(mesh)
     return _ks.parametric_deviation(_kernel(surface), mesh,
-                                    np.ascontiguousarray(uv, dtype=np.float64), int(samples))
+                                    np.ascontiguousarray(uv, dtype=np.float64),
+                                    _count(samples, "samples", 1))
 
 
 __all__ = ["BSplineSurface", "BezierPatch", "BezierTriangle", "CoonsPatch", "RevolutionSurface",

@@ -16,7 +16,14 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
-from .curves import DEFAULT_MAX_POINTS, Bezier, _tolerance, _warn_clamped
+from .curves import DEFAULT_MAX_POINTS, Bezier, _count, _tolerance, _warn_clamped
+
+
+def _path(path):
+    if not isinstance(path, Path):
+        raise TypeError(f"path: expected a lisse.svg.Path (from parse_path) or path data, "
+                        f"got {type(path).__name__}")
+    return path
 
 _k = _lisse.curves
 # The flat arrays a parsed path is kept in (lisse/curves/svg.hpp): per segment kind (1 line,
@@ -148,7 +155,9 @@ def parse_path(d):
 def write_path(path):
     """Path -> SVG path data (absolute commands M L Q C A Z, shortest round-trip numbers):
     parse_path(write_path(p)) has the same segments."""
-    return _k.svg_write(*path._flat())
+    if isinstance(path, (str, bytes, bytearray)):
+        path = parse_path(path)
+    return _k.svg_write(*_path(path)._flat())
 
 
 def flatten_path(path, tolerance, max_points=DEFAULT_MAX_POINTS):
@@ -159,9 +168,8 @@ def flatten_path(path, tolerance, max_points=DEFAULT_MAX_POINTS):
     if isinstance(path, (str, bytes, bytearray)):
         path = parse_path(path)
     tol = _tolerance(tolerance)
-    if int(max_points) != max_points or max_points < 1:
-        raise ValueError(f"max_points: expected an integer >= 1, got {max_points!r}")
-    pts, offsets, used = _k.svg_flatten(*path._flat(), tol, int(max_points))
+    max_points = _count(max_points, "max_points", 1, 2**62)
+    pts, offsets, used = _k.svg_flatten(*_path(path)._flat(), tol, max_points)
     _warn_clamped(tol, used, "flatten_path")
     return np.split(pts, offsets[1:-1])
 

@@ -289,3 +289,141 @@ def test_ctrl_c_stops_subdivide_and_plans():
         assert word == "interrupted", out.stdout
         # stopped well before the call would have ended (it had 90 % of its work left)
         assert float(after[0]) < 0.5 * float(full), out.stdout
+
+
+# ---- the API sweep's findings (fuzz/api_sweep.py) ----------------------------------------------
+
+def test_non_mesh_arguments_get_lisse_words(tmp_path):
+    for bad in (None, 3, "cube.obj", np.zeros((4, 3))):
+        with pytest.raises(TypeError, match="mesh: expected a lisse.Mesh, got"):
+            lisse.triangulate(bad)
+        with pytest.raises(TypeError, match="mesh: expected a lisse.Mesh, got"):
+            lisse.to_soup(bad)
+        with pytest.raises(TypeError, match="mesh: expected a lisse.Mesh, got"):
+            lisse.write(str(tmp_path / "x.obj"), bad)
+    with pytest.raises(TypeError, match="path: expected str, bytes or os.PathLike, got NoneType"):
+        lisse.read(None)
+    with pytest.raises(TypeError, match="path: expected str, bytes or os.PathLike, got NoneType"):
+        lisse.write(None, shapes.cube())
+    for bad in (None, "yes", 2, 1.5):
+        with pytest.raises(TypeError, match="binary: expected True or False"):
+            lisse.write(str(tmp_path / "x.ply"), shapes.cube(), bad)
+    assert not list(tmp_path.iterdir())  # nothing was written by the refused calls
+
+
+def test_none_for_mesh_arrays_is_refused_in_lisse_words():
+    m = shapes.cube()
+    with pytest.raises(ValueError, match="points"):
+        lisse.Mesh(None, [[0, 1, 2]])
+    with pytest.raises(ValueError, match="edges"):
+        m.set_edge_sharpness(None, 1.0)
+    with pytest.raises(ValueError):
+        m.set_vertex_sharpness(None, 1.0)
+    with pytest.raises(ValueError):
+        m.set_vertex_sharpness([0], None)
+
+
+@pytest.mark.parametrize("bad", [2**32 + 3, 2**63, -2**63 - 1, 1.5, float("nan"), None, "0"])
+def test_scalar_arguments_are_checked_at_full_width(bad):
+    m = shapes.cube()
+    with pytest.raises(ValueError, match=r"^a: expected an integer"):
+        m.find_edge(bad, 1)
+    if not isinstance(bad, (int, float)) or bad != bad:  # None, "0", NaN (1.5 degrees is fine)
+        with pytest.raises(ValueError, match=r"^degrees: expected a finite number"):
+            m.crease_by_angle(bad)
+    c = lisse.curves.Bezier([[0, 0], [1, 2], [2, 0]])
+    with pytest.raises(ValueError, match=r"^times: expected an integer"):
+        c.elevate(bad)
+    with pytest.raises(ValueError, match=r"^degree: expected an integer"):
+        lisse.curves.BSpline([[0, 0], [1, 2], [2, 0], [3, 1]], [0, 0, 0, .5, 1, 1, 1], bad)
+    with pytest.raises(ValueError, match=r"^max_depth: expected an integer"):
+        lisse.curves.intersect(c, c, max_depth=bad)
+    if not isinstance(bad, int) or not 1 <= bad <= 2**62:  # a size_t budget: 2**32 + 3 is valid
+        with pytest.raises(ValueError, match=r"^max_points: expected an integer"):
+            lisse.svg.flatten_path(lisse.svg.parse_path("M 0 0 L 1 1"), 1e-3, max_points=bad)
+    sphere = lisse.surfaces.nurbs_sphere()
+    with pytest.raises(ValueError, match=r"^max_depth: expected an integer"):
+        lisse.surfaces.tessellate_48(sphere, 1e-2, max_depth=bad)
+    with pytest.raises(ValueError, match=r"^nu: expected an integer"):
+        lisse.surfaces.tessellate(sphere, nu=bad)
+    if not isinstance(bad, int) or bad < 0:  # any count of steps is valid (its parity matters)
+        with pytest.raises(ValueError, match=r"^sqrt3_first_step: expected an integer"):
+            lisse.schemes.subdivide(shapes.icosahedron(), "sqrt3", 1, sqrt3_first_step=bad)
+
+
+def test_sqrt3_first_step_keeps_its_meaning_beyond_the_kernels_int():
+    ico = shapes.icosahedron()
+    for big, small in ((2**40 + 1, 1), (2**40, 0)):
+        a = lisse.schemes.subdivide(ico, "sqrt3", 1, sqrt3_first_step=big)
+        b = lisse.schemes.subdivide(ico, "sqrt3", 1, sqrt3_first_step=small)
+        np.testing.assert_array_equal(np.asarray(a.points), np.asarray(b.points))
+
+
+def test_max_memory_beyond_int64_means_no_limit_of_its_own():
+    assert lisse.subdivide(shapes.cube(), levels=1, max_memory=2**64 + 1).n_faces == 24
+
+
+def _fast(call, seconds=5.0):
+    import time
+    t0 = time.perf_counter()
+    call()
+    assert time.perf_counter() - t0 < seconds
+
+
+def test_huge_counts_in_procedural_shapes_and_bases_are_refused_before_work():
+    for call in (lambda: shapes.torus(10**7, 10**7), lambda: shapes.grid(2**31, 2**31),
+                 lambda: shapes.revolution([[1, 0], [1, 1]], 2**40),
+                 lambda: lisse.curves.Bezier([[0, 0], [1, 1]]).sample_uniform(2**40),
+                 lambda: lisse.curves.uniform_knots(2**31, 3)):
+        with pytest.raises((MemoryError, ValueError)):
+            _fast(call)
+    with pytest.raises(ValueError, match=r"^n: expected an integer 0\.\.1000"):
+        lisse.curves.bernstein_basis(10**7, [0.5])
+    with pytest.raises(ValueError, match=r"^nu: expected an integer"):
+        shapes.torus(8.5, 8)
+    with pytest.raises(ValueError, match=r"^segments: expected an integer"):
+        shapes.revolution([[1, 0], [1, 1]], 2.5)
+
+
+def test_revolution_is_vectorised_and_unchanged():
+    # a million segments in well under the watchdog (it was a Python loop per face)
+    _fast(lambda: shapes.revolution([[1, 0], [1, 0.5], [1, 1]], 10**6))
+    m = shapes.revolution([[0, 0], [1, 0.5], [1, 1], [0, 1.5]], 5, [0, 2.0, 0, 0])
+    assert m.n_faces == 15 and list(m.face_sizes[:5]) == [3] * 5 and list(m.face_sizes[5:10]) == [4] * 5
+    # the first cap fan: pole 0, then the ring's next and current points
+    assert list(m.face_vertices[:3]) == [0, 2, 1]
+    assert (np.asarray(m.edge_sharpness) == 2.0).sum() == 5
+
+
+def test_tiny_arc_sweep_is_one_piece():
+    arc = lisse.curves.circular_arc((0, 0), 1.0, 0.0, 1e-300)
+    assert np.isfinite(arc.control_points).all()
+
+
+def test_non_curves_and_non_paths_are_refused_by_name():
+    c = lisse.curves.Bezier([[0, 0], [1, 2], [2, 0]])
+    with pytest.raises(TypeError, match="a: expected a lisse.curves Bezier or BSpline"):
+        lisse.curves.continuity(None, c)
+    with pytest.raises(TypeError, match="path: expected a lisse.svg.Path"):
+        lisse.svg.write_path(42)
+    with pytest.raises(TypeError, match="path: expected a lisse.svg.Path"):
+        lisse.svg.flatten_path(None, 1e-3)
+    with pytest.raises(TypeError, match="tri: expected a BezierTriangle"):
+        lisse.surfaces.tessellate_triangle(None)
+    with pytest.raises(ValueError, match="variables: expected a string"):
+        I.Function("x", variables="\udcff")
+
+
+def test_refine_width_is_checked_against_the_memory_limit():
+    plan = lisse.SubdivisionPlan(shapes.cube(), levels=1)
+    wide = np.lib.stride_tricks.as_strided(np.zeros(1), shape=(8, 10**9), strides=(0, 0))
+    with pytest.raises(MemoryError, match="refine"):
+        _fast(lambda: plan.refine(wide))
+
+
+def test_closest_point_refuses_coordinates_whose_square_overflows():
+    s = lisse.SubdivisionSurface(shapes.cube())
+    with pytest.raises(ValueError, match="beyond 1e150"):
+        s.closest_point([[1e300, 0, 0]])
+    far = s.closest_point([[1e100, 0, 0]])[3]
+    assert np.isfinite(far).all() and far[0] == pytest.approx(1e100)
