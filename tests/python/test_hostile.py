@@ -427,3 +427,34 @@ def test_closest_point_refuses_coordinates_whose_square_overflows():
         s.closest_point([[1e300, 0, 0]])
     far = s.closest_point([[1e100, 0, 0]])[3]
     assert np.isfinite(far).all() and far[0] == pytest.approx(1e100)
+
+
+def _fan(n):
+    a = np.arange(n) * 2 * np.pi / n
+    p = np.vstack([[0, 0, 0], np.c_[np.cos(a), np.sin(a), np.zeros(n)]])
+    k = np.arange(n)
+    return p, np.c_[np.zeros(n, int), 1 + k, 1 + (k + 1) % n]
+
+
+def test_a_vertex_in_many_faces_builds_in_linear_time(tmp_path):
+    # a fan of 200,000 triangles around one vertex (a 5 MB OBJ): the half-edge build was
+    # quadratic in the valence (80,000 took 13 s)
+    p, f = _fan(200_000)
+    _fast(lambda: lisse.Mesh(p, f), 3.0)
+    m = lisse.Mesh(p, f)
+    assert m.n_faces == 200_000 and m.n_edges == 400_000 and m.valence[0] == 200_000
+    # the same orientation errors are still found and named
+    bad = f.copy()
+    bad[7] = bad[7][::-1]
+    with pytest.raises(lisse.TopologyError, match="faces 6, 7 both run along edge|faces 7, 8 both run along edge"):
+        lisse.Mesh(p, bad)
+
+
+def test_opensubdiv_backend_refuses_valences_it_cannot_hold():
+    # Bfr counts the faces around a vertex in a short: 50,000 crashed it (SIGSEGV)
+    p, f = _fan(50_000)
+    s = lisse.SubdivisionSurface(lisse.Mesh(p, f), backend="opensubdiv")
+    with pytest.raises(ValueError, match="vertex 0 is in more than 32767 faces"):
+        s.evaluate([0], [[0.2, 0.2]])
+    with pytest.raises(ValueError, match="more than OpenSubdiv holds"):
+        lisse.subdivide(lisse.Mesh(p, f), backend="opensubdiv")

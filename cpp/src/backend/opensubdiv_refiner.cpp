@@ -5,6 +5,7 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "lisse/core/errors.hpp"
@@ -75,9 +76,21 @@ void requireTriangles(const Mesh& cage, const Options& options) {
                           std::to_string(sizes[f]) + " vertices");
 }
 
+// Bfr counts the faces around a vertex in a short (a fan of 50,000 triangles crashed its
+// VertexDescriptor); Far reports its own limits (a face of more than 65535 vertices) itself.
+void requireWithinLimits(const Mesh& cage) {
+  constexpr int32_t kMaxFacesAtVertex = 32767;
+  std::vector<int32_t> facesAt(static_cast<size_t>(cage.numVertices()), 0);
+  for (int32_t v : cage.faceVertices())
+    if (++facesAt[v] > kMaxFacesAtVertex)
+      throw TopologyError("backend='opensubdiv': vertex " + std::to_string(v) + " is in more than " +
+                          std::to_string(kMaxFacesAtVertex) + " faces, more than OpenSubdiv holds");
+}
+
 std::unique_ptr<Far::TopologyRefiner> baseRefiner(const Mesh& cage, const Options& options,
                                                   int numFVarValues, const int32_t* fvarIndices) {
   requireTriangles(cage, options);
+  requireWithinLimits(cage);
   std::vector<int32_t> creaseVerts, cornerVerts, holeFaces;
   std::vector<float> creaseWeights, cornerWeights;
   const auto& edgeVerts = cage.edgeVertices();

@@ -126,6 +126,18 @@ HalfEdges buildHalfEdges(int32_t numVertices, const std::vector<int32_t>& faceOf
     std::vector<int32_t> fill(outStart.begin(), outStart.end() - 1);
     for (int32_t c = 0; c < numCorners; ++c) outCorners[fill[faceVertices[c]]++] = c;
   }
+  // Each bucket sorted by destination (then corner): finding the corners along a -> b is a
+  // binary search, so a vertex of valence k costs k log k, not k^2 (a fan of 80,000 triangles
+  // around one vertex took 13 s).
+  for (int32_t v = 0; v < numVertices; ++v)
+    std::sort(outCorners.begin() + outStart[v], outCorners.begin() + outStart[v + 1],
+              [&](int32_t x, int32_t y) { return dest[x] < dest[y] || (dest[x] == dest[y] && x < y); });
+  auto along = [&](int32_t from, int32_t to) {  // the corners leaving `from` towards `to`
+    const auto first = outCorners.begin() + outStart[from], last = outCorners.begin() + outStart[from + 1];
+    const auto lo = std::lower_bound(first, last, to, [&](int32_t c, int32_t t) { return dest[c] < t; });
+    const auto hi = std::upper_bound(lo, last, to, [&](int32_t t, int32_t c) { return t < dest[c]; });
+    return std::make_pair(lo, hi);
+  };
   auto facesOnEdge = [&](int32_t a, int32_t b) {
     std::string list;
     int count = 0;
@@ -142,9 +154,10 @@ HalfEdges buildHalfEdges(int32_t numVertices, const std::vector<int32_t>& faceOf
     if (he.cornerHalfedge[c] >= 0) continue;
     const int32_t a = faceVertices[c], b = dest[c];
     int32_t twinCorner = -1;
-    for (int32_t i = outStart[a]; i < outStart[a + 1]; ++i) {
-      const int32_t other = outCorners[i];
-      if (other != c && dest[other] == b) {
+    const auto [sameLo, sameHi] = along(a, b);
+    for (auto it = sameLo; it != sameHi; ++it) {
+      const int32_t other = *it;
+      if (other != c) {
         auto [count, list] = facesOnEdge(a, b);
         if (count > 2)
           throw TopologyError("edge " + edgeName(a, b) + " is shared by " + std::to_string(count) +
@@ -153,9 +166,9 @@ HalfEdges buildHalfEdges(int32_t numVertices, const std::vector<int32_t>& faceOf
                             " in the same direction (inconsistent orientation)");
       }
     }
-    for (int32_t i = outStart[b]; i < outStart[b + 1]; ++i) {
-      const int32_t other = outCorners[i];
-      if (dest[other] != a) continue;
+    const auto [twinLo, twinHi] = along(b, a);
+    for (auto it = twinLo; it != twinHi; ++it) {
+      const int32_t other = *it;
       if (twinCorner >= 0) {
         auto [count, list] = facesOnEdge(a, b);
         throw TopologyError("edge " + edgeName(a, b) + " is shared by " + std::to_string(count) +
