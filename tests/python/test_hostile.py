@@ -366,8 +366,9 @@ def test_max_memory_beyond_int64_means_no_limit_of_its_own():
 def _fast(call, seconds=5.0):
     import time
     t0 = time.perf_counter()
-    call()
+    result = call()
     assert time.perf_counter() - t0 < seconds
+    return result
 
 
 def test_huge_counts_in_procedural_shapes_and_bases_are_refused_before_work():
@@ -443,11 +444,13 @@ def test_a_vertex_in_many_faces_builds_in_linear_time(tmp_path):
     _fast(lambda: lisse.Mesh(p, f), 3.0)
     m = lisse.Mesh(p, f)
     assert m.n_faces == 200_000 and m.n_edges == 400_000 and m.valence[0] == 200_000
-    # the same orientation errors are still found and named
+    # the same orientation errors are still found and named, by the half-edge views (a Mesh
+    # holds such connectivity, as OpenSubdiv does)
     bad = f.copy()
     bad[7] = bad[7][::-1]
+    held = _fast(lambda: lisse.Mesh(p, bad), 3.0)
     with pytest.raises(lisse.TopologyError, match="faces 6, 7 both run along edge|faces 7, 8 both run along edge"):
-        lisse.Mesh(p, bad)
+        held.halfedge_next
 
 
 def test_opensubdiv_backend_refuses_valences_it_cannot_hold():

@@ -2,6 +2,7 @@
 // vertices, exact fractions along each edge so faces of different rates meet where their points
 // coincide, stitched cells), then one evaluation of all points.
 #include "lisse/core/interrupt.hpp"
+#include "lisse/core/progress.hpp"
 #include "lisse/core/memory.hpp"
 #include "lisse/limit/tessellate.hpp"
 
@@ -764,16 +765,23 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
       }
     });
   }
+  // The patch points count for progress= as evaluate()'s do, and Ctrl-C is polled per block.
+  core::Progress* progress = core::currentProgress();
+  if (progress) progress->addTotal(static_cast<int64_t>(pat.faces.size()) - no);
   const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
                     [&](const auto& r) {
+    core::pollInterrupt();
+    int64_t done = 0;
     for (int32_t f = r.begin(); f < r.end(); ++f) {
       if (!onPatch(f)) continue;
       const Patch P(&patches[48 * static_cast<size_t>(f)]);
       for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
         P.at(pat.uv[2 * k], pat.uv[2 * k + 1], positions + 3 * k, crosses + 3 * k);
       P.interior(q.rate[f], positions + 3 * q.start[f], crosses + 3 * q.start[f]);
+      done += q.begin[f + 1] - q.begin[f];
     }
+    if (progress) progress->advance(done);
   });
 }
 
