@@ -159,16 +159,22 @@ std::vector<double> farLimitPositions(const Mesh& m, const Options& o, int level
   return out;
 }
 
+// The options of a corpus shape: its scheme by name, the rest from its tags.
+Options corpusOptions(const std::string& name, const Mesh& m) {
+  Options o;
+  o.scheme = name.rfind("loop_", 0) == 0 ? Scheme::Loop : Scheme::CatmullClark;
+  o.boundary = m.tags().boundary.value_or(Boundary::EdgeOnly);
+  o.creaseMethod = m.tags().creaseMethod.value_or(CreaseMethod::Uniform);
+  o.triangleRule = m.tags().triangleRule.value_or(TriangleRule::CatmullClark);
+  return o;
+}
+
 // The ten non-manifold corpus shapes: limit points and tangents of levels 0..3 against Far.
 TEST(LimitNonManifold, CorpusLimitPointsMatchFar) {
   double worst = 0;
   for (const std::string& name : lisse::test::nonManifoldCorpus()) {
     const Mesh m = lisse::test::meshFromData(lisse::io::readMesh(corpusDir() + "/" + name + ".obj"));
-    Options o;
-    o.scheme = name.rfind("loop_", 0) == 0 ? Scheme::Loop : Scheme::CatmullClark;
-    o.boundary = m.tags().boundary.value_or(Boundary::EdgeOnly);
-    o.creaseMethod = m.tags().creaseMethod.value_or(CreaseMethod::Uniform);
-    o.triangleRule = m.tags().triangleRule.value_or(TriangleRule::CatmullClark);
+    const Options o = corpusOptions(name, m);
     const double diag = diagonal(m.points());
     for (int level = 0; level <= 3; ++level) {
       SCOPED_TRACE(name + " level=" + std::to_string(level));
@@ -189,6 +195,46 @@ TEST(LimitNonManifold, CorpusLimitPointsMatchFar) {
     }
   }
   std::printf("non-manifold corpus limit points: worst deviation %.3g of the diagonal\n", worst);
+}
+
+// The ten non-manifold corpus shapes, one point per evaluate() call (so each face is refined on
+// its own one-ring, level after level) at points along and next to the sides of every face, the
+// degenerate sides of catmark_nonman_edges and the quadpoles included, against Bfr.
+TEST(LimitNonManifold, CorpusOnePointPerCallMatchesBfr) {
+  double worst = 0;
+  for (const std::string& name : lisse::test::nonManifoldCorpus()) {
+    const Mesh m = lisse::test::meshFromData(lisse::io::readMesh(corpusDir() + "/" + name + ".obj"));
+    const Options o = corpusOptions(name, m);
+    const bool loop = o.scheme == Scheme::Loop;
+    static const double quadUv[5][2] = {{0.5, 0}, {0.125, 0.125}, {0.75, 0.375}, {0.375, 0.625},
+                                        {0.125, 0.875}};
+    static const double triUv[5][2] = {{0.5, 0}, {0.125, 0.125}, {0.5, 0.25}, {0.25, 0.625},
+                                       {0, 0.875}};
+    std::vector<int32_t> faces;
+    std::vector<double> uv, ours;
+    for (int32_t f = 0; f < m.numFaces(); ++f) {
+      const double scale = !loop && m.faceSizes()[f] != 4 ? 0.5 : 1.0;  // n-gon: sub-face 0
+      for (const auto& p : loop ? triUv : quadUv) {
+        const double at[2] = {scale * p[0], scale * p[1]};
+        lisse::limit::Evaluation e;
+        try {
+          e = lisse::limit::evaluate(m, o, &f, at, 1, 0);
+        } catch (const std::invalid_argument&) {
+          break;  // a hole (boundary 'none'), for both backends
+        }
+        faces.push_back(f);
+        uv.insert(uv.end(), at, at + 2);
+        ours.insert(ours.end(), e.positions.begin(), e.positions.end());
+      }
+    }
+    SCOPED_TRACE(name);
+    ASSERT_GT(faces.size(), 4 * static_cast<size_t>(m.numFaces()) / 2);
+    const auto bfr = lisse::limit::evaluateOpenSubdiv(m, o, faces.data(), uv.data(), faces.size(), 0);
+    const double dp = maxDiff(ours, bfr.positions) / diagonal(m.points());
+    worst = std::max(worst, dp);
+    EXPECT_LE(dp, 1e-12);
+  }
+  std::printf("non-manifold corpus, one point per call: worst deviation from Bfr %.3g\n", worst);
 }
 
 }  // namespace

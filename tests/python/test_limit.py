@@ -16,9 +16,16 @@ from lisse.limit import FVAR_MODES, SubdivisionSurface, refine_face_varying
 from conftest import CORPUS, NOT_HALF_EDGE, read_quiet
 from subdiv_helpers import corpus_options, diagonal
 
-SHAPES = [p for p in sorted(CORPUS.glob("*.obj"))
-          if p.stem not in NOT_HALF_EDGE and not p.stem.startswith("bilinear")]
+# Every Catmull-Clark and Loop shape, the non-manifold ones (NOT_HALF_EDGE) included.
+SHAPES = [p for p in sorted(CORPUS.glob("*.obj")) if not p.stem.startswith("bilinear")]
 IDS = [p.stem for p in SHAPES]
+assert NOT_HALF_EDGE <= set(IDS)
+# Far's PrimvarRefiner::Limit (positions and tangents together) keeps its limit masks in
+# buffers sized for valence 102 at most: this shape's non-manifold edge has 100 faces, so the
+# vertices at its ends have 200 at level 1 and later, and the OpenSubdiv backend refuses them
+# (RuntimeError) rather than overrun. Far's limit points cannot be the reference there; Bfr can
+# (test_evaluate_matches_bfr and test_second_derivatives_match_differences_of_bfr take it).
+FAR_LIMIT_TOO_FEW_MASK_SLOTS = {"catmark_nonman_edge100"}
 # Bfr's approximation of semi-sharp Chaikin creases is not the limit: on these shapes Bfr
 # differs from Far's exact limit points (test_evaluate_exact_at_refined_vertices measures it).
 BFR_APPROXIMATE = {"catmark_chaikin1", "loop_chaikin1"}
@@ -152,7 +159,10 @@ def _compare_limit_points(m, surf, level, label):
     assert t1 < 1e-12 and t2 < 1e-12
 
 
-@pytest.mark.parametrize("path", SHAPES, ids=IDS)
+FAR_LIMIT_SHAPES = [p for p in SHAPES if p.stem not in FAR_LIMIT_TOO_FEW_MASK_SLOTS]
+
+
+@pytest.mark.parametrize("path", FAR_LIMIT_SHAPES, ids=[p.stem for p in FAR_LIMIT_SHAPES])
 def test_limit_points_match_far(path):
     """Our limit points equal Far's at the level where every semi-sharp value has decayed. Where
     that level of the whole shape is beyond the budget (catmark_rook: 51 million faces), the
@@ -276,7 +286,7 @@ def _refined_vertex_locations(m, scheme, levels, rng, count):
 
 # Far's Limit is exact once the sharpness has decayed; catmark_rook needs 8 levels (51 million
 # faces), more than a test may use: Bfr (approximation level 10 > its sharpness 7.9) checks it.
-EXACT_SHAPES = [p for p in SHAPES if _decayed_level(read_quiet(p)) <= 5]
+EXACT_SHAPES = [p for p in FAR_LIMIT_SHAPES if _decayed_level(read_quiet(p)) <= 5]
 
 
 @pytest.mark.parametrize("path", EXACT_SHAPES, ids=[p.stem for p in EXACT_SHAPES])
@@ -418,6 +428,116 @@ def test_tessellation_per_face_rates():
     assert tess.n_faces == 4 * m.n_faces and tess.is_closed
     with pytest.raises(ValueError, match="rate"):
         surf.tessellate(0)
+
+
+def test_far_limit_refuses_the_edge_with_100_faces():
+    """The reason FAR_LIMIT_TOO_FEW_MASK_SLOTS leaves catmark_nonman_edge100 to Bfr."""
+    m, surf = _surface(CORPUS / "catmark_nonman_edge100.obj")
+    with pytest.raises(RuntimeError, match="max valence 102"):
+        surf.limit_points(1, backend="opensubdiv")
+
+
+def test_evaluate_one_point_per_face_next_to_degenerate_edges():
+    """Faces repeating a vertex in a row (degenerate edges), one point per face, so that each
+    face is refined on its own one-ring: the smallest cage of the kind, then every face of
+    catmark_nonman_edges at the points along and next to its sides, against Bfr."""
+    pts = np.array([[0.0, 0, 0], [1, 0, 0.2], [1, 1, -0.3], [0, 1, 0.4]])
+    surf = SubdivisionSurface(lisse.Mesh(pts, [[0, 0, 1, 1], [3, 0, 1, 2]]))
+    for uv in ([0.5, 0.0], [0.3, 0.1], [0.5, 0.5], [0.9, 0.95]):
+        for f in (0, 1):
+            a = surf.evaluate([f], [uv], derivatives=1)
+            b = surf.evaluate([f], [uv], derivatives=1, backend="opensubdiv")
+            assert np.abs(a.positions - b.positions).max() <= 1e-14, (f, uv)
+            assert np.abs(a.du - b.du).max() <= 1e-12 and np.abs(a.dv - b.dv).max() <= 1e-12
+    m, surf = _surface(CORPUS / "catmark_nonman_edges.obj")
+    d = diagonal(m)
+    faces = _live_faces(surf, m)
+    faces = faces[np.asarray(m.face_sizes)[faces] == 4]
+    for uv in ([0.5, 0.0], [0.125, 0.125], [0.75, 0.375], [0.375, 0.625], [0.125, 0.875]):
+        loc = np.tile(uv, (len(faces), 1))
+        # one call per face: the one-ring path (a call with many points per face refines the
+        # faces' rings together as one region)
+        a = np.concatenate([surf.evaluate([f], [uv]).positions for f in faces])
+        b = surf.evaluate(faces, loc, backend="opensubdiv").positions
+        assert np.abs(a - b).max() <= 1e-12 * d, uv
+
+
+def _edge_face_counts(m):
+    """How many edges have k faces, k = 0, 1, 2, ..."""
+    return np.bincount(np.bincount(np.asarray(m.face_edges).ravel(), minlength=m.n_edges))
+
+
+@pytest.mark.parametrize("name", ["catmark_fan", "catmark_nonman_edges", "catmark_nonman_edge100",
+                                  "loop_nonman_edges", "loop_nonman_edge100"])
+def test_tessellate_and_closest_point_on_non_manifold_cages(name):
+    """Non-manifold cages: the tessellation is watertight where the cage is (each cage edge with
+    k != 2 faces, boundary or non-manifold, becomes `rate` tessellation edges with k faces, and
+    no interior edge opens: a crack would add boundary edges), its points are Bfr's, and
+    closest points lie on the limit as Bfr evaluates it."""
+    m, surf = _surface(CORPUS / f"{name}.obj")
+    d = diagonal(m)
+    rate = 4
+    tess, normals = surf.tessellate(rate)
+    ref, _ = surf.tessellate(rate, backend="opensubdiv")
+    p = np.asarray(tess.points)
+    assert np.abs(p - np.asarray(ref.points)).max() <= 1e-10 * d
+    # unit normals, except where degenerate edges collapse the limit: a side of a face to one
+    # point (the limit point of the vertex the face repeats), or a whole face to a curve (its
+    # cells have no area); the tessellation gives no normal (zero) there
+    length = np.linalg.norm(normals, axis=1)
+    unit = np.isclose(length, 1.0)
+    assert (unit | (length == 0)).all()
+    if (~unit).any():
+        fv, off = np.asarray(m.face_vertices), np.asarray(m.face_offsets)
+        nxt = np.arange(len(fv)) + 1
+        nxt[off[1:] - 1] = off[:-1]
+        collapsed = surf.limit_points(0).positions[np.unique(fv[fv == fv[nxt]])]
+        at_point = np.linalg.norm(p[:, None, :] - collapsed[None], axis=2).min(axis=1) <= 1e-9 * d
+        tv, toff = np.asarray(tess.face_vertices), np.asarray(tess.face_offsets)
+        tnxt = np.arange(len(tv)) + 1
+        tnxt[toff[1:] - 1] = toff[:-1]
+        cell = np.repeat(np.arange(tess.n_faces), np.diff(toff))
+        area = np.zeros((tess.n_faces, 3))
+        np.add.at(area, cell, np.cross(p[tv], p[tv[tnxt]]))
+        flat = np.linalg.norm(area, axis=1) <= 1e-12 * d * d
+        on_flat_cell = np.zeros(len(p), bool)
+        on_flat_cell[tv[flat[cell]]] = True
+        assert (at_point | on_flat_cell)[~unit].all()
+    cage, fine = _edge_face_counts(m), _edge_face_counts(tess)
+    assert len(cage) >= 4 or (len(cage) == 4 and cage[3] > 0)  # some edge has 3+ faces
+    assert len(fine) == len(cage)
+    for k in range(len(cage)):
+        if k != 2:
+            assert fine[k] == rate * cage[k], (k, fine[k], cage[k])
+    assert len(tess.non_manifold_edges()) > 0
+
+    faces, uv = _random_locations(surf, m, 200, 3)
+    r = surf.evaluate(faces, uv, derivatives=1)
+    h = 1e-3 * d
+    q = r.positions + h * r.normals
+    f, uv2, pos, dist = surf.closest_point(q)
+    assert np.abs(pos - surf.evaluate(f, uv2).positions).max() <= 1e-14 * d
+    # Bfr's reference away from the corners of the (sub-)face domains: within 2^-10 (its
+    # approximation level) of an irregular vertex Bfr evaluates a linear approximation (on
+    # loop_nonman_edges next to vertex 66, repeated by face 79, it parts from our exact
+    # refinement exactly below that distance, by up to 3e-5 of the diagonal)
+    sizes = np.asarray(m.face_sizes)[f]
+    if surf.scheme == "loop":
+        corners = np.array([[0.0, 0.0], [1, 0], [0, 1]])[None]
+    else:
+        quad = np.array([[0.0, 0.0], [1, 0], [1, 1], [0, 1]])
+        base = np.where((sizes == 4)[:, None], 0.0, np.floor(uv2 * 2) / 2)
+        corners = base[:, None, :] + np.where((sizes == 4)[:, None, None], quad, 0.5 * quad)
+    apart = np.abs(uv2[:, None, :] - corners).max(axis=2).min(axis=1) > 2.0 ** -10
+    assert apart.sum() >= 150
+    on_limit = surf.evaluate(f[apart], uv2[apart], backend="opensubdiv").positions
+    assert np.abs(pos[apart] - on_limit).max() <= 1e-10 * d
+    assert np.abs(np.linalg.norm(q - pos, axis=1) - dist).max() <= 1e-12 * d
+    # never farther than the point it was offset from (sheets meeting at a non-manifold edge
+    # may be nearer); on catmark_fan, whose sheets stay apart, that point itself
+    assert (dist <= h * (1 + 1e-9)).all()
+    if name == "catmark_fan":
+        assert np.abs(pos - r.positions).max() <= 1e-6 * d
 
 
 @pytest.mark.parametrize("name", ["catmark_cube", "catmark_pyramid", "loop_icosahedron"])

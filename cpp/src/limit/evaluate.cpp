@@ -150,8 +150,8 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
 using Local = std::array<Vec3, 6>;
 
 // The one-rings of the seed faces of S (the faces at their vertices; the seeds first, in their
-// order, then the others ascending) as a base level with points.
-Stage extractRegion(const Stage& S, const std::vector<int32_t>& seeds, const Options& options) {
+// order, then the others ascending) as a level of their own with points: S.L restricted.
+Stage extractRegion(const Stage& S, const std::vector<int32_t>& seeds, const Options&) {
   const Level& L = S.L;
   std::vector<int32_t> faces(seeds);
   const size_t ns = seeds.size();
@@ -176,43 +176,18 @@ Stage extractRegion(const Stage& S, const std::vector<int32_t>& seeds, const Opt
                                }),
                 faces.end());
   }
-  std::unordered_map<int32_t, int32_t> vmap, emap;
-  std::vector<double> pts, esharp, vsharp;
-  std::vector<int32_t> sizes, offsets{0}, fverts, everts, fedges;
-  for (int32_t g : faces) {
-    const int32_t gb = L.faceBegin(g), gn = L.faceLength(g);
-    sizes.push_back(gn);
-    for (int32_t c = gb; c < gb + gn; ++c) {
-      const int32_t v = L.cornerVert[c];
-      auto [it, fresh] = vmap.emplace(v, static_cast<int32_t>(vmap.size()));
-      if (fresh) {
-        pts.insert(pts.end(), {S.pts[3 * v], S.pts[3 * v + 1], S.pts[3 * v + 2]});
-        vsharp.push_back(L.vertSharpness[v]);
-      }
-      fverts.push_back(it->second);
-      const int32_t e = L.edgeOf(c);
-      auto [et, efresh] = emap.emplace(e, static_cast<int32_t>(emap.size()));
-      if (efresh) {
-        const int32_t a = L.edgeVerts[2 * e], z = L.edgeVerts[2 * e + 1];
-        everts.push_back(a), everts.push_back(z);  // remapped below
-        esharp.push_back(L.edgeSharpness[e]);
-      }
-      fedges.push_back(et->second);
-    }
-    offsets.push_back(static_cast<int32_t>(fverts.size()));
-  }
-  // Edge ends that are outside the ring's vertex set cannot occur (every edge belongs to a face).
-  for (auto& v : everts) v = vmap.at(v);
-  Mesh sub = Mesh::fromTrusted(std::move(pts), std::move(sizes), std::move(offsets),
-                               std::move(fverts), std::move(everts), std::move(fedges),
-                               std::move(esharp), std::move(vsharp), {});
+  // The level's own topology and tags restricted to the region (a fresh base level of these
+  // faces would lose the tags that Far keeps on refined children of non-manifold edges).
+  std::vector<int32_t> vmap;
   Stage out;
-  out.L = subdiv::buildBaseLevel(sub, options);
-  out.pts = sub.points();
+  out.L = subdiv::restrictLevel(L, faces, vmap);
+  out.pts.resize(3 * vmap.size());
+  for (size_t i = 0; i < vmap.size(); ++i)
+    for (int k = 0; k < 3; ++k) out.pts[3 * i + k] = S.pts[3 * static_cast<size_t>(vmap[i]) + k];
   return out;
 }
 
-// The one-ring of face f of S (faces at its vertices, f first) as a base level with points.
+// The one-ring of face f of S (faces at its vertices, f first) as a level of its own with points.
 Stage extractRing(const Stage& S, int32_t f, const Options& options) {
   return extractRegion(S, std::vector<int32_t>{f}, options);
 }

@@ -4,6 +4,7 @@ list(APPEND LISSE_CORE_SOURCES
   subdiv/opensubdiv_backend.cpp
   backend/opensubdiv_refiner.cpp
   subdiv/topology.cpp
+  subdiv/region.cpp
   subdiv/rules.cpp
   subdiv/refine.cpp
   subdiv/interpolate.cpp

@@ -106,6 +106,16 @@ struct Level {
 /// (TopologyError naming the face).
 Level buildBaseLevel(const Mesh& cage, const Options& options);
 
+/// The level restricted to `faces` (in that order): vertices and edges renumbered in order of
+/// first appearance (vertexMap: new -> old vertex), every tag kept as the level has it (the
+/// non-manifold lists, sharpness, holes), so a region of a refined level refines as the level
+/// does, unlike a fresh base level of the same faces (which would re-derive Far's base-level
+/// tags, e.g. merge the two halves of a split degenerate edge). Edges that lose a face and
+/// vertices that lose a corner in the region become infinitely sharp: only the interior of the
+/// region is meant to be used. region.cpp.
+Level restrictLevel(const Level& level, const std::vector<int32_t>& faces,
+                    std::vector<int32_t>& vertexMap);
+
 /// Fills vertRule and specialVerts from the level's sharpness (OpenSubdiv's rule is a function of
 /// the vertex sharpness and the number of sharp incident edges at every level).
 void tagRules(Level& level);
