@@ -1,11 +1,39 @@
 // A level restricted to some of its faces, topology and tags kept as they are (see topology.hpp).
 #include <algorithm>
-#include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "subdiv/rules.hpp"
 #include "subdiv/topology.hpp"
 
 namespace lisse::subdiv {
+
+namespace {
+
+// old index -> new index, -1 when absent; cleared by resetting the touched entries only.
+struct DenseMap {
+  std::vector<int32_t> slot, touched;
+  void prepare(int32_t n) {
+    if (static_cast<int32_t>(slot.size()) < n) slot.resize(n, -1);
+  }
+  // (iterator-like pair as unordered_map::emplace gives: the value and whether it is new)
+  struct Hit {
+    int32_t second;
+  };
+  std::pair<Hit, bool> emplace(int32_t k, int32_t v) {
+    if (slot[k] >= 0) return {Hit{slot[k]}, false};
+    slot[k] = v;
+    touched.push_back(k);
+    return {Hit{v}, true};
+  }
+  int32_t get(int32_t k) const { return slot[k]; }
+  void clear() {
+    for (int32_t k : touched) slot[k] = -1;
+    touched.clear();
+  }
+};
+
+}  // namespace
 
 Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
                     std::vector<int32_t>& vertexMap) {
@@ -16,8 +44,14 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
   for (int32_t f : faces) uniform = uniform && L.faceLength(f) == size0;
   R.faceSize = uniform && (size0 == 3 || size0 == 4) ? size0 : 0;
 
-  // New numbers in order of first appearance along the faces.
-  std::unordered_map<int32_t, int32_t> vnew, enew, cnew;
+  // New numbers in order of first appearance along the faces: dense old -> new maps, one per
+  // thread, reset after use (regions are small, levels may be large; no hashing per corner).
+  thread_local DenseMap vnew, enew, cnew;
+  vnew.prepare(L.numVertices), enew.prepare(L.numEdges),
+      cnew.prepare(static_cast<int32_t>(L.numCorners()));
+  struct Reset {
+    ~Reset() { vnew.clear(), enew.clear(), cnew.clear(); }
+  } reset;
   vertexMap.clear();
   std::vector<int32_t> edgeOld;
   if (R.faceSize == 0) R.faceOffsets.push_back(0);
@@ -30,18 +64,15 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
       if (vfresh) vertexMap.push_back(v);
       auto [ei, efresh] = enew.emplace(e, static_cast<int32_t>(edgeOld.size()));
       if (efresh) edgeOld.push_back(e);
-      R.cornerVert.push_back(vi->second);
-      R.cornerEdge.push_back(2 * ei->second + L.dirOf(c));
+      R.cornerVert.push_back(vi.second);
+      R.cornerEdge.push_back(2 * ei.second + L.dirOf(c));
       if (R.faceSize == 0) R.cornerFace.push_back(g);
     }
     if (R.faceSize == 0) R.faceOffsets.push_back(static_cast<int32_t>(R.cornerVert.size()));
   }
   R.numVertices = static_cast<int32_t>(vertexMap.size());
   R.numEdges = static_cast<int32_t>(edgeOld.size());
-  auto corner = [&](int32_t c) {
-    auto it = cnew.find(c);
-    return it == cnew.end() ? -1 : it->second;
-  };
+  auto corner = [&](int32_t c) { return cnew.get(c); };
 
   // Twins inside the region; an edge that loses a face there is a border edge.
   const int64_t nC = R.numCorners();
@@ -52,15 +83,15 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
     for (int32_t c = b; c < b + n; ++c)
       if (L.cornerTwin[c] >= 0) {
         const int32_t t = corner(L.cornerTwin[c]);
-        R.cornerTwin[cnew[c]] = t;
-        if (t < 0) border[enew[L.edgeOf(c)]] = 1;
+        R.cornerTwin[cnew.get(c)] = t;
+        if (t < 0) border[enew.get(L.edgeOf(c))] = 1;
       }
   }
   R.edgeVerts.resize(2 * R.numEdges);
   R.edgeCorner.assign(R.numEdges, -1);
   for (int32_t e = 0; e < R.numEdges; ++e) {
-    R.edgeVerts[2 * e] = vnew[L.edgeVerts[2 * edgeOld[e]]];
-    R.edgeVerts[2 * e + 1] = vnew[L.edgeVerts[2 * edgeOld[e] + 1]];
+    R.edgeVerts[2 * e] = vnew.get(L.edgeVerts[2 * edgeOld[e]]);
+    R.edgeVerts[2 * e + 1] = vnew.get(L.edgeVerts[2 * edgeOld[e] + 1]);
     R.edgeCorner[e] = corner(L.edgeCorner[edgeOld[e]]);
   }
   for (int64_t c = 0; c < nC; ++c)
@@ -70,8 +101,8 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
   {
     std::vector<std::pair<int32_t, size_t>> kept;
     for (size_t k = 0; k < L.nonManifoldEdgeList.size(); ++k) {
-      auto it = enew.find(L.nonManifoldEdgeList[k]);
-      if (it != enew.end()) kept.emplace_back(it->second, k);
+      const int32_t e = enew.get(L.nonManifoldEdgeList[k]);
+      if (e >= 0) kept.emplace_back(e, k);
     }
     std::sort(kept.begin(), kept.end());
     R.nonManifoldEdgeCornerOffsets.assign(1, 0);
@@ -110,8 +141,8 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
     vertexEdges(L, vertexMap[v], edges, &corners);
     R.nonManifoldVerts.push_back(v);
     for (int32_t e : edges) {
-      auto it = enew.find(e);
-      if (it != enew.end()) R.nonManifoldEdges.push_back(it->second);
+      const int32_t k = enew.get(e);
+      if (k >= 0) R.nonManifoldEdges.push_back(k);
     }
     for (int32_t c : corners) {
       const int32_t k = corner(c);
@@ -125,8 +156,8 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
   R.edgeSharpness.resize(R.numEdges);
   std::vector<uint8_t> derived(std::max(R.numEdges, R.numVertices), 0);
   for (size_t k = 0; k < L.sharpEdges.size(); ++k) {
-    auto it = enew.find(L.sharpEdges[k]);
-    if (it != enew.end() && !L.sharpEdgeDerived.empty()) derived[it->second] = L.sharpEdgeDerived[k];
+    const int32_t e = enew.get(L.sharpEdges[k]);
+    if (e >= 0 && !L.sharpEdgeDerived.empty()) derived[e] = L.sharpEdgeDerived[k];
   }
   for (int32_t e = 0; e < R.numEdges; ++e) {
     R.edgeSharpness[e] = border[e] ? rules::kInfinite : L.edgeSharpness[edgeOld[e]];
@@ -137,8 +168,8 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
   }
   std::fill(derived.begin(), derived.end(), 0);
   for (size_t k = 0; k < L.sharpVerts.size(); ++k) {
-    auto it = vnew.find(L.sharpVerts[k]);
-    if (it != vnew.end() && !L.sharpVertDerived.empty()) derived[it->second] = L.sharpVertDerived[k];
+    const int32_t v = vnew.get(L.sharpVerts[k]);
+    if (v >= 0 && !L.sharpVertDerived.empty()) derived[v] = L.sharpVertDerived[k];
   }
   R.vertSharpness.resize(R.numVertices);
   for (int32_t v = 0; v < R.numVertices; ++v) {
