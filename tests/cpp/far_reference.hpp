@@ -29,6 +29,19 @@ inline double diagonal(const std::vector<double>& p) {
   return std::sqrt(d);
 }
 
+/// Subdivision options in one call (the tests sweep every combination).
+inline subdiv::Options options(subdiv::Scheme s = subdiv::Scheme::CatmullClark,
+                               Boundary b = Boundary::EdgeAndCorner,
+                               CreaseMethod c = CreaseMethod::Uniform,
+                               TriangleRule t = TriangleRule::CatmullClark) {
+  subdiv::Options o;
+  o.scheme = s;
+  o.boundary = b;
+  o.creaseMethod = c;
+  o.triangleRule = t;
+  return o;
+}
+
 #ifdef LISSE_CORPUS_DIR
 inline std::string corpusDir() {
   const char* env = std::getenv("LISSE_CORPUS");

@@ -16,6 +16,7 @@
 #include "lisse/mesh/io.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "lisse/subdiv/subdivide.hpp"
+#include "far_reference.hpp"
 #include "test_meshes.hpp"
 
 namespace {
@@ -26,16 +27,8 @@ using lisse::Mesh;
 using lisse::TriangleRule;
 using namespace lisse::subdiv;
 
-double diagonal(const std::vector<double>& p) {
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (size_t i = 0; i < p.size(); ++i) {
-    lo[i % 3] = std::min(lo[i % 3], p[i]);
-    hi[i % 3] = std::max(hi[i % 3], p[i]);
-  }
-  double d = 0;
-  for (int k = 0; k < 3; ++k) d += (hi[k] - lo[k]) * (hi[k] - lo[k]);
-  return std::sqrt(d);
-}
+using lisse::test::diagonal;
+using lisse::test::options;
 
 double maxDeviation(const std::vector<double>& a, const std::vector<double>& b) {
   double m = 0;
@@ -116,15 +109,6 @@ Mesh icosahedron() {
   return Mesh(p, std::vector<int32_t>(20, 3), f);
 }
 
-Options opts(Scheme s = Scheme::CatmullClark, Boundary b = Boundary::EdgeAndCorner,
-             CreaseMethod c = CreaseMethod::Uniform, TriangleRule t = TriangleRule::CatmullClark) {
-  Options o;
-  o.scheme = s;
-  o.boundary = b;
-  o.creaseMethod = c;
-  o.triangleRule = t;
-  return o;
-}
 
 TEST(Subdivide, CubeWithFractionalCreasesAndCorners) {
   Mesh m = cube();
@@ -136,7 +120,7 @@ TEST(Subdivide, CubeWithFractionalCreasesAndCorners) {
   m.setVertexSharpness(6, 1.7);
   m.setVertexSharpness(7, 0.4);
   for (auto c : {CreaseMethod::Uniform, CreaseMethod::Chaikin})
-    for (int l = 1; l <= 4; ++l) expectMatchesOpenSubdiv(m, opts(Scheme::CatmullClark, Boundary::EdgeAndCorner, c), l, "cube");
+    for (int l = 1; l <= 4; ++l) expectMatchesOpenSubdiv(m, options(Scheme::CatmullClark, Boundary::EdgeAndCorner, c), l, "cube");
 }
 
 TEST(Subdivide, ChaikinJunctions) {
@@ -148,7 +132,7 @@ TEST(Subdivide, ChaikinJunctions) {
   m.setEdgeSharpness(1, 3, 1.1);
   m.setEdgeSharpness(1, 7, 0.35);
   for (auto c : {CreaseMethod::Uniform, CreaseMethod::Chaikin})
-    for (int l = 1; l <= 4; ++l) expectMatchesOpenSubdiv(m, opts(Scheme::CatmullClark, Boundary::EdgeAndCorner, c), l, "junctions");
+    for (int l = 1; l <= 4; ++l) expectMatchesOpenSubdiv(m, options(Scheme::CatmullClark, Boundary::EdgeAndCorner, c), l, "junctions");
 }
 
 TEST(Subdivide, OpenGridBoundaryModesAndHoles) {
@@ -159,7 +143,7 @@ TEST(Subdivide, OpenGridBoundaryModesAndHoles) {
   m.setHole(5, true);
   for (auto b : {Boundary::None, Boundary::EdgeOnly, Boundary::EdgeAndCorner})
     for (auto c : {CreaseMethod::Uniform, CreaseMethod::Chaikin})
-      for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, opts(Scheme::CatmullClark, b, c), l, "grid");
+      for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, options(Scheme::CatmullClark, b, c), l, "grid");
 }
 
 TEST(Subdivide, MixedPolygonsBothTriangleRules) {
@@ -167,18 +151,18 @@ TEST(Subdivide, MixedPolygonsBothTriangleRules) {
   m.setEdgeSharpness(1, 5, 0.8);
   for (auto t : {TriangleRule::CatmullClark, TriangleRule::Smooth})
     for (auto b : {Boundary::EdgeOnly, Boundary::EdgeAndCorner})
-      for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, opts(Scheme::CatmullClark, b, CreaseMethod::Uniform, t), l, "mixed");
-  for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, opts(Scheme::Bilinear), l, "mixed bilinear");
+      for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, options(Scheme::CatmullClark, b, CreaseMethod::Uniform, t), l, "mixed");
+  for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, options(Scheme::Bilinear), l, "mixed bilinear");
 }
 
 TEST(Subdivide, SmoothTrianglesAndHighValence) {
   for (int k : {3, 5, 17, 64})
     for (auto t : {TriangleRule::CatmullClark, TriangleRule::Smooth})
       for (int l = 1; l <= 2; ++l) {
-        expectMatchesOpenSubdiv(pole(k), opts(Scheme::CatmullClark, Boundary::EdgeOnly, CreaseMethod::Uniform, t), l, "pole " + std::to_string(k));
+        expectMatchesOpenSubdiv(pole(k), options(Scheme::CatmullClark, Boundary::EdgeOnly, CreaseMethod::Uniform, t), l, "pole " + std::to_string(k));
       }
   for (int k : {3, 5, 17, 64})
-    for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(pole(k), opts(Scheme::Loop), l, "loop pole");
+    for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(pole(k), options(Scheme::Loop), l, "loop pole");
 }
 
 TEST(Subdivide, LoopIcosahedronWithCreasesAndGrid) {
@@ -189,17 +173,17 @@ TEST(Subdivide, LoopIcosahedronWithCreasesAndGrid) {
   m.setEdgeSharpness(0, 1, 3.0);
   m.setVertexSharpness(3, 2.2);
   for (auto c : {CreaseMethod::Uniform, CreaseMethod::Chaikin})
-    for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, opts(Scheme::Loop, Boundary::EdgeAndCorner, c), l, "icosahedron");
+    for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, options(Scheme::Loop, Boundary::EdgeAndCorner, c), l, "icosahedron");
   Mesh g = grid(3, true);
   for (auto b : {Boundary::None, Boundary::EdgeOnly, Boundary::EdgeAndCorner})
-    for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(g, opts(Scheme::Loop, b), l, "loop grid");
+    for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(g, options(Scheme::Loop, b), l, "loop grid");
 }
 
 TEST(Subdivide, IsolatedAndBowtieVertices) {
   // Two triangles sharing only a vertex (non-manifold), plus an isolated vertex.
   Mesh m({0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0, 5, 5, 5}, {3, 3}, {0, 1, 2, 0, 3, 4});
   for (auto s : {Scheme::CatmullClark, Scheme::Loop, Scheme::Bilinear})
-    for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, opts(s), l, "bowtie");
+    for (int l = 1; l <= 3; ++l) expectMatchesOpenSubdiv(m, options(s), l, "bowtie");
 }
 
 // ---- the OpenSubdiv regression corpus ------------------------------------------------------
@@ -265,15 +249,15 @@ TEST(Subdivide, OneLevelTwiceEqualsTwoLevels) {
   m.setVertexSharpness(2, 1.5);
   m.setHole(3, true);
   for (auto c : {CreaseMethod::Uniform, CreaseMethod::Chaikin}) {
-    const Options o = opts(Scheme::CatmullClark, Boundary::EdgeAndCorner, c);
+    const Options o = options(Scheme::CatmullClark, Boundary::EdgeAndCorner, c);
     expectSameMesh(subdivide(subdivide(m, o, 1), o, 1), subdivide(m, o, 2));
     expectSameMesh(subdivide(subdivide(m, o, 2), o, 1), subdivide(m, o, 3));
   }
   Mesh g = grid(3);
   g.setEdgeSharpness(5, 6, 1.5);
-  const Options o = opts(Scheme::CatmullClark, Boundary::EdgeAndCorner);
+  const Options o = options(Scheme::CatmullClark, Boundary::EdgeAndCorner);
   expectSameMesh(subdivide(subdivide(g, o, 1), o, 1), subdivide(g, o, 2));
-  const Options lo = opts(Scheme::Loop);
+  const Options lo = options(Scheme::Loop);
   expectSameMesh(subdivide(subdivide(icosahedron(), lo, 1), lo, 1), subdivide(icosahedron(), lo, 2));
 }
 
@@ -284,7 +268,7 @@ TEST(Plan, RefineAndMatrixMatchSubdivide) {
   m.setVertexSharpness(9, 0.7);
   for (auto s : {Scheme::CatmullClark, Scheme::Bilinear}) {
     for (auto c : {CreaseMethod::Uniform, CreaseMethod::Chaikin}) {
-      const Options o = opts(s, Boundary::EdgeOnly, c);
+      const Options o = options(s, Boundary::EdgeOnly, c);
       const Plan plan(m, o, 3);
       const Mesh direct = subdivide(m, o, 3);
       EXPECT_EQ(plan.mesh().points(), direct.points());
@@ -326,22 +310,22 @@ TEST(Plan, RefineAndMatrixMatchSubdivide) {
       }
     }
   }
-  const Options lo = opts(Scheme::Loop);
+  const Options lo = options(Scheme::Loop);
   const Plan lp(icosahedron(), lo, 2);
   EXPECT_EQ(lp.refine(icosahedron().points(), 3), subdivide(icosahedron(), lo, 2).points());
 }
 
 TEST(Subdivide, BadRequests) {
-  EXPECT_THROW(subdivide(cube(), opts(), -1), std::invalid_argument);
-  EXPECT_THROW(subdivide(cube(), opts(Scheme::Loop), 1), lisse::TopologyError);
+  EXPECT_THROW(subdivide(cube(), options(), -1), std::invalid_argument);
+  EXPECT_THROW(subdivide(cube(), options(Scheme::Loop), 1), lisse::TopologyError);
   try {
-    subdivide(cube(), opts(), 6, 1 << 20);
+    subdivide(cube(), options(), 6, 1 << 20);
     ADD_FAILURE() << "no memory refusal";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("MiB"), std::string::npos);
   }
-  EXPECT_GT(estimateBytes(cube(), opts(), 3), 0);
-  EXPECT_EQ(subdivide(cube(), opts(), 0).points(), cube().points());
+  EXPECT_GT(estimateBytes(cube(), options(), 3), 0);
+  EXPECT_EQ(subdivide(cube(), options(), 0).points(), cube().points());
 }
 
 }  // namespace

@@ -35,6 +35,7 @@ using lisse::test::Cage;
 using lisse::test::cages;
 using lisse::test::corpusDir;
 using lisse::test::diagonal;
+using lisse::test::options;
 using lisse::test::toMesh;
 
 double worst = 0;
@@ -63,14 +64,6 @@ void expectMatches(const Mesh& cage, const Options& o, int levels, const std::st
   ++compared;
 }
 
-Options opts(Scheme s, Boundary b, CreaseMethod c, TriangleRule t) {
-  Options o;
-  o.scheme = s;
-  o.boundary = b;
-  o.creaseMethod = c;
-  o.triangleRule = t;
-  return o;
-}
 
 TEST(SubdivideNonManifold, GeneratedCagesMatchOpenSubdiv) {
   for (bool triangles : {false, true})
@@ -78,10 +71,10 @@ TEST(SubdivideNonManifold, GeneratedCagesMatchOpenSubdiv) {
       const Mesh m = toMesh(c);
       for (Boundary b : {Boundary::None, Boundary::EdgeOnly, Boundary::EdgeAndCorner})
         for (CreaseMethod cm : {CreaseMethod::Uniform, CreaseMethod::Chaikin}) {
-          std::vector<Options> os = {opts(Scheme::CatmullClark, b, cm, TriangleRule::CatmullClark),
-                                     opts(Scheme::CatmullClark, b, cm, TriangleRule::Smooth),
-                                     opts(Scheme::Bilinear, b, cm, TriangleRule::CatmullClark)};
-          if (triangles) os.push_back(opts(Scheme::Loop, b, cm, TriangleRule::CatmullClark));
+          std::vector<Options> os = {options(Scheme::CatmullClark, b, cm, TriangleRule::CatmullClark),
+                                     options(Scheme::CatmullClark, b, cm, TriangleRule::Smooth),
+                                     options(Scheme::Bilinear, b, cm, TriangleRule::CatmullClark)};
+          if (triangles) os.push_back(options(Scheme::Loop, b, cm, TriangleRule::CatmullClark));
           for (const Options& o : os)
             for (int l = 1; l <= 3; ++l)
               expectMatches(m, o, l,
@@ -117,7 +110,7 @@ TEST(SubdivideNonManifold, ThreeFaceEdgeInATriangleMesh) {
   for (Scheme s : {Scheme::Loop, Scheme::CatmullClark})
     for (Boundary b : {Boundary::EdgeOnly, Boundary::None})
       for (int l = 1; l <= 3; ++l)
-        expectMatches(m, opts(s, b, CreaseMethod::Uniform, TriangleRule::CatmullClark), l,
+        expectMatches(m, options(s, b, CreaseMethod::Uniform, TriangleRule::CatmullClark), l,
                       "airplane-like");
 }
 
@@ -132,7 +125,7 @@ TEST(SubdivideNonManifold, CorpusShapesMatchOpenSubdiv) {
     for (Boundary b : {own, Boundary::None, Boundary::EdgeAndCorner})
       for (int l = 1; l <= 3; ++l)
         expectMatches(m,
-                      opts(s, b, m.tags().creaseMethod.value_or(CreaseMethod::Uniform),
+                      options(s, b, m.tags().creaseMethod.value_or(CreaseMethod::Uniform),
                            m.tags().triangleRule.value_or(TriangleRule::CatmullClark)),
                       l, name + " boundary=" + std::to_string(int(b)));
     ++shapes;
@@ -162,7 +155,7 @@ TEST(SubdivideNonManifold, FacesRepeatingAVertex) {
     for (Scheme s : {Scheme::CatmullClark, Scheme::Bilinear})
       for (Boundary bd : {Boundary::None, Boundary::EdgeOnly, Boundary::EdgeAndCorner})
         for (int l = 1; l <= 3; ++l)
-          expectMatches(toMesh(x), opts(s, bd, CreaseMethod::Uniform, TriangleRule::CatmullClark), l,
+          expectMatches(toMesh(x), options(s, bd, CreaseMethod::Uniform, TriangleRule::CatmullClark), l,
                         x.name);
 }
 
@@ -172,7 +165,7 @@ TEST(SubdivideNonManifold, PlanRefineAndMatrixMatchFarStencils) {
       const Mesh m = toMesh(c);
       for (Scheme s : {Scheme::CatmullClark, Scheme::Loop}) {
         if (s == Scheme::Loop && !triangles) continue;
-        const Options o = opts(s, Boundary::EdgeOnly, CreaseMethod::Chaikin, TriangleRule::CatmullClark);
+        const Options o = options(s, Boundary::EdgeOnly, CreaseMethod::Chaikin, TriangleRule::CatmullClark);
         SCOPED_TRACE(c.name + " scheme=" + std::to_string(int(s)));
         const Plan plan(m, o, 2);
         const Mesh direct = subdivide(m, o, 2);
@@ -197,7 +190,7 @@ TEST(SubdivideNonManifold, OneThreadEqualsAll) {
   for (const Cage& c : cages(true)) {
     const Mesh m = toMesh(c);
     for (Scheme s : {Scheme::CatmullClark, Scheme::Loop}) {
-      const Options o = opts(s, Boundary::EdgeAndCorner, CreaseMethod::Chaikin, TriangleRule::Smooth);
+      const Options o = options(s, Boundary::EdgeAndCorner, CreaseMethod::Chaikin, TriangleRule::Smooth);
       const Mesh all = subdivide(m, o, 3);
       Mesh one;
       {
