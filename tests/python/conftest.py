@@ -75,3 +75,22 @@ def on_one_core_and_on_all(script: str, tmp_path, suffix: str = ".npy"):
         subprocess.run(prefix + [sys.executable, "-c", script, str(path)], check=True)
         runs.append(np.load(path))
     return runs
+
+
+class ProgressRecorder:
+    """A progress= callable that records its reports; check() asserts they are monotone and
+    end at done == total."""
+    def __init__(self):
+        self.calls = []
+
+    def __call__(self, done, total):
+        assert isinstance(done, int) and isinstance(total, int)
+        self.calls.append((done, total))
+
+    def check(self):
+        assert self.calls, "no report at all"
+        done = [d for d, _ in self.calls]
+        assert done == sorted(done), self.calls          # monotone
+        assert all(0 <= d <= t for d, t in self.calls), self.calls
+        assert self.calls[-1][0] == self.calls[-1][1] > 0, self.calls  # ends at total
+        return self.calls

@@ -10,6 +10,7 @@ import pytest
 
 import lisse
 from lisse import implicit as I
+from conftest import ProgressRecorder
 
 
 @pytest.fixture
@@ -196,15 +197,6 @@ def test_ctrl_c_stops_implicit_surface_curve_and_region():
         assert float(after[0]) < 0.5, out.stdout
 
 
-class _Recorder:
-    def __init__(self):
-        self.calls = []
-
-    def __call__(self, done, total):
-        assert isinstance(done, int) and isinstance(total, int)
-        self.calls.append((done, total))
-
-
 @pytest.mark.parametrize("call", [
     lambda p: I.surface("x^2 + y^2 + z^2 - 1", resolution=160, progress=p),
     lambda p: I.surface("x^2 + y^2 + z^2 - 1", method="interval", resolution=160, progress=p),
@@ -215,11 +207,9 @@ class _Recorder:
     lambda p: I.region("x^2 + y^2 - 1", (-2, 2, -2, 2), depth=12, progress=p),
 ])
 def test_progress_reports_are_monotone_and_end_at_total(call):
-    r = _Recorder()
+    r = ProgressRecorder()
     call(r)
-    done = [d for d, _ in r.calls]
-    assert r.calls and done == sorted(done) and all(0 <= d <= t for d, t in r.calls), r.calls
-    assert r.calls[-1][0] == r.calls[-1][1] > 0, r.calls
+    r.check()
 
     def fail(done, total):
         raise RuntimeError("stop here")

@@ -8,23 +8,7 @@ import pytest
 
 import lisse
 from lisse import shapes
-
-
-class Recorder:
-    def __init__(self):
-        self.calls = []
-
-    def __call__(self, done, total):
-        assert isinstance(done, int) and isinstance(total, int)
-        self.calls.append((done, total))
-
-    def check(self):
-        assert self.calls, "no report at all"
-        done = [d for d, _ in self.calls]
-        assert done == sorted(done), self.calls          # monotone
-        assert all(0 <= d <= t for d, t in self.calls), self.calls
-        assert self.calls[-1][0] == self.calls[-1][1] > 0, self.calls  # ends at total
-        return self.calls
+from conftest import ProgressRecorder as Recorder
 
 
 @pytest.fixture(scope="module")
