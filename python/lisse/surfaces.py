@@ -19,13 +19,15 @@ True
 """
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
 from . import _lisse
 from ._pickling import ByConstructorArguments
-from ._validate import check_elements, mesh_argument
-from .curves import (BSpline, _count, _outside, _params, _points, _weights, circular_arc,
-                     nurbs_circle)
+from ._validate import check_elements, mesh_argument, shown
+from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _params, _points,
+                     _weights, circular_arc, nurbs_circle)
 
 _k = _lisse.curves
 
@@ -363,7 +365,7 @@ def continuity(a, b, along="u", samples=17, tolerance=1e-9):
 # C++ once per batch (one batch per refinement level of the adaptive tessellators).
 
 _ks = _lisse.surfaces
-MAX_CELLS = 1 << 22  # the adaptive tessellators' default output budget (leaves / triangles)
+MAX_CELLS = 1 << 20  # the adaptive tessellators' default output budget (= kDefaultMaxCells): ~2 s at worst
 
 
 def _kernel(surface):
@@ -386,9 +388,27 @@ def _kernel(surface):
                                dimension=int(dim))
 
 
+def _tolerance(surface, tolerance, what):
+    """The tolerance, raised with a RuntimeWarning to 8 ulps of the surface's size (its largest
+    coordinate on a 9 x 9 parameter grid) when below: finer cannot be resolved in double
+    precision and would only refine every cell down to the budget."""
+    if not tolerance > 0:
+        raise ValueError(f"tolerance must be > 0, got {shown(tolerance)}")
+    tolerance = float(tolerance)
+    (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
+    u, v = np.meshgrid(np.linspace(float(u0), float(u1), 9), np.linspace(float(v0), float(v1), 9))
+    probe = np.asarray(surface.evaluate(u.ravel(), v.ravel()), dtype=float)
+    floor = MIN_RELATIVE_TOLERANCE * float(np.abs(probe[np.isfinite(probe)]).max(initial=0.0))
+    if tolerance < floor:
+        warnings.warn(f"{what}: tolerance {tolerance:g} is below what double precision resolves "
+                      f"for this surface; using {floor:g}", RuntimeWarning, stacklevel=3)
+        return floor
+    return tolerance
+
+
 def _depth(value, name):
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name}: expected an integer, got {value!r}")
+        raise ValueError(f"{name}: expected an integer, got {shown(value)}")
     return _count(value, name, -2**31)  # full width before the kernel's int; its bounds follow
 
 
@@ -416,10 +436,11 @@ def tessellate_quadtree(surface, tolerance, max_depth=8, min_depth=1, conforming
     neighbour vertex on its edges (plus its centre when it has such hanging vertices), which is
     crack-free and watertight on closed surfaces.
     Bounds: 0 <= min_depth <= max_depth <= 24; at most `max_cells` leaves (ValueError beyond,
-    naming the depth reached)."""
-    if not tolerance > 0:
-        raise ValueError(f"tolerance must be > 0, got {tolerance}")
-    mesh, uv = _ks.tessellate_quadtree(_kernel(surface), float(tolerance),
+    naming the depth reached). A tolerance below 8 ulps of the surface's size is raised to
+    that floor with a RuntimeWarning."""
+    kernel = _kernel(surface)  # first: it names a surface argument that is none
+    tolerance = _tolerance(surface, tolerance, "tessellate_quadtree")
+    mesh, uv = _ks.tessellate_quadtree(kernel, tolerance,
                                        _depth(max_depth, "max_depth"),
                                        _depth(min_depth, "min_depth"), bool(conforming),
                                        _depth(max_cells, "max_cells"))
@@ -436,10 +457,11 @@ def tessellate_48(surface, tolerance, max_depth=16, min_depth=2, return_uv=False
     that neighbour's split first (diamonds), so the mesh is always conforming. Closed
     directions and poles are welded as in `tessellate`.
     Bounds: 0 <= min_depth <= max_depth <= 40; at most `max_cells` triangles (ValueError
-    beyond)."""
-    if not tolerance > 0:
-        raise ValueError(f"tolerance must be > 0, got {tolerance}")
-    mesh, uv = _ks.tessellate_48(_kernel(surface), float(tolerance),
+    beyond). A tolerance below 8 ulps of the surface's size is raised to that floor with a
+    RuntimeWarning."""
+    kernel = _kernel(surface)  # first: it names a surface argument that is none
+    tolerance = _tolerance(surface, tolerance, "tessellate_48")
+    mesh, uv = _ks.tessellate_48(kernel, tolerance,
                                  _depth(max_depth, "max_depth"), _depth(min_depth, "min_depth"),
                                  _depth(max_cells, "max_cells"))
     return (mesh, uv) if return_uv else mesh

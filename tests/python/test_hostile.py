@@ -461,3 +461,35 @@ def test_opensubdiv_backend_refuses_valences_it_cannot_hold():
         s.evaluate([0], [[0.2, 0.2]])
     with pytest.raises(ValueError, match="more than OpenSubdiv holds"):
         lisse.subdivide(lisse.Mesh(p, f), backend="opensubdiv")
+
+
+# ------------------------------------------------------------ tolerances, budgets, sizes, nesting
+
+def test_adaptive_surface_tolerance_below_resolution_is_raised_with_a_warning():
+    from lisse import surfaces as S
+    sphere = S.nurbs_sphere()
+    floor = 8 * np.finfo(float).eps  # 8 ulps of a unit sphere's size (README)
+    for tessellate in (S.tessellate_quadtree, S.tessellate_48):
+        with pytest.warns(RuntimeWarning, match="below what double precision resolves"):
+            hostile = tessellate(sphere, 1e-300, max_depth=4)
+        # the same mesh as asked at the floor itself (every cell refined to max_depth either way)
+        with __import__("warnings").catch_warnings():
+            __import__("warnings").simplefilter("error")  # at and above the floor: no warning
+            at_floor = tessellate(sphere, floor, max_depth=4)
+        assert hostile.n_faces == at_floor.n_faces
+        assert np.array_equal(np.asarray(hostile.points), np.asarray(at_floor.points))
+
+
+@pytest.mark.parametrize("deep", [True, False])
+def test_adaptive_surface_budget_fails_fast_at_any_depth(deep):
+    # a tolerance nothing meets refines every cell: the budget's error came after 33 s
+    # (quadtree, depth 24) and 10 s (4-8); the default budget now ends in about 2 s
+    from lisse import surfaces as S
+    sphere = S.nurbs_sphere()
+    for tessellate, bound, max_depth in ((S.tessellate_quadtree, "leaves", 24 if deep else 12),
+                                         (S.tessellate_48, "triangles", 40 if deep else 24)):
+        with pytest.warns(RuntimeWarning, match="below what double precision resolves"):
+            with pytest.raises(ValueError, match=rf"more than max_cells = \d+ {bound}"):
+                _fast(lambda: tessellate(sphere, 1e-300, max_depth=max_depth))
+        with pytest.raises(ValueError, match="more than max_cells = 1000 "):
+            _fast(lambda: tessellate(sphere, 1e-9, max_depth=max_depth, max_cells=1000), 2.0)

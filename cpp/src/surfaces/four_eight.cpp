@@ -129,6 +129,7 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
   std::vector<int32_t> pending{0, 1}, next, tested, rows, unknown;
   std::vector<int64_t> ij;
   std::vector<uint8_t> want;
+  constexpr size_t kChunk = size_t(1) << 15;  // triangles tested per batch of evaluations
   while (!pending.empty()) {
     // The triangles to test: corners and the three edge midpoints (b-c, a-b, c-a) of each.
     tested.clear();
@@ -137,26 +138,32 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
       if (T.alive && T.depth >= o.minDepth && T.depth < o.maxDepth) tested.push_back(t);
     }
     // Only the points whose rows the triangle does not hold yet are looked up (in the same
-    // order as all six would be, so the rows handed out are the same).
-    ij.clear();
-    unknown.clear();
+    // order as all six would be, so the rows handed out are the same). In chunks: every
+    // triangle that wants a split is bisected (by itself or by a forced split), each bisection
+    // adds one, so once alive + wanted exceeds the budget the call fails, before the rest of
+    // the level is evaluated.
     rows.resize(6 * tested.size());
-    for (size_t k = 0; k < tested.size(); ++k) {
-      const Tri& T = tree.tris[tested[k]];
-      const int edges[3][2] = {{1, 2}, {0, 1}, {2, 0}};
-      for (int q = 0; q < 6; ++q) {
-        rows[6 * k + q] = T.row[q];
-        if (T.row[q] >= 0) continue;
-        unknown.push_back(static_cast<int32_t>(6 * k + q));
-        if (q < 3) {
-          ij.push_back(T.x[q]), ij.push_back(T.y[q]);
-        } else {
-          const int a = edges[q - 3][0], b = edges[q - 3][1];
-          ij.push_back((T.x[a] + T.x[b]) / 2), ij.push_back((T.y[a] + T.y[b]) / 2);
+    want.assign(tested.size(), 0);
+    int64_t wanted = 0;
+    for (size_t k0 = 0; k0 < tested.size(); k0 += kChunk) {
+      const size_t k1 = std::min(tested.size(), k0 + kChunk);
+      ij.clear();
+      unknown.clear();
+      for (size_t k = k0; k < k1; ++k) {
+        const Tri& T = tree.tris[tested[k]];
+        const int edges[3][2] = {{1, 2}, {0, 1}, {2, 0}};
+        for (int q = 0; q < 6; ++q) {
+          rows[6 * k + q] = T.row[q];
+          if (T.row[q] >= 0) continue;
+          unknown.push_back(static_cast<int32_t>(6 * k + q));
+          if (q < 3) {
+            ij.push_back(T.x[q]), ij.push_back(T.y[q]);
+          } else {
+            const int a = edges[q - 3][0], b = edges[q - 3][1];
+            ij.push_back((T.x[a] + T.x[b]) / 2), ij.push_back((T.y[a] + T.y[b]) / 2);
+          }
         }
       }
-    }
-    {
       std::vector<int32_t> found(unknown.size());
       points.ensure(ij.data(), unknown.size(), found.data());
       for (size_t m = 0; m < unknown.size(); ++m) {
@@ -164,19 +171,23 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
         rows[at] = found[m];
         tree.tris[tested[at / 6]].row[at % 6] = found[m];
       }
+      const double limit = 0.5 * o.tolerance;
+      tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
+                        [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t k = r.begin(); k < r.end(); ++k) {
+                            auto P = [&](int q) -> const glm::dvec3& { return points.point(rows[6 * k + q]); };
+                            double e = glm::distance(P(3), 0.5 * (P(1) + P(2)));
+                            e = std::max(e, glm::distance(P(4), 0.5 * (P(0) + P(1))));
+                            e = std::max(e, glm::distance(P(5), 0.5 * (P(2) + P(0))));
+                            want[k] = e > limit;
+                          }
+                        });
+      for (size_t k = k0; k < k1; ++k) wanted += want[k];
+      if (tree.alive() + wanted > o.maxCells)
+        throw std::length_error("tessellate_48: more than max_cells = " +
+                                std::to_string(o.maxCells) +
+                                " triangles needed (raise tolerance or max_cells)");
     }
-    want.assign(tested.size(), 0);
-    const double limit = 0.5 * o.tolerance;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, tested.size(), 1024),
-                      [&](const tbb::blocked_range<size_t>& r) {
-                        for (size_t k = r.begin(); k < r.end(); ++k) {
-                          auto P = [&](int q) -> const glm::dvec3& { return points.point(rows[6 * k + q]); };
-                          double e = glm::distance(P(3), 0.5 * (P(1) + P(2)));
-                          e = std::max(e, glm::distance(P(4), 0.5 * (P(0) + P(1))));
-                          e = std::max(e, glm::distance(P(5), 0.5 * (P(2) + P(0))));
-                          want[k] = e > limit;
-                        }
-                      });
     // Split in order: the untested shallow ones always, the tested ones that are not flat.
     next.clear();
     size_t k = 0;

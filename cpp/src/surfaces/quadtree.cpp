@@ -49,45 +49,63 @@ double cellError(const glm::dvec3* p[9]) {
   return std::max(e, glm::distance(*p[4], 0.5 * (c00 + c11)));  // the diagonal's midpoint
 }
 
-// The leaves, level by level: one batch of evaluations per tested level.
+// The leaves, level by level: one batch of evaluations per tested level (per chunk of a large one).
 std::vector<Cell> leaves(detail::LatticePoints& points, const QuadtreeOptions& o) {
   std::vector<Cell> out, cells{{0, 0, points.Ru()}}, next;
   std::vector<int64_t> ij;
   std::vector<int32_t> rows, unknown, found;
   constexpr int kGridOfRow[5] = {0, 2, 8, 6, 4};  // Cell::row's points in the 3 x 3 grid
+  constexpr size_t kChunk = size_t(1) << 15;         // cells tested per batch of evaluations
+  // leaves: a lower bound of the leaves the tree will have by `depth`.
+  auto overBudget = [&](int64_t leaves, int depth) {
+    if (leaves > o.maxCells)
+      throw std::length_error("tessellate_quadtree: more than max_cells = " +
+                              std::to_string(o.maxCells) + " leaves needed by depth " +
+                              std::to_string(depth) + " (raise tolerance or max_cells)");
+  };
   for (int depth = 0; depth <= o.maxDepth && !cells.empty(); ++depth) {
     std::vector<uint8_t> flat(cells.size(), depth == o.maxDepth ? 1 : 0);
     if (depth >= o.minDepth && depth < o.maxDepth) {
-      // The grid points without a known row are looked up in grid order (the order in which
-      // all nine would be: the same rows are handed out).
-      ij.clear();
-      unknown.clear();
+      // Tested in chunks, in cell order (the rows handed out are those of one batch): a cell
+      // that splits adds 3 leaves at least, so once out + cells + 3 splits exceeds the budget
+      // the call must fail, and fails before the rest of the level is evaluated (a hostile
+      // tolerance then costs about a quarter of the budget's evaluations, not all of them).
       rows.assign(9 * cells.size(), -1);
-      for (size_t k = 0; k < cells.size(); ++k) {
-        const Cell& c = cells[k];
-        for (int r = 0; r < 5; ++r) rows[9 * k + kGridOfRow[r]] = c.row[r];
-        const int64_t h = c.size / 2;
-        for (int j = 0; j < 3; ++j)
-          for (int i = 0; i < 3; ++i) {
-            if (rows[9 * k + 3 * j + i] >= 0) continue;
-            unknown.push_back(static_cast<int32_t>(9 * k + 3 * j + i));
-            ij.push_back(c.x + i * h), ij.push_back(c.y + j * h);
-          }
+      int64_t splits = 0;
+      for (size_t k0 = 0; k0 < cells.size(); k0 += kChunk) {
+        const size_t k1 = std::min(cells.size(), k0 + kChunk);
+        // The grid points without a known row are looked up in grid order (the order in which
+        // all nine would be: the same rows are handed out).
+        ij.clear();
+        unknown.clear();
+        for (size_t k = k0; k < k1; ++k) {
+          const Cell& c = cells[k];
+          for (int r = 0; r < 5; ++r) rows[9 * k + kGridOfRow[r]] = c.row[r];
+          const int64_t h = c.size / 2;
+          for (int j = 0; j < 3; ++j)
+            for (int i = 0; i < 3; ++i) {
+              if (rows[9 * k + 3 * j + i] >= 0) continue;
+              unknown.push_back(static_cast<int32_t>(9 * k + 3 * j + i));
+              ij.push_back(c.x + i * h), ij.push_back(c.y + j * h);
+            }
+        }
+        found.resize(unknown.size());
+        points.ensure(ij.data(), unknown.size(), found.data());
+        for (size_t m = 0; m < unknown.size(); ++m) rows[unknown[m]] = found[m];
+        for (size_t k = k0; k < k1; ++k)
+          for (int r = 0; r < 5; ++r) cells[k].row[r] = rows[9 * k + kGridOfRow[r]];
+        const double limit = 0.5 * o.tolerance;
+        tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
+                          [&](const tbb::blocked_range<size_t>& r) {
+                            for (size_t k = r.begin(); k < r.end(); ++k) {
+                              const glm::dvec3* p[9];
+                              for (int q = 0; q < 9; ++q) p[q] = &points.point(rows[9 * k + q]);
+                              flat[k] = cellError(p) <= limit;
+                            }
+                          });
+        for (size_t k = k0; k < k1; ++k) splits += !flat[k];
+        overBudget(static_cast<int64_t>(out.size() + cells.size()) + 3 * splits, depth + 1);
       }
-      found.resize(unknown.size());
-      points.ensure(ij.data(), unknown.size(), found.data());
-      for (size_t m = 0; m < unknown.size(); ++m) rows[unknown[m]] = found[m];
-      for (size_t k = 0; k < cells.size(); ++k)
-        for (int r = 0; r < 5; ++r) cells[k].row[r] = rows[9 * k + kGridOfRow[r]];
-      const double limit = 0.5 * o.tolerance;
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, cells.size(), 1024),
-                        [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t k = r.begin(); k < r.end(); ++k) {
-                            const glm::dvec3* p[9];
-                            for (int q = 0; q < 9; ++q) p[q] = &points.point(rows[9 * k + q]);
-                            flat[k] = cellError(p) <= limit;
-                          }
-                        });
     }
     next.clear();
     for (size_t k = 0; k < cells.size(); ++k) {
@@ -110,10 +128,7 @@ std::vector<Cell> leaves(detail::LatticePoints& points, const QuadtreeOptions& o
       child(c.x, c.y, 0, 0), child(c.x + h, c.y, 1, 0), child(c.x, c.y + h, 0, 1),
           child(c.x + h, c.y + h, 1, 1);
     }
-    if (static_cast<int64_t>(out.size() + next.size()) > o.maxCells)
-      throw std::length_error("tessellate_quadtree: more than max_cells = " +
-                              std::to_string(o.maxCells) + " leaves needed by depth " +
-                              std::to_string(depth + 1) + " (raise tolerance or max_cells)");
+    overBudget(static_cast<int64_t>(out.size() + next.size()), depth + 1);
     cells.swap(next);
   }
   return out;

@@ -30,9 +30,11 @@ struct Tessellation {
   std::vector<double> uv;  ///< #V by 2, the parameters of mesh's vertices
 };
 
-/// Output budget of the adaptive tessellators when the caller gives none: 2^22 cells (quadtree
-/// leaves or 4-8 triangles), about 0.5 GB of output at most.
-constexpr int64_t kDefaultMaxCells = int64_t(1) << 22;
+/// Output budget of the adaptive tessellators when the caller gives none: 2^20 cells (quadtree
+/// leaves or 4-8 triangles), about 128 MB of output at most. Chosen so that the worst case (a
+/// tolerance nothing meets, at any depth) ends, output or std::length_error, in about 2 s on a
+/// 2-core machine (2^22 took 6-7 s).
+constexpr int64_t kDefaultMaxCells = int64_t(1) << 20;
 /// Uniform grids: at most this many grid points (nu + 1)(nv + 1) / triangular grid points.
 constexpr int64_t kMaxGridPoints = int64_t(1) << 26;
 
@@ -56,7 +58,8 @@ constexpr int kQuadtreeMaxDepth = 24;
 /// (00, 11, 01)): those five points are the corners the split creates, so every evaluation is
 /// either an output vertex or the certificate of a leaf, and for a surface that is quadratic
 /// over a cell the flat pieces are then within 2/3 tolerance everywhere. Levels are processed
-/// breadth first, one batch of evaluations per level (at most maxDepth batches).
+/// breadth first, one batch of evaluations per level (per 2^15 cells of a larger level).
+/// The budget fails fast: std::length_error as soon as the leaves the tree must have exceed it.
 /// conforming = false: one quad per leaf (T-junctions where neighbours differ in size).
 /// conforming = true: a leaf with no neighbour vertex on its edges is the two triangles above;
 /// otherwise a fan from its centre through its corners and those vertices: crack-free, and
