@@ -142,7 +142,7 @@ def option_word(value, name, accepted):
     if value is None:
         return None
     if not isinstance(value, str) or value not in accepted:
-        raise ValueError(f"{name}: unknown value {value!r}; accepted: "
+        raise ValueError(f"{name}: unknown value {shown(value)}; accepted: "
                          + ", ".join(repr(a) for a in accepted))
     return value
 

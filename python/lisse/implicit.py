@@ -26,6 +26,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
+from ._validate import shown
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -272,7 +273,7 @@ def _box(box, dims):
 
 def _choice(name, value, allowed):
     if value not in allowed:
-        raise ValueError(f"{name}: expected one of {', '.join(allowed)}; got {value!r}")
+        raise ValueError(f"{name}: expected one of {', '.join(allowed)}; got {shown(value)}")
     return value
 
 
@@ -280,7 +281,7 @@ def _int(name, value, lo, hi):
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
         if isinstance(value, float) and math.isnan(value):
             raise ValueError(f"{name}: NaN")
-        raise ValueError(f"{name}: expected an integer in {lo}..{hi}, got {value!r}")
+        raise ValueError(f"{name}: expected an integer in {lo}..{hi}, got {shown(value)}")
     if not lo <= value <= hi:
         raise ValueError(f"{name}: expected {lo}..{hi}, got {value}")
     return int(value)

@@ -14,7 +14,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import option_word
+from ._validate import option_word, shown
 from .memory import check_memory
 from .subdivision import (BACKENDS, FVAR_MODES, MAX_LEVELS, _fvar_data, _fvar_mode, _resolve,
                           refine_face_varying)
@@ -190,7 +190,7 @@ class SubdivisionSurface:
                                     ("candidates", candidates, 1, 64)):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
                     or not lo <= value <= hi:
-                raise ValueError(f"{name}: expected an integer {lo}..{hi}, got {value!r}")
+                raise ValueError(f"{name}: expected an integer {lo}..{hi}, got {shown(value)}")
         m, s, b, c, t = self._args()
         with reporter(progress, "closest points") as report:
             return _lisse._closest_point(m, s, b, c, t, np.ascontiguousarray(q), int(rate),

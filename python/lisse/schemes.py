@@ -33,6 +33,7 @@ import numbers
 import numpy as np
 
 from . import _lisse
+from ._validate import shown
 
 SURFACE_SCHEMES = ("doo-sabin", "sqrt3", "four-eight", "butterfly", "midpoint", "loop-warren")
 CURVE_SCHEMES = ("chaikin", "de-rham", "lane-riesenfeld", "cubic-bspline", "four-point")
@@ -41,13 +42,13 @@ CURVE_SCHEMES = ("chaikin", "de-rham", "lane-riesenfeld", "cubic-bspline", "four
 def _word(value, name, accepted):
     if not isinstance(value, str) or value not in accepted:
         raise ValueError(f"{name}: expected one of {', '.join(repr(a) for a in accepted)}, "
-                         f"got {value!r}")
+                         f"got {shown(value)}")
     return value
 
 
 def _levels(levels, limit=15):
     if isinstance(levels, bool) or not isinstance(levels, numbers.Integral) or not 0 <= levels <= limit:
-        raise ValueError(f"levels: expected an integer 0..{limit}, got {levels!r}")
+        raise ValueError(f"levels: expected an integer 0..{limit}, got {shown(levels)}")
     return int(levels)
 
 

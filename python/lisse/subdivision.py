@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import option_word
+from ._validate import option_word, shown
 from .memory import check_memory
 
 OPENSUBDIV_SCHEMES = ("catmull-clark", "loop", "bilinear")
@@ -65,7 +65,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
     if loop_weights == "warren" and scheme != "loop":
         raise ValueError(f"loop_weights: only for scheme='loop', not {scheme!r}")
     if isinstance(levels, bool) or not isinstance(levels, numbers.Integral):
-        raise ValueError(f"levels: expected a non-negative integer, got {levels!r}")
+        raise ValueError(f"levels: expected a non-negative integer, got {shown(levels)}")
     if levels < 0:
         raise ValueError(f"levels: expected a non-negative integer, got {levels}")
     if levels > MAX_LEVELS:

@@ -493,3 +493,33 @@ def test_adaptive_surface_budget_fails_fast_at_any_depth(deep):
                 _fast(lambda: tessellate(sphere, 1e-300, max_depth=max_depth))
         with pytest.raises(ValueError, match="more than max_cells = 1000 "):
             _fast(lambda: tessellate(sphere, 1e-9, max_depth=max_depth, max_cells=1000), 2.0)
+
+
+def _deep_list(depth=5000):
+    v = 0
+    for _ in range(depth):
+        v = [v]
+    return v
+
+
+def test_deeply_nested_word_and_count_arguments_get_lisse_errors():
+    # repr of a 5000-deep list raised RecursionError from inside the error message
+    from lisse import schemes
+    from lisse import surfaces as S
+    deep = _deep_list()
+    mesh = shapes.cube()
+    calls = [
+        lambda: lisse.subdivide(mesh, boundary=deep),                 # option_word
+        lambda: lisse.SubdivisionSurface(mesh, backend=deep),         # option_word
+        lambda: schemes.subdivide(mesh, deep, 1),                     # a scheme word
+        lambda: schemes.subdivide(mesh, "sqrt3", deep),               # a level count
+        lambda: lisse.curves.bernstein_basis(deep, [0.5]),            # count_argument
+        lambda: S.tessellate(S.nurbs_sphere(), deep, 4),              # count_argument
+        lambda: S.tessellate_quadtree(S.nurbs_sphere(), 1e-3, max_depth=deep),
+        lambda: I.Function("x*x+y*y", "xy").derivative_enclosures([[0, 0]], [[1, 1]], deep),
+        lambda: I.Function("x*x+y*y", "xy").enclose([[0, 0]], [[1, 1]], deep),
+    ]
+    for call in calls:
+        with pytest.raises((TypeError, ValueError)) as info:
+            call()
+        assert len(str(info.value)) < 1000  # the argument shown, bounded
