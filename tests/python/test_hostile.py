@@ -495,6 +495,14 @@ def test_adaptive_surface_budget_fails_fast_at_any_depth(deep):
             _fast(lambda: tessellate(sphere, 1e-9, max_depth=max_depth, max_cells=1000), 2.0)
 
 
+def test_long_sums_compile_in_linear_time():
+    # 200,000 terms (1.7 MB of text): the compiler's scans made this 3 s and 66 s
+    f = _fast(lambda: I.Function("+".join(["x"] * 200_000), "xy"))
+    assert f([[1.5, 0.0]])[0] == 300_000.0
+    g = _fast(lambda: I.Function("+".join(f"x*{i}" for i in range(1, 200_001)), "xy"))
+    assert g([[2.0, 7.0]])[0] == 2.0 * 200_000 * 200_001 / 2  # exact in doubles
+
+
 def _deep_list(depth=5000):
     v = 0
     for _ in range(depth):

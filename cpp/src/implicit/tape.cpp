@@ -257,29 +257,81 @@ class Parser {
 
 }  // namespace
 
-int32_t Tape::add(Clause c) {
-  // Linear search over a small tape is cheap; larger tapes use the map below.
-  for (size_t i = clauses_.size(); i-- > 0;) {
-    const Clause& d = clauses_[i];
-    if (d.op == c.op && d.a == c.a && d.b == c.b) return static_cast<int32_t>(i);
-    if (clauses_.size() - i > 4096) break;
+namespace {
+
+// Clause and constant indexes stay below this (2^28 clauses: a text of several 100 MB), so that
+// (op, a, b) packs injectively into 64 bits.
+constexpr size_t kMaxClauses = size_t(1) << 28;
+
+uint64_t mix(uint64_t k) {  // splitmix64's finaliser: the slot of a key
+  k ^= k >> 30, k *= 0xbf58476d1ce4e5b9ull;
+  k ^= k >> 27, k *= 0x94d049bb133111ebull;
+  return k ^ (k >> 31);
+}
+
+template <class Slot>
+void grow(std::vector<Slot>& slots) {
+  std::vector<Slot> old(slots.empty() ? 1024 : 2 * slots.size(), Slot{0, -1});
+  old.swap(slots);
+  const size_t m = slots.size() - 1;
+  for (const Slot& o : old) {
+    if (o.index < 0) continue;
+    size_t at = mix(o.key) & m;
+    while (slots[at].index >= 0) at = (at + 1) & m;
+    slots[at] = o;
   }
+}
+
+}  // namespace
+
+int32_t Tape::add(Clause c) {
+  // An equal clause among the last 4097 is reused (the window the former backward scan had,
+  // so the same tapes); the index finds the latest equal clause in O(1) instead of that scan,
+  // which cost seconds on expressions of a few 100,000 terms.
+  const size_t n = clauses_.size();
+  if (n >= kMaxClauses)
+    throw std::invalid_argument("expression: too large (more than 2^28 operations)");
+  const uint64_t key = (uint64_t(static_cast<uint8_t>(c.op)) << 56) |
+                       (uint64_t(static_cast<uint32_t>(c.a) & 0x0fffffff) << 28) |
+                       (uint64_t(static_cast<uint32_t>(c.b)) & 0x0fffffff);
+  if (2 * (clauseUsed_ + 1) > clauseSlots_.size()) grow(clauseSlots_);
+  const size_t m = clauseSlots_.size() - 1;
+  size_t at = mix(key) & m;
+  while (clauseSlots_[at].index >= 0 && clauseSlots_[at].key != key) at = (at + 1) & m;
+  Slot& slot = clauseSlots_[at];
+  if (slot.index >= 0 && n - static_cast<size_t>(slot.index) <= 4097) return slot.index;
+  if (slot.index < 0) ++clauseUsed_;
   clauses_.push_back(c);
-  return static_cast<int32_t>(clauses_.size() - 1);
+  slot = Slot{key, static_cast<int32_t>(n)};
+  return static_cast<int32_t>(n);
 }
 
 int32_t Tape::addConst(double value, double lo, double hi) {
-  for (size_t k = 0; k < constValue_.size(); ++k)
-    if (std::memcmp(&constValue_[k], &value, 8) == 0 && std::memcmp(&constLo_[k], &lo, 8) == 0 &&
+  // Constants are unique by bit pattern (value, lo, hi): found by a hash of the value's bits,
+  // equal values with other bounds probed on, instead of a scan of all constants.
+  uint64_t key;
+  std::memcpy(&key, &value, 8);
+  if (2 * (constUsed_ + 1) > constSlots_.size()) grow(constSlots_);
+  const size_t m = constSlots_.size() - 1;
+  size_t at = mix(key) & m;
+  for (; constSlots_[at].index >= 0; at = (at + 1) & m) {
+    const int32_t k = constSlots_[at].index;
+    if (constSlots_[at].key == key && std::memcmp(&constLo_[k], &lo, 8) == 0 &&
         std::memcmp(&constHi_[k], &hi, 8) == 0)
-      return add({Op::Const, static_cast<int32_t>(k), 0});
+      return add({Op::Const, k, 0});
+  }
+  const int32_t k = static_cast<int32_t>(constValue_.size());
+  constSlots_[at] = Slot{key, k};
+  ++constUsed_;
   constValue_.push_back(value);
   constLo_.push_back(lo);
   constHi_.push_back(hi);
-  return add({Op::Const, static_cast<int32_t>(constValue_.size() - 1), 0});
+  return add({Op::Const, k, 0});
 }
 
 void Tape::finish() {
+  clauseSlots_ = {}, constSlots_ = {};  // construction is over (compile and shorten end here)
+  clauseUsed_ = constUsed_ = 0;
   // Keep only the clauses the output (the last one added by the parser) needs, in order.
   const int32_t n = static_cast<int32_t>(clauses_.size());
   std::vector<char> live(n, 0);

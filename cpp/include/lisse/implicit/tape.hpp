@@ -76,6 +76,15 @@ class Tape {
   std::vector<double> constValue_, constLo_, constHi_;
   std::vector<uint8_t> masks_;
   int numChoices_ = 0;
+  // Construction indexes (emptied by finish), open addressing: per slot a key and a clause or
+  // constant index (-1 empty). clauseSlots_: the latest clause of each (op, a, b), packed
+  // injectively in 64 bits; constSlots_: each constant by its value's bits (lo, hi compared).
+  struct Slot {
+    uint64_t key;
+    int32_t index;
+  };
+  std::vector<Slot> clauseSlots_, constSlots_;
+  size_t clauseUsed_ = 0, constUsed_ = 0;
 };
 
 using TapePtr = std::shared_ptr<const Tape>;
