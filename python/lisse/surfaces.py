@@ -365,7 +365,7 @@ def continuity(a, b, along="u", samples=17, tolerance=1e-9):
 # C++ once per batch (one batch per refinement level of the adaptive tessellators).
 
 _ks = _lisse.surfaces
-MAX_CELLS = 1 << 20  # the adaptive tessellators' default output budget (= kDefaultMaxCells): ~2 s at worst
+MAX_CELLS = 1 << 19  # default output budget (leaves / triangles), = kDefaultMaxCells
 
 
 def _kernel(surface):

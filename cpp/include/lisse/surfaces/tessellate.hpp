@@ -30,11 +30,12 @@ struct Tessellation {
   std::vector<double> uv;  ///< #V by 2, the parameters of mesh's vertices
 };
 
-/// Output budget of the adaptive tessellators when the caller gives none: 2^20 cells (quadtree
-/// leaves or 4-8 triangles), about 128 MB of output at most. Chosen so that the worst case (a
-/// tolerance nothing meets, at any depth) ends, output or std::length_error, in about 2 s on a
-/// 2-core machine (2^22 took 6-7 s).
-constexpr int64_t kDefaultMaxCells = int64_t(1) << 20;
+/// Output budget of the adaptive tessellators when the caller gives none: 2^19 cells (quadtree
+/// leaves or 4-8 triangles), about 64 MB of output at most. Chosen so that the worst case (a
+/// tolerance nothing meets, at any depth) ends, output or std::length_error, within a few
+/// seconds on a loaded 2-core machine even for a Python callback surface (2^22 took 6-7 s for
+/// a NURBS, 2^20 up to 8 s for a callback).
+constexpr int64_t kDefaultMaxCells = int64_t(1) << 19;
 /// Uniform grids: at most this many grid points (nu + 1)(nv + 1) / triangular grid points.
 constexpr int64_t kMaxGridPoints = int64_t(1) << 26;
 
