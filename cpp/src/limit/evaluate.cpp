@@ -158,14 +158,19 @@ Stage extractRegion(const Stage& S, const std::vector<int32_t>& seeds, const Opt
   const Level& L = S.L;
   std::vector<int32_t> faces(seeds);
   const size_t ns = seeds.size();
+  // each vertex's faces once (seeds sharing a vertex of many faces would repeat them)
+  std::vector<int32_t> verts;
   for (int32_t f : seeds) {
     const int32_t b = L.faceBegin(f), n = L.faceLength(f);
-    for (int32_t c = b; c < b + n; ++c) {
-      const int32_t v = L.cornerVert[c];
-      for (int32_t i = S.vcOffsets[v]; i < S.vcOffsets[v + 1]; ++i)
-        faces.push_back(L.faceOf(S.vcCorners[i]));
-    }
+    for (int32_t c = b; c < b + n; ++c) verts.push_back(L.cornerVert[c]);
   }
+  if (ns > 1) {
+    std::sort(verts.begin(), verts.end());
+    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  }
+  for (int32_t v : verts)
+    for (int32_t i = S.vcOffsets[v]; i < S.vcOffsets[v + 1]; ++i)
+      faces.push_back(L.faceOf(S.vcCorners[i]));
   std::sort(faces.begin() + ns, faces.end());
   faces.erase(std::unique(faces.begin() + ns, faces.end()), faces.end());
   if (ns == 1) {
@@ -228,9 +233,7 @@ void cornerLimits(const Stage& S, int32_t f, Scheme scheme, Vec3 (&P)[N]) {
 }
 
 // Bilinear blend of the corner limit points (the deepest level's fallback).
-Local bilinearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme) {
-  Vec3 P[4];
-  cornerLimits(S, f, scheme, P);
+Local bilinearBlend(const Vec3 (&P)[4], double u, double v) {
   Local out{};
   const double w[4] = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
   const double wu[4] = {-(1 - v), 1 - v, v, -v}, wv[4] = {-(1 - u), -u, u, 1 - u};
@@ -242,6 +245,11 @@ Local bilinearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme
     out[4] = axpy(1, out[4], wuv[k], P[k]);
   }
   return out;
+}
+Local bilinearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme) {
+  Vec3 P[4];
+  cornerLimits(S, f, scheme, P);
+  return bilinearBlend(P, u, v);
 }
 
 
@@ -344,14 +352,17 @@ Local evalBoxSpline(const std::array<Vec3, 12>& G, double u, double v) {
 }
 
 // Linear blend of a triangle's corner limit points (the deepest level's fallback, Loop).
-Local linearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme) {
-  Vec3 P[3];
-  cornerLimits(S, f, scheme, P);
+Local linearBlend(const Vec3 (&P)[3], double u, double v) {
   Local out{};
   out[0] = axpy(1, axpy(1 - u - v, P[0], u, P[1]), v, P[2]);
   out[1] = axpy(1, P[1], -1, P[0]);
   out[2] = axpy(1, P[2], -1, P[0]);
   return out;
+}
+Local linearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme) {
+  Vec3 P[3];
+  cornerLimits(S, f, scheme, P);
+  return linearBlend(P, u, v);
 }
 
 
@@ -478,10 +489,25 @@ struct FaceEvaluator {
     const Stage& child = inRegion ? (*levels)[depth + 1] : local;
     // The children of face f are the child faces at its corners (Loop: 4f + k).
     const int32_t firstChild = !inRegion ? 0 : loop ? 4 * f : S.L.faceBegin(f);
-    // Child face of each point, and its coordinates there; the map of each child.
+    std::vector<std::vector<Item>> parts;
+    std::vector<Affine> maps;
+    const int nk = split(size0, depth, items, A, parts, maps);
+    for (int k = 0; k < nk; ++k) {
+      if (parts[k].empty()) continue;
+      const int32_t ck = firstChild + k;
+      if (!evaluateRegular(child, ck, parts[k], maps[k]))
+        refine(child, ck, size0, depth + 1, parts[k], maps[k]);
+      std::vector<Item>().swap(parts[k]);
+    }
+  }
+
+  // The points of a face at `depth` sorted into its children (their coordinates and maps);
+  // returns the number of children. Empties items.
+  int split(int size0, int depth, std::vector<Item>& items, const Affine& A,
+            std::vector<std::vector<Item>>& parts, std::vector<Affine>& maps) const {
     const int nk = loop ? 4 : (depth == 0 && size0 != 4 ? size0 : 4);
-    std::vector<std::vector<Item>> parts(nk);
-    std::vector<Affine> maps(nk, A);
+    parts.assign(nk, {});
+    maps.assign(nk, A);
     std::vector<uint8_t> mapped(nk, 0);
     for (const Item& it : items) {
       double u = it.u, v = it.v;
@@ -507,22 +533,120 @@ struct FaceEvaluator {
       parts[k].push_back({it.i, u, v});
     }
     std::vector<Item>().swap(items);
-    for (int k = 0; k < nk; ++k) {
-      if (parts[k].empty()) continue;
-      std::array<Vec3, 16> G;
-      std::array<Vec3, 12> T;
-      const int32_t ck = firstChild + k;
-      if (loop ? regularTriangle(child, ck, T) : regularGrid(child, ck, G)) {
-        Local loc{};
-        for (const Item& it : parts[k]) {
-          if (loop) loc = evalBoxSpline(T, it.u, it.v);
-          else gridPoint(derivatives, G, it.u, it.v, loc);
-          put(it.i, loc, maps[k]);
-        }
-      } else {
-        refine(child, ck, size0, depth + 1, parts[k], maps[k]);
+    return nk;
+  }
+
+  // The points of face f of S when its patch there is regular (then true), else false.
+  bool evaluateRegular(const Stage& S, int32_t f, const std::vector<Item>& items,
+                       const Affine& A) const {
+    std::array<Vec3, 16> G;
+    std::array<Vec3, 12> T;
+    if (!(loop ? regularTriangle(S, f, T) : regularGrid(S, f, G))) return false;
+    Local loc{};
+    for (const Item& it : items) {
+      if (loop) loc = evalBoxSpline(T, it.u, it.v);
+      else gridPoint(derivatives, G, it.u, it.v, loc);
+      put(it.i, loc, A);
+    }
+    return true;
+  }
+
+  // A face's points on their way down (refineShared).
+  struct Work {
+    int32_t f;
+    int size0;
+    std::vector<Item> items;
+    Affine A;
+  };
+
+  // Faces whose one-ring holds a vertex of more than kHighValence faces: refining each one's
+  // one-ring alone would cost the valence per face and per level (the ring, and restrictLevel
+  // walking that vertex even where it is on the ring's border), so all such faces go down
+  // together, one region (the union of their one-rings: the same points as each face's own
+  // ring, as for `levels`) refined per level; a sub-face whose ring no longer reaches such a
+  // vertex continues alone (refine). Cost per level: the region, linear in the faces there.
+  static constexpr int32_t kHighValence = 32;
+  static bool nearHighValence(const Stage& S, int32_t f) {
+    const Level& L = S.L;
+    auto count = [&](int32_t v) { return S.vcOffsets[v + 1] - S.vcOffsets[v]; };
+    const int32_t b = L.faceBegin(f), n = L.faceLength(f);
+    for (int32_t c = b; c < b + n; ++c) {
+      const int32_t v = L.cornerVert[c];
+      if (count(v) > kHighValence) return true;
+      for (int32_t i = S.vcOffsets[v]; i < S.vcOffsets[v + 1]; ++i) {
+        const int32_t g = L.faceOf(S.vcCorners[i]), gb = L.faceBegin(g), gn = L.faceLength(g);
+        for (int32_t d = gb; d < gb + gn; ++d)
+          if (count(L.cornerVert[d]) > kHighValence) return true;
       }
-      std::vector<Item>().swap(parts[k]);
+    }
+    return false;
+  }
+
+  void refineShared(const Stage& base, std::vector<Work> work) const {
+    const Stage* S = &base;
+    Stage held;
+    for (int depth = 0; !work.empty(); ++depth) {
+      core::pollInterrupt();
+      // Alone from here: the faces no longer at a high-valence vertex (in parallel).
+      std::vector<Work> shared, alone;
+      for (Work& w : work) (nearHighValence(*S, w.f) ? shared : alone).push_back(std::move(w));
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, alone.size(), 1), [&](const auto& r) {
+        for (size_t q = r.begin(); q < r.end(); ++q)
+          refine(*S, alone[q].f, alone[q].size0, depth, alone[q].items, alone[q].A);
+      });
+      if (shared.empty()) return;
+      if (depth >= maxDepth && depth >= 1) {  // (sub-faces: quads / triangles)
+        // The deepest level's blend, each corner's limit point computed once.
+        std::unordered_map<int32_t, Vec3> limits;
+        std::vector<int32_t> edges, corners;
+        VertexLimitMask mask;
+        for (const Work& w : shared) {
+          const int n = loop ? 3 : 4;
+          Vec3 P[4];
+          for (int k = 0; k < n; ++k) {
+            const int32_t V = S->L.cornerVert[S->L.faceBegin(w.f) + k];
+            auto found = limits.find(V);
+            if (found == limits.end()) {
+              limitMasks(S->L, options.scheme, V, edges, corners, mask);
+              double p[3];
+              applyMask(mask, V, S->pts.data(), p, nullptr, nullptr);
+              found = limits.emplace(V, Vec3{p[0], p[1], p[2]}).first;
+            }
+            P[k] = found->second;
+          }
+          const Vec3 P3[3] = {P[0], P[1], P[2]};
+          for (const Item& it : w.items)
+            put(it.i, loop ? linearBlend(P3, it.u, it.v) : bilinearBlend(P, it.u, it.v), w.A);
+        }
+        return;
+      }
+      std::vector<int32_t> seeds;
+      for (const Work& w : shared) seeds.push_back(w.f);
+      std::sort(seeds.begin(), seeds.end());
+      seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+      const Stage region = extractRegion(*S, seeds, options);
+      Stage child = refineStage(region, options);
+      std::vector<std::vector<Work>> next(shared.size());
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, shared.size(), 16), [&](const auto& r) {
+        std::vector<std::vector<Item>> parts;
+        std::vector<Affine> maps;
+        for (size_t q = r.begin(); q < r.end(); ++q) {
+          Work& w = shared[q];
+          const int32_t fi = static_cast<int32_t>(
+              std::lower_bound(seeds.begin(), seeds.end(), w.f) - seeds.begin());
+          // faces of the region: seeds first, in their order; its children as in refine
+          const int32_t firstChild = loop ? 4 * fi : region.L.faceBegin(fi);
+          const int nk = split(w.size0, depth, w.items, w.A, parts, maps);
+          for (int k = 0; k < nk; ++k)
+            if (!parts[k].empty() && !evaluateRegular(child, firstChild + k, parts[k], maps[k]))
+              next[q].push_back({firstChild + k, w.size0, std::move(parts[k]), maps[k]});
+        }
+      });
+      work.clear();
+      for (auto& v : next)
+        for (Work& w : v) work.push_back(std::move(w));
+      held = std::move(child);
+      S = &held;
     }
   }
 };
@@ -639,6 +763,27 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
   for (auto& v : pending) runs.insert(runs.end(), v.begin(), v.end());
   if (runs.empty()) return out;
   std::sort(runs.begin(), runs.end());
+
+  // Pass 2a: the faces at a vertex of high valence, refined together (refineShared).
+  {
+    std::vector<FaceEvaluator::Work> shared;
+    int64_t sharedPoints = 0;
+    runs.erase(std::remove_if(runs.begin(), runs.end(), [&](const Run& r) {
+      const int32_t f0 = faces[index(r.first)];
+      if (!FaceEvaluator::nearHighValence(base, f0)) return false;
+      FaceEvaluator::Work w{f0, base.L.faceLength(f0), {}, Affine{}};
+      for (size_t j = r.first; j < r.second; ++j) {
+        const size_t i = index(j);
+        w.items.push_back({i, uv[2 * i], uv[2 * i + 1]});
+      }
+      sharedPoints += static_cast<int64_t>(r.second - r.first);
+      shared.push_back(std::move(w));
+      return true;
+    }), runs.end());
+    if (!shared.empty()) ev.refineShared(base, std::move(shared));
+    if (progress) progress->advance(sharedPoints);
+    if (runs.empty()) return out;
+  }
 
   // Pass 2: the other faces. When they hold enough points, the one-rings of all of them are
   // refined together as one region for the first levels (the same points as the face-by-face
