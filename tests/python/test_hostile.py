@@ -453,6 +453,63 @@ def test_a_vertex_in_many_faces_builds_in_linear_time(tmp_path):
         held.halfedge_next
 
 
+def _lifted_fan(n):
+    # a fan that is not flat: the centre raised, every other rim vertex too
+    p, f = _fan(n)
+    p[0, 2], p[1::2, 2] = 0.5, 0.1
+    return lisse.Mesh(p, f)
+
+
+def _fan_points(n, scheme, count=200):
+    rng = np.random.default_rng(1)
+    faces = rng.integers(0, n, count)
+    uv = rng.random((count, 2))
+    if scheme == "loop":
+        uv[uv.sum(1) > 1] = 1 - uv[uv.sum(1) > 1]
+    else:  # triangles under Catmull-Clark: quad sub-faces 0 (u < 0.5) and 1 (1 <= u < 1.5)
+        uv *= 0.5
+        uv[:, 0] += rng.integers(0, 2, count)
+    uv[:4] = 0  # at the centre vertex
+    return faces, uv
+
+
+@pytest.mark.parametrize("scheme", ["catmull-clark", "loop"])
+def test_a_vertex_in_many_faces_evaluates_as_opensubdiv_does(scheme):
+    # valence 200 (above the 32 where our backend refines the faces there together): the
+    # points and tangents agree with Bfr's
+    m = _lifted_fan(200)
+    faces, uv = _fan_points(200, scheme)
+    s = lisse.SubdivisionSurface(m, scheme)
+    ours = s.evaluate(faces, uv, 1)
+    ref = s.evaluate(faces, uv, 1, backend="opensubdiv")
+    np.testing.assert_allclose(ours.positions, ref.positions, atol=1e-12)
+    # (at the centre itself the tangents are our deepest level's blend: not compared)
+    np.testing.assert_allclose(ours.du[4:], ref.du[4:], atol=1e-9)
+    np.testing.assert_allclose(ours.dv[4:], ref.dv[4:], atol=1e-9)
+
+
+def test_a_vertex_in_many_faces_tessellates_in_linear_time():
+    # a fan of 4,000 triangles around one vertex (a 100 KB OBJ): each face's one-ring held all
+    # 4,000 faces and was refined per face and per level (10 s); now in about linear time
+    n = 4000
+    m = _lifted_fan(n)
+    s = lisse.SubdivisionSurface(m)
+    tess, normals = _fast(lambda: s.tessellate(4), 30.0)
+    assert tess.n_faces == n * 3 * 4 and np.isfinite(normals).all()
+    # closest points come back in bounded time, on the limit surface (what evaluate gives at
+    # their face and uv), near the queries (each 0.01 off a surface point)
+    faces, uv = _fan_points(n, "catmull-clark", 50)
+    direct = _fast(lambda: s.evaluate(faces, uv), 10.0).positions
+    cp = _fast(lambda: s.closest_point(direct + [0, 0, 0.01], rate=2), 30.0)
+    np.testing.assert_allclose(s.evaluate(cp[0], cp[1]).positions, cp[2], atol=1e-12)
+    assert (cp[3] < 0.1).all()
+    # Bfr at that valence would take minutes: refused, naming the vertex and its valence
+    with pytest.raises(lisse.TopologyError, match="vertex 0 is in 4000 faces"):
+        s.tessellate(4, backend="opensubdiv")
+    # a few faces there are still fine with it
+    s.evaluate([0, 1], [[0.2, 0.2], [0.3, 0.1]], backend="opensubdiv")
+
+
 def test_opensubdiv_backend_refuses_valences_it_cannot_hold():
     # Bfr counts the faces around a vertex in a short: 50,000 crashed it (SIGSEGV)
     p, f = _fan(50_000)
