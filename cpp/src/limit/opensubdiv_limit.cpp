@@ -88,9 +88,10 @@ namespace {
 // Bfr builds a face's surface at a vertex of k faces in time growing as k^2 (measured on a fan
 // of triangles: 2.5, 10 and 37 ms per face at k = 200, 400, 800), so a request touching every
 // face there costs k^3 (over 60 s at k = 1,000). The work, the sum over the surfaces built of
-// the largest such k^2, is bounded: 1e8 is about 1.5 s here (a single vertex: k <= 464 when
-// every face around it is asked; one face: up to k = 10,000).
-constexpr double kMaxBfrWork = 1e8;
+// the largest such k^2, is bounded by 3e8 (a single vertex: k <= 669 when every face around
+// it is asked; one face: up to k = 17,000); OpenSubdiv's catmark_nonman_quadpole360 regression
+// shape (2.6e8: its pole in 720 faces) stays within.
+constexpr double kMaxBfrWork = 3e8;
 
 void requireBfrWorkBounded(const Mesh& cage, const int32_t* faces, int64_t n) {
   std::vector<int32_t> facesAt(static_cast<size_t>(cage.numVertices()), 0);
@@ -113,7 +114,7 @@ void requireBfrWorkBounded(const Mesh& cage, const int32_t* faces, int64_t n) {
                         std::to_string(facesAt[worst]) +
                         " faces; OpenSubdiv's Bfr evaluation there costs about the square of "
                         "that per face, too long for this request (the faces asked sum to " +
-                        std::to_string(static_cast<long long>(work)) + " > 1e8); use "
+                        std::to_string(static_cast<long long>(work)) + " > 3e8); use "
                         "backend='lisse', linear in the valence, or fewer faces");
 }
 
