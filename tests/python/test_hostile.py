@@ -506,8 +506,15 @@ def test_a_vertex_in_many_faces_tessellates_in_linear_time():
     # Bfr at that valence would take minutes: refused, naming the vertex and its valence
     with pytest.raises(lisse.TopologyError, match="vertex 0 is in 4000 faces"):
         s.tessellate(4, backend="opensubdiv")
-    # a few faces there are still fine with it
-    s.evaluate([0, 1], [[0.2, 0.2], [0.3, 0.1]], backend="opensubdiv")
+    # and so is a single face: Bfr's time and memory per face grow as the valence squared
+    # (2.6 GB and 5 s for two faces here)
+    with pytest.raises(lisse.TopologyError, match="vertex 0 is in 4000 faces"):
+        s.evaluate([0, 1], [[0.2, 0.2], [0.3, 0.1]], backend="opensubdiv")
+    # a few faces at a vertex of 1,000 are still fine with it, and agree with ours
+    small = lisse.SubdivisionSurface(_lifted_fan(1000))
+    q = [[0.2, 0.2], [0.3, 0.1]]
+    np.testing.assert_allclose(small.evaluate([0, 1], q, backend="opensubdiv").positions,
+                               small.evaluate([0, 1], q).positions, atol=1e-9)
 
 
 def test_opensubdiv_backend_refuses_valences_it_cannot_hold():

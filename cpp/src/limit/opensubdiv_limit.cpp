@@ -89,9 +89,11 @@ namespace {
 // of triangles: 2.5, 10 and 37 ms per face at k = 200, 400, 800), so a request touching every
 // face there costs k^3 (over 60 s at k = 1,000). The work, the sum over the surfaces built of
 // the largest such k^2, is bounded by 3e8 (a single vertex: k <= 669 when every face around
-// it is asked; one face: up to k = 17,000); OpenSubdiv's catmark_nonman_quadpole360 regression
-// shape (2.6e8: its pole in 720 faces) stays within.
+// it is asked); OpenSubdiv's catmark_nonman_quadpole360 regression shape (2.6e8: its pole in 720
+// faces) stays within. Its memory grows the same way (two faces of a triangle fan: 0.22 GB at
+// k = 1,000, 0.70 GB at 2,000, 2.6 GB and 5 s at 4,000), so one surface is also bounded: k <= 2,000.
 constexpr double kMaxBfrWork = 3e8;
+constexpr int32_t kMaxBfrValence = 2000;
 
 void requireBfrWorkBounded(const Mesh& cage, const int32_t* faces, int64_t n) {
   std::vector<int32_t> facesAt(static_cast<size_t>(cage.numVertices()), 0);
@@ -109,6 +111,12 @@ void requireBfrWorkBounded(const Mesh& cage, const int32_t* faces, int64_t n) {
     work += k * k;
     if (worst < 0 || facesAt[top] > facesAt[worst]) worst = top;
   }
+  if (worst >= 0 && facesAt[worst] > kMaxBfrValence)
+    throw TopologyError("backend='opensubdiv': vertex " + std::to_string(worst) + " is in " +
+                        std::to_string(facesAt[worst]) +
+                        " faces; OpenSubdiv's Bfr needs time and memory growing as the square of "
+                        "that for each face there (more than 2000 faces: over a second and a "
+                        "gigabyte per face); use backend='lisse', linear in the valence");
   if (work > kMaxBfrWork)
     throw TopologyError("backend='opensubdiv': vertex " + std::to_string(worst) + " is in " +
                         std::to_string(facesAt[worst]) +
