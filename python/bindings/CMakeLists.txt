@@ -25,10 +25,24 @@ endforeach()
 target_link_libraries(_lisse PRIVATE lisse_core)
 install(TARGETS _lisse LIBRARY DESTINATION lisse COMPONENT python)
 
-# Type stubs (lisse/_lisse.pyi), generated from the built module.
+# Type stubs, generated from the built module: the bindings live in submodules _lisse.<layer>
+# (core, mesh, io and each built layer with a bind_<layer>.cpp), so the stubs are a package,
+# lisse/_lisse/__init__.pyi and lisse/_lisse/<layer>.pyi.
+set(_lisse_stubs ${CMAKE_CURRENT_BINARY_DIR}/stubs/_lisse/__init__.pyi)
+foreach(submodule core mesh io ${LISSE_LAYERS})
+  if(submodule MATCHES "^(core|mesh|io)$" OR EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/bind_${submodule}.cpp")
+    list(APPEND _lisse_stubs ${CMAKE_CURRENT_BINARY_DIR}/stubs/_lisse/${submodule}.pyi)
+  endif()
+endforeach()
 nanobind_add_stub(_lisse_stub
   MODULE _lisse
-  OUTPUT _lisse.pyi
+  RECURSIVE
+  OUTPUT_PATH ${CMAKE_CURRENT_BINARY_DIR}/stubs
+  OUTPUT ${_lisse_stubs}
   PYTHON_PATH $<TARGET_FILE_DIR:_lisse>
   DEPENDS _lisse)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/_lisse.pyi DESTINATION lisse COMPONENT python)
+add_custom_command(TARGET _lisse_stub POST_BUILD
+  COMMAND "${Python_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/package_stubs.py"
+          "${CMAKE_CURRENT_BINARY_DIR}/stubs/_lisse"
+  VERBATIM)
+install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/stubs/_lisse DESTINATION lisse COMPONENT python)

@@ -1,5 +1,5 @@
-// lisse._lisse implicit layer: compiled expressions (tapes) and their evaluators, curve and
-// region enumeration, marching cubes. The Python package lisse.implicit wraps these.
+// _lisse.implicit: compiled expressions (tapes) and their evaluators, region trees, curve and
+// region enumeration, marching cubes. The Python module lisse.implicit wraps these.
 #include <nanobind/stl/pair.h>
 #include <nanobind/stl/shared_ptr.h>
 #include <nanobind/stl/string.h>
@@ -59,7 +59,7 @@ nb::tuple exactSum(const ExactSum& s) {
 }
 
 void bindRegionTree(nb::module_& m) {
-  nb::class_<RegionTree>(m, "ImplicitRegionTree",
+  nb::class_<RegionTree>(m, "RegionTree",
                          "A quadtree / octree / bintree as a DF-expression "
                          "(lisse/implicit/region_tree.hpp).")
       .def("__init__",
@@ -71,7 +71,7 @@ void bindRegionTree(nb::module_& m) {
              new (t) RegionTree(df, bintree ? TreeKind::Bintree : TreeKind::Quadtree, dims,
                                 box.data());
            },
-           "df"_a, "bintree"_a, "dims"_a, "box"_a)
+           "df"_a, nb::kw_only(), "bintree"_a, "dims"_a, "box"_a)
       .def_static(
           "from_image",
           [](const CArray<uint8_t>& image, bool bintree, const CArray<double>& box) {
@@ -87,7 +87,7 @@ void bindRegionTree(nb::module_& m) {
                                          bintree ? TreeKind::Bintree : TreeKind::Quadtree,
                                          box.data());
           },
-          "image"_a.noconvert(), "bintree"_a, "box"_a)
+          "image"_a.noconvert(), nb::kw_only(), "bintree"_a, "box"_a)
       .def_prop_ro("df", &RegionTree::df)
       .def_prop_ro("dims", &RegionTree::dims)
       .def_prop_ro("arity", &RegionTree::arity)
@@ -137,7 +137,7 @@ void bindRegionTree(nb::module_& m) {
              return owned(std::move(out), {n});
            },
            "points"_a.noconvert(), "(N, d) -> (N,) int8: -1 in B, +1 in W, 0 elsewhere")
-      .def("neighbours", &RegionTree::neighbours, "leaf"_a, "axis"_a, "side"_a)
+      .def("neighbours", &RegionTree::neighbours, "leaf"_a, nb::kw_only(), "axis"_a, "side"_a)
       .def("to_image",
            [](const RegionTree& t, int level) {
              std::vector<uint8_t> img = t.toImage(level);
@@ -169,10 +169,10 @@ void bindRegionTree(nb::module_& m) {
 
 }  // namespace
 
-void bindImplicit(nb::module_& m) {
+void bindImplicit(nb::module_& root) {
+  nb::module_ m = root.def_submodule("implicit", "Implicit functions (lisse/implicit/)");
   bindRegionTree(m);
-  nb::class_<Tape>(m, "ImplicitTape",
-                   "A compiled expression (straight-line program). Made by implicit_compile.")
+  nb::class_<Tape>(m, "Tape", "A compiled expression (straight-line program). Made by compile.")
       .def_prop_ro("dims", &Tape::dims)
       .def_prop_ro("variables", &Tape::variables)
       .def_prop_ro("source", &Tape::source)
@@ -216,7 +216,7 @@ void bindImplicit(nb::module_& m) {
              return nb::make_tuple(owned(std::move(a), {n}), owned(std::move(b), {n}),
                                    owned(std::move(f), {n}));
            },
-           "lo"_a.noconvert(), "hi"_a.noconvert(), "rounded"_a = true,
+           "lo"_a.noconvert(), "hi"_a.noconvert(), nb::kw_only(), "rounded"_a = true,
            "box corners (N, d) each -> (lo (N,), hi (N,), flags (N,) uint8; 1 = undefined "
            "somewhere)")
       .def("affine",
@@ -230,7 +230,7 @@ void bindImplicit(nb::module_& m) {
              }
              return nb::make_tuple(owned(std::move(a), {n}), owned(std::move(b), {n}));
            },
-           "lo"_a.noconvert(), "hi"_a.noconvert(), "rounded"_a = true)
+           "lo"_a.noconvert(), "hi"_a.noconvert(), nb::kw_only(), "rounded"_a = true)
       .def("enclose",
            [](const Tape& t, const CArray<double>& lo, const CArray<double>& hi,
               const std::string& oracle, bool rounded) {
@@ -244,7 +244,7 @@ void bindImplicit(nb::module_& m) {
              }
              return nb::make_tuple(owned(std::move(a), {n}), owned(std::move(b), {n}));
            },
-           "lo"_a.noconvert(), "hi"_a.noconvert(), "oracle"_a, "rounded"_a = true,
+           "lo"_a.noconvert(), "hi"_a.noconvert(), nb::kw_only(), "oracle"_a, "rounded"_a = true,
            "box corners (N, d) each -> (lo (N,), hi (N,)) by the named oracle")
       .def("derivatives",
            [](const Tape& t, const CArray<double>& lo, const CArray<double>& hi, int order,
@@ -264,7 +264,7 @@ void bindImplicit(nb::module_& m) {
                                    owned(std::move(h), {order == 2 ? n : 0, d, d, 2}),
                                    owned(std::move(f), {n}));
            },
-           "lo"_a.noconvert(), "hi"_a.noconvert(), "order"_a, "rounded"_a = true,
+           "lo"_a.noconvert(), "hi"_a.noconvert(), nb::kw_only(), "order"_a, "rounded"_a = true,
            "box corners -> (value (N, 2), gradient (N, d, 2), Hessian (N, d, d, 2) or empty, "
            "flags (N,)) interval enclosures")
       .def("shorten",
@@ -282,7 +282,7 @@ void bindImplicit(nb::module_& m) {
            "The tape specialised to a box: min/max branches the interval decides are removed.");
 
   m.def(
-      "implicit_point_in_polygon",
+      "point_in_polygon",
       [](const CArray<double>& polygon, const CArray<double>& points) {
         if (polygon.ndim() != 2 || polygon.shape(1) != 2 || polygon.shape(0) < 3)
           throw std::invalid_argument("polygon: expected (n >= 3, 2)");
@@ -298,7 +298,7 @@ void bindImplicit(nb::module_& m) {
       },
       "polygon"_a.noconvert(), "points"_a.noconvert());
   m.def(
-      "implicit_sampled_ranges",
+      "sampled_ranges",
       [](const Tape& t, const CArray<double>& c, const CArray<double>& h, int samples) {
         if (c.size() != static_cast<size_t>(t.dims()))
           throw std::invalid_argument("point: expected " + std::to_string(t.dims()) + " numbers");
@@ -311,13 +311,14 @@ void bindImplicit(nb::module_& m) {
         const size_t S = out.size();
         return owned(std::move(out), {S});
       },
-      "tape"_a, "centre"_a.noconvert(), "half_widths"_a.noconvert(), "samples"_a);
+      "tape"_a, nb::kw_only(), "centre"_a.noconvert(), "half_widths"_a.noconvert(),
+      "samples"_a);
 
-  m.def("implicit_compile", &compile, "expression"_a, "variables"_a,
+  m.def("compile", &compile, "expression"_a, nb::kw_only(), "variables"_a,
         "Parses an infix expression into a tape (ValueError with the column on bad input).");
 
   m.def(
-      "implicit_curve",
+      "curve",
       [](const Tape& t, const CArray<double>& box, const std::string& method, int depth,
          int coarse, const std::string& locate, double tolerance, bool region,
          const std::string& oracle, nb::handle callback) {
@@ -372,11 +373,11 @@ void bindImplicit(nb::module_& m) {
         d["stats"] = statsDict(r.stats);
         return d;
       },
-      "tape"_a, "box"_a, "method"_a, "depth"_a, "coarse"_a, "locate"_a, "tolerance"_a,
-      "region"_a, "oracle"_a = "interval", "progress"_a = nb::none());
+      "tape"_a, nb::kw_only(), "box"_a, "method"_a, "depth"_a, "coarse"_a, "locate"_a,
+      "tolerance"_a, "region"_a, "oracle"_a = "interval", "progress"_a = nb::none());
 
   m.def(
-      "implicit_surface",
+      "surface",
       [](const Tape& t, const CArray<double>& box, const CArray<int32_t>& res, bool interval,
          const std::string& oracle, bool shorten, nb::handle callback) {
         if (box.size() != 6) throw std::invalid_argument("box: expected (x0, x1, y0, y1, z0, z1)");
@@ -420,7 +421,7 @@ void bindImplicit(nb::module_& m) {
         }
         return nb::make_tuple(std::move(mesh), d);
       },
-      "tape"_a, "box"_a, "resolution"_a, "interval"_a, "oracle"_a = "interval",
+      "tape"_a, nb::kw_only(), "box"_a, "resolution"_a, "interval"_a, "oracle"_a = "interval",
       "shorten"_a = true, "progress"_a = nb::none());
 }
 

@@ -1,6 +1,5 @@
-// lisse.read / lisse.write and the soup welder.
+// _lisse.io: lisse.read / lisse.write's C++ formats.
 #include <nanobind/stl/string.h>
-#include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
 
 #include "arrays.hpp"
@@ -8,7 +7,6 @@
 #include "progress.hpp"
 #include "lisse/mesh/io.hpp"
 #include "lisse/mesh/mesh.hpp"
-#include "lisse/mesh/weld.hpp"
 
 namespace lisse::py {
 namespace {
@@ -49,7 +47,8 @@ std::string fsPath(nb::handle path) {
 
 }  // namespace
 
-void bindIo(nb::module_& m) {
+void bindIo(nb::module_& root) {
+  nb::module_ m = root.def_submodule("io", "Mesh files by extension (lisse/mesh/io.hpp)");
   m.def(
       "read",
       [](nb::handle pathArg, nb::handle callback) {
@@ -66,7 +65,7 @@ void bindIo(nb::module_& m) {
         warnAll(warnings);
         return mesh;
       },
-      "path"_a, "progress"_a = nb::none(),
+      "path"_a, nb::kw_only(), "progress"_a = nb::none(),
       "Reads a mesh by extension: .obj (with OpenSubdiv's `t` crease/corner/hole/option tags\n"
       "and vt UVs), .off, .ply (ASCII or binary), .stl (ASCII or binary; welded).\n"
       "Any connectivity OpenSubdiv takes is read as it is (see Mesh.non_manifold_edges).\n"
@@ -83,24 +82,10 @@ void bindIo(nb::module_& m) {
         }
         warnAll(warnings);
       },
-      "path"_a, "mesh"_a, "binary"_a = false,
+      "path"_a, "mesh"_a, nb::kw_only(), "binary"_a = false,
       "Writes a mesh by extension (.obj keeps sharpness, corners, holes, options and UVs as\n"
       "tags). binary=True selects binary PLY/STL. Written through a temporary file renamed at\n"
       "the end, so a failed write leaves no partial file.");
-  m.def(
-      "_weld",
-      [](CArray<double> corners, double tolerance) {
-        WeldResult r;
-        {
-          std::vector<double> c = toVector(corners);
-          nb::gil_scoped_release release;
-          r = weldCorners(c, tolerance);
-        }
-        const size_t nv = r.points.size() / 3, nc = r.faceVertices.size();
-        return nb::make_tuple(owned(std::move(r.points), {nv, 3}),
-                              owned(std::move(r.faceVertices), {nc}));
-      },
-      "corners"_a, "tolerance"_a);
 }
 
 }  // namespace lisse::py

@@ -1,11 +1,13 @@
-// The limit surface: limit points, evaluation at (face, u, v) and face-varying data, from our own
-// kernels or through OpenSubdiv (Far / Bfr). Option words are resolved in lisse/limit.py.
+// _lisse.limit: the limit surface -- limit points, evaluation at (face, u, v), tessellation,
+// closest points and face-varying data, from our own kernels or through OpenSubdiv (Far / Bfr).
+// Option words are resolved in lisse/limit.py (from lisse/subdivision.py).
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
 
 #include "arrays.hpp"
 #include "interrupt.hpp"
 #include "progress.hpp"
+#include "subdiv_options.hpp"
 #include "lisse/limit/closest_point.hpp"
 #include "lisse/limit/limit.hpp"
 #include "lisse/limit/tessellate.hpp"
@@ -21,13 +23,8 @@ using subdiv::Options;
 Options limitOptions(const std::string& scheme, const std::string& boundary,
                      const std::string& creaseMethod, const std::string& triangleRule,
                      int fvar = 5) {
-  Options o;
-  o.scheme = subdiv::parseScheme(scheme);
-  o.boundary = parseBoundary(boundary);
-  o.creaseMethod = parseCreaseMethod(creaseMethod, "crease_method");
-  o.triangleRule = parseTriangleRule(triangleRule, "triangle_rule");
-  if (fvar < 0 || fvar > 5) throw std::invalid_argument("mode: expected 0..5");
-  o.fvarLinear = static_cast<FVarLinear>(fvar);
+  Options o = subdivOptions(scheme, boundary, creaseMethod, triangleRule);
+  o.fvarLinear = fvarMode(fvar);
   return o;
 }
 
@@ -51,62 +48,12 @@ limit::Backend parseBackend(const std::string& word) {
   throw std::invalid_argument("backend: expected 'lisse' or 'opensubdiv', got '" + word + "'");
 }
 
-// Binds `refineName` (values, indices) -> (values, indices) at a level and `evaluateName`
-// (values, indices, faces, uv) -> (N, width) with the given kernels, which take the same
-// arguments whichever backend they are.
-template <class Refine, class Evaluate>
-void defFaceVarying(nb::module_& m, const char* refineName, const char* evaluateName,
-                    Refine refine, Evaluate evaluate) {
-  m.def(
-      refineName,
-      [refine](const Mesh& cage, const std::string& scheme, int level, const std::string& boundary,
-               const std::string& creaseMethod, const std::string& triangleRule, int mode,
-               CArray<double> values, CArray<int32_t> indices) {
-        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
-        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
-        std::vector<double> vals = toVector(values);
-        std::vector<int32_t> idx = toVector(indices);
-        subdiv::FaceVaryingLevel r;
-        {
-          nb::gil_scoped_release release;
-          r = refine(cage, o, level, vals, width, idx);
-        }
-        const size_t rows = r.values.size() / width, ni = r.indices.size();
-        return nb::make_tuple(owned(std::move(r.values), {rows, static_cast<size_t>(width)}),
-                              owned(std::move(r.indices), {ni}));
-      },
-      "mesh"_a, "scheme"_a, "level"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "mode"_a, "values"_a.noconvert(), "indices"_a.noconvert());
-  m.def(
-      evaluateName,
-      [evaluate](const Mesh& cage, const std::string& scheme, const std::string& boundary,
-                 const std::string& creaseMethod, const std::string& triangleRule, int mode,
-                 CArray<double> values, CArray<int32_t> indices, CArray<int32_t> faces,
-                 CArray<double> uv) {
-        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
-        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
-        const int64_t n = static_cast<int64_t>(faces.size());
-        if (static_cast<int64_t>(uv.size()) != 2 * n)
-          throw std::invalid_argument("uv: expected shape (" + std::to_string(n) + ", 2)");
-        std::vector<double> vals = toVector(values);
-        std::vector<int32_t> idx = toVector(indices);
-        std::vector<double> r;
-        {
-          nb::gil_scoped_release release;
-          r = evaluate(cage, o, vals, width, idx, faces.data(), uv.data(), n);
-        }
-        return owned(std::move(r), {static_cast<size_t>(n), static_cast<size_t>(width)});
-      },
-      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a, "mode"_a,
-      "values"_a.noconvert(), "indices"_a.noconvert(), "faces"_a.noconvert(),
-      "uv"_a.noconvert());
-}
-
 }  // namespace
 
-void bindLimit(nb::module_& m) {
+void bindLimit(nb::module_& root) {
+  nb::module_ m = root.def_submodule("limit", "The limit surface (lisse/limit/)");
   m.def(
-      "_limit_points",
+      "limit_points",
       [](const Mesh& cage, const std::string& scheme, int level, const std::string& boundary,
          const std::string& creaseMethod, const std::string& triangleRule,
          const std::string& backend) {
@@ -120,13 +67,13 @@ void bindLimit(nb::module_& m) {
         return nb::make_tuple(rows3(std::move(r.positions)), rows3(std::move(r.du)),
                               rows3(std::move(r.dv)));
       },
-      "mesh"_a, "scheme"_a, "level"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "backend"_a);
+      "mesh"_a, nb::kw_only(), "scheme"_a, "level"_a, "boundary"_a, "crease_method"_a,
+      "triangle_rule"_a, "backend"_a);
   m.def(
-      "_evaluate",
-      [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
-         const std::string& creaseMethod, const std::string& triangleRule,
-         CArray<int32_t> faces, CArray<double> uv, int derivatives, const std::string& backend,
+      "evaluate",
+      [](const Mesh& cage, CArray<int32_t> faces, CArray<double> uv, const std::string& scheme,
+         const std::string& boundary, const std::string& creaseMethod,
+         const std::string& triangleRule, int derivatives, const std::string& backend,
          int approxSmooth, int approxSharp) {
         const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule);
         const int64_t n = static_cast<int64_t>(faces.size());
@@ -144,21 +91,54 @@ void bindLimit(nb::module_& m) {
                               rows3(std::move(r.dv)), rows3(std::move(r.duu)),
                               rows3(std::move(r.duv)), rows3(std::move(r.dvv)));
       },
-      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "faces"_a.noconvert(), "uv"_a.noconvert(), "derivatives"_a, "backend"_a,
+      "mesh"_a, "faces"_a.noconvert(), "uv"_a.noconvert(), nb::kw_only(), "scheme"_a,
+      "boundary"_a, "crease_method"_a, "triangle_rule"_a, "derivatives"_a, "backend"_a,
       "approx_smooth"_a = 10, "approx_sharp"_a = 10);
-  // The face-varying pair through Far / Bfr, and through our kernels: the same arguments.
-  defFaceVarying(m, "_refine_face_varying", "_evaluate_face_varying",
-                 [](auto&&... a) { return limit::refineFaceVaryingOpenSubdiv(a...); },
-                 [](auto&&... a) { return limit::evaluateFaceVaryingOpenSubdiv(a...); });
-  defFaceVarying(m, "_refine_face_varying_lisse", "_evaluate_face_varying_lisse",
-                 [](auto&&... a) { return subdiv::refineFaceVarying(a...); },
-                 [](auto&&... a) { return limit::evaluateFaceVarying(a...); });
+  // Far's face-varying refinement: the arguments of _lisse.subdiv.refine_face_varying (ours).
   m.def(
-      "_tessellate",
-      [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
-         const std::string& creaseMethod, const std::string& triangleRule,
-         CArray<int32_t> rates, const std::string& backend, nb::handle callback) {
+      "refine_face_varying_opensubdiv",
+      [](const Mesh& cage, CArray<double> values, CArray<int32_t> indices,
+         const std::string& scheme, int level, const std::string& boundary,
+         const std::string& creaseMethod, const std::string& triangleRule, int mode) {
+        return refineFaceVaryingArrays(
+            [](auto&&... a) { return limit::refineFaceVaryingOpenSubdiv(a...); }, cage, values,
+            indices, subdivOptions(scheme, boundary, creaseMethod, triangleRule), level, mode);
+      },
+      "mesh"_a, nb::kw_only(), "values"_a.noconvert(), "indices"_a.noconvert(), "scheme"_a,
+      "level"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a, "mode"_a);
+  m.def(
+      "evaluate_face_varying",
+      [](const Mesh& cage, CArray<int32_t> faces, CArray<double> uv, CArray<double> values,
+         CArray<int32_t> indices, const std::string& scheme, const std::string& boundary,
+         const std::string& creaseMethod, const std::string& triangleRule, int mode,
+         const std::string& backend) {
+        const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule, mode);
+        const limit::Backend b = parseBackend(backend);
+        const int width = values.ndim() == 2 ? static_cast<int>(values.shape(1)) : 1;
+        const int64_t n = static_cast<int64_t>(faces.size());
+        if (static_cast<int64_t>(uv.size()) != 2 * n)
+          throw std::invalid_argument("uv: expected shape (" + std::to_string(n) + ", 2)");
+        std::vector<double> vals = toVector(values);
+        std::vector<int32_t> idx = toVector(indices);
+        std::vector<double> r;
+        {
+          nb::gil_scoped_release release;
+          r = b == limit::Backend::OpenSubdiv
+                  ? limit::evaluateFaceVaryingOpenSubdiv(cage, o, vals, width, idx, faces.data(),
+                                                         uv.data(), n)
+                  : limit::evaluateFaceVarying(cage, o, vals, width, idx, faces.data(),
+                                               uv.data(), n);
+        }
+        return owned(std::move(r), {static_cast<size_t>(n), static_cast<size_t>(width)});
+      },
+      "mesh"_a, "faces"_a.noconvert(), "uv"_a.noconvert(), nb::kw_only(),
+      "values"_a.noconvert(), "indices"_a.noconvert(), "scheme"_a, "boundary"_a,
+      "crease_method"_a, "triangle_rule"_a, "mode"_a, "backend"_a);
+  m.def(
+      "tessellate",
+      [](const Mesh& cage, CArray<int32_t> rates, const std::string& scheme,
+         const std::string& boundary, const std::string& creaseMethod,
+         const std::string& triangleRule, const std::string& backend, nb::handle callback) {
         const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule);
         if (static_cast<int64_t>(rates.size()) != cage.numFaces())
           throw std::invalid_argument("rate: expected one per face (" +
@@ -174,14 +154,14 @@ void bindLimit(nb::module_& m) {
         }
         return nb::make_tuple(std::move(t.mesh), rows3(std::move(t.normals)));
       },
-      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "rates"_a.noconvert(), "backend"_a, "progress"_a = nb::none());
+      "mesh"_a, "rates"_a.noconvert(), nb::kw_only(), "scheme"_a, "boundary"_a,
+      "crease_method"_a, "triangle_rule"_a, "backend"_a, "progress"_a = nb::none());
   m.def(
-      "_closest_point",
-      [](const Mesh& cage, const std::string& scheme, const std::string& boundary,
-         const std::string& creaseMethod, const std::string& triangleRule, CArray<double> points,
-         int rate, int iterations, int candidates, const std::string& backend,
-         nb::handle callback) {
+      "closest_point",
+      [](const Mesh& cage, CArray<double> points, const std::string& scheme,
+         const std::string& boundary, const std::string& creaseMethod,
+         const std::string& triangleRule, int rate, int iterations, int candidates,
+         const std::string& backend, nb::handle callback) {
         const Options o = limitOptions(scheme, boundary, creaseMethod, triangleRule);
         const int64_t n = static_cast<int64_t>(points.size() / 3);
         limit::ClosestPointOptions s;
@@ -200,9 +180,9 @@ void bindLimit(nb::module_& m) {
                               owned(std::move(r.positions), {N, 3}),
                               owned(std::move(r.distances), {N}));
       },
-      "mesh"_a, "scheme"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "points"_a.noconvert(), "rate"_a, "iterations"_a, "candidates"_a, "backend"_a,
-      "progress"_a = nb::none());
+      "mesh"_a, "points"_a.noconvert(), nb::kw_only(), "scheme"_a, "boundary"_a,
+      "crease_method"_a, "triangle_rule"_a, "rate"_a, "iterations"_a, "candidates"_a,
+      "backend"_a, "progress"_a = nb::none());
 }
 
 }  // namespace lisse::py

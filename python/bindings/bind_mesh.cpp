@@ -1,7 +1,9 @@
-// lisse.Mesh: construction from numpy (the argument forms are normalised by
-// lisse._validate.mesh_arrays), zero-copy read-only views of its arrays, topology queries.
+// _lisse.mesh: lisse.Mesh -- construction from numpy (the argument forms are normalised by
+// lisse._validate.mesh_arrays), zero-copy read-only views of its arrays, topology queries --
+// and the soup welder.
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include "lisse/mesh/manifold.hpp"
 #include "lisse/mesh/split_non_manifold.hpp"
 #include "lisse/mesh/mesh.hpp"
+#include "lisse/mesh/weld.hpp"
 
 namespace lisse::py {
 namespace {
@@ -108,7 +111,23 @@ Mesh fromState(const nb::tuple& state) {
 
 }  // namespace
 
-void bindMesh(nb::module_& m) {
+void bindMesh(nb::module_& root) {
+  nb::module_ m = root.def_submodule("mesh", "The Mesh and the soup welder (lisse/mesh/)");
+  m.def(
+      "weld",
+      [](CArray<double> corners, double tolerance) {
+        WeldResult r;
+        {
+          std::vector<double> c = toVector(corners);
+          nb::gil_scoped_release release;
+          r = weldCorners(c, tolerance);
+        }
+        const size_t nv = r.points.size() / 3, nc = r.faceVertices.size();
+        return nb::make_tuple(owned(std::move(r.points), {nv, 3}),
+                              owned(std::move(r.faceVertices), {nc}));
+      },
+      "corners"_a, nb::kw_only(), "tolerance"_a,
+      "Corners (C, 3) welded within tolerance -> (points (V, 3), face_vertices (C,)).");
   nb::class_<Mesh> cls(m, "Mesh",
       "A polygon mesh on half-edges, with crease sharpness per edge, corner sharpness per vertex,\n"
       "hole flags per face, subdivision options from a file's tags and optional UVs.\n\n"

@@ -1,6 +1,6 @@
-// lisse::schemes for Python: _scheme_subdivide (-> Mesh), _SchemePlan (topology once, the
-// per-level matrices, refine and the total matrix as CSR arrays), _scheme_estimate_bytes; the
-// submodule _lisse.schemes: curve subdivision, curve limit points, the icosphere and its fit.
+// _lisse.schemes, lisse::schemes for Python: subdivide (-> Mesh), Plan (topology once, the
+// per-level matrices, refine and the total matrix as CSR arrays), estimate_bytes,
+// level_matrices; curve subdivision, curve limit points, the icosphere and its fit.
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
@@ -76,7 +76,7 @@ void bindCurveSchemes(nb::module_ m) {
         }
         return rows(std::move(out), p.shape(1));
       },
-      "points"_a, "scheme"_a, "levels"_a, "closed"_a = false, "corners"_a = std::vector<int64_t>{},
+      "points"_a, nb::kw_only(), "scheme"_a, "levels"_a, "closed"_a = false, "corners"_a = std::vector<int64_t>{},
       "degree"_a = 3, "ratio"_a = 0.25, "tension"_a = 1.0 / 16,
       "(N, d) float64 C-contiguous -> the refined (M, d) points.");
   m.def(
@@ -88,7 +88,7 @@ void bindCurveSchemes(nb::module_ m) {
         const ls::CurveOptions o = curveOptions(closed, {}, degree, ratio, 1.0 / 16);
         return rows(ls::curveLimitPoints(p.data(), p.shape(0), int(p.shape(1)), s, o), p.shape(1));
       },
-      "points"_a, "scheme"_a, "closed"_a = false, "degree"_a = 3, "ratio"_a = 0.25,
+      "points"_a, nb::kw_only(), "scheme"_a, "closed"_a = false, "degree"_a = 3, "ratio"_a = 0.25,
       "Exact limit points of the B-spline curve schemes (see lisse.schemes.limit_points).");
   m.def(
       "icosphere",
@@ -96,7 +96,7 @@ void bindCurveSchemes(nb::module_ m) {
         nb::gil_scoped_release g;
         return ls::icosphere(level, radius);
       },
-      "level"_a, "radius"_a = 1.0, "20 * 4**level triangles, vertices on the sphere.");
+      "level"_a, nb::kw_only(), "radius"_a = 1.0, "20 * 4**level triangles, vertices on the sphere.");
   m.def(
       "sphere_fit",
       [](const Mesh& mesh, double radius) {
@@ -110,40 +110,43 @@ void bindCurveSchemes(nb::module_ m) {
         d["vertex_deviation"] = f.vertexDeviation;
         return d;
       },
-      "mesh"_a, "radius"_a,
+      "mesh"_a, nb::kw_only(), "radius"_a,
       "dict(triangles, edge_min, edge_mean, edge_max, deviation, vertex_deviation).");
 }
 
 }  // namespace
 
-void bindSchemes(nb::module_& m) {
+void bindSchemes(nb::module_& root) {
+  nb::module_ m =
+      root.def_submodule("schemes", "Mesh and curve schemes, the icosphere (lisse::schemes)");
   m.def(
-      "_scheme_subdivide",
+      "subdivide",
       [](const Mesh& mesh, const std::string& scheme, int levels, int sqrt3FirstStep,
          int64_t maxBytes) {
         return run(mesh, scheme, levels, sqrt3FirstStep, /*matrices=*/false, maxBytes).mesh;
       },
-      "mesh"_a, "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0, "max_bytes"_a = 0,
+      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0,
+      "max_bytes"_a = 0,
       "Subdivides with one of the schemes OpenSubdiv lacks: 'doo-sabin', 'sqrt3', 'four-eight',\n"
       "'butterfly', 'midpoint', 'loop-warren'. Returns the refined Mesh.");
   m.def(
-      "_scheme_estimate_bytes",
+      "estimate_bytes",
       [](const Mesh& mesh, const std::string& scheme, int levels) {
         return ls::estimateBytes(mesh, ls::schemeFromString(scheme), levels);
       },
-      "mesh"_a, "scheme"_a, "levels"_a);
+      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a);
   m.def(
-      "_scheme_level_matrices",
+      "level_matrices",
       [](const Mesh& mesh, const std::string& scheme, int levels, int sqrt3FirstStep) {
         ls::Result r = run(mesh, scheme, levels, sqrt3FirstStep);
         nb::list out;
         for (auto& s : r.levels) out.append(csr(std::move(s)));
         return out;
       },
-      "mesh"_a, "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0,
+      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0,
       "Per level (indptr, indices, data, shape) of the refinement matrix #V(l+1) by #V(l).");
 
-  nb::class_<SchemePlan>(m, "_SchemePlan",
+  nb::class_<SchemePlan>(m, "Plan",
                          "Topology refined once for a scheme of lisse::schemes; refine() applies "
                          "the per-level matrices to any per-vertex data.")
       .def(
@@ -153,7 +156,8 @@ void bindSchemes(nb::module_& m) {
             new (self) SchemePlan{run(mesh, scheme, levels, sqrt3FirstStep, true, maxBytes),
                                   mesh.numVertices()};
           },
-          "mesh"_a, "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0, "max_bytes"_a = 0)
+          "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "sqrt3_first_step"_a = 0,
+          "max_bytes"_a = 0)
       .def_prop_ro("mesh", [](const SchemePlan& p) { return p.result.mesh; })
       .def_prop_ro("n_base_vertices", [](const SchemePlan& p) { return p.baseVertices; })
       .def_prop_ro("n_vertices", [](const SchemePlan& p) { return p.result.mesh.numVertices(); })
@@ -186,7 +190,7 @@ void bindSchemes(nb::module_& m) {
           },
           "level"_a, "(indptr, indices, data, shape) of level `level`'s matrix.");
 
-  bindCurveSchemes(m.def_submodule("schemes", "Curve schemes and the icosphere (lisse::schemes)"));
+  bindCurveSchemes(m);
 }
 
 }  // namespace lisse::py

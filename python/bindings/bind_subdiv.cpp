@@ -1,5 +1,6 @@
-// Subdivision: lisse.subdivide's two backends, the plan (topology once, any vertex data), and
-// OpenSubdiv's stencil table as a reference. Option words are resolved in lisse/subdivision.py.
+// _lisse.subdiv: lisse.subdivide's two backends, the plan (topology once, any vertex data), our
+// face-varying refinement, and OpenSubdiv's stencil table as a reference. Option words are
+// resolved in lisse/subdivision.py.
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/tuple.h>
@@ -7,6 +8,7 @@
 #include "arrays.hpp"
 #include "interrupt.hpp"
 #include "progress.hpp"
+#include "subdiv_options.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "lisse/subdiv/subdivide.hpp"
@@ -17,16 +19,6 @@ namespace {
 using namespace nb::literals;
 using subdiv::Options;
 
-Options makeOptions(const std::string& scheme, const std::string& boundary,
-                    const std::string& creaseMethod, const std::string& triangleRule) {
-  Options o;
-  o.scheme = subdiv::parseScheme(scheme);
-  o.boundary = parseBoundary(boundary);
-  o.creaseMethod = parseCreaseMethod(creaseMethod, "crease_method");
-  o.triangleRule = parseTriangleRule(triangleRule, "triangle_rule");
-  return o;
-}
-
 nb::tuple csr(subdiv::SparseMatrix&& m) {
   const size_t nnz = m.weights.size(), rows = m.rowOffsets.size();
   return nb::make_tuple(owned(std::move(m.rowOffsets), {rows}), owned(std::move(m.columns), {nnz}),
@@ -35,13 +27,14 @@ nb::tuple csr(subdiv::SparseMatrix&& m) {
 
 }  // namespace
 
-void bindSubdiv(nb::module_& m) {
+void bindSubdiv(nb::module_& root) {
+  nb::module_ m = root.def_submodule("subdiv", "Uniform subdivision (lisse/subdiv/)");
   m.def(
-      "_subdivide",
+      "subdivide",
       [](const Mesh& cage, const std::string& scheme, int levels, const std::string& boundary,
          const std::string& creaseMethod, const std::string& triangleRule,
          const std::string& backend, int64_t maxBytes, nb::handle callback) {
-        const Options o = makeOptions(scheme, boundary, creaseMethod, triangleRule);
+        const Options o = subdivOptions(scheme, boundary, creaseMethod, triangleRule);
         InterruptScope interruptible;
         ProgressBinding progress(callback);
         nb::gil_scoped_release release;
@@ -50,21 +43,21 @@ void bindSubdiv(nb::module_& m) {
         progress.finish();
         return out;
       },
-      "mesh"_a, "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-      "backend"_a, "max_bytes"_a = 0, "progress"_a = nb::none());
+      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a,
+      "triangle_rule"_a, "backend"_a, "max_bytes"_a = 0, "progress"_a = nb::none());
   m.def(
-      "_estimate_bytes",
+      "estimate_bytes",
       [](const Mesh& cage, const std::string& scheme, int levels) {
         Options o;
         o.scheme = subdiv::parseScheme(scheme);
         return subdiv::estimateBytes(cage, o, levels);
       },
-      "mesh"_a, "scheme"_a, "levels"_a);
+      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a);
   m.def(
-      "_opensubdiv_stencils",
+      "opensubdiv_stencils",
       [](const Mesh& cage, const std::string& scheme, int levels, const std::string& boundary,
          const std::string& creaseMethod, const std::string& triangleRule) {
-        const Options o = makeOptions(scheme, boundary, creaseMethod, triangleRule);
+        const Options o = subdivOptions(scheme, boundary, creaseMethod, triangleRule);
         subdiv::SparseMatrix s;
         {
           nb::gil_scoped_release release;
@@ -72,22 +65,35 @@ void bindSubdiv(nb::module_& m) {
         }
         return csr(std::move(s));
       },
-      "mesh"_a, "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a);
+      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a,
+      "triangle_rule"_a);
+  m.def(
+      "refine_face_varying",
+      [](const Mesh& cage, CArray<double> values, CArray<int32_t> indices,
+         const std::string& scheme, int level, const std::string& boundary,
+         const std::string& creaseMethod, const std::string& triangleRule, int mode) {
+        return refineFaceVaryingArrays(
+            [](auto&&... a) { return subdiv::refineFaceVarying(a...); }, cage, values, indices,
+            subdivOptions(scheme, boundary, creaseMethod, triangleRule), level, mode);
+      },
+      "mesh"_a, nb::kw_only(), "values"_a.noconvert(), "indices"_a.noconvert(), "scheme"_a,
+      "level"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a, "mode"_a,
+      "Our face-varying refinement: (values (T', d), indices one per refined corner).");
 
-  nb::class_<subdiv::Plan>(m, "_Plan")
+  nb::class_<subdiv::Plan>(m, "Plan")
       .def("__init__",
            [](subdiv::Plan* self, const Mesh& cage, const std::string& scheme, int levels,
               const std::string& boundary, const std::string& creaseMethod,
               const std::string& triangleRule, int64_t maxBytes, nb::handle callback) {
-             const Options o = makeOptions(scheme, boundary, creaseMethod, triangleRule);
+             const Options o = subdivOptions(scheme, boundary, creaseMethod, triangleRule);
              InterruptScope interruptible;
              ProgressBinding progress(callback);
              nb::gil_scoped_release release;
              new (self) subdiv::Plan(cage, o, levels, maxBytes);
              progress.finish();
            },
-           "mesh"_a, "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a, "triangle_rule"_a,
-           "max_bytes"_a = 0, "progress"_a = nb::none())
+           "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a,
+           "triangle_rule"_a, "max_bytes"_a = 0, "progress"_a = nb::none())
       .def_prop_ro("mesh", [](const subdiv::Plan& p) { return p.mesh(); })
       .def_prop_ro("n_base_vertices", &subdiv::Plan::numBaseVertices)
       .def_prop_ro("n_vertices", &subdiv::Plan::numVertices)
@@ -124,7 +130,8 @@ void bindSubdiv(nb::module_& m) {
              return nb::cast(nb::ndarray<nb::numpy, double>(buffer, 2, shape, owner),
                              nb::rv_policy::take_ownership);
            },
-           "values"_a.noconvert(), "out"_a = nb::none(), "progress"_a = nb::none())
+           "values"_a.noconvert(), nb::kw_only(), "out"_a = nb::none(),
+           "progress"_a = nb::none())
       .def("matrix", [](const subdiv::Plan& p, nb::handle callback) {
         subdiv::SparseMatrix s;
         {
@@ -135,7 +142,7 @@ void bindSubdiv(nb::module_& m) {
           progress.finish();
         }
         return csr(std::move(s));
-      }, "progress"_a = nb::none())
+      }, nb::kw_only(), "progress"_a = nb::none())
       .def("level_matrix", [](const subdiv::Plan& p, int level) {
         subdiv::SparseMatrix s;
         {

@@ -36,7 +36,7 @@ void bindSurfaces(nb::module_& m);
 }  // namespace lisse::py
 
 NB_MODULE(_lisse, m) {
-  m.doc() = "lisse core (C++): meshes, files, subdivision";
+  m.doc() = "lisse core (C++): one submodule per layer, _lisse.<layer>";
   static nb::exception<lisse::TopologyError> topologyError(m, "TopologyError", PyExc_ValueError);
   topologyError.doc() =
       "The connectivity cannot be held by a half-edge structure (asked of a non-manifold Mesh) "
@@ -86,12 +86,17 @@ NB_MODULE(_lisse, m) {
     }
   });
   lisse::py::InterruptScope::mainThread() = PyThread_get_thread_ident();
-  m.def("set_memory_limit", &lisse::core::setMemoryLimit, nb::arg("bytes"));
-  m.def("get_memory_limit", &lisse::core::memoryLimit);
-  m.def("_default_memory_limit", &lisse::core::defaultMemoryLimit);
-  m.def("_check_memory", [](int64_t bytes, const std::string& what, const std::string& hint,
-                            int64_t limit) { lisse::core::checkMemory(bytes, what, hint, limit); },
-        nb::arg("bytes"), nb::arg("what"), nb::arg("hint") = "", nb::arg("limit") = 0);
+  // One convention: every binding lives in its layer's submodule, _lisse.<layer> (core, mesh,
+  // io, subdiv, schemes, limit, curves, surfaces, implicit), and takes keyword arguments beyond
+  // its first one or two arrays. Only the exception types sit at the top.
+  nb::module_ core = m.def_submodule("core", "Memory policy (lisse/core/memory.hpp)");
+  core.def("set_memory_limit", &lisse::core::setMemoryLimit, nb::arg("bytes"));
+  core.def("get_memory_limit", &lisse::core::memoryLimit);
+  core.def("default_memory_limit", &lisse::core::defaultMemoryLimit);
+  core.def("check_memory", [](int64_t bytes, const std::string& what, const std::string& hint,
+                              int64_t limit) { lisse::core::checkMemory(bytes, what, hint, limit); },
+           nb::arg("bytes"), nb::kw_only(), nb::arg("what"), nb::arg("hint") = "",
+           nb::arg("limit") = 0);
   lisse::py::bindMesh(m);
   lisse::py::bindIo(m);
 #ifdef LISSE_BIND_SUBDIV

@@ -10,7 +10,8 @@ semi-sharp creases, from our own kernels or through OpenSubdiv for cross-validat
 >>> fine.points.shape, fine.edge_sharpness.max()
 """
 from . import _lisse, curves, implicit, schemes, shapes, surfaces, svg, usd
-from ._lisse import Mesh, TopologyError
+from ._lisse import TopologyError
+from ._lisse.mesh import Mesh
 from .files import read, write
 from .convert import from_pyvista, from_soup, from_trimesh, to_pyvista, to_soup, to_trimesh, triangulate
 from .schemes import icosphere, icosphere_table, subdivide_curve

@@ -9,8 +9,8 @@ import numbers
 from . import _lisse
 from ._validate import count_argument, shown
 
-_find_edge = _lisse.Mesh.find_edge
-_crease_by_angle = _lisse.Mesh.crease_by_angle
+_find_edge = _lisse.mesh.Mesh.find_edge
+_crease_by_angle = _lisse.mesh.Mesh.crease_by_angle
 
 
 def _number(value, name):
@@ -38,5 +38,5 @@ crease_by_angle.__doc__ = _crease_by_angle.__doc__
 
 
 def install():
-    _lisse.Mesh.find_edge = find_edge
-    _lisse.Mesh.crease_by_angle = crease_by_angle
+    _lisse.mesh.Mesh.find_edge = find_edge
+    _lisse.mesh.Mesh.crease_by_angle = crease_by_angle

@@ -151,7 +151,7 @@ def mesh_argument(mesh, name="mesh"):
     """The argument itself when it is a lisse.Mesh; TypeError naming it otherwise (before any
     attribute access or binding call could fail in other words)."""
     from . import _lisse
-    if not isinstance(mesh, _lisse.Mesh):
+    if not isinstance(mesh, _lisse.mesh.Mesh):
         raise TypeError(f"{name}: expected a lisse.Mesh, got {type(mesh).__name__}")
     return mesh
 

@@ -8,7 +8,7 @@ from . import _lisse
 from ._validate import _int_array, mesh_argument
 
 
-def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh":
+def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.mesh.Mesh":
     """Welds a polygon soup (every face lists its own corner positions, as STL does) into an
     indexed Mesh. corners: (F, k, 3) for faces of one size, or (C, 3) with face_sizes (F,).
     Corners closer than `tolerance` become one vertex (0 merges exact duplicates only).
@@ -32,8 +32,8 @@ def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh"
         raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance}")
     if not np.all(np.isfinite(c)):
         raise ValueError("corners: non-finite coordinate")
-    points, face_vertices = _lisse._weld(np.ascontiguousarray(c), float(tolerance))
-    return _lisse.Mesh(points, face_sizes=sizes, face_vertices=face_vertices)
+    points, face_vertices = _lisse.mesh.weld(np.ascontiguousarray(c), tolerance=float(tolerance))
+    return _lisse.mesh.Mesh(points, face_sizes=sizes, face_vertices=face_vertices)
 
 
 def to_soup(mesh):
@@ -70,7 +70,7 @@ def to_pyvista(mesh):
     return pv.PolyData(np.array(mesh.points), cells.astype(np.int64))
 
 
-def from_pyvista(poly) -> "_lisse.Mesh":
+def from_pyvista(poly) -> "_lisse.mesh.Mesh":
     """A Mesh from pyvista.PolyData polygons."""
     faces = np.asarray(poly.faces)
     sizes, verts, i = [], [], 0
@@ -80,7 +80,7 @@ def from_pyvista(poly) -> "_lisse.Mesh":
         verts.append(faces[i + 1:i + 1 + k])
         i += k + 1
     fv = np.concatenate(verts) if verts else np.zeros(0, np.int32)
-    return _lisse.Mesh(np.asarray(poly.points, dtype=np.float64), face_sizes=np.array(sizes, np.int32),
+    return _lisse.mesh.Mesh(np.asarray(poly.points, dtype=np.float64), face_sizes=np.array(sizes, np.int32),
                        face_vertices=fv)
 
 
@@ -92,6 +92,6 @@ def to_trimesh(mesh):
     return trimesh.Trimesh(vertices=np.array(mesh.points), faces=triangulate(mesh), process=False)
 
 
-def from_trimesh(tm) -> "_lisse.Mesh":
+def from_trimesh(tm) -> "_lisse.mesh.Mesh":
     """A Mesh from a trimesh.Trimesh."""
-    return _lisse.Mesh(np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces))
+    return _lisse.mesh.Mesh(np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces))

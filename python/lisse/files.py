@@ -8,7 +8,7 @@ from ._validate import mesh_argument, path_argument
 from .usd import is_usd_path
 
 
-def read(path, *, progress=None) -> "_lisse.Mesh":
+def read(path, *, progress=None) -> "_lisse.mesh.Mesh":
     """Reads a mesh by extension: .obj (with OpenSubdiv's `t` crease/corner/hole/option tags
     and vt UVs), .off, .ply (ASCII or binary), .stl (ASCII or binary; welded), and
     .usd/.usda/.usdc (the stage's one UsdGeomMesh; lisse.usd.read picks one of several).
@@ -26,7 +26,7 @@ def read(path, *, progress=None) -> "_lisse.Mesh":
             if report is not None:
                 report(1, 1)
             return mesh
-        return _lisse.read(path, report)
+        return _lisse.io.read(path, progress=report)
 
 
 def write(path, mesh, binary: bool = False) -> None:
@@ -42,4 +42,4 @@ def write(path, mesh, binary: bool = False) -> None:
     if is_usd_path(path):
         from . import usd
         return usd.write_file(path, mesh)
-    return _lisse.write(path, mesh, binary)
+    return _lisse.io.write(path, mesh, binary=binary)

@@ -77,7 +77,7 @@ class Function:
                              f"{exc.start + 1} is not valid text") from None
         self.expression = expression
         self.variables = variables
-        self._tape = _lisse.implicit_compile(expression, variables)
+        self._tape = _lisse.implicit.compile(expression, variables=variables)
 
     def __reduce__(self):
         # The compiled tape is a C++ object: travel as the source, compiled again on arrival.
@@ -131,13 +131,13 @@ class Function:
         uint8, 1 where f is undefined somewhere in the box]. rounded=False is the same evaluator
         without outward rounding (not rigorous; for measurements and the mutation test)."""
         a, b = self._boxes(lo, hi)
-        l, h, fl = self._tape.interval(a, b, rounded)
+        l, h, fl = self._tape.interval(a, b, rounded=rounded)
         return (l, h, fl) if flags else (l, h)
 
     def affine(self, lo, hi, rounded: bool = True):
         """Rigorous affine-arithmetic ranges over boxes: lo, hi (N, d) -> (lo (N,), hi (N,))."""
         a, b = self._boxes(lo, hi)
-        return self._tape.affine(a, b, rounded)
+        return self._tape.affine(a, b, rounded=rounded)
 
     def _boxes(self, lo, hi):
         """Validated box corners (N, d) each."""
@@ -160,7 +160,7 @@ class Function:
         may be undefined in the box. rounded=False: not rigorous (the mutation tests)."""
         _choice("oracle", oracle, ORACLES)
         a, b = self._boxes(lo, hi)
-        return self._tape.enclose(a, b, oracle, rounded)
+        return self._tape.enclose(a, b, oracle=oracle, rounded=rounded)
 
     def derivative_enclosures(self, lo, hi, order: int = 1, rounded: bool = True):
         """Interval automatic differentiation over boxes lo, hi (N, d): a dict with value (N, 2),
@@ -168,7 +168,7 @@ class Function:
         [..., 1] upper bounds), and undefined (N,) bool where f may be undefined in the box."""
         order = _int("order", order, 1, 2)
         a, b = self._boxes(lo, hi)
-        v, g, h, fl = self._tape.derivatives(a, b, order, rounded)
+        v, g, h, fl = self._tape.derivatives(a, b, order=order, rounded=rounded)
         out = {"value": v, "gradient": g, "undefined": fl.astype(bool)}
         if order == 2:
             out["hessian"] = h
@@ -304,7 +304,8 @@ class _Tree:
             raise ValueError(f"df: expected a string of G, B, W, X, U, got {type(df).__name__}")
         dims = _int("dims", dims, 1, 3)
         self.box = _box(box if box is not None else [0.0, 1.0] * dims, dims)
-        self._tree = _lisse.ImplicitRegionTree(df, not self.split_all, dims, self.box)
+        self._tree = _lisse.implicit.RegionTree(df, bintree=not self.split_all, dims=dims,
+                                                box=self.box)
 
     @classmethod
     def _wrap(cls, tree, box):
@@ -335,8 +336,8 @@ class _Tree:
         if img.ndim > 3:
             raise ValueError(f"image: expected 1-3 axes, got {img.ndim}")
         b = _box(box if box is not None else [0.0, 1.0] * img.ndim, img.ndim)
-        tree = _lisse.ImplicitRegionTree.from_image(
-            np.ascontiguousarray(img.astype(bool), dtype=np.uint8), not cls.split_all, b)
+        tree = _lisse.implicit.RegionTree.from_image(
+            np.ascontiguousarray(img.astype(bool), dtype=np.uint8), bintree=not cls.split_all, box=b)
         return cls._wrap(tree, b)
 
     @classmethod
@@ -372,7 +373,7 @@ class _Tree:
         axis = _int("axis", axis, 0, self.dims - 1)
         if side not in (-1, 1):
             raise ValueError(f"side: expected -1 or +1, got {side!r}")
-        return self._tree.neighbours(leaf_index, axis, int(side))
+        return self._tree.neighbours(leaf_index, axis=axis, side=int(side))
 
     def area(self) -> float:
         """Measure (area, volume) of the B leaves."""
@@ -488,8 +489,9 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
         raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance!r}")
     # memory (lisse's one limit) and Ctrl-C are checked in C++
     with reporter(progress, f"implicit curve ({method})") as report:
-        d = _lisse.implicit_curve(f._tape, b, method, depth, coarse, locate, float(tolerance),
-                                  False, oracle, report)
+        d = _lisse.implicit.curve(f._tape, box=b, method=method, depth=depth, coarse=coarse,
+                                  locate=locate, tolerance=float(tolerance), region=False,
+                                  oracle=oracle, progress=report)
     polys, closed = _chains(d)
     return CurveResult(polys, closed, d["df"], d["cells"], d["cell_class"], d["ambiguous"],
                        d["stats"], d.get("triangles"), box=None if method == "four-eight" else b)
@@ -544,8 +546,9 @@ def region(f, box, depth: int = 8, oracle: str = "interval", progress=None) -> R
     depth = _int("depth", depth, 0, 16)
     _choice("oracle", oracle, ORACLES)
     with reporter(progress, "implicit region") as report:
-        d = _lisse.implicit_curve(f._tape, b, "interval", depth, 0, "linear", 0.0, True, oracle,
-                                  report)
+        d = _lisse.implicit.curve(f._tape, box=b, method="interval", depth=depth, coarse=0,
+                                  locate="linear", tolerance=0.0, region=True, oracle=oracle,
+                                  progress=report)
     cells, cls = d["cells"], d["cell_class"]
     inside, outside, boundary = cells[cls == 1], cells[cls == 0], cells[cls == 2]
     # the float cells' areas summed exactly in C++ (the cells the oracle proved)
@@ -587,8 +590,9 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
                 if hasattr(v, "item") else v, 1, 1 << 20) for v in r]
     # the working planes are checked against lisse's memory limit in C++; Ctrl-C stops it
     with reporter(progress, f"implicit surface ({method})") as report:
-        mesh, stats = _lisse.implicit_surface(f._tape, b, np.array(res, np.int32),
-                                              method == "interval", oracle, bool(shorten), report)
+        mesh, stats = _lisse.implicit.surface(f._tape, box=b, resolution=np.array(res, np.int32),
+                                              interval=method == "interval", oracle=oracle,
+                                              shorten=bool(shorten), progress=report)
     return (mesh, dict(stats)) if return_stats else mesh
 
 
@@ -722,7 +726,7 @@ def point_in_polygon(polygon, points):
         raise ValueError("polygon: expected (n >= 3, 2)")
     if not (np.isfinite(v).all() and np.isfinite(p).all()):
         raise ValueError("polygon, points: NaN or infinite coordinate")
-    return _lisse.implicit_point_in_polygon(np.ascontiguousarray(v), np.ascontiguousarray(p)).view(bool)
+    return _lisse.implicit.point_in_polygon(np.ascontiguousarray(v), np.ascontiguousarray(p)).view(bool)
 
 
 def classify(f, lo, hi=None, rounded=True):
@@ -752,7 +756,8 @@ def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
     samples = _int("samples", samples, 3, 4001 if f.dims <= 2 else 201)
     for o in oracles:
         _choice("oracle", o, ORACLES)
-    true = _lisse.implicit_sampled_ranges(f._tape, np.ascontiguousarray(c), np.ascontiguousarray(hs), samples)
+    true = _lisse.implicit.sampled_ranges(f._tape, centre=np.ascontiguousarray(c),
+                                          half_widths=np.ascontiguousarray(hs), samples=samples)
     lo, hi = c - hs[:, None], c + hs[:, None]
     widths = {}
     for o in oracles:
@@ -840,7 +845,7 @@ def _run_cli(args) -> int:
     elif len(args.box) == 6:
         m = surface(Function(args.expression, "xyz"), args.box, method=args.method or "uniform",
                     resolution=args.resolution, oracle=args.oracle)
-        L.write(args.output, m)
+        L.io.write(args.output, m)
         print(f"{m.n_vertices} vertices, {m.n_faces} triangles -> {args.output}")
     else:
         raise ValueError("box: expected 4 numbers (curve) or 6 (surface)")

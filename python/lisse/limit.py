@@ -73,9 +73,9 @@ class SubdivisionSurface:
         self.mesh, self.scheme, self.options = mesh, scheme, dict(o)
         self.backend = option_word(backend, "backend", BACKENDS)
 
-    def _args(self):
-        o = self.options
-        return (self.mesh, self.scheme, o["boundary"], o["crease_method"], o["triangle_rule"])
+    def _options(self):
+        """The kernels' keyword arguments: scheme, boundary, crease_method, triangle_rule."""
+        return dict(self.options, scheme=self.scheme)
 
     def _backend(self, backend):
         return self.backend if backend is None else option_word(backend, "backend", BACKENDS)
@@ -89,8 +89,8 @@ class SubdivisionSurface:
         if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not \
                 0 <= level <= MAX_LEVELS:
             raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {level!r}")
-        m, s, b, c, t = self._args()
-        p, du, dv = _lisse._limit_points(m, s, int(level), b, c, t, self._backend(backend))
+        p, du, dv = _lisse.limit.limit_points(self.mesh, level=int(level),
+                                              backend=self._backend(backend), **self._options())
         return LimitPoints(p, du, dv)
 
     limit_points = vertex_limits  # the former name, kept as an alias
@@ -124,9 +124,9 @@ class SubdivisionSurface:
             raise ValueError(f"approx_level: expected an integer 1..10 (Bfr's range), "
                              f"got {approx_level!r}")
         f, a = self._locations(faces, uv)
-        m, s, b, c, t = self._args()
-        r = _lisse._evaluate(m, s, b, c, t, f, a, int(derivatives), self._backend(backend),
-                             int(approx_level), int(approx_level))
+        r = _lisse.limit.evaluate(self.mesh, f, a, derivatives=int(derivatives),
+                                  backend=self._backend(backend), approx_smooth=int(approx_level),
+                                  approx_sharp=int(approx_level), **self._options())
         keep = [True, derivatives >= 1, derivatives >= 1] + [derivatives >= 2] * 3
         return SurfacePoints(*[x if k else None for x, k in zip(r, keep)])
 
@@ -158,9 +158,9 @@ class SubdivisionSurface:
         if (rates > 1 << 14).any():
             raise ValueError(f"rate: expected integers 1..{1 << 14}")
         rates = np.ascontiguousarray(rates, dtype=np.int32)
-        m, s, b, c, t = self._args()
         with reporter(progress, "tessellate") as report:
-            return _lisse._tessellate(m, s, b, c, t, rates, self._backend(backend), report)
+            return _lisse.limit.tessellate(self.mesh, rates, backend=self._backend(backend),
+                                           progress=report, **self._options())
 
     def closest_point(self, points, *, rate: int = 8, iterations: int = 20,
                       candidates: int = 4, backend: str | None = None, progress=None):
@@ -191,11 +191,12 @@ class SubdivisionSurface:
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
                     or not lo <= value <= hi:
                 raise ValueError(f"{name}: expected an integer {lo}..{hi}, got {shown(value)}")
-        m, s, b, c, t = self._args()
         with reporter(progress, "closest points") as report:
-            return _lisse._closest_point(m, s, b, c, t, np.ascontiguousarray(q), int(rate),
-                                         int(iterations), int(candidates),
-                                         self._backend(backend), report)
+            return _lisse.limit.closest_point(self.mesh, np.ascontiguousarray(q), rate=int(rate),
+                                              iterations=int(iterations),
+                                              candidates=int(candidates),
+                                              backend=self._backend(backend), progress=report,
+                                              **self._options())
 
     def evaluate_face_varying(self, faces, uv, values=None, indices=None, mode="all", *,
                               backend: str | None = None) -> np.ndarray:
@@ -207,10 +208,10 @@ class SubdivisionSurface:
         backend="opensubdiv" uses Bfr's InitFaceVaryingSurface."""
         values, indices = _fvar_data(self.mesh, values, indices)
         f, a = self._locations(faces, uv)
-        m, s, b, c, t = self._args()
-        fn = _lisse._evaluate_face_varying if self._backend(backend) == "opensubdiv" \
-            else _lisse._evaluate_face_varying_lisse
-        return fn(m, s, b, c, t, _fvar_mode(mode), values, indices, f, a)
+        return _lisse.limit.evaluate_face_varying(self.mesh, f, a, values=values, indices=indices,
+                                                  mode=_fvar_mode(mode),
+                                                  backend=self._backend(backend),
+                                                  **self._options())
 
 
 def add_limit_command(sub) -> None:

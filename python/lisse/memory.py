@@ -21,20 +21,21 @@ def set_memory_limit(nbytes: int | None) -> None:
     >>> lisse.set_memory_limit(2 << 30)   # refuse requests estimated above 2 GiB
     """
     if nbytes is None:
-        _lisse.set_memory_limit(0)
+        _lisse.core.set_memory_limit(0)
         return
     if isinstance(nbytes, bool) or not isinstance(nbytes, numbers.Integral) or nbytes <= 0:
         raise ValueError(f"nbytes: expected a positive integer number of bytes or None, got {nbytes!r}")
-    _lisse.set_memory_limit(min(int(nbytes), 2**63 - 1))
+    _lisse.core.set_memory_limit(min(int(nbytes), 2**63 - 1))
 
 
 def get_memory_limit() -> int:
     """The limit in force, in bytes."""
-    return _lisse.get_memory_limit()
+    return _lisse.core.get_memory_limit()
 
 
 def check_memory(nbytes: int, what: str, hint: str = "", limit: int | None = None) -> None:
     """Raises MemoryLimitError "<what> needs about <estimate>, more than the memory limit of
     <limit><hint>" when nbytes exceeds `limit` (default: the limit in force)."""
     nbytes = min(int(nbytes), 2**63 - 1)
-    _lisse._check_memory(nbytes, what, hint, 0 if limit is None else min(int(limit), 2**63 - 1))
+    _lisse.core.check_memory(nbytes, what=what, hint=hint,
+                             limit=0 if limit is None else min(int(limit), 2**63 - 1))

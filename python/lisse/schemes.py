@@ -53,7 +53,7 @@ def _levels(levels, limit=15):
 
 
 def _mesh(mesh):
-    if not isinstance(mesh, _lisse.Mesh):
+    if not isinstance(mesh, _lisse.mesh.Mesh):
         raise ValueError(f"mesh: expected a lisse.Mesh, got {type(mesh).__name__}")
     return mesh
 
@@ -62,7 +62,7 @@ def _mesh(mesh):
 # Surfaces
 
 
-def subdivide(mesh, scheme: str, levels: int = 1, *, sqrt3_first_step: int = 0) -> "_lisse.Mesh":
+def subdivide(mesh, scheme: str, levels: int = 1, *, sqrt3_first_step: int = 0) -> "_lisse.mesh.Mesh":
     """Subdivides `mesh` `levels` times with one of SURFACE_SCHEMES and returns the new Mesh
     (lisse.subdivide and lisse.SubdivisionPlan call this for these schemes; 'loop-warren' is
     lisse.subdivide(..., scheme='loop', loop_weights='warren')).
@@ -87,8 +87,8 @@ holes or bad words;
             or sqrt3_first_step < 0:
         raise ValueError(f"sqrt3_first_step: expected an integer >= 0, got {sqrt3_first_step!r}")
     # only its parity matters (the boundary rule's odd steps), so any count fits the kernel's int
-    return _lisse._scheme_subdivide(_mesh(mesh), scheme, _levels(levels),
-                                    int(sqrt3_first_step) % 2)
+    return _lisse.schemes.subdivide(_mesh(mesh), scheme=scheme, levels=_levels(levels),
+                                    sqrt3_first_step=int(sqrt3_first_step) % 2)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -152,7 +152,7 @@ def subdivide_curve(points, scheme: str = "chaikin", levels: int = 1, *, closed:
     if closed and len(p) < 3:
         raise ValueError("points: a closed curve needs at least 3 points")
     cs = _corner_set(corners, len(p))
-    return _lisse.schemes.subdivide_curve(np.ascontiguousarray(p), scheme, levels,
+    return _lisse.schemes.subdivide_curve(np.ascontiguousarray(p), scheme=scheme, levels=levels,
                                           closed=bool(closed), corners=cs, degree=d or 3,
                                           ratio=float(ratio), tension=float(tension))
 
@@ -172,15 +172,15 @@ def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False,
     p = _curve_points(points)
     spline = scheme in ("chaikin", "cubic-bspline", "lane-riesenfeld")
     d = _degree(scheme, degree) if spline else 3
-    return _lisse.schemes.curve_limit_points(np.ascontiguousarray(p), scheme, closed=bool(closed),
-                                             degree=d, ratio=float(ratio))
+    return _lisse.schemes.curve_limit_points(np.ascontiguousarray(p), scheme=scheme,
+                                             closed=bool(closed), degree=d, ratio=float(ratio))
 
 
 # ----------------------------------------------------------------------------------------------
 # The icosphere
 
 
-def icosphere(level: int = 0, radius: float = 1.0) -> "_lisse.Mesh":
+def icosphere(level: int = 0, radius: float = 1.0) -> "_lisse.mesh.Mesh":
     """The icosahedron split `level` times 1 -> 4 at edge midpoints, every new vertex pushed out
     to the sphere after each split: 20 * 4**level triangles, all vertices on the sphere.
 
@@ -190,7 +190,7 @@ def icosphere(level: int = 0, radius: float = 1.0) -> "_lisse.Mesh":
     level = _levels(level, limit=10)
     if not (float(radius) > 0 and math.isfinite(float(radius))):
         raise ValueError(f"radius: expected a positive number, got {radius!r}")
-    return _lisse.schemes.icosphere(level, float(radius))
+    return _lisse.schemes.icosphere(level, radius=float(radius))
 
 
 def icosphere_table(levels=range(5), radius: float = 1.0):
@@ -199,7 +199,7 @@ def icosphere_table(levels=range(5), radius: float = 1.0):
     over the whole surface (radius minus the closest approach of any triangle to the centre);
     vertex_deviation = the same measured only at vertices (0: they are on the sphere)."""
     return [dict(level=int(level), **_lisse.schemes.sphere_fit(icosphere(level, radius),
-                                                               float(radius)))
+                                                               radius=float(radius)))
             for level in levels]
 
 

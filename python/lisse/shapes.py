@@ -12,14 +12,14 @@ from ._validate import check_elements, count_argument
 _FACE_BYTES = 400
 
 
-def cube(size: float = 1.0) -> "_lisse.Mesh":
+def cube(size: float = 1.0) -> "_lisse.mesh.Mesh":
     """Axis-aligned cube of side `size` centred at the origin, 6 outward quads."""
     p = (np.array([[x, y, z] for z in (0, 1) for y in (0, 1) for x in (0, 1)], float) - 0.5) * size
     f = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [1, 3, 7, 5], [3, 2, 6, 7], [2, 0, 4, 6]]
-    return _lisse.Mesh(p, np.array(f))
+    return _lisse.mesh.Mesh(p, np.array(f))
 
 
-def creased_cube(sharpness) -> "_lisse.Mesh":
+def creased_cube(sharpness) -> "_lisse.mesh.Mesh":
     """A cube whose 12 edges all get `sharpness` (a number, or one per edge)."""
     m = cube()
     m.edge_sharpness = np.broadcast_to(np.asarray(sharpness, float), (m.n_edges,)).copy() \
@@ -27,7 +27,7 @@ def creased_cube(sharpness) -> "_lisse.Mesh":
     return m
 
 
-def grid(nx: int = 3, ny: int = 3, size: float = 1.0) -> "_lisse.Mesh":
+def grid(nx: int = 3, ny: int = 3, size: float = 1.0) -> "_lisse.mesh.Mesh":
     """Open nx x ny grid of quads in the z = 0 plane."""
     nx, ny = count_argument(nx, "nx", 1), count_argument(ny, "ny", 1)
     check_elements((nx + 1) * (ny + 1), f"grid: {nx} x {ny} quads", _FACE_BYTES)
@@ -35,11 +35,11 @@ def grid(nx: int = 3, ny: int = 3, size: float = 1.0) -> "_lisse.Mesh":
     p = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)])
     i, j = np.meshgrid(np.arange(nx), np.arange(ny))
     a = (j * (nx + 1) + i).ravel()
-    return _lisse.Mesh(p, np.column_stack([a, a + 1, a + nx + 2, a + nx + 1]))
+    return _lisse.mesh.Mesh(p, np.column_stack([a, a + 1, a + nx + 2, a + nx + 1]))
 
 
 def torus(nu: int = 32, nv: int = 16, major: float = 1.0, minor: float = 0.3,
-          crease_ring: float = 0.0) -> "_lisse.Mesh":
+          crease_ring: float = 0.0) -> "_lisse.mesh.Mesh":
     """Closed nu x nv quad torus. crease_ring > 0 sharpens one ring of edges around the tube
     (the nv edges at u = 0) with that sharpness."""
     nu, nv = count_argument(nu, "nu", 3), count_argument(nv, "nv", 3)
@@ -53,14 +53,14 @@ def torus(nu: int = 32, nv: int = 16, major: float = 1.0, minor: float = 0.3,
     idx = lambda a, b: (a % nu) * nv + (b % nv)
     faces = np.column_stack([idx(i, j).ravel(), idx(i + 1, j).ravel(), idx(i + 1, j + 1).ravel(),
                              idx(i, j + 1).ravel()])
-    m = _lisse.Mesh(p, faces)
+    m = _lisse.mesh.Mesh(p, faces)
     if crease_ring > 0:
         ring = np.column_stack([idx(0, np.arange(nv)), idx(0, np.arange(nv) + 1)])
         m.set_edge_sharpness(ring, crease_ring)
     return m
 
 
-def icosahedron(radius: float = 1.0) -> "_lisse.Mesh":
+def icosahedron(radius: float = 1.0) -> "_lisse.mesh.Mesh":
     """Regular icosahedron (20 outward triangles) inscribed in a sphere of `radius`."""
     t = (1 + 5 ** 0.5) / 2
     p = np.array([[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t],
@@ -69,10 +69,10 @@ def icosahedron(radius: float = 1.0) -> "_lisse.Mesh":
     f = [[0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11], [1, 5, 9], [5, 11, 4],
          [11, 10, 2], [10, 7, 6], [7, 1, 8], [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8],
          [3, 8, 9], [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1]]
-    return _lisse.Mesh(p, np.array(f))
+    return _lisse.mesh.Mesh(p, np.array(f))
 
 
-def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.Mesh":
+def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.mesh.Mesh":
     """Surface of revolution about z of a profile polyline [(radius, z), ...] from bottom to top,
     capped by a single pole vertex at each end whose radius is 0. ring_sharpness: one value per
     profile point (0 = smooth) to sharpen the ring of edges at that height."""
@@ -102,7 +102,7 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.Mesh
             f = np.column_stack([lo[k], lo[k1], hi[k1], hi[k]])
         sizes.append(np.full(segments, f.shape[1]))
         verts.append(f.ravel())
-    m = _lisse.Mesh(np.vstack(rings), face_sizes=np.concatenate(sizes),
+    m = _lisse.mesh.Mesh(np.vstack(rings), face_sizes=np.concatenate(sizes),
                     face_vertices=np.concatenate(verts))
     if ring_sharpness is not None:
         for ids, s in zip(ring_ids, ring_sharpness):
@@ -111,7 +111,7 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.Mesh
     return m
 
 
-def chess_king(segments: int = 16) -> "_lisse.Mesh":
+def chess_king(segments: int = 16) -> "_lisse.mesh.Mesh":
     """A chess king as a surface of revolution, with crease rings of different sharpness at the
     base, the collar and the crown."""
     profile = [(0, 0), (1.0, 0), (1.0, 0.22), (0.82, 0.32), (0.62, 0.55), (0.45, 1.5), (0.66, 1.62),
@@ -121,7 +121,7 @@ def chess_king(segments: int = 16) -> "_lisse.Mesh":
     return revolution(profile, segments, sharp)
 
 
-def umbilic_torus(segments: int = 48) -> "_lisse.Mesh":
+def umbilic_torus(segments: int = 48) -> "_lisse.mesh.Mesh":
     """The umbilic torus: a triangle with concave sides swept around the z axis while turning by
     2*pi/3, so its three corners join into one crease curve that wraps three times around the
     axis. Quads between consecutive cross-sections; the corner edges along the sweep are
@@ -156,7 +156,7 @@ def umbilic_torus(segments: int = 48) -> "_lisse.Mesh":
         for j in range(n):
             j1 = (j + 1) % n
             faces.append([i * n + j, i * n + j1, i1 * n + (j1 + shift) % n, i1 * n + (j + shift) % n])
-    m = _lisse.Mesh(np.array(points), faces)
+    m = _lisse.mesh.Mesh(np.array(points), faces)
     crease = []
     for i in range(segments):
         i1 = (i + 1) % segments

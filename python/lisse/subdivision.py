@@ -58,7 +58,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
     """Arguments override the mesh's tags, which override the defaults; every word checked.
     Returns (kernel word, levels, options): the kernel word is one of OPENSUBDIV_SCHEMES, or a
     lisse.schemes word ('loop-warren' for Loop with Warren's weights)."""
-    if not isinstance(mesh, _lisse.Mesh):
+    if not isinstance(mesh, _lisse.mesh.Mesh):
         raise ValueError(f"mesh: expected a lisse.Mesh, got {type(mesh).__name__}")
     scheme = _required_word(scheme_of(mesh, scheme), "scheme", SCHEMES)
     loop_weights = _required_word(loop_weights, "loop_weights", LOOP_WEIGHTS)
@@ -84,7 +84,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
         }
         for key, value in chosen.items():
             chosen[key] = value or DEFAULTS[key]
-        need = _lisse._estimate_bytes(mesh, scheme, int(levels))
+        need = _lisse.subdiv.estimate_bytes(mesh, scheme=scheme, levels=int(levels))
     else:  # these schemes have no such options: refuse them rather than ignore them
         given = [k for k, v in (("boundary", boundary), ("crease_method", crease_method),
                                 ("triangle_rule", triangle_rule)) if v is not None]
@@ -92,7 +92,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
             raise ValueError(f"{', '.join(given)}: not an option of the {kernel!r} scheme (only of "
                              f"{', '.join(repr(s) for s in OPENSUBDIV_SCHEMES)})")
         chosen = {}
-        need = _lisse._scheme_estimate_bytes(mesh, kernel, int(levels))
+        need = _lisse.schemes.estimate_bytes(mesh, scheme=kernel, levels=int(levels))
     check_memory(need, f"subdividing {mesh.n_faces} faces {levels} levels ({scheme})",
                  "; pass max_memory= (bytes) or raise lisse.set_memory_limit to allow it",
                  max_memory)
@@ -102,7 +102,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
 def subdivide(mesh, scheme: str | None = None, levels: int = 1, *, boundary: str | None = None,
               crease_method: str | None = None, triangle_rule: str | None = None,
               backend: str = "lisse", loop_weights: str = "loop",
-              max_memory: int | None = None, progress=None) -> "_lisse.Mesh":
+              max_memory: int | None = None, progress=None) -> "_lisse.mesh.Mesh":
     """Uniformly subdivides `mesh` `levels` times and returns the refined Mesh.
 
     scheme: 'catmull-clark' (any polygons), 'loop' (triangles only), 'bilinear' -- with
@@ -142,12 +142,12 @@ def subdivide(mesh, scheme: str | None = None, levels: int = 1, *, boundary: str
             raise ValueError(f"backend: OpenSubdiv has no {kernel!r} scheme; use backend='lisse'")
         from . import schemes
         with reporter(progress, "subdivide") as report:
-            out = _lisse._scheme_subdivide(mesh, kernel, levels, 0, max_bytes)
+            out = _lisse.schemes.subdivide(mesh, scheme=kernel, levels=levels, max_bytes=max_bytes)
             _report_done(report)
         return out
     with reporter(progress, "subdivide") as report:
-        return _lisse._subdivide(mesh, kernel, levels, o["boundary"], o["crease_method"],
-                                 o["triangle_rule"], backend, max_bytes, report)
+        return _lisse.subdiv.subdivide(mesh, scheme=kernel, levels=levels, **o, backend=backend,
+                                       max_bytes=max_bytes, progress=report)
 
 
 class SubdivisionPlan:
@@ -170,15 +170,16 @@ class SubdivisionPlan:
         self._cage = mesh
         with reporter(progress, "subdivision plan") as report:
             if kernel in OPENSUBDIV_SCHEMES:
-                self._plan = _lisse._Plan(mesh, kernel, levels, o["boundary"], o["crease_method"],
-                                          o["triangle_rule"], max_bytes, report)
+                self._plan = _lisse.subdiv.Plan(mesh, scheme=kernel, levels=levels, **o,
+                                                max_bytes=max_bytes, progress=report)
             else:
-                self._plan = _lisse._SchemePlan(mesh, kernel, levels, 0, max_bytes)
+                self._plan = _lisse.schemes.Plan(mesh, scheme=kernel, levels=levels,
+                                                 max_bytes=max_bytes)
                 _report_done(report)
         self._mesh = None
 
     @property
-    def mesh(self) -> "_lisse.Mesh":
+    def mesh(self) -> "_lisse.mesh.Mesh":
         if self._mesh is None:
             self._mesh = self._plan.mesh
         return self._mesh
@@ -215,16 +216,16 @@ class SubdivisionPlan:
                     or not out.flags.c_contiguous or not out.flags.writeable):
                 raise ValueError(f"out: expected a writeable C-contiguous float64 array of shape {shape}")
             with reporter(progress, "refine") as report:
-                if isinstance(self._plan, _lisse._Plan):
-                    self._plan.refine(a.reshape(a.shape[0], -1), out.reshape(self.n_vertices, -1),
-                                      report)
+                if isinstance(self._plan, _lisse.subdiv.Plan):
+                    self._plan.refine(a.reshape(a.shape[0], -1),
+                                      out=out.reshape(self.n_vertices, -1), progress=report)
                 else:
                     out.reshape(self.n_vertices, -1)[...] = self._plan.refine(a.reshape(a.shape[0], -1))
                     _report_done(report)
             return out
         with reporter(progress, "refine") as report:
-            if isinstance(self._plan, _lisse._Plan):
-                result = self._plan.refine(a.reshape(a.shape[0], -1), None, report)
+            if isinstance(self._plan, _lisse.subdiv.Plan):
+                result = self._plan.refine(a.reshape(a.shape[0], -1), progress=report)
             else:
                 result = self._plan.refine(a.reshape(a.shape[0], -1))
                 _report_done(report)
@@ -237,7 +238,7 @@ class SubdivisionPlan:
         one per corner of ``plan.mesh``'s faces). mode: one of OpenSubdiv's six
         linear-interpolation modes ("none", "corners-only", "corners-plus1", "corners-plus2",
         "boundaries", "all"); backend="opensubdiv" runs Far's InterpolateFaceVarying."""
-        if not isinstance(self._plan, _lisse._Plan):
+        if not isinstance(self._plan, _lisse.subdiv.Plan):
             raise ValueError(f"refine_face_varying: for {', '.join(OPENSUBDIV_SCHEMES)} "
                              f"(OpenSubdiv's weights), not this plan's {self.scheme!r}")
         o = self.options
@@ -254,8 +255,8 @@ class SubdivisionPlan:
 
         if level is None:
             with reporter(progress, "matrix") as report:
-                if isinstance(self._plan, _lisse._Plan):
-                    parts = self._plan.matrix(report)
+                if isinstance(self._plan, _lisse.subdiv.Plan):
+                    parts = self._plan.matrix(progress=report)
                 else:
                     parts = self._plan.matrix()
                     _report_done(report)
@@ -276,8 +277,8 @@ def opensubdiv_stencils(mesh, scheme: str = "catmull-clark", levels: int = 1, *,
     scheme, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, None)
     if scheme not in OPENSUBDIV_SCHEMES:
         raise ValueError(f"scheme: OpenSubdiv has no {scheme!r} scheme")
-    indptr, indices, data, shape = _lisse._opensubdiv_stencils(
-        mesh, scheme, levels, o["boundary"], o["crease_method"], o["triangle_rule"])
+    indptr, indices, data, shape = _lisse.subdiv.opensubdiv_stencils(
+        mesh, scheme=scheme, levels=levels, **o)
     return scipy.sparse.csr_matrix((data, indices, indptr), shape=shape)
 
 
@@ -333,5 +334,6 @@ def refine_face_varying(mesh, values=None, indices=None, *, level: int = 1, mode
     m = _fvar_mode(mode)
     if scheme == "bilinear":
         m = FVAR_MODES.index("all")
-    fn = _lisse._refine_face_varying_lisse if backend == "lisse" else _lisse._refine_face_varying
-    return fn(mesh, scheme, level, o["boundary"], o["crease_method"], o["triangle_rule"], m, v, idx)
+    fn = _lisse.subdiv.refine_face_varying if backend == "lisse" \
+        else _lisse.limit.refine_face_varying_opensubdiv
+    return fn(mesh, values=v, indices=idx, scheme=scheme, level=level, **o, mode=m)

@@ -224,7 +224,7 @@ def _mesh_of(prim, time, world_space, where):
     _check_indices(holes, counts.size, where, "holeIndices", "faces")
 
     try:
-        mesh = _lisse.Mesh(points, face_sizes=counts, face_vertices=face_vertices)
+        mesh = _lisse.mesh.Mesh(points, face_sizes=counts, face_vertices=face_vertices)
     except (ValueError, _lisse.TopologyError) as exc:
         raise type(exc)(f"{where}: {exc}") from None
     _set_creases(mesh, pairs, edge_sharpness, where)
@@ -320,7 +320,7 @@ def _token_of(table, word):
 def define(stage, prim_path: str, mesh, normals=None):
     """Defines (or overwrites) the UsdGeomMesh at prim_path on an open stage from `mesh`."""
     Sdf, _, UsdGeom, Vt = _pxr()
-    if not isinstance(mesh, _lisse.Mesh):
+    if not isinstance(mesh, _lisse.mesh.Mesh):
         raise ValueError(f"mesh: expected a lisse.Mesh, got {type(mesh).__name__}")
     if not isinstance(prim_path, str) or not Sdf.Path.IsValidPathString(prim_path) \
             or not Sdf.Path(prim_path).IsAbsolutePath():

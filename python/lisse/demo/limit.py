@@ -146,7 +146,7 @@ def _seam_grid():
     pts = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(n * n)])
     faces = [[j * n + i, j * n + i + 1, (j + 1) * n + i + 1, (j + 1) * n + i]
              for j in range(n - 1) for i in range(n - 1)]
-    mesh = _lisse.Mesh(pts, faces)
+    mesh = _lisse.mesh.Mesh(pts, faces)
     uv, index = [], {}
     corners = []
     for f in faces:

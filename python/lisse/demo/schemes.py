@@ -15,7 +15,7 @@ def _triangulated_cube():
     c = shapes.cube()
     f = np.asarray(c.face_vertices).reshape(-1, 4)
     p = np.asarray(c.points) * [1.4, 1.0, 0.8]
-    return _lisse.Mesh(p, np.vstack([f[:, [0, 1, 2]], f[:, [0, 2, 3]]]))
+    return _lisse.mesh.Mesh(p, np.vstack([f[:, [0, 1, 2]], f[:, [0, 2, 3]]]))
 
 
 @figure("schemes-surfaces", "One cage through every scheme",
