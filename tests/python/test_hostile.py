@@ -364,10 +364,12 @@ def test_max_memory_beyond_int64_means_no_limit_of_its_own():
 
 
 def _fast(call, seconds=5.0):
+    """A watchdog against hangs, not a benchmark: the call's CPU time (this process, all its
+    threads), so the bound holds on a loaded machine as it does on a quiet one."""
     import time
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     result = call()
-    assert time.perf_counter() - t0 < seconds
+    assert time.process_time() - t0 < seconds
     return result
 
 
