@@ -81,7 +81,7 @@ void bindCurves(nb::module_& root) {
           }
           return out.release();
         },
-        "coeffs"_a, "t"_a, "method"_a = "horner",
+        "coeffs"_a, "t"_a, nb::kw_only(), "method"_a = "horner",
         "Power-basis polynomial: coeffs (n+1, d), t (N,) -> (N, d).");
 
   m.def("bezier_evaluate",
@@ -100,7 +100,7 @@ void bindCurves(nb::module_& root) {
           }
           return out.release();
         },
-        "control_points"_a, "weights"_a.none(), "t"_a, "method"_a = "bernstein",
+        "control_points"_a, "weights"_a.none(), "t"_a, nb::kw_only(), "method"_a = "bernstein",
         "outside"_a = "error", "Bezier curve: control_points (n+1, d), t (N,) -> (N, d).");
 
   m.def("bezier_split",
@@ -111,7 +111,7 @@ void bindCurves(nb::module_& root) {
           curves::bezierSplit(ctrl.data(), n, d, t, left.data.get(), right.data.get());
           return nb::make_tuple(left.release(), right.release());
         },
-        "control_points"_a, "t"_a,
+        "control_points"_a, nb::kw_only(), "t"_a,
         "De Casteljau split at t: (left, right), each (n+1, d) (pass homogeneous points for "
         "rational curves).");
 
@@ -135,7 +135,8 @@ void bindCurves(nb::module_& root) {
           }
           return out.release();
         },
-        "control_points"_a, "degree"_a, "weights"_a.none(), "st"_a, "outside"_a = "error",
+        "control_points"_a, nb::kw_only(), "degree"_a, "weights"_a.none(), "st"_a,
+        "outside"_a = "error",
         "Bezier triangle: control_points (M, d), st (N, 2) -> (N, d).");
 
   m.def("validate_knots",
@@ -143,7 +144,7 @@ void bindCurves(nb::module_& root) {
           need(knots.ndim() == 1, name + ": expected a 1-D array");
           curves::validateKnots(knots.data(), int(knots.size()), nCtrl, degree, name.c_str());
         },
-        "knots"_a, "n_control"_a, "degree"_a, "name"_a = "knots",
+        "knots"_a, nb::kw_only(), "n_control"_a, "degree"_a, "name"_a = "knots",
         "Raises ValueError when the knot vector is not valid for n_control points of degree.");
 
   m.def("bspline_basis",
@@ -160,7 +161,7 @@ void bindCurves(nb::module_& root) {
           }
           return nb::make_tuple(values.release(), owned(std::move(spans), {t.size()}));
         },
-        "knots"_a, "degree"_a, "t"_a, "order"_a = 0, "outside"_a = "error",
+        "knots"_a, nb::kw_only(), "degree"_a, "t"_a, "order"_a = 0, "outside"_a = "error",
         "Non-zero basis functions (or their order-th derivatives): (values (N, degree+1), spans "
         "(N,)).");
 
@@ -181,7 +182,8 @@ void bindCurves(nb::module_& root) {
           }
           return out.release();
         },
-        "control_points"_a, "weights"_a.none(), "knots"_a, "degree"_a, "t"_a, "order"_a = 0,
+        "control_points"_a, "weights"_a.none(), "knots"_a, nb::kw_only(), "degree"_a, "t"_a,
+        "order"_a = 0,
         "outside"_a = "error",
         "B-spline / NURBS curve: control_points (n, d), knots (n+degree+1,), t (N,) -> (N, d), "
         "the order-th derivative.");
@@ -213,7 +215,7 @@ void bindCurves(nb::module_& root) {
           }
           return out.release();
         },
-        "control_points"_a, "weights"_a.none(), "knots_u"_a, "degree_u"_a, "knots_v"_a,
+        "control_points"_a, "weights"_a.none(), "knots_u"_a, nb::kw_only(), "degree_u"_a, "knots_v"_a,
         "degree_v"_a, "u"_a, "v"_a, "du"_a = 0, "dv"_a = 0, "outside"_a = "error",
         "Tensor-product B-spline / NURBS surface: control_points (nu, nv, d), u and v (N,) -> "
         "(N, d), the (du, dv) partial derivative.");

@@ -87,7 +87,9 @@ curves::SvgPath svgOf(const CArray<int8_t>& kind, const CArray<double>& points,
 }  // namespace
 
 void bindCurveGeometry(nb::module_& m) {
-#define LISSE_CURVE_ARGS "control_points"_a, "weights"_a.none(), "knots"_a.none(), "degree"_a
+// The curve's three arrays go by position, its degree and everything after by keyword.
+#define LISSE_CURVE_ARGS \
+  "control_points"_a, "weights"_a.none(), "knots"_a.none(), nb::kw_only(), "degree"_a
   m.def("insert_knot",
         [](const CArray<double>& c, const OptArray& w, const OptArray& k, int p, double u, int times) {
           return curveArrays(curves::insertKnot(curveOf(c, w, k, p), u, times));
@@ -116,7 +118,7 @@ void bindCurveGeometry(nb::module_& m) {
         [](const CArray<double>& c, const OptArray& w, int times) {
           return curveArrays(curves::elevateBezier(curveOf(c, w, std::nullopt, int(c.shape(0)) - 1), times));
         },
-        "control_points"_a, "weights"_a.none(), "times"_a = 1);
+        "control_points"_a, "weights"_a.none(), nb::kw_only(), "times"_a = 1);
   m.def("bezier_reduce",
         [](const CArray<double>& c, const OptArray& w) {
           return curveArrays(curves::reduceBezierDegree(curveOf(c, w, std::nullopt, int(c.shape(0)) - 1)));
@@ -136,7 +138,7 @@ void bindCurveGeometry(nb::module_& m) {
           nb::tuple arrays = curveArrays(std::move(c));
           return nb::make_tuple(arrays[0], arrays[2], p, array1(std::move(u)));
         },
-        "points"_a, "degree"_a, "parametrization"_a,
+        "points"_a, nb::kw_only(), "degree"_a, "parametrization"_a,
         "Interpolating B-spline: (control_points, knots, degree, params).");
   m.def("length",
         [](const CArray<double>& c, const OptArray& w, const OptArray& k, int p, double tol) {
@@ -204,7 +206,8 @@ void bindCurveGeometry(nb::module_& m) {
           }
           return nb::make_tuple(array2(std::move(line.points), curve.dim), line.tolerance);
         },
-        "control_points"_a, "weights"_a.none(), "tolerance"_a, "max_depth"_a, "max_points"_a);
+        "control_points"_a, "weights"_a.none(), nb::kw_only(), "tolerance"_a, "max_depth"_a,
+        "max_points"_a);
   m.def("sample_adaptive",
         [](nb::callable f, int dim, double a, double b, double tol, uint64_t seed, int initial,
            int maxDepth, int probes, size_t maxSamples) {
@@ -224,11 +227,11 @@ void bindCurveGeometry(nb::module_& m) {
                                                      probes, maxSamples);
           return nb::make_tuple(array1(std::move(s.t)), array2(std::move(s.points), dim), s.tolerance);
         },
-        "f"_a, "dim"_a, "a"_a, "b"_a, "tolerance"_a, "seed"_a, "initial"_a, "max_depth"_a,
+        "f"_a, nb::kw_only(), "dim"_a, "a"_a, "b"_a, "tolerance"_a, "seed"_a, "initial"_a, "max_depth"_a,
         "probes"_a, "max_samples"_a);
   m.def("intersect",
-        [](const CArray<double>& ca, const OptArray& wa, const OptArray& ka, int pa,
-           const CArray<double>& cb, const OptArray& wb, const OptArray& kb, int pb, double tol,
+        [](const CArray<double>& ca, const CArray<double>& cb, const OptArray& wa,
+           const OptArray& ka, int pa, const OptArray& wb, const OptArray& kb, int pb, double tol,
            int maxDepth, size_t maxPairs) {
           const curves::Curve a = curveOf(ca, wa, ka, pa), b = curveOf(cb, wb, kb, pb);
           curves::Intersections r;
@@ -246,8 +249,8 @@ void bindCurveGeometry(nb::module_& m) {
           }
           return nb::make_tuple(array2(std::move(rows), cols), array2(std::move(r.overlaps), 4));
         },
-        "a_control_points"_a, "a_weights"_a.none(), "a_knots"_a.none(), "a_degree"_a,
-        "b_control_points"_a, "b_weights"_a.none(), "b_knots"_a.none(), "b_degree"_a,
+        "a_control_points"_a, "b_control_points"_a, nb::kw_only(), "a_weights"_a.none(),
+        "a_knots"_a.none(), "a_degree"_a, "b_weights"_a.none(), "b_knots"_a.none(), "b_degree"_a,
         "tolerance"_a, "max_depth"_a, "max_pairs"_a);
 #undef LISSE_CURVE_ARGS
 
@@ -278,7 +281,8 @@ void bindCurveGeometry(nb::module_& m) {
            const CArray<double>& starts, const CArray<uint8_t>& closed) {
           return curves::writeSvgPath(svgOf(kind, points, weight, arc, closing, offsets, starts, closed));
         },
-        "kind"_a, "points"_a, "weight"_a, "arc"_a, "closing"_a, "offsets"_a, "starts"_a, "closed"_a);
+        nb::kw_only(), "kind"_a, "points"_a, "weight"_a, "arc"_a, "closing"_a, "offsets"_a,
+        "starts"_a, "closed"_a, "The flat arrays (svg_parse's dict, by keyword) -> SVG path data.");
   m.def("svg_flatten",
         [](const CArray<int8_t>& kind, const CArray<double>& points, const CArray<double>& weight,
            const CArray<double>& arc, const CArray<uint8_t>& closing, const CArray<int64_t>& offsets,
@@ -294,8 +298,8 @@ void bindCurveGeometry(nb::module_& m) {
           const size_t n = off.size();
           return nb::make_tuple(array2(std::move(pts), 2), owned(std::move(off), {n}), used);
         },
-        "kind"_a, "points"_a, "weight"_a, "arc"_a, "closing"_a, "offsets"_a, "starts"_a, "closed"_a,
-        "tolerance"_a, "max_points"_a);
+        nb::kw_only(), "kind"_a, "points"_a, "weight"_a, "arc"_a, "closing"_a, "offsets"_a,
+        "starts"_a, "closed"_a, "tolerance"_a, "max_points"_a);
   m.attr("MIN_RELATIVE_TOLERANCE") = curves::kMinRelativeTolerance;
   m.attr("DEFAULT_MAX_POINTS") = curves::kDefaultMaxPoints;
 }

@@ -88,7 +88,8 @@ void bindSurfaces(nb::module_& root) {
                                           toVector(knotsU), degreeU, toVector(knotsV), degreeV,
                                           closedU, closedV);
           },
-          "control_points"_a, "weights"_a.none(), "knots_u"_a, "degree_u"_a, "knots_v"_a,
+          "control_points"_a, "weights"_a.none(), "knots_u"_a, nb::kw_only(), "degree_u"_a,
+          "knots_v"_a,
           "degree_v"_a, "closed_u"_a = false, "closed_v"_a = false);
 
   nb::class_<ls::BezierTriangleSurface, ls::Surface>(m, "BezierTriangleSurface")
@@ -101,7 +102,7 @@ void bindSurfaces(nb::module_& root) {
             new (self) ls::BezierTriangleSurface(toVector(ctrl), degree, int(ctrl.shape(1)),
                                                  weightsOf(weights, ctrl.shape(0), "(m,)"));
           },
-          "control_points"_a, "degree"_a, "weights"_a.none());
+          "control_points"_a, nb::kw_only(), "degree"_a, "weights"_a.none());
 
   nb::class_<ls::CallbackSurface, ls::Surface>(m, "CallbackSurface")
       .def(
@@ -111,7 +112,7 @@ void bindSurfaces(nb::module_& root) {
             new (self) ls::CallbackSurface(domainOf(domainU, domainV, closedU, closedV),
                                            dimension, pythonFunction(std::move(f), dimension));
           },
-          "function"_a, "domain_u"_a, "domain_v"_a, "closed_u"_a = false, "closed_v"_a = false,
+          "function"_a, nb::kw_only(), "domain_u"_a, "domain_v"_a, "closed_u"_a = false, "closed_v"_a = false,
           "dimension"_a = 3, "function(u, v) -> (n, dimension) array of points.");
 
   m.def(
@@ -123,7 +124,7 @@ void bindSurfaces(nb::module_& root) {
         }();
         return result(std::move(t));
       },
-      "surface"_a, "nu"_a, "nv"_a, "triangles"_a = false, "Uniform grid -> (Mesh, uv (V, 2)).");
+      "surface"_a, nb::kw_only(), "nu"_a, "nv"_a, "triangles"_a = false, "Uniform grid -> (Mesh, uv (V, 2)).");
   m.def(
       "tessellate_quadtree",
       [](const ls::Surface& s, double tolerance, int maxDepth, int minDepth, bool conforming,
@@ -137,7 +138,7 @@ void bindSurfaces(nb::module_& root) {
         }();
         return result(std::move(t));
       },
-      "surface"_a, "tolerance"_a, "max_depth"_a = 8, "min_depth"_a = 1, "conforming"_a = true,
+      "surface"_a, nb::kw_only(), "tolerance"_a, "max_depth"_a = 8, "min_depth"_a = 1, "conforming"_a = true,
       "max_cells"_a = ls::kDefaultMaxCells, "Adaptive quadtree -> (Mesh, uv (V, 2)).");
   m.def(
       "tessellate_48",
@@ -151,7 +152,7 @@ void bindSurfaces(nb::module_& root) {
         }();
         return result(std::move(t));
       },
-      "surface"_a, "tolerance"_a, "max_depth"_a = 16, "min_depth"_a = 2,
+      "surface"_a, nb::kw_only(), "tolerance"_a, "max_depth"_a = 16, "min_depth"_a = 2,
       "max_cells"_a = ls::kDefaultMaxCells, "Adaptive 4-8 mesh -> (Mesh, uv (V, 2)).");
   m.def(
       "tessellate_triangle",
@@ -162,7 +163,7 @@ void bindSurfaces(nb::module_& root) {
         }();
         return result(std::move(t));
       },
-      "surface"_a, "n"_a, "Uniform triangular grid of n^2 triangles -> (Mesh, st (V, 2)).");
+      "surface"_a, nb::kw_only(), "n"_a, "Uniform triangular grid of n^2 triangles -> (Mesh, st (V, 2)).");
   m.def(
       "parametric_deviation",
       [](const ls::Surface& s, const Mesh& mesh, const CArray<double>& uv, int samples) {
@@ -173,7 +174,7 @@ void bindSurfaces(nb::module_& root) {
         nb::gil_scoped_release g;
         return ls::parametricDeviation(s, mesh, uv.data(), samples);
       },
-      "surface"_a, "mesh"_a, "uv"_a, "samples"_a = 4,
+      "surface"_a, "mesh"_a, "uv"_a, nb::kw_only(), "samples"_a = 4,
       "Max |S(sum b_i uv_i) - sum b_i P_i| over barycentric samples of every fan triangle.");
 }
 

@@ -146,7 +146,7 @@ def poly_evaluate(coeffs, t, method="horner"):
     """
     c = _points(coeffs, "coeffs")
     t, _ = _params(t)
-    return _k.poly_evaluate(c, t, method)
+    return _k.poly_evaluate(c, t, method=method)
 
 
 def power_to_bernstein(coeffs):
@@ -198,13 +198,15 @@ class _Curve:
     def length(self, tolerance=1e-13):
         """Arc length over the whole domain (adaptive 16-point Gauss-Legendre, relative
         tolerance)."""
-        return _k.length(*self._arrays(), _tolerance(tolerance))
+        P, w, U, p = self._arrays()
+        return _k.length(P, w, U, degree=p, tolerance=_tolerance(tolerance))
 
     def arc_length_parameter(self, s, tolerance=1e-13):
         """Inverse arc length: parameters t (N,) at which the arc length from the domain start is
         s (N,), 0 <= s <= length (ValueError otherwise). Newton on the Gauss-Legendre integral."""
         s, scalar = _params(s, "s")
-        t = _k.arc_length_parameter(*self._arrays(), s, _tolerance(tolerance))
+        P, w, U, p = self._arrays()
+        t = _k.arc_length_parameter(P, w, U, degree=p, s=s, tolerance=_tolerance(tolerance))
         return t[0] if scalar else t
 
     # -- sampling ------------------------------------------------------------------------------
@@ -234,13 +236,16 @@ class _Curve:
         if q.shape[1] != self.dimension:
             raise ValueError(f"points: expected (K, {self.dimension}) for a {self.dimension}-D "
                              f"curve, got {q.shape}")
+        P, w, U, p = self._arrays()
         return ClosestPoint(*_k.closest_point(
-            *self._arrays(), q, samples_per_piece=_count(samples_per_piece, "samples_per_piece", 1),
+            P, w, U, degree=p, points=q,
+            samples_per_piece=_count(samples_per_piece, "samples_per_piece", 1),
             seeds=_count(seeds, "seeds", 1), iterations=_count(iterations, "iterations")))
 
     def bounding_box(self):
         """Exact axis-aligned bounding box (lo (d,), hi (d,)) from the Bézier pieces' extremes."""
-        return _k.bounding_box(*self._arrays())
+        P, w, U, p = self._arrays()
+        return _k.bounding_box(P, w, U, degree=p)
 
 
 # -------------------------------------------------------------------------------------- Bézier
@@ -292,7 +297,8 @@ class Bezier(_Curve):
         """Points at t: scalar -> (d,), (N,) -> (N, d). method "bernstein" (fast) or
         "de-casteljau" (most accurate)."""
         t, scalar = _params(t)
-        out = _k.bezier_evaluate(self.control_points, self.weights, t, method, _outside(outside))
+        out = _k.bezier_evaluate(self.control_points, self.weights, t, method=method,
+                                 outside=_outside(outside))
         return out[0] if scalar else out
 
     def _as_bspline(self):
@@ -310,7 +316,7 @@ class Bezier(_Curve):
         elif self.is_rational:
             out = self._as_bspline().derivative(t, order, outside=outside)
         elif order > self.degree:
-            _k.bezier_evaluate(self.control_points, None, t, "bernstein", _outside(outside))
+            _k.bezier_evaluate(self.control_points, None, t, outside=_outside(outside))
             out = np.zeros((len(t), self.dimension))
         else:
             out = self.hodograph(order).evaluate(t, outside=outside)
@@ -334,7 +340,7 @@ class Bezier(_Curve):
         if not 0 < t < 1:
             raise ValueError(f"t = {t} must be inside (0, 1) to split")
         h = np.ascontiguousarray(self.homogeneous())
-        l, r = _k.bezier_split(h, t)
+        l, r = _k.bezier_split(h, t=t)
         return Bezier._from_h(l, self.is_rational), Bezier._from_h(r, self.is_rational)
 
     def segment(self, t0, t1):
@@ -350,7 +356,8 @@ class Bezier(_Curve):
 
     def elevate(self, times=1):
         """Degree elevation (same curve, degree + times)."""
-        p, w, _ = _k.bezier_elevate(self.control_points, self.weights, _count(times, "times"))
+        p, w, _ = _k.bezier_elevate(self.control_points, self.weights,
+                                   times=_count(times, "times"))
         return Bezier._trusted(p, w)
 
     def reduce_degree(self):
@@ -376,7 +383,7 @@ class Bezier(_Curve):
     def bounding_box(self):
         """Exact axis-aligned box (lo (d,), hi (d,)) from the end points and the zeros of each
         coordinate's derivative (numerator, for rational curves) inside (0, 1)."""
-        return _k.bounding_box(*self._arrays())
+        return _k.bounding_box(self.control_points, self.weights, None, degree=self.degree)
 
     def flatten(self, tolerance, max_depth=40, max_points=DEFAULT_MAX_POINTS):
         """Adaptive flattening: recursive halving until each piece's control polygon is within
@@ -386,8 +393,9 @@ class Bezier(_Curve):
         tol = _tolerance(tolerance)
         floor = MIN_RELATIVE_TOLERANCE * float(np.abs(self.control_points).max())
         _warn_clamped(tol, floor, "flatten")
-        pts, used = _k.bezier_flatten(self.control_points, self.weights, tol,
-                                      _count(max_depth, "max_depth"), _count(max_points, "max_points", 2))
+        pts, used = _k.bezier_flatten(self.control_points, self.weights, tolerance=tol,
+                                      max_depth=_count(max_depth, "max_depth"),
+                                      max_points=_count(max_points, "max_points", 2))
         return pts
 
     def intersect(self, other, tolerance=1e-10):
@@ -541,7 +549,8 @@ def bspline_basis(knots, degree, t, order=0, outside="error"):
     values[i, j] belongs to basis function spans[i] - degree + j."""
     U = np.ascontiguousarray(np.asarray(knots, float))
     t, _ = _params(t)
-    return _k.bspline_basis(U, _count(degree, "degree"), t, _order(order), _outside(outside))
+    return _k.bspline_basis(U, degree=_count(degree, "degree"), t=t, order=_order(order),
+                            outside=_outside(outside))
 
 
 def bspline_basis_matrix(knots, degree, t, order=0, outside="error"):
@@ -577,7 +586,8 @@ class BSpline(_Curve):
         if U.ndim != 1:
             raise ValueError(f"knots: expected a 1-D array, got shape {U.shape}")
         self.knots = np.ascontiguousarray(U)
-        _k.validate_knots(self.knots, len(self.control_points), self.degree, "knots")
+        _k.validate_knots(self.knots, n_control=len(self.control_points), degree=self.degree,
+                          name="knots")
         self.weights = _weights(weights, (len(self.control_points),))
         self.domain = (float(U[self.degree]), float(U[len(self.control_points)]))
 
@@ -616,7 +626,8 @@ class BSpline(_Curve):
         Q = _points(points, "points", min_rows=2)
         if parametrization not in ("chord", "centripetal", "uniform"):
             raise ValueError("parametrization: expected 'chord', 'centripetal' or 'uniform'")
-        P, knots, p, u = _k.interpolate(Q, _count(degree, "degree"), parametrization)
+        P, knots, p, u = _k.interpolate(Q, degree=_count(degree, "degree"),
+                                        parametrization=parametrization)
         return cls._trusted(P, knots, p), u
 
     @classmethod
@@ -636,15 +647,16 @@ class BSpline(_Curve):
     def evaluate(self, t, outside="error"):
         """Points at t: scalar -> (d,), (N,) -> (N, d)."""
         t, scalar = _params(t)
-        out = _k.bspline_evaluate(self.control_points, self.weights, self.knots, self.degree, t, 0,
-                                  _outside(outside))
+        out = _k.bspline_evaluate(self.control_points, self.weights, self.knots,
+                                  degree=self.degree, t=t, outside=_outside(outside))
         return out[0] if scalar else out
 
     def derivative(self, t, order=1, outside="error"):
         """order-th derivative at t -> (N, d) (any order; zero beyond the degree for B-splines)."""
         t, scalar = _params(t)
-        out = _k.bspline_evaluate(self.control_points, self.weights, self.knots, self.degree, t,
-                                  _order(order), _outside(outside))
+        out = _k.bspline_evaluate(self.control_points, self.weights, self.knots,
+                                  degree=self.degree, t=t, order=_order(order),
+                                  outside=_outside(outside))
         return out[0] if scalar else out
 
     def basis(self, t, order=0):
@@ -658,14 +670,15 @@ class BSpline(_Curve):
     def insert_knot(self, u, times=1):
         """Boehm's algorithm: the same curve with knot u (domain[0] <= u < domain[1]) inserted
         `times` times; the multiplicity may not exceed the degree."""
-        P, w, U = _k.insert_knot(self.control_points, self.weights, self.knots, self.degree,
-                                 float(u), _count(times, "times"))
+        P, w, U = _k.insert_knot(self.control_points, self.weights, self.knots,
+                                 degree=self.degree, u=float(u), times=_count(times, "times"))
         return BSpline._trusted(P, U, self.degree, w)
 
     def refine(self, new_knots):
         """Knot refinement: inserts every value of new_knots (repeats allowed)."""
         x = np.ascontiguousarray(np.asarray(new_knots, dtype=np.float64).reshape(-1))
-        P, w, U = _k.refine_knots(self.control_points, self.weights, self.knots, self.degree, x)
+        P, w, U = _k.refine_knots(self.control_points, self.weights, self.knots,
+                                  degree=self.degree, new_knots=x)
         return BSpline._trusted(P, U, self.degree, w)
 
     def reversed(self):
@@ -676,7 +689,7 @@ class BSpline(_Curve):
     def to_bezier(self):
         """Decomposition into Bézier pieces: one (rational) Bezier per non-empty knot span, each
         over [0, 1]."""
-        P, W, _ = _k.to_bezier(*self._arrays())
+        P, W, _ = _k.to_bezier(self.control_points, self.weights, self.knots, degree=self.degree)
         return _k.bezier_list(Bezier, P, W)
 
     def intersect(self, other, tolerance=1e-10):
@@ -711,9 +724,11 @@ def sample_adaptive(f, domain, tolerance, seed=0, initial=4, max_depth=30, probe
     # Warned before the work, which may end in a bound's error; the core applies the floor.
     floor = MIN_RELATIVE_TOLERANCE * float(np.abs(probe).max(initial=0.0))
     _warn_clamped(tol, floor, "sample_adaptive")
-    t, pts, used = _k.sample_adaptive(f, dim, a0, b0, tol, seed, _count(initial, "initial", 1),
-                                      _count(max_depth, "max_depth"), _count(probes, "probes", 1),
-                                      _count(max_samples, "max_samples", 2))
+    t, pts, used = _k.sample_adaptive(f, dim=dim, a=a0, b=b0, tolerance=tol, seed=seed,
+                                      initial=_count(initial, "initial", 1),
+                                      max_depth=_count(max_depth, "max_depth"),
+                                      probes=_count(probes, "probes", 1),
+                                      max_samples=_count(max_samples, "max_samples", 2))
     if floor < tol:
         _warn_clamped(tol, used, "sample_adaptive")
     return t, pts
@@ -767,7 +782,10 @@ def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
     tol = _tolerance(tolerance)
     if max_depth != 64 or max_pairs != 1 << 22:
         max_depth, max_pairs = _count(max_depth, "max_depth"), _count(max_pairs, "max_pairs", 1)
-    rows, overlaps = _k.intersect(*a._arrays(), *b._arrays(), tol, max_depth, max_pairs)
+    (P, w, U, p), (Q, v, V, q) = a._arrays(), b._arrays()
+    rows, overlaps = _k.intersect(P, Q, a_weights=w, a_knots=U, a_degree=p, b_weights=v,
+                                  b_knots=V, b_degree=q, tolerance=tol, max_depth=max_depth,
+                                  max_pairs=max_pairs)
     return Intersections(rows[:, 0], rows[:, 1], rows[:, 2:], overlaps)
 
 

@@ -115,8 +115,8 @@ class BSplineSurface(_Surface):
         self.knots_v = np.ascontiguousarray(np.asarray(knots_v, float))
         if self.knots_u.ndim != 1 or self.knots_v.ndim != 1:
             raise ValueError("knots_u, knots_v: expected 1-D arrays")
-        _k.validate_knots(self.knots_u, nu, self.degree_u, "knots_u")
-        _k.validate_knots(self.knots_v, nv, self.degree_v, "knots_v")
+        _k.validate_knots(self.knots_u, n_control=nu, degree=self.degree_u, name="knots_u")
+        _k.validate_knots(self.knots_v, n_control=nv, degree=self.degree_v, name="knots_v")
         self.weights = _weights(weights, (nu, nv))
         self.domain_u = (float(self.knots_u[self.degree_u]), float(self.knots_u[nu]))
         self.domain_v = (float(self.knots_v[self.degree_v]), float(self.knots_v[nv]))
@@ -137,8 +137,9 @@ class BSplineSurface(_Surface):
         """The (du, dv) partial derivative at (u, v) -> (N, d), any orders."""
         u, v, scalar = _uv(u, v)
         out = _k.bspline_surface_evaluate(self.control_points, self.weights, self.knots_u,
-                                          self.degree_u, self.knots_v, self.degree_v, u, v,
-                                          _count(du, "du"), _count(dv, "dv"), _outside(outside))
+                                          degree_u=self.degree_u, knots_v=self.knots_v,
+                                          degree_v=self.degree_v, u=u, v=v, du=_count(du, "du"),
+                                          dv=_count(dv, "dv"), outside=_outside(outside))
         return out[0] if scalar else out
 
 
@@ -225,8 +226,8 @@ class BezierTriangle:
         """Points at (s, t): (N,) each -> (N, d)."""
         s, t, scalar = _uv(s, t)
         st = np.ascontiguousarray(np.column_stack([s, t]))
-        out = _k.bezier_triangle_evaluate(self.control_points, self.degree, self.weights, st,
-                                          _outside(outside))
+        out = _k.bezier_triangle_evaluate(self.control_points, degree=self.degree,
+                                          weights=self.weights, st=st, outside=_outside(outside))
         return out[0] if scalar else out
 
     def evaluate_barycentric(self, lam):
@@ -374,15 +375,17 @@ def _kernel(surface):
         w = surface.weights
         return _ks.BSplineSurface(np.ascontiguousarray(surface.control_points, float),
                                   None if w is None else np.ascontiguousarray(w, float),
-                                  surface.knots_u, surface.degree_u, surface.knots_v,
-                                  surface.degree_v, closed_u=bool(surface.closed_u),
+                                  surface.knots_u, degree_u=surface.degree_u,
+                                  knots_v=surface.knots_v, degree_v=surface.degree_v,
+                                  closed_u=bool(surface.closed_u),
                                   closed_v=bool(surface.closed_v))
     if not callable(getattr(surface, "evaluate", None)):
         raise ValueError(f"surface: expected an object with evaluate(u, v), got "
                          f"{type(surface).__name__}")
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
     dim = np.asarray(surface.evaluate(np.array([float(u0)]), np.array([float(v0)]))).shape[-1]
-    return _ks.CallbackSurface(surface.evaluate, (float(u0), float(u1)), (float(v0), float(v1)),
+    return _ks.CallbackSurface(surface.evaluate, domain_u=(float(u0), float(u1)),
+                               domain_v=(float(v0), float(v1)),
                                closed_u=bool(getattr(surface, "closed_u", False)),
                                closed_v=bool(getattr(surface, "closed_v", False)),
                                dimension=int(dim))
@@ -419,7 +422,7 @@ def tessellate(surface, nu=32, nv=32, triangles=False, return_uv=False):
     gives a closed mesh. return_uv=True also returns the (V, 2) parameters of the vertices."""
     nu, nv = _count(nu, "nu", 1), _count(nv, "nv", 1)
     check_elements((nu + 1) * (nv + 1), f"tessellate: {nu} x {nv} cells", 128)
-    mesh, uv = _ks.tessellate(_kernel(surface), nu, nv, bool(triangles))
+    mesh, uv = _ks.tessellate(_kernel(surface), nu=nu, nv=nv, triangles=bool(triangles))
     return (mesh, uv) if return_uv else mesh
 
 
@@ -440,10 +443,11 @@ def tessellate_quadtree(surface, tolerance, max_depth=8, min_depth=1, conforming
     that floor with a RuntimeWarning."""
     kernel = _kernel(surface)  # first: it names a surface argument that is none
     tolerance = _tolerance(surface, tolerance, "tessellate_quadtree")
-    mesh, uv = _ks.tessellate_quadtree(kernel, tolerance,
-                                       _depth(max_depth, "max_depth"),
-                                       _depth(min_depth, "min_depth"), bool(conforming),
-                                       _depth(max_cells, "max_cells"))
+    mesh, uv = _ks.tessellate_quadtree(kernel, tolerance=tolerance,
+                                       max_depth=_depth(max_depth, "max_depth"),
+                                       min_depth=_depth(min_depth, "min_depth"),
+                                       conforming=bool(conforming),
+                                       max_cells=_depth(max_cells, "max_cells"))
     return (mesh, uv) if return_uv else mesh
 
 
@@ -461,9 +465,10 @@ def tessellate_48(surface, tolerance, max_depth=16, min_depth=2, return_uv=False
     RuntimeWarning."""
     kernel = _kernel(surface)  # first: it names a surface argument that is none
     tolerance = _tolerance(surface, tolerance, "tessellate_48")
-    mesh, uv = _ks.tessellate_48(kernel, tolerance,
-                                 _depth(max_depth, "max_depth"), _depth(min_depth, "min_depth"),
-                                 _depth(max_cells, "max_cells"))
+    mesh, uv = _ks.tessellate_48(kernel, tolerance=tolerance,
+                                 max_depth=_depth(max_depth, "max_depth"),
+                                 min_depth=_depth(min_depth, "min_depth"),
+                                 max_cells=_depth(max_cells, "max_cells"))
     return (mesh, uv) if return_uv else mesh
 
 
@@ -476,12 +481,14 @@ def tessellate_triangle(tri, n=16):
                         f"{type(tri).__name__}")
     if isinstance(tri, BezierTriangle) and type(tri).evaluate is BezierTriangle.evaluate:
         w = tri.weights
-        k = _ks.BezierTriangleSurface(np.ascontiguousarray(tri.control_points, float), tri.degree,
-                                      None if w is None else np.ascontiguousarray(w, float))
+        k = _ks.BezierTriangleSurface(np.ascontiguousarray(tri.control_points, float),
+                                      degree=tri.degree,
+                                      weights=None if w is None else np.ascontiguousarray(w, float))
     else:
         dim = np.asarray(tri.evaluate(np.array([0.0]), np.array([0.0]))).shape[-1]
-        k = _ks.CallbackSurface(tri.evaluate, (0.0, 1.0), (0.0, 1.0), dimension=int(dim))
-    return _ks.tessellate_triangle(k, n)[0]
+        k = _ks.CallbackSurface(tri.evaluate, domain_u=(0.0, 1.0), domain_v=(0.0, 1.0),
+                                dimension=int(dim))
+    return _ks.tessellate_triangle(k, n=n)[0]
 
 
 def parametric_deviation(surface, mesh, uv, samples=4):
@@ -491,7 +498,7 @@ def parametric_deviation(surface, mesh, uv, samples=4):
     mesh_argument(mesh)
     return _ks.parametric_deviation(_kernel(surface), mesh,
                                     np.ascontiguousarray(uv, dtype=np.float64),
-                                    _count(samples, "samples", 1))
+                                    samples=_count(samples, "samples", 1))
 
 
 __all__ = ["BSplineSurface", "BezierPatch", "BezierTriangle", "CoonsPatch", "RevolutionSurface",

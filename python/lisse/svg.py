@@ -137,7 +137,7 @@ def write_path(path):
     parse_path(write_path(p)) has the same segments."""
     if isinstance(path, (str, bytes, bytearray)):
         path = parse_path(path)
-    return _k.svg_write(*_path(path)._flat())
+    return _k.svg_write(**dict(zip(_FIELDS, _path(path)._flat())))
 
 
 def flatten_path(path, tolerance, max_points=DEFAULT_MAX_POINTS):
@@ -149,7 +149,8 @@ def flatten_path(path, tolerance, max_points=DEFAULT_MAX_POINTS):
         path = parse_path(path)
     tol = _tolerance(tolerance)
     max_points = _count(max_points, "max_points", 1, 2**62)
-    pts, offsets, used = _k.svg_flatten(*_path(path)._flat(), tol, max_points)
+    arrays = dict(zip(_FIELDS, _path(path)._flat()))
+    pts, offsets, used = _k.svg_flatten(**arrays, tolerance=tol, max_points=max_points)
     _warn_clamped(tol, used, "flatten_path")
     return np.split(pts, offsets[1:-1])
 

@@ -16,8 +16,8 @@ from lisse import _lisse
 PACKAGE = Path(lisse.__file__).resolve().parent
 SOURCES = sorted(PACKAGE.rglob("*.py"))
 LAYERS = ("core", "mesh", "io", "subdiv", "schemes", "limit", "curves", "surfaces", "implicit")
-# Layers whose bindings take keywords beyond their leading positional arguments.
-KEYWORD_LAYERS = ("core", "mesh", "io", "subdiv", "schemes", "limit", "implicit")
+# Every layer's bindings take keywords beyond their leading positional arguments.
+KEYWORD_LAYERS = LAYERS
 MAX_POSITIONAL = 3  # e.g. (mesh, faces, uv); everything after is a keyword
 
 
