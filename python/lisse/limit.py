@@ -16,8 +16,9 @@ from . import _lisse
 from ._progress import reporter
 from ._validate import option_word, shown
 from .memory import check_memory
-from .subdivision import (BACKENDS, FVAR_MODES, MAX_LEVELS, _fvar_data, _fvar_mode, _resolve,
-                          refine_face_varying)
+from .subdivision import (BACKENDS, FVAR_MODES, MAX_LEVELS, OPENSUBDIV_SCHEMES, OTHER_SCHEMES,
+                          _fvar_data, _fvar_mode, _required_word, _resolve, refine_face_varying,
+                          scheme_of)
 
 __all__ = ["SubdivisionSurface", "LimitPoints", "SurfacePoints", "FVAR_MODES",
            "refine_face_varying"]  # refine_face_varying lives in lisse.subdivision
@@ -52,6 +53,23 @@ class SurfacePoints:
         return _unit(np.cross(self.du, self.dv))
 
 
+def _limit_scheme(mesh, scheme):
+    """ValueError naming `scheme` unless it (or the mesh's own scheme) has a limit surface here:
+    the lisse.schemes words subdivide but have no limit evaluation, and the kernels would refuse
+    them only at the first call, in the binding's words."""
+    if not isinstance(mesh, _lisse.mesh.Mesh):
+        return  # _resolve names the mesh argument
+    word = scheme_of(mesh, scheme)
+    if isinstance(word, str) and word in OPENSUBDIV_SCHEMES:
+        return
+    own = " (the mesh's own scheme; pass scheme=)" if scheme is None else ""
+    hint = (f"; lisse.subdivide(mesh, {word!r}, levels) refines with it"
+            if isinstance(word, str) and word in OTHER_SCHEMES else "")
+    accepted = ", ".join(repr(s) for s in OPENSUBDIV_SCHEMES)
+    raise ValueError(f"scheme: SubdivisionSurface has the limit surface of {accepted}, not "
+                     f"{shown(word)}{own}{hint}")
+
+
 def _unit(v):
     n = np.linalg.norm(v, axis=1, keepdims=True)
     return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
@@ -69,9 +87,10 @@ class SubdivisionSurface:
     def __init__(self, mesh, scheme: str | None = None, *, boundary: str | None = None,
                  crease_method: str | None = None, triangle_rule: str | None = None,
                  backend: str = "lisse"):
+        _limit_scheme(mesh, scheme)
         scheme, _, o = _resolve(mesh, scheme, 0, boundary, crease_method, triangle_rule, None)
         self.mesh, self.scheme, self.options = mesh, scheme, dict(o)
-        self.backend = option_word(backend, "backend", BACKENDS)
+        self.backend = _required_word(backend, "backend", BACKENDS)
 
     def _options(self):
         """The kernels' keyword arguments: scheme, boundary, crease_method, triangle_rule."""

@@ -122,3 +122,52 @@ def test_names_a_newcomer_cannot_confuse():
     # face-varying refinement is a subdivision concern: lisse.subdivision owns it
     from lisse import subdivision
     assert lisse.refine_face_varying is subdivision.refine_face_varying
+
+
+@pytest.mark.parametrize("scheme", ["doo-sabin", "sqrt3", "four-eight", "butterfly", "midpoint"])
+def test_scheme_without_a_limit_is_refused_at_construction(scheme):
+    """Issue 13: lisse.schemes' words subdivide but have no limit surface here. The constructor
+    refuses them in lisse's words (the argument, the allowed values), not the first call with
+    the binding's TypeError."""
+    mesh = shapes.icosahedron()  # a triangle mesh: every one of these schemes refines it
+    assert lisse.subdivide(mesh, scheme, 1).n_faces > mesh.n_faces  # a valid subdivision word
+    with pytest.raises(ValueError) as e:
+        SubdivisionSurface(mesh, scheme)
+    text = str(e.value)
+    assert text.startswith("scheme: ") and f"not {scheme!r}" in text
+    assert "'catmull-clark', 'loop', 'bilinear'" in text
+    with pytest.raises(ValueError, match="^scheme: "):  # the scheme speaks before its options
+        SubdivisionSurface(mesh, scheme, boundary="edge-only")
+
+
+@pytest.mark.parametrize("options, argument", [
+    ({"scheme": "catmul-clark"}, "scheme"), ({"scheme": 3}, "scheme"), ({"scheme": ""}, "scheme"),
+    ({"boundary": "sharp"}, "boundary"), ({"boundary": 1}, "boundary"),
+    ({"crease_method": "smooth"}, "crease_method"), ({"triangle_rule": "loop"}, "triangle_rule"),
+    ({"backend": "osd"}, "backend"), ({"backend": None}, "backend")])
+def test_bad_options_are_refused_at_construction(options, argument):
+    with pytest.raises(ValueError, match=f"^{argument}: "):
+        SubdivisionSurface(shapes.cube(), **options)
+
+
+def test_every_option_value_accepted_reaches_the_kernels():
+    """What the constructor accepts, every method's kernel accepts (no binding TypeError later)."""
+    from lisse.subdivision import BOUNDARIES, CREASE_METHODS, OPENSUBDIV_SCHEMES, TRIANGLE_RULES
+    for scheme in OPENSUBDIV_SCHEMES:
+        mesh = shapes.icosahedron() if scheme == "loop" else shapes.cube()
+        for boundary, crease, rule in zip(BOUNDARIES, CREASE_METHODS * 2, TRIANGLE_RULES * 2):
+            for backend in ("lisse", "opensubdiv"):
+                surf = SubdivisionSurface(mesh, scheme, boundary=boundary, crease_method=crease,
+                                          triangle_rule=rule, backend=backend)
+                assert surf.vertex_limits().positions.shape == (mesh.n_vertices, 3)
+                calls = (lambda: surf.evaluate([0], [[0.25, 0.25]], derivatives=1).du,
+                         lambda: surf.tessellate(2)[1],
+                         lambda: surf.closest_point([[0.0, 0.0, 2.0]], rate=2)[3])
+                for call in calls:
+                    if scheme == "bilinear" and backend == "lisse":  # the kernel says so itself
+                        with pytest.raises(ValueError, match="^scheme: .*backend='opensubdiv'"):
+                            call()
+                    else:
+                        assert len(call()) > 0
+    with pytest.raises(ValueError, match="^backend: "):
+        SubdivisionSurface(shapes.cube()).evaluate([0], [[0.5, 0.5]], backend="osd")
