@@ -286,7 +286,7 @@ def _fvar_mode(mode) -> int:
     """One of FVAR_MODES (or its index 0..5) -> its index."""
     if isinstance(mode, (int, np.integer)) and not isinstance(mode, bool) and 0 <= mode < 6:
         return int(mode)
-    return FVAR_MODES.index(option_word(mode, "mode", FVAR_MODES))
+    return FVAR_MODES.index(_required_word(mode, "mode", FVAR_MODES))
 
 
 def _fvar_data(mesh, values, indices):
@@ -329,7 +329,7 @@ def refine_face_varying(mesh, values=None, indices=None, *, level: int = 1, mode
     if scheme not in OPENSUBDIV_SCHEMES:
         raise ValueError(f"scheme: face-varying refinement is for {', '.join(OPENSUBDIV_SCHEMES)}, "
                          f"not {scheme!r}")
-    backend = option_word(backend, "backend", BACKENDS)
+    backend = _required_word(backend, "backend", BACKENDS)
     v, idx = _fvar_data(mesh, values, indices)
     m = _fvar_mode(mode)
     if scheme == "bilinear":

@@ -171,3 +171,23 @@ def test_every_option_value_accepted_reaches_the_kernels():
                         assert len(call()) > 0
     with pytest.raises(ValueError, match="^backend: "):
         SubdivisionSurface(shapes.cube()).evaluate([0], [[0.5, 0.5]], backend="osd")
+
+
+def test_face_varying_options_are_refused_in_lisse_words():
+    """None is no mode and no backend: it used to reach FVAR_MODES.index (a bare 'None is not in
+    tuple') or pick OpenSubdiv's refiner silently."""
+    mesh = shapes.cube()
+    values = np.asarray(mesh.points)[:, :2].copy()
+    indices = np.asarray(mesh.face_vertices)
+    surf = SubdivisionSurface(mesh)
+    with pytest.raises(ValueError, match="^mode: .*'corners-only'"):
+        surf.evaluate_face_varying([0], [[0.5, 0.5]], values, indices, mode=None)
+    with pytest.raises(ValueError, match="^mode: "):
+        lisse.refine_face_varying(mesh, values, indices, mode=None)
+    with pytest.raises(ValueError, match="^backend: .*'opensubdiv'"):
+        lisse.refine_face_varying(mesh, values, indices, backend=None)
+    with pytest.raises(ValueError, match="^scheme: "):
+        lisse.refine_face_varying(mesh, values, indices, scheme="doo-sabin")
+    for backend in ("lisse", "opensubdiv"):
+        v, i = lisse.refine_face_varying(mesh, values, indices, backend=backend)
+        assert v[i].shape == (24 * 4, 2)
