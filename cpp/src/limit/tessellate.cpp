@@ -7,6 +7,7 @@
 #include "lisse/limit/tessellate.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
@@ -344,12 +345,49 @@ struct QuadGrids {
   std::vector<int32_t> rate;
 };
 
+// Edge numbers by formula, for a cage whose live faces are all quads and whose every edge joins
+// two of them of the same rate (or is on the boundary): the numbering polygonMesh finds by
+// matching (edges in the order of their first corner, pointing that corner's way), computed per
+// cell. A face owns side k (that side's cell sides come first in it) when the side is on the
+// boundary or its neighbour is a higher face; cells are in rows, corners c = 0..3 from the
+// bottom side counter-clockwise, and a cell's bottom and left sides are the top of the cell below
+// and the right of the cell before.
+struct GridEdges {
+  bool used = false;
+  std::vector<uint8_t> own;   // #F: bit k set when the face owns its side k
+  std::vector<int64_t> base;  // #F + 1: the face's first edge
+  std::vector<int32_t> edgeVerts;
+  // The edge of face f (rate r) whose first corner is corner c of cell (i, j).
+  int64_t id(int32_t f, int64_t r, int64_t i, int64_t j, int c) const {
+    const int o0 = own[f] & 1, o1 = own[f] >> 1 & 1, o2 = own[f] >> 2 & 1, o3 = own[f] >> 3 & 1;
+    const int bottom = j == 0 ? o0 : 0, top = j + 1 < r ? 1 : o2;
+    int64_t k = base[f] + j * (2 * r - 1 + o1 + o3) + (j > 0 ? r * o0 : 0) + i * (bottom + 1 + top) +
+                (i > 0 ? o3 : 0);
+    if (c >= 1) k += bottom;
+    if (c >= 2) k += i + 1 < r ? 1 : o1;
+    if (c >= 3) k += top;
+    return k;
+  }
+  // The edge of segment m (from corner k) of face f's side k.
+  int64_t side(int32_t f, int64_t r, int k, int64_t m) const {
+    switch (k) {
+      case 0: return id(f, r, m, 0, 0);
+      case 1: return id(f, r, r - 1, m, 1);
+      case 2: return id(f, r, r - 1 - m, r - 1, 2);
+      default: return id(f, r, 0, r - 1 - m, 3);
+    }
+  }
+};
+
 // The pattern; without polygon uvs and faces when polygonUv is false (tessellate needs neither),
 // and with, in *first (when given), each corner's first corner of its side where the cell grid
-// tells (-1 elsewhere; see polygonMesh), and in *grids (when given) the quad faces' grids.
+// tells (-1 elsewhere; see polygonMesh), and in *grids (when given) the quad faces' grids. With
+// gridEdges, when the cage allows (see GridEdges; then gridEdges->used), *first holds instead
+// each corner's edge and gridEdges->edgeVerts the edges' ends: the mesh needs no matching.
 TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& options,
                                  const int32_t* rates, int rate, bool polygonUv,
-                                 std::vector<int32_t>* first, QuadGrids* grids = nullptr) {
+                                 std::vector<int32_t>* first, QuadGrids* grids = nullptr,
+                                 GridEdges* gridEdges = nullptr) {
   const bool loop = options.scheme == subdiv::Scheme::Loop;
   const int32_t nf = cage.numFaces(), nv = cage.numVertices();
   if (loop)
@@ -407,8 +445,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
 
   // Each face writes its own points: vertices it owns, edge samples it owns, its interior.
   TessellationPattern out;
-  out.faces.resize(np);
-  out.uv.resize(2 * np);
+  tbb::parallel_invoke([&] { out.faces.resize(np); }, [&] { out.uv.resize(2 * np); });
   B.vertexId.assign(nv, -1);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     core::pollInterrupt();
@@ -472,9 +509,6 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
     polyBase[f + 1] = polyBase[f] + polys;
     cornerBase[f + 1] = cornerBase[f] + corners;
   }
-  out.polySizes.resize(polyBase[nf]);
-  out.polyVertices.resize(cornerBase[nf]);
-  if (polygonUv) out.polyFaces.resize(polyBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
   // Border sides on an edge between two quad faces of the same rate (or on the boundary edge of a
   // quad face) meet their twin through a pair of slots per edge segment: segment s (from the
   // s-th point along the edge's own direction) of edge e is pair sampleOffset[e] + e + s; the
@@ -484,9 +518,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   std::vector<uint8_t> paired;
   std::vector<int32_t> slots;
   if (first) {
-    first->resize(cornerBase[nf]);
     paired.assign(ne, 0);
-    slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
     if (!loop)
       tbb::parallel_for(tbb::blocked_range<int32_t>(0, ne, 16384), [&](const auto& range) {
         for (int32_t e = range.begin(); e < range.end(); ++e) {
@@ -495,6 +527,54 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
         }
       });
   }
+  // Every live face a quad with paired sides: edges by formula (GridEdges), no slots.
+  GridEdges* G = nullptr;
+  if (first && gridEdges && !loop) {
+    bool all = true;
+    for (int32_t f = 0; all && f < nf; ++f)
+      if (B.rate[f]) {
+        all = B.size(f) == 4;
+        for (int32_t c = off[f]; all && c < off[f + 1]; ++c) all = paired[cage.faceEdges()[c]];
+      }
+    if (all) {
+      G = gridEdges;
+      G->own.assign(nf, 0);
+      G->base.assign(static_cast<size_t>(nf) + 1, 0);
+      for (int32_t f = 0; f < nf; ++f) {
+        int64_t owned = 0;
+        if (B.rate[f]) {
+          const int64_t r = B.rate[f];
+          for (int k = 0; k < 4; ++k) {
+            const int32_t e = cage.faceEdges()[off[f] + k];
+            const int32_t a = B.edgeFaces[2 * e], b = B.edgeFaces[2 * e + 1];
+            const int32_t other = a == f ? b : a;
+            if (other < 0 || f < other) G->own[f] |= uint8_t(1u << k), owned += r;
+          }
+          owned += 2 * r * (r - 1);
+        }
+        G->base[f + 1] = G->base[f] + owned;
+      }
+      if (G->base[nf] > INT32_MAX) G = nullptr;  // beyond int32 edge numbers: matched instead
+    }
+  }
+  if (G) G->used = true;
+  // The output arrays, filled side by side (each fill is a serial pass over fresh memory).
+  tbb::parallel_invoke(
+      [&] {
+        out.polySizes.resize(polyBase[nf]);
+        if (polygonUv) out.polyFaces.resize(polyBase[nf]);
+      },
+      [&] { out.polyVertices.resize(cornerBase[nf]); },
+      [&] {
+        if (first) first->resize(cornerBase[nf]);
+      },
+      [&] {
+        if (G) G->edgeVerts.resize(2 * static_cast<size_t>(G->base[nf]));
+        else if (first) slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
+      },
+      [&] {
+        if (polygonUv) out.polyUv.resize(2 * cornerBase[nf]);
+      });
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     core::pollInterrupt();
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
@@ -568,8 +648,25 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             else if (i == 0) id = sidePoint(3, r - j);
             else id = static_cast<int32_t>(interior + static_cast<int64_t>(j - 1) * (r - 1) + (i - 1));
           }
+        // With GridEdges: per side the neighbour owning it, that side's index there, and
+        // whether its segments run the other way (segment m here is r - 1 - m there).
+        struct Across {
+          int32_t face;
+          int side;
+          bool reversed;
+        } across[4] = {};
+        for (int k = 0; G && k < 4; ++k) {
+          if (G->own[f] >> k & 1) continue;
+          const int32_t e = side[k].e, a = B.edgeFaces[2 * e];
+          const int32_t b = a == f ? B.edgeFaces[2 * e + 1] : a;
+          int kb = 0;
+          while (cage.faceEdges()[off[b] + kb] != e) ++kb;
+          bool fb;
+          B.edgeOf(b, kb, fb);
+          across[k] = {b, kb, fb != side[k].forward};
+        }
         const double step = 1.0 / r;
-        if (first) rightCorner.resize(static_cast<size_t>(r) * r), topCorner.resize(rightCorner.size());
+        if (first && !G) rightCorner.resize(static_cast<size_t>(r) * r), topCorner.resize(rightCorner.size());
         for (int j = 0; j < r; ++j)
           for (int i = 0; i < r; ++i) {
             const double p[4][2] = {{i * step, j * step}, {(i + 1) * step, j * step},
@@ -589,6 +686,29 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             W.corner(row[w], p[3][0], p[3][1]);
             if (i == 0 && !side[3].plain) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
             W.end();
+            if (G) {
+              // The face's edges by formula (plain sides: the cell's corners are c0..c3).
+              int32_t* E = firstHere + c0;
+              const int32_t* V = out.polyVertices.data() + cornerBase[f] + c0;
+              auto owned = [&](int c, int64_t id) {
+                G->edgeVerts[2 * id] = V[c], G->edgeVerts[2 * id + 1] = V[(c + 1) % 4];
+                E[c] = static_cast<int32_t>(id);
+              };
+              auto border = [&](int k, int m, int c) {
+                if (G->own[f] >> k & 1) return owned(c, G->side(f, r, k, m));
+                E[c] = static_cast<int32_t>(G->side(across[k].face, r, across[k].side,
+                                                    across[k].reversed ? r - 1 - m : m));
+              };
+              if (j > 0) E[0] = static_cast<int32_t>(G->id(f, r, i, j - 1, 2));
+              else border(0, i, 0);
+              if (i + 1 < r) owned(1, G->id(f, r, i, j, 1));
+              else border(1, j, 1);
+              if (j + 1 < r) owned(2, G->id(f, r, i, j, 2));
+              else border(2, r - 1 - i, 2);
+              if (i > 0) E[3] = static_cast<int32_t>(G->id(f, r, i - 1, j, 1));
+              else border(3, r - 1 - j, 3);
+              continue;
+            }
             if (!first) continue;
             // Sides inside the face's grid: the bottom one is the top of the cell below, the
             // left one the right of the cell before (both written earlier); the right and top
@@ -649,7 +769,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       }
     }
   });
-  if (first) {
+  if (first && !G) {
     int32_t* F = first->data();
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, cornerBase[nf], 65536), [&](const auto& range) {
       for (int64_t c = range.begin(); c < range.end(); ++c) {
@@ -732,30 +852,67 @@ struct Patch {
   }
 };
 
-// Positions and du x dv (#P by 3 each) of the pattern's points: on regular quad faces (our
-// backend) from the face's patch, the others through evaluateWith.
+// The regular bicubic patches of the cage's quad faces (our backend), from regularQuadPatches.
+struct QuadPatches {
+  std::vector<double> grids;
+  std::vector<uint8_t> regular;
+};
+
+// Positions and du x dv (#P by 3 each, allocated here) of the pattern's points: on regular quad
+// faces from the face's patch, the others through evaluateWith. The two run side by side (the
+// evaluator's serial set-up overlaps the patch points' parallel work); each writes its own
+// points, so the result does not depend on the schedule.
 void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
-                     const TessellationPattern& pat, const QuadGrids& q, double* positions,
-                     double* crosses) {
+                     const TessellationPattern& pat, const QuadGrids& q, const QuadPatches& patches,
+                     std::vector<double>& positions, Buffer& crosses) {
   const int32_t nf = cage.numFaces();
-  std::vector<double> patches;
-  std::vector<uint8_t> regular(nf, 0);
-  if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches, regular);
-  auto onPatch = [&](int32_t f) { return regular[f] && q.start[f] >= 0; };
+  const int64_t np = static_cast<int64_t>(pat.faces.size());
+  auto onPatch = [&](int32_t f) { return !patches.regular.empty() && patches.regular[f] && q.start[f] >= 0; };
   // the other points, in order
   std::vector<int32_t> others;
   for (int32_t f = 0; f < nf; ++f)
     if (!onPatch(f))
       for (int64_t k = q.begin[f]; k < q.begin[f + 1]; ++k) others.push_back(static_cast<int32_t>(k));
   const int64_t no = static_cast<int64_t>(others.size());
-  if (no) {
-    std::vector<int32_t> faces(no);
-    std::vector<double> uv(2 * no);
-    for (int64_t k = 0; k < no; ++k) {
-      const int32_t i = others[k];
-      faces[k] = pat.faces[i], uv[2 * k] = pat.uv[2 * i], uv[2 * k + 1] = pat.uv[2 * i + 1];
-    }
-    const Evaluation ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
+  // The patch points count for progress= as evaluate()'s do, and Ctrl-C is polled per block;
+  // the progress is made current in both branches (either may run on a worker thread).
+  core::Progress* progress = core::currentProgress();
+  if (progress) progress->addTotal(np - no);
+  Evaluation ev;
+  tbb::parallel_invoke(
+      [&] {
+        if (!no) return;
+        core::ProgressScope scope(progress);
+        std::vector<int32_t> faces(no);
+        std::vector<double> uv(2 * no);
+        for (int64_t k = 0; k < no; ++k) {
+          const int32_t i = others[k];
+          faces[k] = pat.faces[i], uv[2 * k] = pat.uv[2 * i], uv[2 * k + 1] = pat.uv[2 * i + 1];
+        }
+        ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
+      },
+      [&] {
+        positions.resize(3 * static_cast<size_t>(np));
+        crosses.resize(3 * static_cast<size_t>(np));
+        const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
+        tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
+                          [&](const auto& r) {
+          core::pollInterrupt();
+          int64_t done = 0;
+          for (int32_t f = r.begin(); f < r.end(); ++f) {
+            if (!onPatch(f)) continue;
+            double* P3 = positions.data();
+            double* N3 = crosses.data();
+            const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
+            for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
+              P.at(pat.uv[2 * k], pat.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
+            P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
+            done += q.begin[f + 1] - q.begin[f];
+          }
+          if (progress) progress->advance(done);
+        });
+      });
+  if (no)
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, no, 16384), [&](const auto& r) {
       for (int64_t k = r.begin(); k < r.end(); ++k) {
         const size_t i = static_cast<size_t>(others[k]);
@@ -764,25 +921,6 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
         for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], crosses[3 * i + c] = n[c];
       }
     });
-  }
-  // The patch points count for progress= as evaluate()'s do, and Ctrl-C is polled per block.
-  core::Progress* progress = core::currentProgress();
-  if (progress) progress->addTotal(static_cast<int64_t>(pat.faces.size()) - no);
-  const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
-                    [&](const auto& r) {
-    core::pollInterrupt();
-    int64_t done = 0;
-    for (int32_t f = r.begin(); f < r.end(); ++f) {
-      if (!onPatch(f)) continue;
-      const Patch P(&patches[48 * static_cast<size_t>(f)]);
-      for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
-        P.at(pat.uv[2 * k], pat.uv[2 * k + 1], positions + 3 * k, crosses + 3 * k);
-      P.interior(q.rate[f], positions + 3 * q.start[f], crosses + 3 * q.start[f]);
-      done += q.begin[f + 1] - q.begin[f];
-    }
-    if (progress) progress->advance(done);
-  });
 }
 
 }  // namespace
@@ -791,11 +929,24 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
                         int rate, Backend backend) {
   std::vector<int32_t> first;
   QuadGrids grids;
-  TessellationPattern pat = buildPattern(cage, options, rates, rate, false, &first, &grids);
+  TessellationPattern pat;
+  QuadPatches patches;
+  GridEdges gridEdges;
+  // The pattern and the cage's regular patches are independent: built side by side (each has
+  // serial parts that the other's tasks fill).
+  core::Progress* progress = core::currentProgress();
+  tbb::parallel_invoke(
+      [&] {
+        core::ProgressScope scope(progress);
+        pat = buildPattern(cage, options, rates, rate, false, &first, &grids, &gridEdges);
+      },
+      [&] {
+        if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches.grids, patches.regular);
+      });
   const int64_t np = static_cast<int64_t>(pat.faces.size());
-  std::vector<double> pts(3 * np);
-  Buffer normals(3 * np);  // du x dv, then unit
-  evaluatePattern(backend, cage, options, pat, grids, pts.data(), normals.data());
+  std::vector<double> pts;
+  Buffer normals;  // du x dv, then unit
+  evaluatePattern(backend, cage, options, pat, grids, patches, pts, normals);
   const double big = tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, pts.size(), 65536), 1.0,
       [&](const tbb::blocked_range<size_t>& r, double m) {
@@ -845,9 +996,21 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       unit(c);
     }
   }
-  return Tessellation{polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
-                                  std::move(first)),
-                      std::move(normals)};
+  Tessellation result;
+  if (gridEdges.used) {  // all quads, edges numbered already
+    std::vector<int32_t> offsets(pat.polySizes.size() + 1);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, offsets.size(), 65536), [&](const auto& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) offsets[k] = static_cast<int32_t>(4 * k);
+    });
+    result.mesh = Mesh::fromTrusted(std::move(pts), std::move(pat.polySizes), std::move(offsets),
+                                    std::move(pat.polyVertices), std::move(gridEdges.edgeVerts),
+                                    std::move(first), {}, {}, {});
+  } else {
+    result.mesh = polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
+                              std::move(first));
+  }
+  result.normals = std::move(normals);
+  return result;
 }
 
 }  // namespace lisse::limit
