@@ -665,8 +665,40 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
           B.edgeOf(b, kb, fb);
           across[k] = {b, kb, fb != side[k].forward};
         }
+        if (G) {
+          // The cells (4 corners each: every side is plain) and their edges by formula.
+          int32_t* sizes = out.polySizes.data() + polyBase[f];
+          int32_t* V = out.polyVertices.data() + cornerBase[f];
+          int32_t* E = firstHere;
+          int32_t* ends = G->edgeVerts.data();
+          const int own = G->own[f];
+          auto owned = [&](int c, int64_t id) {  // corner c of the cell at V is its side's first
+            ends[2 * id] = V[c], ends[2 * id + 1] = V[(c + 1) & 3];
+            E[c] = static_cast<int32_t>(id);
+          };
+          auto border = [&](int k, int m, int c) {
+            if (own >> k & 1) return owned(c, G->side(f, r, k, m));
+            const Across& A = across[k];
+            E[c] = static_cast<int32_t>(G->side(A.face, r, A.side, A.reversed ? r - 1 - m : m));
+          };
+          for (int j = 0; j < r; ++j)
+            for (int i = 0; i < r; ++i, V += 4, E += 4) {
+              const int32_t* row = &gid[j * w + i];
+              V[0] = row[0], V[1] = row[1], V[2] = row[w + 1], V[3] = row[w];
+              *sizes++ = 4;
+              if (j > 0) E[0] = static_cast<int32_t>(G->id(f, r, i, j - 1, 2));
+              else border(0, i, 0);
+              if (i + 1 < r) owned(1, G->id(f, r, i, j, 1));
+              else border(1, j, 1);
+              if (j + 1 < r) owned(2, G->id(f, r, i, j, 2));
+              else border(2, r - 1 - i, 2);
+              if (i > 0) E[3] = static_cast<int32_t>(G->id(f, r, i - 1, j, 1));
+              else border(3, r - 1 - j, 3);
+            }
+          continue;
+        }
         const double step = 1.0 / r;
-        if (first && !G) rightCorner.resize(static_cast<size_t>(r) * r), topCorner.resize(rightCorner.size());
+        if (first) rightCorner.resize(static_cast<size_t>(r) * r), topCorner.resize(rightCorner.size());
         for (int j = 0; j < r; ++j)
           for (int i = 0; i < r; ++i) {
             const double p[4][2] = {{i * step, j * step}, {(i + 1) * step, j * step},
@@ -686,29 +718,6 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             W.corner(row[w], p[3][0], p[3][1]);
             if (i == 0 && !side[3].plain) W.along(3, r - j - 1, r - j, r, p[3], p[0]);
             W.end();
-            if (G) {
-              // The face's edges by formula (plain sides: the cell's corners are c0..c3).
-              int32_t* E = firstHere + c0;
-              const int32_t* V = out.polyVertices.data() + cornerBase[f] + c0;
-              auto owned = [&](int c, int64_t id) {
-                G->edgeVerts[2 * id] = V[c], G->edgeVerts[2 * id + 1] = V[(c + 1) % 4];
-                E[c] = static_cast<int32_t>(id);
-              };
-              auto border = [&](int k, int m, int c) {
-                if (G->own[f] >> k & 1) return owned(c, G->side(f, r, k, m));
-                E[c] = static_cast<int32_t>(G->side(across[k].face, r, across[k].side,
-                                                    across[k].reversed ? r - 1 - m : m));
-              };
-              if (j > 0) E[0] = static_cast<int32_t>(G->id(f, r, i, j - 1, 2));
-              else border(0, i, 0);
-              if (i + 1 < r) owned(1, G->id(f, r, i, j, 1));
-              else border(1, j, 1);
-              if (j + 1 < r) owned(2, G->id(f, r, i, j, 2));
-              else border(2, r - 1 - i, 2);
-              if (i > 0) E[3] = static_cast<int32_t>(G->id(f, r, i - 1, j, 1));
-              else border(3, r - 1 - j, 3);
-              continue;
-            }
             if (!first) continue;
             // Sides inside the face's grid: the bottom one is the top of the cell below, the
             // left one the right of the cell before (both written earlier); the right and top
