@@ -579,6 +579,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
     core::pollInterrupt();
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
     std::vector<int32_t> rightCorner, topCorner;  // per cell of a quad face (local corner index)
+    std::vector<int64_t> tops;  // GridEdges: the top edges of the row of cells below
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
       const FaceGrid g = grid(f);
@@ -681,20 +682,33 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             const Across& A = across[k];
             E[c] = static_cast<int32_t>(G->side(A.face, r, A.side, A.reversed ? r - 1 - m : m));
           };
-          for (int j = 0; j < r; ++j)
+          // GridEdges::id run incrementally: a row's cells each take `step` edges (one more at
+          // i = 0 when the face owns its left side); a cell's bottom edge is the top one of the
+          // cell below (tops: that row's), its left edge the right one of the cell before.
+          const int o0 = own & 1, o1 = own >> 1 & 1, o2 = own >> 2 & 1, o3 = own >> 3 & 1;
+          tops.resize(r);
+          for (int j = 0; j < r; ++j) {
+            const int bottom = j == 0 ? o0 : 0, top = j + 1 < r ? 1 : o2, step = bottom + 1 + top;
+            int64_t cell = G->base[f] + j * (2 * static_cast<int64_t>(r) - 1 + o1 + o3) + (j > 0 ? r * o0 : 0);
+            int64_t right = -1;
             for (int i = 0; i < r; ++i, V += 4, E += 4) {
               const int32_t* row = &gid[j * w + i];
               V[0] = row[0], V[1] = row[1], V[2] = row[w + 1], V[3] = row[w];
               *sizes++ = 4;
-              if (j > 0) E[0] = static_cast<int32_t>(G->id(f, r, i, j - 1, 2));
+              if (i == 1) cell += o3;  // cell 0 had its left side too
+              const int64_t e1 = cell + bottom, e2 = e1 + (i + 1 < r ? 1 : o1);
+              if (j > 0) E[0] = static_cast<int32_t>(tops[i]);
               else border(0, i, 0);
-              if (i + 1 < r) owned(1, G->id(f, r, i, j, 1));
+              if (i + 1 < r) owned(1, e1);
               else border(1, j, 1);
-              if (j + 1 < r) owned(2, G->id(f, r, i, j, 2));
+              if (j + 1 < r) owned(2, e2);
               else border(2, r - 1 - i, 2);
-              if (i > 0) E[3] = static_cast<int32_t>(G->id(f, r, i - 1, j, 1));
+              if (i > 0) E[3] = static_cast<int32_t>(right);
               else border(3, r - 1 - j, 3);
+              tops[i] = e2, right = e1;
+              cell += step;
             }
+          }
           continue;
         }
         const double step = 1.0 / r;
@@ -838,6 +852,23 @@ struct Patch {
     const glm::dvec3 n = glm::cross(pu, pv);
     for (int k = 0; k < 3; ++k) position[k] = p[k], cross[k] = n[k];
   }
+  // The u basis b and its derivative d applied along each row (the transpose of columns()).
+  void rows(const double* b, const double* d, glm::dvec3* R, glm::dvec3* F) const {
+    for (int c = 0; c < 4; ++c) {
+      const glm::dvec3* g = &G[4 * c];
+      R[c] = b[0] * g[0] + b[1] * g[1] + b[2] * g[2] + b[3] * g[3];
+      F[c] = d[0] * g[0] + d[1] * g[1] + d[2] * g[2] + d[3] * g[3];
+    }
+  }
+  // The position and du x dv from the rows and the v basis.
+  static void pointFromRows(const glm::dvec3* R, const glm::dvec3* F, const double* b, const double* d,
+                            double* position, double* cross) {
+    const glm::dvec3 p = b[0] * R[0] + b[1] * R[1] + b[2] * R[2] + b[3] * R[3];
+    const glm::dvec3 pu = b[0] * F[0] + b[1] * F[1] + b[2] * F[2] + b[3] * F[3];
+    const glm::dvec3 pv = d[0] * R[0] + d[1] * R[1] + d[2] * R[2] + d[3] * R[3];
+    const glm::dvec3 n = glm::cross(pu, pv);
+    for (int k = 0; k < 3; ++k) position[k] = p[k], cross[k] = n[k];
+  }
   void at(double u, double v, double* position, double* cross) const {
     double bu[4], du[4], bv[4], dv[4];
     basis(u, bu, du), basis(v, bv, dv);
@@ -865,6 +896,31 @@ struct Patch {
 struct QuadPatches {
   std::vector<double> grids;
   std::vector<uint8_t> regular;
+};
+
+// One face's points along its sides, one after another: points on one side share v (sides 0 and
+// 2) or u (sides 1 and 3), so the patch contracted along that direction (columns or rows) serves
+// the next ones too; each point then costs a quarter of a general one.
+struct SidePoints {
+  const Patch& P;
+  double cu = -1, cv = -1, lastU = -1;  // (uv are in [0, 1]: -1 matches none)
+  glm::dvec3 C[4], E[4], R[4], F[4];    // columns at v = cv, rows at u = cu
+  explicit SidePoints(const Patch& patch) : P(patch) {}
+  void at(double u, double v, double* position, double* cross) {
+    double bu[4], du[4], bv[4], dv[4];
+    if (v != cv && u != cu) {  // contract along the direction shared with the previous point
+      if (u == lastU) basis(u, bu, du), P.rows(bu, du, R, F), cu = u;
+      else basis(v, bv, dv), P.columns(bv, dv, C, E), cv = v;
+    }
+    lastU = u;
+    if (v == cv) {
+      basis(u, bu, du);
+      Patch::point(C, E, bu, du, position, cross);
+    } else {
+      basis(v, bv, dv);
+      Patch::pointFromRows(R, F, bv, dv, position, cross);
+    }
+  }
 };
 
 // Positions and du x dv (#P by 3 each, allocated here) of the pattern's points: on regular quad
@@ -913,8 +969,9 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
             double* P3 = positions.data();
             double* N3 = crosses.data();
             const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
+            SidePoints S(P);
             for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
-              P.at(pat.uv[2 * k], pat.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
+              S.at(pat.uv[2 * k], pat.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
             P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
             done += q.begin[f + 1] - q.begin[f];
           }
