@@ -343,6 +343,9 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
 struct QuadGrids {
   std::vector<int64_t> begin, start;
   std::vector<int32_t> rate;
+  // The points' faces and uv in place of the pattern's (left uninitialised until written).
+  std::vector<int32_t, DefaultInitAllocator<int32_t>> faces;
+  Buffer uv;
 };
 
 // Edge numbers by formula, for a cage whose live faces are all quads and whose every edge joins
@@ -445,7 +448,15 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
 
   // Each face writes its own points: vertices it owns, edge samples it owns, its interior.
   TessellationPattern out;
-  tbb::parallel_invoke([&] { out.faces.resize(np); }, [&] { out.uv.resize(2 * np); });
+  int32_t* pointFaces;
+  double* pointUv;
+  if (grids) {
+    grids->faces.resize(np), grids->uv.resize(2 * np);
+    pointFaces = grids->faces.data(), pointUv = grids->uv.data();
+  } else {
+    tbb::parallel_invoke([&] { out.faces.resize(np); }, [&] { out.uv.resize(2 * np); });
+    pointFaces = out.faces.data(), pointUv = out.uv.data();
+  }
   B.vertexId.assign(nv, -1);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     core::pollInterrupt();
@@ -454,8 +465,8 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       const FaceGrid g = grid(f);
       int64_t id = B.faceBase[f];
       auto put = [&](double u, double v) {
-        out.faces[id] = f;
-        out.uv[2 * id] = u, out.uv[2 * id + 1] = v;
+        pointFaces[id] = f;
+        pointUv[2 * id] = u, pointUv[2 * id + 1] = v;
         return static_cast<int32_t>(id++);
       };
       for (int k = 0; k < g.n; ++k)
@@ -923,15 +934,15 @@ struct SidePoints {
   }
 };
 
-// Positions and du x dv (#P by 3 each, allocated here) of the pattern's points: on regular quad
-// faces from the face's patch, the others through evaluateWith. The two run side by side (the
-// evaluator's serial set-up overlaps the patch points' parallel work); each writes its own
-// points, so the result does not depend on the schedule.
+// Positions and du x dv (#P by 3 each, allocated here) of the pattern's points (q.faces, q.uv):
+// on regular quad faces from the face's patch, the others through evaluateWith. The two run
+// side by side (the evaluator's serial set-up overlaps the patch points' parallel work); each
+// writes its own points, so the result does not depend on the schedule.
 void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
-                     const TessellationPattern& pat, const QuadGrids& q, const QuadPatches& patches,
+                     const QuadGrids& q, const QuadPatches& patches,
                      std::vector<double>& positions, Buffer& crosses) {
   const int32_t nf = cage.numFaces();
-  const int64_t np = static_cast<int64_t>(pat.faces.size());
+  const int64_t np = static_cast<int64_t>(q.faces.size());
   auto onPatch = [&](int32_t f) { return !patches.regular.empty() && patches.regular[f] && q.start[f] >= 0; };
   // the other points, in order
   std::vector<int32_t> others;
@@ -952,7 +963,7 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
         std::vector<double> uv(2 * no);
         for (int64_t k = 0; k < no; ++k) {
           const int32_t i = others[k];
-          faces[k] = pat.faces[i], uv[2 * k] = pat.uv[2 * i], uv[2 * k + 1] = pat.uv[2 * i + 1];
+          faces[k] = q.faces[i], uv[2 * k] = q.uv[2 * i], uv[2 * k + 1] = q.uv[2 * i + 1];
         }
         ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
       },
@@ -971,7 +982,7 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
             const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
             SidePoints S(P);
             for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
-              S.at(pat.uv[2 * k], pat.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
+              S.at(q.uv[2 * k], q.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
             P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
             done += q.begin[f + 1] - q.begin[f];
           }
@@ -1009,10 +1020,10 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       [&] {
         if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches.grids, patches.regular);
       });
-  const int64_t np = static_cast<int64_t>(pat.faces.size());
+  const int64_t np = static_cast<int64_t>(grids.faces.size());
   std::vector<double> pts;
   Buffer normals;  // du x dv, then unit
-  evaluatePattern(backend, cage, options, pat, grids, patches, pts, normals);
+  evaluatePattern(backend, cage, options, grids, patches, pts, normals);
   const double big = tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, pts.size(), 65536), 1.0,
       [&](const tbb::blocked_range<size_t>& r, double m) {
@@ -1044,8 +1055,8 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
     std::vector<double> uv(2 * bad.size());
     for (size_t k = 0; k < bad.size(); ++k) {
       const int32_t i = bad[k];
-      f[k] = pat.faces[i];
-      const double u = pat.uv[2 * i], v = pat.uv[2 * i + 1];
+      f[k] = grids.faces[i];
+      const double u = grids.uv[2 * i], v = grids.uv[2 * i + 1];
       double cu, cv;
       if (options.scheme == subdiv::Scheme::Loop) cu = cv = 1.0 / 3.0;
       else if (cage.faceSizes()[f[k]] == 4) cu = cv = 0.5;
