@@ -6,6 +6,8 @@
 #include "lisse/core/memory.hpp"
 #include "lisse/limit/tessellate.hpp"
 
+#include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
@@ -940,8 +942,15 @@ struct SidePoints {
 // writes its own points, so the result does not depend on the schedule.
 void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
                      const QuadGrids& q, const QuadPatches& patches,
-                     std::vector<double>& positions, Buffer& crosses) {
+                     std::vector<double>& positions, Buffer& crosses, double& big) {
   const int32_t nf = cage.numFaces();
+  // big: max(1, the largest |coordinate|), taken as the points are written (max is exact, so
+  // the order of combination does not matter)
+  tbb::combinable<double> largest([] { return 1.0; });
+  auto keep = [&](const double* p, int64_t n) {
+    double& m = largest.local();
+    for (int64_t k = 0; k < 3 * n; ++k) m = std::max(m, std::abs(p[k]));
+  };
   const int64_t np = static_cast<int64_t>(q.faces.size());
   auto onPatch = [&](int32_t f) { return !patches.regular.empty() && patches.regular[f] && q.start[f] >= 0; };
   // the other points, in order
@@ -984,6 +993,7 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
             for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
               S.at(q.uv[2 * k], q.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
             P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
+            keep(P3 + 3 * q.begin[f], q.begin[f + 1] - q.begin[f]);
             done += q.begin[f + 1] - q.begin[f];
           }
           if (progress) progress->advance(done);
@@ -997,7 +1007,9 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
                                         glm::dvec3(ev.dv[3 * k], ev.dv[3 * k + 1], ev.dv[3 * k + 2]));
         for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], crosses[3 * i + c] = n[c];
       }
+      keep(ev.positions.data() + 3 * r.begin(), static_cast<int64_t>(r.size()));
     });
+  big = largest.combine([](double a, double b) { return std::max(a, b); });
 }
 
 }  // namespace
@@ -1023,32 +1035,22 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   const int64_t np = static_cast<int64_t>(grids.faces.size());
   std::vector<double> pts;
   Buffer normals;  // du x dv, then unit
-  evaluatePattern(backend, cage, options, grids, patches, pts, normals);
-  const double big = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, pts.size(), 65536), 1.0,
-      [&](const tbb::blocked_range<size_t>& r, double m) {
-        for (size_t i = r.begin(); i < r.end(); ++i) m = std::max(m, std::abs(pts[i]));
-        return m;
-      },
-      [](double a, double b) { return std::max(a, b); });
+  double big;
+  evaluatePattern(backend, cage, options, grids, patches, pts, normals, big);
   const double scale = big * big;
   auto unit = [](double* c) {
     const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
     for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
     return l;
   };
-  std::vector<uint8_t> degenerate(np);
-  const bool anyDegenerate = tbb::parallel_reduce(
-      tbb::blocked_range<int64_t>(0, np, 16384), false,
-      [&](const tbb::blocked_range<int64_t>& r, bool any) {
-        for (int64_t i = r.begin(); i < r.end(); ++i)
-          any |= degenerate[i] = unit(&normals[3 * i]) <= 1e-14 * scale;
-        return any;
-      },
-      [](bool a, bool b) { return a || b; });
+  tbb::enumerable_thread_specific<std::vector<int32_t>> degenerate;  // a list per thread
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 16384), [&](const auto& r) {
+    for (int64_t i = r.begin(); i < r.end(); ++i)
+      if (unit(&normals[3 * i]) <= 1e-14 * scale) degenerate.local().push_back(static_cast<int32_t>(i));
+  });
   std::vector<int32_t> bad;
-  for (int64_t i = 0; anyDegenerate && i < np; ++i)
-    if (degenerate[i]) bad.push_back(static_cast<int32_t>(i));
+  for (const auto& list : degenerate) bad.insert(bad.end(), list.begin(), list.end());
+  std::sort(bad.begin(), bad.end());
   // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
   if (!bad.empty()) {
     std::vector<int32_t> f(bad.size());
