@@ -6,7 +6,10 @@
 #include "lisse/core/memory.hpp"
 #include "lisse/limit/tessellate.hpp"
 
+#include <tbb/combinable.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
@@ -342,14 +345,54 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
 struct QuadGrids {
   std::vector<int64_t> begin, start;
   std::vector<int32_t> rate;
+  // The points' faces and uv in place of the pattern's (left uninitialised until written).
+  std::vector<int32_t, DefaultInitAllocator<int32_t>> faces;
+  Buffer uv;
+};
+
+// Edge numbers by formula, for a cage whose live faces are all quads and whose every edge joins
+// two of them of the same rate (or is on the boundary): the numbering polygonMesh finds by
+// matching (edges in the order of their first corner, pointing that corner's way), computed per
+// cell. A face owns side k (that side's cell sides come first in it) when the side is on the
+// boundary or its neighbour is a higher face; cells are in rows, corners c = 0..3 from the
+// bottom side counter-clockwise, and a cell's bottom and left sides are the top of the cell below
+// and the right of the cell before.
+struct GridEdges {
+  bool used = false;
+  std::vector<uint8_t> own;   // #F: bit k set when the face owns its side k
+  std::vector<int64_t> base;  // #F + 1: the face's first edge
+  std::vector<int32_t> edgeVerts;
+  // The edge of face f (rate r) whose first corner is corner c of cell (i, j).
+  int64_t id(int32_t f, int64_t r, int64_t i, int64_t j, int c) const {
+    const int o0 = own[f] & 1, o1 = own[f] >> 1 & 1, o2 = own[f] >> 2 & 1, o3 = own[f] >> 3 & 1;
+    const int bottom = j == 0 ? o0 : 0, top = j + 1 < r ? 1 : o2;
+    int64_t k = base[f] + j * (2 * r - 1 + o1 + o3) + (j > 0 ? r * o0 : 0) + i * (bottom + 1 + top) +
+                (i > 0 ? o3 : 0);
+    if (c >= 1) k += bottom;
+    if (c >= 2) k += i + 1 < r ? 1 : o1;
+    if (c >= 3) k += top;
+    return k;
+  }
+  // The edge of segment m (from corner k) of face f's side k.
+  int64_t side(int32_t f, int64_t r, int k, int64_t m) const {
+    switch (k) {
+      case 0: return id(f, r, m, 0, 0);
+      case 1: return id(f, r, r - 1, m, 1);
+      case 2: return id(f, r, r - 1 - m, r - 1, 2);
+      default: return id(f, r, 0, r - 1 - m, 3);
+    }
+  }
 };
 
 // The pattern; without polygon uvs and faces when polygonUv is false (tessellate needs neither),
 // and with, in *first (when given), each corner's first corner of its side where the cell grid
-// tells (-1 elsewhere; see polygonMesh), and in *grids (when given) the quad faces' grids.
+// tells (-1 elsewhere; see polygonMesh), and in *grids (when given) the quad faces' grids. With
+// gridEdges, when the cage allows (see GridEdges; then gridEdges->used), *first holds instead
+// each corner's edge and gridEdges->edgeVerts the edges' ends: the mesh needs no matching.
 TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& options,
                                  const int32_t* rates, int rate, bool polygonUv,
-                                 std::vector<int32_t>* first, QuadGrids* grids = nullptr) {
+                                 std::vector<int32_t>* first, QuadGrids* grids = nullptr,
+                                 GridEdges* gridEdges = nullptr) {
   const bool loop = options.scheme == subdiv::Scheme::Loop;
   const int32_t nf = cage.numFaces(), nv = cage.numVertices();
   if (loop)
@@ -407,8 +450,15 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
 
   // Each face writes its own points: vertices it owns, edge samples it owns, its interior.
   TessellationPattern out;
-  out.faces.resize(np);
-  out.uv.resize(2 * np);
+  int32_t* pointFaces;
+  double* pointUv;
+  if (grids) {
+    grids->faces.resize(np), grids->uv.resize(2 * np);
+    pointFaces = grids->faces.data(), pointUv = grids->uv.data();
+  } else {
+    tbb::parallel_invoke([&] { out.faces.resize(np); }, [&] { out.uv.resize(2 * np); });
+    pointFaces = out.faces.data(), pointUv = out.uv.data();
+  }
   B.vertexId.assign(nv, -1);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     core::pollInterrupt();
@@ -417,8 +467,8 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       const FaceGrid g = grid(f);
       int64_t id = B.faceBase[f];
       auto put = [&](double u, double v) {
-        out.faces[id] = f;
-        out.uv[2 * id] = u, out.uv[2 * id + 1] = v;
+        pointFaces[id] = f;
+        pointUv[2 * id] = u, pointUv[2 * id + 1] = v;
         return static_cast<int32_t>(id++);
       };
       for (int k = 0; k < g.n; ++k)
@@ -472,9 +522,6 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
     polyBase[f + 1] = polyBase[f] + polys;
     cornerBase[f + 1] = cornerBase[f] + corners;
   }
-  out.polySizes.resize(polyBase[nf]);
-  out.polyVertices.resize(cornerBase[nf]);
-  if (polygonUv) out.polyFaces.resize(polyBase[nf]), out.polyUv.resize(2 * cornerBase[nf]);
   // Border sides on an edge between two quad faces of the same rate (or on the boundary edge of a
   // quad face) meet their twin through a pair of slots per edge segment: segment s (from the
   // s-th point along the edge's own direction) of edge e is pair sampleOffset[e] + e + s; the
@@ -484,9 +531,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   std::vector<uint8_t> paired;
   std::vector<int32_t> slots;
   if (first) {
-    first->resize(cornerBase[nf]);
     paired.assign(ne, 0);
-    slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
     if (!loop)
       tbb::parallel_for(tbb::blocked_range<int32_t>(0, ne, 16384), [&](const auto& range) {
         for (int32_t e = range.begin(); e < range.end(); ++e) {
@@ -495,10 +540,59 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
         }
       });
   }
+  // Every live face a quad with paired sides: edges by formula (GridEdges), no slots.
+  GridEdges* G = nullptr;
+  if (first && gridEdges && !loop) {
+    bool all = true;
+    for (int32_t f = 0; all && f < nf; ++f)
+      if (B.rate[f]) {
+        all = B.size(f) == 4;
+        for (int32_t c = off[f]; all && c < off[f + 1]; ++c) all = paired[cage.faceEdges()[c]];
+      }
+    if (all) {
+      G = gridEdges;
+      G->own.assign(nf, 0);
+      G->base.assign(static_cast<size_t>(nf) + 1, 0);
+      for (int32_t f = 0; f < nf; ++f) {
+        int64_t owned = 0;
+        if (B.rate[f]) {
+          const int64_t r = B.rate[f];
+          for (int k = 0; k < 4; ++k) {
+            const int32_t e = cage.faceEdges()[off[f] + k];
+            const int32_t a = B.edgeFaces[2 * e], b = B.edgeFaces[2 * e + 1];
+            const int32_t other = a == f ? b : a;
+            if (other < 0 || f < other) G->own[f] |= uint8_t(1u << k), owned += r;
+          }
+          owned += 2 * r * (r - 1);
+        }
+        G->base[f + 1] = G->base[f] + owned;
+      }
+      if (G->base[nf] > INT32_MAX) G = nullptr;  // beyond int32 edge numbers: matched instead
+    }
+  }
+  if (G) G->used = true;
+  // The output arrays, filled side by side (each fill is a serial pass over fresh memory).
+  tbb::parallel_invoke(
+      [&] {
+        out.polySizes.resize(polyBase[nf]);
+        if (polygonUv) out.polyFaces.resize(polyBase[nf]);
+      },
+      [&] { out.polyVertices.resize(cornerBase[nf]); },
+      [&] {
+        if (first) first->resize(cornerBase[nf]);
+      },
+      [&] {
+        if (G) G->edgeVerts.resize(2 * static_cast<size_t>(G->base[nf]));
+        else if (first) slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
+      },
+      [&] {
+        if (polygonUv) out.polyUv.resize(2 * cornerBase[nf]);
+      });
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     core::pollInterrupt();
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
     std::vector<int32_t> rightCorner, topCorner;  // per cell of a quad face (local corner index)
+    std::vector<int64_t> tops;  // GridEdges: the top edges of the row of cells below
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
       const FaceGrid g = grid(f);
@@ -568,6 +662,68 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
             else if (i == 0) id = sidePoint(3, r - j);
             else id = static_cast<int32_t>(interior + static_cast<int64_t>(j - 1) * (r - 1) + (i - 1));
           }
+        // With GridEdges: per side the neighbour owning it, that side's index there, and
+        // whether its segments run the other way (segment m here is r - 1 - m there).
+        struct Across {
+          int32_t face;
+          int side;
+          bool reversed;
+        } across[4] = {};
+        for (int k = 0; G && k < 4; ++k) {
+          if (G->own[f] >> k & 1) continue;
+          const int32_t e = side[k].e, a = B.edgeFaces[2 * e];
+          const int32_t b = a == f ? B.edgeFaces[2 * e + 1] : a;
+          int kb = 0;
+          while (cage.faceEdges()[off[b] + kb] != e) ++kb;
+          bool fb;
+          B.edgeOf(b, kb, fb);
+          across[k] = {b, kb, fb != side[k].forward};
+        }
+        if (G) {
+          // The cells (4 corners each: every side is plain) and their edges by formula.
+          int32_t* sizes = out.polySizes.data() + polyBase[f];
+          int32_t* V = out.polyVertices.data() + cornerBase[f];
+          int32_t* E = firstHere;
+          int32_t* ends = G->edgeVerts.data();
+          const int own = G->own[f];
+          auto owned = [&](int c, int64_t id) {  // corner c of the cell at V is its side's first
+            ends[2 * id] = V[c], ends[2 * id + 1] = V[(c + 1) & 3];
+            E[c] = static_cast<int32_t>(id);
+          };
+          auto border = [&](int k, int m, int c) {
+            if (own >> k & 1) return owned(c, G->side(f, r, k, m));
+            const Across& A = across[k];
+            E[c] = static_cast<int32_t>(G->side(A.face, r, A.side, A.reversed ? r - 1 - m : m));
+          };
+          // GridEdges::id run incrementally: a row's cells each take `step` edges (one more at
+          // i = 0 when the face owns its left side); a cell's bottom edge is the top one of the
+          // cell below (tops: that row's), its left edge the right one of the cell before.
+          const int o0 = own & 1, o1 = own >> 1 & 1, o2 = own >> 2 & 1, o3 = own >> 3 & 1;
+          tops.resize(r);
+          for (int j = 0; j < r; ++j) {
+            const int bottom = j == 0 ? o0 : 0, top = j + 1 < r ? 1 : o2, step = bottom + 1 + top;
+            int64_t cell = G->base[f] + j * (2 * static_cast<int64_t>(r) - 1 + o1 + o3) + (j > 0 ? r * o0 : 0);
+            int64_t right = -1;
+            for (int i = 0; i < r; ++i, V += 4, E += 4) {
+              const int32_t* row = &gid[j * w + i];
+              V[0] = row[0], V[1] = row[1], V[2] = row[w + 1], V[3] = row[w];
+              *sizes++ = 4;
+              if (i == 1) cell += o3;  // cell 0 had its left side too
+              const int64_t e1 = cell + bottom, e2 = e1 + (i + 1 < r ? 1 : o1);
+              if (j > 0) E[0] = static_cast<int32_t>(tops[i]);
+              else border(0, i, 0);
+              if (i + 1 < r) owned(1, e1);
+              else border(1, j, 1);
+              if (j + 1 < r) owned(2, e2);
+              else border(2, r - 1 - i, 2);
+              if (i > 0) E[3] = static_cast<int32_t>(right);
+              else border(3, r - 1 - j, 3);
+              tops[i] = e2, right = e1;
+              cell += step;
+            }
+          }
+          continue;
+        }
         const double step = 1.0 / r;
         if (first) rightCorner.resize(static_cast<size_t>(r) * r), topCorner.resize(rightCorner.size());
         for (int j = 0; j < r; ++j)
@@ -649,7 +805,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       }
     }
   });
-  if (first) {
+  if (first && !G) {
     int32_t* F = first->data();
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, cornerBase[nf], 65536), [&](const auto& range) {
       for (int64_t c = range.begin(); c < range.end(); ++c) {
@@ -709,6 +865,23 @@ struct Patch {
     const glm::dvec3 n = glm::cross(pu, pv);
     for (int k = 0; k < 3; ++k) position[k] = p[k], cross[k] = n[k];
   }
+  // The u basis b and its derivative d applied along each row (the transpose of columns()).
+  void rows(const double* b, const double* d, glm::dvec3* R, glm::dvec3* F) const {
+    for (int c = 0; c < 4; ++c) {
+      const glm::dvec3* g = &G[4 * c];
+      R[c] = b[0] * g[0] + b[1] * g[1] + b[2] * g[2] + b[3] * g[3];
+      F[c] = d[0] * g[0] + d[1] * g[1] + d[2] * g[2] + d[3] * g[3];
+    }
+  }
+  // The position and du x dv from the rows and the v basis.
+  static void pointFromRows(const glm::dvec3* R, const glm::dvec3* F, const double* b, const double* d,
+                            double* position, double* cross) {
+    const glm::dvec3 p = b[0] * R[0] + b[1] * R[1] + b[2] * R[2] + b[3] * R[3];
+    const glm::dvec3 pu = b[0] * F[0] + b[1] * F[1] + b[2] * F[2] + b[3] * F[3];
+    const glm::dvec3 pv = d[0] * R[0] + d[1] * R[1] + d[2] * R[2] + d[3] * R[3];
+    const glm::dvec3 n = glm::cross(pu, pv);
+    for (int k = 0; k < 3; ++k) position[k] = p[k], cross[k] = n[k];
+  }
   void at(double u, double v, double* position, double* cross) const {
     double bu[4], du[4], bv[4], dv[4];
     basis(u, bu, du), basis(v, bv, dv);
@@ -732,30 +905,101 @@ struct Patch {
   }
 };
 
-// Positions and du x dv (#P by 3 each) of the pattern's points: on regular quad faces (our
-// backend) from the face's patch, the others through evaluateWith.
+// The regular bicubic patches of the cage's quad faces (our backend), from regularQuadPatches.
+struct QuadPatches {
+  std::vector<double> grids;
+  std::vector<uint8_t> regular;
+};
+
+// One face's points along its sides, one after another: points on one side share v (sides 0 and
+// 2) or u (sides 1 and 3), so the patch contracted along that direction (columns or rows) serves
+// the next ones too; each point then costs a quarter of a general one.
+struct SidePoints {
+  const Patch& P;
+  double cu = -1, cv = -1, lastU = -1;  // (uv are in [0, 1]: -1 matches none)
+  glm::dvec3 C[4], E[4], R[4], F[4];    // columns at v = cv, rows at u = cu
+  explicit SidePoints(const Patch& patch) : P(patch) {}
+  void at(double u, double v, double* position, double* cross) {
+    double bu[4], du[4], bv[4], dv[4];
+    if (v != cv && u != cu) {  // contract along the direction shared with the previous point
+      if (u == lastU) basis(u, bu, du), P.rows(bu, du, R, F), cu = u;
+      else basis(v, bv, dv), P.columns(bv, dv, C, E), cv = v;
+    }
+    lastU = u;
+    if (v == cv) {
+      basis(u, bu, du);
+      Patch::point(C, E, bu, du, position, cross);
+    } else {
+      basis(v, bv, dv);
+      Patch::pointFromRows(R, F, bv, dv, position, cross);
+    }
+  }
+};
+
+// Positions and du x dv (#P by 3 each, allocated here) of the pattern's points (q.faces, q.uv):
+// on regular quad faces from the face's patch, the others through evaluateWith. The two run
+// side by side (the evaluator's serial set-up overlaps the patch points' parallel work); each
+// writes its own points, so the result does not depend on the schedule.
 void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
-                     const TessellationPattern& pat, const QuadGrids& q, double* positions,
-                     double* crosses) {
+                     const QuadGrids& q, const QuadPatches& patches,
+                     std::vector<double>& positions, Buffer& crosses, double& big) {
   const int32_t nf = cage.numFaces();
-  std::vector<double> patches;
-  std::vector<uint8_t> regular(nf, 0);
-  if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches, regular);
-  auto onPatch = [&](int32_t f) { return regular[f] && q.start[f] >= 0; };
+  // big: max(1, the largest |coordinate|), taken as the points are written (max is exact, so
+  // the order of combination does not matter)
+  tbb::combinable<double> largest([] { return 1.0; });
+  auto keep = [&](const double* p, int64_t n) {
+    double& m = largest.local();
+    for (int64_t k = 0; k < 3 * n; ++k) m = std::max(m, std::abs(p[k]));
+  };
+  const int64_t np = static_cast<int64_t>(q.faces.size());
+  auto onPatch = [&](int32_t f) { return !patches.regular.empty() && patches.regular[f] && q.start[f] >= 0; };
   // the other points, in order
   std::vector<int32_t> others;
   for (int32_t f = 0; f < nf; ++f)
     if (!onPatch(f))
       for (int64_t k = q.begin[f]; k < q.begin[f + 1]; ++k) others.push_back(static_cast<int32_t>(k));
   const int64_t no = static_cast<int64_t>(others.size());
-  if (no) {
-    std::vector<int32_t> faces(no);
-    std::vector<double> uv(2 * no);
-    for (int64_t k = 0; k < no; ++k) {
-      const int32_t i = others[k];
-      faces[k] = pat.faces[i], uv[2 * k] = pat.uv[2 * i], uv[2 * k + 1] = pat.uv[2 * i + 1];
-    }
-    const Evaluation ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
+  // The patch points count for progress= as evaluate()'s do, and Ctrl-C is polled per block;
+  // the progress is made current in both branches (either may run on a worker thread).
+  core::Progress* progress = core::currentProgress();
+  if (progress) progress->addTotal(np - no);
+  Evaluation ev;
+  tbb::parallel_invoke(
+      [&] {
+        if (!no) return;
+        core::ProgressScope scope(progress);
+        std::vector<int32_t> faces(no);
+        std::vector<double> uv(2 * no);
+        for (int64_t k = 0; k < no; ++k) {
+          const int32_t i = others[k];
+          faces[k] = q.faces[i], uv[2 * k] = q.uv[2 * i], uv[2 * k + 1] = q.uv[2 * i + 1];
+        }
+        ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
+      },
+      [&] {
+        positions.resize(3 * static_cast<size_t>(np));
+        crosses.resize(3 * static_cast<size_t>(np));
+        const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
+        tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
+                          [&](const auto& r) {
+          core::pollInterrupt();
+          int64_t done = 0;
+          for (int32_t f = r.begin(); f < r.end(); ++f) {
+            if (!onPatch(f)) continue;
+            double* P3 = positions.data();
+            double* N3 = crosses.data();
+            const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
+            SidePoints S(P);
+            for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
+              S.at(q.uv[2 * k], q.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
+            P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
+            keep(P3 + 3 * q.begin[f], q.begin[f + 1] - q.begin[f]);
+            done += q.begin[f + 1] - q.begin[f];
+          }
+          if (progress) progress->advance(done);
+        });
+      });
+  if (no)
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, no, 16384), [&](const auto& r) {
       for (int64_t k = r.begin(); k < r.end(); ++k) {
         const size_t i = static_cast<size_t>(others[k]);
@@ -763,26 +1007,9 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
                                         glm::dvec3(ev.dv[3 * k], ev.dv[3 * k + 1], ev.dv[3 * k + 2]));
         for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], crosses[3 * i + c] = n[c];
       }
+      keep(ev.positions.data() + 3 * r.begin(), static_cast<int64_t>(r.size()));
     });
-  }
-  // The patch points count for progress= as evaluate()'s do, and Ctrl-C is polled per block.
-  core::Progress* progress = core::currentProgress();
-  if (progress) progress->addTotal(static_cast<int64_t>(pat.faces.size()) - no);
-  const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
-                    [&](const auto& r) {
-    core::pollInterrupt();
-    int64_t done = 0;
-    for (int32_t f = r.begin(); f < r.end(); ++f) {
-      if (!onPatch(f)) continue;
-      const Patch P(&patches[48 * static_cast<size_t>(f)]);
-      for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
-        P.at(pat.uv[2 * k], pat.uv[2 * k + 1], positions + 3 * k, crosses + 3 * k);
-      P.interior(q.rate[f], positions + 3 * q.start[f], crosses + 3 * q.start[f]);
-      done += q.begin[f + 1] - q.begin[f];
-    }
-    if (progress) progress->advance(done);
-  });
+  big = largest.combine([](double a, double b) { return std::max(a, b); });
 }
 
 }  // namespace
@@ -791,44 +1018,47 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
                         int rate, Backend backend) {
   std::vector<int32_t> first;
   QuadGrids grids;
-  TessellationPattern pat = buildPattern(cage, options, rates, rate, false, &first, &grids);
-  const int64_t np = static_cast<int64_t>(pat.faces.size());
-  std::vector<double> pts(3 * np);
-  Buffer normals(3 * np);  // du x dv, then unit
-  evaluatePattern(backend, cage, options, pat, grids, pts.data(), normals.data());
-  const double big = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, pts.size(), 65536), 1.0,
-      [&](const tbb::blocked_range<size_t>& r, double m) {
-        for (size_t i = r.begin(); i < r.end(); ++i) m = std::max(m, std::abs(pts[i]));
-        return m;
+  TessellationPattern pat;
+  QuadPatches patches;
+  GridEdges gridEdges;
+  // The pattern and the cage's regular patches are independent: built side by side (each has
+  // serial parts that the other's tasks fill).
+  core::Progress* progress = core::currentProgress();
+  tbb::parallel_invoke(
+      [&] {
+        core::ProgressScope scope(progress);
+        pat = buildPattern(cage, options, rates, rate, false, &first, &grids, &gridEdges);
       },
-      [](double a, double b) { return std::max(a, b); });
+      [&] {
+        if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches.grids, patches.regular);
+      });
+  const int64_t np = static_cast<int64_t>(grids.faces.size());
+  std::vector<double> pts;
+  Buffer normals;  // du x dv, then unit
+  double big;
+  evaluatePattern(backend, cage, options, grids, patches, pts, normals, big);
   const double scale = big * big;
   auto unit = [](double* c) {
     const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
     for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
     return l;
   };
-  std::vector<uint8_t> degenerate(np);
-  const bool anyDegenerate = tbb::parallel_reduce(
-      tbb::blocked_range<int64_t>(0, np, 16384), false,
-      [&](const tbb::blocked_range<int64_t>& r, bool any) {
-        for (int64_t i = r.begin(); i < r.end(); ++i)
-          any |= degenerate[i] = unit(&normals[3 * i]) <= 1e-14 * scale;
-        return any;
-      },
-      [](bool a, bool b) { return a || b; });
+  tbb::enumerable_thread_specific<std::vector<int32_t>> degenerate;  // a list per thread
+  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 16384), [&](const auto& r) {
+    for (int64_t i = r.begin(); i < r.end(); ++i)
+      if (unit(&normals[3 * i]) <= 1e-14 * scale) degenerate.local().push_back(static_cast<int32_t>(i));
+  });
   std::vector<int32_t> bad;
-  for (int64_t i = 0; anyDegenerate && i < np; ++i)
-    if (degenerate[i]) bad.push_back(static_cast<int32_t>(i));
+  for (const auto& list : degenerate) bad.insert(bad.end(), list.begin(), list.end());
+  std::sort(bad.begin(), bad.end());
   // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
   if (!bad.empty()) {
     std::vector<int32_t> f(bad.size());
     std::vector<double> uv(2 * bad.size());
     for (size_t k = 0; k < bad.size(); ++k) {
       const int32_t i = bad[k];
-      f[k] = pat.faces[i];
-      const double u = pat.uv[2 * i], v = pat.uv[2 * i + 1];
+      f[k] = grids.faces[i];
+      const double u = grids.uv[2 * i], v = grids.uv[2 * i + 1];
       double cu, cv;
       if (options.scheme == subdiv::Scheme::Loop) cu = cv = 1.0 / 3.0;
       else if (cage.faceSizes()[f[k]] == 4) cu = cv = 0.5;
@@ -845,9 +1075,21 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       unit(c);
     }
   }
-  return Tessellation{polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
-                                  std::move(first)),
-                      std::move(normals)};
+  Tessellation result;
+  if (gridEdges.used) {  // all quads, edges numbered already
+    std::vector<int32_t> offsets(pat.polySizes.size() + 1);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, offsets.size(), 65536), [&](const auto& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) offsets[k] = static_cast<int32_t>(4 * k);
+    });
+    result.mesh = Mesh::fromTrusted(std::move(pts), std::move(pat.polySizes), std::move(offsets),
+                                    std::move(pat.polyVertices), std::move(gridEdges.edgeVerts),
+                                    std::move(first), {}, {}, {});
+  } else {
+    result.mesh = polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
+                              std::move(first));
+  }
+  result.normals = std::move(normals);
+  return result;
 }
 
 }  // namespace lisse::limit
