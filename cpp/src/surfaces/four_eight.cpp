@@ -37,6 +37,9 @@ class Bintree {
  public:
   Bintree(int64_t R, const Domain& d, int64_t maxCells) : maxCells_(maxCells) {
     const int32_t r = static_cast<int32_t>(R);
+    // A bintree with maxCells leaves has fewer than 2 maxCells nodes: room for them (capped), so
+    // the array is not copied as it grows.
+    tris.reserve(static_cast<size_t>(std::min<int64_t>(2 * maxCells + 2, int64_t(1) << 22)));
     // (B, C, A) and (D, A, C) for the corners A = (0,0), B = (R,0), C = (R,R), D = (0,R).
     add({{r, r, 0}, {0, r, 0}});
     add({{0, 0, r}, {r, 0, r}});
@@ -125,6 +128,8 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
   validate(o);
   const int64_t R = int64_t(1) << (o.maxDepth / 2 + 2);
   detail::LatticePoints points(s, R, R);
+  // A tested triangle evaluates at most 3 new points, 2 maxCells at most are tested (capped).
+  points.reserve(static_cast<size_t>(std::min<int64_t>(6 * o.maxCells + 9, int64_t(1) << 23)));
   Bintree tree(R, s.domain(), o.maxCells);
   std::vector<int32_t> pending{0, 1}, next, tested, rows, unknown;
   std::vector<int64_t> ij;
@@ -200,24 +205,26 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     }
     pending.swap(next);
   }
-  std::vector<int32_t> sizes, cornerRows;
-  std::vector<int64_t> corners;
+  std::vector<int32_t> sizes;
+  detail::CornerRows corners;
   sizes.reserve(tree.alive());
-  corners.reserve(6 * tree.alive());
-  cornerRows.reserve(3 * tree.alive());
+  corners.reserve(3 * tree.alive());
   const Domain& dom = s.domain();
   for (const Tri& T : tree.tris) {
     if (!T.alive) continue;
     sizes.push_back(3);
     for (int v = 0; v < 3; ++v) {
-      corners.push_back(T.x[v]), corners.push_back(T.y[v]);
-      // A row was looked up at the triangle's own coordinates; assemble wants the point with a
-      // closed direction's far side moved to the near side, which may be another row.
+      // A row was looked up at the triangle's own coordinates; a closed direction's far side is
+      // the near side's point, which may be another row.
       const bool seam = (dom.closedU && T.x[v] == R) || (dom.closedV && T.y[v] == R);
-      cornerRows.push_back(seam ? -1 : T.row[v]);
+      if (seam || T.row[v] < 0)
+        corners.lookUp(T.x[v], T.y[v]);
+      else
+        corners.known(T.row[v]);
     }
   }
-  return detail::assemble(points, poleSides(s), sizes, std::move(corners), std::move(cornerRows));
+  std::vector<int32_t> cornerRows = std::move(corners).resolve(points);
+  return detail::assemble(points, poleSides(s), sizes, std::move(cornerRows));
 }
 
 }  // namespace lisse::surfaces

@@ -81,6 +81,11 @@ void LatticeMap::Free::operator()(int32_t* p) const { std::free(p); }
 LatticePoints::LatticePoints(const Surface& s, int64_t Ru, int64_t Rv)
     : surface_(s), eval_(s.lattice(Ru, Rv)), Ru_(Ru), Rv_(Rv), index_(Ru, Rv) {}
 
+void LatticePoints::reserve(size_t n) {
+  points_.reserve(n);
+  ij_.reserve(2 * n);
+}
+
 void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
   // New points get the next rows; duplicates inside the batch resolve to the first.
   const size_t first = points_.size();
@@ -107,6 +112,21 @@ void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
     const double* p = &scratch_[k * d];
     points_[first + k] = glm::dvec3(p[0], p[1], d == 3 ? p[2] : 0.0);
   }
+  ij_.insert(ij_.end(), pending_.begin(), pending_.end());  // lattice sides fit int32
+}
+
+// -------------------------------------------------------------------------------- CornerRows
+
+std::vector<int32_t> CornerRows::resolve(LatticePoints& points) && {
+  const Domain& dom = points.surface().domain();
+  for (size_t k = 0; k < at_.size(); ++k) {
+    if (dom.closedU && ij_[2 * k] == points.Ru()) ij_[2 * k] = 0;
+    if (dom.closedV && ij_[2 * k + 1] == points.Rv()) ij_[2 * k + 1] = 0;
+  }
+  std::vector<int32_t> found(at_.size());
+  points.ensure(ij_.data(), at_.size(), found.data());  // one batch for the points not known yet
+  for (size_t k = 0; k < at_.size(); ++k) rows_[at_[k]] = found[k];
+  return std::move(rows_);
 }
 
 // ---------------------------------------------------------------------------------- assemble
@@ -130,58 +150,34 @@ std::array<int, 4> poleGroups(const std::vector<bool>& poles, const Domain& d) {
 
 }  // namespace
 
-Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
-                      const std::vector<int32_t>& faceSizes, std::vector<int64_t> ij,
-                      std::vector<int32_t> knownRows) {
+Tessellation assemble(const LatticePoints& points, const std::vector<bool>& poles,
+                      const std::vector<int32_t>& faceSizes, std::vector<int32_t> cornerRow) {
   const Domain& dom = points.surface().domain();
   const int64_t Ru = points.Ru(), Rv = points.Rv();
   const std::array<int, 4> group = poleGroups(poles, dom);
-  // A corner's lattice point: a closed direction's far side is the near one. Its vertex: the
-  // pole's when it lies on a pole side, else its evaluated point's (one vertex per point).
-  auto poleOf = [&](int64_t x, int64_t y) -> int {
+  const bool anyPole = poles[0] || poles[1] || poles[2] || poles[3];
+  // A corner's vertex: the pole's when its point lies on a pole side, else its point's (one
+  // vertex per point).
+  auto poleOf = [&](int32_t row) -> int {
+    if (!anyPole) return -1;
+    const int64_t x = points.i(row), y = points.j(row);
     if (poles[0] && x == 0) return group[0];
     if (poles[1] && x == Ru) return group[1];
     if (poles[2] && y == 0) return group[2];
     if (poles[3] && y == Rv) return group[3];
     return -1;
   };
-  const size_t nIn = ij.size() / 2;
-  std::vector<int64_t>& canon = ij;  // rewritten in place: no copy of every corner
-  for (size_t k = 0; k < nIn; ++k) {
-    if (dom.closedU && canon[2 * k] == Ru) canon[2 * k] = 0;
-    if (dom.closedV && canon[2 * k + 1] == Rv) canon[2 * k + 1] = 0;
-  }
-  std::vector<int32_t> cornerRow;
-  if (knownRows.size() != nIn) {
-    cornerRow.resize(nIn);
-    points.ensure(canon.data(), nIn, cornerRow.data());  // one batch for the points not known yet
-  } else {  // look up only the corners whose rows the caller does not know
-    cornerRow = std::move(knownRows);
-    std::vector<int64_t> lookIJ;
-    std::vector<int32_t> lookAt;
-    for (size_t k = 0; k < nIn; ++k)
-      if (cornerRow[k] < 0) {
-        lookAt.push_back(static_cast<int32_t>(k));
-        lookIJ.push_back(canon[2 * k]), lookIJ.push_back(canon[2 * k + 1]);
-      }
-    std::vector<int32_t> found(lookAt.size());
-    points.ensure(lookIJ.data(), lookAt.size(), found.data());
-    for (size_t m = 0; m < lookAt.size(); ++m) cornerRow[lookAt[m]] = found[m];
-  }
+  const size_t nIn = cornerRow.size();
   std::vector<int32_t> vertexOfRow(points.evaluations(), -1), vertexRow;
   int32_t poleVertex[4] = {-1, -1, -1, -1};
-  std::vector<int64_t> vertexIJ;  // 2 per vertex: its lattice point
   vertexRow.reserve(points.evaluations() + 4);  // at most one vertex per point, one per pole
-  vertexIJ.reserve(2 * vertexRow.capacity());
   auto vertex = [&](size_t k) -> int32_t {
-    const int64_t x = canon[2 * k], y = canon[2 * k + 1];
-    const int p = poleOf(x, y);
-    int32_t& v = p >= 0 ? poleVertex[p] : vertexOfRow[cornerRow[k]];
+    const int32_t row = cornerRow[k];
+    const int p = poleOf(row);
+    int32_t& v = p >= 0 ? poleVertex[p] : vertexOfRow[row];
     if (v < 0) {  // a pole takes its first corner's point and parameters
       v = static_cast<int32_t>(vertexRow.size());
-      vertexRow.push_back(cornerRow[k]);
-      vertexIJ.push_back(x);
-      vertexIJ.push_back(y);
+      vertexRow.push_back(row);
     }
     return v;
   };
@@ -222,59 +218,59 @@ Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
     if (static_cast<size_t>(used) < vertexRow.size()) {
       for (int32_t& v : corners) v = renumber[v];
       for (size_t v = 0; v < renumber.size(); ++v)
-        if (renumber[v] >= 0) {
-          vertexRow[renumber[v]] = vertexRow[v];
-          vertexIJ[2 * renumber[v]] = vertexIJ[2 * v];
-          vertexIJ[2 * renumber[v] + 1] = vertexIJ[2 * v + 1];
-        }
+        if (renumber[v] >= 0) vertexRow[renumber[v]] = vertexRow[v];
       vertexRow.resize(used);
-      vertexIJ.resize(2 * static_cast<size_t>(used));
     }
   }
 
-  // Edges: the corners' (vertex, next vertex) pairs grouped by their smaller vertex; within a
-  // group (a few entries) equal larger vertices are one edge. Numbered in group order.
-  const size_t nv = vertexIJ.size() / 2, nc = corners.size();
+  // Edges: the corners' (vertex, next vertex) pairs grouped by their smaller vertex (a counting
+  // sort that keeps corner order); within a group (a few entries) equal larger vertices are one
+  // edge. Numbered in group order, so by (smaller vertex, first corner).
+  const size_t nv = vertexRow.size(), nc = corners.size();
   std::vector<int32_t> offsets(sizes.size() + 1, 0);
   for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
-  std::vector<int32_t> other(nc), start(nv + 1, 0), byCorner(nc);
-  for (size_t f = 0; f < sizes.size(); ++f)
-    for (int32_t k = offsets[f]; k < offsets[f + 1]; ++k) {
-      const int32_t l = k + 1 < offsets[f + 1] ? k + 1 : offsets[f];
-      const int32_t a = std::min(corners[k], corners[l]);
-      other[k] = std::max(corners[k], corners[l]);
-      ++start[a + 1];
-    }
-  for (size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
-  {
-    std::vector<int32_t> fill(start.begin(), start.end() - 1);
-    for (size_t f = 0; f < sizes.size(); ++f)
-      for (int32_t k = offsets[f]; k < offsets[f + 1]; ++k) {
-        const int32_t l = k + 1 < offsets[f + 1] ? k + 1 : offsets[f];
-        byCorner[fill[std::min(corners[k], corners[l])]++] = k;
+  std::vector<int32_t> start(nv + 2, 0);
+  // Calls f(corner, smaller vertex, larger vertex) for every corner in order.
+  auto forEachCornerEdge = [&](auto&& f) {
+    for (size_t g = 0; g < sizes.size(); ++g) {
+      const int32_t first = offsets[g], last = offsets[g + 1] - 1;
+      for (int32_t k = first; k <= last; ++k) {
+        const int32_t a = corners[k], b = corners[k < last ? k + 1 : first];
+        f(k, std::min(a, b), std::max(a, b));
       }
-  }
-  std::vector<int32_t> edgeVertices, faceEdges(nc);
+    }
+  };
+  forEachCornerEdge([&](int32_t, int32_t lo, int32_t) { ++start[lo + 2]; });
+  for (size_t v = 0; v + 2 < start.size(); ++v) start[v + 2] += start[v + 1];
+  struct GroupEntry {
+    int32_t other, corner;
+  };
+  std::vector<GroupEntry> groups(nc);  // start[v + 1] is group v's fill position, then its end
+  forEachCornerEdge([&](int32_t k, int32_t lo, int32_t hi) { groups[start[lo + 1]++] = {hi, k}; });
+  std::vector<int32_t> edgeVertices, faceEdges(nc), groupEdge;
   edgeVertices.reserve(nc + 16);
-  for (size_t v = 0; v < nv; ++v)
-    for (int32_t p = start[v]; p < start[v + 1]; ++p) {
-      const int32_t k = byCorner[p];
+  for (size_t v = 0; v < nv; ++v) {
+    const int32_t g0 = start[v], g1 = start[v + 1];
+    groupEdge.resize(static_cast<size_t>(g1 - g0));
+    for (int32_t p = g0; p < g1; ++p) {
       int32_t e = -1;
-      for (int32_t q = start[v]; q < p && e < 0; ++q)
-        if (other[byCorner[q]] == other[k]) e = faceEdges[byCorner[q]];
+      for (int32_t q = g0; q < p && e < 0; ++q)
+        if (groups[q].other == groups[p].other) e = groupEdge[q - g0];
       if (e < 0) {
         e = static_cast<int32_t>(edgeVertices.size() / 2);
-        edgeVertices.insert(edgeVertices.end(), {static_cast<int32_t>(v), other[k]});
+        edgeVertices.insert(edgeVertices.end(), {static_cast<int32_t>(v), groups[p].other});
       }
-      faceEdges[k] = e;
+      groupEdge[p - g0] = e;
+      faceEdges[groups[p].corner] = e;
     }
+  }
 
   std::vector<double> xyz(3 * nv), uv(2 * nv);
   for (size_t v = 0; v < nv; ++v) {
     const glm::dvec3& p = points.point(vertexRow[v]);
     xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
-    uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, vertexIJ[2 * v], Ru);
-    uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, vertexIJ[2 * v + 1], Rv);
+    uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
+    uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
   }
   Mesh mesh = Mesh::fromTrusted(std::move(xyz), std::move(sizes), std::move(offsets),
                                 std::move(corners), std::move(edgeVertices), std::move(faceEdges),

@@ -64,17 +64,25 @@ class LatticeMap {
   KeyIndex sparse_;
 };
 
-/// Surface points on one lattice Ru x Rv, evaluated on demand in batches.
+/// Surface points on one lattice Ru x Rv, evaluated on demand in batches. Rows are numbered in
+/// order of evaluation; each row remembers its lattice point.
 class LatticePoints {
  public:
   LatticePoints(const Surface& s, int64_t Ru, int64_t Rv);
   const Surface& surface() const { return surface_; }
   int64_t Ru() const { return Ru_; }
   int64_t Rv() const { return Rv_; }
+  /// Room for this many points (address space only until they are evaluated): saves the copies
+  /// of a growing store.
+  void reserve(size_t n);
   /// ij: n by 2 lattice points; rows: n row indices of their evaluated points. The points not
   /// yet known are evaluated in one batch.
   void ensure(const int64_t* ij, size_t n, int32_t* rows);
+  /// The row of lattice point (i, j), -1 when it is not evaluated.
+  int32_t find(int64_t i, int64_t j) const { return index_.get(i, j); }
   const glm::dvec3& point(int32_t row) const { return points_[static_cast<size_t>(row)]; }
+  int64_t i(int32_t row) const { return ij_[2 * static_cast<size_t>(row)]; }
+  int64_t j(int32_t row) const { return ij_[2 * static_cast<size_t>(row) + 1]; }
   size_t evaluations() const { return points_.size(); }
 
  private:
@@ -83,24 +91,44 @@ class LatticePoints {
   int64_t Ru_, Rv_;
   LatticeMap index_;
   std::vector<glm::dvec3> points_;
+  std::vector<int32_t> ij_;  // 2 per row (lattice sizes are at most 2^26 per side)
   std::vector<int64_t> pending_;
   std::vector<double> scratch_;
 };
 
-/// Faces by lattice corners (ij: 2 per corner, faceSizes per face) -> Tessellation. Corners on a
-/// closed direction's far side are the near side's; corners on a pole side are one vertex per
-/// pole (adjacent poles are one vertex). Per face, repeated consecutive vertices are merged; a
-/// face left with fewer than 3 or with repeated vertices is dropped. Vertices are numbered in
-/// order of first appearance; a pole vertex takes the parameters of its first corner.
+/// The face corners handed to assemble, one row of `points` each: a corner's point is its
+/// canonical lattice point (a closed direction's far side is the near side). A caller gives the
+/// row when it knows it for the canonical point, else the corner's lattice point, which
+/// resolve() canonicalises and looks up (evaluating the ones not known in one batch, in corner
+/// order).
+class CornerRows {
+ public:
+  void reserve(size_t n) { rows_.reserve(n); }
+  void known(int32_t row) { rows_.push_back(row); }
+  void lookUp(int64_t i, int64_t j) {
+    at_.push_back(rows_.size());
+    ij_.push_back(i), ij_.push_back(j);
+    rows_.push_back(-1);
+  }
+  size_t size() const { return rows_.size(); }
+  std::vector<int32_t> resolve(LatticePoints& points) &&;
+
+ private:
+  std::vector<int32_t> rows_;
+  std::vector<size_t> at_;
+  std::vector<int64_t> ij_;
+};
+
+/// Faces by corner rows (faceSizes per face, cornerRows from CornerRows::resolve) ->
+/// Tessellation. Corners on a pole side are one vertex per pole (adjacent poles are one
+/// vertex). Per face, repeated consecutive vertices are merged; a face left with fewer than 3 or
+/// with repeated vertices is dropped. Vertices are numbered in order of first appearance; a pole
+/// vertex takes the parameters of its first corner.
 /// The faces must form a mesh whose edges each lie in at most two faces, consistently oriented
 /// (all the tessellators' outputs are, by construction): edges are numbered here by their vertex
 /// pairs (grouped by the smaller vertex) and the Mesh is not re-validated.
-/// ij is taken by value (callers move it in): its closed-side corners are rewritten in place.
-/// knownRows: empty, or per corner the row of its (canonical) point from points.ensure, -1 when
-/// not known; only the corners without one are looked up.
-Tessellation assemble(LatticePoints& points, const std::vector<bool>& poles,
-                      const std::vector<int32_t>& faceSizes, std::vector<int64_t> ij,
-                      std::vector<int32_t> knownRows = {});
+Tessellation assemble(const LatticePoints& points, const std::vector<bool>& poles,
+                      const std::vector<int32_t>& faceSizes, std::vector<int32_t> cornerRows);
 
 /// Throws std::invalid_argument unless the surface has 2 or 3 coordinates.
 void requirePlanarOrSpatial(const Surface& s, const char* what);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -134,14 +135,18 @@ std::vector<Cell> leaves(detail::LatticePoints& points, const QuadtreeOptions& o
   return out;
 }
 
-// The leaf corners, a closed direction's far side stored as its near side.
-class Corners {
+// Which lattice points are leaf corners (a closed direction's far side counted as its near
+// side): a flag per evaluated point, and per seam line. Needs the rows of all leaf corners.
+class LeafCorners {
  public:
-  Corners(const std::vector<Cell>& L, int64_t R, const Domain& d) : R_(R), d_(d), at_(R, R) {
-    for (const Cell& c : L)
-      for (const auto& [x, y] : {std::pair{c.x, c.y}, {c.x + c.size, c.y},
-                                 {c.x + c.size, c.y + c.size}, {c.x, c.y + c.size}})
-        mark(x, y);
+  LeafCorners(const std::vector<Cell>& L, const detail::LatticePoints& points, const Domain& d)
+      : points_(points), R_(points.Ru()), d_(d), flag_(points.evaluations(), 0),
+        seamU_(d.closedU ? R_ + 1 : 0, 0), seamV_(d.closedV ? R_ + 1 : 0, 0) {
+    for (const Cell& c : L) {
+      const int64_t x1 = c.x + c.size, y1 = c.y + c.size;
+      mark(c.x, c.y, c.row[0]), mark(x1, c.y, c.row[1]), mark(x1, y1, c.row[2]),
+          mark(c.x, y1, c.row[3]);
+    }
   }
   /// Appends the leaf corners strictly inside the axis-parallel segment a-b, in order from a.
   /// In a quadtree a corner lies inside a leaf's edge only if the edge's midpoint is one (the
@@ -157,21 +162,29 @@ class Corners {
   }
 
  private:
-  void mark(int64_t x, int64_t y) {
-    wrap(x, y);
-    at_.insert(x, y, 1);
+  // The seam flag of (x, y) after wrapping, or nullptr when it is not on a seam.
+  uint8_t* seam(int64_t x, int64_t y) const {
+    if (d_.closedV && y == R_) y = 0;
+    if (d_.closedU && (x == 0 || x == R_)) return &seamU_[y];
+    if (d_.closedV && y == 0) return &seamV_[x];
+    return nullptr;
+  }
+  void mark(int64_t x, int64_t y, int32_t row) {
+    if (uint8_t* f = seam(x, y))
+      *f = 1;
+    else
+      flag_[row] = 1;
   }
   bool has(int64_t x, int64_t y) const {
-    wrap(x, y);
-    return at_.get(x, y) >= 0;
+    if (const uint8_t* f = seam(x, y)) return *f != 0;
+    const int32_t row = points_.find(x, y);
+    return row >= 0 && flag_[row] != 0;
   }
-  void wrap(int64_t& x, int64_t& y) const {
-    if (d_.closedU && x == R_) x = 0;
-    if (d_.closedV && y == R_) y = 0;
-  }
+  const detail::LatticePoints& points_;
   int64_t R_;
   Domain d_;
-  detail::LatticeMap at_;
+  std::vector<uint8_t> flag_;
+  mutable std::vector<uint8_t> seamU_, seamV_;
 };
 
 }  // namespace
@@ -181,29 +194,40 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
   validate(o);
   const int64_t R = int64_t(1) << (o.maxDepth + 1);
   detail::LatticePoints points(s, R, R);
+  // A tested cell evaluates at most 5 new points: room for them up to the budget (capped).
+  points.reserve(static_cast<size_t>(std::min<int64_t>(5 * o.maxCells + 9, int64_t(1) << 23)));
   const std::vector<bool> poles = poleSides(s);
   const std::vector<Cell> L = leaves(points, o);
-  std::vector<int32_t> sizes, rows;  // rows: per corner its known row or -1 (see assemble)
-  std::vector<int64_t> ij;
+  std::vector<int32_t> sizes;
+  detail::CornerRows rows;
   const Domain& dom = s.domain();
-  // A row known for (x, y) as the tree looked it up; a closed direction's far side is another
-  // lattice key than the near side that assemble uses, so its row is left to assemble.
-  auto corner = [&](int64_t x, int64_t y, int32_t row = -1) {
-    ij.push_back(x), ij.push_back(y);
-    rows.push_back((dom.closedU && x == R) || (dom.closedV && y == R) ? -1 : row);
+  // A corner's row when the tree knows it for (x, y); a closed direction's far side is another
+  // lattice point than the near side that assemble uses, so its row is looked up.
+  auto corner = [&](int64_t x, int64_t y, int32_t row) {
+    const bool farSide = (dom.closedU && x == R) || (dom.closedV && y == R);
+    if (!farSide && row < 0) row = points.find(x, y);
+    if (farSide || row < 0)
+      rows.lookUp(x, y);
+    else
+      rows.known(row);
+  };
+  auto finish = [&] {
+    std::vector<int32_t> cornerRows = std::move(rows).resolve(points);
+    return detail::assemble(points, poles, sizes, std::move(cornerRows));
   };
   if (!o.conforming) {
     sizes.assign(L.size(), 4);
-    ij.reserve(8 * L.size());
     rows.reserve(4 * L.size());
     for (const Cell& c : L)
       corner(c.x, c.y, c.row[0]), corner(c.x + c.size, c.y, c.row[1]),
           corner(c.x + c.size, c.y + c.size, c.row[2]), corner(c.x, c.y + c.size, c.row[3]);
-    return detail::assemble(points, poles, sizes, std::move(ij), std::move(rows));
+    return finish();
   }
-  const Corners leafCorners(L, R, s.domain());
+  // Every leaf is tested or the child of a tested cell unless no level is tested; then all
+  // leaves have the same size and no corner lies inside another leaf's edge.
+  std::optional<LeafCorners> leafCorners;
+  if (o.minDepth < o.maxDepth) leafCorners.emplace(L, points, s.domain());
   sizes.reserve(2 * L.size() + L.size() / 4);  // two triangles per plain leaf, room for fans
-  ij.reserve(3 * 2 * sizes.capacity());
   rows.reserve(3 * sizes.capacity());
   std::vector<int64_t> ring;  // 2 per ring vertex, counter-clockwise from the lower-left corner
   std::vector<int32_t> ringRow;  // per ring vertex: the leaf's row at its corners, else -1
@@ -213,7 +237,7 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
     auto side = [&](int64_t ax, int64_t ay, int64_t bx, int64_t by, int32_t rowA) {
       ring.insert(ring.end(), {ax, ay});
       ringRow.push_back(rowA);
-      leafCorners.between(ax, ay, bx, by, ring);
+      if (leafCorners) leafCorners->between(ax, ay, bx, by, ring);
       ringRow.resize(ring.size() / 2, -1);
     };
     ring.clear();
@@ -235,7 +259,7 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
       sizes.push_back(3);
     }
   }
-  return detail::assemble(points, poles, sizes, std::move(ij), std::move(rows));
+  return finish();
 }
 
 }  // namespace lisse::surfaces

@@ -19,11 +19,11 @@ Tessellation tessellateUniform(const Surface& s, int64_t nu, int64_t nv, bool tr
                                 " grid is over the limit of 2^26 grid points");
   const size_t cells = static_cast<size_t>(nu * nv);
   std::vector<int32_t> sizes;
-  std::vector<int64_t> ij;
-  auto corner = [&](int64_t i, int64_t j) { ij.push_back(i), ij.push_back(j); };
+  detail::CornerRows rows;
+  auto corner = [&](int64_t i, int64_t j) { rows.lookUp(i, j); };
   if (triangles) {
     sizes.assign(2 * cells, 3);
-    ij.reserve(12 * cells);
+    rows.reserve(6 * cells);
     for (int half = 0; half < 2; ++half)
       for (int64_t i = 0; i < nu; ++i)
         for (int64_t j = 0; j < nv; ++j) {
@@ -34,12 +34,13 @@ Tessellation tessellateUniform(const Surface& s, int64_t nu, int64_t nv, bool tr
         }
   } else {
     sizes.assign(cells, 4);
-    ij.reserve(8 * cells);
+    rows.reserve(4 * cells);
     for (int64_t i = 0; i < nu; ++i)
       for (int64_t j = 0; j < nv; ++j) corner(i, j), corner(i + 1, j), corner(i + 1, j + 1), corner(i, j + 1);
   }
   detail::LatticePoints points(s, nu, nv);
-  return detail::assemble(points, poleSides(s), sizes, std::move(ij));
+  std::vector<int32_t> cornerRows = std::move(rows).resolve(points);
+  return detail::assemble(points, poleSides(s), sizes, std::move(cornerRows));
 }
 
 Tessellation tessellateTriangle(const Surface& s, int64_t n) {
