@@ -1,5 +1,7 @@
 #include "lattice_mesh.hpp"
 
+#include <tbb/parallel_invoke.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdlib>
@@ -227,51 +229,59 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
   // sort that keeps corner order); within a group (a few entries) equal larger vertices are one
   // edge. Numbered in group order, so by (smaller vertex, first corner).
   const size_t nv = vertexRow.size(), nc = corners.size();
-  std::vector<int32_t> offsets(sizes.size() + 1, 0);
-  for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
-  std::vector<int32_t> start(nv + 2, 0);
-  // Calls f(corner, smaller vertex, larger vertex) for every corner in order.
-  auto forEachCornerEdge = [&](auto&& f) {
-    for (size_t g = 0; g < sizes.size(); ++g) {
-      const int32_t first = offsets[g], last = offsets[g + 1] - 1;
-      for (int32_t k = first; k <= last; ++k) {
-        const int32_t a = corners[k], b = corners[k < last ? k + 1 : first];
-        f(k, std::min(a, b), std::max(a, b));
-      }
-    }
-  };
-  forEachCornerEdge([&](int32_t, int32_t lo, int32_t) { ++start[lo + 2]; });
-  for (size_t v = 0; v + 2 < start.size(); ++v) start[v + 2] += start[v + 1];
-  struct GroupEntry {
-    int32_t other, corner;
-  };
-  std::vector<GroupEntry> groups(nc);  // start[v + 1] is group v's fill position, then its end
-  forEachCornerEdge([&](int32_t k, int32_t lo, int32_t hi) { groups[start[lo + 1]++] = {hi, k}; });
-  std::vector<int32_t> edgeVertices, faceEdges(nc), groupEdge;
-  edgeVertices.reserve(nc + 16);
-  for (size_t v = 0; v < nv; ++v) {
-    const int32_t g0 = start[v], g1 = start[v + 1];
-    groupEdge.resize(static_cast<size_t>(g1 - g0));
-    for (int32_t p = g0; p < g1; ++p) {
-      int32_t e = -1;
-      for (int32_t q = g0; q < p && e < 0; ++q)
-        if (groups[q].other == groups[p].other) e = groupEdge[q - g0];
-      if (e < 0) {
-        e = static_cast<int32_t>(edgeVertices.size() / 2);
-        edgeVertices.insert(edgeVertices.end(), {static_cast<int32_t>(v), groups[p].other});
-      }
-      groupEdge[p - g0] = e;
-      faceEdges[groups[p].corner] = e;
-    }
-  }
-
+  // The edges and the output points are independent: built side by side.
+  std::vector<int32_t> offsets(sizes.size() + 1, 0), edgeVertices, faceEdges;
   std::vector<double> xyz(3 * nv), uv(2 * nv);
-  for (size_t v = 0; v < nv; ++v) {
-    const glm::dvec3& p = points.point(vertexRow[v]);
-    xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
-    uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
-    uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
-  }
+  tbb::parallel_invoke(
+      [&] {
+        for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
+        std::vector<int32_t> start(nv + 2, 0);
+        // Calls f(corner, smaller vertex, larger vertex) for every corner in order.
+        auto forEachCornerEdge = [&](auto&& f) {
+          for (size_t g = 0; g < sizes.size(); ++g) {
+            const int32_t first = offsets[g], last = offsets[g + 1] - 1;
+            for (int32_t k = first; k <= last; ++k) {
+              const int32_t a = corners[k], b = corners[k < last ? k + 1 : first];
+              f(k, std::min(a, b), std::max(a, b));
+            }
+          }
+        };
+        forEachCornerEdge([&](int32_t, int32_t lo, int32_t) { ++start[lo + 2]; });
+        for (size_t v = 0; v + 2 < start.size(); ++v) start[v + 2] += start[v + 1];
+        struct GroupEntry {
+          int32_t other, corner;
+        };
+        // start[v + 1] is group v's fill position, then its end.
+        std::vector<GroupEntry> groups(nc);
+        forEachCornerEdge(
+            [&](int32_t k, int32_t lo, int32_t hi) { groups[start[lo + 1]++] = {hi, k}; });
+        faceEdges.resize(nc);
+        std::vector<int32_t> groupEdge;
+        edgeVertices.reserve(nc + 16);
+        for (size_t v = 0; v < nv; ++v) {
+          const int32_t g0 = start[v], g1 = start[v + 1];
+          groupEdge.resize(static_cast<size_t>(g1 - g0));
+          for (int32_t p = g0; p < g1; ++p) {
+            int32_t e = -1;
+            for (int32_t q = g0; q < p && e < 0; ++q)
+              if (groups[q].other == groups[p].other) e = groupEdge[q - g0];
+            if (e < 0) {
+              e = static_cast<int32_t>(edgeVertices.size() / 2);
+              edgeVertices.insert(edgeVertices.end(), {static_cast<int32_t>(v), groups[p].other});
+            }
+            groupEdge[p - g0] = e;
+            faceEdges[groups[p].corner] = e;
+          }
+        }
+      },
+      [&] {
+        for (size_t v = 0; v < nv; ++v) {
+          const glm::dvec3& p = points.point(vertexRow[v]);
+          xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
+          uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
+          uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
+        }
+      });
   Mesh mesh = Mesh::fromTrusted(std::move(xyz), std::move(sizes), std::move(offsets),
                                 std::move(corners), std::move(edgeVertices), std::move(faceEdges),
                                 {}, {}, {});
