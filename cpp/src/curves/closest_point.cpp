@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "bezier_detail.hpp"
+#include "lisse/curves/bspline.hpp"
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/knots.hpp"
 #include "parallel.hpp"
@@ -33,18 +34,23 @@ class PieceEvaluator {
         for (int k = 0; k < dh_; ++k)
           h2_.push_back(n_ * (n_ - 1) * (h[(i + 2) * dh_ + k] - 2 * h[(i + 1) * dh_ + k] + h[i * dh_ + k]));
     }
-    basis_.resize(3 * static_cast<size_t>(n_ + 1));
+    acc_.resize(3 * static_cast<size_t>(dh_));
   }
   /// out: (order+1) by dim, order <= 2.
   void derivatives(double t, int order, double* out) {
+    // The piece: most calls (Newton steps) stay in the previous one.
     const size_t pieces = breaks_.size() - 1;
-    size_t j = std::upper_bound(breaks_.begin(), breaks_.end(), t) - breaks_.begin();
-    j = std::min(std::max<size_t>(j, 1), pieces) - 1;
+    size_t j = piece_;
+    if (!(breaks_[j] <= t && (t < breaks_[j + 1] || j + 1 == pieces))) {
+      j = std::upper_bound(breaks_.begin(), breaks_.end(), t) - breaks_.begin();
+      j = std::min(std::max<size_t>(j, 1), pieces) - 1;
+      piece_ = j;
+    }
     const double a = breaks_[j], len = breaks_[j + 1] - a, u = (t - a) / len;
-    // Bernstein bases of degrees n-2, n-1, n by the triangle recursion.
-    double* B[3] = {&basis_[0], &basis_[n_ + 1], &basis_[2 * (n_ + 1)]};  // degrees n, n-1, n-2
-    std::vector<double>& w = work_;
-    w.assign(n_ + 1, 0.0);
+    // Bernstein bases of degrees n-2, n-1, n by the triangle recursion (on the stack: this runs
+    // several times per query).
+    double B[3][kMaxDegree + 1];  // degrees n, n-1, n-2
+    double* w = B[0];
     w[0] = 1.0;
     for (int m = 1; m <= n_; ++m) {
       double saved = 0.0;
@@ -54,15 +60,13 @@ class PieceEvaluator {
         saved = u * temp;
       }
       w[m] = saved;
-      if (m == n_ - 2) std::copy(w.begin(), w.begin() + m + 1, B[2]);
-      if (m == n_ - 1) std::copy(w.begin(), w.begin() + m + 1, B[1]);
+      if (m == n_ - 2) std::copy(w, w + m + 1, B[2]);
+      if (m == n_ - 1) std::copy(w, w + m + 1, B[1]);
     }
-    std::copy(w.begin(), w.end(), B[0]);
     if (n_ == 2) B[2][0] = 1.0;  // degree-0 bases the recursion above does not reach
     if (n_ == 1) B[1][0] = 1.0;
-    if (n_ == 0) B[0][0] = 1.0;
-    acc_.assign(3 * static_cast<size_t>(dh_), 0.0);
     double* A[3] = {&acc_[0], &acc_[dh_], &acc_[2 * dh_]};
+    std::fill(acc_.begin(), acc_.end(), 0.0);
     const double* rows[3] = {&h0_[j * (n_ + 1) * dh_], h1_.empty() ? nullptr : &h1_[j * n_ * dh_],
                              h2_.empty() ? nullptr : &h2_[j * (n_ - 1) * dh_]};
     const double scale[3] = {1.0, 1.0 / len, 1.0 / (len * len)};
@@ -93,18 +97,25 @@ class PieceEvaluator {
  private:
   int n_, d_, dh_;
   bool rational_;
-  std::vector<double> breaks_, h0_, h1_, h2_, basis_, work_, acc_;
+  size_t piece_ = 0;
+  std::vector<double> breaks_, h0_, h1_, h2_, acc_;
 };
 
 /// Safeguarded Newton on C'(t).(C(t) - q) = 0 from t (E: CurveEvaluator or PieceEvaluator).
 template <class E>
 double footFrom(E& e, int d, double lo, double hi, const double* q, double t, int iterations) {
   const double range = hi - lo;
-  thread_local std::vector<double> D, Dn;  // scratch: this runs once per query and seed
-  D.resize(3 * static_cast<size_t>(d));
-  Dn.resize(3 * static_cast<size_t>(d));
-  e.derivatives(t, 2, D.data());
-  double best = squaredDistance(D.data(), q, d);
+  // Scratch on the stack for the usual dimensions (this runs once per query and seed).
+  constexpr int kStack = 4;
+  double stackD[3 * kStack], stackDn[3 * kStack];
+  std::vector<double> heapD, heapDn;
+  double *D = stackD, *Dn = stackDn;
+  if (d > kStack) {
+    heapD.resize(3 * static_cast<size_t>(d)), heapDn.resize(3 * static_cast<size_t>(d));
+    D = heapD.data(), Dn = heapDn.data();
+  }
+  e.derivatives(t, 2, D);
+  double best = squaredDistance(D, q, d);
   for (int it = 0; it < iterations; ++it) {
     double f = 0.0, fp = 0.0;
     for (int k = 0; k < d; ++k) {
@@ -115,8 +126,8 @@ double footFrom(E& e, int d, double lo, double hi, const double* q, double t, in
     const double step = fp > 0 ? f / fp : (f > 0 ? 1e-3 : (f < 0 ? -1e-3 : 0.0)) * range;
     const double tn = std::clamp(t - step, lo, hi);
     if (tn == t) break;
-    e.derivatives(tn, 2, Dn.data());
-    const double dn = squaredDistance(Dn.data(), q, d);
+    e.derivatives(tn, 2, Dn);
+    const double dn = squaredDistance(Dn, q, d);
     // Newton converges quadratically: a step below 1e-12 of the domain lands on the foot point
     // to rounding, and is taken even if the distance (flat there: it changes by the square of
     // the step) rounds the other way.
@@ -124,12 +135,12 @@ double footFrom(E& e, int d, double lo, double hi, const double* q, double t, in
     if (dn <= best || settled) {
       t = tn;
       best = dn;
-      D.swap(Dn);
+      std::swap(D, Dn);
       if (settled) break;
     } else {  // a step that increased the distance is shortened and retried
       t = std::clamp(t - step / 4, lo, hi);
-      e.derivatives(t, 2, D.data());
-      best = squaredDistance(D.data(), q, d);
+      e.derivatives(t, 2, D);
+      best = squaredDistance(D, q, d);
     }
   }
   return t;
@@ -184,30 +195,19 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
   for (size_t i = 0; i < pieces; ++i)
     for (size_t k = 0; k < S; ++k) ts[i * S + k] = br[i] + (br[i + 1] - br[i]) * double(k) / S;
   ts[count - 1] = br.back();
-  // Per piece the box of the control points that shape it (the convex hull property, which
-  // holds for positive weights too): no point of the piece is nearer than the box.
-  std::vector<double> boxLo(pieces * d, INFINITY), boxHi(pieces * d, -INFINITY);
   {
     CurveEvaluator e(c);
     for (size_t i = 0; i < count; ++i) e.point(ts[i], &ps[i * d]);
-    const int n = c.count(), p = c.degree;
-    for (size_t i = 0; i < pieces; ++i) {
-      const int span = findSpan(c.knots.data(), n, p, br[i], p);
-      for (int j = span - p; j <= span; ++j)
-        for (int k = 0; k < d; ++k) {
-          const double x = c.points[static_cast<size_t>(j) * d + k];
-          boxLo[i * d + k] = std::min(boxLo[i * d + k], x);
-          boxHi[i * d + k] = std::max(boxHi[i * d + k], x);
-        }
-    }
   }
-  // Finer boxes: each piece's samples in up to four runs, each run's box the box of the Bézier
-  // control points of the curve between its end samples (a point inside many piece boxes,
-  // as in a tangled curve, is inside few of these).
-  const size_t runs = std::min<size_t>(4, S);
+  // Each piece's samples in up to four runs, each run's box the box of the Bézier control points
+  // of the curve between its end samples (the convex hull property, which holds for positive
+  // weights too): no point of the run is nearer than its box. A piece's bound is its runs'
+  // smallest. Stored per coordinate (lo of every run, then hi), so that a query measures all
+  // the boxes in one vectorised pass.
+  const size_t runs = std::min<size_t>(4, S), R = pieces * runs;
   std::vector<size_t> runStart(runs + 1);
   for (size_t m = 0; m <= runs; ++m) runStart[m] = m * S / runs;
-  std::vector<double> runLo(pieces * runs * d), runHi(pieces * runs * d);
+  std::vector<double> runLo(R * d), runHi(R * d);  // coordinate k of run r at k * R + r
   {
     const int n = c.degree, dh = c.homogeneousDim();
     const std::vector<Curve> bz = toBezier(c);
@@ -217,26 +217,17 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
       for (size_t m = 0; m < runs; ++m) {
         h = h0;
         restrict(h.data(), n, dh, double(runStart[m]) / S, double(runStart[m + 1]) / S);
-        double* lo = &runLo[(i * runs + m) * d];
-        double* hi = &runHi[(i * runs + m) * d];
-        for (int k = 0; k < d; ++k) lo[k] = INFINITY, hi[k] = -INFINITY;
+        const size_t r = i * runs + m;
+        for (int k = 0; k < d; ++k) runLo[k * R + r] = INFINITY, runHi[k * R + r] = -INFINITY;
         for (int j = 0; j <= n; ++j)
           for (int k = 0; k < d; ++k) {
             const double x = dh > d ? h[j * dh + k] / h[j * dh + d] : h[j * dh + k];
-            lo[k] = std::min(lo[k], x), hi[k] = std::max(hi[k], x);
+            runLo[k * R + r] = std::min(runLo[k * R + r], x);
+            runHi[k * R + r] = std::max(runHi[k * R + r], x);
           }
       }
     }
   }
-  auto boxDistance2 = [d](const double* lo, const double* hi, const double* x) {
-    double s = 0.0;
-    for (int j = 0; j < d; ++j) {
-      const double below = lo[j] - x[j], above = x[j] - hi[j];
-      const double g = below > 0 ? below : (above > 0 ? above : 0.0);
-      s += g * g;
-    }
-    return s;
-  };
   ClosestPoints out;
   out.t.resize(K);
   out.point.resize(K * d);
@@ -245,12 +236,25 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
   const double lo = c.lo(), hi = c.hi();
   detail::parallelChunks(K, [&](size_t b, size_t e) {
     PieceEvaluator ev(c);
-    std::vector<double> d2(count), lb(pieces), D(2 * static_cast<size_t>(d));
+    std::vector<double> d2(count), lb(pieces), runD2(R), D(2 * static_cast<size_t>(d));
     std::vector<size_t> stamp(count, 0);  // d2[i] is this query's when stamp[i] == k + 1
     std::vector<std::pair<double, size_t>> minima;
     for (size_t k = b; k < e; ++k) {
       const double* x = q + k * d;
-      for (size_t i = 0; i < pieces; ++i) lb[i] = boxDistance2(&boxLo[i * d], &boxHi[i * d], x);
+      // The squared distances to all run boxes, coordinate by coordinate (branch-free).
+      std::fill(runD2.begin(), runD2.end(), 0.0);
+      for (int j = 0; j < d; ++j) {
+        const double xj = x[j], *L = &runLo[j * R], *H = &runHi[j * R];
+        for (size_t r = 0; r < R; ++r) {
+          const double g = std::max(std::max(L[r] - xj, xj - H[r]), 0.0);
+          runD2[r] += g * g;
+        }
+      }
+      for (size_t i = 0; i < pieces; ++i) {
+        double m = runD2[i * runs];
+        for (size_t l = 1; l < runs; ++l) m = std::min(m, runD2[i * runs + l]);
+        lb[i] = m;
+      }
       // The piece of the lowest bound first, then the others in order, each skipped when it
       // cannot hold a sample nearer than the nearest so far (one pass, no ordering: a point
       // inside many pieces' boxes, as in a tangled curve, would pop most of a heap).
@@ -268,8 +272,7 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
         // the runs that may hold a sample nearer than the nearest so far
         uint8_t scan[4] = {};
         for (size_t m = 0; m < runs; ++m) {
-          const size_t r = next * runs + m;
-          if (boxDistance2(&runLo[r * d], &runHi[r * d], x) > nearest) continue;
+          if (runD2[next * runs + m] > nearest) continue;
           scan[m] = 1;
           for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
         }
