@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "bezier_detail.hpp"
 #include "lisse/curves/bspline.hpp"
@@ -38,6 +39,19 @@ class PieceEvaluator {
   }
   /// out: (order+1) by dim, order <= 2.
   void derivatives(double t, int order, double* out) {
+    // The homogeneous dimension known at compile time for the usual curves (3-D, 3-D rational
+    // or 2-D rational, 2-D): the loops over it unroll.
+    if (dh_ == 3) return derivativesOf<3>(t, order, out);
+    if (dh_ == 4) return derivativesOf<4>(t, order, out);
+    if (dh_ == 2) return derivativesOf<2>(t, order, out);
+    derivativesOf<0>(t, order, out);
+  }
+  void point(double t, double* out) { derivatives(t, 0, out); }
+
+ private:
+  template <int kDh>
+  void derivativesOf(double t, int order, double* out) {
+    const int dh = kDh > 0 ? kDh : dh_;
     // The piece: most calls (Newton steps) stay in the previous one.
     const size_t pieces = breaks_.size() - 1;
     size_t j = piece_;
@@ -65,18 +79,18 @@ class PieceEvaluator {
     }
     if (n_ == 2) B[2][0] = 1.0;  // degree-0 bases the recursion above does not reach
     if (n_ == 1) B[1][0] = 1.0;
-    double* A[3] = {&acc_[0], &acc_[dh_], &acc_[2 * dh_]};
-    std::fill(acc_.begin(), acc_.end(), 0.0);
-    const double* rows[3] = {&h0_[j * (n_ + 1) * dh_], h1_.empty() ? nullptr : &h1_[j * n_ * dh_],
-                             h2_.empty() ? nullptr : &h2_[j * (n_ - 1) * dh_]};
+    double* A[3] = {&acc_[0], &acc_[dh], &acc_[2 * dh]};
+    for (int c = 0; c < 3 * dh; ++c) acc_[c] = 0.0;
+    const double* rows[3] = {&h0_[j * (n_ + 1) * dh], h1_.empty() ? nullptr : &h1_[j * n_ * dh],
+                             h2_.empty() ? nullptr : &h2_[j * (n_ - 1) * dh]};
     const double scale[3] = {1.0, 1.0 / len, 1.0 / (len * len)};
     for (int k = 0; k <= 2; ++k) {
       const int terms = n_ + 1 - k;
       if (k > order && !rational_) break;
       if (terms <= 0 || !rows[k]) continue;
       for (int i = 0; i < terms; ++i)
-        for (int c = 0; c < dh_; ++c) A[k][c] += B[k][i] * rows[k][i * dh_ + c];
-      for (int c = 0; c < dh_; ++c) A[k][c] *= scale[k];
+        for (int c = 0; c < dh; ++c) A[k][c] += B[k][i] * rows[k][i * dh + c];
+      for (int c = 0; c < dh; ++c) A[k][c] *= scale[k];
     }
     const int d = d_;
     if (!rational_) {
@@ -92,9 +106,6 @@ class PieceEvaluator {
       if (order >= 2) out[2 * d + c] = (A[2][c] - 2 * w1 * c1 - w2 * c0) / w0;
     }
   }
-  void point(double t, double* out) { derivatives(t, 0, out); }
-
- private:
   int n_, d_, dh_;
   bool rational_;
   size_t piece_ = 0;
@@ -102,8 +113,11 @@ class PieceEvaluator {
 };
 
 /// Safeguarded Newton on C'(t).(C(t) - q) = 0 from t (E: CurveEvaluator or PieceEvaluator).
-template <class E>
-double footFrom(E& e, int d, double lo, double hi, const double* q, double t, int iterations) {
+/// kDim > 0: the dimension, known at compile time (it is d).
+template <int kDim = 0, class E>
+double footFrom(E& e, int dimension, double lo, double hi, const double* q, double t,
+                int iterations) {
+  const int d = kDim > 0 ? kDim : dimension;
   const double range = hi - lo;
   // Scratch on the stack for the usual dimensions (this runs once per query and seed).
   constexpr int kStack = 4;
@@ -234,92 +248,104 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
   out.distance.resize(K);
   out.residual.resize(K);
   const double lo = c.lo(), hi = c.hi();
-  detail::parallelChunks(K, [&](size_t b, size_t e) {
-    PieceEvaluator ev(c);
-    std::vector<double> d2(count), lb(pieces), runD2(R), D(2 * static_cast<size_t>(d));
-    std::vector<size_t> stamp(count, 0);  // d2[i] is this query's when stamp[i] == k + 1
-    std::vector<std::pair<double, size_t>> minima;
-    for (size_t k = b; k < e; ++k) {
-      const double* x = q + k * d;
-      // The squared distances to all run boxes, coordinate by coordinate (branch-free).
-      std::fill(runD2.begin(), runD2.end(), 0.0);
-      for (int j = 0; j < d; ++j) {
-        const double xj = x[j], *L = &runLo[j * R], *H = &runHi[j * R];
-        for (size_t r = 0; r < R; ++r) {
-          const double g = std::max(std::max(L[r] - xj, xj - H[r]), 0.0);
-          runD2[r] += g * g;
+  // The query loop with the dimension known at compile time for planar and spatial curves (its
+  // distance loops then unroll), any other dimension at run time.
+  auto queries = [&](auto dimension) {
+    constexpr int kDim = decltype(dimension)::value;
+    const int d = kDim > 0 ? kDim : c.dim;
+    detail::parallelChunks(K, [&](size_t b, size_t e) {
+      PieceEvaluator ev(c);
+      std::vector<double> d2(count), lb(pieces), runD2(R), D(2 * static_cast<size_t>(d));
+      std::vector<size_t> stamp(count, 0);  // d2[i] is this query's when stamp[i] == k + 1
+      std::vector<std::pair<double, size_t>> minima;
+      for (size_t k = b; k < e; ++k) {
+        const double* x = q + k * d;
+        // The squared distances to all run boxes, coordinate by coordinate (branch-free).
+        std::fill(runD2.begin(), runD2.end(), 0.0);
+        for (int j = 0; j < d; ++j) {
+          const double xj = x[j], *L = &runLo[j * R], *H = &runHi[j * R];
+          for (size_t r = 0; r < R; ++r) {
+            const double g = std::max(std::max(L[r] - xj, xj - H[r]), 0.0);
+            runD2[r] += g * g;
+          }
         }
-      }
-      for (size_t i = 0; i < pieces; ++i) {
-        double m = runD2[i * runs];
-        for (size_t l = 1; l < runs; ++l) m = std::min(m, runD2[i * runs + l]);
-        lb[i] = m;
-      }
-      // The piece of the lowest bound first, then the others in order, each skipped when it
-      // cannot hold a sample nearer than the nearest so far (one pass, no ordering: a point
-      // inside many pieces' boxes, as in a tangled curve, would pop most of a heap).
-      const size_t lowest = static_cast<size_t>(std::min_element(lb.begin(), lb.end()) - lb.begin());
-      minima.clear();
-      double nearest = INFINITY;
-      for (size_t step = 0; step < pieces; ++step) {
-        const size_t next = step == 0 ? lowest : step <= lowest ? step - 1 : step;
-        if (lb[next] > nearest) continue;
-        const size_t first = next * S;
-        auto dist2 = [&](size_t i) {
-          if (stamp[i] != k + 1) d2[i] = squaredDistance(&ps[i * d], x, d), stamp[i] = k + 1;
-          return d2[i];
-        };
-        // the runs that may hold a sample nearer than the nearest so far
-        uint8_t scan[4] = {};
-        for (size_t m = 0; m < runs; ++m) {
-          if (runD2[next * runs + m] > nearest) continue;
-          scan[m] = 1;
-          for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
+        for (size_t i = 0; i < pieces; ++i) {
+          double m = runD2[i * runs];
+          for (size_t l = 1; l < runs; ++l) m = std::min(m, runD2[i * runs + l]);
+          lb[i] = m;
         }
-        // their local minima along the piece (neighbours in skipped runs measured as needed)
-        for (size_t m = 0; m < runs; ++m) {
-          if (!scan[m]) continue;
-          for (size_t i = first + runStart[m] + (m > 0 && scan[m - 1]); i <= first + runStart[m + 1]; ++i)
-            if ((i == first || dist2(i) <= dist2(i - 1)) && (i == first + S || dist2(i) <= dist2(i + 1)))
-              minima.emplace_back(dist2(i), i);
+        // The piece of the lowest bound first, then the others in order, each skipped when it
+        // cannot hold a sample nearer than the nearest so far (one pass, no ordering: a point
+        // inside many pieces' boxes, as in a tangled curve, would pop most of a heap).
+        const size_t lowest = static_cast<size_t>(std::min_element(lb.begin(), lb.end()) - lb.begin());
+        minima.clear();
+        double nearest = INFINITY;
+        for (size_t step = 0; step < pieces; ++step) {
+          const size_t next = step == 0 ? lowest : step <= lowest ? step - 1 : step;
+          if (lb[next] > nearest) continue;
+          const size_t first = next * S;
+          auto dist2 = [&](size_t i) {
+            if (stamp[i] != k + 1) d2[i] = squaredDistance(&ps[i * d], x, d), stamp[i] = k + 1;
+            return d2[i];
+          };
+          // the runs that may hold a sample nearer than the nearest so far
+          uint8_t scan[4] = {};
+          for (size_t m = 0; m < runs; ++m) {
+            if (runD2[next * runs + m] > nearest) continue;
+            scan[m] = 1;
+            for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
+          }
+          // their local minima along the piece (neighbours in skipped runs measured as needed)
+          for (size_t m = 0; m < runs; ++m) {
+            if (!scan[m]) continue;
+            for (size_t i = first + runStart[m] + (m > 0 && scan[m - 1]); i <= first + runStart[m + 1]; ++i)
+              if ((i == first || dist2(i) <= dist2(i - 1)) && (i == first + S || dist2(i) <= dist2(i + 1)))
+                minima.emplace_back(dist2(i), i);
+          }
         }
-      }
-      std::sort(minima.begin(), minima.end());
-      minima.erase(std::unique(minima.begin(), minima.end()), minima.end());
-      double bestT = ts[minima[0].second], best = INFINITY;
-      int refined = 0;
-      for (const auto& [sampleD2, i] : minima) {
-        if (refined == seeds) break;
-        // A local minimum between the neighbouring samples is at most about a chord away from
-        // this sample: skip it when even that cannot beat the best foot point found.
-        double reach = 0.0;
-        if (i > 0) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i - 1) * d], d));
-        if (i + 1 < count) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i + 1) * d], d));
-        if (refined > 0 && std::sqrt(sampleD2) - 1.5 * std::sqrt(reach) > std::sqrt(best)) continue;
-        ++refined;
-        const double t = footFrom(ev, d, lo, hi, x, ts[i], iterations);
-        ev.point(t, D.data());
-        const double dd = squaredDistance(D.data(), x, d);
-        if (dd < best) {
-          best = dd;
-          bestT = t;
+        std::sort(minima.begin(), minima.end());
+        minima.erase(std::unique(minima.begin(), minima.end()), minima.end());
+        double bestT = ts[minima[0].second], best = INFINITY;
+        int refined = 0;
+        for (const auto& [sampleD2, i] : minima) {
+          if (refined == seeds) break;
+          // A local minimum between the neighbouring samples is at most about a chord away from
+          // this sample: skip it when even that cannot beat the best foot point found.
+          double reach = 0.0;
+          if (i > 0) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i - 1) * d], d));
+          if (i + 1 < count) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i + 1) * d], d));
+          if (refined > 0 && std::sqrt(sampleD2) - 1.5 * std::sqrt(reach) > std::sqrt(best)) continue;
+          ++refined;
+          const double t = footFrom<kDim>(ev, d, lo, hi, x, ts[i], iterations);
+          ev.point(t, D.data());
+          const double dd = squaredDistance(D.data(), x, d);
+          if (dd < best) {
+            best = dd;
+            bestT = t;
+          }
         }
+        ev.derivatives(bestT, 1, D.data());
+        double dot = 0.0, n1 = 0.0, n2 = 0.0;
+        for (int i = 0; i < d; ++i) {
+          const double r = D[i] - x[i];
+          out.point[k * d + i] = D[i];
+          dot += D[d + i] * r;
+          n1 += D[d + i] * D[d + i];
+          n2 += r * r;
+        }
+        const double dist = std::sqrt(n2), denom = std::sqrt(n1) * dist;
+        out.t[k] = bestT;
+        out.distance[k] = dist;
+        out.residual[k] = (bestT <= lo || bestT >= hi || !(denom > 0)) ? 0.0 : std::abs(dot) / denom;
       }
-      ev.derivatives(bestT, 1, D.data());
-      double dot = 0.0, n1 = 0.0, n2 = 0.0;
-      for (int i = 0; i < d; ++i) {
-        const double r = D[i] - x[i];
-        out.point[k * d + i] = D[i];
-        dot += D[d + i] * r;
-        n1 += D[d + i] * D[d + i];
-        n2 += r * r;
-      }
-      const double dist = std::sqrt(n2), denom = std::sqrt(n1) * dist;
-      out.t[k] = bestT;
-      out.distance[k] = dist;
-      out.residual[k] = (bestT <= lo || bestT >= hi || !(denom > 0)) ? 0.0 : std::abs(dot) / denom;
-    }
-  });
+    });
+  };
+  if (d == 3)
+    queries(std::integral_constant<int, 3>{});
+  else if (d == 2)
+    queries(std::integral_constant<int, 2>{});
+  else
+    queries(std::integral_constant<int, 0>{});
   return out;
 }
 
