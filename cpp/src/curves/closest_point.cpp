@@ -113,10 +113,11 @@ class PieceEvaluator {
 };
 
 /// Safeguarded Newton on C'(t).(C(t) - q) = 0 from t (E: CurveEvaluator or PieceEvaluator).
-/// kDim > 0: the dimension, known at compile time (it is d).
+/// kDim > 0: the dimension, known at compile time (it is d). distance2, when given, receives
+/// the squared distance from q to the curve at the returned parameter.
 template <int kDim = 0, class E>
 double footFrom(E& e, int dimension, double lo, double hi, const double* q, double t,
-                int iterations) {
+                int iterations, double* distance2 = nullptr) {
   const int d = kDim > 0 ? kDim : dimension;
   const double range = hi - lo;
   // Scratch on the stack for the usual dimensions (this runs once per query and seed).
@@ -157,6 +158,7 @@ double footFrom(E& e, int dimension, double lo, double hi, const double* q, doub
       best = squaredDistance(D, q, d);
     }
   }
+  if (distance2) *distance2 = best;  // best is always the distance at t
   return t;
 }
 
@@ -316,9 +318,8 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
           if (i + 1 < count) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i + 1) * d], d));
           if (refined > 0 && std::sqrt(sampleD2) - 1.5 * std::sqrt(reach) > std::sqrt(best)) continue;
           ++refined;
-          const double t = footFrom<kDim>(ev, d, lo, hi, x, ts[i], iterations);
-          ev.point(t, D.data());
-          const double dd = squaredDistance(D.data(), x, d);
+          double dd;
+          const double t = footFrom<kDim>(ev, d, lo, hi, x, ts[i], iterations, &dd);
           if (dd < best) {
             best = dd;
             bestT = t;
