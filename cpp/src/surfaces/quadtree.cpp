@@ -172,7 +172,7 @@ class LeafCorners {
   void mark(int64_t x, int64_t y, int32_t row) {
     if (uint8_t* f = seam(x, y))
       *f = 1;
-    else
+    else if (row >= 0)  // always, when every leaf's corners were looked up (see the caller)
       flag_[row] = 1;
   }
   bool has(int64_t x, int64_t y) const {
