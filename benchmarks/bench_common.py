@@ -24,6 +24,17 @@ def median_time(fn, runs: int, warmup: bool = False) -> float:
     return statistics.median(times)
 
 
+def cpu_seconds(fn, repeat: int = 3) -> float:
+    """Fastest process CPU time of `repeat` calls: on a shared machine wall time also counts the
+    other jobs' turns, CPU time only ours (summed over our threads)."""
+    out = float("inf")
+    for _ in range(repeat):
+        c = time.process_time()
+        fn()
+        out = min(out, time.process_time() - c)
+    return out
+
+
 def best(fn, repeat: int = 5):
     """(fastest seconds of `repeat` calls, the last call's result)."""
     t, out = float("inf"), None

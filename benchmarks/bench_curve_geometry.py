@@ -13,24 +13,12 @@
 from __future__ import annotations
 
 import sys
-import time
 
 import numpy as np
 
-from bench_common import best, row
+from bench_common import best, cpu_seconds, row
 from lisse import curves as C
 from lisse import svg
-
-
-def cpu_seconds(fn, repeat=3):
-    """Fastest process CPU time of `repeat` calls: on a shared machine wall time also counts the
-    other jobs' turns, CPU time only ours (summed over our threads)."""
-    out = float("inf")
-    for _ in range(repeat):
-        c = time.process_time()
-        fn()
-        out = min(out, time.process_time() - c)
-    return out
 
 
 def per_query(label, fn, n, goal_us):

@@ -5,6 +5,8 @@ in this run, printed as ratios.
   bumps (24 x 24 control points) and on the exact NURBS torus: the time of the tessellation
   (tree, tests, welding, the Mesh) vs surface.evaluate(u, v) of the (V, 2) parameters it returns
   (goal <= 2x: the tessellator's bookkeeping and tests cost no more than evaluating its output).
+  Each row also gives the CPU-time ratio (process CPU summed over threads, fastest of the runs):
+  on a shared machine the wall ratio also counts the other jobs' turns.
   For context, without a goal: the uniform grid of about as many points, and the quadtree of a
   surface evaluated in Python (a RevolutionSurface of a function), whose tests run in Python.
 
@@ -20,7 +22,7 @@ import numpy as np
 from lisse import curves as C
 from lisse import surfaces as S
 
-from bench_common import median_time, row
+from bench_common import cpu_seconds, median_time, row
 
 
 def bumpy_sheet(n=24, seed=1):
@@ -63,6 +65,9 @@ def main(argv=None):
         ours = median_time(lambda: run(surface), args.runs)
         anchor = median_time(lambda: surface.evaluate(u, v), args.runs, warmup=True)
         ratio = row(f"{label} ({mesh.n_vertices:,} points)", ours, anchor, goal, width=66)
+        cpu = (cpu_seconds(lambda: run(surface), args.runs)
+               / cpu_seconds(lambda: surface.evaluate(u, v), args.runs))
+        print(f"  {'':<66} CPU-time ratio {cpu:5.2f}")
         ok &= goal is None or ratio <= goal
     return 0 if ok else 1
 
