@@ -9,30 +9,95 @@ import numpy as np
 _INT32_MAX = np.iinfo(np.int32).max
 
 
-def _float_array(value, name):
+class ArrayTypeError(TypeError, ValueError):
+    """An argument that should hold numbers holds text, bytes, Python objects, complex numbers,
+    booleans, records or dates. A TypeError, and a ValueError as these checks raised before."""
+
+
+# numpy dtype kinds that are not real numbers, as a message names them
+_NOT_NUMBERS = {"U": "text", "S": "bytes", "O": "Python objects", "c": "complex numbers",
+                "b": "booleans", "V": "records (a structured dtype)", "M": "dates",
+                "m": "time spans"}
+
+
+def as_array(value, name):
+    """np.asarray(value) with lisse's words for what numpy cannot hold as one array: a ragged
+    nesting, more than 64 levels, a text or bytes scalar (never a character array)."""
+    if isinstance(value, (str, bytes, bytearray)):
+        raise ArrayTypeError(f"{name}: expected a numeric array, got {type(value).__name__} "
+                             f"{shown(value, 40)}")
     try:
-        a = np.asarray(value)
-    except Exception as exc:  # ragged nested lists, objects numpy cannot hold
-        raise ValueError(f"{name}: cannot be read as a numeric array ({exc})") from None
-    if a.dtype == object or not (np.issubdtype(a.dtype, np.number) or a.dtype == bool):
-        raise ValueError(f"{name}: expected a numeric array, got dtype {a.dtype}")
-    if np.issubdtype(a.dtype, np.complexfloating):
-        raise ValueError(f"{name}: complex values are not accepted")
-    return np.ascontiguousarray(a, dtype=np.float64)
+        return np.asarray(value)
+    except RecursionError:
+        raise ValueError(f"{name}: expected an array of numbers, got a nesting too deep to "
+                         f"read") from None
+    except (ValueError, TypeError) as exc:
+        text = str(exc)
+        why = ("rows of different lengths (a ragged nesting)" if "inhomogeneous" in text
+               else "a nesting deeper than 64 levels" if "dimension" in text
+               else f"a {type(value).__name__} that is not an array")
+        raise ValueError(f"{name}: expected an array of numbers, got {why}") from None
+
+
+def _refuse_kind(a, name, expected="a numeric array"):
+    what = _NOT_NUMBERS.get(a.dtype.kind, f"dtype {a.dtype}")
+    flat = a.reshape(-1)
+    if a.dtype.kind == "O":  # the first element that is not a number (error path only)
+        odd = (x for x in flat if not isinstance(x, numbers.Real) or isinstance(x, bool))
+        first = f" such as {shown(next(odd, flat[0] if a.size else None), 40)}"
+    else:
+        first = f" such as {shown(flat[:1].tolist()[0], 40)}" if a.size and a.dtype.kind in "USc" else ""
+    raise ArrayTypeError(f"{name}: expected {expected}, got {what}{first} (dtype {a.dtype})")
+
+
+def real_array(value, name, dtype=np.float64, convert=True):
+    """value as a C-contiguous array of real numbers (float64 unless told), any shape (the
+    caller checks it); ArrayTypeError naming `name` for text, bytes, objects, complex numbers,
+    booleans, records and dates, ValueError for ragged nestings, in lisse's words, never
+    numpy's (a string array of digits is refused, not parsed). convert=False: the kind is
+    checked but the array returned as it is (a huge zero-stride view is not copied before the
+    caller has checked what its copy would cost)."""
+    a = as_array(value, name)
+    if a.dtype.kind not in "iuf":
+        _refuse_kind(a, name)
+    if not convert:
+        return a
+    return a.astype(dtype, order="C", copy=False)  # keeps a 0-d array 0-d
+
+
+def real_vector(value, name, sizes=None):
+    """A 1-D float64 array (a point, a center, a knot vector); `sizes`: the lengths accepted."""
+    a = real_array(value, name)
+    if a.ndim != 1 or (sizes is not None and a.shape[0] not in sizes):
+        want = "a 1-D array" if sizes is None else " or ".join(map(str, sizes)) + " numbers"
+        raise ValueError(f"{name}: expected {want}, got shape {a.shape}")
+    return a
+
+
+def real_number(value, name):
+    """One real number as a Python float (a 0-d or one-element real array too); ArrayTypeError
+    naming `name` for text, None, booleans, complex numbers and other objects."""
+    if isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_)):
+        return float(value)
+    if isinstance(value, np.ndarray) and value.size == 1 and value.dtype.kind in "iuf":
+        return float(value.reshape(-1)[0])
+    raise ArrayTypeError(f"{name}: expected a real number, got {type(value).__name__} "
+                         f"{shown(value, 40)}")
+
+
+def _float_array(value, name):
+    return real_array(value, name)
 
 
 def _int_array(value, name):
-    try:
-        a = np.asarray(value)
-    except Exception as exc:
-        raise ValueError(f"{name}: cannot be read as an integer array ({exc})") from None
-    if a.size == 0:
+    a = as_array(value, name)
+    if a.size == 0 and a.dtype.kind in "iufO":  # [] is float64, [[]] too: no indices at all
         return np.zeros(a.shape, dtype=np.int32)
-    if np.issubdtype(a.dtype, np.floating):
+    if a.dtype.kind == "f":
         if not np.all(np.isfinite(a)) or np.any(a != np.round(a)):
             raise ValueError(f"{name}: expected integer indices, got non-integral values")
-    elif not np.issubdtype(a.dtype, np.integer):
-        raise ValueError(f"{name}: expected integer indices, got dtype {a.dtype}")
+    elif a.dtype.kind not in "iu":
+        _refuse_kind(a, name, "integer indices")
     if a.min() < 0:
         bad = int(np.argmax(a.reshape(-1) < 0))
         raise ValueError(f"{name}: negative index {a.reshape(-1)[bad]} at position {bad}")
@@ -99,9 +164,17 @@ def float_vector(value, count, name):
 
 
 def bool_vector(value, count, name):
-    a = np.asarray(value)
+    """Booleans, or numbers 0 / 1 (never text: "no" is not True)."""
+    a = as_array(value, name)
     if a.shape != (count,):
         raise ValueError(f"{name}: expected shape ({count},), got {a.shape}")
+    if a.dtype.kind != "b":
+        if a.dtype.kind not in "iuf":
+            _refuse_kind(a, name, "booleans")
+        if a.size and not np.isin(a, (0, 1)).all():
+            bad = int(np.argmax(~np.isin(a, (0, 1))))
+            raise ValueError(f"{name}: expected booleans (or 0 / 1), got {a[bad]!r} at position "
+                             f"{bad}")
     return a.astype(bool).astype(np.uint8).tolist()
 
 
@@ -162,6 +235,24 @@ def path_argument(path, name="path"):
     if not isinstance(path, (str, bytes, os.PathLike)):
         raise TypeError(f"{name}: expected str, bytes or os.PathLike, got {type(path).__name__}")
     return path
+
+
+def regular_file(path):
+    """Refuses, before any reader sees it, a path to a device, socket or FIFO: /dev/zero and
+    /dev/urandom never end (a reader would fill memory or never return), a FIFO may block
+    forever. A path that cannot be examined is left to the reader, whose message names it."""
+    import os
+    import stat
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        return path
+    if stat.S_ISREG(mode) or stat.S_ISDIR(mode):
+        return path
+    kind = ("a character device" if stat.S_ISCHR(mode) else "a block device" if stat.S_ISBLK(mode)
+            else "a FIFO" if stat.S_ISFIFO(mode) else "a socket" if stat.S_ISSOCK(mode)
+            else "not a regular file")
+    raise OSError(f"cannot read '{os.fsdecode(path)}': {kind}, not a regular file")
 
 
 def shown(value, limit=80):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
-from ._validate import _int_array, mesh_argument
+from ._validate import _int_array, mesh_argument, real_array, real_number
 
 
 def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh":
@@ -17,7 +17,7 @@ def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh"
     >>> lisse.from_soup(tri).n_vertices
     4
     """
-    c = np.asarray(corners, dtype=np.float64)
+    c = real_array(corners, "corners")
     if c.ndim == 3 and c.shape[2] == 3:
         if face_sizes is not None:
             raise ValueError("face_sizes: not needed for an (F, k, 3) soup")
@@ -28,6 +28,7 @@ def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.Mesh"
     sizes = _int_array(face_sizes, "face_sizes").reshape(-1)  # checked at full width
     if int(sizes.sum()) != c.shape[0]:
         raise ValueError(f"face_sizes: sum {int(sizes.sum())} != {c.shape[0]} corners")
+    tolerance = real_number(tolerance, "tolerance")
     if not np.isfinite(tolerance) or tolerance < 0:
         raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance}")
     if not np.all(np.isfinite(c)):

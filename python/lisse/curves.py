@@ -27,7 +27,7 @@ from math import comb
 import numpy as np
 
 from . import _lisse
-from ._validate import check_elements, count_argument
+from ._validate import check_elements, count_argument, real_array, real_number, real_vector
 
 _k = _lisse.curves
 _INT32_MAX = 2**31 - 1  # the kernels take int
@@ -57,7 +57,7 @@ def _warn_clamped(asked, used, what):
 
 
 def _tolerance(tolerance):
-    tolerance = float(tolerance)
+    tolerance = real_number(tolerance, "tolerance")
     if not tolerance > 0:
         raise ValueError(f"tolerance must be > 0, got {tolerance}")
     return tolerance
@@ -74,10 +74,7 @@ def _count(value, name, lo=0, hi=_INT32_MAX):
 # ----------------------------------------------------------------------------- validation helpers
 
 def _points(a, name="control_points", ndim=2, min_rows=1):
-    try:
-        p = np.asarray(a, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"{name}: expected an array of numbers ({e})") from None
+    p = real_array(a, name)
     if ndim == 2 and p.ndim == 1:
         p = p[:, None]
     if p.ndim != ndim:
@@ -90,13 +87,20 @@ def _points(a, name="control_points", ndim=2, min_rows=1):
     return np.ascontiguousarray(p)
 
 
+def _same_shape_points(*named):
+    """Points given one by one (name, value): 1-D real arrays of one length."""
+    out = [real_vector(v, n) for n, v in named]
+    for (n, _), a in zip(named[1:], out[1:]):
+        if a.shape != out[0].shape:
+            raise ValueError(f"{n}: expected {out[0].shape[0]} coordinates like {named[0][0]}, "
+                             f"got {a.shape[0]}")
+    return out
+
+
 def _weights(w, shape, name="weights"):
     if w is None:
         return None
-    try:
-        w = np.asarray(w, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"{name}: expected numbers ({e})") from None
+    w = real_array(w, name)
     if w.shape != tuple(shape):
         raise ValueError(f"{name}: expected shape {tuple(shape)}, got {w.shape}")
     if not np.all(np.isfinite(w)) or np.any(w <= 0):
@@ -107,10 +111,7 @@ def _weights(w, shape, name="weights"):
 
 def _params(t, name="t"):
     """-> (contiguous 1-D float64, was_scalar)."""
-    try:
-        a = np.asarray(t, dtype=np.float64)
-    except (TypeError, ValueError) as e:
-        raise ValueError(f"{name}: expected numbers ({e})") from None
+    a = real_array(t, name)
     if a.ndim > 1:
         raise ValueError(f"{name}: expected a scalar or a 1-D array, got shape {a.shape}")
     return np.ascontiguousarray(a.reshape(-1)), a.ndim == 0
@@ -398,15 +399,18 @@ class Bezier(_Curve):
 def conic(p0, p1, p2, w):
     """The conic arc as a rational quadratic Bézier with middle weight w > 0 (ellipse w < 1,
     parabola w = 1, hyperbola w > 1)."""
-    return Bezier(np.array([p0, p1, p2], float), [1.0, float(w), 1.0])
+    P = _same_shape_points(("p0", p0), ("p1", p1), ("p2", p2))
+    return Bezier(P, [1.0, real_number(w, "w"), 1.0])
 
 
 def circular_arc(center, radius, start_angle, end_angle):
     """An exact circular arc in the plane (angles in radians, end > start, sweep <= 2 pi) as a
     quadratic NURBS (one rational piece per quarter turn or less)."""
-    c = np.asarray(center, float).reshape(-1)
+    c = real_array(center, "center").reshape(-1)
     if c.shape != (2,):
         raise ValueError("center: circular_arc takes a 2-D center")
+    radius, start_angle, end_angle = (real_number(v, n) for v, n in (
+        (radius, "radius"), (start_angle, "start_angle"), (end_angle, "end_angle")))
     if not radius > 0:
         raise ValueError(f"radius must be > 0, got {radius}")
     sweep = end_angle - start_angle
@@ -439,9 +443,10 @@ def nurbs_circle(center=(0.0, 0.0), radius=1.0, normal=None):
     >>> float(np.abs(np.linalg.norm(c.evaluate(np.linspace(0, 1, 1001)), axis=1) - 1).max()) < 1e-15
     True
     """
-    c = np.asarray(center, float).reshape(-1)
+    c = real_array(center, "center").reshape(-1)
     if c.shape not in ((2,), (3,)):
         raise ValueError(f"center: expected 2 or 3 coordinates, got {c.shape}")
+    radius = real_number(radius, "radius")
     if not (np.isfinite(radius) and radius > 0):
         raise ValueError(f"radius must be finite and > 0, got {radius}")
     unit = np.array([[1, 0], [1, 1], [0, 1], [-1, 1], [-1, 0], [-1, -1], [0, -1], [1, -1], [1, 0]],
@@ -451,7 +456,7 @@ def nurbs_circle(center=(0.0, 0.0), radius=1.0, normal=None):
     knots = np.array([0, 0, 0, .25, .25, .5, .5, .75, .75, 1, 1, 1])
     if c.shape == (2,):
         return BSpline(c + radius * unit, knots, 2, w)
-    n = np.array([0, 0, 1.0]) if normal is None else np.asarray(normal, float)
+    n = np.array([0, 0, 1.0]) if normal is None else real_array(normal, "normal")
     if n.shape != (3,) or not np.linalg.norm(n) > 0:
         raise ValueError("normal: expected a non-zero 3-vector")
     n = n / np.linalg.norm(n)
@@ -469,7 +474,7 @@ def nurbs_circle(center=(0.0, 0.0), radius=1.0, normal=None):
 def hermite_to_bezier(p0, m0, p1, m1):
     """Cubic Hermite data (points and derivatives at t = 0, 1) -> Bézier control points (4, d):
     p0, p0 + m0/3, p1 - m1/3, p1."""
-    p0, m0, p1, m1 = (np.asarray(x, float) for x in (p0, m0, p1, m1))
+    p0, m0, p1, m1 = _same_shape_points(("p0", p0), ("m0", m0), ("p1", p1), ("m1", m1))
     return np.array([p0, p0 + m0 / 3, p1 - m1 / 3, p1])
 
 
@@ -482,7 +487,7 @@ def geometric_hermite(p0, d0, p1, d1, lengths=None):
     """Geometric Hermite cubic: only tangent *directions* d0, d1 are given; their magnitudes are
     `lengths` (two numbers) or, by default, the chord length |p1 - p0| (which reproduces circular
     arcs well for moderate turning angles)."""
-    p0, d0, p1, d1 = (np.asarray(x, float) for x in (p0, d0, p1, d1))
+    p0, d0, p1, d1 = _same_shape_points(("p0", p0), ("d0", d0), ("p1", p1), ("d1", d1))
     for name, d in (("d0", d0), ("d1", d1)):
         if not np.linalg.norm(d) > 0:
             raise ValueError(f"{name}: tangent direction must be non-zero")
@@ -521,8 +526,8 @@ def knot_vector_kind(knots, degree):
     """Classifies a knot vector with the one documented tolerance (KNOT_TOLERANCE times the
     domain length): returns a set of words among "clamped", "unclamped", "uniform",
     "non-uniform"."""
-    U = np.asarray(knots, float)
-    p = int(degree)
+    U = real_vector(knots, "knots")
+    p = _count(degree, "degree")
     n = len(U) - p - 1
     L = U[n] - U[p]
     tol = KNOT_TOLERANCE * L
@@ -539,14 +544,14 @@ def knot_vector_kind(knots, degree):
 def bspline_basis(knots, degree, t, order=0, outside="error"):
     """Cox-de Boor basis (or order-th derivatives) at t (N,): (values (N, degree+1), spans (N,));
     values[i, j] belongs to basis function spans[i] - degree + j."""
-    U = np.ascontiguousarray(np.asarray(knots, float))
+    U = real_vector(knots, "knots")
     t, _ = _params(t)
     return _k.bspline_basis(U, _count(degree, "degree"), t, _order(order), _outside(outside))
 
 
 def bspline_basis_matrix(knots, degree, t, order=0, outside="error"):
     """Dense (N, n_control) matrix of all basis functions at t."""
-    U = np.asarray(knots, float)
+    U = real_vector(knots, "knots")
     vals, spans = bspline_basis(U, degree, t, order, outside)
     n = len(U) - degree - 1
     M = np.zeros((len(spans), n))
@@ -570,12 +575,7 @@ class BSpline(_Curve):
     def __init__(self, control_points, knots, degree, weights=None):
         self.control_points = _points(control_points)
         self.degree = _count(degree, "degree")
-        try:
-            U = np.asarray(knots, dtype=np.float64)
-        except (TypeError, ValueError) as e:
-            raise ValueError(f"knots: expected numbers ({e})") from None
-        if U.ndim != 1:
-            raise ValueError(f"knots: expected a 1-D array, got shape {U.shape}")
+        U = real_vector(knots, "knots")
         self.knots = np.ascontiguousarray(U)
         _k.validate_knots(self.knots, len(self.control_points), self.degree, "knots")
         self.weights = _weights(weights, (len(self.control_points),))
@@ -602,7 +602,8 @@ class BSpline(_Curve):
         if m < degree + 1:
             raise ValueError(f"control_points: a periodic degree-{degree} curve needs > {degree} points")
         P = np.vstack([p, p[:degree]])
-        w = None if weights is None else np.r_[np.asarray(weights, float), np.asarray(weights, float)[:degree]]
+        w = None if weights is None else real_vector(weights, "weights")
+        w = None if w is None else np.r_[w, w[:degree]]
         n = len(P)
         knots = np.arange(-degree, n + 1, dtype=float) / m
         return cls(P, knots, degree, w)
@@ -664,7 +665,7 @@ class BSpline(_Curve):
 
     def refine(self, new_knots):
         """Knot refinement: inserts every value of new_knots (repeats allowed)."""
-        x = np.ascontiguousarray(np.asarray(new_knots, dtype=np.float64).reshape(-1))
+        x = real_array(new_knots, "new_knots").reshape(-1)
         P, w, U = _k.refine_knots(self.control_points, self.weights, self.knots, self.degree, x)
         return BSpline._trusted(P, U, self.degree, w)
 

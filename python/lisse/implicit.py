@@ -26,7 +26,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import shown
+from ._validate import real_array, shown
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -109,7 +109,7 @@ class Function:
         return self.expression
 
     def _points(self, points, name="points"):
-        p = np.ascontiguousarray(points, dtype=np.float64)
+        p = real_array(points, name)
         if p.ndim == 1 and self.dims > 1 and p.shape[0] == self.dims:
             p = p.reshape(1, -1)
         if p.ndim == 1:
@@ -257,10 +257,7 @@ def maximum(a, b):
 # ---- validation -------------------------------------------------------------------------------
 
 def _box(box, dims):
-    try:
-        b = np.asarray(box, dtype=np.float64).ravel()
-    except (TypeError, ValueError):
-        raise ValueError(f"box: expected {2 * dims} numbers (x0, x1, ...), got {box!r}") from None
+    b = real_array(box, "box").ravel()
     if b.size != 2 * dims:
         raise ValueError(f"box: expected {2 * dims} numbers (min, max per axis), got {b.size}")
     if not np.isfinite(b).all():
@@ -512,7 +509,7 @@ class RegionResult(_LazyQuadtree):
 
     def classify(self, points):
         """-1 inside, +1 outside, 0 boundary / undecided for points (N, 2), by the cells."""
-        p = np.ascontiguousarray(points, dtype=np.float64)
+        p = real_array(points, "points")
         if p.ndim != 2 or p.shape[1] != 2:
             raise ValueError(f"points: expected shape (N, 2), got {np.shape(points)}")
         return self.quadtree._tree.classify(p)
@@ -602,7 +599,7 @@ def _num(v):
 
 
 def _vec(v, n=3, name="center"):
-    a = np.asarray(v, float).ravel()
+    a = real_array(v, name).ravel()
     if a.size != n or not np.isfinite(a).all():
         raise ValueError(f"{name}: expected {n} finite numbers, got {v!r}")
     return [_num(c) for c in a]
@@ -649,7 +646,7 @@ def torus(major=1.0, minor=0.3, center=(0, 0, 0)) -> Function:
 
 def capsule(a=(0, 0, -1), b=(0, 0, 1), radius=0.5) -> Function:
     """Signed distance to the segment a-b minus radius (a capsule, negative inside); a != b."""
-    A, B = np.asarray(a, float).ravel(), np.asarray(b, float).ravel()
+    A, B = real_array(a, "a").ravel(), real_array(b, "b").ravel()
     pa, d = _vec(A, name="a"), B - A
     if d.size != 3 or not np.isfinite(d).all() or not (d @ d) > 0:
         raise ValueError(f"a, b: expected two distinct finite points, got {a!r}, {b!r}")
@@ -716,8 +713,11 @@ def point_in_polygon(polygon, points):
     (m,) bool. Even-odd rule; the half-open test (yi > ty) != (yj > ty) counts a vertex on the
     ray once; points exactly on an edge get an unspecified (but deterministic) answer. Several
     loops (holes) can be concatenated with returns to each loop's start."""
-    v = np.asarray(polygon, float)
-    p = np.asarray(points, float).reshape(-1, 2)
+    v = real_array(polygon, "polygon")
+    p = real_array(points, "points")
+    if p.size % 2:
+        raise ValueError(f"points: expected shape (m, 2), got {p.shape}")
+    p = p.reshape(-1, 2)
     if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
         raise ValueError("polygon: expected (n >= 3, 2)")
     if not (np.isfinite(v).all() and np.isfinite(p).all()):
@@ -743,10 +743,10 @@ def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
     where order is the least-squares slope of log(w(F) - w(f)) against log(h) (1 for Moore's
     form, 2 for the centred forms in theory)."""
     f = _as_function(f)
-    c = np.asarray(point, float).ravel()
+    c = real_array(point, "point").ravel()
     if c.size != f.dims or not np.isfinite(c).all():
         raise ValueError(f"point: expected {f.dims} finite coordinates, got {point!r}")
-    hs = np.asarray(sizes, float).ravel()
+    hs = real_array(sizes, "sizes").ravel()
     if not (hs.size >= 2 and np.isfinite(hs).all() and (hs > 0).all()):
         raise ValueError("sizes: expected at least two positive half-widths")
     samples = _int("samples", samples, 3, 4001 if f.dims <= 2 else 201)

@@ -14,7 +14,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import option_word, shown
+from ._validate import as_array, option_word, real_array, shown
 from .memory import check_memory
 from .subdivision import (BACKENDS, FVAR_MODES, MAX_LEVELS, _fvar_data, _fvar_mode, _resolve,
                           refine_face_varying)
@@ -96,10 +96,10 @@ class SubdivisionSurface:
     limit_points = vertex_limits  # the former name, kept as an alias
 
     def _locations(self, faces, uv):
-        f = np.asarray(faces)
+        f = as_array(faces, "faces")
         if f.ndim != 1 or not (np.issubdtype(f.dtype, np.integer) or f.size == 0):
             raise ValueError(f"faces: expected a 1-D integer array, got shape {f.shape} dtype {f.dtype}")
-        a = np.asarray(uv, dtype=np.float64)
+        a = real_array(uv, "uv")
         if a.ndim != 2 or a.shape != (f.shape[0], 2):
             raise ValueError(f"uv: expected shape ({f.shape[0]}, 2), got {a.shape}")
         # range-checked at full width (int64 / uint64) before the int32 the kernel takes
@@ -144,7 +144,7 @@ class SubdivisionSurface:
 
         >>> tess, normals = lisse.SubdivisionSurface(lisse.shapes.cube()).tessellate(8)"""
         nf = self.mesh.n_faces
-        r = np.asarray(rate)
+        r = as_array(rate, "rate")
         if r.dtype == object or not (np.issubdtype(r.dtype, np.integer) or r.size == 0) \
                 or r.ndim > 1 or (r.ndim == 1 and r.shape[0] != nf):
             raise ValueError(f"rate: expected an integer or one per face ({nf}), got {rate!r}")
@@ -176,7 +176,7 @@ class SubdivisionSurface:
         KeyboardInterrupt.
 
         Returns (faces (P,), uv (P,2), positions (P,3), distances (P,))."""
-        q = np.asarray(points, dtype=np.float64)
+        q = real_array(points, "points")
         if q.ndim != 2 or q.shape[1] != 3:
             raise ValueError(f"points: expected shape (P, 3), got {q.shape}")
         if not np.isfinite(q).all():

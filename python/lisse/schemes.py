@@ -33,7 +33,7 @@ import numbers
 import numpy as np
 
 from . import _lisse
-from ._validate import shown
+from ._validate import _int_array, real_array, shown
 
 SURFACE_SCHEMES = ("doo-sabin", "sqrt3", "four-eight", "butterfly", "midpoint", "loop-warren")
 CURVE_SCHEMES = ("chaikin", "de-rham", "lane-riesenfeld", "cubic-bspline", "four-point")
@@ -96,7 +96,7 @@ holes or bad words;
 
 
 def _curve_points(points):
-    p = np.asarray(points, dtype=np.float64)
+    p = real_array(points, "points")
     if p.ndim != 2 or p.shape[0] < 2 or not 1 <= p.shape[1] <= 4:
         raise ValueError(f"points: expected shape (N, d) with N >= 2 and d in 1..4, got {p.shape}")
     if not np.isfinite(p).all():
@@ -107,7 +107,7 @@ def _curve_points(points):
 def _corner_set(corners, n):
     if corners is None:
         return []
-    c = np.unique(np.asarray(corners, dtype=np.int64).ravel())
+    c = np.unique(_int_array(corners, "corners").ravel().astype(np.int64))
     if c.size and (c.min() < 0 or c.max() >= n):
         raise ValueError(f"corners: indices must be in 0..{n - 1}, got {c.tolist()}")
     return [int(i) for i in c]
@@ -198,6 +198,7 @@ def icosphere_table(levels=range(5), radius: float = 1.0):
     vertex_deviation). deviation = the largest distance of the flat triangles from the sphere
     over the whole surface (radius minus the closest approach of any triangle to the centre);
     vertex_deviation = the same measured only at vertices (0: they are on the sphere)."""
+    levels = _int_array(levels, "levels").ravel().tolist()  # lisse's words for text, objects
     return [dict(level=int(level), **_lisse.schemes.sphere_fit(icosphere(level, radius),
                                                                float(radius)))
             for level in levels]

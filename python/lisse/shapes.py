@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
-from ._validate import check_elements, count_argument
+from ._validate import check_elements, count_argument, real_array
 
 # bytes per face of a procedural cage (its numpy arrays and the half-edge Mesh): huge counts are
 # refused by the memory limit before anything is built
@@ -77,7 +77,7 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.Mesh
     capped by a single pole vertex at each end whose radius is 0. ring_sharpness: one value per
     profile point (0 = smooth) to sharpen the ring of edges at that height."""
     segments = count_argument(segments, "segments", 3)
-    prof = np.asarray(profile, float)
+    prof = real_array(profile, "profile")
     if prof.ndim != 2 or prof.shape[1] != 2 or not np.isfinite(prof).all():
         raise ValueError(f"profile: expected finite (radius, z) pairs, got shape {prof.shape}")
     check_elements(len(prof) * segments, f"revolution: {segments} segments", _FACE_BYTES)

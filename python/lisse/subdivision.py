@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import option_word, shown
+from ._validate import _int_array, as_array, option_word, real_array, shown
 from .memory import check_memory
 
 OPENSUBDIV_SCHEMES = ("catmull-clark", "loop", "bilinear")
@@ -197,9 +197,7 @@ class SubdivisionPlan:
         out: an optional C-contiguous float64 array of the result's shape to write into (no
         allocation: reuse it frame after frame); it is returned.
         progress: True (tqdm bar) or a callable(done, total), as for lisse.subdivide."""
-        a = np.asarray(values)
-        if a.dtype == object or not np.issubdtype(a.dtype, np.number):
-            raise ValueError(f"values: expected a numeric array, got dtype {a.dtype}")
+        a = real_array(values, "values", convert=False)
         flat = a.ndim == 1
         if a.ndim not in (1, 2) or a.shape[0] != self.n_base_vertices:
             raise ValueError(f"values: expected shape ({self.n_base_vertices},) or "
@@ -294,16 +292,17 @@ def _fvar_data(mesh, values, indices):
         values, indices = mesh.uv, mesh.uv_indices
         if values is None:
             raise ValueError("values: the mesh has no face-varying data (OBJ vt)")
-    v = np.ascontiguousarray(values, dtype=np.float64)
+    v = real_array(values, "values")
     if v.ndim == 1:
         v = v[:, None]
     if v.ndim != 2 or v.shape[1] < 1:
         raise ValueError(f"values: expected shape (T, d), got {v.shape}")
     idx = indices
     if isinstance(idx, (list, tuple)) and idx and not np.isscalar(idx[0]):
-        idx = np.concatenate([np.asarray(x).ravel() for x in idx])
-    idx = np.asarray(idx).ravel()
+        idx = np.concatenate([as_array(x, "indices").ravel() for x in idx])
+    idx = as_array(idx, "indices").ravel()
     if idx.size and not np.issubdtype(idx.dtype, np.integer):
+        _int_array(idx, "indices")  # lisse's words for text, objects, booleans, fractions
         raise ValueError(f"indices: expected integers, got dtype {idx.dtype}")
     if idx.size and (idx.min() < 0 or idx.max() >= len(v)):
         raise ValueError(f"indices: values out of range 0..{len(v) - 1}")

@@ -25,7 +25,7 @@ import numpy as np
 
 from . import _lisse
 from ._pickling import ByConstructorArguments
-from ._validate import check_elements, mesh_argument, shown
+from ._validate import check_elements, mesh_argument, real_array, real_vector, shown
 from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _params, _points,
                      _weights, circular_arc, nurbs_circle)
 
@@ -111,10 +111,8 @@ class BSplineSurface(_Surface):
         self.control_points = _points(control_points, ndim=3)
         nu, nv, _ = self.control_points.shape
         self.degree_u, self.degree_v = _count(degree_u, "degree_u"), _count(degree_v, "degree_v")
-        self.knots_u = np.ascontiguousarray(np.asarray(knots_u, float))
-        self.knots_v = np.ascontiguousarray(np.asarray(knots_v, float))
-        if self.knots_u.ndim != 1 or self.knots_v.ndim != 1:
-            raise ValueError("knots_u, knots_v: expected 1-D arrays")
+        self.knots_u = real_vector(knots_u, "knots_u")
+        self.knots_v = real_vector(knots_v, "knots_v")
         _k.validate_knots(self.knots_u, nu, self.degree_u, "knots_u")
         _k.validate_knots(self.knots_v, nv, self.degree_v, "knots_v")
         self.weights = _weights(weights, (nu, nv))
@@ -179,8 +177,9 @@ def nurbs_sphere(center=(0.0, 0.0, 0.0), radius=1.0):
     """The exact sphere: a revolved semicircle (u from the south to the north pole, v around)."""
     if not radius > 0:
         raise ValueError(f"radius must be > 0, got {radius}")
+    c = real_vector(center, "center", (3,))
     s = nurbs_revolve(circular_arc((0.0, 0.0), radius, -np.pi / 2, np.pi / 2))
-    s.control_points = np.ascontiguousarray(s.control_points + np.asarray(center, float))
+    s.control_points = np.ascontiguousarray(s.control_points + c)
     return s
 
 
@@ -189,8 +188,9 @@ def nurbs_torus(center=(0.0, 0.0, 0.0), major=1.0, minor=0.25):
     `major`."""
     if not 0 < minor < major:
         raise ValueError(f"need 0 < minor < major, got minor={minor}, major={major}")
+    c = real_vector(center, "center", (3,))
     s = nurbs_revolve(nurbs_circle((major, 0.0), minor))
-    s.control_points = np.ascontiguousarray(s.control_points + np.asarray(center, float))
+    s.control_points = np.ascontiguousarray(s.control_points + c)
     s.closed_u = True
     return s
 
@@ -231,7 +231,9 @@ class BezierTriangle:
 
     def evaluate_barycentric(self, lam):
         """Points at barycentric coordinates lam (N, 3) summing to 1 (lam[:, 1] = s, lam[:, 2] = t)."""
-        lam = np.asarray(lam, float)
+        lam = real_array(lam, "lam")
+        if lam.ndim != 2 or lam.shape[1] != 3:
+            raise ValueError(f"lam: expected shape (N, 3), got {lam.shape}")
         return self.evaluate(lam[:, 1], lam[:, 2])
 
 
@@ -490,7 +492,7 @@ def parametric_deviation(surface, mesh, uv, samples=4):
     |S(sum b_i uv_i) - sum b_i P_i|. The measure the adaptive tessellators' tolerance bounds."""
     mesh_argument(mesh)
     return _ks.parametric_deviation(_kernel(surface), mesh,
-                                    np.ascontiguousarray(uv, dtype=np.float64),
+                                    real_array(uv, "uv"),
                                     _count(samples, "samples", 1))
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
+from ._validate import real_array
 from .curves import DEFAULT_MAX_POINTS, Bezier, _count, _tolerance, _warn_clamped
 
 
@@ -156,8 +157,17 @@ def flatten_path(path, tolerance, max_points=DEFAULT_MAX_POINTS):
 
 def polygon_area(polylines):
     """Signed area enclosed by closed polylines (shoelace; counter-clockwise positive)."""
+    if isinstance(polylines, np.ndarray) and polylines.ndim == 2:
+        polylines = [polylines]  # one (k, 2) polyline
+    if not isinstance(polylines, (list, tuple, np.ndarray)) or \
+            isinstance(polylines, np.ndarray) and polylines.ndim == 0:
+        raise TypeError(f"polylines: expected a list of (k, 2) arrays, got {type(polylines).__name__}")
     if len(polylines) == 0:
         return 0.0
+    polylines = [real_array(x, f"polylines[{i}]") for i, x in enumerate(polylines)]
+    for i, x in enumerate(polylines):
+        if x.ndim != 2 or x.shape[1] < 2:
+            raise ValueError(f"polylines[{i}]: expected shape (k, 2), got {x.shape}")
     p = np.vstack(polylines)
     sizes = np.array([len(x) for x in polylines])
     nxt = np.arange(len(p)) + 1
