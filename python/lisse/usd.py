@@ -50,6 +50,15 @@ def _pxr():
     return Sdf, Usd, UsdGeom, Vt
 
 
+def _error_text(exc) -> str:
+    """pxr's message, or (when it quotes bytes of the file that are not UTF-8, so that turning
+    it into text fails) a message that says so; never a UnicodeDecodeError in its place."""
+    try:
+        return str(exc).strip()
+    except UnicodeError:
+        return "the file holds bytes that are not UTF-8 where USD expects text"
+
+
 def _open(path):
     _, Usd, _, _ = _pxr()
     name = os.fspath(path)
@@ -58,7 +67,7 @@ def _open(path):
     try:
         stage = Usd.Stage.Open(name)
     except Exception as exc:  # pxr.Tf.ErrorException: a parse error with USD's own location
-        raise OSError(f"{name}: cannot be read as USD ({str(exc).strip()})") from None
+        raise OSError(f"{name}: cannot be read as USD ({_error_text(exc)})") from None
     if stage is None:
         raise OSError(f"{name}: cannot be read as USD")
     return stage
