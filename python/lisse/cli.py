@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 import warnings
 
@@ -85,7 +86,10 @@ def _subdivide(args) -> int:
 
     m = lisse.read(args.input)
     if args.crease_angle is not None:
-        m.crease_by_angle(args.crease_angle)
+        try:
+            m.crease_by_angle(args.crease_angle)
+        except ValueError as exc:  # its argument is `degrees`; here it is the option
+            raise ValueError(f"--crease-angle: {exc}".replace(" degrees: ", " ")) from None
     scheme = _scheme_of(args, m)
     r = lisse.subdivide(m, scheme=scheme, levels=args.levels, boundary=args.boundary,
                         crease_method=args.crease_method, triangle_rule=args.triangle_rule,
@@ -169,7 +173,49 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("demo", help="write a gallery of pictures and an index.html")
     s.add_argument("-o", "--output", default="gallery")
     s.set_defaults(run=_demo)
+    for parser in [p, *sub.choices.values()]:
+        _take_negative_numbers(parser)
     return p
+
+
+# argparse takes "-2" and "-.5" as values but "-inf", "-1e308" and "-nan" as unknown options
+# (`--box -inf 0 0 1` fails as "unrecognized arguments"); every value that float() reads is a
+# value here, since no lisse option looks like a number.
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$",
+                              re.IGNORECASE)
+
+
+def _take_negative_numbers(parser) -> None:
+    if hasattr(parser, "_negative_number_matcher"):  # argparse's own hook (CPython 3.8 .. 3.13)
+        parser._negative_number_matcher = _NEGATIVE_NUMBER
+
+
+# What lisse raises for bad input, files and resources: a one-line message, never a traceback.
+# (Anything else is a bug and keeps its traceback.)
+_REPORTED = (OSError, ValueError, TypeError, IndexError, OverflowError, RuntimeError, MemoryError,
+             RecursionError)
+
+
+def _message(exc, args) -> str:
+    """The one line `lisse CMD: error: ...` prints: the exception's own words, which name the
+    file or argument, with what Python's generic errors leave out added."""
+    from .memory import MemoryLimitError
+    text = " ".join(str(exc).split())  # one line, whatever the message held
+    source = getattr(args, "input", None) or getattr(args, "file", None)
+    if isinstance(source, list):
+        source = source[0] if len(source) == 1 else None
+    if isinstance(exc, MemoryError) and not isinstance(exc, MemoryLimitError):
+        # an allocation the memory limit allowed but the system refused (std::bad_alloc)
+        where = f" while working on {source}" if source else ""
+        return f"out of memory{where} ({text or 'MemoryError'}); ask for less (--levels, --rate, " \
+               f"--resolution) or set LISSE_MEMORY_LIMIT"
+    if isinstance(exc, RecursionError):
+        return f"{source or args.command}: input nested too deeply to process"
+    if isinstance(exc, OSError) and exc.filename is not None and exc.strerror:
+        # Python's own "[Errno 13] Permission denied: 'x'" becomes "x: permission denied"
+        import os
+        return f"{os.fsdecode(exc.filename)}: {exc.strerror[0].lower()}{exc.strerror[1:]}"
+    return text or type(exc).__name__
 
 
 def main(argv=None) -> int:
@@ -183,11 +229,13 @@ def main(argv=None) -> int:
         warnings.simplefilter("default")
         try:
             return args.run(args)
-        except (OSError, ValueError, RuntimeError, MemoryError) as exc:
+        except KeyboardInterrupt:
+            print(f"lisse {args.command}: interrupted", file=sys.stderr)
+            return 130
+        except _REPORTED as exc:
             # MemoryError: lisse.MemoryLimitError (a refused request) or an allocation that
             # failed anyway; either way a message, not a traceback
-            text = str(exc) or "out of memory"
-            print(f"lisse {args.command}: error: {text}", file=sys.stderr)
+            print(f"lisse {args.command}: error: {_message(exc, args)}", file=sys.stderr)
             return 1
 
 

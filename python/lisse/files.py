@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import mesh_argument, path_argument
+from ._validate import mesh_argument, path_argument, regular_file
 from .usd import is_usd_path
 
 
@@ -18,7 +18,7 @@ def read(path, *, progress=None) -> "_lisse.Mesh":
     for bad USD attributes.
     progress: True (tqdm bar) or a callable(done, total) counting bytes read and parsed;
     Ctrl-C stops the read with KeyboardInterrupt."""
-    path_argument(path)
+    regular_file(path_argument(path))
     with reporter(progress, "read") as report:
         if is_usd_path(path):
             from . import usd
