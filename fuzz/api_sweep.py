@@ -5,7 +5,9 @@ counts, NaN/inf, bools, None, wrong types, non-UTF-8 text, wrong/empty/non-conti
 A case passes when it returns or raises one of lisse's exceptions (TypeError, ValueError,
 IndexError, OverflowError, OSError, MemoryError, lisse.TopologyError) in lisse's words. It fails
 on a crash (signal), a hang over 5 s, a peak RSS over 1 GB, nanobind's raw "incompatible function
-arguments", or any other exception type (AttributeError, ZeroDivisionError, RuntimeError, ...).
+arguments", numpy's own wording for arrays of text, objects or records ("could not convert
+string to float", "inhomogeneous shape", UFuncTypeError), or any other exception type
+(AttributeError, ZeroDivisionError, RuntimeError, ...).
 Each case runs in a worker process that is restarted after a crash or hang.
 
     .venv/bin/python fuzz/api_sweep.py [--filter SUBSTRING] [--accepted]
@@ -39,7 +41,19 @@ def hostile_values():
         "str-array": np.array(["a", "b"]), "complex-array": np.ones((4, 3), complex),
         "noncontig": a[::2], "int8-array": np.ones((4, 3), np.int8),
         "huge-array-value": np.full((4, 3), 1e308), "deep-list": _deep(5000),
+        # arrays of the wrong kind where numbers are expected (lisse's words, naming the argument)
+        "digit-str-array": np.array([["1", "2", "3"]] * 4), "bytes-array": np.array([[b"1"] * 3] * 4),
+        "object-array": np.array([[1, None, 3]] * 4, dtype=object),
+        "bool-array": np.ones((4, 3), bool), "0d-array": np.array(1.0),
+        "structured-array": np.zeros(4, dtype=[("x", float), ("y", float), ("z", float)]),
+        "datetime-array": np.zeros((4, 3), "datetime64[s]"), "ragged-3": [[1.0, 2, 3], [4.0, 5]],
     }
+
+
+# numpy's (and Python's conversion) wording: a sign that an array reached numpy unchecked
+NUMPY_WORDING = ("could not convert", "ufunc", "Cannot cast", "only length-1", "only 0-dimensional",
+                 "setting an array element", "inhomogeneous", "invalid literal", "np.str_",
+                 "did not contain a loop", "unsupported operand", "not supported between")
 
 
 def _deep(n):
@@ -185,7 +199,7 @@ def _restoring_limit(n):
 
 ACCEPTED = ("TypeError", "ValueError", "IndexError", "OverflowError", "OSError",
             "FileNotFoundError", "IsADirectoryError", "PermissionError", "MemoryError",
-            "MemoryLimitError", "TopologyError", "UnicodeEncodeError_never")
+            "MemoryLimitError", "TopologyError", "ArrayTypeError", "UnicodeEncodeError_never")
 SUSPICIOUS_ACCEPT = {"2**32+3", "2**63", "2**64+1", "-2**63", "nan", "inf", "-inf", "1.5"}
 
 
@@ -238,6 +252,8 @@ def judge(case, kind, msg):
         return "accepted" if slot is not None and vname in SUSPICIOUS_ACCEPT else None
     if kind not in ACCEPTED:
         return "foreign-exception"
+    if any(w in msg for w in NUMPY_WORDING):
+        return "numpy-wording"
     return None
 
 

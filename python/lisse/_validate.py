@@ -24,8 +24,9 @@ def as_array(value, name):
     """np.asarray(value) with lisse's words for what numpy cannot hold as one array: a ragged
     nesting, more than 64 levels, a text or bytes scalar (never a character array)."""
     if isinstance(value, (str, bytes, bytearray)):
-        raise ArrayTypeError(f"{name}: expected a numeric array, got {type(value).__name__} "
-                             f"{shown(value, 40)}")
+        what = "text" if isinstance(value, str) else "bytes"
+        raise ArrayTypeError(f"{name}: expected a numeric array, got {what} "
+                             f"{shown(str(value) if what == 'text' else bytes(value), 40)}")
     try:
         return np.asarray(value)
     except RecursionError:
@@ -142,7 +143,7 @@ def mesh_arrays(points, faces, face_sizes, face_vertices):
         f = _int_array(faces, "faces")
         return p, np.full(f.shape[0], f.shape[1], dtype=np.int32), f.reshape(-1)
     try:
-        rows = [np.asarray(row) for row in faces]
+        rows = [as_array(row, "faces") for row in faces]
     except TypeError:
         raise ValueError("faces: expected an (F, k) array or a sequence of index sequences") from None
     sizes = np.empty(len(rows), dtype=np.int32)

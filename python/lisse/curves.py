@@ -27,7 +27,7 @@ from math import comb
 import numpy as np
 
 from . import _lisse
-from ._validate import check_elements, count_argument, real_array, real_number, real_vector
+from ._validate import check_elements, count_argument, real_array, real_number, real_vector, shown
 
 _k = _lisse.curves
 _INT32_MAX = 2**31 - 1  # the kernels take int
@@ -331,7 +331,7 @@ class Bezier(_Curve):
 
     def split(self, t=0.5):
         """De Casteljau split at t in (0, 1): (left, right) Bézier curves of the same degree."""
-        t = float(t)
+        t = real_number(t, "t")
         if not 0 < t < 1:
             raise ValueError(f"t = {t} must be inside (0, 1) to split")
         h = np.ascontiguousarray(self.homogeneous())
@@ -340,6 +340,7 @@ class Bezier(_Curve):
 
     def segment(self, t0, t1):
         """The piece over [t0, t1] reparametrised to [0, 1] (blossom by two splits)."""
+        t0, t1 = real_number(t0, "t0"), real_number(t1, "t1")
         if not 0 <= t0 < t1 <= 1:
             raise ValueError(f"segment: need 0 <= t0 < t1 <= 1, got ({t0}, {t1})")
         c = self
@@ -701,7 +702,7 @@ def sample_adaptive(f, domain, tolerance, seed=0, initial=4, max_depth=30, probe
     try:
         a0, b0 = map(float, domain)
     except (TypeError, ValueError):
-        raise ValueError(f"domain: expected two numbers (a, b), got {domain!r}") from None
+        raise ValueError(f"domain: expected two numbers (a, b), got {shown(domain)}") from None
     if not (np.isfinite(a0) and np.isfinite(b0) and a0 < b0):
         raise ValueError(f"domain: expected finite a < b, got ({a0}, {b0})")
     probe = np.asarray(f(np.array([a0, b0])), dtype=np.float64)

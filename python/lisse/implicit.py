@@ -26,7 +26,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import real_array, shown
+from ._validate import as_array, real_array, shown
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -579,7 +579,10 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     _choice("oracle", oracle, ORACLES)
     if not isinstance(shorten, (bool, np.bool_)):
         raise ValueError(f"shorten: expected True or False, got {shorten!r}")
-    r = np.broadcast_to(np.asarray(resolution), (3,))
+    r = as_array(resolution, "resolution")
+    if r.shape not in ((), (1,), (3,)):
+        raise ValueError(f"resolution: expected one count or three, got shape {r.shape}")
+    r = np.broadcast_to(r, (3,))
     res = [_int("resolution", int(v) if isinstance(v, (np.integer,)) else v.item()
                 if hasattr(v, "item") else v, 1, 1 << 20) for v in r]
     # the working planes are checked against lisse's memory limit in C++; Ctrl-C stops it

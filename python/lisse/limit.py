@@ -88,7 +88,7 @@ class SubdivisionSurface:
         the limit of the curve schemes)."""
         if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not \
                 0 <= level <= MAX_LEVELS:
-            raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {level!r}")
+            raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {shown(level)}")
         m, s, b, c, t = self._args()
         p, du, dv = _lisse._limit_points(m, s, int(level), b, c, t, self._backend(backend))
         return LimitPoints(p, du, dv)
@@ -118,11 +118,11 @@ class SubdivisionSurface:
         (u,v) outside a face's domain, a face out of range or a hole raise ValueError.
         approx_level: Bfr's approximation levels (backend='opensubdiv' only)."""
         if derivatives not in (0, 1, 2) or isinstance(derivatives, bool):
-            raise ValueError(f"derivatives: expected 0, 1 or 2, got {derivatives!r}")
+            raise ValueError(f"derivatives: expected 0, 1 or 2, got {shown(derivatives)}")
         if isinstance(approx_level, bool) or not isinstance(approx_level, (int, np.integer)) \
                 or not 1 <= approx_level <= 10:
             raise ValueError(f"approx_level: expected an integer 1..10 (Bfr's range), "
-                             f"got {approx_level!r}")
+                             f"got {shown(approx_level)}")
         f, a = self._locations(faces, uv)
         m, s, b, c, t = self._args()
         r = _lisse._evaluate(m, s, b, c, t, f, a, int(derivatives), self._backend(backend),

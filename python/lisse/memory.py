@@ -20,11 +20,12 @@ def set_memory_limit(nbytes: int | None) -> None:
 
     >>> lisse.set_memory_limit(2 << 30)   # refuse requests estimated above 2 GiB
     """
+    from ._validate import shown as _shown
     if nbytes is None:
         _lisse.set_memory_limit(0)
         return
     if isinstance(nbytes, bool) or not isinstance(nbytes, numbers.Integral) or nbytes <= 0:
-        raise ValueError(f"nbytes: expected a positive integer number of bytes or None, got {nbytes!r}")
+        raise ValueError(f"nbytes: expected a positive integer number of bytes or None, got {_shown(nbytes)}")
     _lisse.set_memory_limit(min(int(nbytes), 2**63 - 1))
 
 

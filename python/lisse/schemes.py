@@ -33,7 +33,7 @@ import numbers
 import numpy as np
 
 from . import _lisse
-from ._validate import _int_array, real_array, shown
+from ._validate import _int_array, real_array, real_number, shown
 
 SURFACE_SCHEMES = ("doo-sabin", "sqrt3", "four-eight", "butterfly", "midpoint", "loop-warren")
 CURVE_SCHEMES = ("chaikin", "de-rham", "lane-riesenfeld", "cubic-bspline", "four-point")
@@ -85,7 +85,7 @@ holes or bad words;
     scheme = _word(scheme, "scheme", SURFACE_SCHEMES)
     if isinstance(sqrt3_first_step, bool) or not isinstance(sqrt3_first_step, numbers.Integral) \
             or sqrt3_first_step < 0:
-        raise ValueError(f"sqrt3_first_step: expected an integer >= 0, got {sqrt3_first_step!r}")
+        raise ValueError(f"sqrt3_first_step: expected an integer >= 0, got {shown(sqrt3_first_step)}")
     # only its parity matters (the boundary rule's odd steps), so any count fits the kernel's int
     return _lisse._scheme_subdivide(_mesh(mesh), scheme, _levels(levels),
                                     int(sqrt3_first_step) % 2)
@@ -188,7 +188,8 @@ def icosphere(level: int = 0, radius: float = 1.0) -> "_lisse.Mesh":
     1280
     """
     level = _levels(level, limit=10)
-    if not (float(radius) > 0 and math.isfinite(float(radius))):
+    radius = real_number(radius, "radius")
+    if not (radius > 0 and math.isfinite(radius)):
         raise ValueError(f"radius: expected a positive number, got {radius!r}")
     return _lisse.schemes.icosphere(level, float(radius))
 

@@ -74,7 +74,7 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
     if max_memory is not None and (isinstance(max_memory, bool)
                                    or not isinstance(max_memory, numbers.Integral)
                                    or max_memory <= 0):
-        raise ValueError(f"max_memory: expected a positive number of bytes, got {max_memory!r}")
+        raise ValueError(f"max_memory: expected a positive number of bytes, got {shown(max_memory)}")
     kernel = "loop-warren" if loop_weights == "warren" else scheme
     if kernel in OPENSUBDIV_SCHEMES:
         chosen = {
@@ -259,7 +259,7 @@ class SubdivisionPlan:
                     _report_done(report)
         else:
             if isinstance(level, bool) or not isinstance(level, numbers.Integral) or not 0 <= level < self.levels:
-                raise ValueError(f"level: expected an integer 0..{self.levels - 1}, got {level!r}")
+                raise ValueError(f"level: expected an integer 0..{self.levels - 1}, got {shown(level)}")
             parts = self._plan.level_matrix(int(level))
         indptr, indices, data, shape = parts
         return scipy.sparse.csr_matrix((data, indices, indptr), shape=shape)

@@ -25,7 +25,7 @@ import numpy as np
 
 from . import _lisse
 from ._pickling import ByConstructorArguments
-from ._validate import check_elements, mesh_argument, real_array, real_vector, shown
+from ._validate import check_elements, mesh_argument, real_array, real_number, real_vector, shown
 from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _params, _points,
                      _weights, circular_arc, nurbs_circle)
 
@@ -186,6 +186,7 @@ def nurbs_sphere(center=(0.0, 0.0, 0.0), radius=1.0):
 def nurbs_torus(center=(0.0, 0.0, 0.0), major=1.0, minor=0.25):
     """The exact torus about the z axis: a revolved circle of radius `minor` at distance
     `major`."""
+    major, minor = real_number(major, "major"), real_number(minor, "minor")
     if not 0 < minor < major:
         raise ValueError(f"need 0 < minor < major, got minor={minor}, major={major}")
     c = real_vector(center, "center", (3,))
@@ -394,9 +395,9 @@ def _tolerance(surface, tolerance, what):
     """The tolerance, raised with a RuntimeWarning to 8 ulps of the surface's size (its largest
     coordinate on a 9 x 9 parameter grid) when below: finer cannot be resolved in double
     precision and would only refine every cell down to the budget."""
+    tolerance = real_number(tolerance, "tolerance")
     if not tolerance > 0:
         raise ValueError(f"tolerance must be > 0, got {shown(tolerance)}")
-    tolerance = float(tolerance)
     (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
     u, v = np.meshgrid(np.linspace(float(u0), float(u1), 9), np.linspace(float(v0), float(v1), 9))
     probe = np.asarray(surface.evaluate(u.ravel(), v.ravel()), dtype=float)

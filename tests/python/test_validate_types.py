@@ -177,3 +177,38 @@ def test_holes_refuse_text_rather_than_reading_it_as_true():
         m.holes = np.full(m.n_faces, 0.5)
     m.holes = np.array([1, 0, 0, 0, 0, 0])
     assert np.asarray(m.holes).tolist() == [True] + [False] * 5
+
+
+@pytest.mark.parametrize("call,name", [
+    (lambda x: _bez.segment(x, 0.9), "t0"), (lambda x: _bez.segment(0.1, x), "t1"),
+    (lambda x: _bez.split(x), "t"), (lambda x: surfaces.nurbs_torus(major=x), "major"),
+    (lambda x: surfaces.nurbs_torus(minor=x), "minor"),
+    (lambda x: surfaces.tessellate_48(_sphere, x), "tolerance"),
+    (lambda x: surfaces.tessellate_quadtree(_sphere, x), "tolerance"),
+    (lambda x: lisse.icosphere(1, x), "radius")])
+@pytest.mark.parametrize("kind", ["text", "digits", "records", "dates", "string"])
+def test_scalar_parameters_given_arrays_get_lisse_words(call, name, kind):
+    # these compared the argument with a number first: numpy's UFuncTypeError "ufunc 'greater'
+    # did not contain a loop with signature matching types (StrDType, ...)"
+    with pytest.raises(TypeError, match=f"^{name}: expected a real number, got "):
+        call(NOT_NUMBERS[kind])
+
+
+def test_deep_nestings_in_scalar_arguments_are_shown_bounded():
+    # the message's own repr of a 5000-deep list raised RecursionError
+    deep = [1.0]
+    for _ in range(5000):
+        deep = [deep]
+    for fn, name in ((lambda: lisse.subdivide(_cube, levels=1, max_memory=deep), "max_memory"),
+                     (lambda: _plan.matrix(level=deep), "level"),
+                     (lambda: schemes.subdivide(shapes.icosahedron(), "sqrt3", 1,
+                                                sqrt3_first_step=deep), "sqrt3_first_step"),
+                     (lambda: lisse.set_memory_limit(deep), "nbytes"),
+                     (lambda: _surf.evaluate([0], [[0.5, 0.5]], derivatives=deep), "derivatives"),
+                     (lambda: curves.sample_adaptive(_bez.evaluate, deep, 1e-3), "domain"),
+                     (lambda: lisse.Mesh(_P, deep), "faces"),
+                     (lambda: implicit.surface(implicit.Function("x^2+y^2+z^2-1", "xyz"),
+                                               resolution=[[1, 2], [3]]), "resolution")):
+        with pytest.raises(ValueError, match=name) as info:
+            fn()
+        assert not any(w in str(info.value) for w in NUMPY_WORDS)
