@@ -779,7 +779,7 @@ def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int 
     g = (lambda t: float(f(np.array([[t]]))[0])) if isinstance(f, Function) else f
     for name, v in (("a", a), ("b", b), ("tolerance", tolerance)):
         if not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise ValueError(f"{name}: expected a finite number, got {v!r}")
+            raise ValueError(f"{name}: expected a finite number, got {shown(v)}")
     if not a < b:
         raise ValueError(f"a, b: expected a < b, got {a} >= {b}")
     fa, fb = g(a), g(b)

@@ -22,8 +22,9 @@ def cube(size: float = 1.0) -> "_lisse.Mesh":
 def creased_cube(sharpness) -> "_lisse.Mesh":
     """A cube whose 12 edges all get `sharpness` (a number, or one per edge)."""
     m = cube()
-    m.edge_sharpness = np.broadcast_to(np.asarray(sharpness, float), (m.n_edges,)).copy() \
-        if np.ndim(sharpness) == 0 else np.resize(np.asarray(sharpness, float), m.n_edges)
+    s = real_array(sharpness, "sharpness")
+    m.edge_sharpness = np.broadcast_to(s, (m.n_edges,)).copy() if s.ndim == 0 \
+        else np.resize(s, m.n_edges)
     return m
 
 

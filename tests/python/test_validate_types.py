@@ -100,6 +100,7 @@ CALLS = {
         [[0, 0], [1, 0], [1, 1]], x)),
     "implicit.sphere": ("center", lambda x: implicit.sphere(x)),
     "shapes.revolution": ("profile", lambda x: shapes.revolution(x)),
+    "shapes.creased_cube": ("sharpness", lambda x: shapes.creased_cube(x)),
     "svg.polygon_area": ("polylines", lambda x: svg.polygon_area([x])),
     "icosphere_table": ("levels", lambda x: schemes.icosphere_table(x)),
 }
@@ -207,6 +208,7 @@ def test_deep_nestings_in_scalar_arguments_are_shown_bounded():
                      (lambda: _surf.evaluate([0], [[0.5, 0.5]], derivatives=deep), "derivatives"),
                      (lambda: curves.sample_adaptive(_bez.evaluate, deep, 1e-3), "domain"),
                      (lambda: lisse.Mesh(_P, deep), "faces"),
+                     (lambda: implicit.bisect(lambda t: t - 0.3, deep, 1.0), "a"),
                      (lambda: implicit.surface(implicit.Function("x^2+y^2+z^2-1", "xyz"),
                                                resolution=[[1, 2], [3]]), "resolution")):
         with pytest.raises(ValueError, match=name) as info:
