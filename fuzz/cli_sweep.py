@@ -308,6 +308,11 @@ def run_case(case: Case, exe: str, out: Path, home: Path, fixtures: dict, as_roo
     """-> (verdict or None, detail)."""
     shutil.rmtree(out, ignore_errors=True)
     out.mkdir()
+    for p in fixtures.values():  # a write renames over a symlink: put the device links back
+        if isinstance(p, Path) and p.name.startswith(("zero", "null", "urandom", "full")):
+            if not p.is_symlink():
+                p.unlink(missing_ok=True)
+                p.symlink_to("/dev/" + p.name.split(".")[0])
     shutil.copy(fixtures["obj"], out / "same.obj")
     before = _tree(out) | _tree(fixtures["obj"].parent)
     env = dict(os.environ, HOME=str(home), MPLCONFIGDIR=str(home), PYTHONDONTWRITEBYTECODE="1",

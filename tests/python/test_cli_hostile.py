@@ -127,3 +127,38 @@ def test_non_utf8_paths_are_named(tmp_path):
     assert res.returncode == 1
     err = res.stderr.decode("utf-8", "backslashreplace")
     assert err.startswith("lisse info: error: ") and "-missing.obj" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("name", ["c.svg", "c.obj"])
+def test_implicit_curve_files_are_written_whole_or_not_at_all(tmp_path, capsys, monkeypatch, name):
+    # the curve writers used open(path, "w"): a full disk left a partial file, and the error
+    # ("[Errno 28] No space left on device") named no file
+    out = tmp_path / name
+    argv = ["implicit", "x^2+y^2-1", "--box", "-2", "2", "-2", "2", "-o", str(out)]
+
+    def full(*a, **k):
+        raise OSError(28, "No space left on device")
+    with monkeypatch.context() as m:
+        m.setattr(os, "replace", full)
+        assert main(argv) == 1
+    line = _error_line(capsys, "implicit")
+    assert line == f"lisse implicit: error: cannot write '{out}': No space left on device"
+    assert list(tmp_path.iterdir()) == []  # neither the target nor a temporary file
+    assert main(argv) == 0
+    assert out.stat().st_mode & 0o777 == 0o666 & ~_umask()
+    assert list(tmp_path.iterdir()) == [out]
+
+
+def _umask():
+    u = os.umask(0)
+    os.umask(u)
+    return u
+
+
+def test_implicit_output_folders_are_named(tmp_path, capsys):
+    (tmp_path / "d.svg").mkdir()
+    for target, why in ((tmp_path / "d.svg", "Is a directory"),
+                        (tmp_path / "no" / "c.svg", "No such file")):
+        assert main(["implicit", "x^2+y^2-1", "--box", "-2", "2", "-2", "2", "-o", str(target)]) == 1
+        line = _error_line(capsys, "implicit")
+        assert f"cannot open '{target}' for writing: {why}" in line
