@@ -261,9 +261,10 @@ def cases(f: dict, out: Path) -> list:
     add("limit --scheme loop on quads", ["limit", good, "-o", ok_out, "--scheme", "loop"],
         ["loop", "triang", "cube"], [ok_out])
     for backend in ("lisse", "opensubdiv"):
+        # 1.6 M faces and a 100 MB OBJ: asked-for work, bounded but not by 5 s on a loaded machine
         add(f"subdivide --levels 9 {backend}", ["subdivide", good, "-o", ok_out, "--levels", "9",
                                                 "--backend", backend], ["levels", "memory"],
-            [ok_out])
+            [ok_out], slow=True)
         add(f"limit --rate 3000 {backend}", ["limit", good, "-o", ok_out, "--rate", "3000",
                                              "--backend", backend], ["rate", "memory"], [ok_out])
         add(f"limit --rate 100000 {backend}", ["limit", good, "-o", ok_out, "--rate", "100000",

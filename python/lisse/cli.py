@@ -141,8 +141,22 @@ def _batch_or_one(args) -> int:
     if not is_batch(inputs, output):
         args.input, args.output = inputs[0], output
         return args.run_one(args)
+    _check_extension(getattr(args, "to", None))  # before the output folder is made
     return run_batch(args.run_one, args, inputs, output, getattr(args, "to", None),
                      start_method=args.start_method)
+
+
+MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl", ".usd", ".usda", ".usdc")
+
+
+def _check_extension(to) -> None:
+    """--to: one of the formats lisse writes, with or without its dot; nothing else (a path
+    separator would write outside the output folder)."""
+    if to is None or to == "":
+        return
+    ext = to if to.startswith(".") else "." + to
+    if ext.lower() not in MESH_EXTENSIONS:
+        raise ValueError(f"--to: unknown format {to!r}; accepted: " + ", ".join(MESH_EXTENSIONS))
 
 
 def _demo(args) -> int:

@@ -162,3 +162,15 @@ def test_implicit_output_folders_are_named(tmp_path, capsys):
         assert main(["implicit", "x^2+y^2-1", "--box", "-2", "2", "-2", "2", "-o", str(target)]) == 1
         line = _error_line(capsys, "implicit")
         assert f"cannot open '{target}' for writing: {why}" in line
+
+
+@pytest.mark.parametrize("to", [".xyz", "/", "../x", "a/b.obj", "\udcff"])
+def test_batch_extensions_are_checked_before_the_folder_is_made(tmp_path, capsys, to):
+    # every file failed ("unknown mesh file extension") and an empty output folder was left
+    ico = tmp_path / "ico.obj"
+    lisse.write(str(ico), lisse.shapes.icosahedron())
+    assert main(["convert", CUBE, str(ico), "-o", str(tmp_path / "b"), "--to", to]) == 1
+    assert "--to: unknown format" in _error_line(capsys, "convert")
+    assert not (tmp_path / "b").exists()
+    assert main(["convert", CUBE, str(ico), "-o", str(tmp_path / "b"), "--to", "off"]) == 0
+    assert sorted(p.name for p in (tmp_path / "b").iterdir()) == ["catmark_cube.off", "ico.off"]
