@@ -130,6 +130,8 @@ def files():
         "obj_face_two_vertices.obj": (_obj(extra=b"f 1 2\n"), "error"),
         "obj_only_vertices.obj": (b"v 0 0 0\n" * 1000, "any"),
         "obj_many_slashes.obj": (_obj().replace(b"f 1 3 4 2", b"f 1//////// 3 4 2"), "error"),
+        "obj_fractional_index.obj": (_obj().replace(b"f 1 3 4 2", b"f 1.5 3 4 2"), "error"),
+        "obj_two_coordinates.obj": (_obj().replace(b"v 0.0 0.0 0.0", b"v 0.0 0.0"), "error"),
         # ---- OFF
         "off_crlf.off": (_off(nl=b"\r\n"), "same:clean.off"),
         "off_huge_counts.off": (_off(header=b"OFF\n2000000000 2000000000 0"), "error"),
@@ -139,6 +141,7 @@ def files():
         "off_face_size_negative.off": (_off().replace(b"\n4 0 2 3 1", b"\n-4 0 2 3 1"), "error"),
         "off_index_negative.off": (_off().replace(b"\n4 0 2 3 1", b"\n4 -1 2 3 1"), "error"),
         "off_index_wraps.off": (_off().replace(b"\n4 0 2 3 1", b"\n4 %d 2 3 1" % (2**32)), "error"),
+        "off_fractional_index.off": (_off().replace(b"\n4 0 2 3 1", b"\n4 0 2.5 3 1"), "error"),
         "off_nan.off": (_off().replace(b"\n0.0 0.0 0.0", b"\nnan 0.0 0.0", 1), "any"),
         "off_truncated.off": (_off()[:-20], "error"),
         "off_non_utf8.off": (_off().replace(b"\n0.0 0.0 0.0", b"\n0.0 \xff\xfe 0.0", 1), "error"),
@@ -166,6 +169,8 @@ def files():
             struct.pack("<I", 4) + struct.pack("<4i", *CUBE_F[0]), struct.pack("<I", 2**32 - 1) + struct.pack("<4i", *CUBE_F[0]), 1), "error"),
         "ply_bin_list_count_int_negative.ply": (_ply_binary(count_type=b"int", count_pack="i").replace(
             struct.pack("<i", 4) + struct.pack("<4i", *CUBE_F[0]), struct.pack("<i", -4) + struct.pack("<4i", *CUBE_F[0]), 1), "error"),
+        "ply_float_index_fractional.ply": (_ply_ascii(index_type=b"float").replace(b"\n4 0 2 3 1", b"\n4 0 2.5 3 1"), "error"),
+        "ply_bin_double_index_wraps.ply": (_ply_binary(faces=[(0, 2, 3, 2**32 + 1)] + CUBE_F[1:], index=b"double", pack="d"), "error"),
         "ply_bin_big_endian.ply": (_ply_binary(fmt=">"), "same:clean_binary.ply"),
         "ply_bin_nan.ply": (_ply_binary(verts=[(float("nan"), float("inf"), 0.0)] + CUBE_V[1:]), "any"),
         # ---- STL
@@ -176,6 +181,7 @@ def files():
         "stl_ascii_non_utf8_name.stl": (_stl_ascii(name=b"\xff\xfe"), "same:clean_ascii.stl"),
         "stl_ascii_nested_solids.stl": (b"solid a\n" * 50000 + _stl_ascii(), "error"),
         "stl_ascii_unclosed_loops.stl": (b"solid a\n" + b"facet normal 0 0 0\nouter loop\n" * 20000, "error"),
+        "stl_ascii_two_coordinates.stl": (_stl_ascii().replace(b"vertex 0.0 0.0 0.0", b"vertex 0.0 0.0", 1), "error"),
         "stl_bin_count_huge.stl": (_stl_binary(count=2**31 - 1), "error"),
         "stl_bin_count_uint_max.stl": (_stl_binary(count=2**32 - 1), "error"),
         "stl_bin_truncated.stl": (_stl_binary()[:-25], "error"),
@@ -189,6 +195,7 @@ def files():
         "usd_index_negative.usda": (_usda(indices="[-1" + ", 0" * 23 + "]"), "error"),
         "usd_index_out_of_range.usda": (_usda(indices="[2147483647" + ", 0" * 23 + "]"), "error"),
         "usd_index_sum_mismatch.usda": (_usda(indices="[0, 1, 2]"), "error"),
+        "usd_two_sided_face.usda": (_usda(counts="[2, 4, 4, 4, 4, 4, 2]"), "error"),
         "usd_nan_points.usda": (_usda(points="[(nan, 0, 0)" + ", (1, 1, 1)" * 7 + "]"), "any"),
         "usd_deep_nesting.usda": (_usda(nesting=2000), "any"),
         "usd_non_utf8.usda": (_usda().replace(b'"mesh"', b'"m\xff\xfe"'), "error"),
