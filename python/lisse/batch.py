@@ -55,6 +55,9 @@ def _run_one(run, args) -> tuple[int, str]:
     except KeyboardInterrupt:
         raise
     except BaseException as exc:  # noqa: BLE001 - any failure is this file's, reported by name
+        from .cli import _REPORTED, _message
+        if isinstance(exc, _REPORTED):  # lisse's words, one line, as the single-file command
+            return 1, f"{args.input}: error: {_message(exc, args)}"
         return 1, f"{args.input}: error: {type(exc).__name__}: {exc}"
 
 

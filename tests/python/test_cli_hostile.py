@@ -174,3 +174,11 @@ def test_batch_extensions_are_checked_before_the_folder_is_made(tmp_path, capsys
     assert not (tmp_path / "b").exists()
     assert main(["convert", CUBE, str(ico), "-o", str(tmp_path / "b"), "--to", "off"]) == 0
     assert sorted(p.name for p in (tmp_path / "b").iterdir()) == ["catmark_cube.off", "ico.off"]
+
+
+def test_batch_failures_read_like_single_file_ones(tmp_path, capsys):
+    # "<file>: error: OSError: cannot open ..." carried the Python type; now lisse's line
+    assert main(["convert", CUBE, str(tmp_path / "missing.obj"), "-o", str(tmp_path / "b")]) == 1
+    err = capsys.readouterr().err.splitlines()
+    assert err == [f"{tmp_path / 'missing.obj'}: error: cannot open '{tmp_path / 'missing.obj'}': "
+                   f"No such file or directory", "1 of 2 files failed"]
