@@ -14,7 +14,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import option_word, shown
+from ._validate import as_array, option_word, real_array, shown
 from .memory import check_memory
 from .subdivision import (BACKENDS, FVAR_MODES, MAX_LEVELS, OPENSUBDIV_SCHEMES, OTHER_SCHEMES,
                           _fvar_data, _fvar_mode, _required_word, _resolve, refine_face_varying,
@@ -107,7 +107,7 @@ class SubdivisionSurface:
         the limit of the curve schemes)."""
         if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not \
                 0 <= level <= MAX_LEVELS:
-            raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {level!r}")
+            raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {shown(level)}")
         p, du, dv = _lisse.limit.limit_points(self.mesh, level=int(level),
                                               backend=self._backend(backend), **self._options())
         return LimitPoints(p, du, dv)
@@ -115,10 +115,10 @@ class SubdivisionSurface:
     limit_points = vertex_limits  # the former name, kept as an alias
 
     def _locations(self, faces, uv):
-        f = np.asarray(faces)
+        f = as_array(faces, "faces")
         if f.ndim != 1 or not (np.issubdtype(f.dtype, np.integer) or f.size == 0):
             raise ValueError(f"faces: expected a 1-D integer array, got shape {f.shape} dtype {f.dtype}")
-        a = np.asarray(uv, dtype=np.float64)
+        a = real_array(uv, "uv")
         if a.ndim != 2 or a.shape != (f.shape[0], 2):
             raise ValueError(f"uv: expected shape ({f.shape[0]}, 2), got {a.shape}")
         # range-checked at full width (int64 / uint64) before the int32 the kernel takes
@@ -137,11 +137,11 @@ class SubdivisionSurface:
         (u,v) outside a face's domain, a face out of range or a hole raise ValueError.
         approx_level: Bfr's approximation levels (backend='opensubdiv' only)."""
         if derivatives not in (0, 1, 2) or isinstance(derivatives, bool):
-            raise ValueError(f"derivatives: expected 0, 1 or 2, got {derivatives!r}")
+            raise ValueError(f"derivatives: expected 0, 1 or 2, got {shown(derivatives)}")
         if isinstance(approx_level, bool) or not isinstance(approx_level, (int, np.integer)) \
                 or not 1 <= approx_level <= 10:
             raise ValueError(f"approx_level: expected an integer 1..10 (Bfr's range), "
-                             f"got {approx_level!r}")
+                             f"got {shown(approx_level)}")
         f, a = self._locations(faces, uv)
         r = _lisse.limit.evaluate(self.mesh, f, a, derivatives=int(derivatives),
                                   backend=self._backend(backend), approx_smooth=int(approx_level),
@@ -163,7 +163,7 @@ class SubdivisionSurface:
 
         >>> tess, normals = lisse.SubdivisionSurface(lisse.shapes.cube()).tessellate(8)"""
         nf = self.mesh.n_faces
-        r = np.asarray(rate)
+        r = as_array(rate, "rate")
         if r.dtype == object or not (np.issubdtype(r.dtype, np.integer) or r.size == 0) \
                 or r.ndim > 1 or (r.ndim == 1 and r.shape[0] != nf):
             raise ValueError(f"rate: expected an integer or one per face ({nf}), got {rate!r}")
@@ -195,7 +195,7 @@ class SubdivisionSurface:
         KeyboardInterrupt.
 
         Returns (faces (P,), uv (P,2), positions (P,3), distances (P,))."""
-        q = np.asarray(points, dtype=np.float64)
+        q = real_array(points, "points")
         if q.ndim != 2 or q.shape[1] != 3:
             raise ValueError(f"points: expected shape (P, 3), got {q.shape}")
         if not np.isfinite(q).all():
