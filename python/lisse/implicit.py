@@ -19,6 +19,7 @@ import argparse
 import functools
 import math
 import os
+import warnings
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -457,6 +458,9 @@ def _chains(d):
     return np.split(v[cv], off[1:-1]), d["closed"].astype(bool).tolist()
 
 
+_PROVING_METHODS = ("pruned", "interval", "affine", "hybrid", "optimistic")
+
+
 def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linear",
           tolerance: float = 1e-12, coarse: int = 3, oracle: str = "interval",
           progress=None) -> CurveResult:
@@ -490,6 +494,15 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
                                   locate=locate, tolerance=float(tolerance), region=False,
                                   oracle=oracle, progress=report)
     polys, closed = _chains(d)
+    undecided = d["stats"].get("undecided_cells", 0)
+    if not polys and undecided and method in _PROVING_METHODS:
+        # Nothing traced, yet some finest cells could not be proven free of the curve: a curve
+        # thinner than a cell (a huge box, a too-coarse depth) would look exactly like this.
+        # (uniform and semi-adaptive prove nothing; four-eight counts its cells differently)
+        warnings.warn(f"implicit.curve: no curve traced, but {undecided} cells of the finest "
+                      f"level could not be proven free of it (cell size "
+                      f"{(b[1] - b[0]) / 2**depth:.3g} x {(b[3] - b[2]) / 2**depth:.3g}); a "
+                      f"larger depth or a smaller box may find it", RuntimeWarning, stacklevel=2)
     return CurveResult(polys, closed, d["df"], d["cells"], d["cell_class"], d["ambiguous"],
                        d["stats"], d.get("triangles"), box=None if method == "four-eight" else b)
 

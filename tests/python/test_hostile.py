@@ -597,3 +597,18 @@ def test_deeply_nested_word_and_count_arguments_get_lisse_errors():
         with pytest.raises((TypeError, ValueError)) as info:
             call()
         assert len(str(info.value)) < 1000  # the argument shown, bounded
+
+
+def test_implicit_curve_warns_when_nothing_is_traced_but_cells_stay_undecided():
+    # a unit circle in a box 1e308 tall: every finest cell is far taller than the circle, so
+    # corner signs never change; an empty answer must not look like "no curve here"
+    f = I.Function("x^2+y^2-1", "xy")
+    with pytest.warns(RuntimeWarning, match=r"no curve traced, but \d+ cells"):
+        r = I.curve(f, (-2, 2, -1e308, 2), depth=8)
+    assert r.polylines == [] and r.stats["undecided_cells"] > 0
+    # a function proven positive everywhere gives an empty answer without a warning
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert I.curve(I.Function("x^2+y^2+1", "xy"), (-2, 2, -2, 2), depth=8).polylines == []
+        assert len(I.curve(f, (-2, 2, -2, 2), depth=8).polylines) == 1
