@@ -482,6 +482,11 @@ struct FaceEvaluator {
             A);
       return;
     }
+    if (depth >= 1) {
+      VertexLimits limits{S, options.scheme};
+      resolveAtVertices(S, f, items, A, limits);
+      if (items.empty()) return;
+    }
     const bool inRegion = levels && static_cast<size_t>(depth) + 1 < levels->size() &&
                           &S == &(*levels)[depth];
     Stage local;
@@ -582,11 +587,122 @@ struct FaceEvaluator {
     return false;
   }
 
+  // The limit at vertex V of S, computed once per level (a high-valence mask costs the valence):
+  // its point; whether it is exact and the walk would descend to maxDepth there; and the unit
+  // normal of its tangent plane when the limit has one there.
+  struct VertexLimit {
+    Vec3 P, N;
+    bool shortcut = false, plane = false;
+  };
+  struct VertexLimits {
+    const Stage& S;
+    Scheme scheme;
+    std::unordered_map<int32_t, VertexLimit> held{};
+    std::vector<int32_t> edges{}, corners{};
+    VertexLimitMask mask{};
+    const VertexLimit& operator()(int32_t V) {
+      auto found = held.find(V);
+      if (found != held.end()) return found->second;
+      limitMasks(S.L, scheme, V, edges, corners, mask);
+      double p[3], t1[3], t2[3];
+      applyMask(mask, V, S.pts.data(), p, t1, t2);
+      VertexLimit r;
+      r.P = {p[0], p[1], p[2]};
+      const Level& L = S.L;
+      const bool loop = scheme == Scheme::Loop;
+      const float vs = L.vertSharpness[V];
+      int sharp = 0, semi = !(vs == 0 || rules::isInfinite(vs)), first = -1, last = -1;
+      const int ne = static_cast<int>(edges.size()), nf = static_cast<int>(corners.size());
+      for (int i = 0; i < ne; ++i) {
+        const float es = L.edgeSharpness[edges[i]];
+        if (es > 0) sharp += 1, last = i, first = first < 0 ? i : first;
+        semi += es > 0 && !rules::isInfinite(es);
+      }
+      const uint8_t rule = L.vertRule[V];
+      // Sdc's mask is the exact limit unless a semi-sharp value is still to decay, or at a dart
+      // and a smooth valence-2 vertex (tests/python/test_limit.py: Far's Limit is inexact there)
+      const bool exact = semi == 0 && rule != rules::kRuleDart &&
+                         !(rule == rules::kRuleSmooth && ne == 2) && ne > 0;
+      // Where regularGrid / regularTriangle accept the sub-faces at V, the walk ends early
+      const bool regular =
+          loop ? rule == rules::kRuleSmooth && nf == 6 && ne == 6
+               : (rule == rules::kRuleSmooth && nf == 4 && ne == 4) ||
+                     (rule == rules::kRuleCrease && nf == 2 && ne == 3) ||
+                     (rule == rules::kRuleCrease && nf == 4 && ne == 4 && last - first == 2) ||
+                     (rule == rules::kRuleCorner && nf == 1 && ne == 2);
+      r.shortcut = exact && !regular;
+      // One tangent plane holds every face there: a smooth interior vertex, or a crease whose
+      // two sharp edges are the first and last (a boundary vertex: its faces on one side).
+      const bool oneSide = (rule == rules::kRuleSmooth && nf == ne) ||
+                           (rule == rules::kRuleCrease && nf == ne - 1 && sharp == 2 &&
+                            first == 0 && last == ne - 1);
+      const Vec3 a{t1[0], t1[1], t1[2]}, b{t2[0], t2[1], t2[2]};
+      const Vec3 n{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+      const double len = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+      if (r.shortcut && oneSide && len > 0 && std::isfinite(len)) {
+        r.plane = true;
+        r.N = {n.x / len, n.y / len, n.z / len};
+      }
+      return held.emplace(V, r).first->second;
+    }
+  };
+
+  // Points exactly at a corner of sub-face f (depth >= 1) that is an extraordinary vertex with
+  // an exact limit mask: the limit point there, instead of walking down maxDepth levels to the
+  // same point (each level refining the vertex's ring: the whole ring at a high valence). The
+  // tangents are the sub-face's chords to its other corners' limits (as the deepest level's
+  // blend has them) projected onto the limit's tangent plane where it has one, so du x dv is
+  // the limit normal. The other points stay in items.
+  void resolveAtVertices(const Stage& S, int32_t f, std::vector<Item>& items, const Affine& A,
+                         VertexLimits& limits) const {
+    const Level& L = S.L;
+    const int n = loop ? 3 : 4;
+    if (L.faceLength(f) != n) return;
+    const int32_t b = L.faceBegin(f);
+    auto cornerAt = [&](const Item& it) {
+      if (it.u == 0 && it.v == 0) return 0;
+      if (it.u == 1 && it.v == 0) return 1;
+      if (loop) return it.u == 0 && it.v == 1 ? 2 : -1;
+      if (it.u == 1 && it.v == 1) return 2;
+      return it.u == 0 && it.v == 1 ? 3 : -1;
+    };
+    size_t kept = 0;
+    for (size_t q = 0; q < items.size(); ++q) {
+      const Item it = items[q];
+      const int k = cornerAt(it);
+      const VertexLimit* at = k < 0 ? nullptr : &limits(L.cornerVert[b + k]);
+      if (!at || !at->shortcut) {
+        items[kept++] = it;
+        continue;
+      }
+      Vec3 P[4];
+      for (int j = 0; j < n; ++j) P[j] = j == k ? at->P : limits(L.cornerVert[b + j]).P;
+      const Vec3 P3[3] = {P[0], P[1], P[2]};
+      Local loc = loop ? linearBlend(P3, it.u, it.v) : bilinearBlend(P, it.u, it.v);
+      if (at->plane)
+        for (int d = 1; d <= 2; ++d) {
+          const Vec3& N = at->N;
+          const double h = loc[d].x * N.x + loc[d].y * N.y + loc[d].z * N.z;
+          loc[d] = axpy(1, loc[d], -h, N);
+        }
+      put(it.i, loc, A);
+    }
+    items.resize(kept);
+  }
+
   void refineShared(const Stage& base, std::vector<Work> work) const {
     const Stage* S = &base;
     Stage held;
     for (int depth = 0; !work.empty(); ++depth) {
       core::pollInterrupt();
+      if (depth >= 1) {
+        VertexLimits limits{*S, options.scheme};
+        for (Work& w : work) resolveAtVertices(*S, w.f, w.items, w.A, limits);
+        work.erase(std::remove_if(work.begin(), work.end(),
+                                  [](const Work& w) { return w.items.empty(); }),
+                   work.end());
+        if (work.empty()) return;
+      }
       // Alone from here: the faces no longer at a high-valence vertex (in parallel).
       std::vector<Work> shared, alone;
       for (Work& w : work) (nearHighValence(*S, w.f) ? shared : alone).push_back(std::move(w));

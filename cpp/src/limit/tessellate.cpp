@@ -285,9 +285,23 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
     std::vector<int32_t> fill(start.begin(), start.end() - 1);
     for (size_t k = 0; k < no; ++k) bucket[fill[lower(k)]++] = static_cast<int32_t>(k);
   }
-  // the first corner of each open side (buckets are independent)
+  // the first corner of each open side (buckets are independent); a large bucket (a point on
+  // many sides: the centre of a fan of 20,000 faces) sorted by the upper vertex, not scanned
+  // pairwise (quadratic: 27 s there)
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, no ? nv : 0, 16384), [&](const auto& range) {
-    for (int32_t v = range.begin(); v < range.end(); ++v)
+    std::vector<std::pair<int32_t, int32_t>> byUpper;  // (upper vertex, place in the bucket)
+    for (int32_t v = range.begin(); v < range.end(); ++v) {
+      if (start[v + 1] - start[v] > 16) {
+        byUpper.clear();
+        for (int32_t i = start[v]; i < start[v + 1]; ++i) byUpper.emplace_back(upper(bucket[i]), i);
+        std::sort(byUpper.begin(), byUpper.end());
+        for (size_t g = 0; g < byUpper.size(); ++g) {
+          const bool lead = g == 0 || byUpper[g].first != byUpper[g - 1].first;
+          const int32_t k = bucket[byUpper[g].second];
+          first[open[k]] = lead ? open[k] : first[open[bucket[byUpper[g - 1].second]]];
+        }
+        continue;
+      }
       for (int32_t i = start[v]; i < start[v + 1]; ++i) {
         const int32_t k = bucket[i], hi = upper(k);
         first[open[k]] = open[k];
@@ -297,6 +311,7 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
             break;
           }
       }
+    }
   });
   // Edge numbers in corner order, in place of `first`: blocks of corners count their first
   // corners; each first corner takes its number, stored as ~number so that the others can still
