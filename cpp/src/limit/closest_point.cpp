@@ -198,36 +198,78 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     runs.resize(w);
   }
 
-  // Newton on |S(u,v) - q|^2, every active run evaluated together per iteration.
+  // Damped Newton (Levenberg-Marquardt) on f = |S(u,v) - q|^2 / 2, every active run evaluated
+  // together per iteration, each step projected into the run's domain and kept only when it
+  // lowers f (so no run ends farther than it started): near a vertex of high valence the
+  // sub-faces are slivers whose du and dv are almost parallel, and plain Newton steps, clipped to
+  // the sliver, ran to the vertex (0.1 off at valence 4,000). A refused step raises the damping.
   std::vector<size_t> active(runs.size());
   for (size_t j = 0; j < runs.size(); ++j) active[j] = j;
+  struct State {
+    bool has = false;      // f, g, H below hold the last accepted point
+    double f = 0, mu = 0;  // its value; the damping (relative to the Hessian's diagonal)
+    dvec2 g{0.0};
+    double huu = 0, huv = 0, hvv = 0;
+    dvec2 trialUv{0.0};
+  };
+  std::vector<State> state(runs.size());
+  auto propose = [&](Run& run, State& st) {
+    // the step from the accepted point under the current damping: the full Hessian when it
+    // is positive definite, else Gauss-Newton's (du, dv Gram matrix, never indefinite)
+    const double huu = st.huu * (1 + st.mu), hvv = st.hvv * (1 + st.mu), huv = st.huv;
+    const double det = huu * hvv - huv * huv;
+    dvec2 step(0.0);
+    if (det > 0 && huu > 0 && std::isfinite(det))
+      step = dvec2(hvv * st.g.x - huv * st.g.y, huu * st.g.y - huv * st.g.x) / det;
+    else if (huu + hvv > 0)
+      step = st.g / (huu + hvv);
+    st.trialUv = intoDomain(run.uv - step, run, loop);
+  };
   std::vector<int32_t> af;
   std::vector<double> auv;
-  for (int it = 0; it < settings.iterations && !active.empty(); ++it) {
+  for (int it = 0; it <= settings.iterations && !active.empty(); ++it) {
     af.resize(active.size()), auv.resize(2 * active.size());
     for (size_t j = 0; j < active.size(); ++j) {
       const Run& run = runs[active[j]];
-      af[j] = run.face, auv[2 * j] = run.uv.x, auv[2 * j + 1] = run.uv.y;
+      const State& st = state[active[j]];
+      const dvec2 at = st.has ? st.trialUv : run.uv;
+      af[j] = run.face, auv[2 * j] = at.x, auv[2 * j + 1] = at.y;
     }
     const Evaluation ev = evaluateWith(backend, cage, options, af.data(), auv.data(),
                                        static_cast<int64_t>(af.size()), 2);
+    const bool last = it == settings.iterations;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1024), [&](const auto& r) {
       core::pollInterrupt();
       for (size_t j = r.begin(); j < r.end(); ++j) {
         Run& run = runs[active[j]];
+        State& st = state[active[j]];
         const dvec3 q(points[3 * run.query], points[3 * run.query + 1], points[3 * run.query + 2]);
         const dvec3 e = row3(ev.positions, j) - q;
+        const double f = 0.5 * glm::dot(e, e);
+        // (a rise within f's rounding, near convergence, is no reason to refuse)
+        const double noise = 1e-14 * (st.f + glm::dot(q, q));
+        if (st.has && !(f <= st.f + noise)) {  // refused: more damping, the same accepted point
+          st.mu = st.mu == 0 ? 1e-3 : st.mu * 10;
+          run.done = last || st.mu > 1e12;
+          if (!run.done) propose(run, st);
+          continue;
+        }
+        const dvec2 moved = st.has ? st.trialUv - run.uv : dvec2(1.0);
+        if (st.has) run.uv = st.trialUv, st.mu *= 0.1;
         const dvec3 du = row3(ev.du, j), dv = row3(ev.dv, j);
-        const double gu = glm::dot(e, du), gv = glm::dot(e, dv);
-        const double huu = glm::dot(du, du) + glm::dot(e, row3(ev.duu, j));
-        const double huv = glm::dot(du, dv) + glm::dot(e, row3(ev.duv, j));
-        const double hvv = glm::dot(dv, dv) + glm::dot(e, row3(ev.dvv, j));
-        const double det = huu * hvv - huv * huv;
-        dvec2 step(0.0);
-        if (det > 1e-300 && huu > 0) step = dvec2(hvv * gu - huv * gv, huu * gv - huv * gu) / det;
-        const dvec2 uv = intoDomain(run.uv - step, run, loop);
-        run.done = glm::length(uv - run.uv) <= 1e-15;
-        run.uv = uv;
+        st.has = true;
+        st.f = f;
+        st.g = dvec2(glm::dot(e, du), glm::dot(e, dv));
+        const double guu = glm::dot(du, du), guv = glm::dot(du, dv), gvv = glm::dot(dv, dv);
+        st.huu = guu + glm::dot(e, row3(ev.duu, j));
+        st.huv = guv + glm::dot(e, row3(ev.duv, j));
+        st.hvv = gvv + glm::dot(e, row3(ev.dvv, j));
+        if (!(st.huu > 0 && st.huu * st.hvv - st.huv * st.huv > 0)) st.huu = guu, st.huv = guv, st.hvv = gvv;
+        run.done = last || glm::length(moved) <= 1e-15;
+        if (!run.done) {
+          propose(run, st);
+          run.done = glm::length(st.trialUv - run.uv) <= 1e-15;
+        }
       }
     });
     active.erase(std::remove_if(active.begin(), active.end(), [&](size_t j) { return runs[j].done; }),
