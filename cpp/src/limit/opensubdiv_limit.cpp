@@ -85,45 +85,117 @@ LimitPoints limitPointsOpenSubdiv(const Mesh& cage, const Options& options, int 
 
 namespace {
 
-// Bfr builds a face's surface at a vertex of k faces in time growing as k^2 (measured on a fan
-// of triangles: 2.5, 10 and 37 ms per face at k = 200, 400, 800), so a request touching every
-// face there costs k^3 (over 60 s at k = 1,000). The work, the sum over the surfaces built of
-// the largest such k^2, is bounded by 3e8 (a single vertex: k <= 669 when every face around
-// it is asked); OpenSubdiv's catmark_nonman_quadpole360 regression shape (2.6e8: its pole in 720
-// faces) stays within. Its memory grows the same way (two faces of a triangle fan: 0.22 GB at
-// k = 1,000, 0.70 GB at 2,000, 2.6 GB and 5 s at 4,000), so one surface is also bounded: k <= 2,000.
-constexpr double kMaxBfrWork = 3e8;
-constexpr int32_t kMaxBfrValence = 2000;
+// Bfr builds a face's surface at a vertex of k faces in time growing as k^2 (measured on this
+// 2-core machine under a load of 8-14: a fan of triangles under Catmull-Clark, every face asked,
+// 1.4 s at k = 200, 11 s at 300, 33 s at 400; a fan of quads 3 s at 200, 22 s at 300;
+// OpenSubdiv's catmark_pole360, its 360 triangles at the pole, 7.5 s), so a request touching
+// every face there costs k^3. The work, the sum over the distinct faces asked of the largest
+// such k^2, is bounded by 5e7: the tests compare every pole face of catmark_pole360 and
+// loop_pole360 with Bfr (4.7e7), so the bound cannot be lower without refusing them (all faces
+// of a fan of 368 at most; a few seconds unloaded). A quad whose other corners are regular
+// (four faces, four edges) costs Bfr about 30 times less (catmark_nonman_quadpole360, 4.7e7 of
+// k^2, in 0.3 s), so it counts k^2 / 30. At a non-manifold vertex Bfr builds each face's
+// surface from its manifold fan there, so k counts that fan. One surface costs k^2 (0.22 GB and
+// 1-3 s at k = 1,000; 0.70 GB and 5-9 s at 2,000), so a single face is bounded too: k <= 1,000.
+constexpr double kMaxBfrWork = 5e7;
+constexpr int32_t kMaxBfrValence = 1000;
+constexpr double kRegularQuadDiscount = 30;
 
-void requireBfrWorkBounded(const Mesh& cage, const int32_t* faces, int64_t n) {
-  std::vector<int32_t> facesAt(static_cast<size_t>(cage.numVertices()), 0);
-  for (int32_t v : cage.faceVertices()) ++facesAt[v];
+// The number of faces in face f's manifold fan around base vertex v (all of v's faces when v is
+// manifold): v's faces joined across its edges of exactly two faces. Memoised per vertex.
+struct FanSizes {
+  const Far::TopologyLevel& L;
+  std::vector<int32_t> sizeOfManifold;                 // per vertex, -1 unknown, 0 non-manifold
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> fanOfFace;  // non-manifold: (face, size)
+  explicit FanSizes(const Far::TopologyLevel& level)
+      : L(level), sizeOfManifold(level.GetNumVertices(), -1), fanOfFace(level.GetNumVertices()) {}
+  int32_t operator()(int32_t v, int32_t f) {
+    if (sizeOfManifold[v] < 0) label(v);
+    if (sizeOfManifold[v] > 0) return sizeOfManifold[v];
+    const auto& fans = fanOfFace[v];
+    auto it = std::lower_bound(fans.begin(), fans.end(), std::make_pair(f, int32_t(-1)));
+    return it != fans.end() && it->first == f ? it->second : 1;
+  }
+  void label(int32_t v) {
+    const auto vf = L.GetVertexFaces(v);
+    const int32_t k = vf.size();
+    if (!L.IsVertexNonManifold(v)) {
+      sizeOfManifold[v] = std::max<int32_t>(k, 1);
+      return;
+    }
+    sizeOfManifold[v] = 0;
+    std::vector<std::pair<int32_t, int32_t>> local;  // (face, place among v's faces)
+    for (int32_t i = 0; i < k; ++i) local.emplace_back(vf[i], i);
+    std::sort(local.begin(), local.end());
+    std::vector<int32_t> parent(k);
+    for (int32_t i = 0; i < k; ++i) parent[i] = i;
+    auto find = [&](int32_t i) {
+      while (parent[i] != i) i = parent[i] = parent[parent[i]];
+      return i;
+    };
+    auto place = [&](int32_t face) {
+      return std::lower_bound(local.begin(), local.end(), std::make_pair(face, int32_t(-1)))->second;
+    };
+    for (const int32_t e : L.GetVertexEdges(v)) {
+      const auto ef = L.GetEdgeFaces(e);
+      if (ef.size() == 2) parent[find(place(ef[0]))] = find(place(ef[1]));
+    }
+    std::vector<int32_t> count(k, 0);
+    for (int32_t i = 0; i < k; ++i) ++count[find(i)];
+    auto& fans = fanOfFace[v];
+    for (const auto& [face, i] : local) fans.emplace_back(face, count[find(i)]);
+  }
+};
+
+// The requests in face order (stable: input order within a face), so that each face's surface
+// is built once however its points are interleaved with others'.
+std::vector<int64_t> faceOrder(const int32_t* faces, int64_t n) {
+  std::vector<int64_t> order(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) order[i] = i;
+  if (!std::is_sorted(faces, faces + n))
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int64_t a, int64_t b) { return faces[a] < faces[b]; });
+  return order;
+}
+
+void requireBfrWorkBounded(const Far::TopologyRefiner& refiner, const Mesh& cage,
+                           const int32_t* faces, int64_t n) {
+  const Far::TopologyLevel& L = refiner.GetLevel(0);
+  FanSizes fan(L);
   const auto& off = cage.faceOffsets();
   const auto& fv = cage.faceVertices();
   double work = 0;
-  int32_t worst = -1;
+  int32_t worst = -1, worstFaces = 0;
+  std::vector<uint8_t> seen(static_cast<size_t>(cage.numFaces()), 0);
   for (int64_t i = 0; i < n; ++i) {
-    if (i > 0 && faces[i] == faces[i - 1]) continue;  // one surface per run of a face
-    int32_t top = fv[off[faces[i]]];
-    for (int32_t c = off[faces[i]]; c < off[faces[i] + 1]; ++c)
-      if (facesAt[fv[c]] > facesAt[top]) top = fv[c];
-    const double k = facesAt[top];
-    work += k * k;
-    if (worst < 0 || facesAt[top] > facesAt[worst]) worst = top;
+    if (seen[faces[i]]) continue;  // one surface per face (faceOrder)
+    seen[faces[i]] = 1;
+    int32_t top = -1, k = 0;
+    for (int32_t c = off[faces[i]]; c < off[faces[i] + 1]; ++c) {
+      const int32_t kc = fan(fv[c], faces[i]);
+      if (top < 0 || kc > k) top = fv[c], k = kc;
+    }
+    bool regularQuad = off[faces[i] + 1] - off[faces[i]] == 4;
+    for (int32_t c = off[faces[i]]; regularQuad && c < off[faces[i] + 1]; ++c)
+      regularQuad = fv[c] == top || (L.GetVertexFaces(fv[c]).size() == 4 &&
+                                     L.GetVertexEdges(fv[c]).size() == 4 &&
+                                     !L.IsVertexNonManifold(fv[c]));
+    work += static_cast<double>(k) * k / (regularQuad ? kRegularQuadDiscount : 1.0);
+    if (worst < 0 || k > worstFaces) worst = top, worstFaces = k;
   }
-  if (worst >= 0 && facesAt[worst] > kMaxBfrValence)
+  if (worst >= 0 && worstFaces > kMaxBfrValence)
     throw TopologyError("backend='opensubdiv': vertex " + std::to_string(worst) + " is in " +
-                        std::to_string(facesAt[worst]) +
+                        std::to_string(worstFaces) +
                         " faces; OpenSubdiv's Bfr needs time and memory growing as the square of "
-                        "that for each face there (more than 2000 faces: over a second and a "
-                        "gigabyte per face); use backend='lisse', linear in the valence");
+                        "that for each face there (more than 1000 faces: seconds and a quarter "
+                        "of a gigabyte per face); use backend='lisse', linear in the valence");
   if (work > kMaxBfrWork)
     throw TopologyError("backend='opensubdiv': vertex " + std::to_string(worst) + " is in " +
-                        std::to_string(facesAt[worst]) +
+                        std::to_string(worstFaces) +
                         " faces; OpenSubdiv's Bfr evaluation there costs about the square of "
                         "that per face, too long for this request (the faces asked sum to " +
-                        std::to_string(static_cast<long long>(work)) + " > 3e8); use "
-                        "backend='lisse', linear in the valence, or fewer faces");
+                        std::to_string(static_cast<long long>(work)) + " > 5e7, seconds); "
+                        "use backend='lisse', linear in the valence, or fewer faces");
 }
 
 }  // namespace
@@ -135,7 +207,7 @@ Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const in
     throw std::invalid_argument("derivatives: expected 0, 1 or 2, got " + std::to_string(derivatives));
   checkLocations(cage, options, faces, uv, n);
   auto refiner = baseRefiner(cage, options);  // (its own limits first: 32767 faces at a vertex)
-  requireBfrWorkBounded(cage, faces, n);
+  requireBfrWorkBounded(*refiner, cage, faces, n);
   Bfr::RefinerSurfaceFactory<>::Options fo;
   fo.SetApproxLevelSmooth(approxSmooth).SetApproxLevelSharp(approxSharp);
   Bfr::RefinerSurfaceFactory<> factory(*refiner, fo);
@@ -148,7 +220,8 @@ Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const in
   std::vector<double> patch;
   int32_t current = -1;
   const double* meshPoints = cage.points().data();
-  for (size_t i = 0; i < N; ++i) {
+  for (const int64_t at : faceOrder(faces, n)) {
+    const size_t i = static_cast<size_t>(at);
     if (faces[i] != current) {
       current = faces[i];
       if (!factory.InitVertexSurface(current, &surface))
@@ -221,6 +294,7 @@ std::vector<double> evaluateFaceVaryingOpenSubdiv(const Mesh& cage, const Option
       throw std::invalid_argument("indices: corner " + std::to_string(c) + " is out of range");
   checkLocations(cage, options, faces, uv, n);
   auto refiner = baseRefiner(cage, options, numValues, indices.data());
+  requireBfrWorkBounded(*refiner, cage, faces, n);
   Bfr::RefinerSurfaceFactory<>::Options fo;
   fo.SetApproxLevelSmooth(approxSmooth).SetApproxLevelSharp(approxSharp);
   Bfr::RefinerSurfaceFactory<> factory(*refiner, fo);
@@ -228,7 +302,7 @@ std::vector<double> evaluateFaceVaryingOpenSubdiv(const Mesh& cage, const Option
   Bfr::Surface<double> surface;
   std::vector<double> patch;
   int32_t current = -1;
-  for (int64_t i = 0; i < n; ++i) {
+  for (const int64_t i : faceOrder(faces, n)) {
     if (faces[i] != current) {
       current = faces[i];
       if (!factory.InitFaceVaryingSurface(current, &surface, 0))

@@ -68,6 +68,11 @@ struct Evaluation {
 Evaluation evaluate(const Mesh& cage, const subdiv::Options& options, const int32_t* faces,
                     const double* uv, int64_t n, int derivatives, int maxDepth = 30);
 /// The same through Bfr::RefinerSurfaceFactory / Surface<double> (approximation levels given).
+/// Bfr's cost per face grows as k^2 with k the faces at the face's busiest vertex (its manifold
+/// fan there), so a request is refused with lisse::TopologyError (naming the vertex and k) when
+/// a face asked has k > 1000, or when the sum over the distinct faces asked of k^2 (/ 30 for a
+/// quad whose other corners are regular) exceeds 5e7 (seconds); our evaluate() is linear
+/// in the valence. evaluateFaceVaryingOpenSubdiv has the same bound.
 Evaluation evaluateOpenSubdiv(const Mesh& cage, const subdiv::Options& options,
                               const int32_t* faces, const double* uv, int64_t n, int derivatives,
                               int approxSmooth = 10, int approxSharp = 10);
