@@ -1,0 +1,149 @@
+"""The limit surface at vertices of very high valence and on hostile cages: no hang, no blow-up,
+no silent wrong answer (issue 13). References: OpenSubdiv's Far (limit points and tangents),
+libigl (closest points of a dense tessellation), closed-form bounds."""
+import time
+
+import numpy as np
+import pytest
+
+import lisse
+
+
+def _fan(n, closed=True, quad=False):
+    """A fan of n triangles (or quads) around vertex 0, lifted: the centre and every other rim
+    vertex raised (not flat, so tangents and normals mean something)."""
+    if quad:
+        m = 2 * n
+        a = np.arange(m) * 2 * np.pi / m
+        r = 1 + 0.3 * (np.arange(m) % 2)
+        p = np.vstack([[0, 0, 0], np.c_[r * np.cos(a), r * np.sin(a), np.zeros(m)]])
+        k = np.arange(n)
+        f = np.c_[np.zeros(n, int), 1 + 2 * k, 2 + 2 * k, 1 + (2 * k + 2) % m]
+    else:
+        a = np.arange(n) * 2 * np.pi / n
+        p = np.vstack([[0, 0, 0], np.c_[np.cos(a), np.sin(a), np.zeros(n)]])
+        k = np.arange(n)
+        f = np.c_[np.zeros(n, int), 1 + k, 1 + (k + 1) % n]
+    if not closed:
+        f = f[:-1]
+    p[0, 2], p[1::2, 2] = 0.5, 0.1
+    return lisse.Mesh(p, f)
+
+
+def _within(call, seconds):
+    """A hang guard (the cases below took 10 to 60 s before their fixes), not a benchmark."""
+    t0 = time.perf_counter()
+    result = call()
+    assert time.perf_counter() - t0 < seconds
+    return result
+
+
+@pytest.mark.parametrize("scheme,closed", [("catmull-clark", True), ("catmull-clark", False),
+                                           ("loop", True)])
+def test_points_at_a_vertex_of_high_valence_are_its_limit(scheme, closed):
+    # (u, v) = (0, 0) of a fan face is the centre: the point is Far's limit point, and du x dv
+    # is along Far's limit normal (T1 x T2). These points walked 30 levels down, each level
+    # refining the centre's whole ring.
+    n = 2000
+    s = lisse.SubdivisionSurface(_fan(n, closed), scheme)
+    faces = np.arange(0, n - 1, 97)
+    ev = _within(lambda: s.evaluate(faces, np.zeros((len(faces), 2)), 1), 10.0)
+    # (Far's masks assume quads under Catmull-Clark: its limit of the triangles' level 0 is
+    # not the limit; vertex 0 keeps its number at level 1)
+    far = s.limit_points(1 if scheme == "catmull-clark" else 0, backend="opensubdiv")
+    np.testing.assert_allclose(ev.positions, np.tile(far.positions[0], (len(faces), 1)),
+                               atol=1e-12)
+    ref = np.cross(far.du[0], far.dv[0])
+    ours = np.cross(ev.du, ev.dv)
+    cos = np.abs(ours @ ref) / np.linalg.norm(ours, axis=1) / np.linalg.norm(ref)
+    assert cos.min() > 1 - 1e-9
+
+
+def test_low_valence_extraordinary_points_stay_exact():
+    # the same limit-mask path at the centres of triangles (valence 3 under Catmull-Clark) and
+    # at the pole of a cone of 5: positions equal to Far's limit of the vertices of level 1
+    m = _fan(5)
+    s = lisse.SubdivisionSurface(m)
+    far1 = s.limit_points(1, backend="opensubdiv")
+    # level 1: vertices 0..5 the cage's, then 5 face points (one per triangle), then edges
+    centres = np.arange(5)
+    ev = s.evaluate(centres, np.tile([0.5, 0.5], (5, 1)), 1)
+    np.testing.assert_allclose(ev.positions, far1.positions[6 + centres], atol=1e-12)
+
+
+def test_a_fan_of_many_triangles_tessellates_in_seconds():
+    # 8,000 triangles (a 0.2 MB OBJ): the centre's tessellation point sits on 16,000 open
+    # sides, matched pairwise (quadratic) before; 20,000 took 55 s in all
+    n = 8000
+    s = lisse.SubdivisionSurface(_fan(n))
+    tess, normals = _within(lambda: s.tessellate(4), 10.0)
+    assert tess.n_faces == n * 3 * 4 and np.isfinite(normals).all()
+    assert tess.is_manifold
+    # the centre's normal is the limit normal (Far's T1 x T2, at level 1: quads)
+    far = s.limit_points(1, backend="opensubdiv")
+    ref = np.cross(far.du[0], far.dv[0])
+    ref /= np.linalg.norm(ref)
+    at = np.argmin(np.linalg.norm(np.asarray(tess.points) - far.positions[0], axis=1))
+    assert np.linalg.norm(np.asarray(tess.points)[at] - far.positions[0]) < 1e-12
+    assert abs(normals[at] @ ref) > 1 - 1e-9
+
+
+def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
+    # queries 0.01 off the surface (along its normal) close to the centre of a fan of 1,000:
+    # a limit point lies at 0.01. Newton's clipped steps ran to the centre itself (0.1 away at
+    # valence 4,000); the damped steps only go downhill. NOT yet exact: an answer may be a
+    # local minimum in a neighbouring sector of the corrugated fan, up to 1e-3 relative farther
+    # (6e-6 absolute here), so the bound below allows 0.1 %.
+    n = 1000
+    s = lisse.SubdivisionSurface(_fan(n))
+    rng = np.random.default_rng(5)
+    k = 20
+    faces = rng.integers(0, n, k)
+    uv = rng.random((k, 2)) * 0.02
+    ev = s.evaluate(faces, uv, 1)
+    normal = np.cross(ev.du, ev.dv)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    q = ev.positions + 0.01 * normal * rng.choice([-1, 1], (k, 1))
+    f, cuv, pos, dist = _within(lambda: s.closest_point(q, rate=2), 20.0)
+    assert (dist <= 0.01 * 1.001).all(), dist.max()
+    np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
+
+
+def test_closest_point_no_farther_than_a_dense_tessellation_at_valence_200():
+    igl = pytest.importorskip("igl")
+    n = 200
+    s = lisse.SubdivisionSurface(_fan(n))
+    rng = np.random.default_rng(2)
+    q = np.c_[rng.uniform(-0.6, 0.6, (40, 2)), rng.uniform(0.2, 0.6, 40)]
+    f, uv, pos, dist = s.closest_point(q, rate=2)
+    fine, _ = s.tessellate(32)
+    V = np.asarray(fine.points)
+    fs = np.asarray(fine.face_sizes)
+    fo = np.asarray(fine.face_offsets)[:-1]
+    fv = np.asarray(fine.face_vertices)
+    T = np.vstack([np.c_[fv[fo[fs > j + 2]], fv[fo[fs > j + 2] + j + 1], fv[fo[fs > j + 2] + j + 2]]
+                   for j in range(fs.max() - 2)]).astype(np.int64)
+    ref = np.sqrt(igl.point_mesh_squared_distance(q, V, T)[0])
+    # the rate-32 tessellation's own deviation from the limit: at most its cells' sagitta
+    # (cells of 1/64 of a unit-size fan: well below 1e-4)
+    assert (dist <= ref + 1e-4).all(), (dist - ref).max()
+
+
+def test_opensubdiv_backend_bounds_its_work_at_high_valence():
+    # Bfr's cost per face grows as the square of the faces at its busiest vertex: a request
+    # for every face of a fan of 400 took 33 s; it is refused at once, naming the vertex
+    s = lisse.SubdivisionSurface(_fan(400))
+    with pytest.raises(lisse.TopologyError, match="vertex 0 is in 400 faces"):
+        _within(lambda: s.evaluate(np.arange(400), np.full((400, 2), 0.1), backend="opensubdiv"),
+                2.0)
+    with pytest.raises(lisse.TopologyError, match="vertex 0 is in 400 faces"):
+        _within(lambda: s.tessellate(4, backend="opensubdiv"), 2.0)
+    # a single face at a vertex of more than 1,000 faces too (seconds and a quarter GB each)
+    big = lisse.SubdivisionSurface(_fan(1001))
+    with pytest.raises(lisse.TopologyError, match="vertex 0 is in 1001 faces"):
+        big.evaluate([0], [[0.2, 0.2]], backend="opensubdiv")
+    # interleaved requests on a few faces build each face's surface once, and agree with ours
+    few = np.array([0, 1, 0, 1, 0])
+    q = np.tile([[0.2, 0.2]], (5, 1))
+    np.testing.assert_allclose(s.evaluate(few, q, backend="opensubdiv").positions,
+                               s.evaluate(few, q).positions, atol=1e-9)
