@@ -88,6 +88,18 @@ def test_a_fan_of_many_triangles_tessellates_in_seconds():
     assert abs(normals[at] @ ref) > 1 - 1e-9
 
 
+def test_an_open_fan_of_many_triangles_tessellates_in_seconds():
+    # the open fan's centre is a boundary (crease) vertex: regularGrid walked its 20,000 edges
+    # for each of its faces, at every level (97 s for tessellate(4))
+    n = 8000
+    s = lisse.SubdivisionSurface(_fan(n, closed=False))
+    tess, normals = _within(lambda: s.tessellate(4), 10.0)
+    assert tess.n_faces == (n - 1) * 3 * 4 and np.isfinite(normals).all()
+    far = s.limit_points(1, backend="opensubdiv")
+    at = np.argmin(np.linalg.norm(np.asarray(tess.points) - far.positions[0], axis=1))
+    assert np.linalg.norm(np.asarray(tess.points)[at] - far.positions[0]) < 1e-12
+
+
 def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
     # queries 0.01 off the surface (along its normal) close to the centre of a fan of 1,000:
     # a limit point lies at 0.01. Newton's clipped steps ran to the centre itself (0.1 away at

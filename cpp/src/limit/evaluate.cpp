@@ -96,6 +96,9 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
     }
     const float vs = L.vertSharpness[V];
     if (vs > 0 && !rules::isInfinite(vs)) return false;
+    // more than four faces is never regular: refused before walking the vertex's edges (a walk
+    // per face at a vertex of many faces made each level quadratic in its valence)
+    if (!S.vcOffsets.empty() && S.vcOffsets[V + 1] - S.vcOffsets[V] > 4) return false;
     edges.clear();
     subdiv::vertexEdges(L, V, edges);
     int sharpCount = 0;
@@ -269,6 +272,7 @@ bool regularTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
     const int32_t V = L.cornerVert[c0 + k];
     if (L.vertCorner[V] < 0 || L.vertRule[V] != rules::kRuleSmooth || L.vertSharpness[V] > 0)
       return false;
+    if (!S.vcOffsets.empty() && S.vcOffsets[V + 1] - S.vcOffsets[V] != 6) return false;  // (as above)
     edges.clear();
     subdiv::vertexEdges(L, V, edges);
     if (edges.size() != 6) return false;
