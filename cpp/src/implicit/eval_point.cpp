@@ -8,23 +8,20 @@
 #include <vector>
 
 #include "lisse/implicit/eval.hpp"
+#include "point_ops.hpp"
+#include "tile_program.hpp"
 
 namespace lisse::implicit {
 namespace {
 
-inline double powInt(double x, int n) {
-  double r = 1.0, b = x;
-  while (n) {
-    if (n & 1) r *= b;
-    n >>= 1;
-    if (n) b *= b;
-  }
-  return r;
-}
+using ops::powInt;
 
 // out[i] = op(a[i * sa], b[i * sb]) for i < len, strides 0 or 1 (specialised so that the
 // contiguous case vectorises).
 template <class F>
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
 inline void run(F f, const double* a, int sa, const double* b, int sb, double* out, size_t len) {
   if (sa && sb) {
     for (size_t i = 0; i < len; ++i) out[i] = f(a[i], b[i]);
@@ -47,70 +44,54 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 void runClause(const Clause& c, const double* a, int sa, const double* b, int sb, double* out,
                size_t len) {
-  switch (c.op) {
-    case Op::Add: run([](double x, double y) { return x + y; }, a, sa, b, sb, out, len); break;
-    case Op::Sub: run([](double x, double y) { return x - y; }, a, sa, b, sb, out, len); break;
-    case Op::Mul: run([](double x, double y) { return x * y; }, a, sa, b, sb, out, len); break;
-    case Op::Div: run([](double x, double y) { return x / y; }, a, sa, b, sb, out, len); break;
-    case Op::Min:
-      run([](double x, double y) { return y < x ? y : x; }, a, sa, b, sb, out, len);
-      break;
-    case Op::Max:
-      run([](double x, double y) { return y > x ? y : x; }, a, sa, b, sb, out, len);
-      break;
-    case Op::Pow:
-      run([](double x, double y) { return std::pow(x, y); }, a, sa, b, sb, out, len);
-      break;
-    case Op::Neg: run([](double x, double) { return -x; }, a, sa, a, sa, out, len); break;
-    case Op::Square: run([](double x, double) { return x * x; }, a, sa, a, sa, out, len); break;
-    case Op::Sqrt:
-      run([](double x, double) { return std::sqrt(x); }, a, sa, a, sa, out, len);
-      break;
-    case Op::Exp: run([](double x, double) { return std::exp(x); }, a, sa, a, sa, out, len); break;
-    case Op::Log: run([](double x, double) { return std::log(x); }, a, sa, a, sa, out, len); break;
-    case Op::Sin: run([](double x, double) { return std::sin(x); }, a, sa, a, sa, out, len); break;
-    case Op::Cos: run([](double x, double) { return std::cos(x); }, a, sa, a, sa, out, len); break;
-    case Op::Tan: run([](double x, double) { return std::tan(x); }, a, sa, a, sa, out, len); break;
-    case Op::Abs:
-      run([](double x, double) { return std::fabs(x); }, a, sa, a, sa, out, len);
-      break;
-    case Op::PowInt: {
-      const int n = c.b;
-      run([n](double x, double) { return powInt(x, n); }, a, sa, a, sa, out, len);
-      break;
-    }
-    default: break;
-  }
+  ops::withOp(c.op, c.op == Op::PowInt ? c.b : 0,
+              [&](auto f) { run(f, a, sa, b, sb, out, len); });
 }
 
 constexpr size_t kLanes = 128;
+
+size_t roundUp4(size_t n) { return (n + 3) & ~size_t(3); }
+
+// Registers and input lanes of a TileProgram for tiles of T points, the table pointing at them.
+void layout(const TileProgram& prog, size_t T, std::vector<double>& regs,
+            std::vector<double>& lanes, std::vector<double*>& table) {
+  const size_t S = static_cast<size_t>(prog.slots()), I = prog.inputs().size();
+  regs.resize(S * T);
+  if (lanes.size() < I * T) lanes.resize(I * T, 0.0);  // lanes past the points stay defined
+  table.resize(S + I);
+  for (size_t r = 0; r < S; ++r) table[r] = regs.data() + r * T;
+  for (size_t e = 0; e < I; ++e) table[S + e] = lanes.data() + e * T;
+}
 
 }  // namespace
 
 void evalPoints(const Tape& tape, const double* points, size_t n, double* out) {
   const auto& cl = tape.clauses();
-  const size_t m = cl.size(), d = static_cast<size_t>(tape.dims());
+  const size_t d = static_cast<size_t>(tape.dims());
+  const TileProgram prog(tape, std::vector<uint8_t>(cl.size(), 1));
+  const size_t S = static_cast<size_t>(prog.slots());
   auto body = [&](size_t begin, size_t end) {
-    // registers of `lanes` points per clause (few points, e.g. an octree leaf's corners, need
-    // few: no large zero-filled block per call)
-    const size_t lanes = std::min(kLanes, end - begin);
-    std::vector<double> regs(m * lanes);
-    for (size_t base = begin; base < end; base += lanes) {
-      const size_t L = std::min(lanes, end - base);
-      for (size_t k = 0; k < m; ++k) {
-        const Clause& c = cl[k];
-        double* r = &regs[k * lanes];
-        if (c.op == Op::Const) {
-          std::fill(r, r + L, tape.constValue()[c.a]);
-        } else if (c.op == Op::Var) {
-          for (size_t l = 0; l < L; ++l) r[l] = points[(base + l) * d + c.a];
-        } else {
-          const double* a = &regs[c.a * lanes];
-          const double* b = isUnary(c.op) ? a : &regs[c.b * lanes];
-          runClause(c, a, 1, b, 1, r, L);
-        }
+    // tiles of `T` points (few points, e.g. an octree leaf's corners, need few: no large
+    // zero-filled block per call)
+    const size_t T = roundUp4(std::min(kLanes, end - begin));
+    std::vector<double> regs, lanes;
+    std::vector<double*> table;
+    layout(prog, T, regs, lanes, table);
+    const auto& in = prog.inputs();
+    for (size_t e = 0; e < in.size(); ++e)  // constants: broadcast once
+      if (cl[in[e]].op == Op::Const)
+        std::fill(table[S + e], table[S + e] + T, tape.constValue()[cl[in[e]].a]);
+    for (size_t base = begin; base < end; base += T) {
+      const size_t L = std::min(T, end - base);
+      for (size_t e = 0; e < in.size(); ++e) {  // variables: one column each
+        const Clause& c = cl[in[e]];
+        if (c.op != Op::Var) continue;
+        double* r = table[S + e];
+        for (size_t l = 0; l < L; ++l) r[l] = points[(base + l) * d + c.a];
       }
-      std::copy(&regs[(m - 1) * lanes], &regs[(m - 1) * lanes] + L, out + base);
+      prog.run(table.data(), roundUp4(L));
+      const double* r = table[prog.output()];
+      std::copy(r, r + L, out + base);
     }
   };
   if (n < 4 * kLanes) {
@@ -196,13 +177,16 @@ GridEvaluator::GridEvaluator(const Tape& tape, const double* xs, size_t nx, cons
   const auto& cl = tape.clauses();
   const auto& mask = tape.masks();
   const size_t m = cl.size();
+  // tiles of about 64 points splitting a row evenly (257 points: 5 tiles of 52, not 64 + 1)
+  const size_t tiles = std::max<size_t>(1, (nx + 63) / 64);
+  tile_ = roundUp4((nx + tiles - 1) / tiles);
   // Static clauses (no z): computed once over their own axes.
   for (size_t k = 0; k < m; ++k) {
     if (mask[k] & 4) continue;
     const Clause& c = cl[k];
     const size_t sx = sxOf(mask[k]), sy = syOf(mask[k]);
     auto& st = stat_[k];
-    st.resize(sx * sy);
+    st.resize(sx * sy + padOf(mask[k]));
     if (c.op == Op::Const) st[0] = tape.constValue()[c.a];
     else if (c.op == Op::Var && c.a == 0) std::copy(xs, xs + nx, st.begin());
     else if (c.op == Op::Var && c.a == 1) std::copy(ys, ys + ny, st.begin());
@@ -217,35 +201,9 @@ GridEvaluator::GridEvaluator(const Tape& tape, const double* xs, size_t nx, cons
       }
     }
   }
-  // Row slots of the full-dimensional clauses by liveness: a slot is reused once the last
-  // clause reading its value is done, so a tile's working set is the tape's widest cut, not
-  // the whole tape (a CSG model's thousands of rows would not stay in the L1 cache).
-  std::vector<size_t> lastUse(m, 0);
-  for (size_t q = 0; q < m; ++q) {
-    if ((mask[q] & 7) != 7) continue;
-    const Clause& c = cl[q];
-    lastUse[c.a] = q;
-    if (!isUnary(c.op)) lastUse[c.b] = q;
-  }
-  lastUse[m - 1] = m;  // the output stays
-  slot_.assign(m, -1);
-  std::vector<int32_t> freeSlots;
-  std::vector<std::vector<size_t>> freedAt(m);
-  for (size_t q = 0; q < m; ++q) {
-    if ((mask[q] & 7) != 7) continue;
-    if (freeSlots.empty()) slot_[q] = nSlots_++;
-    else slot_[q] = freeSlots.back(), freeSlots.pop_back();
-    // operands read for the last time by q free their slots after q is written
-    const Clause& c = cl[q];
-    for (size_t op : {static_cast<size_t>(c.a), static_cast<size_t>(c.b)}) {
-      if (op == static_cast<size_t>(c.b) && isUnary(c.op)) continue;
-      if (slot_[op] >= 0 && lastUse[op] == q) {
-        freeSlots.push_back(slot_[op]);
-        lastUse[op] = m + 1;  // freed once (a binary clause may read the same operand twice)
-      }
-    }
-    if (lastUse[q] == 0) freeSlots.push_back(slot_[q]);  // never read (dead code)
-  }
+  std::vector<uint8_t> full(m);
+  for (size_t k = 0; k < m; ++k) full[k] = (mask[k] & 7) == 7;
+  prog_ = std::make_shared<const TileProgram>(tape, full);
 }
 
 // z-dependent clauses without both x and y: whole-plane arrays (at most one axis long)
@@ -260,7 +218,7 @@ void GridEvaluator::prepare(double z, Scratch& s) const {
     const Clause& c = cl[q];
     const size_t sx = sxOf(mask[q]), sy = syOf(mask[q]);
     auto& st = dyn[q];
-    st.resize(sx * sy);
+    st.resize(sx * sy + padOf(mask[q]));
     if (c.op == Op::Var) {
       st[0] = z;
       continue;
@@ -277,92 +235,73 @@ void GridEvaluator::prepare(double z, Scratch& s) const {
 }
 
 void GridEvaluator::plane(double z, double* o, Scratch& s) const {
-  const auto& cl = tape_.clauses();
   const auto& mask = tape_.masks();
-  const size_t m = cl.size(), nx = nx_, ny = ny_;
+  const TileProgram& prog = *prog_;
+  const size_t nx = nx_, ny = ny_, T = tile_;
   prepare(z, s);
-  const auto& dyn = s.dyn;
-  auto& rows = s.rows;
-  // rows of at most kTile points: the registers of a long tape (a CSG model has thousands of
-  // clauses) stay in cache instead of streaming m * nx doubles per row
-  constexpr size_t kTile = 64;
-  const size_t T = std::min(nx, kTile);
-  rows.resize(static_cast<size_t>(nSlots_) * T);
-  const size_t outK = m - 1;
+  layout(prog, T, s.rows, s.lanes, s.table);
+  // The inputs of the program: lines along x are pointed at tile by tile (they are padded by a
+  // tile); values constant along x are broadcast into their lanes, per plane or per row.
+  const auto& in = prog.inputs();
+  const size_t S = static_cast<size_t>(prog.slots());
+  std::vector<size_t> lines, rowScalars;
+  for (size_t e = 0; e < in.size(); ++e) {
+    const uint8_t mk = mask[in[e]];
+    if (mk & 1) lines.push_back(e);
+    else if (mk & 2) rowScalars.push_back(e);
+    else std::fill(s.lanes.data() + e * T, s.lanes.data() + (e + 1) * T, store(in[e], s)[0]);
+  }
+  std::vector<const double*> lineRow(lines.size());
+  double** table = s.table.data();
   for (size_t j = 0; j < ny; ++j) {
-    for (size_t i0 = 0; i0 < nx; i0 += T) {
-      const size_t len = std::min(T, nx - i0);
-      for (size_t q = 0; q < m; ++q) {
-        if ((mask[q] & 7) != 7) continue;
-        const Clause& c = cl[q];
-        auto access = [&](size_t op, const double** p, int* st) {
-          if ((mask[op] & 7) == 7) {
-            *p = &rows[slot_[op] * T], *st = 1;
-          } else {
-            operand(op, j, (mask[op] & 4) ? dyn[op] : stat_[op], p, st);
-            if (*st) *p += i0;
-          }
-        };
-        const double *pa, *pb;
-        int sa, sb;
-        access(c.a, &pa, &sa);
-        if (isUnary(c.op)) pb = pa, sb = sa;
-        else access(c.b, &pb, &sb);
-        // the output clause writes straight into the plane
-        double* dst = q == outK ? o + j * nx + i0 : &rows[slot_[q] * T];
-        runClause(c, pa, sa, pb, sb, dst, len);
-      }
+    for (size_t e : rowScalars)
+      std::fill(s.lanes.data() + e * T, s.lanes.data() + (e + 1) * T, store(in[e], s)[j]);
+    for (size_t t = 0; t < lines.size(); ++t) {
+      const size_t k = static_cast<size_t>(in[lines[t]]);
+      lineRow[t] = store(k, s).data() + ((mask[k] & 2) ? j * nx : 0);
     }
-    if ((mask[outK] & 7) != 7) {
-      const double* src;
-      int st;
-      operand(outK, j, (mask[outK] & 4) ? dyn[outK] : stat_[outK], &src, &st);
-      double* dst = o + j * nx;
-      if (st) std::copy(src, src + nx, dst);
-      else std::fill(dst, dst + nx, src[0]);
+    for (size_t i0 = 0; i0 < nx; i0 += T) {
+      // (the program only reads inputs: pointing into the const lines is safe)
+      for (size_t t = 0; t < lines.size(); ++t)
+        table[S + lines[t]] = const_cast<double*>(lineRow[t] + i0);
+      prog.run(table, T);
+      const double* r = table[prog.output()];
+      std::copy(r, r + std::min(T, nx - i0), o + j * nx + i0);
     }
   }
 }
 
 void GridEvaluator::points(double z, const int64_t* index, size_t n, double* out,
                            Scratch& s) const {
-  const auto& cl = tape_.clauses();
   const auto& mask = tape_.masks();
-  const size_t m = cl.size(), outK = m - 1;
+  const TileProgram& prog = *prog_;
   prepare(z, s);
-  const auto& dyn = s.dyn;
-  auto& rows = s.rows;
-  const size_t S = static_cast<size_t>(nSlots_);
-  rows.resize((S + 2) * kLanes);
-  double *ga = &rows[S * kLanes], *gb = &rows[(S + 1) * kLanes];  // gathered operands
+  layout(prog, kLanes, s.rows, s.lanes, s.table);
+  const auto& in = prog.inputs();
+  const size_t S = static_cast<size_t>(prog.slots());
+  double* const* table = s.table.data();
   size_t ii[kLanes], jj[kLanes];
-  // operand op at the L points: the full-dimensional rows, or gathered from its axes' arrays
-  auto access = [&](size_t op, size_t L, double* buf) -> const double* {
-    const uint8_t mk = mask[op];
-    if ((mk & 7) == 7) return &rows[slot_[op] * kLanes];
-    const double* v = ((mk & 4) ? dyn[op] : stat_[op]).data();
-    const size_t sx = sxOf(mk);
-    for (size_t t = 0; t < L; ++t)
-      buf[t] = v[((mk & 2) ? jj[t] * sx : 0) + ((mk & 1) ? ii[t] : 0)];
-    return buf;
-  };
   for (size_t base = 0; base < n; base += kLanes) {
     const size_t L = std::min(kLanes, n - base);
     for (size_t t = 0; t < L; ++t) {
       const size_t at = static_cast<size_t>(index[base + t]);
       ii[t] = at % nx_, jj[t] = at / nx_;
     }
-    for (size_t q = 0; q < m; ++q) {
-      if ((mask[q] & 7) != 7) continue;
-      const Clause& c = cl[q];
-      const double* pa = access(c.a, L, ga);
-      const double* pb = isUnary(c.op) ? pa : access(c.b, L, gb);
-      runClause(c, pa, 1, pb, 1, &rows[slot_[q] * kLanes], L);
+    // each input gathered from its axes' array at the L points
+    for (size_t e = 0; e < in.size(); ++e) {
+      const uint8_t mk = mask[in[e]];
+      const double* v = store(in[e], s).data();
+      const size_t sx = sxOf(mk);
+      double* buf = table[S + e];
+      for (size_t t = 0; t < L; ++t)
+        buf[t] = v[((mk & 2) ? jj[t] * sx : 0) + ((mk & 1) ? ii[t] : 0)];
     }
-    const double* r = access(outK, L, ga);
+    prog.run(table, roundUp4(L));
+    const double* r = table[prog.output()];
     std::copy(r, r + L, out + base);
   }
 }
+
 
 void evalGrid(const Tape& tape, const double* xs, size_t nx, const double* ys, size_t ny,
               const double* zs, size_t nz, double* out) {

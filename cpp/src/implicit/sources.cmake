@@ -2,6 +2,7 @@
 list(APPEND LISSE_CORE_SOURCES
   implicit/tape.cpp
   implicit/eval_point.cpp
+  implicit/tile_program.cpp
   implicit/eval_interval.cpp
   implicit/eval_interval_ad.cpp
   implicit/enclose.cpp
@@ -26,6 +27,7 @@ set_source_files_properties(
 # The point evaluator: sqrt without the errno branch (same results; lets the loops vectorise).
 set_source_files_properties(
   ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/eval_point.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/tile_program.cpp
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno;-O3")
 set_source_files_properties(
   ${CMAKE_CURRENT_SOURCE_DIR}/src/implicit/eval_interval.cpp

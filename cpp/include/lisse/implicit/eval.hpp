@@ -4,6 +4,7 @@
 /// rigorous affine forms. Arrays are row-major: points #N by dims.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,25 +25,36 @@ void evalGradients(const Tape& tape, const double* points, size_t n, double* val
 void evalGrid(const Tape& tape, const double* xs, size_t nx, const double* ys, size_t ny,
               const double* zs, size_t nz, double* out);
 
+class TileProgram;  // internal: the lane-varying clauses compiled for tiles (tile_program.hpp)
+
 /// The planes of evalGrid one at a time: the clauses that do not depend on z are computed once
 /// (constructor), `plane` fills out[j * nx + i] = f(xs[i], ys[j], z) with the same bits as
-/// evalGrid. `plane` is const and thread-safe with one Scratch per thread.
+/// evalGrid. `plane` is const and thread-safe with one Scratch per thread. The clauses over all
+/// three axes run as one vectorised program over tiles of a row (struct-of-arrays registers).
 class GridEvaluator {
  public:
   GridEvaluator(const Tape& tape, const double* xs, size_t nx, const double* ys, size_t ny);
   struct Scratch {
     std::vector<std::vector<double>> dyn;
-    std::vector<double> rows;
+    std::vector<double> rows, lanes;
+    std::vector<double*> table;
   };
   void plane(double z, double* out, Scratch& scratch) const;
   /// f at n points of the plane z given by flat indices j * nx + i, same bits as `plane`
   /// (for sparse grids: the clauses over fewer axes are looked up, not recomputed).
   void points(double z, const int64_t* index, size_t n, double* out, Scratch& scratch) const;
+  /// Points per tile of `plane` (a multiple of 4, about 64, so that nx is split evenly).
+  size_t tile() const { return tile_; }
 
  private:
   void prepare(double z, Scratch& scratch) const;  // the z-dependent clauses below 3-D
   size_t sxOf(uint8_t mk) const { return (mk & 1) ? nx_ : size_t(1); }
   size_t syOf(uint8_t mk) const { return (mk & 2) ? ny_ : size_t(1); }
+  // room past the end of a line (an array along x), so a row's last tile reads within it
+  size_t padOf(uint8_t mk) const { return (mk & 1) ? tile_ : size_t(0); }
+  const std::vector<double>& store(size_t k, const Scratch& s) const {
+    return (tape_.masks()[k] & 4) ? s.dyn[k] : stat_[k];
+  }
   void operand(size_t k, size_t j, const std::vector<double>& store, const double** p,
                int* s) const {
     const uint8_t mk = tape_.masks()[k];
@@ -50,10 +62,9 @@ class GridEvaluator {
     *s = (mk & 1) ? 1 : 0;
   }
   const Tape& tape_;
-  size_t nx_, ny_;
+  size_t nx_, ny_, tile_ = 4;
   std::vector<std::vector<double>> stat_;
-  std::vector<int32_t> slot_;  // row slot of each full-dimensional clause (-1: others)
-  int32_t nSlots_ = 0;
+  std::shared_ptr<const TileProgram> prog_;
 };
 
 /// Flag bits of an interval result.

@@ -1,0 +1,48 @@
+#pragma once
+// A tape's lane-varying clauses compiled for tiles of points held as struct-of-arrays: one row
+// of T doubles per register, registers reused by liveness (the working set is the tape's widest
+// cut, not the whole tape, so a CSG model's tile stays in the L1/L2 cache), and each step a
+// tight loop over the T lanes that the compiler vectorises. The other clauses (constants,
+// variables, or what a grid computes once per line or plane) are inputs: arrays of T lanes the
+// caller points at. Values are those of ops:: (point_ops.hpp), bit for bit.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "lisse/implicit/tape.hpp"
+
+namespace lisse::implicit {
+
+class TileProgram {
+ public:
+  /// inTile[k]: clause k is computed per lane by the program (its operands are clauses in the
+  /// tile or inputs); the others are inputs. Const and Var clauses are never in the tile.
+  TileProgram(const Tape& tape, const std::vector<uint8_t>& inTile);
+
+  /// The operand table run() reads: entries [0, slots()) are the registers (T doubles each,
+  /// caller-owned), entry slots() + e the T lanes of input e, which is clause inputs()[e].
+  int32_t slots() const { return slots_; }
+  const std::vector<int32_t>& inputs() const { return inputs_; }
+  size_t tableSize() const { return static_cast<size_t>(slots_) + inputs_.size(); }
+  /// Table entry holding the tape's output after run() (a register or an input).
+  int32_t output() const { return output_; }
+  /// Steps (for statistics): clauses computed per lane.
+  size_t steps() const { return steps_.size(); }
+
+  /// Runs the steps over lanes [0, T) (T a multiple of 4; lanes past the caller's points compute
+  /// harmless garbage). Registers must not overlap each other or the inputs.
+  void run(double* const* table, size_t T) const;
+
+  struct Step {
+    uint8_t code;  // an Op (fused patterns may follow)
+    int32_t n;     // PowInt's exponent
+    int32_t d, a, b;
+  };
+
+ private:
+  std::vector<Step> steps_;
+  std::vector<int32_t> inputs_;
+  int32_t slots_ = 0, output_ = 0;
+};
+
+}  // namespace lisse::implicit
