@@ -178,7 +178,7 @@ GridEvaluator::GridEvaluator(const Tape& tape, const double* xs, size_t nx, cons
   const auto& mask = tape.masks();
   const size_t m = cl.size();
   // tiles of about 64 points splitting a row evenly (257 points: 5 tiles of 52, not 64 + 1)
-  const size_t tiles = std::max<size_t>(1, (nx + 63) / 64);
+  const size_t tiles = std::max<size_t>(1, (nx + 255) / 256);
   tile_ = roundUp4((nx + tiles - 1) / tiles);
   // Static clauses (no z): computed once over their own axes.
   for (size_t k = 0; k < m; ++k) {

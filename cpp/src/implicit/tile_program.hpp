@@ -4,7 +4,8 @@
 // cut, not the whole tape, so a CSG model's tile stays in the L1/L2 cache), and each step a
 // tight loop over the T lanes that the compiler vectorises. The other clauses (constants,
 // variables, or what a grid computes once per line or plane) are inputs: arrays of T lanes the
-// caller points at. Values are those of ops:: (point_ops.hpp), bit for bit.
+// caller points at. Values are those of ops:: (point_ops.hpp), bit for bit. A clause read only
+// by the next one's operation is fused into it (one loop, the value kept in a vector register).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -33,10 +34,14 @@ class TileProgram {
   /// harmless garbage). Registers must not overlap each other or the inputs.
   void run(double* const* table, size_t T) const;
 
+  /// d = code(a, b); or, fused, d = outer(code(a, b), c) (outer(c, code(a, b)) when right).
+  static constexpr uint8_t kPlain = 0xff;
   struct Step {
-    uint8_t code;  // an Op (fused patterns may follow)
-    int32_t n;     // PowInt's exponent
-    int32_t d, a, b;
+    uint8_t code;            // an Op
+    uint8_t outer = kPlain;  // the Op reading code's value, or kPlain
+    bool right = false;
+    int32_t n = 0;  // PowInt's exponent
+    int32_t d, a, b, c;
   };
 
  private:
