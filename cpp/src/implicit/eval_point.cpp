@@ -280,28 +280,43 @@ void GridEvaluator::points(double z, const int64_t* index, size_t n, double* out
   const auto& in = prog.inputs();
   const size_t S = static_cast<size_t>(prog.slots());
   double* const* table = s.table.data();
+  // Inputs by the axes they vary along: none (filled once), x or y (gathered by i or j), both
+  // (gathered by the flat index itself: a whole-plane array is laid out j * nx + i).
+  std::vector<size_t> byX, byY, byXY;
+  for (size_t e = 0; e < in.size(); ++e) {
+    const uint8_t mk = mask[in[e]] & 3;
+    if (mk == 0) std::fill(table[S + e], table[S + e] + kLanes, store(in[e], s)[0]);
+    else (mk == 1 ? byX : mk == 2 ? byY : byXY).push_back(e);
+  }
   size_t ii[kLanes], jj[kLanes];
   for (size_t base = 0; base < n; base += kLanes) {
     const size_t L = std::min(kLanes, n - base);
-    for (size_t t = 0; t < L; ++t) {
-      const size_t at = static_cast<size_t>(index[base + t]);
-      ii[t] = at % nx_, jj[t] = at / nx_;
-    }
-    // each input gathered from its axes' array at the L points
-    for (size_t e = 0; e < in.size(); ++e) {
-      const uint8_t mk = mask[in[e]];
+    const int64_t* at = index + base;
+    if (!byX.empty() || !byY.empty())
+      for (size_t t = 0; t < L; ++t) {
+        const size_t f = static_cast<size_t>(at[t]);
+        jj[t] = f / nx_, ii[t] = f - jj[t] * nx_;
+      }
+    for (size_t e : byXY) {
       const double* v = store(in[e], s).data();
-      const size_t sx = sxOf(mk);
       double* buf = table[S + e];
-      for (size_t t = 0; t < L; ++t)
-        buf[t] = v[((mk & 2) ? jj[t] * sx : 0) + ((mk & 1) ? ii[t] : 0)];
+      for (size_t t = 0; t < L; ++t) buf[t] = v[at[t]];
+    }
+    for (size_t e : byX) {
+      const double* v = store(in[e], s).data();
+      double* buf = table[S + e];
+      for (size_t t = 0; t < L; ++t) buf[t] = v[ii[t]];
+    }
+    for (size_t e : byY) {
+      const double* v = store(in[e], s).data();
+      double* buf = table[S + e];
+      for (size_t t = 0; t < L; ++t) buf[t] = v[jj[t]];
     }
     prog.run(table, roundUp4(L));
     const double* r = table[prog.output()];
     std::copy(r, r + L, out + base);
   }
 }
-
 
 void evalGrid(const Tape& tape, const double* xs, size_t nx, const double* ys, size_t ny,
               const double* zs, size_t nz, double* out) {
