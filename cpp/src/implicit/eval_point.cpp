@@ -177,7 +177,8 @@ GridEvaluator::GridEvaluator(const Tape& tape, const double* xs, size_t nx, cons
   const auto& cl = tape.clauses();
   const auto& mask = tape.masks();
   const size_t m = cl.size();
-  // tiles of about 64 points splitting a row evenly (257 points: 5 tiles of 52, not 64 + 1)
+  // tiles of at most about 256 points splitting a row evenly (257 points: 2 tiles of 132, not
+  // 256 + 1); longer tiles amortise the per-step dispatch, the registers stay in L1 / L2
   const size_t tiles = std::max<size_t>(1, (nx + 255) / 256);
   tile_ = roundUp4((nx + tiles - 1) / tiles);
   // Static clauses (no z): computed once over their own axes.

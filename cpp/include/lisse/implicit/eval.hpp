@@ -43,7 +43,7 @@ class GridEvaluator {
   /// f at n points of the plane z given by flat indices j * nx + i, same bits as `plane`
   /// (for sparse grids: the clauses over fewer axes are looked up, not recomputed).
   void points(double z, const int64_t* index, size_t n, double* out, Scratch& scratch) const;
-  /// Points per tile of `plane` (a multiple of 4, about 64, so that nx is split evenly).
+  /// Points per tile of `plane`: a multiple of 4, at most 256 (plus rounding), splitting nx evenly.
   size_t tile() const { return tile_; }
 
  private:
