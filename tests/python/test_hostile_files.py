@@ -24,11 +24,6 @@ except ImportError:
 
 # Findings in the limit C++ (cpp/src/limit, owned elsewhere this session): written down for its
 # owners, not fixed here; each case runs once they are fixed (strict: a pass then fails loudly).
-KNOWN = {
-    "obj_huge_polygon.obj": "tessellate(4) of one n-gon takes O(n^2): 2.8 s at n = 4,000, "
-                            "minutes for this 40,000-gon (a 400 KB OBJ)",
-}
-
 FILES = hostile_files.files()
 
 
@@ -53,8 +48,6 @@ def _cases():
         marks = []
         if name.endswith(".usda") and not HAVE_USD:
             marks.append(pytest.mark.skip(reason="usd-core (pxr) is not installed"))
-        if name in KNOWN:
-            marks.append(pytest.mark.xfail(reason=KNOWN[name], run=False, strict=True))
         yield pytest.param(name, expect, marks=marks, id=name)
 
 

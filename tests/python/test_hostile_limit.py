@@ -159,3 +159,16 @@ def test_opensubdiv_backend_bounds_its_work_at_high_valence():
     q = np.tile([[0.2, 0.2]], (5, 1))
     np.testing.assert_allclose(s.evaluate(few, q, backend="opensubdiv").positions,
                                s.evaluate(few, q).positions, atol=1e-9)
+
+
+def test_large_polygon_tessellates_as_bfr_does():
+    # an n-gon above the high-valence threshold (32) goes down the shared refinement: the same
+    # points as OpenSubdiv's Bfr; its test used to walk every corner's faces' corners (O(n^2)
+    # per call: a 40,000-gon took minutes, tests/python/test_hostile_files.py times that file)
+    for n in (33, 200):
+        a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+        mesh = lisse.Mesh(np.c_[np.cos(a), np.sin(a), 0.3 * np.sin(3 * a)], [list(range(n))])
+        surf = lisse.SubdivisionSurface(mesh)
+        ours, theirs = surf.tessellate(4)[0], surf.tessellate(4, backend="opensubdiv")[0]
+        assert ours.n_vertices == theirs.n_vertices == 6 * n + 1
+        assert np.abs(np.asarray(ours.points) - np.asarray(theirs.points)).max() < 1e-14

@@ -578,12 +578,16 @@ struct FaceEvaluator {
   static bool nearHighValence(const Stage& S, int32_t f) {
     const Level& L = S.L;
     auto count = [&](int32_t v) { return S.vcOffsets[v + 1] - S.vcOffsets[v]; };
+    // A face of more than kHighValence corners is one too: its centre is such a vertex one
+    // level down. Asking it first also bounds this test (a 16,000-gon cost 2.6e8 steps here).
     const int32_t b = L.faceBegin(f), n = L.faceLength(f);
+    if (n > kHighValence) return true;
     for (int32_t c = b; c < b + n; ++c) {
       const int32_t v = L.cornerVert[c];
       if (count(v) > kHighValence) return true;
       for (int32_t i = S.vcOffsets[v]; i < S.vcOffsets[v + 1]; ++i) {
         const int32_t g = L.faceOf(S.vcCorners[i]), gb = L.faceBegin(g), gn = L.faceLength(g);
+        if (gn > kHighValence) return true;
         for (int32_t d = gb; d < gb + gn; ++d)
           if (count(L.cornerVert[d]) > kHighValence) return true;
       }
