@@ -172,3 +172,29 @@ def test_large_polygon_tessellates_as_bfr_does():
         ours, theirs = surf.tessellate(4)[0], surf.tessellate(4, backend="opensubdiv")[0]
         assert ours.n_vertices == theirs.n_vertices == 6 * n + 1
         assert np.abs(np.asarray(ours.points) - np.asarray(theirs.points)).max() < 1e-14
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_loop_fan_tessellates_as_bfr_does(closed):
+    # the Loop fan's sub-faces leave the shared refinement of the centre's region for the
+    # per-face walk in chunks (one region each): the same points as OpenSubdiv's Bfr, at the
+    # rate-4 points (dyadic: at vertices of some level) and rate 3's (on the rim, walked down
+    # to the deepest level)
+    s = lisse.SubdivisionSurface(_fan(120, closed), "loop")
+    for rate in (3, 4):
+        ours, theirs = s.tessellate(rate)[0], s.tessellate(rate, backend="opensubdiv")[0]
+        assert ours.n_vertices == theirs.n_vertices
+        assert np.abs(np.asarray(ours.points) - np.asarray(theirs.points)).max() < 1e-12
+
+
+@pytest.mark.parametrize("closed", [True, False])
+def test_loop_fan_of_20000_triangles_tessellates_in_seconds(closed):
+    # 15 s (closed) before: every sub-face leaving the shared region took its one-ring straight
+    # from the whole level, whose rim and border edges restrictLevel walked each time
+    # (quadratic); a hang watchdog on CPU time, not a benchmark (3.6 s after, loaded machine)
+    n = 20000
+    s = lisse.SubdivisionSurface(_fan(n, closed), "loop")
+    t0 = time.process_time()
+    tess, normals = s.tessellate(4)
+    assert time.process_time() - t0 < 20.0
+    assert tess.n_faces == (n if closed else n - 1) * 16 and np.isfinite(normals).all()
