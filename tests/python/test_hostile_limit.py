@@ -185,13 +185,25 @@ def test_loop_fan_tessellates_as_bfr_does(closed):
         ours, theirs = s.tessellate(rate)[0], s.tessellate(rate, backend="opensubdiv")[0]
         assert ours.n_vertices == theirs.n_vertices
         assert np.abs(np.asarray(ours.points) - np.asarray(theirs.points)).max() < 1e-12
+    # first derivatives too, at the points of an 8 x 8 grid of some faces: those at regular
+    # corners of sub-faces come from the corner's ring (no one-ring refined for them). (Not at
+    # the centre nor on the rim: there both take other, inexact tangents - chords at the
+    # deepest level or at the centre's limit - and second derivatives near the centre differ.)
+    g = np.array([(i / 8, j / 8) for i in range(9) for j in range(9) if 0 < i + j < 8])
+    some = np.arange(13, 118, 13)  # (not the open fan's end faces, whose side is a boundary)
+    faces, uv = np.repeat(some, len(g)), np.tile(g, (len(some), 1))
+    ours, theirs = s.evaluate(faces, uv, 2), s.evaluate(faces, uv, 2, backend="opensubdiv")
+    for name in ("positions", "du", "dv"):
+        np.testing.assert_allclose(getattr(ours, name), getattr(theirs, name), atol=1e-9,
+                                   err_msg=name)
 
 
 @pytest.mark.parametrize("closed", [True, False])
 def test_loop_fan_of_20000_triangles_tessellates_in_seconds(closed):
     # 15 s (closed) before: every sub-face leaving the shared region took its one-ring straight
     # from the whole level, whose rim and border edges restrictLevel walked each time
-    # (quadratic); a hang watchdog on CPU time, not a benchmark (3.6 s after, loaded machine)
+    # (quadratic), and the points at regular corners of sub-faces each refined a one-ring; a
+    # hang watchdog on CPU time, not a benchmark (1.2 s after, on a loaded machine)
     n = 20000
     s = lisse.SubdivisionSurface(_fan(n, closed), "loop")
     t0 = time.process_time()

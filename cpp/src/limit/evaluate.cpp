@@ -698,6 +698,64 @@ struct FaceEvaluator {
     items.resize(kept);
   }
 
+  // Loop: the points of sub-face f (depth >= 1) exactly at a corner V that is a regular vertex
+  // (smooth, six triangles around it, no sharp edge). The walk would evaluate them one level
+  // down, on the child at V: a regular patch there (its other corners are midpoints of V's
+  // smooth edges), whose value and derivatives at V depend on V's ring alone. Here that box
+  // spline at V from V's ring at this level: the same limit (rounding aside, ~1e-16), without
+  // refining a one-ring for them (60,000 of them in a Loop fan of 20,000: 2.3 of its 4 s).
+  void resolveAtRegularCorners(const Stage& S, int32_t f, std::vector<Item>& items,
+                               const Affine& A) const {
+    const Level& L = S.L;
+    if (L.faceLength(f) != 3) return;
+    // V's neighbours, from the next corner of f on in the face's orientation, in the lattice
+    // numbering of regularTriangle with f = (0,0), (1,0), (0,1) and V its corner k (at slot
+    // kSlot[k]); the other slots have zero weight at V.
+    static const int kSlot[3] = {4, 5, 8};
+    static const int kRing[3][6] = {{5, 8, 7, 3, 0, 1}, {8, 4, 1, 2, 6, 9}, {4, 5, 9, 11, 10, 7}};
+    const int32_t b = L.faceBegin(f);
+    std::array<Vec3, 12> G[3];
+    int ok[3] = {-1, -1, -1};
+    auto regularAt = [&](int k) {
+      if (ok[k] >= 0) return ok[k] == 1;
+      ok[k] = 0;
+      const int32_t c = b + k, V = L.cornerVert[c];
+      if (L.vertCorner[V] < 0 || L.vertRule[V] != rules::kRuleSmooth || L.vertSharpness[V] > 0)
+        return false;
+      if (S.vcOffsets[V + 1] - S.vcOffsets[V] != 6) return false;
+      thread_local std::vector<int32_t> edges;
+      edges.clear();
+      subdiv::vertexEdges(L, V, edges);
+      if (edges.size() != 6) return false;
+      for (int32_t e : edges)
+        if (L.edgeSharpness[e] > 0) return false;
+      G[k].fill(S.point(V));
+      int32_t cj = c;
+      for (int j = 0; j < 6; ++j) {
+        if (j > 0 && cj == c) return false;
+        if (L.faceLength(L.faceOf(cj)) != 3) return false;
+        G[k][kRing[k][j]] = S.point(L.cornerVert[L.next(cj)]);
+        cj = L.cornerTwin[L.prev(cj)];
+        if (cj < 0) return false;
+      }
+      if (cj != c) return false;
+      G[k][kSlot[k]] = S.point(V);
+      ok[k] = 1;
+      return true;
+    };
+    size_t kept = 0;
+    for (size_t q = 0; q < items.size(); ++q) {
+      const Item it = items[q];
+      const int k = it.u == 0 && it.v == 0 ? 0 : it.u == 1 && it.v == 0 ? 1 : it.u == 0 && it.v == 1 ? 2 : -1;
+      if (k < 0 || !regularAt(k)) {
+        items[kept++] = it;
+        continue;
+      }
+      put(it.i, evalBoxSpline(G[k], it.u, it.v), A);
+    }
+    items.resize(kept);
+  }
+
   // The faces of `alone` (no longer near a high-valence vertex) of the shared level S, each
   // refined on its own. A one-ring taken straight from S costs S's size (restrictLevel walks
   // the level's sharp-edge and sharp-vertex lists: a fan's rim and the region's border, a
@@ -706,6 +764,12 @@ struct FaceEvaluator {
   // taken from S, then each face's ring from its chunk's region, which holds the same faces
   // around it (as `levels` and the shared region do).
   void refineAlone(const Stage& S, int depth, std::vector<Work>& alone) const {
+    if (loop && depth >= 1 && depth < maxDepth) {
+      for (Work& w : alone) resolveAtRegularCorners(S, w.f, w.items, w.A);
+      alone.erase(std::remove_if(alone.begin(), alone.end(),
+                                 [](const Work& w) { return w.items.empty(); }),
+                  alone.end());
+    }
     if (alone.empty()) return;
     std::stable_sort(alone.begin(), alone.end(),
                      [](const Work& a, const Work& b) { return a.f < b.f; });
