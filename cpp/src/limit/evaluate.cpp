@@ -698,60 +698,51 @@ struct FaceEvaluator {
     items.resize(kept);
   }
 
-  // Loop: the points of sub-face f (depth >= 1) exactly at a corner V that is a regular vertex
-  // (smooth, six triangles around it, no sharp edge). The walk would evaluate them one level
-  // down, on the child at V: a regular patch there (its other corners are midpoints of V's
+  // Loop: the points of sub-face f (depth >= 1) exactly at its corner 0, V, when V is a
+  // regular vertex (smooth, six triangles around it, no sharp edge). The walk would evaluate
+  // them one level down, on child 0: a regular patch (its other corners are midpoints of V's
   // smooth edges), whose value and derivatives at V depend on V's ring alone. Here that box
-  // spline at V from V's ring at this level: the same limit (rounding aside, ~1e-16), without
+  // spline at V from V's ring at this level: the same limit (rounding aside, ~1e-15), without
   // refining a one-ring for them (60,000 of them in a Loop fan of 20,000: 2.3 of its 4 s).
-  void resolveAtRegularCorners(const Stage& S, int32_t f, std::vector<Item>& items,
-                               const Affine& A) const {
+  // (Below the first level a point at a vertex is at corner 0 of its sub-face, as split
+  // sends it; corners 1 and 2 only at a base face's corners, left to the walk.)
+  void resolveAtRegularCorner(const Stage& S, int32_t f, std::vector<Item>& items,
+                              const Affine& A) const {
     const Level& L = S.L;
     if (L.faceLength(f) != 3) return;
-    // V's neighbours, from the next corner of f on in the face's orientation, in the lattice
-    // numbering of regularTriangle with f = (0,0), (1,0), (0,1) and V its corner k (at slot
-    // kSlot[k]); the other slots have zero weight at V.
-    static const int kSlot[3] = {4, 5, 8};
-    static const int kRing[3][6] = {{5, 8, 7, 3, 0, 1}, {8, 4, 1, 2, 6, 9}, {4, 5, 9, 11, 10, 7}};
-    const int32_t b = L.faceBegin(f);
-    std::array<Vec3, 12> G[3];
-    int ok[3] = {-1, -1, -1};
-    auto regularAt = [&](int k) {
-      if (ok[k] >= 0) return ok[k] == 1;
-      ok[k] = 0;
-      const int32_t c = b + k, V = L.cornerVert[c];
-      if (L.vertCorner[V] < 0 || L.vertRule[V] != rules::kRuleSmooth || L.vertSharpness[V] > 0)
-        return false;
-      if (S.vcOffsets[V + 1] - S.vcOffsets[V] != 6) return false;
-      thread_local std::vector<int32_t> edges;
-      edges.clear();
-      subdiv::vertexEdges(L, V, edges);
-      if (edges.size() != 6) return false;
-      for (int32_t e : edges)
-        if (L.edgeSharpness[e] > 0) return false;
-      G[k].fill(S.point(V));
-      int32_t cj = c;
-      for (int j = 0; j < 6; ++j) {
-        if (j > 0 && cj == c) return false;
-        if (L.faceLength(L.faceOf(cj)) != 3) return false;
-        G[k][kRing[k][j]] = S.point(L.cornerVert[L.next(cj)]);
-        cj = L.cornerTwin[L.prev(cj)];
-        if (cj < 0) return false;
-      }
-      if (cj != c) return false;
-      G[k][kSlot[k]] = S.point(V);
-      ok[k] = 1;
-      return true;
-    };
+    bool any = false;
+    for (const Item& it : items) any = any || (it.u == 0 && it.v == 0);
+    if (!any) return;
+    const int32_t c = L.faceBegin(f), V = L.cornerVert[c];
+    if (L.vertCorner[V] < 0 || L.vertRule[V] != rules::kRuleSmooth || L.vertSharpness[V] > 0)
+      return;
+    if (S.vcOffsets[V + 1] - S.vcOffsets[V] != 6) return;
+    thread_local std::vector<int32_t> edges;
+    edges.clear();
+    subdiv::vertexEdges(L, V, edges);
+    if (edges.size() != 6) return;
+    for (int32_t e : edges)
+      if (L.edgeSharpness[e] > 0) return;
+    // V's neighbours from f's corner 1 on, in the face's orientation, at their slots of
+    // regularTriangle's lattice with f = (0,0), (1,0), (0,1); the other slots have zero weight
+    // at V (the box spline's support: V's ring).
+    static const int kRing[6] = {5, 8, 7, 3, 0, 1};
+    std::array<Vec3, 12> G;
+    G.fill(S.point(V));
+    int32_t cj = c;
+    for (int j = 0; j < 6; ++j) {
+      if ((j > 0 && cj == c) || L.faceLength(L.faceOf(cj)) != 3) return;
+      G[kRing[j]] = S.point(L.cornerVert[L.next(cj)]);
+      cj = L.cornerTwin[L.prev(cj)];
+      if (cj < 0) return;
+    }
+    if (cj != c) return;
+    const Local loc = evalBoxSpline(G, 0, 0);
     size_t kept = 0;
     for (size_t q = 0; q < items.size(); ++q) {
       const Item it = items[q];
-      const int k = it.u == 0 && it.v == 0 ? 0 : it.u == 1 && it.v == 0 ? 1 : it.u == 0 && it.v == 1 ? 2 : -1;
-      if (k < 0 || !regularAt(k)) {
-        items[kept++] = it;
-        continue;
-      }
-      put(it.i, evalBoxSpline(G[k], it.u, it.v), A);
+      if (it.u == 0 && it.v == 0) put(it.i, loc, A);
+      else items[kept++] = it;
     }
     items.resize(kept);
   }
@@ -765,7 +756,7 @@ struct FaceEvaluator {
   // around it (as `levels` and the shared region do).
   void refineAlone(const Stage& S, int depth, std::vector<Work>& alone) const {
     if (loop && depth >= 1 && depth < maxDepth) {
-      for (Work& w : alone) resolveAtRegularCorners(S, w.f, w.items, w.A);
+      for (Work& w : alone) resolveAtRegularCorner(S, w.f, w.items, w.A);
       alone.erase(std::remove_if(alone.begin(), alone.end(),
                                  [](const Work& w) { return w.items.empty(); }),
                   alone.end());
