@@ -44,14 +44,16 @@ def _summary(mesh):
 
 
 def _step(fn):
-    t0 = time.perf_counter()
+    # CPU time of the worker (all its threads): a step's work, the same on a loaded machine as on
+    # a quiet one (a real hang is caught by the parent's wall-clock timeout as well)
+    t0 = time.process_time()
     try:
         value = fn()
-        return ["ok", "", time.perf_counter() - t0], value
+        return ["ok", "", time.process_time() - t0], value
     except BaseException as e:  # noqa: BLE001 - the battery classifies every outcome
         if isinstance(e, KeyboardInterrupt):
             raise
-        return [type(e).__name__, " ".join(str(e).split())[:300], time.perf_counter() - t0], None
+        return [type(e).__name__, " ".join(str(e).split())[:300], time.process_time() - t0], None
 
 
 def worker():
