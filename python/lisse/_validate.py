@@ -86,10 +86,6 @@ def real_number(value, name):
                          f"{shown(value, 40)}")
 
 
-def _float_array(value, name):
-    return real_array(value, name)
-
-
 def _int_array(value, name):
     a = as_array(value, name)
     if a.size == 0 and a.dtype.kind in "iufO":  # [] is float64, [[]] too: no indices at all
@@ -108,7 +104,7 @@ def _int_array(value, name):
 
 
 def points_array(points, expected=None):
-    p = _float_array(points, "points")
+    p = real_array(points, "points")
     if p.ndim != 2 or p.shape[1] != 3:
         raise ValueError(f"points: expected shape (V, 3), got {p.shape}")
     if expected is not None and p.shape[0] != expected:
@@ -156,7 +152,7 @@ def mesh_arrays(points, faces, face_sizes, face_vertices):
 
 
 def float_vector(value, count, name):
-    a = _float_array(value, name)
+    a = real_array(value, name)
     if a.ndim == 0:
         a = np.full(count, float(a))
     if a.shape != (count,):
@@ -182,7 +178,7 @@ def bool_vector(value, count, name):
 def _values_for(values, count, name):
     if isinstance(values, numbers.Real):
         return np.full(count, float(values))
-    v = _float_array(values, name)  # None, strings and objects: ValueError naming `name`
+    v = real_array(values, name)  # None, strings and objects: ValueError naming `name`
     v = v.reshape(-1) if v.ndim else np.full(count, float(v))
     if v.shape != (count,):
         raise ValueError(f"{name}: expected {count} values, got {v.shape[0]}")
@@ -204,7 +200,7 @@ def index_values(indices, values, name):
 
 
 def uv_arrays(values, indices):
-    v = _float_array(values, "uv")
+    v = real_array(values, "uv")
     if v.ndim != 2:
         raise ValueError(f"uv: expected shape (T, d), got {v.shape}")
     if indices is None:
