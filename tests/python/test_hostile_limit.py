@@ -210,3 +210,52 @@ def test_loop_fan_of_20000_triangles_tessellates_in_seconds(closed):
     tess, normals = s.tessellate(4)
     assert time.process_time() - t0 < 20.0
     assert tess.n_faces == (n if closed else n - 1) * 16 and np.isfinite(normals).all()
+
+
+def test_points_near_a_vertex_of_high_valence_are_the_refined_cages_patches():
+    # A point of a face at the centre of a 40-quad fan, 2^-k from the centre, lies in a regular
+    # patch of the cage subdivided k times (children of quad f: 4f + quadrant, each quadrant's
+    # (u, v) doubled; lisse.subdivide is Far's refinement): a bicubic B-spline patch of 16 points
+    # of that mesh, the reference. Our evaluate reaches the point through the fan walk (the
+    # centre's ring refined in closed form, one level at a time) from the base cage.
+    n = 40
+    cage = _fan(n, quad=True)
+    surf = lisse.SubdivisionSurface(cage)
+    rng = np.random.default_rng(3)
+    for k in range(1, 6):
+        fine = lisse.SubdivisionSurface(lisse.subdivide(cage, levels=k))
+        faces = rng.integers(0, n, 60)
+        uv = np.c_[rng.uniform(1, 2, 60), rng.uniform(0, 2, 60)] * 2.0 ** -k  # not at level k's
+        swap = rng.random(60) < 0.5                                              # centre faces
+        uv[swap] = uv[swap][:, ::-1]
+        f, w = faces.copy(), uv.copy()
+        for _ in range(k):
+            hu, hv = w[:, 0] > 0.5, w[:, 1] > 0.5
+            f = 4 * f + np.where(hu, np.where(hv, 2, 1), np.where(hv, 3, 0))
+            w = 2 * w - np.c_[hu, hv]
+        ours, ref = surf.evaluate(faces, uv, 2), fine.evaluate(f, w, 2)
+        s = 2.0 ** k
+        for name, scale in (("positions", 1), ("du", s), ("dv", s), ("duu", s * s),
+                            ("duv", s * s), ("dvv", s * s)):
+            want = getattr(ref, name) * scale
+            assert np.abs(getattr(ours, name) - want).max() <= 1e-12 * max(1, np.abs(want).max()), \
+                (k, name)
+
+
+def test_points_very_near_a_vertex_of_high_valence_take_linear_work():
+    # 1e-9 from the centre of a 4000-quad fan is 30 levels down: each level refined the
+    # centre's whole ring (1.5 us a face) before the fan walk; now its ring in closed form. The
+    # points tend to Far's limit point there as the subdominant eigenvalue says: a level shrinks
+    # the distance by lambda = (5 + cos(2 pi/n) + cos(pi/n) sqrt(18 + 2 cos(2 pi/n))) / 16
+    # (Stam 1998), so it goes as r^log2(1/lambda) at 2^-levels = r.
+    n = 4000
+    surf = lisse.SubdivisionSurface(_fan(n, quad=True))
+    faces = np.arange(0, n, 40)
+    r = np.geomspace(1e-3, 1e-9, len(faces))
+    ev = _within(lambda: surf.evaluate(faces, np.c_[r, 0.5 * r], 1), 10.0)
+    far = surf.limit_points(1, backend="opensubdiv")
+    gap = np.linalg.norm(ev.positions - far.positions[0], axis=1)
+    t = 2 * np.pi / n
+    lam = (5 + np.cos(t) + np.cos(t / 2) * np.sqrt(18 + 2 * np.cos(t))) / 16
+    order = np.polyfit(np.log(r), np.log(gap), 1)[0]
+    assert abs(order - np.log2(1 / lam)) < 0.02, (order, np.log2(1 / lam))

@@ -792,6 +792,260 @@ struct FaceEvaluator {
     });
   }
 
+  // ---- Faces at a smooth vertex of high valence (Catmull-Clark): the fan walk ----
+  // At a smooth interior vertex V of valence n (no sharpness on V, its edges or the other
+  // corners of its faces), the one-ring of a face f = (V, E_j, D_j, E_j+1) around V is V's ring
+  // (V, its n edge neighbours E and the n far corners D of its faces) and seven points beyond f
+  // (Stam 1998's 2n + 8 points). One level down, f's sub-face at V has the same shape: V's ring
+  // refines in closed form (the smooth rules) and the rest of f's 4 x 4 grid by the regular
+  // stencils, so a level costs O(n) for the ring and O(1) per face, where refining the ring's
+  // region costs about 1.5 us per face and level (a point 1e-7 from the centre of a
+  // 40,000-gon - a degenerate normal's second look - walked 24 such levels: 2 s). The points
+  // take the path of the general walk (sub-face choices, maps, the deepest level's blend), in
+  // a frame turned so that V is at (0, 0): the same values within rounding.
+  struct FanFace {
+    int32_t j;                // f is the ring's face j
+    std::array<Vec3, 16> g;   // f's grid, g[4 Y + X] (X along u, from V at (1, 1))
+    std::vector<Item> items;  // (u, v) in the turned frame
+    Affine A;
+  };
+  struct Fan {
+    int32_t n = 0;
+    Vec3 V;
+    std::vector<Vec3> E, D;   // E[j], D[j]: face j is (V, E[j], D[j], E[j+1])
+    std::vector<int32_t> corners;  // the corner at V of face j
+  };
+
+  // V's ring when V is a smooth interior vertex whose faces are n distinct quads in one fan.
+  static bool buildFan(const Stage& S, int32_t c0, Fan& fan) {
+    const Level& L = S.L;
+    const int32_t V = L.cornerVert[c0];
+    const int32_t n = S.vcOffsets[V + 1] - S.vcOffsets[V];
+    if (L.vertRule[V] != rules::kRuleSmooth || L.vertSharpness[V] != 0) return false;
+    fan.n = n, fan.V = S.point(V);
+    fan.E.resize(n), fan.D.resize(n), fan.corners.resize(n);
+    int32_t c = c0;
+    for (int32_t j = 0; j < n; ++j) {
+      if (c < 0 || (j > 0 && c == c0) || L.faceLength(L.faceOf(c)) != 4) return false;
+      fan.corners[j] = c;
+      fan.E[j] = S.point(L.cornerVert[L.next(c)]);
+      fan.D[j] = S.point(L.cornerVert[L.next(L.next(c))]);
+      c = L.cornerTwin[L.prev(c)];
+    }
+    if (c != c0) return false;
+    std::vector<int32_t> faces(n);
+    for (int32_t j = 0; j < n; ++j) faces[j] = L.faceOf(fan.corners[j]);
+    std::sort(faces.begin(), faces.end());
+    return std::adjacent_find(faces.begin(), faces.end()) == faces.end();
+  }
+
+  // The points of f's grid beyond V's ring (the corners after V must be smooth, of valence 4),
+  // as regularGrid walks them; false when a corner is not. c: f's corner at V.
+  static bool fanGrid(const Stage& S, int32_t c, std::array<Vec3, 16>& g) {
+    const Level& L = S.L;
+    const int32_t b = L.faceBegin(L.faceOf(c)), k0 = c - b;
+    static const int oppA[4][2] = {{1, 0}, {0, 2}, {2, 3}, {3, 1}};
+    static const int oppB[4][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}};
+    static const int diag[4][2] = {{0, 0}, {0, 3}, {3, 3}, {3, 0}};
+    auto quad = [&](int32_t x) { return L.faceLength(L.faceOf(x)) == 4; };
+    for (int k = 1; k < 4; ++k) {
+      const int32_t ck = b + (k0 + k) % 4, v = L.cornerVert[ck];
+      if (L.vertCorner[v] < 0 || L.vertRule[v] != rules::kRuleSmooth || L.vertSharpness[v] != 0)
+        return false;
+      const int32_t c1 = L.cornerTwin[L.prev(ck)];
+      if (c1 < 0 || !quad(c1)) return false;
+      const int32_t c2 = L.cornerTwin[L.prev(c1)];
+      if (c2 < 0 || !quad(c2)) return false;
+      const int32_t c3 = L.cornerTwin[L.prev(c2)];
+      if (c3 < 0 || !quad(c3) || L.cornerTwin[L.prev(c3)] != ck) return false;
+      if (c1 == ck || c2 == ck || c3 == ck) return false;
+      g[4 * oppA[k][0] + oppA[k][1]] = S.point(L.cornerVert[L.prev(c1)]);
+      g[4 * oppB[k][0] + oppB[k][1]] = S.point(L.cornerVert[L.prev(c2)]);
+      g[4 * diag[k][0] + diag[k][1]] = S.point(L.cornerVert[L.next(L.next(c2))]);
+    }
+    return true;
+  }
+
+  // V's ring one level down: F (the face points, D's successors), E' and V' (smooth rules).
+  static void refineFan(Fan& fan) {
+    const int32_t n = fan.n;
+    std::vector<Vec3> F(n), E(n);
+    const Vec3 V = fan.V;
+    auto add4 = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) -> Vec3 {
+      return {0.25 * (a.x + b.x + c.x + d.x), 0.25 * (a.y + b.y + c.y + d.y),
+              0.25 * (a.z + b.z + c.z + d.z)};
+    };
+    for (int32_t j = 0; j < n; ++j) F[j] = add4(V, fan.E[j], fan.D[j], fan.E[(j + 1) % n]);
+    Vec3 sum;
+    for (int32_t j = 0; j < n; ++j) {
+      E[j] = add4(V, fan.E[j], F[(j + n - 1) % n], F[j]);
+      sum = axpy(1, sum, 1, axpy(1, fan.E[j], 1, F[j]));
+    }
+    const double w = 1.0 / (static_cast<double>(n) * n);
+    fan.V = axpy((n - 2.0) / n, V, w, sum);
+    fan.E = std::move(E), fan.D = std::move(F);
+  }
+
+  // f's ring entries in its grid, from the fan.
+  static void ringIntoGrid(const Fan& fan, int32_t j, Vec3* g, int stride) {
+    const int32_t n = fan.n;
+    auto at = [&](int X, int Y) -> Vec3& { return g[stride * Y + X]; };
+    at(1, 1) = fan.V;
+    at(2, 1) = fan.E[j], at(2, 2) = fan.D[j], at(1, 2) = fan.E[(j + 1) % n];
+    at(1, 0) = fan.E[(j + n - 1) % n], at(2, 0) = fan.D[(j + n - 1) % n];
+    at(0, 2) = fan.D[(j + 1) % n], at(0, 1) = fan.E[(j + 2) % n];
+  }
+
+  // One level of face q of the fan (its grid g at the level `fan` is still at, `next` the
+  // ring one level down): the points leaving the sub-face at V are evaluated on their
+  // (regular) sub-patch, the others stay, and g becomes the sub-face's grid.
+  void fanLevel(const Fan& next, FanFace& q) const {
+    auto& g = q.g;
+    auto G = [&](int X, int Y) -> const Vec3& { return g[4 * Y + X]; };
+    std::array<Vec3, 25> N;
+    auto at = [&](int X, int Y) -> Vec3& { return N[5 * Y + X]; };
+    for (int Y = 0; Y < 5; ++Y)
+      for (int X = 0; X < 5; ++X) {
+        const int a = X / 2, b = Y / 2;
+        Vec3 r;
+        if (X % 2 && Y % 2) {  // the vertex point of old (a + 1, b + 1) ... (X, Y odd)
+          const int x = (X + 1) / 2, y = (Y + 1) / 2;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+              r = axpy(1, r, (dx ? 1 : 6) * (dy ? 1 : 6) / 64.0, G(x + dx, y + dy));
+        } else if (Y % 2) {  // the edge point between old (a, y) and (a + 1, y)
+          const int y = (Y + 1) / 2;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = 0; dx <= 1; ++dx) r = axpy(1, r, (dy ? 1 : 6) / 16.0, G(a + dx, y + dy));
+        } else if (X % 2) {  // the edge point between old (x, b) and (x, b + 1)
+          const int x = (X + 1) / 2;
+          for (int dy = 0; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) r = axpy(1, r, (dx ? 1 : 6) / 16.0, G(x + dx, b + dy));
+        } else if (X || Y) {  // the face point of old cell (a, b)
+          for (int dy = 0; dy <= 1; ++dy)
+            for (int dx = 0; dx <= 1; ++dx) r = axpy(1, r, 0.25, G(a + dx, b + dy));
+        }
+        at(X, Y) = r;
+      }
+    ringIntoGrid(next, q.j, N.data(), 5);  // (the entries whose stencils reach V's ring)
+    Affine A = q.A;
+    A.then(2, 0, 0, 2);
+    std::array<Vec3, 16> sub[4];
+    bool built[4] = {};
+    size_t kept = 0;
+    for (const Item& it : q.items) {
+      const bool hu = it.u > 0.5, hv = it.v > 0.5;
+      const double u = 2 * it.u - (hu ? 1 : 0), v = 2 * it.v - (hv ? 1 : 0);
+      if (!hu && !hv) {
+        q.items[kept++] = {it.i, u, v};
+        continue;
+      }
+      const int k = hu ? (hv ? 2 : 1) : 3, x0 = hu ? 1 : 0, y0 = hv ? 1 : 0;
+      if (!built[k]) {
+        for (int Y = 0; Y < 4; ++Y)
+          for (int X = 0; X < 4; ++X) sub[k][4 * Y + X] = at(x0 + X, y0 + Y);
+        built[k] = true;
+      }
+      Local loc{};
+      gridPoint(derivatives, sub[k], u, v, loc);
+      put(it.i, loc, A);
+    }
+    q.items.resize(kept);
+    q.A = A;
+    for (int Y = 0; Y < 4; ++Y)
+      for (int X = 0; X < 4; ++X) g[4 * Y + X] = at(X, Y);
+  }
+
+  // The deepest level's blend of the corner limits (as refineShared's).
+  void fanBlend(const Fan& fan, const FanFace& q) const {
+    auto G = [&](int X, int Y) -> const Vec3& { return q.g[4 * Y + X]; };
+    auto regularLimit = [&](int x, int y) {
+      Vec3 r;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          r = axpy(1, r, (dx ? 1 : 4) * (dy ? 1 : 4) / 36.0, G(x + dx, y + dy));
+      return r;
+    };
+    const int32_t n = fan.n;
+    Vec3 ring;
+    for (int32_t j = 0; j < n; ++j) ring = axpy(1, ring, 1, axpy(4, fan.E[j], 1, fan.D[j]));
+    const double nn = static_cast<double>(n);
+    const Vec3 P[4] = {axpy(nn / (nn + 5), fan.V, 1 / (nn * (nn + 5)), ring), regularLimit(2, 1),
+                       regularLimit(2, 2), regularLimit(1, 2)};
+    for (const Item& it : q.items) put(it.i, bilinearBlend(P, it.u, it.v), q.A);
+  }
+
+  // The works of `work` at a smooth vertex of more than kHighValence faces (all the same
+  // one, fans) go down the fan walk; the others stay in `work`.
+  void walkFans(const Stage& S, int depth, std::vector<Work>& work) const {
+    const Level& L = S.L;
+    auto count = [&](int32_t v) { return S.vcOffsets[v + 1] - S.vcOffsets[v]; };
+    std::unordered_map<int32_t, std::vector<size_t>> byVertex;  // V -> works
+    for (size_t q = 0; q < work.size(); ++q) {
+      const int32_t f = work[q].f;
+      if (L.faceLength(f) != 4) continue;
+      int32_t at = -1, high = 0;
+      for (int32_t c = L.faceBegin(f); c < L.faceBegin(f) + 4; ++c)
+        if (count(L.cornerVert[c]) > kHighValence) at = c, ++high;
+      if (high == 1) byVertex[L.cornerVert[at]].push_back(q);
+    }
+    std::vector<uint8_t> taken(work.size(), 0);
+    for (auto& [V, qs] : byVertex) {
+      core::pollInterrupt();
+      Fan fan;
+      if (!buildFan(S, S.vcCorners[S.vcOffsets[V]], fan)) continue;
+      std::vector<std::pair<int32_t, int32_t>> faceToJ(fan.n);
+      for (int32_t j = 0; j < fan.n; ++j) faceToJ[j] = {L.faceOf(fan.corners[j]), j};
+      std::sort(faceToJ.begin(), faceToJ.end());
+      std::vector<FanFace> faces;
+      for (size_t q : qs) {
+        Work& w = work[q];
+        const int32_t j = std::lower_bound(faceToJ.begin(), faceToJ.end(),
+                                           std::make_pair(w.f, int32_t{-1}))->second;
+        FanFace ff{j, {}, {}, w.A};
+        const int32_t c = fan.corners[j], k = c - L.faceBegin(w.f);
+        if (!fanGrid(S, c, ff.g)) continue;
+        ringIntoGrid(fan, j, ff.g.data(), 4);
+        // the frame turned so that corner k (V) is at (0, 0) and corner k + 1 at (1, 0)
+        static const double turn[4][4] = {{1, 0, 0, 1}, {0, 1, -1, 0}, {-1, 0, 0, -1}, {0, -1, 1, 0}};
+        const double* t = turn[k];
+        ff.A.then(t[0], t[1], t[2], t[3]);
+        for (const Item& it : w.items) {
+          double u = it.u, v = it.v;
+          if (k == 1) u = it.v, v = 1 - it.u;
+          else if (k == 2) u = 1 - it.u, v = 1 - it.v;
+          else if (k == 3) u = 1 - it.v, v = it.u;
+          ff.items.push_back({it.i, u, v});
+        }
+        faces.push_back(std::move(ff));
+        taken[q] = 1;
+      }
+      for (int d = depth; !faces.empty(); ++d) {
+        core::pollInterrupt();
+        if (d >= maxDepth) {
+          for (const FanFace& q : faces) fanBlend(fan, q);
+          break;
+        }
+        Fan next = fan;
+        refineFan(next);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, faces.size(), 256), [&](const auto& r) {
+          for (size_t q = r.begin(); q < r.end(); ++q) fanLevel(next, faces[q]);
+        });
+        faces.erase(std::remove_if(faces.begin(), faces.end(),
+                                   [](const FanFace& q) { return q.items.empty(); }),
+                    faces.end());
+        fan = std::move(next);
+      }
+    }
+    size_t kept = 0;
+    for (size_t q = 0; q < work.size(); ++q)
+      if (!taken[q]) {
+        if (kept != q) work[kept] = std::move(work[q]);
+        ++kept;
+      }
+    work.resize(kept);
+  }
+
   void refineShared(const Stage& base, std::vector<Work> work) const {
     const Stage* S = &base;
     Stage held;
@@ -803,6 +1057,7 @@ struct FaceEvaluator {
         work.erase(std::remove_if(work.begin(), work.end(),
                                   [](const Work& w) { return w.items.empty(); }),
                    work.end());
+        if (!loop) walkFans(*S, depth, work);
         if (work.empty()) return;
       }
       // Alone from here: the faces no longer at a high-valence vertex (in parallel).
