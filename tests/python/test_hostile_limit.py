@@ -100,6 +100,20 @@ def test_an_open_fan_of_many_triangles_tessellates_in_seconds():
     assert np.linalg.norm(np.asarray(tess.points)[at] - far.positions[0]) < 1e-12
 
 
+def test_an_open_fan_of_many_quads_tessellates_in_seconds():
+    # the same walk in the cage's own regular-patch pass (its level had no vertex -> corner
+    # index, so regularGrid counted the centre's faces by walking its edges, per face): a
+    # 20,000-quad open fan took 4.2 s CPU, quadratic in n; 0.5 s now (Far holds 32,767 faces
+    # at a vertex at most)
+    n = 30000
+    s = lisse.SubdivisionSurface(_fan(n, closed=False, quad=True))
+    tess, normals = _within(lambda: s.tessellate(4), 10.0)
+    assert tess.n_faces == (n - 1) * 16 and np.isfinite(normals).all()
+    far = s.limit_points(0, backend="opensubdiv")
+    at = np.argmin(np.linalg.norm(np.asarray(tess.points) - far.positions[0], axis=1))
+    assert np.linalg.norm(np.asarray(tess.points)[at] - far.positions[0]) < 1e-12
+
+
 def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
     # queries 0.01 off the surface (along its normal) close to the centre of a fan of 1,000:
     # a limit point lies at 0.01. Newton's clipped steps ran to the centre itself (0.1 away at

@@ -1315,6 +1315,8 @@ void regularQuadPatches(const Mesh& cage, const Options& options, std::vector<do
   Stage base;
   base.L = subdiv::buildBaseLevel(cage, options);
   base.pts = cage.points();
+  base.indexCorners();  // (regularGrid refuses a vertex of more than four faces by its count:
+                        // unindexed, it walked the edges of a boundary vertex per face there)
   const auto bad = unevaluableFaces(cage, options);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 1024), [&](const tbb::blocked_range<int32_t>& r) {
     std::array<Vec3, 16> G;
