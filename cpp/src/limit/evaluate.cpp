@@ -490,6 +490,12 @@ struct FaceEvaluator {
       VertexLimits limits{S, options.scheme};
       resolveAtVertices(S, f, items, A, limits);
       if (items.empty()) return;
+      if (!loop && fanCorner(S, f) >= 0) {  // (a smooth vertex of two faces: see walkFans)
+        std::vector<Work> one{{f, size0, std::move(items), A}};
+        walkFans(S, depth, one);
+        if (one.empty()) return;
+        items = std::move(one[0].items);
+      }
     }
     const bool inRegion = levels && static_cast<size_t>(depth) + 1 < levels->size() &&
                           &S == &(*levels)[depth];
@@ -975,19 +981,29 @@ struct FaceEvaluator {
     for (const Item& it : q.items) put(it.i, bilinearBlend(P, it.u, it.v), q.A);
   }
 
-  // The works of `work` at a smooth vertex of more than kHighValence faces (all the same
-  // one, fans) go down the fan walk; the others stay in `work`.
+  // The corner of quad f at a vertex of more than kHighValence faces, or of two (where the
+  // limit mask is not the limit, so every point there walks down to maxDepth: 1 ms a point by
+  // one-rings, 15 s for the rim of two 15,000-gons glued into a pillow), when it is f's only
+  // such corner; else -1. The fan walk takes the faces there when the vertex is smooth.
+  static int32_t fanCorner(const Stage& S, int32_t f) {
+    const Level& L = S.L;
+    if (L.faceLength(f) != 4 || S.vcOffsets.empty()) return -1;
+    int32_t at = -1, found = 0;
+    for (int32_t c = L.faceBegin(f); c < L.faceBegin(f) + 4; ++c) {
+      const int32_t v = L.cornerVert[c], k = S.vcOffsets[v + 1] - S.vcOffsets[v];
+      if (k > kHighValence || k == 2) at = c, ++found;
+    }
+    return found == 1 ? at : -1;
+  }
+
+  // The works of `work` at a smooth vertex of more than kHighValence faces or of two (all at
+  // the same one: fans) go down the fan walk; the others stay in `work`.
   void walkFans(const Stage& S, int depth, std::vector<Work>& work) const {
     const Level& L = S.L;
-    auto count = [&](int32_t v) { return S.vcOffsets[v + 1] - S.vcOffsets[v]; };
     std::unordered_map<int32_t, std::vector<size_t>> byVertex;  // V -> works
     for (size_t q = 0; q < work.size(); ++q) {
-      const int32_t f = work[q].f;
-      if (L.faceLength(f) != 4) continue;
-      int32_t at = -1, high = 0;
-      for (int32_t c = L.faceBegin(f); c < L.faceBegin(f) + 4; ++c)
-        if (count(L.cornerVert[c]) > kHighValence) at = c, ++high;
-      if (high == 1) byVertex[L.cornerVert[at]].push_back(q);
+      const int32_t at = fanCorner(S, work[q].f);
+      if (at >= 0) byVertex[L.cornerVert[at]].push_back(q);
     }
     std::vector<uint8_t> taken(work.size(), 0);
     for (auto& [V, qs] : byVertex) {
