@@ -273,3 +273,47 @@ def test_points_very_near_a_vertex_of_high_valence_take_linear_work():
     lam = (5 + np.cos(t) + np.cos(t / 2) * np.sqrt(18 + 2 * np.cos(t))) / 16
     order = np.polyfit(np.log(r), np.log(gap), 1)[0]
     assert abs(order - np.log2(1 / lam)) < 0.02, (order, np.log2(1 / lam))
+
+
+def _pillow(n):
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    return lisse.Mesh(np.c_[np.cos(a), np.sin(a), 0.2 * np.sin(3 * a)],
+                      [list(range(n)), list(range(n))[::-1]])
+
+
+def test_a_pillow_of_two_large_polygons_tessellates_as_bfr_does_in_seconds():
+    # Two n-gons glued along their rims: every rim vertex is interior with two faces, where the
+    # limit mask is not the limit, so each point there walked to the deepest level, one-ring by
+    # one-ring (1 ms a point: 15 s for n = 15,000, a 0.8 MB OBJ); the fan walk takes them.
+    ours = lisse.SubdivisionSurface(_pillow(400)).tessellate(4)[0]
+    theirs = lisse.SubdivisionSurface(_pillow(400)).tessellate(4, backend="opensubdiv")[0]
+    assert np.abs(np.asarray(ours.points) - np.asarray(theirs.points)).max() < 1e-14
+    big = lisse.SubdivisionSurface(_pillow(15000))
+    tess, normals = _within(lambda: big.tessellate(4), 10.0)
+    assert tess.n_vertices == 8 * 15000 + 2 and np.isfinite(normals).all()
+
+
+@pytest.mark.parametrize("edge", [(2, 6), (1, 2)])
+def test_opensubdiv_backend_refuses_where_bfr_would_crash(edge):
+    # Bfr 3.5 segfaults (Vtr::Level::findEdge) on a face at an interior vertex of two faces with
+    # a sharp edge there (two hexagons sharing three edges, as catmark_val2_interior's faces 48
+    # and 49): refused with lisse's error, in a child process so that a regression cannot take
+    # the test run down; our backend evaluates it.
+    import subprocess
+    import sys
+    code = f"""
+import numpy as np, lisse
+p = [[-.5, 0, -1.75], [0, 0, -1.75], [0, -.5, -1.75], [.5, 0, -1.75], [-.5, 0, -.75], [0, 0, -.75],
+     [0, -.5, -.75], [.5, 0, -.75]]
+m = lisse.Mesh(np.array(p), [[0, 1, 2, 6, 5, 4], [7, 5, 6, 2, 1, 3]])
+m.set_edge_sharpness(np.array([{edge}]), 5.0)
+s = lisse.SubdivisionSurface(m)
+assert np.isfinite(s.evaluate([0], [[0.2, 0.2]]).positions).all()
+try:
+    s.evaluate([0], [[0.2, 0.2]], backend="opensubdiv")
+except lisse.TopologyError as e:
+    print(e)
+"""
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr[-500:]
+    assert "two faces and a sharp edge" in r.stdout and "backend='lisse'" in r.stdout

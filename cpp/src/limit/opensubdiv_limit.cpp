@@ -183,6 +183,23 @@ void requireBfrWorkBounded(const Far::TopologyRefiner& refiner, const Mesh& cage
     work += static_cast<double>(k) * k / (regularQuad ? kRegularQuadDiscount : 1.0);
     if (worst < 0 || k > worstFaces) worst = top, worstFaces = k;
   }
+  // Bfr 3.5 dereferences a missing edge (Vtr::Level::findEdge, a segmentation fault) building
+  // the surface of a face at an interior vertex of two faces with a sharp edge (e.g.
+  // catmark_val2_interior's faces 48 and 49): refused before it is asked.
+  for (int64_t i = 0; i < n; ++i) {
+    if (seen[faces[i]] == 2) continue;
+    seen[faces[i]] = 2;
+    for (int32_t c = off[faces[i]]; c < off[faces[i] + 1]; ++c) {
+      const int32_t v = fv[c];
+      if (L.GetVertexFaces(v).size() != 2 || L.IsVertexBoundary(v)) continue;
+      for (const int32_t e : L.GetVertexEdges(v))
+        if (L.GetEdgeSharpness(e) > 0)
+          throw TopologyError("backend='opensubdiv': face " + std::to_string(faces[i]) +
+                              " has vertex " + std::to_string(v) +
+                              ", interior, of two faces and a sharp edge, where OpenSubdiv 3.5's "
+                              "Bfr crashes (a segmentation fault); use backend='lisse'");
+    }
+  }
   if (worst >= 0 && worstFaces > kMaxBfrValence)
     throw TopologyError("backend='opensubdiv': vertex " + std::to_string(worst) + " is in " +
                         std::to_string(worstFaces) +
