@@ -15,6 +15,7 @@ Each file comes with what a correct reader must do:
 """
 from __future__ import annotations
 
+import math
 import struct
 import sys
 from pathlib import Path
@@ -126,6 +127,17 @@ def files():
         "obj_huge_polygon.obj": (b"".join(b"v %d 0 0\n" % i for i in range(40000))
                                  + b"f " + b" ".join(b"%d" % (i + 1) for i in range(40000)) + b"\n",
                                  "any"),
+        # extraordinary vertices by the thousand where each point near one walked the deepest
+        # levels one-ring by one-ring: 12,000 coincident triangles (every normal degenerate, so
+        # looked at again 1e-7 from each centre: 6 s) and two 15,000-gons glued (15 s)
+        "obj_coincident_fan.obj": (b"v 0 0 0\n" * 12001 + b"".join(
+            b"f 1 %d %d\n" % (k + 2, (k + 1) % 12000 + 2) for k in range(12000)), "any"),
+        "obj_pillow.obj": (b"".join(b"v %r %r 0\n" % (math.cos(2 * math.pi * k / 15000),
+                                                     math.sin(2 * math.pi * k / 15000))
+                                    for k in range(15000))
+                           + b"f " + b" ".join(b"%d" % (k + 1) for k in range(15000))
+                           + b"\nf " + b" ".join(b"%d" % (15000 - k) for k in range(15000)) + b"\n",
+                           "any"),
         "obj_degenerate_face.obj": (_obj(extra=b"f 1 1 1\n"), "any"),
         "obj_face_two_vertices.obj": (_obj(extra=b"f 1 2\n"), "error"),
         "obj_only_vertices.obj": (b"v 0 0 0\n" * 1000, "any"),

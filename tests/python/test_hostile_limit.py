@@ -226,13 +226,13 @@ def test_loop_fan_of_20000_triangles_tessellates_in_seconds(closed):
     assert tess.n_faces == (n if closed else n - 1) * 16 and np.isfinite(normals).all()
 
 
-def test_points_near_a_vertex_of_high_valence_are_the_refined_cages_patches():
-    # A point of a face at the centre of a 40-quad fan, 2^-k from the centre, lies in a regular
+@pytest.mark.parametrize("n", [3, 5, 40])
+def test_points_near_an_extraordinary_vertex_are_the_refined_cages_patches(n):
+    # A point of a face at the centre of an n-quad fan, 2^-k from the centre, lies in a regular
     # patch of the cage subdivided k times (children of quad f: 4f + quadrant, each quadrant's
     # (u, v) doubled; lisse.subdivide is Far's refinement): a bicubic B-spline patch of 16 points
     # of that mesh, the reference. Our evaluate reaches the point through the fan walk (the
     # centre's ring refined in closed form, one level at a time) from the base cage.
-    n = 40
     cage = _fan(n, quad=True)
     surf = lisse.SubdivisionSurface(cage)
     rng = np.random.default_rng(3)

@@ -490,7 +490,7 @@ struct FaceEvaluator {
       VertexLimits limits{S, options.scheme};
       resolveAtVertices(S, f, items, A, limits);
       if (items.empty()) return;
-      if (!loop && fanCorner(S, f) >= 0) {  // (a smooth vertex of two faces: see walkFans)
+      if (!loop && fanCorner(S, f) >= 0) {  // (a smooth extraordinary vertex: walkFans)
         std::vector<Work> one{{f, size0, std::move(items), A}};
         walkFans(S, depth, one);
         if (one.empty()) return;
@@ -798,7 +798,7 @@ struct FaceEvaluator {
     });
   }
 
-  // ---- Faces at a smooth vertex of high valence (Catmull-Clark): the fan walk ----
+  // ---- Faces at a smooth extraordinary vertex (Catmull-Clark): the fan walk ----
   // At a smooth interior vertex V of valence n (no sharpness on V, its edges or the other
   // corners of its faces), the one-ring of a face f = (V, E_j, D_j, E_j+1) around V is V's ring
   // (V, its n edge neighbours E and the n far corners D of its faces) and seven points beyond f
@@ -981,23 +981,26 @@ struct FaceEvaluator {
     for (const Item& it : q.items) put(it.i, bilinearBlend(P, it.u, it.v), q.A);
   }
 
-  // The corner of quad f at a vertex of more than kHighValence faces, or of two (where the
-  // limit mask is not the limit, so every point there walks down to maxDepth: 1 ms a point by
-  // one-rings, 15 s for the rim of two 15,000-gons glued into a pillow), when it is f's only
-  // such corner; else -1. The fan walk takes the faces there when the vertex is smooth.
+  // The corner of quad f at an extraordinary vertex (not four faces) when it is f's only one,
+  // else -1: the fan walk takes the faces there when that vertex is smooth. Points near it
+  // otherwise walk down one-ring by one-ring, 1 ms a point at the deepest level: at a vertex of
+  // two faces (its limit mask is not the limit, so points at it go that deep: 15 s for the rim
+  // of two 15,000-gons glued into a pillow), a degenerate normal's second look 1e-7 from each
+  // of 12,000 triangle centres of coincident points (6 s), or a valence of thousands (its
+  // ring's region refined per level).
   static int32_t fanCorner(const Stage& S, int32_t f) {
     const Level& L = S.L;
     if (L.faceLength(f) != 4 || S.vcOffsets.empty()) return -1;
     int32_t at = -1, found = 0;
     for (int32_t c = L.faceBegin(f); c < L.faceBegin(f) + 4; ++c) {
       const int32_t v = L.cornerVert[c], k = S.vcOffsets[v + 1] - S.vcOffsets[v];
-      if (k > kHighValence || k == 2) at = c, ++found;
+      if (k != 4) at = c, ++found;
     }
     return found == 1 ? at : -1;
   }
 
-  // The works of `work` at a smooth vertex of more than kHighValence faces or of two (all at
-  // the same one: fans) go down the fan walk; the others stay in `work`.
+  // The works of `work` at a smooth extraordinary vertex (fanCorner; grouped by vertex: fans)
+  // go down the fan walk; the others stay in `work`.
   void walkFans(const Stage& S, int depth, std::vector<Work>& work) const {
     const Level& L = S.L;
     std::unordered_map<int32_t, std::vector<size_t>> byVertex;  // V -> works
