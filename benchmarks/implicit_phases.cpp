@@ -3,7 +3,8 @@
 // per-plane evaluator, planes in parallel), its whole marching cubes, the interval method's
 // whole marching cubes, and building the returned Mesh from their arrays (the same for both
 // methods: same vertices and triangles). Prints one JSON line of best-of-runs seconds.
-//   implicit_phases [--expr EXPR] [--box L] [--n N] [--runs R]
+// --only interval: the interval method alone (for a profiler).
+//   implicit_phases [--expr EXPR] [--box L] [--n N] [--runs R] [--only interval]
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -35,14 +36,18 @@ int main(int argc, char** argv) {
   std::string expr = "x^2 + y^2 + z^2 - 1";
   double L = 1.2;
   int n = 256, runs = 5;
+  std::string only;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string o = argv[i];
     if (o == "--expr") expr = argv[i + 1];
     else if (o == "--box") L = std::atof(argv[i + 1]);
     else if (o == "--n") n = std::atoi(argv[i + 1]);
     else if (o == "--runs") runs = std::max(1, std::atoi(argv[i + 1]));
+    else if (o == "--only" && std::string(argv[i + 1]) == "interval") only = argv[i + 1];
     else {
-      std::fprintf(stderr, "usage: %s [--expr EXPR] [--box L] [--n N] [--runs R]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--expr EXPR] [--box L] [--n N] [--runs R] [--only interval]\n",
+                   argv[0]);
       return 2;
     }
   }
@@ -52,6 +57,15 @@ int main(int argc, char** argv) {
   std::vector<double> xs(n + 1);
   for (int i = 0; i <= n; ++i) xs[i] = lattice(-L, L, i, n);
 
+  if (only == "interval") {
+    size_t triangles = 0;
+    const double interval = best(runs, [&] {
+      triangles = marchingCubes(*tape, box, res, true).triangles.size() / 3;
+    });
+    std::printf("{\"n\": %d, \"triangles\": %zu, \"interval_marching_cubes\": %.6g}\n", n,
+                triangles, interval);
+    return 0;
+  }
   const GridEvaluator ev(*tape, xs.data(), xs.size(), xs.data(), xs.size());
   struct Local {
     GridEvaluator::Scratch scratch;

@@ -271,6 +271,32 @@ def test_csg_scene_interval_with_tape_shortening_equals_uniform():
     np.testing.assert_allclose(f(q), [node.scalar(*r) for r in q], atol=1e-12)
 
 
+@pytest.mark.parametrize("res", [(1, 1, 1), (2, 3, 1), (5, 6, 7), (63, 5, 4), (65, 17, 33),
+                                 (9, 130, 11), (37, 50, 23)])
+def test_shortened_octree_equals_uniform_on_any_grid(res):
+    # Min/max tapes take the per-box path (shortened tapes, leaf blocks of up to 4^3 cells whose
+    # corners are evaluated on their parent's tape): on grids whose halvings leave blocks of 1 to
+    # 4 cells per axis, row bitmaps of several words and surfaces cut by the box, the mesh must
+    # still be the uniform one, vertex for vertex and triangle for triangle.
+    rng = np.random.default_rng(sum(res))
+    c = rng.uniform(-0.5, 0.5, (6, 3))
+    balls = [f"sqrt((x-{a})^2 + (y-{b})^2 + (z-{d})^2) - 0.3" for a, b, d in c]
+    slab = "max(max(abs(x) - 0.7, abs(y) - 0.6), abs(z) - 0.65)"
+    expr = f"max(min(min({balls[0]}, {balls[1]}), min({balls[2]}, {balls[3]})), {slab})"
+    expr = f"min({expr}, max({balls[4]}, -({balls[5]})))"
+    f = I.Function(expr, "xyz")
+    assert f._tape.num_choices >= 6
+    box = (-0.9, 0.93, -0.8, 0.9, -0.7, 0.75)
+    mu, su = I.surface(f, box, resolution=res, return_stats=True)
+    mi, st = I.surface(f, box, method="interval", resolution=res, return_stats=True)
+    assert mu.n_faces > 0 or min(res) < 3
+    np.testing.assert_array_equal(np.asarray(mi.points), np.asarray(mu.points))
+    np.testing.assert_array_equal(np.asarray(mi.face_vertices), np.asarray(mu.face_vertices))
+    assert st["cells_meshed"] == su["cells_meshed"]
+    if min(res) >= 16:  # the octree prunes: fewer points than the grid's
+        assert st["point_evaluations"] < 0.7 * np.prod(np.add(res, 1))
+
+
 def test_bad_oracle():
     f = I.Function("x + y", "xy")
     with pytest.raises(ValueError, match="oracle"):

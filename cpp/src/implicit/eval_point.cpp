@@ -66,43 +66,47 @@ void layout(const TileProgram& prog, size_t T, std::vector<double>& regs,
 }  // namespace
 
 void evalPoints(const Tape& tape, const double* points, size_t n, double* out) {
-  const auto& cl = tape.clauses();
+  const TileProgram prog(tape, std::vector<uint8_t>(tape.size(), 1));
   const size_t d = static_cast<size_t>(tape.dims());
-  const TileProgram prog(tape, std::vector<uint8_t>(cl.size(), 1));
-  const size_t S = static_cast<size_t>(prog.slots());
-  auto body = [&](size_t begin, size_t end) {
-    // tiles of `T` points (few points, e.g. an octree leaf's corners, need few: no large
-    // zero-filled block per call)
-    const size_t T = roundUp4(std::min(kLanes, end - begin));
-    std::vector<double> regs, lanes;
-    std::vector<double*> table;
-    layout(prog, T, regs, lanes, table);
-    const auto& in = prog.inputs();
-    for (size_t e = 0; e < in.size(); ++e)  // constants: broadcast once
-      if (cl[in[e]].op == Op::Const)
-        std::fill(table[S + e], table[S + e] + T, tape.constValue()[cl[in[e]].a]);
-    for (size_t base = begin; base < end; base += T) {
-      const size_t L = std::min(T, end - base);
-      for (size_t e = 0; e < in.size(); ++e) {  // variables: one column each
-        const Clause& c = cl[in[e]];
-        if (c.op != Op::Var) continue;
-        double* r = table[S + e];
-        for (size_t l = 0; l < L; ++l) r[l] = points[(base + l) * d + c.a];
-      }
-      prog.run(table.data(), roundUp4(L));
-      const double* r = table[prog.output()];
-      std::copy(r, r + L, out + base);
-    }
-  };
   if (n < 4 * kLanes) {
-    body(0, n);
+    PointTiles().eval(tape, prog, points, n, out);
     return;
   }
   const size_t chunks = (n + kLanes * 16 - 1) / (kLanes * 16);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t ch = r.begin(); ch != r.end(); ++ch)
-      body(ch * kLanes * 16, std::min(n, (ch + 1) * kLanes * 16));
+    PointTiles tiles;
+    for (size_t ch = r.begin(); ch != r.end(); ++ch) {
+      const size_t begin = ch * kLanes * 16, end = std::min(n, (ch + 1) * kLanes * 16);
+      tiles.eval(tape, prog, points + begin * d, end - begin, out + begin);
+    }
   });
+}
+
+void PointTiles::eval(const Tape& tape, const TileProgram& prog, const double* points, size_t n,
+                      double* out) {
+  if (!n) return;
+  const auto& cl = tape.clauses();
+  const size_t d = static_cast<size_t>(tape.dims());
+  // tiles of `T` points (few points, e.g. an octree leaf's corners, need few lanes)
+  const size_t T = roundUp4(std::min(kLanes, n));
+  layout(prog, T, regs_, lanes_, table_);
+  const size_t S = static_cast<size_t>(prog.slots());
+  const auto& in = prog.inputs();
+  for (size_t e = 0; e < in.size(); ++e)  // constants: broadcast once
+    if (cl[in[e]].op == Op::Const)
+      std::fill(table_[S + e], table_[S + e] + T, tape.constValue()[cl[in[e]].a]);
+  for (size_t base = 0; base < n; base += T) {
+    const size_t L = std::min(T, n - base);
+    for (size_t e = 0; e < in.size(); ++e) {  // variables: one column each
+      const Clause& c = cl[in[e]];
+      if (c.op != Op::Var) continue;
+      double* r = table_[S + e];
+      for (size_t l = 0; l < L; ++l) r[l] = points[(base + l) * d + c.a];
+    }
+    prog.run(table_.data(), roundUp4(L));
+    const double* r = table_[prog.output()];
+    std::copy(r, r + L, out + base);
+  }
 }
 
 void evalGradients(const Tape& tape, const double* points, size_t n, double* value,

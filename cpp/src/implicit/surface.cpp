@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "lisse/core/interrupt.hpp"
@@ -18,7 +19,9 @@
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "lisse/mesh/mesh.hpp"
+#include "buckets.hpp"
 #include "mc_table.hpp"
+#include "tile_program.hpp"
 
 namespace lisse::implicit {
 namespace {
@@ -43,6 +46,8 @@ struct PlaneState {
   std::vector<uint8_t> s;    // P signs (f < 0)
   std::vector<uint8_t> row;  // per row: 0 all >= 0, 1 all < 0, 2 mixed
   std::vector<int32_t> id;   // 2P: local slot index of crossing x- and y-edges
+  std::vector<uint32_t> stamp;  // with known corners: the load that last wrote each value
+  uint32_t loads = 0;
   std::vector<double> pts;   // positions of those, in slot order
   int32_t nxy = 0;
 };
@@ -78,15 +83,17 @@ inline void forBits(const uint64_t* row, int64_t n, int64_t limit, F&& f) {
       if (i < limit) f(i);
     }
 }
-// Corner values computed before meshing (the leaf blocks of a shortened octree), per plane
-// sorted by within-plane index j * (nx + 1) + i.
-using KnownCorners = std::vector<std::vector<std::pair<int64_t, double>>>;
+// The cells to mesh per layer (within-layer index j * nx + i, any order), for the sparse pass.
+using LayerCells = Buckets<int32_t>;
+// Corner values computed before meshing (the leaf blocks of a shortened octree) per plane, as
+// (within-plane index j * (nx + 1) + i, value), any order; a corner shared by neighbouring
+// blocks may come more than once, always with the same value.
+using KnownCorners = Buckets<std::pair<int64_t, double>>;
 
 template <bool Sparse>
 SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>& xs,
                       const std::vector<double>& ys, const std::vector<double>& zs,
-                      const std::vector<std::vector<int32_t>>* cells,
-                      const KnownCorners* known = nullptr) {
+                      const LayerCells* cells, const KnownCorners* known = nullptr) {
   const mc::Table& T = mc::table();
   const int64_t nx = g.nx, ny = g.ny, nz = g.nz, W = nx + 1, P = g.P();
   core::Progress* progress = core::currentProgress();  // ticked per layer from any thread
@@ -122,6 +129,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         q.s.resize(P);
         q.row.resize(ny + 1);
         q.id.assign(2 * P, 0);
+        if (known) q.stamp.assign(P, 0);
       }
       cst.idz.assign(P, 0);
       cst.cs.resize(nx);
@@ -201,23 +209,22 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         for (int64_t j = 0; j <= ny; ++j)
           forBits(&cst.cornerRows[j * wpr], wpr, W, [&](int64_t i) { keys.push_back(j * W + i); });
         const size_t nk = keys.size();
-        kvals.resize(nk);
-        if (known) {  // merge the sorted requests with the plane's sorted known values
-          const auto& kv = (*known)[p];
-          size_t at = 0;
+        if (known) {  // the plane's known values straight into the plane, each stamped
+          const uint32_t load = ++q.loads;
+          for (const auto& [r, v] : (*known)[p]) q.f[r] = v, q.stamp[r] = load;
           for (size_t t = 0; t < nk; ++t) {
-            while (at < kv.size() && kv[at].first < keys[t]) ++at;
-            if (at == kv.size() || kv[at].first != keys[t])
-              throw std::logic_error("surface: a leaf corner was not evaluated");
-            kvals[t] = kv[at].second;
+            const int64_t r = keys[t];
+            if (q.stamp[r] != load) throw std::logic_error("surface: a leaf corner was not evaluated");
+            q.s[r] = q.f[r] < 0;
           }
         } else {
+          kvals.resize(nk);
           evp->points(z, keys.data(), nk, kvals.data(), scratch);
           evals[c] += static_cast<int64_t>(nk);
-        }
-        for (size_t t = 0; t < nk; ++t) {
-          q.f[keys[t]] = kvals[t];
-          q.s[keys[t]] = kvals[t] < 0;
+          for (size_t t = 0; t < nk; ++t) {
+            q.f[keys[t]] = kvals[t];
+            q.s[keys[t]] = kvals[t] < 0;
+          }
         }
         // x-edges of row j: cells i of rows j - 1, j; then y-edges of row j: cells i - 1, i of
         // row j, i.e. the dilated cells of row j (recomputed into the spare corner rows)
@@ -452,12 +459,13 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     return r;
   }
   // Octree over index ranges, level by level (large batches for the evaluator). A range of at
-  // most 2 x 2 x 2 cells whose enclosure holds 0 is a leaf: its cells are listed per layer and
-  // the sparse pass meshes them (27 points cost less than 8 more boxes; a cell whose corners
-  // agree in sign yields nothing, as on the uniform grid).
+  // most leafCells cells per axis whose enclosure holds 0 is a leaf: its cells are listed per
+  // layer and the sparse pass meshes them (its corners cost less than 8 more boxes; a cell
+  // whose corners agree in sign yields nothing, as on the uniform grid).
   // Two ways to evaluate a level: one tape for all boxes with the one-variable clauses looked up
   // per range (IntervalLattice; the Interval oracle on a tape without min/max), or each box on
-  // its own shortened tape by the chosen oracle, the leaves' corners on the leaves' tapes.
+  // its own shortened tape by the chosen oracle, the leaves' corners on the tape their block
+  // was enclosed on (its parent's shortened tape), one tile program per run of sibling leaves.
   if (g.nx * g.ny > std::numeric_limits<int32_t>::max())
     throw std::length_error("resolution: more than 2^31 - 1 cells per layer");
   const bool perBox = options.oracle != Oracle::Interval ||
@@ -465,11 +473,20 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   struct Range { int32_t i0, i1, j0, j1, k0, k1, tape; };
   // where a box splits along an axis (a range of one cell stays whole)
   auto halfway = [](int32_t a, int32_t b) { return b - a > 1 ? (a + b) / 2 : b; };
+  // A leaf block is at most leafCells cells per axis. On shortened tapes (per box), a 4^3 block's
+  // 125 corners cost less than its 8 children's enclosures and shortenings (CSG scene of 64
+  // primitives at 256^3: 0.54 -> 0.28 s CPU); on one tape, corners are evaluated on the root
+  // tape, where 2^3 blocks are cheaper (sphere at 256^3: 0.49 vs 0.60 s CPU).
+  const int32_t leafCells = perBox ? 4 : 2;
+  auto isLeaf = [&](const Range& b) {
+    return b.i1 - b.i0 <= leafCells && b.j1 - b.j0 <= leafCells && b.k1 - b.k0 <= leafCells;
+  };
   std::vector<Range> level{{0, static_cast<int32_t>(g.nx), 0, static_cast<int32_t>(g.ny), 0,
                             static_cast<int32_t>(g.nz), 0}};
   std::vector<TapePtr> tapes{TapePtr(TapePtr(), &tape)};  // non-owning alias of the root
-  std::vector<std::vector<int32_t>> cells(g.nz);
-  KnownCorners known(perBox ? g.nz + 1 : 0);
+  // the leaves' cells and corner values, in one list per batch and level (see gather)
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> cellLists;
+  std::vector<std::vector<std::pair<int32_t, std::pair<int64_t, double>>>> cornerLists;
   SurfaceResult out;
   constexpr size_t kChunk = 4096;
   struct Batch {
@@ -481,6 +498,10 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     std::vector<std::pair<int32_t, int32_t>> leaves;  // (layer, j * nx + i)
     std::vector<std::pair<int32_t, std::pair<int64_t, double>>> corners;  // (plane, (index, f))
     int64_t clauses = 0, points = 0, pointClauses = 0;
+    // the leaf blocks' corners: the program of the tape of the current run of leaves
+    int32_t progTape = -1;
+    std::optional<TileProgram> prog;
+    PointTiles tiles;
   };
   std::vector<Batch> batches;
   // The ranges every box of the current level takes along each axis (all boxes of a level come
@@ -517,6 +538,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         bt.rlo.resize(m), bt.rhi.resize(m);
         bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.corners.clear();
         bt.clauses = bt.points = bt.pointClauses = 0;
+        bt.progTape = -1;  // (tape numbers are per level)
         std::vector<int32_t> boxTape(m, 0);  // the tape each surviving box hands down
         if (!perBox) {
           bt.keys.resize(3 * m);
@@ -543,14 +565,19 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
               bt.lo[3 * q + 1] = ys[b.j0], bt.hi[3 * q + 1] = ys[b.j1];
               bt.lo[3 * q + 2] = zs[b.k0], bt.hi[3 * q + 2] = zs[b.k1];
             }
-            const bool choose = options.shorten && t.numChoices() > 0;
+            // (leaves evaluate their corners on the tape they were enclosed on: shortening
+            // a tape for one block of points costs more than it saves)
+            bool inner = false;
+            for (size_t q = q0; q < q1; ++q) inner |= !isLeaf(level[a + q]);
+            const bool choose = options.shorten && t.numChoices() > 0 && inner;
             if (choose) bt.choices.assign(len * ts, 0);
             enclose(t, bt.lo.data(), bt.hi.data(), len, options.oracle, bt.rlo.data() + q0,
                     bt.rhi.data() + q0, choose ? bt.choices.data() : nullptr);
             bt.clauses += static_cast<int64_t>(len * ts);
             for (size_t q = 0; q < len; ++q) {
               boxTape[q0 + q] = tid;
-              if (!choose || bt.rlo[q0 + q] > 0 || bt.rhi[q0 + q] < 0) continue;
+              if (!choose || bt.rlo[q0 + q] > 0 || bt.rhi[q0 + q] < 0 || isLeaf(level[a + q0 + q]))
+                continue;
               if (TapePtr sh = t.shorten(&bt.choices[q * ts])) {
                 bt.newTapes.push_back(std::move(sh));
                 boxTape[q0 + q] = -static_cast<int32_t>(bt.newTapes.size());
@@ -562,21 +589,25 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         for (size_t q = 0; q < m; ++q) {
           if (bt.rlo[q] > 0 || bt.rhi[q] < 0) continue;
           const Range& b = level[a + q];
-          if (b.i1 - b.i0 <= 2 && b.j1 - b.j0 <= 2 && b.k1 - b.k0 <= 2) {
+          if (isLeaf(b)) {
             for (int32_t k = b.k0; k < b.k1; ++k)
               for (int32_t j = b.j0; j < b.j1; ++j)
                 for (int32_t i = b.i0; i < b.i1; ++i)
                   bt.leaves.emplace_back(k, static_cast<int32_t>(j * g.nx + i));
             if (perBox) {  // the block's corners on the block's tape
-              const int32_t tid = boxTape[q];
-              const Tape& t = tid >= 0 ? *tapes[tid] : *bt.newTapes[-1 - tid];
+              const int32_t tid = boxTape[q];  // (a leaf's own tape: never a new one)
+              const Tape& t = *tapes[tid];
+              if (bt.progTape != tid) {  // leaves sharing a tape are contiguous (siblings)
+                bt.prog.emplace(t, std::vector<uint8_t>(t.size(), 1));
+                bt.progTape = tid;
+              }
               bt.pts.clear();
               for (int32_t k = b.k0; k <= b.k1; ++k)
                 for (int32_t j = b.j0; j <= b.j1; ++j)
                   for (int32_t i = b.i0; i <= b.i1; ++i) bt.pts.insert(bt.pts.end(), {xs[i], ys[j], zs[k]});
               const size_t np = bt.pts.size() / 3;
               bt.vals.resize(np);
-              evalPoints(t, bt.pts.data(), np, bt.vals.data());
+              bt.tiles.eval(t, *bt.prog, bt.pts.data(), np, bt.vals.data());
               size_t v = 0;
               for (int32_t k = b.k0; k <= b.k1; ++k)
                 for (int32_t j = b.j0; j <= b.j1; ++j)
@@ -624,8 +655,9 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         next.push_back(sub);
       }
       bt.newTapes.clear();
-      for (auto [layer, idx] : bt.leaves) cells[layer].push_back(idx);
-      for (const auto& [plane, kv] : bt.corners) known[plane].push_back(kv);
+      if (!bt.leaves.empty()) cellLists.push_back(std::move(bt.leaves));
+      if (!bt.corners.empty()) cornerLists.push_back(std::move(bt.corners));
+      bt.leaves.clear(), bt.corners.clear();  // (moved from: valid, now made empty)
     }
     tapes = std::move(nextTapes);
     core::progressAdvance(static_cast<int64_t>(level.size()));
@@ -639,14 +671,8 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
       rs = std::move(finer);
     }
   }
-  if (perBox)  // corners shared by neighbouring blocks come twice, with the same value
-    tbb::parallel_for(size_t(0), known.size(), [&](size_t p) {
-      auto& v = known[p];
-      std::sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-      v.erase(std::unique(v.begin(), v.end(),
-                          [](const auto& x, const auto& y) { return x.first == y.first; }),
-              v.end());
-    });
+  const LayerCells cells = gather(cellLists, g.nz);
+  const KnownCorners known = gather(cornerLists, g.nz + 1);
   SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &cells, perBox ? &known : nullptr);
   r.intervalEvals = out.intervalEvals;
   r.levelBoxes = std::move(out.levelBoxes);

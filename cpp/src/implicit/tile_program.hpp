@@ -50,4 +50,18 @@ class TileProgram {
   int32_t slots_ = 0, output_ = 0;
 };
 
+/// Points (n by tape.dims(), row-major) through a program compiled with every clause in the tile
+/// (TileProgram(tape, all ones)), in tiles of at most 128 lanes; the buffers are kept from call
+/// to call, so many small batches (an octree's leaf blocks) allocate nothing after the first.
+/// Same bits as evalPoints. One instance per thread.
+class PointTiles {
+ public:
+  void eval(const Tape& tape, const TileProgram& prog, const double* points, size_t n,
+            double* out);
+
+ private:
+  std::vector<double> regs_, lanes_;
+  std::vector<double*> table_;
+};
+
 }  // namespace lisse::implicit
