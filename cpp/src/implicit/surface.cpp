@@ -52,10 +52,10 @@ struct PlaneState {
   int32_t nxy = 0;
 };
 
-// Sparse: only the cells listed per layer (within-layer index j * nx + i, any order) are meshed
-// and only their corners evaluated; their edges are the candidates for vertices. The lists are
-// turned into row bitmaps of the layers in flight, so corners, edges and cells come out in the
-// uniform method's (j, i) order by scanning words, without sorting or hashing.
+// Sparse: only the cells of the leaf blocks are meshed and only their corners evaluated (or
+// looked up); their edges are the candidates for vertices. The blocks are painted into row
+// bitmaps of the layers in flight, so corners, edges and cells come out in the uniform method's
+// (j, i) order by scanning words, without sorting or hashing.
 
 // Bit rows of one layer: row j of cells (bit i = cell (i, j)), one spare bit for the shifts.
 struct LayerBits {
@@ -83,18 +83,51 @@ inline void forBits(const uint64_t* row, int64_t n, int64_t limit, F&& f) {
       if (i < limit) f(i);
     }
 }
-// The cells to mesh per layer (within-layer index j * nx + i, any order), for the sparse pass.
-using LayerCells = Buckets<int32_t>;
-// Corner values computed before meshing (the leaf blocks of a shortened octree) per plane, as
-// (within-plane index j * (nx + 1) + i, value), any order; a corner shared by neighbouring
-// blocks may come more than once, always with the same value.
-using KnownCorners = Buckets<std::pair<int64_t, double>>;
+// The cells the sparse pass meshes: the octree's leaf blocks, cells [i0, i1) x [j0, j1) x
+// [k0, k1), at most `span` cells per axis, bucketed by k0. With known values, each block holds f
+// at its lattice points (i fastest, then j, then k), computed before meshing (on a shortened
+// tape): the pass evaluates nothing. A corner shared by neighbouring blocks has the same value
+// in each.
+struct LeafBlock {
+  int32_t i0, i1, j0, j1, k0, k1;
+  const double* values;  // with known values
+  int64_t at;            // (while the octree runs: the offset of `values` in its batch)
+};
+struct LeafBlocks {
+  Buckets<LeafBlock> byLayer;
+  int32_t span = 1;
+  bool known = false;
+  /// f(block) for each block with cells in layer k (k0 <= k < k1)
+  template <class F>
+  void inLayer(int64_t k, F&& f) const {
+    for (int64_t l = std::max<int64_t>(0, k - span + 1); l <= k; ++l)
+      for (const LeafBlock& b : byLayer[l])
+        if (b.k1 > k) f(b);
+  }
+  /// f(block) for each block with lattice points in plane p (k0 <= p <= k1)
+  template <class F>
+  void atPlane(int64_t p, int64_t nz, F&& f) const {
+    for (int64_t l = std::max<int64_t>(0, p - span); l <= std::min(p, nz - 1); ++l)
+      for (const LeafBlock& b : byLayer[l])
+        if (b.k1 >= p) f(b);
+  }
+};
+
+// bits [a, b) of a bit row set (on) or cleared
+inline void setBits(uint64_t* row, int64_t a, int64_t b, bool on) {
+  for (int64_t t = a / 64; t <= (b - 1) / 64; ++t) {
+    const int64_t lo = std::max(a, 64 * t) - 64 * t, hi = std::min(b, 64 * t + 64) - 64 * t;
+    const uint64_t m = (hi == 64 ? ~uint64_t(0) : (uint64_t(1) << hi) - 1) & ~((uint64_t(1) << lo) - 1);
+    row[t] = on ? row[t] | m : row[t] & ~m;
+  }
+}
 
 template <bool Sparse>
 SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>& xs,
                       const std::vector<double>& ys, const std::vector<double>& zs,
-                      const LayerCells* cells, const KnownCorners* known = nullptr) {
+                      const LeafBlocks* leaves) {
   const mc::Table& T = mc::table();
+  const bool known = Sparse && leaves->known;
   const int64_t nx = g.nx, ny = g.ny, nz = g.nz, W = nx + 1, P = g.P();
   core::Progress* progress = core::currentProgress();  // ticked per layer from any thread
   if (progress) progress->addTotal(nz);
@@ -139,9 +172,14 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         cst.edgeRows.resize((ny + 1) * wpr), cst.cornerRows.resize((ny + 1) * wpr);
       }
     }
-    auto release = [&](LayerBits& L) {  // clear a slot through its layer's list
-      if (L.layer >= 0)
-        for (int32_t cc : (*cells)[L.layer]) L.w[(cc / nx) * wpr + (cc % nx) / 64] = 0;
+    // a layer's bitmap: the cells of its blocks, row by row
+    auto paint = [&](LayerBits& L, bool on) {
+      leaves->inLayer(L.layer, [&](const LeafBlock& b) {
+        for (int64_t j = b.j0; j < b.j1; ++j) setBits(&L.w[j * wpr], b.i0, b.i1, on);
+      });
+    };
+    auto release = [&](LayerBits& L) {  // clear a slot through its layer's blocks
+      if (L.layer >= 0) paint(L, false);
       L.layer = -1;
     };
     auto& scratch = cst.scratch;
@@ -164,10 +202,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           if (L.layer < 0 || (L.layer != a && L.layer != b)) slot = &L;
         release(*slot);
         slot->layer = layer;
-        for (int32_t cc : (*cells)[layer]) {
-          const int64_t i = cc % nx;
-          slot->w[(cc / nx) * wpr + i / 64] |= uint64_t(1) << (i % 64);
-        }
+        paint(*slot, true);
       }
     };
     // row j of the bitmap of a layer made present by ensure (zeros outside the grid)
@@ -211,7 +246,12 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         const size_t nk = keys.size();
         if (known) {  // the plane's known values straight into the plane, each stamped
           const uint32_t load = ++q.loads;
-          for (const auto& [r, v] : (*known)[p]) q.f[r] = v, q.stamp[r] = load;
+          leaves->atPlane(p, nz, [&](const LeafBlock& b) {
+            const int64_t ni = b.i1 - b.i0 + 1, nj = b.j1 - b.j0 + 1;
+            const double* v = b.values + (p - b.k0) * nj * ni;
+            for (int64_t j = b.j0; j <= b.j1; ++j)
+              for (int64_t i = b.i0, r = j * W + i; i <= b.i1; ++i, ++r) q.f[r] = *v++, q.stamp[r] = load;
+          });
           for (size_t t = 0; t < nk; ++t) {
             const int64_t r = keys[t];
             if (q.stamp[r] != load) throw std::logic_error("surface: a leaf corner was not evaluated");
@@ -484,19 +524,20 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   std::vector<Range> level{{0, static_cast<int32_t>(g.nx), 0, static_cast<int32_t>(g.ny), 0,
                             static_cast<int32_t>(g.nz), 0}};
   std::vector<TapePtr> tapes{TapePtr(TapePtr(), &tape)};  // non-owning alias of the root
-  // the leaves' cells and corner values, in one list per batch and level (see gather)
-  std::vector<std::vector<std::pair<int32_t, int32_t>>> cellLists;
-  std::vector<std::vector<std::pair<int32_t, std::pair<int64_t, double>>>> cornerLists;
+  // the leaf blocks by first layer, one list per batch and level (see gather), and their
+  // corner values, one array per batch and level (the blocks point into them)
+  std::vector<std::vector<std::pair<int32_t, LeafBlock>>> blockLists;
+  std::vector<std::vector<double>> valueArrays;
   SurfaceResult out;
   constexpr size_t kChunk = 4096;
   struct Batch {
     std::vector<int32_t> keys;
-    std::vector<double> lo, hi, rlo, rhi, pts, vals;
+    std::vector<double> lo, hi, rlo, rhi, pts;
     std::vector<uint8_t> choices;
     std::vector<Range> next;
     std::vector<TapePtr> newTapes;                     // referred to as -1 - index by `next`
-    std::vector<std::pair<int32_t, int32_t>> leaves;  // (layer, j * nx + i)
-    std::vector<std::pair<int32_t, std::pair<int64_t, double>>> corners;  // (plane, (index, f))
+    std::vector<std::pair<int32_t, LeafBlock>> leaves;  // (k0, block)
+    std::vector<double> values;  // the leaves' corner values, at their blocks' offsets
     int64_t clauses = 0, points = 0, pointClauses = 0;
     // the leaf blocks' corners: the program of the tape of the current run of leaves
     int32_t progTape = -1;
@@ -513,7 +554,6 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     ranges[a] = {{0, static_cast<int32_t>(axis[a]->size() - 1)}};
     rangeOf[a].assign(axis[a]->size(), 0);
   }
-  const int64_t W = g.nx + 1;
   while (!level.empty()) {
     core::pollInterrupt();
     core::progressAddTotal(static_cast<int64_t>(level.size()));
@@ -536,7 +576,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         const size_t a = c * kChunk, m = std::min(n, a + kChunk) - a;
         Batch& bt = batches[c];
         bt.rlo.resize(m), bt.rhi.resize(m);
-        bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.corners.clear();
+        bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.values.clear();
         bt.clauses = bt.points = bt.pointClauses = 0;
         bt.progTape = -1;  // (tape numbers are per level)
         std::vector<int32_t> boxTape(m, 0);  // the tape each surviving box hands down
@@ -590,10 +630,8 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
           if (bt.rlo[q] > 0 || bt.rhi[q] < 0) continue;
           const Range& b = level[a + q];
           if (isLeaf(b)) {
-            for (int32_t k = b.k0; k < b.k1; ++k)
-              for (int32_t j = b.j0; j < b.j1; ++j)
-                for (int32_t i = b.i0; i < b.i1; ++i)
-                  bt.leaves.emplace_back(k, static_cast<int32_t>(j * g.nx + i));
+            const int64_t at = static_cast<int64_t>(bt.values.size());
+            bt.leaves.push_back({b.k0, LeafBlock{b.i0, b.i1, b.j0, b.j1, b.k0, b.k1, nullptr, at}});
             if (perBox) {  // the block's corners on the block's tape
               const int32_t tid = boxTape[q];  // (a leaf's own tape: never a new one)
               const Tape& t = *tapes[tid];
@@ -606,13 +644,8 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
                 for (int32_t j = b.j0; j <= b.j1; ++j)
                   for (int32_t i = b.i0; i <= b.i1; ++i) bt.pts.insert(bt.pts.end(), {xs[i], ys[j], zs[k]});
               const size_t np = bt.pts.size() / 3;
-              bt.vals.resize(np);
-              bt.tiles.eval(t, *bt.prog, bt.pts.data(), np, bt.vals.data());
-              size_t v = 0;
-              for (int32_t k = b.k0; k <= b.k1; ++k)
-                for (int32_t j = b.j0; j <= b.j1; ++j)
-                  for (int32_t i = b.i0; i <= b.i1; ++i)
-                    bt.corners.push_back({k, {j * W + i, bt.vals[v++]}});
+              bt.values.resize(at + np);
+              bt.tiles.eval(t, *bt.prog, bt.pts.data(), np, bt.values.data() + at);
               bt.points += static_cast<int64_t>(np);
               bt.pointClauses += static_cast<int64_t>(np * t.size());
             }
@@ -655,9 +688,12 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         next.push_back(sub);
       }
       bt.newTapes.clear();
-      if (!bt.leaves.empty()) cellLists.push_back(std::move(bt.leaves));
-      if (!bt.corners.empty()) cornerLists.push_back(std::move(bt.corners));
-      bt.leaves.clear(), bt.corners.clear();  // (moved from: valid, now made empty)
+      if (!bt.leaves.empty()) {  // (a moved vector keeps its buffer: the pointers stay valid)
+        valueArrays.push_back(std::move(bt.values));
+        for (auto& kb : bt.leaves) kb.second.values = valueArrays.back().data() + kb.second.at;
+        blockLists.push_back(std::move(bt.leaves));
+      }
+      bt.leaves.clear(), bt.values.clear();  // (moved from: valid, now made empty)
     }
     tapes = std::move(nextTapes);
     core::progressAdvance(static_cast<int64_t>(level.size()));
@@ -671,9 +707,11 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
       rs = std::move(finer);
     }
   }
-  const LayerCells cells = gather(cellLists, g.nz);
-  const KnownCorners known = gather(cornerLists, g.nz + 1);
-  SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &cells, perBox ? &known : nullptr);
+  LeafBlocks leaves;
+  leaves.byLayer = gather(blockLists, g.nz);
+  leaves.span = leafCells;
+  leaves.known = perBox;
+  SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &leaves);
   r.intervalEvals = out.intervalEvals;
   r.levelBoxes = std::move(out.levelBoxes);
   r.levelClauses = std::move(out.levelClauses);
