@@ -45,6 +45,19 @@ def best(fn, repeat: int = 5):
     return t, out
 
 
+def best_wall_cpu(fn, repeat: int = 5):
+    """(fastest wall seconds, fastest process CPU seconds, the last call's result) of `repeat`
+    calls: the wall time for an idle machine, the CPU time (summed over our threads) for a
+    loaded one, where wall time also counts the other jobs' turns."""
+    wall, cpu, out = float("inf"), float("inf"), None
+    for _ in range(repeat):
+        c, t0 = time.process_time(), time.perf_counter()
+        out = fn()
+        wall = min(wall, time.perf_counter() - t0)
+        cpu = min(cpu, time.process_time() - c)
+    return wall, cpu, out
+
+
 def row(label, ours, theirs, goal=None, width=52) -> float:
     """Prints ours vs theirs with the ratio (and the verdict when a goal is given)."""
     ratio = ours / theirs if theirs else float("nan")

@@ -11,6 +11,9 @@ measured in the same run:
   an equal cell size: goal >= 100x faster
 - clauses evaluated per box at each octree depth and per leaf corner point
 
+Each ratio is printed for wall time and for CPU time (summed over threads; the one to read on a
+loaded machine, where wall time also counts the other jobs' turns).
+
     .venv/bin/python benchmarks/bench_csg.py [--quick]
 """
 from __future__ import annotations
@@ -23,7 +26,7 @@ import numpy as np
 
 from lisse import implicit as I
 
-from bench_common import best
+from bench_common import best, best_wall_cpu
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests" / "python"))
@@ -62,9 +65,9 @@ def main(quick=False):
     sizes = (128,) if quick else (256, 512)
     for n in sizes:
         runs = 1 if n >= 512 else 2
-        t_u, mu = best(lambda: I.surface(f, box, resolution=n), runs)
-        t_i, (mi, st) = best(lambda: I.surface(f, box, method="interval", resolution=n,
-                                               return_stats=True), 3)
+        t_u, c_u, mu = best_wall_cpu(lambda: I.surface(f, box, resolution=n), runs)
+        t_i, c_i, (mi, st) = best_wall_cpu(lambda: I.surface(f, box, method="interval",
+                                                             resolution=n, return_stats=True), 3)
         same = (np.array_equal(np.asarray(mi.points), np.asarray(mu.points)) and
                 np.array_equal(np.asarray(mi.face_vertices), np.asarray(mu.face_vertices)))
         t_s, _ = best(lambda: I.surface(f, box, method="interval", resolution=n, shorten=False), 1)
@@ -72,15 +75,18 @@ def main(quick=False):
               f"{' (goal <= 0.1)' if n == 256 else ''}  same mesh: {same}  "
               f"(V={mi.n_vertices} F={mi.n_faces}); interval without tape shortening {t_s:6.3f} s "
               f"(ratio {t_s / t_u:6.4f})")
+        print(f"   CPU time: uniform {c_u:7.2f} s  interval {c_i:7.3f} s  ratio {c_i / c_u:6.4f}"
+              f"{' (goal <= 0.1)' if n == 256 else ''}")
         print(f"   boxes per octree level {st['level_boxes']}")
         print("   clauses per box per level "
               f"{[round(c, 1) for c in st['level_clauses_per_box']]}; leaf corner points "
               f"{st['leaf_points']} at {st['leaf_clauses_per_point']:.1f} clauses per point "
               f"(root tape {st['root_tape_length']})")
         if n == 256 or quick:
-            t_a, _ = best(lambda: numpy_skimage(node, box, n), 1)
+            t_a, c_a, _ = best_wall_cpu(lambda: numpy_skimage(node, box, n), 1)
             print(f"   numpy + skimage {t_a:7.2f} s: uniform / anchor {t_u / t_a:6.4f} (goal <= 0.2), "
-                  f"interval / anchor {t_i / t_a:6.4f}")
+                  f"interval / anchor {t_i / t_a:6.4f}; CPU time: anchor {c_a:7.2f} s, "
+                  f"uniform / anchor {c_u / c_a:6.4f}, interval / anchor {c_i / c_a:6.4f}")
             t_copy, _ = best(lambda: mi.copy(), 5)
             print(f"   floor: copying the finished Mesh {t_copy * 1e3:6.1f} ms "
                   f"({t_copy / t_i:5.3f} of the interval time)")
