@@ -6,7 +6,8 @@
   1024^3: a cheap function, where the shared meshing bounds what pruning can save), and where the
   uniform time goes (implicit_phases, built by `make bench`): evaluation is a small part of it,
   the marching cubes output and the Mesh build -- which the interval method must produce
-  identically -- are most of it
+  identically -- are most of it; each interval / uniform ratio also in CPU time (summed over
+  threads: the one to read on a loaded machine)
 - rigorous interval evaluation vs the same evaluator without outward rounding (goal <= 2)
 - evaluation counts of every curve and surface method
 """
@@ -19,7 +20,7 @@ import numpy as np
 
 from lisse import implicit as I
 
-from bench_common import best, find_program
+from bench_common import best, best_wall_cpu, find_program
 
 
 FIELDS = {
@@ -36,11 +37,12 @@ def surfaces(n=256):
     from skimage import measure
 
     print(f"== surfaces, {n}^3 cells: ours (evaluation + meshing) vs numpy field + skimage MC")
-    uniform_times, anchor_times, uniform_evals = {}, {}, {}
+    uniform_times, uniform_cpu, anchor_times, uniform_evals = {}, {}, {}, {}
     for name, (expr, npf, box) in FIELDS.items():
         f = I.Function(expr, "xyz")
-        t_ours, (m, st) = best(lambda: I.surface(f, box, resolution=n, return_stats=True), 7)
-        uniform_times[name] = t_ours
+        t_ours, c_ours, (m, st) = best_wall_cpu(
+            lambda: I.surface(f, box, resolution=n, return_stats=True), 7)
+        uniform_times[name], uniform_cpu[name] = t_ours, c_ours
         uniform_evals[name] = st["point_evaluations"]
 
         def anchor():
@@ -57,23 +59,27 @@ def surfaces(n=256):
     print(f"== interval octree vs our uniform, {n}^3")
     for name, (expr, _, box) in FIELDS.items():
         f = I.Function(expr, "xyz")
-        t_iv, (m, st) = best(lambda: I.surface(f, box, method="interval", resolution=n,
-                                               return_stats=True), 7)
+        t_iv, c_iv, (m, st) = best_wall_cpu(lambda: I.surface(f, box, method="interval",
+                                                              resolution=n, return_stats=True), 7)
         print(f"{name:8s} interval {t_iv * 1e3:8.1f} ms  uniform {uniform_times[name] * 1e3:8.1f} ms"
               f"  ratio {t_iv / uniform_times[name]:5.3f}{' (goal <= 0.5)' if name == 'sphere' else ''}"
               f"  interval evals={st['interval_evaluations']} point evals={st['point_evaluations']}"
-              f" (uniform {uniform_evals[name]}); vs numpy + skimage {t_iv / anchor_times[name]:5.3f}")
+              f" (uniform {uniform_evals[name]}); vs numpy + skimage {t_iv / anchor_times[name]:5.3f}"
+              f"; CPU time ratio {c_iv / uniform_cpu[name]:5.3f}")
         if name == "sphere":  # writing the output alone, by any method; a finer grid
             t_copy, _ = best(lambda: m.copy(), 7)
             print(f"         copying the finished Mesh alone {t_copy * 1e3:6.1f} ms "
                   f"({t_copy / uniform_times[name]:5.3f} of the uniform time)")
             for k, goal in ((2, None), (4, 0.3)):
-                fine = {meth: best(lambda: I.surface(f, box, method=meth, resolution=k * n),
-                                   3 if k == 2 else 1)[0] for meth in ("uniform", "interval")}
-                print(f"         at {k * n}^3: interval {fine['interval'] * 1e3:7.1f} ms  uniform "
-                      f"{fine['uniform'] * 1e3:7.1f} ms  ratio "
-                      f"{fine['interval'] / fine['uniform']:5.3f}"
-                      f"{f' (goal <= {goal})' if goal else ' (context)'}")
+                fine = {meth: best_wall_cpu(lambda: I.surface(f, box, method=meth,
+                                                              resolution=k * n),
+                                            3 if k == 2 else 1)[:2]
+                        for meth in ("uniform", "interval")}
+                print(f"         at {k * n}^3: interval {fine['interval'][0] * 1e3:7.1f} ms  uniform "
+                      f"{fine['uniform'][0] * 1e3:7.1f} ms  ratio "
+                      f"{fine['interval'][0] / fine['uniform'][0]:5.3f}"
+                      f"{f' (goal <= {goal})' if goal else ' (context)'}; CPU time ratio "
+                      f"{fine['interval'][1] / fine['uniform'][1]:5.3f}")
 
 
 def phases(n=256):
