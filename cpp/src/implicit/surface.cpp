@@ -141,6 +141,20 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
   const int64_t nChunks = (nz + CH - 1) / CH;
   evals.assign(nChunks, 0);
   static const int kEdgeType[12] = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2};
+  // per case, the edges whose corners differ in sign; per edge, its first corner's offset in a
+  // plane from the cell's
+  uint16_t crossing[256];
+  int64_t edgeAt[12];
+  for (int e = 0; e < 12; ++e) {
+    const int c0 = T.edgeCorners[e][0];
+    edgeAt[e] = ((c0 >> 1) & 1) * W + (c0 & 1);
+  }
+  for (int cse = 0; cse < 256; ++cse) {
+    crossing[cse] = 0;
+    for (int e = 0; e < 12; ++e)
+      if (((cse >> T.edgeCorners[e][0]) ^ (cse >> T.edgeCorners[e][1])) & 1)
+        crossing[cse] = static_cast<uint16_t>(crossing[cse] | (1u << e));
+  }
   struct ChunkState {
     GridEvaluator::Scratch scratch;
     PlaneState st[2];
@@ -390,13 +404,14 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
             if (connected) dec |= 1 << fc;
           }
           const mc::Entry& en = T.entries[cse * 64 + dec];
-          int32_t gid[13];
-          for (int e = 0; e < 12; ++e) {
-            const int c0 = T.edgeCorners[e][0];
-            const int dx = c0 & 1, dy = (c0 >> 1) & 1, dz = c0 >> 2;
-            const int64_t rr = (j + dy) * W + i + dx;
+          // the ids of the crossing edges (the only ones a triangle or extra vertex uses)
+          int32_t gid[13] = {};
+          for (uint32_t em = crossing[cse]; em; em &= em - 1) {
+            const int e = __builtin_ctz(em);
+            const int64_t rr = r0 + edgeAt[e];
             const int t = kEdgeType[e];
-            gid[e] = t == 2 ? idz[rr] : (dz ? off1 + B.id[t * P + rr] : A.id[t * P + rr]);
+            gid[e] = t == 2 ? idz[rr] : (T.edgeCorners[e][0] >> 2 ? off1 + B.id[t * P + rr]
+                                                                   : A.id[t * P + rr]);
           }
           if (en.extra) {
             double m[3] = {0, 0, 0};
