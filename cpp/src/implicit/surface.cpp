@@ -492,10 +492,11 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   std::copy(box, box + 6, g.box);
   for (int a = 0; a < 3; ++a)
     if (res[a] < 1) throw std::invalid_argument("resolution: expected >= 1 cells per axis");
-  // Neither method holds the 3-D grid: each thread keeps two planes of values, signs and
-  // vertex ids (about 40 bytes per grid point of a layer).
+  // Neither method holds the 3-D grid: each thread keeps two planes of values, signs, vertex
+  // ids and (with known corners) load stamps, and the z-edge ids (about 48 bytes per grid point
+  // of a layer).
   const int64_t threads = std::max(1, tbb::this_task_arena::max_concurrency());
-  core::checkMemory(core::saturatingMul(core::saturatingMul(g.nx + 1, g.ny + 1), 40 * threads),
+  core::checkMemory(core::saturatingMul(core::saturatingMul(g.nx + 1, g.ny + 1), 48 * threads),
                     "resolution: the working planes of a " + std::to_string(g.nx) + "x" +
                         std::to_string(g.ny) + " layer",
                     "; use fewer cells along x and y");
