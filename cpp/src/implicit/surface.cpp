@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "lisse/core/interrupt.hpp"
@@ -18,7 +19,9 @@
 #include "lisse/implicit/enumerate.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "lisse/mesh/mesh.hpp"
+#include "buckets.hpp"
 #include "mc_table.hpp"
+#include "tile_program.hpp"
 
 namespace lisse::implicit {
 namespace {
@@ -43,14 +46,16 @@ struct PlaneState {
   std::vector<uint8_t> s;    // P signs (f < 0)
   std::vector<uint8_t> row;  // per row: 0 all >= 0, 1 all < 0, 2 mixed
   std::vector<int32_t> id;   // 2P: local slot index of crossing x- and y-edges
+  std::vector<uint32_t> stamp;  // with known corners: the load that last wrote each value
+  uint32_t loads = 0;
   std::vector<double> pts;   // positions of those, in slot order
   int32_t nxy = 0;
 };
 
-// Sparse: only the cells listed per layer (within-layer index j * nx + i, any order) are meshed
-// and only their corners evaluated; their edges are the candidates for vertices. The lists are
-// turned into row bitmaps of the layers in flight, so corners, edges and cells come out in the
-// uniform method's (j, i) order by scanning words, without sorting or hashing.
+// Sparse: only the cells of the leaf blocks are meshed and only their corners evaluated (or
+// looked up); their edges are the candidates for vertices. The blocks are painted into row
+// bitmaps of the layers in flight, so corners, edges and cells come out in the uniform method's
+// (j, i) order by scanning words, without sorting or hashing.
 
 // Bit rows of one layer: row j of cells (bit i = cell (i, j)), one spare bit for the shifts.
 struct LayerBits {
@@ -78,16 +83,51 @@ inline void forBits(const uint64_t* row, int64_t n, int64_t limit, F&& f) {
       if (i < limit) f(i);
     }
 }
-// Corner values computed before meshing (the leaf blocks of a shortened octree), per plane
-// sorted by within-plane index j * (nx + 1) + i.
-using KnownCorners = std::vector<std::vector<std::pair<int64_t, double>>>;
+// The cells the sparse pass meshes: the octree's leaf blocks, cells [i0, i1) x [j0, j1) x
+// [k0, k1), at most `span` cells per axis, bucketed by k0. With known values, each block holds f
+// at its lattice points (i fastest, then j, then k), computed before meshing (on a shortened
+// tape): the pass evaluates nothing. A corner shared by neighbouring blocks has the same value
+// in each.
+struct LeafBlock {
+  int32_t i0, i1, j0, j1, k0, k1;
+  const double* values;  // with known values
+  int64_t at;            // (while the octree runs: the offset of `values` in its batch)
+};
+struct LeafBlocks {
+  Buckets<LeafBlock> byLayer;
+  int32_t span = 1;
+  bool known = false;
+  /// f(block) for each block with cells in layer k (k0 <= k < k1)
+  template <class F>
+  void inLayer(int64_t k, F&& f) const {
+    for (int64_t l = std::max<int64_t>(0, k - span + 1); l <= k; ++l)
+      for (const LeafBlock& b : byLayer[l])
+        if (b.k1 > k) f(b);
+  }
+  /// f(block) for each block with lattice points in plane p (k0 <= p <= k1)
+  template <class F>
+  void atPlane(int64_t p, int64_t nz, F&& f) const {
+    for (int64_t l = std::max<int64_t>(0, p - span); l <= std::min(p, nz - 1); ++l)
+      for (const LeafBlock& b : byLayer[l])
+        if (b.k1 >= p) f(b);
+  }
+};
+
+// bits [a, b) of a bit row set (on) or cleared
+inline void setBits(uint64_t* row, int64_t a, int64_t b, bool on) {
+  for (int64_t t = a / 64; t <= (b - 1) / 64; ++t) {
+    const int64_t lo = std::max(a, 64 * t) - 64 * t, hi = std::min(b, 64 * t + 64) - 64 * t;
+    const uint64_t m = (hi == 64 ? ~uint64_t(0) : (uint64_t(1) << hi) - 1) & ~((uint64_t(1) << lo) - 1);
+    row[t] = on ? row[t] | m : row[t] & ~m;
+  }
+}
 
 template <bool Sparse>
 SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>& xs,
                       const std::vector<double>& ys, const std::vector<double>& zs,
-                      const std::vector<std::vector<int32_t>>* cells,
-                      const KnownCorners* known = nullptr) {
+                      const LeafBlocks* leaves) {
   const mc::Table& T = mc::table();
+  const bool known = Sparse && leaves->known;
   const int64_t nx = g.nx, ny = g.ny, nz = g.nz, W = nx + 1, P = g.P();
   core::Progress* progress = core::currentProgress();  // ticked per layer from any thread
   if (progress) progress->addTotal(nz);
@@ -101,6 +141,20 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
   const int64_t nChunks = (nz + CH - 1) / CH;
   evals.assign(nChunks, 0);
   static const int kEdgeType[12] = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2};
+  // per case, the edges whose corners differ in sign; per edge, its first corner's offset in a
+  // plane from the cell's
+  uint16_t crossing[256];
+  int64_t edgeAt[12];
+  for (int e = 0; e < 12; ++e) {
+    const int c0 = T.edgeCorners[e][0];
+    edgeAt[e] = ((c0 >> 1) & 1) * W + (c0 & 1);
+  }
+  for (int cse = 0; cse < 256; ++cse) {
+    crossing[cse] = 0;
+    for (int e = 0; e < 12; ++e)
+      if (((cse >> T.edgeCorners[e][0]) ^ (cse >> T.edgeCorners[e][1])) & 1)
+        crossing[cse] = static_cast<uint16_t>(crossing[cse] | (1u << e));
+  }
   struct ChunkState {
     GridEvaluator::Scratch scratch;
     PlaneState st[2];
@@ -122,6 +176,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         q.s.resize(P);
         q.row.resize(ny + 1);
         q.id.assign(2 * P, 0);
+        if (known) q.stamp.assign(P, 0);
       }
       cst.idz.assign(P, 0);
       cst.cs.resize(nx);
@@ -131,9 +186,14 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         cst.edgeRows.resize((ny + 1) * wpr), cst.cornerRows.resize((ny + 1) * wpr);
       }
     }
-    auto release = [&](LayerBits& L) {  // clear a slot through its layer's list
-      if (L.layer >= 0)
-        for (int32_t cc : (*cells)[L.layer]) L.w[(cc / nx) * wpr + (cc % nx) / 64] = 0;
+    // a layer's bitmap: the cells of its blocks, row by row
+    auto paint = [&](LayerBits& L, bool on) {
+      leaves->inLayer(L.layer, [&](const LeafBlock& b) {
+        for (int64_t j = b.j0; j < b.j1; ++j) setBits(&L.w[j * wpr], b.i0, b.i1, on);
+      });
+    };
+    auto release = [&](LayerBits& L) {  // clear a slot through its layer's blocks
+      if (L.layer >= 0) paint(L, false);
       L.layer = -1;
     };
     auto& scratch = cst.scratch;
@@ -156,10 +216,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           if (L.layer < 0 || (L.layer != a && L.layer != b)) slot = &L;
         release(*slot);
         slot->layer = layer;
-        for (int32_t cc : (*cells)[layer]) {
-          const int64_t i = cc % nx;
-          slot->w[(cc / nx) * wpr + i / 64] |= uint64_t(1) << (i % 64);
-        }
+        paint(*slot, true);
       }
     };
     // row j of the bitmap of a layer made present by ensure (zeros outside the grid)
@@ -201,23 +258,27 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         for (int64_t j = 0; j <= ny; ++j)
           forBits(&cst.cornerRows[j * wpr], wpr, W, [&](int64_t i) { keys.push_back(j * W + i); });
         const size_t nk = keys.size();
-        kvals.resize(nk);
-        if (known) {  // merge the sorted requests with the plane's sorted known values
-          const auto& kv = (*known)[p];
-          size_t at = 0;
+        if (known) {  // the plane's known values straight into the plane, each stamped
+          const uint32_t load = ++q.loads;
+          leaves->atPlane(p, nz, [&](const LeafBlock& b) {
+            const int64_t ni = b.i1 - b.i0 + 1, nj = b.j1 - b.j0 + 1;
+            const double* v = b.values + (p - b.k0) * nj * ni;
+            for (int64_t j = b.j0; j <= b.j1; ++j)
+              for (int64_t i = b.i0, r = j * W + i; i <= b.i1; ++i, ++r) q.f[r] = *v++, q.stamp[r] = load;
+          });
           for (size_t t = 0; t < nk; ++t) {
-            while (at < kv.size() && kv[at].first < keys[t]) ++at;
-            if (at == kv.size() || kv[at].first != keys[t])
-              throw std::logic_error("surface: a leaf corner was not evaluated");
-            kvals[t] = kv[at].second;
+            const int64_t r = keys[t];
+            if (q.stamp[r] != load) throw std::logic_error("surface: a leaf corner was not evaluated");
+            q.s[r] = q.f[r] < 0;
           }
         } else {
+          kvals.resize(nk);
           evp->points(z, keys.data(), nk, kvals.data(), scratch);
           evals[c] += static_cast<int64_t>(nk);
-        }
-        for (size_t t = 0; t < nk; ++t) {
-          q.f[keys[t]] = kvals[t];
-          q.s[keys[t]] = kvals[t] < 0;
+          for (size_t t = 0; t < nk; ++t) {
+            q.f[keys[t]] = kvals[t];
+            q.s[keys[t]] = kvals[t] < 0;
+          }
         }
         // x-edges of row j: cells i of rows j - 1, j; then y-edges of row j: cells i - 1, i of
         // row j, i.e. the dilated cells of row j (recomputed into the spare corner rows)
@@ -343,13 +404,14 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
             if (connected) dec |= 1 << fc;
           }
           const mc::Entry& en = T.entries[cse * 64 + dec];
-          int32_t gid[13];
-          for (int e = 0; e < 12; ++e) {
-            const int c0 = T.edgeCorners[e][0];
-            const int dx = c0 & 1, dy = (c0 >> 1) & 1, dz = c0 >> 2;
-            const int64_t rr = (j + dy) * W + i + dx;
+          // the ids of the crossing edges (the only ones a triangle or extra vertex uses)
+          int32_t gid[13] = {};
+          for (uint32_t em = crossing[cse]; em; em &= em - 1) {
+            const int e = __builtin_ctz(em);
+            const int64_t rr = r0 + edgeAt[e];
             const int t = kEdgeType[e];
-            gid[e] = t == 2 ? idz[rr] : (dz ? off1 + B.id[t * P + rr] : A.id[t * P + rr]);
+            gid[e] = t == 2 ? idz[rr] : (T.edgeCorners[e][0] >> 2 ? off1 + B.id[t * P + rr]
+                                                                   : A.id[t * P + rr]);
           }
           if (en.extra) {
             double m[3] = {0, 0, 0};
@@ -430,10 +492,11 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   std::copy(box, box + 6, g.box);
   for (int a = 0; a < 3; ++a)
     if (res[a] < 1) throw std::invalid_argument("resolution: expected >= 1 cells per axis");
-  // Neither method holds the 3-D grid: each thread keeps two planes of values, signs and
-  // vertex ids (about 40 bytes per grid point of a layer).
+  // Neither method holds the 3-D grid: each thread keeps two planes of values, signs, vertex
+  // ids and (with known corners) load stamps, and the z-edge ids (about 48 bytes per grid point
+  // of a layer).
   const int64_t threads = std::max(1, tbb::this_task_arena::max_concurrency());
-  core::checkMemory(core::saturatingMul(core::saturatingMul(g.nx + 1, g.ny + 1), 40 * threads),
+  core::checkMemory(core::saturatingMul(core::saturatingMul(g.nx + 1, g.ny + 1), 48 * threads),
                     "resolution: the working planes of a " + std::to_string(g.nx) + "x" +
                         std::to_string(g.ny) + " layer",
                     "; use fewer cells along x and y");
@@ -452,12 +515,13 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     return r;
   }
   // Octree over index ranges, level by level (large batches for the evaluator). A range of at
-  // most 2 x 2 x 2 cells whose enclosure holds 0 is a leaf: its cells are listed per layer and
-  // the sparse pass meshes them (27 points cost less than 8 more boxes; a cell whose corners
-  // agree in sign yields nothing, as on the uniform grid).
+  // most leafCells cells per axis whose enclosure holds 0 is a leaf: its cells are listed per
+  // layer and the sparse pass meshes them (its corners cost less than 8 more boxes; a cell
+  // whose corners agree in sign yields nothing, as on the uniform grid).
   // Two ways to evaluate a level: one tape for all boxes with the one-variable clauses looked up
   // per range (IntervalLattice; the Interval oracle on a tape without min/max), or each box on
-  // its own shortened tape by the chosen oracle, the leaves' corners on the leaves' tapes.
+  // its own shortened tape by the chosen oracle, the leaves' corners on the tape their block
+  // was enclosed on (its parent's shortened tape), one tile program per run of sibling leaves.
   if (g.nx * g.ny > std::numeric_limits<int32_t>::max())
     throw std::length_error("resolution: more than 2^31 - 1 cells per layer");
   const bool perBox = options.oracle != Oracle::Interval ||
@@ -465,22 +529,36 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   struct Range { int32_t i0, i1, j0, j1, k0, k1, tape; };
   // where a box splits along an axis (a range of one cell stays whole)
   auto halfway = [](int32_t a, int32_t b) { return b - a > 1 ? (a + b) / 2 : b; };
+  // A leaf block is at most leafCells cells per axis. On shortened tapes (per box), a 4^3 block's
+  // 125 corners cost less than its 8 children's enclosures and shortenings (CSG scene of 64
+  // primitives at 256^3: 0.54 -> 0.28 s CPU); on one tape, corners are evaluated on the root
+  // tape, where 2^3 blocks are cheaper (sphere at 256^3: 0.49 vs 0.60 s CPU).
+  const int32_t leafCells = perBox ? 4 : 2;
+  auto isLeaf = [&](const Range& b) {
+    return b.i1 - b.i0 <= leafCells && b.j1 - b.j0 <= leafCells && b.k1 - b.k0 <= leafCells;
+  };
   std::vector<Range> level{{0, static_cast<int32_t>(g.nx), 0, static_cast<int32_t>(g.ny), 0,
                             static_cast<int32_t>(g.nz), 0}};
   std::vector<TapePtr> tapes{TapePtr(TapePtr(), &tape)};  // non-owning alias of the root
-  std::vector<std::vector<int32_t>> cells(g.nz);
-  KnownCorners known(perBox ? g.nz + 1 : 0);
+  // the leaf blocks by first layer, one list per batch and level (see gather), and their
+  // corner values, one array per batch and level (the blocks point into them)
+  std::vector<std::vector<std::pair<int32_t, LeafBlock>>> blockLists;
+  std::vector<std::vector<double>> valueArrays;
   SurfaceResult out;
   constexpr size_t kChunk = 4096;
   struct Batch {
     std::vector<int32_t> keys;
-    std::vector<double> lo, hi, rlo, rhi, pts, vals;
+    std::vector<double> lo, hi, rlo, rhi, pts;
     std::vector<uint8_t> choices;
     std::vector<Range> next;
     std::vector<TapePtr> newTapes;                     // referred to as -1 - index by `next`
-    std::vector<std::pair<int32_t, int32_t>> leaves;  // (layer, j * nx + i)
-    std::vector<std::pair<int32_t, std::pair<int64_t, double>>> corners;  // (plane, (index, f))
+    std::vector<std::pair<int32_t, LeafBlock>> leaves;  // (k0, block)
+    std::vector<double> values;  // the leaves' corner values, at their blocks' offsets
     int64_t clauses = 0, points = 0, pointClauses = 0;
+    // the leaf blocks' corners: the program of the tape of the current run of leaves
+    int32_t progTape = -1;
+    std::optional<TileProgram> prog;
+    PointTiles tiles;
   };
   std::vector<Batch> batches;
   // The ranges every box of the current level takes along each axis (all boxes of a level come
@@ -492,7 +570,6 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     ranges[a] = {{0, static_cast<int32_t>(axis[a]->size() - 1)}};
     rangeOf[a].assign(axis[a]->size(), 0);
   }
-  const int64_t W = g.nx + 1;
   while (!level.empty()) {
     core::pollInterrupt();
     core::progressAddTotal(static_cast<int64_t>(level.size()));
@@ -515,8 +592,9 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         const size_t a = c * kChunk, m = std::min(n, a + kChunk) - a;
         Batch& bt = batches[c];
         bt.rlo.resize(m), bt.rhi.resize(m);
-        bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.corners.clear();
+        bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.values.clear();
         bt.clauses = bt.points = bt.pointClauses = 0;
+        bt.progTape = -1;  // (tape numbers are per level)
         std::vector<int32_t> boxTape(m, 0);  // the tape each surviving box hands down
         if (!perBox) {
           bt.keys.resize(3 * m);
@@ -543,14 +621,19 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
               bt.lo[3 * q + 1] = ys[b.j0], bt.hi[3 * q + 1] = ys[b.j1];
               bt.lo[3 * q + 2] = zs[b.k0], bt.hi[3 * q + 2] = zs[b.k1];
             }
-            const bool choose = options.shorten && t.numChoices() > 0;
+            // (leaves evaluate their corners on the tape they were enclosed on: shortening
+            // a tape for one block of points costs more than it saves)
+            bool inner = false;
+            for (size_t q = q0; q < q1; ++q) inner |= !isLeaf(level[a + q]);
+            const bool choose = options.shorten && t.numChoices() > 0 && inner;
             if (choose) bt.choices.assign(len * ts, 0);
             enclose(t, bt.lo.data(), bt.hi.data(), len, options.oracle, bt.rlo.data() + q0,
                     bt.rhi.data() + q0, choose ? bt.choices.data() : nullptr);
             bt.clauses += static_cast<int64_t>(len * ts);
             for (size_t q = 0; q < len; ++q) {
               boxTape[q0 + q] = tid;
-              if (!choose || bt.rlo[q0 + q] > 0 || bt.rhi[q0 + q] < 0) continue;
+              if (!choose || bt.rlo[q0 + q] > 0 || bt.rhi[q0 + q] < 0 || isLeaf(level[a + q0 + q]))
+                continue;
               if (TapePtr sh = t.shorten(&bt.choices[q * ts])) {
                 bt.newTapes.push_back(std::move(sh));
                 boxTape[q0 + q] = -static_cast<int32_t>(bt.newTapes.size());
@@ -562,26 +645,23 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         for (size_t q = 0; q < m; ++q) {
           if (bt.rlo[q] > 0 || bt.rhi[q] < 0) continue;
           const Range& b = level[a + q];
-          if (b.i1 - b.i0 <= 2 && b.j1 - b.j0 <= 2 && b.k1 - b.k0 <= 2) {
-            for (int32_t k = b.k0; k < b.k1; ++k)
-              for (int32_t j = b.j0; j < b.j1; ++j)
-                for (int32_t i = b.i0; i < b.i1; ++i)
-                  bt.leaves.emplace_back(k, static_cast<int32_t>(j * g.nx + i));
+          if (isLeaf(b)) {
+            const int64_t at = static_cast<int64_t>(bt.values.size());
+            bt.leaves.push_back({b.k0, LeafBlock{b.i0, b.i1, b.j0, b.j1, b.k0, b.k1, nullptr, at}});
             if (perBox) {  // the block's corners on the block's tape
-              const int32_t tid = boxTape[q];
-              const Tape& t = tid >= 0 ? *tapes[tid] : *bt.newTapes[-1 - tid];
+              const int32_t tid = boxTape[q];  // (a leaf's own tape: never a new one)
+              const Tape& t = *tapes[tid];
+              if (bt.progTape != tid) {  // leaves sharing a tape are contiguous (siblings)
+                bt.prog.emplace(t, std::vector<uint8_t>(t.size(), 1));
+                bt.progTape = tid;
+              }
               bt.pts.clear();
               for (int32_t k = b.k0; k <= b.k1; ++k)
                 for (int32_t j = b.j0; j <= b.j1; ++j)
                   for (int32_t i = b.i0; i <= b.i1; ++i) bt.pts.insert(bt.pts.end(), {xs[i], ys[j], zs[k]});
               const size_t np = bt.pts.size() / 3;
-              bt.vals.resize(np);
-              evalPoints(t, bt.pts.data(), np, bt.vals.data());
-              size_t v = 0;
-              for (int32_t k = b.k0; k <= b.k1; ++k)
-                for (int32_t j = b.j0; j <= b.j1; ++j)
-                  for (int32_t i = b.i0; i <= b.i1; ++i)
-                    bt.corners.push_back({k, {j * W + i, bt.vals[v++]}});
+              bt.values.resize(at + np);
+              bt.tiles.eval(t, *bt.prog, bt.pts.data(), np, bt.values.data() + at);
               bt.points += static_cast<int64_t>(np);
               bt.pointClauses += static_cast<int64_t>(np * t.size());
             }
@@ -624,8 +704,12 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         next.push_back(sub);
       }
       bt.newTapes.clear();
-      for (auto [layer, idx] : bt.leaves) cells[layer].push_back(idx);
-      for (const auto& [plane, kv] : bt.corners) known[plane].push_back(kv);
+      if (!bt.leaves.empty()) {  // (a moved vector keeps its buffer: the pointers stay valid)
+        valueArrays.push_back(std::move(bt.values));
+        for (auto& kb : bt.leaves) kb.second.values = valueArrays.back().data() + kb.second.at;
+        blockLists.push_back(std::move(bt.leaves));
+      }
+      bt.leaves.clear(), bt.values.clear();  // (moved from: valid, now made empty)
     }
     tapes = std::move(nextTapes);
     core::progressAdvance(static_cast<int64_t>(level.size()));
@@ -639,15 +723,11 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
       rs = std::move(finer);
     }
   }
-  if (perBox)  // corners shared by neighbouring blocks come twice, with the same value
-    tbb::parallel_for(size_t(0), known.size(), [&](size_t p) {
-      auto& v = known[p];
-      std::sort(v.begin(), v.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-      v.erase(std::unique(v.begin(), v.end(),
-                          [](const auto& x, const auto& y) { return x.first == y.first; }),
-              v.end());
-    });
-  SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &cells, perBox ? &known : nullptr);
+  LeafBlocks leaves;
+  leaves.byLayer = gather(blockLists, g.nz);
+  leaves.span = leafCells;
+  leaves.known = perBox;
+  SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &leaves);
   r.intervalEvals = out.intervalEvals;
   r.levelBoxes = std::move(out.levelBoxes);
   r.levelClauses = std::move(out.levelClauses);
