@@ -23,8 +23,6 @@ NON_MANIFOLD = ["catmark_fan", "catmark_nonman_edges", "catmark_nonman_edge100",
 # crease vertex with 200 faces, max valence 102): the backend refuses, so positions are compared
 # at level 0 only there.
 FAR_LIMIT_OVERRUNS = {"catmark_nonman_edge100"}
-# Bfr 3.5 crashes on the valence-2 interior vertices of these (as on catmark_val2_interior).
-BFR_CRASHES = {"catmark_val2_nonman", "loop_val2_interior"}
 DEVIATIONS: dict = {}
 
 
@@ -77,7 +75,7 @@ def test_corpus_limit_points_match_far(name):
         assert np.abs(ours.dv - ref.dv).max() / d <= 1e-11
 
 
-@pytest.mark.parametrize("name", [n for n in NON_MANIFOLD if n not in BFR_CRASHES])
+@pytest.mark.parametrize("name", NON_MANIFOLD)
 def test_corpus_evaluate_matches_bfr(name):
     m = _shape(name)
     o = corpus_options(name, m)
