@@ -418,6 +418,32 @@ def test_closest_point_on_circle_and_curve():
     assert np.all(brute - res.distance < 1e-6)
 
 
+@pytest.mark.parametrize("p, kink", [(3, False), (3, True), (5, False)])
+def test_closest_point_on_tangled_splines_is_the_global_one(p, kink):
+    # A random 60-point spline in the unit cube passes near itself everywhere, so the query's
+    # pruning (boxes of runs, bounds on the basins of sampled minima) has many competing pieces;
+    # with `kink` an interior knot of full multiplicity makes the curve only C0 there. The
+    # reference is brute force over a dense scipy evaluation: ours is never farther.
+    rng = np.random.default_rng(40 + p)
+    n = 60
+    inner = np.sort(rng.random(n - p - 1))
+    if kink:
+        inner[20:20 + p] = inner[20]
+    U = np.r_[np.zeros(p + 1), inner, np.ones(p + 1)]
+    P = rng.random((n, 3))
+    c = C.BSpline(P, U, p)
+    dense = SciBSpline(U, P, p)(np.linspace(0, 1, 400001))
+    step = np.linalg.norm(np.diff(dense, axis=0), axis=1).max()
+    from scipy.spatial import cKDTree
+    q = rng.random((3000, 3)) * 1.4 - 0.2
+    brute = cKDTree(dense).query(q)[0]
+    res = c.closest_point(q)
+    assert np.all(res.distance <= brute + 1e-12)
+    assert np.all(brute - res.distance <= step / 2 + 1e-12)
+    np.testing.assert_allclose(np.linalg.norm(res.point - q, axis=1), res.distance, atol=1e-13)
+    np.testing.assert_allclose(SciBSpline(U, P, p)(res.t), res.point, atol=1e-12)
+
+
 def test_intersections_with_known_answers():
     line = C.Bezier([[-2, 0.5], [2, 0.5]])
     parab = C.Bezier([[-1, 1], [0, -1], [1, 1]])  # y = x^2 for x in [-1, 1]

@@ -40,7 +40,12 @@ class PieceEvaluator {
   /// out: (order+1) by dim, order <= 2.
   void derivatives(double t, int order, double* out) {
     // The homogeneous dimension known at compile time for the usual curves (3-D, 3-D rational
-    // or 2-D rational, 2-D): the loops over it unroll.
+    // or 2-D rational, 2-D): the loops over it unroll; for polynomial cubics, the usual case,
+    // the degree too.
+    if (n_ == 3) {
+      if (dh_ == 3) return derivativesOf<3, 3>(t, order, out);
+      if (dh_ == 2) return derivativesOf<2, 3>(t, order, out);
+    }
     if (dh_ == 3) return derivativesOf<3>(t, order, out);
     if (dh_ == 4) return derivativesOf<4>(t, order, out);
     if (dh_ == 2) return derivativesOf<2>(t, order, out);
@@ -49,9 +54,9 @@ class PieceEvaluator {
   void point(double t, double* out) { derivatives(t, 0, out); }
 
  private:
-  template <int kDh>
+  template <int kDh, int kN = 0>
   void derivativesOf(double t, int order, double* out) {
-    const int dh = kDh > 0 ? kDh : dh_;
+    const int dh = kDh > 0 ? kDh : dh_, n = kN > 0 ? kN : n_;
     // The piece: most calls (Newton steps) stay in the previous one.
     const size_t pieces = breaks_.size() - 1;
     size_t j = piece_;
@@ -61,31 +66,42 @@ class PieceEvaluator {
       piece_ = j;
     }
     const double a = breaks_[j], len = breaks_[j + 1] - a, u = (t - a) / len;
-    // Bernstein bases of degrees n-2, n-1, n by the triangle recursion (on the stack: this runs
-    // several times per query).
+    // Bernstein bases of degrees n-2, n-1, n by the triangle recursion: degree n-2 in place,
+    // then one step each into the next row (on the stack, no copies: this runs several times
+    // per query).
     double B[3][kMaxDegree + 1];  // degrees n, n-1, n-2
-    double* w = B[0];
+    const double v = 1 - u;
+    double* w = B[2];
     w[0] = 1.0;
-    for (int m = 1; m <= n_; ++m) {
+    for (int m = 1; m <= n - 2; ++m) {
       double saved = 0.0;
       for (int i = 0; i < m; ++i) {
         const double temp = w[i];
-        w[i] = saved + (1 - u) * temp;
+        w[i] = saved + v * temp;
         saved = u * temp;
       }
       w[m] = saved;
-      if (m == n_ - 2) std::copy(w, w + m + 1, B[2]);
-      if (m == n_ - 1) std::copy(w, w + m + 1, B[1]);
     }
-    if (n_ == 2) B[2][0] = 1.0;  // degree-0 bases the recursion above does not reach
-    if (n_ == 1) B[1][0] = 1.0;
-    double* A[3] = {&acc_[0], &acc_[dh], &acc_[2 * dh]};
-    for (int c = 0; c < 3 * dh; ++c) acc_[c] = 0.0;
-    const double* rows[3] = {&h0_[j * (n_ + 1) * dh], h1_.empty() ? nullptr : &h1_[j * n_ * dh],
-                             h2_.empty() ? nullptr : &h2_[j * (n_ - 1) * dh]};
+    // row `to` of degree m from row `from` of degree m - 1
+    auto raise = [&](const double* from, double* to, int m) {
+      to[0] = v * from[0];
+      for (int i = 1; i < m; ++i) to[i] = v * from[i] + u * from[i - 1];
+      to[m] = u * from[m - 1];
+    };
+    if (n >= 2) raise(B[2], B[1], n - 1);
+    else B[1][0] = 1.0;
+    if (n >= 1) raise(B[1], B[0], n);
+    else B[0][0] = 1.0;
+    // the accumulators on the stack when their size is known
+    double stackAcc[3 * (kDh > 0 ? kDh : 1)];
+    double* acc = kDh > 0 ? stackAcc : acc_.data();
+    double* A[3] = {&acc[0], &acc[dh], &acc[2 * dh]};
+    for (int c = 0; c < 3 * dh; ++c) acc[c] = 0.0;
+    const double* rows[3] = {&h0_[j * (n + 1) * dh], h1_.empty() ? nullptr : &h1_[j * n * dh],
+                             h2_.empty() ? nullptr : &h2_[j * (n - 1) * dh]};
     const double scale[3] = {1.0, 1.0 / len, 1.0 / (len * len)};
     for (int k = 0; k <= 2; ++k) {
-      const int terms = n_ + 1 - k;
+      const int terms = n + 1 - k;
       if (k > order && !rational_) break;
       if (terms <= 0 || !rows[k]) continue;
       for (int i = 0; i < terms; ++i)
@@ -131,6 +147,9 @@ double footFrom(E& e, int dimension, double lo, double hi, const double* q, doub
   }
   e.derivatives(t, 2, D);
   double best = squaredDistance(D, q, d);
+  // The nearest point visited: where the iteration cannot settle (a minimum at a corner of a
+  // curve that is only C0 there, steps shortened into a worse place) it is the answer.
+  double keptT = t, kept = best;
   for (int it = 0; it < iterations; ++it) {
     double f = 0.0, fp = 0.0;
     for (int k = 0; k < d; ++k) {
@@ -157,7 +176,10 @@ double footFrom(E& e, int dimension, double lo, double hi, const double* q, doub
       e.derivatives(t, 2, D);
       best = squaredDistance(D, q, d);
     }
+    if (best < kept) kept = best, keptT = t;
   }
+  // (a settled step may round a hair farther than the point before it, and is the better foot)
+  if (best > kept * (1 + 1e-9)) best = kept, t = keptT;
   if (distance2) *distance2 = best;  // best is always the distance at t
   return t;
 }
@@ -183,6 +205,151 @@ void restrict(double* h, int n, int dh, double u0, double u1) {
   if (u0 > 0) split(u0 / u1, false);
 }
 
+/// The curve sampled for closest-point queries: samplesPerPiece + 1 samples per Bézier piece
+/// (piece i holds samples i*S .. i*S + S, its end shared with the next piece), each piece cut
+/// into up to four runs of consecutive samples. Each run has the box of the Bézier control
+/// points of the curve between its end samples (the convex hull property, which holds for
+/// positive weights too: no point of the run is nearer than its box); a piece's box is the union
+/// of its runs'. Boxes are kept as centre and half-width per coordinate, in groups of four, so
+/// that a query measures four boxes per vector step without a branch.
+struct SampleTable {
+  int d = 0;
+  size_t pieces = 0, S = 0, count = 0, runs = 0, groups = 0;  // groups: pieces rounded up to 4
+  std::vector<double> ts, ps;                                  // count, count by d
+  std::vector<double> deviation;  // count - 1: the curve between samples j and j+1 is within
+                                  // deviation[j] of the segment between them
+  std::vector<double> reach;      // count: the curve between the neighbours of sample i is within
+                                  // reach[i] of it
+  std::vector<size_t> runStart;                                // runs + 1 sample offsets in a piece
+  std::vector<double> pieceC, pieceH;  // coordinate k of piece i at k * groups + i
+  std::vector<double> runC, runH;      // coordinate k of run m of piece i at (i * d + k) * 4 + m
+};
+
+/// Centre and half-width of [lo, hi], the half-width widened by a few ulps of the coordinates so
+/// that the rounded distance to the box never exceeds the true distance to the run.
+void storeInterval(double lo, double hi, double& centre, double& half) {
+  centre = 0.5 * (lo + hi);
+  half = 0.5 * (hi - lo) + 4 * 2.220446049250313e-16 * std::max(std::abs(lo), std::abs(hi));
+}
+
+SampleTable sampleCurve(const Curve& c, size_t S) {
+  SampleTable tab;
+  const int d = tab.d = c.dim;
+  const std::vector<double> br = c.breaks();
+  const size_t pieces = tab.pieces = br.size() - 1;
+  tab.S = S;
+  const size_t count = tab.count = pieces * S + 1;
+  tab.ts.resize(count);
+  tab.ps.resize(count * d);
+  for (size_t i = 0; i < pieces; ++i)
+    for (size_t k = 0; k < S; ++k) tab.ts[i * S + k] = br[i] + (br[i + 1] - br[i]) * double(k) / S;
+  tab.ts[count - 1] = br.back();
+  {
+    CurveEvaluator e(c);
+    for (size_t i = 0; i < count; ++i) e.point(tab.ts[i], &tab.ps[i * d]);
+  }
+  // Each sample interval's deviation from its chord: the largest distance of the Bézier control
+  // points of the curve over the interval from the segment between its end samples. The curve
+  // there lies in their convex hull, so within that distance of the segment.
+  const int n = c.degree, dh = c.homogeneousDim();
+  const std::vector<Curve> bz = toBezier(c);
+  tab.deviation.assign(count - 1, 0.0);
+  {
+    std::vector<double> h, P(static_cast<size_t>(n + 1) * d);
+    for (size_t i = 0; i < pieces; ++i) {
+      const std::vector<double> h0 = bz[i].homogeneous();
+      for (size_t k = 0; k < S; ++k) {
+        h = h0;
+        restrict(h.data(), n, dh, double(k) / S, double(k + 1) / S);
+        detail::project(h.data(), n + 1, dh, dh > d, P.data());
+        const size_t j = i * S + k;
+        double worst = 0.0;
+        for (int m = 0; m <= n; ++m)
+          worst = std::max(worst, detail::segmentDistance2(&P[m * d], &tab.ps[j * d], &tab.ps[(j + 1) * d], d));
+        tab.deviation[j] = std::sqrt(worst);
+      }
+    }
+  }
+  // So every point of the curve between a sample's neighbours is within `reach` of the sample.
+  tab.reach.assign(count, 0.0);
+  for (size_t j = 0; j + 1 < count; ++j) {
+    const double r = std::sqrt(squaredDistance(&tab.ps[j * d], &tab.ps[(j + 1) * d], d)) + tab.deviation[j];
+    tab.reach[j] = std::max(tab.reach[j], r);
+    tab.reach[j + 1] = r;
+  }
+  const size_t runs = tab.runs = std::min<size_t>(4, S);
+  tab.runStart.resize(runs + 1);
+  for (size_t m = 0; m <= runs; ++m) tab.runStart[m] = m * S / runs;
+  const size_t groups = tab.groups = (pieces + 3) / 4 * 4;
+  // Padding boxes (the pieces past the last, the runs past `runs`) lie infinitely far away.
+  tab.pieceC.assign(groups * d, 0.0), tab.pieceH.assign(groups * d, -1e300);
+  tab.runC.assign(pieces * d * 4, 0.0), tab.runH.assign(pieces * d * 4, -1e300);
+  std::vector<double> h, pieceLo(d), pieceHi(d);
+  for (size_t i = 0; i < pieces; ++i) {
+    const std::vector<double> h0 = bz[i].homogeneous();
+    std::fill(pieceLo.begin(), pieceLo.end(), INFINITY);
+    std::fill(pieceHi.begin(), pieceHi.end(), -INFINITY);
+    for (size_t m = 0; m < runs; ++m) {
+      h = h0;
+      restrict(h.data(), n, dh, double(tab.runStart[m]) / S, double(tab.runStart[m + 1]) / S);
+      for (int k = 0; k < d; ++k) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (int j = 0; j <= n; ++j) {
+          const double x = dh > d ? h[j * dh + k] / h[j * dh + d] : h[j * dh + k];
+          lo = std::min(lo, x), hi = std::max(hi, x);
+        }
+        storeInterval(lo, hi, tab.runC[(i * d + k) * 4 + m], tab.runH[(i * d + k) * 4 + m]);
+        pieceLo[k] = std::min(pieceLo[k], lo), pieceHi[k] = std::max(pieceHi[k], hi);
+      }
+    }
+    for (int k = 0; k < d; ++k) storeInterval(pieceLo[k], pieceHi[k], tab.pieceC[k * groups + i], tab.pieceH[k * groups + i]);
+  }
+  return tab;
+}
+
+/// Squared distances from x to n boxes (n a multiple of 4; coordinate k of box r at C[k * stride
+/// + r], H likewise): out n. Written in groups of four with fixed trip counts so that the
+/// compiler vectorises it at -O2; max(y, 0) as (y + |y|) / 2 keeps it branch-free.
+template <int kDim>
+void boxDistances(const double* __restrict C, const double* __restrict H, size_t stride, int dimension,
+                  const double* __restrict x, size_t n, double* __restrict out) {
+  const int d = kDim > 0 ? kDim : dimension;
+  for (size_t b = 0; b < n; b += 4)
+    for (int l = 0; l < 4; ++l) out[b + l] = 0.0;
+  for (int k = 0; k < d; ++k) {
+    const double xk = x[k], *c = C + k * stride, *h = H + k * stride;
+    for (size_t b = 0; b < n; b += 4)
+      for (int l = 0; l < 4; ++l) {
+        const double y = std::abs(xk - c[b + l]) - h[b + l];
+        const double g = 0.5 * (y + std::abs(y));
+        out[b + l] += g * g;
+      }
+  }
+}
+
+/// Sorts v ascending: insertion sort for the few entries a query usually has (std::sort's
+/// set-up costs more than the sort there), std::sort beyond.
+template <class T>
+void sortSmall(std::vector<T>& v) {
+  if (v.size() > 24) return std::sort(v.begin(), v.end());
+  for (size_t i = 1; i < v.size(); ++i) {
+    const T x = v[i];
+    size_t j = i;
+    for (; j > 0 && x < v[j - 1]; --j) v[j] = v[j - 1];
+    v[j] = x;
+  }
+}
+
+/// The index of the smallest of v[0 .. n) (the first of equals), the minimum kept in a register
+/// (std::min_element re-reads it through the index, a dependency chain through memory).
+size_t nearestBox(const double* v, size_t n) {
+  size_t at = 0;
+  double m = v[0];
+  for (size_t i = 1; i < n; ++i)
+    if (v[i] < m) m = v[i], at = i;
+  return at;
+}
+
 }  // namespace
 
 double closestParameterFrom(CurveEvaluator& e, const double* q, double t, int iterations) {
@@ -204,46 +371,11 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
   if (seeds < 1) throw std::invalid_argument("seeds must be >= 1");
   if (iterations < 0 || iterations > 10000)
     throw std::invalid_argument("iterations must be in [0, 10000]");
-  // Samples: piece i holds samples i*S .. i*S + S (its end shared with the next piece).
-  const std::vector<double> br = c.breaks();
-  const size_t pieces = br.size() - 1, S = samplesPerPiece, count = pieces * S + 1;
-  std::vector<double> ts(count), ps(count * d);
-  for (size_t i = 0; i < pieces; ++i)
-    for (size_t k = 0; k < S; ++k) ts[i * S + k] = br[i] + (br[i + 1] - br[i]) * double(k) / S;
-  ts[count - 1] = br.back();
-  {
-    CurveEvaluator e(c);
-    for (size_t i = 0; i < count; ++i) e.point(ts[i], &ps[i * d]);
-  }
-  // Each piece's samples in up to four runs, each run's box the box of the Bézier control points
-  // of the curve between its end samples (the convex hull property, which holds for positive
-  // weights too): no point of the run is nearer than its box. A piece's bound is its runs'
-  // smallest. Stored per coordinate (lo of every run, then hi), so that a query measures all
-  // the boxes in one vectorised pass.
-  const size_t runs = std::min<size_t>(4, S), R = pieces * runs;
-  std::vector<size_t> runStart(runs + 1);
-  for (size_t m = 0; m <= runs; ++m) runStart[m] = m * S / runs;
-  std::vector<double> runLo(R * d), runHi(R * d);  // coordinate k of run r at k * R + r
-  {
-    const int n = c.degree, dh = c.homogeneousDim();
-    const std::vector<Curve> bz = toBezier(c);
-    std::vector<double> h;
-    for (size_t i = 0; i < pieces; ++i) {
-      const std::vector<double> h0 = bz[i].homogeneous();
-      for (size_t m = 0; m < runs; ++m) {
-        h = h0;
-        restrict(h.data(), n, dh, double(runStart[m]) / S, double(runStart[m + 1]) / S);
-        const size_t r = i * runs + m;
-        for (int k = 0; k < d; ++k) runLo[k * R + r] = INFINITY, runHi[k * R + r] = -INFINITY;
-        for (int j = 0; j <= n; ++j)
-          for (int k = 0; k < d; ++k) {
-            const double x = dh > d ? h[j * dh + k] / h[j * dh + d] : h[j * dh + k];
-            runLo[k * R + r] = std::min(runLo[k * R + r], x);
-            runHi[k * R + r] = std::max(runHi[k * R + r], x);
-          }
-      }
-    }
-  }
+  const SampleTable tab = sampleCurve(c, static_cast<size_t>(samplesPerPiece));
+  const size_t pieces = tab.pieces, S = tab.S, count = tab.count, runs = tab.runs;
+  const std::vector<double>& ts = tab.ts;
+  const std::vector<double>& ps = tab.ps;
+  const std::vector<size_t>& runStart = tab.runStart;
   ClosestPoints out;
   out.t.resize(K);
   out.point.resize(K * d);
@@ -257,66 +389,73 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
     const int d = kDim > 0 ? kDim : c.dim;
     detail::parallelChunks(K, [&](size_t b, size_t e) {
       PieceEvaluator ev(c);
-      std::vector<double> d2(count), lb(pieces), runD2(R), D(2 * static_cast<size_t>(d));
-      std::vector<size_t> stamp(count, 0);  // d2[i] is this query's when stamp[i] == k + 1
-      std::vector<std::pair<double, size_t>> minima;
+      std::vector<double> d2(count), pieceD2(tab.groups), D(2 * static_cast<size_t>(d));
+      double runD2[4];
+      std::vector<size_t> stamp(count, 0);           // d2[i] is this query's when stamp[i] == k + 1
+      std::vector<std::pair<double, size_t>> minima;  // (squared distance, sample)
+      std::vector<size_t> scanned;                    // runs whose samples were measured
       for (size_t k = b; k < e; ++k) {
         const double* x = q + k * d;
-        // The squared distances to all run boxes, coordinate by coordinate (branch-free).
-        std::fill(runD2.begin(), runD2.end(), 0.0);
-        for (int j = 0; j < d; ++j) {
-          const double xj = x[j], *L = &runLo[j * R], *H = &runHi[j * R];
-          for (size_t r = 0; r < R; ++r) {
-            const double g = std::max(std::max(L[r] - xj, xj - H[r]), 0.0);
-            runD2[r] += g * g;
-          }
-        }
-        for (size_t i = 0; i < pieces; ++i) {
-          double m = runD2[i * runs];
-          for (size_t l = 1; l < runs; ++l) m = std::min(m, runD2[i * runs + l]);
-          lb[i] = m;
-        }
-        // The piece of the lowest bound first, then the others in order, each skipped when it
-        // cannot hold a sample nearer than the nearest so far (one pass, no ordering: a point
-        // inside many pieces' boxes, as in a tangled curve, would pop most of a heap).
-        const size_t lowest = static_cast<size_t>(std::min_element(lb.begin(), lb.end()) - lb.begin());
-        minima.clear();
+        auto dist2 = [&](size_t i) {
+          if (stamp[i] != k + 1) d2[i] = squaredDistance(&ps[i * d], x, d), stamp[i] = k + 1;
+          return d2[i];
+        };
+        auto runsOf = [&](size_t i) {
+          boxDistances<kDim>(&tab.runC[i * d * 4], &tab.runH[i * d * 4], 4, d, x, 4, runD2);
+        };
+        // The nearest sample so far: every sample is a point of the curve, so no run whose box
+        // is farther can hold the closest point.
         double nearest = INFINITY;
-        for (size_t step = 0; step < pieces; ++step) {
-          const size_t next = step == 0 ? lowest : step <= lowest ? step - 1 : step;
-          if (lb[next] > nearest) continue;
-          const size_t first = next * S;
-          auto dist2 = [&](size_t i) {
-            if (stamp[i] != k + 1) d2[i] = squaredDistance(&ps[i * d], x, d), stamp[i] = k + 1;
-            return d2[i];
-          };
-          // the runs that may hold a sample nearer than the nearest so far
-          uint8_t scan[4] = {};
-          for (size_t m = 0; m < runs; ++m) {
-            if (runD2[next * runs + m] > nearest) continue;
-            scan[m] = 1;
-            for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
-          }
-          // their local minima along the piece (neighbours in skipped runs measured as needed)
-          for (size_t m = 0; m < runs; ++m) {
-            if (!scan[m]) continue;
-            for (size_t i = first + runStart[m] + (m > 0 && scan[m - 1]); i <= first + runStart[m + 1]; ++i)
-              if ((i == first || dist2(i) <= dist2(i - 1)) && (i == first + S || dist2(i) <= dist2(i + 1)))
-                minima.emplace_back(dist2(i), i);
+        auto scanRun = [&](size_t r) {
+          const size_t first = r / runs * S, m = r % runs;
+          for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
+          scanned.push_back(r);
+        };
+        boxDistances<kDim>(tab.pieceC.data(), tab.pieceH.data(), tab.groups, d, x, tab.groups, pieceD2.data());
+        // The samples of the run whose box is nearest (in the piece whose box is nearest) first:
+        // their distance is the first bound that prunes the other runs.
+        scanned.clear();
+        const size_t a = nearestBox(pieceD2.data(), pieces);
+        runsOf(a);
+        const size_t firstRun = a * runs + nearestBox(runD2, runs);
+        scanRun(firstRun);
+        // Then every run whose box is nearer than the nearest sample so far (which shrinks as
+        // runs are measured; sorting them by their bounds costs more than it prunes).
+        for (size_t i = 0; i < pieces; ++i) {
+          if (pieceD2[i] > nearest) continue;
+          runsOf(i);
+          for (size_t m = 0; m < runs; ++m)
+            if (runD2[m] <= nearest && i * runs + m != firstRun) scanRun(i * runs + m);
+        }
+        // The local minima of the sampled distance in the measured runs that may lead to a foot
+        // point nearer than the nearest sample (the nearest sample is one: its neighbours are
+        // measured, or in runs whose boxes are farther). Neighbours outside the measured runs
+        // are measured as needed; a sample two runs share is found twice.
+        const double reachable = std::sqrt(nearest);
+        minima.clear();
+        for (const size_t r : scanned) {
+          const size_t first = r / runs * S, m = r % runs;
+          for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) {
+            const double di = d2[i], li = reachable + tab.reach[i];
+            if (di > li * li) continue;
+            if ((i == 0 || di <= dist2(i - 1)) && (i + 1 == count || di <= dist2(i + 1))) minima.emplace_back(di, i);
           }
         }
-        std::sort(minima.begin(), minima.end());
+        sortSmall(minima);
         minima.erase(std::unique(minima.begin(), minima.end()), minima.end());
+        // The deepest minima refined, each after the first skipped when no point of the curve
+        // between its neighbours can beat the best foot point found.
+        auto basinBound = [&](size_t i) {
+          double bound = INFINITY;
+          for (size_t j = i > 0 ? i - 1 : 0; j <= i && j + 1 < count; ++j)
+            bound = std::min(bound, std::sqrt(detail::segmentDistance2(x, &ps[j * d], &ps[(j + 1) * d], d)) - tab.deviation[j]);
+          return bound;
+        };
         double bestT = ts[minima[0].second], best = INFINITY;
         int refined = 0;
         for (const auto& [sampleD2, i] : minima) {
           if (refined == seeds) break;
-          // A local minimum between the neighbouring samples is at most about a chord away from
-          // this sample: skip it when even that cannot beat the best foot point found.
-          double reach = 0.0;
-          if (i > 0) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i - 1) * d], d));
-          if (i + 1 < count) reach = std::max(reach, squaredDistance(&ps[i * d], &ps[(i + 1) * d], d));
-          if (refined > 0 && std::sqrt(sampleD2) - 1.5 * std::sqrt(reach) > std::sqrt(best)) continue;
+          if (refined > 0 && basinBound(i) > std::sqrt(best)) continue;
           ++refined;
           double dd;
           const double t = footFrom<kDim>(ev, d, lo, hi, x, ts[i], iterations, &dd);
