@@ -52,6 +52,8 @@ class PieceEvaluator {
     derivativesOf<0>(t, order, out);
   }
   void point(double t, double* out) { derivatives(t, 0, out); }
+  /// The piece the next parameters are probably in (saves the search when it is).
+  void expectPiece(size_t j) { piece_ = std::min(j, breaks_.size() - 2); }
 
  private:
   template <int kDh, int kN = 0>
@@ -130,10 +132,11 @@ class PieceEvaluator {
 
 /// Safeguarded Newton on C'(t).(C(t) - q) = 0 from t (E: CurveEvaluator or PieceEvaluator).
 /// kDim > 0: the dimension, known at compile time (it is d). distance2, when given, receives
-/// the squared distance from q to the curve at the returned parameter.
+/// the squared distance from q to the curve at the returned parameter; foot, when given, the
+/// point and the first derivative there (2 by d).
 template <int kDim = 0, class E>
 double footFrom(E& e, int dimension, double lo, double hi, const double* q, double t,
-                int iterations, double* distance2 = nullptr) {
+                int iterations, double* distance2 = nullptr, double* foot = nullptr) {
   const int d = kDim > 0 ? kDim : dimension;
   const double range = hi - lo;
   // Scratch on the stack for the usual dimensions (this runs once per query and seed).
@@ -179,8 +182,12 @@ double footFrom(E& e, int dimension, double lo, double hi, const double* q, doub
     if (best < kept) kept = best, keptT = t;
   }
   // (a settled step may round a hair farther than the point before it, and is the better foot)
-  if (best > kept * (1 + 1e-9)) best = kept, t = keptT;
+  if (best > kept * (1 + 1e-9)) {
+    best = kept, t = keptT;
+    if (foot) e.derivatives(t, 2, D);
+  }
   if (distance2) *distance2 = best;  // best is always the distance at t
+  if (foot) std::copy(D, D + 2 * d, foot);  // the point and the tangent at t
   return t;
 }
 
@@ -389,7 +396,7 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
     const int d = kDim > 0 ? kDim : c.dim;
     detail::parallelChunks(K, [&](size_t b, size_t e) {
       PieceEvaluator ev(c);
-      std::vector<double> d2(count), pieceD2(tab.groups), D(2 * static_cast<size_t>(d));
+      std::vector<double> d2(count), pieceD2(tab.groups), D(2 * static_cast<size_t>(d)), foot(D.size());
       double runD2[4];
       std::vector<size_t> stamp(count, 0);           // d2[i] is this query's when stamp[i] == k + 1
       std::vector<std::pair<double, size_t>> minima;  // (squared distance, sample)
@@ -451,6 +458,16 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
             bound = std::min(bound, std::sqrt(detail::segmentDistance2(x, &ps[j * d], &ps[(j + 1) * d], d)) - tab.deviation[j]);
           return bound;
         };
+        // Newton starts at the vertex of the parabola through the squared distances at the
+        // sample and its neighbours (measured by the minima test): nearer the foot point than
+        // the sample, a step saved.
+        auto startAt = [&](size_t i) {
+          if (i == 0 || i + 1 == count) return ts[i];
+          const double t0 = ts[i - 1], t1 = ts[i], t2 = ts[i + 1], f0 = dist2(i - 1), f1 = d2[i], f2 = dist2(i + 1);
+          const double a = (t1 - t0) * (f1 - f2), b = (t1 - t2) * (f1 - f0), den = a - b;
+          if (!(den < 0)) return t1;  // flat: no vertex
+          return std::clamp(t1 - 0.5 * ((t1 - t0) * a - (t1 - t2) * b) / den, t0, t2);
+        };
         double bestT = ts[minima[0].second], best = INFINITY;
         int refined = 0;
         for (const auto& [sampleD2, i] : minima) {
@@ -458,13 +475,15 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
           if (refined > 0 && basinBound(i) > std::sqrt(best)) continue;
           ++refined;
           double dd;
-          const double t = footFrom<kDim>(ev, d, lo, hi, x, ts[i], iterations, &dd);
+          ev.expectPiece(std::min(i / S, pieces - 1));
+          const double t = footFrom<kDim>(ev, d, lo, hi, x, startAt(i), iterations, &dd, foot.data());
           if (dd < best) {
             best = dd;
             bestT = t;
+            std::swap(foot, D);
           }
         }
-        ev.derivatives(bestT, 1, D.data());
+        if (!(best < INFINITY)) ev.derivatives(bestT, 1, D.data());  // (no finite distance)
         double dot = 0.0, n1 = 0.0, n2 = 0.0;
         for (int i = 0; i < d; ++i) {
           const double r = D[i] - x[i];
