@@ -418,7 +418,7 @@ def test_closest_point_on_circle_and_curve():
     assert np.all(brute - res.distance < 1e-6)
 
 
-@pytest.mark.parametrize("p, kink", [(3, False), (3, True), (5, False)])
+@pytest.mark.parametrize("p, kink", [(2, False), (3, False), (3, True), (5, False)])
 def test_closest_point_on_tangled_splines_is_the_global_one(p, kink):
     # A random 60-point spline in the unit cube passes near itself everywhere, so the query's
     # pruning (boxes of runs, bounds on the basins of sampled minima) has many competing pieces;

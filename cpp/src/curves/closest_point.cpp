@@ -468,7 +468,10 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
           if (!(den < 0)) return t1;  // flat: no vertex
           return std::clamp(t1 - 0.5 * ((t1 - t0) * a - (t1 - t2) * b) / den, t0, t2);
         };
-        double bestT = ts[minima[0].second], best = INFINITY;
+        // The nearest sample is a point of the curve too: the answer where Newton cannot settle
+        // nearer (at a corner of a curve that is only C0 there).
+        double bestT = ts[minima[0].second], best = minima[0].first;
+        bool footFound = false;
         int refined = 0;
         for (const auto& [sampleD2, i] : minima) {
           if (refined == seeds) break;
@@ -477,13 +480,16 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
           double dd;
           ev.expectPiece(std::min(i / S, pieces - 1));
           const double t = footFrom<kDim>(ev, d, lo, hi, x, startAt(i), iterations, &dd, foot.data());
-          if (dd < best) {
+          // (a foot point is preferred to the sample when they agree to rounding: its residual
+          // is the smaller)
+          if (dd < best || (!footFound && dd <= best * (1 + 1e-9))) {
             best = dd;
             bestT = t;
+            footFound = true;
             std::swap(foot, D);
           }
         }
-        if (!(best < INFINITY)) ev.derivatives(bestT, 1, D.data());  // (no finite distance)
+        if (!footFound) ev.derivatives(bestT, 1, D.data());
         double dot = 0.0, n1 = 0.0, n2 = 0.0;
         for (int i = 0; i < d; ++i) {
           const double r = D[i] - x[i];
