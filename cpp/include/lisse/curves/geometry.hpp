@@ -56,8 +56,13 @@ struct ClosestPoints {
 /// Closest points on c to queries q (K by dim): the `seeds` deepest local minima of the squared
 /// distance over samplesPerPiece+1 samples per polynomial piece, each refined by safeguarded
 /// Newton on C'(t).(C(t) - q) = 0 (at most `iterations` steps, clamped to the domain).
-/// residual = |C'.(C - q)| / (|C'| |C - q|) (0 at the domain ends). Parallel over queries;
-/// results do not depend on the thread count. NaN queries throw naming points[i].
+/// Samples are measured only in runs whose control-point box is nearer than the nearest sample
+/// so far (no farther run can hold the answer), and a minimum after the first is refined only
+/// when the curve between its neighbours (within the convex hull of its control points) may
+/// come nearer than the best foot point; the answer is never farther than the nearest sample
+/// (at a C0 corner it is that sample). residual = |C'.(C - q)| / (|C'| |C - q|) (0 at the domain
+/// ends). Parallel over queries; results do not depend on the thread count. NaN queries throw
+/// naming points[i].
 ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int samplesPerPiece = 16,
                             int seeds = 3, int iterations = 30);
 
