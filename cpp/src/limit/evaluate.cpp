@@ -58,6 +58,31 @@ struct Stage {
   Vec3 point(int32_t v) const { return {pts[3 * v], pts[3 * v + 1], pts[3 * v + 2]}; }
 };
 
+// Where a quad's corner k and its vertex's ring sit in the quad's 4 x 4 control grid ({row,
+// column}, the column along u): the vertex, the far corners of the faces across the corner's
+// incoming and outgoing edges (A, B) and the diagonal.
+constexpr int kGridPos[4][2] = {{1, 1}, {1, 2}, {2, 2}, {2, 1}};
+constexpr int kGridOppA[4][2] = {{1, 0}, {0, 2}, {2, 3}, {3, 1}};
+constexpr int kGridOppB[4][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}};
+constexpr int kGridDiag[4][2] = {{0, 0}, {0, 3}, {3, 3}, {3, 0}};
+
+// The ring of corner c's vertex beyond c's face, when four quads surround it (no fewer, no
+// more): the vertices at kGridOppA, kGridOppB and kGridDiag. False otherwise.
+bool quadRing(const Level& L, int32_t c, int32_t (&ring)[3]) {
+  auto quad = [&](int32_t x) { return L.faceLength(L.faceOf(x)) == 4; };
+  const int32_t c1 = L.cornerTwin[L.prev(c)];
+  if (c1 < 0 || !quad(c1)) return false;
+  const int32_t c2 = L.cornerTwin[L.prev(c1)];
+  if (c2 < 0 || !quad(c2)) return false;
+  const int32_t c3 = L.cornerTwin[L.prev(c2)];
+  if (c3 < 0 || !quad(c3) || L.cornerTwin[L.prev(c3)] != c) return false;
+  if (c1 == c || c2 == c || c3 == c) return false;  // valence 1, 2 or 3, not 4
+  ring[0] = L.cornerVert[L.prev(c1)];
+  ring[1] = L.cornerVert[L.prev(c2)];
+  ring[2] = L.cornerVert[L.next(L.next(c2))];
+  return true;
+}
+
 // The regular-patch control grid of quad face f, or false when the patch is not regular.
 bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
   const Level& L = S.L;
@@ -70,10 +95,6 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
     G[4 * r + col] = S.point(v);
     present[4 * r + col] = true;
   };
-  static const int pos[4][2] = {{1, 1}, {1, 2}, {2, 2}, {2, 1}};
-  static const int oppA[4][2] = {{1, 0}, {0, 2}, {2, 3}, {3, 1}};
-  static const int oppB[4][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}};
-  static const int diag[4][2] = {{0, 0}, {0, 3}, {3, 3}, {3, 0}};
   thread_local std::vector<int32_t> edges;
   for (int k = 0; k < 4; ++k) {
     const int32_t c = c0 + k, V = L.cornerVert[c];
@@ -81,17 +102,12 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
     if (L.vertRule[V] == rules::kRuleSmooth) {
       // No sharp edge and no vertex sharpness at a smooth vertex (its rule says so): regular
       // when its four faces are quads around it.
-      const int32_t c1 = L.cornerTwin[L.prev(c)];
-      if (c1 < 0 || !quad(c1)) return false;
-      const int32_t c2 = L.cornerTwin[L.prev(c1)];
-      if (c2 < 0 || !quad(c2)) return false;
-      const int32_t c3 = L.cornerTwin[L.prev(c2)];
-      if (c3 < 0 || !quad(c3) || L.cornerTwin[L.prev(c3)] != c) return false;
-      if (c1 == c || c2 == c || c3 == c) return false;  // valence 1, 2 or 3, not 4
-      set(pos[k][0], pos[k][1], V);
-      set(oppA[k][0], oppA[k][1], L.cornerVert[L.prev(c1)]);
-      set(oppB[k][0], oppB[k][1], L.cornerVert[L.prev(c2)]);
-      set(diag[k][0], diag[k][1], L.cornerVert[L.next(L.next(c2))]);
+      int32_t ring[3];
+      if (!quadRing(L, c, ring)) return false;
+      set(kGridPos[k][0], kGridPos[k][1], V);
+      set(kGridOppA[k][0], kGridOppA[k][1], ring[0]);
+      set(kGridOppB[k][0], kGridOppB[k][1], ring[1]);
+      set(kGridDiag[k][0], kGridDiag[k][1], ring[2]);
       continue;
     }
     const float vs = L.vertSharpness[V];
@@ -107,7 +123,7 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
       if (s > 0 && !rules::isInfinite(s)) return false;
       sharpCount += s > 0;
     }
-    set(pos[k][0], pos[k][1], V);
+    set(kGridPos[k][0], kGridPos[k][1], V);
     const bool cutIn = cut(L.prev(c)), cutOut = cut(c);
     const uint8_t rule = L.vertRule[V];
     if (!cutIn && !cutOut) {
@@ -118,12 +134,12 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
       if (t < 0) return false;
       const int32_t c3 = L.next(t);
       if (!quad(c3) || !cut(c3)) return false;
-      set(oppB[k][0], oppB[k][1], L.cornerVert[L.next(c3)]);
+      set(kGridOppB[k][0], kGridOppB[k][1], L.cornerVert[L.next(c3)]);
     } else if (!cutIn && cutOut) {
       if (rule != rules::kRuleCrease || vs > 0) return false;
       const int32_t c1 = L.cornerTwin[L.prev(c)];
       if (c1 < 0 || !quad(c1) || !cut(L.prev(c1))) return false;
-      set(oppA[k][0], oppA[k][1], L.cornerVert[L.prev(c1)]);
+      set(kGridOppA[k][0], kGridOppA[k][1], L.cornerVert[L.prev(c1)]);
     } else {
       if (rule != rules::kRuleCorner) return false;
       if (!(rules::isInfinite(vs) || sharpCount >= 3)) return false;
@@ -850,24 +866,14 @@ struct FaceEvaluator {
   static bool fanGrid(const Stage& S, int32_t c, std::array<Vec3, 16>& g) {
     const Level& L = S.L;
     const int32_t b = L.faceBegin(L.faceOf(c)), k0 = c - b;
-    static const int oppA[4][2] = {{1, 0}, {0, 2}, {2, 3}, {3, 1}};
-    static const int oppB[4][2] = {{0, 1}, {1, 3}, {3, 2}, {2, 0}};
-    static const int diag[4][2] = {{0, 0}, {0, 3}, {3, 3}, {3, 0}};
-    auto quad = [&](int32_t x) { return L.faceLength(L.faceOf(x)) == 4; };
     for (int k = 1; k < 4; ++k) {
       const int32_t ck = b + (k0 + k) % 4, v = L.cornerVert[ck];
-      if (L.vertCorner[v] < 0 || L.vertRule[v] != rules::kRuleSmooth || L.vertSharpness[v] != 0)
+      int32_t ring[3];
+      if (L.vertCorner[v] < 0 || L.vertRule[v] != rules::kRuleSmooth || L.vertSharpness[v] != 0 ||
+          !quadRing(L, ck, ring))
         return false;
-      const int32_t c1 = L.cornerTwin[L.prev(ck)];
-      if (c1 < 0 || !quad(c1)) return false;
-      const int32_t c2 = L.cornerTwin[L.prev(c1)];
-      if (c2 < 0 || !quad(c2)) return false;
-      const int32_t c3 = L.cornerTwin[L.prev(c2)];
-      if (c3 < 0 || !quad(c3) || L.cornerTwin[L.prev(c3)] != ck) return false;
-      if (c1 == ck || c2 == ck || c3 == ck) return false;
-      g[4 * oppA[k][0] + oppA[k][1]] = S.point(L.cornerVert[L.prev(c1)]);
-      g[4 * oppB[k][0] + oppB[k][1]] = S.point(L.cornerVert[L.prev(c2)]);
-      g[4 * diag[k][0] + diag[k][1]] = S.point(L.cornerVert[L.next(L.next(c2))]);
+      const int* const at[3] = {kGridOppA[k], kGridOppB[k], kGridDiag[k]};
+      for (int i = 0; i < 3; ++i) g[4 * at[i][0] + at[i][1]] = S.point(ring[i]);
     }
     return true;
   }
