@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -418,10 +419,11 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   Builder B(cage, loop);
   B.rate = faceRates(cage, options, rates, rate);
   B.buildEdges();
-  // Faces per task: about 16,384 points' work each, so that a small tessellation runs in one
-  // task (every parallel phase has its cost of waking the other threads).
+  // Faces per task: about 4,096 points' work each, so that a tessellation of a few thousand
+  // points runs in a few tasks (every parallel phase has its cost of waking the other threads,
+  // a few microseconds, but these phases are most of a small call's time).
   const int32_t maxRate = *std::max_element(B.rate.begin(), B.rate.end());
-  const int32_t grain = std::max<int32_t>(1, 16384 / (maxRate * maxRate));
+  const int32_t grain = std::max<int32_t>(1, 4096 / (maxRate * maxRate));
   const auto& off = cage.faceOffsets();
   const auto& fv = cage.faceVertices();
   auto grid = [&](int32_t f) {
@@ -951,14 +953,37 @@ struct SidePoints {
   }
 };
 
-// Positions and du x dv (#P by 3 each, allocated here) of the pattern's points (q.faces, q.uv):
-// on regular quad faces from the face's patch, the others through evaluateWith. The two run
-// side by side (the evaluator's serial set-up overlaps the patch points' parallel work); each
-// writes its own points, so the result does not depend on the schedule.
+// du x dv made unit in place (0 where it is 0); returns its length.
+inline double unit(double* c) {
+  const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
+  return l;
+}
+
+// A point whose du x dv is at most `threshold` long: its index and that length.
+struct ShortCross {
+  int32_t point;
+  double length;
+};
+
+// Positions and unit normals (#P by 3 each, allocated here) of the pattern's points (q.faces,
+// q.uv): on regular quad faces from the face's patch, the others through evaluateWith. The two
+// run side by side (the evaluator's serial set-up overlaps the patch points' parallel work);
+// each writes its own points, so the result does not depend on the schedule. The normals are
+// made unit as they are written (while in cache); the points whose du x dv is at most
+// `threshold` long are listed in `shortCrosses` (in point order) for the caller's test of
+// degenerate tangents.
 void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
                      const QuadGrids& q, const QuadPatches& patches,
-                     std::vector<double>& positions, Buffer& crosses, double& big) {
+                     std::vector<double>& positions, Buffer& normals, double& big,
+                     double threshold, std::vector<ShortCross>& shortCrosses) {
   const int32_t nf = cage.numFaces();
+  tbb::enumerable_thread_specific<std::vector<ShortCross>> shortLists;  // a list per thread
+  auto normalise = [&](double* c, int64_t first, int64_t n) {
+    for (int64_t k = 0; k < n; ++k)
+      if (const double l = unit(c + 3 * k); l <= threshold)
+        shortLists.local().push_back({static_cast<int32_t>(first + k), l});
+  };
   // big: max(1, the largest |coordinate|), taken as the points are written (max is exact, so
   // the order of combination does not matter)
   tbb::combinable<double> largest([] { return 1.0; });
@@ -993,22 +1018,25 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
       },
       [&] {
         positions.resize(3 * static_cast<size_t>(np));
-        crosses.resize(3 * static_cast<size_t>(np));
+        normals.resize(3 * static_cast<size_t>(np));
         const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
-        tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
+        // about 2,048 points per task, as evaluate()'s pass 1 (so that even a small
+        // tessellation's points, the bulk of its work, are shared by the threads)
+        tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 2048 / (maxRate * maxRate))),
                           [&](const auto& r) {
           core::pollInterrupt();
           int64_t done = 0;
           for (int32_t f = r.begin(); f < r.end(); ++f) {
             if (!onPatch(f)) continue;
             double* P3 = positions.data();
-            double* N3 = crosses.data();
+            double* N3 = normals.data();
             const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
             SidePoints S(P);
             for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
               S.at(q.uv[2 * k], q.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
             P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
             keep(P3 + 3 * q.begin[f], q.begin[f + 1] - q.begin[f]);
+            normalise(N3 + 3 * q.begin[f], q.begin[f], q.begin[f + 1] - q.begin[f]);
             done += q.begin[f + 1] - q.begin[f];
           }
           if (progress) progress->advance(done);
@@ -1020,11 +1048,16 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
         const size_t i = static_cast<size_t>(others[k]);
         const glm::dvec3 n = glm::cross(glm::dvec3(ev.du[3 * k], ev.du[3 * k + 1], ev.du[3 * k + 2]),
                                         glm::dvec3(ev.dv[3 * k], ev.dv[3 * k + 1], ev.dv[3 * k + 2]));
-        for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], crosses[3 * i + c] = n[c];
+        for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], normals[3 * i + c] = n[c];
+        normalise(&normals[3 * i], static_cast<int64_t>(i), 1);
       }
       keep(ev.positions.data() + 3 * r.begin(), static_cast<int64_t>(r.size()));
     });
   big = largest.combine([](double a, double b) { return std::max(a, b); });
+  shortCrosses.clear();
+  for (const auto& list : shortLists) shortCrosses.insert(shortCrosses.end(), list.begin(), list.end());
+  std::sort(shortCrosses.begin(), shortCrosses.end(),
+            [](const ShortCross& a, const ShortCross& b) { return a.point < b.point; });
 }
 
 }  // namespace
@@ -1049,23 +1082,28 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       });
   const int64_t np = static_cast<int64_t>(grids.faces.size());
   std::vector<double> pts;
-  Buffer normals;  // du x dv, then unit
+  Buffer normals;
+  // Degenerate tangents: |du x dv| <= 1e-14 big^2, big = max(1, the largest |coordinate| of the
+  // points). On a B-spline patch the coordinates are at most 3 times the cage's largest
+  // (convex combinations of control points, a phantom point 2a - b at most 3 times as far
+  // out): with that bound (and a margin) the evaluation lists the candidates as it makes the
+  // normals unit, and the test below picks the degenerate ones among them. Where the bound
+  // fails (not proven for every patch Bfr builds), the evaluation runs again listing every
+  // point.
+  double cageBig = 1;
+  for (const double x : cage.points()) cageBig = std::max(cageBig, std::abs(x));
   double big;
-  evaluatePattern(backend, cage, options, grids, patches, pts, normals, big);
+  std::vector<ShortCross> candidates;
+  const double bound = 4 * cageBig;
+  evaluatePattern(backend, cage, options, grids, patches, pts, normals, big, 1e-14 * bound * bound,
+                  candidates);
+  if (big > bound)
+    evaluatePattern(backend, cage, options, grids, patches, pts, normals, big,
+                    std::numeric_limits<double>::infinity(), candidates);
   const double scale = big * big;
-  auto unit = [](double* c) {
-    const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
-    return l;
-  };
-  tbb::enumerable_thread_specific<std::vector<int32_t>> degenerate;  // a list per thread
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 16384), [&](const auto& r) {
-    for (int64_t i = r.begin(); i < r.end(); ++i)
-      if (unit(&normals[3 * i]) <= 1e-14 * scale) degenerate.local().push_back(static_cast<int32_t>(i));
-  });
   std::vector<int32_t> bad;
-  for (const auto& list : degenerate) bad.insert(bad.end(), list.begin(), list.end());
-  std::sort(bad.begin(), bad.end());
+  for (const ShortCross& s : candidates)
+    if (s.length <= 1e-14 * scale) bad.push_back(s.point);
   // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
   if (!bad.empty()) {
     std::vector<int32_t> f(bad.size());
