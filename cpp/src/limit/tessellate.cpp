@@ -21,6 +21,10 @@
 
 #include <glm/glm.hpp>
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 #include "limit/masks.hpp"
 #include "limit/regular_patches.hpp"
 #include "lisse/subdiv/subdivide.hpp"
@@ -29,6 +33,25 @@ namespace lisse::limit {
 namespace {
 
 constexpr int kMaxRate = 1 << 14;
+
+// v sized n for arrays written right after (the output mesh's, the points'): when large, its
+// memory is first marked for transparent huge pages (Linux, where the system grants them on
+// request), so that filling it takes one page fault per 2 MB rather than 512 (the faults were
+// a quarter of a large tessellation's time). A hint only: the contents are as with resize.
+template <class Vector>
+void resizeLarge(Vector& v, size_t n) {
+  v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+  const size_t bytes = n * sizeof(typename Vector::value_type);
+  if (bytes >= 2 * kHuge) {
+    const auto at = reinterpret_cast<uintptr_t>(v.data());
+    const uintptr_t lo = (at + kHuge - 1) & ~(kHuge - 1), hi = (at + bytes) & ~(kHuge - 1);
+    if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  }
+#endif
+  v.resize(n);
+}
 
 // A point along an edge: num/den of the way from the edge's first vertex (edgeVertices order).
 struct Sample {
@@ -253,6 +276,17 @@ struct PolygonWriter {
   void end() { sizes[poly++] = static_cast<int32_t>(at - start); }
 };
 
+// A tessellation's edge and vertex sharpness and holes (all zero), as Mesh::fromTrusted would
+// make them, but side by side and through resizeLarge.
+struct Smooth {
+  std::vector<double> edges, vertices;
+  std::vector<uint8_t> holes;
+  Smooth(size_t ne, size_t nv, size_t nf) {
+    tbb::parallel_invoke([&] { resizeLarge(edges, ne); }, [&] { resizeLarge(vertices, nv); },
+                         [&] { holes.resize(nf); });
+  }
+};
+
 // The tessellation as a Mesh without the general validation (a manifold by construction: every
 // polygon side is a cell side of at most two cells): edges numbered in the order of their first
 // corner, pointing the way that corner goes. first[c] is the first corner of corner c's side
@@ -351,8 +385,10 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
           edgeVerts[2 * e] = verts[c], edgeVerts[2 * e + 1] = verts[c + 1 < offsets[f + 1] ? c + 1 : offsets[f]];
         }
   });
+  Smooth zero(edgeVerts.size() / 2, points.size() / 3, sizes.size());
   return Mesh::fromTrusted(std::move(points), std::move(sizes), std::move(offsets), std::move(verts),
-                           std::move(edgeVerts), std::move(first), {}, {}, {});
+                           std::move(edgeVerts), std::move(first), std::move(zero.edges),
+                           std::move(zero.vertices), std::move(zero.holes));
 }
 
 // Where each face's points are (from begin[f] to begin[f + 1]), and for quad faces where their
@@ -470,7 +506,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   int32_t* pointFaces;
   double* pointUv;
   if (grids) {
-    grids->faces.resize(np), grids->uv.resize(2 * np);
+    resizeLarge(grids->faces, np), resizeLarge(grids->uv, 2 * np);
     pointFaces = grids->faces.data(), pointUv = grids->uv.data();
   } else {
     tbb::parallel_invoke([&] { out.faces.resize(np); }, [&] { out.uv.resize(2 * np); });
@@ -591,15 +627,15 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   // The output arrays, filled side by side (each fill is a serial pass over fresh memory).
   tbb::parallel_invoke(
       [&] {
-        out.polySizes.resize(polyBase[nf]);
+        resizeLarge(out.polySizes, polyBase[nf]);
         if (polygonUv) out.polyFaces.resize(polyBase[nf]);
       },
-      [&] { out.polyVertices.resize(cornerBase[nf]); },
+      [&] { resizeLarge(out.polyVertices, cornerBase[nf]); },
       [&] {
-        if (first) first->resize(cornerBase[nf]);
+        if (first) resizeLarge(*first, cornerBase[nf]);
       },
       [&] {
-        if (G) G->edgeVerts.resize(2 * static_cast<size_t>(G->base[nf]));
+        if (G) resizeLarge(G->edgeVerts, 2 * static_cast<size_t>(G->base[nf]));
         else if (first) slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
       },
       [&] {
@@ -1017,8 +1053,8 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
         ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
       },
       [&] {
-        positions.resize(3 * static_cast<size_t>(np));
-        normals.resize(3 * static_cast<size_t>(np));
+        resizeLarge(positions, 3 * static_cast<size_t>(np));
+        resizeLarge(normals, 3 * static_cast<size_t>(np));
         const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
         // about 2,048 points per task, as evaluate()'s pass 1 (so that even a small
         // tessellation's points, the bulk of its work, are shared by the threads)
@@ -1130,13 +1166,16 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   }
   Tessellation result;
   if (gridEdges.used) {  // all quads, edges numbered already
-    std::vector<int32_t> offsets(pat.polySizes.size() + 1);
+    std::vector<int32_t> offsets;
+    resizeLarge(offsets, pat.polySizes.size() + 1);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, offsets.size(), 65536), [&](const auto& r) {
       for (size_t k = r.begin(); k < r.end(); ++k) offsets[k] = static_cast<int32_t>(4 * k);
     });
+    Smooth zero(gridEdges.edgeVerts.size() / 2, pts.size() / 3, pat.polySizes.size());
     result.mesh = Mesh::fromTrusted(std::move(pts), std::move(pat.polySizes), std::move(offsets),
                                     std::move(pat.polyVertices), std::move(gridEdges.edgeVerts),
-                                    std::move(first), {}, {}, {});
+                                    std::move(first), std::move(zero.edges),
+                                    std::move(zero.vertices), std::move(zero.holes));
   } else {
     result.mesh = polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
                               std::move(first));
