@@ -163,6 +163,20 @@ class SubdivisionSurface:
 
         >>> tess, normals = lisse.SubdivisionSurface(lisse.shapes.cube()).tessellate(8)"""
         nf = self.mesh.n_faces
+        if isinstance(rate, (int, np.integer)) and not isinstance(rate, bool):
+            # one rate for every face: the checks below without their per-face arrays (a few
+            # microseconds each, which a small tessellation notices)
+            r = int(rate)
+            if r < 1:
+                raise ValueError("rate: expected integers >= 1")
+            samples = (float(r) + 1) ** 2 * float(self.mesh.face_vertices.shape[0])
+            check_memory(samples * 400, f"tessellate at rate {r}", "; use a lower rate")
+            if r > 1 << 14:
+                raise ValueError(f"rate: expected integers 1..{1 << 14}")
+            with reporter(progress, "tessellate") as report:
+                return _lisse.limit.tessellate(self.mesh, np.full(nf, r, dtype=np.int32),
+                                               backend=self._backend(backend), progress=report,
+                                               **self._options())
         r = as_array(rate, "rate")
         if r.dtype == object or not (np.issubdtype(r.dtype, np.integer) or r.size == 0) \
                 or r.ndim > 1 or (r.ndim == 1 and r.shape[0] != nf):
