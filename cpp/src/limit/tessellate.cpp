@@ -989,10 +989,15 @@ struct SidePoints {
   }
 };
 
-// du x dv made unit in place (0 where it is 0); returns its length.
+// du x dv made unit in place (0 where it is 0); returns its length. (One test for the three
+// divisions, so that the compiler may pair them: each is correctly rounded either way.)
 inline double unit(double* c) {
   const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-  for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
+  if (l > 0) {
+    c[0] /= l, c[1] /= l, c[2] /= l;
+  } else {
+    c[0] = c[1] = c[2] = 0.0;
+  }
   return l;
 }
 
@@ -1024,8 +1029,11 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
   // the order of combination does not matter)
   tbb::combinable<double> largest([] { return 1.0; });
   auto keep = [&](const double* p, int64_t n) {
-    double& m = largest.local();
-    for (int64_t k = 0; k < 3 * n; ++k) m = std::max(m, std::abs(p[k]));
+    double m[3] = {1.0, 1.0, 1.0};  // one running max per coordinate: three independent chains
+    for (int64_t k = 0; k < n; ++k, p += 3)
+      for (int c = 0; c < 3; ++c) m[c] = std::max(m[c], std::abs(p[c]));
+    double& all = largest.local();
+    for (int c = 0; c < 3; ++c) all = std::max(all, m[c]);
   };
   const int64_t np = static_cast<int64_t>(q.faces.size());
   auto onPatch = [&](int32_t f) { return !patches.regular.empty() && patches.regular[f] && q.start[f] >= 0; };
