@@ -464,7 +464,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   const auto& fv = cage.faceVertices();
   auto grid = [&](int32_t f) {
     const int n = cage.faceSizes()[f];
-    return FaceGrid{n, B.rate[f], subfaceGrid(n), loop};
+    return FaceGrid{n, B.rate[f], n == 4 ? 2 : subfaceGrid(n), loop};  // (a call each face: kept off quads)
   };
 
   // Owners: a vertex belongs to its lowest live face; then the number of points of each face.
@@ -472,22 +472,35 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   for (int32_t f = nf - 1; f >= 0; --f)
     if (B.rate[f])
       for (int32_t c = off[f]; c < off[f + 1]; ++c) B.vertexOwner[fv[c]] = f;
+  // With them (in the same pass), the number of its polygons and of their corners (a side
+  // along a cage edge takes the neighbour's extra points there), at polyBase[f + 1] and
+  // cornerBase[f + 1] until summed.
   std::vector<int64_t> count(nf, 0);
+  std::vector<int64_t> polyBase(static_cast<size_t>(nf) + 1, 0), cornerBase(static_cast<size_t>(nf) + 1, 0);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 4 * grain), [&](const auto& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
-      int64_t k = grid(f).interiorCount();
+      const FaceGrid g = grid(f);
+      const int64_t r = g.r, h = g.half();
+      int64_t k = g.interiorCount();
+      const int64_t polys = loop || g.n == 4 ? r * r : g.n * h * h;
+      int64_t corners = (loop ? 3 : 4) * polys;
       for (int32_t c = off[f]; c < off[f + 1]; ++c) {
         k += B.vertexOwner[fv[c]] == f;
         const int32_t e = cage.faceEdges()[c];
         for (int64_t s = B.sampleOffset[e]; s < B.sampleOffset[e + 1]; ++s)
           k += B.samples[s].owner == f;
+        corners += B.sampleOffset[e + 1] - B.sampleOffset[e] - (r - 1);
       }
       count[f] = k;
+      polyBase[f + 1] = polys, cornerBase[f + 1] = corners;
     }
   });
   B.faceBase.assign(static_cast<size_t>(nf) + 1, 0);
-  for (int32_t f = 0; f < nf; ++f) B.faceBase[f + 1] = B.faceBase[f] + count[f];
+  for (int32_t f = 0; f < nf; ++f) {
+    B.faceBase[f + 1] = B.faceBase[f] + count[f];
+    polyBase[f + 1] += polyBase[f], cornerBase[f + 1] += cornerBase[f];
+  }
   if (grids) {
     grids->begin = B.faceBase;
     grids->start.assign(nf, -1), grids->rate.assign(B.rate.begin(), B.rate.end());
@@ -557,24 +570,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
     }
   });
 
-  // Polygons, face by face (cells in rows), written in place: first their counts (a side along
-  // a cage edge takes the neighbour's extra points there), then the polygons.
-  std::vector<int64_t> polyBase(static_cast<size_t>(nf) + 1, 0), cornerBase(static_cast<size_t>(nf) + 1, 0);
-  for (int32_t f = 0; f < nf; ++f) {
-    int64_t polys = 0, corners = 0;
-    if (B.rate[f]) {
-      const FaceGrid g = grid(f);
-      const int64_t r = g.r, h = g.half();
-      polys = loop || g.n == 4 ? r * r : g.n * h * h;
-      corners = (loop ? 3 : 4) * polys;
-      for (int32_t c = off[f]; c < off[f + 1]; ++c) {
-        const int32_t e = cage.faceEdges()[c];
-        corners += B.sampleOffset[e + 1] - B.sampleOffset[e] - (r - 1);
-      }
-    }
-    polyBase[f + 1] = polyBase[f] + polys;
-    cornerBase[f + 1] = cornerBase[f] + corners;
-  }
+  // Polygons, face by face (cells in rows), written in place (from polyBase, cornerBase).
   // Border sides on an edge between two quad faces of the same rate (or on the boundary edge of a
   // quad face) meet their twin through a pair of slots per edge segment: segment s (from the
   // s-th point along the edge's own direction) of edge e is pair sampleOffset[e] + e + s; the
@@ -700,9 +696,13 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
           side[k].e = B.edgeOf(f, k, side[k].forward);
           side[k].plain = B.sampleOffset[side[k].e + 1] - B.sampleOffset[side[k].e] == r - 1;
         }
+        // the corners' points, without Builder::sidePoint's modular arithmetic
+        const int32_t* corner = &fv[off[f]];
         auto sidePoint = [&](int k, int m) {
           const Side& S = side[k];
-          if (m == 0 || m == r || !S.plain) return B.sidePoint(f, k, m, r);
+          if (m == 0) return B.vertexId[corner[k]];
+          if (m == r) return B.vertexId[corner[(k + 1) & 3]];
+          if (!S.plain) return B.sidePoint(f, k, m, r);
           return B.sampleId[B.sampleOffset[S.e] + (S.forward ? m : r - m) - 1];
         };
         gid.resize(static_cast<size_t>(w) * w);
