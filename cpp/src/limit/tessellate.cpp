@@ -6,6 +6,7 @@
 #include "lisse/core/memory.hpp"
 #include "lisse/limit/tessellate.hpp"
 
+#include <tbb/cache_aligned_allocator.h>
 #include <tbb/combinable.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -276,6 +277,31 @@ struct PolygonWriter {
   void end() { sizes[poly++] = static_cast<int32_t>(at - start); }
 };
 
+// For a call's scratch arrays: TBB's allocator (its scalable allocator where installed, which
+// keeps freed large blocks for the next call where malloc may hand them back to the system: a
+// small tessellation repeated then does not fault its scratch memory in every time), elements
+// left uninitialised until written.
+template <class T>
+struct ScratchAllocator : tbb::cache_aligned_allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = ScratchAllocator<U>;
+  };
+  ScratchAllocator() = default;
+  template <class U>
+  ScratchAllocator(const ScratchAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using Scratch = std::vector<T, ScratchAllocator<T>>;
+
 // A tessellation's edge and vertex sharpness and holes (all zero), as Mesh::fromTrusted would
 // make them, but side by side and through resizeLarge.
 struct Smooth {
@@ -398,8 +424,8 @@ struct QuadGrids {
   std::vector<int64_t> begin, start;
   std::vector<int32_t> rate;
   // The points' faces and uv in place of the pattern's (left uninitialised until written).
-  std::vector<int32_t, DefaultInitAllocator<int32_t>> faces;
-  Buffer uv;
+  Scratch<int32_t> faces;
+  Scratch<double> uv;
 };
 
 // Edge numbers by formula, for a cage whose live faces are all quads and whose every edge joins
