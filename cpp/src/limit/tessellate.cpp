@@ -54,6 +54,31 @@ void resizeLarge(Vector& v, size_t n) {
   v.resize(n);
 }
 
+// For a call's scratch arrays: TBB's allocator (its scalable allocator where installed, which
+// keeps freed large blocks for the next call where malloc may hand them back to the system: a
+// small tessellation repeated then does not fault its scratch memory in every time), elements
+// left uninitialised until written.
+template <class T>
+struct ScratchAllocator : tbb::cache_aligned_allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = ScratchAllocator<U>;
+  };
+  ScratchAllocator() = default;
+  template <class U>
+  ScratchAllocator(const ScratchAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using Scratch = std::vector<T, ScratchAllocator<T>>;
+
 // A point along an edge: num/den of the way from the edge's first vertex (edgeVertices order).
 struct Sample {
   int32_t num, den, owner;
@@ -64,12 +89,12 @@ struct Builder {
   const Mesh& cage;
   const bool loop;
   std::vector<int32_t> rate;  // per face (0 for a face without surface)
-  std::vector<int32_t> edgeFaces;  // #E by 2, live faces only, -1 where none
-  std::vector<int64_t> sampleOffset;  // #E + 1
-  std::vector<Sample> samples;
-  std::vector<int32_t> sampleId;
-  std::vector<int32_t> vertexOwner, vertexId;
-  std::vector<int64_t> faceBase;  // first point of each face (#F + 1)
+  Scratch<int32_t> edgeFaces;  // #E by 2, live faces only, -1 where none
+  Scratch<int64_t> sampleOffset;  // #E + 1
+  Scratch<Sample> samples;
+  Scratch<int32_t> sampleId;
+  Scratch<int32_t> vertexOwner, vertexId;
+  Scratch<int64_t> faceBase;  // first point of each face (#F + 1)
 
   Builder(const Mesh& c, bool isLoop) : cage(c), loop(isLoop) {}
 
@@ -277,31 +302,6 @@ struct PolygonWriter {
   void end() { sizes[poly++] = static_cast<int32_t>(at - start); }
 };
 
-// For a call's scratch arrays: TBB's allocator (its scalable allocator where installed, which
-// keeps freed large blocks for the next call where malloc may hand them back to the system: a
-// small tessellation repeated then does not fault its scratch memory in every time), elements
-// left uninitialised until written.
-template <class T>
-struct ScratchAllocator : tbb::cache_aligned_allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = ScratchAllocator<U>;
-  };
-  ScratchAllocator() = default;
-  template <class U>
-  ScratchAllocator(const ScratchAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-template <class T>
-using Scratch = std::vector<T, ScratchAllocator<T>>;
-
 // A tessellation's edge and vertex sharpness and holes (all zero), as Mesh::fromTrusted would
 // make them, but side by side and through resizeLarge.
 struct Smooth {
@@ -421,7 +421,7 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
 // interior grid points are: (i / r, j / r) for 1 <= i, j < r, row by row (i fastest) from point
 // start[f] to begin[f + 1] (-1 for the other faces).
 struct QuadGrids {
-  std::vector<int64_t> begin, start;
+  Scratch<int64_t> begin, start;
   std::vector<int32_t> rate;
   // The points' faces and uv in place of the pattern's (left uninitialised until written).
   Scratch<int32_t> faces;
@@ -438,7 +438,7 @@ struct QuadGrids {
 struct GridEdges {
   bool used = false;
   std::vector<uint8_t> own;   // #F: bit k set when the face owns its side k
-  std::vector<int64_t> base;  // #F + 1: the face's first edge
+  Scratch<int64_t> base;  // #F + 1: the face's first edge
   std::vector<int32_t> edgeVerts;
   // The edge of face f (rate r) whose first corner is corner c of cell (i, j).
   int64_t id(int32_t f, int64_t r, int64_t i, int64_t j, int c) const {
@@ -501,8 +501,8 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   // With them (in the same pass), the number of its polygons and of their corners (a side
   // along a cage edge takes the neighbour's extra points there), at polyBase[f + 1] and
   // cornerBase[f + 1] until summed.
-  std::vector<int64_t> count(nf, 0);
-  std::vector<int64_t> polyBase(static_cast<size_t>(nf) + 1, 0), cornerBase(static_cast<size_t>(nf) + 1, 0);
+  Scratch<int64_t> count(nf, 0);
+  Scratch<int64_t> polyBase(static_cast<size_t>(nf) + 1, 0), cornerBase(static_cast<size_t>(nf) + 1, 0);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 4 * grain), [&](const auto& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
@@ -604,7 +604,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   // hold -2 - pair until the pairs are read.
   const int32_t ne = cage.numEdges();
   std::vector<uint8_t> paired;
-  std::vector<int32_t> slots;
+  Scratch<int32_t> slots;
   if (first) {
     paired.assign(ne, 0);
     if (!loop)
