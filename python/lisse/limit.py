@@ -163,9 +163,11 @@ class SubdivisionSurface:
 
         >>> tess, normals = lisse.SubdivisionSurface(lisse.shapes.cube()).tessellate(8)"""
         nf = self.mesh.n_faces
-        if isinstance(rate, (int, np.integer)) and not isinstance(rate, bool):
+        if isinstance(rate, (int, np.integer)) and not isinstance(rate, bool) \
+                and abs(int(rate)) < 1 << 62:
             # one rate for every face: the checks below without their per-face arrays (a few
-            # microseconds each, which a small tessellation notices)
+            # microseconds each, which a small tessellation notices); huge ints go the general
+            # way, which tells them as it always has
             r = int(rate)
             if r < 1:
                 raise ValueError("rate: expected integers >= 1")

@@ -1150,7 +1150,6 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       [&] {
         if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches.grids, patches.regular);
       });
-  const int64_t np = static_cast<int64_t>(grids.faces.size());
   std::vector<double> pts;
   Buffer normals;
   // Degenerate tangents: |du x dv| <= 1e-14 big^2, big = max(1, the largest |coordinate| of the
