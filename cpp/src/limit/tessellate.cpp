@@ -426,6 +426,9 @@ struct QuadGrids {
   // The points' faces and uv in place of the pattern's (left uninitialised until written).
   Scratch<int32_t> faces;
   Scratch<double> uv;
+  // #P by 3 for the positions, sized (zeroed) beside the pattern's output arrays rather than
+  // alone before the evaluation.
+  std::vector<double> positions;
 };
 
 // Edge numbers by formula, for a cage whose live faces are all quads and whose every edge joins
@@ -662,6 +665,9 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       },
       [&] {
         if (polygonUv) out.polyUv.resize(2 * cornerBase[nf]);
+      },
+      [&] {
+        if (grids) resizeLarge(grids->positions, 3 * static_cast<size_t>(np));
       });
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     core::pollInterrupt();
@@ -1087,7 +1093,7 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
         ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
       },
       [&] {
-        resizeLarge(positions, 3 * static_cast<size_t>(np));
+        if (positions.size() != 3 * static_cast<size_t>(np)) resizeLarge(positions, 3 * static_cast<size_t>(np));
         resizeLarge(normals, 3 * static_cast<size_t>(np));
         const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
         // about 2,048 points per task, as evaluate()'s pass 1 (so that even a small
@@ -1150,7 +1156,7 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       [&] {
         if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches.grids, patches.regular);
       });
-  std::vector<double> pts;
+  std::vector<double> pts = std::move(grids.positions);
   Buffer normals;
   // Degenerate tangents: |du x dv| <= 1e-14 big^2, big = max(1, the largest |coordinate| of the
   // points). On a B-spline patch the coordinates are at most 3 times the cage's largest
