@@ -6,6 +6,7 @@
 #include "lisse/core/memory.hpp"
 #include "lisse/limit/tessellate.hpp"
 
+#include <tbb/cache_aligned_allocator.h>
 #include <tbb/combinable.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -14,11 +15,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
 #include <glm/glm.hpp>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
 
 #include "limit/masks.hpp"
 #include "limit/regular_patches.hpp"
@@ -28,6 +34,50 @@ namespace lisse::limit {
 namespace {
 
 constexpr int kMaxRate = 1 << 14;
+
+// v sized n for arrays written right after (the output mesh's, the points'): when large, its
+// memory is first marked for transparent huge pages (Linux, where the system grants them on
+// request), so that filling it takes one page fault per 2 MB rather than 512 (the faults were
+// a quarter of a large tessellation's time). A hint only: the contents are as with resize.
+template <class Vector>
+void resizeLarge(Vector& v, size_t n) {
+  v.reserve(n);
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+  const size_t bytes = n * sizeof(typename Vector::value_type);
+  if (bytes >= 2 * kHuge) {
+    const auto at = reinterpret_cast<uintptr_t>(v.data());
+    const uintptr_t lo = (at + kHuge - 1) & ~(kHuge - 1), hi = (at + bytes) & ~(kHuge - 1);
+    if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+  }
+#endif
+  v.resize(n);
+}
+
+// For a call's scratch arrays: TBB's allocator (its scalable allocator where installed, which
+// keeps freed large blocks for the next call where malloc may hand them back to the system: a
+// small tessellation repeated then does not fault its scratch memory in every time), elements
+// left uninitialised until written.
+template <class T>
+struct ScratchAllocator : tbb::cache_aligned_allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = ScratchAllocator<U>;
+  };
+  ScratchAllocator() = default;
+  template <class U>
+  ScratchAllocator(const ScratchAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using Scratch = std::vector<T, ScratchAllocator<T>>;
 
 // A point along an edge: num/den of the way from the edge's first vertex (edgeVertices order).
 struct Sample {
@@ -39,12 +89,12 @@ struct Builder {
   const Mesh& cage;
   const bool loop;
   std::vector<int32_t> rate;  // per face (0 for a face without surface)
-  std::vector<int32_t> edgeFaces;  // #E by 2, live faces only, -1 where none
-  std::vector<int64_t> sampleOffset;  // #E + 1
-  std::vector<Sample> samples;
-  std::vector<int32_t> sampleId;
-  std::vector<int32_t> vertexOwner, vertexId;
-  std::vector<int64_t> faceBase;  // first point of each face (#F + 1)
+  Scratch<int32_t> edgeFaces;  // #E by 2, live faces only, -1 where none
+  Scratch<int64_t> sampleOffset;  // #E + 1
+  Scratch<Sample> samples;
+  Scratch<int32_t> sampleId;
+  Scratch<int32_t> vertexOwner, vertexId;
+  Scratch<int64_t> faceBase;  // first point of each face (#F + 1)
 
   Builder(const Mesh& c, bool isLoop) : cage(c), loop(isLoop) {}
 
@@ -252,6 +302,17 @@ struct PolygonWriter {
   void end() { sizes[poly++] = static_cast<int32_t>(at - start); }
 };
 
+// A tessellation's edge and vertex sharpness and holes (all zero), as Mesh::fromTrusted would
+// make them, but side by side and through resizeLarge.
+struct Smooth {
+  std::vector<double> edges, vertices;
+  std::vector<uint8_t> holes;
+  Smooth(size_t ne, size_t nv, size_t nf) {
+    tbb::parallel_invoke([&] { resizeLarge(edges, ne); }, [&] { resizeLarge(vertices, nv); },
+                         [&] { holes.resize(nf); });
+  }
+};
+
 // The tessellation as a Mesh without the general validation (a manifold by construction: every
 // polygon side is a cell side of at most two cells): edges numbered in the order of their first
 // corner, pointing the way that corner goes. first[c] is the first corner of corner c's side
@@ -350,19 +411,24 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
           edgeVerts[2 * e] = verts[c], edgeVerts[2 * e + 1] = verts[c + 1 < offsets[f + 1] ? c + 1 : offsets[f]];
         }
   });
+  Smooth zero(edgeVerts.size() / 2, points.size() / 3, sizes.size());
   return Mesh::fromTrusted(std::move(points), std::move(sizes), std::move(offsets), std::move(verts),
-                           std::move(edgeVerts), std::move(first), {}, {}, {});
+                           std::move(edgeVerts), std::move(first), std::move(zero.edges),
+                           std::move(zero.vertices), std::move(zero.holes));
 }
 
 // Where each face's points are (from begin[f] to begin[f + 1]), and for quad faces where their
 // interior grid points are: (i / r, j / r) for 1 <= i, j < r, row by row (i fastest) from point
 // start[f] to begin[f + 1] (-1 for the other faces).
 struct QuadGrids {
-  std::vector<int64_t> begin, start;
+  Scratch<int64_t> begin, start;
   std::vector<int32_t> rate;
   // The points' faces and uv in place of the pattern's (left uninitialised until written).
-  std::vector<int32_t, DefaultInitAllocator<int32_t>> faces;
-  Buffer uv;
+  Scratch<int32_t> faces;
+  Scratch<double> uv;
+  // #P by 3 for the positions, sized (zeroed) beside the pattern's output arrays rather than
+  // alone before the evaluation.
+  std::vector<double> positions;
 };
 
 // Edge numbers by formula, for a cage whose live faces are all quads and whose every edge joins
@@ -375,7 +441,7 @@ struct QuadGrids {
 struct GridEdges {
   bool used = false;
   std::vector<uint8_t> own;   // #F: bit k set when the face owns its side k
-  std::vector<int64_t> base;  // #F + 1: the face's first edge
+  Scratch<int64_t> base;  // #F + 1: the face's first edge
   std::vector<int32_t> edgeVerts;
   // The edge of face f (rate r) whose first corner is corner c of cell (i, j).
   int64_t id(int32_t f, int64_t r, int64_t i, int64_t j, int c) const {
@@ -418,15 +484,16 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   Builder B(cage, loop);
   B.rate = faceRates(cage, options, rates, rate);
   B.buildEdges();
-  // Faces per task: about 16,384 points' work each, so that a small tessellation runs in one
-  // task (every parallel phase has its cost of waking the other threads).
+  // Faces per task: about 4,096 points' work each, so that a tessellation of a few thousand
+  // points runs in a few tasks (every parallel phase has its cost of waking the other threads,
+  // a few microseconds, but these phases are most of a small call's time).
   const int32_t maxRate = *std::max_element(B.rate.begin(), B.rate.end());
-  const int32_t grain = std::max<int32_t>(1, 16384 / (maxRate * maxRate));
+  const int32_t grain = std::max<int32_t>(1, 4096 / (maxRate * maxRate));
   const auto& off = cage.faceOffsets();
   const auto& fv = cage.faceVertices();
   auto grid = [&](int32_t f) {
     const int n = cage.faceSizes()[f];
-    return FaceGrid{n, B.rate[f], subfaceGrid(n), loop};
+    return FaceGrid{n, B.rate[f], n == 4 ? 2 : subfaceGrid(n), loop};  // (a call each face: kept off quads)
   };
 
   // Owners: a vertex belongs to its lowest live face; then the number of points of each face.
@@ -434,22 +501,35 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   for (int32_t f = nf - 1; f >= 0; --f)
     if (B.rate[f])
       for (int32_t c = off[f]; c < off[f + 1]; ++c) B.vertexOwner[fv[c]] = f;
-  std::vector<int64_t> count(nf, 0);
+  // With them (in the same pass), the number of its polygons and of their corners (a side
+  // along a cage edge takes the neighbour's extra points there), at polyBase[f + 1] and
+  // cornerBase[f + 1] until summed.
+  Scratch<int64_t> count(nf, 0);
+  Scratch<int64_t> polyBase(static_cast<size_t>(nf) + 1, 0), cornerBase(static_cast<size_t>(nf) + 1, 0);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 4 * grain), [&](const auto& range) {
     for (int32_t f = range.begin(); f < range.end(); ++f) {
       if (!B.rate[f]) continue;
-      int64_t k = grid(f).interiorCount();
+      const FaceGrid g = grid(f);
+      const int64_t r = g.r, h = g.half();
+      int64_t k = g.interiorCount();
+      const int64_t polys = loop || g.n == 4 ? r * r : g.n * h * h;
+      int64_t corners = (loop ? 3 : 4) * polys;
       for (int32_t c = off[f]; c < off[f + 1]; ++c) {
         k += B.vertexOwner[fv[c]] == f;
         const int32_t e = cage.faceEdges()[c];
         for (int64_t s = B.sampleOffset[e]; s < B.sampleOffset[e + 1]; ++s)
           k += B.samples[s].owner == f;
+        corners += B.sampleOffset[e + 1] - B.sampleOffset[e] - (r - 1);
       }
       count[f] = k;
+      polyBase[f + 1] = polys, cornerBase[f + 1] = corners;
     }
   });
   B.faceBase.assign(static_cast<size_t>(nf) + 1, 0);
-  for (int32_t f = 0; f < nf; ++f) B.faceBase[f + 1] = B.faceBase[f] + count[f];
+  for (int32_t f = 0; f < nf; ++f) {
+    B.faceBase[f + 1] = B.faceBase[f] + count[f];
+    polyBase[f + 1] += polyBase[f], cornerBase[f + 1] += cornerBase[f];
+  }
   if (grids) {
     grids->begin = B.faceBase;
     grids->start.assign(nf, -1), grids->rate.assign(B.rate.begin(), B.rate.end());
@@ -468,7 +548,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   int32_t* pointFaces;
   double* pointUv;
   if (grids) {
-    grids->faces.resize(np), grids->uv.resize(2 * np);
+    resizeLarge(grids->faces, np), resizeLarge(grids->uv, 2 * np);
     pointFaces = grids->faces.data(), pointUv = grids->uv.data();
   } else {
     tbb::parallel_invoke([&] { out.faces.resize(np); }, [&] { out.uv.resize(2 * np); });
@@ -519,24 +599,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
     }
   });
 
-  // Polygons, face by face (cells in rows), written in place: first their counts (a side along
-  // a cage edge takes the neighbour's extra points there), then the polygons.
-  std::vector<int64_t> polyBase(static_cast<size_t>(nf) + 1, 0), cornerBase(static_cast<size_t>(nf) + 1, 0);
-  for (int32_t f = 0; f < nf; ++f) {
-    int64_t polys = 0, corners = 0;
-    if (B.rate[f]) {
-      const FaceGrid g = grid(f);
-      const int64_t r = g.r, h = g.half();
-      polys = loop || g.n == 4 ? r * r : g.n * h * h;
-      corners = (loop ? 3 : 4) * polys;
-      for (int32_t c = off[f]; c < off[f + 1]; ++c) {
-        const int32_t e = cage.faceEdges()[c];
-        corners += B.sampleOffset[e + 1] - B.sampleOffset[e] - (r - 1);
-      }
-    }
-    polyBase[f + 1] = polyBase[f] + polys;
-    cornerBase[f + 1] = cornerBase[f] + corners;
-  }
+  // Polygons, face by face (cells in rows), written in place (from polyBase, cornerBase).
   // Border sides on an edge between two quad faces of the same rate (or on the boundary edge of a
   // quad face) meet their twin through a pair of slots per edge segment: segment s (from the
   // s-th point along the edge's own direction) of edge e is pair sampleOffset[e] + e + s; the
@@ -544,7 +607,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   // hold -2 - pair until the pairs are read.
   const int32_t ne = cage.numEdges();
   std::vector<uint8_t> paired;
-  std::vector<int32_t> slots;
+  Scratch<int32_t> slots;
   if (first) {
     paired.assign(ne, 0);
     if (!loop)
@@ -589,19 +652,22 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   // The output arrays, filled side by side (each fill is a serial pass over fresh memory).
   tbb::parallel_invoke(
       [&] {
-        out.polySizes.resize(polyBase[nf]);
+        resizeLarge(out.polySizes, polyBase[nf]);
         if (polygonUv) out.polyFaces.resize(polyBase[nf]);
       },
-      [&] { out.polyVertices.resize(cornerBase[nf]); },
+      [&] { resizeLarge(out.polyVertices, cornerBase[nf]); },
       [&] {
-        if (first) first->resize(cornerBase[nf]);
+        if (first) resizeLarge(*first, cornerBase[nf]);
       },
       [&] {
-        if (G) G->edgeVerts.resize(2 * static_cast<size_t>(G->base[nf]));
+        if (G) resizeLarge(G->edgeVerts, 2 * static_cast<size_t>(G->base[nf]));
         else if (first) slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
       },
       [&] {
         if (polygonUv) out.polyUv.resize(2 * cornerBase[nf]);
+      },
+      [&] {
+        if (grids) resizeLarge(grids->positions, 3 * static_cast<size_t>(np));
       });
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     core::pollInterrupt();
@@ -662,9 +728,13 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
           side[k].e = B.edgeOf(f, k, side[k].forward);
           side[k].plain = B.sampleOffset[side[k].e + 1] - B.sampleOffset[side[k].e] == r - 1;
         }
+        // the corners' points, without Builder::sidePoint's modular arithmetic
+        const int32_t* corner = &fv[off[f]];
         auto sidePoint = [&](int k, int m) {
           const Side& S = side[k];
-          if (m == 0 || m == r || !S.plain) return B.sidePoint(f, k, m, r);
+          if (m == 0) return B.vertexId[corner[k]];
+          if (m == r) return B.vertexId[corner[(k + 1) & 3]];
+          if (!S.plain) return B.sidePoint(f, k, m, r);
           return B.sampleId[B.sampleOffset[S.e] + (S.forward ? m : r - m) - 1];
         };
         gid.resize(static_cast<size_t>(w) * w);
@@ -951,20 +1021,51 @@ struct SidePoints {
   }
 };
 
-// Positions and du x dv (#P by 3 each, allocated here) of the pattern's points (q.faces, q.uv):
-// on regular quad faces from the face's patch, the others through evaluateWith. The two run
-// side by side (the evaluator's serial set-up overlaps the patch points' parallel work); each
-// writes its own points, so the result does not depend on the schedule.
+// du x dv made unit in place (0 where it is 0); returns its length. (One test for the three
+// divisions, so that the compiler may pair them: each is correctly rounded either way.)
+inline double unit(double* c) {
+  const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  if (l > 0) {
+    c[0] /= l, c[1] /= l, c[2] /= l;
+  } else {
+    c[0] = c[1] = c[2] = 0.0;
+  }
+  return l;
+}
+
+// A point whose du x dv is at most `threshold` long: its index and that length.
+struct ShortCross {
+  int32_t point;
+  double length;
+};
+
+// Positions and unit normals (#P by 3 each, allocated here) of the pattern's points (q.faces,
+// q.uv): on regular quad faces from the face's patch, the others through evaluateWith. The two
+// run side by side (the evaluator's serial set-up overlaps the patch points' parallel work);
+// each writes its own points, so the result does not depend on the schedule. The normals are
+// made unit as they are written (while in cache); the points whose du x dv is at most
+// `threshold` long are listed in `shortCrosses` (in point order) for the caller's test of
+// degenerate tangents.
 void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
                      const QuadGrids& q, const QuadPatches& patches,
-                     std::vector<double>& positions, Buffer& crosses, double& big) {
+                     std::vector<double>& positions, Buffer& normals, double& big,
+                     double threshold, std::vector<ShortCross>& shortCrosses) {
   const int32_t nf = cage.numFaces();
+  tbb::enumerable_thread_specific<std::vector<ShortCross>> shortLists;  // a list per thread
+  auto normalise = [&](double* c, int64_t first, int64_t n) {
+    for (int64_t k = 0; k < n; ++k)
+      if (const double l = unit(c + 3 * k); l <= threshold)
+        shortLists.local().push_back({static_cast<int32_t>(first + k), l});
+  };
   // big: max(1, the largest |coordinate|), taken as the points are written (max is exact, so
   // the order of combination does not matter)
   tbb::combinable<double> largest([] { return 1.0; });
   auto keep = [&](const double* p, int64_t n) {
-    double& m = largest.local();
-    for (int64_t k = 0; k < 3 * n; ++k) m = std::max(m, std::abs(p[k]));
+    double m[3] = {1.0, 1.0, 1.0};  // one running max per coordinate: three independent chains
+    for (int64_t k = 0; k < n; ++k, p += 3)
+      for (int c = 0; c < 3; ++c) m[c] = std::max(m[c], std::abs(p[c]));
+    double& all = largest.local();
+    for (int c = 0; c < 3; ++c) all = std::max(all, m[c]);
   };
   const int64_t np = static_cast<int64_t>(q.faces.size());
   auto onPatch = [&](int32_t f) { return !patches.regular.empty() && patches.regular[f] && q.start[f] >= 0; };
@@ -992,23 +1093,26 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
         ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
       },
       [&] {
-        positions.resize(3 * static_cast<size_t>(np));
-        crosses.resize(3 * static_cast<size_t>(np));
+        if (positions.size() != 3 * static_cast<size_t>(np)) resizeLarge(positions, 3 * static_cast<size_t>(np));
+        resizeLarge(normals, 3 * static_cast<size_t>(np));
         const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
-        tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 16384 / (maxRate * maxRate))),
+        // about 2,048 points per task, as evaluate()'s pass 1 (so that even a small
+        // tessellation's points, the bulk of its work, are shared by the threads)
+        tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 2048 / (maxRate * maxRate))),
                           [&](const auto& r) {
           core::pollInterrupt();
           int64_t done = 0;
           for (int32_t f = r.begin(); f < r.end(); ++f) {
             if (!onPatch(f)) continue;
             double* P3 = positions.data();
-            double* N3 = crosses.data();
+            double* N3 = normals.data();
             const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
             SidePoints S(P);
             for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
               S.at(q.uv[2 * k], q.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
             P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
             keep(P3 + 3 * q.begin[f], q.begin[f + 1] - q.begin[f]);
+            normalise(N3 + 3 * q.begin[f], q.begin[f], q.begin[f + 1] - q.begin[f]);
             done += q.begin[f + 1] - q.begin[f];
           }
           if (progress) progress->advance(done);
@@ -1020,11 +1124,16 @@ void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& o
         const size_t i = static_cast<size_t>(others[k]);
         const glm::dvec3 n = glm::cross(glm::dvec3(ev.du[3 * k], ev.du[3 * k + 1], ev.du[3 * k + 2]),
                                         glm::dvec3(ev.dv[3 * k], ev.dv[3 * k + 1], ev.dv[3 * k + 2]));
-        for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], crosses[3 * i + c] = n[c];
+        for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], normals[3 * i + c] = n[c];
+        normalise(&normals[3 * i], static_cast<int64_t>(i), 1);
       }
       keep(ev.positions.data() + 3 * r.begin(), static_cast<int64_t>(r.size()));
     });
   big = largest.combine([](double a, double b) { return std::max(a, b); });
+  shortCrosses.clear();
+  for (const auto& list : shortLists) shortCrosses.insert(shortCrosses.end(), list.begin(), list.end());
+  std::sort(shortCrosses.begin(), shortCrosses.end(),
+            [](const ShortCross& a, const ShortCross& b) { return a.point < b.point; });
 }
 
 }  // namespace
@@ -1047,25 +1156,29 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       [&] {
         if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches.grids, patches.regular);
       });
-  const int64_t np = static_cast<int64_t>(grids.faces.size());
-  std::vector<double> pts;
-  Buffer normals;  // du x dv, then unit
+  std::vector<double> pts = std::move(grids.positions);
+  Buffer normals;
+  // Degenerate tangents: |du x dv| <= 1e-14 big^2, big = max(1, the largest |coordinate| of the
+  // points). On a B-spline patch the coordinates are at most 3 times the cage's largest
+  // (convex combinations of control points, a phantom point 2a - b at most 3 times as far
+  // out): with that bound (and a margin) the evaluation lists the candidates as it makes the
+  // normals unit, and the test below picks the degenerate ones among them. Where the bound
+  // fails (not proven for every patch Bfr builds), the evaluation runs again listing every
+  // point.
+  double cageBig = 1;
+  for (const double x : cage.points()) cageBig = std::max(cageBig, std::abs(x));
   double big;
-  evaluatePattern(backend, cage, options, grids, patches, pts, normals, big);
+  std::vector<ShortCross> candidates;
+  const double bound = 4 * cageBig;
+  evaluatePattern(backend, cage, options, grids, patches, pts, normals, big, 1e-14 * bound * bound,
+                  candidates);
+  if (big > bound)
+    evaluatePattern(backend, cage, options, grids, patches, pts, normals, big,
+                    std::numeric_limits<double>::infinity(), candidates);
   const double scale = big * big;
-  auto unit = [](double* c) {
-    const double l = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    for (int k = 0; k < 3; ++k) c[k] = l > 0 ? c[k] / l : 0.0;
-    return l;
-  };
-  tbb::enumerable_thread_specific<std::vector<int32_t>> degenerate;  // a list per thread
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, np, 16384), [&](const auto& r) {
-    for (int64_t i = r.begin(); i < r.end(); ++i)
-      if (unit(&normals[3 * i]) <= 1e-14 * scale) degenerate.local().push_back(static_cast<int32_t>(i));
-  });
   std::vector<int32_t> bad;
-  for (const auto& list : degenerate) bad.insert(bad.end(), list.begin(), list.end());
-  std::sort(bad.begin(), bad.end());
+  for (const ShortCross& s : candidates)
+    if (s.length <= 1e-14 * scale) bad.push_back(s.point);
   // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
   if (!bad.empty()) {
     std::vector<int32_t> f(bad.size());
@@ -1092,13 +1205,16 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   }
   Tessellation result;
   if (gridEdges.used) {  // all quads, edges numbered already
-    std::vector<int32_t> offsets(pat.polySizes.size() + 1);
+    std::vector<int32_t> offsets;
+    resizeLarge(offsets, pat.polySizes.size() + 1);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, offsets.size(), 65536), [&](const auto& r) {
       for (size_t k = r.begin(); k < r.end(); ++k) offsets[k] = static_cast<int32_t>(4 * k);
     });
+    Smooth zero(gridEdges.edgeVerts.size() / 2, pts.size() / 3, pat.polySizes.size());
     result.mesh = Mesh::fromTrusted(std::move(pts), std::move(pat.polySizes), std::move(offsets),
                                     std::move(pat.polyVertices), std::move(gridEdges.edgeVerts),
-                                    std::move(first), {}, {}, {});
+                                    std::move(first), std::move(zero.edges),
+                                    std::move(zero.vertices), std::move(zero.holes));
   } else {
     result.mesh = polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
                               std::move(first));
