@@ -158,23 +158,26 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       const int64_t i = byPlace[k];
       const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
       const double bound = previous >= 0 ? bvh.squaredTo(previous, q) : INFINITY;
-      const double d = std::sqrt(bvh.nearestSquared(q, bound, &previous));
-      near.clear();
-      bvh.within(q, (d + 2 * eps) * (d + 2 * eps), near);
+      bvh.nearestAndWithin(q, 2 * eps, bound, near);
       // nearest first; ties by triangle number (a deterministic order)
       std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) {
         return a.second < b.second || (a.second == b.second && a.first < b.first);
       });
-      int count = 0;
+      if (!near.empty()) previous = near.front().first;
+      // the K nearest cells; the runs from their seeds, a seed another run of this query
+      // already starts from dropped (the cells around a nearest tessellation vertex, within one
+      // face, all give that vertex)
+      int cells = 0, count = 0;
       int32_t lastPolys[64];
+      Run* mine = &runs[static_cast<size_t>(i) * K];
       for (const auto& [t, d2] : near) {
-        if (count == K) break;
+        if (cells == K) break;
         const int32_t p = triPoly[t];
-        if (std::find(lastPolys, lastPolys + count, p) != lastPolys + count) continue;
-        lastPolys[count] = p;
+        if (std::find(lastPolys, lastPolys + cells, p) != lastPolys + cells) continue;
+        lastPolys[cells++] = p;
         double wb, wc;
         detail::closestOnTriangle(q, bvh.corner(t, 0), bvh.corner(t, 1), bvh.corner(t, 2), wb, wc);
-        Run& run = runs[static_cast<size_t>(i) * K + count++];
+        Run run;
         run.query = static_cast<int32_t>(i);
         run.face = pat.polyFaces[p];
         run.uv = (1 - wb - wc) * triUv[3 * t] + wb * triUv[3 * t + 1] + wc * triUv[3 * t + 2];
@@ -186,6 +189,10 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
           run.lo = glm::floor(centre), run.hi = run.lo + 0.5;
         }
         run.uv = intoDomain(run.uv, run, loop);
+        if (std::none_of(mine, mine + count, [&](const Run& o) {
+              return o.face == run.face && o.lo == run.lo && glm::length(o.uv - run.uv) <= 1e-12;
+            }))
+          mine[count++] = run;
       }
       runCount[i] = count;
     }
@@ -210,20 +217,43 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     double f = 0, mu = 0;  // its value; the damping (relative to the Hessian's diagonal)
     dvec2 g{0.0};
     double huu = 0, huv = 0, hvv = 0;
+    bool gaussNewton = false;  // huu, huv, hvv are the Gram matrix (the Hessian was not definite)
     dvec2 trialUv{0.0};
+    bool newton = false;  // trialUv is an undamped step of the full (positive definite) Hessian
   };
   std::vector<State> state(runs.size());
   auto propose = [&](Run& run, State& st) {
     // the step from the accepted point under the current damping: the full Hessian when it
     // is positive definite, else Gauss-Newton's (du, dv Gram matrix, never indefinite)
     const double huu = st.huu * (1 + st.mu), hvv = st.hvv * (1 + st.mu), huv = st.huv;
-    const double det = huu * hvv - huv * huv;
+    // Sides of the domain the point is on while f falls outward are held (an active set):
+    // the step is Newton's along the one side left free, none at a corner. (Clipping the 2D
+    // step instead slid along the side a damped fraction at a time: 20 iterations.)
+    dvec2 normals[3];
+    int held = 0;
+    const dvec2& uv = run.uv;
+    if ((uv.x <= run.lo.x && st.g.x > 0) || (uv.x >= run.hi.x && st.g.x < 0)) normals[held++] = {1, 0};
+    if ((uv.y <= run.lo.y && st.g.y > 0) || (uv.y >= run.hi.y && st.g.y < 0)) normals[held++] = {0, 1};
+    if (loop && uv.x + uv.y >= 1 - 1e-15 && st.g.x + st.g.y < 0) normals[held++] = {1, 1};
     dvec2 step(0.0);
-    if (det > 0 && huu > 0 && std::isfinite(det))
-      step = dvec2(hvv * st.g.x - huv * st.g.y, huu * st.g.y - huv * st.g.x) / det;
-    else if (huu + hvv > 0)
-      step = st.g / (huu + hvv);
-    st.trialUv = intoDomain(run.uv - step, run, loop);
+    st.newton = false;
+    if (held == 1) {
+      const dvec2 t(-normals[0].y, normals[0].x);
+      const double tht = t.x * t.x * huu + 2 * t.x * t.y * huv + t.y * t.y * hvv;
+      if (tht > 0 && std::isfinite(tht)) {
+        step = t * (glm::dot(st.g, t) / tht);
+        st.newton = st.mu == 0 && !st.gaussNewton;
+      }
+    } else if (held == 0) {
+      const double det = huu * hvv - huv * huv;
+      if (det > 0 && huu > 0 && std::isfinite(det)) {
+        step = dvec2(hvv * st.g.x - huv * st.g.y, huu * st.g.y - huv * st.g.x) / det;
+        st.newton = st.mu == 0 && !st.gaussNewton;
+      } else if (huu + hvv > 0) {
+        step = st.g / (huu + hvv);
+      }
+    }
+    st.trialUv = intoDomain(uv - step, run, loop);
   };
   std::vector<int32_t> af;
   std::vector<double> auv;
@@ -255,7 +285,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
           continue;
         }
         const dvec2 moved = st.has ? st.trialUv - run.uv : dvec2(1.0);
-        if (st.has) run.uv = st.trialUv, st.mu *= 0.1;
+        if (st.has) run.uv = st.trialUv, st.mu = st.mu < 1e-4 ? 0 : st.mu * 0.1;
         const dvec3 du = row3(ev.du, j), dv = row3(ev.dv, j);
         st.has = true;
         st.f = f;
@@ -264,11 +294,17 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         st.huu = guu + glm::dot(e, row3(ev.duu, j));
         st.huv = guv + glm::dot(e, row3(ev.duv, j));
         st.hvv = gvv + glm::dot(e, row3(ev.dvv, j));
-        if (!(st.huu > 0 && st.huu * st.hvv - st.huv * st.huv > 0)) st.huu = guu, st.huv = guv, st.hvv = gvv;
+        st.gaussNewton = !(st.huu > 0 && st.huu * st.hvv - st.huv * st.huv > 0);
+        if (st.gaussNewton) st.huu = guu, st.huv = guv, st.hvv = gvv;
         run.done = last || glm::length(moved) <= 1e-15;
         if (!run.done) {
           propose(run, st);
-          run.done = glm::length(st.trialUv - run.uv) <= 1e-15;
+          const double step = glm::length(st.trialUv - run.uv);
+          run.done = step <= 1e-15;
+          // an undamped Newton step this short is in the quadratic regime: taken, it leaves an
+          // error of the order of its square (below rounding), so it is taken unevaluated (the
+          // final evaluation below places the point) and the run ends
+          if (!run.done && st.newton && step <= 1e-8) run.uv = st.trialUv, run.done = true;
         }
       }
     });

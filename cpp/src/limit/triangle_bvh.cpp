@@ -104,13 +104,15 @@ double TriangleBvh::squaredTo(int32_t t, const glm::dvec3& p) const {
   return glm::dot(q - p, q - p);
 }
 
-double TriangleBvh::nearestSquared(const glm::dvec3& p, double bound, int32_t* which) const {
-  double best = std::nextafter(bound, INFINITY);  // a triangle at exactly the bound is found
-  int32_t found = -1;
+double TriangleBvh::nearestAndWithin(const glm::dvec3& p, double slack, double bound,
+                                     std::vector<std::pair<int32_t, double>>& out) const {
+  out.clear();
+  double best = std::nextafter(bound, INFINITY);
   if (nodes_.empty()) return best;
-  // Each entry keeps its box's squared distance, computed once by the parent: a node is
-  // searched when that distance is below the best found by the time it is popped; a child
-  // already as far as the best is not pushed (the best only shrinks).
+  // reach: the squared radius (sqrt(best) + slack)^2 within which triangles are kept; it only
+  // shrinks, so a node or triangle beyond it when met is never needed again
+  auto reachOf = [slack](double b) { return (std::sqrt(b) + slack) * (std::sqrt(b) + slack); };
+  double reach = reachOf(best);
   struct Entry {
     int32_t node;
     double box;
@@ -120,50 +122,28 @@ double TriangleBvh::nearestSquared(const glm::dvec3& p, double bound, int32_t* w
   stack[top++] = {0, boxSquared(nodes_[0].lo, nodes_[0].hi, p)};
   while (top) {
     const Entry e = stack[--top];
-    if (e.box >= best) continue;
+    if (!(e.box <= reach)) continue;
     const Node& node = nodes_[e.node];
     if (node.count >= 0) {
-      for (int32_t i = node.first; i < node.first + node.count; ++i)
-      {
+      for (int32_t i = node.first; i < node.first + node.count; ++i) {
         const double d = triangleSquared(i, p);
-        if (d < best) best = d, found = i;
+        if (d < best) best = d, reach = reachOf(best);
+        if (d <= reach) out.emplace_back(order_[i], d);
       }
       continue;
     }
     const double dl = boxSquared(nodes_[node.first].lo, nodes_[node.first].hi, p);
     const double dr = boxSquared(nodes_[node.right].lo, nodes_[node.right].hi, p);
-    // the nearer child is searched first (pushed last)
     const Entry l{node.first, dl}, r{node.right, dr};
     const Entry& nearer = dl < dr ? l : r;
     const Entry& farther = dl < dr ? r : l;
-    if (farther.box < best) stack[top++] = farther;
-    if (nearer.box < best) stack[top++] = nearer;
+    if (farther.box <= reach) stack[top++] = farther;
+    if (nearer.box <= reach) stack[top++] = nearer;
   }
-  if (which && found >= 0) *which = order_[found];
+  // (the reach shrank while triangles were kept: drop those now beyond it)
+  out.erase(std::remove_if(out.begin(), out.end(), [&](const auto& t) { return t.second > reach; }),
+            out.end());
   return best;
-}
-
-void TriangleBvh::within(const glm::dvec3& p, double r2,
-                         std::vector<std::pair<int32_t, double>>& out) const {
-  if (nodes_.empty()) return;
-  if (boxSquared(nodes_[0].lo, nodes_[0].hi, p) > r2) return;
-  int32_t stack[128];  // nodes whose boxes are within r2 (children tested before pushing)
-  int top = 0;
-  stack[top++] = 0;
-  while (top) {
-    const Node& node = nodes_[stack[--top]];
-    if (node.count >= 0) {
-      for (int32_t i = node.first; i < node.first + node.count; ++i) {
-        const double d = triangleSquared(i, p);
-        if (d <= r2) out.emplace_back(order_[i], d);
-      }
-      continue;
-    }
-    if (boxSquared(nodes_[node.right].lo, nodes_[node.right].hi, p) <= r2)
-      stack[top++] = node.right;
-    if (boxSquared(nodes_[node.first].lo, nodes_[node.first].hi, p) <= r2)
-      stack[top++] = node.first;
-  }
 }
 
 }  // namespace lisse::limit::detail

@@ -19,15 +19,14 @@ class TriangleBvh {
   /// corners: #T by 3 point indices into points (#P by 3 doubles).
   TriangleBvh(const double* points, const int32_t* corners, int32_t numTriangles);
 
-  /// Squared distance from p to the nearest triangle; `bound` (an upper bound of it, e.g. the
-  /// squared distance to any one triangle) only prunes the search. The nearest triangle is
-  /// written to *which when given.
-  double nearestSquared(const glm::dvec3& p, double bound = INFINITY, int32_t* which = nullptr) const;
   /// Squared distance from p to triangle t.
   double squaredTo(int32_t t, const glm::dvec3& p) const;
-  /// Triangles whose squared distance to p is at most r2, appended to out as (triangle, squared
-  /// distance), in tree order.
-  void within(const glm::dvec3& p, double r2, std::vector<std::pair<int32_t, double>>& out) const;
+  /// The squared distance d2 from p to the nearest triangle (`bound`, an upper bound of it such
+  /// as the squared distance to any one triangle, only prunes the search), and in out (cleared
+  /// first) every triangle whose distance is at most sqrt(d2) + slack, as (triangle, squared
+  /// distance), in no set order. One descent, nearer child first.
+  double nearestAndWithin(const glm::dvec3& p, double slack, double bound,
+                          std::vector<std::pair<int32_t, double>>& out) const;
 
   glm::dvec3 corner(int32_t t, int k) const { return vertex(corners_[3 * t + k]); }
 
