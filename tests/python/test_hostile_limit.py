@@ -121,6 +121,38 @@ def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
 
 
+def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
+    # the queries of the test above (0.01 off the limit, near the centre of a fan of 1,000),
+    # against the nearest of a dense grid of limit points (our evaluate; Bfr refuses this
+    # valence) on every sector near the centre: uv in [0, 0.05]^2 of each triangle's sub-face 0
+    # (the sub-face at the centre), 101 x 101 each. Newton in (u, v) crawled along the circular
+    # valley of the distance about the centre and stopped up to 1.1e-5 farther than the true
+    # closest point (9e-6 farther than this grid's); in polar coordinates about the centre it
+    # ends within 1.3e-6 of the true one. NOT yet exact: that remainder is a sector boundary
+    # where the answer presses against a neighbouring sector (no walk across sides yet).
+    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    n = 1000
+    s = lisse.SubdivisionSurface(_fan(n))
+    rng = np.random.default_rng(5)
+    k = 20
+    faces = rng.integers(0, n, k)
+    uv = rng.random((k, 2)) * 0.02
+    ev = s.evaluate(faces, uv, 1)
+    normal = np.cross(ev.du, ev.dv)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    q = ev.positions + 0.01 * normal * rng.choice([-1, 1], (k, 1))
+    t0 = time.process_time()
+    f, cuv, pos, dist = s.closest_point(q, rate=2)
+    assert time.process_time() - t0 < 30.0  # a hang guard (CPU seconds), not a benchmark
+    np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
+    g = np.linspace(0, 0.05, 101)
+    grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
+    points = s.evaluate(np.repeat(np.arange(n), len(grid)).astype(np.int32),
+                        np.tile(grid, (n, 1))).positions
+    ref = cKDTree(points).query(q)[0]
+    assert (dist <= ref + 2e-6).all(), (dist - ref).max()
+
+
 def test_closest_point_no_farther_than_a_dense_tessellation_at_valence_200():
     igl = pytest.importorskip("igl")
     n = 200

@@ -37,7 +37,17 @@ struct Run {
   int32_t query, face;
   dvec2 uv, lo, hi;
   bool done = false;
+  // A corner of the domain at a vertex of high valence, where Newton works in polar
+  // coordinates about it: uv = pole + axes * rho (cos theta, sin theta). (Near such a vertex the
+  // limit is about rho^a (cos, sin)(2 pi theta / (valence pi / 2)): the valley of the distance
+  // is a circle about the pole in (u, v), along which (u, v) Newton crawled, 1e-3 short after 20
+  // iterations at valence 1,000; in (rho, theta) it is straight.)
+  bool polar = false;
+  dvec2 pole{0.0}, axes{1.0};
 };
+
+// Valence from which Newton runs in polar coordinates about a domain corner.
+constexpr int32_t kPolarValence = 8;
 
 // uv clamped into the run's domain: its box, and for Loop the triangle u + v <= 1.
 dvec2 intoDomain(dvec2 uv, const Run& run, bool loop) {
@@ -119,10 +129,32 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   detail::TriangleBvh bvh(pts.data(), tri.data(), static_cast<int32_t>(nt));
 
   // Candidates: the nearest cells within (distance + 2 eps), at most settings.candidates each.
+  // The pole of a run's domain: its corner at the vertex of highest valence, when that is at
+  // least kPolarValence (an n-gon's sub-face i has its corner lo at vertex i; a quad's corners
+  // (0,0), (1,0), (1,1), (0,1) and a Loop triangle's (0,0), (1,0), (0,1) are its vertices 0..)
+  const auto& sizes = cage.faceSizes();
+  const std::vector<int32_t> valence = cage.valences();
+  const auto& offsets = cage.faceOffsets();
+  const auto& faceVerts = cage.faceVertices();
+  auto setPole = [&](Run& run) {
+    const int32_t* fv = &faceVerts[offsets[run.face]];
+    const int32_t size = sizes[run.face];
+    int32_t best = 0;
+    if (loop || size == 4) {
+      static const dvec2 quad[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+      static const dvec2 quadAxes[4] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+      for (int c = 0; c < (loop ? 3 : 4); ++c)
+        if (valence[fv[c]] > best) best = valence[fv[c]], run.pole = quad[c], run.axes = quadAxes[c];
+    } else {
+      const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(size))));
+      const int32_t i = static_cast<int32_t>(run.lo.x) + d * static_cast<int32_t>(run.lo.y);
+      if (i >= 0 && i < size) best = valence[fv[i]], run.pole = run.lo, run.axes = dvec2(1.0);
+    }
+    run.polar = best >= kPolarValence;
+  };
   const int K = settings.candidates;
   std::vector<int32_t> runCount(n, 0);
   std::vector<Run> runs(static_cast<size_t>(n) * K);
-  const auto& sizes = cage.faceSizes();
   // Queries in Morton order of their position: each starts its nearest search bounded by the
   // triangle its predecessor found (a bound only prunes: the distances found are the same).
   std::vector<int64_t> byPlace(n);
@@ -189,6 +221,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
           run.lo = glm::floor(centre), run.hi = run.lo + 0.5;
         }
         run.uv = intoDomain(run.uv, run, loop);
+        setPole(run);
         if (std::none_of(mine, mine + count, [&](const Run& o) {
               return o.face == run.face && o.lo == run.lo && glm::length(o.uv - run.uv) <= 1e-12;
             }))
@@ -218,10 +251,37 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     dvec2 g{0.0};
     double huu = 0, huv = 0, hvv = 0;
     bool gaussNewton = false;  // huu, huv, hvv are the Gram matrix (the Hessian was not definite)
+    double fuu = 0, fuv = 0, fvv = 0;  // the Hessian itself
     dvec2 trialUv{0.0};
     bool newton = false;  // trialUv is an undamped step of the full (positive definite) Hessian
   };
   std::vector<State> state(runs.size());
+  // Newton in (rho, theta) about the run's pole (see Run): the gradient and Hessian through
+  // the chain rule; false (nothing proposed) at the pole or where that Hessian is not definite
+  auto polarStep = [&](Run& run, State& st) {
+    const dvec2 ab = run.axes * (run.uv - run.pole);
+    const double rho = glm::length(ab);
+    if (!(rho > 1e-12)) return false;
+    const double c = ab.x / rho, sn = ab.y / rho, th = std::atan2(ab.y, ab.x);
+    const double sx = run.axes.x, sy = run.axes.y;
+    // J = d(u, v) / d(rho, theta)
+    const double ju_r = sx * c, ju_t = -sx * rho * sn, jv_r = sy * sn, jv_t = sy * rho * c;
+    const dvec2 g(ju_r * st.g.x + jv_r * st.g.y, ju_t * st.g.x + jv_t * st.g.y);
+    auto quad = [&](double au, double av, double bu, double bv) {
+      return au * (st.fuu * bu + st.fuv * bv) + av * (st.fuv * bu + st.fvv * bv);
+    };
+    double hrr = quad(ju_r, jv_r, ju_r, jv_r);
+    double hrt = quad(ju_r, jv_r, ju_t, jv_t) + st.g.x * (-sx * sn) + st.g.y * (sy * c);
+    double htt = quad(ju_t, jv_t, ju_t, jv_t) + st.g.x * (-sx * rho * c) + st.g.y * (-sy * rho * sn);
+    hrr *= 1 + st.mu, htt *= 1 + st.mu;
+    const double det = hrr * htt - hrt * hrt;
+    if (!(det > 0 && hrr > 0 && std::isfinite(det))) return false;
+    const double r2 = std::max(0.0, rho - (htt * g.x - hrt * g.y) / det);
+    const double t2 = th - (hrr * g.y - hrt * g.x) / det;
+    st.trialUv = intoDomain(run.pole + run.axes * (r2 * dvec2(std::cos(t2), std::sin(t2))), run, loop);
+    st.newton = st.mu == 0;
+    return true;
+  };
   auto propose = [&](Run& run, State& st) {
     // the step from the accepted point under the current damping: the full Hessian when it
     // is positive definite, else Gauss-Newton's (du, dv Gram matrix, never indefinite)
@@ -237,6 +297,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     if (loop && uv.x + uv.y >= 1 - 1e-15 && st.g.x + st.g.y < 0) normals[held++] = {1, 1};
     dvec2 step(0.0);
     st.newton = false;
+    if (held == 0 && run.polar && polarStep(run, st)) return;
     if (held == 1) {
       const dvec2 t(-normals[0].y, normals[0].x);
       const double tht = t.x * t.x * huu + 2 * t.x * t.y * huv + t.y * t.y * hvv;
@@ -294,6 +355,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         st.huu = guu + glm::dot(e, row3(ev.duu, j));
         st.huv = guv + glm::dot(e, row3(ev.duv, j));
         st.hvv = gvv + glm::dot(e, row3(ev.dvv, j));
+        st.fuu = st.huu, st.fuv = st.huv, st.fvv = st.hvv;
         st.gaussNewton = !(st.huu > 0 && st.huu * st.hvv - st.huv * st.huv > 0);
         if (st.gaussNewton) st.huu = guu, st.huv = guv, st.hvv = gvv;
         run.done = last || glm::length(moved) <= 1e-15;
