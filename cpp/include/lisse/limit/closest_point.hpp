@@ -29,7 +29,8 @@ struct ClosestPoints {
 /// so Newton's method on the squared distance runs from the nearest point of each of the
 /// (at most options.candidates) nearest such cells, inside that cell's (sub-)face domain; the
 /// nearest result is kept (runs from the same seed are run once). Sides of the domain the
-/// answer presses against are held (Newton along the free side). A run ends when a step is
+/// answer presses against are held (Newton along the free side); in a domain with a corner at
+/// a vertex of valence >= 8, Newton works in polar coordinates about that corner. A run ends when a step is
 /// below 1e-15 in (u, v), or after an undamped Newton step below 1e-8 (quadratic convergence
 /// leaves an error of its square).
 /// Results do not depend on the thread count.
