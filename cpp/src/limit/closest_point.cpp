@@ -242,7 +242,9 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   // together per iteration, each step projected into the run's domain and kept only when it
   // lowers f (so no run ends farther than it started): near a vertex of high valence the
   // sub-faces are slivers whose du and dv are almost parallel, and plain Newton steps, clipped to
-  // the sliver, ran to the vertex (0.1 off at valence 4,000). A refused step raises the damping.
+  // the sliver, ran to the vertex (0.1 off at valence 4,000). The plain Newton step comes first;
+  // a refused step raises the damping (0.5, then x4: from 1e-3 by x10, runs at valence 1,000
+  // spent most of their 20 iterations refused), an accepted one lowers it (/4, to 0 below 1e-3).
   std::vector<size_t> active(runs.size());
   for (size_t j = 0; j < runs.size(); ++j) active[j] = j;
   struct State {
@@ -340,13 +342,13 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         // (a rise within f's rounding, near convergence, is no reason to refuse)
         const double noise = 1e-14 * (st.f + glm::dot(q, q));
         if (st.has && !(f <= st.f + noise)) {  // refused: more damping, the same accepted point
-          st.mu = st.mu == 0 ? 1e-3 : st.mu * 10;
+          st.mu = st.mu == 0 ? 0.5 : st.mu * 4;
           run.done = last || st.mu > 1e12;
           if (!run.done) propose(run, st);
           continue;
         }
         const dvec2 moved = st.has ? st.trialUv - run.uv : dvec2(1.0);
-        if (st.has) run.uv = st.trialUv, st.mu = st.mu < 1e-4 ? 0 : st.mu * 0.1;
+        if (st.has) run.uv = st.trialUv, st.mu = st.mu < 1e-3 ? 0 : st.mu * 0.25;
         const dvec3 du = row3(ev.du, j), dv = row3(ev.dv, j);
         st.has = true;
         st.f = f;
