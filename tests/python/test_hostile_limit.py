@@ -147,9 +147,11 @@ def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
     g = np.linspace(0, 0.05, 101)
     grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
-    points = s.evaluate(np.repeat(np.arange(n), len(grid)).astype(np.int32),
-                        np.tile(grid, (n, 1))).positions
-    ref = cKDTree(points).query(q)[0]
+    ref = np.full(k, np.inf)
+    for part in np.array_split(np.arange(n), 8):  # (a fifth of the memory of one piece)
+        points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
+                            np.tile(grid, (len(part), 1))).positions
+        ref = np.minimum(ref, cKDTree(points).query(q)[0])
     assert (dist <= ref + 2e-6).all(), (dist - ref).max()
 
 
