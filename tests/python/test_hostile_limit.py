@@ -148,7 +148,7 @@ def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
     g = np.linspace(0, 0.05, 101)
     grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
     ref = np.full(k, np.inf)
-    for part in np.array_split(np.arange(n), 8):  # (a fifth of the memory of one piece)
+    for part in np.array_split(np.arange(n), 8):  # (peak memory a quarter of one piece's)
         points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
                             np.tile(grid, (len(part), 1))).positions
         ref = np.minimum(ref, cKDTree(points).query(q)[0])
