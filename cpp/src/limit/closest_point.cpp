@@ -37,7 +37,17 @@ struct Run {
   int32_t query, face;
   dvec2 uv, lo, hi;
   bool done = false;
+  // A corner of the domain at a vertex of high valence, where Newton works in polar
+  // coordinates about it: uv = pole + axes * rho (cos theta, sin theta). (Near such a vertex the
+  // limit is about rho^a (cos, sin)(2 pi theta / (valence pi / 2)): the valley of the distance
+  // is a circle about the pole in (u, v), along which (u, v) Newton crawled, 1e-3 short after 20
+  // iterations at valence 1,000; in (rho, theta) it is straight.)
+  bool polar = false;
+  dvec2 pole{0.0}, axes{1.0};
 };
+
+// Valence from which Newton runs in polar coordinates about a domain corner.
+constexpr int32_t kPolarValence = 8;
 
 // uv clamped into the run's domain: its box, and for Loop the triangle u + v <= 1.
 dvec2 intoDomain(dvec2 uv, const Run& run, bool loop) {
@@ -119,10 +129,32 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   detail::TriangleBvh bvh(pts.data(), tri.data(), static_cast<int32_t>(nt));
 
   // Candidates: the nearest cells within (distance + 2 eps), at most settings.candidates each.
+  // The pole of a run's domain: its corner at the vertex of highest valence, when that is at
+  // least kPolarValence (an n-gon's sub-face i has its corner lo at vertex i; a quad's corners
+  // (0,0), (1,0), (1,1), (0,1) and a Loop triangle's (0,0), (1,0), (0,1) are its vertices 0..)
+  const auto& sizes = cage.faceSizes();
+  const std::vector<int32_t> valence = cage.valences();
+  const auto& offsets = cage.faceOffsets();
+  const auto& faceVerts = cage.faceVertices();
+  auto setPole = [&](Run& run) {
+    const int32_t* fv = &faceVerts[offsets[run.face]];
+    const int32_t size = sizes[run.face];
+    int32_t best = 0;
+    if (loop || size == 4) {
+      static const dvec2 quad[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+      static const dvec2 quadAxes[4] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+      for (int c = 0; c < (loop ? 3 : 4); ++c)
+        if (valence[fv[c]] > best) best = valence[fv[c]], run.pole = quad[c], run.axes = quadAxes[c];
+    } else {
+      const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(size))));
+      const int32_t i = static_cast<int32_t>(run.lo.x) + d * static_cast<int32_t>(run.lo.y);
+      if (i >= 0 && i < size) best = valence[fv[i]], run.pole = run.lo, run.axes = dvec2(1.0);
+    }
+    run.polar = best >= kPolarValence;
+  };
   const int K = settings.candidates;
   std::vector<int32_t> runCount(n, 0);
   std::vector<Run> runs(static_cast<size_t>(n) * K);
-  const auto& sizes = cage.faceSizes();
   // Queries in Morton order of their position: each starts its nearest search bounded by the
   // triangle its predecessor found (a bound only prunes: the distances found are the same).
   std::vector<int64_t> byPlace(n);
@@ -158,23 +190,26 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       const int64_t i = byPlace[k];
       const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
       const double bound = previous >= 0 ? bvh.squaredTo(previous, q) : INFINITY;
-      const double d = std::sqrt(bvh.nearestSquared(q, bound, &previous));
-      near.clear();
-      bvh.within(q, (d + 2 * eps) * (d + 2 * eps), near);
+      bvh.nearestAndWithin(q, 2 * eps, bound, near);
       // nearest first; ties by triangle number (a deterministic order)
       std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) {
         return a.second < b.second || (a.second == b.second && a.first < b.first);
       });
-      int count = 0;
+      if (!near.empty()) previous = near.front().first;
+      // the K nearest cells; the runs from their seeds, a seed another run of this query
+      // already starts from dropped (the cells around a nearest tessellation vertex, within one
+      // face, all give that vertex)
+      int cells = 0, count = 0;
       int32_t lastPolys[64];
+      Run* mine = &runs[static_cast<size_t>(i) * K];
       for (const auto& [t, d2] : near) {
-        if (count == K) break;
+        if (cells == K) break;
         const int32_t p = triPoly[t];
-        if (std::find(lastPolys, lastPolys + count, p) != lastPolys + count) continue;
-        lastPolys[count] = p;
+        if (std::find(lastPolys, lastPolys + cells, p) != lastPolys + cells) continue;
+        lastPolys[cells++] = p;
         double wb, wc;
         detail::closestOnTriangle(q, bvh.corner(t, 0), bvh.corner(t, 1), bvh.corner(t, 2), wb, wc);
-        Run& run = runs[static_cast<size_t>(i) * K + count++];
+        Run run;
         run.query = static_cast<int32_t>(i);
         run.face = pat.polyFaces[p];
         run.uv = (1 - wb - wc) * triUv[3 * t] + wb * triUv[3 * t + 1] + wc * triUv[3 * t + 2];
@@ -186,6 +221,11 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
           run.lo = glm::floor(centre), run.hi = run.lo + 0.5;
         }
         run.uv = intoDomain(run.uv, run, loop);
+        setPole(run);
+        if (std::none_of(mine, mine + count, [&](const Run& o) {
+              return o.face == run.face && o.lo == run.lo && glm::length(o.uv - run.uv) <= 1e-12;
+            }))
+          mine[count++] = run;
       }
       runCount[i] = count;
     }
@@ -202,7 +242,9 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   // together per iteration, each step projected into the run's domain and kept only when it
   // lowers f (so no run ends farther than it started): near a vertex of high valence the
   // sub-faces are slivers whose du and dv are almost parallel, and plain Newton steps, clipped to
-  // the sliver, ran to the vertex (0.1 off at valence 4,000). A refused step raises the damping.
+  // the sliver, ran to the vertex (0.1 off at valence 4,000). The plain Newton step comes first;
+  // a refused step raises the damping (0.5, then x4: from 1e-3 by x10, runs at valence 1,000
+  // spent most of their 20 iterations refused), an accepted one lowers it (/4, to 0 below 1e-3).
   std::vector<size_t> active(runs.size());
   for (size_t j = 0; j < runs.size(); ++j) active[j] = j;
   struct State {
@@ -210,20 +252,71 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     double f = 0, mu = 0;  // its value; the damping (relative to the Hessian's diagonal)
     dvec2 g{0.0};
     double huu = 0, huv = 0, hvv = 0;
+    bool gaussNewton = false;  // huu, huv, hvv are the Gram matrix (the Hessian was not definite)
+    double fuu = 0, fuv = 0, fvv = 0;  // the Hessian itself
     dvec2 trialUv{0.0};
+    bool newton = false;  // trialUv is an undamped step of the full (positive definite) Hessian
   };
   std::vector<State> state(runs.size());
+  // Newton in (rho, theta) about the run's pole (see Run): the gradient and Hessian through
+  // the chain rule; false (nothing proposed) at the pole or where that Hessian is not definite
+  auto polarStep = [&](Run& run, State& st) {
+    const dvec2 ab = run.axes * (run.uv - run.pole);
+    const double rho = glm::length(ab);
+    if (!(rho > 1e-12)) return false;
+    const double c = ab.x / rho, sn = ab.y / rho, th = std::atan2(ab.y, ab.x);
+    const double sx = run.axes.x, sy = run.axes.y;
+    // J = d(u, v) / d(rho, theta)
+    const double ju_r = sx * c, ju_t = -sx * rho * sn, jv_r = sy * sn, jv_t = sy * rho * c;
+    const dvec2 g(ju_r * st.g.x + jv_r * st.g.y, ju_t * st.g.x + jv_t * st.g.y);
+    auto quad = [&](double au, double av, double bu, double bv) {
+      return au * (st.fuu * bu + st.fuv * bv) + av * (st.fuv * bu + st.fvv * bv);
+    };
+    double hrr = quad(ju_r, jv_r, ju_r, jv_r);
+    double hrt = quad(ju_r, jv_r, ju_t, jv_t) + st.g.x * (-sx * sn) + st.g.y * (sy * c);
+    double htt = quad(ju_t, jv_t, ju_t, jv_t) + st.g.x * (-sx * rho * c) + st.g.y * (-sy * rho * sn);
+    hrr *= 1 + st.mu, htt *= 1 + st.mu;
+    const double det = hrr * htt - hrt * hrt;
+    if (!(det > 0 && hrr > 0 && std::isfinite(det))) return false;
+    const double r2 = std::max(0.0, rho - (htt * g.x - hrt * g.y) / det);
+    const double t2 = th - (hrr * g.y - hrt * g.x) / det;
+    st.trialUv = intoDomain(run.pole + run.axes * (r2 * dvec2(std::cos(t2), std::sin(t2))), run, loop);
+    st.newton = st.mu == 0;
+    return true;
+  };
   auto propose = [&](Run& run, State& st) {
     // the step from the accepted point under the current damping: the full Hessian when it
     // is positive definite, else Gauss-Newton's (du, dv Gram matrix, never indefinite)
     const double huu = st.huu * (1 + st.mu), hvv = st.hvv * (1 + st.mu), huv = st.huv;
-    const double det = huu * hvv - huv * huv;
+    // Sides of the domain the point is on while f falls outward are held (an active set):
+    // the step is Newton's along the one side left free, none at a corner. (Clipping the 2D
+    // step instead slid along the side a damped fraction at a time: 20 iterations.)
+    dvec2 normals[3];
+    int held = 0;
+    const dvec2& uv = run.uv;
+    if ((uv.x <= run.lo.x && st.g.x > 0) || (uv.x >= run.hi.x && st.g.x < 0)) normals[held++] = {1, 0};
+    if ((uv.y <= run.lo.y && st.g.y > 0) || (uv.y >= run.hi.y && st.g.y < 0)) normals[held++] = {0, 1};
+    if (loop && uv.x + uv.y >= 1 - 1e-15 && st.g.x + st.g.y < 0) normals[held++] = {1, 1};
     dvec2 step(0.0);
-    if (det > 0 && huu > 0 && std::isfinite(det))
-      step = dvec2(hvv * st.g.x - huv * st.g.y, huu * st.g.y - huv * st.g.x) / det;
-    else if (huu + hvv > 0)
-      step = st.g / (huu + hvv);
-    st.trialUv = intoDomain(run.uv - step, run, loop);
+    st.newton = false;
+    if (held == 0 && run.polar && polarStep(run, st)) return;
+    if (held == 1) {
+      const dvec2 t(-normals[0].y, normals[0].x);
+      const double tht = t.x * t.x * huu + 2 * t.x * t.y * huv + t.y * t.y * hvv;
+      if (tht > 0 && std::isfinite(tht)) {
+        step = t * (glm::dot(st.g, t) / tht);
+        st.newton = st.mu == 0 && !st.gaussNewton;
+      }
+    } else if (held == 0) {
+      const double det = huu * hvv - huv * huv;
+      if (det > 0 && huu > 0 && std::isfinite(det)) {
+        step = dvec2(hvv * st.g.x - huv * st.g.y, huu * st.g.y - huv * st.g.x) / det;
+        st.newton = st.mu == 0 && !st.gaussNewton;
+      } else if (huu + hvv > 0) {
+        step = st.g / (huu + hvv);
+      }
+    }
+    st.trialUv = intoDomain(uv - step, run, loop);
   };
   std::vector<int32_t> af;
   std::vector<double> auv;
@@ -249,13 +342,13 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         // (a rise within f's rounding, near convergence, is no reason to refuse)
         const double noise = 1e-14 * (st.f + glm::dot(q, q));
         if (st.has && !(f <= st.f + noise)) {  // refused: more damping, the same accepted point
-          st.mu = st.mu == 0 ? 1e-3 : st.mu * 10;
+          st.mu = st.mu == 0 ? 0.5 : st.mu * 4;
           run.done = last || st.mu > 1e12;
           if (!run.done) propose(run, st);
           continue;
         }
         const dvec2 moved = st.has ? st.trialUv - run.uv : dvec2(1.0);
-        if (st.has) run.uv = st.trialUv, st.mu *= 0.1;
+        if (st.has) run.uv = st.trialUv, st.mu = st.mu < 1e-3 ? 0 : st.mu * 0.25;
         const dvec3 du = row3(ev.du, j), dv = row3(ev.dv, j);
         st.has = true;
         st.f = f;
@@ -264,11 +357,18 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         st.huu = guu + glm::dot(e, row3(ev.duu, j));
         st.huv = guv + glm::dot(e, row3(ev.duv, j));
         st.hvv = gvv + glm::dot(e, row3(ev.dvv, j));
-        if (!(st.huu > 0 && st.huu * st.hvv - st.huv * st.huv > 0)) st.huu = guu, st.huv = guv, st.hvv = gvv;
+        st.fuu = st.huu, st.fuv = st.huv, st.fvv = st.hvv;
+        st.gaussNewton = !(st.huu > 0 && st.huu * st.hvv - st.huv * st.huv > 0);
+        if (st.gaussNewton) st.huu = guu, st.huv = guv, st.hvv = gvv;
         run.done = last || glm::length(moved) <= 1e-15;
         if (!run.done) {
           propose(run, st);
-          run.done = glm::length(st.trialUv - run.uv) <= 1e-15;
+          const double step = glm::length(st.trialUv - run.uv);
+          run.done = step <= 1e-15;
+          // an undamped Newton step this short is in the quadratic regime: taken, it leaves an
+          // error of the order of its square (below rounding), so it is taken unevaluated (the
+          // final evaluation below places the point) and the run ends
+          if (!run.done && st.newton && step <= 1e-8) run.uv = st.trialUv, run.done = true;
         }
       }
     });
