@@ -920,7 +920,7 @@ struct FaceEvaluator {
       for (int X = 0; X < 5; ++X) {
         const int a = X / 2, b = Y / 2;
         Vec3 r;
-        if (X % 2 && Y % 2) {  // the vertex point of old (a + 1, b + 1) ... (X, Y odd)
+        if (X % 2 && Y % 2) {  // the vertex point of old (x, y)
           const int x = (X + 1) / 2, y = (Y + 1) / 2;
           for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx)
@@ -1022,13 +1022,15 @@ struct FaceEvaluator {
       std::vector<std::pair<int32_t, int32_t>> faceToJ(fan.n);
       for (int32_t j = 0; j < fan.n; ++j) faceToJ[j] = {L.faceOf(fan.corners[j]), j};
       std::sort(faceToJ.begin(), faceToJ.end());
+      std::vector<int32_t> corners = std::move(fan.corners);  // (not copied level by level)
+      fan.corners.clear();
       std::vector<FanFace> faces;
       for (size_t q : qs) {
         Work& w = work[q];
         const int32_t j = std::lower_bound(faceToJ.begin(), faceToJ.end(),
                                            std::make_pair(w.f, int32_t{-1}))->second;
         FanFace ff{j, {}, {}, w.A};
-        const int32_t c = fan.corners[j], k = c - L.faceBegin(w.f);
+        const int32_t c = corners[j], k = c - L.faceBegin(w.f);
         if (!fanGrid(S, c, ff.g)) continue;
         ringIntoGrid(fan, j, ff.g.data(), 4);
         // the frame turned so that corner k (V) is at (0, 0) and corner k + 1 at (1, 0)
