@@ -351,3 +351,21 @@ except lisse.TopologyError as e:
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr[-500:]
     assert "two faces and a sharp edge" in r.stdout and "backend='lisse'" in r.stdout
+
+
+def test_a_face_whose_limit_is_a_point_has_a_zero_normal():
+    # Beside a cube, a second cube with its eight points equal: every control point of its
+    # faces' one-rings is that point, so the limit there is the point and no normal exists: it
+    # is zero. (So it was when tessellate still looked again 1e-7 inward for it, at the cost of
+    # the deepest walks: 17 s for a random soup of 30,000 coincident triangles, 4 s now; this
+    # checks the answer, not that cost.) The first cube's normals stay unit.
+    cube = lisse.read(__import__("pathlib").Path(__file__).parents[1] / "data" / "opensubdiv"
+                      / "catmark_cube.obj")
+    p, f = np.asarray(cube.points), np.asarray(cube.faces)
+    mesh = lisse.Mesh(np.vstack([p, np.full_like(p, 0.25)]), np.vstack([f, f + len(p)]))
+    tess, normals = lisse.SubdivisionSurface(mesh).tessellate(4)
+    pts, length = np.asarray(tess.points), np.linalg.norm(normals, axis=1)
+    point = np.all(np.abs(pts - 0.25) < 1e-15, axis=1)
+    assert point.sum() == tess.n_vertices // 2
+    assert (length[point] == 0).all()
+    np.testing.assert_allclose(length[~point], 1, atol=1e-12)

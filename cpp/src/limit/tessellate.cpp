@@ -910,6 +910,46 @@ TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options&
   return buildPattern(cage, options, rates, rate, true, nullptr);
 }
 
+namespace {
+
+// Faces whose limit is a single point: every face sharing a vertex with them (their one-ring,
+// all their patch depends on, under any scheme, rule or boundary) has all its points equal to
+// theirs. There a degenerate normal has nothing to find 1e-7 inward, and looking for it walked
+// the deepest levels (17 s for a random soup of 30,000 coincident triangles).
+std::vector<uint8_t> pointLimitFaces(const Mesh& cage) {
+  const auto& off = cage.faceOffsets();
+  const auto& fv = cage.faceVertices();
+  const auto& P = cage.points();
+  const int32_t nf = cage.numFaces();
+  auto same = [&](int32_t a, int32_t b) {
+    return P[3 * a] == P[3 * b] && P[3 * a + 1] == P[3 * b + 1] && P[3 * a + 2] == P[3 * b + 2];
+  };
+  std::vector<int32_t> face(nf, -1);  // a vertex of the face when all its points are equal
+  for (int32_t f = 0; f < nf; ++f) {
+    bool all = true;
+    for (int32_t c = off[f] + 1; all && c < off[f + 1]; ++c) all = same(fv[c], fv[off[f]]);
+    if (all) face[f] = fv[off[f]];
+  }
+  // per vertex: -2 no face yet, -1 its faces are not all one same point, else that point's vertex
+  std::vector<int32_t> vert(static_cast<size_t>(cage.numVertices()), -2);
+  for (int32_t f = 0; f < nf; ++f)
+    for (int32_t c = off[f]; c < off[f + 1]; ++c) {
+      int32_t& v = vert[fv[c]];
+      if (face[f] < 0) v = -1;
+      else if (v == -2) v = face[f];
+      else if (v >= 0 && !same(v, face[f])) v = -1;
+    }
+  std::vector<uint8_t> constant(nf, 0);
+  for (int32_t f = 0; f < nf; ++f) {
+    bool all = face[f] >= 0;
+    for (int32_t c = off[f]; all && c < off[f + 1]; ++c) all = vert[fv[c]] >= 0;
+    constant[f] = all;
+  }
+  return constant;
+}
+
+}  // namespace
+
 Evaluation evaluateWith(Backend backend, const Mesh& cage, const subdiv::Options& options,
                         const int32_t* faces, const double* uv, int64_t n, int derivatives) {
   return backend == Backend::OpenSubdiv
@@ -1179,7 +1219,14 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   std::vector<int32_t> bad;
   for (const ShortCross& s : candidates)
     if (s.length <= 1e-14 * scale) bad.push_back(s.point);
-  // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre.
+  // Degenerate tangents: the normal from 1e-7 of the way towards the (sub-)face's centre;
+  // none on a face whose limit is one point (its normal stays zero).
+  if (!bad.empty()) {
+    const std::vector<uint8_t> constant = pointLimitFaces(cage);
+    bad.erase(std::remove_if(bad.begin(), bad.end(),
+                             [&](int32_t i) { return constant[grids.faces[i]] != 0; }),
+              bad.end());
+  }
   if (!bad.empty()) {
     std::vector<int32_t> f(bad.size());
     std::vector<double> uv(2 * bad.size());
