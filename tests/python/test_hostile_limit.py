@@ -114,12 +114,9 @@ def test_an_open_fan_of_many_quads_tessellates_in_seconds():
     assert np.linalg.norm(np.asarray(tess.points)[at] - far.positions[0]) < 1e-12
 
 
-def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
-    # queries 0.01 off the surface (along its normal) close to the centre of a fan of 1,000:
-    # a limit point lies at 0.01. Newton's clipped steps ran to the centre itself (0.1 away at
-    # valence 4,000); the damped steps only go downhill. NOT yet exact: an answer may be a
-    # local minimum in a neighbouring sector of the corrugated fan, up to 1e-3 relative farther
-    # (6e-6 absolute here), so the bound below allows 0.1 %.
+def _queries_off_a_fan_of_1000():
+    """The fan of 1,000 triangles and 20 queries 0.01 off its limit (along the normal, either
+    side), near its centre."""
     n = 1000
     s = lisse.SubdivisionSurface(_fan(n))
     rng = np.random.default_rng(5)
@@ -129,7 +126,16 @@ def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
     ev = s.evaluate(faces, uv, 1)
     normal = np.cross(ev.du, ev.dv)
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-    q = ev.positions + 0.01 * normal * rng.choice([-1, 1], (k, 1))
+    return s, ev.positions + 0.01 * normal * rng.choice([-1, 1], (k, 1))
+
+
+def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
+    # queries 0.01 off the surface (along its normal) close to the centre of a fan of 1,000:
+    # a limit point lies at 0.01. Newton's clipped steps ran to the centre itself (0.1 away at
+    # valence 4,000); the damped steps only go downhill. NOT yet exact: an answer may be a
+    # local minimum in a neighbouring sector of the corrugated fan, up to 1e-3 relative farther
+    # (6e-6 absolute here), so the bound below allows 0.1 %.
+    s, q = _queries_off_a_fan_of_1000()
     f, cuv, pos, dist = _within(lambda: s.closest_point(q, rate=2), 20.0)
     assert (dist <= 0.01 * 1.001).all(), dist.max()
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
@@ -145,24 +151,15 @@ def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
     # ends within 1.3e-6 of the true one. NOT yet exact: that remainder is a sector boundary
     # where the answer presses against a neighbouring sector (no walk across sides yet).
     cKDTree = pytest.importorskip("scipy.spatial").cKDTree
-    n = 1000
-    s = lisse.SubdivisionSurface(_fan(n))
-    rng = np.random.default_rng(5)
-    k = 20
-    faces = rng.integers(0, n, k)
-    uv = rng.random((k, 2)) * 0.02
-    ev = s.evaluate(faces, uv, 1)
-    normal = np.cross(ev.du, ev.dv)
-    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
-    q = ev.positions + 0.01 * normal * rng.choice([-1, 1], (k, 1))
+    s, q = _queries_off_a_fan_of_1000()
     t0 = time.process_time()
     f, cuv, pos, dist = s.closest_point(q, rate=2)
     assert time.process_time() - t0 < 30.0  # a hang guard (CPU seconds), not a benchmark
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
     g = np.linspace(0, 0.05, 101)
     grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
-    ref = np.full(k, np.inf)
-    for part in np.array_split(np.arange(n), 8):  # (peak memory a quarter of one piece's)
+    ref = np.full(len(q), np.inf)
+    for part in np.array_split(np.arange(s.mesh.n_faces), 8):  # (peak memory a quarter of one piece's)
         points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
                             np.tile(grid, (len(part), 1))).positions
         ref = np.minimum(ref, cKDTree(points).query(q)[0])

@@ -879,7 +879,7 @@ struct FaceEvaluator {
   }
 
   // V's ring one level down: F (the face points, D's successors), E' and V' (smooth rules).
-  static void refineFan(Fan& fan) {
+  static Fan refineFan(const Fan& fan) {
     const int32_t n = fan.n;
     std::vector<Vec3> F(n), E(n);
     const Vec3 V = fan.V;
@@ -894,8 +894,7 @@ struct FaceEvaluator {
       sum = axpy(1, sum, 1, axpy(1, fan.E[j], 1, F[j]));
     }
     const double w = 1.0 / (static_cast<double>(n) * n);
-    fan.V = axpy((n - 2.0) / n, V, w, sum);
-    fan.E = std::move(E), fan.D = std::move(F);
+    return {n, axpy((n - 2.0) / n, V, w, sum), std::move(E), std::move(F), {}};
   }
 
   // f's ring entries in its grid, from the fan.
@@ -1022,8 +1021,7 @@ struct FaceEvaluator {
       std::vector<std::pair<int32_t, int32_t>> faceToJ(fan.n);
       for (int32_t j = 0; j < fan.n; ++j) faceToJ[j] = {L.faceOf(fan.corners[j]), j};
       std::sort(faceToJ.begin(), faceToJ.end());
-      std::vector<int32_t> corners = std::move(fan.corners);  // (not copied level by level)
-      fan.corners.clear();
+      const std::vector<int32_t> corners = std::move(fan.corners);  // (the levels below need none)
       std::vector<FanFace> faces;
       for (size_t q : qs) {
         Work& w = work[q];
@@ -1053,8 +1051,7 @@ struct FaceEvaluator {
           for (const FanFace& q : faces) fanBlend(fan, q);
           break;
         }
-        Fan next = fan;
-        refineFan(next);
+        Fan next = refineFan(fan);
         tbb::parallel_for(tbb::blocked_range<size_t>(0, faces.size(), 256), [&](const auto& r) {
           for (size_t q = r.begin(); q < r.end(); ++q) fanLevel(next, faces[q]);
         });

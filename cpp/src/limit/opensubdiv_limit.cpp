@@ -158,7 +158,7 @@ std::vector<int64_t> faceOrder(const int32_t* faces, int64_t n) {
   return order;
 }
 
-void requireBfrWorkBounded(const Far::TopologyRefiner& refiner, const Mesh& cage,
+void requireBfrSafe(const Far::TopologyRefiner& refiner, const Mesh& cage,
                            const int32_t* faces, int64_t n) {
   const Far::TopologyLevel& L = refiner.GetLevel(0);
   FanSizes fan(L);
@@ -167,9 +167,11 @@ void requireBfrWorkBounded(const Far::TopologyRefiner& refiner, const Mesh& cage
   double work = 0;
   int32_t worst = -1, worstFaces = 0;
   std::vector<uint8_t> seen(static_cast<size_t>(cage.numFaces()), 0);
+  std::vector<int32_t> distinct;
   for (int64_t i = 0; i < n; ++i) {
     if (seen[faces[i]]) continue;  // one surface per face (faceOrder)
     seen[faces[i]] = 1;
+    distinct.push_back(faces[i]);
     int32_t top = -1, k = 0;
     for (int32_t c = off[faces[i]]; c < off[faces[i] + 1]; ++c) {
       const int32_t kc = fan(fv[c], faces[i]);
@@ -186,15 +188,13 @@ void requireBfrWorkBounded(const Far::TopologyRefiner& refiner, const Mesh& cage
   // Bfr 3.5 dereferences a missing edge (Vtr::Level::findEdge, a segmentation fault) building
   // the surface of a face at an interior vertex of two faces with a sharp edge (e.g.
   // catmark_val2_interior's faces 48 and 49): refused before it is asked.
-  for (int64_t i = 0; i < n; ++i) {
-    if (seen[faces[i]] == 2) continue;
-    seen[faces[i]] = 2;
-    for (int32_t c = off[faces[i]]; c < off[faces[i] + 1]; ++c) {
+  for (const int32_t f : distinct) {
+    for (int32_t c = off[f]; c < off[f + 1]; ++c) {
       const int32_t v = fv[c];
       if (L.GetVertexFaces(v).size() != 2 || L.IsVertexBoundary(v)) continue;
       for (const int32_t e : L.GetVertexEdges(v))
         if (L.GetEdgeSharpness(e) > 0)
-          throw TopologyError("backend='opensubdiv': face " + std::to_string(faces[i]) +
+          throw TopologyError("backend='opensubdiv': face " + std::to_string(f) +
                               " has vertex " + std::to_string(v) +
                               ", interior, of two faces and a sharp edge, where OpenSubdiv 3.5's "
                               "Bfr crashes (a segmentation fault); use backend='lisse'");
@@ -224,7 +224,7 @@ Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const in
     throw std::invalid_argument("derivatives: expected 0, 1 or 2, got " + std::to_string(derivatives));
   checkLocations(cage, options, faces, uv, n);
   auto refiner = baseRefiner(cage, options);  // (its own limits first: 32767 faces at a vertex)
-  requireBfrWorkBounded(*refiner, cage, faces, n);
+  requireBfrSafe(*refiner, cage, faces, n);
   Bfr::RefinerSurfaceFactory<>::Options fo;
   fo.SetApproxLevelSmooth(approxSmooth).SetApproxLevelSharp(approxSharp);
   Bfr::RefinerSurfaceFactory<> factory(*refiner, fo);
@@ -311,7 +311,7 @@ std::vector<double> evaluateFaceVaryingOpenSubdiv(const Mesh& cage, const Option
       throw std::invalid_argument("indices: corner " + std::to_string(c) + " is out of range");
   checkLocations(cage, options, faces, uv, n);
   auto refiner = baseRefiner(cage, options, numValues, indices.data());
-  requireBfrWorkBounded(*refiner, cage, faces, n);
+  requireBfrSafe(*refiner, cage, faces, n);
   Bfr::RefinerSurfaceFactory<>::Options fo;
   fo.SetApproxLevelSmooth(approxSmooth).SetApproxLevelSharp(approxSharp);
   Bfr::RefinerSurfaceFactory<> factory(*refiner, fo);

@@ -59,25 +59,7 @@ void resizeLarge(Vector& v, size_t n) {
 // small tessellation repeated then does not fault its scratch memory in every time), elements
 // left uninitialised until written.
 template <class T>
-struct ScratchAllocator : tbb::cache_aligned_allocator<T> {
-  template <class U>
-  struct rebind {
-    using other = ScratchAllocator<U>;
-  };
-  ScratchAllocator() = default;
-  template <class U>
-  ScratchAllocator(const ScratchAllocator<U>&) noexcept {}
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-template <class T>
-using Scratch = std::vector<T, ScratchAllocator<T>>;
+using Scratch = std::vector<T, DefaultInitAllocator<T, tbb::cache_aligned_allocator>>;
 
 // A point along an edge: num/den of the way from the edge's first vertex (edgeVertices order).
 struct Sample {

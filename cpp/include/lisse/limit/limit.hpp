@@ -31,16 +31,16 @@ LimitPoints limitPoints(const Mesh& cage, const subdiv::Options& options, int le
 LimitPoints limitPointsOpenSubdiv(const Mesh& cage, const subdiv::Options& options, int level);
 
 /// An allocator whose resize leaves doubles uninitialised (every evaluation output is written
-/// once, so zero-filling the large buffers first would only cost time).
-template <typename T>
-struct DefaultInitAllocator : std::allocator<T> {
+/// once, so zero-filling the large buffers first would only cost time); Base allocates.
+template <typename T, template <typename> class Base = std::allocator>
+struct DefaultInitAllocator : Base<T> {
   template <typename U>
   struct rebind {
-    using other = DefaultInitAllocator<U>;
+    using other = DefaultInitAllocator<U, Base>;
   };
   DefaultInitAllocator() = default;
   template <typename U>
-  DefaultInitAllocator(const DefaultInitAllocator<U>&) noexcept {}
+  DefaultInitAllocator(const DefaultInitAllocator<U, Base>&) noexcept {}
   template <typename U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;
