@@ -25,7 +25,7 @@ _SCRIPT = textwrap.dedent(r"""
     lisse.write(big_obj, big)
     queries = np.random.default_rng(0).normal(size=(40000, 3))
     calls = {
-        "tessellate": lambda: surface.tessellate(32),
+        "tessellate": lambda: surface.tessellate(64),
         "closest_point": lambda: surface.closest_point(queries),
         "read": lambda: lisse.read(big_obj),
         "write": lambda: lisse.write(os.path.join(tmp, "out.obj"), big),
@@ -86,10 +86,10 @@ _GIL_SCRIPT = textwrap.dedent(r"""
         while not stop.is_set():
             ticks.append(time.perf_counter())
             time.sleep(0.001)
-    calls = {
-        "subdivide": lambda: lisse.subdivide(lisse.shapes.torus(64, 64), levels=4),
-        "tessellate": lambda: surface.tessellate(32),
-        "closest_point": lambda: surface.closest_point(np.ones((20000, 3))),
+    calls = {  # each about 0.2 s or more on a quiet machine: over the 0.1 s that tells (< 0.7 GB)
+        "subdivide": lambda: lisse.subdivide(lisse.shapes.torus(128, 128), levels=4),
+        "tessellate": lambda: surface.tessellate(64),
+        "closest_point": lambda: surface.closest_point(np.ones((40000, 3))),
     }
     for name, call in calls.items():
         ticks.clear(); stop.clear()
