@@ -204,8 +204,10 @@ class SubdivisionSurface:
         The limit is tessellated at `rate` (its deviation from the limit measured) and held in a
         bounding-volume hierarchy; Newton's method on the squared distance runs, inside the
         (sub-)face domain of each cell that may hold the answer (at most `candidates` per point,
-        nearest first), from that cell's nearest point; the nearest result is kept.
-        (C++: ``lisse::limit::closestPoints``.)
+        nearest first), from that cell's nearest point; the nearest result is kept. An answer
+        pressing against a side of its domain (or at a corner) continues in the domain across
+        it, the face beyond a cage edge or the next sub-face of an n-gon, so it need not lie in
+        a candidate cell's face. (C++: ``lisse::limit::closestPoints``.)
 
         progress: True (tqdm bar) or a callable(done, total); Ctrl-C stops the call with
         KeyboardInterrupt.

@@ -16,6 +16,8 @@
 #include "lisse/mesh/io.hpp"
 #include "lisse/subdiv/face_varying.hpp"
 #include "test_meshes.hpp"
+#include "limit/domain_crossing.hpp"
+#include "limit/masks.hpp"
 
 namespace {
 
@@ -106,6 +108,69 @@ TEST(ClosestPoint, RecoversOffsetPointsAndRefusesNaN) {
   }
   q[4] = std::nan("");
   EXPECT_THROW(closestPoints(cage, o, q.data(), n), std::invalid_argument);
+}
+
+// A point on a side of a (sub-)face domain and its image across the side are the same limit
+// point, as Bfr evaluates both; a boundary or non-manifold edge is not crossed.
+TEST(ClosestPoint, DomainCrossingKeepsTheLimitPoint) {
+  using lisse::limit::detail::DomainCrossing;
+  using lisse::limit::detail::DomainPoint;
+  using lisse::limit::detail::Side;
+  for (const char* name : {"catmark_nonquads", "catmark_xord_boundary", "catmark_hole_test2",
+                           "catmark_nonman_edges", "loop_xord_boundary", "loop_icosahedron"}) {
+    const Mesh cage = corpus(name);
+    Options o;
+    const bool loop = std::string(name).rfind("loop", 0) == 0;
+    if (loop) o.scheme = Scheme::Loop;
+    const auto skip = unevaluableFaces(cage, o);
+    const DomainCrossing crossing(cage, loop, skip);
+    std::vector<int32_t> faces;
+    std::vector<double> uv;
+    int refused = 0;
+    for (int32_t f = 0; f < cage.numFaces(); ++f) {
+      if (skip[f]) continue;
+      const int32_t n = cage.faceSizes()[f];
+      const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+      for (int32_t i = 0; i < (loop || n == 4 ? 1 : n); ++i) {
+        DomainPoint p;
+        p.face = f;
+        if (!loop && n != 4) p.lo = {i % d, i / d}, p.hi = p.lo + 0.5;
+        for (double w : {0.0, 0.3, 0.5, 0.85}) {
+          const glm::dvec2 a = p.lo + w * (p.hi - p.lo);
+          std::vector<std::pair<Side, glm::dvec2>> sides = {{Side::UMin, {p.lo.x, a.y}},
+                                                            {Side::VMin, {a.x, p.lo.y}}};
+          if (loop) {
+            sides.push_back({Side::Hypotenuse, {1 - w, w}});
+          } else {
+            sides.push_back({Side::UMax, {p.hi.x, a.y}});
+            sides.push_back({Side::VMax, {a.x, p.hi.y}});
+          }
+          for (const auto& [side, at] : sides) {
+            p.uv = at;
+            DomainPoint q;
+            if (!crossing.cross(p, side, q)) {
+              ++refused;
+              continue;
+            }
+            ASSERT_FALSE(skip[q.face]) << name;
+            ASSERT_TRUE(q.uv.x >= q.lo.x && q.uv.x <= q.hi.x && q.uv.y >= q.lo.y && q.uv.y <= q.hi.y)
+                << name << " face " << f;
+            faces.insert(faces.end(), {f, q.face});
+            uv.insert(uv.end(), {at.x, at.y, q.uv.x, q.uv.y});
+          }
+        }
+      }
+    }
+    const Evaluation e = evaluateOpenSubdiv(cage, o, faces.data(), uv.data(),
+                                            static_cast<int64_t>(faces.size()), 0);
+    for (size_t k = 0; k < faces.size(); k += 2)
+      for (int c = 0; c < 3; ++c)
+        ASSERT_NEAR(e.positions[3 * k + c], e.positions[3 * k + 3 + c], 1e-12)
+            << name << " face " << faces[k] << " (" << uv[2 * k] << ", " << uv[2 * k + 1]
+            << ") -> face " << faces[k + 1] << " (" << uv[2 * k + 2] << ", " << uv[2 * k + 3] << ")";
+    EXPECT_GT(faces.size(), 0u) << name;
+    if (!cage.isClosed()) EXPECT_GT(refused, 0) << name;  // its boundary edges
+  }
 }
 
 TEST(LimitPoints, MatchFar) {

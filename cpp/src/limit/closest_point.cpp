@@ -10,9 +10,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
+#include "domain_crossing.hpp"
+#include "masks.hpp"
 #include "triangle_bvh.hpp"
 
 namespace lisse::limit {
@@ -44,6 +48,10 @@ struct Run {
   // iterations at valence 1,000; in (rho, theta) it is straight.)
   bool polar = false;
   dvec2 pole{0.0}, axes{1.0};
+  // The run started 1e-6 off this corner of its domain (startAt); the corner is its answer
+  // if it is nearer than where the run ends (Newton creeps into a corner minimum).
+  bool offCorner = false;
+  dvec2 corner{0.0};
 };
 
 // Valence from which Newton runs in polar coordinates about a domain corner.
@@ -58,6 +66,58 @@ dvec2 intoDomain(dvec2 uv, const Run& run, bool loop) {
   }
   return uv;
 }
+
+// The sides of the run's domain its point is on while f falls outward (gradient g): the sides
+// Newton holds, and those a finished run crosses into the neighbouring domain.
+int heldSides(const Run& run, dvec2 g, bool loop, detail::Side sides[3]) {
+  using detail::Side;
+  int held = 0;
+  const dvec2& uv = run.uv;
+  if (uv.x <= run.lo.x && g.x > 0) sides[held++] = Side::UMin;
+  else if (uv.x >= run.hi.x && g.x < 0) sides[held++] = Side::UMax;
+  if (uv.y <= run.lo.y && g.y > 0) sides[held++] = Side::VMin;
+  else if (uv.y >= run.hi.y && g.y < 0) sides[held++] = Side::VMax;
+  if (loop && uv.x + uv.y >= 1 - 1e-15 && g.x + g.y < 0) sides[held++] = Side::Hypotenuse;
+  return held;
+}
+
+// The sides of the run's domain that uv is on, whichever way f falls.
+int touchedSides(const Run& run, dvec2 uv, bool loop, detail::Side sides[4]) {
+  using detail::Side;
+  int n = 0;
+  if (uv.x <= run.lo.x) sides[n++] = Side::UMin;
+  else if (uv.x >= run.hi.x) sides[n++] = Side::UMax;
+  if (uv.y <= run.lo.y) sides[n++] = Side::VMin;
+  else if (uv.y >= run.hi.y) sides[n++] = Side::VMax;
+  if (loop && uv.x + uv.y >= 1 - 1e-15 && n < 2) sides[n++] = Side::Hypotenuse;
+  return n;
+}
+
+// A run's start: uv in its domain, and off the domain's corners by 1e-6 of its size towards
+// its centre. (At a corner that is an irregular cage vertex, a sharp corner say, the
+// derivatives are one-sided limits that need not hold inside the domain: there they can point
+// out of both sides at once, leaving Newton no free direction, while f falls inward.) Not at
+// the pole of a polar run: from 1e-6 off the pole, rho grew too slowly (an open fan of 9: not
+// converged in 20 iterations), and at the pole the (u, v) step leaves it.
+void startAt(Run& run, dvec2 uv, bool loop) {
+  run.uv = intoDomain(uv, run, loop);
+  detail::Side sides[4];
+  if (touchedSides(run, run.uv, loop, sides) < 2 || (run.polar && run.uv == run.pole)) return;
+  const dvec2 centre = loop ? dvec2(1.0 / 3.0) : (run.lo + run.hi) / 2.0;
+  run.offCorner = true, run.corner = run.uv;
+  run.uv = intoDomain(run.uv + 2e-6 * (centre - run.uv), run, loop);
+}
+
+// The direction along a side.
+dvec2 along(detail::Side side) {
+  using detail::Side;
+  if (side == Side::UMin || side == Side::UMax) return {0, 1};
+  if (side == Side::VMin || side == Side::VMax) return {-1, 0};
+  return {-1, 1};
+}
+
+// Rounds of crossings into a neighbouring domain, at most, per query.
+constexpr int kCrossings = 8;
 
 }  // namespace
 
@@ -220,8 +280,8 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         } else {
           run.lo = glm::floor(centre), run.hi = run.lo + 0.5;
         }
-        run.uv = intoDomain(run.uv, run, loop);
         setPole(run);
+        startAt(run, run.uv, loop);
         if (std::none_of(mine, mine + count, [&](const Run& o) {
               return o.face == run.face && o.lo == run.lo && glm::length(o.uv - run.uv) <= 1e-12;
             }))
@@ -245,8 +305,6 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   // the sliver, ran to the vertex (0.1 off at valence 4,000). The plain Newton step comes first;
   // a refused step raises the damping (0.5, then x4: from 1e-3 by x10, runs at valence 1,000
   // spent most of their 20 iterations refused), an accepted one lowers it (/4, to 0 below 1e-3).
-  std::vector<size_t> active(runs.size());
-  for (size_t j = 0; j < runs.size(); ++j) active[j] = j;
   struct State {
     bool has = false;      // f, g, H below hold the last accepted point
     double f = 0, mu = 0;  // its value; the damping (relative to the Hessian's diagonal)
@@ -254,12 +312,15 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     double huu = 0, huv = 0, hvv = 0;
     bool gaussNewton = false;  // huu, huv, hvv are the Gram matrix (the Hessian was not definite)
     double fuu = 0, fuv = 0, fvv = 0;  // the Hessian itself
+    double gram[3] = {0, 0, 0};        // and the Gram matrix (du.du, du.dv, dv.dv)
     dvec2 trialUv{0.0};
     bool newton = false;  // trialUv is an undamped step of the full (positive definite) Hessian
   };
   std::vector<State> state(runs.size());
   // Newton in (rho, theta) about the run's pole (see Run): the gradient and Hessian through
-  // the chain rule; false (nothing proposed) at the pole or where that Hessian is not definite
+  // the chain rule, or Gauss-Newton's in (rho, theta) where that Hessian is not definite (the
+  // (u, v) Gram matrix's steps crawled along the circular valley, at valence 1,000 for more
+  // than 50 iterations); false (nothing proposed) at the pole
   auto polarStep = [&](Run& run, State& st) {
     const dvec2 ab = run.axes * (run.uv - run.pole);
     const double rho = glm::length(ab);
@@ -269,19 +330,28 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     // J = d(u, v) / d(rho, theta)
     const double ju_r = sx * c, ju_t = -sx * rho * sn, jv_r = sy * sn, jv_t = sy * rho * c;
     const dvec2 g(ju_r * st.g.x + jv_r * st.g.y, ju_t * st.g.x + jv_t * st.g.y);
-    auto quad = [&](double au, double av, double bu, double bv) {
-      return au * (st.fuu * bu + st.fuv * bv) + av * (st.fuv * bu + st.fvv * bv);
+    auto quad = [](const double* m, double au, double av, double bu, double bv) {
+      return au * (m[0] * bu + m[1] * bv) + av * (m[1] * bu + m[2] * bv);
     };
-    double hrr = quad(ju_r, jv_r, ju_r, jv_r);
-    double hrt = quad(ju_r, jv_r, ju_t, jv_t) + st.g.x * (-sx * sn) + st.g.y * (sy * c);
-    double htt = quad(ju_t, jv_t, ju_t, jv_t) + st.g.x * (-sx * rho * c) + st.g.y * (-sy * rho * sn);
+    const double hessian[3] = {st.fuu, st.fuv, st.fvv};
+    double hrr = quad(hessian, ju_r, jv_r, ju_r, jv_r);
+    double hrt = quad(hessian, ju_r, jv_r, ju_t, jv_t) + st.g.x * (-sx * sn) + st.g.y * (sy * c);
+    double htt = quad(hessian, ju_t, jv_t, ju_t, jv_t) + st.g.x * (-sx * rho * c) +
+                 st.g.y * (-sy * rho * sn);
+    const bool gaussNewton = !(hrr > 0 && hrr * htt - hrt * hrt > 0);
+    if (gaussNewton) {
+      hrr = quad(st.gram, ju_r, jv_r, ju_r, jv_r);
+      hrt = quad(st.gram, ju_r, jv_r, ju_t, jv_t);
+      htt = quad(st.gram, ju_t, jv_t, ju_t, jv_t);
+    }
     hrr *= 1 + st.mu, htt *= 1 + st.mu;
     const double det = hrr * htt - hrt * hrt;
     if (!(det > 0 && hrr > 0 && std::isfinite(det))) return false;
-    const double r2 = std::max(0.0, rho - (htt * g.x - hrt * g.y) / det);
+    // (rho shrinks at most fourfold a step: a step onto the pole left the polar chart)
+    const double r2 = std::max(0.25 * rho, rho - (htt * g.x - hrt * g.y) / det);
     const double t2 = th - (hrr * g.y - hrt * g.x) / det;
     st.trialUv = intoDomain(run.pole + run.axes * (r2 * dvec2(std::cos(t2), std::sin(t2))), run, loop);
-    st.newton = st.mu == 0;
+    st.newton = st.mu == 0 && !gaussNewton;
     return true;
   };
   auto propose = [&](Run& run, State& st) {
@@ -291,17 +361,14 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     // Sides of the domain the point is on while f falls outward are held (an active set):
     // the step is Newton's along the one side left free, none at a corner. (Clipping the 2D
     // step instead slid along the side a damped fraction at a time: 20 iterations.)
-    dvec2 normals[3];
-    int held = 0;
+    detail::Side sides[3];
+    const int held = heldSides(run, st.g, loop, sides);
     const dvec2& uv = run.uv;
-    if ((uv.x <= run.lo.x && st.g.x > 0) || (uv.x >= run.hi.x && st.g.x < 0)) normals[held++] = {1, 0};
-    if ((uv.y <= run.lo.y && st.g.y > 0) || (uv.y >= run.hi.y && st.g.y < 0)) normals[held++] = {0, 1};
-    if (loop && uv.x + uv.y >= 1 - 1e-15 && st.g.x + st.g.y < 0) normals[held++] = {1, 1};
     dvec2 step(0.0);
     st.newton = false;
     if (held == 0 && run.polar && polarStep(run, st)) return;
     if (held == 1) {
-      const dvec2 t(-normals[0].y, normals[0].x);
+      const dvec2 t = along(sides[0]);
       const double tht = t.x * t.x * huu + 2 * t.x * t.y * huv + t.y * t.y * hvv;
       if (tht > 0 && std::isfinite(tht)) {
         step = t * (glm::dot(st.g, t) / tht);
@@ -320,83 +387,166 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   };
   std::vector<int32_t> af;
   std::vector<double> auv;
-  for (int it = 0; it <= settings.iterations && !active.empty(); ++it) {
-    af.resize(active.size()), auv.resize(2 * active.size());
-    for (size_t j = 0; j < active.size(); ++j) {
-      const Run& run = runs[active[j]];
-      const State& st = state[active[j]];
-      const dvec2 at = st.has ? st.trialUv : run.uv;
-      af[j] = run.face, auv[2 * j] = at.x, auv[2 * j + 1] = at.y;
+  // Newton on runs [first, end)
+  auto descend = [&](size_t first) {
+    state.resize(runs.size());
+    std::vector<size_t> active(runs.size() - first);
+    for (size_t j = first; j < runs.size(); ++j) active[j - first] = j;
+    for (int it = 0; it <= settings.iterations && !active.empty(); ++it) {
+      af.resize(active.size()), auv.resize(2 * active.size());
+      for (size_t j = 0; j < active.size(); ++j) {
+        const Run& run = runs[active[j]];
+        const State& st = state[active[j]];
+        const dvec2 at = st.has ? st.trialUv : run.uv;
+        af[j] = run.face, auv[2 * j] = at.x, auv[2 * j + 1] = at.y;
+      }
+      const Evaluation ev = evaluateWith(backend, cage, options, af.data(), auv.data(),
+                                         static_cast<int64_t>(af.size()), 2);
+      const bool last = it == settings.iterations;
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1024), [&](const auto& r) {
+        core::pollInterrupt();
+        for (size_t j = r.begin(); j < r.end(); ++j) {
+          Run& run = runs[active[j]];
+          State& st = state[active[j]];
+          const dvec3 q(points[3 * run.query], points[3 * run.query + 1], points[3 * run.query + 2]);
+          const dvec3 e = row3(ev.positions, j) - q;
+          const double f = 0.5 * glm::dot(e, e);
+          // (a rise within f's rounding, near convergence, is no reason to refuse)
+          const double noise = 1e-14 * (st.f + glm::dot(q, q));
+          if (st.has && !(f <= st.f + noise)) {  // refused: more damping, the same accepted point
+            st.mu = st.mu == 0 ? 0.5 : st.mu * 4;
+            run.done = last || st.mu > 1e12;
+            if (!run.done) propose(run, st);
+            continue;
+          }
+          const dvec2 moved = st.has ? st.trialUv - run.uv : dvec2(1.0);
+          if (st.has) run.uv = st.trialUv, st.mu = st.mu < 1e-3 ? 0 : st.mu * 0.25;
+          const dvec3 du = row3(ev.du, j), dv = row3(ev.dv, j);
+          st.has = true;
+          st.f = f;
+          st.g = dvec2(glm::dot(e, du), glm::dot(e, dv));
+          const double guu = glm::dot(du, du), guv = glm::dot(du, dv), gvv = glm::dot(dv, dv);
+          st.huu = guu + glm::dot(e, row3(ev.duu, j));
+          st.huv = guv + glm::dot(e, row3(ev.duv, j));
+          st.hvv = gvv + glm::dot(e, row3(ev.dvv, j));
+          st.fuu = st.huu, st.fuv = st.huv, st.fvv = st.hvv;
+          st.gram[0] = guu, st.gram[1] = guv, st.gram[2] = gvv;
+          st.gaussNewton = !(st.huu > 0 && st.huu * st.hvv - st.huv * st.huv > 0);
+          if (st.gaussNewton) st.huu = guu, st.huv = guv, st.hvv = gvv;
+          run.done = last || glm::length(moved) <= 1e-15;
+          if (!run.done) {
+            propose(run, st);
+            const double step = glm::length(st.trialUv - run.uv);
+            run.done = step <= 1e-15;
+            // an undamped Newton step this short is in the quadratic regime: taken, it leaves an
+            // error of the order of its square (below rounding), so it is taken unevaluated (the
+            // final evaluation below places the point) and the run ends
+            if (!run.done && st.newton && step <= 1e-8) run.uv = st.trialUv, run.done = true;
+          }
+        }
+      });
+      active.erase(std::remove_if(active.begin(), active.end(), [&](size_t j) { return runs[j].done; }),
+                   active.end());
+    }
+
+  };
+  descend(0);
+
+  // Where each run ended: distance, point, and the gradient of f there (runs [first, end));
+  // a run started off a corner ends at the corner when that is nearer.
+  std::vector<double> reach, at;
+  std::vector<dvec2> slope;
+  auto settle = [&](size_t first) {
+    std::vector<size_t> which;  // the evaluations' runs: every run's end, then the corners
+    for (size_t j = first; j < runs.size(); ++j) which.push_back(j);
+    for (size_t j = first; j < runs.size(); ++j)
+      if (runs[j].offCorner) which.push_back(j);
+    const size_t ends = runs.size() - first;
+    af.resize(which.size()), auv.resize(2 * which.size());
+    for (size_t w = 0; w < which.size(); ++w) {
+      const Run& run = runs[which[w]];
+      const dvec2 uv = w < ends ? run.uv : run.corner;
+      af[w] = run.face, auv[2 * w] = uv.x, auv[2 * w + 1] = uv.y;
     }
     const Evaluation ev = evaluateWith(backend, cage, options, af.data(), auv.data(),
-                                       static_cast<int64_t>(af.size()), 2);
-    const bool last = it == settings.iterations;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1024), [&](const auto& r) {
-      core::pollInterrupt();
-      for (size_t j = r.begin(); j < r.end(); ++j) {
-        Run& run = runs[active[j]];
-        State& st = state[active[j]];
-        const dvec3 q(points[3 * run.query], points[3 * run.query + 1], points[3 * run.query + 2]);
-        const dvec3 e = row3(ev.positions, j) - q;
-        const double f = 0.5 * glm::dot(e, e);
-        // (a rise within f's rounding, near convergence, is no reason to refuse)
-        const double noise = 1e-14 * (st.f + glm::dot(q, q));
-        if (st.has && !(f <= st.f + noise)) {  // refused: more damping, the same accepted point
-          st.mu = st.mu == 0 ? 0.5 : st.mu * 4;
-          run.done = last || st.mu > 1e12;
-          if (!run.done) propose(run, st);
-          continue;
-        }
-        const dvec2 moved = st.has ? st.trialUv - run.uv : dvec2(1.0);
-        if (st.has) run.uv = st.trialUv, st.mu = st.mu < 1e-3 ? 0 : st.mu * 0.25;
-        const dvec3 du = row3(ev.du, j), dv = row3(ev.dv, j);
-        st.has = true;
-        st.f = f;
-        st.g = dvec2(glm::dot(e, du), glm::dot(e, dv));
-        const double guu = glm::dot(du, du), guv = glm::dot(du, dv), gvv = glm::dot(dv, dv);
-        st.huu = guu + glm::dot(e, row3(ev.duu, j));
-        st.huv = guv + glm::dot(e, row3(ev.duv, j));
-        st.hvv = gvv + glm::dot(e, row3(ev.dvv, j));
-        st.fuu = st.huu, st.fuv = st.huv, st.fvv = st.hvv;
-        st.gaussNewton = !(st.huu > 0 && st.huu * st.hvv - st.huv * st.huv > 0);
-        if (st.gaussNewton) st.huu = guu, st.huv = guv, st.hvv = gvv;
-        run.done = last || glm::length(moved) <= 1e-15;
-        if (!run.done) {
-          propose(run, st);
-          const double step = glm::length(st.trialUv - run.uv);
-          run.done = step <= 1e-15;
-          // an undamped Newton step this short is in the quadratic regime: taken, it leaves an
-          // error of the order of its square (below rounding), so it is taken unevaluated (the
-          // final evaluation below places the point) and the run ends
-          if (!run.done && st.newton && step <= 1e-8) run.uv = st.trialUv, run.done = true;
-        }
+                                       static_cast<int64_t>(af.size()), 1);
+    reach.resize(runs.size()), at.resize(3 * runs.size()), slope.resize(runs.size());
+    for (size_t w = 0; w < which.size(); ++w) {
+      const size_t j = which[w];
+      Run& run = runs[j];
+      const dvec3 q(points[3 * run.query], points[3 * run.query + 1], points[3 * run.query + 2]);
+      const dvec3 p = row3(ev.positions, w), e = p - q;
+      const double d = glm::length(e);
+      if (w >= ends) {
+        if (!(d < reach[j])) continue;
+        run.uv = run.corner;
       }
-    });
-    active.erase(std::remove_if(active.begin(), active.end(), [&](size_t j) { return runs[j].done; }),
-                 active.end());
+      reach[j] = d;
+      for (int k = 0; k < 3; ++k) at[3 * j + k] = p[k];
+      slope[j] = dvec2(glm::dot(e, row3(ev.du, w)), glm::dot(e, row3(ev.dv, w)));
+    }
+  };
+  settle(0);
+  // The nearest run of each query (the first of equals).
+  std::vector<size_t> nearest(n, SIZE_MAX);
+  auto pickBest = [&](size_t first) {
+    for (size_t j = first; j < runs.size(); ++j) {
+      size_t& b = nearest[runs[j].query];
+      if (b == SIZE_MAX || reach[j] < reach[b]) b = j;
+    }
+  };
+  pickBest(0);
+
+  // A query's nearest run that ends on a side of its domain, f falling outward, continues in
+  // the domain across that side (the next sub-face of an n-gon, or the face across the cage
+  // edge): the candidate cells need not hold the answer's (sub-)face when it lies just beyond
+  // them, as near a vertex of high valence, whose sectors are slivers. Each crossing only goes
+  // downhill; a query crosses at most kCrossings times.
+  std::optional<detail::DomainCrossing> crossing;
+  std::vector<uint8_t> skip;
+  size_t from = 0;
+  for (int round = 0; round < kCrossings; ++round) {
+    const size_t first = runs.size();
+    for (int64_t i = 0; i < n; ++i) {
+      const size_t j = nearest[i];
+      if (j == SIZE_MAX || j < from) continue;  // crossed, or checked before
+      // the sides held; at a corner of the domain, both sides there (the answer may lie in
+      // any face around a cage vertex, whatever f's slope says in this face's parameters)
+      detail::Side sides[7];
+      int count = heldSides(runs[j], slope[j], loop, sides);
+      if (count == 0) continue;
+      detail::Side touched[4];
+      if (touchedSides(runs[j], runs[j].uv, loop, touched) == 2)
+        for (int k = 0; k < 2; ++k)
+          if (std::find(sides, sides + count, touched[k]) == sides + count) sides[count++] = touched[k];
+      if (!crossing) skip = unevaluableFaces(cage, options), crossing.emplace(cage, loop, skip);
+      const detail::DomainPoint here{runs[j].face, runs[j].lo, runs[j].hi, runs[j].uv};
+      for (int k = 0; k < count; ++k) {
+        detail::DomainPoint there;
+        if (!crossing->cross(here, sides[k], there)) continue;
+        Run run;
+        run.query = static_cast<int32_t>(i);
+        run.face = there.face, run.lo = there.lo, run.hi = there.hi;
+        setPole(run);
+        startAt(run, there.uv, loop);
+        runs.push_back(run);
+      }
+    }
+    if (runs.size() == first) break;
+    descend(first);
+    settle(first);
+    pickBest(first);
+    from = first;
   }
 
-  // The nearest of each query's runs.
-  af.resize(runs.size()), auv.resize(2 * runs.size());
-  for (size_t j = 0; j < runs.size(); ++j)
-    af[j] = runs[j].face, auv[2 * j] = runs[j].uv.x, auv[2 * j + 1] = runs[j].uv.y;
-  const Evaluation fin = evaluateWith(backend, cage, options, af.data(), auv.data(),
-                                      static_cast<int64_t>(af.size()), 0);
   ClosestPoints out;
   out.faces.resize(n), out.uv.resize(2 * n), out.positions.resize(3 * n), out.distances.resize(n);
-  size_t j = 0;
   for (int64_t i = 0; i < n; ++i) {
-    const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
-    size_t best = j;
-    double bestD = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < runCount[i]; ++k, ++j) {
-      const double d = glm::length(row3(fin.positions, j) - q);
-      if (d < bestD) bestD = d, best = j;
-    }
-    out.faces[i] = runs[best].face;
-    out.uv[2 * i] = runs[best].uv.x, out.uv[2 * i + 1] = runs[best].uv.y;
-    for (int k = 0; k < 3; ++k) out.positions[3 * i + k] = fin.positions[3 * best + k];
-    out.distances[i] = bestD;
+    const size_t b = nearest[i];
+    out.faces[i] = runs[b].face;
+    out.uv[2 * i] = runs[b].uv.x, out.uv[2 * i + 1] = runs[b].uv.y;
+    for (int k = 0; k < 3; ++k) out.positions[3 * i + k] = at[3 * b + k];
+    out.distances[i] = reach[b];
   }
   return out;
 }

@@ -8,5 +8,6 @@ list(APPEND LISSE_CORE_SOURCES
   limit/face_varying.cpp
   limit/tessellate.cpp
   limit/triangle_bvh.cpp
+  limit/domain_crossing.cpp
   limit/closest_point.cpp
 )
