@@ -279,7 +279,7 @@ Local bilinearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme
 //   10 (-1,2) 11 (0,2),
 // and the basis is B = C M(u,v) / 12 with M the 15 monomials u^a v^b (a + b <= 4, by degree,
 // then by falling a) and C the box spline's coefficient matrix (Stam 1998, bivariate form).
-bool regularTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
+bool closedRingTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
   const Level& L = S.L;
   if (L.faceLength(f) != 3) return false;
   const int32_t c0 = L.faceBegin(f);
@@ -319,6 +319,94 @@ bool regularTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
     G[i] = S.point(ids[i]);
   }
   return true;
+}
+
+// Loop at a smooth boundary: triangle f whose corners are each regular, interior (as above) or
+// on the boundary with three triangles and no sharp edge but its two boundary edges (the
+// crease rule, no corner sharpness). The lattice above, walked around each corner by
+// reflecting each triangle's apex through the edge it crosses (apex' = a + b - apex, in
+// lattice and in space alike); a boundary edge's missing triangle gets its phantom apex by the
+// same reflection, P = A + B - C. Applied to the phantom lattice, the interior rules give the
+// boundary ones (boundary vertex 3/4, 1/8, 1/8; boundary edge 1/2, 1/2), so the box spline
+// over it is the limit there (as Far's boundary box-spline patches). Without it a point on a
+// boundary edge stays beside the boundary at every level and walked maxDepth levels
+// (about 1 ms a point, derivatives 1e-7 off).
+bool boundaryTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
+  const Level& L = S.L;
+  if (L.faceLength(f) != 3) return false;
+  const int32_t c0 = L.faceBegin(f);
+  if (L.cornerTwin[c0] >= 0 && L.cornerTwin[c0 + 1] >= 0 && L.cornerTwin[c0 + 2] >= 0 &&
+      std::all_of(&L.cornerVert[c0], &L.cornerVert[c0] + 3,
+                  [&](int32_t V) { return L.vertRule[V] == rules::kRuleSmooth; }))
+    return false;  // no boundary at f's corners (closedRingTriangle's case)
+  // lattice (i, j) in [-1, 2]^2 -> slot, -1 outside the 12
+  static const int kSlot[4][4] = {{-1, 3, 7, 10}, {0, 4, 8, 11}, {1, 5, 9, -1}, {2, 6, -1, -1}};
+  std::array<bool, 12> set{};
+  bool consistent = true;
+  std::array<int32_t, 12> id;
+  auto place = [&](int i, int j, int32_t vertex, const Vec3& p) {
+    if (i < -1 || i > 2 || j < -1 || j > 2 || kSlot[i + 1][j + 1] < 0) return;
+    const int k = kSlot[i + 1][j + 1];
+    if (set[k]) {
+      consistent = consistent && id[k] == vertex &&
+                   (vertex >= 0 || (G[k].x == p.x && G[k].y == p.y && G[k].z == p.z));
+      return;
+    }
+    set[k] = true, id[k] = vertex, G[k] = p;
+  };
+  thread_local std::vector<int32_t> edges;
+  static const int kCorner[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+  for (int k = 0; k < 3 && consistent; ++k) {
+    const int32_t c = c0 + k, V = L.cornerVert[c];
+    if (L.vertCorner[V] < 0 || L.vertSharpness[V] > 0) return false;
+    edges.clear();
+    subdiv::vertexEdges(L, V, edges);
+    int sharp = 0;
+    for (int32_t e : edges) sharp += L.edgeSharpness[e] > 0;
+    const bool interior = L.vertRule[V] == rules::kRuleSmooth && edges.size() == 6 && sharp == 0;
+    const bool boundary = L.vertRule[V] == rules::kRuleCrease && edges.size() == 4 && sharp == 2;
+    if (!interior && !boundary) return false;
+    // the triangle at V: its corner, and the lattice places and vertices of V, next, prev
+    struct At { int i, j; int32_t v; };
+    const At pv{kCorner[k][0], kCorner[k][1], V};
+    const At pn0{kCorner[(k + 1) % 3][0], kCorner[(k + 1) % 3][1], L.cornerVert[L.next(c)]};
+    const At pp0{kCorner[(k + 2) % 3][0], kCorner[(k + 2) % 3][1], L.cornerVert[L.prev(c)]};
+    place(pn0.i, pn0.j, pn0.v, S.point(pn0.v));
+    place(pp0.i, pp0.j, pp0.v, S.point(pp0.v));
+    int faces = 1;
+    bool closed = false;
+    for (int dir = 0; dir < 2 && !closed; ++dir) {  // forward (across V -> next), then back
+      int32_t cur = c;
+      At pn = pn0, pp = pp0;
+      for (int step = 0; step < 6; ++step) {
+        const At& across = dir == 0 ? pn : pp;  // the edge crossed: V and this
+        const At& apex = dir == 0 ? pp : pn;    // reflected through it
+        const int i = pv.i + across.i - apex.i, j = pv.j + across.j - apex.j;
+        const int32_t t = L.cornerTwin[dir == 0 ? cur : L.prev(cur)];
+        if (t < 0) {  // the boundary: a phantom apex
+          place(i, j, -1, axpy(1, axpy(1, S.point(V), 1, S.point(across.v)), -1, S.point(apex.v)));
+          break;
+        }
+        if (L.faceLength(L.faceOf(t)) != 3) return false;
+        const At a{i, j, L.cornerVert[L.prev(t)]};
+        place(a.i, a.j, a.v, S.point(a.v));
+        if (dir == 0) cur = L.next(t), pp = pn, pn = a;
+        else cur = t, pn = pp, pp = a;
+        if (cur == c) {
+          closed = true;
+          break;
+        }
+        ++faces;
+      }
+    }
+    if (closed ? !interior || faces != 6 : !boundary || faces != 3) return false;
+  }
+  return consistent && std::all_of(set.begin(), set.end(), [](bool b) { return b; });
+}
+
+// Loop's regular patches: interior, or at a smooth boundary.
+bool regularTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
+  return closedRingTriangle(S, f, G) || boundaryTriangle(S, f, G);
 }
 
 constexpr int kMonoA[15] = {0, 1, 0, 2, 1, 0, 3, 2, 1, 0, 4, 3, 2, 1, 0};
@@ -655,7 +743,8 @@ struct FaceEvaluator {
                          !(rule == rules::kRuleSmooth && ne == 2) && ne > 0;
       // Where regularGrid / regularTriangle accept the sub-faces at V, the walk ends early
       const bool regular =
-          loop ? rule == rules::kRuleSmooth && nf == 6 && ne == 6
+          loop ? (rule == rules::kRuleSmooth && nf == 6 && ne == 6) ||
+                     (rule == rules::kRuleCrease && nf == 3 && ne == 4 && last - first == 3)
                : (rule == rules::kRuleSmooth && nf == 4 && ne == 4) ||
                      (rule == rules::kRuleCrease && nf == 2 && ne == 3) ||
                      (rule == rules::kRuleCrease && nf == 4 && ne == 4 && last - first == 2) ||
