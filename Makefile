@@ -17,7 +17,7 @@ test-cpp:
 	ctest --test-dir build/dev --output-on-failure
 
 test-python:
-	.venv/bin/python -m pytest -q
+	LISSE_TEST_RSS=1 .venv/bin/python -m pytest -q
 
 bench: setup
 	cmake -S . -B build/dev -DLISSE_BENCH=ON > /dev/null

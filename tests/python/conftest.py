@@ -35,6 +35,32 @@ def pytest_configure(config):
                                 f"(set LISSE_CORPUS), found {len(CORPUS_FILES)}")
 
 
+# LISSE_TEST_RSS=1: each test's peak resident memory (this process; Linux), the largest
+# printed at the end. The kernel's high-water mark is reset before each test
+# (/proc/self/clear_refs), so a test's peak is its own, not the largest so far.
+_RSS = {}
+
+
+@pytest.hookimpl(hookwrapper=True)
+def pytest_runtest_call(item):
+    watch = os.environ.get("LISSE_TEST_RSS") and Path("/proc/self/clear_refs").exists()
+    if watch:
+        Path("/proc/self/clear_refs").write_text("5")
+    yield
+    if watch:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                _RSS[item.nodeid] = int(line.split()[1]) / 1024  # MiB
+
+
+def pytest_terminal_summary(terminalreporter):
+    if _RSS:
+        top = sorted(_RSS.items(), key=lambda kv: -kv[1])[:8]
+        terminalreporter.write_line("peak resident memory per test (MiB), largest first:")
+        for nodeid, mib in top:
+            terminalreporter.write_line(f"  {mib:8.0f}  {nodeid}")
+
+
 def read_quiet(path):
     import warnings
     with warnings.catch_warnings():
