@@ -7,14 +7,14 @@
 
 namespace lisse::curves::detail {
 
-/// De Casteljau at 1/2 of h (n1 rows of dh): left and right halves, n1 rows each.
+/// De Casteljau at 1/2 of h (n1 rows of dh): left and right halves, n1 rows each. right may be
+/// h itself (halving in place); left must not overlap either. The triangle is reduced inside
+/// `right`, whose row n1-1-k is final after k steps: no scratch.
 inline void halve(const double* h, int n1, int dh, double* left, double* right) {
-  std::vector<double> w(h, h + static_cast<size_t>(n1) * dh);
+  if (right != h) std::copy(h, h + static_cast<size_t>(n1) * dh, right);
+  double* w = right;
   for (int k = 0; k < n1; ++k) {
-    for (int j = 0; j < dh; ++j) {
-      left[k * dh + j] = w[j];
-      right[(n1 - 1 - k) * dh + j] = w[(n1 - 1 - k) * dh + j];
-    }
+    for (int j = 0; j < dh; ++j) left[k * dh + j] = w[j];
     for (int i = 0; i + 1 < n1 - k; ++i)
       for (int j = 0; j < dh; ++j) w[i * dh + j] = 0.5 * (w[i * dh + j] + w[(i + 1) * dh + j]);
   }

@@ -11,65 +11,93 @@
 #include <glm/glm.hpp>
 
 #include "bezier_detail.hpp"
+#include "piece_evaluator.hpp"
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/knots.hpp"
 
 namespace lisse::curves {
 namespace {
 
-/// The Bézier pieces of one curve met in the subdivision, in one flat pool (no allocation per
-/// piece): homogeneous points, and cached per piece its parameter interval, control-point box
-/// and whether it is flat (control points within flatTol of the chord).
+/// The Bézier pieces of one curve met in the subdivision, in flat pools that grow by whole
+/// pieces (no allocation per piece once they have grown): homogeneous points, projected points,
+/// and cached per piece its parameter interval, control-point box and whether it is flat
+/// (control points within flatTol of the chord) or straight (within 1 % of it).
 struct Pool {
-  int n1, dh, d;
-  bool rational;
+  int n1 = 0, dh = 0, d = 0;
+  bool rational = false;
   double flatTol = 0;
-  std::vector<double> h, box;  // pieces by n1*dh; pieces by 2d (lo, hi)
-  std::vector<double> t0, t1;
-  std::vector<char> flat, straight;  // flat: within flatTol; straight: within 1 % of the chord
-  std::vector<double> chord;          // pieces by d: last - first control point
-  std::vector<double> scratch;
+  struct Info {
+    double t0, t1;
+    bool flat, straight;
+  };
+  std::vector<double> h, proj, box;  // pieces by n1*dh; by n1*d; by 2d (lo, hi)
+  std::vector<Info> info;
 
-  size_t size() const { return t0.size(); }
-  const double* points(size_t i) const { return &h[i * n1 * dh]; }
-  size_t add(const double* hp, double a, double b) {
+  Pool() = default;
+  Pool(int n1_, int dh_, int d_, bool rational_, double flatTol_)
+      : n1(n1_), dh(dh_), d(d_), rational(rational_), flatTol(flatTol_) {
+    // Room for the pieces a typical pair of curves meets, so the pools rarely grow.
+    constexpr size_t kTypical = 64;
+    h.reserve(kTypical * n1 * dh);
+    proj.reserve(kTypical * n1 * d);
+    box.reserve(kTypical * 2 * d);
+    info.reserve(kTypical);
+  }
+
+  size_t size() const { return info.size(); }
+  size_t hStride() const { return static_cast<size_t>(n1) * dh; }
+  size_t pStride() const { return static_cast<size_t>(n1) * d; }
+  const double* points(size_t i) const { return &h[i * hStride()]; }
+  /// Projected control points of piece i (n1 by d).
+  const double* projected(size_t i) const { return &proj[i * pStride()]; }
+  double t0(size_t i) const { return info[i].t0; }
+  double t1(size_t i) const { return info[i].t1; }
+  /// Adds a piece whose homogeneous points are already the last n1*dh values of h.
+  size_t describe(double a, double b) {
     const size_t i = size();
-    h.insert(h.end(), hp, hp + static_cast<size_t>(n1) * dh);
-    t0.push_back(a);
-    t1.push_back(b);
-    scratch.resize(static_cast<size_t>(n1) * d);
-    detail::project(hp, n1, dh, rational, scratch.data());
+    proj.resize(proj.size() + pStride());
+    double* P = &proj[i * pStride()];
+    detail::project(points(i), n1, dh, rational, P);
     for (int k = 0; k < d; ++k) {
-      double lo = INFINITY, hi = -INFINITY;
-      for (int j = 0; j < n1; ++j) lo = std::min(lo, scratch[j * d + k]), hi = std::max(hi, scratch[j * d + k]);
+      double lo = P[k], hi = P[k];
+      for (int j = 1; j < n1; ++j) lo = std::min(lo, P[j * d + k]), hi = std::max(hi, P[j * d + k]);
       box.push_back(lo);
       box.push_back(hi);
     }
-    const double deviation = detail::chordDeviation(scratch.data(), n1, d);
-    flat.push_back(deviation <= flatTol);
+    const double deviation = detail::chordDeviation(P, n1, d);
     double length2 = 0.0;
     for (int k = 0; k < d; ++k) {
-      const double c = scratch[(n1 - 1) * d + k] - scratch[k];
-      chord.push_back(c);
+      const double c = P[(n1 - 1) * d + k] - P[k];
       length2 += c * c;
     }
-    straight.push_back(deviation <= 1e-2 * std::sqrt(length2));
+    info.push_back({a, b, deviation <= flatTol, deviation <= 1e-2 * std::sqrt(length2)});
     return i;
   }
-  std::pair<size_t, size_t> halve(size_t i) {
-    std::vector<double> l(static_cast<size_t>(n1) * dh), r(l.size());
-    detail::halve(points(i), n1, dh, l.data(), r.data());
-    const double a = t0[i], b = t1[i], m = (a + b) / 2;
-    const size_t li = add(l.data(), a, m);
-    return {li, add(r.data(), m, b)};
+  size_t add(const double* hp, double a, double b) {
+    h.insert(h.end(), hp, hp + hStride());
+    return describe(a, b);
   }
-  /// End points (projected) of piece i.
-  void ends(size_t i, double* first, double* last) const {
-    const double* p = points(i);
-    for (int k = 0; k < d; ++k) {
-      first[k] = rational ? p[k] / p[d] : p[k];
-      last[k] = rational ? p[(n1 - 1) * dh + k] / p[(n1 - 1) * dh + d] : p[(n1 - 1) * dh + k];
-    }
+  std::pair<size_t, size_t> halve(size_t i) {
+    const size_t first = size();
+    h.resize(h.size() + 2 * hStride());
+    // left and right written straight into their slots (the resize may have moved h)
+    detail::halve(&h[i * hStride()], n1, dh, &h[first * hStride()], &h[(first + 1) * hStride()]);
+    const double a = info[i].t0, b = info[i].t1, m = (a + b) / 2;
+    describe(a, m);
+    describe(m, b);
+    return {first, first + 1};
+  }
+  /// Last minus first projected control point of piece i, coordinate k.
+  double chord(size_t i, int k) const {
+    const double* P = projected(i);
+    return P[(n1 - 1) * d + k] - P[k];
+  }
+  /// Drops the pieces from the n-th on.
+  void trim(size_t n) {
+    h.resize(n * hStride());
+    proj.resize(n * pStride());
+    box.resize(n * 2 * d);
+    info.resize(n);
   }
 };
 
@@ -82,20 +110,42 @@ struct Overlap {
 };
 
 bool boxesApart(const Pool& A, size_t x, const Pool& B, size_t y, double slack) {
-  for (int k = 0; k < A.d; ++k) {
-    const double xl = A.box[2 * (x * A.d + k)], xh = A.box[2 * (x * A.d + k) + 1];
-    const double yl = B.box[2 * (y * B.d + k)], yh = B.box[2 * (y * B.d + k) + 1];
-    if (xl > yh + slack || yl > xh + slack) return true;
-  }
+  const double* bx = &A.box[2 * x * A.d];
+  const double* by = &B.box[2 * y * B.d];
+  for (int k = 0; k < A.d; ++k)
+    if (bx[2 * k] > by[2 * k + 1] + slack || by[2 * k] > bx[2 * k + 1] + slack) return true;
   return false;
+}
+
+/// In the plane: whether the control points of y all lie beyond slack on one side of the band
+/// along the chord of x that holds x's control points (its fat line). The convex hulls, hence
+/// the pieces, are then apart, also where their axis-aligned boxes overlap (slanted pieces).
+bool fatLineApart(const Pool& A, size_t x, const Pool& B, size_t y, double slack) {
+  const double* P = A.projected(x);
+  const double* Q = B.projected(y);
+  const glm::dvec2 p0(P[0], P[1]), chord = glm::dvec2(P[2 * (A.n1 - 1)], P[2 * (A.n1 - 1) + 1]) - p0;
+  const double length = glm::length(chord);
+  if (!(length > 0)) return false;
+  const glm::dvec2 normal = glm::dvec2(-chord.y, chord.x) / length;
+  double lo = 0.0, hi = 0.0;  // the chord's ends are on the line
+  for (int j = 1; j + 1 < A.n1; ++j) {
+    const double h = glm::dot(normal, glm::dvec2(P[2 * j], P[2 * j + 1]) - p0);
+    lo = std::min(lo, h), hi = std::max(hi, h);
+  }
+  bool below = true, above = true;
+  for (int j = 0; j < B.n1 && (below || above); ++j) {
+    const double h = glm::dot(normal, glm::dvec2(Q[2 * j], Q[2 * j + 1]) - p0);
+    below = below && h < lo - slack;
+    above = above && h > hi + slack;
+  }
+  return below || above;
 }
 
 /// Parameters (su, tv) in [0, 1]^2 of the closest approach of the chords of x and y.
 glm::dvec2 chordSeed(const Pool& A, size_t x, const Pool& B, size_t y) {
   const int d = A.d;
-  std::vector<double> p0(d), p1(d), q0(d), q1(d);
-  A.ends(x, p0.data(), p1.data());
-  B.ends(y, q0.data(), q1.data());
+  const double *p0 = A.projected(x), *p1 = p0 + (A.n1 - 1) * d;
+  const double *q0 = B.projected(y), *q1 = q0 + (B.n1 - 1) * d;
   double uu = 0, uv = 0, vv = 0, ur = 0, vr = 0;
   for (int k = 0; k < d; ++k) {
     const double u = p1[k] - p0[k], v = q1[k] - q0[k], r = q0[k] - p0[k];
@@ -130,8 +180,8 @@ struct Problem {
     keep = tolerance * std::max(scale, 1.0);
     merge = std::sqrt(tolerance);
     const double flatTol = 1e-3 * std::sqrt(tolerance) * scale;
-    pa = Pool{a.degree + 1, a.homogeneousDim(), d, a.rational(), flatTol, {}, {}, {}, {}, {}, {}, {}, {}};
-    pb = Pool{b.degree + 1, b.homogeneousDim(), d, b.rational(), flatTol, {}, {}, {}, {}, {}, {}, {}, {}};
+    pa = Pool(a.degree + 1, a.homogeneousDim(), d, a.rational(), flatTol);
+    pb = Pool(b.degree + 1, b.homogeneousDim(), d, b.rational(), flatTol);
     piecesA = pieces(a, pa);
     piecesB = pieces(b, pb);
   }
@@ -147,23 +197,21 @@ struct Problem {
     return bz.size();
   }
 
+  /// Whether x and y are apart: their boxes, or in the plane their fat lines either way.
+  bool apart(size_t x, size_t y, double slack) const {
+    if (boxesApart(pa, x, pb, y, slack)) return true;
+    return a.dim == 2 && (fatLineApart(pa, x, pb, y, slack) || fatLineApart(pb, y, pa, x, slack));
+  }
+
   /// Seeds (s, t) from the subdivision; false when it stopped at `budget` pairs.
   bool subdivide(const std::vector<Overlap>& overlaps, size_t budget, std::vector<glm::dvec2>& seeds) {
     const double slack = 1e-9 * scale;
     struct Pair { size_t x, y; int depth; };
     // Pieces made by an earlier run are dropped (the pools keep only the curves' own pieces).
-    auto trim = [](Pool& p, size_t n) {
-      p.h.resize(n * p.n1 * p.dh);
-      p.box.resize(n * 2 * p.d);
-      p.t0.resize(n);
-      p.t1.resize(n);
-      p.flat.resize(n);
-      p.straight.resize(n);
-      p.chord.resize(n * p.d);
-    };
-    trim(pa, piecesA);
-    trim(pb, piecesB);
+    pa.trim(piecesA);
+    pb.trim(piecesB);
     std::vector<Pair> stack;
+    stack.reserve(64);
     for (size_t x = 0; x < piecesA; ++x)
       for (size_t y = 0; y < piecesB; ++y) stack.push_back({x, y, 0});
     size_t processed = 0;
@@ -171,20 +219,21 @@ struct Problem {
       const Pair pr = stack.back();
       stack.pop_back();
       if (++processed > budget) return false;
-      if (boxesApart(pa, pr.x, pb, pr.y, slack)) continue;
+      if (apart(pr.x, pr.y, slack)) continue;
+      const Pool::Info &ix = pa.info[pr.x], &iy = pb.info[pr.y];
       if (std::any_of(overlaps.begin(), overlaps.end(), [&](const Overlap& o) {
-            return o.contains(pa.t0[pr.x], pa.t1[pr.x], pb.t0[pr.y], pb.t1[pr.y], merge);
+            return o.contains(ix.t0, ix.t1, iy.t0, iy.t1, merge);
           }))
         continue;
-      const bool xf = pa.flat[pr.x], yf = pb.flat[pr.y];
+      const bool xf = ix.flat, yf = iy.flat;
       if ((xf && yf) || pr.depth >= maxDepth || crossing(pr.x, pr.y)) {
         const glm::dvec2 st = chordSeed(pa, pr.x, pb, pr.y);
-        seeds.emplace_back(pa.t0[pr.x] + st.x * (pa.t1[pr.x] - pa.t0[pr.x]),
-                           pb.t0[pr.y] + st.y * (pb.t1[pr.y] - pb.t0[pr.y]));
+        seeds.emplace_back(ix.t0 + st.x * (ix.t1 - ix.t0), iy.t0 + st.y * (iy.t1 - iy.t0));
         continue;
       }
       size_t xs[2] = {pr.x, pr.x}, ys[2] = {pr.y, pr.y};
       const int nx = xf ? 1 : 2, ny = yf ? 1 : 2;
+      // (ix, iy are not used past here: halving may move the pools' storage)
       if (!xf) std::tie(xs[0], xs[1]) = pa.halve(pr.x);
       if (!yf) std::tie(ys[0], ys[1]) = pb.halve(pr.y);
       for (int i = 0; i < nx; ++i)
@@ -202,10 +251,10 @@ struct Problem {
   /// Two nearly straight pieces whose chords cross at more than ~11 degrees meet at most once,
   /// near the chords' crossing: Gauss-Newton converges from there, no need to subdivide on.
   bool crossing(size_t x, size_t y) const {
-    if (!pa.straight[x] || !pb.straight[y]) return false;
+    if (!pa.info[x].straight || !pb.info[y].straight) return false;
     double uu = 0, vv = 0, uv = 0;
     for (int k = 0; k < a.dim; ++k) {
-      const double u = pa.chord[x * a.dim + k], v = pb.chord[y * a.dim + k];
+      const double u = pa.chord(x, k), v = pb.chord(y, k);
       uu += u * u, vv += v * v, uv += u * v;
     }
     return uu > 0 && vv > 0 && uv * uv <= 0.96 * uu * vv;  // sin^2(angle) >= 0.04
@@ -257,10 +306,11 @@ struct Problem {
   /// Gauss-Newton with a tiny Levenberg term (singular at tangencies), then filtering/merging.
   Intersections refine(const std::vector<glm::dvec2>& seeds, const std::vector<Overlap>& overlaps) {
     const int d = a.dim;
-    CurveEvaluator ea(a), eb(b);
+    detail::PieceEvaluator ea(a), eb(b);
     std::vector<double> A(2 * static_cast<size_t>(d)), B(2 * static_cast<size_t>(d));
-    struct Hit { double s, t; std::vector<double> p; };
+    struct Hit { double s, t; size_t p; };  // p: where its point starts in `points`
     std::vector<Hit> hits;
+    std::vector<double> points;
     // Seeds closer than the merge distance in both parameters refine to one answer: keep one.
     std::vector<glm::dvec2> unique = seeds;
     std::sort(unique.begin(), unique.end(), [](glm::dvec2 p, glm::dvec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); });
@@ -298,16 +348,19 @@ struct Problem {
       if (std::any_of(overlaps.begin(), overlaps.end(),
                       [&](const Overlap& o) { return o.contains(s, s, t, t, merge); }))
         continue;
-      hits.push_back({s, t, std::vector<double>(A.begin(), A.begin() + d)});
+      hits.push_back({s, t, points.size()});
+      points.insert(points.end(), A.begin(), A.begin() + d);
     }
     std::stable_sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.s < y.s; });
     Intersections out;
     std::vector<size_t> kept;
     for (size_t i = 0; i < hits.size(); ++i) {
+      const double* p = &points[hits[i].p];
       // Same parameters, or the same point (a closed curve's seam gives two parameters).
       const bool dup = std::any_of(kept.begin(), kept.end(), [&](size_t j) {
+        const double* q = &points[hits[j].p];
         double dist = 0.0;
-        for (int k = 0; k < d; ++k) dist += (hits[i].p[k] - hits[j].p[k]) * (hits[i].p[k] - hits[j].p[k]);
+        for (int k = 0; k < d; ++k) dist += (p[k] - q[k]) * (p[k] - q[k]);
         return (std::abs(hits[i].s - hits[j].s) < merge && std::abs(hits[i].t - hits[j].t) < merge) ||
                std::sqrt(dist) < merge * scale;
       });
@@ -315,7 +368,7 @@ struct Problem {
       kept.push_back(i);
       out.s.push_back(hits[i].s);
       out.t.push_back(hits[i].t);
-      out.points.insert(out.points.end(), hits[i].p.begin(), hits[i].p.end());
+      out.points.insert(out.points.end(), p, p + d);
     }
     for (const Overlap& o : overlaps) out.overlaps.insert(out.overlaps.end(), {o.s0, o.s1, o.t0, o.t1});
     return out;
