@@ -26,6 +26,10 @@ using OptArray = std::optional<CArray<double>>;
 void need(bool ok, const std::string& msg) {
   if (!ok) throw std::invalid_argument(msg);
 }
+// A literal message stays a pointer until it is needed (no string made per call).
+void need(bool ok, const char* msg) {
+  if (!ok) throw std::invalid_argument(msg);
+}
 
 curves::Curve curveOf(const CArray<double>& ctrl, const OptArray& w, const OptArray& knots, int degree) {
   need(ctrl.ndim() == 2 && ctrl.shape(0) > 0 && ctrl.shape(1) > 0,
@@ -34,14 +38,17 @@ curves::Curve curveOf(const CArray<double>& ctrl, const OptArray& w, const OptAr
   const int n = int(ctrl.shape(0)), d = int(ctrl.shape(1));
   if (w) need(w->ndim() == 1 && w->shape(0) == ctrl.shape(0), "weights: expected one per control point");
   const double* wp = w ? w->data() : nullptr;
+  // (the messages made only on failure: this runs for every curve of every call)
   if (!knots) {
-    need(degree == n - 1, "degree: a Bézier curve of " + std::to_string(n) + " points has degree " +
-                              std::to_string(n - 1));
+    if (degree != n - 1)
+      throw std::invalid_argument("degree: a Bézier curve of " + std::to_string(n) + " points has degree " +
+                                  std::to_string(n - 1));
     return curves::Curve::bezier(ctrl.data(), n, d, wp);
   }
   need(knots->ndim() == 1, "knots: expected a 1-D array");
-  need(knots->shape(0) == size_t(n) + degree + 1,
-       "knots: expected " + std::to_string(n + degree + 1) + " knots, got " + std::to_string(knots->shape(0)));
+  if (knots->shape(0) != size_t(n) + degree + 1)
+    throw std::invalid_argument("knots: expected " + std::to_string(n + degree + 1) + " knots, got " +
+                                std::to_string(knots->shape(0)));
   return curves::Curve::bspline(ctrl.data(), n, d, knots->data(), degree, wp);
 }
 
@@ -247,6 +254,9 @@ void bindCurveGeometry(nb::module_& m) {
             rows[i * cols + 1] = r.t[i];
             std::copy(r.points.begin() + i * a.dim, r.points.begin() + (i + 1) * a.dim, rows.begin() + i * cols + 2);
           }
+          // No overlaps (the usual case): None, for which Python makes the empty array at
+          // less cost than a second array crossing the boundary.
+          if (r.overlaps.empty()) return nb::make_tuple(array2(std::move(rows), cols), nb::none());
           return nb::make_tuple(array2(std::move(rows), cols), array2(std::move(r.overlaps), 4));
         },
         "a_control_points"_a, "b_control_points"_a, nb::kw_only(), "a_weights"_a.none(),

@@ -57,6 +57,8 @@ def _warn_clamped(asked, used, what):
 
 
 def _tolerance(tolerance):
+    if type(tolerance) is float and tolerance > 0:  # the usual case, without the ABC check
+        return tolerance
     tolerance = real_number(tolerance, "tolerance")
     if not tolerance > 0:
         raise ValueError(f"tolerance must be > 0, got {tolerance}")
@@ -753,13 +755,19 @@ class Intersections(tuple):
     curves coincide (t1 < t0 when b runs the other way); points inside them are not repeated."""
 
     def __new__(cls, s, t, points, overlaps):
-        self = super().__new__(cls, (s, t, points))
-        self.overlaps = overlaps
-        return self
+        return _intersections(cls, s, t, points, overlaps)
 
     s = property(lambda self: self[0])
     t = property(lambda self: self[1])
     points = property(lambda self: self[2])
+
+
+def _intersections(cls, s, t, points, overlaps):
+    # tuple's own constructor, called directly: `intersect` makes one per call, and the
+    # Python-level __new__ with super() costs as much as a small intersection
+    self = tuple.__new__(cls, (s, t, points))
+    self.overlaps = overlaps
+    return self
 
 
 def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
@@ -788,7 +796,9 @@ def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
     rows, overlaps = _k.intersect(P, Q, a_weights=w, a_knots=U, a_degree=p, b_weights=v,
                                   b_knots=V, b_degree=q, tolerance=tol, max_depth=max_depth,
                                   max_pairs=max_pairs)
-    return Intersections(rows[:, 0], rows[:, 1], rows[:, 2:], overlaps)
+    if overlaps is None:  # none found: an empty array made here costs less than an export
+        overlaps = np.empty((0, 4))
+    return _intersections(Intersections, rows[:, 0], rows[:, 1], rows[:, 2:], overlaps)
 
 
 # --------------------------------------------------------------------------------- continuity

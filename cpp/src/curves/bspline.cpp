@@ -32,48 +32,57 @@ std::vector<double> binomialRow(int n) {
 
 }  // namespace detail
 
-void validateKnots(const double* U, int nKnots, int nCtrl, int p, const char* name) {
+namespace {
+
+/// Throws std::invalid_argument with what `write` puts into a stream (17 digits). The stream is
+/// made on the error path only: validateKnots runs for every curve made, and a stream costs
+/// more than the checks.
+template <class Write>
+[[noreturn]] void refuse(Write write) {
   std::ostringstream s;
   s.precision(17);
-  if (p < 0 || p > kMaxDegree) {
-    s << "degree = " << p << " must be in [0, " << kMaxDegree << "]";
-    throw std::invalid_argument(s.str());
-  }
-  if (nCtrl < p + 1) {
-    s << "control_points: a degree-" << p << " B-spline needs at least " << p + 1
-      << " control points, got " << nCtrl;
-    throw std::invalid_argument(s.str());
-  }
-  if (nKnots != nCtrl + p + 1) {
-    s << name << ": expected " << nCtrl + p + 1 << " knots (control points " << nCtrl
-      << " + degree " << p << " + 1), got " << nKnots;
-    throw std::invalid_argument(s.str());
-  }
+  write(s);
+  throw std::invalid_argument(s.str());
+}
+
+}  // namespace
+
+void validateKnots(const double* U, int nKnots, int nCtrl, int p, const char* name) {
+  if (p < 0 || p > kMaxDegree)
+    refuse([&](std::ostream& s) { s << "degree = " << p << " must be in [0, " << kMaxDegree << "]"; });
+  if (nCtrl < p + 1)
+    refuse([&](std::ostream& s) {
+      s << "control_points: a degree-" << p << " B-spline needs at least " << p + 1
+        << " control points, got " << nCtrl;
+    });
+  if (nKnots != nCtrl + p + 1)
+    refuse([&](std::ostream& s) {
+      s << name << ": expected " << nCtrl + p + 1 << " knots (control points " << nCtrl
+        << " + degree " << p << " + 1), got " << nKnots;
+    });
   int run = 1;
   for (int i = 0; i < nKnots; ++i) {
-    if (!std::isfinite(U[i])) {
-      s << name << "[" << i << "] = " << U[i] << " is not finite";
-      throw std::invalid_argument(s.str());
-    }
+    if (!std::isfinite(U[i]))
+      refuse([&](std::ostream& s) { s << name << "[" << i << "] = " << U[i] << " is not finite"; });
     if (i > 0) {
-      if (U[i] < U[i - 1]) {
-        s << name << " must be non-decreasing: " << name << "[" << i << "] = " << U[i] << " < "
-          << name << "[" << i - 1 << "] = " << U[i - 1];
-        throw std::invalid_argument(s.str());
-      }
+      if (U[i] < U[i - 1])
+        refuse([&](std::ostream& s) {
+          s << name << " must be non-decreasing: " << name << "[" << i << "] = " << U[i] << " < "
+            << name << "[" << i - 1 << "] = " << U[i - 1];
+        });
       run = U[i] == U[i - 1] ? run + 1 : 1;
-      if (run > p + 1) {
-        s << name << ": the knot " << U[i] << " repeats " << run << " times (at most degree + 1 = "
-          << p + 1 << ")";
-        throw std::invalid_argument(s.str());
-      }
+      if (run > p + 1)
+        refuse([&](std::ostream& s) {
+          s << name << ": the knot " << U[i] << " repeats " << run
+            << " times (at most degree + 1 = " << p + 1 << ")";
+        });
     }
   }
-  if (!(U[p] < U[nCtrl])) {
-    s << name << ": the domain [" << name << "[" << p << "], " << name << "[" << nCtrl
-      << "]] = [" << U[p] << ", " << U[nCtrl] << "] is empty";
-    throw std::invalid_argument(s.str());
-  }
+  if (!(U[p] < U[nCtrl]))
+    refuse([&](std::ostream& s) {
+      s << name << ": the domain [" << name << "[" << p << "], " << name << "[" << nCtrl
+        << "]] = [" << U[p] << ", " << U[nCtrl] << "] is empty";
+    });
 }
 
 int findSpan(const double* U, int nCtrl, int p, double u, int hint) {

@@ -305,6 +305,9 @@ struct Problem {
 
   /// Gauss-Newton with a tiny Levenberg term (singular at tangencies), then filtering/merging.
   Intersections refine(const std::vector<glm::dvec2>& seeds, const std::vector<Overlap>& overlaps) {
+    Intersections out;
+    for (const Overlap& o : overlaps) out.overlaps.insert(out.overlaps.end(), {o.s0, o.s1, o.t0, o.t1});
+    if (seeds.empty()) return out;  // (most pairs of curves apart end here: no evaluators made)
     const int d = a.dim;
     detail::PieceEvaluator ea(a), eb(b);
     std::vector<double> A(2 * static_cast<size_t>(d)), B(2 * static_cast<size_t>(d));
@@ -352,7 +355,6 @@ struct Problem {
       points.insert(points.end(), A.begin(), A.begin() + d);
     }
     std::stable_sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.s < y.s; });
-    Intersections out;
     std::vector<size_t> kept;
     for (size_t i = 0; i < hits.size(); ++i) {
       const double* p = &points[hits[i].p];
@@ -370,7 +372,6 @@ struct Problem {
       out.t.push_back(hits[i].t);
       out.points.insert(out.points.end(), p, p + d);
     }
-    for (const Overlap& o : overlaps) out.overlaps.insert(out.overlaps.end(), {o.s0, o.s1, o.t0, o.t1});
     return out;
   }
 };

@@ -17,6 +17,10 @@ class PieceEvaluator {
  public:
   explicit PieceEvaluator(const Curve& c)
       : n_(c.degree), d_(c.dim), dh_(c.homogeneousDim()), rational_(c.rational()), breaks_(c.breaks()) {
+    const size_t pieces = breaks_.size() - 1, n = static_cast<size_t>(n_);
+    h0_.reserve(pieces * (n + 1) * dh_);
+    h1_.reserve(pieces * n * dh_);
+    if (n_ >= 1) h2_.reserve(pieces * (n - 1) * dh_);
     // A Bézier curve is its own single piece (no knot insertion to find it).
     if (c.isBezier()) {
       addPiece(c.homogeneous());
