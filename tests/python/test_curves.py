@@ -470,6 +470,49 @@ def test_intersections_with_known_answers():
     np.testing.assert_allclose(np.sort(p[:, 0]), [-1, 0, 1], atol=1e-12)
 
 
+def test_intersections_of_random_cubics_match_bezier():
+    # The benchmark's workload (random cubic pairs in the unit square) against bezier's own
+    # Curve.intersect: the same number of intersections per pair, the same parameters, and
+    # each point on both curves as bezier evaluates them.
+    import bezier
+    rng = np.random.default_rng(2026)
+    total = 0
+    for _ in range(300):
+        a, b = rng.random((4, 2)), rng.random((4, 2))
+        A = bezier.Curve(np.asfortranarray(a.T), degree=3)
+        B = bezier.Curve(np.asfortranarray(b.T), degree=3)
+        ref = A.intersect(B)
+        ref = ref[:, np.argsort(ref[0])]
+        r = C.intersect(C.Bezier(a), C.Bezier(b))
+        assert len(r.s) == ref.shape[1] and len(r.overlaps) == 0
+        np.testing.assert_allclose(r.s, ref[0], atol=1e-10)
+        np.testing.assert_allclose(r.t, ref[1], atol=1e-10)
+        if len(r.s):
+            np.testing.assert_allclose(r.points, A.evaluate_multi(np.ascontiguousarray(r.s)).T, atol=1e-12)
+            np.testing.assert_allclose(r.points, B.evaluate_multi(np.ascontiguousarray(r.t)).T, atol=1e-10)
+        total += len(r.s)
+    assert total > 200  # the pairs do cross (about 0.9 intersections per pair)
+
+
+def test_intersections_tangent_and_near_tangent():
+    # Closed forms. The parabola y = x^2 (x in [-1, 1]) against the lines y = c: tangent at c = 0
+    # (one point), two crossings x = +-sqrt(c) for small c > 0, none for c < 0.
+    parab = C.Bezier([[-1, 1], [0, -1], [1, 1]])
+    for c in (1e-4, 1e-6):
+        s, t, p = C.intersect(parab, C.Bezier([[-2, c], [2, c]]))
+        np.testing.assert_allclose(p[:, 0], [-np.sqrt(c), np.sqrt(c)], atol=1e-12)
+    assert len(C.intersect(parab, C.Bezier([[-2, -1e-3], [2, -1e-3]])).s) == 0
+    # Two cubics touching: y = (x - 1/2)^3 + 2 x and y = 2 x meet only where the cubic term
+    # vanishes, a triple root at x = 1/2 (crossing, but with the tangents equal there).
+    P = np.polynomial.polynomial
+    x = np.array([0.0, 1.0])
+    y = P.polyadd(P.polypow([-0.5, 1.0], 3), [0, 2])
+    cubic = C.Bezier.from_power(np.column_stack([np.r_[x, 0, 0], y]))
+    s, t, p = C.intersect(cubic, C.Bezier([[0, 0], [1, 2]]))
+    assert len(s) == 1
+    np.testing.assert_allclose(p[0], [0.5, 1.0], atol=1e-4)
+
+
 def test_continuity_report():
     rng = np.random.default_rng(13)
     c = C.BSpline(rng.normal(size=(7, 2)), C.uniform_knots(7, 3), 3)
