@@ -16,7 +16,7 @@ import sys
 
 import numpy as np
 
-from bench_common import best, cpu_seconds, row
+from bench_common import best, best_wall_cpu, cpu_seconds, row
 from lisse import curves as C
 from lisse import svg
 
@@ -42,9 +42,16 @@ def main(quick=False):
     ref = [theirs_c[i][0].intersect(theirs_c[i][1]).shape[1] for i in range(len(pairs))]
     print(f"  intersections found: ours {sum(found)}, bezier {sum(ref)}; pairs that differ: "
           f"{sum(x != y for x, y in zip(found, ref))} of {len(pairs)}")
-    t_ours = best(lambda: [C.intersect(a, b) for a, b in ours_c], 3)[0]
-    t_ref = best(lambda: [a.intersect(b) for a, b in theirs_c], 3)[0]
-    row(f"intersect, {len(pairs)} random cubic pairs", t_ours, t_ref, 0.5)
+    # Interleaved rounds (ours, theirs, ours, ...): on a shared machine a burst of load then
+    # slows both sides alike; the best wall and the best CPU time of each side are kept.
+    wall, cpu = [float("inf")] * 2, [float("inf")] * 2
+    for _ in range(5):
+        for k, fn in enumerate((lambda: [C.intersect(a, b) for a, b in ours_c],
+                                lambda: [a.intersect(b) for a, b in theirs_c])):
+            w, c, _ = best_wall_cpu(fn, 1)
+            wall[k], cpu[k] = min(wall[k], w), min(cpu[k], c)
+    row(f"intersect, {len(pairs)} random cubic pairs (wall)", wall[0], wall[1], 0.5)
+    row(f"intersect, {len(pairs)} random cubic pairs (CPU)", cpu[0], cpu[1], 0.5)
 
     from scipy.interpolate import insert, make_interp_spline
     from scipy.interpolate import BSpline as SciBSpline
