@@ -61,6 +61,28 @@ def test_overlap_of_a_curve_with_itself_is_one_interval():
         np.testing.assert_allclose(r.overlaps, [[lo, hi, lo, hi]], atol=1e-9)
 
 
+def test_overlaps_the_subdivision_budget_does_not_reveal():
+    # Nearly straight stretches turn flat after few halvings, so coincidence there never
+    # exhausts the subdivision's budget: two lines on one line (closed form: the shared
+    # stretch), and a quadratic whose control points are nearly collinear, so that it runs out
+    # and folds back along itself, against itself (the whole domain, no point cloud).
+    line = C.Bezier([[0, 0], [1, 1]])
+    r = C.intersect(line, line)
+    assert len(r.s) == 0
+    np.testing.assert_allclose(r.overlaps, [[0, 1, 0, 1]], atol=1e-12)
+    long = C.Bezier([[0, 0], [2, 2]])
+    np.testing.assert_allclose(C.intersect(long, C.Bezier([[1, 1], [3, 3]])).overlaps,
+                               [[0.5, 1, 0, 0.5]], atol=1e-12)
+    np.testing.assert_allclose(C.intersect(long, C.Bezier([[3, 3], [1, 1]])).overlaps,
+                               [[0.5, 1, 1, 0.5]], atol=1e-12)
+    fold = C.Bezier([[0.94489408655420648, 0.066730884626301959],
+                     [0.051624437336696853, 0.40540248585901062],
+                     [0.28302410500844238, 0.3176588367551178]])
+    r = C.intersect(fold, fold)
+    assert len(r.s) == 0
+    np.testing.assert_allclose(r.overlaps, [[0, 1, 0, 1]], atol=1e-9)
+
+
 def test_partial_and_reversed_overlaps():
     c = C.Bezier([[0, 0], [1, 3], [2, -3], [3, 0]])
     mid = c.segment(0.2, 0.7)  # de Casteljau: the same points over [0.2, 0.7]

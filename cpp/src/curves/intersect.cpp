@@ -165,6 +165,7 @@ struct Problem {
   size_t maxPairs;
   Pool pa, pb;
   size_t piecesA = 0, piecesB = 0;
+  bool flatAlongside = false;  // the subdivision met flat pieces that do not cross
 
   Problem(const Curve& A, const Curve& B, double tol, int depth, size_t pairs)
       : a(A), b(B), tolerance(tol), maxDepth(depth), maxPairs(pairs) {
@@ -227,6 +228,9 @@ struct Problem {
         continue;
       const bool xf = ix.flat, yf = iy.flat;
       if ((xf && yf) || pr.depth >= maxDepth || crossing(pr.x, pr.y)) {
+        // Flat pieces side by side: a tangency, or coincident stretches that stay under the
+        // budget (two equal lines meet here at depth 0).
+        if (xf && yf && !crossing(pr.x, pr.y)) flatAlongside = true;
         const glm::dvec2 st = chordSeed(pa, pr.x, pb, pr.y);
         seeds.emplace_back(ix.t0 + st.x * (ix.t1 - ix.t0), iy.t0 + st.y * (iy.t1 - iy.t0));
         continue;
@@ -287,10 +291,21 @@ struct Problem {
       for (int k = 0; k < 5; ++k) ea.point(s0 + fractions[k] * (s1 - s0), &pts[k * d]);
       const ClosestPoints mid = closestPoints(b, pts.data(), 5);
       if (*std::max_element(mid.distance.begin(), mid.distance.end()) > keep) continue;
-      ea.point(s0, P.data());
-      const double t0 = closestParameterFrom(eb, P.data(), mid.t[0]);
-      ea.point(s1, P.data());
-      const double t1 = closestParameterFrom(eb, P.data(), mid.t[4]);
+      // The ends' parameters on b: Newton from the nearest sample's foot, which follows the
+      // stretch (at a closed curve's seam, the side it continues); where Newton cannot get
+      // there (a far seed on a curve bending hard: steps of 1e-3 of the domain), the
+      // candidate's own foot point, which lies on b within keep by construction.
+      auto endOnB = [&](double s, double from, double candidate) {
+        ea.point(s, P.data());
+        const double t = closestParameterFrom(eb, P.data(), from);
+        std::vector<double> Q(d);
+        eb.point(t, Q.data());
+        double e2 = 0.0;
+        for (int k = 0; k < d; ++k) e2 += (P[k] - Q[k]) * (P[k] - Q[k]);
+        return std::sqrt(e2) <= keep ? t : candidate;
+      };
+      const double t0 = endOnB(s0, mid.t[0], cand[i].y);
+      const double t1 = endOnB(s1, mid.t[4], cand[i + 1].y);
       if (!out.empty() && std::abs(out.back().s1 - s0) <= 1e-9 * (a.hi() - a.lo()) &&
           std::abs(out.back().t1 - t0) <= merge &&
           (out.back().t1 - out.back().t0) * (t1 - t0) > 0) {
@@ -391,12 +406,29 @@ Intersections intersect(const Curve& a, const Curve& b, double tolerance, int ma
   const size_t budget = 4096 + 64 * pr.pa.size() * pr.pb.size() * (a.degree + 1) * (b.degree + 1);
   std::vector<glm::dvec2> seeds;
   std::vector<Overlap> overlaps;
-  if (!pr.subdivide(overlaps, budget, seeds)) {
+  const bool withinBudget = pr.subdivide(overlaps, budget, seeds);
+  if (!withinBudget) {
     overlaps = pr.findOverlaps();
     seeds.clear();
     pr.subdivide(overlaps, static_cast<size_t>(-1), seeds);
   }
-  return pr.refine(seeds, overlaps);
+  Intersections out = pr.refine(seeds, overlaps);
+  // Coincidence can also stay within the budget: nearly straight stretches turn flat early,
+  // so a curve folding back along itself, or a line against itself, meets few pairs. Then
+  // either more distinct points than Bézout allows (m n per pair of pieces, also for rational
+  // pieces) were found, or flat pieces lay alongside each other (as at a tangency): the
+  // curves are checked for coincidence (cheap next to the subdivision that found them).
+  const size_t bezout = pr.piecesA * pr.piecesB * static_cast<size_t>(std::max(a.degree, 1)) *
+                        static_cast<size_t>(std::max(b.degree, 1));
+  if (withinBudget && (out.s.size() > bezout || pr.flatAlongside)) {
+    overlaps = pr.findOverlaps();
+    if (!overlaps.empty()) {
+      seeds.clear();
+      pr.subdivide(overlaps, static_cast<size_t>(-1), seeds);
+      out = pr.refine(seeds, overlaps);
+    }
+  }
+  return out;
 }
 
 }  // namespace lisse::curves
