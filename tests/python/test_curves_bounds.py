@@ -83,6 +83,29 @@ def test_overlaps_the_subdivision_budget_does_not_reveal():
     np.testing.assert_allclose(r.overlaps, [[0, 1, 0, 1]], atol=1e-9)
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_random_curves_overlap_themselves_and_their_pieces(seed):
+    # Random B-splines and NURBS (degrees 1-5, up to 5 pieces) in the unit square fold, loop
+    # and nearly cusp: each against itself overlaps over its whole domain, and against its
+    # middle Bézier piece (to_bezier: knot insertion, the same points) over that piece's knot
+    # interval. Isolated points (where the curve crosses itself) lie on both curves.
+    rng = np.random.default_rng(300 + seed)
+    for _ in range(40):
+        p = int(rng.integers(1, 6))
+        n = p + 1 + int(rng.integers(0, 5))
+        U = np.r_[np.zeros(p + 1), np.sort(rng.random(n - p - 1)), np.ones(p + 1)]
+        w = 0.3 + rng.random(n) if rng.random() < 0.4 else None
+        c = C.BSpline(rng.random((n, 2)), U, p, w)
+        breaks = np.unique(U)
+        pieces = c.to_bezier()
+        k = len(pieces) // 2
+        for other, want in ((c, [0, 1, 0, 1]), (pieces[k], [breaks[k], breaks[k + 1], 0, 1])):
+            r = C.intersect(c, other)
+            np.testing.assert_allclose(r.overlaps, [want], atol=1e-9)
+            if len(r.s):
+                np.testing.assert_allclose(c.evaluate(r.s), other.evaluate(r.t), atol=1e-9)
+
+
 def test_partial_and_reversed_overlaps():
     c = C.Bezier([[0, 0], [1, 3], [2, -3], [3, 0]])
     mid = c.segment(0.2, 0.7)  # de Casteljau: the same points over [0.2, 0.7]

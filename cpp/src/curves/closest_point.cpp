@@ -372,7 +372,13 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
           ++refined;
           double dd;
           ev.expectPiece(std::min(i / S, pieces - 1));
-          const double t = footFrom<kDim>(ev, d, lo, hi, x, startAt(i), iterations, &dd, foot.data());
+          const double start = startAt(i);
+          double t = footFrom<kDim>(ev, d, lo, hi, x, start, iterations, &dd, foot.data());
+          // The parabola's vertex assumes the distance is parabolic between the neighbours;
+          // where the curve folds back near the query it is not, and Newton from the vertex
+          // can end on the other branch, farther than the sample: then from the sample itself.
+          if (dd > sampleD2 && start != ts[i])
+            t = footFrom<kDim>(ev, d, lo, hi, x, ts[i], iterations, &dd, foot.data());
           // (a foot point is preferred to the sample when they agree to rounding: its residual
           // is the smaller)
           if (dd < best || (!footFound && dd <= best * (1 + 1e-9))) {

@@ -271,6 +271,13 @@ struct Problem {
     std::vector<double> P(d);
     std::vector<glm::dvec2> cand;
     const std::vector<double> ba = a.breaks(), bb = b.breaks();
+    // Foot points from a denser sampling than closest_point's default: a curve folding back
+    // along itself hides the foot between samples of its other branch at 16 per piece, and
+    // this runs only when coincidence is suspected.
+    constexpr int kSamples = 64;
+    auto closestPoints = [&](const Curve& c, const double* q, size_t K) {
+      return curves::closestPoints(c, q, K, kSamples);
+    };
     std::vector<double> pts(ba.size() * d);
     for (size_t i = 0; i < ba.size(); ++i) ea.point(ba[i], &pts[i * d]);
     ClosestPoints on = closestPoints(b, pts.data(), ba.size());
