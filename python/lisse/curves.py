@@ -776,15 +776,18 @@ def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
     `.overlaps` (M, 4): the parameter intervals (s0, s1, t0, t1) on which the curves coincide.
 
     Recursive subdivision prunes piece pairs whose control-point boxes do not overlap (convex
-    hull property, also for positive weights) until the pieces are flat within a fraction of the
-    tolerance; each surviving pair's chord intersection (or, for nearly parallel chords, its
-    closest approach) seeds Gauss-Newton on |a(s) - b(t)|^2, which also converges at tangencies
-    where the Jacobian is singular. Candidates closer than sqrt(tolerance) in both parameters
-    and whose refined points agree are merged, so a tangency is reported once. When far more
-    candidate pairs survive than isolated intersections can explain, the curves are checked for
-    coincidence (piece ends of one lying on the other with the curves agreeing between) and the
-    coincident stretches are reported as overlaps. Bounded by max_depth halvings and max_pairs
-    live piece pairs (ValueError)."""
+    hull property, also for positive weights), in the plane also those whose control points lie
+    beyond each other's fat line (the band along the chord), until the pieces are flat within a
+    fraction of the tolerance or nearly straight and crossing; each surviving pair's chord
+    intersection (or, for nearly parallel chords, its closest approach) seeds Gauss-Newton on
+    |a(s) - b(t)|^2, which also converges at tangencies where the Jacobian is singular.
+    Candidates closer than sqrt(tolerance) in both parameters and whose refined points agree are
+    merged, so a tangency is reported once. When far more candidate pairs survive than isolated
+    intersections can explain, more distinct points are found than Bézout allows, or flat
+    pieces lie alongside each other, the curves are checked for coincidence (piece ends of one
+    lying on the other with the curves agreeing between) and the coincident stretches are
+    reported as overlaps. Bounded by max_depth halvings and max_pairs live piece pairs
+    (ValueError)."""
     if not (isinstance(a, (Bezier, BSpline)) and isinstance(b, (Bezier, BSpline))):
         raise ValueError("intersect: expected lisse.curves.Bezier or BSpline curves")
     if a.control_points.shape[1] != b.control_points.shape[1]:

@@ -15,13 +15,17 @@ struct Intersections {
   std::vector<double> overlaps;
 };
 
-/// Recursive subdivision of the Bézier pieces, pruned by control-point boxes (convex hull),
-/// until both pieces are flat within 1e-3 sqrt(tolerance) of the data's size; each surviving
-/// pair's chord intersection seeds Gauss-Newton on |a(s) - b(t)|^2 (converges at tangencies);
-/// candidates within sqrt(tolerance) in both parameters, or at the same point, are merged.
-/// When the subdivision keeps more candidate pairs than isolated intersections can produce,
-/// the curves are tested for coincidence: piece ends of each curve lying on the other, with the
-/// curves agreeing between them, become overlap intervals, and pairs inside them are dropped.
+/// Recursive subdivision of the Bézier pieces, pruned by control-point boxes (convex hull) and,
+/// in the plane, by each piece's fat line (the band along its chord holding its control
+/// points), until both pieces are flat within 1e-3 sqrt(tolerance) of the data's size or are
+/// nearly straight and cross; each surviving pair's chord intersection seeds Gauss-Newton on
+/// |a(s) - b(t)|^2 (converges at tangencies); candidates within sqrt(tolerance) in both
+/// parameters, or at the same point, are merged.
+/// The curves are tested for coincidence when the subdivision keeps more candidate pairs than
+/// isolated intersections can produce, when more distinct points are found than Bézout allows
+/// (m n per pair of pieces), or when flat pieces lie alongside each other: piece ends of each
+/// curve lying on the other, with the curves agreeing between them, become overlap intervals,
+/// and pairs inside them are dropped.
 /// Bounds: maxDepth halvings and maxPairs live pairs (std::length_error naming the bound).
 Intersections intersect(const Curve& a, const Curve& b, double tolerance = 1e-10,
                         int maxDepth = 64, size_t maxPairs = 1 << 22);
