@@ -57,6 +57,8 @@ def _warn_clamped(asked, used, what):
 
 
 def _tolerance(tolerance):
+    if type(tolerance) is float and tolerance > 0:  # the usual case, without the ABC check
+        return tolerance
     tolerance = real_number(tolerance, "tolerance")
     if not tolerance > 0:
         raise ValueError(f"tolerance must be > 0, got {tolerance}")
@@ -753,13 +755,19 @@ class Intersections(tuple):
     curves coincide (t1 < t0 when b runs the other way); points inside them are not repeated."""
 
     def __new__(cls, s, t, points, overlaps):
-        self = super().__new__(cls, (s, t, points))
-        self.overlaps = overlaps
-        return self
+        return _intersections(cls, s, t, points, overlaps)
 
     s = property(lambda self: self[0])
     t = property(lambda self: self[1])
     points = property(lambda self: self[2])
+
+
+def _intersections(cls, s, t, points, overlaps):
+    # tuple's own constructor, called directly: `intersect` makes one per call, and the
+    # Python-level __new__ with super() costs as much as a small intersection
+    self = tuple.__new__(cls, (s, t, points))
+    self.overlaps = overlaps
+    return self
 
 
 def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
@@ -768,15 +776,18 @@ def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
     `.overlaps` (M, 4): the parameter intervals (s0, s1, t0, t1) on which the curves coincide.
 
     Recursive subdivision prunes piece pairs whose control-point boxes do not overlap (convex
-    hull property, also for positive weights) until the pieces are flat within a fraction of the
-    tolerance; each surviving pair's chord intersection (or, for nearly parallel chords, its
-    closest approach) seeds Gauss-Newton on |a(s) - b(t)|^2, which also converges at tangencies
-    where the Jacobian is singular. Candidates closer than sqrt(tolerance) in both parameters
-    and whose refined points agree are merged, so a tangency is reported once. When far more
-    candidate pairs survive than isolated intersections can explain, the curves are checked for
-    coincidence (piece ends of one lying on the other with the curves agreeing between) and the
-    coincident stretches are reported as overlaps. Bounded by max_depth halvings and max_pairs
-    live piece pairs (ValueError)."""
+    hull property, also for positive weights), in the plane also those whose control points lie
+    beyond each other's fat line (the band along the chord), until the pieces are flat within a
+    fraction of the tolerance or nearly straight and crossing; each surviving pair's chord
+    intersection (or, for nearly parallel chords, its closest approach) seeds Gauss-Newton on
+    |a(s) - b(t)|^2, which also converges at tangencies where the Jacobian is singular.
+    Candidates closer than sqrt(tolerance) in both parameters and whose refined points agree are
+    merged, so a tangency is reported once. When far more candidate pairs survive than isolated
+    intersections can explain, more distinct points are found than Bézout allows, or flat
+    pieces lie alongside each other, the curves are checked for coincidence (piece ends of one
+    lying on the other with the curves agreeing between) and the coincident stretches are
+    reported as overlaps. Bounded by max_depth halvings and max_pairs live piece pairs
+    (ValueError)."""
     if not (isinstance(a, (Bezier, BSpline)) and isinstance(b, (Bezier, BSpline))):
         raise ValueError("intersect: expected lisse.curves.Bezier or BSpline curves")
     if a.control_points.shape[1] != b.control_points.shape[1]:
@@ -788,7 +799,9 @@ def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
     rows, overlaps = _k.intersect(P, Q, a_weights=w, a_knots=U, a_degree=p, b_weights=v,
                                   b_knots=V, b_degree=q, tolerance=tol, max_depth=max_depth,
                                   max_pairs=max_pairs)
-    return Intersections(rows[:, 0], rows[:, 1], rows[:, 2:], overlaps)
+    if overlaps is None:  # none found: an empty array made here costs less than an export
+        overlaps = np.empty((0, 4))
+    return _intersections(Intersections, rows[:, 0], rows[:, 1], rows[:, 2:], overlaps)
 
 
 # --------------------------------------------------------------------------------- continuity
