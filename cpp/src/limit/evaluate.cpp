@@ -219,6 +219,15 @@ Stage extractRing(const Stage& S, int32_t f, const Options& options) {
   return extractRegion(S, std::vector<int32_t>{f}, options);
 }
 
+// The cage's level 0 with its points, indexed.
+Stage baseStage(const Mesh& cage, const Options& options) {
+  Stage base;
+  base.L = subdiv::buildBaseLevel(cage, options);
+  base.pts = cage.points();
+  base.indexCorners();
+  return base;
+}
+
 Stage refineStage(const Stage& S, const Options& options) {
   Stage out;
   out.L = subdiv::refineLevel(S.L, options, false, &out.pts, 3);
@@ -1147,8 +1156,10 @@ struct FaceEvaluator {
 
 }  // namespace
 
-Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* faces,
-                    const double* uv, int64_t n, int derivatives, int maxDepth) {
+// evaluate() on the base level `given` (prepareEvaluationBase), or on its own when null.
+static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options& options,
+                             const int32_t* faces, const double* uv, int64_t n, int derivatives,
+                             int maxDepth) {
   if (derivatives < 0 || derivatives > 2)
     throw std::invalid_argument("derivatives: expected 0, 1 or 2, got " + std::to_string(derivatives));
   if (options.scheme == Scheme::Bilinear)
@@ -1186,10 +1197,9 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
         [](bool a, bool b) { return a && b; });
     if (!allOk) checkLocations(cage, options, faces, uv, n);
   }
-  Stage base;
-  base.L = subdiv::buildBaseLevel(cage, options);
-  base.pts = cage.points();
-  base.indexCorners();
+  Stage own;
+  if (!given) own = baseStage(cage, options);
+  const Stage& base = given ? *given : own;
   Evaluation out;
   const size_t N = static_cast<size_t>(n);
   out.positions.resize(N * 3);
@@ -1326,31 +1336,39 @@ Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* fac
   return out;
 }
 
+Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* faces,
+                    const double* uv, int64_t n, int derivatives, int maxDepth) {
+  return evaluateOn(nullptr, cage, options, faces, uv, n, derivatives, maxDepth);
+}
+
 }  // namespace lisse::limit
 
 namespace lisse::limit {
 
-void regularQuadPatches(const Mesh& cage, const Options& options, std::vector<double>& grids,
-                        std::vector<uint8_t>& regular) {
-  const int32_t nf = cage.numFaces();
-  regular.assign(static_cast<size_t>(nf), 0);
-  grids.resize(48 * static_cast<size_t>(nf));
-  if (options.scheme != Scheme::CatmullClark) return;
-  Stage base;
-  base.L = subdiv::buildBaseLevel(cage, options);
-  base.pts = cage.points();
-  base.indexCorners();  // (regularGrid refuses a vertex of more than four faces by its count:
-                        // unindexed, it walked the edges of a boundary vertex per face there)
-  const auto bad = unevaluableFaces(cage, options);
-  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 1024), [&](const tbb::blocked_range<int32_t>& r) {
-    std::array<Vec3, 16> G;
-    for (int32_t f = r.begin(); f < r.end(); ++f) {
-      if (bad[f] || !regularGrid(base, f, G)) continue;
-      regular[f] = 1;
-      double* g = &grids[48 * static_cast<size_t>(f)];
-      for (int k = 0; k < 16; ++k) g[3 * k] = G[k].x, g[3 * k + 1] = G[k].y, g[3 * k + 2] = G[k].z;
-    }
-  });
+// (regular_patches.hpp) The base level evaluate() builds, kept for several calls.
+struct EvaluationBase {
+  Stage stage;
+  bool catmullClark;
+};
+
+void EvaluationBaseDeleter::operator()(EvaluationBase* base) const { delete base; }
+
+EvaluationBasePtr prepareEvaluationBase(const Mesh& cage, const Options& options) {
+  return EvaluationBasePtr(
+      new EvaluationBase{baseStage(cage, options), options.scheme == Scheme::CatmullClark});
+}
+
+bool regularQuadPatch(const EvaluationBase& base, int32_t f, double* grid) {
+  std::array<Vec3, 16> G;
+  if (!base.catmullClark || !regularGrid(base.stage, f, G)) return false;
+  for (int k = 0; k < 16; ++k) grid[3 * k] = G[k].x, grid[3 * k + 1] = G[k].y, grid[3 * k + 2] = G[k].z;
+  return true;
+}
+
+Evaluation evaluate(const EvaluationBase& base, const Mesh& cage, const Options& options,
+                    const int32_t* faces, const double* uv, int64_t n, int derivatives,
+                    int maxDepth) {
+  return evaluateOn(&base.stage, cage, options, faces, uv, n, derivatives, maxDepth);
 }
 
 }  // namespace lisse::limit

@@ -1,20 +1,35 @@
 #pragma once
-// The regular bicubic B-spline patches of a Catmull-Clark cage's quad faces, exactly as
-// evaluate() finds them (its pass 1), for callers that evaluate many points of one face at once
-// (tessellate's grids). Private to the limit layer.
+// The base level evaluate() works on, built once for a caller that needs it several times
+// (tessellate: the regular bicubic patches of the quad faces, whose grids of points it evaluates
+// at once, and evaluate() for the other points). Private to the limit layer; evaluate.cpp.
 #include <cstdint>
-#include <vector>
+#include <memory>
 
+#include "lisse/limit/limit.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/subdiv/options.hpp"
 
 namespace lisse::limit {
 
-/// grids: #F by 16 by 3, the control points row by row (u fastest), set where regular[f] = 1:
-/// face f is a quad whose limit is one regular patch of the base level (interior, or with
-/// OpenSubdiv's boundary / infinitely sharp crease / corner phantom points). regular[f] = 0
-/// elsewhere (other faces, holes, Loop cages). Parallel; the same for any thread count.
-void regularQuadPatches(const Mesh& cage, const subdiv::Options& options,
-                        std::vector<double>& grids, std::vector<uint8_t>& regular);
+/// The cage's level 0 of our kernel, its points and its vertex -> corner index: what evaluate()
+/// builds first on every call.
+struct EvaluationBase;
+struct EvaluationBaseDeleter {
+  void operator()(EvaluationBase* base) const;
+};
+using EvaluationBasePtr = std::unique_ptr<EvaluationBase, EvaluationBaseDeleter>;
+EvaluationBasePtr prepareEvaluationBase(const Mesh& cage, const subdiv::Options& options);
+
+/// grid: 16 by 3, face f's control points row by row (u fastest), written when the face's limit
+/// is one regular bicubic patch of the base level (a Catmull-Clark quad, interior or with
+/// OpenSubdiv's boundary / infinitely sharp crease / corner phantom points), exactly the patch
+/// evaluate() finds (its pass 1). False for the other faces (holes are the caller's to skip) and
+/// for other schemes. Thread-safe.
+bool regularQuadPatch(const EvaluationBase& base, int32_t f, double* grid);
+
+/// limit::evaluate on a base prepared for the same cage and options: the same results.
+Evaluation evaluate(const EvaluationBase& base, const Mesh& cage, const subdiv::Options& options,
+                    const int32_t* faces, const double* uv, int64_t n, int derivatives,
+                    int maxDepth = 30);
 
 }  // namespace lisse::limit

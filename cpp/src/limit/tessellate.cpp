@@ -12,11 +12,14 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -408,9 +411,6 @@ struct QuadGrids {
   // The points' faces and uv in place of the pattern's (left uninitialised until written).
   Scratch<int32_t> faces;
   Scratch<double> uv;
-  // #P by 3 for the positions, sized (zeroed) beside the pattern's output arrays rather than
-  // alone before the evaluation.
-  std::vector<double> positions;
 };
 
 // Edge numbers by formula, for a cage whose live faces are all quads and whose every edge joins
@@ -455,7 +455,8 @@ struct GridEdges {
 TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& options,
                                  const int32_t* rates, int rate, bool polygonUv,
                                  std::vector<int32_t>* first, QuadGrids* grids = nullptr,
-                                 GridEdges* gridEdges = nullptr) {
+                                 GridEdges* gridEdges = nullptr,
+                                 const std::function<void(int64_t)>* pointsPlaced = nullptr) {
   const bool loop = options.scheme == subdiv::Scheme::Loop;
   const int32_t nf = cage.numFaces(), nv = cage.numVertices();
   if (loop)
@@ -631,6 +632,9 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
     }
   }
   if (G) G->used = true;
+  // The caller's work on the points (they are all placed, the polygons' count known) may start
+  // beside the polygons.
+  if (pointsPlaced) (*pointsPlaced)(polyBase[nf]);
   // The output arrays, filled side by side (each fill is a serial pass over fresh memory).
   tbb::parallel_invoke(
       [&] {
@@ -647,12 +651,13 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       },
       [&] {
         if (polygonUv) out.polyUv.resize(2 * cornerBase[nf]);
-      },
-      [&] {
-        if (grids) resizeLarge(grids->positions, 3 * static_cast<size_t>(np));
       });
+  // (The points evaluated beside this loop, tessellate's, are reported from here: the calling
+  // thread's share of their work may be none.)
+  core::Progress* progress = core::currentProgress();
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, grain), [&](const auto& range) {
     core::pollInterrupt();
+    if (progress) progress->advance(0);
     std::vector<int32_t> gid;  // the ids of one (sub-)face's grid points, row by row
     std::vector<int32_t> rightCorner, topCorner;  // per cell of a quad face (local corner index)
     std::vector<int64_t> tops;  // GridEdges: the top edges of the row of cells below
@@ -1012,10 +1017,11 @@ struct Patch {
   }
 };
 
-// The regular bicubic patches of the cage's quad faces (our backend), from regularQuadPatches.
+// The regular bicubic patches of the cage's quad faces (our backend, findPatches): regular[f]
+// when face f is one, grids its control points (48 doubles a face, set where regular).
 struct QuadPatches {
-  std::vector<double> grids;
-  std::vector<uint8_t> regular;
+  Scratch<double> grids;
+  Scratch<uint8_t> regular;
 };
 
 // One face's points along its sides, one after another: points on one side share v (sides 0 and
@@ -1062,100 +1068,146 @@ struct ShortCross {
 };
 
 // Positions and unit normals (#P by 3 each, allocated here) of the pattern's points (q.faces,
-// q.uv): on regular quad faces from the face's patch, the others through evaluateWith. The two
-// run side by side (the evaluator's serial set-up overlaps the patch points' parallel work);
+// q.uv): on regular quad faces from the face's patch (patchPoints), the others through
+// evaluate() on the shared base level, or evaluateWith for Bfr (otherPoints). The two are meant
+// to run side by side (the evaluator's serial set-up overlaps the patch points' parallel work);
 // each writes its own points, so the result does not depend on the schedule. The normals are
 // made unit as they are written (while in cache); the points whose du x dv is at most
-// `threshold` long are listed in `shortCrosses` (in point order) for the caller's test of
-// degenerate tangents.
-void evaluatePattern(Backend backend, const Mesh& cage, const subdiv::Options& options,
-                     const QuadGrids& q, const QuadPatches& patches,
-                     std::vector<double>& positions, Buffer& normals, double& big,
-                     double threshold, std::vector<ShortCross>& shortCrosses) {
-  const int32_t nf = cage.numFaces();
+// `threshold` long are listed (finish(): in point order) for the caller's test of degenerate
+// tangents.
+struct PatternEvaluation {
+  Backend backend;
+  const Mesh& cage;
+  const subdiv::Options& options;
+  const EvaluationBase* base;  // (our backend)
+  const QuadGrids& q;
+  const QuadPatches& patches;
+  std::vector<double>& positions;
+  Buffer& normals;
+  double threshold;
+  core::Progress* progress = core::currentProgress();
+  std::vector<int32_t> others;  // the points not on a patch, in order
+  Evaluation ev;                // theirs
   tbb::enumerable_thread_specific<std::vector<ShortCross>> shortLists;  // a list per thread
-  auto normalise = [&](double* c, int64_t first, int64_t n) {
+  // big: max(1, the largest |coordinate|), taken as the points are written (max is exact, so
+  // the order of combination does not matter)
+  tbb::combinable<double> largest{[] { return 1.0; }};
+
+  PatternEvaluation(Backend b, const Mesh& c, const subdiv::Options& o, const EvaluationBase* base0,
+                    const QuadGrids& grids, const QuadPatches& p, std::vector<double>& pos,
+                    Buffer& nor, double t)
+      : backend(b), cage(c), options(o), base(base0), q(grids), patches(p), positions(pos),
+        normals(nor), threshold(t) {}
+  bool onPatch(int32_t f) const { return !patches.regular.empty() && patches.regular[f] && q.start[f] >= 0; }
+  void normalise(double* c, int64_t first, int64_t n) {
     for (int64_t k = 0; k < n; ++k)
       if (const double l = unit(c + 3 * k); l <= threshold)
         shortLists.local().push_back({static_cast<int32_t>(first + k), l});
-  };
-  // big: max(1, the largest |coordinate|), taken as the points are written (max is exact, so
-  // the order of combination does not matter)
-  tbb::combinable<double> largest([] { return 1.0; });
-  auto keep = [&](const double* p, int64_t n) {
+  }
+  void keep(const double* p, int64_t n) {
     double m[3] = {1.0, 1.0, 1.0};  // one running max per coordinate: three independent chains
     for (int64_t k = 0; k < n; ++k, p += 3)
       for (int c = 0; c < 3; ++c) m[c] = std::max(m[c], std::abs(p[c]));
     double& all = largest.local();
     for (int c = 0; c < 3; ++c) all = std::max(all, m[c]);
-  };
-  const int64_t np = static_cast<int64_t>(q.faces.size());
-  auto onPatch = [&](int32_t f) { return !patches.regular.empty() && patches.regular[f] && q.start[f] >= 0; };
-  // the other points, in order
-  std::vector<int32_t> others;
-  for (int32_t f = 0; f < nf; ++f)
-    if (!onPatch(f))
-      for (int64_t k = q.begin[f]; k < q.begin[f + 1]; ++k) others.push_back(static_cast<int32_t>(k));
-  const int64_t no = static_cast<int64_t>(others.size());
-  // The patch points count for progress= as evaluate()'s do, and Ctrl-C is polled per block;
-  // the progress is made current in both branches (either may run on a worker thread).
-  core::Progress* progress = core::currentProgress();
-  if (progress) progress->addTotal(np - no);
-  Evaluation ev;
-  tbb::parallel_invoke(
-      [&] {
-        if (!no) return;
-        core::ProgressScope scope(progress);
-        std::vector<int32_t> faces(no);
-        std::vector<double> uv(2 * no);
-        for (int64_t k = 0; k < no; ++k) {
-          const int32_t i = others[k];
-          faces[k] = q.faces[i], uv[2 * k] = q.uv[2 * i], uv[2 * k + 1] = q.uv[2 * i + 1];
-        }
-        ev = evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
-      },
-      [&] {
-        if (positions.size() != 3 * static_cast<size_t>(np)) resizeLarge(positions, 3 * static_cast<size_t>(np));
-        resizeLarge(normals, 3 * static_cast<size_t>(np));
-        const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
-        // about 2,048 points per task, as evaluate()'s pass 1 (so that even a small
-        // tessellation's points, the bulk of its work, are shared by the threads)
-        tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 2048 / (maxRate * maxRate))),
-                          [&](const auto& r) {
-          core::pollInterrupt();
-          int64_t done = 0;
-          for (int32_t f = r.begin(); f < r.end(); ++f) {
-            if (!onPatch(f)) continue;
-            double* P3 = positions.data();
-            double* N3 = normals.data();
-            const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
-            SidePoints S(P);
-            for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
-              S.at(q.uv[2 * k], q.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
-            P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
-            keep(P3 + 3 * q.begin[f], q.begin[f + 1] - q.begin[f]);
-            normalise(N3 + 3 * q.begin[f], q.begin[f], q.begin[f + 1] - q.begin[f]);
-            done += q.begin[f + 1] - q.begin[f];
-          }
-          if (progress) progress->advance(done);
-        });
-      });
-  if (no)
-    tbb::parallel_for(tbb::blocked_range<int64_t>(0, no, 16384), [&](const auto& r) {
-      for (int64_t k = r.begin(); k < r.end(); ++k) {
-        const size_t i = static_cast<size_t>(others[k]);
-        const glm::dvec3 n = glm::cross(glm::dvec3(ev.du[3 * k], ev.du[3 * k + 1], ev.du[3 * k + 2]),
-                                        glm::dvec3(ev.dv[3 * k], ev.dv[3 * k + 1], ev.dv[3 * k + 2]));
-        for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], normals[3 * i + c] = n[c];
-        normalise(&normals[3 * i], static_cast<int64_t>(i), 1);
+  }
+  int64_t numPoints() const { return static_cast<int64_t>(q.faces.size()); }
+
+  // Which points are not on a patch; counts the patch points for progress= as evaluate()'s are.
+  void listOthers() {
+    const int32_t nf = cage.numFaces();
+    others.clear();
+    for (int32_t f = 0; f < nf; ++f)
+      if (!onPatch(f))
+        for (int64_t k = q.begin[f]; k < q.begin[f + 1]; ++k) others.push_back(static_cast<int32_t>(k));
+    if (progress) progress->addTotal(numPoints() - static_cast<int64_t>(others.size()));
+  }
+  // The progress is made current in both tasks (either may run on a worker thread); Ctrl-C is
+  // polled per block.
+  void otherPoints() {
+    const int64_t no = static_cast<int64_t>(others.size());
+    if (!no) return;
+    core::ProgressScope scope(progress);
+    std::vector<int32_t> faces(no);
+    std::vector<double> uv(2 * no);
+    for (int64_t k = 0; k < no; ++k) {
+      const int32_t i = others[k];
+      faces[k] = q.faces[i], uv[2 * k] = q.uv[2 * i], uv[2 * k + 1] = q.uv[2 * i + 1];
+    }
+    ev = base ? evaluate(*base, cage, options, faces.data(), uv.data(), no, 1)
+              : evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
+  }
+  void patchPoints() {
+    core::ProgressScope scope(progress);
+    const int64_t np = numPoints();
+    const int32_t nf = cage.numFaces();
+    if (positions.size() != 3 * static_cast<size_t>(np)) resizeLarge(positions, 3 * static_cast<size_t>(np));
+    resizeLarge(normals, 3 * static_cast<size_t>(np));
+    const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
+    // about 2,048 points per task, as evaluate()'s pass 1 (so that even a small
+    // tessellation's points, the bulk of its work, are shared by the threads)
+    tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, std::max(1, 2048 / (maxRate * maxRate))),
+                      [&](const auto& r) {
+      core::pollInterrupt();
+      int64_t done = 0;
+      for (int32_t f = r.begin(); f < r.end(); ++f) {
+        if (!onPatch(f)) continue;
+        double* P3 = positions.data();
+        double* N3 = normals.data();
+        const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
+        SidePoints S(P);
+        for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
+          S.at(q.uv[2 * k], q.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
+        P.interior(q.rate[f], P3 + 3 * q.start[f], N3 + 3 * q.start[f]);
+        keep(P3 + 3 * q.begin[f], q.begin[f + 1] - q.begin[f]);
+        normalise(N3 + 3 * q.begin[f], q.begin[f], q.begin[f + 1] - q.begin[f]);
+        done += q.begin[f + 1] - q.begin[f];
       }
-      keep(ev.positions.data() + 3 * r.begin(), static_cast<int64_t>(r.size()));
+      if (progress) progress->advance(done);
     });
-  big = largest.combine([](double a, double b) { return std::max(a, b); });
-  shortCrosses.clear();
-  for (const auto& list : shortLists) shortCrosses.insert(shortCrosses.end(), list.begin(), list.end());
-  std::sort(shortCrosses.begin(), shortCrosses.end(),
-            [](const ShortCross& a, const ShortCross& b) { return a.point < b.point; });
+  }
+  // The others' results into place (after both); big and the short crosses, in point order.
+  void finish(double& big, std::vector<ShortCross>& shortCrosses) {
+    const int64_t no = static_cast<int64_t>(others.size());
+    if (no)
+      tbb::parallel_for(tbb::blocked_range<int64_t>(0, no, 16384), [&](const auto& r) {
+        for (int64_t k = r.begin(); k < r.end(); ++k) {
+          const size_t i = static_cast<size_t>(others[k]);
+          const glm::dvec3 n = glm::cross(glm::dvec3(ev.du[3 * k], ev.du[3 * k + 1], ev.du[3 * k + 2]),
+                                          glm::dvec3(ev.dv[3 * k], ev.dv[3 * k + 1], ev.dv[3 * k + 2]));
+          for (int c = 0; c < 3; ++c) positions[3 * i + c] = ev.positions[3 * k + c], normals[3 * i + c] = n[c];
+          normalise(&normals[3 * i], static_cast<int64_t>(i), 1);
+        }
+        keep(ev.positions.data() + 3 * r.begin(), static_cast<int64_t>(r.size()));
+      });
+    big = largest.combine([](double a, double b) { return std::max(a, b); });
+    shortCrosses.clear();
+    for (const auto& list : shortLists) shortCrosses.insert(shortCrosses.end(), list.begin(), list.end());
+    std::sort(shortCrosses.begin(), shortCrosses.end(),
+              [](const ShortCross& a, const ShortCross& b) { return a.point < b.point; });
+  }
+  // All of it, the two parts side by side.
+  void run(double& big, std::vector<ShortCross>& shortCrosses) {
+    listOthers();
+    tbb::parallel_invoke([&] { otherPoints(); }, [&] { patchPoints(); });
+    finish(big, shortCrosses);
+  }
+};
+
+// Our backend's base level, built once and shared with evaluate() for the other points (the
+// schemes evaluate() takes), and the cage's regular patches (Catmull-Clark).
+void findPatches(const Mesh& cage, const subdiv::Options& options, EvaluationBasePtr& base,
+                 QuadPatches& patches) {
+  if (options.scheme == subdiv::Scheme::Bilinear) return;  // (evaluate() refuses it)
+  base = prepareEvaluationBase(cage, options);
+  if (options.scheme != subdiv::Scheme::CatmullClark) return;
+  const int32_t nf = cage.numFaces();
+  patches.grids.resize(48 * static_cast<size_t>(nf));
+  patches.regular.resize(static_cast<size_t>(nf));
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 1024), [&](const tbb::blocked_range<int32_t>& r) {
+    for (int32_t f = r.begin(); f < r.end(); ++f)
+      patches.regular[f] = regularQuadPatch(*base, f, &patches.grids[48 * static_cast<size_t>(f)]);
+  });
 }
 
 }  // namespace
@@ -1166,20 +1218,10 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   QuadGrids grids;
   TessellationPattern pat;
   QuadPatches patches;
+  EvaluationBasePtr base;
   GridEdges gridEdges;
-  // The pattern and the cage's regular patches are independent: built side by side (each has
-  // serial parts that the other's tasks fill).
-  core::Progress* progress = core::currentProgress();
-  tbb::parallel_invoke(
-      [&] {
-        core::ProgressScope scope(progress);
-        pat = buildPattern(cage, options, rates, rate, false, &first, &grids, &gridEdges);
-      },
-      [&] {
-        if (backend == Backend::Lisse) regularQuadPatches(cage, options, patches.grids, patches.regular);
-      });
-  std::vector<double> pts = std::move(grids.positions);
   Buffer normals;
+  std::vector<double> pts;
   // Degenerate tangents: |du x dv| <= 1e-14 big^2, big = max(1, the largest |coordinate| of the
   // points). On a B-spline patch the coordinates are at most 3 times the cage's largest
   // (convex combinations of control points, a phantom point 2a - b at most 3 times as far
@@ -1189,14 +1231,56 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   // point.
   double cageBig = 1;
   for (const double x : cage.points()) cageBig = std::max(cageBig, std::abs(x));
+  const double bound = 4 * cageBig;
+  PatternEvaluation eval(backend, cage, options, nullptr, grids, patches, pts, normals,
+                         1e-14 * bound * bound);
+  // The mesh's offsets and zero sharpness (all quads, edges by formula), made while the points
+  // are evaluated.
+  std::vector<int32_t> offsets;
+  std::optional<Smooth> zero;
+  core::Progress* progress = core::currentProgress();
+  {
+    // Three stages overlap: (1) the pattern's points || the base level and its regular patches;
+    // then, once both are there, (2) the other points' evaluation (mostly serial: set up first)
+    // || the patch points || the pattern's polygons (the rest of buildPattern).
+    tbb::task_group tasks;
+    tasks.run([&] {
+      if (backend == Backend::Lisse) findPatches(cage, options, base, patches);
+    });
+    const std::function<void(int64_t)> pointsPlaced = [&](int64_t polygons) {
+      tasks.wait();
+      eval.base = base.get();
+      eval.listOthers();
+      tasks.run([&] {
+        eval.otherPoints();
+      });
+      tasks.run([&] {
+        eval.patchPoints();
+      });
+      if (gridEdges.used)
+        tasks.run([&, polygons] {
+          resizeLarge(offsets, static_cast<size_t>(polygons) + 1);
+          tbb::parallel_for(tbb::blocked_range<size_t>(0, offsets.size(), 65536), [&](const auto& r) {
+            for (size_t k = r.begin(); k < r.end(); ++k) offsets[k] = static_cast<int32_t>(4 * k);
+          });
+          zero.emplace(static_cast<size_t>(gridEdges.base[cage.numFaces()]), grids.faces.size(),
+                       static_cast<size_t>(polygons));
+        });
+    };
+    {
+      core::ProgressScope scope(progress);
+      pat = buildPattern(cage, options, rates, rate, false, &first, &grids, &gridEdges, &pointsPlaced);
+    }
+    tasks.wait();
+  }
   double big;
   std::vector<ShortCross> candidates;
-  const double bound = 4 * cageBig;
-  evaluatePattern(backend, cage, options, grids, patches, pts, normals, big, 1e-14 * bound * bound,
-                  candidates);
-  if (big > bound)
-    evaluatePattern(backend, cage, options, grids, patches, pts, normals, big,
-                    std::numeric_limits<double>::infinity(), candidates);
+  eval.finish(big, candidates);
+  if (big > bound) {
+    PatternEvaluation again(backend, cage, options, base.get(), grids, patches, pts, normals,
+                            std::numeric_limits<double>::infinity());
+    again.run(big, candidates);
+  }
   const double scale = big * big;
   std::vector<int32_t> bad;
   for (const ShortCross& s : candidates)
@@ -1222,8 +1306,9 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       else cu = std::floor(u) + 0.25, cv = std::floor(v) + 0.25;
       uv[2 * k] = u + 1e-7 * (cu - u), uv[2 * k + 1] = v + 1e-7 * (cv - v);
     }
-    Evaluation in = evaluateWith(backend, cage, options, f.data(), uv.data(),
-                                 static_cast<int64_t>(f.size()), 1);
+    const int64_t nb = static_cast<int64_t>(f.size());
+    Evaluation in = base ? evaluate(*base, cage, options, f.data(), uv.data(), nb, 1)
+                         : evaluateWith(backend, cage, options, f.data(), uv.data(), nb, 1);
     for (size_t k = 0; k < bad.size(); ++k) {
       double* c = &normals[3 * static_cast<size_t>(bad[k])];
       const glm::dvec3 n = glm::cross(glm::dvec3(in.du[3 * k], in.du[3 * k + 1], in.du[3 * k + 2]),
@@ -1234,16 +1319,10 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   }
   Tessellation result;
   if (gridEdges.used) {  // all quads, edges numbered already
-    std::vector<int32_t> offsets;
-    resizeLarge(offsets, pat.polySizes.size() + 1);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, offsets.size(), 65536), [&](const auto& r) {
-      for (size_t k = r.begin(); k < r.end(); ++k) offsets[k] = static_cast<int32_t>(4 * k);
-    });
-    Smooth zero(gridEdges.edgeVerts.size() / 2, pts.size() / 3, pat.polySizes.size());
     result.mesh = Mesh::fromTrusted(std::move(pts), std::move(pat.polySizes), std::move(offsets),
                                     std::move(pat.polyVertices), std::move(gridEdges.edgeVerts),
-                                    std::move(first), std::move(zero.edges),
-                                    std::move(zero.vertices), std::move(zero.holes));
+                                    std::move(first), std::move(zero->edges),
+                                    std::move(zero->vertices), std::move(zero->holes));
   } else {
     result.mesh = polygonMesh(std::move(pts), std::move(pat.polySizes), std::move(pat.polyVertices),
                               std::move(first));
