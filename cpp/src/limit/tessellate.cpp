@@ -408,9 +408,26 @@ Mesh polygonMesh(std::vector<double> points, std::vector<int32_t> sizes, std::ve
 struct QuadGrids {
   Scratch<int64_t> begin, start;
   std::vector<int32_t> rate;
-  // The points' faces and uv in place of the pattern's (left uninitialised until written).
-  Scratch<int32_t> faces;
+  // The points' uv in place of the pattern's, written only where no formula tells them: every
+  // point of a face without interior grid (start -1), a quad face's points before start.
   Scratch<double> uv;
+
+  int64_t numPoints() const { return begin.empty() ? 0 : begin.back(); }
+  // The face of point i (the last face whose points start at or before it: faces without points
+  // come before it).
+  int32_t faceOf(int64_t i) const {
+    return static_cast<int32_t>(std::upper_bound(begin.begin(), begin.end(), i) - begin.begin() - 1);
+  }
+  // The uv of point i of face f (as buildPattern placed it).
+  void uvOf(int32_t f, int64_t i, double* out) const {
+    if (start[f] >= 0 && i >= start[f]) {
+      const int64_t k = i - start[f], r = rate[f];
+      out[0] = static_cast<double>(k % (r - 1) + 1) / static_cast<double>(r);
+      out[1] = static_cast<double>(k / (r - 1) + 1) / static_cast<double>(r);
+    } else {
+      out[0] = uv[2 * i], out[1] = uv[2 * i + 1];
+    }
+  }
 };
 
 // Edge numbers by formula, for a cage whose live faces are all quads and whose every edge joins
@@ -528,11 +545,11 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
 
   // Each face writes its own points: vertices it owns, edge samples it owns, its interior.
   TessellationPattern out;
-  int32_t* pointFaces;
+  int32_t* pointFaces = nullptr;  // (not with grids)
   double* pointUv;
   if (grids) {
-    resizeLarge(grids->faces, np), resizeLarge(grids->uv, 2 * np);
-    pointFaces = grids->faces.data(), pointUv = grids->uv.data();
+    resizeLarge(grids->uv, 2 * np);
+    pointUv = grids->uv.data();
   } else {
     tbb::parallel_invoke([&] { out.faces.resize(np); }, [&] { out.uv.resize(2 * np); });
     pointFaces = out.faces.data(), pointUv = out.uv.data();
@@ -545,7 +562,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       const FaceGrid g = grid(f);
       int64_t id = B.faceBase[f];
       auto put = [&](double u, double v) {
-        pointFaces[id] = f;
+        if (pointFaces) pointFaces[id] = f;
         pointUv[2 * id] = u, pointUv[2 * id + 1] = v;
         return static_cast<int32_t>(id++);
       };
@@ -568,8 +585,9 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
         for (int j = 1; j < r; ++j)
           for (int i = 1; i + j < r; ++i) put(static_cast<double>(i) / r, static_cast<double>(j) / r);
       } else if (g.n == 4) {
-        for (int j = 1; j < r; ++j)
-          for (int i = 1; i < r; ++i) put(static_cast<double>(i) / r, static_cast<double>(j) / r);
+        if (!grids)  // (grids tell them: QuadGrids::uvOf)
+          for (int j = 1; j < r; ++j)
+            for (int i = 1; i < r; ++i) put(static_cast<double>(i) / r, static_cast<double>(j) / r);
       } else {
         const int h = g.half();
         put(0.5, 0.5);  // the centre: corner (1/2, 1/2) of sub-face 0
@@ -1067,8 +1085,8 @@ struct ShortCross {
   double length;
 };
 
-// Positions and unit normals (#P by 3 each, allocated here) of the pattern's points (q.faces,
-// q.uv): on regular quad faces from the face's patch (patchPoints), the others through
+// Positions and unit normals (#P by 3 each, allocated here) of the pattern's points (at
+// q.uvOf): on regular quad faces from the face's patch (patchPoints), the others through
 // evaluate() on the shared base level, or evaluateWith for Bfr (otherPoints). The two are meant
 // to run side by side (the evaluator's serial set-up overlaps the patch points' parallel work);
 // each writes its own points, so the result does not depend on the schedule. The normals are
@@ -1087,6 +1105,7 @@ struct PatternEvaluation {
   double threshold;
   core::Progress* progress = core::currentProgress();
   std::vector<int32_t> others;  // the points not on a patch, in order
+  std::vector<int32_t> otherFaces;  // theirs
   Evaluation ev;                // theirs
   tbb::enumerable_thread_specific<std::vector<ShortCross>> shortLists;  // a list per thread
   // big: max(1, the largest |coordinate|), taken as the points are written (max is exact, so
@@ -1111,15 +1130,16 @@ struct PatternEvaluation {
     double& all = largest.local();
     for (int c = 0; c < 3; ++c) all = std::max(all, m[c]);
   }
-  int64_t numPoints() const { return static_cast<int64_t>(q.faces.size()); }
+  int64_t numPoints() const { return q.numPoints(); }
 
   // Which points are not on a patch; counts the patch points for progress= as evaluate()'s are.
   void listOthers() {
     const int32_t nf = cage.numFaces();
-    others.clear();
+    others.clear(), otherFaces.clear();
     for (int32_t f = 0; f < nf; ++f)
       if (!onPatch(f))
-        for (int64_t k = q.begin[f]; k < q.begin[f + 1]; ++k) others.push_back(static_cast<int32_t>(k));
+        for (int64_t k = q.begin[f]; k < q.begin[f + 1]; ++k)
+          others.push_back(static_cast<int32_t>(k)), otherFaces.push_back(f);
     if (progress) progress->addTotal(numPoints() - static_cast<int64_t>(others.size()));
   }
   // The progress is made current in both tasks (either may run on a worker thread); Ctrl-C is
@@ -1128,14 +1148,11 @@ struct PatternEvaluation {
     const int64_t no = static_cast<int64_t>(others.size());
     if (!no) return;
     core::ProgressScope scope(progress);
-    std::vector<int32_t> faces(no);
     std::vector<double> uv(2 * no);
-    for (int64_t k = 0; k < no; ++k) {
-      const int32_t i = others[k];
-      faces[k] = q.faces[i], uv[2 * k] = q.uv[2 * i], uv[2 * k + 1] = q.uv[2 * i + 1];
-    }
-    ev = base ? evaluate(*base, cage, options, faces.data(), uv.data(), no, 1)
-              : evaluateWith(backend, cage, options, faces.data(), uv.data(), no, 1);
+    for (int64_t k = 0; k < no; ++k) q.uvOf(otherFaces[k], others[k], &uv[2 * k]);
+    const int32_t* faces = otherFaces.data();
+    ev = base ? evaluate(*base, cage, options, faces, uv.data(), no, 1)
+              : evaluateWith(backend, cage, options, faces, uv.data(), no, 1);
   }
   void patchPoints() {
     core::ProgressScope scope(progress);
@@ -1263,7 +1280,7 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
           tbb::parallel_for(tbb::blocked_range<size_t>(0, offsets.size(), 65536), [&](const auto& r) {
             for (size_t k = r.begin(); k < r.end(); ++k) offsets[k] = static_cast<int32_t>(4 * k);
           });
-          zero.emplace(static_cast<size_t>(gridEdges.base[cage.numFaces()]), grids.faces.size(),
+          zero.emplace(static_cast<size_t>(gridEdges.base[cage.numFaces()]), grids.numPoints(),
                        static_cast<size_t>(polygons));
         });
     };
@@ -1290,7 +1307,7 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   if (!bad.empty()) {
     const std::vector<uint8_t> constant = pointLimitFaces(cage);
     bad.erase(std::remove_if(bad.begin(), bad.end(),
-                             [&](int32_t i) { return constant[grids.faces[i]] != 0; }),
+                             [&](int32_t i) { return constant[grids.faceOf(i)] != 0; }),
               bad.end());
   }
   if (!bad.empty()) {
@@ -1298,8 +1315,10 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
     std::vector<double> uv(2 * bad.size());
     for (size_t k = 0; k < bad.size(); ++k) {
       const int32_t i = bad[k];
-      f[k] = grids.faces[i];
-      const double u = grids.uv[2 * i], v = grids.uv[2 * i + 1];
+      f[k] = grids.faceOf(i);
+      double at[2];
+      grids.uvOf(f[k], i, at);
+      const double u = at[0], v = at[1];
       double cu, cv;
       if (options.scheme == subdiv::Scheme::Loop) cu = cv = 1.0 / 3.0;
       else if (cage.faceSizes()[f[k]] == 4) cu = cv = 0.5;
