@@ -1124,11 +1124,13 @@ struct PatternEvaluation {
         shortLists.local().push_back({static_cast<int32_t>(first + k), l});
   }
   void keep(const double* p, int64_t n) {
-    double m[3] = {1.0, 1.0, 1.0};  // one running max per coordinate: three independent chains
+    // one running max per coordinate: three independent chains (named, so that they stay in
+    // registers: as an array they went through memory, a fifth of the patch points' time)
+    double m0 = 1.0, m1 = 1.0, m2 = 1.0;
     for (int64_t k = 0; k < n; ++k, p += 3)
-      for (int c = 0; c < 3; ++c) m[c] = std::max(m[c], std::abs(p[c]));
+      m0 = std::max(m0, std::abs(p[0])), m1 = std::max(m1, std::abs(p[1])), m2 = std::max(m2, std::abs(p[2]));
     double& all = largest.local();
-    for (int c = 0; c < 3; ++c) all = std::max(all, m[c]);
+    all = std::max({all, m0, m1, m2});
   }
   int64_t numPoints() const { return q.numPoints(); }
 
