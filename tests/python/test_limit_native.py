@@ -191,3 +191,30 @@ def test_face_varying_options_are_refused_in_lisse_words():
     for backend in ("lisse", "opensubdiv"):
         v, i = lisse.refine_face_varying(mesh, values, indices, backend=backend)
         assert v[i].shape == (24 * 4, 2)
+
+
+@pytest.mark.parametrize("name", ["catmark_nonman_edge100", "catmark_nonman_edges", "loop_nonman_edges"])
+def test_tessellate_per_face_rates_on_edges_of_more_than_two_faces(name):
+    """Non-manifold edges keep the samples of two rates: with rates 1 and 2 mixed every point is
+    one of the uniform rate 2's (within rounding), every polygon corner a point; a third rate
+    among an edge's faces is refused, naming them (its polygons overran the arrays sized from
+    the two rates: heap corruption)."""
+    import warnings
+
+    from conftest import CORPUS
+    from subdiv_helpers import corpus_options
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = lisse.read(str(CORPUS / f"{name}.obj"))
+    surf = SubdivisionSurface(m, **corpus_options(name, m))
+    rates = np.random.default_rng(5).integers(1, 3, m.n_faces)
+    tess, normals = surf.tessellate(rates)
+    fine, _ = surf.tessellate(2)
+    p, q = np.asarray(tess.points), np.asarray(fine.points)
+    assert 0 < len(p) <= len(q) and normals.shape == p.shape  # (n-gons: rates made even)
+    fv = np.asarray(tess.face_vertices)
+    assert fv.min() >= 0 and fv.max() < len(p)
+    nearest = np.min(np.linalg.norm(p[:, None, :] - q[None, :, :], axis=2), axis=1)
+    assert nearest.max() < 1e-12 * max(1.0, np.abs(q).max())
+    with pytest.raises(ValueError, match=r"non-manifold\) with three different rates"):
+        surf.tessellate(np.random.default_rng(5).integers(1, 7, m.n_faces))

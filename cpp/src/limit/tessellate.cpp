@@ -106,7 +106,18 @@ struct Builder {
       if (!rate[f]) continue;
       for (int32_t c = off[f]; c < off[f + 1]; ++c) {
         int32_t* slot = &edgeFaces[2 * static_cast<size_t>(fe[c])];
-        (slot[0] < 0 ? slot[0] : slot[1]) = f;
+        if (slot[0] < 0 || slot[1] < 0 || rate[f] == rate[slot[1]] || rate[slot[0]] == rate[slot[1]]) {
+          (slot[0] < 0 ? slot[0] : slot[1]) = f;
+        } else if (rate[f] != rate[slot[0]]) {
+          // An edge of more than two faces (non-manifold) is sampled by the rates of the two
+          // it keeps: a third rate would have points there that neither has (and its polygons
+          // would overrun the counts made from them).
+          throw std::invalid_argument(
+              "rate: faces " + std::to_string(slot[0]) + ", " + std::to_string(slot[1]) + " and " +
+              std::to_string(f) + " share edge " + std::to_string(fe[c]) +
+              " (non-manifold) with three different rates; give the faces of such an edge at "
+              "most two rates");
+        }  // (else f's samples are slot[0]'s, which the edge has)
       }
     }
     sampleOffset.assign(static_cast<size_t>(ne) + 1, 0);
