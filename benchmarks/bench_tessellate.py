@@ -28,7 +28,7 @@ import numpy as np
 import lisse
 from lisse import shapes
 
-from bench_common import ROOT, median_time, row
+from bench_common import ROOT, cpu_seconds, median_time, row
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from bench_subdiv import anchor  # noqa: E402
 sys.path.insert(0, str(ROOT / "tests" / "python"))
@@ -68,6 +68,10 @@ def main(argv=None) -> int:
                 print(f"{label}, rate {rate}: {tess.n_vertices:,} points, {tess.n_faces:,} quads")
                 ratios[f"tessellate{rate}/evaluate ({label})"] = row(
                     "tessellate vs evaluate(derivatives=1), same count", ours, ev, 1.5)
+                # the same in process CPU time (both threads summed): what a loaded machine
+                # still tells, where wall time also counts the other jobs' turns
+                row("  in CPU time (context)", cpu_seconds(lambda: surf.tessellate(rate), args.runs),
+                    cpu_seconds(lambda: surf.evaluate(faces, uv, derivatives=1), args.runs))
                 ev0 = median_time(lambda: surf.evaluate(faces, uv), args.runs)
                 row("tessellate vs evaluate(derivatives=0) (context)", ours, ev0)
                 osd = anchor(build, "osd_tessellate_bench",

@@ -36,7 +36,8 @@ struct TessellationPattern {
 };
 
 /// rates: one per face (>= 1), or nullptr with `rate` for all. Throws std::invalid_argument
-/// for a rate < 1 or above 2^14, or when every face is a hole.
+/// for a rate < 1 or above 2^14, when every face is a hole, or when the faces of an edge of more
+/// than two faces (non-manifold) have more than two different rates (naming three of them).
 TessellationPattern tessellationPattern(const Mesh& cage, const subdiv::Options& options,
                                         const int32_t* rates, int rate = 4);
 
