@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <new>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -225,9 +226,9 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
     }
   }
 
-  // Edges: the corners' (vertex, next vertex) pairs grouped by their smaller vertex (a counting
-  // sort that keeps corner order); within a group (a few entries) equal larger vertices are one
-  // edge. Numbered in group order, so by (smaller vertex, first corner).
+  // Edges: numbered in order of first appearance in the corners (the edge from a corner to the
+  // next in its face). One pass: each vertex keeps the edges it is the smaller end of, the first
+  // three inline (the average in these meshes is below three) and the rest, rare, in a chain.
   const size_t nv = vertexRow.size(), nc = corners.size();
   // The edges and the output points are independent: built side by side.
   std::vector<int32_t> offsets(sizes.size() + 1, 0), edgeVertices, faceEdges;
@@ -235,42 +236,41 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
   tbb::parallel_invoke(
       [&] {
         for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
-        std::vector<int32_t> start(nv + 2, 0);
-        // Calls f(corner, smaller vertex, larger vertex) for every corner in order.
-        auto forEachCornerEdge = [&](auto&& f) {
-          for (size_t g = 0; g < sizes.size(); ++g) {
-            const int32_t first = offsets[g], last = offsets[g + 1] - 1;
-            for (int32_t k = first; k <= last; ++k) {
-              const int32_t a = corners[k], b = corners[k < last ? k + 1 : first];
-              f(k, std::min(a, b), std::max(a, b));
-            }
+        struct Inline {
+          int32_t other[3], edge[3], more;  // more: first chained entry, once all three are used
+        };
+        struct Chained {
+          int32_t other, edge, next;
+        };
+        std::unique_ptr<Inline[]> known(new Inline[nv]);  // not zero-filled: count says what is set
+        std::vector<uint8_t> count(nv, 0);
+        std::vector<Chained> chain;
+        edgeVertices.reserve(nc + 16);  // E <= corners (each edge has a corner)
+        faceEdges.reserve(nc);
+        auto edgeOf = [&](int32_t lo, int32_t hi) {
+          Inline& s = known[lo];
+          uint8_t& n = count[lo];
+          for (int q = 0; q < n; ++q)
+            if (s.other[q] == hi) return s.edge[q];
+          if (n == 3)
+            for (int32_t c = s.more; c >= 0; c = chain[c].next)
+              if (chain[c].other == hi) return chain[c].edge;
+          const int32_t e = static_cast<int32_t>(edgeVertices.size() / 2);
+          edgeVertices.push_back(lo), edgeVertices.push_back(hi);
+          if (n < 3) {
+            s.other[n] = hi, s.edge[n] = e;
+            if (++n == 3) s.more = -1;
+          } else {
+            chain.push_back({hi, e, s.more});
+            s.more = static_cast<int32_t>(chain.size() - 1);
           }
+          return e;
         };
-        forEachCornerEdge([&](int32_t, int32_t lo, int32_t) { ++start[lo + 2]; });
-        for (size_t v = 0; v + 2 < start.size(); ++v) start[v + 2] += start[v + 1];
-        struct GroupEntry {
-          int32_t other, corner;
-        };
-        // start[v + 1] is group v's fill position, then its end.
-        std::vector<GroupEntry> groups(nc);
-        forEachCornerEdge(
-            [&](int32_t k, int32_t lo, int32_t hi) { groups[start[lo + 1]++] = {hi, k}; });
-        faceEdges.resize(nc);
-        std::vector<int32_t> groupEdge;
-        edgeVertices.reserve(nc + 16);
-        for (size_t v = 0; v < nv; ++v) {
-          const int32_t g0 = start[v], g1 = start[v + 1];
-          groupEdge.resize(static_cast<size_t>(g1 - g0));
-          for (int32_t p = g0; p < g1; ++p) {
-            int32_t e = -1;
-            for (int32_t q = g0; q < p && e < 0; ++q)
-              if (groups[q].other == groups[p].other) e = groupEdge[q - g0];
-            if (e < 0) {
-              e = static_cast<int32_t>(edgeVertices.size() / 2);
-              edgeVertices.insert(edgeVertices.end(), {static_cast<int32_t>(v), groups[p].other});
-            }
-            groupEdge[p - g0] = e;
-            faceEdges[groups[p].corner] = e;
+        for (size_t g = 0; g < sizes.size(); ++g) {
+          const int32_t first = offsets[g], last = offsets[g + 1] - 1;
+          for (int32_t k = first; k <= last; ++k) {
+            const int32_t a = corners[k], b = corners[k < last ? k + 1 : first];
+            faceEdges.push_back(edgeOf(std::min(a, b), std::max(a, b)));
           }
         }
       },

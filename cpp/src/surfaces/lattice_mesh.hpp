@@ -125,8 +125,8 @@ class CornerRows {
 /// with repeated vertices is dropped. Vertices are numbered in order of first appearance; a pole
 /// vertex takes the parameters of its first corner.
 /// The faces must form a mesh whose edges each lie in at most two faces, consistently oriented
-/// (all the tessellators' outputs are, by construction): edges are numbered here by their vertex
-/// pairs (grouped by the smaller vertex) and the Mesh is not re-validated.
+/// (all the tessellators' outputs are, by construction): edges are numbered here in order of
+/// first appearance in the corners (smaller vertex first) and the Mesh is not re-validated.
 Tessellation assemble(const LatticePoints& points, const std::vector<bool>& poles,
                       const std::vector<int32_t>& faceSizes, std::vector<int32_t> cornerRows);
 
