@@ -19,55 +19,104 @@ namespace lisse::surfaces {
 namespace {
 
 // Triangle (a, b, c): apex a, hypotenuse b-c. Edge slots: 0 = b-c, 1 = a-b, 2 = c-a. Each slot
-// holds the neighbour across it and the neighbour's slot for the same edge (-1: domain boundary).
-// On a closed direction the links cross the seam; a triangle's coordinates stay its own.
+// holds the neighbour across it and the neighbour's slot for the same edge (-1: domain boundary),
+// plus kAcrossSeam when the link crosses a closed direction's seam (the two sides' edges are
+// then different lattice segments, u = u1 and u = u0). 44 bytes: the lattice coordinates are
+// those of the corners' rows, so the tree is small and its pages few.
 struct Tri {
-  int32_t x[3], y[3];
   int32_t nb[3] = {-1, -1, -1};
-  int8_t nbSlot[3] = {-1, -1, -1};
-  // Rows of the evaluated points (-1: not known here): the corners a, b, c, then the midpoints
-  // of the edges in slot order. A child inherits three from its parent (its corners and its
-  // hypotenuse's midpoint, which the parent's test evaluated), so a test looks up only the rest.
+  // Rows of the evaluated points: the corners a, b, c, then the midpoints of the edges in slot
+  // order; -1: not known yet, <= -2: point -2 - r of the batch being gathered (Bintree::pend).
+  // A child inherits three from its parent (its corners and its hypotenuse's midpoint), and an
+  // edge's midpoint is handed across the edge's link, so every lattice point is evaluated once
+  // (a closed direction's two sides are different lattice points: each side its own) and no
+  // index of the lattice is needed. The corners are always known (or pending).
   int32_t row[6] = {-1, -1, -1, -1, -1, -1};
+  int8_t nbSlot[3] = {-1, -1, -1};
   int8_t depth = 0;
   bool alive = true;
 };
+constexpr int8_t kAcrossSeam = 4;
 
 class Bintree {
  public:
-  Bintree(int64_t R, const Domain& d, int64_t maxCells) : maxCells_(maxCells) {
-    const int32_t r = static_cast<int32_t>(R);
+  // rootRows: the rows of the corners A = (0,0), B = (R,0), C = (R,R), D = (0,R).
+  Bintree(const detail::LatticePoints& points, const Domain& d, int64_t maxCells,
+          const int32_t rootRows[4])
+      : points_(points), maxCells_(maxCells) {
     // A bintree with maxCells leaves has fewer than 2 maxCells nodes: room for them (capped), so
     // the array is not copied as it grows.
     tris.reserve(static_cast<size_t>(std::min<int64_t>(2 * maxCells + 2, int64_t(1) << 22)));
-    // (B, C, A) and (D, A, C) for the corners A = (0,0), B = (R,0), C = (R,R), D = (0,R).
-    add({{r, r, 0}, {0, r, 0}});
-    add({{0, 0, r}, {r, 0, r}});
-    link(0, 0, 1, 0);                  // the diagonal
-    if (d.closedU) link(0, 1, 1, 1);   // B-C (u = u1) is D-A (u = u0)
-    if (d.closedV) link(0, 2, 1, 2);   // A-B (v = v0) is C-D (v = v1)
+    // (B, C, A) and (D, A, C).
+    Tri t0, t1;
+    const int32_t r0[3] = {rootRows[1], rootRows[2], rootRows[0]},
+                  r1[3] = {rootRows[3], rootRows[0], rootRows[2]};
+    for (int v = 0; v < 3; ++v) t0.row[v] = r0[v], t1.row[v] = r1[v];
+    add(t0);
+    add(t1);
+    link(0, 0, 1, 0, false);                  // the diagonal
+    if (d.closedU) link(0, 1, 1, 1, true);   // B-C (u = u1) is D-A (u = u0)
+    if (d.closedV) link(0, 2, 1, 2, true);   // A-B (v = v0) is C-D (v = v1)
   }
 
   std::vector<Tri> tris;
+  /// The lattice points of the batch being gathered (2 per point; see Tri::row).
+  std::vector<int64_t> pending;
+
+  /// The lattice point of a row or of a marker of the batch.
+  void lattice(int32_t r, int64_t& x, int64_t& y) const {
+    if (r >= 0) {
+      x = points_.i(r), y = points_.j(r);
+    } else {
+      x = pending[2 * static_cast<size_t>(-2 - r)], y = pending[2 * static_cast<size_t>(-2 - r) + 1];
+    }
+  }
+  /// The row (or marker) of the midpoint of t's edge in slot s, set from the neighbour across it
+  /// when that one knows it for the same lattice point (not across a seam), else a new point.
+  int32_t edgeMidpoint(int32_t t, int s) {
+    static constexpr int kEnds[3][2] = {{1, 2}, {0, 1}, {2, 0}};
+    int32_t& r = tris[t].row[3 + s];
+    if (r != -1) return r;
+    const int32_t n = tris[t].nb[s];
+    if (n >= 0 && !(tris[t].nbSlot[s] & kAcrossSeam)) {
+      const int32_t across = tris[n].row[3 + tris[t].nbSlot[s]];
+      if (across != -1) return r = across;
+    }
+    int64_t ax, ay, bx, by;
+    lattice(tris[t].row[kEnds[s][0]], ax, ay);
+    lattice(tris[t].row[kEnds[s][1]], bx, by);
+    pending.push_back((ax + bx) / 2), pending.push_back((ay + by) / 2);
+    return r = static_cast<int32_t>(-1 - static_cast<int64_t>(pending.size() / 2));
+  }
+  /// Replaces the markers of t's rows by the rows of the batch evaluated from row `first`.
+  void resolve(int32_t t, int32_t first) {
+    for (int32_t& r : tris[t].row)
+      if (r <= -2) r = first + (-2 - r);
+  }
 
   /// Splits t, first splitting its hypotenuse neighbour while that one is coarser; appends every
   /// triangle made. Recursion depth <= t's depth (each step goes one level coarser).
   void split(int32_t t, std::vector<int32_t>& made) {
-    if (tris[t].nb[0] >= 0 && tris[t].nbSlot[0] != 0) split(tris[t].nb[0], made);
+    if (tris[t].nb[0] >= 0 && (tris[t].nbSlot[0] & ~kAcrossSeam) != 0) split(tris[t].nb[0], made);
     const int32_t u = tris[t].nb[0];  // now absent or sharing the hypotenuse (a diamond)
+    const bool seam = u >= 0 && (tris[t].nbSlot[0] & kAcrossSeam);
+    // The children's corner at the hypotenuse's midpoint: known from a test, or a new point
+    // (a forced split of a triangle made in this round, not tested yet).
+    edgeMidpoint(t, 0);
+    if (u >= 0) edgeMidpoint(u, 0);
     const auto [t0, t1] = bisect(t);
     made.push_back(t0), made.push_back(t1);
     if (u < 0) return;
     const auto [u0, u1] = bisect(u);
     made.push_back(u0), made.push_back(u1);
-    link(t0, 2, u1, 1);
-    link(t1, 1, u0, 2);
+    link(t0, 2, u1, 1, seam);
+    link(t1, 1, u0, 2, seam);
   }
 
   int64_t alive() const { return alive_; }
 
  private:
-  int32_t add(Tri t) {
+  int32_t add(const Tri& t) {
     if (alive_ + 1 > maxCells_)
       throw std::length_error("tessellate_48: more than max_cells = " + std::to_string(maxCells_) +
                               " triangles needed (raise tolerance or max_cells)");
@@ -75,36 +124,38 @@ class Bintree {
     ++alive_;
     return static_cast<int32_t>(tris.size() - 1);
   }
-  void link(int32_t a, int sa, int32_t b, int sb) {
-    tris[a].nb[sa] = b, tris[a].nbSlot[sa] = static_cast<int8_t>(sb);
-    tris[b].nb[sb] = a, tris[b].nbSlot[sb] = static_cast<int8_t>(sa);
+  void link(int32_t a, int sa, int32_t b, int sb, bool seam) {
+    const int8_t flag = seam ? kAcrossSeam : 0;
+    tris[a].nb[sa] = b, tris[a].nbSlot[sa] = static_cast<int8_t>(sb | flag);
+    tris[b].nb[sb] = a, tris[b].nbSlot[sb] = static_cast<int8_t>(sa | flag);
   }
   // Hands t's outer link in slot s to (child, slot 0).
   void inherit(int32_t t, int s, int32_t child) {
     const int32_t n = tris[t].nb[s];
-    if (n >= 0) link(child, 0, n, tris[t].nbSlot[s]);
+    const int8_t ns = tris[t].nbSlot[s];
+    if (n >= 0) link(child, 0, n, ns & ~kAcrossSeam, (ns & kAcrossSeam) != 0);
   }
   // (a, b, c) -> (m, a, b), (m, c, a) with m the hypotenuse midpoint; their links: the first's
   // hypotenuse is a-b, the second's c-a, and they share m-a.
   std::pair<int32_t, int32_t> bisect(int32_t t) {
-    const Tri p = tris[t];
-    const int32_t mx = (p.x[1] + p.x[2]) / 2, my = (p.y[1] + p.y[2]) / 2;
     Tri c0, c1;
-    c0.x[0] = mx, c0.y[0] = my, c0.x[1] = p.x[0], c0.y[1] = p.y[0], c0.x[2] = p.x[1], c0.y[2] = p.y[1];
-    c1.x[0] = mx, c1.y[0] = my, c1.x[1] = p.x[2], c1.y[1] = p.y[2], c1.x[2] = p.x[0], c1.y[2] = p.y[0];
-    c0.row[0] = c1.row[0] = p.row[3];
-    c0.row[1] = p.row[0], c0.row[2] = p.row[1], c0.row[3] = p.row[4];  // hypotenuse a-b
-    c1.row[1] = p.row[2], c1.row[2] = p.row[0], c1.row[3] = p.row[5];  // hypotenuse c-a
-    c0.depth = c1.depth = static_cast<int8_t>(p.depth + 1);
+    {
+      const Tri& p = tris[t];
+      c0.row[0] = c1.row[0] = p.row[3];
+      c0.row[1] = p.row[0], c0.row[2] = p.row[1], c0.row[3] = p.row[4];  // hypotenuse a-b
+      c1.row[1] = p.row[2], c1.row[2] = p.row[0], c1.row[3] = p.row[5];  // hypotenuse c-a
+      c0.depth = c1.depth = static_cast<int8_t>(p.depth + 1);
+    }
     const int32_t i0 = add(c0), i1 = add(c1);
     tris[t].alive = false;
     alive_ -= 1;
     inherit(t, 1, i0);
     inherit(t, 2, i1);
-    link(i0, 1, i1, 2);
+    link(i0, 1, i1, 2, false);
     return {i0, i1};
   }
 
+  const detail::LatticePoints& points_;
   int64_t maxCells_;
   int64_t alive_ = 0;
 };
@@ -130,61 +181,48 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
   detail::LatticePoints points(s, R, R);
   // A tested triangle evaluates at most 3 new points, 2 maxCells at most are tested (capped).
   points.reserve(static_cast<size_t>(std::min<int64_t>(6 * o.maxCells + 9, int64_t(1) << 23)));
-  Bintree tree(R, s.domain(), o.maxCells);
-  std::vector<int32_t> pending{0, 1}, next, tested, rows, unknown;
-  std::vector<int64_t> ij;
+  const int64_t rootCorners[8] = {0, 0, R, 0, R, R, 0, R};
+  points.evaluateNew(rootCorners, 4);
+  const int32_t rootRows[4] = {0, 1, 2, 3};
+  Bintree tree(points, s.domain(), o.maxCells, rootRows);
+  std::vector<int32_t> pending{0, 1}, next, tested;
   std::vector<uint8_t> want;
   constexpr size_t kChunk = size_t(1) << 15;  // triangles tested per batch of evaluations
+  // Evaluates the batch gathered and resolves its markers in triangles [ts, te) of `list`.
+  auto evaluateBatch = [&](const std::vector<int32_t>& list, size_t ts, size_t te) {
+    const int32_t first = static_cast<int32_t>(points.evaluations());
+    points.evaluateNew(tree.pending.data(), tree.pending.size() / 2);
+    tree.pending.clear();
+    for (size_t k = ts; k < te; ++k) tree.resolve(list[k], first);
+  };
   while (!pending.empty()) {
-    // The triangles to test: corners and the three edge midpoints (b-c, a-b, c-a) of each.
+    // Every live triangle above maxDepth is tested, the shallow ones too (they split anyway,
+    // but their points are then known for their children): its three edge midpoints (b-c,
+    // a-b, c-a) against the chords. In chunks: every triangle that splits (wanted or shallow)
+    // is bisected, by itself or by a forced split, each bisection adding one, so once alive +
+    // those exceed the budget the call fails, before the rest of the level is evaluated.
     tested.clear();
     for (const int32_t t : pending) {
       const Tri& T = tree.tris[t];
-      if (T.alive && T.depth >= o.minDepth && T.depth < o.maxDepth) tested.push_back(t);
+      if (T.alive && T.depth < o.maxDepth) tested.push_back(t);
     }
-    // Only the points whose rows the triangle does not hold yet are looked up (in the same
-    // order as all six would be, so the rows handed out are the same). In chunks: every
-    // triangle that wants a split is bisected (by itself or by a forced split), each bisection
-    // adds one, so once alive + wanted exceeds the budget the call fails, before the rest of
-    // the level is evaluated.
-    rows.resize(6 * tested.size());
     want.assign(tested.size(), 0);
     int64_t wanted = 0;
     for (size_t k0 = 0; k0 < tested.size(); k0 += kChunk) {
       const size_t k1 = std::min(tested.size(), k0 + kChunk);
-      ij.clear();
-      unknown.clear();
-      for (size_t k = k0; k < k1; ++k) {
-        const Tri& T = tree.tris[tested[k]];
-        const int edges[3][2] = {{1, 2}, {0, 1}, {2, 0}};
-        for (int q = 0; q < 6; ++q) {
-          rows[6 * k + q] = T.row[q];
-          if (T.row[q] >= 0) continue;
-          unknown.push_back(static_cast<int32_t>(6 * k + q));
-          if (q < 3) {
-            ij.push_back(T.x[q]), ij.push_back(T.y[q]);
-          } else {
-            const int a = edges[q - 3][0], b = edges[q - 3][1];
-            ij.push_back((T.x[a] + T.x[b]) / 2), ij.push_back((T.y[a] + T.y[b]) / 2);
-          }
-        }
-      }
-      std::vector<int32_t> found(unknown.size());
-      points.ensure(ij.data(), unknown.size(), found.data());
-      for (size_t m = 0; m < unknown.size(); ++m) {
-        const int32_t at = unknown[m];
-        rows[at] = found[m];
-        tree.tris[tested[at / 6]].row[at % 6] = found[m];
-      }
+      for (size_t k = k0; k < k1; ++k)
+        for (int e = 0; e < 3; ++e) tree.edgeMidpoint(tested[k], e);
+      evaluateBatch(tested, k0, k1);
       const double limit = 0.5 * o.tolerance;
       tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
                         [&](const tbb::blocked_range<size_t>& r) {
                           for (size_t k = r.begin(); k < r.end(); ++k) {
-                            auto P = [&](int q) -> const glm::dvec3& { return points.point(rows[6 * k + q]); };
+                            const Tri& T = tree.tris[tested[k]];
+                            auto P = [&](int q) -> const glm::dvec3& { return points.point(T.row[q]); };
                             double e = glm::distance(P(3), 0.5 * (P(1) + P(2)));
                             e = std::max(e, glm::distance(P(4), 0.5 * (P(0) + P(1))));
                             e = std::max(e, glm::distance(P(5), 0.5 * (P(2) + P(0))));
-                            want[k] = e > limit;
+                            want[k] = T.depth < o.minDepth || e > limit;
                           }
                         });
       for (size_t k = k0; k < k1; ++k) wanted += want[k];
@@ -193,37 +231,37 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
                                 std::to_string(o.maxCells) +
                                 " triangles needed (raise tolerance or max_cells)");
     }
-    // Split in order: the untested shallow ones always, the tested ones that are not flat.
+    // Split in order the tested ones that want it (a forced split may have split one already).
     next.clear();
-    size_t k = 0;
-    for (const int32_t t : pending) {
-      const Tri& T = tree.tris[t];
-      const bool isTested = k < tested.size() && tested[k] == t;
-      const bool split = isTested ? want[k] != 0 : (T.alive && T.depth < o.minDepth);
-      if (isTested) ++k;
-      if (split && tree.tris[t].alive) tree.split(t, next);
-    }
+    for (size_t k = 0; k < tested.size(); ++k)
+      if (want[k] && tree.tris[tested[k]].alive) tree.split(tested[k], next);
+    evaluateBatch(next, 0, next.size());  // the corners forced splits made
     pending.swap(next);
   }
-  std::vector<int32_t> sizes;
-  detail::CornerRows corners;
-  sizes.reserve(tree.alive());
-  corners.reserve(3 * tree.alive());
   const Domain& dom = s.domain();
+  // A closed direction's far side (u = u1 or v = v1) is the near side's point: its row.
+  std::vector<int32_t> seamU(dom.closedU ? R + 1 : 0, -1), seamV(dom.closedV ? R + 1 : 0, -1);
+  for (size_t r = 0; r < points.evaluations(); ++r) {
+    const int32_t row = static_cast<int32_t>(r);
+    if (dom.closedU && points.i(row) == 0) seamU[points.j(row)] = row;
+    if (dom.closedV && points.j(row) == 0) seamV[points.i(row)] = row;
+  }
+  std::vector<int32_t> sizes(static_cast<size_t>(tree.alive()), 3), cornerRows;
+  cornerRows.reserve(3 * sizes.size());
   for (const Tri& T : tree.tris) {
     if (!T.alive) continue;
-    sizes.push_back(3);
     for (int v = 0; v < 3; ++v) {
-      // A row was looked up at the triangle's own coordinates; a closed direction's far side is
-      // the near side's point, which may be another row.
-      const bool seam = (dom.closedU && T.x[v] == R) || (dom.closedV && T.y[v] == R);
-      if (seam || T.row[v] < 0)
-        corners.lookUp(T.x[v], T.y[v]);
-      else
-        corners.known(T.row[v]);
+      int32_t row = T.row[v];
+      int64_t x = points.i(row), y = points.j(row);
+      const bool farU = dom.closedU && x == R, farV = dom.closedV && y == R;
+      if (farU || farV) {
+        if (farU) x = 0;
+        if (farV) y = 0;
+        row = dom.closedU && x == 0 ? seamU[y] : seamV[x];
+      }
+      cornerRows.push_back(row);
     }
   }
-  std::vector<int32_t> cornerRows = std::move(corners).resolve(points);
   return detail::assemble(points, poleSides(s), sizes, std::move(cornerRows));
 }
 

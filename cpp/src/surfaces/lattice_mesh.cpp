@@ -105,17 +105,28 @@ void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
     }
     rows[k] = row;
   }
-  const size_t m = pending_.size() / 2;
+  append(pending_.data(), pending_.size() / 2);
+}
+
+void LatticePoints::evaluateNew(const int64_t* ij, size_t n) {
+  if (points_.size() + n > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
+    throw std::length_error("tessellation: more than 2^31 evaluated points");
+  append(ij, n);
+}
+
+// Evaluates m points and appends them (and their lattice points) as the next rows.
+void LatticePoints::append(const int64_t* ij, size_t m) {
   if (m == 0) return;
+  const size_t first = points_.size();
   const int d = surface_.dimension();
   scratch_.resize(m * d);
-  eval_->evaluate(pending_.data(), m, scratch_.data());
+  eval_->evaluate(ij, m, scratch_.data());
   points_.resize(first + m);
   for (size_t k = 0; k < m; ++k) {
     const double* p = &scratch_[k * d];
     points_[first + k] = glm::dvec3(p[0], p[1], d == 3 ? p[2] : 0.0);
   }
-  ij_.insert(ij_.end(), pending_.begin(), pending_.end());  // lattice sides fit int32
+  ij_.insert(ij_.end(), ij, ij + 2 * m);  // lattice sides fit int32
 }
 
 // -------------------------------------------------------------------------------- CornerRows

@@ -78,6 +78,10 @@ class LatticePoints {
   /// ij: n by 2 lattice points; rows: n row indices of their evaluated points. The points not
   /// yet known are evaluated in one batch.
   void ensure(const int64_t* ij, size_t n, int32_t* rows);
+  /// Evaluates n lattice points (ij: n by 2) the caller knows to be new, in one batch, without
+  /// indexing them (find() does not see them; a tessellator that shares rows through its own
+  /// structure needs no index). Their rows are evaluations() before the call, onward.
+  void evaluateNew(const int64_t* ij, size_t n);
   /// The row of lattice point (i, j), -1 when it is not evaluated.
   int32_t find(int64_t i, int64_t j) const { return index_.get(i, j); }
   const glm::dvec3& point(int32_t row) const { return points_[static_cast<size_t>(row)]; }
@@ -94,6 +98,7 @@ class LatticePoints {
   std::vector<int32_t> ij_;  // 2 per row (lattice sizes are at most 2^26 per side)
   std::vector<int64_t> pending_;
   std::vector<double> scratch_;
+  void append(const int64_t* ij, size_t m);
 };
 
 /// The face corners handed to assemble, one row of `points` each: a corner's point is its
