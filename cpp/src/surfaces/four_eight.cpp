@@ -62,6 +62,9 @@ class Bintree {
   std::vector<Tri> tris;
   /// The lattice points of the batch being gathered (2 per point; see Tri::row).
   std::vector<int64_t> pending;
+  /// The triangles bisection made with a marker among their rows (forced splits of triangles
+  /// not tested yet): those to resolve after a round of splits.
+  std::vector<int32_t> marked;
 
   /// The lattice point of a row or of a marker of the batch.
   void lattice(int32_t r, int64_t& x, int64_t& y) const {
@@ -147,6 +150,9 @@ class Bintree {
       c0.depth = c1.depth = static_cast<int8_t>(p.depth + 1);
     }
     const int32_t i0 = add(c0), i1 = add(c1);
+    bool pendingRow = false;
+    for (int q = 0; q < 6; ++q) pendingRow |= c0.row[q] <= -2 || c1.row[q] <= -2;
+    if (pendingRow) marked.push_back(i0), marked.push_back(i1);
     tris[t].alive = false;
     alive_ -= 1;
     inherit(t, 1, i0);
@@ -235,7 +241,8 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     next.clear();
     for (size_t k = 0; k < tested.size(); ++k)
       if (want[k] && tree.tris[tested[k]].alive) tree.split(tested[k], next);
-    evaluateBatch(next, 0, next.size());  // the corners forced splits made
+    evaluateBatch(tree.marked, 0, tree.marked.size());  // the corners forced splits made
+    tree.marked.clear();
     pending.swap(next);
   }
   const Domain& dom = s.domain();
