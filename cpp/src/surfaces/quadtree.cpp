@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -18,13 +17,25 @@
 namespace lisse::surfaces {
 namespace {
 
+// A cell of one level of the tree. Its 3 x 3 grid of points, row-major in y (grid[3 j + i] at
+// (x + i h, y + j h), h half its side): the corners come from its parent's grid (or, for the
+// root, are evaluated first), the four edge midpoints and the centre from its test. A midpoint
+// is shared with the same-level neighbour across that edge (the one that tests first evaluates
+// it), so every lattice point is evaluated once and the tree needs no index of the lattice (a
+// closed direction's two sides are different lattice points: each side its own). Rows: -1 not
+// known, <= -2 point -2 - r of the batch being gathered.
 struct Cell {
-  int64_t x, y, size;  // lower-left corner and side on the lattice
-  // Rows of the evaluated points at the corners (lower-left, lower-right, upper-right,
-  // upper-left) and at the centre, -1 when not known: a child inherits its corners from its
-  // parent's test, so a test looks up only the five points inside (and assemble none of these).
-  int32_t row[5] = {-1, -1, -1, -1, -1};
+  int32_t x, y;
+  int32_t grid[9] = {-1, -1, -1, -1, -1, -1, -1, -1, -1};
+  // Same-level neighbours left, right, below, above (-1: none at this level, i.e. a coarser
+  // leaf or the domain's boundary); bit d of acrossSeam: link d crosses a closed seam.
+  int32_t nb[4] = {-1, -1, -1, -1};
+  int32_t child = -1;  // its first child in the next level (the four are consecutive), -1: leaf
+  uint8_t acrossSeam = 0;
 };
+enum Side { kLeft = 0, kRight = 1, kBelow = 2, kAbove = 3 };
+constexpr int kMidpointOf[4] = {3, 5, 1, 7};  // the grid slot of the midpoint of each side
+constexpr int kOpposite[4] = {kRight, kLeft, kAbove, kBelow};
 
 void validate(const QuadtreeOptions& o) {
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
@@ -50,142 +61,201 @@ double cellError(const glm::dvec3* p[9]) {
   return std::max(e, glm::distance(*p[4], 0.5 * (c00 + c11)));  // the diagonal's midpoint
 }
 
-// The leaves, level by level: one batch of evaluations per tested level (per chunk of a large one).
-std::vector<Cell> leaves(detail::LatticePoints& points, const QuadtreeOptions& o) {
-  std::vector<Cell> out, cells{{0, 0, points.Ru()}}, next;
-  std::vector<int64_t> ij;
-  std::vector<int32_t> rows, unknown, found;
-  constexpr int kGridOfRow[5] = {0, 2, 8, 6, 4};  // Cell::row's points in the 3 x 3 grid
-  constexpr size_t kChunk = size_t(1) << 15;         // cells tested per batch of evaluations
-  // leaves: a lower bound of the leaves the tree will have by `depth`.
-  auto overBudget = [&](int64_t leaves, int depth) {
-    if (leaves > o.maxCells)
-      throw std::length_error("tessellate_quadtree: more than max_cells = " +
-                              std::to_string(o.maxCells) + " leaves needed by depth " +
-                              std::to_string(depth) + " (raise tolerance or max_cells)");
-  };
-  for (int depth = 0; depth <= o.maxDepth && !cells.empty(); ++depth) {
-    std::vector<uint8_t> flat(cells.size(), depth == o.maxDepth ? 1 : 0);
-    if (depth >= o.minDepth && depth < o.maxDepth) {
-      // Tested in chunks, in cell order (the rows handed out are those of one batch): a cell
-      // that splits adds 3 leaves at least, so once out + cells + 3 splits exceeds the budget
-      // the call must fail, and fails before the rest of the level is evaluated (a hostile
-      // tolerance then costs about a quarter of the budget's evaluations, not all of them).
-      rows.assign(9 * cells.size(), -1);
-      int64_t splits = 0;
-      for (size_t k0 = 0; k0 < cells.size(); k0 += kChunk) {
-        const size_t k1 = std::min(cells.size(), k0 + kChunk);
-        // The grid points without a known row are looked up in grid order (the order in which
-        // all nine would be: the same rows are handed out).
-        ij.clear();
-        unknown.clear();
-        for (size_t k = k0; k < k1; ++k) {
-          const Cell& c = cells[k];
-          for (int r = 0; r < 5; ++r) rows[9 * k + kGridOfRow[r]] = c.row[r];
-          const int64_t h = c.size / 2;
-          for (int j = 0; j < 3; ++j)
-            for (int i = 0; i < 3; ++i) {
-              if (rows[9 * k + 3 * j + i] >= 0) continue;
-              unknown.push_back(static_cast<int32_t>(9 * k + 3 * j + i));
-              ij.push_back(c.x + i * h), ij.push_back(c.y + j * h);
-            }
-        }
-        found.resize(unknown.size());
-        points.ensure(ij.data(), unknown.size(), found.data());
-        for (size_t m = 0; m < unknown.size(); ++m) rows[unknown[m]] = found[m];
-        for (size_t k = k0; k < k1; ++k)
-          for (int r = 0; r < 5; ++r) cells[k].row[r] = rows[9 * k + kGridOfRow[r]];
-        const double limit = 0.5 * o.tolerance;
-        tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                            for (size_t k = r.begin(); k < r.end(); ++k) {
-                              const glm::dvec3* p[9];
-                              for (int q = 0; q < 9; ++q) p[q] = &points.point(rows[9 * k + q]);
-                              flat[k] = cellError(p) <= limit;
-                            }
-                          });
-        for (size_t k = k0; k < k1; ++k) splits += !flat[k];
-        overBudget(static_cast<int64_t>(out.size() + cells.size()) + 3 * splits, depth + 1);
-      }
-    }
-    next.clear();
-    for (size_t k = 0; k < cells.size(); ++k) {
-      const Cell& c = cells[k];
-      if (flat[k]) {
-        out.push_back(c);
-        continue;
-      }
-      const int64_t h = c.size / 2;
-      const bool tested = depth >= o.minDepth;  // then its 3 x 3 grid's rows are this level's
-      const int32_t* g = tested ? &rows[9 * k] : nullptr;
-      auto child = [&](int64_t x, int64_t y, int i, int j) {  // (i, j): its lower-left in the grid
-        Cell n{x, y, h};
-        if (tested) {
-          n.row[0] = g[3 * j + i], n.row[1] = g[3 * j + i + 1];
-          n.row[2] = g[3 * (j + 1) + i + 1], n.row[3] = g[3 * (j + 1) + i];
-        }
-        next.push_back(n);
-      };
-      child(c.x, c.y, 0, 0), child(c.x + h, c.y, 1, 0), child(c.x, c.y + h, 0, 1),
-          child(c.x + h, c.y + h, 1, 1);
-    }
-    overBudget(static_cast<int64_t>(out.size() + next.size()), depth + 1);
-    cells.swap(next);
-  }
-  return out;
-}
-
-// Which lattice points are leaf corners (a closed direction's far side counted as its near
-// side): a flag per evaluated point, and per seam line. Needs the rows of all leaf corners.
-class LeafCorners {
+// The tree, level by level, breadth first: one batch of evaluations per tested level (per chunk
+// of a large one). Every level above maxDepth is tested, the shallow ones too (they split
+// anyway; their points are then known for their children).
+class Tree {
  public:
-  LeafCorners(const std::vector<Cell>& L, const detail::LatticePoints& points, const Domain& d)
-      : points_(points), R_(points.Ru()), d_(d), flag_(points.evaluations(), 0),
-        seamU_(d.closedU ? R_ + 1 : 0, 0), seamV_(d.closedV ? R_ + 1 : 0, 0) {
-    for (const Cell& c : L) {
-      const int64_t x1 = c.x + c.size, y1 = c.y + c.size;
-      mark(c.x, c.y, c.row[0]), mark(x1, c.y, c.row[1]), mark(x1, y1, c.row[2]),
-          mark(c.x, y1, c.row[3]);
+  Tree(detail::LatticePoints& points, const QuadtreeOptions& o, const Domain& d)
+      : points_(points), o_(o) {
+    const int32_t R = static_cast<int32_t>(points.Ru());
+    const int64_t corners[8] = {0, 0, R, 0, R, R, 0, R};
+    points.evaluateNew(corners, 4);
+    Cell root;
+    root.x = root.y = 0;
+    root.grid[0] = 0, root.grid[2] = 1, root.grid[8] = 2, root.grid[6] = 3;
+    if (d.closedU) root.nb[kLeft] = root.nb[kRight] = 0, root.acrossSeam |= 1 << kLeft | 1 << kRight;
+    if (d.closedV) root.nb[kBelow] = root.nb[kAbove] = 0, root.acrossSeam |= 1 << kBelow | 1 << kAbove;
+    levels.push_back({root});
+    build();
+  }
+
+  std::vector<std::vector<Cell>> levels;
+  int64_t leaves = 0;
+
+ private:
+  void overBudget(int64_t count, int depth) const {
+    if (count > o_.maxCells)
+      throw std::length_error("tessellate_quadtree: more than max_cells = " +
+                              std::to_string(o_.maxCells) + " leaves needed by depth " +
+                              std::to_string(depth) + " (raise tolerance or max_cells)");
+  }
+
+  void build() {
+    std::vector<uint8_t> split;
+    constexpr size_t kChunk = size_t(1) << 15;  // cells tested per batch of evaluations
+    for (int depth = 0;; ++depth) {
+      std::vector<Cell>& cells = levels[depth];
+      const int32_t h = static_cast<int32_t>(points_.Ru() >> (depth + 1));
+      split.assign(cells.size(), 0);
+      if (depth < o_.maxDepth) {
+        // Tested in chunks, in cell order: a cell that splits adds 3 leaves at least, so once
+        // leaves + cells + 3 splits exceeds the budget the call must fail, and fails before
+        // the rest of the level is evaluated (a hostile tolerance then costs about a quarter
+        // of the budget's evaluations, not all of them).
+        int64_t splits = 0;
+        for (size_t k0 = 0; k0 < cells.size(); k0 += kChunk) {
+          const size_t k1 = std::min(cells.size(), k0 + kChunk);
+          for (size_t k = k0; k < k1; ++k) gather(cells, k, h);
+          const int32_t first = static_cast<int32_t>(points_.evaluations());
+          points_.evaluateNew(pending_.data(), pending_.size() / 2);
+          pending_.clear();
+          for (size_t k = k0; k < k1; ++k)
+            for (int32_t& r : cells[k].grid)
+              if (r <= -2) r = first + (-2 - r);
+          const double limit = 0.5 * o_.tolerance;
+          const bool shallow = depth < o_.minDepth;
+          tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
+                            [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t k = r.begin(); k < r.end(); ++k) {
+                                const glm::dvec3* p[9];
+                                for (int q = 0; q < 9; ++q) p[q] = &points_.point(cells[k].grid[q]);
+                                split[k] = shallow || cellError(p) > limit;
+                              }
+                            });
+          for (size_t k = k0; k < k1; ++k) splits += split[k];
+          overBudget(leaves + static_cast<int64_t>(cells.size()) + 3 * splits, depth + 1);
+        }
+      }
+      // The children, four per split cell in cell order, and their same-level neighbours:
+      // siblings inside, the children of the parent's neighbour outside (when it split).
+      int32_t n = 0;
+      for (size_t k = 0; k < cells.size(); ++k)
+        if (split[k]) cells[k].child = n, n += 4;
+        else ++leaves;
+      overBudget(leaves + n, depth + 1);
+      if (n == 0) return;
+      std::vector<Cell> next(static_cast<size_t>(n));
+      const std::vector<Cell>& cur = levels[depth];
+      for (size_t k = 0; k < cur.size(); ++k) {
+        const Cell& c = cur[k];
+        if (c.child < 0) continue;
+        // The child of neighbour `side` at position q (0 lower-left, 1 lower-right, 2 upper-left,
+        // 3 upper-right), -1 when that neighbour is a leaf or absent.
+        auto across = [&](int side, int q) {
+          const int32_t m = c.nb[side];
+          return m >= 0 && cur[m].child >= 0 ? cur[m].child + q : -1;
+        };
+        const int32_t b = c.child;
+        const int32_t outer[4][4] = {  // per child: left, right, below, above
+            {across(kLeft, 1), b + 1, across(kBelow, 2), b + 2},
+            {b, across(kRight, 0), across(kBelow, 3), b + 3},
+            {across(kLeft, 3), b + 3, b, across(kAbove, 0)},
+            {b + 2, across(kRight, 2), b + 1, across(kAbove, 1)}};
+        const bool outside[4][4] = {{true, false, true, false},
+                                    {false, true, true, false},
+                                    {true, false, false, true},
+                                    {false, true, false, true}};
+        for (int q = 0; q < 4; ++q) {
+          Cell& ch = next[static_cast<size_t>(b + q)];
+          const int i = q & 1, j = q >> 1;  // its lower-left in the parent's grid
+          ch.x = c.x + i * h, ch.y = c.y + j * h;
+          ch.grid[0] = c.grid[3 * j + i], ch.grid[2] = c.grid[3 * j + i + 1];
+          ch.grid[6] = c.grid[3 * (j + 1) + i], ch.grid[8] = c.grid[3 * (j + 1) + i + 1];
+          for (int side = 0; side < 4; ++side) {
+            ch.nb[side] = outer[q][side];
+            if (outside[q][side] && (c.acrossSeam >> side & 1)) ch.acrossSeam |= uint8_t(1 << side);
+          }
+        }
+      }
+      levels.push_back(std::move(next));
     }
   }
-  /// Appends the leaf corners strictly inside the axis-parallel segment a-b, in order from a.
-  /// In a quadtree a corner lies inside a leaf's edge only if the edge's midpoint is one (the
-  /// cell across was split there), so halving finds them all; depth <= log2 |b - a|.
-  void between(int64_t ax, int64_t ay, int64_t bx, int64_t by, std::vector<int64_t>& out) const {
-    const int64_t len = std::abs(bx - ax) + std::abs(by - ay);
-    if (len < 2) return;
-    const int64_t mx = (ax + bx) / 2, my = (ay + by) / 2;
-    if (!has(mx, my)) return;
-    between(ax, ay, mx, my, out);
-    out.push_back(mx), out.push_back(my);
-    between(mx, my, bx, by, out);
+
+  // Cell k's midpoints (shared with the same-level neighbours that know them) and centre.
+  void gather(std::vector<Cell>& cells, size_t k, int32_t h) {
+    Cell& c = cells[k];
+    const int32_t mx[4] = {c.x, c.x + 2 * h, c.x + h, c.x + h};
+    const int32_t my[4] = {c.y + h, c.y + h, c.y, c.y + 2 * h};
+    for (int side = 0; side < 4; ++side) {
+      int32_t& r = c.grid[kMidpointOf[side]];
+      const int32_t m = c.nb[side];
+      if (m >= 0 && !(c.acrossSeam >> side & 1))
+        r = cells[m].grid[kMidpointOf[kOpposite[side]]];
+      if (r == -1) r = pend(mx[side], my[side]);
+    }
+    c.grid[4] = pend(c.x + h, c.y + h);
+  }
+  int32_t pend(int64_t x, int64_t y) {
+    pending_.push_back(x), pending_.push_back(y);
+    return static_cast<int32_t>(-1 - static_cast<int64_t>(pending_.size() / 2));
+  }
+
+  detail::LatticePoints& points_;
+  const QuadtreeOptions& o_;
+  std::vector<int64_t> pending_;
+};
+
+// The rows of the output's corners: a closed direction's far side (u = u1, v = v1) is the near
+// side's point, looked up among the points evaluated on the near side (an index of the seams'
+// points only) or evaluated with the others the faces need, in one batch, in corner order.
+class SeamRows {
+ public:
+  SeamRows(detail::LatticePoints& points, const Domain& d)
+      : points_(points), d_(d), R_(points.Ru()) {
+    if (!d.closedU && !d.closedV) return;
+    for (size_t r = 0; r < points.evaluations(); ++r) {
+      const int32_t row = static_cast<int32_t>(r);
+      const int64_t i = points.i(row), j = points.j(row);
+      if ((d.closedU && i == 0) || (d.closedV && j == 0)) index_.insert(i * (R_ + 1) + j, row);
+    }
+  }
+  /// The row of the canonical point of `row`'s lattice point (a marker when not evaluated yet).
+  int32_t canonical(int32_t row) {
+    if (!d_.closedU && !d_.closedV) return row;
+    int64_t i = points_.i(row), j = points_.j(row);
+    const bool farU = d_.closedU && i == R_, farV = d_.closedV && j == R_;
+    if (!farU && !farV) return row;
+    if (farU) i = 0;
+    if (farV) j = 0;
+    const int32_t marker = static_cast<int32_t>(-2 - static_cast<int64_t>(pending_.size() / 2));
+    const int32_t r = index_.insert(i * (R_ + 1) + j, marker);
+    if (r == marker) pending_.push_back(i), pending_.push_back(j);
+    return r;
+  }
+  /// Evaluates the points asked for and not known, and replaces their markers in rows.
+  void resolve(std::vector<int32_t>& rows) {
+    if (pending_.empty()) return;
+    const int32_t first = static_cast<int32_t>(points_.evaluations());
+    points_.evaluateNew(pending_.data(), pending_.size() / 2);
+    for (int32_t& r : rows)
+      if (r <= -2) r = first + (-2 - r);
   }
 
  private:
-  // The seam flag of (x, y) after wrapping, or nullptr when it is not on a seam.
-  uint8_t* seam(int64_t x, int64_t y) const {
-    if (d_.closedV && y == R_) y = 0;
-    if (d_.closedU && (x == 0 || x == R_)) return &seamU_[y];
-    if (d_.closedV && y == 0) return &seamV_[x];
-    return nullptr;
-  }
-  void mark(int64_t x, int64_t y, int32_t row) {
-    if (uint8_t* f = seam(x, y))
-      *f = 1;
-    else if (row >= 0)  // always, when every leaf's corners were looked up (see the caller)
-      flag_[row] = 1;
-  }
-  bool has(int64_t x, int64_t y) const {
-    if (const uint8_t* f = seam(x, y)) return *f != 0;
-    const int32_t row = points_.find(x, y);
-    return row >= 0 && flag_[row] != 0;
-  }
-  const detail::LatticePoints& points_;
-  int64_t R_;
+  detail::LatticePoints& points_;
   Domain d_;
-  std::vector<uint8_t> flag_;
-  mutable std::vector<uint8_t> seamU_, seamV_;
+  int64_t R_;
+  detail::KeyIndex index_;
+  std::vector<int64_t> pending_;
 };
+
+// Appends the rows of the leaf corners strictly inside the side of a leaf that faces cell m of
+// `level` (its same-level neighbour there), in the order the leaf's counter-clockwise boundary
+// meets them. facing: the neighbour's side that touches the leaf. In a quadtree a corner lies
+// inside a leaf's side only where the cell across split, so the walk follows the splits down;
+// depth <= maxDepth - level.
+void hanging(const std::vector<std::vector<Cell>>& levels, size_t level, int32_t m, int facing,
+             std::vector<int32_t>& out) {
+  const Cell& c = levels[level][m];
+  if (c.child < 0) return;
+  // The two children along the facing side, in the leaf's direction (its boundary runs
+  // counter-clockwise, so opposite to the neighbour's).
+  static constexpr int kChildren[4][2] = {{0, 2}, {3, 1}, {1, 0}, {2, 3}};
+  hanging(levels, level + 1, c.child + kChildren[facing][0], facing, out);
+  out.push_back(c.grid[kMidpointOf[facing]]);
+  hanging(levels, level + 1, c.child + kChildren[facing][1], facing, out);
+}
 
 }  // namespace
 
@@ -197,69 +267,51 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
   // A tested cell evaluates at most 5 new points: room for them up to the budget (capped).
   points.reserve(static_cast<size_t>(std::min<int64_t>(5 * o.maxCells + 9, int64_t(1) << 23)));
   const std::vector<bool> poles = poleSides(s);
-  const std::vector<Cell> L = leaves(points, o);
-  std::vector<int32_t> sizes;
-  detail::CornerRows rows;
-  const Domain& dom = s.domain();
-  // A corner's row when the tree knows it for (x, y); a closed direction's far side is another
-  // lattice point than the near side that assemble uses, so its row is looked up.
-  auto corner = [&](int64_t x, int64_t y, int32_t row) {
-    const bool farSide = (dom.closedU && x == R) || (dom.closedV && y == R);
-    if (!farSide && row < 0) row = points.find(x, y);
-    if (farSide || row < 0)
-      rows.lookUp(x, y);
-    else
-      rows.known(row);
-  };
-  auto finish = [&] {
-    std::vector<int32_t> cornerRows = std::move(rows).resolve(points);
-    return detail::assemble(points, poles, sizes, std::move(cornerRows));
-  };
+  const Tree tree(points, o, s.domain());
+  SeamRows seams(points, s.domain());
+  std::vector<int32_t> sizes, corners;
+  // Leaves in level order, cells in order within a level.
   if (!o.conforming) {
-    sizes.assign(L.size(), 4);
-    rows.reserve(4 * L.size());
-    for (const Cell& c : L)
-      corner(c.x, c.y, c.row[0]), corner(c.x + c.size, c.y, c.row[1]),
-          corner(c.x + c.size, c.y + c.size, c.row[2]), corner(c.x, c.y + c.size, c.row[3]);
-    return finish();
+    sizes.assign(static_cast<size_t>(tree.leaves), 4);
+    corners.reserve(4 * sizes.size());
+    for (const std::vector<Cell>& level : tree.levels)
+      for (const Cell& c : level)
+        if (c.child < 0)
+          for (int g : {0, 2, 8, 6}) corners.push_back(seams.canonical(c.grid[g]));
+  } else {
+    // A leaf with no neighbour vertex on its sides is two triangles (00, 10, 11), (00, 11, 01);
+    // otherwise a fan from its centre through its corners and those vertices.
+    sizes.reserve(2 * tree.leaves + tree.leaves / 4);  // two triangles per plain leaf, room for fans
+    corners.reserve(3 * sizes.capacity());
+    std::vector<int32_t> ring;  // counter-clockwise from the lower-left corner
+    // Per side (bottom, right, top, left): its first corner and the neighbour across.
+    constexpr int kCorner[4] = {0, 2, 8, 6};
+    constexpr int kSideOf[4] = {kBelow, kRight, kAbove, kLeft};
+    for (size_t level = 0; level < tree.levels.size(); ++level)
+      for (const Cell& c : tree.levels[level]) {
+        if (c.child >= 0) continue;
+        ring.clear();
+        for (int k = 0; k < 4; ++k) {
+          ring.push_back(c.grid[kCorner[k]]);
+          const int side = kSideOf[k];
+          if (c.nb[side] >= 0) hanging(tree.levels, level, c.nb[side], kOpposite[side], ring);
+        }
+        for (int32_t& r : ring) r = seams.canonical(r);
+        const size_t n = ring.size();
+        if (n == 4) {
+          for (int k : {0, 1, 2, 0, 2, 3}) corners.push_back(ring[k]);
+          sizes.insert(sizes.end(), {3, 3});
+          continue;
+        }
+        const int32_t centre = c.grid[4];  // tested: a neighbour at its level split
+        for (size_t k = 0; k < n; ++k) {
+          corners.insert(corners.end(), {centre, ring[k], ring[(k + 1) % n]});
+          sizes.push_back(3);
+        }
+      }
   }
-  // Every leaf is tested or the child of a tested cell unless no level is tested; then all
-  // leaves have the same size and no corner lies inside another leaf's edge.
-  std::optional<LeafCorners> leafCorners;
-  if (o.minDepth < o.maxDepth) leafCorners.emplace(L, points, s.domain());
-  sizes.reserve(2 * L.size() + L.size() / 4);  // two triangles per plain leaf, room for fans
-  rows.reserve(3 * sizes.capacity());
-  std::vector<int64_t> ring;  // 2 per ring vertex, counter-clockwise from the lower-left corner
-  std::vector<int32_t> ringRow;  // per ring vertex: the leaf's row at its corners, else -1
-  for (const Cell& c : L) {
-    const int64_t x0 = c.x, y0 = c.y, x1 = c.x + c.size, y1 = c.y + c.size;
-    ringRow.clear();
-    auto side = [&](int64_t ax, int64_t ay, int64_t bx, int64_t by, int32_t rowA) {
-      ring.insert(ring.end(), {ax, ay});
-      ringRow.push_back(rowA);
-      if (leafCorners) leafCorners->between(ax, ay, bx, by, ring);
-      ringRow.resize(ring.size() / 2, -1);
-    };
-    ring.clear();
-    side(x0, y0, x1, y0, c.row[0]);
-    side(x1, y0, x1, y1, c.row[1]);
-    side(x1, y1, x0, y1, c.row[2]);
-    side(x0, y1, x0, y0, c.row[3]);
-    const size_t n = ring.size() / 2;
-    if (n == 4) {
-      for (int k : {0, 1, 2, 0, 2, 3}) corner(ring[2 * k], ring[2 * k + 1], ringRow[k]);
-      sizes.insert(sizes.end(), {3, 3});
-      continue;
-    }
-    const int64_t cx = c.x + c.size / 2, cy = c.y + c.size / 2;
-    for (size_t k = 0; k < n; ++k) {
-      const size_t l = (k + 1) % n;
-      corner(cx, cy, c.row[4]), corner(ring[2 * k], ring[2 * k + 1], ringRow[k]),
-          corner(ring[2 * l], ring[2 * l + 1], ringRow[l]);
-      sizes.push_back(3);
-    }
-  }
-  return finish();
+  seams.resolve(corners);
+  return detail::assemble(points, poles, sizes, std::move(corners));
 }
 
 }  // namespace lisse::surfaces
