@@ -1,6 +1,7 @@
 #include "lattice_mesh.hpp"
 
-#include <tbb/parallel_invoke.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
@@ -117,14 +118,12 @@ void LatticePoints::evaluateNew(const int64_t* ij, size_t n) {
 // Evaluates m points and appends them (and their lattice points) as the next rows.
 void LatticePoints::append(const int64_t* ij, size_t m) {
   if (m == 0) return;
-  const size_t first = points_.size();
   const int d = surface_.dimension();
   scratch_.resize(m * d);
   eval_->evaluate(ij, m, scratch_.data());
-  points_.resize(first + m);
   for (size_t k = 0; k < m; ++k) {
     const double* p = &scratch_[k * d];
-    points_[first + k] = glm::dvec3(p[0], p[1], d == 3 ? p[2] : 0.0);
+    points_.emplace_back(p[0], p[1], d == 3 ? p[2] : 0.0);
   }
   ij_.insert(ij_.end(), ij, ij + 2 * m);  // lattice sides fit int32
 }
@@ -196,12 +195,52 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
     return v;
   };
 
+  // Edges: numbered in order of first appearance in the corners (the edge from a corner to the
+  // next in its face), found as each face is kept, while its vertices are in cache: each vertex
+  // keeps the edges it is the smaller end of, the first three inline (the average in these
+  // meshes is below three) and the rest, rare, in a chain.
+  struct Inline {
+    int32_t other[3], edge[3], more;  // more: first chained entry, once all three are used
+  };
+  struct Chained {
+    int32_t other, edge, next;
+  };
+  const size_t maxVertices = points.evaluations() + 4;
+  std::unique_ptr<Inline[]> known(new Inline[maxVertices]);  // not zero-filled: count says
+  std::vector<uint8_t> count(maxVertices, 0);                // which entries are set
+  std::vector<Chained> chain;
+  std::vector<int32_t> edgeVertices, faceEdges;
+  edgeVertices.reserve(nIn + 16);  // E <= corners (each edge has a corner)
+  faceEdges.reserve(nIn);
+  auto edgeOf = [&](int32_t a, int32_t b) {
+    const int32_t lo = std::min(a, b), hi = std::max(a, b);
+    Inline& s = known[lo];
+    uint8_t& n = count[lo];
+    for (int q = 0; q < n; ++q)
+      if (s.other[q] == hi) return s.edge[q];
+    if (n == 3)
+      for (int32_t c = s.more; c >= 0; c = chain[c].next)
+        if (chain[c].other == hi) return chain[c].edge;
+    const int32_t e = static_cast<int32_t>(edgeVertices.size() / 2);
+    edgeVertices.push_back(lo), edgeVertices.push_back(hi);
+    if (n < 3) {
+      s.other[n] = hi, s.edge[n] = e;
+      if (++n == 3) s.more = -1;
+    } else {
+      chain.push_back({hi, e, s.more});
+      s.more = static_cast<int32_t>(chain.size() - 1);
+    }
+    return e;
+  };
+
   // Faces cleaned: consecutive repeats merged (also around the end), kept only with >= 3
   // distinct vertices.
-  std::vector<int32_t> sizes, corners;
+  std::vector<int32_t> sizes, offsets{0}, corners;
   sizes.reserve(faceSizes.size());
+  offsets.reserve(faceSizes.size() + 1);
   corners.reserve(nIn);
   size_t c = 0;
+  bool dropped = false;
   for (const int32_t n : faceSizes) {
     const size_t first = corners.size();
     for (int32_t k = 0; k < n; ++k, ++c) {
@@ -217,13 +256,18 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
       for (size_t b = a + 1; keep && b < corners.size(); ++b) keep = corners[a] != corners[b];
     if (!keep) {
       corners.resize(first);
+      dropped = true;
       continue;
     }
     sizes.push_back(static_cast<int32_t>(corners.size() - first));
+    offsets.push_back(static_cast<int32_t>(corners.size()));
+    for (size_t k = first; k + 1 < corners.size(); ++k)
+      faceEdges.push_back(edgeOf(corners[k], corners[k + 1]));
+    faceEdges.push_back(edgeOf(corners.back(), corners[first]));
   }
   if (sizes.empty()) throw std::invalid_argument("tessellation produced no faces");
   // Vertices met only in dropped faces (collapsed at a pole) are removed.
-  {
+  if (dropped) {
     std::vector<int32_t> renumber(vertexRow.size(), -1);
     for (const int32_t v : corners) renumber[v] = 0;
     int32_t used = 0;
@@ -231,68 +275,24 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
       if (r == 0) r = used++;
     if (static_cast<size_t>(used) < vertexRow.size()) {
       for (int32_t& v : corners) v = renumber[v];
+      // Renumbering keeps the order, so an edge's smaller end stays its smaller end.
+      for (int32_t& v : edgeVertices) v = renumber[v];
       for (size_t v = 0; v < renumber.size(); ++v)
         if (renumber[v] >= 0) vertexRow[renumber[v]] = vertexRow[v];
       vertexRow.resize(used);
     }
   }
 
-  // Edges: numbered in order of first appearance in the corners (the edge from a corner to the
-  // next in its face). One pass: each vertex keeps the edges it is the smaller end of, the first
-  // three inline (the average in these meshes is below three) and the rest, rare, in a chain.
-  const size_t nv = vertexRow.size(), nc = corners.size();
-  // The edges and the output points are independent: built side by side.
-  std::vector<int32_t> offsets(sizes.size() + 1, 0), edgeVertices, faceEdges;
+  const size_t nv = vertexRow.size();
   std::vector<double> xyz(3 * nv), uv(2 * nv);
-  tbb::parallel_invoke(
-      [&] {
-        for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
-        struct Inline {
-          int32_t other[3], edge[3], more;  // more: first chained entry, once all three are used
-        };
-        struct Chained {
-          int32_t other, edge, next;
-        };
-        std::unique_ptr<Inline[]> known(new Inline[nv]);  // not zero-filled: count says what is set
-        std::vector<uint8_t> count(nv, 0);
-        std::vector<Chained> chain;
-        edgeVertices.reserve(nc + 16);  // E <= corners (each edge has a corner)
-        faceEdges.reserve(nc);
-        auto edgeOf = [&](int32_t lo, int32_t hi) {
-          Inline& s = known[lo];
-          uint8_t& n = count[lo];
-          for (int q = 0; q < n; ++q)
-            if (s.other[q] == hi) return s.edge[q];
-          if (n == 3)
-            for (int32_t c = s.more; c >= 0; c = chain[c].next)
-              if (chain[c].other == hi) return chain[c].edge;
-          const int32_t e = static_cast<int32_t>(edgeVertices.size() / 2);
-          edgeVertices.push_back(lo), edgeVertices.push_back(hi);
-          if (n < 3) {
-            s.other[n] = hi, s.edge[n] = e;
-            if (++n == 3) s.more = -1;
-          } else {
-            chain.push_back({hi, e, s.more});
-            s.more = static_cast<int32_t>(chain.size() - 1);
-          }
-          return e;
-        };
-        for (size_t g = 0; g < sizes.size(); ++g) {
-          const int32_t first = offsets[g], last = offsets[g + 1] - 1;
-          for (int32_t k = first; k <= last; ++k) {
-            const int32_t a = corners[k], b = corners[k < last ? k + 1 : first];
-            faceEdges.push_back(edgeOf(std::min(a, b), std::max(a, b)));
-          }
-        }
-      },
-      [&] {
-        for (size_t v = 0; v < nv; ++v) {
-          const glm::dvec3& p = points.point(vertexRow[v]);
-          xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
-          uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
-          uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 8192), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t v = r.begin(); v < r.end(); ++v) {
+      const glm::dvec3& p = points.point(vertexRow[v]);
+      xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
+      uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
+      uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
+    }
+  });
   Mesh mesh = Mesh::fromTrusted(std::move(xyz), std::move(sizes), std::move(offsets),
                                 std::move(corners), std::move(edgeVertices), std::move(faceEdges),
                                 {}, {}, {});
