@@ -245,30 +245,16 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     tree.marked.clear();
     pending.swap(next);
   }
-  const Domain& dom = s.domain();
-  // A closed direction's far side (u = u1 or v = v1) is the near side's point: its row.
-  std::vector<int32_t> seamU(dom.closedU ? R + 1 : 0, -1), seamV(dom.closedV ? R + 1 : 0, -1);
-  for (size_t r = 0; r < points.evaluations(); ++r) {
-    const int32_t row = static_cast<int32_t>(r);
-    if (dom.closedU && points.i(row) == 0) seamU[points.j(row)] = row;
-    if (dom.closedV && points.j(row) == 0) seamV[points.i(row)] = row;
-  }
+  // A closed direction's far side (u = u1 or v = v1) is the near side's point: the links
+  // across the seam make the two sides' vertices the same, each side evaluating its own.
+  detail::SeamRows seams(points, s.domain());
   std::vector<int32_t> sizes(static_cast<size_t>(tree.alive()), 3), cornerRows;
   cornerRows.reserve(3 * sizes.size());
   for (const Tri& T : tree.tris) {
     if (!T.alive) continue;
-    for (int v = 0; v < 3; ++v) {
-      int32_t row = T.row[v];
-      int64_t x = points.i(row), y = points.j(row);
-      const bool farU = dom.closedU && x == R, farV = dom.closedV && y == R;
-      if (farU || farV) {
-        if (farU) x = 0;
-        if (farV) y = 0;
-        row = dom.closedU && x == 0 ? seamU[y] : seamV[x];
-      }
-      cornerRows.push_back(row);
-    }
+    for (int v = 0; v < 3; ++v) cornerRows.push_back(seams.canonical(T.row[v]));
   }
+  seams.resolve(cornerRows);  // none is missing (see above): a safeguard, not a path
   return detail::assemble(points, poleSides(s), sizes, std::move(cornerRows));
 }
 

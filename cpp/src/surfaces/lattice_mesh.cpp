@@ -128,6 +128,41 @@ void LatticePoints::append(const int64_t* ij, size_t m) {
   ij_.insert(ij_.end(), ij, ij + 2 * m);  // lattice sides fit int32
 }
 
+// ---------------------------------------------------------------------------------- SeamRows
+
+SeamRows::SeamRows(LatticePoints& points, const Domain& d)
+    : points_(points), d_(d), R_(points.Ru()) {
+  if (points.Ru() != points.Rv())
+    throw std::logic_error("SeamRows: a square lattice expected");
+  if (!d.closedU && !d.closedV) return;
+  for (size_t r = 0; r < points.evaluations(); ++r) {
+    const int32_t row = static_cast<int32_t>(r);
+    const int64_t i = points.i(row), j = points.j(row);
+    if ((d.closedU && i == 0) || (d.closedV && j == 0)) index_.insert(i * (R_ + 1) + j, row);
+  }
+}
+
+int32_t SeamRows::canonical(int32_t row) {
+  if (!d_.closedU && !d_.closedV) return row;
+  int64_t i = points_.i(row), j = points_.j(row);
+  const bool farU = d_.closedU && i == R_, farV = d_.closedV && j == R_;
+  if (!farU && !farV) return row;
+  if (farU) i = 0;
+  if (farV) j = 0;
+  const int32_t marker = static_cast<int32_t>(-2 - static_cast<int64_t>(pending_.size() / 2));
+  const int32_t r = index_.insert(i * (R_ + 1) + j, marker);
+  if (r == marker) pending_.push_back(i), pending_.push_back(j);
+  return r;
+}
+
+void SeamRows::resolve(std::vector<int32_t>& rows) {
+  if (pending_.empty()) return;
+  const int32_t first = static_cast<int32_t>(points_.evaluations());
+  points_.evaluateNew(pending_.data(), pending_.size() / 2);
+  for (int32_t& r : rows)
+    if (r <= -2) r = first + (-2 - r);
+}
+
 // -------------------------------------------------------------------------------- CornerRows
 
 std::vector<int32_t> CornerRows::resolve(LatticePoints& points) && {

@@ -101,6 +101,27 @@ class LatticePoints {
   void append(const int64_t* ij, size_t m);
 };
 
+/// The rows of a tessellation's corners when a tessellator knows them for its own lattice
+/// points: a closed direction's far side (u = u1, v = v1) is the near side's point, found among
+/// the points evaluated on the near side (an index of the seams' points only, built when made)
+/// or, when none was, evaluated with the other missing ones in one batch by resolve().
+class SeamRows {
+ public:
+  SeamRows(LatticePoints& points, const Domain& d);
+  /// The row of the canonical point of `row`'s lattice point; a marker (<= -2) for resolve()
+  /// when that point is not evaluated yet.
+  int32_t canonical(int32_t row);
+  /// Evaluates the points canonical() asked for and not known; replaces their markers in rows.
+  void resolve(std::vector<int32_t>& rows);
+
+ private:
+  LatticePoints& points_;
+  Domain d_;
+  int64_t R_;
+  KeyIndex index_;
+  std::vector<int64_t> pending_;
+};
+
 /// The face corners handed to assemble, one row of `points` each: a corner's point is its
 /// canonical lattice point (a closed direction's far side is the near side). A caller gives the
 /// row when it knows it for the canonical point, else the corner's lattice point, which

@@ -196,50 +196,6 @@ class Tree {
   std::vector<int64_t> pending_;
 };
 
-// The rows of the output's corners: a closed direction's far side (u = u1, v = v1) is the near
-// side's point, looked up among the points evaluated on the near side (an index of the seams'
-// points only) or evaluated with the others the faces need, in one batch, in corner order.
-class SeamRows {
- public:
-  SeamRows(detail::LatticePoints& points, const Domain& d)
-      : points_(points), d_(d), R_(points.Ru()) {
-    if (!d.closedU && !d.closedV) return;
-    for (size_t r = 0; r < points.evaluations(); ++r) {
-      const int32_t row = static_cast<int32_t>(r);
-      const int64_t i = points.i(row), j = points.j(row);
-      if ((d.closedU && i == 0) || (d.closedV && j == 0)) index_.insert(i * (R_ + 1) + j, row);
-    }
-  }
-  /// The row of the canonical point of `row`'s lattice point (a marker when not evaluated yet).
-  int32_t canonical(int32_t row) {
-    if (!d_.closedU && !d_.closedV) return row;
-    int64_t i = points_.i(row), j = points_.j(row);
-    const bool farU = d_.closedU && i == R_, farV = d_.closedV && j == R_;
-    if (!farU && !farV) return row;
-    if (farU) i = 0;
-    if (farV) j = 0;
-    const int32_t marker = static_cast<int32_t>(-2 - static_cast<int64_t>(pending_.size() / 2));
-    const int32_t r = index_.insert(i * (R_ + 1) + j, marker);
-    if (r == marker) pending_.push_back(i), pending_.push_back(j);
-    return r;
-  }
-  /// Evaluates the points asked for and not known, and replaces their markers in rows.
-  void resolve(std::vector<int32_t>& rows) {
-    if (pending_.empty()) return;
-    const int32_t first = static_cast<int32_t>(points_.evaluations());
-    points_.evaluateNew(pending_.data(), pending_.size() / 2);
-    for (int32_t& r : rows)
-      if (r <= -2) r = first + (-2 - r);
-  }
-
- private:
-  detail::LatticePoints& points_;
-  Domain d_;
-  int64_t R_;
-  detail::KeyIndex index_;
-  std::vector<int64_t> pending_;
-};
-
 // Appends the rows of the leaf corners strictly inside the side of a leaf that faces cell m of
 // `level` (its same-level neighbour there), in the order the leaf's counter-clockwise boundary
 // meets them. facing: the neighbour's side that touches the leaf. In a quadtree a corner lies
@@ -268,7 +224,7 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
   points.reserve(static_cast<size_t>(std::min<int64_t>(5 * o.maxCells + 9, int64_t(1) << 23)));
   const std::vector<bool> poles = poleSides(s);
   const Tree tree(points, o, s.domain());
-  SeamRows seams(points, s.domain());
+  detail::SeamRows seams(points, s.domain());
   std::vector<int32_t> sizes, corners;
   // Leaves in level order, cells in order within a level.
   if (!o.conforming) {
