@@ -270,36 +270,35 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
 
   // Faces cleaned: consecutive repeats merged (also around the end), kept only with >= 3
   // distinct vertices.
-  std::vector<int32_t> sizes, offsets{0}, corners;
+  std::vector<int32_t> sizes, offsets{0};
   sizes.reserve(faceSizes.size());
   offsets.reserve(faceSizes.size() + 1);
-  corners.reserve(nIn);
-  size_t c = 0;
+  // Written over the corner rows: a face never grows, so corner c is read before it is written.
+  std::vector<int32_t>& corners = cornerRow;
+  size_t c = 0, w = 0;
   bool dropped = false;
   for (const int32_t n : faceSizes) {
-    const size_t first = corners.size();
+    const size_t first = w;
     for (int32_t k = 0; k < n; ++k, ++c) {
       const int32_t v = vertex(c);
-      if (corners.size() > first && corners.back() == v) continue;
-      corners.push_back(v);
+      if (w > first && corners[w - 1] == v) continue;
+      corners[w++] = v;
     }
-    while (corners.size() > first + 1 && corners[first] == corners.back()) {
-      corners.pop_back();
-    }
-    bool keep = corners.size() >= first + 3;
-    for (size_t a = first; keep && a < corners.size(); ++a)
-      for (size_t b = a + 1; keep && b < corners.size(); ++b) keep = corners[a] != corners[b];
+    while (w > first + 1 && corners[first] == corners[w - 1]) --w;
+    bool keep = w >= first + 3;
+    for (size_t a = first; keep && a < w; ++a)
+      for (size_t b = a + 1; keep && b < w; ++b) keep = corners[a] != corners[b];
     if (!keep) {
-      corners.resize(first);
+      w = first;
       dropped = true;
       continue;
     }
-    sizes.push_back(static_cast<int32_t>(corners.size() - first));
-    offsets.push_back(static_cast<int32_t>(corners.size()));
-    for (size_t k = first; k + 1 < corners.size(); ++k)
-      faceEdges.push_back(edgeOf(corners[k], corners[k + 1]));
-    faceEdges.push_back(edgeOf(corners.back(), corners[first]));
+    sizes.push_back(static_cast<int32_t>(w - first));
+    offsets.push_back(static_cast<int32_t>(w));
+    for (size_t k = first; k + 1 < w; ++k) faceEdges.push_back(edgeOf(corners[k], corners[k + 1]));
+    faceEdges.push_back(edgeOf(corners[w - 1], corners[first]));
   }
+  corners.resize(w);
   if (sizes.empty()) throw std::invalid_argument("tessellation produced no faces");
   // Vertices met only in dropped faces (collapsed at a pole) are removed.
   if (dropped) {

@@ -131,7 +131,8 @@ class BSplineLattice : public LatticeEvaluator {
         columns_(V_.dense && static_cast<size_t>(Rv + 1) * s.nu_ * dh_ <= kMaxColumnDoubles) {
     if (columns_) {
       columnDone_.assign(static_cast<size_t>(Rv + 1), 0);
-      column_.resize(static_cast<size_t>(Rv + 1) * s.nu_ * dh_);
+      // Not zero-filled: a line's curves are written before columnDone_ says they are there.
+      column_.reset(new double[static_cast<size_t>(Rv + 1) * s.nu_ * dh_]);
     }
   }
 
@@ -223,7 +224,7 @@ class BSplineLattice : public LatticeEvaluator {
   int dh_;
   bool columns_;
   std::vector<uint8_t> columnDone_;
-  std::vector<double> column_;
+  std::unique_ptr<double[]> column_;
 };
 
 std::unique_ptr<LatticeEvaluator> BSplineSurface::lattice(int64_t Ru, int64_t Rv) const {
