@@ -1,5 +1,7 @@
 #include "lattice_mesh.hpp"
 
+#include <glm/gtc/type_ptr.hpp>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -119,11 +121,18 @@ void LatticePoints::evaluateNew(const int64_t* ij, size_t n) {
 void LatticePoints::append(const int64_t* ij, size_t m) {
   if (m == 0) return;
   const int d = surface_.dimension();
-  scratch_.resize(m * d);
-  eval_->evaluate(ij, m, scratch_.data());
-  for (size_t k = 0; k < m; ++k) {
-    const double* p = &scratch_[k * d];
-    points_.emplace_back(p[0], p[1], d == 3 ? p[2] : 0.0);
+  const size_t first = points_.size();
+  points_.resize(first + m);
+  if (d == 3) {  // straight into the store: a dvec3 is three packed doubles
+    static_assert(sizeof(glm::dvec3) == 3 * sizeof(double), "glm::dvec3 is not packed");
+    eval_->evaluate(ij, m, glm::value_ptr(points_[first]));
+  } else {
+    scratch_.resize(m * d);
+    eval_->evaluate(ij, m, scratch_.data());
+    for (size_t k = 0; k < m; ++k) {
+      const double* p = &scratch_[k * d];
+      points_[first + k] = glm::dvec3(p[0], p[1], 0.0);  // 2-D surfaces: z = 0
+    }
   }
   ij_.insert(ij_.end(), ij, ij + 2 * m);  // lattice sides fit int32
 }
