@@ -164,6 +164,17 @@ int32_t SeamRows::canonical(int32_t row) {
   return r;
 }
 
+int32_t SeamRows::known(int32_t row) const {
+  if (!d_.closedU && !d_.closedV) return row;
+  int64_t i = points_.i(row), j = points_.j(row);
+  const bool farU = d_.closedU && i == R_, farV = d_.closedV && j == R_;
+  if (!farU && !farV) return row;
+  if (farU) i = 0;
+  if (farV) j = 0;
+  const int32_t r = index_.find(i * (R_ + 1) + j);
+  return r >= 0 ? r : ~row;
+}
+
 void SeamRows::resolve(std::vector<int32_t>& rows) {
   if (pending_.empty()) return;
   const int32_t first = static_cast<int32_t>(points_.evaluations());

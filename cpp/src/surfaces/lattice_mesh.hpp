@@ -111,6 +111,9 @@ class SeamRows {
   /// The row of the canonical point of `row`'s lattice point; a marker (<= -2) for resolve()
   /// when that point is not evaluated yet.
   int32_t canonical(int32_t row);
+  /// canonical(row) when that needs no evaluation, else ~row (< 0). Reads only: callable from
+  /// several threads at once (while canonical() is not).
+  int32_t known(int32_t row) const;
   /// Evaluates the points canonical() asked for and not known; replaces their markers in rows.
   void resolve(std::vector<int32_t>& rows);
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -106,13 +107,7 @@ class Tree {
         int64_t splits = 0;
         for (size_t k0 = 0; k0 < cells.size(); k0 += kChunk) {
           const size_t k1 = std::min(cells.size(), k0 + kChunk);
-          for (size_t k = k0; k < k1; ++k) gather(cells, k, h);
-          const int32_t first = static_cast<int32_t>(points_.evaluations());
-          points_.evaluateNew(pending_.data(), pending_.size() / 2);
-          pending_.clear();
-          for (size_t k = k0; k < k1; ++k)
-            for (int32_t& r : cells[k].grid)
-              if (r <= -2) r = first + (-2 - r);
+          gather(cells, k0, k1, h);
           const double limit = 0.5 * o_.tolerance;
           const bool shallow = depth < o_.minDepth;
           tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
@@ -137,7 +132,8 @@ class Tree {
       if (n == 0) return;
       std::vector<Cell> next(static_cast<size_t>(n));
       const std::vector<Cell>& cur = levels[depth];
-      for (size_t k = 0; k < cur.size(); ++k) {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, cur.size(), 2048), [&](const tbb::blocked_range<size_t>& range) {
+      for (size_t k = range.begin(); k < range.end(); ++k) {
         const Cell& c = cur[k];
         if (c.child < 0) continue;
         // The child of neighbour `side` at position q (0 lower-left, 1 lower-right, 2 upper-left,
@@ -168,27 +164,55 @@ class Tree {
           }
         }
       }
+      });
       levels.push_back(std::move(next));
     }
   }
 
-  // Cell k's midpoints (shared with the same-level neighbours that know them) and centre.
-  void gather(std::vector<Cell>& cells, size_t k, int32_t h) {
-    Cell& c = cells[k];
-    const int32_t mx[4] = {c.x, c.x + 2 * h, c.x + h, c.x + h};
-    const int32_t my[4] = {c.y + h, c.y + h, c.y, c.y + 2 * h};
-    for (int side = 0; side < 4; ++side) {
-      int32_t& r = c.grid[kMidpointOf[side]];
-      const int32_t m = c.nb[side];
-      if (m >= 0 && !(c.acrossSeam >> side & 1))
-        r = cells[m].grid[kMidpointOf[kOpposite[side]]];
-      if (r == -1) r = pend(mx[side], my[side]);
-    }
-    c.grid[4] = pend(c.x + h, c.y + h);
+  // Whether a cell evaluates the midpoint of `side`: its right and upper ones always, its left
+  // and lower ones when no same-level neighbour (this side of a seam) has them. A level is in
+  // Morton order (children lower-left, lower-right, upper-left, upper-right of cells in Morton
+  // order) and a Morton code grows with x and with y, so the neighbours left and below come
+  // first: each midpoint is evaluated once, by the cell that would meet it first.
+  static bool owns(const Cell& c, int side) {
+    return side == kRight || side == kAbove || c.nb[side] < 0 || (c.acrossSeam >> side & 1);
   }
-  int32_t pend(int64_t x, int64_t y) {
-    pending_.push_back(x), pending_.push_back(y);
-    return static_cast<int32_t>(-1 - static_cast<int64_t>(pending_.size() / 2));
+  // The midpoints and centres of cells [k0, k1): the new ones evaluated in one batch (cell
+  // order; per cell its sides left, right, below, above, then its centre), the others taken
+  // from the neighbour that evaluated them. Parallel, with the same rows for any thread count.
+  void gather(std::vector<Cell>& cells, size_t k0, size_t k1, int32_t h) {
+    std::vector<int32_t> offset(k1 - k0 + 1, 0);
+    for (size_t k = k0; k < k1; ++k) {
+      int32_t n = 1;
+      for (int side = 0; side < 4; ++side) n += owns(cells[k], side);
+      offset[k - k0 + 1] = offset[k - k0] + n;
+    }
+    const int32_t first = static_cast<int32_t>(points_.evaluations());
+    pending_.resize(2 * static_cast<size_t>(offset.back()));
+    const size_t grain = 2048;
+    tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) {
+        Cell& c = cells[k];
+        const int32_t mx[5] = {c.x, c.x + 2 * h, c.x + h, c.x + h, c.x + h};
+        const int32_t my[5] = {c.y + h, c.y + h, c.y, c.y + 2 * h, c.y + h};
+        int32_t at = offset[k - k0];
+        auto take = [&](int slot, int q) {
+          pending_[2 * static_cast<size_t>(at)] = mx[q], pending_[2 * static_cast<size_t>(at) + 1] = my[q];
+          c.grid[slot] = first + at++;
+        };
+        for (int side = 0; side < 4; ++side)
+          if (owns(c, side)) take(kMidpointOf[side], side);
+        take(4, 4);
+      }
+    });
+    points_.evaluateNew(pending_.data(), pending_.size() / 2);
+    tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) {
+        Cell& c = cells[k];
+        for (int side : {kLeft, kBelow})
+          if (!owns(c, side)) c.grid[kMidpointOf[side]] = cells[c.nb[side]].grid[kMidpointOf[kOpposite[side]]];
+      }
+    });
   }
 
   detail::LatticePoints& points_;
@@ -196,21 +220,36 @@ class Tree {
   std::vector<int64_t> pending_;
 };
 
-// Appends the rows of the leaf corners strictly inside the side of a leaf that faces cell m of
+// Calls emit(row) for the leaf corners strictly inside the side of a leaf that faces cell m of
 // `level` (its same-level neighbour there), in the order the leaf's counter-clockwise boundary
 // meets them. facing: the neighbour's side that touches the leaf. In a quadtree a corner lies
 // inside a leaf's side only where the cell across split, so the walk follows the splits down;
 // depth <= maxDepth - level.
+template <class Emit>
 void hanging(const std::vector<std::vector<Cell>>& levels, size_t level, int32_t m, int facing,
-             std::vector<int32_t>& out) {
+             Emit&& emit) {
   const Cell& c = levels[level][m];
   if (c.child < 0) return;
   // The two children along the facing side, in the leaf's direction (its boundary runs
   // counter-clockwise, so opposite to the neighbour's).
   static constexpr int kChildren[4][2] = {{0, 2}, {3, 1}, {1, 0}, {2, 3}};
-  hanging(levels, level + 1, c.child + kChildren[facing][0], facing, out);
-  out.push_back(c.grid[kMidpointOf[facing]]);
-  hanging(levels, level + 1, c.child + kChildren[facing][1], facing, out);
+  hanging(levels, level + 1, c.child + kChildren[facing][0], facing, emit);
+  emit(c.grid[kMidpointOf[facing]]);
+  hanging(levels, level + 1, c.child + kChildren[facing][1], facing, emit);
+}
+
+// Per side of a leaf (bottom, right, top, left, counter-clockwise): its first corner's grid slot.
+constexpr int kCorner[4] = {0, 2, 8, 6};
+constexpr int kSideOf[4] = {kBelow, kRight, kAbove, kLeft};
+
+// The leaf's boundary, counter-clockwise from its lower-left corner: corners and hanging vertices.
+template <class Emit>
+void ring(const std::vector<std::vector<Cell>>& levels, size_t level, const Cell& c, Emit&& emit) {
+  for (int k = 0; k < 4; ++k) {
+    emit(c.grid[kCorner[k]]);
+    const int side = kSideOf[k];
+    if (c.nb[side] >= 0) hanging(levels, level, c.nb[side], kOpposite[side], emit);
+  }
 }
 
 }  // namespace
@@ -225,47 +264,68 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
   const std::vector<bool> poles = poleSides(s);
   const Tree tree(points, o, s.domain());
   detail::SeamRows seams(points, s.domain());
-  std::vector<int32_t> sizes, corners;
-  // Leaves in level order, cells in order within a level.
-  if (!o.conforming) {
-    sizes.assign(static_cast<size_t>(tree.leaves), 4);
-    corners.reserve(4 * sizes.size());
-    for (const std::vector<Cell>& level : tree.levels)
-      for (const Cell& c : level)
-        if (c.child < 0)
-          for (int g : {0, 2, 8, 6}) corners.push_back(seams.canonical(c.grid[g]));
-  } else {
-    // A leaf with no neighbour vertex on its sides is two triangles (00, 10, 11), (00, 11, 01);
-    // otherwise a fan from its centre through its corners and those vertices.
-    sizes.reserve(2 * tree.leaves + tree.leaves / 4);  // two triangles per plain leaf, room for fans
-    corners.reserve(3 * sizes.capacity());
-    std::vector<int32_t> ring;  // counter-clockwise from the lower-left corner
-    // Per side (bottom, right, top, left): its first corner and the neighbour across.
-    constexpr int kCorner[4] = {0, 2, 8, 6};
-    constexpr int kSideOf[4] = {kBelow, kRight, kAbove, kLeft};
-    for (size_t level = 0; level < tree.levels.size(); ++level)
-      for (const Cell& c : tree.levels[level]) {
-        if (c.child >= 0) continue;
-        ring.clear();
-        for (int k = 0; k < 4; ++k) {
-          ring.push_back(c.grid[kCorner[k]]);
-          const int side = kSideOf[k];
-          if (c.nb[side] >= 0) hanging(tree.levels, level, c.nb[side], kOpposite[side], ring);
-        }
-        for (int32_t& r : ring) r = seams.canonical(r);
-        const size_t n = ring.size();
-        if (n == 4) {
-          for (int k : {0, 1, 2, 0, 2, 3}) corners.push_back(ring[k]);
-          sizes.insert(sizes.end(), {3, 3});
-          continue;
-        }
-        const int32_t centre = c.grid[4];  // tested: a neighbour at its level split
-        for (size_t k = 0; k < n; ++k) {
-          corners.insert(corners.end(), {centre, ring[k], ring[(k + 1) % n]});
-          sizes.push_back(3);
-        }
+  // The leaves in level order, cells in order within a level: the faces' order.
+  struct Leaf {
+    int32_t level, index;
+  };
+  std::vector<Leaf> leaves;
+  leaves.reserve(static_cast<size_t>(tree.leaves));
+  for (size_t level = 0; level < tree.levels.size(); ++level)
+    for (size_t k = 0; k < tree.levels[level].size(); ++k)
+      if (tree.levels[level][k].child < 0)
+        leaves.push_back({static_cast<int32_t>(level), static_cast<int32_t>(k)});
+  auto cell = [&](const Leaf& l) -> const Cell& { return tree.levels[l.level][l.index]; };
+  // Each leaf's corners at offsets counted first, so that leaves are written in parallel.
+  // conforming = false: a quad per leaf. conforming = true: a leaf with no neighbour vertex on
+  // its sides is two triangles (00, 10, 11), (00, 11, 01); otherwise a fan from its centre
+  // through its corners and those vertices.
+  std::vector<int64_t> at(leaves.size() + 1, 0);
+  const size_t grain = 1024;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), grain), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k < r.end(); ++k) {
+      if (!o.conforming) {
+        at[k + 1] = 4;
+        continue;
       }
-  }
+      int64_t n = 0;
+      ring(tree.levels, leaves[k].level, cell(leaves[k]), [&](int32_t) { ++n; });
+      at[k + 1] = n == 4 ? 6 : 3 * n;
+    }
+  });
+  for (size_t k = 0; k < leaves.size(); ++k) at[k + 1] += at[k];
+  if (at.back() > std::numeric_limits<int32_t>::max())
+    throw std::length_error("tessellate_quadtree: more than 2^31 corners");
+  std::vector<int32_t> corners(static_cast<size_t>(at.back())), sizes;
+  if (o.conforming)
+    sizes.assign(corners.size() / 3, 3);
+  else
+    sizes.assign(leaves.size(), 4);
+  // Far-seam corners whose near point is indexed are looked up here (reads only); the others
+  // are left as ~row for the serial pass below.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), grain), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<int32_t> boundary;
+    for (size_t k = r.begin(); k < r.end(); ++k) {
+      int32_t* out = &corners[static_cast<size_t>(at[k])];
+      const Cell& c = cell(leaves[k]);
+      if (!o.conforming) {
+        for (int q = 0; q < 4; ++q) out[q] = seams.known(c.grid[kCorner[q]]);
+        continue;
+      }
+      boundary.clear();
+      ring(tree.levels, leaves[k].level, c, [&](int32_t row) { boundary.push_back(seams.known(row)); });
+      const size_t n = boundary.size();
+      if (n == 4) {
+        for (int q : {0, 1, 2, 0, 2, 3}) *out++ = boundary[q];
+        continue;
+      }
+      const int32_t centre = c.grid[4];  // tested: a neighbour at its level split
+      for (size_t q = 0; q < n; ++q) {
+        *out++ = centre, *out++ = boundary[q], *out++ = boundary[(q + 1) % n];
+      }
+    }
+  });
+  for (int32_t& r : corners)
+    if (r < 0) r = seams.canonical(~r);
   seams.resolve(corners);
   return detail::assemble(points, poles, sizes, std::move(corners));
 }
