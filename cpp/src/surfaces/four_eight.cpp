@@ -21,7 +21,7 @@ namespace {
 // Triangle (a, b, c): apex a, hypotenuse b-c. Edge slots: 0 = b-c, 1 = a-b, 2 = c-a. Each slot
 // holds the neighbour across it and the neighbour's slot for the same edge (-1: domain boundary),
 // plus kAcrossSeam when the link crosses a closed direction's seam (the two sides' edges are
-// then different lattice segments, u = u1 and u = u0). 44 bytes: the lattice coordinates are
+// then different lattice segments, u = u1 and u = u0). 48 bytes: the lattice coordinates are
 // those of the corners' rows, so the tree is small and its pages few.
 struct Tri {
   int32_t nb[3] = {-1, -1, -1};
@@ -35,6 +35,7 @@ struct Tri {
   int8_t nbSlot[3] = {-1, -1, -1};
   int8_t depth = 0;
   bool alive = true;
+  int32_t tested = -1;  // its place in the sequence of all tests so far (-1: not tested)
 };
 constexpr int8_t kAcrossSeam = 4;
 
@@ -201,6 +202,65 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     tree.pending.clear();
     for (size_t k = ts; k < te; ++k) tree.resolve(list[k], first);
   };
+  // The edge midpoints of tested triangles [k0, k1) (chunkStart: the first one's place among
+  // all tests), in parallel with the rows of the sequential rule: a midpoint not known yet is
+  // evaluated by the first tested triangle that meets it (in test order; its neighbour across
+  // takes it unless the link crosses a seam), per triangle in slot order, so the same rows for
+  // any thread count.
+  int32_t testsSoFar = 0;
+  std::vector<uint8_t> owns;
+  std::vector<int32_t> offset;
+  std::vector<int64_t> batch;
+  auto gatherMidpoints = [&](const std::vector<int32_t>& list, size_t k0, size_t k1,
+                             int32_t chunkStart) {
+    std::vector<Tri>& tris = tree.tris;
+    owns.assign(3 * (k1 - k0), 0);
+    offset.assign(k1 - k0 + 1, 0);
+    const size_t grain = 2048;
+    tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) {
+        const Tri& T = tris[list[k]];
+        for (int e = 0; e < 3; ++e) {
+          if (T.row[3 + e] != -1) continue;
+          const int32_t n = T.nb[e];
+          bool other = false;  // the neighbour across knows it or meets it first
+          if (n >= 0 && !(T.nbSlot[e] & kAcrossSeam)) {
+            const Tri& N = tris[n];
+            other = N.row[3 + T.nbSlot[e]] != -1 || (N.tested >= chunkStart && N.tested < T.tested);
+          }
+          owns[3 * (k - k0) + e] = !other;
+        }
+      }
+    });
+    for (size_t k = k0; k < k1; ++k) {
+      const uint8_t* o3 = &owns[3 * (k - k0)];
+      offset[k - k0 + 1] = offset[k - k0] + o3[0] + o3[1] + o3[2];
+    }
+    const int32_t first = static_cast<int32_t>(points.evaluations());
+    batch.resize(2 * static_cast<size_t>(offset.back()));
+    tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
+      static constexpr int kEnds[3][2] = {{1, 2}, {0, 1}, {2, 0}};
+      for (size_t k = r.begin(); k < r.end(); ++k) {
+        Tri& T = tris[list[k]];
+        int32_t at = offset[k - k0];
+        for (int e = 0; e < 3; ++e) {
+          if (!owns[3 * (k - k0) + e]) continue;
+          const int32_t a = T.row[kEnds[e][0]], b = T.row[kEnds[e][1]];
+          batch[2 * static_cast<size_t>(at)] = (points.i(a) + points.i(b)) / 2;
+          batch[2 * static_cast<size_t>(at) + 1] = (points.j(a) + points.j(b)) / 2;
+          T.row[3 + e] = first + at++;
+        }
+      }
+    });
+    points.evaluateNew(batch.data(), batch.size() / 2);
+    tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) {
+        Tri& T = tris[list[k]];
+        for (int e = 0; e < 3; ++e)
+          if (T.row[3 + e] == -1) T.row[3 + e] = tris[T.nb[e]].row[3 + T.nbSlot[e]];
+      }
+    });
+  };
   while (!pending.empty()) {
     // Every live triangle above maxDepth is tested, the shallow ones too (they split anyway,
     // but their points are then known for their children): its three edge midpoints (b-c,
@@ -209,16 +269,17 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     // those exceed the budget the call fails, before the rest of the level is evaluated.
     tested.clear();
     for (const int32_t t : pending) {
-      const Tri& T = tree.tris[t];
-      if (T.alive && T.depth < o.maxDepth) tested.push_back(t);
+      Tri& T = tree.tris[t];
+      if (T.alive && T.depth < o.maxDepth) {
+        T.tested = testsSoFar + static_cast<int32_t>(tested.size());
+        tested.push_back(t);
+      }
     }
     want.assign(tested.size(), 0);
     int64_t wanted = 0;
     for (size_t k0 = 0; k0 < tested.size(); k0 += kChunk) {
       const size_t k1 = std::min(tested.size(), k0 + kChunk);
-      for (size_t k = k0; k < k1; ++k)
-        for (int e = 0; e < 3; ++e) tree.edgeMidpoint(tested[k], e);
-      evaluateBatch(tested, k0, k1);
+      gatherMidpoints(tested, k0, k1, testsSoFar + static_cast<int32_t>(k0));
       const double limit = 0.5 * o.tolerance;
       tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
                         [&](const tbb::blocked_range<size_t>& r) {
@@ -237,6 +298,7 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
                                 std::to_string(o.maxCells) +
                                 " triangles needed (raise tolerance or max_cells)");
     }
+    testsSoFar += static_cast<int32_t>(tested.size());
     // Split in order the tested ones that want it (a forced split may have split one already).
     next.clear();
     for (size_t k = 0; k < tested.size(); ++k)
