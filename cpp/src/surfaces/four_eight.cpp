@@ -310,13 +310,29 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
   // A closed direction's far side (u = u1 or v = v1) is the near side's point: the links
   // across the seam make the two sides' vertices the same, each side evaluating its own.
   detail::SeamRows seams(points, s.domain());
-  std::vector<int32_t> sizes(static_cast<size_t>(tree.alive()), 3), cornerRows;
-  cornerRows.reserve(3 * sizes.size());
-  for (const Tri& T : tree.tris) {
-    if (!T.alive) continue;
-    for (int v = 0; v < 3; ++v) cornerRows.push_back(seams.canonical(T.row[v]));
-  }
-  seams.resolve(cornerRows);  // none is missing (see above): a safeguard, not a path
+  // The live triangles in tree order, written in parallel at their places (counted per block
+  // first); far-seam corners whose near point is known are looked up there (reads only), the
+  // others left as ~row for the serial pass below (none, see above: a safeguard).
+  std::vector<int32_t> sizes(static_cast<size_t>(tree.alive()), 3), cornerRows(3 * sizes.size());
+  const size_t nt = tree.tris.size(), block = 8192, nb = (nt + block - 1) / block;
+  std::vector<int64_t> start(nb + 1, 0);
+  tbb::parallel_for(size_t(0), nb, [&](size_t b) {
+    int64_t n = 0;
+    for (size_t t = b * block; t < std::min(nt, (b + 1) * block); ++t) n += tree.tris[t].alive;
+    start[b + 1] = n;
+  });
+  for (size_t b = 0; b < nb; ++b) start[b + 1] += start[b];
+  tbb::parallel_for(size_t(0), nb, [&](size_t b) {
+    int32_t* out = &cornerRows[3 * static_cast<size_t>(start[b])];
+    for (size_t t = b * block; t < std::min(nt, (b + 1) * block); ++t) {
+      const Tri& T = tree.tris[t];
+      if (!T.alive) continue;
+      for (int v = 0; v < 3; ++v) *out++ = seams.known(T.row[v]);
+    }
+  });
+  for (int32_t& r : cornerRows)
+    if (r < 0) r = seams.canonical(~r);
+  seams.resolve(cornerRows);
   return detail::assemble(points, poleSides(s), sizes, std::move(cornerRows));
 }
 
