@@ -85,7 +85,7 @@ void LatticeMap::Free::operator()(int32_t* p) const { std::free(p); }
 // ----------------------------------------------------------------------------- LatticePoints
 
 LatticePoints::LatticePoints(const Surface& s, int64_t Ru, int64_t Rv)
-    : surface_(s), eval_(s.lattice(Ru, Rv)), Ru_(Ru), Rv_(Rv), index_(Ru, Rv) {}
+    : surface_(s), eval_(s.lattice(Ru, Rv)), Ru_(Ru), Rv_(Rv) {}
 
 void LatticePoints::reserve(size_t n) {
   points_.reserve(n);
@@ -94,6 +94,7 @@ void LatticePoints::reserve(size_t n) {
 
 void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
   // New points get the next rows; duplicates inside the batch resolve to the first.
+  if (!index_) index_ = std::make_unique<LatticeMap>(Ru_, Rv_);
   const size_t first = points_.size();
   pending_.clear();
   for (size_t k = 0; k < n; ++k) {
@@ -101,7 +102,7 @@ void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
     const size_t next = first + pending_.size() / 2;
     if (next > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
       throw std::length_error("tessellation: more than 2^31 evaluated points");
-    const int32_t row = index_.insert(i, j, static_cast<int32_t>(next));
+    const int32_t row = index_->insert(i, j, static_cast<int32_t>(next));
     if (static_cast<size_t>(row) == next) {
       pending_.push_back(i);
       pending_.push_back(j);

@@ -83,7 +83,7 @@ class LatticePoints {
   /// structure needs no index). Their rows are evaluations() before the call, onward.
   void evaluateNew(const int64_t* ij, size_t n);
   /// The row of lattice point (i, j), -1 when it is not evaluated.
-  int32_t find(int64_t i, int64_t j) const { return index_.get(i, j); }
+  int32_t find(int64_t i, int64_t j) const { return index_ ? index_->get(i, j) : -1; }
   const glm::dvec3& point(int32_t row) const { return points_[static_cast<size_t>(row)]; }
   int64_t i(int32_t row) const { return ij_[2 * static_cast<size_t>(row)]; }
   int64_t j(int32_t row) const { return ij_[2 * static_cast<size_t>(row) + 1]; }
@@ -93,7 +93,7 @@ class LatticePoints {
   const Surface& surface_;
   std::unique_ptr<LatticeEvaluator> eval_;
   int64_t Ru_, Rv_;
-  LatticeMap index_;
+  std::unique_ptr<LatticeMap> index_;  // made by the first ensure(): evaluateNew needs none
   std::vector<glm::dvec3> points_;
   std::vector<int32_t> ij_;  // 2 per row (lattice sizes are at most 2^26 per side)
   std::vector<int64_t> pending_;
