@@ -311,13 +311,13 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
         for (int q = 0; q < 4; ++q) out[q] = seams.known(c.grid[kCorner[q]]);
         continue;
       }
+      if (at[k + 1] - at[k] == 6) {  // no neighbour vertex on its sides: no walk needed
+        for (int q : {0, 1, 2, 0, 2, 3}) *out++ = seams.known(c.grid[kCorner[q]]);
+        continue;
+      }
       boundary.clear();
       ring(tree.levels, leaves[k].level, c, [&](int32_t row) { boundary.push_back(seams.known(row)); });
       const size_t n = boundary.size();
-      if (n == 4) {
-        for (int q : {0, 1, 2, 0, 2, 3}) *out++ = boundary[q];
-        continue;
-      }
       const int32_t centre = c.grid[4];  // tested: a neighbour at its level split
       for (size_t q = 0; q < n; ++q) {
         *out++ = centre, *out++ = boundary[q], *out++ = boundary[(q + 1) % n];
