@@ -1,12 +1,16 @@
 #include "lattice_mesh.hpp"
 
-#include <tbb/parallel_invoke.h>
+#include <glm/gtc/type_ptr.hpp>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <new>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -81,7 +85,7 @@ void LatticeMap::Free::operator()(int32_t* p) const { std::free(p); }
 // ----------------------------------------------------------------------------- LatticePoints
 
 LatticePoints::LatticePoints(const Surface& s, int64_t Ru, int64_t Rv)
-    : surface_(s), eval_(s.lattice(Ru, Rv)), Ru_(Ru), Rv_(Rv), index_(Ru, Rv) {}
+    : surface_(s), eval_(s.lattice(Ru, Rv)), Ru_(Ru), Rv_(Rv) {}
 
 void LatticePoints::reserve(size_t n) {
   points_.reserve(n);
@@ -90,6 +94,7 @@ void LatticePoints::reserve(size_t n) {
 
 void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
   // New points get the next rows; duplicates inside the batch resolve to the first.
+  if (!index_) index_ = std::make_unique<LatticeMap>(Ru_, Rv_);
   const size_t first = points_.size();
   pending_.clear();
   for (size_t k = 0; k < n; ++k) {
@@ -97,24 +102,86 @@ void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
     const size_t next = first + pending_.size() / 2;
     if (next > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
       throw std::length_error("tessellation: more than 2^31 evaluated points");
-    const int32_t row = index_.insert(i, j, static_cast<int32_t>(next));
+    const int32_t row = index_->insert(i, j, static_cast<int32_t>(next));
     if (static_cast<size_t>(row) == next) {
       pending_.push_back(i);
       pending_.push_back(j);
     }
     rows[k] = row;
   }
-  const size_t m = pending_.size() / 2;
+  append(pending_.data(), pending_.size() / 2);
+}
+
+void LatticePoints::evaluateNew(const int64_t* ij, size_t n) {
+  if (points_.size() + n > static_cast<size_t>(std::numeric_limits<int32_t>::max()))
+    throw std::length_error("tessellation: more than 2^31 evaluated points");
+  append(ij, n);
+}
+
+// Evaluates m points and appends them (and their lattice points) as the next rows.
+void LatticePoints::append(const int64_t* ij, size_t m) {
   if (m == 0) return;
   const int d = surface_.dimension();
-  scratch_.resize(m * d);
-  eval_->evaluate(pending_.data(), m, scratch_.data());
+  const size_t first = points_.size();
   points_.resize(first + m);
-  for (size_t k = 0; k < m; ++k) {
-    const double* p = &scratch_[k * d];
-    points_[first + k] = glm::dvec3(p[0], p[1], d == 3 ? p[2] : 0.0);
+  if (d == 3) {  // straight into the store: a dvec3 is three packed doubles
+    static_assert(sizeof(glm::dvec3) == 3 * sizeof(double), "glm::dvec3 is not packed");
+    eval_->evaluate(ij, m, glm::value_ptr(points_[first]));
+  } else {
+    scratch_.resize(m * d);
+    eval_->evaluate(ij, m, scratch_.data());
+    for (size_t k = 0; k < m; ++k) {
+      const double* p = &scratch_[k * d];
+      points_[first + k] = glm::dvec3(p[0], p[1], 0.0);  // 2-D surfaces: z = 0
+    }
   }
-  ij_.insert(ij_.end(), pending_.begin(), pending_.end());  // lattice sides fit int32
+  ij_.insert(ij_.end(), ij, ij + 2 * m);  // lattice sides fit int32
+}
+
+// ---------------------------------------------------------------------------------- SeamRows
+
+SeamRows::SeamRows(LatticePoints& points, const Domain& d)
+    : points_(points), d_(d), R_(points.Ru()) {
+  if (points.Ru() != points.Rv())
+    throw std::logic_error("SeamRows: a square lattice expected");
+  if (!d.closedU && !d.closedV) return;
+  for (size_t r = 0; r < points.evaluations(); ++r) {
+    const int32_t row = static_cast<int32_t>(r);
+    const int64_t i = points.i(row), j = points.j(row);
+    if ((d.closedU && i == 0) || (d.closedV && j == 0)) index_.insert(i * (R_ + 1) + j, row);
+  }
+}
+
+int32_t SeamRows::canonical(int32_t row) {
+  if (!d_.closedU && !d_.closedV) return row;
+  int64_t i = points_.i(row), j = points_.j(row);
+  const bool farU = d_.closedU && i == R_, farV = d_.closedV && j == R_;
+  if (!farU && !farV) return row;
+  if (farU) i = 0;
+  if (farV) j = 0;
+  const int32_t marker = static_cast<int32_t>(-2 - static_cast<int64_t>(pending_.size() / 2));
+  const int32_t r = index_.insert(i * (R_ + 1) + j, marker);
+  if (r == marker) pending_.push_back(i), pending_.push_back(j);
+  return r;
+}
+
+int32_t SeamRows::known(int32_t row) const {
+  if (!d_.closedU && !d_.closedV) return row;
+  int64_t i = points_.i(row), j = points_.j(row);
+  const bool farU = d_.closedU && i == R_, farV = d_.closedV && j == R_;
+  if (!farU && !farV) return row;
+  if (farU) i = 0;
+  if (farV) j = 0;
+  const int32_t r = index_.find(i * (R_ + 1) + j);
+  return r >= 0 ? r : ~row;
+}
+
+void SeamRows::resolve(std::vector<int32_t>& rows) {
+  if (pending_.empty()) return;
+  const int32_t first = static_cast<int32_t>(points_.evaluations());
+  points_.evaluateNew(pending_.data(), pending_.size() / 2);
+  for (int32_t& r : rows)
+    if (r <= -2) r = first + (-2 - r);
 }
 
 // -------------------------------------------------------------------------------- CornerRows
@@ -184,34 +251,78 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
     return v;
   };
 
+  // Edges: numbered in order of first appearance in the corners (the edge from a corner to the
+  // next in its face), found as each face is kept, while its vertices are in cache: each vertex
+  // keeps the edges it is the smaller end of, the first three inline (the average in these
+  // meshes is below three) and the rest, rare, in a chain.
+  struct Inline {
+    int32_t other[3], edge[3], more;  // more: first chained entry, once all three are used
+  };
+  struct Chained {
+    int32_t other, edge, next;
+  };
+  const size_t maxVertices = points.evaluations() + 4;
+  std::unique_ptr<Inline[]> known(new Inline[maxVertices]);  // not zero-filled: count says
+  std::vector<uint8_t> count(maxVertices, 0);                // which entries are set
+  std::vector<Chained> chain;
+  std::vector<int32_t> edgeVertices, faceEdges;
+  edgeVertices.reserve(nIn + 16);  // E <= corners (each edge has a corner)
+  faceEdges.reserve(nIn);
+  auto edgeOf = [&](int32_t a, int32_t b) {
+    const int32_t lo = std::min(a, b), hi = std::max(a, b);
+    Inline& s = known[lo];
+    uint8_t& n = count[lo];
+    for (int q = 0; q < n; ++q)
+      if (s.other[q] == hi) return s.edge[q];
+    if (n == 3)
+      for (int32_t c = s.more; c >= 0; c = chain[c].next)
+        if (chain[c].other == hi) return chain[c].edge;
+    const int32_t e = static_cast<int32_t>(edgeVertices.size() / 2);
+    edgeVertices.push_back(lo), edgeVertices.push_back(hi);
+    if (n < 3) {
+      s.other[n] = hi, s.edge[n] = e;
+      if (++n == 3) s.more = -1;
+    } else {
+      chain.push_back({hi, e, s.more});
+      s.more = static_cast<int32_t>(chain.size() - 1);
+    }
+    return e;
+  };
+
   // Faces cleaned: consecutive repeats merged (also around the end), kept only with >= 3
   // distinct vertices.
-  std::vector<int32_t> sizes, corners;
+  std::vector<int32_t> sizes, offsets{0};
   sizes.reserve(faceSizes.size());
-  corners.reserve(nIn);
-  size_t c = 0;
+  offsets.reserve(faceSizes.size() + 1);
+  // Written over the corner rows: a face never grows, so corner c is read before it is written.
+  std::vector<int32_t>& corners = cornerRow;
+  size_t c = 0, w = 0;
+  bool dropped = false;
   for (const int32_t n : faceSizes) {
-    const size_t first = corners.size();
+    const size_t first = w;
     for (int32_t k = 0; k < n; ++k, ++c) {
       const int32_t v = vertex(c);
-      if (corners.size() > first && corners.back() == v) continue;
-      corners.push_back(v);
+      if (w > first && corners[w - 1] == v) continue;
+      corners[w++] = v;
     }
-    while (corners.size() > first + 1 && corners[first] == corners.back()) {
-      corners.pop_back();
-    }
-    bool keep = corners.size() >= first + 3;
-    for (size_t a = first; keep && a < corners.size(); ++a)
-      for (size_t b = a + 1; keep && b < corners.size(); ++b) keep = corners[a] != corners[b];
+    while (w > first + 1 && corners[first] == corners[w - 1]) --w;
+    bool keep = w >= first + 3;
+    for (size_t a = first; keep && a < w; ++a)
+      for (size_t b = a + 1; keep && b < w; ++b) keep = corners[a] != corners[b];
     if (!keep) {
-      corners.resize(first);
+      w = first;
+      dropped = true;
       continue;
     }
-    sizes.push_back(static_cast<int32_t>(corners.size() - first));
+    sizes.push_back(static_cast<int32_t>(w - first));
+    offsets.push_back(static_cast<int32_t>(w));
+    for (size_t k = first; k + 1 < w; ++k) faceEdges.push_back(edgeOf(corners[k], corners[k + 1]));
+    faceEdges.push_back(edgeOf(corners[w - 1], corners[first]));
   }
+  corners.resize(w);
   if (sizes.empty()) throw std::invalid_argument("tessellation produced no faces");
   // Vertices met only in dropped faces (collapsed at a pole) are removed.
-  {
+  if (dropped) {
     std::vector<int32_t> renumber(vertexRow.size(), -1);
     for (const int32_t v : corners) renumber[v] = 0;
     int32_t used = 0;
@@ -219,69 +330,24 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
       if (r == 0) r = used++;
     if (static_cast<size_t>(used) < vertexRow.size()) {
       for (int32_t& v : corners) v = renumber[v];
+      // Renumbering keeps the order, so an edge's smaller end stays its smaller end.
+      for (int32_t& v : edgeVertices) v = renumber[v];
       for (size_t v = 0; v < renumber.size(); ++v)
         if (renumber[v] >= 0) vertexRow[renumber[v]] = vertexRow[v];
       vertexRow.resize(used);
     }
   }
 
-  // Edges: the corners' (vertex, next vertex) pairs grouped by their smaller vertex (a counting
-  // sort that keeps corner order); within a group (a few entries) equal larger vertices are one
-  // edge. Numbered in group order, so by (smaller vertex, first corner).
-  const size_t nv = vertexRow.size(), nc = corners.size();
-  // The edges and the output points are independent: built side by side.
-  std::vector<int32_t> offsets(sizes.size() + 1, 0), edgeVertices, faceEdges;
+  const size_t nv = vertexRow.size();
   std::vector<double> xyz(3 * nv), uv(2 * nv);
-  tbb::parallel_invoke(
-      [&] {
-        for (size_t f = 0; f < sizes.size(); ++f) offsets[f + 1] = offsets[f] + sizes[f];
-        std::vector<int32_t> start(nv + 2, 0);
-        // Calls f(corner, smaller vertex, larger vertex) for every corner in order.
-        auto forEachCornerEdge = [&](auto&& f) {
-          for (size_t g = 0; g < sizes.size(); ++g) {
-            const int32_t first = offsets[g], last = offsets[g + 1] - 1;
-            for (int32_t k = first; k <= last; ++k) {
-              const int32_t a = corners[k], b = corners[k < last ? k + 1 : first];
-              f(k, std::min(a, b), std::max(a, b));
-            }
-          }
-        };
-        forEachCornerEdge([&](int32_t, int32_t lo, int32_t) { ++start[lo + 2]; });
-        for (size_t v = 0; v + 2 < start.size(); ++v) start[v + 2] += start[v + 1];
-        struct GroupEntry {
-          int32_t other, corner;
-        };
-        // start[v + 1] is group v's fill position, then its end.
-        std::vector<GroupEntry> groups(nc);
-        forEachCornerEdge(
-            [&](int32_t k, int32_t lo, int32_t hi) { groups[start[lo + 1]++] = {hi, k}; });
-        faceEdges.resize(nc);
-        std::vector<int32_t> groupEdge;
-        edgeVertices.reserve(nc + 16);
-        for (size_t v = 0; v < nv; ++v) {
-          const int32_t g0 = start[v], g1 = start[v + 1];
-          groupEdge.resize(static_cast<size_t>(g1 - g0));
-          for (int32_t p = g0; p < g1; ++p) {
-            int32_t e = -1;
-            for (int32_t q = g0; q < p && e < 0; ++q)
-              if (groups[q].other == groups[p].other) e = groupEdge[q - g0];
-            if (e < 0) {
-              e = static_cast<int32_t>(edgeVertices.size() / 2);
-              edgeVertices.insert(edgeVertices.end(), {static_cast<int32_t>(v), groups[p].other});
-            }
-            groupEdge[p - g0] = e;
-            faceEdges[groups[p].corner] = e;
-          }
-        }
-      },
-      [&] {
-        for (size_t v = 0; v < nv; ++v) {
-          const glm::dvec3& p = points.point(vertexRow[v]);
-          xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
-          uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
-          uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 8192), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t v = r.begin(); v < r.end(); ++v) {
+      const glm::dvec3& p = points.point(vertexRow[v]);
+      xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
+      uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
+      uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
+    }
+  });
   Mesh mesh = Mesh::fromTrusted(std::move(xyz), std::move(sizes), std::move(offsets),
                                 std::move(corners), std::move(edgeVertices), std::move(faceEdges),
                                 {}, {}, {});

@@ -78,8 +78,12 @@ class LatticePoints {
   /// ij: n by 2 lattice points; rows: n row indices of their evaluated points. The points not
   /// yet known are evaluated in one batch.
   void ensure(const int64_t* ij, size_t n, int32_t* rows);
+  /// Evaluates n lattice points (ij: n by 2) the caller knows to be new, in one batch, without
+  /// indexing them (find() does not see them; a tessellator that shares rows through its own
+  /// structure needs no index). Their rows are evaluations() before the call, onward.
+  void evaluateNew(const int64_t* ij, size_t n);
   /// The row of lattice point (i, j), -1 when it is not evaluated.
-  int32_t find(int64_t i, int64_t j) const { return index_.get(i, j); }
+  int32_t find(int64_t i, int64_t j) const { return index_ ? index_->get(i, j) : -1; }
   const glm::dvec3& point(int32_t row) const { return points_[static_cast<size_t>(row)]; }
   int64_t i(int32_t row) const { return ij_[2 * static_cast<size_t>(row)]; }
   int64_t j(int32_t row) const { return ij_[2 * static_cast<size_t>(row) + 1]; }
@@ -89,11 +93,36 @@ class LatticePoints {
   const Surface& surface_;
   std::unique_ptr<LatticeEvaluator> eval_;
   int64_t Ru_, Rv_;
-  LatticeMap index_;
+  std::unique_ptr<LatticeMap> index_;  // made by the first ensure(): evaluateNew needs none
   std::vector<glm::dvec3> points_;
   std::vector<int32_t> ij_;  // 2 per row (lattice sizes are at most 2^26 per side)
   std::vector<int64_t> pending_;
   std::vector<double> scratch_;
+  void append(const int64_t* ij, size_t m);
+};
+
+/// The rows of a tessellation's corners when a tessellator knows them for its own lattice
+/// points: a closed direction's far side (u = u1, v = v1) is the near side's point, found among
+/// the points evaluated on the near side (an index of the seams' points only, built when made)
+/// or, when none was, evaluated with the other missing ones in one batch by resolve().
+class SeamRows {
+ public:
+  SeamRows(LatticePoints& points, const Domain& d);
+  /// The row of the canonical point of `row`'s lattice point; a marker (<= -2) for resolve()
+  /// when that point is not evaluated yet.
+  int32_t canonical(int32_t row);
+  /// canonical(row) when that needs no evaluation, else ~row (< 0). Reads only: callable from
+  /// several threads at once (while canonical() is not).
+  int32_t known(int32_t row) const;
+  /// Evaluates the points canonical() asked for and not known; replaces their markers in rows.
+  void resolve(std::vector<int32_t>& rows);
+
+ private:
+  LatticePoints& points_;
+  Domain d_;
+  int64_t R_;
+  KeyIndex index_;
+  std::vector<int64_t> pending_;
 };
 
 /// The face corners handed to assemble, one row of `points` each: a corner's point is its
@@ -125,8 +154,8 @@ class CornerRows {
 /// with repeated vertices is dropped. Vertices are numbered in order of first appearance; a pole
 /// vertex takes the parameters of its first corner.
 /// The faces must form a mesh whose edges each lie in at most two faces, consistently oriented
-/// (all the tessellators' outputs are, by construction): edges are numbered here by their vertex
-/// pairs (grouped by the smaller vertex) and the Mesh is not re-validated.
+/// (all the tessellators' outputs are, by construction): edges are numbered here in order of
+/// first appearance in the corners (smaller vertex first) and the Mesh is not re-validated.
 Tessellation assemble(const LatticePoints& points, const std::vector<bool>& poles,
                       const std::vector<int32_t>& faceSizes, std::vector<int32_t> cornerRows);
 

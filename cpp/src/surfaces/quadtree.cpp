@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <optional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -18,13 +18,25 @@
 namespace lisse::surfaces {
 namespace {
 
+// A cell of one level of the tree. Its 3 x 3 grid of points, row-major in y (grid[3 j + i] at
+// (x + i h, y + j h), h half its side): the corners come from its parent's grid (or, for the
+// root, are evaluated first), the four edge midpoints and the centre from its test. A midpoint
+// is shared with the same-level neighbour across that edge (the one that tests first evaluates
+// it), so every lattice point is evaluated once and the tree needs no index of the lattice (a
+// closed direction's two sides are different lattice points: each side its own). Rows: -1 not
+// known, <= -2 point -2 - r of the batch being gathered.
 struct Cell {
-  int64_t x, y, size;  // lower-left corner and side on the lattice
-  // Rows of the evaluated points at the corners (lower-left, lower-right, upper-right,
-  // upper-left) and at the centre, -1 when not known: a child inherits its corners from its
-  // parent's test, so a test looks up only the five points inside (and assemble none of these).
-  int32_t row[5] = {-1, -1, -1, -1, -1};
+  int32_t x, y;
+  int32_t grid[9] = {-1, -1, -1, -1, -1, -1, -1, -1, -1};
+  // Same-level neighbours left, right, below, above (-1: none at this level, i.e. a coarser
+  // leaf or the domain's boundary); bit d of acrossSeam: link d crosses a closed seam.
+  int32_t nb[4] = {-1, -1, -1, -1};
+  int32_t child = -1;  // its first child in the next level (the four are consecutive), -1: leaf
+  uint8_t acrossSeam = 0;
 };
+enum Side { kLeft = 0, kRight = 1, kBelow = 2, kAbove = 3 };
+constexpr int kMidpointOf[4] = {3, 5, 1, 7};  // the grid slot of the midpoint of each side
+constexpr int kOpposite[4] = {kRight, kLeft, kAbove, kBelow};
 
 void validate(const QuadtreeOptions& o) {
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
@@ -50,142 +62,195 @@ double cellError(const glm::dvec3* p[9]) {
   return std::max(e, glm::distance(*p[4], 0.5 * (c00 + c11)));  // the diagonal's midpoint
 }
 
-// The leaves, level by level: one batch of evaluations per tested level (per chunk of a large one).
-std::vector<Cell> leaves(detail::LatticePoints& points, const QuadtreeOptions& o) {
-  std::vector<Cell> out, cells{{0, 0, points.Ru()}}, next;
-  std::vector<int64_t> ij;
-  std::vector<int32_t> rows, unknown, found;
-  constexpr int kGridOfRow[5] = {0, 2, 8, 6, 4};  // Cell::row's points in the 3 x 3 grid
-  constexpr size_t kChunk = size_t(1) << 15;         // cells tested per batch of evaluations
-  // leaves: a lower bound of the leaves the tree will have by `depth`.
-  auto overBudget = [&](int64_t leaves, int depth) {
-    if (leaves > o.maxCells)
-      throw std::length_error("tessellate_quadtree: more than max_cells = " +
-                              std::to_string(o.maxCells) + " leaves needed by depth " +
-                              std::to_string(depth) + " (raise tolerance or max_cells)");
-  };
-  for (int depth = 0; depth <= o.maxDepth && !cells.empty(); ++depth) {
-    std::vector<uint8_t> flat(cells.size(), depth == o.maxDepth ? 1 : 0);
-    if (depth >= o.minDepth && depth < o.maxDepth) {
-      // Tested in chunks, in cell order (the rows handed out are those of one batch): a cell
-      // that splits adds 3 leaves at least, so once out + cells + 3 splits exceeds the budget
-      // the call must fail, and fails before the rest of the level is evaluated (a hostile
-      // tolerance then costs about a quarter of the budget's evaluations, not all of them).
-      rows.assign(9 * cells.size(), -1);
-      int64_t splits = 0;
-      for (size_t k0 = 0; k0 < cells.size(); k0 += kChunk) {
-        const size_t k1 = std::min(cells.size(), k0 + kChunk);
-        // The grid points without a known row are looked up in grid order (the order in which
-        // all nine would be: the same rows are handed out).
-        ij.clear();
-        unknown.clear();
-        for (size_t k = k0; k < k1; ++k) {
-          const Cell& c = cells[k];
-          for (int r = 0; r < 5; ++r) rows[9 * k + kGridOfRow[r]] = c.row[r];
-          const int64_t h = c.size / 2;
-          for (int j = 0; j < 3; ++j)
-            for (int i = 0; i < 3; ++i) {
-              if (rows[9 * k + 3 * j + i] >= 0) continue;
-              unknown.push_back(static_cast<int32_t>(9 * k + 3 * j + i));
-              ij.push_back(c.x + i * h), ij.push_back(c.y + j * h);
-            }
-        }
-        found.resize(unknown.size());
-        points.ensure(ij.data(), unknown.size(), found.data());
-        for (size_t m = 0; m < unknown.size(); ++m) rows[unknown[m]] = found[m];
-        for (size_t k = k0; k < k1; ++k)
-          for (int r = 0; r < 5; ++r) cells[k].row[r] = rows[9 * k + kGridOfRow[r]];
-        const double limit = 0.5 * o.tolerance;
-        tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
-                          [&](const tbb::blocked_range<size_t>& r) {
-                            for (size_t k = r.begin(); k < r.end(); ++k) {
-                              const glm::dvec3* p[9];
-                              for (int q = 0; q < 9; ++q) p[q] = &points.point(rows[9 * k + q]);
-                              flat[k] = cellError(p) <= limit;
-                            }
-                          });
-        for (size_t k = k0; k < k1; ++k) splits += !flat[k];
-        overBudget(static_cast<int64_t>(out.size() + cells.size()) + 3 * splits, depth + 1);
-      }
-    }
-    next.clear();
-    for (size_t k = 0; k < cells.size(); ++k) {
-      const Cell& c = cells[k];
-      if (flat[k]) {
-        out.push_back(c);
-        continue;
-      }
-      const int64_t h = c.size / 2;
-      const bool tested = depth >= o.minDepth;  // then its 3 x 3 grid's rows are this level's
-      const int32_t* g = tested ? &rows[9 * k] : nullptr;
-      auto child = [&](int64_t x, int64_t y, int i, int j) {  // (i, j): its lower-left in the grid
-        Cell n{x, y, h};
-        if (tested) {
-          n.row[0] = g[3 * j + i], n.row[1] = g[3 * j + i + 1];
-          n.row[2] = g[3 * (j + 1) + i + 1], n.row[3] = g[3 * (j + 1) + i];
-        }
-        next.push_back(n);
-      };
-      child(c.x, c.y, 0, 0), child(c.x + h, c.y, 1, 0), child(c.x, c.y + h, 0, 1),
-          child(c.x + h, c.y + h, 1, 1);
-    }
-    overBudget(static_cast<int64_t>(out.size() + next.size()), depth + 1);
-    cells.swap(next);
-  }
-  return out;
-}
-
-// Which lattice points are leaf corners (a closed direction's far side counted as its near
-// side): a flag per evaluated point, and per seam line. Needs the rows of all leaf corners.
-class LeafCorners {
+// The tree, level by level, breadth first: one batch of evaluations per tested level (per chunk
+// of a large one). Every level above maxDepth is tested, the shallow ones too (they split
+// anyway; their points are then known for their children).
+class Tree {
  public:
-  LeafCorners(const std::vector<Cell>& L, const detail::LatticePoints& points, const Domain& d)
-      : points_(points), R_(points.Ru()), d_(d), flag_(points.evaluations(), 0),
-        seamU_(d.closedU ? R_ + 1 : 0, 0), seamV_(d.closedV ? R_ + 1 : 0, 0) {
-    for (const Cell& c : L) {
-      const int64_t x1 = c.x + c.size, y1 = c.y + c.size;
-      mark(c.x, c.y, c.row[0]), mark(x1, c.y, c.row[1]), mark(x1, y1, c.row[2]),
-          mark(c.x, y1, c.row[3]);
-    }
+  Tree(detail::LatticePoints& points, const QuadtreeOptions& o, const Domain& d)
+      : points_(points), o_(o) {
+    const int32_t R = static_cast<int32_t>(points.Ru());
+    const int64_t corners[8] = {0, 0, R, 0, R, R, 0, R};
+    points.evaluateNew(corners, 4);
+    Cell root;
+    root.x = root.y = 0;
+    root.grid[0] = 0, root.grid[2] = 1, root.grid[8] = 2, root.grid[6] = 3;
+    if (d.closedU) root.nb[kLeft] = root.nb[kRight] = 0, root.acrossSeam |= 1 << kLeft | 1 << kRight;
+    if (d.closedV) root.nb[kBelow] = root.nb[kAbove] = 0, root.acrossSeam |= 1 << kBelow | 1 << kAbove;
+    levels.push_back({root});
+    build();
   }
-  /// Appends the leaf corners strictly inside the axis-parallel segment a-b, in order from a.
-  /// In a quadtree a corner lies inside a leaf's edge only if the edge's midpoint is one (the
-  /// cell across was split there), so halving finds them all; depth <= log2 |b - a|.
-  void between(int64_t ax, int64_t ay, int64_t bx, int64_t by, std::vector<int64_t>& out) const {
-    const int64_t len = std::abs(bx - ax) + std::abs(by - ay);
-    if (len < 2) return;
-    const int64_t mx = (ax + bx) / 2, my = (ay + by) / 2;
-    if (!has(mx, my)) return;
-    between(ax, ay, mx, my, out);
-    out.push_back(mx), out.push_back(my);
-    between(mx, my, bx, by, out);
-  }
+
+  std::vector<std::vector<Cell>> levels;
+  int64_t leaves = 0;
 
  private:
-  // The seam flag of (x, y) after wrapping, or nullptr when it is not on a seam.
-  uint8_t* seam(int64_t x, int64_t y) const {
-    if (d_.closedV && y == R_) y = 0;
-    if (d_.closedU && (x == 0 || x == R_)) return &seamU_[y];
-    if (d_.closedV && y == 0) return &seamV_[x];
-    return nullptr;
+  void overBudget(int64_t count, int depth) const {
+    if (count > o_.maxCells)
+      throw std::length_error("tessellate_quadtree: more than max_cells = " +
+                              std::to_string(o_.maxCells) + " leaves needed by depth " +
+                              std::to_string(depth) + " (raise tolerance or max_cells)");
   }
-  void mark(int64_t x, int64_t y, int32_t row) {
-    if (uint8_t* f = seam(x, y))
-      *f = 1;
-    else if (row >= 0)  // always, when every leaf's corners were looked up (see the caller)
-      flag_[row] = 1;
+
+  void build() {
+    std::vector<uint8_t> split;
+    constexpr size_t kChunk = size_t(1) << 15;  // cells tested per batch of evaluations
+    for (int depth = 0;; ++depth) {
+      std::vector<Cell>& cells = levels[depth];
+      const int32_t h = static_cast<int32_t>(points_.Ru() >> (depth + 1));
+      split.assign(cells.size(), 0);
+      if (depth < o_.maxDepth) {
+        // Tested in chunks, in cell order: a cell that splits adds 3 leaves at least, so once
+        // leaves + cells + 3 splits exceeds the budget the call must fail, and fails before
+        // the rest of the level is evaluated (a hostile tolerance then costs about a quarter
+        // of the budget's evaluations, not all of them).
+        int64_t splits = 0;
+        for (size_t k0 = 0; k0 < cells.size(); k0 += kChunk) {
+          const size_t k1 = std::min(cells.size(), k0 + kChunk);
+          gather(cells, k0, k1, h);
+          const double limit = 0.5 * o_.tolerance;
+          const bool shallow = depth < o_.minDepth;
+          tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
+                            [&](const tbb::blocked_range<size_t>& r) {
+                              for (size_t k = r.begin(); k < r.end(); ++k) {
+                                const glm::dvec3* p[9];
+                                for (int q = 0; q < 9; ++q) p[q] = &points_.point(cells[k].grid[q]);
+                                split[k] = shallow || cellError(p) > limit;
+                              }
+                            });
+          for (size_t k = k0; k < k1; ++k) splits += split[k];
+          overBudget(leaves + static_cast<int64_t>(cells.size()) + 3 * splits, depth + 1);
+        }
+      }
+      // The children, four per split cell in cell order, and their same-level neighbours:
+      // siblings inside, the children of the parent's neighbour outside (when it split).
+      int32_t n = 0;
+      for (size_t k = 0; k < cells.size(); ++k)
+        if (split[k]) cells[k].child = n, n += 4;
+        else ++leaves;
+      overBudget(leaves + n, depth + 1);
+      if (n == 0) return;
+      std::vector<Cell> next(static_cast<size_t>(n));
+      const std::vector<Cell>& cur = levels[depth];
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, cur.size(), 2048), [&](const tbb::blocked_range<size_t>& range) {
+      for (size_t k = range.begin(); k < range.end(); ++k) {
+        const Cell& c = cur[k];
+        if (c.child < 0) continue;
+        // The child of neighbour `side` at position q (0 lower-left, 1 lower-right, 2 upper-left,
+        // 3 upper-right), -1 when that neighbour is a leaf or absent.
+        auto across = [&](int side, int q) {
+          const int32_t m = c.nb[side];
+          return m >= 0 && cur[m].child >= 0 ? cur[m].child + q : -1;
+        };
+        const int32_t b = c.child;
+        const int32_t outer[4][4] = {  // per child: left, right, below, above
+            {across(kLeft, 1), b + 1, across(kBelow, 2), b + 2},
+            {b, across(kRight, 0), across(kBelow, 3), b + 3},
+            {across(kLeft, 3), b + 3, b, across(kAbove, 0)},
+            {b + 2, across(kRight, 2), b + 1, across(kAbove, 1)}};
+        const bool outside[4][4] = {{true, false, true, false},
+                                    {false, true, true, false},
+                                    {true, false, false, true},
+                                    {false, true, false, true}};
+        for (int q = 0; q < 4; ++q) {
+          Cell& ch = next[static_cast<size_t>(b + q)];
+          const int i = q & 1, j = q >> 1;  // its lower-left in the parent's grid
+          ch.x = c.x + i * h, ch.y = c.y + j * h;
+          ch.grid[0] = c.grid[3 * j + i], ch.grid[2] = c.grid[3 * j + i + 1];
+          ch.grid[6] = c.grid[3 * (j + 1) + i], ch.grid[8] = c.grid[3 * (j + 1) + i + 1];
+          for (int side = 0; side < 4; ++side) {
+            ch.nb[side] = outer[q][side];
+            if (outside[q][side] && (c.acrossSeam >> side & 1)) ch.acrossSeam |= uint8_t(1 << side);
+          }
+        }
+      }
+      });
+      levels.push_back(std::move(next));
+    }
   }
-  bool has(int64_t x, int64_t y) const {
-    if (const uint8_t* f = seam(x, y)) return *f != 0;
-    const int32_t row = points_.find(x, y);
-    return row >= 0 && flag_[row] != 0;
+
+  // Whether a cell evaluates the midpoint of `side`: its right and upper ones always, its left
+  // and lower ones when no same-level neighbour (this side of a seam) has them. A level is in
+  // Morton order (children lower-left, lower-right, upper-left, upper-right of cells in Morton
+  // order) and a Morton code grows with x and with y, so the neighbours left and below come
+  // first: each midpoint is evaluated once, by the cell that would meet it first.
+  static bool owns(const Cell& c, int side) {
+    return side == kRight || side == kAbove || c.nb[side] < 0 || (c.acrossSeam >> side & 1);
   }
-  const detail::LatticePoints& points_;
-  int64_t R_;
-  Domain d_;
-  std::vector<uint8_t> flag_;
-  mutable std::vector<uint8_t> seamU_, seamV_;
+  // The midpoints and centres of cells [k0, k1): the new ones evaluated in one batch (cell
+  // order; per cell its sides left, right, below, above, then its centre), the others taken
+  // from the neighbour that evaluated them. Parallel, with the same rows for any thread count.
+  void gather(std::vector<Cell>& cells, size_t k0, size_t k1, int32_t h) {
+    std::vector<int32_t> offset(k1 - k0 + 1, 0);
+    for (size_t k = k0; k < k1; ++k) {
+      int32_t n = 1;
+      for (int side = 0; side < 4; ++side) n += owns(cells[k], side);
+      offset[k - k0 + 1] = offset[k - k0] + n;
+    }
+    const int32_t first = static_cast<int32_t>(points_.evaluations());
+    pending_.resize(2 * static_cast<size_t>(offset.back()));
+    const size_t grain = 2048;
+    tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) {
+        Cell& c = cells[k];
+        const int32_t mx[5] = {c.x, c.x + 2 * h, c.x + h, c.x + h, c.x + h};
+        const int32_t my[5] = {c.y + h, c.y + h, c.y, c.y + 2 * h, c.y + h};
+        int32_t at = offset[k - k0];
+        auto take = [&](int slot, int q) {
+          pending_[2 * static_cast<size_t>(at)] = mx[q], pending_[2 * static_cast<size_t>(at) + 1] = my[q];
+          c.grid[slot] = first + at++;
+        };
+        for (int side = 0; side < 4; ++side)
+          if (owns(c, side)) take(kMidpointOf[side], side);
+        take(4, 4);
+      }
+    });
+    points_.evaluateNew(pending_.data(), pending_.size() / 2);
+    tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t k = r.begin(); k < r.end(); ++k) {
+        Cell& c = cells[k];
+        for (int side : {kLeft, kBelow})
+          if (!owns(c, side)) c.grid[kMidpointOf[side]] = cells[c.nb[side]].grid[kMidpointOf[kOpposite[side]]];
+      }
+    });
+  }
+
+  detail::LatticePoints& points_;
+  const QuadtreeOptions& o_;
+  std::vector<int64_t> pending_;
 };
+
+// Calls emit(row) for the leaf corners strictly inside the side of a leaf that faces cell m of
+// `level` (its same-level neighbour there), in the order the leaf's counter-clockwise boundary
+// meets them. facing: the neighbour's side that touches the leaf. In a quadtree a corner lies
+// inside a leaf's side only where the cell across split, so the walk follows the splits down;
+// depth <= maxDepth - level.
+template <class Emit>
+void hanging(const std::vector<std::vector<Cell>>& levels, size_t level, int32_t m, int facing,
+             Emit&& emit) {
+  const Cell& c = levels[level][m];
+  if (c.child < 0) return;
+  // The two children along the facing side, in the leaf's direction (its boundary runs
+  // counter-clockwise, so opposite to the neighbour's).
+  static constexpr int kChildren[4][2] = {{0, 2}, {3, 1}, {1, 0}, {2, 3}};
+  hanging(levels, level + 1, c.child + kChildren[facing][0], facing, emit);
+  emit(c.grid[kMidpointOf[facing]]);
+  hanging(levels, level + 1, c.child + kChildren[facing][1], facing, emit);
+}
+
+// Per side of a leaf (bottom, right, top, left, counter-clockwise): its first corner's grid slot.
+constexpr int kCorner[4] = {0, 2, 8, 6};
+constexpr int kSideOf[4] = {kBelow, kRight, kAbove, kLeft};
+
+// The leaf's boundary, counter-clockwise from its lower-left corner: corners and hanging vertices.
+template <class Emit>
+void ring(const std::vector<std::vector<Cell>>& levels, size_t level, const Cell& c, Emit&& emit) {
+  for (int k = 0; k < 4; ++k) {
+    emit(c.grid[kCorner[k]]);
+    const int side = kSideOf[k];
+    if (c.nb[side] >= 0) hanging(levels, level, c.nb[side], kOpposite[side], emit);
+  }
+}
 
 }  // namespace
 
@@ -197,69 +262,72 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
   // A tested cell evaluates at most 5 new points: room for them up to the budget (capped).
   points.reserve(static_cast<size_t>(std::min<int64_t>(5 * o.maxCells + 9, int64_t(1) << 23)));
   const std::vector<bool> poles = poleSides(s);
-  const std::vector<Cell> L = leaves(points, o);
-  std::vector<int32_t> sizes;
-  detail::CornerRows rows;
-  const Domain& dom = s.domain();
-  // A corner's row when the tree knows it for (x, y); a closed direction's far side is another
-  // lattice point than the near side that assemble uses, so its row is looked up.
-  auto corner = [&](int64_t x, int64_t y, int32_t row) {
-    const bool farSide = (dom.closedU && x == R) || (dom.closedV && y == R);
-    if (!farSide && row < 0) row = points.find(x, y);
-    if (farSide || row < 0)
-      rows.lookUp(x, y);
-    else
-      rows.known(row);
+  const Tree tree(points, o, s.domain());
+  detail::SeamRows seams(points, s.domain());
+  // The leaves in level order, cells in order within a level: the faces' order.
+  struct Leaf {
+    int32_t level, index;
   };
-  auto finish = [&] {
-    std::vector<int32_t> cornerRows = std::move(rows).resolve(points);
-    return detail::assemble(points, poles, sizes, std::move(cornerRows));
-  };
-  if (!o.conforming) {
-    sizes.assign(L.size(), 4);
-    rows.reserve(4 * L.size());
-    for (const Cell& c : L)
-      corner(c.x, c.y, c.row[0]), corner(c.x + c.size, c.y, c.row[1]),
-          corner(c.x + c.size, c.y + c.size, c.row[2]), corner(c.x, c.y + c.size, c.row[3]);
-    return finish();
-  }
-  // Every leaf is tested or the child of a tested cell unless no level is tested; then all
-  // leaves have the same size and no corner lies inside another leaf's edge.
-  std::optional<LeafCorners> leafCorners;
-  if (o.minDepth < o.maxDepth) leafCorners.emplace(L, points, s.domain());
-  sizes.reserve(2 * L.size() + L.size() / 4);  // two triangles per plain leaf, room for fans
-  rows.reserve(3 * sizes.capacity());
-  std::vector<int64_t> ring;  // 2 per ring vertex, counter-clockwise from the lower-left corner
-  std::vector<int32_t> ringRow;  // per ring vertex: the leaf's row at its corners, else -1
-  for (const Cell& c : L) {
-    const int64_t x0 = c.x, y0 = c.y, x1 = c.x + c.size, y1 = c.y + c.size;
-    ringRow.clear();
-    auto side = [&](int64_t ax, int64_t ay, int64_t bx, int64_t by, int32_t rowA) {
-      ring.insert(ring.end(), {ax, ay});
-      ringRow.push_back(rowA);
-      if (leafCorners) leafCorners->between(ax, ay, bx, by, ring);
-      ringRow.resize(ring.size() / 2, -1);
-    };
-    ring.clear();
-    side(x0, y0, x1, y0, c.row[0]);
-    side(x1, y0, x1, y1, c.row[1]);
-    side(x1, y1, x0, y1, c.row[2]);
-    side(x0, y1, x0, y0, c.row[3]);
-    const size_t n = ring.size() / 2;
-    if (n == 4) {
-      for (int k : {0, 1, 2, 0, 2, 3}) corner(ring[2 * k], ring[2 * k + 1], ringRow[k]);
-      sizes.insert(sizes.end(), {3, 3});
-      continue;
+  std::vector<Leaf> leaves;
+  leaves.reserve(static_cast<size_t>(tree.leaves));
+  for (size_t level = 0; level < tree.levels.size(); ++level)
+    for (size_t k = 0; k < tree.levels[level].size(); ++k)
+      if (tree.levels[level][k].child < 0)
+        leaves.push_back({static_cast<int32_t>(level), static_cast<int32_t>(k)});
+  auto cell = [&](const Leaf& l) -> const Cell& { return tree.levels[l.level][l.index]; };
+  // Each leaf's corners at offsets counted first, so that leaves are written in parallel.
+  // conforming = false: a quad per leaf. conforming = true: a leaf with no neighbour vertex on
+  // its sides is two triangles (00, 10, 11), (00, 11, 01); otherwise a fan from its centre
+  // through its corners and those vertices.
+  std::vector<int64_t> at(leaves.size() + 1, 0);
+  const size_t grain = 1024;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), grain), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t k = r.begin(); k < r.end(); ++k) {
+      if (!o.conforming) {
+        at[k + 1] = 4;
+        continue;
+      }
+      int64_t n = 0;
+      ring(tree.levels, leaves[k].level, cell(leaves[k]), [&](int32_t) { ++n; });
+      at[k + 1] = n == 4 ? 6 : 3 * n;
     }
-    const int64_t cx = c.x + c.size / 2, cy = c.y + c.size / 2;
-    for (size_t k = 0; k < n; ++k) {
-      const size_t l = (k + 1) % n;
-      corner(cx, cy, c.row[4]), corner(ring[2 * k], ring[2 * k + 1], ringRow[k]),
-          corner(ring[2 * l], ring[2 * l + 1], ringRow[l]);
-      sizes.push_back(3);
+  });
+  for (size_t k = 0; k < leaves.size(); ++k) at[k + 1] += at[k];
+  if (at.back() > std::numeric_limits<int32_t>::max())
+    throw std::length_error("tessellate_quadtree: more than 2^31 corners");
+  std::vector<int32_t> corners(static_cast<size_t>(at.back())), sizes;
+  if (o.conforming)
+    sizes.assign(corners.size() / 3, 3);
+  else
+    sizes.assign(leaves.size(), 4);
+  // Far-seam corners whose near point is indexed are looked up here (reads only); the others
+  // are left as ~row for the serial pass below.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), grain), [&](const tbb::blocked_range<size_t>& r) {
+    std::vector<int32_t> boundary;
+    for (size_t k = r.begin(); k < r.end(); ++k) {
+      int32_t* out = &corners[static_cast<size_t>(at[k])];
+      const Cell& c = cell(leaves[k]);
+      if (!o.conforming) {
+        for (int q = 0; q < 4; ++q) out[q] = seams.known(c.grid[kCorner[q]]);
+        continue;
+      }
+      if (at[k + 1] - at[k] == 6) {  // no neighbour vertex on its sides: no walk needed
+        for (int q : {0, 1, 2, 0, 2, 3}) *out++ = seams.known(c.grid[kCorner[q]]);
+        continue;
+      }
+      boundary.clear();
+      ring(tree.levels, leaves[k].level, c, [&](int32_t row) { boundary.push_back(seams.known(row)); });
+      const size_t n = boundary.size();
+      const int32_t centre = c.grid[4];  // tested: a neighbour at its level split
+      for (size_t q = 0; q < n; ++q) {
+        *out++ = centre, *out++ = boundary[q], *out++ = boundary[(q + 1) % n];
+      }
     }
-  }
-  return finish();
+  });
+  for (int32_t& r : corners)
+    if (r < 0) r = seams.canonical(~r);
+  seams.resolve(corners);
+  return detail::assemble(points, poles, sizes, std::move(corners));
 }
 
 }  // namespace lisse::surfaces
