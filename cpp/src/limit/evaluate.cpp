@@ -84,7 +84,20 @@ bool quadRing(const Level& L, int32_t c, int32_t (&ring)[3]) {
 }
 
 // The regular-patch control grid of quad face f, or false when the patch is not regular.
-bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
+//
+// anyValence: also at a corner whose vertex is non-manifold or has more than four faces
+// (*crowdedCorner then tells whether f has one), when f's edges there make the patch a corner
+// or crease patch whatever else meets at the vertex: an infinitely sharp vertex with both of
+// f's edges there infinitely sharp (the vertex point is the vertex at every level), or a crease
+// vertex (no vertex sharpness; exactly two sharp edges, its rule says) whose two sharp edges are
+// f's cut edge there and the cut edge of the quad across f's other edge (the crease rule takes
+// its point from those two edges alone). The vertex's other faces and edges then reach f's patch
+// only through that vertex point, as they do at a boundary corner or crease of four faces. (A
+// random triangle soup: every vertex non-manifold and every edge a boundary; edges shared by two
+// triangles in the same direction, non-manifold creases.) Without it such a vertex is refused
+// outright (the walk then refines on to the deepest level at it).
+bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G, bool anyValence = false,
+                 bool* crowdedCorner = nullptr) {
   const Level& L = S.L;
   if (L.faceLength(f) != 4) return false;
   const int32_t c0 = L.faceBegin(f);
@@ -95,11 +108,34 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
     G[4 * r + col] = S.point(v);
     present[4 * r + col] = true;
   };
+  if (crowdedCorner) *crowdedCorner = false;
   thread_local std::vector<int32_t> edges;
   for (int k = 0; k < 4; ++k) {
     const int32_t c = c0 + k, V = L.cornerVert[c];
-    if (L.vertCorner[V] < 0) return false;
-    if (L.vertRule[V] == rules::kRuleSmooth) {
+    const bool crowded = L.vertCorner[V] < 0 ||
+                         (!S.vcOffsets.empty() && S.vcOffsets[V + 1] - S.vcOffsets[V] > 4);
+    const float vs = L.vertSharpness[V];
+    int sharpCount = 0;
+    if (crowded) {
+      // the rules below with what f's own edges tell, never walking the vertex's edges (a walk
+      // per face at a vertex of many faces made each level quadratic in its valence)
+      if (!anyValence) return false;
+      const uint8_t rule = L.vertRule[V];
+      if (!(rule == rules::kRuleCorner && rules::isInfinite(vs)) &&
+          !(rule == rules::kRuleCrease && vs == 0))
+        return false;
+      // (a degenerate edge (V, V) counts twice among V's sharp edges: not these rules' case)
+      auto degenerate = [&](int32_t x) {
+        const int32_t e = L.edgeOf(x);
+        return L.edgeVerts[2 * e] == L.edgeVerts[2 * e + 1];
+      };
+      if (degenerate(c) || degenerate(L.prev(c))) return false;
+      if (cut(c) != cut(L.prev(c))) {  // a crease: the cut edge of the quad across, at V
+        const int32_t t = cut(c) ? L.cornerTwin[L.prev(c)] : L.cornerTwin[c];
+        if (t < 0 || degenerate(cut(c) ? L.prev(t) : L.next(t))) return false;
+      }
+      if (crowdedCorner) *crowdedCorner = true;
+    } else if (L.vertRule[V] == rules::kRuleSmooth) {
       // No sharp edge and no vertex sharpness at a smooth vertex (its rule says so): regular
       // when its four faces are quads around it.
       int32_t ring[3];
@@ -109,19 +145,15 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G) {
       set(kGridOppB[k][0], kGridOppB[k][1], ring[1]);
       set(kGridDiag[k][0], kGridDiag[k][1], ring[2]);
       continue;
-    }
-    const float vs = L.vertSharpness[V];
-    if (vs > 0 && !rules::isInfinite(vs)) return false;
-    // more than four faces is never regular: refused before walking the vertex's edges (a walk
-    // per face at a vertex of many faces made each level quadratic in its valence)
-    if (!S.vcOffsets.empty() && S.vcOffsets[V + 1] - S.vcOffsets[V] > 4) return false;
-    edges.clear();
-    subdiv::vertexEdges(L, V, edges);
-    int sharpCount = 0;
-    for (int32_t e : edges) {
-      const float s = L.edgeSharpness[e];
-      if (s > 0 && !rules::isInfinite(s)) return false;
-      sharpCount += s > 0;
+    } else {
+      if (vs > 0 && !rules::isInfinite(vs)) return false;
+      edges.clear();
+      subdiv::vertexEdges(L, V, edges);
+      for (int32_t e : edges) {
+        const float s = L.edgeSharpness[e];
+        if (s > 0 && !rules::isInfinite(s)) return false;
+        sharpCount += s > 0;
+      }
     }
     set(kGridPos[k][0], kGridPos[k][1], V);
     const bool cutIn = cut(L.prev(c)), cutOut = cut(c);
@@ -526,7 +558,7 @@ struct FaceEvaluator {
     for (int k = 0; k < nk; ++k) {
       if (parts[k].empty()) continue;
       const int32_t ck = firstChild + k;
-      if (!evaluateRegular(child, ck, parts[k], maps[k]))
+      if (!evaluateRegular(child, ck, parts[k], maps[k], depth + 1))
         refine(child, ck, size0, depth + 1, parts[k], maps[k]);
       std::vector<Item>().swap(parts[k]);
     }
@@ -567,12 +599,29 @@ struct FaceEvaluator {
     return nk;
   }
 
-  // The points of face f of S when its patch there is regular (then true), else false.
-  bool evaluateRegular(const Stage& S, int32_t f, const std::vector<Item>& items,
-                       const Affine& A) const {
+  // The points of face f of S (at `depth`) when its patch there is regular (then true, items
+  // consumed), else false (items as they were).
+  // A patch regular only by a crowded corner (regularGrid's anyValence) is one the walk used not
+  // to see: it refined on there, one-ring by one-ring, down to the deepest level. Its points
+  // first take the walk's next step (resolveAtVertices: those exactly at a corner whose limit
+  // mask is exact are that limit, the sub-face's chords as tangents); the others are evaluated
+  // on the patch, the polynomial the walk reached on ever smaller sub-faces. Where the walk
+  // ended in the deepest level's blend instead (within 2^-maxDepth of such a vertex, or exactly
+  // at a non-manifold crease vertex), the patch's value is the exact one (nearer Bfr's: see
+  // tests/limit_identity.py). The base level (pass 1) keeps the strict rules: its points at
+  // such a corner reach it at depth 1 through resolveAtVertices, as before.
+  bool evaluateRegular(const Stage& S, int32_t f, std::vector<Item>& items, const Affine& A,
+                       int depth) const {
     std::array<Vec3, 16> G;
     std::array<Vec3, 12> T;
-    if (!(loop ? regularTriangle(S, f, T) : regularGrid(S, f, G))) return false;
+    bool crowdedCorner = false;
+    const bool relax = !loop && depth >= 1 && depth < maxDepth;
+    if (!(loop ? regularTriangle(S, f, T) : regularGrid(S, f, G, relax, &crowdedCorner)))
+      return false;
+    if (crowdedCorner) {
+      VertexLimits limits{S, options.scheme};
+      resolveAtVertices(S, f, items, A, limits);
+    }
     Local loc{};
     for (const Item& it : items) {
       if (loop) loc = evalBoxSpline(T, it.u, it.v);
@@ -615,6 +664,16 @@ struct FaceEvaluator {
       }
     }
     return false;
+  }
+
+  // The faces in the one-rings of the works' faces (as many times as they are in them): what
+  // refining each one's ring alone refines.
+  static int64_t ringFaces(const Stage& S, const std::vector<Work>& works) {
+    int64_t sum = 0;
+    for (const Work& w : works)
+      for (int32_t c = S.L.faceBegin(w.f); c < S.L.faceBegin(w.f) + S.L.faceLength(w.f); ++c)
+        sum += S.vcOffsets[S.L.cornerVert[c] + 1] - S.vcOffsets[S.L.cornerVert[c]];
+    return sum;
   }
 
   // The limit at vertex V of S, computed once per level (a high-valence mask costs the valence):
@@ -1087,6 +1146,17 @@ struct FaceEvaluator {
       // Alone from here: the faces no longer at a high-valence vertex (in parallel).
       std::vector<Work> shared, alone;
       for (Work& w : work) (nearHighValence(*S, w.f) ? shared : alone).push_back(std::move(w));
+      // ... unless their rings hold more faces than this level: then they fill it (every face
+      // of a random triangle soup has points; each is in the rings of its neighbours), and the
+      // level refined once for all (the shared region: the union of those rings) costs less
+      // than refining each face's ring on its own, which would refine every face many times.
+      if (!alone.empty() && ringFaces(*S, alone) > static_cast<int64_t>(S->L.numFaces)) {
+        if (loop && depth >= 1 && depth < maxDepth)  // (refineAlone's first step, kept)
+          for (Work& w : alone) resolveAtRegularCorner(*S, w.f, w.items, w.A);
+        for (Work& w : alone)
+          if (!w.items.empty()) shared.push_back(std::move(w));
+        alone.clear();
+      }
       refineAlone(*S, depth, alone);
       if (shared.empty()) return;
       if (depth >= maxDepth && depth >= 1) {  // (sub-faces: quads / triangles)
@@ -1132,7 +1202,8 @@ struct FaceEvaluator {
           const int32_t firstChild = loop ? 4 * fi : region.L.faceBegin(fi);
           const int nk = split(w.size0, depth, w.items, w.A, parts, maps);
           for (int k = 0; k < nk; ++k)
-            if (!parts[k].empty() && !evaluateRegular(child, firstChild + k, parts[k], maps[k]))
+            if (!parts[k].empty() &&
+                !evaluateRegular(child, firstChild + k, parts[k], maps[k], depth + 1))
               next[q].push_back({firstChild + k, w.size0, std::move(parts[k]), maps[k]});
         }
       });

@@ -1,5 +1,6 @@
 // A level restricted to some of its faces, topology and tags kept as they are (see topology.hpp).
 #include <algorithm>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -33,8 +34,18 @@ struct DenseMap {
   }
 };
 
+// Position of x in the ascending list, or -1.
+int64_t find(const std::vector<int32_t>& ascending, int32_t x) {
+  const auto it = std::lower_bound(ascending.begin(), ascending.end(), x);
+  return it != ascending.end() && *it == x ? it - ascending.begin() : -1;
+}
+
 }  // namespace
 
+// The level-wide lists (sharp edges and vertices, non-manifold edges; ascending) are looked up
+// per element of the region, never walked: a walk per region cost the level's size, and a
+// one-ring taken from a large level (a triangle soup's, where every edge is a boundary and so
+// sharp) cost that level's sharp edges each time.
 Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
                     std::vector<int32_t>& vertexMap) {
   Level R;
@@ -100,10 +111,11 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
   // A non-manifold edge keeps its corners in the region (no twins), in the level's order.
   {
     std::vector<std::pair<int32_t, size_t>> kept;
-    for (size_t k = 0; k < L.nonManifoldEdgeList.size(); ++k) {
-      const int32_t e = enew.get(L.nonManifoldEdgeList[k]);
-      if (e >= 0) kept.emplace_back(e, k);
-    }
+    if (!L.nonManifoldEdgeList.empty())
+      for (int32_t e = 0; e < R.numEdges; ++e) {
+        const int64_t k = find(L.nonManifoldEdgeList, edgeOld[e]);
+        if (k >= 0) kept.emplace_back(e, static_cast<size_t>(k));
+      }
     std::sort(kept.begin(), kept.end());
     R.nonManifoldEdgeCornerOffsets.assign(1, 0);
     for (const auto& [e, k] : kept) {
@@ -155,10 +167,11 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
   // Sharpness as in the level; border edges and vertices infinitely sharp (like a boundary).
   R.edgeSharpness.resize(R.numEdges);
   std::vector<uint8_t> derived(std::max(R.numEdges, R.numVertices), 0);
-  for (size_t k = 0; k < L.sharpEdges.size(); ++k) {
-    const int32_t e = enew.get(L.sharpEdges[k]);
-    if (e >= 0 && !L.sharpEdgeDerived.empty()) derived[e] = L.sharpEdgeDerived[k];
-  }
+  if (!L.sharpEdgeDerived.empty())
+    for (int32_t e = 0; e < R.numEdges; ++e) {
+      const int64_t k = L.edgeSharpness[edgeOld[e]] > 0.0f ? find(L.sharpEdges, edgeOld[e]) : -1;
+      if (k >= 0) derived[e] = L.sharpEdgeDerived[k];
+    }
   for (int32_t e = 0; e < R.numEdges; ++e) {
     R.edgeSharpness[e] = border[e] ? rules::kInfinite : L.edgeSharpness[edgeOld[e]];
     if (R.edgeSharpness[e] > 0.0f) {
@@ -167,10 +180,12 @@ Level restrictLevel(const Level& L, const std::vector<int32_t>& faces,
     }
   }
   std::fill(derived.begin(), derived.end(), 0);
-  for (size_t k = 0; k < L.sharpVerts.size(); ++k) {
-    const int32_t v = vnew.get(L.sharpVerts[k]);
-    if (v >= 0 && !L.sharpVertDerived.empty()) derived[v] = L.sharpVertDerived[k];
-  }
+  if (!L.sharpVertDerived.empty())
+    for (int32_t v = 0; v < R.numVertices; ++v) {
+      const int32_t old = vertexMap[v];
+      const int64_t k = L.vertSharpness[old] > 0.0f ? find(L.sharpVerts, old) : -1;
+      if (k >= 0) derived[v] = L.sharpVertDerived[k];
+    }
   R.vertSharpness.resize(R.numVertices);
   for (int32_t v = 0; v < R.numVertices; ++v) {
     R.vertSharpness[v] = partial[v] ? rules::kInfinite : L.vertSharpness[vertexMap[v]];
