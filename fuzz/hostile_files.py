@@ -88,6 +88,25 @@ def _usda(counts="[4, 4, 4, 4, 4, 4]", indices=None, points=None, nesting=0):
             f'  int[] faceVertexIndices = {idx}\n  point3f[] points = {pts}\n}}\n{closes}').encode()
 
 
+def _soup(triangles, vertices, seed, coincident=False):
+    """A random non-manifold triangle soup as OBJ: each triangle three distinct random vertex
+    ids (so every vertex is non-manifold and almost every edge a boundary), the points random in
+    the unit cube (6 decimals) or all at the origin."""
+    import numpy as np
+    rng = np.random.default_rng(seed)
+    tris = rng.integers(0, vertices, (triangles, 3))
+    while True:  # redraw the rows that repeat an id
+        bad = (tris[:, 0] == tris[:, 1]) | (tris[:, 1] == tris[:, 2]) | (tris[:, 0] == tris[:, 2])
+        if not bad.any():
+            break
+        tris[bad] = rng.integers(0, vertices, (int(bad.sum()), 3))
+    points = np.zeros((vertices, 3)) if coincident else rng.random((vertices, 3))
+    v = "\n".join("v %.6f %.6f %.6f" % tuple(p) for p in points) if not coincident else \
+        "\n".join(["v 0 0 0"] * vertices)
+    f = "\n".join("f %d %d %d" % tuple(t) for t in (tris + 1).tolist())
+    return (v + "\n" + f + "\n").encode()
+
+
 def files():
     """name -> (bytes, expectation)."""
     big = 2**63
@@ -138,6 +157,10 @@ def files():
                            + b"f " + b" ".join(b"%d" % (k + 1) for k in range(15000))
                            + b"\nf " + b" ".join(b"%d" % (15000 - k) for k in range(15000)) + b"\n",
                            "any"),
+        # random non-manifold triangle soups, as many triangles as 1 MB holds: every point near
+        # a vertex walked the one-ring refinement level by level (24 s CPU for tessellate(4))
+        "obj_soup_50000.obj": (_soup(50000, 5000, 13), "any"),
+        "obj_soup_50000_coincident.obj": (_soup(50000, 5000, 13, coincident=True), "any"),
         "obj_degenerate_face.obj": (_obj(extra=b"f 1 1 1\n"), "any"),
         "obj_face_two_vertices.obj": (_obj(extra=b"f 1 2\n"), "error"),
         "obj_only_vertices.obj": (b"v 0 0 0\n" * 1000, "any"),

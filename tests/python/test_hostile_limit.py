@@ -366,3 +366,76 @@ def test_a_face_whose_limit_is_a_point_has_a_zero_normal():
     assert point.sum() == tess.n_vertices // 2
     assert (length[point] == 0).all()
     np.testing.assert_allclose(length[~point], 1, atol=1e-12)
+
+
+def _soup(triangles, vertices, seed, coincident=False):
+    """fuzz/hostile_files.py's random non-manifold triangle soup, as a Mesh."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "fuzz"))
+    import hostile_files
+    lines = hostile_files._soup(triangles, vertices, seed, coincident).decode().split("\n")
+    p = np.array([[float(x) for x in l.split()[1:]] for l in lines if l.startswith("v ")])
+    f = np.array([[int(x) - 1 for x in l.split()[1:]] for l in lines if l.startswith("f ")])
+    return lisse.Mesh(p, f)
+
+
+@pytest.mark.parametrize("coincident", [False, True])
+def test_a_random_triangle_soup_of_one_megabyte_tessellates_in_seconds(coincident):
+    # 50,000 triangles on 5,000 random vertices (fuzz/hostile_files.py's obj_soup_50000, 0.96
+    # MB): every vertex non-manifold, every edge but a few a boundary. Each point near a vertex
+    # walked one-ring refinements down to the deepest level: 24 s CPU for tessellate(4), 1.9 s
+    # now. (CPU time of the process, all its threads: a hang guard, not a benchmark.)
+    s = lisse.SubdivisionSurface(_soup(50000, 5000, 13, coincident))
+    t0 = time.process_time()
+    tess, normals = s.tessellate(4)
+    assert time.process_time() - t0 < 10.0
+    assert tess.n_faces == 50000 * 3 * 4 and np.isfinite(normals).all()
+    if coincident:
+        assert np.abs(np.asarray(tess.points)).max() == 0
+
+
+def test_points_near_the_vertices_of_a_soup_are_the_refined_cages_patches():
+    # A point 2^-k from a soup's vertex (non-manifold: infinitely sharp, with only boundary
+    # edges at it) lies in a regular corner patch of the cage subdivided k times (lisse.subdivide
+    # is Far's refinement; a triangle's level-1 children are its sub-faces, then 4g + quadrant):
+    # Bfr on that mesh is the reference (the face there regular to it). Our evaluate reaches
+    # such points on the corner patch two levels down, where it walked to the deepest level.
+    rng = np.random.default_rng(5)
+    tris, edges = [], set()
+    while len(tris) < 60:  # 60 triangles on 30 vertices, no edge shared (each vertex in ~6)
+        t = rng.choice(30, 3, replace=False)
+        e = {tuple(sorted((int(t[i]), int(t[i - 1])))) for i in range(3)}
+        if not e & edges:
+            tris.append(t), edges.update(e)
+    cage = lisse.Mesh(rng.random((30, 3)), np.array(tris))
+    surf = lisse.SubdivisionSurface(cage)
+    for k in range(2, 5):
+        fine = lisse.SubdivisionSurface(lisse.subdivide(cage, levels=k))
+        n = 40
+        faces, sub = rng.integers(0, 60, n), rng.integers(0, 3, n)
+        local = np.c_[rng.uniform(1, 2, n), rng.uniform(0, 2, n)] * 2.0 ** -(k - 1)
+        swap = rng.random(n) < 0.5
+        local[swap] = local[swap][:, ::-1]
+        uv = local * 0.5 + np.c_[sub % 2, sub // 2]  # sub-face `sub`'s corner at the cage vertex
+        f, w = 3 * faces + sub, local.copy()
+        for _ in range(k - 1):
+            hu, hv = w[:, 0] > 0.5, w[:, 1] > 0.5
+            f = 4 * f + np.where(hu, np.where(hv, 2, 1), np.where(hv, 3, 0))
+            w = 2 * w - np.c_[hu, hv]
+        ours, ref = surf.evaluate(faces, uv, 1), fine.evaluate(f, w, 1, backend="opensubdiv")
+        s = 2.0 ** k
+        for name, scale in (("positions", 1), ("du", s), ("dv", s)):
+            want = getattr(ref, name) * scale
+            assert np.abs(getattr(ours, name) - want).max() <= 1e-12 * max(1, np.abs(want).max()), \
+                (k, name)
+    # 1e-12 .. 1e-10 from a vertex, past the walk's deepest level (2^-30): the same corner
+    # patch, where the walk's last-level blend of corner limits was 2e-10 off in du (Bfr takes
+    # these corners as regular patches: the reference on the cage itself)
+    n = 200
+    faces, sub = rng.integers(0, 60, n), rng.integers(0, 3, n)
+    uv = rng.random((n, 2)) * np.geomspace(1e-12, 1e-10, n)[:, None] + np.c_[sub % 2, sub // 2]
+    ours, ref = surf.evaluate(faces, uv, 1), surf.evaluate(faces, uv, 1, backend="opensubdiv")
+    for name in ("positions", "du", "dv"):
+        want = getattr(ref, name)
+        assert np.abs(getattr(ours, name) - want).max() <= 1e-12 * np.abs(want).max(), name
