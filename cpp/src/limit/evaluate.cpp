@@ -829,12 +829,9 @@ struct FaceEvaluator {
   }
 
   // The faces of `alone` (no longer near a high-valence vertex) of the shared level S, each
-  // refined on its own. A one-ring taken straight from S costs S's size (restrictLevel walks
-  // the level's sharp-edge and sharp-vertex lists: a fan's rim and the region's border, a
-  // quadratic total that took most of a 20,000-face Loop fan's 15 s), so the faces go in
-  // chunks of about sqrt(#faces): one region per chunk (the union of its faces' one-rings)
-  // taken from S, then each face's ring from its chunk's region, which holds the same faces
-  // around it (as `levels` and the shared region do).
+  // refined on its own, from its one-ring taken from S (restrictLevel's cost is the ring's:
+  // it once walked the level's sharp-edge and sharp-vertex lists per ring, quadratic in a
+  // 20,000-face Loop fan, which then went in chunks of one region each).
   void refineAlone(const Stage& S, int depth, std::vector<Work>& alone) const {
     if (loop && depth >= 1 && depth < maxDepth) {
       for (Work& w : alone) resolveAtRegularCorner(S, w.f, w.items, w.A);
@@ -842,33 +839,10 @@ struct FaceEvaluator {
                                  [](const Work& w) { return w.items.empty(); }),
                   alone.end());
     }
-    if (alone.empty()) return;
-    std::stable_sort(alone.begin(), alone.end(),
-                     [](const Work& a, const Work& b) { return a.f < b.f; });
-    const size_t chunk = std::max<size_t>(
-        16, static_cast<size_t>(std::sqrt(static_cast<double>(alone.size()))));
-    if (alone.size() <= chunk) {
-      tbb::parallel_for(tbb::blocked_range<size_t>(0, alone.size(), 1), [&](const auto& r) {
-        for (size_t q = r.begin(); q < r.end(); ++q)
-          refine(S, alone[q].f, alone[q].size0, depth, alone[q].items, alone[q].A);
-      });
-      return;
-    }
-    const size_t nChunks = (alone.size() + chunk - 1) / chunk;
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, nChunks, 1), [&](const auto& r) {
-      for (size_t k = r.begin(); k < r.end(); ++k) {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, alone.size(), 1), [&](const auto& r) {
+      for (size_t q = r.begin(); q < r.end(); ++q) {
         core::pollInterrupt();
-        const size_t q0 = k * chunk, q1 = std::min(alone.size(), q0 + chunk);
-        std::vector<int32_t> seeds;
-        for (size_t q = q0; q < q1; ++q) seeds.push_back(alone[q].f);
-        seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());  // (sorted)
-        Stage region = extractRegion(S, seeds, options);
-        region.indexCorners();
-        for (size_t q = q0; q < q1; ++q) {
-          const int32_t fi = static_cast<int32_t>(
-              std::lower_bound(seeds.begin(), seeds.end(), alone[q].f) - seeds.begin());
-          refine(region, fi, alone[q].size0, depth, alone[q].items, alone[q].A);
-        }
+        refine(S, alone[q].f, alone[q].size0, depth, alone[q].items, alone[q].A);
       }
     });
   }
