@@ -17,6 +17,7 @@
 
 #include "domain_crossing.hpp"
 #include "masks.hpp"
+#include "regular_patches.hpp"
 #include "triangle_bvh.hpp"
 
 namespace lisse::limit {
@@ -116,8 +117,12 @@ dvec2 along(detail::Side side) {
   return {-1, 1};
 }
 
-// Rounds of crossings into a neighbouring domain, at most, per query.
-constexpr int kCrossings = 8;
+// Rounds of crossings into a neighbouring domain, at most, per query, and Newton's steps in
+// each (a crossing run starts where its predecessor stopped, beside the answer). Each round
+// costs its steps' evaluation calls, and beside a vertex of thousands of faces a call costs
+// the vertex's region whatever its number of points: an open fan of 6,000 quads took 3.3 s
+// for 300 queries without crossings, 20.8 s with 8 rounds of 20 steps, 5.6 s with these.
+constexpr int kCrossings = 2, kCrossingIterations = 8;
 
 }  // namespace
 
@@ -136,7 +141,15 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   // in its polygon's face).
   TessellationPattern pat = tessellationPattern(cage, options, nullptr, settings.rate);
   const int64_t np = static_cast<int64_t>(pat.faces.size());
-  const Evaluation pe = evaluateWith(backend, cage, options, pat.faces.data(), pat.uv.data(), np, 0);
+  // our evaluate() on a base level built once (at each of Newton's iterations it was built
+  // again: 30 ms a call beside a vertex of 6,000 faces)
+  const EvaluationBasePtr base =
+      backend == Backend::Lisse ? prepareEvaluationBase(cage, options) : nullptr;
+  auto evaluateAt = [&](const int32_t* faces, const double* uv, int64_t count, int derivatives) {
+    return base ? evaluate(*base, cage, options, faces, uv, count, derivatives)
+                : evaluateWith(backend, cage, options, faces, uv, count, derivatives);
+  };
+  const Evaluation pe = evaluateAt(pat.faces.data(), pat.uv.data(), np, 0);
   const size_t npoly = pat.polySizes.size();
   std::vector<int64_t> polyStart(npoly + 1, 0), triStart(npoly + 1, 0);
   for (size_t p = 0; p < npoly; ++p) {
@@ -174,8 +187,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       s /= static_cast<double>(pat.polySizes[p]);
       cf[p] = pat.polyFaces[p], cuv[2 * p] = s.x, cuv[2 * p + 1] = s.y;
     }
-    const Evaluation ce = evaluateWith(backend, cage, options, cf.data(), cuv.data(),
-                                       static_cast<int64_t>(npoly), 0);
+    const Evaluation ce = evaluateAt(cf.data(), cuv.data(), static_cast<int64_t>(npoly), 0);
     for (size_t p = 0; p < npoly; ++p) {
       dvec3 m(0.0);
       for (int64_t c = polyStart[p]; c < polyStart[p + 1]; ++c)
@@ -387,12 +399,12 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   };
   std::vector<int32_t> af;
   std::vector<double> auv;
-  // Newton on runs [first, end)
-  auto descend = [&](size_t first) {
+  // Newton on runs [first, end), at most `iterations` steps
+  auto descend = [&](size_t first, int iterations) {
     state.resize(runs.size());
     std::vector<size_t> active(runs.size() - first);
     for (size_t j = first; j < runs.size(); ++j) active[j - first] = j;
-    for (int it = 0; it <= settings.iterations && !active.empty(); ++it) {
+    for (int it = 0; it <= iterations && !active.empty(); ++it) {
       af.resize(active.size()), auv.resize(2 * active.size());
       for (size_t j = 0; j < active.size(); ++j) {
         const Run& run = runs[active[j]];
@@ -400,9 +412,8 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         const dvec2 at = st.has ? st.trialUv : run.uv;
         af[j] = run.face, auv[2 * j] = at.x, auv[2 * j + 1] = at.y;
       }
-      const Evaluation ev = evaluateWith(backend, cage, options, af.data(), auv.data(),
-                                         static_cast<int64_t>(af.size()), 2);
-      const bool last = it == settings.iterations;
+      const Evaluation ev = evaluateAt(af.data(), auv.data(), static_cast<int64_t>(af.size()), 2);
+      const bool last = it == iterations;
       tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1024), [&](const auto& r) {
         core::pollInterrupt();
         for (size_t j = r.begin(); j < r.end(); ++j) {
@@ -450,7 +461,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     }
 
   };
-  descend(0);
+  descend(0, settings.iterations);
 
   // Where each run ended: distance, point, and the gradient of f there (runs [first, end));
   // a run started off a corner ends at the corner when that is nearer.
@@ -468,8 +479,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       const dvec2 uv = w < ends ? run.uv : run.corner;
       af[w] = run.face, auv[2 * w] = uv.x, auv[2 * w + 1] = uv.y;
     }
-    const Evaluation ev = evaluateWith(backend, cage, options, af.data(), auv.data(),
-                                       static_cast<int64_t>(af.size()), 1);
+    const Evaluation ev = evaluateAt(af.data(), auv.data(), static_cast<int64_t>(af.size()), 1);
     reach.resize(runs.size()), at.resize(3 * runs.size()), slope.resize(runs.size());
     for (size_t w = 0; w < which.size(); ++w) {
       const size_t j = which[w];
@@ -533,7 +543,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       }
     }
     if (runs.size() == first) break;
-    descend(first);
+    descend(first, std::min(settings.iterations, kCrossingIterations));
     settle(first);
     pickBest(first);
     from = first;

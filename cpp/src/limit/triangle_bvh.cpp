@@ -2,6 +2,8 @@
 // leaves of up to 4 triangles; queries descend the nearer child first.
 #include "triangle_bvh.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <limits>
 
@@ -47,46 +49,46 @@ double boxSquared(const glm::dvec3& lo, const glm::dvec3& hi, const glm::dvec3& 
 
 TriangleBvh::TriangleBvh(const double* points, const int32_t* corners, int32_t numTriangles)
     : points_(points), corners_(corners), order_(numTriangles) {
-  std::vector<glm::dvec3> centres(numTriangles);
-  for (int32_t t = 0; t < numTriangles; ++t) {
-    order_[t] = t;
-    centres[t] = (corner(t, 0) + corner(t, 1) + corner(t, 2)) / 3.0;
-  }
+  std::vector<Item> items(numTriangles);
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, numTriangles, 8192), [&](const auto& r) {
+    for (int32_t t = r.begin(); t < r.end(); ++t) {
+      const glm::dvec3 a = corner(t, 0), b = corner(t, 1), c = corner(t, 2);
+      items[t] = {glm::min(glm::min(a, b), c), glm::max(glm::max(a, b), c), (a + b + c) / 3.0, t};
+    }
+  });
   nodes_.reserve(2 * static_cast<size_t>(numTriangles / 4 + 1));
-  if (numTriangles) build(0, numTriangles, centres, 0);
+  if (numTriangles) build(0, numTriangles, items, 0);
   leafCorners_.resize(3 * static_cast<size_t>(numTriangles));
-  for (int32_t i = 0; i < numTriangles; ++i)
+  for (int32_t i = 0; i < numTriangles; ++i) {
+    order_[i] = items[i].t;
     for (int k = 0; k < 3; ++k) leafCorners_[3 * i + k] = corner(order_[i], k);
+  }
 }
 
-int32_t TriangleBvh::build(int32_t first, int32_t count, std::vector<glm::dvec3>& centres,
-                           int depth) {
+int32_t TriangleBvh::build(int32_t first, int32_t count, std::vector<Item>& items, int depth) {
   const int32_t index = static_cast<int32_t>(nodes_.size());
   nodes_.push_back({});
-  glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
-  glm::dvec3 clo = lo, chi = hi;
-  for (int32_t i = first; i < first + count; ++i) {
-    const int32_t t = order_[i];
-    for (int k = 0; k < 3; ++k) lo = glm::min(lo, corner(t, k)), hi = glm::max(hi, corner(t, k));
-    clo = glm::min(clo, centres[t]), chi = glm::max(chi, centres[t]);
-  }
-  nodes_[index].lo = lo, nodes_[index].hi = hi;
+  const auto begin = items.begin() + first, end = begin + count;
   if (count <= 4 || depth > 60) {  // depth bound: a split always halves the count anyway
-    nodes_[index].first = first, nodes_[index].count = count, nodes_[index].right = -1;
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (auto it = begin; it != end; ++it) lo = glm::min(lo, it->lo), hi = glm::max(hi, it->hi);
+    nodes_[index] = {lo, hi, first, count, -1};
     return index;
   }
+  glm::dvec3 clo(std::numeric_limits<double>::infinity()), chi(-clo);
+  for (auto it = begin; it != end; ++it) clo = glm::min(clo, it->centre), chi = glm::max(chi, it->centre);
   const glm::dvec3 ext = chi - clo;
   const int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : ext.y >= ext.z ? 1 : 2;
   const int32_t half = count / 2;
   // ties broken by triangle index: the tree (and so every result) is deterministic
-  std::nth_element(order_.begin() + first, order_.begin() + first + half,
-                   order_.begin() + first + count, [&](int32_t a, int32_t b) {
-                     return centres[a][axis] < centres[b][axis] ||
-                            (centres[a][axis] == centres[b][axis] && a < b);
-                   });
-  const int32_t left = build(first, half, centres, depth + 1);
-  const int32_t right = build(first + half, count - half, centres, depth + 1);
-  nodes_[index].first = left, nodes_[index].count = -1, nodes_[index].right = right;
+  std::nth_element(begin, begin + half, end, [axis](const Item& a, const Item& b) {
+    return a.centre[axis] < b.centre[axis] || (a.centre[axis] == b.centre[axis] && a.t < b.t);
+  });
+  const int32_t left = build(first, half, items, depth + 1);
+  const int32_t right = build(first + half, count - half, items, depth + 1);
+  // (nodes_ may have grown: index it again)
+  nodes_[index] = {glm::min(nodes_[left].lo, nodes_[right].lo),
+                   glm::max(nodes_[left].hi, nodes_[right].hi), left, -1, right};
   return index;
 }
 

@@ -38,7 +38,14 @@ class TriangleBvh {
   };
   glm::dvec3 vertex(int32_t i) const { return {points_[3 * i], points_[3 * i + 1], points_[3 * i + 2]}; }
   double triangleSquared(int32_t t, const glm::dvec3& p) const;
-  int32_t build(int32_t first, int32_t count, std::vector<glm::dvec3>& centres, int depth);
+  // A triangle's box and centre, kept in tree order while the tree is built (contiguous: the
+  // corners read through the order missed the cache at every level, 67 % of closest_point on
+  // a 50,000-triangle soup).
+  struct Item {
+    glm::dvec3 lo, hi, centre;
+    int32_t t;
+  };
+  int32_t build(int32_t first, int32_t count, std::vector<Item>& items, int depth);
 
   const double* points_;
   const int32_t* corners_;
