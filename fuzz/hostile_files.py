@@ -157,10 +157,12 @@ def files():
                            + b"f " + b" ".join(b"%d" % (k + 1) for k in range(15000))
                            + b"\nf " + b" ".join(b"%d" % (15000 - k) for k in range(15000)) + b"\n",
                            "any"),
-        # random non-manifold triangle soups, as many triangles as 1 MB holds: every point near
-        # a vertex walked the one-ring refinement level by level (24 s CPU for tessellate(4))
-        "obj_soup_50000.obj": (_soup(50000, 5000, 13), "any"),
-        "obj_soup_50000_coincident.obj": (_soup(50000, 5000, 13, coincident=True), "any"),
+        # random non-manifold triangle soups (0.6 MB): every point near a vertex walked the
+        # one-ring refinement level by level (5.4 s CPU for tessellate(4); 24 s at 50,000
+        # triangles, 1 MB, which tests/python/test_hostile_limit.py keeps: here, at 3 s now
+        # beside the battery's 5 s a step, it would make CI depend on the machine's speed)
+        "obj_soup_30000.obj": (_soup(30000, 5000, 13), "any"),
+        "obj_soup_30000_coincident.obj": (_soup(30000, 5000, 13, coincident=True), "any"),
         "obj_degenerate_face.obj": (_obj(extra=b"f 1 1 1\n"), "any"),
         "obj_face_two_vertices.obj": (_obj(extra=b"f 1 2\n"), "error"),
         "obj_only_vertices.obj": (b"v 0 0 0\n" * 1000, "any"),

@@ -132,12 +132,11 @@ def _queries_off_a_fan_of_1000():
 def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
     # queries 0.01 off the surface (along its normal) close to the centre of a fan of 1,000:
     # a limit point lies at 0.01. Newton's clipped steps ran to the centre itself (0.1 away at
-    # valence 4,000); the damped steps only go downhill. NOT yet exact: an answer may be a
-    # local minimum in a neighbouring sector of the corrugated fan, up to 1e-3 relative farther
-    # (6e-6 absolute here), so the bound below allows 0.1 %.
+    # valence 4,000); the damped steps only go downhill, and an answer pressing against a
+    # neighbouring sector continues there (it stopped up to 6e-6 farther than 0.01).
     s, q = _queries_off_a_fan_of_1000()
     f, cuv, pos, dist = _within(lambda: s.closest_point(q, rate=2), 20.0)
-    assert (dist <= 0.01 * 1.001).all(), dist.max()
+    assert (dist <= 0.01 + 1e-12).all(), dist.max() - 0.01
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
 
 
@@ -148,8 +147,8 @@ def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
     # (the sub-face at the centre), 101 x 101 each. Newton in (u, v) crawled along the circular
     # valley of the distance about the centre and stopped up to 1.1e-5 farther than the true
     # closest point (9e-6 farther than this grid's); in polar coordinates about the centre it
-    # ends within 1.3e-6 of the true one. NOT yet exact: that remainder is a sector boundary
-    # where the answer presses against a neighbouring sector (no walk across sides yet).
+    # ended within 1.3e-6 of the true one, pressing against a neighbouring sector, where it now
+    # continues. Exact now: no farther than the grid, and orthogonal to both tangents.
     cKDTree = pytest.importorskip("scipy.spatial").cKDTree
     s, q = _queries_off_a_fan_of_1000()
     t0 = time.process_time()
@@ -163,7 +162,12 @@ def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
         points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
                             np.tile(grid, (len(part), 1))).positions
         ref = np.minimum(ref, cKDTree(points).query(q)[0])
-    assert (dist <= ref + 2e-6).all(), (dist - ref).max()
+    assert (dist <= ref + 1e-12).all(), (dist - ref).max()
+    ev = s.evaluate(f, cuv, 1)
+    r = (pos - q) / dist[:, None]
+    for d in (ev.du, ev.dv):
+        cos = np.abs((r * d).sum(1)) / np.linalg.norm(d, axis=1)
+        assert cos.max() < 1e-9, cos.max()
 
 
 def test_closest_point_no_farther_than_a_dense_tessellation_at_valence_200():
@@ -382,14 +386,15 @@ def _soup(triangles, vertices, seed, coincident=False):
 
 @pytest.mark.parametrize("coincident", [False, True])
 def test_a_random_triangle_soup_of_one_megabyte_tessellates_in_seconds(coincident):
-    # 50,000 triangles on 5,000 random vertices (fuzz/hostile_files.py's obj_soup_50000, 0.96
+    # 50,000 triangles on 5,000 random vertices (fuzz/hostile_files.py's soup at 50,000, 0.96
     # MB): every vertex non-manifold, every edge but a few a boundary. Each point near a vertex
-    # walked one-ring refinements down to the deepest level: 24 s CPU for tessellate(4), 1.9 s
-    # now. (CPU time of the process, all its threads: a hang guard, not a benchmark.)
+    # walked one-ring refinements down to the deepest level: 24 s CPU for tessellate(4), 1.9 to
+    # 4.2 s now (the machine's speed varies). (CPU time of the process, all its threads: a hang
+    # guard, not a benchmark.)
     s = lisse.SubdivisionSurface(_soup(50000, 5000, 13, coincident))
     t0 = time.process_time()
     tess, normals = s.tessellate(4)
-    assert time.process_time() - t0 < 10.0
+    assert time.process_time() - t0 < 12.0
     assert tess.n_faces == 50000 * 3 * 4 and np.isfinite(normals).all()
     if coincident:
         assert np.abs(np.asarray(tess.points)).max() == 0
