@@ -27,6 +27,7 @@ from lisse.limit import SubdivisionSurface  # noqa: E402
 
 from conftest import CORPUS  # noqa: E402
 from subdiv_helpers import corpus_options  # noqa: E402
+from test_limit import _live_faces  # noqa: E402
 
 QUANTITIES = ("positions", "du", "dv", "duu", "duv", "dvv")
 
@@ -55,14 +56,7 @@ def shapes():
 
 
 def live_faces(surf, m):
-    out = []
-    for f in range(m.n_faces):
-        try:
-            surf.evaluate([f], [[0.25, 0.25]])
-            out.append(f)
-        except ValueError:
-            pass
-    return np.asarray(out, dtype=np.int64)
+    return _live_faces(surf, m).astype(np.int64)
 
 
 def locations(surf, m, rng, dense=3000, crowded=3000):

@@ -152,13 +152,18 @@ SeamRows::SeamRows(LatticePoints& points, const Domain& d)
   }
 }
 
-int32_t SeamRows::canonical(int32_t row) {
-  if (!d_.closedU && !d_.closedV) return row;
-  int64_t i = points_.i(row), j = points_.j(row);
+bool SeamRows::onFarSeam(int32_t row, int64_t& i, int64_t& j) const {
+  if (!d_.closedU && !d_.closedV) return false;
+  i = points_.i(row), j = points_.j(row);
   const bool farU = d_.closedU && i == R_, farV = d_.closedV && j == R_;
-  if (!farU && !farV) return row;
   if (farU) i = 0;
   if (farV) j = 0;
+  return farU || farV;
+}
+
+int32_t SeamRows::canonical(int32_t row) {
+  int64_t i, j;
+  if (!onFarSeam(row, i, j)) return row;
   const int32_t marker = static_cast<int32_t>(-2 - static_cast<int64_t>(pending_.size() / 2));
   const int32_t r = index_.insert(i * (R_ + 1) + j, marker);
   if (r == marker) pending_.push_back(i), pending_.push_back(j);
@@ -166,12 +171,8 @@ int32_t SeamRows::canonical(int32_t row) {
 }
 
 int32_t SeamRows::known(int32_t row) const {
-  if (!d_.closedU && !d_.closedV) return row;
-  int64_t i = points_.i(row), j = points_.j(row);
-  const bool farU = d_.closedU && i == R_, farV = d_.closedV && j == R_;
-  if (!farU && !farV) return row;
-  if (farU) i = 0;
-  if (farV) j = 0;
+  int64_t i, j;
+  if (!onFarSeam(row, i, j)) return row;
   const int32_t r = index_.find(i * (R_ + 1) + j);
   return r >= 0 ? r : ~row;
 }

@@ -118,6 +118,10 @@ class SeamRows {
   void resolve(std::vector<int32_t>& rows);
 
  private:
+  // Whether row's lattice point is on a closed direction's far seam; (i, j): its canonical
+  // lattice point there.
+  bool onFarSeam(int32_t row, int64_t& i, int64_t& j) const;
+
   LatticePoints& points_;
   Domain d_;
   int64_t R_;
