@@ -94,3 +94,29 @@ def test_closest_points_beside_an_open_loop_cage():
     # no farther than the rate-64 tessellation's nearest point (which lies within its small
     # deviation from the limit, below 1e-4 of the diagonal here)
     assert (dist <= ref + 1e-4 * diagonal(m)).all(), (dist - ref).max()
+
+
+def _book(pages):
+    """`pages` triangles sharing the edge from vertex 0 to vertex 1 (a non-manifold edge, so
+    infinitely sharp), their apexes around it."""
+    a = np.arange(pages) * 2 * np.pi / pages
+    p = np.vstack([[0, 0, 0], [1, 0, 0], np.c_[0.5 + 0.2 * np.sin(3 * a), np.cos(a), np.sin(a)]])
+    return lisse.Mesh(p, np.c_[np.zeros(pages, int), np.ones(pages, int), 2 + np.arange(pages)])
+
+
+def test_points_on_an_edge_of_many_triangles_match_bfr_in_linear_time():
+    # Each page meets the others at the edge's points alone, whose crease rule takes the edge:
+    # a triangle at a refined vertex on the edge is a boundary box-spline patch. Without it each
+    # point on the edge refined every page level by level (10 points on 10,000 pages: 24 s,
+    # 0.7 GB).
+    s = SubdivisionSurface(_book(3000), "loop")
+    rng = np.random.default_rng(1)
+    f = rng.integers(0, 3000, 300).astype(np.int32)
+    t = rng.uniform(0.05, 0.95, 300)
+    uv = np.c_[t, 0 * t]
+    t0 = time.process_time()
+    a = s.evaluate(f, uv, derivatives=1)
+    assert time.process_time() - t0 < 5.0  # a hang guard (CPU seconds), not a benchmark
+    b = s.evaluate(f, uv, derivatives=1, backend="opensubdiv")
+    assert np.abs(a.positions - b.positions).max() <= 1e-12
+    assert max(np.abs(a.du - b.du).max(), np.abs(a.dv - b.dv).max()) <= 1e-10

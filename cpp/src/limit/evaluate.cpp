@@ -395,18 +395,18 @@ bool boundaryTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
     }
     set[k] = true, id[k] = vertex, G[k] = p;
   };
-  thread_local std::vector<int32_t> edges;
   static const int kCorner[3][2] = {{0, 0}, {1, 0}, {0, 1}};
+  auto sharpEdge = [&](int32_t corner) {  // the edge of corner c (from its vertex on)
+    return L.edgeSharpness[L.plainEdges ? L.cornerEdge[corner] : L.cornerEdge[corner] >> 1] > 0;
+  };
   for (int k = 0; k < 3 && consistent; ++k) {
     const int32_t c = c0 + k, V = L.cornerVert[c];
-    if (L.vertCorner[V] < 0 || L.vertSharpness[V] > 0) return false;
-    edges.clear();
-    subdiv::vertexEdges(L, V, edges);
-    int sharp = 0;
-    for (int32_t e : edges) sharp += L.edgeSharpness[e] > 0;
-    const bool interior = L.vertRule[V] == rules::kRuleSmooth && edges.size() == 6 && sharp == 0;
-    const bool boundary = L.vertRule[V] == rules::kRuleCrease && edges.size() == 4 && sharp == 2;
-    if (!interior && !boundary) return false;
+    const uint8_t rule = L.vertRule[V];
+    if (L.vertSharpness[V] > 0 || (rule != rules::kRuleSmooth && rule != rules::kRuleCrease))
+      return false;
+    // V's fan from f, walked below, holds every edge at V that is not sharp: V's rule then
+    // takes only this fan (smooth) or its two sharp end edges (crease), even at a non-manifold
+    // vertex on an edge of many faces, whose other fans are linked to f through V alone
     // the triangle at V: its corner, and the lattice places and vertices of V, next, prev
     struct At { int i, j; int32_t v; };
     const At pv{kCorner[k][0], kCorner[k][1], V};
@@ -423,12 +423,13 @@ bool boundaryTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
         const At& across = dir == 0 ? pn : pp;  // the edge crossed: V and this
         const At& apex = dir == 0 ? pp : pn;    // reflected through it
         const int i = pv.i + across.i - apex.i, j = pv.j + across.j - apex.j;
-        const int32_t t = L.cornerTwin[dir == 0 ? cur : L.prev(cur)];
-        if (t < 0) {  // the boundary: a phantom apex
+        const int32_t crossed = dir == 0 ? cur : L.prev(cur);
+        const int32_t t = L.cornerTwin[crossed];
+        if (t < 0) {  // the boundary (or an edge of more faces): a phantom apex
           place(i, j, -1, axpy(1, axpy(1, S.point(V), 1, S.point(across.v)), -1, S.point(apex.v)));
           break;
         }
-        if (L.faceLength(L.faceOf(t)) != 3) return false;
+        if (sharpEdge(crossed) || L.faceLength(L.faceOf(t)) != 3) return false;
         const At a{i, j, L.cornerVert[L.prev(t)]};
         place(a.i, a.j, a.v, S.point(a.v));
         if (dir == 0) cur = L.next(t), pp = pn, pn = a;
@@ -440,7 +441,8 @@ bool boundaryTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
         ++faces;
       }
     }
-    if (closed ? !interior || faces != 6 : !boundary || faces != 3) return false;
+    if (closed ? rule != rules::kRuleSmooth || faces != 6 : rule != rules::kRuleCrease || faces != 3)
+      return false;
   }
   return consistent && std::all_of(set.begin(), set.end(), [](bool b) { return b; });
 }
