@@ -30,13 +30,15 @@ struct ClosestPoints {
 /// (at most options.candidates) nearest such cells, inside that cell's (sub-)face domain; the
 /// nearest result is kept (runs from the same seed are run once; a run does not start exactly
 /// at a domain corner, where the derivatives of an irregular vertex are one-sided, but 1e-6 of
-/// the domain inside). Sides of the domain the answer presses against are held (Newton along
+/// the domain inside, and ends at the corner if that is nearer; a polar run may start at its
+/// pole). Sides of the domain the answer presses against are held (Newton along
 /// the free side); in a domain with a corner at a vertex of valence >= 8, Newton works in
 /// polar coordinates about that corner. A run ends when a step is below 1e-15 in (u, v), or
 /// after an undamped Newton step below 1e-8 (quadratic convergence leaves an error of its
 /// square). A query's nearest run that ends on a side with the distance falling outward (or at
 /// a corner) continues in the domain across it: the next sub-face of the n-gon, or the face
-/// across the cage edge (none at a boundary or non-manifold edge); at most 8 such rounds.
+/// across the cage edge (none at a boundary or non-manifold edge): two such rounds of at most
+/// 8 Newton steps.
 /// Results do not depend on the thread count.
 ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, const double* points,
                             int64_t n, const ClosestPointOptions& settings = {});
