@@ -3,6 +3,7 @@
 # src/<layer>/sources.cmake (owned by that layer, relative to src/) and declares the layers it
 # needs with lisse_layer_needs().
 set(LISSE_CORE_SOURCES
+  core/huge_pages.cpp
   core/memory.cpp
   core/options.cpp
   mesh/crease_angle.cpp
