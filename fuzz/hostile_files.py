@@ -119,6 +119,10 @@ def files():
         # ---- OBJ (with tags)
         "obj_crlf.obj": (_obj(nl=b"\r\n"), "same:clean.obj"),
         "obj_cr_only.obj": (_obj(nl=b"\r"), "any"),
+        # a UTF-8 byte-order mark glued to the first keyword: the first vertex was skipped as an
+        # unknown statement, every index one off (or "out of range" at the last vertex)
+        "obj_utf8_bom.obj": (b"\xef\xbb\xbf" + _obj(), "same:clean.obj"),
+        "obj_utf8_bom_unused_last.obj": (b"\xef\xbb\xbf" + _obj(verts=CUBE_V + [(9, 9, 9)]), "any"),
         "obj_relative.obj": (b"".join(b"v %r %r %r\n" % tuple(map(float, v)) for v in CUBE_V[:4])
                              + b"f -4 -2 -1 -3\n"
                              + b"".join(b"v %r %r %r\n" % tuple(map(float, v)) for v in CUBE_V[4:])
@@ -171,6 +175,7 @@ def files():
         "obj_two_coordinates.obj": (_obj().replace(b"v 0.0 0.0 0.0", b"v 0.0 0.0"), "error"),
         # ---- OFF
         "off_crlf.off": (_off(nl=b"\r\n"), "same:clean.off"),
+        "off_utf8_bom.off": (b"\xef\xbb\xbf" + _off(), "same:clean.off"),
         "off_huge_counts.off": (_off(header=b"OFF\n2000000000 2000000000 0"), "error"),
         "off_count_overflow.off": (_off(header=b"OFF\n99999999999999999999 6 0"), "error"),
         "off_count_negative.off": (_off(header=b"OFF\n-8 6 0"), "error"),
@@ -184,6 +189,7 @@ def files():
         "off_non_utf8.off": (_off().replace(b"\n0.0 0.0 0.0", b"\n0.0 \xff\xfe 0.0", 1), "error"),
         # ---- PLY ascii
         "ply_crlf.ply": (_ply_ascii(nl=b"\r\n"), "same:clean_ascii.ply"),
+        "ply_utf8_bom.ply": (b"\xef\xbb\xbf" + _ply_ascii(), "same:clean_ascii.ply"),
         "ply_huge_count.ply": (_ply_ascii(nv=b"100000000"), "error"),
         "ply_int32_max_count.ply": (_ply_ascii(nv=b"2147483647"), "error"),
         "ply_count_overflow.ply": (_ply_ascii(nv=b"99999999999999999999"), "error"),

@@ -210,6 +210,57 @@ def test_opensubdiv_backend_bounds_its_work_at_high_valence():
                                s.evaluate(few, q).positions, atol=1e-9)
 
 
+def test_opensubdiv_backend_weighs_large_faces_at_high_valence():
+    # Bfr's cost per face grows with the points of the fan's faces too: every face of a fan of
+    # 290 octagons took 5.9 s (290 triangles 0.9 s); it is refused at once, and a fan of 200
+    # octagons (2 s) is still Bfr's to evaluate
+    def fan(n, sides):
+        m = (sides - 2) * n
+        a = np.arange(m) * 2 * np.pi / m
+        p = np.vstack([[0, 0, 0.5], np.c_[np.cos(a), np.sin(a), 0.1 * (np.arange(m) % 2)]])
+        f = 1 + (sides - 2) * np.arange(n)[:, None] + np.arange(sides - 1)
+        f[:, -1] = 1 + (sides - 2) * (np.arange(n) + 1) % m
+        return lisse.SubdivisionSurface(lisse.Mesh(p, np.c_[np.zeros(n, int), f]))
+    s = fan(290, 8)
+    with pytest.raises(lisse.TopologyError, match="vertex 0 is in 290 faces"):
+        _within(lambda: s.evaluate(np.arange(290), np.full((290, 2), 0.1), backend="opensubdiv"),
+                1.0)
+    s = fan(200, 8)
+    q = np.full((200, 2), 0.1)
+    np.testing.assert_allclose(s.evaluate(np.arange(200), q, backend="opensubdiv").positions,
+                               s.evaluate(np.arange(200), q).positions, atol=1e-9)
+
+
+def test_opensubdiv_backend_bounds_its_work_on_large_polygons_and_non_manifold_vertices():
+    # Bfr builds an n-gon's surface in n^3: one point on a 1,000-gon took 18 s and 1 GB, and
+    # a 30,000-gon (a 0.8 MB OBJ) 17 s and 4.7 GB before a bare 'vector::_M_default_append'
+    # (its stencil matrix's size overflowed); at a non-manifold vertex it sorts all the
+    # vertex's faces for each face (all faces of 4,000 triangles at one vertex: 10.5 s; of a
+    # book of 10,000 pages on one edge: 39 s). Each is refused at once, naming the element.
+    a = np.arange(30000) * 2 * np.pi / 30000
+    s = lisse.SubdivisionSurface(lisse.Mesh(np.c_[np.cos(a), np.sin(a), 0 * a],
+                                            [np.arange(30000)]))
+    with pytest.raises(lisse.TopologyError, match="face 0 has 30000 corners"):
+        _within(lambda: s.tessellate(2, backend="opensubdiv"), 2.0)
+    rng = np.random.default_rng(0)
+    n = 4000
+    bowtie = lisse.SubdivisionSurface(lisse.Mesh(
+        np.vstack([[0, 0, 0], rng.normal(size=(2 * n, 3))]),
+        np.c_[np.zeros(n, int), 1 + 2 * np.arange(n), 2 + 2 * np.arange(n)]))
+    with pytest.raises(lisse.TopologyError, match="vertex 0 is non-manifold, in 4000 faces"):
+        _within(lambda: bowtie.evaluate(np.arange(n), np.full((n, 2), 0.2),
+                                        backend="opensubdiv"), 2.0)
+    book = lisse.SubdivisionSurface(lisse.Mesh(
+        np.vstack([[0, 0, 0], [1, 0, 0], rng.normal(size=(10000, 3))]),
+        np.c_[np.zeros(10000, int), np.ones(10000, int), 2 + np.arange(10000)]))
+    with pytest.raises(lisse.TopologyError, match="non-manifold, in 10000 faces"):
+        _within(lambda: book.tessellate(2, backend="opensubdiv"), 2.0)
+    # a few of those faces are still Bfr's, and agree with ours
+    few, q = np.arange(0, 4000, 40), np.full((100, 2), 0.2)
+    np.testing.assert_allclose(bowtie.evaluate(few, q, backend="opensubdiv").positions,
+                               bowtie.evaluate(few, q).positions, atol=1e-9)
+
+
 def test_large_polygon_tessellates_as_bfr_does():
     # an n-gon above the high-valence threshold (32) goes down the shared refinement: the same
     # points as OpenSubdiv's Bfr; its test used to walk every corner's faces' corners (O(n^2)
@@ -320,8 +371,9 @@ def test_a_pillow_of_two_large_polygons_tessellates_as_bfr_does_in_seconds():
     # Two n-gons glued along their rims: every rim vertex is interior with two faces, where the
     # limit mask is not the limit, so each point there walked to the deepest level, one-ring by
     # one-ring (1 ms a point: 15 s for n = 15,000, a 0.8 MB OBJ); the fan walk takes them.
-    ours = lisse.SubdivisionSurface(_pillow(400)).tessellate(4)[0]
-    theirs = lisse.SubdivisionSurface(_pillow(400)).tessellate(4, backend="opensubdiv")[0]
+    # (Bfr at n = 250: it takes n^3, and refuses two 400-gons, 3.5 s, as too long)
+    ours = lisse.SubdivisionSurface(_pillow(250)).tessellate(4)[0]
+    theirs = lisse.SubdivisionSurface(_pillow(250)).tessellate(4, backend="opensubdiv")[0]
     assert np.abs(np.asarray(ours.points) - np.asarray(theirs.points)).max() < 1e-14
     big = lisse.SubdivisionSurface(_pillow(15000))
     tess, normals = _within(lambda: big.tessellate(4), 10.0)
@@ -444,3 +496,152 @@ def test_points_near_the_vertices_of_a_soup_are_the_refined_cages_patches():
     for name in ("positions", "du", "dv"):
         want = getattr(ref, name)
         assert np.abs(getattr(ours, name) - want).max() <= 1e-12 * np.abs(want).max(), name
+
+
+def _soup_cage():
+    """The 1 MB soup, its flat faces (no edge shared: corners at every vertex and boundary edges
+    all round, so the limit patch is the triangle itself) and its curved ones."""
+    m = _soup(50000, 5000, 13)
+    F = np.asarray(m.faces)
+    e = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
+    _, inv, cnt = np.unique(e[:, 0] * m.n_vertices + e[:, 1], return_inverse=True,
+                            return_counts=True)
+    shared = (cnt[inv.ravel()] > 1).reshape(3, -1).any(axis=0)
+    return m, shared
+
+
+def test_closest_point_on_a_one_megabyte_soup_takes_the_faces_near_its_queries():
+    # 10 queries on the soup of 50,000 triangles: the whole limit was tessellated at rate 8 for
+    # their seeds (10 s CPU); now only faces whose limit may be nearer than an answer found
+    # (0.6 s CPU). References: for the flat faces the triangles themselves (libigl's point-mesh
+    # distance), for the curved ones Bfr on a 17 x 17 grid of each sub-face.
+    igl = pytest.importorskip("igl")
+    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    m, shared = _soup_cage()
+    s = lisse.SubdivisionSurface(m)
+    rng = np.random.default_rng(0)
+    curved = np.flatnonzero(shared)
+    # 10 points in [-1, 1]^3 (the cage fills [0, 1]^3), and 10 each 1e-3 off a curved face
+    some = rng.choice(curved, 10)
+    near = s.evaluate(some, np.c_[rng.uniform(0.05, 0.45, 10), rng.uniform(0.05, 0.45, 10)], 1)
+    normal = np.cross(near.du, near.dv)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    g = np.linspace(0, 0.5, 17)
+    grid = np.array([(a, b) for a in g for b in g])
+    sub = np.vstack([grid, grid + [1, 0], grid + [0, 1]])  # a triangle's three sub-faces
+    ref_curved = cKDTree(s.evaluate(np.repeat(curved, len(sub)).astype(np.int32),
+                                    np.tile(sub, (len(curved), 1)),
+                                    backend="opensubdiv").positions)
+    V, flat = np.asarray(m.points), np.asarray(m.faces)[~shared].astype(np.int64)
+    for q in (rng.uniform(-1, 1, (10, 3)), near.positions + 1e-3 * normal):
+        t0 = time.process_time()
+        f, uv, pos, dist = s.closest_point(q)
+        assert time.process_time() - t0 < 4.0  # a hang guard (CPU seconds), not a benchmark
+        np.testing.assert_allclose(s.evaluate(f, uv).positions, pos, atol=1e-12)
+        ref = np.minimum(np.sqrt(igl.point_mesh_squared_distance(q, V, flat)[0]),
+                         ref_curved.query(q)[0])
+        assert (dist <= ref + 1e-12).all(), (dist - ref).max()
+        # interior answers: the residual orthogonal to both tangents
+        local = uv - np.floor(uv)
+        inside = ((local > 1e-9) & (local < 0.5 - 1e-9)).all(axis=1)
+        ev = s.evaluate(f[inside], uv[inside], 1)
+        r = (pos[inside] - q[inside]) / dist[inside, None]
+        for d in (ev.du, ev.dv):
+            assert (np.abs((r * d).sum(1)) / np.linalg.norm(d, axis=1)).max() < 1e-9
+    assert dist.max() <= 1e-3 + 1e-12  # the offset points' own faces are that near
+
+
+def _corpus(name):
+    import sys
+    from pathlib import Path
+    here = Path(__file__).resolve().parent
+    sys.path.insert(0, str(here))
+    from subdiv_helpers import corpus_options
+    m = lisse.read(str(here.parent / "data" / "opensubdiv" / f"{name}.obj"))
+    o = corpus_options(name, m)
+    return m, lisse.SubdivisionSurface(m, o["scheme"], boundary=o["boundary"],
+                                      crease_method=o["crease_method"],
+                                      triangle_rule=o["triangle_rule"])
+
+
+@pytest.mark.parametrize("name", [
+    "catmark_bishop", "catmark_helmet", "catmark_single_crease", "catmark_smoothtris1",
+    "catmark_val2_interior", "catmark_edgenone", "catmark_nonman_edges", "catmark_pole64",
+    "catmark_xord_interior", "catmark_quadstrips", "loop_cubes_infsharp", "loop_icos_semisharp",
+    "loop_nonman_edges", "loop_triangle_edgenone", "loop_xord_interior", "loop_chaikin1"])
+def test_closest_point_of_few_queries_on_many_faces_as_of_many(name):
+    # A few queries on many faces search only the faces whose limit may be nearer than an
+    # answer found (bounds by the hull of the points each face depends on: sectors between
+    # infinitely sharp edges, crease and corner rules, semi-sharp blends, the smooth-triangle
+    # rule, non-manifold and `none` boundaries); many queries tessellate every face. One query
+    # a call against all in one call (padded past the switch): the same answers, and none
+    # farther than Bfr's rate-16 tessellation points.
+    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    m, s = _corpus(name)
+    p = np.asarray(m.points)
+    d = float(np.linalg.norm(p.max(0) - p.min(0)))
+    rng = np.random.default_rng(7)
+    pts = np.asarray(s.tessellate(2)[0].points)
+    at = pts[rng.choice(len(pts), 6)]
+    q = np.vstack([(p.min(0) + p.max(0)) / 2 + (rng.random((6, 3)) - 0.5) * 2 * (p.max(0) - p.min(0)),
+                   at + rng.normal(size=(6, 3)) * 0.01 * d])
+    one = [s.closest_point(q[i:i + 1]) for i in range(len(q))]
+    dist1 = np.array([r[3][0] for r in one])
+    copies = m.n_faces // (32 * len(q)) + 1
+    many = s.closest_point(np.tile(q, (copies, 1)))
+    assert np.all(dist1 <= many[3][:len(q)] + 1e-12 * d), (dist1 - many[3][:len(q)]).max() / d
+    for f, uv, pos, dist in one:
+        np.testing.assert_allclose(s.evaluate(f, uv).positions, pos, atol=1e-12 * d)
+    try:
+        dense = s.tessellate(16, backend="opensubdiv")[0]
+    except lisse.TopologyError:  # (catmark_val2_interior, where Bfr 3.5 crashes: ours)
+        dense = s.tessellate(16)[0]
+    ref = cKDTree(np.asarray(dense.points)).query(q)[0]
+    assert np.all(dist1 <= ref + 1e-12 * d), (dist1 - ref).max() / d
+
+
+def _queries_off_an_open_fan(n, quad, scheme, seed=1):
+    """An open fan of n faces and 300 queries 0.01 off its limit (along the normal, either
+    side) at uv in [0, 0.05]^2 of random faces: near the centre, a boundary vertex."""
+    s = lisse.SubdivisionSurface(_fan(n, closed=False, quad=quad), scheme)
+    rng = np.random.default_rng(seed)
+    faces = rng.integers(0, n - 1, 300)
+    ev = s.evaluate(faces, rng.random((300, 2)) * 0.05, 1)
+    normal = np.cross(ev.du, ev.dv)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    return s, ev.positions + 0.01 * normal * rng.choice([-1, 1], (300, 1))
+
+
+@pytest.mark.parametrize("scheme,quad", [("catmull-clark", True), ("loop", False)])
+def test_closest_point_beside_a_boundary_vertex_of_6000_faces(scheme, quad):
+    # 300 queries 0.01 off an open fan of 6,000 faces near its centre (a boundary vertex: no
+    # fan walk there), rate 8: each of Newton's evaluate() calls refined the centre's whole
+    # region at every level (9 s CPU for the quads, 5.8 s for the triangles); the regions are
+    # kept for the calls now (2.2 s, 3.1 s on a loaded machine). A hang guard (CPU seconds),
+    # and the answers on the limit (our evaluate).
+    s, q = _queries_off_an_open_fan(6000, quad, scheme)
+    t0 = time.process_time()
+    f, uv, pos, dist = s.closest_point(q)
+    assert time.process_time() - t0 < 12.0
+    np.testing.assert_allclose(s.evaluate(f, uv).positions, pos, atol=1e-12)
+    np.testing.assert_allclose(np.linalg.norm(pos - q, axis=1), dist, atol=1e-14)
+
+
+@pytest.mark.parametrize("scheme,quad", [("catmull-clark", True), ("loop", False)])
+def test_closest_point_beside_a_boundary_vertex_of_600_faces_is_exact(scheme, quad):
+    # each query is 0.01 off a known limit point, so no answer may be farther: 38 of 300 (quads)
+    # ended a sector or two away, up to 2.2e-4 farther, and 267 (Loop) short of converging in
+    # the distance's almost flat valley across the slivers (up to 4.5e-4); beside such a vertex
+    # a query takes four times the candidates and its runs up to 40 times the steps
+    s, q = _queries_off_an_open_fan(600, quad, scheme)
+    f, uv, pos, dist = s.closest_point(q)
+    assert (dist <= 0.01 + 1e-12).all(), (dist - 0.01).max()
+    ev = s.evaluate(f, uv, 1)
+    r = pos - q
+    diag = np.linalg.norm(np.ptp(np.asarray(s.mesh.points), axis=0))
+    inside = ((uv > 1e-9) & (uv < 1 - 1e-9)).all(1)  # (interior answers: orthogonal)
+    if not quad:
+        inside &= uv.sum(1) < 1 - 1e-9  # (Loop's third side)
+    for d in (ev.du, ev.dv):
+        along = np.abs(np.einsum("ij,ij->i", r, d)) / np.linalg.norm(d, axis=1)
+        assert (along[inside] <= 1e-9 * diag).all()

@@ -430,6 +430,29 @@ def test_tessellation_per_face_rates():
         surf.tessellate(0)
 
 
+@pytest.mark.parametrize("name", ["catmark_nonman_quadpole8", "loop_nonman_edges", None])
+def test_tessellation_of_faces_repeating_a_vertex_has_no_unused_points(name):
+    """A face that lists a vertex twice (a quad pole's '4 3 5 5', Loop's '66 66 66') has one
+    point there, not one per corner: every point of the tessellation is a polygon corner (the
+    second corner's point was left unused, an isolated vertex in the written mesh), and the
+    shared point is Bfr's."""
+    if name is None:
+        pts = np.random.default_rng(0).normal(size=(5, 3))
+        m = lisse.Mesh(pts, [[0, 1, 0, 2], [0, 2, 3, 4]])
+        surf = SubdivisionSurface(m)
+    else:
+        m, surf = _surface(CORPUS / f"{name}.obj")
+    for rates in (1, 2, 3, np.random.default_rng(1).integers(1, 3, m.n_faces)):  # (two rates:
+        # a non-manifold edge takes no more)
+        tess, _ = surf.tessellate(rates)
+        used = np.zeros(tess.n_vertices, bool)
+        used[np.asarray(tess.face_vertices)] = True
+        assert used.all(), (rates, np.flatnonzero(~used))
+    ref, _ = surf.tessellate(3, backend="opensubdiv")
+    a, _ = surf.tessellate(3)
+    assert np.abs(np.asarray(a.points) - np.asarray(ref.points)).max() <= 1e-10 * diagonal(m)
+
+
 def test_far_limit_refuses_the_edge_with_100_faces():
     """The reason FAR_LIMIT_TOO_FEW_MASK_SLOTS leaves catmark_nonman_edge100 to Bfr."""
     m, surf = _surface(CORPUS / "catmark_nonman_edge100.obj")

@@ -11,11 +11,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "domain_crossing.hpp"
+#include "patch_bounds.hpp"
 #include "masks.hpp"
 #include "regular_patches.hpp"
 #include "triangle_bvh.hpp"
@@ -49,6 +51,9 @@ struct Run {
   // iterations at valence 1,000; in (rho, theta) it is straight.)
   bool polar = false;
   dvec2 pole{0.0}, axes{1.0};
+  // The pole's valence is in [kMinSearchedValence, kMaxSearchedValence]: such runs get more
+  // candidates and Newton steps.
+  bool searched = false;
   // The run started 1e-6 off this corner of its domain (startAt); the corner is its answer
   // if it is nearer than where the run ends (Newton creeps into a corner minimum).
   bool offCorner = false;
@@ -57,6 +62,18 @@ struct Run {
 
 // Valence from which Newton runs in polar coordinates about a domain corner.
 constexpr int32_t kPolarValence = 8;
+// Beside a vertex of high valence the sectors are slivers: the answer's cell may rank below
+// the nearest K (an open fan of 600 quads: 38 of 300 queries 0.01 off the limit ended in a
+// neighbouring sector's local minimum, 2e-4 farther), and the distance's valley is almost flat
+// across them (Loop: Newton took up to 200 steps there; 224 of those 300 were short after 20).
+// From kMinSearchedValence up to kMaxSearchedValence a query near the pole takes kSearchFactor
+// times the candidates, and its runs up to kStepFactor times the steps (within twice the
+// evaluations of the plain budget). Below, the sectors are wide enough for the plain search
+// (and the extra runs cost: 2,000 queries beside loop_xord_interior's vertices of valence 8
+// to 12 took 6.6 s CPU instead of 0.5 s); beyond (an open fan of 6,000) the limit ripples from
+// sector to sector and holds local minima a few candidates more do not escape (see the README).
+constexpr int32_t kMinSearchedValence = 64, kMaxSearchedValence = 1024;
+constexpr int kSearchFactor = 4, kStepFactor = 40;
 
 // uv clamped into the run's domain: its box, and for Loop the triangle u + v <= 1.
 dvec2 intoDomain(dvec2 uv, const Run& run, bool loop) {
@@ -126,25 +143,17 @@ constexpr int kCrossings = 2, kCrossingIterations = 8;
 
 }  // namespace
 
-ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, const double* points,
-                            int64_t n, const ClosestPointOptions& settings) {
-  checkSettings(settings);
-  for (int64_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k)
-      if (!std::isfinite(points[3 * i + k]))
-        throw std::invalid_argument("points: row " + std::to_string(i) +
-                                    " is not finite (NaN or infinite coordinate)");
+namespace {
+
+// The search on the seed points of `pat` (a tessellation of the faces that may hold the
+// answers): candidates, Newton, crossings. base: our evaluator's base level (null for another
+// backend).
+ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, const double* points,
+                          int64_t n, const ClosestPointOptions& settings,
+                          const EvaluationBase* base, const TessellationPattern& pat) {
   const bool loop = options.scheme == subdiv::Scheme::Loop;
   const Backend backend = settings.backend;
-
-  // The tessellation, its points, and its polygons as triangle fans (uv of each triangle corner
-  // in its polygon's face).
-  TessellationPattern pat = tessellationPattern(cage, options, nullptr, settings.rate);
   const int64_t np = static_cast<int64_t>(pat.faces.size());
-  // our evaluate() on a base level built once (at each of Newton's iterations it was built
-  // again: 30 ms a call beside a vertex of 6,000 faces)
-  const EvaluationBasePtr base =
-      backend == Backend::Lisse ? prepareEvaluationBase(cage, options) : nullptr;
   auto evaluateAt = [&](const int32_t* faces, const double* uv, int64_t count, int derivatives) {
     return base ? evaluate(*base, cage, options, faces, uv, count, derivatives)
                 : evaluateWith(backend, cage, options, faces, uv, count, derivatives);
@@ -223,10 +232,14 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       if (i >= 0 && i < size) best = valence[fv[i]], run.pole = run.lo, run.axes = dvec2(1.0);
     }
     run.polar = best >= kPolarValence;
+    run.searched = best >= kMinSearchedValence && best <= kMaxSearchedValence;
   };
-  const int K = settings.candidates;
+  const bool anySearched = std::any_of(valence.begin(), valence.end(), [](int32_t k) {
+    return k >= kMinSearchedValence && k <= kMaxSearchedValence;
+  });
+  const int K = settings.candidates, KPolar = anySearched ? std::min(64, kSearchFactor * K) : K;
   std::vector<int32_t> runCount(n, 0);
-  std::vector<Run> runs(static_cast<size_t>(n) * K);
+  std::vector<Run> runs(static_cast<size_t>(n) * KPolar);
   // Queries in Morton order of their position: each starts its nearest search bounded by the
   // triangle its predecessor found (a bound only prunes: the distances found are the same).
   std::vector<int64_t> byPlace(n);
@@ -268,14 +281,15 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         return a.second < b.second || (a.second == b.second && a.first < b.first);
       });
       if (!near.empty()) previous = near.front().first;
+
       // the K nearest cells; the runs from their seeds, a seed another run of this query
       // already starts from dropped (the cells around a nearest tessellation vertex, within one
       // face, all give that vertex)
-      int cells = 0, count = 0;
+      int cells = 0, count = 0, limit = K;
       int32_t lastPolys[64];
-      Run* mine = &runs[static_cast<size_t>(i) * K];
+      Run* mine = &runs[static_cast<size_t>(i) * KPolar];
       for (const auto& [t, d2] : near) {
-        if (cells == K) break;
+        if (cells == limit) break;
         const int32_t p = triPoly[t];
         if (std::find(lastPolys, lastPolys + cells, p) != lastPolys + cells) continue;
         lastPolys[cells++] = p;
@@ -293,6 +307,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
           run.lo = glm::floor(centre), run.hi = run.lo + 0.5;
         }
         setPole(run);
+        if (cells == 1 && run.searched) limit = KPolar;  // (kMaxSearchedValence)
         startAt(run, run.uv, loop);
         if (std::none_of(mine, mine + count, [&](const Run& o) {
               return o.face == run.face && o.lo == run.lo && glm::length(o.uv - run.uv) <= 1e-12;
@@ -306,7 +321,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   {
     size_t w = 0;
     for (int64_t i = 0; i < n; ++i)
-      for (int k = 0; k < runCount[i]; ++k) runs[w++] = runs[static_cast<size_t>(i) * K + k];
+      for (int k = 0; k < runCount[i]; ++k) runs[w++] = runs[static_cast<size_t>(i) * KPolar + k];
     runs.resize(w);
   }
 
@@ -404,7 +419,16 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     state.resize(runs.size());
     std::vector<size_t> active(runs.size() - first);
     for (size_t j = first; j < runs.size(); ++j) active[j - first] = j;
-    for (int it = 0; it <= iterations && !active.empty(); ++it) {
+    const bool anyLonger = std::any_of(runs.begin() + first, runs.end(),
+                                       [](const Run& r) { return r.searched; });
+    const int longest = anyLonger ? kStepFactor * iterations : iterations;
+    // the longer runs' extra steps evaluate at most as many points again as the first
+    // `iterations` could (slow runs are few: most converge in a few steps)
+    const int64_t budget = 2 * static_cast<int64_t>(active.size()) * (iterations + 1);
+    int64_t spent = 0;
+    for (int it = 0; it <= longest && !active.empty(); ++it) {
+      spent += static_cast<int64_t>(active.size());
+      const bool overBudget = it >= iterations && spent >= budget;
       af.resize(active.size()), auv.resize(2 * active.size());
       for (size_t j = 0; j < active.size(); ++j) {
         const Run& run = runs[active[j]];
@@ -413,12 +437,12 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
         af[j] = run.face, auv[2 * j] = at.x, auv[2 * j + 1] = at.y;
       }
       const Evaluation ev = evaluateAt(af.data(), auv.data(), static_cast<int64_t>(af.size()), 2);
-      const bool last = it == iterations;
       tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 1024), [&](const auto& r) {
         core::pollInterrupt();
         for (size_t j = r.begin(); j < r.end(); ++j) {
           Run& run = runs[active[j]];
           State& st = state[active[j]];
+          const bool last = it == (run.searched ? longest : iterations) || overBudget;
           const dvec3 q(points[3 * run.query], points[3 * run.query + 1], points[3 * run.query + 2]);
           const dvec3 e = row3(ev.positions, j) - q;
           const double f = 0.5 * glm::dot(e, e);
@@ -557,6 +581,163 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
     out.uv[2 * i] = runs[b].uv.x, out.uv[2 * i + 1] = runs[b].uv.y;
     for (int k = 0; k < 3; ++k) out.positions[3 * i + k] = at[3 * b + k];
     out.distances[i] = reach[b];
+  }
+  return out;
+}
+
+// Seed points of the given faces, each face on its own (points on a shared edge repeated):
+// quads rate x rate cells, an n-gon's sub-faces ceil(rate / 2)^2 each, Loop triangles rate^2.
+TessellationPattern seedPattern(const Mesh& cage, bool loop, const std::vector<int32_t>& faces,
+                                int rate) {
+  TessellationPattern pat;
+  const auto& sizes = cage.faceSizes();
+  auto point = [&](int32_t f, double u, double v) {
+    pat.faces.push_back(f), pat.uv.push_back(u), pat.uv.push_back(v);
+    return static_cast<int32_t>(pat.faces.size() - 1);
+  };
+  auto poly = [&](int32_t f, std::initializer_list<int32_t> corners) {
+    pat.polySizes.push_back(static_cast<int32_t>(corners.size()));
+    pat.polyFaces.push_back(f);
+    for (int32_t c : corners)
+      pat.polyVertices.push_back(c), pat.polyUv.push_back(pat.uv[2 * c]), pat.polyUv.push_back(pat.uv[2 * c + 1]);
+  };
+  auto grid = [&](int32_t f, double u0, double v0, double w, int m) {
+    const int32_t first = static_cast<int32_t>(pat.faces.size());
+    for (int j = 0; j <= m; ++j)
+      for (int i = 0; i <= m; ++i) point(f, u0 + w * i / m, v0 + w * j / m);
+    auto at = [&](int i, int j) { return first + i + (m + 1) * j; };
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) poly(f, {at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+  };
+  for (int32_t f : faces) {
+    if (loop) {
+      const int32_t first = static_cast<int32_t>(pat.faces.size());
+      std::vector<int32_t> row(rate + 2);  // row[j]: the index of point (0, j)
+      for (int j = 0; j <= rate; ++j) {
+        row[j] = static_cast<int32_t>(pat.faces.size()) - first;
+        for (int i = 0; i + j <= rate; ++i)
+          point(f, static_cast<double>(i) / rate, static_cast<double>(j) / rate);
+      }
+      auto at = [&](int i, int j) { return first + row[j] + i; };
+      for (int j = 0; j < rate; ++j)
+        for (int i = 0; i + j < rate; ++i) {
+          poly(f, {at(i, j), at(i + 1, j), at(i, j + 1)});
+          if (i + j + 2 <= rate) poly(f, {at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+        }
+    } else if (sizes[f] == 4) {
+      grid(f, 0, 0, 1, rate);
+    } else {
+      const int d = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(sizes[f]))));
+      for (int k = 0; k < sizes[f]; ++k) grid(f, k % d, k / d, 0.5, std::max(1, (rate + 1) / 2));
+    }
+  }
+  return pat;
+}
+
+// The queries of `which`, searched on the seeds of `faces` (everyFace: on the tessellation of
+// the whole surface, `faces` unused); into out where nearer than found.
+void searchSome(const Mesh& cage, const subdiv::Options& options, const double* points,
+                const std::vector<int64_t>& which, const ClosestPointOptions& settings,
+                const EvaluationBase* base, const std::vector<int32_t>& faces, ClosestPoints& out,
+                bool everyFace = false) {
+  std::vector<double> q(3 * which.size());
+  for (size_t k = 0; k < which.size(); ++k)
+    for (int c = 0; c < 3; ++c) q[3 * k + c] = points[3 * which[k] + c];
+  const TessellationPattern pat =
+      everyFace ? tessellationPattern(cage, options, nullptr, settings.rate)
+                : seedPattern(cage, options.scheme == subdiv::Scheme::Loop, faces, settings.rate);
+  const ClosestPoints r = searchSeeds(cage, options, q.data(), static_cast<int64_t>(which.size()),
+                                      settings, base, pat);
+  for (size_t k = 0; k < which.size(); ++k) {
+    const int64_t i = which[k];
+    if (!(r.distances[k] < out.distances[i])) continue;
+    out.faces[i] = r.faces[k], out.distances[i] = r.distances[k];
+    for (int c = 0; c < 2; ++c) out.uv[2 * i + c] = r.uv[2 * k + c];
+    for (int c = 0; c < 3; ++c) out.positions[3 * i + c] = r.positions[3 * k + c];
+  }
+}
+
+// Faces a query's search starts on (those of smallest lower bound), and the number of faces
+// per query below which the search tessellates only the faces near the queries.
+constexpr int64_t kFirstFaces = 4, kFacesPerQuery = 32;
+
+}  // namespace
+
+ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, const double* points,
+                            int64_t n, const ClosestPointOptions& settings) {
+  checkSettings(settings);
+  for (int64_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(points[3 * i + k]))
+        throw std::invalid_argument("points: row " + std::to_string(i) +
+                                    " is not finite (NaN or infinite coordinate)");
+  // our evaluate() on a base level built once (at each of Newton's iterations it was built
+  // again: 30 ms a call beside a vertex of 6,000 faces)
+  const EvaluationBasePtr base = settings.backend == Backend::Lisse
+                                     ? prepareEvaluationBase(cage, options, true)
+                                     : nullptr;
+  auto onEveryFace = [&] {
+    const TessellationPattern pat = tessellationPattern(cage, options, nullptr, settings.rate);
+    return searchSeeds(cage, options, points, n, settings, base.get(), pat);
+  };
+  const std::vector<uint8_t> skip = unevaluableFaces(cage, options);
+  const int64_t live = std::count(skip.begin(), skip.end(), 0);
+  if (n == 0 || n * kFacesPerQuery >= live || !detail::PatchBounds::applies(cage, options))
+    return onEveryFace();
+  // Few queries on many faces: a face whose patch is surely farther from a query than a limit
+  // point already found cannot hold its answer. Each query searches the faces in increasing
+  // order of their lower bound, in rounds of doubling size (4, then 8 more, ...), until the
+  // bound of the next face exceeds the distance it has found: its answer's face is then among
+  // those searched (the bound is a lower one). (One round with every face within the distance
+  // found by a first round took 2,000 faces for a query whose first four faces were loose
+  // bounds of 0: hulls the query is inside.)
+  const detail::PatchBounds bounds(cage, options, skip);
+  // (most faces at vertices of high valence, where a face's bound is its sector's box, all of
+  // the fan: rounds would reach half the surface before they end; 10 queries off an open fan
+  // of 6,000 triangles took 6.3 s so, 3 s on every face)
+  if (4 * static_cast<int64_t>(bounds.numBoxOnly()) > live) return onEveryFace();
+  auto query = [&](int64_t i) { return glm::dvec3(points[3 * i], points[3 * i + 1], points[3 * i + 2]); };
+  ClosestPoints out;
+  out.faces.assign(n, -1), out.uv.assign(2 * n, 0.0), out.positions.assign(3 * n, 0.0);
+  out.distances.assign(n, INFINITY);
+  std::vector<int64_t> active(n);
+  std::iota(active.begin(), active.end(), 0);
+  std::vector<std::vector<int32_t>> fresh(n);
+  int64_t tessellated = 0;
+  for (int64_t searched = 0, k = kFirstFaces; !active.empty(); searched = k, k *= 2) {
+    // each active query's faces of rank [searched, k) by bound; it stays active while the
+    // last of them is within the distance it will have found
+    std::vector<double> last(n, INFINITY);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, active.size(), 16), [&](const auto& r) {
+      std::vector<int32_t> ranked;
+      for (size_t a = r.begin(); a < r.end(); ++a) {
+        const int64_t i = active[a];
+        ranked.clear();
+        bounds.nearest(query(i), static_cast<int>(std::min<int64_t>(k, live)), ranked);
+        std::reverse(ranked.begin(), ranked.end());  // (nearest gives the largest first)
+        fresh[i].assign(ranked.begin() + std::min<int64_t>(searched, ranked.size()), ranked.end());
+        if (static_cast<int64_t>(ranked.size()) == k)
+          last[i] = bounds.lowerBound(ranked.back(), query(i));
+      }
+    });
+    std::vector<int32_t> faces;
+    for (int64_t i : active) faces.insert(faces.end(), fresh[i].begin(), fresh[i].end());
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    if (faces.empty()) break;
+    // (rounds that would have tessellated more than half of the surface in all: the rest of
+    // the queries on every face, at most 1.5 times the cost of that alone. On the creased
+    // torus of 65,536 faces, random queries in twice its box: 10 in 0.4 s CPU, 100 in 0.8 s,
+    // 1,000 in 4.9 s; every face at rate 8 takes 10 s)
+    tessellated += static_cast<int64_t>(faces.size());
+    if (tessellated > live / 2) {
+      searchSome(cage, options, points, active, settings, base.get(), {}, out, true);
+      break;
+    }
+    searchSome(cage, options, points, active, settings, base.get(), faces, out);
+    active.erase(std::remove_if(active.begin(), active.end(),
+                                [&](int64_t i) { return !(last[i] <= out.distances[i]); }),
+                 active.end());
   }
   return out;
 }

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <memory>
+#include <mutex>
 #include <unordered_map>
 #include <vector>
 
@@ -580,11 +582,36 @@ struct Item {
 // Evaluates a face's points, each sub-patch (regular control grid or refined one-ring) built once
 // for all the points in it. The path of each point (sub-face choices, affine map, depth of the
 // fallback) is the one of the single-point walk, so each result is the same.
+// The regions refineShared refines at the vertices of high valence, kept for the evaluate()
+// calls on one EvaluationBase (closest points: Newton's every step is a call, and beside a
+// vertex of thousands of faces each call refined the vertex's whole region at every level,
+// whatever its number of points: 300 queries off an open fan of 6,000 quads took 9 s CPU).
+// Level d holds the region of every face of level d near such a vertex (so of any call's
+// faces there), refined once; only for cages with few such vertices (a soup has thousands,
+// whose regions together are most of the cage at every level), down to kDepths levels.
+struct SharedLevels {
+  struct Depth {
+    std::vector<int32_t> seeds;  // sorted
+    Stage region, child;
+  };
+  // (Newton's runs start 1e-6 off a corner, 20 levels down, but few points go that deep: there
+  // a region kept for every face near the vertex cost more than each call's own, 3.8 to 4.5 s
+  // for the open fan's 300 queries with 30 levels kept, 2.2 to 3.5 s with 12, on a loaded
+  // machine; in all at most kFaces faces are kept, about 100 bytes each)
+  static constexpr int kDepths = 12, kVertices = 8;
+  static constexpr int64_t kFaces = 2000000;
+  int64_t faces = 0;
+  bool enabled = false;
+  std::mutex mutex;
+  std::vector<std::unique_ptr<Depth>> depths;
+};
+
 struct FaceEvaluator {
   const Options& options;
   bool loop;
   int derivatives, maxDepth;
   Evaluation& out;
+  SharedLevels* cache = nullptr;  // (refineShared's regions, when kept)
 
   void put(size_t i, const Local& loc, const Affine& A) const {
     auto put3 = [&](Buffer& dst, const Vec3& p) {
@@ -1258,12 +1285,19 @@ struct FaceEvaluator {
         }
         return;
       }
-      std::vector<int32_t> seeds;
-      for (const Work& w : shared) seeds.push_back(w.f);
-      std::sort(seeds.begin(), seeds.end());
-      seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
-      const Stage region = extractRegion(*S, seeds, options);
-      Stage child = refineStage(region, options);
+      const SharedLevels::Depth* kept = cached(base, S, depth, shared);
+      std::vector<int32_t> ownSeeds;
+      Stage ownRegion, ownChild;
+      if (!kept) {
+        for (const Work& w : shared) ownSeeds.push_back(w.f);
+        std::sort(ownSeeds.begin(), ownSeeds.end());
+        ownSeeds.erase(std::unique(ownSeeds.begin(), ownSeeds.end()), ownSeeds.end());
+        ownRegion = extractRegion(*S, ownSeeds, options);
+        ownChild = refineStage(ownRegion, options);
+      }
+      const std::vector<int32_t>& seeds = kept ? kept->seeds : ownSeeds;
+      const Stage& region = kept ? kept->region : ownRegion;
+      const Stage& child = kept ? kept->child : ownChild;
       std::vector<std::vector<Work>> next(shared.size());
       tbb::parallel_for(tbb::blocked_range<size_t>(0, shared.size(), 16), [&](const auto& r) {
         std::vector<std::vector<Item>> parts;
@@ -1284,9 +1318,40 @@ struct FaceEvaluator {
       work.clear();
       for (auto& v : next)
         for (Work& w : v) work.push_back(std::move(w));
-      held = std::move(child);
-      S = &held;
+      if (kept) {
+        S = &kept->child;
+      } else {
+        held = std::move(ownChild);
+        S = &held;
+      }
     }
+  }
+
+  // The kept region of level `depth` (built on first use) when S is that level as kept (the
+  // base, or the child of the kept level above) and it holds every face of `shared`; else null.
+  const SharedLevels::Depth* cached(const Stage& base, const Stage* S, int depth,
+                                    const std::vector<Work>& shared) const {
+    if (!cache || !cache->enabled || depth >= SharedLevels::kDepths) return nullptr;
+    std::lock_guard<std::mutex> lock(cache->mutex);
+    auto& depths = cache->depths;
+    if (S != (depth == 0 ? &base : (depth <= static_cast<int>(depths.size()) ? &depths[depth - 1]->child : nullptr)))
+      return nullptr;
+    if (static_cast<int>(depths.size()) == depth) {
+      auto d = std::make_unique<SharedLevels::Depth>();
+      const Level& L = S->L;
+      for (int32_t f = 0; f < L.numFaces; ++f)
+        if ((!L.hasHoles() || !L.holes[f]) && nearHighValence(*S, f)) d->seeds.push_back(f);
+      if (d->seeds.empty() || cache->faces > SharedLevels::kFaces) return nullptr;
+      d->region = extractRegion(*S, d->seeds, options);
+      cache->faces += d->region.L.numFaces;
+      d->child = refineStage(d->region, options);
+      cache->faces += d->child.L.numFaces;
+      depths.push_back(std::move(d));
+    }
+    const SharedLevels::Depth* d = depths[depth].get();
+    for (const Work& w : shared)
+      if (!std::binary_search(d->seeds.begin(), d->seeds.end(), w.f)) return nullptr;
+    return d;
   }
 };
 
@@ -1295,7 +1360,7 @@ struct FaceEvaluator {
 // evaluate() on the base level `given` (prepareEvaluationBase), or on its own when null.
 static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options& options,
                              const int32_t* faces, const double* uv, int64_t n, int derivatives,
-                             int maxDepth) {
+                             int maxDepth, SharedLevels* cache = nullptr) {
   if (derivatives < 0 || derivatives > 2)
     throw std::invalid_argument("derivatives: expected 0, 1 or 2, got " + std::to_string(derivatives));
   if (options.scheme == Scheme::Bilinear)
@@ -1354,7 +1419,7 @@ static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options
     for (size_t i = 0; i < N; ++i) order[start[faces[i]]++] = i;
   }
   auto index = [&](size_t j) { return sorted ? j : order[j]; };
-  FaceEvaluator ev{options, loop, derivatives, maxDepth, out};
+  FaceEvaluator ev{options, loop, derivatives, maxDepth, out, cache};
   // Ctrl-C and progress= (points evaluated): polled per chunk of both passes.
   core::Progress* progress = core::currentProgress();
   if (progress) progress->addTotal(static_cast<int64_t>(N));
@@ -1485,13 +1550,23 @@ namespace lisse::limit {
 struct EvaluationBase {
   Stage stage;
   bool catmullClark;
+  mutable SharedLevels shared;  // (refineShared's regions, kept when asked)
 };
 
 void EvaluationBaseDeleter::operator()(EvaluationBase* base) const { delete base; }
 
-EvaluationBasePtr prepareEvaluationBase(const Mesh& cage, const Options& options) {
-  return EvaluationBasePtr(
-      new EvaluationBase{baseStage(cage, options), options.scheme == Scheme::CatmullClark});
+EvaluationBasePtr prepareEvaluationBase(const Mesh& cage, const Options& options,
+                                        bool keepSharedLevels) {
+  EvaluationBasePtr base(
+      new EvaluationBase{baseStage(cage, options), options.scheme == Scheme::CatmullClark, {}});
+  const Stage& S = base->stage;
+  int high = 0;  // the vertices of high valence (and the large faces: such vertices one level down)
+  for (int32_t v = 0; v < S.L.numVertices && high <= SharedLevels::kVertices; ++v)
+    if (S.vcOffsets[v + 1] - S.vcOffsets[v] > FaceEvaluator::kHighValence) ++high;
+  for (int32_t f = 0; f < S.L.numFaces && high <= SharedLevels::kVertices; ++f)
+    if (S.L.faceLength(f) > FaceEvaluator::kHighValence) ++high;
+  base->shared.enabled = keepSharedLevels && high > 0 && high <= SharedLevels::kVertices;
+  return base;
 }
 
 bool regularQuadPatch(const EvaluationBase& base, int32_t f, double* grid) {
@@ -1504,7 +1579,8 @@ bool regularQuadPatch(const EvaluationBase& base, int32_t f, double* grid) {
 Evaluation evaluate(const EvaluationBase& base, const Mesh& cage, const Options& options,
                     const int32_t* faces, const double* uv, int64_t n, int derivatives,
                     int maxDepth) {
-  return evaluateOn(&base.stage, cage, options, faces, uv, n, derivatives, maxDepth);
+  return evaluateOn(&base.stage, cage, options, faces, uv, n, derivatives, maxDepth,
+                    &base.shared);
 }
 
 }  // namespace lisse::limit

@@ -95,11 +95,16 @@ namespace {
 // of a fan of 368 at most; a few seconds unloaded). A quad whose other corners are regular
 // (four faces, four edges) costs Bfr about 30 times less (catmark_nonman_quadpole360, 4.7e7 of
 // k^2, in 0.3 s), so it counts k^2 / 30. At a non-manifold vertex Bfr builds each face's
-// surface from its manifold fan there, so k counts that fan. One surface costs k^2 (0.22 GB and
-// 1-3 s at k = 1,000; 0.70 GB and 5-9 s at 2,000), so a single face is bounded too: k <= 1,000.
+// surface from its manifold fan there, so k counts that fan. Larger faces around the vertex
+// cost in proportion to their points beyond the corner and its two edges: a fan of k n-gons
+// costs (n - 2) times a fan of k triangles (at k = 200: 0.32 s for triangles, 0.62 quads, 0.94
+// pentagons, 2.1 octagons; octagons at 290 took 5.9 s), so k^2 is weighed by the mean n - 2 of
+// the vertex's faces. One surface costs k^2 (0.22 GB and 1-3 s at k = 1,000; 0.70 GB and
+// 5-9 s at 2,000), so a single face is bounded too: k <= 1,000.
 constexpr double kMaxBfrWork = 5e7;
 constexpr int32_t kMaxBfrValence = 1000;
 constexpr double kRegularQuadDiscount = 30;
+constexpr double kNonManifoldCost = 16;
 
 // The number of faces in face f's manifold fan around base vertex v (all of v's faces when v is
 // manifold): v's faces joined across its edges of exactly two faces. Memoised per vertex.
@@ -109,6 +114,18 @@ struct FanSizes {
   std::vector<std::vector<std::pair<int32_t, int32_t>>> fanOfFace;  // non-manifold: (face, size)
   explicit FanSizes(const Far::TopologyLevel& level)
       : L(level), sizeOfManifold(level.GetNumVertices(), -1), fanOfFace(level.GetNumVertices()) {}
+  // The mean over v's faces of their size - 2 (1 for triangles): Bfr's cost per fan face.
+  double meanSpan(int32_t v) {
+    if (span.empty()) span.assign(L.GetNumVertices(), -1.0);
+    if (span[v] < 0) {
+      const auto vf = L.GetVertexFaces(v);
+      double sum = 0;
+      for (const int32_t f : vf) sum += std::max(1, L.GetFaceVertices(f).size() - 2);
+      span[v] = vf.size() ? sum / vf.size() : 1.0;
+    }
+    return span[v];
+  }
+  std::vector<double> span;  // per vertex, -1 unknown
   int32_t operator()(int32_t v, int32_t f) {
     if (sizeOfManifold[v] < 0) label(v);
     if (sizeOfManifold[v] > 0) return sizeOfManifold[v];
@@ -164,26 +181,45 @@ void requireBfrSafe(const Far::TopologyRefiner& refiner, const Mesh& cage,
   FanSizes fan(L);
   const auto& off = cage.faceOffsets();
   const auto& fv = cage.faceVertices();
-  double work = 0;
-  int32_t worst = -1, worstFaces = 0;
+  // The work in three parts, each with the element that costs most in it (for the message).
+  struct Part {
+    double work = 0;
+    int32_t element = -1, size = 0;
+    void add(double w, int32_t e, int32_t k) {
+      work += w;
+      if (element < 0 || k > size) element = e, size = k;
+    }
+  } fans, nonManifold, ngons;
   std::vector<uint8_t> seen(static_cast<size_t>(cage.numFaces()), 0);
   std::vector<int32_t> distinct;
   for (int64_t i = 0; i < n; ++i) {
-    if (seen[faces[i]]) continue;  // one surface per face (faceOrder)
-    seen[faces[i]] = 1;
-    distinct.push_back(faces[i]);
-    int32_t top = -1, k = 0;
-    for (int32_t c = off[faces[i]]; c < off[faces[i] + 1]; ++c) {
-      const int32_t kc = fan(fv[c], faces[i]);
+    const int32_t f = faces[i];
+    if (seen[f]) continue;  // one surface per face (faceOrder)
+    seen[f] = 1;
+    distinct.push_back(f);
+    int32_t top = -1, k = 0, manyAt = -1, many = 0;
+    for (int32_t c = off[f]; c < off[f + 1]; ++c) {
+      const int32_t kc = fan(fv[c], f);
       if (top < 0 || kc > k) top = fv[c], k = kc;
+      const int32_t all = L.GetVertexFaces(fv[c]).size();
+      if (L.IsVertexNonManifold(fv[c]) && all > many) manyAt = fv[c], many = all;
     }
-    bool regularQuad = off[faces[i] + 1] - off[faces[i]] == 4;
-    for (int32_t c = off[faces[i]]; regularQuad && c < off[faces[i] + 1]; ++c)
+    bool regularQuad = off[f + 1] - off[f] == 4;
+    for (int32_t c = off[f]; regularQuad && c < off[f + 1]; ++c)
       regularQuad = fv[c] == top || (L.GetVertexFaces(fv[c]).size() == 4 &&
                                      L.GetVertexEdges(fv[c]).size() == 4 &&
                                      !L.IsVertexNonManifold(fv[c]));
-    work += static_cast<double>(k) * k / (regularQuad ? kRegularQuadDiscount : 1.0);
-    if (worst < 0 || k > worstFaces) worst = top, worstFaces = k;
+    fans.add(static_cast<double>(k) * k * fan.meanSpan(top) /
+             (regularQuad ? kRegularQuadDiscount : 1.0), top, k);
+    // At a non-manifold vertex Bfr sorts all of the vertex's faces into fans for each face:
+    // about 16 units a face there (every face of 4,000 triangles at one vertex, each its own
+    // fan, took 10.5 s; of a 'book' of 2,000 pages on one edge 2.8 s)
+    if (manyAt >= 0) nonManifold.add(kNonManifoldCost * many, manyAt, many);
+    // An n-gon's surface is Bfr's patch tree over all n of its sub-faces, each at the centre
+    // of valence n: n^3 (one point of a 300-gon 0.7 s; of a 1,000-gon 18 s and 1 GB; at 3,000
+    // its stencil matrix's size overflows: std::length_error)
+    const int32_t size = off[f + 1] - off[f];
+    if (size > 4) ngons.add(static_cast<double>(size) * size * size, f, size);
   }
   // Bfr 3.5 dereferences a missing edge (Vtr::Level::findEdge, a segmentation fault) building
   // the surface of a face at an interior vertex of two faces with a sharp edge (e.g.
@@ -200,19 +236,37 @@ void requireBfrSafe(const Far::TopologyRefiner& refiner, const Mesh& cage,
                               "Bfr crashes (a segmentation fault); use backend='lisse'");
     }
   }
-  if (worst >= 0 && worstFaces > kMaxBfrValence)
-    throw TopologyError("backend='opensubdiv': vertex " + std::to_string(worst) + " is in " +
-                        std::to_string(worstFaces) +
+  if (fans.size > kMaxBfrValence)
+    throw TopologyError("backend='opensubdiv': vertex " + std::to_string(fans.element) +
+                        " is in " + std::to_string(fans.size) +
                         " faces; OpenSubdiv's Bfr needs time and memory growing as the square of "
                         "that for each face there (more than 1000 faces: seconds and a quarter "
                         "of a gigabyte per face); use backend='lisse', linear in the valence");
-  if (work > kMaxBfrWork)
-    throw TopologyError("backend='opensubdiv': vertex " + std::to_string(worst) + " is in " +
-                        std::to_string(worstFaces) +
-                        " faces; OpenSubdiv's Bfr evaluation there costs about the square of "
-                        "that per face, too long for this request (the faces asked sum to " +
-                        std::to_string(static_cast<long long>(work)) + " > 5e7, seconds); "
-                        "use backend='lisse', linear in the valence, or fewer faces");
+  if (static_cast<double>(ngons.size) * ngons.size * ngons.size > kMaxBfrWork)
+    throw TopologyError("backend='opensubdiv': face " + std::to_string(ngons.element) + " has " +
+                        std::to_string(ngons.size) + " corners; OpenSubdiv's Bfr builds an "
+                        "n-gon's surface in time growing as n^3 (a 1000-gon: 18 s and a "
+                        "gigabyte; 3000 corners overflow its arrays); use backend='lisse', "
+                        "linear in n");
+  const double work = fans.work + nonManifold.work + ngons.work;
+  if (work <= kMaxBfrWork) return;
+  const std::string tooLong = ", too long for this request (the faces asked sum to " +
+                              std::to_string(static_cast<long long>(work)) + " > 5e7, seconds); ";
+  if (ngons.work >= std::max(fans.work, nonManifold.work))
+    throw TopologyError("backend='opensubdiv': face " + std::to_string(ngons.element) + " has " +
+                        std::to_string(ngons.size) + " corners; OpenSubdiv's Bfr builds an "
+                        "n-gon's surface in time growing as n^3" + tooLong +
+                        "use backend='lisse', linear in n, or fewer faces");
+  if (nonManifold.work >= fans.work)
+    throw TopologyError("backend='opensubdiv': vertex " + std::to_string(nonManifold.element) +
+                        " is non-manifold, in " + std::to_string(nonManifold.size) +
+                        " faces; OpenSubdiv's Bfr sorts them all for each face there" + tooLong +
+                        "use backend='lisse', linear in the faces, or fewer faces");
+  throw TopologyError("backend='opensubdiv': vertex " + std::to_string(fans.element) + " is in " +
+                      std::to_string(fans.size) +
+                      " faces; OpenSubdiv's Bfr evaluation there costs about the square of "
+                      "that per face" + tooLong +
+                      "use backend='lisse', linear in the valence, or fewer faces");
 }
 
 }  // namespace

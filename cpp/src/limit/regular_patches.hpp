@@ -18,7 +18,11 @@ struct EvaluationBaseDeleter {
   void operator()(EvaluationBase* base) const;
 };
 using EvaluationBasePtr = std::unique_ptr<EvaluationBase, EvaluationBaseDeleter>;
-EvaluationBasePtr prepareEvaluationBase(const Mesh& cage, const subdiv::Options& options);
+/// keepSharedLevels: evaluate() on this base keeps the regions it refines at the vertices of
+/// high valence (on cages with a few such vertices), for callers that evaluate again and again
+/// near them (closest points' Newton steps); memory: those regions, 2e6 faces at most.
+EvaluationBasePtr prepareEvaluationBase(const Mesh& cage, const subdiv::Options& options,
+                                        bool keepSharedLevels = false);
 
 /// grid: 16 by 3, face f's control points row by row (u fastest), written when the face's limit
 /// is one regular bicubic patch of the base level (a Catmull-Clark quad, interior or with

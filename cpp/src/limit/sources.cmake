@@ -9,5 +9,6 @@ list(APPEND LISSE_CORE_SOURCES
   limit/tessellate.cpp
   limit/triangle_bvh.cpp
   limit/domain_crossing.cpp
+  limit/patch_bounds.cpp
   limit/closest_point.cpp
 )

@@ -25,10 +25,7 @@
 
 #include <glm/glm.hpp>
 
-#ifdef __linux__
-#include <sys/mman.h>
-#endif
-
+#include "core/huge_pages.hpp"
 #include "limit/masks.hpp"
 #include "limit/regular_patches.hpp"
 #include "lisse/subdiv/subdivide.hpp"
@@ -38,24 +35,7 @@ namespace {
 
 constexpr int kMaxRate = 1 << 14;
 
-// v sized n for arrays written right after (the output mesh's, the points'): when large, its
-// memory is first marked for transparent huge pages (Linux, where the system grants them on
-// request), so that filling it takes one page fault per 2 MB rather than 512 (the faults were
-// a quarter of a large tessellation's time). A hint only: the contents are as with resize.
-template <class Vector>
-void resizeLarge(Vector& v, size_t n) {
-  v.reserve(n);
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-  constexpr uintptr_t kHuge = uintptr_t(2) << 20;
-  const size_t bytes = n * sizeof(typename Vector::value_type);
-  if (bytes >= 2 * kHuge) {
-    const auto at = reinterpret_cast<uintptr_t>(v.data());
-    const uintptr_t lo = (at + kHuge - 1) & ~(kHuge - 1), hi = (at + bytes) & ~(kHuge - 1);
-    if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-  }
-#endif
-  v.resize(n);
-}
+using core::resizeLarge;  // (the output mesh's and the points' arrays: huge pages)
 
 // For a call's scratch arrays: TBB's allocator (its scalable allocator where installed, which
 // keeps freed large blocks for the next call where malloc may hand them back to the system: a
@@ -78,6 +58,8 @@ struct Builder {
   Scratch<int64_t> sampleOffset;  // #E + 1
   Scratch<Sample> samples;
   Scratch<int32_t> sampleId;
+  // The corner (index into faceVertices) that owns each vertex's point: the first corner of
+  // its lowest live face with it (a face may list a vertex twice; one point, not two).
   Scratch<int32_t> vertexOwner, vertexId;
   Scratch<int64_t> faceBase;  // first point of each face (#F + 1)
 
@@ -507,11 +489,12 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
     return FaceGrid{n, B.rate[f], n == 4 ? 2 : subfaceGrid(n), loop};  // (a call each face: kept off quads)
   };
 
-  // Owners: a vertex belongs to its lowest live face; then the number of points of each face.
+  // Owners: a vertex belongs to the first corner of its lowest live face that has it; then the
+  // number of points of each face.
   B.vertexOwner.assign(nv, -1);
   for (int32_t f = nf - 1; f >= 0; --f)
     if (B.rate[f])
-      for (int32_t c = off[f]; c < off[f + 1]; ++c) B.vertexOwner[fv[c]] = f;
+      for (int32_t c = off[f + 1] - 1; c >= off[f]; --c) B.vertexOwner[fv[c]] = c;
   // With them (in the same pass), the number of its polygons and of their corners (a side
   // along a cage edge takes the neighbour's extra points there), at polyBase[f + 1] and
   // cornerBase[f + 1] until summed.
@@ -526,7 +509,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
       const int64_t polys = loop || g.n == 4 ? r * r : g.n * h * h;
       int64_t corners = (loop ? 3 : 4) * polys;
       for (int32_t c = off[f]; c < off[f + 1]; ++c) {
-        k += B.vertexOwner[fv[c]] == f;
+        k += B.vertexOwner[fv[c]] == c;
         const int32_t e = cage.faceEdges()[c];
         for (int64_t s = B.sampleOffset[e]; s < B.sampleOffset[e + 1]; ++s)
           k += B.samples[s].owner == f;
@@ -578,7 +561,7 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
         return static_cast<int32_t>(id++);
       };
       for (int k = 0; k < g.n; ++k)
-        if (B.vertexOwner[fv[off[f] + k]] == f)
+        if (B.vertexOwner[fv[off[f] + k]] == off[f] + k)
           B.vertexId[fv[off[f] + k]] = put(g.cornerU(k), g.cornerV(k));
       for (int k = 0; k < g.n; ++k) {
         bool forward;

@@ -39,6 +39,19 @@ struct ClosestPoints {
 /// a corner) continues in the domain across it: the next sub-face of the n-gon, or the face
 /// across the cage edge (none at a boundary or non-manifold edge): two such rounds of at most
 /// 8 Newton steps.
+/// With few queries on many faces (fewer than one query per 32 evaluable faces, and no semi-
+/// sharp edge under Chaikin's crease method, whose blend weights can be negative) only faces
+/// that may hold an answer are tessellated, each on its own at options.rate: each face's limit
+/// lies in the convex hull of the cage points it depends on (every mask is a convex
+/// combination), so the distance to that hull bounds the distance to the face from below; a
+/// query searches its faces in increasing order of that bound, in rounds of doubling size,
+/// until the next face's bound exceeds the distance found (its answer's face is then among
+/// them). Rounds that would tessellate more than half of the surface give way to the above on
+/// every face for the queries left; so does the whole search when more than a quarter of the
+/// faces have no better bound than their influence's box (more than 48 points: faces at
+/// vertices of high valence, whose sector's hull is the whole fan).
+/// Beside vertices of high valence (at most 8 of them), the regions our evaluator refines there
+/// are kept for all of Newton's evaluation calls (prepareEvaluationBase, keepSharedLevels).
 /// Results do not depend on the thread count.
 ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, const double* points,
                             int64_t n, const ClosestPointOptions& settings = {});
