@@ -211,6 +211,76 @@ def test_adaptive_tessellations_are_crack_free_and_watertight():
     assert tri.n_faces == 64
 
 
+# Large enough that the assembly numbers edges on its second thread (>= 2^16 corners) and every
+# parallel loop has several blocks; a sphere for poles (collapsed and dropped faces), a torus for
+# seams, a Python surface for the callback path.
+_ADAPTIVE_SCRIPT = r"""
+import sys
+import numpy as np
+from lisse import surfaces as S
+class Py:
+    def __init__(self, s):
+        self.s, self.domain_u, self.domain_v = s, s.domain_u, s.domain_v
+        self.closed_u, self.closed_v = s.closed_u, s.closed_v
+    def evaluate(self, u, v):
+        return self.s.evaluate(u, v)
+torus, sphere = S.nurbs_torus(major=1.0, minor=0.4), S.nurbs_sphere(radius=1.0)
+runs = {"q_torus": lambda: S.tessellate_quadtree(torus, 3e-4, max_depth=9, return_uv=True),
+        "q_sphere_loose": lambda: S.tessellate_quadtree(sphere, 3e-4, max_depth=9, conforming=False,
+                                                        return_uv=True),
+        "q_py": lambda: S.tessellate_quadtree(Py(torus), 1e-3, max_depth=8, return_uv=True),
+        "48_torus": lambda: S.tessellate_48(torus, 3e-4, max_depth=18, return_uv=True),
+        "48_sphere": lambda: S.tessellate_48(sphere, 3e-4, max_depth=18, return_uv=True)}
+out = {}
+for name, run in runs.items():
+    m, uv = run()
+    for key, a in (("points", m.points), ("uv", uv), ("offsets", m.face_offsets),
+                   ("faces", np.ravel(m.face_vertices)), ("edges", m.edges),
+                   ("face_edges", np.ravel(m.face_edges))):
+        out[name + "/" + key] = a
+np.savez(sys.argv[1], **out)
+"""
+
+
+def test_adaptive_tessellations_same_on_one_core_and_on_all(tmp_path):
+    from conftest import on_one_core_and_on_all
+    one, every = on_one_core_and_on_all(_ADAPTIVE_SCRIPT, tmp_path, suffix=".npz")
+    assert sorted(one.files) == sorted(every.files)
+    assert one["48_torus/offsets"].size > 2 ** 15 + 1  # large: the parallel paths ran
+    for key in one.files:
+        np.testing.assert_array_equal(one[key], every[key], err_msg=key)
+
+
+def edges_by_first_appearance(offsets, faces):
+    """The contract's edge numbering, computed from the faces: edge k joins the two vertices of
+    the k-th distinct corner-to-next pair met in corner order, smaller vertex first."""
+    seen, edges, face_edges = {}, [], []
+    for f in range(offsets.size - 1):
+        c = faces[offsets[f]:offsets[f + 1]]
+        for a, b in zip(c, np.roll(c, -1)):
+            key = (min(a, b), max(a, b))
+            if key not in seen:
+                seen[key] = len(edges)
+                edges.append(key)
+            face_edges.append(seen[key])
+    return np.array(edges).reshape(-1, 2), np.array(face_edges)
+
+
+@pytest.mark.parametrize("method", ["quadtree", "quadtree_loose", "48"])
+def test_adaptive_tessellation_edges_numbered_by_first_appearance(method):
+    sphere = S.nurbs_sphere(radius=1.0)  # poles: faces collapse and vertices are dropped
+    if method == "48":
+        m = S.tessellate_48(sphere, 1e-3, max_depth=16)
+    elif method == "quadtree":
+        m = S.tessellate_quadtree(sphere, 1e-3, max_depth=8)
+    else:  # a quad per leaf: more leaves for as many corners
+        m = S.tessellate_quadtree(sphere, 3e-4, max_depth=9, conforming=False)
+    assert m.face_offsets[-1] >= 2 ** 16  # the assembly's two-thread path
+    edges, face_edges = edges_by_first_appearance(m.face_offsets, np.ravel(m.face_vertices))
+    np.testing.assert_array_equal(m.edges, edges)
+    np.testing.assert_array_equal(np.ravel(m.face_edges), face_edges)
+
+
 def test_patch_continuity():
     rng = np.random.default_rng(2)
     A = rng.normal(size=(4, 4, 3))

@@ -48,6 +48,7 @@ class Bintree {
     // A bintree with maxCells leaves has fewer than 2 maxCells nodes: room for them (capped), so
     // the array is not copied as it grows.
     tris.reserve(static_cast<size_t>(std::min<int64_t>(2 * maxCells + 2, int64_t(1) << 22)));
+    detail::preferHugePages(tris.data(), tris.capacity() * sizeof(Tri));
     // (B, C, A) and (D, A, C).
     Tri t0, t1;
     const int32_t r0[3] = {rootRows[1], rootRows[2], rootRows[0]},
@@ -313,7 +314,9 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
   // The live triangles in tree order, written in parallel at their places (counted per block
   // first); far-seam corners whose near point is known are looked up there (reads only), the
   // others left as ~row for the serial pass below (none, see above: a safeguard).
-  std::vector<int32_t> sizes(static_cast<size_t>(tree.alive()), 3), cornerRows(3 * sizes.size());
+  std::vector<int32_t> sizes, cornerRows;
+  detail::assignLarge(sizes, static_cast<size_t>(tree.alive()), 3);
+  detail::assignLarge(cornerRows, 3 * sizes.size(), 0);
   const size_t nt = tree.tris.size(), block = 8192, nb = (nt + block - 1) / block;
   std::vector<int64_t> start(nb + 1, 0);
   tbb::parallel_for(size_t(0), nb, [&](size_t b) {

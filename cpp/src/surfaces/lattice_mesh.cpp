@@ -4,16 +4,23 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstdlib>
+#include <exception>
 #include <new>
 #include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
+
+#ifdef __linux__
+#endif
 
 namespace lisse::surfaces::detail {
 
@@ -90,6 +97,8 @@ LatticePoints::LatticePoints(const Surface& s, int64_t Ru, int64_t Rv)
 void LatticePoints::reserve(size_t n) {
   points_.reserve(n);
   ij_.reserve(2 * n);
+  preferHugePages(points_.data(), points_.capacity() * sizeof(glm::dvec3));
+  preferHugePages(ij_.data(), ij_.capacity() * sizeof(int32_t));
 }
 
 void LatticePoints::ensure(const int64_t* ij, size_t n, int32_t* rows) {
@@ -238,7 +247,8 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
     return -1;
   };
   const size_t nIn = cornerRow.size();
-  std::vector<int32_t> vertexOfRow(points.evaluations(), -1), vertexRow;
+  std::vector<int32_t> vertexOfRow, vertexRow;
+  assignLarge(vertexOfRow, points.evaluations(), -1);
   int32_t poleVertex[4] = {-1, -1, -1, -1};
   vertexRow.reserve(points.evaluations() + 4);  // at most one vertex per point, one per pole
   auto vertex = [&](size_t k) -> int32_t {
@@ -253,9 +263,9 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
   };
 
   // Edges: numbered in order of first appearance in the corners (the edge from a corner to the
-  // next in its face), found as each face is kept, while its vertices are in cache: each vertex
-  // keeps the edges it is the smaller end of, the first three inline (the average in these
-  // meshes is below three) and the rest, rare, in a chain.
+  // next in its face), by a pass over the cleaned faces: each vertex keeps the edges it is the
+  // smaller end of, the first three inline (the average in these meshes is below three) and the
+  // rest, rare, in a chain.
   struct Inline {
     int32_t other[3], edge[3], more;  // more: first chained entry, once all three are used
   };
@@ -264,11 +274,14 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
   };
   const size_t maxVertices = points.evaluations() + 4;
   std::unique_ptr<Inline[]> known(new Inline[maxVertices]);  // not zero-filled: count says
+  preferHugePages(known.get(), maxVertices * sizeof(Inline));
   std::vector<uint8_t> count(maxVertices, 0);                // which entries are set
   std::vector<Chained> chain;
   std::vector<int32_t> edgeVertices, faceEdges;
   edgeVertices.reserve(nIn + 16);  // E <= corners (each edge has a corner)
   faceEdges.reserve(nIn);
+  preferHugePages(edgeVertices.data(), edgeVertices.capacity() * sizeof(int32_t));
+  preferHugePages(faceEdges.data(), faceEdges.capacity() * sizeof(int32_t));
   auto edgeOf = [&](int32_t a, int32_t b) {
     const int32_t lo = std::min(a, b), hi = std::max(a, b);
     Inline& s = known[lo];
@@ -291,13 +304,50 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
   };
 
   // Faces cleaned: consecutive repeats merged (also around the end), kept only with >= 3
-  // distinct vertices.
-  std::vector<int32_t> sizes, offsets{0};
-  sizes.reserve(faceSizes.size());
-  offsets.reserve(faceSizes.size() + 1);
-  // Written over the corner rows: a face never grows, so corner c is read before it is written.
+  // distinct vertices. Written over the corner rows: a face never grows, so corner c is read
+  // before it is written.
   std::vector<int32_t>& corners = cornerRow;
-  size_t c = 0, w = 0;
+  const size_t nFaces = faceSizes.size();
+  std::vector<int32_t> sizes(nFaces), offsets(nFaces + 1, 0);
+  auto numberEdgesOf = [&](size_t f) {  // kept face f
+    const int32_t b = offsets[f], e = offsets[f + 1];
+    for (int32_t k = b; k + 1 < e; ++k) faceEdges.push_back(edgeOf(corners[k], corners[k + 1]));
+    faceEdges.push_back(edgeOf(corners[e - 1], corners[b]));
+  };
+  // On a large mesh the edges are numbered on a second thread, one batch of kept faces behind
+  // the cleaning (the two passes are serial, and together they take about as long as the
+  // longer one). It reads only faces published to it, which the cleaning no longer writes, and
+  // numbers them in face order: the same numbers as one pass, whatever the threads.
+  const bool pipelined = nIn >= (size_t(1) << 16) && tbb::this_task_arena::max_concurrency() >= 2;
+  std::atomic<size_t> published{0};
+  std::atomic<bool> allPublished{false};
+  std::exception_ptr edgeError;
+  std::thread edgeThread;
+  if (pipelined)
+    edgeThread = std::thread([&] {
+      try {
+        for (size_t f = 0;;) {
+          const bool last = allPublished.load(std::memory_order_acquire);
+          const size_t ready = published.load(std::memory_order_acquire);
+          for (; f < ready; ++f) numberEdgesOf(f);
+          if (last) return;
+          std::this_thread::yield();
+        }
+      } catch (...) {
+        edgeError = std::current_exception();
+      }
+    });
+  struct Join {  // also when the cleaning throws: the thread reads its arrays
+    std::thread& t;
+    std::atomic<bool>& last;
+    void operator()() {
+      if (!t.joinable()) return;
+      last.store(true, std::memory_order_release);
+      t.join();
+    }
+    ~Join() { (*this)(); }
+  } join{edgeThread, allPublished};
+  size_t c = 0, w = 0, kept = 0;
   bool dropped = false;
   for (const int32_t n : faceSizes) {
     const size_t first = w;
@@ -315,11 +365,40 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
       dropped = true;
       continue;
     }
-    sizes.push_back(static_cast<int32_t>(w - first));
-    offsets.push_back(static_cast<int32_t>(w));
-    for (size_t k = first; k + 1 < w; ++k) faceEdges.push_back(edgeOf(corners[k], corners[k + 1]));
-    faceEdges.push_back(edgeOf(corners[w - 1], corners[first]));
+    sizes[kept] = static_cast<int32_t>(w - first);
+    offsets[kept + 1] = static_cast<int32_t>(w);
+    ++kept;
+    if (!pipelined)
+      numberEdgesOf(kept - 1);
+    else if (kept % 2048 == 0)
+      published.store(kept, std::memory_order_release);
   }
+  published.store(kept, std::memory_order_release);
+  allPublished.store(true, std::memory_order_release);
+  // The vertices' points and parameters and the mesh's zero vertex sharpness and holes, while
+  // the edge thread finishes (when no vertex is dropped below: their numbers are final).
+  std::vector<double> xyz, uv, vertexSharpness;
+  std::vector<uint8_t> holes;
+  auto fillVertices = [&] {
+    const size_t nv = vertexRow.size();
+    assignLarge(xyz, 3 * nv, 0.0);
+    assignLarge(uv, 2 * nv, 0.0);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 8192), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t v = r.begin(); v < r.end(); ++v) {
+        const glm::dvec3& p = points.point(vertexRow[v]);
+        xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
+        uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
+        uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
+      }
+    });
+    assignLarge(vertexSharpness, nv, 0.0);
+    assignLarge(holes, kept, uint8_t(0));
+  };
+  if (!dropped) fillVertices();
+  join();
+  if (edgeError) std::rethrow_exception(edgeError);
+  sizes.resize(kept);
+  offsets.resize(kept + 1);
   corners.resize(w);
   if (sizes.empty()) throw std::invalid_argument("tessellation produced no faces");
   // Vertices met only in dropped faces (collapsed at a pole) are removed.
@@ -337,21 +416,14 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
         if (renumber[v] >= 0) vertexRow[renumber[v]] = vertexRow[v];
       vertexRow.resize(used);
     }
+    fillVertices();
   }
-
-  const size_t nv = vertexRow.size();
-  std::vector<double> xyz(3 * nv), uv(2 * nv);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 8192), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t v = r.begin(); v < r.end(); ++v) {
-      const glm::dvec3& p = points.point(vertexRow[v]);
-      xyz[3 * v] = p.x, xyz[3 * v + 1] = p.y, xyz[3 * v + 2] = p.z;
-      uv[2 * v] = Surface::latticeParameter(dom.u0, dom.u1, points.i(vertexRow[v]), Ru);
-      uv[2 * v + 1] = Surface::latticeParameter(dom.v0, dom.v1, points.j(vertexRow[v]), Rv);
-    }
-  });
+  std::vector<double> edgeSharpness;
+  assignLarge(edgeSharpness, edgeVertices.size() / 2, 0.0);
   Mesh mesh = Mesh::fromTrusted(std::move(xyz), std::move(sizes), std::move(offsets),
                                 std::move(corners), std::move(edgeVertices), std::move(faceEdges),
-                                {}, {}, {});
+                                std::move(edgeSharpness), std::move(vertexSharpness),
+                                std::move(holes));
   return Tessellation{std::move(mesh), std::move(uv)};
 }
 

@@ -8,6 +8,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "core/huge_pages.hpp"
 #include "lisse/surfaces/surface.hpp"
 #include "lisse/surfaces/tessellate.hpp"
 
@@ -160,8 +161,13 @@ class CornerRows {
 /// The faces must form a mesh whose edges each lie in at most two faces, consistently oriented
 /// (all the tessellators' outputs are, by construction): edges are numbered here in order of
 /// first appearance in the corners (smaller vertex first) and the Mesh is not re-validated.
+/// With 2^16 corners or more and more than one TBB thread, the edges are numbered on a second
+/// thread behind the face cleaning (same numbers as one thread).
 Tessellation assemble(const LatticePoints& points, const std::vector<bool>& poles,
                       const std::vector<int32_t>& faceSizes, std::vector<int32_t> cornerRows);
+
+using core::assignLarge;  // (core/huge_pages.hpp: large stores offered huge pages)
+using core::preferHugePages;
 
 /// Throws std::invalid_argument unless the surface has 2 or 3 coordinates.
 void requirePlanarOrSpatial(const Surface& s, const char* what);

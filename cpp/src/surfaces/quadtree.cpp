@@ -130,7 +130,8 @@ class Tree {
         else ++leaves;
       overBudget(leaves + n, depth + 1);
       if (n == 0) return;
-      std::vector<Cell> next(static_cast<size_t>(n));
+      std::vector<Cell> next;
+      detail::assignLarge(next, static_cast<size_t>(n), Cell{});
       const std::vector<Cell>& cur = levels[depth];
       tbb::parallel_for(tbb::blocked_range<size_t>(0, cur.size(), 2048), [&](const tbb::blocked_range<size_t>& range) {
       for (size_t k = range.begin(); k < range.end(); ++k) {
@@ -295,11 +296,12 @@ Tessellation tessellateQuadtree(const Surface& s, const QuadtreeOptions& o) {
   for (size_t k = 0; k < leaves.size(); ++k) at[k + 1] += at[k];
   if (at.back() > std::numeric_limits<int32_t>::max())
     throw std::length_error("tessellate_quadtree: more than 2^31 corners");
-  std::vector<int32_t> corners(static_cast<size_t>(at.back())), sizes;
+  std::vector<int32_t> corners, sizes;
+  detail::assignLarge(corners, static_cast<size_t>(at.back()), 0);
   if (o.conforming)
-    sizes.assign(corners.size() / 3, 3);
+    detail::assignLarge(sizes, corners.size() / 3, 3);
   else
-    sizes.assign(leaves.size(), 4);
+    detail::assignLarge(sizes, leaves.size(), 4);
   // Far-seam corners whose near point is indexed are looked up here (reads only); the others
   // are left as ~row for the serial pass below.
   tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.size(), grain), [&](const tbb::blocked_range<size_t>& r) {
