@@ -11,6 +11,7 @@
 #include <string>
 
 #include "arrays.hpp"
+#include "interrupt.hpp"
 #include "lisse/curves/curve.hpp"
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/intersect.hpp"
@@ -138,6 +139,7 @@ void bindCurveGeometry(nb::module_& m) {
           std::vector<double> u;
           curves::Curve c;
           {
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release g;
             c = curves::interpolatePoints(q.data(), q.shape(0), int(q.shape(1)), degree, pz, u);
           }
@@ -150,6 +152,7 @@ void bindCurveGeometry(nb::module_& m) {
   m.def("length",
         [](const CArray<double>& c, const OptArray& w, const OptArray& k, int p, double tol) {
           const curves::Curve curve = curveOf(c, w, k, p);
+          InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
           nb::gil_scoped_release g;
           return curves::arcLengthTable(curve, tol).length();
         },
@@ -160,6 +163,7 @@ void bindCurveGeometry(nb::module_& m) {
           const curves::Curve curve = curveOf(c, w, k, p);
           std::vector<double> t(s.size());
           {
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release g;
             const curves::ArcLengthTable table = curves::arcLengthTable(curve, tol);
             curves::arcLengthParameters(table, s.data(), s.size(), t.data());
@@ -175,6 +179,7 @@ void bindCurveGeometry(nb::module_& m) {
                "points: expected (K, " + std::to_string(curve.dim) + ") for a " + std::to_string(curve.dim) + "-D curve");
           curves::ClosestPoints r;
           {
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release g;
             r = curves::closestPoints(curve, q.data(), q.shape(0), samples, seeds, iterations);
           }
@@ -188,6 +193,7 @@ void bindCurveGeometry(nb::module_& m) {
                "points, polyline: expected (K, d) and (M, d) arrays with M >= 1");
           std::vector<double> out(q.shape(0));
           {
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release g;
             curves::polylineDistance(q.data(), q.shape(0), P.data(), P.shape(0), int(P.shape(1)),
                                      out.data());
@@ -208,6 +214,7 @@ void bindCurveGeometry(nb::module_& m) {
           const curves::Curve curve = curveOf(c, w, std::nullopt, int(c.shape(0)) - 1);
           curves::Polyline line;
           {
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release g;
             curves::flattenBezier(curve, tol, maxDepth, maxPoints, false, line);
           }
@@ -243,6 +250,7 @@ void bindCurveGeometry(nb::module_& m) {
           const curves::Curve a = curveOf(ca, wa, ka, pa), b = curveOf(cb, wb, kb, pb);
           curves::Intersections r;
           {
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release g;
             r = curves::intersect(a, b, tol, maxDepth, maxPairs);
           }
@@ -269,6 +277,7 @@ void bindCurveGeometry(nb::module_& m) {
           curves::SvgPath p;
           {
             const std::string_view view(d.c_str(), d.size());
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release g;
             p = curves::parseSvgPath(view);
           }
@@ -302,6 +311,7 @@ void bindCurveGeometry(nb::module_& m) {
           double used = 0;
           std::vector<double> pts;
           {
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release g;
             pts = curves::flattenSvgPath(p, tol, maxPoints, off, used);
           }

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import warnings
 from collections import namedtuple
-from math import comb
 
 import numpy as np
 
@@ -152,34 +151,66 @@ def poly_evaluate(coeffs, t, method="horner"):
     return _k.poly_evaluate(c, t, method=method)
 
 
+MAX_BASIS_DEGREE = 1000  # beyond, binomial coefficients overflow double precision
+
+
+def _binomials(n):
+    """C(m, l) for 0 <= m, l <= n as an (n+1, n+1) float table (0 where l > m): the running
+    products of (m - t + 1) / t along l, rounded to the integers they are while those are exact
+    in double precision."""
+    m = np.arange(n + 1, dtype=float)[:, None]
+    t = np.arange(1, n + 1, dtype=float)[None, :]
+    B = np.hstack([np.ones((n + 1, 1)), np.cumprod((m - t + 1) / t, axis=1)])
+    return np.where(B < 2.0**53, np.rint(B), B)
+
+
+def _basis_degree(a, what):
+    n = len(a) - 1
+    if n > MAX_BASIS_DEGREE:
+        raise ValueError(f"{what}: degree {n} is above {MAX_BASIS_DEGREE} (the binomial "
+                         f"coefficients overflow double precision)")
+    return n
+
+
 def power_to_bernstein(coeffs):
     """Power coefficients a_0..a_n ((n+1,) or (n+1, d)) -> Bernstein coefficients on [0, 1]:
-    b_j = sum_{i<=j} C(j,i)/C(n,i) a_i."""
+    b_j = sum_{i<=j} C(j,i)/C(n,i) a_i; n <= 1000."""
     a = _points(coeffs, "coeffs")
-    n = len(a) - 1
-    M = np.array([[comb(j, i) / comb(n, i) if i <= j else 0.0 for i in range(n + 1)]
-                  for j in range(n + 1)])
+    n = _basis_degree(a, "power_to_bernstein")
+    # C(j,i)/C(n,i) = prod_{k<i} (j-k)/(n-k): running products along i, each factor <= 1 (no
+    # overflow); the factor k = j is 0, so the entries i > j are 0
+    j = np.arange(n + 1, dtype=float)[:, None]
+    k = np.arange(n, dtype=float)[None, :]
+    M = np.hstack([np.ones((n + 1, 1)), np.cumprod((j - k) / (n - k), axis=1)])
     return M @ a
 
 
 def bernstein_to_power(coeffs):
     """Bernstein coefficients b_0..b_n -> power coefficients:
-    a_i = C(n,i) sum_{j<=i} (-1)^(i-j) C(i,j) b_j."""
+    a_i = C(n,i) sum_{j<=i} (-1)^(i-j) C(i,j) b_j. Ill-conditioned as the degree grows (the
+    terms reach about 3^n / n and cancel); ValueError where they overflow double precision
+    (from about degree 640)."""
     b = _points(coeffs, "coeffs")
-    n = len(b) - 1
-    M = np.array([[comb(n, i) * comb(i, j) * (-1) ** (i - j) if j <= i else 0.0
-                   for j in range(n + 1)] for i in range(n + 1)])
-    return M @ b
+    n = _basis_degree(b, "bernstein_to_power")
+    B = _binomials(n)
+    i = np.arange(n + 1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        M = B[n][:, None] * B  # B[i, j] = 0 for j > i
+        a = (M * np.where((i[:, None] - i[None, :]) % 2, -1.0, 1.0)) @ b
+    if not np.isfinite(a).all():  # C(n,i) C(i,j) reaches about 3^n / n
+        raise ValueError(f"bernstein_to_power: degree {n}: the sums of C(n,i) C(i,j) b_j "
+                         f"overflow double precision")
+    return a
 
 
 def bernstein_basis(n, t):
     """The n+1 Bernstein polynomials of degree n at t (N,) -> (N, n+1); n <= 1000 (beyond,
     the binomial coefficients overflow double precision)."""
-    n = _count(n, "n", 0, 1000)
+    n = _count(n, "n", 0, MAX_BASIS_DEGREE)
     t, _ = _params(t)
     check_elements(t.size * (n + 1), "bernstein_basis: (N, n+1) values", 8)
     i = np.arange(n + 1)
-    binom = np.array([comb(n, k) for k in i], float)
+    binom = _binomials(n)[n]
     return binom * t[:, None] ** i * (1 - t[:, None]) ** (n - i)
 
 
@@ -513,7 +544,11 @@ def hermite_spline(points, tangents):
     m = _points(tangents, "tangents")
     if m.shape != p.shape:
         raise ValueError(f"tangents: expected shape {p.shape}, got {m.shape}")
-    return [hermite(p[i], m[i], p[i + 1], m[i + 1]) for i in range(len(p) - 1)]
+    # all segments' control points at once; the Bezier objects then need no checks of their own
+    ctrl = np.stack([p[:-1], p[:-1] + m[:-1] / 3, p[1:] - m[1:] / 3, p[1:]], axis=1)
+    if not np.isfinite(ctrl).all():
+        raise ValueError("points, tangents: the Hermite control points are not finite")
+    return [Bezier._trusted(q) for q in ctrl]
 
 
 # ------------------------------------------------------------------------------------- B-splines
@@ -564,8 +599,11 @@ def bspline_basis(knots, degree, t, order=0, outside="error"):
 def bspline_basis_matrix(knots, degree, t, order=0, outside="error"):
     """Dense (N, n_control) matrix of all basis functions at t."""
     U = real_vector(knots, "knots")
+    n = len(U) - _count(degree, "degree") - 1
+    t, _ = _params(t)
+    # the dense matrix is sized by the arguments: refused by the memory limit before numpy asks
+    check_elements(t.size * max(n, 0), "bspline_basis_matrix: len(t) x n_control entries", 8)
     vals, spans = bspline_basis(U, degree, t, order, outside)
-    n = len(U) - degree - 1
     M = np.zeros((len(spans), n))
     cols = spans[:, None] - degree + np.arange(degree + 1)
     np.put_along_axis(M, cols, vals, axis=1)

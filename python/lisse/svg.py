@@ -174,6 +174,10 @@ def polygon_area(polylines):
     nxt = np.arange(len(p)) + 1
     ends = np.cumsum(sizes) - 1
     nxt[ends[sizes > 0]] = (ends - sizes + 1)[sizes > 0]
+    # relative to each polyline's first point (the area does not move with it): far from the
+    # origin the products x*y of the absolute coordinates cancelled every digit (a unit square
+    # at 1e8 had area 0)
+    p = p - np.repeat(p[(ends - sizes + 1)[sizes > 0]], sizes[sizes > 0], axis=0)
     x, y = p[:, 0], p[:, 1]
     return 0.5 * float(np.sum(x * y[nxt] - x[nxt] * y))
 

@@ -240,6 +240,33 @@ def test_polynomial_methods_and_basis_conversion():
         C.poly_evaluate(a, t, "fast")
 
 
+def test_basis_conversions_match_exact_rationals_and_are_bounded():
+    # against the formulas in exact rational arithmetic (math.comb, fractions): degree 60 for
+    # power -> Bernstein (well conditioned: every weight <= 1), 20 back (the terms cancel)
+    from fractions import Fraction
+    from math import comb
+    rng = np.random.default_rng(7)
+    a = rng.normal(size=61)
+    n = 60
+    want = [float(sum(Fraction(comb(j, i), comb(n, i)) * Fraction(a[i]) for i in range(j + 1)))
+            for j in range(n + 1)]
+    assert np.abs(C.power_to_bernstein(a)[:, 0] - want).max() <= 1e-15 * np.abs(a).sum()
+    b, n = rng.normal(size=21), 20
+    terms = [[comb(n, i) * comb(i, j) * Fraction(b[j]) for j in range(i + 1)] for i in range(n + 1)]
+    want = np.array([float(sum(((-1) ** (i - j)) * x for j, x in enumerate(row)))
+                     for i, row in enumerate(terms)])
+    scale = np.array([float(sum(abs(x) for x in row)) for row in terms])
+    assert (np.abs(C.bernstein_to_power(b)[:, 0] - want) <= 1e-15 * scale).all()
+    np.testing.assert_allclose(C.bernstein_basis(60, [0.5])[0],
+                               [comb(60, k) / 2.0**60 for k in range(61)], rtol=1e-15, atol=0)
+    # a degree of 100,000 built a 10^10-entry table in Python (hours); refused at once now,
+    # and so is an overflowing conversion back (it returned inf and nan)
+    with pytest.raises(ValueError, match="degree 100000 is above 1000"):
+        C.power_to_bernstein(np.ones(100001))
+    with pytest.raises(ValueError, match="degree 700.*overflow"):
+        C.bernstein_to_power(np.ones(701))
+
+
 def test_rational_bezier_derivatives_match_geomdl():
     rng = np.random.default_rng(5)
     P = rng.normal(size=(5, 3))

@@ -6,7 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "lisse/core/interrupt.hpp"
 #include "lisse/curves/geometry.hpp"
+#include "lisse/curves/normalise.hpp"
 #include "parallel.hpp"
 
 namespace lisse::curves {
@@ -93,16 +95,21 @@ void legendreIntegral(const double* c, double x, double& integral, double& value
 
 }  // namespace
 
-ArcLengthTable arcLengthTable(const Curve& c, double tolerance, size_t maxPieces) {
+ArcLengthTable arcLengthTable(const Curve& original, double tolerance, size_t maxPieces) {
   if (!(tolerance > 0))
     throw std::invalid_argument("tolerance must be > 0, got " + std::to_string(tolerance));
   tolerance = std::max(tolerance, kMinRelativeTolerance);
+  // Measured in the curve's own frame (normalise.hpp): coincident control points then have a
+  // speed of exactly 0, and coordinates near 1e300 or in denormals neither overflow nor vanish.
+  const Normalisation frame = normalisationOf({&original});
+  const Curve c = normalised(original, frame);
   CurveEvaluator e(c);
   std::vector<double> d(2 * static_cast<size_t>(c.dim));
   const std::vector<double> br = c.breaks();
   std::vector<Piece> todo;
   double total = 0.0;
   for (size_t i = 0; i + 1 < br.size(); ++i) {
+    if ((i & 1023) == 0) core::pollInterrupt();
     todo.push_back(integrate(e, br[i], br[i + 1], d));
     total += todo.back().length;
   }
@@ -110,6 +117,7 @@ ArcLengthTable arcLengthTable(const Curve& c, double tolerance, size_t maxPieces
   std::reverse(todo.begin(), todo.end());  // a stack, leftmost piece on top
   std::vector<Piece> done;
   while (!todo.empty()) {
+    if ((done.size() & 1023) == 0) core::pollInterrupt();
     const Piece p = todo.back();
     todo.pop_back();
     const double mid = (p.a + p.b) / 2;
@@ -133,6 +141,9 @@ ArcLengthTable arcLengthTable(const Curve& c, double tolerance, size_t maxPieces
     }
   }
   const GaussLegendre& g = gl();
+  const double scale = frame.scale;  // lengths and speeds back to the caller's units
+  if (!std::isfinite(total * scale))
+    throw std::overflow_error("length: the arc length exceeds the largest double");
   ArcLengthTable t;
   t.edges.push_back(br.front());
   t.cumulative.push_back(0.0);
@@ -141,11 +152,11 @@ ArcLengthTable arcLengthTable(const Curve& c, double tolerance, size_t maxPieces
   for (size_t i = 0; i < done.size(); ++i) {
     acc += done[i].length;
     t.edges.push_back(done[i].b);
-    t.cumulative.push_back(acc);
+    t.cumulative.push_back(acc * scale);
     for (int j = 0; j < kNodes; ++j) {
       double cj = 0.0;
       for (int k = 0; k < kNodes; ++k) cj += g.toLegendre[j][k] * done[i].speed[k];
-      t.legendre[i * kNodes + j] = cj;
+      t.legendre[i * kNodes + j] = cj * scale;
     }
   }
   return t;

@@ -5,9 +5,11 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "lisse/core/interrupt.hpp"
 #include "bezier_detail.hpp"
 #include "lisse/curves/bspline.hpp"
 #include "lisse/curves/geometry.hpp"
+#include "lisse/curves/normalise.hpp"
 #include "lisse/curves/knots.hpp"
 #include "parallel.hpp"
 #include "piece_evaluator.hpp"
@@ -146,7 +148,10 @@ SampleTable sampleCurve(const Curve& c, size_t S) {
   tab.ts[count - 1] = br.back();
   {
     CurveEvaluator e(c);
-    for (size_t i = 0; i < count; ++i) e.point(tab.ts[i], &tab.ps[i * d]);
+    for (size_t i = 0; i < count; ++i) {
+      if ((i & 0xffff) == 0) core::pollInterrupt();  // the table of a long spline takes a while
+      e.point(tab.ts[i], &tab.ps[i * d]);
+    }
   }
   // Each sample interval's deviation from its chord: the largest distance of the Bézier control
   // points of the curve over the interval from the segment between its end samples. The curve
@@ -157,6 +162,7 @@ SampleTable sampleCurve(const Curve& c, size_t S) {
   {
     std::vector<double> h, P(static_cast<size_t>(n + 1) * d);
     for (size_t i = 0; i < pieces; ++i) {
+      if ((i & 1023) == 0) core::pollInterrupt();
       const std::vector<double> h0 = bz[i].homogeneous();
       for (size_t k = 0; k < S; ++k) {
         h = h0;
@@ -186,6 +192,7 @@ SampleTable sampleCurve(const Curve& c, size_t S) {
   tab.runC.assign(pieces * d * 4, 0.0), tab.runH.assign(pieces * d * 4, -1e300);
   std::vector<double> h, pieceLo(d), pieceHi(d);
   for (size_t i = 0; i < pieces; ++i) {
+    if ((i & 1023) == 0) core::pollInterrupt();
     const std::vector<double> h0 = bz[i].homogeneous();
     std::fill(pieceLo.begin(), pieceLo.end(), INFINITY);
     std::fill(pieceHi.begin(), pieceHi.end(), -INFINITY);
@@ -257,15 +264,45 @@ double closestParameterFrom(CurveEvaluator& e, const double* q, double t, int it
   return footFrom(e, c.dim, c.lo(), c.hi(), q, t, iterations);
 }
 
-ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int samplesPerPiece,
-                            int seeds, int iterations) {
-  const int d = c.dim;
+namespace {
+ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, int samplesPerPiece,
+                                   int seeds, int iterations);
+}  // namespace
+
+ClosestPoints closestPoints(const Curve& original, const double* query, size_t K,
+                            int samplesPerPiece, int seeds, int iterations) {
+  const int d = original.dim;
   for (size_t i = 0; i < K * d; ++i)
-    if (!std::isfinite(q[i])) {
+    if (!std::isfinite(query[i])) {
       std::ostringstream s;
       s << "points[" << i / d << "] is not finite";
       throw std::invalid_argument(s.str());
     }
+  // In the curve's own frame (normalise.hpp): squared distances of a curve and queries near
+  // 1e300, or in denormals, neither overflow nor vanish. A query so far from the curve (over
+  // 1e150 times its size) that its squared distance overflows even there is refused.
+  const Normalisation frame = normalisationOf({&original});
+  const Curve c = normalised(original, frame);
+  std::vector<double> q(query, query + K * d);
+  toFrame(frame, q.data(), K);
+  for (size_t i = 0; i < K * d; ++i)
+    if (!(std::abs(q[i]) <= 1e150)) {
+      std::ostringstream s;
+      s << "points[" << i / d << "] is more than 1e150 times the curve's size away from it: "
+        << "its squared distance overflows";
+      throw std::invalid_argument(s.str());
+    }
+  ClosestPoints out = closestPointsInFrame(c, q.data(), K, samplesPerPiece, seeds, iterations);
+  for (size_t i = 0; i < out.point.size(); ++i)
+    out.point[i] = frame.origin[i % d] + frame.scale * out.point[i];
+  for (double& x : out.distance) x *= frame.scale;
+  return out;
+}
+
+namespace {
+ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, int samplesPerPiece,
+                                   int seeds, int iterations) {
+  const int d = c.dim;
   if (samplesPerPiece < 1 || samplesPerPiece > 1 << 20)
     throw std::invalid_argument("samples_per_piece must be in [1, 2^20]");
   if (seeds < 1) throw std::invalid_argument("seeds must be >= 1");
@@ -295,6 +332,7 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
       std::vector<std::pair<double, size_t>> minima;  // (squared distance, sample)
       std::vector<size_t> scanned;                    // runs whose samples were measured
       for (size_t k = b; k < e; ++k) {
+        if ((k & 15) == 0) core::pollInterrupt();  // a query scans every piece of a long spline
         const double* x = q + k * d;
         auto dist2 = [&](size_t i) {
           if (stamp[i] != k + 1) d2[i] = squaredDistance(&ps[i * d], x, d), stamp[i] = k + 1;
@@ -412,6 +450,7 @@ ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int sampl
     queries(std::integral_constant<int, 0>{});
   return out;
 }
+}  // namespace
 
 void polylineDistance(const double* q, size_t K, const double* P, size_t M, int d, double* out) {
   if (M == 0) throw std::invalid_argument("polyline: expected at least one point");

@@ -1,5 +1,7 @@
 // Curve-curve intersection by subdivision + Gauss-Newton, with overlap detection.
+#include "lisse/core/interrupt.hpp"
 #include "lisse/curves/intersect.hpp"
+#include "lisse/curves/normalise.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -213,13 +215,35 @@ struct Problem {
     pb.trim(piecesB);
     std::vector<Pair> stack;
     stack.reserve(64);
-    for (size_t x = 0; x < piecesA; ++x)
-      for (size_t y = 0; y < piecesB; ++y) stack.push_back({x, y, 0});
+    // The pairs of the curves' own pieces whose boxes meet, found by sweeping b's pieces in
+    // order of their boxes' first coordinate: listing all piecesA * piecesB pairs first took
+    // 10 GB for two splines of 20,000 pieces. In (x, y) order, as the full list had them; the
+    // pairs pruned here count as processed, as popping them would have.
+    std::vector<size_t> byLow(piecesB);
+    for (size_t y = 0; y < piecesB; ++y) byLow[y] = y;
+    auto low = [&](size_t y) { return pb.box[2 * y * pb.d]; };
+    std::sort(byLow.begin(), byLow.end(), [&](size_t u, size_t v) { return low(u) < low(v); });
     size_t processed = 0;
+    for (size_t x = 0; x < piecesA; ++x) {
+      if ((x & 255) == 0) core::pollInterrupt();
+      const size_t before = stack.size();
+      const double high = pa.box[2 * x * pa.d + 1] + slack;
+      for (size_t k = 0; k < piecesB && low(byLow[k]) <= high; ++k)
+        if (!boxesApart(pa, x, pb, byLow[k], slack)) stack.push_back({x, byLow[k], 0});
+      std::sort(stack.begin() + before, stack.end(), [](const Pair& u, const Pair& v) { return u.y < v.y; });
+      processed += piecesB - (stack.size() - before);
+      if (stack.size() > maxPairs) {
+        std::ostringstream s;
+        s << "intersect: more than max_pairs = " << maxPairs << " pairs of the curves' pieces "
+          << "have overlapping boxes; raise max_pairs";
+        throw std::length_error(s.str());
+      }
+    }
     while (!stack.empty()) {
       const Pair pr = stack.back();
       stack.pop_back();
       if (++processed > budget) return false;
+      if ((processed & 4095) == 0) core::pollInterrupt();
       if (apart(pr.x, pr.y, slack)) continue;
       const Pool::Info &ix = pa.info[pr.x], &iy = pb.info[pr.y];
       if (std::any_of(overlaps.begin(), overlaps.end(), [&](const Overlap& o) {
@@ -400,9 +424,27 @@ struct Problem {
 
 }  // namespace
 
+namespace {
+Intersections intersectInFrame(const Curve& a, const Curve& b, double tolerance, int maxDepth,
+                               size_t maxPairs);
+}  // namespace
+
 Intersections intersect(const Curve& a, const Curve& b, double tolerance, int maxDepth,
                         size_t maxPairs) {
   if (a.dim != b.dim) throw std::invalid_argument("intersect: curves of different dimensions");
+  // Both curves in one frame (normalise.hpp): near 1e300 the squared distances of the Newton
+  // step overflowed and every intersection was lost; in denormals they vanished.
+  const Normalisation frame = normalisationOf({&a, &b});
+  Intersections out = intersectInFrame(normalised(a, frame), normalised(b, frame), tolerance,
+                                       maxDepth, maxPairs);
+  for (size_t i = 0; i < out.points.size(); ++i)
+    out.points[i] = frame.origin[i % a.dim] + frame.scale * out.points[i];
+  return out;
+}
+
+namespace {
+Intersections intersectInFrame(const Curve& a, const Curve& b, double tolerance, int maxDepth,
+                               size_t maxPairs) {
   if (!(tolerance > 0 && tolerance < 1))
     throw std::invalid_argument("tolerance must be in (0, 1), got " + std::to_string(tolerance));
   if (maxDepth < 0 || maxDepth > 200) throw std::invalid_argument("max_depth must be in [0, 200]");
@@ -437,5 +479,6 @@ Intersections intersect(const Curve& a, const Curve& b, double tolerance, int ma
   }
   return out;
 }
+}  // namespace
 
 }  // namespace lisse::curves

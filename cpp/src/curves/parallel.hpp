@@ -6,18 +6,25 @@
 
 #include <cstddef>
 
+#include "lisse/core/interrupt.hpp"
+
 namespace lisse::curves::detail {
 
 constexpr size_t kGrain = 16384;
 
+// Ctrl-C is polled before each chunk (core/interrupt.hpp); kernels whose items are costly poll
+// inside as well.
 template <class F>
 void parallelChunks(size_t n, F&& f) {
+  core::pollInterrupt();
   if (n < 2 * kGrain) {
     f(size_t(0), n);
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kGrain),
-                    [&](const tbb::blocked_range<size_t>& r) { f(r.begin(), r.end()); });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kGrain), [&](const tbb::blocked_range<size_t>& r) {
+    core::pollInterrupt();
+    f(r.begin(), r.end());
+  });
 }
 
 }  // namespace lisse::curves::detail

@@ -7,6 +7,7 @@ list(APPEND LISSE_CORE_SOURCES
   curves/bspline.cpp
   curves/bspline_surface.cpp
   curves/curve.cpp
+  curves/normalise.cpp
   curves/knot_insertion.cpp
   curves/degree.cpp
   curves/interpolate.cpp

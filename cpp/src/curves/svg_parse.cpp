@@ -1,6 +1,7 @@
 // SVG path data parser: a byte scanner with positions, and endpoint arcs as rational quadratics.
 #include <charconv>
 #include <cmath>
+#include <sstream>
 #include <cstdio>
 #include <optional>
 
@@ -137,18 +138,39 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
   const double phi = deg * pi / 180, c = std::cos(phi), s = std::sin(phi);
   const glm::dvec2 h = (p0 - p1) / 2.0;
   const double x1 = c * h.x + s * h.y, y1 = -s * h.x + c * h.y;
-  const double lam = x1 * x1 / (rx * rx) + y1 * y1 / (ry * ry);
+  // In ratios to the radii (F.6.5's rx^2 ry^2 products overflowed for radii near 1e300, giving
+  // the chord's midpoint as the centre, and for radii near 1e-300 the scale-up was inf):
+  // lam = (x1/rx)^2 + (y1/ry)^2 and coef^2 = (rx^2 ry^2 - rx^2 y1^2 - ry^2 x1^2) / (rx^2 y1^2 +
+  // ry^2 x1^2) = (1 - lam) / lam.
+  const double root = std::hypot(x1 / rx, y1 / ry);  // sqrt(lam)
   double coef = 0.0;
-  if (lam >= 1) {  // radii too small: scaled up, the centre is the chord's midpoint exactly
-    rx *= std::sqrt(lam);
-    ry *= std::sqrt(lam);
+  if (root >= 1) {  // radii too small: scaled up, the centre is the chord's midpoint exactly
+    rx *= root;
+    ry *= root;
   } else {
-    const double num = rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1;
-    const double den = rx * rx * y1 * y1 + ry * ry * x1 * x1;
-    coef = den > 0 ? std::sqrt(std::max(0.0, num / den)) : 0.0;
+    if (!(root > 0) && !large) {  // the chord vanishes next to the radii: the arc is the chord
+      out.segment(SvgSegment::Line, {p0, p1});
+      return;
+    }
+    coef = std::sqrt(std::max(0.0, (1 - root) * (1 + root)) ) / root;
   }
   if (large == sweep) coef = -coef;
-  const double cxp = coef * rx * y1 / ry, cyp = -coef * ry * x1 / rx;
+  // (coef == 0: the scaled-up case, centre exactly the midpoint, also when the radii overflowed)
+  const double cxp = coef == 0 ? 0.0 : coef * (y1 / ry) * rx;
+  const double cyp = coef == 0 ? 0.0 : -coef * (x1 / rx) * ry;
+  // A centre beyond doubles: a short arc is its chord; a large one goes around that centre,
+  // beyond doubles too, and is refused.
+  if (!std::isfinite(cxp) || !std::isfinite(cyp)) {
+    if (large) {
+      std::ostringstream m;
+      m.precision(17);
+      m << "SVG arc: a large arc of radii " << rx << ", " << ry << " from (" << p0.x << ", " << p0.y
+        << ") to (" << p1.x << ", " << p1.y << ") goes around a centre beyond the range of doubles";
+      throw std::domain_error(m.str());
+    }
+    out.segment(SvgSegment::Line, {p0, p1});
+    return;
+  }
   const glm::dvec2 center(c * cxp - s * cyp + (p0.x + p1.x) / 2, s * cxp + c * cyp + (p0.y + p1.y) / 2);
   const double t1 = std::atan2((y1 - cyp) / ry, (x1 - cxp) / rx);
   const double t2 = std::atan2((-y1 - cyp) / ry, (-x1 - cxp) / rx);
@@ -157,6 +179,9 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
     dt += 2 * pi;
   else if (!sweep && dt > 0)
     dt -= 2 * pi;
+  // A large arc on radii so big next to the chord that t1 and t2 round to one angle: all but
+  // an unresolvable sliver of the full turn (it was dropped, leaving the chord).
+  if (large && std::abs(dt) < pi / 2) dt = sweep ? 2 * pi : -2 * pi;
   const int k = std::max(1, static_cast<int>(std::ceil(std::abs(dt) / (pi / 2) - 1e-12)));
   const double step = dt / k;
   const glm::dmat2 M(c * rx, s * rx, -s * ry, c * ry);  // columns: the ellipse's axes
@@ -164,7 +189,10 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
   for (int i = 0; i < k; ++i) {
     const double a = t1 + i * step;
     const glm::dvec2 q0 = i == 0 ? p0 : on(a, 1.0);
-    const glm::dvec2 q1 = on(a + step / 2, 1.0 / std::cos(step / 2));
+    // The tangents' intersection, from the piece's start rather than from the centre
+    // (centre + M (cos, sin)(a + step/2) / cos(step/2), the same point): for radii near 1e300
+    // the centre is 1e300 away and the difference lost every digit of a short arc.
+    const glm::dvec2 q1 = q0 + M * glm::dvec2(-std::sin(a), std::cos(a)) * std::tan(step / 2);
     const glm::dvec2 q2 = i == k - 1 ? p1 : on(a + step, 1.0);
     out.segment(SvgSegment::ArcPiece, {q0, q1, q2}, std::cos(step / 2),
                 glm::dvec4(rx, ry, phiDeg, sweep ? 1.0 : 0.0));
@@ -180,7 +208,8 @@ SvgSyntaxError::SvgSyntaxError(size_t pos, const std::string& what)
 SvgPath parseSvgPath(std::string_view d) {
   Scanner sc(d);
   Builder out;
-  bool open = false;  // a subpath is being built
+  bool open = false;    // a subpath is being built
+  bool closed = false;  // the last subpath ended with Z
   glm::dvec2 cur(0.0), start(0.0), prevCtrl(0.0);
   char prevCmd = 0, cmd = 0;
   while (!sc.done()) {
@@ -195,13 +224,21 @@ SvgPath parseSvgPath(std::string_view d) {
     } else if (!sc.peekNumber()) {
       sc.fail(sc.i, "unknown command " + sc.found(sc.i));
     }  // else: implicit repetition of cmd
-    if (!open && cmd != 'M' && cmd != 'm') sc.fail(sc.i - 1, "path data must start with a move (M or m)");
+    if (!open && cmd != 'M' && cmd != 'm') {
+      // After Z any other command starts the next subpath at the closed one's start (SVG 1.1,
+      // 8.3.3: "the next subpath starts at the same initial point as the current subpath").
+      if (!closed) sc.fail(sc.i - 1, "path data must start with a move (M or m)");
+      if (cmd == 'Z' || cmd == 'z') continue;  // Z after Z: nothing to close
+      out.openSubpath(start);
+      open = true;
+    }
     const char C = static_cast<char>(std::toupper(static_cast<unsigned char>(cmd)));
     const bool rel = cmd >= 'a';
     if (C == 'Z') {
       if (cur != start) out.segment(SvgSegment::Line, {cur, start}, 1.0, glm::dvec4(0.0), true);
       out.endSubpath(true);
       open = false;
+      closed = true;
       cur = start;
       prevCmd = 'Z';
       continue;
