@@ -82,6 +82,7 @@ void bindRegionTree(nb::module_& m) {
                 throw std::invalid_argument("image: expected 2^k cells on every axis");
             if (box.size() != static_cast<size_t>(2 * dims))
               throw std::invalid_argument("box: expected " + std::to_string(2 * dims) + " numbers");
+            InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
             nb::gil_scoped_release r;
             return RegionTree::fromImage(image.data(), dims, static_cast<int64_t>(image.shape(0)),
                                          bintree ? TreeKind::Bintree : TreeKind::Quadtree,
@@ -131,6 +132,7 @@ void bindRegionTree(nb::module_& m) {
              const size_t n = p.shape(0);
              std::vector<int8_t> out(n);
              {
+               InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
                nb::gil_scoped_release r;
                t.classify(p.data(), n, out.data());
              }
@@ -184,6 +186,7 @@ void bindImplicit(nb::module_& root) {
              size_t n = rowsOf(p, t, "points");
              std::vector<double> out(n);
              {
+               InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
                nb::gil_scoped_release r;
                evalPoints(t, p.data(), n, out.data());
              }
@@ -196,6 +199,7 @@ void bindImplicit(nb::module_& root) {
              size_t d = static_cast<size_t>(t.dims());
              std::vector<double> v(n), g(n * d);
              {
+               InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
                nb::gil_scoped_release r;
                evalGradients(t, p.data(), n, v.data(), g.data());
              }
@@ -209,6 +213,7 @@ void bindImplicit(nb::module_& root) {
              std::vector<double> a(n), b(n);
              std::vector<uint8_t> f(n);
              {
+               InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
                nb::gil_scoped_release r;
                evalIntervals(t, lo.data(), hi.data(), n, a.data(), b.data(), f.data(), nullptr,
                              rounded);
@@ -225,6 +230,7 @@ void bindImplicit(nb::module_& root) {
              if (rowsOf(hi, t, "hi") != n) throw std::invalid_argument("hi: shape differs from lo");
              std::vector<double> a(n), b(n);
              {
+               InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
                nb::gil_scoped_release r;
                evalAffine(t, lo.data(), hi.data(), n, a.data(), b.data(), rounded);
              }
@@ -239,6 +245,7 @@ void bindImplicit(nb::module_& root) {
              const Oracle o = oracleFromName(oracle);
              std::vector<double> a(n), b(n);
              {
+               InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
                nb::gil_scoped_release r;
                enclose(t, lo.data(), hi.data(), n, o, a.data(), b.data(), nullptr, rounded);
              }
@@ -255,6 +262,7 @@ void bindImplicit(nb::module_& root) {
              std::vector<double> v(2 * n), g(2 * n * d), h(order == 2 ? 2 * n * d * d : 0);
              std::vector<uint8_t> f(n);
              {
+               InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
                nb::gil_scoped_release r;
                evalIntervalDerivatives(t, lo.data(), hi.data(), n, order, v.data(), g.data(),
                                        h.empty() ? nullptr : h.data(), f.data(), nullptr,
@@ -291,6 +299,7 @@ void bindImplicit(nb::module_& root) {
         const size_t m = points.shape(0);
         std::vector<uint8_t> in(m);
         {
+          InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
           nb::gil_scoped_release r;
           pointInPolygon(polygon.data(), polygon.shape(0), points.data(), m, in.data());
         }
@@ -416,6 +425,7 @@ void bindImplicit(nb::module_& root) {
         d["leaf_clauses_per_point"] =
             r.leafPoints ? double(r.leafPointClauses) / double(r.leafPoints) : 0.0;
         {
+          InterruptScope interruptible;  // Ctrl-C: KeyboardInterrupt
           nb::gil_scoped_release rel;
           mesh = surfaceMesh(std::move(r));
         }

@@ -9,6 +9,8 @@
 #include <algorithm>
 
 #include "arrays.hpp"
+#include "interrupt.hpp"
+#include "lisse/core/interrupt.hpp"
 #include "lisse/core/options.hpp"
 #include "lisse/mesh/crease_angle.hpp"
 #include "lisse/mesh/crease_chains.hpp"
@@ -42,14 +44,29 @@ std::optional<std::string> word(const std::optional<Enum>& v) {
   return toString(*v);
 }
 
+// toVector in blocks, polling Ctrl-C: copying the arrays of tens of millions of faces takes
+// most of a second.
+template <class T>
+std::vector<T> copyPolling(const CArray<T>& a) {
+  constexpr size_t block = size_t(1) << 22;
+  std::vector<T> out;
+  out.reserve(a.size());
+  for (size_t i = 0; i < a.size(); i += block) {
+    core::pollInterrupt();
+    out.insert(out.end(), a.data() + i, a.data() + std::min(a.size(), i + block));
+  }
+  return out;
+}
+
 Mesh construct(nb::handle points, nb::handle faces, nb::handle faceSizes, nb::handle faceVertices) {
   nb::tuple arrays = nb::borrow<nb::tuple>(nb::module_::import_("lisse._validate")
                          .attr("mesh_arrays")(points, faces, faceSizes, faceVertices));
   auto p = nb::cast<CArray<double>>(arrays[0]);
   auto s = nb::cast<CArray<int32_t>>(arrays[1]);
   auto v = nb::cast<CArray<int32_t>>(arrays[2]);
+  InterruptScope interruptible;  // numbering the edges of millions of faces takes seconds
   nb::gil_scoped_release release;
-  return Mesh(toVector(p), toVector(s), toVector(v));
+  return Mesh(copyPolling(p), copyPolling(s), copyPolling(v));
 }
 
 // Pickle state: the arrays of the public constructor plus what a Mesh carries beyond them,
@@ -118,8 +135,9 @@ void bindMesh(nb::module_& root) {
       [](CArray<double> corners, double tolerance) {
         WeldResult r;
         {
-          std::vector<double> c = toVector(corners);
+          InterruptScope interruptible;  // Ctrl-C: welding millions of corners takes seconds
           nb::gil_scoped_release release;
+          std::vector<double> c = copyPolling(corners);
           r = weldCorners(c, tolerance);
         }
         const size_t nv = r.points.size() / 3, nc = r.faceVertices.size();

@@ -30,6 +30,8 @@ class InterruptScope {
     // hand it to Python as if it had arrived now, so it raises KeyboardInterrupt at the next
     // bytecode instead of being lost. When Interrupted is unwinding the call it is raised already.
     if (core::interruptRequested() && std::uncaught_exceptions() == 0) PyErr_SetInterrupt();
+    // The request is handed over: a later call outside any scope must not see it and stop.
+    core::clearInterrupt();
   }
   InterruptScope(const InterruptScope&) = delete;
   InterruptScope& operator=(const InterruptScope&) = delete;

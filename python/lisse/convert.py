@@ -72,17 +72,18 @@ def to_pyvista(mesh):
 
 
 def from_pyvista(poly) -> "_lisse.mesh.Mesh":
-    """A Mesh from pyvista.PolyData polygons."""
-    faces = np.asarray(poly.faces)
-    sizes, verts, i = [], [], 0
-    while i < faces.size:
-        k = int(faces[i])
-        sizes.append(k)
-        verts.append(faces[i + 1:i + 1 + k])
-        i += k + 1
-    fv = np.concatenate(verts) if verts else np.zeros(0, np.int32)
-    return _lisse.mesh.Mesh(np.asarray(poly.points, dtype=np.float64), face_sizes=np.array(sizes, np.int32),
-                       face_vertices=fv)
+    """A Mesh from pyvista.PolyData polygons (its vtkCellArray's offsets and connectivity,
+    read as arrays)."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    if not callable(getattr(poly, "GetPolys", None)):
+        raise TypeError(f"poly: expected a pyvista.PolyData, got {type(poly).__name__}")
+    cells = poly.GetPolys()
+    offsets = vtk_to_numpy(cells.GetOffsetsArray()).astype(np.int64)
+    fv = vtk_to_numpy(cells.GetConnectivityArray())
+    return _lisse.mesh.Mesh(np.asarray(poly.points, dtype=np.float64),
+                            face_sizes=np.diff(offsets).astype(np.int32),
+                            face_vertices=fv.astype(np.int64))
 
 
 def to_trimesh(mesh):

@@ -32,11 +32,15 @@ def grid(nx: int = 3, ny: int = 3, size: float = 1.0) -> "_lisse.mesh.Mesh":
     """Open nx x ny grid of quads in the z = 0 plane."""
     nx, ny = count_argument(nx, "nx", 1), count_argument(ny, "ny", 1)
     check_elements((nx + 1) * (ny + 1), f"grid: {nx} x {ny} quads", _FACE_BYTES)
-    xs, ys = np.meshgrid(np.linspace(0, size, nx + 1), np.linspace(0, size, ny + 1))
-    p = np.column_stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)])
-    i, j = np.meshgrid(np.arange(nx), np.arange(ny))
-    a = (j * (nx + 1) + i).ravel()
-    return _lisse.mesh.Mesh(p, np.column_stack([a, a + 1, a + nx + 2, a + nx + 1]))
+    # int32 indices built by broadcasting, without (F,)-sized int64 temporaries: 30 million
+    # quads take a few numpy passes, each short enough for Ctrl-C between them
+    p = np.zeros(((ny + 1), (nx + 1), 3))
+    p[:, :, 0] = np.linspace(0, size, nx + 1)[None, :]
+    p[:, :, 1] = np.linspace(0, size, ny + 1)[:, None]
+    a = (np.arange(ny, dtype=np.int32)[:, None] * np.int32(nx + 1)
+         + np.arange(nx, dtype=np.int32)[None, :]).reshape(-1, 1)
+    corners = np.array([0, 1, nx + 2, nx + 1], np.int32)
+    return _lisse.mesh.Mesh(p.reshape(-1, 3), a + corners)
 
 
 def torus(nu: int = 32, nv: int = 16, major: float = 1.0, minor: float = 0.3,
@@ -82,33 +86,38 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.mesh
     if prof.ndim != 2 or prof.shape[1] != 2 or not np.isfinite(prof).all():
         raise ValueError(f"profile: expected finite (radius, z) pairs, got shape {prof.shape}")
     check_elements(len(prof) * segments, f"revolution: {segments} segments", _FACE_BYTES)
+    # one ring of `segments` points per profile point, or one pole point where the radius is 0;
+    # whole rings and bands at a time (no Python loop over the profile)
     a = np.arange(segments) * 2 * np.pi / segments
-    # one ring of points per profile point (a pole: one point), whole rings at a time
-    rings, ring_ids, count = [], [], 0
-    for r, z in prof:
-        ring = np.array([[0.0, 0.0, z]]) if r == 0 else \
-            np.column_stack([r * np.cos(a), r * np.sin(a), np.full(segments, z)])
-        rings.append(ring)
-        ring_ids.append(np.arange(count, count + len(ring)))
-        count += len(ring)
+    pole = prof[:, 0] == 0
+    ring_size = np.where(pole, 1, segments)
+    first = np.concatenate([[0], np.cumsum(ring_size)[:-1]])
+    ring_of = np.repeat(np.arange(len(prof)), ring_size)
+    k_of = np.arange(ring_of.size) - first[ring_of]
+    r, z = prof[ring_of, 0], prof[ring_of, 1]
+    points = np.column_stack([r * np.cos(a[k_of]), r * np.sin(a[k_of]), z])
     k = np.arange(segments)
     k1 = (k + 1) % segments
-    sizes, verts = [], []
-    for lo, hi in zip(ring_ids[:-1], ring_ids[1:]):
-        if len(lo) == 1:
-            f = np.column_stack([np.full(segments, lo[0]), hi[k1], hi[k]])
-        elif len(hi) == 1:
-            f = np.column_stack([lo[k], lo[k1], np.full(segments, hi[0])])
-        else:
-            f = np.column_stack([lo[k], lo[k1], hi[k1], hi[k]])
-        sizes.append(np.full(segments, f.shape[1]))
-        verts.append(f.ravel())
-    m = _lisse.mesh.Mesh(np.vstack(rings), face_sizes=np.concatenate(sizes),
-                    face_vertices=np.concatenate(verts))
+
+    def index(ring, j):  # vertex j of ring `ring` (a pole ring has only its point 0)
+        return first[ring] + np.where(pole[ring], 0, j)
+
+    lo = np.repeat(np.arange(len(prof) - 1), segments)      # one face per band and segment
+    j, j1 = np.tile(k, len(prof) - 1), np.tile(k1, len(prof) - 1)
+    quad = np.column_stack([index(lo, j), index(lo, j1), index(lo + 1, j1), index(lo + 1, j)])
+    # a band at a pole is a fan of triangles: the quad's two corners on the pole are one vertex
+    keep = np.ones(quad.shape, bool)
+    keep[:, 0] &= ~pole[lo]            # lo pole: corners 0 and 1 coincide, keep corner 1
+    keep[:, 3] &= ~pole[lo + 1]        # hi pole: corners 2 and 3 coincide, keep corner 2
+    sizes = keep.sum(axis=1)
+    m = _lisse.mesh.Mesh(points, face_sizes=sizes, face_vertices=quad[keep])
     if ring_sharpness is not None:
-        for ids, s in zip(ring_ids, ring_sharpness):
-            if s > 0 and len(ids) > 1:
-                m.set_edge_sharpness(np.column_stack([ids, np.roll(ids, -1)]), s)
+        s = real_array(ring_sharpness, "ring_sharpness").ravel()[:len(prof)]
+        sharp = np.nonzero((s > 0) & ~pole[:len(s)])[0]
+        if len(sharp):
+            ids = first[sharp][:, None] + k
+            edges = np.stack([ids, np.roll(ids, -1, axis=1)], axis=-1).reshape(-1, 2)
+            m.set_edge_sharpness(edges, np.repeat(s[sharp], segments))
     return m
 
 
@@ -140,30 +149,22 @@ def umbilic_torus(segments: int = 48) -> "_lisse.mesh.Mesh":
             section.append(q * (1 - 0.45 * np.sin(np.pi * s)))
     section = 0.55 * np.array(section)
     n = len(section)
-    points = []
-    for i in range(segments):
-        phi = i * 2 * np.pi / segments
-        twist = phi / 3  # a third of a turn per revolution
-        c, s = np.cos(twist), np.sin(twist)
-        for x, y in section:
-            r = 1.0 + c * x - s * y
-            z = s * x + c * y
-            points.append([r * np.cos(phi), r * np.sin(phi), z])
-    faces = []
-    for i in range(segments):
-        i1 = (i + 1) % segments
-        # after a full turn the section has rotated by one third: index shift of n/3
-        shift = n // 3 if i1 == 0 else 0
-        for j in range(n):
-            j1 = (j + 1) % n
-            faces.append([i * n + j, i * n + j1, i1 * n + (j1 + shift) % n, i1 * n + (j + shift) % n])
-    m = _lisse.mesh.Mesh(np.array(points), faces)
-    crease = []
-    for i in range(segments):
-        i1 = (i + 1) % segments
-        shift = n // 3 if i1 == 0 else 0
-        for k in range(3):
-            j = k * per_side
-            crease.append([i * n + j, i1 * n + (j + shift) % n])
-    m.set_edge_sharpness(np.array(crease), 10.0)
+    # every cross-section at once: section i is turned by a third of its sweep angle
+    phi = np.arange(segments) * 2 * np.pi / segments
+    c, s = np.cos(phi / 3)[:, None], np.sin(phi / 3)[:, None]
+    x, y = section[:, 0][None, :], section[:, 1][None, :]
+    r, z = 1.0 + c * x - s * y, s * x + c * y
+    points = np.stack([r * np.cos(phi)[:, None], r * np.sin(phi)[:, None], z], axis=-1)
+    i = np.arange(segments)[:, None]
+    i1 = (i + 1) % segments
+    # after a full turn the section has rotated by one third: index shift of n/3
+    shift = np.where(i1 == 0, n // 3, 0)
+    j = np.arange(n)[None, :]
+    j1 = (j + 1) % n
+    faces = np.stack([i * n + j, i * n + j1, i1 * n + (j1 + shift) % n, i1 * n + (j + shift) % n],
+                     axis=-1).reshape(-1, 4)
+    m = _lisse.mesh.Mesh(points.reshape(-1, 3), faces)
+    jc = np.arange(3)[None, :] * per_side        # the three corners of the section
+    crease = np.stack([i * n + jc, i1 * n + (jc + shift) % n], axis=-1).reshape(-1, 2)
+    m.set_edge_sharpness(crease, 10.0)
     return m

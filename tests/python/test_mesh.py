@@ -184,6 +184,13 @@ def test_pyvista_conversion(cube):
     assert isinstance(poly, pv.PolyData) and poly.n_cells == 6
     back = lisse.Mesh.from_pyvista(poly)
     np.testing.assert_array_equal(back.face_vertices, cube.face_vertices)
+    # polygons of different sizes, given in VTK's legacy cell layout (size, indices...)
+    pts = np.random.default_rng(2).normal(size=(7, 3))
+    poly = pv.PolyData(pts, np.array([3, 0, 1, 2, 5, 2, 1, 3, 4, 5, 4, 5, 4, 6, 2]))
+    back = lisse.Mesh.from_pyvista(poly)
+    np.testing.assert_array_equal(back.face_sizes, [3, 5, 4])
+    np.testing.assert_array_equal(back.face_vertices, [0, 1, 2, 2, 1, 3, 4, 5, 5, 4, 6, 2])
+    np.testing.assert_array_equal(back.points, pts)
 
 
 def test_copy_is_deep(cube):

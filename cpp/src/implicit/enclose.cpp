@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "interval_ops.hpp"
+#include "lisse/core/interrupt.hpp"
 #include "lisse/implicit/eval.hpp"
 
 
@@ -101,6 +102,7 @@ void encloseImpl(const Tape& tape, const double* lo, const double* hi, size_t n,
   }
   UpwardScope scope(rounded);
   for (size_t p = 0; p < n; ++p) {
+    if ((p & 63) == 0) core::pollInterrupt();  // Ctrl-C (the rounding mode is restored)
     Iv nat, a, b;
     forms.box(lo + p * d, hi + p * d, mv, ty, &nat, &a, &b, choices ? choices + p * m : nullptr);
     Iv r = oracle == Oracle::MeanValue ? a : oracle == Oracle::Taylor ? b : meet(a, b);

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "interval_ops.hpp"
+#include "lisse/core/interrupt.hpp"
 #include "lisse/implicit/eval.hpp"
 
 #pragma STDC FENV_ACCESS ON
@@ -44,6 +45,7 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
   regs.resize(m * kLanes);
   fl.resize(m * kLanes);
   for (size_t base = 0; base < n; base += kLanes) {
+    core::pollInterrupt();  // Ctrl-C between blocks (a long expression on many points takes seconds)
     const size_t L = std::min(kLanes, n - base);
     for (size_t k = 0; k < m; ++k) {
       const Clause& c = cl[k];
@@ -229,6 +231,7 @@ void affineImpl(const Tape& tape, const double* lo, const double* hi, size_t n, 
   AfOps<R> ops{static_cast<int>(d)};
   std::vector<Af> regs(m);
   for (size_t p = 0; p < n; ++p) {
+    if ((p & 63) == 0) core::pollInterrupt();
     for (size_t k = 0; k < m; ++k) {
       const Clause& c = cl[k];
       Af& r = regs[k];

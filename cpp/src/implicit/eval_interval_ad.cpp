@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "interval_ops.hpp"
+#include "lisse/core/interrupt.hpp"
 #include "lisse/implicit/eval.hpp"
 
 
@@ -179,6 +180,7 @@ void derivativesImpl(const Tape& tape, const double* lo, const double* hi, size_
   thread_local std::vector<uint8_t> fl;
   regs.resize(m), fl.resize(m);
   for (size_t p = 0; p < n; ++p) {
+    if ((p & 63) == 0) core::pollInterrupt();  // Ctrl-C (a long expression on many boxes)
     for (size_t k = 0; k < m; ++k) {
       const Clause& c = cl[k];
       Jet& r = regs[k];

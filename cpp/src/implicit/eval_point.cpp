@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "lisse/core/interrupt.hpp"
 #include "lisse/implicit/eval.hpp"
 #include "point_ops.hpp"
 #include "tile_program.hpp"
@@ -96,6 +97,7 @@ void PointTiles::eval(const Tape& tape, const TileProgram& prog, const double* p
     if (cl[in[e]].op == Op::Const)
       std::fill(table_[S + e], table_[S + e] + T, tape.constValue()[cl[in[e]].a]);
   for (size_t base = 0; base < n; base += T) {
+    core::pollInterrupt();  // Ctrl-C between blocks (a long expression on many points takes seconds)
     const size_t L = std::min(T, n - base);
     for (size_t e = 0; e < in.size(); ++e) {  // variables: one column each
       const Clause& c = cl[in[e]];
@@ -115,6 +117,7 @@ void evalGradients(const Tape& tape, const double* points, size_t n, double* val
   const size_t m = cl.size(), d = static_cast<size_t>(tape.dims());
   std::vector<double> v(m), g(m * d);
   for (size_t p = 0; p < n; ++p) {
+    if ((p & 63) == 0) core::pollInterrupt();
     for (size_t k = 0; k < m; ++k) {
       const Clause& c = cl[k];
       double* gk = &g[k * d];

@@ -13,6 +13,7 @@ namespace lisse::implicit {
 
 void pointInPolygon(const double* v, size_t n, const double* p, size_t m, uint8_t* inside) {
   for (size_t q = 0; q < m; ++q) {
+    core::pollInterrupt();  // each query walks every edge: a million-edge polygon takes long
     const double tx = p[2 * q], ty = p[2 * q + 1];
     bool in = false;
     for (size_t i = 0, j = n - 1; i < n; j = i++) {

@@ -1,7 +1,10 @@
 #include "lisse/mesh/edges.hpp"
 
+#include <memory>
 #include <stdexcept>
 #include <utility>
+
+#include "lisse/core/interrupt.hpp"
 
 namespace lisse {
 
@@ -16,19 +19,23 @@ EdgeNumbering numberEdges(int32_t numVertices, const std::vector<int32_t>& faceO
   for (int32_t v : faceVertices) start[v + 1] += 2;
   for (int32_t v = 0; v < numVertices; ++v) start[v + 1] += start[v];
   std::vector<int64_t> fill(numVertices, 0);
-  std::vector<int32_t> slotEdge(2 * numCorners), slotOther(2 * numCorners);
+  // Left uninitialised (each slot is written before it is read): zero-filling gigabytes for a
+  // mesh of tens of millions of faces would take seconds no Ctrl-C poll could interrupt.
+  std::unique_ptr<int32_t[]> slotEdge(new int32_t[2 * numCorners]),
+      slotOther(new int32_t[2 * numCorners]);
   std::vector<int32_t> lastFace;  // per edge: the last face that used it
   lastFace.reserve(numCorners / 2 + 16);
 
   EdgeNumbering out;
   out.edgeVertices.reserve(numCorners + 32);
-  out.faceEdges.resize(numCorners);
+  out.faceEdges.reserve(numCorners);  // filled corner by corner, in order
   auto add = [&](int32_t v, int32_t e, int32_t other) {
     const int64_t s = start[v] + fill[v]++;
     slotEdge[s] = e;
     slotOther[s] = other;
   };
   for (int32_t f = 0; f < numFaces; ++f) {
+    if ((f & 0xffff) == 0) core::pollInterrupt();  // Ctrl-C on a mesh of millions of faces
     const int32_t begin = faceOffsets[f], end = faceOffsets[f + 1];
     for (int32_t c = begin; c < end; ++c) {
       const int32_t a = faceVertices[c], b = faceVertices[c + 1 < end ? c + 1 : begin];
@@ -38,7 +45,7 @@ EdgeNumbering numberEdges(int32_t numVertices, const std::vector<int32_t>& faceO
         // first edge on the pair (Far searches a's); the shorter list keeps a vertex of huge
         // valence (a fan of a million faces) from making this quadratic.
         const int32_t s = fill[a] <= fill[b] ? a : b, t = s == a ? b : a;
-        const int32_t* other = slotOther.data() + start[s];
+        const int32_t* other = slotOther.get() + start[s];
         for (int64_t i = 0, n = fill[s]; i < n; ++i)
           if (other[i] == t) {
             e = slotEdge[start[s] + i];
@@ -55,7 +62,7 @@ EdgeNumbering numberEdges(int32_t numVertices, const std::vector<int32_t>& faceO
         add(b, e, a);
       }
       lastFace[e] = f;
-      out.faceEdges[c] = e;
+      out.faceEdges.push_back(e);
     }
   }
   return out;

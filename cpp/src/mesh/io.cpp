@@ -290,6 +290,10 @@ bool hasTags(const MeshData& d) {
 MeshData readMesh(const std::string& path, std::vector<std::string>* warnings) {
   Format format = formatOf(path);
   std::string bytes = detail::readFile(path);
+  // A UTF-8 byte-order mark (Windows editors write one) would glue itself to the first keyword:
+  // OBJ then skipped its first "v" line as an unknown statement and numbered every vertex one
+  // off. Not for STL, whose binary header may begin with any bytes.
+  if (format != Format::Stl && bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) bytes.erase(0, 3);
   detail::Warnings warn(warnings);
   MeshData data;
   switch (format) {

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lisse/core/errors.hpp"
+#include "lisse/core/interrupt.hpp"
 #include "lisse/mesh/manifold.hpp"
 #include "lisse/mesh/openmesh.hpp"
 
@@ -18,11 +19,13 @@ void checkPoints(const std::vector<double>& points) {
   if (points.size() % 3 != 0)
     throw std::invalid_argument("points: expected shape (V, 3), got " +
                                 std::to_string(points.size()) + " values");
-  for (size_t i = 0; i < points.size(); ++i)
+  for (size_t i = 0; i < points.size(); ++i) {
+    if ((i & 0xfffff) == 0) core::pollInterrupt();  // Ctrl-C on a mesh of millions of faces
     if (!std::isfinite(points[i]))
       throw std::invalid_argument("points: vertex " + std::to_string(i / 3) +
                                   " has a non-finite coordinate (" + std::to_string(points[i]) +
                                   ")");
+  }
 }
 
 void checkSharpness(double s, const std::string& what) {
@@ -36,7 +39,8 @@ void checkFaceVertices(int32_t numVertices, const std::vector<int32_t>& faceOffs
   if (static_cast<size_t>(faceOffsets.back()) != faceVertices.size())
     throw std::invalid_argument("face_vertices: length does not match the sum of face_sizes");
   const int32_t numFaces = static_cast<int32_t>(faceOffsets.size()) - 1;
-  for (int32_t f = 0; f < numFaces; ++f)
+  for (int32_t f = 0; f < numFaces; ++f) {
+    if ((f & 0xfffff) == 0) core::pollInterrupt();
     for (int32_t c = faceOffsets[f]; c < faceOffsets[f + 1]; ++c) {
       const int32_t v = faceVertices[c];
       if (v < 0 || v >= numVertices)
@@ -44,6 +48,7 @@ void checkFaceVertices(int32_t numVertices, const std::vector<int32_t>& faceOffs
                                     std::to_string(v) + ", out of range [0, " +
                                     std::to_string(numVertices) + ")");
     }
+  }
 }
 
 }  // namespace
@@ -52,6 +57,7 @@ std::vector<int32_t> faceOffsetsOf(const std::vector<int32_t>& faceSizes) {
   std::vector<int32_t> offsets(faceSizes.size() + 1, 0);
   int64_t sum = 0;
   for (size_t f = 0; f < faceSizes.size(); ++f) {
+    if ((f & 0xfffff) == 0) core::pollInterrupt();
     if (faceSizes[f] < 3)
       throw std::invalid_argument("face " + std::to_string(f) + " has " +
                                   std::to_string(faceSizes[f]) + " vertices; at least 3 needed");

@@ -1,4 +1,5 @@
 // Soup welding: each corner joins the first kept point within the tolerance, else is kept.
+#include "lisse/core/interrupt.hpp"
 #include "lisse/mesh/weld.hpp"
 
 #include <algorithm>
@@ -66,6 +67,7 @@ WeldResult weldCorners(const std::vector<double>& corners, double tolerance) {
     std::unordered_map<Key, int32_t, KeyHash> seen;
     seen.reserve(n);
     for (size_t i = 0; i < n; ++i) {
+      if ((i & 0xffff) == 0) core::pollInterrupt();  // Ctrl-C on a soup of millions of corners
       const double* p = &corners[3 * i];
       auto [it, fresh] = seen.try_emplace(Key{{bits(p[0]), bits(p[1]), bits(p[2])}}, 0);
       if (fresh) it->second = keep(i);
@@ -82,6 +84,7 @@ WeldResult weldCorners(const std::vector<double>& corners, double tolerance) {
   std::vector<int32_t> nextInCell;                 // per kept point, -1 ends the list
   head.reserve(n);
   for (size_t i = 0; i < n; ++i) {
+    if ((i & 0xffff) == 0) core::pollInterrupt();
     const double* p = &corners[3 * i];
     uint64_t c[3] = {cellOf(p[0], cell), cellOf(p[1], cell), cellOf(p[2], cell)};
     int32_t best = -1;  // the lowest-numbered kept point in range: independent of visit order
