@@ -111,10 +111,25 @@ class Battery:
         env.pop("LISSE_MEMORY_LIMIT", None)
         self.proc = subprocess.Popen([sys.executable, __file__, "--worker"], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE, text=True, bufsize=1, env=env)
+        self.pending = b""
 
     def _readline(self, seconds):
-        ready, _, _ = select.select([self.proc.stdout], [], [], seconds)
-        return self.proc.stdout.readline() if ready else None
+        """The worker's next line ("" at its end), or None after `seconds` without one. Read
+        from the pipe itself: a buffered readline() took the "started" line and the result line
+        together when both had arrived, and select() then waited for a line already read (a fast
+        file's result was reported as a hang)."""
+        deadline = time.monotonic() + seconds
+        fd = self.proc.stdout.fileno()
+        while b"\n" not in self.pending:
+            ready, _, _ = select.select([fd], [], [], max(0.0, deadline - time.monotonic()))
+            if not ready:
+                return None
+            chunk = os.read(fd, 1 << 16)
+            if not chunk:
+                return ""
+            self.pending += chunk
+        line, self.pending = self.pending.split(b"\n", 1)
+        return line.decode() + "\n"
 
     def run(self, path) -> dict:
         if self.proc is None or self.proc.poll() is not None:
@@ -124,6 +139,11 @@ class Battery:
         started = self._readline(120)  # the worker's imports, once
         line = self._readline(STEP_SECONDS * len(STEPS) + 1) if started else None
         if not line:
+            if line == "":  # the pipe ended: the worker is exiting (reaped here, not seen running)
+                try:
+                    self.proc.wait(timeout=10)
+                except subprocess.TimeoutExpired:
+                    pass
             kind = "hang" if self.proc.poll() is None else f"crash (exit {self.proc.poll()})"
             self.proc.kill()
             self.proc.wait()
