@@ -1355,6 +1355,9 @@ struct FaceEvaluator {
   }
 };
 
+// The faces of one region of pass 2's shared levels (below): about 100 MB at most.
+constexpr size_t kRegionFaces = 4096;
+
 }  // namespace
 
 // evaluate() on the base level `given` (prepareEvaluationBase), or on its own when null.
@@ -1490,50 +1493,64 @@ static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options
     if (runs.empty()) return out;
   }
 
-  // Pass 2: the other faces. When they hold enough points, the one-rings of all of them are
-  // refined together as one region for the first levels (the same points as the face-by-face
-  // rings: every sub-face's one-ring lies inside), then deeper levels face by face.
-  std::vector<int32_t> seeds;
-  size_t irregularPoints = 0;
-  for (const Run& r : runs) {
-    seeds.push_back(faces[index(r.first)]);
-    irregularPoints += r.second - r.first;
-  }
-  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
-  std::vector<Stage> levels;
-  std::vector<int32_t> regionFace;  // run -> its face in the region
-  if (irregularPoints >= 4 * seeds.size()) {
-    levels.push_back(extractRegion(base, seeds, options));
-    levels[0].indexCorners();
-    const double budget = 16.0 * static_cast<double>(irregularPoints);
-    double next = 4.0 * levels[0].L.numFaces;
-    while (levels.size() < 4 && next <= budget) {
-      levels.push_back(refineStage(levels.back(), options));
-      next *= 4;
-    }
-    for (const Run& r : runs) {
-      const int32_t f = faces[index(r.first)];
-      regionFace.push_back(
-          static_cast<int32_t>(std::lower_bound(seeds.begin(), seeds.end(), f) - seeds.begin()));
-    }
-    ev.levels = &levels;
-  }
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, runs.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
-    for (size_t q = r.begin(); q < r.end(); ++q) {
-      core::pollInterrupt();
-      const auto [j0, e] = runs[q];
-      const int32_t f0 = faces[index(j0)];
-      std::vector<Item> items;
-      items.reserve(e - j0);
-      for (size_t j = j0; j < e; ++j) {
-        const size_t i = index(j);
-        items.push_back({i, uv[2 * i], uv[2 * i + 1]});
+  // Pass 2: the other faces, in batches of at most kRegionFaces faces (in face order, so that a
+  // batch is usually a patch of the surface). When a batch holds enough points, the one-rings of
+  // all its faces are refined together as one region for the first levels (the same points as
+  // the face-by-face rings: every sub-face's one-ring lies inside), then deeper levels face by
+  // face. A region's levels take about 200 bytes a face: at most 16 sub-faces per point and 128
+  // per face of the batch (where the batch's one-rings cover a large mesh, as in a soup, the
+  // deeper levels go face by face). In one region, 180,000 triangles of a grid took 1.9 GB for
+  // tessellate(4), 30,000 random triangles on 5,000 vertices 410 MB.
+  for (size_t b0 = 0; b0 < runs.size();) {
+    std::vector<int32_t> seeds;
+    size_t irregularPoints = 0, b1 = b0;
+    for (; b1 < runs.size(); ++b1) {
+      const int32_t f = faces[index(runs[b1].first)];
+      if (seeds.empty() || seeds.back() != f) {
+        if (seeds.size() == kRegionFaces) break;
+        seeds.push_back(f);
       }
-      if (ev.levels) ev.refine(levels[0], regionFace[q], base.L.faceLength(f0), 0, items, Affine{});
-      else ev.refine(base, f0, base.L.faceLength(f0), 0, items, Affine{});
-      if (progress) progress->advance(static_cast<int64_t>(e - j0));
+      irregularPoints += runs[b1].second - runs[b1].first;
     }
-  });
+    std::vector<Stage> levels;
+    std::vector<int32_t> regionFace;  // run - b0 -> its face in the region
+    ev.levels = nullptr;
+    if (irregularPoints >= 4 * seeds.size()) {
+      levels.push_back(extractRegion(base, seeds, options));
+      levels[0].indexCorners();
+      const double budget = std::min(16.0 * static_cast<double>(irregularPoints),
+                                     128.0 * static_cast<double>(seeds.size()));
+      double next = 4.0 * levels[0].L.numFaces;
+      while (levels.size() < 4 && next <= budget) {
+        levels.push_back(refineStage(levels.back(), options));
+        next *= 4;
+      }
+      for (size_t q = b0; q < b1; ++q) {
+        const int32_t f = faces[index(runs[q].first)];
+        regionFace.push_back(
+            static_cast<int32_t>(std::lower_bound(seeds.begin(), seeds.end(), f) - seeds.begin()));
+      }
+      ev.levels = &levels;
+    }
+    tbb::parallel_for(tbb::blocked_range<size_t>(b0, b1, 1), [&](const tbb::blocked_range<size_t>& r) {
+      for (size_t q = r.begin(); q < r.end(); ++q) {
+        core::pollInterrupt();
+        const auto [j0, e] = runs[q];
+        const int32_t f0 = faces[index(j0)];
+        std::vector<Item> items;
+        items.reserve(e - j0);
+        for (size_t j = j0; j < e; ++j) {
+          const size_t i = index(j);
+          items.push_back({i, uv[2 * i], uv[2 * i + 1]});
+        }
+        if (ev.levels) ev.refine(levels[0], regionFace[q - b0], base.L.faceLength(f0), 0, items, Affine{});
+        else ev.refine(base, f0, base.L.faceLength(f0), 0, items, Affine{});
+        if (progress) progress->advance(static_cast<int64_t>(e - j0));
+      }
+    });
+    b0 = b1;
+  }
+  ev.levels = nullptr;
   return out;
 }
 
