@@ -4,8 +4,11 @@
 // in (lisse.curves.Bezier, lisse.svg.Subpath); objects are made without their constructors'
 // validation (the arrays come from the C++ core), exactly as Bezier._trusted does, and their
 // arrays are views of the flat arrays.
+#include <algorithm>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "arrays.hpp"
 #include "lisse/curves/svg.hpp"
@@ -24,6 +27,18 @@ nb::object trustedBezier(nb::handle cls, nb::handle points, nb::handle weights) 
 }
 
 size_t length(nb::handle array) { return nb::len(array); }
+
+/// bool(value) and float(value) as Python computes them (a raised error stays raised).
+bool truthy(nb::handle value) {
+  const int t = PyObject_IsTrue(value.ptr());
+  if (t < 0) throw nb::python_error();
+  return t == 1;
+}
+double number(nb::handle value) {
+  const double v = PyFloat_AsDouble(value.ptr());
+  if (v == -1.0 && PyErr_Occurred()) throw nb::python_error();
+  return v;
+}
 
 }  // namespace
 
@@ -92,6 +107,72 @@ void bindCurveObjects(nb::module_& m) {
         },
         "bezier"_a, "subpath"_a, "arrays"_a,
         "Subpath objects (of Bezier segments) of a parsed path's flat arrays (svg_parse's dict).");
+
+  // The inverse of svg_subpaths, for a path built or edited as objects: the flat arrays
+  // (svg_parse's fields, in its order) of a list of Subpath objects of Bezier segments.
+  m.def("svg_pack",
+        [](nb::handle subpaths) {
+          nb::module_ np = nb::module_::import_("numpy");
+          nb::object contiguous = np.attr("ascontiguousarray"), f64 = np.attr("float64");
+          auto doubles = [&](nb::handle value) {  // np.ascontiguousarray(value, float), as C++
+            return nb::cast<CArray<double>>(contiguous(value, f64));
+          };
+          std::vector<int8_t> kind;
+          std::vector<double> points, weight, arc, starts;
+          std::vector<uint8_t> closing, closed;
+          std::vector<int64_t> offsets{0};
+          for (nb::handle sp : subpaths) {
+            const CArray<double> start = doubles(sp.attr("start"));
+            if (start.size() != 2)
+              throw std::invalid_argument("path: subpath " + std::to_string(closed.size()) +
+                                          " does not start at a 2-D point");
+            starts.insert(starts.end(), start.data(), start.data() + 2);
+            const bool isClosed = truthy(sp.attr("closed"));
+            closed.push_back(isClosed);
+            for (nb::handle s : sp.attr("segments")) {
+              const std::string at = std::to_string(kind.size());
+              if (kind.size() % 4096 == 0 && PyErr_CheckSignals() != 0) throw nb::python_error();
+              const CArray<double> P = doubles(s.attr("control_points"));
+              if (P.ndim() != 2 || P.shape(1) != 2)
+                throw std::invalid_argument("path: segment " + at + " is not a 2-D curve");
+              // a Bezier's degree and is_rational, read off its arrays
+              const int64_t degree = static_cast<int64_t>(P.shape(0)) - 1;
+              nb::object weights = s.attr("weights");
+              double w1 = 1.0, a[4] = {0, 0, 0, 0};
+              int8_t k;
+              if (!weights.is_none()) {
+                nb::object svgArc = nb::getattr(s, "svg_arc", nb::none());
+                const CArray<double> w = doubles(weights);
+                if (svgArc.is_none() || degree != 2 || w.size() != 3 || w.data()[0] != 1 ||
+                    w.data()[2] != 1)
+                  throw std::invalid_argument(
+                      "write_path: rational segments other than arc pieces cannot be written as SVG");
+                for (int c = 0; c < 4; ++c) a[c] = number(svgArc[nb::int_(c)]);
+                k = 4, w1 = w.data()[1];
+              } else if (degree >= 1 && degree <= 3) {
+                k = static_cast<int8_t>(degree);
+              } else {
+                throw std::invalid_argument("write_path: SVG has no degree-" +
+                                            std::to_string(degree) + " segments");
+              }
+              kind.push_back(k);
+              weight.push_back(w1);
+              arc.insert(arc.end(), a, a + 4);
+              const size_t row = points.size();
+              points.resize(row + 8, 0.0);
+              std::copy(P.data(), P.data() + P.size(), points.begin() + static_cast<ptrdiff_t>(row));
+              closing.push_back(isClosed && truthy(nb::getattr(s, "svg_close", nb::bool_(false))));
+            }
+            offsets.push_back(static_cast<int64_t>(kind.size()));
+          }
+          const size_t S = kind.size(), Pn = closed.size();
+          return nb::make_tuple(owned(std::move(kind), {S}), owned(std::move(points), {S, 4, 2}),
+                                owned(std::move(weight), {S}), owned(std::move(arc), {S, 4}),
+                                owned(std::move(closing), {S}), owned(std::move(offsets), {Pn + 1}),
+                                owned(std::move(starts), {Pn, 2}), owned(std::move(closed), {Pn}));
+        },
+        "subpaths"_a,
+        "The flat arrays (svg_parse's fields, in its order) of a list of Subpath objects.");
 
   m.def("svg_segments",
         [](nb::handle subpaths) {

@@ -138,6 +138,9 @@ def mesh_arrays(points, faces, face_sizes, face_vertices):
                              f"got an array of shape {faces.shape}")
         f = _int_array(faces, "faces")
         return p, np.full(f.shape[0], f.shape[1], dtype=np.int32), f.reshape(-1)
+    joined = _ragged_rows(faces)
+    if joined is not None and joined[0].max() <= _INT32_MAX:
+        return p, joined[0].astype(np.int32), _int_array(joined[1], "faces").reshape(-1)
     try:
         rows = [as_array(row, "faces") for row in faces]
     except TypeError:
@@ -149,6 +152,26 @@ def mesh_arrays(points, faces, face_sizes, face_vertices):
         sizes[i] = row.size
     verts = _int_array(np.concatenate(rows) if rows else np.zeros(0, np.int32), "faces")
     return p, sizes, verts.reshape(-1)
+
+
+def _ragged_rows(rows, ndim=1):
+    """(sizes (F,) int64, the rows end to end) of a list or tuple (or array) of rows of `ndim`
+    dimensions and one dtype, with no Python loop per row (numpy converts and joins them, len is
+    mapped in C); None when the rows are anything else (an iterator, rows of several dtypes or
+    shapes, scalars, text), which the caller then goes through row by row to name the first bad
+    one. The rows joined here are the concatenation the row-by-row path makes: one answer."""
+    sequence = isinstance(rows, (list, tuple)) or isinstance(rows, np.ndarray) and rows.ndim > 0
+    if not sequence or not len(rows):
+        return None
+    try:
+        sizes = np.fromiter(map(len, rows), np.int64, len(rows))
+        # casting="no": rows of different dtypes (a bool row beside int ones) take the row path
+        flat = np.concatenate(rows, casting="no")
+    except Exception:  # noqa: BLE001 - any failure is diagnosed row by row
+        return None
+    if flat.ndim != ndim or len(flat) != sizes.sum():
+        return None
+    return sizes, flat
 
 
 def float_vector(value, count, name):

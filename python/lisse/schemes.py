@@ -110,7 +110,7 @@ def _corner_set(corners, n):
     c = np.unique(_int_array(corners, "corners").ravel().astype(np.int64))
     if c.size and (c.min() < 0 or c.max() >= n):
         raise ValueError(f"corners: indices must be in 0..{n - 1}, got {c.tolist()}")
-    return [int(i) for i in c]
+    return c.tolist()  # Python ints
 
 
 def _degree(scheme, degree):

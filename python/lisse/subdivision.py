@@ -11,7 +11,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import _int_array, as_array, option_word, real_array, shown
+from ._validate import _int_array, _ragged_rows, as_array, option_word, real_array, shown
 from .memory import check_memory
 
 OPENSUBDIV_SCHEMES = ("catmull-clark", "loop", "bilinear")
@@ -299,8 +299,10 @@ def _fvar_data(mesh, values, indices):
     if v.ndim != 2 or v.shape[1] < 1:
         raise ValueError(f"values: expected shape (T, d), got {v.shape}")
     idx = indices
-    if isinstance(idx, (list, tuple)) and idx and not np.isscalar(idx[0]):
-        idx = np.concatenate([as_array(x, "indices").ravel() for x in idx])
+    if isinstance(idx, (list, tuple)) and idx and not np.isscalar(idx[0]):  # one row per face
+        joined = _ragged_rows(idx)
+        idx = joined[1] if joined is not None else \
+            np.concatenate([as_array(x, "indices").ravel() for x in idx])
     idx = as_array(idx, "indices").ravel()
     if idx.size and not np.issubdtype(idx.dtype, np.integer):
         _int_array(idx, "indices")  # lisse's words for text, objects, booleans, fractions

@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
-from ._validate import real_array
+from ._validate import _ragged_rows, real_array
 from .curves import DEFAULT_MAX_POINTS, Bezier, _count, _tolerance, _warn_clamped
 
 
@@ -29,9 +29,9 @@ def _path(path):
 _k = _lisse.curves
 # The flat arrays a parsed path is kept in (lisse/curves/svg.hpp): per segment kind (1 line,
 # 2 quadratic, 3 cubic, 4 arc piece), points (S, 4, 2), weight, arc (rx, ry, phi, sweep),
-# closing; per subpath offsets (P+1,), starts (P, 2), closed.
+# closing; per subpath offsets (P+1,), starts (P, 2), closed. (dtypes: int8, float64, float64,
+# float64, uint8; int64, float64, uint8)
 _FIELDS = ("kind", "points", "weight", "arc", "closing", "offsets", "starts", "closed")
-_DTYPES = (np.int8, np.float64, np.float64, np.float64, np.uint8, np.int64, np.float64, np.uint8)
 
 
 class Subpath:
@@ -89,36 +89,8 @@ class Path:
         """The path as the flat arrays (packed from the objects when they were built)."""
         if self._arrays is not None:
             return [self._arrays[f] for f in _FIELDS]
-        segs = [(s, sp.closed) for sp in self._subpaths for s in sp.segments]
-        S = len(segs)
-        kind = np.empty(S, np.int8)
-        points = np.zeros((S, 4, 2))
-        weight = np.ones(S)
-        arc = np.zeros((S, 4))
-        closing = np.zeros(S, np.uint8)
-        for i, (s, closed) in enumerate(segs):
-            P = np.asarray(s.control_points, float)
-            if P.ndim != 2 or P.shape[1] != 2:
-                raise ValueError(f"path: segment {i} is not a 2-D curve")
-            if s.is_rational:
-                a = getattr(s, "svg_arc", None)
-                w = np.asarray(s.weights, float)
-                if a is None or s.degree != 2 or w[0] != 1 or w[2] != 1:
-                    raise ValueError("write_path: rational segments other than arc pieces cannot "
-                                     "be written as SVG")
-                kind[i], weight[i], arc[i] = 4, w[1], (a[0], a[1], a[2], float(a[3]))
-            elif 1 <= s.degree <= 3:
-                kind[i] = s.degree
-            else:
-                raise ValueError(f"write_path: SVG has no degree-{s.degree} segments")
-            points[i, :len(P)] = P
-            closing[i] = bool(closed and getattr(s, "svg_close", False))
-        sizes = [len(sp.segments) for sp in self._subpaths]
-        offsets = np.r_[0, np.cumsum(sizes)].astype(np.int64)
-        starts = np.array([sp.start for sp in self._subpaths], float).reshape(-1, 2)
-        closed = np.array([sp.closed for sp in self._subpaths], np.uint8)
-        return [np.ascontiguousarray(a, dtype=t) for a, t in
-                zip((kind, points, weight, arc, closing, offsets, starts, closed), _DTYPES)]
+        # walked in C++ (bind_curves_objects.cpp): no Python loop per segment
+        return list(_k.svg_pack(self._subpaths))
 
 
 def parse_path(d):
@@ -165,12 +137,16 @@ def polygon_area(polylines):
         raise TypeError(f"polylines: expected a list of (k, 2) arrays, got {type(polylines).__name__}")
     if len(polylines) == 0:
         return 0.0
-    polylines = [real_array(x, f"polylines[{i}]") for i, x in enumerate(polylines)]
-    for i, x in enumerate(polylines):
-        if x.ndim != 2 or x.shape[1] < 2:
-            raise ValueError(f"polylines[{i}]: expected shape (k, 2), got {x.shape}")
-    p = np.vstack(polylines)
-    sizes = np.array([len(x) for x in polylines])
+    joined = _ragged_rows(polylines, ndim=2)
+    if joined is not None and joined[1].dtype.kind in "iuf" and joined[1].shape[1] >= 2:
+        sizes, p = joined[0], joined[1].astype(np.float64)
+    else:  # row by row, to name the first polyline that is not a (k, 2) array of numbers
+        polylines = [real_array(x, f"polylines[{i}]") for i, x in enumerate(polylines)]
+        for i, x in enumerate(polylines):
+            if x.ndim != 2 or x.shape[1] < 2:
+                raise ValueError(f"polylines[{i}]: expected shape (k, 2), got {x.shape}")
+        p = np.vstack(polylines)
+        sizes = np.array([len(x) for x in polylines])
     nxt = np.arange(len(p)) + 1
     ends = np.cumsum(sizes) - 1
     nxt[ends[sizes > 0]] = (ends - sizes + 1)[sizes > 0]
