@@ -300,5 +300,6 @@ def count_argument(value, name, lo=0, hi=None, what="an integer"):
 def check_elements(n, name, bytes_per_element=64):
     """Refuses, before any allocation, a request for n elements the memory limit cannot hold
     (lisse.MemoryLimitError naming `name`)."""
-    from .memory import check_memory
-    check_memory(int(n) * bytes_per_element, name, f"; use a smaller {name.split(':')[0]}")
+    from . import _lisse  # lisse.memory.check_memory's call (memory imports this module)
+    _lisse.core.check_memory(min(int(n) * bytes_per_element, 2**63 - 1), what=name,
+                             hint=f"; use a smaller {name.split(':')[0]}", limit=0)

@@ -55,7 +55,6 @@ def _run_one(run, args) -> tuple[int, str]:
     except KeyboardInterrupt:
         raise
     except BaseException as exc:  # noqa: BLE001 - any failure is this file's, reported by name
-        from .cli import _REPORTED, _message
         if isinstance(exc, _REPORTED):  # lisse's words, one line, as the single-file command
             return 1, f"{args.input}: error: {_message(exc, args)}"
         return 1, f"{args.input}: error: {type(exc).__name__}: {exc}"
@@ -103,3 +102,62 @@ def run_batch(run, args, inputs, folder, extension=None, stderr=None,
     if failed:
         print(f"{failed} of {len(inputs)} files failed", file=stderr)
     return 1 if failed else 0
+
+
+def _batch_or_one(args) -> int:
+    """One file as before, or (several inputs, or -o a folder) one run per file on --jobs
+    processes."""
+    inputs, output = list(args.input), args.output
+    if args.command == "convert" and output is None:  # the classic `lisse convert IN OUT`
+        if len(inputs) != 2:
+            raise ValueError("convert: give INPUT OUTPUT, or inputs and -o FOLDER")
+        inputs, output = inputs[:1], inputs[1]
+    if not is_batch(inputs, output):
+        args.input, args.output = inputs[0], output
+        return args.run_one(args)
+    _check_extension(getattr(args, "to", None))  # before the output folder is made
+    return run_batch(args.run_one, args, inputs, output, getattr(args, "to", None),
+                     start_method=args.start_method)
+
+
+MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl", ".usd", ".usda", ".usdc")
+
+
+def _check_extension(to) -> None:
+    """--to: one of the formats lisse writes, with or without its dot; nothing else (a path
+    separator would write outside the output folder)."""
+    if to is None or to == "":
+        return
+    ext = to if to.startswith(".") else "." + to
+    if ext.lower() not in MESH_EXTENSIONS:
+        raise ValueError(f"--to: unknown format {to!r}; accepted: " + ", ".join(MESH_EXTENSIONS))
+
+
+# What lisse raises for bad input, files and resources: a one-line message, never a traceback.
+# (Anything else is a bug and keeps its traceback.) The CLI's main reports with these too; they
+# live here, with the dispatch above, so that neither this module nor the subcommands that live
+# in their layers (limit, implicit) import the CLI that imports them.
+_REPORTED = (OSError, ValueError, TypeError, IndexError, OverflowError, RuntimeError, MemoryError,
+             RecursionError)
+
+
+def _message(exc, args) -> str:
+    """The one line `lisse CMD: error: ...` prints: the exception's own words, which name the
+    file or argument, with what Python's generic errors leave out added."""
+    from .memory import MemoryLimitError
+    text = " ".join(str(exc).split())  # one line, whatever the message held
+    source = getattr(args, "input", None) or getattr(args, "file", None)
+    if isinstance(source, list):
+        source = source[0] if len(source) == 1 else None
+    if isinstance(exc, MemoryError) and not isinstance(exc, MemoryLimitError):
+        # an allocation the memory limit allowed but the system refused (std::bad_alloc)
+        where = f" while working on {source}" if source else ""
+        return f"out of memory{where} ({text or 'MemoryError'}); ask for less (--levels, --rate, " \
+               f"--resolution) or set LISSE_MEMORY_LIMIT"
+    if isinstance(exc, RecursionError):
+        return f"{source or args.command}: input nested too deeply to process"
+    if isinstance(exc, OSError) and exc.filename is not None and exc.strerror:
+        # Python's own "[Errno 13] Permission denied: 'x'" becomes "x: permission denied"
+        import os
+        return f"{os.fsdecode(exc.filename)}: {exc.strerror[0].lower()}{exc.strerror[1:]}"
+    return text or type(exc).__name__

@@ -9,34 +9,7 @@ import warnings
 import numpy as np
 
 from . import __version__
-
-
-def write_text_atomically(path, text: str) -> None:
-    """Writes text to a temporary file beside `path` and renames it over `path`, as lisse.write
-    does: a failed write (disk full, a folder, no permission) leaves nothing half-written, and
-    the error names `path`, not the temporary file."""
-    import os
-    import tempfile
-    folder = os.path.dirname(os.path.abspath(os.fsdecode(path)))
-    try:
-        if os.path.isdir(path):
-            raise IsADirectoryError(21, "Is a directory", path)
-        fd, tmp = tempfile.mkstemp(prefix=".lisse-", suffix=".tmp", dir=folder)
-    except OSError as exc:
-        raise OSError(f"cannot open '{os.fsdecode(path)}' for writing: "
-                      f"{exc.strerror or exc}") from None
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)  # as open() would make it (mkstemp's is 0600)
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException as exc:
-        os.unlink(tmp)
-        if isinstance(exc, OSError):
-            raise OSError(f"cannot write '{os.fsdecode(path)}': {exc.strerror or exc}") from None
-        raise
+from .batch import _REPORTED, _batch_or_one, _message, add_batch_arguments
 
 
 def _info(args) -> int:
@@ -128,37 +101,6 @@ def _subdivide(args) -> int:
     return 0
 
 
-def _batch_or_one(args) -> int:
-    """One file as before, or (several inputs, or -o a folder) one run per file on --jobs
-    processes."""
-    from .batch import is_batch, run_batch
-
-    inputs, output = list(args.input), args.output
-    if args.command == "convert" and output is None:  # the classic `lisse convert IN OUT`
-        if len(inputs) != 2:
-            raise ValueError("convert: give INPUT OUTPUT, or inputs and -o FOLDER")
-        inputs, output = inputs[:1], inputs[1]
-    if not is_batch(inputs, output):
-        args.input, args.output = inputs[0], output
-        return args.run_one(args)
-    _check_extension(getattr(args, "to", None))  # before the output folder is made
-    return run_batch(args.run_one, args, inputs, output, getattr(args, "to", None),
-                     start_method=args.start_method)
-
-
-MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl", ".usd", ".usda", ".usdc")
-
-
-def _check_extension(to) -> None:
-    """--to: one of the formats lisse writes, with or without its dot; nothing else (a path
-    separator would write outside the output folder)."""
-    if to is None or to == "":
-        return
-    ext = to if to.startswith(".") else "." + to
-    if ext.lower() not in MESH_EXTENSIONS:
-        raise ValueError(f"--to: unknown format {to!r}; accepted: " + ", ".join(MESH_EXTENSIONS))
-
-
 def _demo(args) -> int:
     from . import demo
 
@@ -168,8 +110,6 @@ def _demo(args) -> int:
 
 
 def _parser() -> argparse.ArgumentParser:
-    from .batch import add_batch_arguments
-
     p = argparse.ArgumentParser(prog="lisse", description="Smooth shapes: meshes, files, subdivision.")
     p.add_argument("--version", action="version", version=f"lisse {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
@@ -230,34 +170,6 @@ _NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infin
 def _take_negative_numbers(parser) -> None:
     if hasattr(parser, "_negative_number_matcher"):  # argparse's own hook (CPython 3.8 .. 3.13)
         parser._negative_number_matcher = _NEGATIVE_NUMBER
-
-
-# What lisse raises for bad input, files and resources: a one-line message, never a traceback.
-# (Anything else is a bug and keeps its traceback.)
-_REPORTED = (OSError, ValueError, TypeError, IndexError, OverflowError, RuntimeError, MemoryError,
-             RecursionError)
-
-
-def _message(exc, args) -> str:
-    """The one line `lisse CMD: error: ...` prints: the exception's own words, which name the
-    file or argument, with what Python's generic errors leave out added."""
-    from .memory import MemoryLimitError
-    text = " ".join(str(exc).split())  # one line, whatever the message held
-    source = getattr(args, "input", None) or getattr(args, "file", None)
-    if isinstance(source, list):
-        source = source[0] if len(source) == 1 else None
-    if isinstance(exc, MemoryError) and not isinstance(exc, MemoryLimitError):
-        # an allocation the memory limit allowed but the system refused (std::bad_alloc)
-        where = f" while working on {source}" if source else ""
-        return f"out of memory{where} ({text or 'MemoryError'}); ask for less (--levels, --rate, " \
-               f"--resolution) or set LISSE_MEMORY_LIMIT"
-    if isinstance(exc, RecursionError):
-        return f"{source or args.command}: input nested too deeply to process"
-    if isinstance(exc, OSError) and exc.filename is not None and exc.strerror:
-        # Python's own "[Errno 13] Permission denied: 'x'" becomes "x: permission denied"
-        import os
-        return f"{os.fsdecode(exc.filename)}: {exc.strerror[0].lower()}{exc.strerror[1:]}"
-    return text or type(exc).__name__
 
 
 def main(argv=None) -> int:

@@ -43,3 +43,31 @@ def write(path, mesh, binary: bool = False) -> None:
         from . import usd
         return usd.write_file(path, mesh)
     return _lisse.io.write(path, mesh, binary=binary)
+
+
+def write_text_atomically(path, text: str) -> None:
+    """Writes text to a temporary file beside `path` and renames it over `path`, as lisse.write
+    does: a failed write (disk full, a folder, no permission) leaves nothing half-written, and
+    the error names `path`, not the temporary file."""
+    import os
+    import tempfile
+    folder = os.path.dirname(os.path.abspath(os.fsdecode(path)))
+    try:
+        if os.path.isdir(path):
+            raise IsADirectoryError(21, "Is a directory", path)
+        fd, tmp = tempfile.mkstemp(prefix=".lisse-", suffix=".tmp", dir=folder)
+    except OSError as exc:
+        raise OSError(f"cannot open '{os.fsdecode(path)}' for writing: "
+                      f"{exc.strerror or exc}") from None
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)  # as open() would make it (mkstemp's is 0600)
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException as exc:
+        os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise OSError(f"cannot write '{os.fsdecode(path)}': {exc.strerror or exc}") from None
+        raise

@@ -850,7 +850,7 @@ def _run_cli(args) -> int:
         if args.output.endswith(".svg"):
             _write_svg(args.output, r, args.box)
         elif args.output.endswith(".obj"):
-            from .cli import write_text_atomically
+            from .files import write_text_atomically
             pts = _joined(r)
             write_text_atomically(args.output, "".join(map(
                 "v {!r} {!r} 0\n".format, pts[:, 0].tolist(), pts[:, 1].tolist()))
@@ -895,7 +895,7 @@ def _write_svg(path, r, b):
     xy = map("{:.3f},{:.3f}".format, ((p[:, 0] - b[0]) * s).tolist(), ((b[3] - p[:, 1]) * s).tolist())
     paths = _records(r, xy, '<polyline points="', " ",
                      '" fill="none" stroke="black" stroke-width="1"/>')
-    from .cli import write_text_atomically
+    from .files import write_text_atomically
     write_text_atomically(path, f'<svg xmlns="http://www.w3.org/2000/svg" width="{w * s:.0f}" '
                                 f'height="{h * s:.0f}">' + paths + "</svg>\n")
 

@@ -266,7 +266,7 @@ def add_limit_command(sub) -> None:
     s.add_argument("--crease-method", choices=["uniform", "chaikin"])
     s.add_argument("--triangle-rule", choices=["catmull-clark", "smooth"])
     s.add_argument("--backend", default="lisse", choices=["lisse", "opensubdiv"])
-    from .cli import _batch_or_one
+    from .batch import _batch_or_one
     s.set_defaults(run=_batch_or_one, run_one=_limit_command)
 
 

@@ -135,9 +135,11 @@ def _module_name(path: Path) -> tuple[str, list[str]]:
 MODULES = {_module_name(p)[0]: p for p in SOURCES}
 
 
-def _imports(path: Path) -> set[str]:
+def _imports(path: Path, deferred: bool = False) -> set[str]:
     """The package modules `path` imports when it is imported (module level, including if / try
-    blocks; imports inside functions run later and cannot close a circle at import time)."""
+    blocks; imports inside functions run later and cannot close a circle at import time), or
+    with deferred=True also those its functions import (a circle there is still a tangle: two
+    modules that each need the other)."""
     _, package = _module_name(path)
     known = set(MODULES) | {"lisse._lisse"}
     out = set()
@@ -163,11 +165,14 @@ def _imports(path: Path) -> set[str]:
                     visit(h.body)
                 visit(getattr(n, "finalbody", []))
 
-    visit(ast.parse(path.read_text(encoding="utf-8")).body)
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    visit([n for n in ast.walk(tree) if isinstance(n, (ast.Import, ast.ImportFrom))]
+          if deferred else tree.body)
     return {x for x in out if x in MODULES} - {_module_name(path)[0]}
 
 
 GRAPH = {name: _imports(path) for name, path in MODULES.items()}
+ALL_IMPORTS = {name: _imports(path, deferred=True) for name, path in MODULES.items()}
 
 
 def _cycle(graph):
@@ -199,6 +204,14 @@ def _cycle(graph):
 def test_import_graph_has_no_circles():
     assert len(GRAPH) > 20 and "lisse.limit" in GRAPH
     circle = _cycle(GRAPH)
+    assert circle is None, "import circle: " + " -> ".join(circle)
+
+
+def test_no_circles_through_imports_inside_functions_either():
+    # e.g. the CLI's subcommands live in their layers (limit, implicit) and the CLI imports
+    # them: what they share with it (batch dispatch, error lines, atomic writes) lives below both
+    assert "lisse.batch" in ALL_IMPORTS["lisse.limit"] and "lisse.files" in ALL_IMPORTS["lisse.implicit"]
+    circle = _cycle(ALL_IMPORTS)
     assert circle is None, "import circle: " + " -> ".join(circle)
 
 
