@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "lisse/core/sparse_matrix.hpp"
+
 namespace lisse::py {
 
 namespace nb = nanobind;
@@ -37,6 +39,16 @@ using CArray = nb::ndarray<const T, nb::c_contig, nb::device::cpu>;
 template <typename T>
 std::vector<T> toVector(const CArray<T>& a) {
   return std::vector<T>(a.data(), a.data() + a.size());
+}
+
+/// (indptr int64, indices int32, data float64, (rows, cols)): scipy.sparse.csr_matrix's pieces,
+/// the arrays moved out of the matrix (pass a copy to keep it).
+inline nb::tuple csr(core::SparseMatrix m) {
+  const size_t rows = static_cast<size_t>(m.rows), cols = static_cast<size_t>(m.cols);
+  const size_t nnz = m.columns.size();
+  return nb::make_tuple(owned(std::move(m.rowOffsets), {rows + 1}),
+                        owned(std::move(m.columns), {nnz}), owned(std::move(m.weights), {nnz}),
+                        nb::make_tuple(rows, cols));
 }
 
 }  // namespace lisse::py

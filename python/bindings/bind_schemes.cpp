@@ -16,15 +16,6 @@ namespace {
 using namespace nb::literals;
 namespace ls = lisse::schemes;
 
-// (indptr int64, indices int32, data float64, (rows, cols)): scipy.sparse.csr_matrix's pieces.
-nb::tuple csr(ls::SparseMatrix s) {
-  const size_t rows = static_cast<size_t>(s.rows), cols = static_cast<size_t>(s.cols);
-  const size_t nnz = s.columns.size();
-  return nb::make_tuple(owned(std::move(s.rowOffsets), {rows + 1}),
-                        owned(std::move(s.columns), {nnz}), owned(std::move(s.weights), {nnz}),
-                        nb::make_tuple(rows, cols));
-}
-
 ls::Result run(const Mesh& mesh, const std::string& scheme, int levels, int sqrt3FirstStep,
               bool matrices = true, int64_t maxBytes = 0) {
   const ls::Scheme s = ls::schemeFromString(scheme);

@@ -19,12 +19,6 @@ namespace {
 using namespace nb::literals;
 using subdiv::Options;
 
-nb::tuple csr(subdiv::SparseMatrix&& m) {
-  const size_t nnz = m.weights.size(), rows = m.rowOffsets.size();
-  return nb::make_tuple(owned(std::move(m.rowOffsets), {rows}), owned(std::move(m.columns), {nnz}),
-                        owned(std::move(m.weights), {nnz}), nb::make_tuple(m.rows, m.cols));
-}
-
 }  // namespace
 
 void bindSubdiv(nb::module_& root) {

@@ -1,30 +1,20 @@
 #pragma once
-// Chunked parallel loop for the batched kernels: each parameter is computed independently, so
-// results do not depend on the thread count or the chunking.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+// The batched curve kernels' parallel loop: core::parallelBlocks (core/parallel.hpp) in chunks
+// of kGrain parameters. Each parameter is computed independently, so results do not depend on
+// the thread count or the chunking; kernels whose items are costly poll Ctrl-C inside as well.
 #include <cstddef>
+#include <cstdint>
 
-#include "lisse/core/interrupt.hpp"
+#include "core/parallel.hpp"
 
 namespace lisse::curves::detail {
 
 constexpr size_t kGrain = 16384;
 
-// Ctrl-C is polled before each chunk (core/interrupt.hpp); kernels whose items are costly poll
-// inside as well.
 template <class F>
 void parallelChunks(size_t n, F&& f) {
-  core::pollInterrupt();
-  if (n < 2 * kGrain) {
-    f(size_t(0), n);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, kGrain), [&](const tbb::blocked_range<size_t>& r) {
-    core::pollInterrupt();
-    f(r.begin(), r.end());
-  });
+  core::parallelBlocks(static_cast<int64_t>(n), kGrain, 2 * kGrain,
+                       [&](int64_t lo, int64_t hi) { f(size_t(lo), size_t(hi)); });
 }
 
 }  // namespace lisse::curves::detail

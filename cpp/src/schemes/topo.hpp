@@ -13,6 +13,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/parallel.hpp"
 #include "lisse/core/interrupt.hpp"
 #include "lisse/schemes/schemes.hpp"
 
@@ -171,18 +172,10 @@ std::vector<T> freshVector(size_t n, T value = T()) {
   return v;
 }
 
+/// The schemes' parallel loop: core::parallelFor (core/parallel.hpp) in blocks of kGrain.
 template <typename F>
 void parallelFor(int64_t n, F f) {
-  core::pollInterrupt();
-  if (n < static_cast<int64_t>(kGrain)) {
-    for (int64_t i = 0; i < n; ++i) f(i);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, kGrain),
-                    [&](const tbb::blocked_range<int64_t>& r) {
-                      core::pollInterrupt();  // per block: a stop request ends the loop (Ctrl-C)
-                      for (int64_t i = r.begin(); i < r.end(); ++i) f(i);
-                    });
+  core::parallelFor(n, kGrain, kGrain, f);
 }
 
 /// A copy of `src` made as freshVector does (pages faulted in by both cores, copied in blocks).
@@ -261,9 +254,7 @@ void computeRows(StepOut& o, int32_t rows, int32_t cols, Cap cap, Fill fill, con
       out[0] = x, out[1] = y, out[2] = z;
     }
   };
-  if (rows < static_cast<int32_t>(kGrain)) return block(0, rows);
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, rows, kGrain),
-                    [&](const tbb::blocked_range<int64_t>& r) { block(r.begin(), r.end()); });
+  core::parallelBlocks(rows, kGrain, kGrain, block);
 }
 
 /// Adds weight w for column c to a small row being built (merging duplicates).

@@ -140,7 +140,8 @@ SparseMatrix openSubdivStencils(const Mesh& cage, const Options& options, int le
   m.cols = cage.numVertices();
   if (levels == 0) {  // the identity: OpenSubdiv makes no stencils without refinement
     m.rows = m.cols;
-    for (int32_t v = 0; v <= m.cols; ++v) m.rowOffsets.push_back(v);
+    m.rowOffsets.resize(m.cols + 1);
+    for (int32_t v = 0; v <= m.cols; ++v) m.rowOffsets[v] = v;
     for (int32_t v = 0; v < m.cols; ++v) m.columns.push_back(v);
     m.weights.assign(m.cols, 1.0);
     return m;

@@ -1,27 +1,15 @@
 #pragma once
-// The kernels' parallel loop: TBB over index blocks when there is enough work, a plain loop
-// otherwise. Each index writes only its own outputs, so results do not depend on the thread count.
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
+// subdiv's parallel loop: core::parallelFor (core/parallel.hpp) over int32 vertex, edge and face
+// indices, in blocks of Grain, serial below 4 blocks.
 #include <cstdint>
 
-#include "lisse/core/interrupt.hpp"
+#include "core/parallel.hpp"
 
 namespace lisse::subdiv {
 
 template <int64_t Grain = 1024, typename Fn>
 void parallelFor(int64_t n, Fn fn) {
-  core::pollInterrupt();
-  if (n < 4 * Grain) {
-    for (int64_t i = 0; i < n; ++i) fn(static_cast<int32_t>(i));
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, Grain),
-                    [&](const tbb::blocked_range<int64_t>& r) {
-                      core::pollInterrupt();  // per block: a stop request ends the loop (Ctrl-C)
-                      for (int64_t i = r.begin(); i < r.end(); ++i) fn(static_cast<int32_t>(i));
-                    });
+  core::parallelFor<int32_t>(n, Grain, 4 * Grain, fn);
 }
 
 }  // namespace lisse::subdiv

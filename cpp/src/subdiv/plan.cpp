@@ -102,14 +102,6 @@ std::vector<double> Plan::refine(const std::vector<double>& in, int64_t width) c
 
 namespace {
 
-// One level's matrix (child vertices by parent vertices), face points expanded into their
-// vertices. Same masks as interpolate().
-struct Csr {
-  std::vector<int64_t> offsets;
-  std::vector<int32_t> cols;
-  std::vector<double> w;
-};
-
 using Row = std::vector<std::pair<int32_t, double>>;
 
 void merge(Row& r) {
@@ -126,7 +118,25 @@ void merge(Row& r) {
   r.resize(k);
 }
 
-Csr buildLevelMatrix(const Level& P, const std::vector<uint8_t>& parentCrease, const Options& o) {
+// Rows of (column, weight) pairs, in order, as a CSR matrix with `cols` columns.
+SparseMatrix packRows(const std::vector<Row>& rows, int64_t cols) {
+  SparseMatrix m;
+  m.rows = static_cast<int64_t>(rows.size()), m.cols = cols;
+  m.rowOffsets.assign(rows.size() + 1, 0);
+  for (size_t i = 0; i < rows.size(); ++i) m.rowOffsets[i + 1] = m.rowOffsets[i] + rows[i].size();
+  m.columns.resize(m.rowOffsets.back());
+  m.weights.resize(m.rowOffsets.back());
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (size_t k = 0; k < rows[i].size(); ++k) {
+      m.columns[m.rowOffsets[i] + k] = rows[i][k].first;
+      m.weights[m.rowOffsets[i] + k] = rows[i][k].second;
+    }
+  return m;
+}
+
+// One level's matrix (child vertices by parent vertices), face points expanded into their
+// vertices. Same masks as interpolate().
+SparseMatrix buildLevelMatrix(const Level& P, const std::vector<uint8_t>& parentCrease, const Options& o) {
   const bool loop = o.scheme == Scheme::Loop, bilinear = o.scheme == Scheme::Bilinear;
   const int32_t fBase = P.numVertices, eBase = firstChildOfEdges(P, o.scheme);
   const int32_t nChild = eBase + P.numEdges;
@@ -189,17 +199,7 @@ Csr buildLevelMatrix(const Level& P, const std::vector<uint8_t>& parentCrease, c
       merge(r);
     }
   });
-  Csr m;
-  m.offsets.resize(nChild + 1, 0);
-  for (int32_t i = 0; i < nChild; ++i) m.offsets[i + 1] = m.offsets[i] + rows[i].size();
-  m.cols.resize(m.offsets.back());
-  m.w.resize(m.offsets.back());
-  for (int32_t i = 0; i < nChild; ++i)
-    for (size_t k = 0; k < rows[i].size(); ++k) {
-      m.cols[m.offsets[i] + k] = rows[i][k].first;
-      m.w[m.offsets[i] + k] = rows[i][k].second;
-    }
-  return m;
+  return packRows(rows, P.numVertices);
 }
 
 }  // namespace
@@ -211,24 +211,18 @@ SparseMatrix Plan::levelMatrix(int level) const {
   const size_t l = static_cast<size_t>(level);
   const std::vector<uint8_t>& crease =
       l + 1 == kernel_->levels.size() ? kernel_->last.parentCrease : kernel_->levels[l + 1].parentCrease;
-  Csr m = buildLevelMatrix(kernel_->levels[l], crease, options_);
-  SparseMatrix s;
-  s.rows = static_cast<int64_t>(m.offsets.size()) - 1;
-  s.cols = kernel_->levels[l].numVertices;
-  s.rowOffsets = std::move(m.offsets);
-  s.columns = std::move(m.cols);
-  s.weights = std::move(m.w);
-  return s;
+  return buildLevelMatrix(kernel_->levels[l], crease, options_);
 }
 
 SparseMatrix Plan::matrix() const {
   // Start from the identity and multiply by each level's matrix.
-  Csr acc;
-  acc.offsets.resize(numBase_ + 1);
-  acc.cols.resize(numBase_);
-  acc.w.assign(numBase_, 1.0);
-  for (int64_t i = 0; i <= numBase_; ++i) acc.offsets[i] = i;
-  for (int64_t i = 0; i < numBase_; ++i) acc.cols[i] = static_cast<int32_t>(i);
+  SparseMatrix acc;
+  acc.rows = acc.cols = numBase_;
+  acc.rowOffsets.resize(numBase_ + 1);
+  acc.columns.resize(numBase_);
+  acc.weights.assign(numBase_, 1.0);
+  for (int64_t i = 0; i <= numBase_; ++i) acc.rowOffsets[i] = i;
+  for (int64_t i = 0; i < numBase_; ++i) acc.columns[i] = static_cast<int32_t>(i);
   // progress=: rows built, level by level
   core::progressAddTotal(numVertices() + refinedRows(kernel_->levels));
   for (size_t l = 0; l < kernel_->levels.size(); ++l) {
@@ -243,32 +237,16 @@ SparseMatrix Plan::matrix() const {
         Row& r = out[i];
         for (int64_t k = m.rowOffsets[i]; k < m.rowOffsets[i + 1]; ++k) {
           const int32_t j = m.columns[k];
-          for (int64_t q = acc.offsets[j]; q < acc.offsets[j + 1]; ++q)
-            r.emplace_back(acc.cols[q], m.weights[k] * acc.w[q]);
+          for (int64_t q = acc.rowOffsets[j]; q < acc.rowOffsets[j + 1]; ++q)
+            r.emplace_back(acc.columns[q], m.weights[k] * acc.weights[q]);
         }
         merge(r);
       }
     });
-    Csr next;
-    next.offsets.resize(rows + 1, 0);
-    for (int64_t i = 0; i < rows; ++i) next.offsets[i + 1] = next.offsets[i] + out[i].size();
-    next.cols.resize(next.offsets.back());
-    next.w.resize(next.offsets.back());
-    for (int64_t i = 0; i < rows; ++i)
-      for (size_t k = 0; k < out[i].size(); ++k) {
-        next.cols[next.offsets[i] + k] = out[i][k].first;
-        next.w[next.offsets[i] + k] = out[i][k].second;
-      }
-    acc = std::move(next);
+    acc = packRows(out, numBase_);
     core::progressAdvance(rows);
   }
-  SparseMatrix s;
-  s.rows = static_cast<int64_t>(acc.offsets.size()) - 1;
-  s.cols = numBase_;
-  s.rowOffsets = std::move(acc.offsets);
-  s.columns = std::move(acc.cols);
-  s.weights = std::move(acc.w);
-  return s;
+  return acc;
 }
 
 }  // namespace lisse::subdiv

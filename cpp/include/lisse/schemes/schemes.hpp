@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "lisse/core/sparse_matrix.hpp"
 #include "lisse/mesh/mesh.hpp"
 
 namespace lisse::schemes {
@@ -48,14 +49,8 @@ struct SchemeOptions {
   int64_t maxBytes = 0;
 };
 
-/// A sparse matrix in CSR form: rows x cols, rowOffsets rows+1, columns and weights per entry.
-struct SparseMatrix {
-  int32_t rows = 0, cols = 0;
-  std::vector<int64_t> rowOffsets{0};
-  std::vector<int32_t> columns;
-  std::vector<double> weights;
-  int64_t nonZeros() const { return static_cast<int64_t>(columns.size()); }
-};
+/// The subdivision matrices: lisse/core/sparse_matrix.hpp (CSR).
+using SparseMatrix = core::SparseMatrix;
 
 /// A * B (A: r x k, B: k x c). Entries keep the order of first appearance per row.
 SparseMatrix multiply(const SparseMatrix& a, const SparseMatrix& b);

@@ -15,18 +15,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "lisse/core/sparse_matrix.hpp"
 #include "lisse/mesh/mesh.hpp"
 #include "lisse/subdiv/options.hpp"
 
 namespace lisse::subdiv {
 
-/// A sparse matrix in CSR form (rows x cols), int64 row offsets.
-struct SparseMatrix {
-  int64_t rows = 0, cols = 0;
-  std::vector<int64_t> rowOffsets;  ///< rows+1
-  std::vector<int32_t> columns;
-  std::vector<double> weights;
-};
+/// Plan's matrices and OpenSubdiv's stencil tables: lisse/core/sparse_matrix.hpp (CSR).
+using SparseMatrix = core::SparseMatrix;
 
 /// Our own kernels: the refined mesh after `levels` levels, carrying the children's edge and
 /// vertex sharpness and holes (so one level twice equals two levels once). Throws
