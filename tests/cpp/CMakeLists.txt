@@ -44,6 +44,11 @@ if("surfaces" IN_LIST LISSE_LAYERS)
   lisse_cpp_test(test_surfaces)
 endif()
 
+# LISSE_LAYERS: unknown names and missing needs refused, a subset installs only its headers.
+add_test(NAME cmake_layers
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/layers-check -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.cmake)
+
 # Embedding: install the C++ package, then configure, build and run examples/cpp against it
 # with find_package(lisse), exactly as a C++ pipeline would.
 if("limit" IN_LIST LISSE_LAYERS AND "curves" IN_LIST LISSE_LAYERS)  # examples/cpp uses them
