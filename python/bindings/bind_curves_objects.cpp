@@ -130,11 +130,11 @@ void bindCurveObjects(nb::module_& m) {
             const bool isClosed = truthy(sp.attr("closed"));
             closed.push_back(isClosed);
             for (nb::handle s : sp.attr("segments")) {
-              const std::string at = std::to_string(kind.size());
               if (kind.size() % 4096 == 0 && PyErr_CheckSignals() != 0) throw nb::python_error();
               const CArray<double> P = doubles(s.attr("control_points"));
               if (P.ndim() != 2 || P.shape(1) != 2)
-                throw std::invalid_argument("path: segment " + at + " is not a 2-D curve");
+                throw std::invalid_argument("path: segment " + std::to_string(kind.size()) +
+                                            " is not a 2-D curve");
               // a Bezier's degree and is_rational, read off its arrays
               const int64_t degree = static_cast<int64_t>(P.shape(0)) - 1;
               nb::object weights = s.attr("weights");
