@@ -85,6 +85,38 @@ bool quadRing(const Level& L, int32_t c, int32_t (&ring)[3]) {
   return true;
 }
 
+// The 3 x 3 block of quad face f's control grid about its corner k whose vertex V is smooth
+// with four quads around it (the 4 x 4 grid's other row and column set to zero), or false.
+// At that corner the bicubic patch's value and first and second derivatives take nothing from
+// that row and column (B0, B0', B0'' vanish at 1 and B3, B3', B3'' at 0), so the block alone
+// gives the exact limit there whatever the rest of f's neighbourhood (a non-manifold edge, a
+// vertex of high valence).
+bool smoothCornerBlock(const Stage& S, int32_t f, int k, std::array<Vec3, 16>& G) {
+  const Level& L = S.L;
+  if (L.faceLength(f) != 4) return false;
+  const int32_t c = L.faceBegin(f) + k, V = L.cornerVert[c];
+  if (L.vertRule[V] != rules::kRuleSmooth || L.vertCorner[V] < 0) return false;
+  int32_t ring[3];
+  if (!quadRing(L, c, ring)) return false;
+  // V's four quads in turn (as quadRing walks them), their vertices in f's frame at corner k:
+  // a step along f's outgoing edge at V is dn, along its incoming edge dp (grid rows, columns)
+  const int r0 = kGridPos[k][0], c0 = kGridPos[k][1];
+  const int dn[2] = {kGridPos[(k + 1) % 4][0] - r0, kGridPos[(k + 1) % 4][1] - c0};
+  const int dp[2] = {kGridPos[(k + 3) % 4][0] - r0, kGridPos[(k + 3) % 4][1] - c0};
+  G.fill(Vec3{});
+  auto set = [&](int a, int b, int32_t v) {
+    G[4 * (r0 + a * dn[0] + b * dp[0]) + (c0 + a * dn[1] + b * dp[1])] = S.point(v);
+  };
+  const int32_t c1 = L.cornerTwin[L.prev(c)], c2 = L.cornerTwin[L.prev(c1)],
+                c3 = L.cornerTwin[L.prev(c2)];
+  set(0, 0, V);
+  set(1, 0, L.cornerVert[L.next(c)]), set(1, 1, L.cornerVert[L.next(L.next(c))]);
+  set(0, 1, L.cornerVert[L.prev(c)]), set(-1, 1, L.cornerVert[L.next(L.next(c1))]);
+  set(-1, 0, ring[0]), set(-1, -1, ring[2]);
+  set(0, -1, ring[1]), set(1, -1, L.cornerVert[L.next(L.next(c3))]);
+  return true;
+}
+
 // The regular-patch control grid of quad face f, or false when the patch is not regular.
 //
 // anyValence: also at a corner whose vertex is non-manifold or has more than four faces
@@ -906,6 +938,33 @@ struct FaceEvaluator {
     items.resize(kept);
   }
 
+  // Catmull-Clark: the points exactly at a corner of quad sub-face f whose vertex is smooth with
+  // four quads around it, from the 3 x 3 block there (smoothCornerBlock). One level down they
+  // are at a corner of a regular patch, but when f's other corners are at vertices of high
+  // valence that level is the whole shared region's child (one triangle listed 120,000 times:
+  // 5.8 million faces refined for the last 360,000 points, 1.5 GB).
+  void resolveAtSmoothCorners(const Stage& S, int32_t f, std::vector<Item>& items,
+                              const Affine& A) const {
+    if (S.L.faceLength(f) != 4) return;
+    std::array<Vec3, 16> G;
+    int have = -1;  // the corner G holds
+    Local loc{};
+    size_t kept = 0;
+    for (size_t q = 0; q < items.size(); ++q) {
+      const Item it = items[q];
+      const bool u0 = it.u == 0, u1 = it.u == 1, v0 = it.v == 0, v1 = it.v == 1;
+      const int k = u0 && v0 ? 0 : u1 && v0 ? 1 : u1 && v1 ? 2 : u0 && v1 ? 3 : -1;
+      if (k < 0 || (k != have && !smoothCornerBlock(S, f, k, G))) {
+        items[kept++] = it;
+        continue;
+      }
+      have = k;
+      gridPoint(derivatives, G, it.u, it.v, loc);
+      put(it.i, loc, A);
+    }
+    items.resize(kept);
+  }
+
   // Loop: the points of sub-face f (depth >= 1) exactly at its corner 0, V, when V is a
   // regular vertex (smooth, six triangles around it, no sharp edge). The walk would evaluate
   // them one level down, on child 0: a regular patch (its other corners are midpoints of V's
@@ -1237,7 +1296,10 @@ struct FaceEvaluator {
       core::pollInterrupt();
       if (depth >= 1) {
         VertexLimits limits{*S, options.scheme};
-        for (Work& w : work) resolveAtVertices(*S, w.f, w.items, w.A, limits);
+        for (Work& w : work) {
+          resolveAtVertices(*S, w.f, w.items, w.A, limits);
+          if (!loop) resolveAtSmoothCorners(*S, w.f, w.items, w.A);
+        }
         work.erase(std::remove_if(work.begin(), work.end(),
                                   [](const Work& w) { return w.items.empty(); }),
                    work.end());
