@@ -69,11 +69,14 @@ def worker():
         from pxr import Usd  # noqa: F401
     except ImportError:
         pass
-    vm = int(next(l for l in open("/proc/self/status") if l.startswith("VmSize")).split()[1]) * 1024
-    resource.setrlimit(resource.RLIMIT_AS, (vm + EXTRA_BYTES, vm + EXTRA_BYTES))
     resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
     for line in sys.stdin:
         path = json.loads(line)
+        # EXTRA_BYTES more address space than the worker holds now, set per file: the heap that
+        # earlier files left behind does not count against this one (set once at the start, a
+        # file near the bound passed or failed by what had run before it)
+        vm = int(next(l for l in open("/proc/self/status") if l.startswith("VmSize")).split()[1]) * 1024
+        resource.setrlimit(resource.RLIMIT_AS, (vm + EXTRA_BYTES, resource.RLIM_INFINITY))
         out = {}
         print(json.dumps({"started": path}), flush=True)
         out["read"], mesh = _step(lambda: lisse.read(path))

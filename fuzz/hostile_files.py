@@ -156,7 +156,7 @@ def files():
         "obj_coincident_fan.obj": (b"v 0 0 0\n" * 12001 + b"".join(
             b"f 1 %d %d\n" % (k + 2, (k + 1) % 12000 + 2) for k in range(12000)), "any"),
         # one triangle listed 120,000 times (0.96 MB): three vertices of valence 120,000 whose
-        # rings are the whole mesh at every level (see KNOWN in tests/python/test_hostile_files.py)
+        # rings are the whole mesh at every level (tessellate(4) peaked at 1.5 GB)
         "obj_same_triangle_120000.obj": (b"v 0 0 0\nv 1 0 0\nv 0 1 0\n" + b"f 1 2 3\n" * 120000,
                                          "any"),
         "obj_pillow.obj": (b"".join(b"v %r %r 0\n" % (math.cos(2 * math.pi * k / 15000),

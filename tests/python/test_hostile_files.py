@@ -23,14 +23,6 @@ except ImportError:
     HAVE_USD = False
 
 FILES = hostile_files.files()
-# Known failures, not yet fixed: each runs, and a pass fails loudly (strict) so that the mark is
-# removed with the fix.
-KNOWN = {
-    "obj_same_triangle_120000.obj":
-        "tessellate(4) peaks at 1.5 GB for an output of 63 MB: at depth 2 the shared refinement "
-        "about the three vertices of valence 120,000 refines the whole level of 1.44 million "
-        "faces for the last 360,000 points (refineShared in cpp/src/limit/evaluate.cpp)",
-}
 
 
 @pytest.fixture(scope="module")
@@ -54,8 +46,6 @@ def _cases():
         marks = []
         if name.endswith(".usda") and not HAVE_USD:
             marks.append(pytest.mark.skip(reason="usd-core (pxr) is not installed"))
-        if name in KNOWN:
-            marks.append(pytest.mark.xfail(strict=True, reason=KNOWN[name]))
         yield pytest.param(name, expect, marks=marks, id=name)
 
 
