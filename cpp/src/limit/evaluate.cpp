@@ -6,6 +6,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 
+#include <glm/glm.hpp>
+
 #include <type_traits>
 
 #include <algorithm>
@@ -36,12 +38,12 @@ using subdiv::Options;
 using subdiv::Scheme;
 namespace rules = subdiv::rules;
 
-struct Vec3 {
-  double x = 0, y = 0, z = 0;
-};
-inline Vec3 axpy(double a, const Vec3& p, double b, const Vec3& q) {
-  return {a * p.x + b * q.x, a * p.y + b * q.y, a * p.z + b * q.z};
-}
+using glm::dvec3;
+// A plain `dvec3 x;` is not zeroed (GLM without GLM_FORCE_CTOR_INIT): sums start from
+// dvec3(0.0). Being trivial, value-initialisation (`std::array<dvec3, 16> G{}`) zeroes it.
+// (Each expression below keeps the order of the per-coordinate arithmetic it replaced: GLM's
+// operators work coordinate by coordinate, so the results are the same bit for bit.)
+static_assert(std::is_trivially_default_constructible<dvec3>::value, "GLM_FORCE_CTOR_INIT set?");
 
 // A level with its points and a vertex -> corners index (for one-ring extraction).
 struct Stage {
@@ -57,7 +59,7 @@ struct Stage {
     for (int32_t c = 0; c < static_cast<int32_t>(L.cornerVert.size()); ++c)
       vcCorners[fill[L.cornerVert[c]]++] = c;
   }
-  Vec3 point(int32_t v) const { return {pts[3 * v], pts[3 * v + 1], pts[3 * v + 2]}; }
+  dvec3 point(int32_t v) const { return {pts[3 * v], pts[3 * v + 1], pts[3 * v + 2]}; }
 };
 
 // Where a quad's corner k and its vertex's ring sit in the quad's 4 x 4 control grid ({row,
@@ -98,7 +100,7 @@ bool quadRing(const Level& L, int32_t c, int32_t (&ring)[3]) {
 // random triangle soup: every vertex non-manifold and every edge a boundary; edges shared by two
 // triangles in the same direction, non-manifold creases.) Without it such a vertex is refused
 // outright (the walk then refines on to the deepest level at it).
-bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G, bool anyValence = false,
+bool regularGrid(const Stage& S, int32_t f, std::array<dvec3, 16>& G, bool anyValence = false,
                  bool* crowdedCorner = nullptr) {
   const Level& L = S.L;
   if (L.faceLength(f) != 4) return false;
@@ -179,31 +181,31 @@ bool regularGrid(const Stage& S, int32_t f, std::array<Vec3, 16>& G, bool anyVal
       if (!(rules::isInfinite(vs) || sharpCount >= 3)) return false;
     }
   }
-  auto at = [&](int r, int col) -> Vec3& { return G[4 * r + col]; };
+  auto at = [&](int r, int col) -> dvec3& { return G[4 * r + col]; };
   const bool top = cut(c0), right = cut(c0 + 1), bottom = cut(c0 + 2), left = cut(c0 + 3);
   for (int r = 1; r <= 2; ++r) {
-    if (left) at(r, 0) = axpy(2, at(r, 1), -1, at(r, 2));
-    if (right) at(r, 3) = axpy(2, at(r, 2), -1, at(r, 1));
+    if (left) at(r, 0) = 2.0 * at(r, 1) - at(r, 2);
+    if (right) at(r, 3) = 2.0 * at(r, 2) - at(r, 1);
   }
   for (int col = 1; col <= 2; ++col) {
-    if (top) at(0, col) = axpy(2, at(1, col), -1, at(2, col));
-    if (bottom) at(3, col) = axpy(2, at(2, col), -1, at(1, col));
+    if (top) at(0, col) = 2.0 * at(1, col) - at(2, col);
+    if (bottom) at(3, col) = 2.0 * at(2, col) - at(1, col);
   }
-  if (top) at(0, 0) = axpy(2, at(1, 0), -1, at(2, 0)), at(0, 3) = axpy(2, at(1, 3), -1, at(2, 3));
+  if (top) at(0, 0) = 2.0 * at(1, 0) - at(2, 0), at(0, 3) = 2.0 * at(1, 3) - at(2, 3);
   else {
-    if (left) at(0, 0) = axpy(2, at(0, 1), -1, at(0, 2));
-    if (right) at(0, 3) = axpy(2, at(0, 2), -1, at(0, 1));
+    if (left) at(0, 0) = 2.0 * at(0, 1) - at(0, 2);
+    if (right) at(0, 3) = 2.0 * at(0, 2) - at(0, 1);
   }
-  if (bottom) at(3, 0) = axpy(2, at(2, 0), -1, at(1, 0)), at(3, 3) = axpy(2, at(2, 3), -1, at(1, 3));
+  if (bottom) at(3, 0) = 2.0 * at(2, 0) - at(1, 0), at(3, 3) = 2.0 * at(2, 3) - at(1, 3);
   else {
-    if (left) at(3, 0) = axpy(2, at(3, 1), -1, at(3, 2));
-    if (right) at(3, 3) = axpy(2, at(3, 2), -1, at(3, 1));
+    if (left) at(3, 0) = 2.0 * at(3, 1) - at(3, 2);
+    if (right) at(3, 3) = 2.0 * at(3, 2) - at(3, 1);
   }
   return true;
 }
 
 // Local derivatives: P, Pu, Pv, Puu, Puv, Pvv.
-using Local = std::array<Vec3, 6>;
+using Local = std::array<dvec3, 6>;
 
 // The one-rings of the seed faces of S (the faces at their vertices; the seeds first, in their
 // order, then the others ascending) as a level of their own with points: S.L restricted.
@@ -281,35 +283,33 @@ struct Affine {
 
 // The limit points of face f's first n corners (the deepest level's fallbacks blend them).
 template <int N>
-void cornerLimits(const Stage& S, int32_t f, Scheme scheme, Vec3 (&P)[N]) {
+void cornerLimits(const Stage& S, int32_t f, Scheme scheme, dvec3 (&P)[N]) {
   std::vector<int32_t> edges, corners;
   VertexLimitMask mask;
   const int32_t b = S.L.faceBegin(f);
   for (int k = 0; k < N; ++k) {
     const int32_t V = S.L.cornerVert[b + k];
     limitMasks(S.L, scheme, V, edges, corners, mask);
-    double p[3];
-    applyMask(mask, V, S.pts.data(), p, nullptr, nullptr);
-    P[k] = {p[0], p[1], p[2]};
+    P[k] = limitPoint(mask, V, S.pts.data());
   }
 }
 
 // Bilinear blend of the corner limit points (the deepest level's fallback).
-Local bilinearBlend(const Vec3 (&P)[4], double u, double v) {
+Local bilinearBlend(const dvec3 (&P)[4], double u, double v) {
   Local out{};
   const double w[4] = {(1 - u) * (1 - v), u * (1 - v), u * v, (1 - u) * v};
   const double wu[4] = {-(1 - v), 1 - v, v, -v}, wv[4] = {-(1 - u), -u, u, 1 - u};
   const double wuv[4] = {1, -1, 1, -1};
   for (int k = 0; k < 4; ++k) {
-    out[0] = axpy(1, out[0], w[k], P[k]);
-    out[1] = axpy(1, out[1], wu[k], P[k]);
-    out[2] = axpy(1, out[2], wv[k], P[k]);
-    out[4] = axpy(1, out[4], wuv[k], P[k]);
+    out[0] += w[k] * P[k];
+    out[1] += wu[k] * P[k];
+    out[2] += wv[k] * P[k];
+    out[4] += wuv[k] * P[k];
   }
   return out;
 }
 Local bilinearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme) {
-  Vec3 P[4];
+  dvec3 P[4]{};
   cornerLimits(S, f, scheme, P);
   return bilinearBlend(P, u, v);
 }
@@ -322,7 +322,7 @@ Local bilinearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme
 //   10 (-1,2) 11 (0,2),
 // and the basis is B = C M(u,v) / 12 with M the 15 monomials u^a v^b (a + b <= 4, by degree,
 // then by falling a) and C the box spline's coefficient matrix (Stam 1998, bivariate form).
-bool closedRingTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
+bool closedRingTriangle(const Stage& S, int32_t f, std::array<dvec3, 12>& G) {
   const Level& L = S.L;
   if (L.faceLength(f) != 3) return false;
   const int32_t c0 = L.faceBegin(f);
@@ -374,7 +374,7 @@ bool closedRingTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
 // over it is the limit there (as Far's boundary box-spline patches). Without it a point on a
 // boundary edge stays beside the boundary at every level and walked maxDepth levels
 // (about 1 ms a point, derivatives 1e-7 off).
-bool boundaryTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
+bool boundaryTriangle(const Stage& S, int32_t f, std::array<dvec3, 12>& G) {
   const Level& L = S.L;
   if (L.faceLength(f) != 3) return false;
   const int32_t c0 = L.faceBegin(f);
@@ -387,12 +387,12 @@ bool boundaryTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
   std::array<bool, 12> set{};
   bool consistent = true;
   std::array<int32_t, 12> id;
-  auto place = [&](int i, int j, int32_t vertex, const Vec3& p) {
+  auto place = [&](int i, int j, int32_t vertex, const dvec3& p) {
     if (i < -1 || i > 2 || j < -1 || j > 2 || kSlot[i + 1][j + 1] < 0) return;
     const int k = kSlot[i + 1][j + 1];
     if (set[k]) {
       consistent = consistent && id[k] == vertex &&
-                   (vertex >= 0 || (G[k].x == p.x && G[k].y == p.y && G[k].z == p.z));
+                   (vertex >= 0 || G[k] == p);
       return;
     }
     set[k] = true, id[k] = vertex, G[k] = p;
@@ -428,7 +428,7 @@ bool boundaryTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
         const int32_t crossed = dir == 0 ? cur : L.prev(cur);
         const int32_t t = L.cornerTwin[crossed];
         if (t < 0) {  // the boundary (or an edge of more faces): a phantom apex
-          place(i, j, -1, axpy(1, axpy(1, S.point(V), 1, S.point(across.v)), -1, S.point(apex.v)));
+          place(i, j, -1, S.point(V) + S.point(across.v) - S.point(apex.v));
           break;
         }
         if (sharpEdge(crossed) || L.faceLength(L.faceOf(t)) != 3) return false;
@@ -450,7 +450,7 @@ bool boundaryTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
 }
 
 // Loop's regular patches: interior, or at a smooth boundary.
-bool regularTriangle(const Stage& S, int32_t f, std::array<Vec3, 12>& G) {
+bool regularTriangle(const Stage& S, int32_t f, std::array<dvec3, 12>& G) {
   return closedRingTriangle(S, f, G) || boundaryTriangle(S, f, G);
 }
 
@@ -470,7 +470,7 @@ constexpr double kBoxSpline[12][15] = {
     {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 1}};
 constexpr int kMonoDegree[15] = {0, 1, 1, 2, 2, 2, 3, 3, 3, 3, 4, 4, 4, 4, 4};
 
-Local evalBoxSpline(const std::array<Vec3, 12>& G, double u, double v) {
+Local evalBoxSpline(const std::array<dvec3, 12>& G, double u, double v) {
   // d^(p+q) / du^p dv^q of u^a v^b, for the six (p, q) of Local.
   static const int pq[6][2] = {{0, 0}, {1, 0}, {0, 1}, {2, 0}, {1, 1}, {0, 2}};
   auto power = [](double x, int k) {
@@ -499,21 +499,21 @@ Local evalBoxSpline(const std::array<Vec3, 12>& G, double u, double v) {
       double w = 0;
       for (int m = 0; m < 15; ++m) w += kBoxSpline[i][m] * M[d][m];
       w *= 1.0 / 12.0;
-      out[d] = axpy(1, out[d], w, G[i]);
+      out[d] += w * G[i];
     }
   return out;
 }
 
 // Linear blend of a triangle's corner limit points (the deepest level's fallback, Loop).
-Local linearBlend(const Vec3 (&P)[3], double u, double v) {
+Local linearBlend(const dvec3 (&P)[3], double u, double v) {
   Local out{};
-  out[0] = axpy(1, axpy(1 - u - v, P[0], u, P[1]), v, P[2]);
-  out[1] = axpy(1, P[1], -1, P[0]);
-  out[2] = axpy(1, P[2], -1, P[0]);
+  out[0] = (1 - u - v) * P[0] + u * P[1] + v * P[2];
+  out[1] = P[1] - P[0];
+  out[2] = P[2] - P[0];
   return out;
 }
 Local linearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme) {
-  Vec3 P[3];
+  dvec3 P[3]{};
   cornerLimits(S, f, scheme, P);
   return linearBlend(P, u, v);
 }
@@ -522,37 +522,27 @@ Local linearLimit(const Stage& S, int32_t f, double u, double v, Scheme scheme) 
 // Fast evaluation of a regular patch at many points: the rows of the grid contracted with the
 // u basis first (4 points per row), then with the v basis. D: the derivative order asked for.
 template <int D>
-inline void gridPoint(const std::array<Vec3, 16>& G, double u, double v, Local& out) {
+inline void gridPoint(const std::array<dvec3, 16>& G, double u, double v, Local& out) {
   const double su = 1 - u, u2 = u * u, u3 = u2 * u;
   const double sv = 1 - v, v2 = v * v, v3 = v2 * v;
   const double bu[4] = {su * su * su / 6, (3 * u3 - 6 * u2 + 4) / 6,
                         (-3 * u3 + 3 * u2 + 3 * u + 1) / 6, u3 / 6};
   const double bv[4] = {sv * sv * sv / 6, (3 * v3 - 6 * v2 + 4) / 6,
                         (-3 * v3 + 3 * v2 + 3 * v + 1) / 6, v3 / 6};
-  Vec3 R[4], Ru[4], Ruu[4];
+  dvec3 R[4], Ru[4], Ruu[4];  // (each written before it is read)
   double du[4], ddu[4];
   if (D >= 1) du[0] = -su * su / 2, du[1] = (3 * u2 - 4 * u) / 2, du[2] = (-3 * u2 + 2 * u + 1) / 2,
               du[3] = u2 / 2;
   if (D >= 2) ddu[0] = su, ddu[1] = 3 * u - 2, ddu[2] = -3 * u + 1, ddu[3] = u;
-  for (int r = 0; r < 4; ++r) {
-    const Vec3* g = &G[4 * r];
-    R[r] = {bu[0] * g[0].x + bu[1] * g[1].x + bu[2] * g[2].x + bu[3] * g[3].x,
-            bu[0] * g[0].y + bu[1] * g[1].y + bu[2] * g[2].y + bu[3] * g[3].y,
-            bu[0] * g[0].z + bu[1] * g[1].z + bu[2] * g[2].z + bu[3] * g[3].z};
-    if (D >= 1)
-      Ru[r] = {du[0] * g[0].x + du[1] * g[1].x + du[2] * g[2].x + du[3] * g[3].x,
-               du[0] * g[0].y + du[1] * g[1].y + du[2] * g[2].y + du[3] * g[3].y,
-               du[0] * g[0].z + du[1] * g[1].z + du[2] * g[2].z + du[3] * g[3].z};
-    if (D >= 2)
-      Ruu[r] = {ddu[0] * g[0].x + ddu[1] * g[1].x + ddu[2] * g[2].x + ddu[3] * g[3].x,
-                ddu[0] * g[0].y + ddu[1] * g[1].y + ddu[2] * g[2].y + ddu[3] * g[3].y,
-                ddu[0] * g[0].z + ddu[1] * g[1].z + ddu[2] * g[2].z + ddu[3] * g[3].z};
-  }
-  auto comb = [](const double w[4], const Vec3* X) -> Vec3 {
-    return {w[0] * X[0].x + w[1] * X[1].x + w[2] * X[2].x + w[3] * X[3].x,
-            w[0] * X[0].y + w[1] * X[1].y + w[2] * X[2].y + w[3] * X[3].y,
-            w[0] * X[0].z + w[1] * X[1].z + w[2] * X[2].z + w[3] * X[3].z};
+  auto comb = [](const double w[4], const dvec3* X) -> dvec3 {
+    return w[0] * X[0] + w[1] * X[1] + w[2] * X[2] + w[3] * X[3];
   };
+  for (int r = 0; r < 4; ++r) {
+    const dvec3* g = &G[4 * r];
+    R[r] = comb(bu, g);
+    if (D >= 1) Ru[r] = comb(du, g);
+    if (D >= 2) Ruu[r] = comb(ddu, g);
+  }
   out[0] = comb(bv, R);
   if (D >= 1) {
     const double dv[4] = {-sv * sv / 2, (3 * v2 - 4 * v) / 2, (-3 * v2 + 2 * v + 1) / 2, v2 / 2};
@@ -567,7 +557,7 @@ inline void gridPoint(const std::array<Vec3, 16>& G, double u, double v, Local& 
   }
 }
 
-inline void gridPoint(int D, const std::array<Vec3, 16>& G, double u, double v, Local& out) {
+inline void gridPoint(int D, const std::array<dvec3, 16>& G, double u, double v, Local& out) {
   if (D == 0) gridPoint<0>(G, u, v, out);
   else if (D == 1) gridPoint<1>(G, u, v, out);
   else gridPoint<2>(G, u, v, out);
@@ -614,21 +604,21 @@ struct FaceEvaluator {
   SharedLevels* cache = nullptr;  // (refineShared's regions, when kept)
 
   void put(size_t i, const Local& loc, const Affine& A) const {
-    auto put3 = [&](Buffer& dst, const Vec3& p) {
+    auto put3 = [&](Buffer& dst, const dvec3& p) {
       dst[3 * i] = p.x, dst[3 * i + 1] = p.y, dst[3 * i + 2] = p.z;
     };
     const double (*m)[2] = A.m;
     put3(out.positions, loc[0]);
     if (derivatives >= 1) {
-      put3(out.du, axpy(m[0][0], loc[1], m[1][0], loc[2]));
-      put3(out.dv, axpy(m[0][1], loc[1], m[1][1], loc[2]));
+      put3(out.du, m[0][0] * loc[1] + m[1][0] * loc[2]);
+      put3(out.dv, m[0][1] * loc[1] + m[1][1] * loc[2]);
     }
     if (derivatives >= 2) {
       auto second = [&](int a, int b) {
-        const Vec3* H[2][2] = {{&loc[3], &loc[4]}, {&loc[4], &loc[5]}};
-        Vec3 r;
+        const dvec3* H[2][2] = {{&loc[3], &loc[4]}, {&loc[4], &loc[5]}};
+        dvec3 r(0.0);
         for (int j = 0; j < 2; ++j)
-          for (int k2 = 0; k2 < 2; ++k2) r = axpy(1, r, m[j][a] * m[k2][b], *H[j][k2]);
+          for (int k2 = 0; k2 < 2; ++k2) r += (m[j][a] * m[k2][b]) * *H[j][k2];
         return r;
       };
       put3(out.duu, second(0, 0));
@@ -638,7 +628,7 @@ struct FaceEvaluator {
   }
   // Regular base face (identity map): the results written directly.
   void putIdentity(size_t i, const Local& loc) const {
-    auto put3 = [&](Buffer& dst, const Vec3& p) {
+    auto put3 = [&](Buffer& dst, const dvec3& p) {
       dst[3 * i] = p.x, dst[3 * i + 1] = p.y, dst[3 * i + 2] = p.z;
     };
     put3(out.positions, loc[0]);
@@ -738,8 +728,8 @@ struct FaceEvaluator {
   // such a corner reach it at depth 1 through resolveAtVertices, as before.
   bool evaluateRegular(const Stage& S, int32_t f, std::vector<Item>& items, const Affine& A,
                        int depth) const {
-    std::array<Vec3, 16> G;
-    std::array<Vec3, 12> T;
+    std::array<dvec3, 16> G{};
+    std::array<dvec3, 12> T{};
     bool crowdedCorner = false;
     const bool relax = !loop && depth >= 1 && depth < maxDepth;
     if (!(loop ? regularTriangle(S, f, T) : regularGrid(S, f, G, relax, &crowdedCorner)))
@@ -806,7 +796,7 @@ struct FaceEvaluator {
   // its point; whether it is exact and the walk would descend to maxDepth there; and the unit
   // normal of its tangent plane when the limit has one there.
   struct VertexLimit {
-    Vec3 P, N;
+    dvec3 P{0.0}, N{0.0};
     bool shortcut = false, plane = false;
   };
   struct VertexLimits {
@@ -852,12 +842,11 @@ struct FaceEvaluator {
       const bool oneSide = (rule == rules::kRuleSmooth && nf == ne) ||
                            (rule == rules::kRuleCrease && nf == ne - 1 && sharp == 2 &&
                             first == 0 && last == ne - 1);
-      const Vec3 a{t1[0], t1[1], t1[2]}, b{t2[0], t2[1], t2[2]};
-      const Vec3 n{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-      const double len = std::sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+      const dvec3 n = glm::cross(dvec3(t1[0], t1[1], t1[2]), dvec3(t2[0], t2[1], t2[2]));
+      const double len = glm::length(n);
       if (r.shortcut && oneSide && len > 0 && std::isfinite(len)) {
         r.plane = true;
-        r.N = {n.x / len, n.y / len, n.z / len};
+        r.N = n / len;
       }
       return held.emplace(V, r).first->second;
     }
@@ -891,15 +880,14 @@ struct FaceEvaluator {
         items[kept++] = it;
         continue;
       }
-      Vec3 P[4];
+      dvec3 P[4]{};
       for (int j = 0; j < n; ++j) P[j] = j == k ? at->P : limits(L.cornerVert[b + j]).P;
-      const Vec3 P3[3] = {P[0], P[1], P[2]};
+      const dvec3 P3[3] = {P[0], P[1], P[2]};
       Local loc = loop ? linearBlend(P3, it.u, it.v) : bilinearBlend(P, it.u, it.v);
       if (at->plane)
         for (int d = 1; d <= 2; ++d) {
-          const Vec3& N = at->N;
-          const double h = loc[d].x * N.x + loc[d].y * N.y + loc[d].z * N.z;
-          loc[d] = axpy(1, loc[d], -h, N);
+          const dvec3& N = at->N;
+          loc[d] -= glm::dot(loc[d], N) * N;
         }
       put(it.i, loc, A);
     }
@@ -935,7 +923,7 @@ struct FaceEvaluator {
     // regularTriangle's lattice with f = (0,0), (1,0), (0,1); the other slots have zero weight
     // at V (the box spline's support: V's ring).
     static const int kRing[6] = {5, 8, 7, 3, 0, 1};
-    std::array<Vec3, 12> G;
+    std::array<dvec3, 12> G;
     G.fill(S.point(V));
     int32_t cj = c;
     for (int j = 0; j < 6; ++j) {
@@ -987,14 +975,14 @@ struct FaceEvaluator {
   // a frame turned so that V is at (0, 0): the same values within rounding.
   struct FanFace {
     int32_t j;                // f is the ring's face j
-    std::array<Vec3, 16> g;   // f's grid, g[4 Y + X] (X along u, from V at (1, 1))
+    std::array<dvec3, 16> g;  // f's grid, g[4 Y + X] (X along u, from V at (1, 1))
     std::vector<Item> items;  // (u, v) in the turned frame
     Affine A;
   };
   struct Fan {
     int32_t n = 0;
-    Vec3 V;
-    std::vector<Vec3> E, D;   // E[j], D[j]: face j is (V, E[j], D[j], E[j+1])
+    dvec3 V{0.0};
+    std::vector<dvec3> E, D;  // E[j], D[j]: face j is (V, E[j], D[j], E[j+1])
     std::vector<int32_t> corners;  // the corner at V of face j
   };
 
@@ -1023,7 +1011,7 @@ struct FaceEvaluator {
 
   // The points of f's grid beyond V's ring (the corners after V must be smooth, of valence 4),
   // as regularGrid walks them; false when a corner is not. c: f's corner at V.
-  static bool fanGrid(const Stage& S, int32_t c, std::array<Vec3, 16>& g) {
+  static bool fanGrid(const Stage& S, int32_t c, std::array<dvec3, 16>& g) {
     const Level& L = S.L;
     const int32_t b = L.faceBegin(L.faceOf(c)), k0 = c - b;
     for (int k = 1; k < 4; ++k) {
@@ -1041,26 +1029,25 @@ struct FaceEvaluator {
   // V's ring one level down: F (the face points, D's successors), E' and V' (smooth rules).
   static Fan refineFan(const Fan& fan) {
     const int32_t n = fan.n;
-    std::vector<Vec3> F(n), E(n);
-    const Vec3 V = fan.V;
-    auto add4 = [](const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) -> Vec3 {
-      return {0.25 * (a.x + b.x + c.x + d.x), 0.25 * (a.y + b.y + c.y + d.y),
-              0.25 * (a.z + b.z + c.z + d.z)};
+    std::vector<dvec3> F(n), E(n);
+    const dvec3 V = fan.V;
+    auto add4 = [](const dvec3& a, const dvec3& b, const dvec3& c, const dvec3& d) {
+      return 0.25 * (a + b + c + d);
     };
     for (int32_t j = 0; j < n; ++j) F[j] = add4(V, fan.E[j], fan.D[j], fan.E[(j + 1) % n]);
-    Vec3 sum;
+    dvec3 sum(0.0);
     for (int32_t j = 0; j < n; ++j) {
       E[j] = add4(V, fan.E[j], F[(j + n - 1) % n], F[j]);
-      sum = axpy(1, sum, 1, axpy(1, fan.E[j], 1, F[j]));
+      sum += fan.E[j] + F[j];
     }
     const double w = 1.0 / (static_cast<double>(n) * n);
-    return {n, axpy((n - 2.0) / n, V, w, sum), std::move(E), std::move(F), {}};
+    return {n, ((n - 2.0) / n) * V + w * sum, std::move(E), std::move(F), {}};
   }
 
   // f's ring entries in its grid, from the fan.
-  static void ringIntoGrid(const Fan& fan, int32_t j, Vec3* g, int stride) {
+  static void ringIntoGrid(const Fan& fan, int32_t j, dvec3* g, int stride) {
     const int32_t n = fan.n;
-    auto at = [&](int X, int Y) -> Vec3& { return g[stride * Y + X]; };
+    auto at = [&](int X, int Y) -> dvec3& { return g[stride * Y + X]; };
     at(1, 1) = fan.V;
     at(2, 1) = fan.E[j], at(2, 2) = fan.D[j], at(1, 2) = fan.E[(j + 1) % n];
     at(1, 0) = fan.E[(j + n - 1) % n], at(2, 0) = fan.D[(j + n - 1) % n];
@@ -1072,36 +1059,36 @@ struct FaceEvaluator {
   // (regular) sub-patch, the others stay, and g becomes the sub-face's grid.
   void fanLevel(const Fan& next, FanFace& q) const {
     auto& g = q.g;
-    auto G = [&](int X, int Y) -> const Vec3& { return g[4 * Y + X]; };
-    std::array<Vec3, 25> N;
-    auto at = [&](int X, int Y) -> Vec3& { return N[5 * Y + X]; };
+    auto G = [&](int X, int Y) -> const dvec3& { return g[4 * Y + X]; };
+    std::array<dvec3, 25> N;
+    auto at = [&](int X, int Y) -> dvec3& { return N[5 * Y + X]; };
     for (int Y = 0; Y < 5; ++Y)
       for (int X = 0; X < 5; ++X) {
         const int a = X / 2, b = Y / 2;
-        Vec3 r;
+        dvec3 r(0.0);
         if (X % 2 && Y % 2) {  // the vertex point of old (x, y)
           const int x = (X + 1) / 2, y = (Y + 1) / 2;
           for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx)
-              r = axpy(1, r, (dx ? 1 : 6) * (dy ? 1 : 6) / 64.0, G(x + dx, y + dy));
+              r += ((dx ? 1 : 6) * (dy ? 1 : 6) / 64.0) * G(x + dx, y + dy);
         } else if (Y % 2) {  // the edge point between old (a, y) and (a + 1, y)
           const int y = (Y + 1) / 2;
           for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = 0; dx <= 1; ++dx) r = axpy(1, r, (dy ? 1 : 6) / 16.0, G(a + dx, y + dy));
+            for (int dx = 0; dx <= 1; ++dx) r += ((dy ? 1 : 6) / 16.0) * G(a + dx, y + dy);
         } else if (X % 2) {  // the edge point between old (x, b) and (x, b + 1)
           const int x = (X + 1) / 2;
           for (int dy = 0; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) r = axpy(1, r, (dx ? 1 : 6) / 16.0, G(x + dx, b + dy));
+            for (int dx = -1; dx <= 1; ++dx) r += ((dx ? 1 : 6) / 16.0) * G(x + dx, b + dy);
         } else if (X || Y) {  // the face point of old cell (a, b)
           for (int dy = 0; dy <= 1; ++dy)
-            for (int dx = 0; dx <= 1; ++dx) r = axpy(1, r, 0.25, G(a + dx, b + dy));
+            for (int dx = 0; dx <= 1; ++dx) r += 0.25 * G(a + dx, b + dy);
         }
         at(X, Y) = r;
       }
     ringIntoGrid(next, q.j, N.data(), 5);  // (the entries whose stencils reach V's ring)
     Affine A = q.A;
     A.then(2, 0, 0, 2);
-    std::array<Vec3, 16> sub[4];
+    std::array<dvec3, 16> sub[4];
     bool built[4] = {};
     size_t kept = 0;
     for (const Item& it : q.items) {
@@ -1129,19 +1116,18 @@ struct FaceEvaluator {
 
   // The deepest level's blend of the corner limits (as refineShared's).
   void fanBlend(const Fan& fan, const FanFace& q) const {
-    auto G = [&](int X, int Y) -> const Vec3& { return q.g[4 * Y + X]; };
+    auto G = [&](int X, int Y) -> const dvec3& { return q.g[4 * Y + X]; };
     auto regularLimit = [&](int x, int y) {
-      Vec3 r;
+      dvec3 r(0.0);
       for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          r = axpy(1, r, (dx ? 1 : 4) * (dy ? 1 : 4) / 36.0, G(x + dx, y + dy));
+        for (int dx = -1; dx <= 1; ++dx) r += ((dx ? 1 : 4) * (dy ? 1 : 4) / 36.0) * G(x + dx, y + dy);
       return r;
     };
     const int32_t n = fan.n;
-    Vec3 ring;
-    for (int32_t j = 0; j < n; ++j) ring = axpy(1, ring, 1, axpy(4, fan.E[j], 1, fan.D[j]));
+    dvec3 ring(0.0);
+    for (int32_t j = 0; j < n; ++j) ring += 4.0 * fan.E[j] + fan.D[j];
     const double nn = static_cast<double>(n);
-    const Vec3 P[4] = {axpy(nn / (nn + 5), fan.V, 1 / (nn * (nn + 5)), ring), regularLimit(2, 1),
+    const dvec3 P[4] = {(nn / (nn + 5)) * fan.V + (1 / (nn * (nn + 5))) * ring, regularLimit(2, 1),
                        regularLimit(2, 2), regularLimit(1, 2)};
     for (const Item& it : q.items) put(it.i, bilinearBlend(P, it.u, it.v), q.A);
   }
@@ -1262,24 +1248,22 @@ struct FaceEvaluator {
       if (shared.empty()) return;
       if (depth >= maxDepth && depth >= 1) {  // (sub-faces: quads / triangles)
         // The deepest level's blend, each corner's limit point computed once.
-        std::unordered_map<int32_t, Vec3> limits;
+        std::unordered_map<int32_t, dvec3> limits;
         std::vector<int32_t> edges, corners;
         VertexLimitMask mask;
         for (const Work& w : shared) {
           const int n = loop ? 3 : 4;
-          Vec3 P[4];
+          dvec3 P[4]{};
           for (int k = 0; k < n; ++k) {
             const int32_t V = S->L.cornerVert[S->L.faceBegin(w.f) + k];
             auto found = limits.find(V);
             if (found == limits.end()) {
               limitMasks(S->L, options.scheme, V, edges, corners, mask);
-              double p[3];
-              applyMask(mask, V, S->pts.data(), p, nullptr, nullptr);
-              found = limits.emplace(V, Vec3{p[0], p[1], p[2]}).first;
+              found = limits.emplace(V, limitPoint(mask, V, S->pts.data())).first;
             }
             P[k] = found->second;
           }
-          const Vec3 P3[3] = {P[0], P[1], P[2]};
+          const dvec3 P3[3] = {P[0], P[1], P[2]};
           for (const Item& it : w.items)
             put(it.i, loop ? linearBlend(P3, it.u, it.v) : bilinearBlend(P, it.u, it.v), w.A);
         }
@@ -1433,8 +1417,8 @@ static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options
   using Run = std::pair<size_t, size_t>;
   tbb::enumerable_thread_specific<std::vector<Run>> pending;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, N, 2048), [&](const tbb::blocked_range<size_t>& r) {
-    std::array<Vec3, 16> G;
-    std::array<Vec3, 12> T;
+    std::array<dvec3, 16> G{};
+    std::array<dvec3, 12> T{};
     Local loc{};
     core::pollInterrupt();
     size_t j = r.begin(), deferred = 0;
@@ -1586,11 +1570,9 @@ EvaluationBasePtr prepareEvaluationBase(const Mesh& cage, const Options& options
   return base;
 }
 
-bool regularQuadPatch(const EvaluationBase& base, int32_t f, double* grid) {
-  std::array<Vec3, 16> G;
-  if (!base.catmullClark || !regularGrid(base.stage, f, G)) return false;
-  for (int k = 0; k < 16; ++k) grid[3 * k] = G[k].x, grid[3 * k + 1] = G[k].y, grid[3 * k + 2] = G[k].z;
-  return true;
+bool regularQuadPatch(const EvaluationBase& base, int32_t f, std::array<glm::dvec3, 16>& grid) {
+  grid = {};  // (as evaluate()'s pass 1 starts)
+  return base.catmullClark && regularGrid(base.stage, f, grid);
 }
 
 Evaluation evaluate(const EvaluationBase& base, const Mesh& cage, const Options& options,

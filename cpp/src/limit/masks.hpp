@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/glm.hpp>
+
 #include "lisse/subdiv/options.hpp"
 #include "subdiv/topology.hpp"
 
@@ -21,6 +23,12 @@ void limitMasks(const subdiv::Level& L, subdiv::Scheme scheme, int32_t v,
 /// P, T1, T2 (3 each; T1/T2 may be null) of vertex v from points (#V by 3).
 void applyMask(const VertexLimitMask& m, int32_t v, const double* points, double* P, double* T1,
                double* T2);
+/// Vertex v's limit point alone (applyMask's P).
+inline glm::dvec3 limitPoint(const VertexLimitMask& m, int32_t v, const double* points) {
+  double p[3];
+  applyMask(m, v, points, p, nullptr, nullptr);
+  return {p[0], p[1], p[2]};
+}
 /// Bfr's QUAD_SUBFACES grid width for an n-gon: ceil(sqrt(n)).
 int subfaceGrid(int n);
 /// Faces that have no limit surface: user holes, and under boundary "none" Far's implicit holes.

@@ -2,8 +2,11 @@
 // The base level evaluate() works on, built once for a caller that needs it several times
 // (tessellate: the regular bicubic patches of the quad faces, whose grids of points it evaluates
 // at once, and evaluate() for the other points). Private to the limit layer; evaluate.cpp.
+#include <array>
 #include <cstdint>
 #include <memory>
+
+#include <glm/glm.hpp>
 
 #include "lisse/limit/limit.hpp"
 #include "lisse/mesh/mesh.hpp"
@@ -24,12 +27,12 @@ using EvaluationBasePtr = std::unique_ptr<EvaluationBase, EvaluationBaseDeleter>
 EvaluationBasePtr prepareEvaluationBase(const Mesh& cage, const subdiv::Options& options,
                                         bool keepSharedLevels = false);
 
-/// grid: 16 by 3, face f's control points row by row (u fastest), written when the face's limit
+/// grid: face f's 16 control points row by row (u fastest), written when the face's limit
 /// is one regular bicubic patch of the base level (a Catmull-Clark quad, interior or with
 /// OpenSubdiv's boundary / infinitely sharp crease / corner phantom points), exactly the patch
 /// evaluate() finds (its pass 1). False for the other faces (holes are the caller's to skip) and
 /// for other schemes. Thread-safe.
-bool regularQuadPatch(const EvaluationBase& base, int32_t f, double* grid);
+bool regularQuadPatch(const EvaluationBase& base, int32_t f, std::array<glm::dvec3, 16>& grid);
 
 /// limit::evaluate on a base prepared for the same cage and options: the same results.
 Evaluation evaluate(const EvaluationBase& base, const Mesh& cage, const subdiv::Options& options,

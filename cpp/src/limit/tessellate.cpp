@@ -969,10 +969,8 @@ void basis(double t, double* b, double* d) {
 // A regular bicubic patch (16 control points, row by row, u fastest), evaluated in
 // tensor-product order: the rows first contracted with the v basis, then the u basis.
 struct Patch {
-  glm::dvec3 G[16];
-  explicit Patch(const double* g) {
-    for (int k = 0; k < 16; ++k) G[k] = glm::dvec3(g[3 * k], g[3 * k + 1], g[3 * k + 2]);
-  }
+  std::array<glm::dvec3, 16> G;  // (a copy: the outputs written through double* cannot alias it)
+  explicit Patch(const std::array<glm::dvec3, 16>& g) : G(g) {}
   // The v basis b and its derivative d applied down each column.
   void columns(const double* b, const double* d, glm::dvec3* C, glm::dvec3* E) const {
     for (int c = 0; c < 4; ++c) {
@@ -1030,9 +1028,9 @@ struct Patch {
 };
 
 // The regular bicubic patches of the cage's quad faces (our backend, findPatches): regular[f]
-// when face f is one, grids its control points (48 doubles a face, set where regular).
+// when face f is one, grids its control points (set where regular).
 struct QuadPatches {
-  Scratch<double> grids;
+  Scratch<std::array<glm::dvec3, 16>> grids;
   Scratch<uint8_t> regular;
 };
 
@@ -1167,7 +1165,7 @@ struct PatternEvaluation {
         if (!onPatch(f)) continue;
         double* P3 = positions.data();
         double* N3 = normals.data();
-        const Patch P(&patches.grids[48 * static_cast<size_t>(f)]);
+        const Patch P(patches.grids[f]);
         SidePoints S(P);
         for (int64_t k = q.begin[f]; k < q.start[f]; ++k)  // its corners' and edges' points
           S.at(q.uv[2 * k], q.uv[2 * k + 1], P3 + 3 * k, N3 + 3 * k);
@@ -1215,11 +1213,11 @@ void findPatches(const Mesh& cage, const subdiv::Options& options, EvaluationBas
   base = prepareEvaluationBase(cage, options);
   if (options.scheme != subdiv::Scheme::CatmullClark) return;
   const int32_t nf = cage.numFaces();
-  patches.grids.resize(48 * static_cast<size_t>(nf));
+  patches.grids.resize(static_cast<size_t>(nf));
   patches.regular.resize(static_cast<size_t>(nf));
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, nf, 1024), [&](const tbb::blocked_range<int32_t>& r) {
     for (int32_t f = r.begin(); f < r.end(); ++f)
-      patches.regular[f] = regularQuadPatch(*base, f, &patches.grids[48 * static_cast<size_t>(f)]);
+      patches.regular[f] = regularQuadPatch(*base, f, patches.grids[f]);
   });
 }
 
