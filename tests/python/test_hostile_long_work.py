@@ -1,0 +1,99 @@
+"""Long work on moderate inputs (issue 13: no call on a hostile input runs past 5 s). Each of
+these calls was brute force or quadratic and took far longer than 5 s on the inputs below; the
+hang guards are generous CPU-time bounds, and every answer is checked against an independent
+brute-force reference computed here."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from lisse import implicit
+
+
+# ---- point_in_polygon: 1,000,000 edges x 10,000 queries took over a minute --------------------
+
+def pnpoly_reference(polygon, points, chunk=64):
+    """W. R. Franklin's crossing test in numpy, the formula operation for operation as
+    point_in_polygon documents it, so that points on edges and vertices must agree too."""
+    v = np.asarray(polygon, float)
+    xi, yi = v[:, 0], v[:, 1]
+    xj, yj = np.roll(xi, 1), np.roll(yi, 1)  # edge (i, i - 1)
+    out = []
+    for p in np.array_split(np.asarray(points, float), max(1, len(points) // chunk)):
+        tx, ty = p[:, :1], p[:, 1:]
+        live = (yi > ty) != (yj > ty)
+        with np.errstate(all="ignore"):
+            x = (xj - xi) * (ty - yi) / (yj - yi) + xi
+        out.append(np.logical_xor.reduce(live & (tx < x), axis=1))
+    return np.concatenate(out)
+
+
+def lattice_polygon(rng, n):
+    """Vertices on a coarse lattice: collinear runs, horizontal edges, repeated vertices, and
+    returns to earlier vertices."""
+    return rng.integers(0, 6, (n, 2)) * 0.25
+
+
+def boundary_queries(rng, polygon, m):
+    """Queries at vertices, at vertex heights, on edge midpoints and on the lattice."""
+    v = np.asarray(polygon)
+    i = rng.integers(0, len(v), m)
+    mid = (v[i] + v[i - 1]) / 2
+    at_height = np.column_stack([rng.normal(size=m), v[rng.integers(0, len(v), m), 1]])
+    lattice = rng.integers(-1, 7, (m, 2)) * 0.125
+    return np.concatenate([v[i], mid, at_height, lattice])
+
+
+@pytest.mark.parametrize("scale", [1.0, 1e305, 1e-300, 1e-318])  # overflow, underflow
+@pytest.mark.parametrize("kind", ["random", "lattice", "star"])
+def test_point_in_polygon_matches_brute_force_on_boundaries(kind, scale):
+    rng = np.random.default_rng(13)
+    if kind == "random":  # self-intersecting
+        poly = rng.normal(size=(3000, 2))
+    elif kind == "lattice":
+        poly = lattice_polygon(rng, 3000)
+    else:  # every edge through the middle: all queries meet thousands of edges
+        t = np.pi * (1 - 1e-3) * np.arange(3000)
+        poly = np.column_stack([np.cos(t), np.sin(t)])
+    pts = np.concatenate([boundary_queries(rng, poly, 1000), rng.normal(0, 0.7, (4000, 2))])
+    poly, pts = poly * scale, pts * scale
+    np.testing.assert_array_equal(implicit.point_in_polygon(poly, pts), pnpoly_reference(poly, pts))
+
+
+def test_point_in_polygon_matches_matplotlib_off_the_boundary():
+    mpath = pytest.importorskip("matplotlib.path")
+    rng = np.random.default_rng(5)
+    t = np.sort(rng.uniform(0, 2 * np.pi, 5000))
+    r = 1 + 0.3 * np.sin(40 * t) + rng.uniform(-0.05, 0.05, t.size)  # simple, star-shaped
+    poly = np.column_stack([r * np.cos(t), r * np.sin(t)])
+    pts = rng.uniform(-1.4, 1.4, (20000, 2))
+    ref = mpath.Path(poly).contains_points(pts)
+    # matplotlib decides points within rounding of an edge its own way: compare the others
+    d = np.hypot(*(pts[:, None, :] - poly[None, ::50, :]).transpose(2, 0, 1)).min(1)
+    far = d > 0.1
+    assert far.sum() > 5000
+    np.testing.assert_array_equal(implicit.point_in_polygon(poly, pts)[far], ref[far])
+
+
+@pytest.mark.parametrize("kind", ["circle", "random"])
+def test_point_in_polygon_of_a_million_edges_is_quick(kind):
+    rng = np.random.default_rng(1)
+    n = 10**6
+    if kind == "circle":
+        t = 2 * np.pi * np.arange(n) / n
+        poly, m = np.column_stack([np.cos(t), np.sin(t)]), 10**4
+    else:  # every query's ray crosses ~300,000 edges: brute force took ~8 min for these
+        poly, m = rng.normal(size=(n, 2)), 2000
+    pts = np.concatenate([rng.normal(0, 0.7, (m - 100, 2)),
+                          np.column_stack([rng.normal(size=100), poly[rng.integers(0, n, 100), 1]])])
+    t0 = time.process_time()
+    got = implicit.point_in_polygon(poly, pts)
+    assert time.process_time() - t0 < 5
+    check = rng.choice(m, 40, replace=False)
+    np.testing.assert_array_equal(got[check], pnpoly_reference(poly, pts[check], chunk=4))
+    if kind == "circle":  # and every query off the rim against the circle itself
+        r = np.hypot(*pts.T)
+        off = np.abs(r - 1) > 1e-9  # the chords lie within 5e-12 of the circle
+        np.testing.assert_array_equal(got[off], r[off] < 1)
