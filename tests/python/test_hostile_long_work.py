@@ -97,3 +97,98 @@ def test_point_in_polygon_of_a_million_edges_is_quick(kind):
         r = np.hypot(*pts.T)
         off = np.abs(r - 1) > 1e-9  # the chords lie within 5e-12 of the circle
         np.testing.assert_array_equal(got[off], r[off] < 1)
+
+
+# ---- curves.intersect of long crossing splines: quadratic in the pieces ------------------------
+
+def graph_pair(n, f):
+    """(t, sin f t) and (t, cos f t) sampled as control points of clamped cubic B-splines with
+    the same knots: both have the same abscissa x(t), increasing, so a(s) = b(t) only where
+    s = t and the scalar spline with control points sin - cos vanishes."""
+    from lisse import curves
+    x = np.linspace(0, 1, n)
+    U = curves.uniform_knots(n, 3)
+    a = curves.BSpline(np.column_stack([x, np.sin(f * x)]), U, 3)
+    b = curves.BSpline(np.column_stack([x, np.cos(f * x)]), U, 3)
+    return a, b, x, U
+
+
+def scalar_roots(c, U, per_piece=8):
+    """Sign changes of the scipy B-spline with coefficients c, refined by brentq."""
+    from scipy.interpolate import BSpline
+    from scipy.optimize import brentq
+    g = BSpline(U, c, 3)
+    t = np.unique(np.concatenate([np.linspace(U[i], U[i + 1], per_piece + 1)
+                                  for i in range(3, len(U) - 4) if U[i + 1] > U[i]]))
+    v = g(t)
+    k = np.nonzero(np.sign(v[:-1]) * np.sign(v[1:]) < 0)[0]
+    return np.array([brentq(g, t[i], t[i + 1], xtol=1e-15) for i in k])
+
+
+def test_intersect_of_long_crossing_splines_is_quick_and_complete():
+    from lisse import curves
+    a, b, x, U = graph_pair(50000, 300.0)  # took 19 s (quadratic sweep and overlap check)
+    t0 = time.process_time()
+    hits = curves.intersect(a, b)
+    assert time.process_time() - t0 < 5
+    ref = scalar_roots(np.sin(300 * x) - np.cos(300 * x), U)
+    assert len(ref) == 96 and len(hits.s) == len(ref)
+    np.testing.assert_allclose(hits.s, ref, atol=1e-9)
+    np.testing.assert_allclose(hits.t, ref, atol=1e-9)
+    np.testing.assert_allclose(hits.points, a.evaluate(ref), atol=1e-8)
+
+
+def polyline_crossings(p, q):
+    """Proper crossings of polylines p and q (brute force over all segment pairs)."""
+    a0, a1 = p[:-1], p[1:]
+    out = []
+    for lo in range(0, len(q) - 1, 256):
+        b0, b1 = q[lo:lo + 257][:-1], q[lo:lo + 257][1:]
+        r, s = (a1 - a0)[:, None], (b1 - b0)[None]
+        w = b0[None] - a0[:, None]
+        den = r[..., 0] * s[..., 1] - r[..., 1] * s[..., 0]
+        with np.errstate(all="ignore"):
+            u = (w[..., 0] * s[..., 1] - w[..., 1] * s[..., 0]) / den
+            v = (w[..., 0] * r[..., 1] - w[..., 1] * r[..., 0]) / den
+        i, j = np.nonzero((u >= 0) & (u < 1) & (v >= 0) & (v < 1))
+        out.append(a0[i] + u[i, j, None] * r[i, 0])
+    return np.concatenate(out)
+
+
+def bridge(rng, n, start):
+    """A random walk from start back to start (loops that cross another's often)."""
+    w = np.cumsum(rng.normal(size=(n, 2)), 0)
+    return w - np.linspace(0, 1, n)[:, None] * w[-1] + start
+
+
+def test_intersect_of_random_walks_matches_dense_polylines():
+    from lisse import curves
+    rng = np.random.default_rng(7)
+    n = 300
+    U = curves.uniform_knots(n, 3)
+    a = curves.BSpline(bridge(rng, n, [0, 0]), U, 3)
+    b = curves.BSpline(bridge(rng, n, [3.5, 0.5]), U, 3)
+    hits = curves.intersect(a, b)
+    t = np.linspace(0, 1, 16 * n)
+    ref = polyline_crossings(a.evaluate(t), b.evaluate(t))
+    assert len(ref) > 20
+    assert len(hits.s) == len(ref)
+    # each crossing of the polylines lies next to one intersection, and back (the chords of
+    # 16 samples per piece stray from these curves by up to ~2e-3)
+    d = np.hypot(*(ref[:, None, :] - hits.points[None]).transpose(2, 0, 1))
+    assert d.min(1).max() < 5e-3 and d.min(0).max() < 5e-3
+    np.testing.assert_allclose(a.evaluate(hits.s), b.evaluate(hits.t), atol=1e-8)
+
+
+def test_intersect_of_long_random_walks_is_quick():
+    from lisse import curves
+    rng = np.random.default_rng(0)
+    n = 50000  # took 26 s
+    U = curves.uniform_knots(n, 3)
+    a = curves.BSpline(np.cumsum(rng.normal(size=(n, 2)), 0), U, 3)
+    b = curves.BSpline(np.cumsum(rng.normal(size=(n, 2)), 0), U, 3)
+    t0 = time.process_time()
+    hits = curves.intersect(a, b)
+    assert time.process_time() - t0 < 5
+    assert len(hits.s) > 1000
+    np.testing.assert_allclose(a.evaluate(hits.s), b.evaluate(hits.t), atol=1e-7)

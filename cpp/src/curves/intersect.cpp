@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -119,6 +120,61 @@ bool boxesApart(const Pool& A, size_t x, const Pool& B, size_t y, double slack) 
   return false;
 }
 
+/// Calls report(i, j) for every i < na and j < nb whose closed intervals [loA(i), hiA(i)] and
+/// [loB(j), hiB(j)] overlap, by sorting both by their low ends and sweeping: O((na + nb) log +
+/// the pairs reported), where testing every i against every j cost na nb (minutes for two
+/// splines of 20,000 pieces). Pairs come in no particular order; Ctrl-C is polled.
+template <class LoA, class HiA, class LoB, class HiB, class Report>
+void sweepIntervals(size_t na, LoA loA, HiA hiA, size_t nb, LoB loB, HiB hiB, Report report) {
+  std::vector<size_t> byA(na), byB(nb), liveA, liveB;
+  std::iota(byA.begin(), byA.end(), size_t(0));
+  std::iota(byB.begin(), byB.end(), size_t(0));
+  std::sort(byA.begin(), byA.end(), [&](size_t u, size_t v) { return loA(u) < loA(v); });
+  std::sort(byB.begin(), byB.end(), [&](size_t u, size_t v) { return loB(u) < loB(v); });
+  // An interval starting at x meets every live one of the other side that ends at x or later;
+  // those ending before x end before every later start too and leave.
+  auto meet = [](std::vector<size_t>& live, double x, auto hi, auto pair) {
+    for (size_t k = 0; k < live.size();)
+      if (hi(live[k]) < x) {
+        live[k] = live.back();
+        live.pop_back();
+      } else {
+        pair(live[k++]);
+      }
+  };
+  for (size_t a = 0, b = 0, step = 0; a < na || b < nb; ++step) {
+    if ((step & 1023) == 0) core::pollInterrupt();
+    if (b == nb || (a < na && loA(byA[a]) <= loB(byB[b]))) {
+      const size_t i = byA[a++];
+      meet(liveB, loA(i), hiB, [&](size_t j) { report(i, j); });
+      liveA.push_back(i);
+    } else {
+      const size_t j = byB[b++];
+      meet(liveA, loB(j), hiA, [&](size_t i) { report(i, j); });
+      liveB.push_back(j);
+    }
+  }
+}
+
+/// The coordinate along which the boxes of pieces [0, na) of A and [0, nb) of B are narrowest
+/// next to the span of all of them: sweeping along it pairs the fewest boxes that meet only
+/// there (a first coordinate that is nearly constant along both curves paired every piece).
+int sweepAxis(const Pool& A, size_t na, const Pool& B, size_t nb) {
+  int best = 0;
+  double bestRatio = INFINITY;
+  for (int k = 0; k < A.d; ++k) {
+    double lo = INFINITY, hi = -INFINITY, widths = 0.0;
+    for (const auto& [P, n] : {std::pair<const Pool*, size_t>{&A, na}, {&B, nb}})
+      for (size_t i = 0; i < n; ++i) {
+        const double l = P->box[2 * (i * P->d + k)], h = P->box[2 * (i * P->d + k) + 1];
+        lo = std::min(lo, l), hi = std::max(hi, h), widths += h - l;
+      }
+    const double ratio = widths / (hi - lo);
+    if (ratio < bestRatio) best = k, bestRatio = ratio;
+  }
+  return best;
+}
+
 /// In the plane: whether the control points of y all lie beyond slack on one side of the band
 /// along the chord of x that holds x's control points (its fat line). The convex hulls, hence
 /// the pieces, are then apart, also where their axis-aligned boxes overlap (slanted pieces).
@@ -215,30 +271,35 @@ struct Problem {
     pb.trim(piecesB);
     std::vector<Pair> stack;
     stack.reserve(64);
-    // The pairs of the curves' own pieces whose boxes meet, found by sweeping b's pieces in
-    // order of their boxes' first coordinate: listing all piecesA * piecesB pairs first took
-    // 10 GB for two splines of 20,000 pieces. In (x, y) order, as the full list had them; the
-    // pairs pruned here count as processed, as popping them would have.
-    std::vector<size_t> byLow(piecesB);
-    for (size_t y = 0; y < piecesB; ++y) byLow[y] = y;
-    auto low = [&](size_t y) { return pb.box[2 * y * pb.d]; };
-    std::sort(byLow.begin(), byLow.end(), [&](size_t u, size_t v) { return low(u) < low(v); });
-    size_t processed = 0;
-    for (size_t x = 0; x < piecesA; ++x) {
-      if ((x & 255) == 0) core::pollInterrupt();
-      const size_t before = stack.size();
-      const double high = pa.box[2 * x * pa.d + 1] + slack;
-      for (size_t k = 0; k < piecesB && low(byLow[k]) <= high; ++k)
-        if (!boxesApart(pa, x, pb, byLow[k], slack)) stack.push_back({x, byLow[k], 0});
-      std::sort(stack.begin() + before, stack.end(), [](const Pair& u, const Pair& v) { return u.y < v.y; });
-      processed += piecesB - (stack.size() - before);
-      if (stack.size() > maxPairs) {
-        std::ostringstream s;
-        s << "intersect: more than max_pairs = " << maxPairs << " pairs of the curves' pieces "
-          << "have overlapping boxes; raise max_pairs";
-        throw std::length_error(s.str());
-      }
-    }
+    // The pairs of the curves' own pieces whose boxes meet, by a sweep (listing all piecesA *
+    // piecesB pairs first took 10 GB for two splines of 20,000 pieces, and testing them all
+    // seconds). In (x, y) order, as the full list had them; the pairs pruned here count as
+    // processed, as popping them would have.
+    const int k = sweepAxis(pa, piecesA, pb, piecesB);
+    // The sweep's intervals are widened past the slack and its rounding, then boxesApart
+    // decides exactly as it does for every other pair.
+    double reach = 0.0;
+    for (const Pool* P : {&pa, &pb})
+      for (size_t i = 0; i < P->size(); ++i)
+        reach = std::max({reach, std::abs(P->box[2 * (i * P->d + k)]), std::abs(P->box[2 * (i * P->d + k) + 1])});
+    const double widen = 2 * slack + 1e-15 * reach;
+    auto lo = [k](const Pool& P) { return [&P, k](size_t i) { return P.box[2 * (i * P.d + k)]; }; };
+    auto hi = [k](const Pool& P) { return [&P, k](size_t i) { return P.box[2 * (i * P.d + k) + 1]; }; };
+    sweepIntervals(
+        piecesA, lo(pa), hi(pa), piecesB, [&](size_t y) { return lo(pb)(y) - widen; },
+        [&](size_t y) { return hi(pb)(y) + widen; },
+        [&](size_t x, size_t y) {
+          if (boxesApart(pa, x, pb, y, slack)) return;
+          stack.push_back({x, y, 0});
+          if (stack.size() > maxPairs) {
+            std::ostringstream s;
+            s << "intersect: more than max_pairs = " << maxPairs << " pairs of the curves' pieces "
+              << "have overlapping boxes; raise max_pairs";
+            throw std::length_error(s.str());
+          }
+        });
+    std::sort(stack.begin(), stack.end(), [](const Pair& u, const Pair& v) { return u.x < v.x || (u.x == v.x && u.y < v.y); });
+    size_t processed = piecesA * piecesB - stack.size();
     while (!stack.empty()) {
       const Pair pr = stack.back();
       stack.pop_back();
@@ -288,6 +349,33 @@ struct Problem {
     return uu > 0 && vv > 0 && uv * uv <= 0.96 * uu * vv;  // sin^2(angle) >= 0.04
   }
 
+  /// The points (n by d) within `keep` of some box of P's pieces [0, pieces), ascending: the
+  /// only ones that can lie within keep of that curve (its pieces lie in their control points'
+  /// boxes), so closest points are computed for these alone, not for every piece end (each
+  /// costs a pass over all pieces). The boxes are widened past the rounding of the Bézier
+  /// pieces and of the distances.
+  std::vector<size_t> nearPieces(const std::vector<double>& pts, const Pool& P, size_t pieces) const {
+    const int d = P.d;
+    const size_t n = pts.size() / d;
+    double reach = 1.0;
+    for (size_t i = 0; i < pieces * 2 * d; ++i) reach = std::max(reach, std::abs(P.box[i]));
+    const double m = keep + 1e-12 * reach;
+    std::vector<char> near(n, 0);
+    sweepIntervals(
+        n, [&](size_t i) { return pts[i * d]; }, [&](size_t i) { return pts[i * d]; }, pieces,
+        [&](size_t j) { return P.box[2 * j * d] - m; }, [&](size_t j) { return P.box[2 * j * d + 1] + m; },
+        [&](size_t i, size_t j) {
+          bool inside = true;
+          for (int k = 1; k < d && inside; ++k)
+            inside = pts[i * d + k] >= P.box[2 * (j * d + k)] - m && pts[i * d + k] <= P.box[2 * (j * d + k) + 1] + m;
+          near[i] = near[i] || inside;
+        });
+    std::vector<size_t> out;
+    for (size_t i = 0; i < n; ++i)
+      if (near[i]) out.push_back(i);
+    return out;
+  }
+
   /// Piece ends of each curve that lie on the other, joined where the curves agree between.
   std::vector<Overlap> findOverlaps() {
     const int d = a.dim;
@@ -302,16 +390,22 @@ struct Problem {
     auto closestPoints = [&](const Curve& c, const double* q, size_t K) {
       return curves::closestPoints(c, q, K, kSamples);
     };
-    std::vector<double> pts(ba.size() * d);
-    for (size_t i = 0; i < ba.size(); ++i) ea.point(ba[i], &pts[i * d]);
-    ClosestPoints on = closestPoints(b, pts.data(), ba.size());
-    for (size_t i = 0; i < ba.size(); ++i)
-      if (on.distance[i] <= keep) cand.emplace_back(ba[i], on.t[i]);
-    pts.resize(bb.size() * d);
-    for (size_t i = 0; i < bb.size(); ++i) eb.point(bb[i], &pts[i * d]);
-    on = closestPoints(a, pts.data(), bb.size());
-    for (size_t i = 0; i < bb.size(); ++i)
-      if (on.distance[i] <= keep) cand.emplace_back(on.t[i], bb[i]);
+    std::vector<double> pts;
+    auto onOther = [&](CurveEvaluator& e, const std::vector<double>& br, const Curve& other,
+                       const Pool& P, size_t pieces, bool aFirst) {
+      pts.resize(br.size() * d);
+      for (size_t i = 0; i < br.size(); ++i) e.point(br[i], &pts[i * d]);
+      const std::vector<size_t> near = nearPieces(pts, P, pieces);
+      if (near.empty()) return;
+      std::vector<double> q(near.size() * d);
+      for (size_t n = 0; n < near.size(); ++n) std::copy_n(&pts[near[n] * d], d, &q[n * d]);
+      const ClosestPoints on = closestPoints(other, q.data(), near.size());
+      for (size_t n = 0; n < near.size(); ++n)
+        if (on.distance[n] <= keep)
+          cand.push_back(aFirst ? glm::dvec2(br[near[n]], on.t[n]) : glm::dvec2(on.t[n], br[near[n]]));
+    };
+    onOther(ea, ba, b, pb, piecesB, true);
+    onOther(eb, bb, a, pa, piecesA, false);
     std::sort(cand.begin(), cand.end(), [](glm::dvec2 p, glm::dvec2 q) { return p.x < q.x; });
     std::vector<Overlap> out;
     const double fractions[] = {0.125, 0.3, 0.5, 0.7, 0.875};
