@@ -192,3 +192,59 @@ def test_intersect_of_long_random_walks_is_quick():
     assert time.process_time() - t0 < 5
     assert len(hits.s) > 1000
     np.testing.assert_allclose(a.evaluate(hits.s), b.evaluate(hits.t), atol=1e-7)
+
+
+# ---- BSpline.length of 200,000 pieces: a B-spline basis evaluation per quadrature node ---------
+
+def speed_integral(P, U, p, nodes=32, splits=4):
+    """Arc length by composite Gauss-Legendre through scipy's B-spline derivative (an
+    evaluator independent of lisse's): each knot span cut in `splits`, `nodes` per part."""
+    from scipy.interpolate import BSpline
+    d = BSpline(U, P, p).derivative()
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    br = np.unique(U[p:len(U) - p])
+    cuts = np.concatenate([np.linspace(a, b, splits + 1)[:-1] for a, b in zip(br[:-1], br[1:])] + [br[-1:]])
+    lo, hi = cuts[:-1, None], cuts[1:, None]
+    t = ((lo + hi) / 2 + (hi - lo) / 2 * x).ravel()
+    speed = np.linalg.norm(d(t), axis=1).reshape(len(lo), nodes)
+    return float(np.sum((hi - lo)[:, 0] / 2 * (speed @ w)))
+
+
+@pytest.mark.parametrize("kind", ["random", "smooth"])
+def test_length_of_200000_pieces_is_quick_and_right(kind):
+    from lisse import curves
+    rng = np.random.default_rng(0)
+    n = 200000  # took 2.3 s here and 5-7 s under load: the basis per node
+    U = curves.uniform_knots(n, 3)
+    if kind == "random":  # near-cusps: fixed-order quadrature converges slowly there
+        P, rel = rng.normal(size=(n, 2)), 1e-6
+    else:
+        x = np.linspace(0, 1, n)
+        # (control points 5e-6 apart: their differences, the derivative, carry ~1e-11 of
+        # rounding in either evaluator)
+        P, rel = np.column_stack([x, np.sin(2000 * x)]), 1e-11
+    s = curves.BSpline(P, U, 3)
+    t0 = time.process_time()
+    L = s.length()
+    assert time.process_time() - t0 < 5
+    assert L == pytest.approx(speed_integral(P, U, 3, nodes=16, splits=1), rel=rel)
+
+
+def test_length_closed_forms_and_quad():
+    from lisse import curves
+    from scipy.integrate import quad
+    from scipy.interpolate import BSpline
+    # a straight line with unevenly spaced control points: the distance between its ends
+    x = np.cumsum(np.random.default_rng(3).uniform(0.1, 1, 2000))
+    line = np.column_stack([x, 2 * x - 1])
+    assert curves.BSpline(line, curves.uniform_knots(2000, 3), 3).length() == \
+        pytest.approx(np.hypot(*(line[-1] - line[0])), rel=1e-13)
+    # the exact NURBS circle
+    assert curves.nurbs_circle(radius=3.0).length() == pytest.approx(6 * np.pi, rel=1e-13)
+    # a few wiggly pieces against adaptive quad, piece by piece
+    rng = np.random.default_rng(4)
+    P, U = rng.normal(size=(8, 2)), curves.uniform_knots(8, 3)
+    d = BSpline(U, P, 3).derivative()
+    ref = sum(quad(lambda t: np.linalg.norm(d(t)), a, b, epsabs=1e-15, epsrel=1e-13, limit=200)[0]
+              for a, b in zip(U[3:8], U[4:9]))
+    assert curves.BSpline(P, U, 3).length() == pytest.approx(ref, rel=1e-12)

@@ -10,6 +10,7 @@
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/normalise.hpp"
 #include "parallel.hpp"
+#include "piece_evaluator.hpp"
 
 namespace lisse::curves {
 namespace {
@@ -63,9 +64,8 @@ struct Piece {
   double speed[kNodes];
 };
 
-Piece integrate(CurveEvaluator& e, double a, double b, std::vector<double>& d) {
+Piece integrate(detail::PieceEvaluator& e, int dim, double a, double b, std::vector<double>& d) {
   const GaussLegendre& g = gl();
-  const int dim = e.curve().dim;
   Piece p{a, b, 0.0, {}};
   const double h = (b - a) / 2, m = (a + b) / 2;
   for (int k = 0; k < kNodes; ++k) {
@@ -103,14 +103,17 @@ ArcLengthTable arcLengthTable(const Curve& original, double tolerance, size_t ma
   // speed of exactly 0, and coordinates near 1e300 or in denormals neither overflow nor vanish.
   const Normalisation frame = normalisationOf({&original});
   const Curve c = normalised(original, frame);
-  CurveEvaluator e(c);
+  // The speed from the Bézier pieces' hodographs (no B-spline basis per node: that was most
+  // of the time), each piece's nodes evaluated in that piece (no search).
+  detail::PieceEvaluator e(c);
   std::vector<double> d(2 * static_cast<size_t>(c.dim));
   const std::vector<double> br = c.breaks();
   std::vector<Piece> todo;
   double total = 0.0;
   for (size_t i = 0; i + 1 < br.size(); ++i) {
     if ((i & 1023) == 0) core::pollInterrupt();
-    todo.push_back(integrate(e, br[i], br[i + 1], d));
+    e.expectPiece(i);
+    todo.push_back(integrate(e, c.dim, br[i], br[i + 1], d));
     total += todo.back().length;
   }
   const double allowed = tolerance * std::max(total, 1e-300);
@@ -125,7 +128,7 @@ ArcLengthTable arcLengthTable(const Curve& original, double tolerance, size_t ma
       done.push_back(p);
       continue;
     }
-    const Piece l = integrate(e, p.a, mid, d), r = integrate(e, mid, p.b, d);
+    const Piece l = integrate(e, c.dim, p.a, mid, d), r = integrate(e, c.dim, mid, p.b, d);
     if (std::abs(l.length + r.length - p.length) <= allowed) {
       done.push_back(l);
       done.push_back(r);
