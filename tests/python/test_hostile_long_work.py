@@ -248,3 +248,84 @@ def test_length_closed_forms_and_quad():
     ref = sum(quad(lambda t: np.linalg.norm(d(t)), a, b, epsabs=1e-15, epsrel=1e-13, limit=200)[0]
               for a, b in zip(U[3:8], U[4:9]))
     assert curves.BSpline(P, U, 3).length() == pytest.approx(ref, rel=1e-12)
+
+
+# ---- Mesh welding (from_soup with a tolerance): 27 hash-map lookups per corner ----------------
+
+def greedy_weld(corners, tol):
+    """The welding rule, brute force: each corner joins the lowest-numbered kept point within
+    tol (the squared distance against tol^2 as float64 computes it; in units of tol where
+    tol^2 would under- or overflow), else is kept."""
+    kept, index = [], np.empty(len(corners), np.int64)
+    K = np.empty((len(corners), 3))
+    for i, p in enumerate(corners):
+        e = p - K[:len(kept)]
+        with np.errstate(over="ignore"):
+            if 1e-150 <= tol <= 1e150:
+                ok = np.nonzero(e[:, 0] * e[:, 0] + e[:, 1] * e[:, 1] + e[:, 2] * e[:, 2] <= tol * tol)[0]
+            else:
+                s = e / tol
+                ok = np.nonzero(s[:, 0] * s[:, 0] + s[:, 1] * s[:, 1] + s[:, 2] * s[:, 2] <= 1.0)[0]
+        if len(ok):
+            index[i] = ok[0]
+        else:
+            index[i] = len(kept)
+            K[len(kept)] = p
+            kept.append(i)
+    return corners[kept], index
+
+
+def check_weld(corners, tol):
+    import lisse
+    m = lisse.from_soup(corners.reshape(-1, 3, 3), tolerance=tol)
+    pts, idx = greedy_weld(corners, tol)
+    np.testing.assert_array_equal(np.asarray(m.points), pts)
+    np.testing.assert_array_equal(np.asarray(m.face_vertices), idx)
+
+
+@pytest.mark.parametrize("tol", [1e-3, 0.3, 1e-12])
+def test_weld_matches_greedy_brute_force_near_cell_boundaries(tol):
+    rng = np.random.default_rng(11)
+    n = 3000
+    # clusters straddling the cells (2 tol wide) and their halves, chains at about tol
+    base = np.round(rng.normal(size=(n, 3)) * 3) * tol * 0.5
+    corners = base + rng.uniform(-0.6, 0.6, (n, 3)) * tol
+    corners[::7] = np.cumsum(np.full((len(corners[::7]), 3), 0.57 * tol), 0) + 1
+    check_weld(corners, tol)
+
+
+@pytest.mark.parametrize("offset, tol", [(1e20, 1e-3), (1e15, 0.3), (1.0, 1e-200), (0.0, 1e155)])
+def test_weld_matches_brute_force_at_extreme_scales(offset, tol):
+    rng = np.random.default_rng(12)
+    n = 1500
+    step = max(tol, np.spacing(offset)) if tol < 1e150 else tol
+    corners = offset + np.round(rng.normal(size=(n, 3)) * 4) * step * 0.7
+    check_weld(corners, tol)
+
+
+def test_weld_of_a_million_triangles_is_quick_and_right():
+    import lisse
+    from scipy.spatial import cKDTree
+    rng = np.random.default_rng(0)
+    soup = rng.normal(size=(10**6, 3, 3))
+    soup[1::2] = soup[::2] + rng.uniform(-4e-4, 4e-4, soup[::2].shape)  # half of them weld
+    t0 = time.process_time()
+    m = lisse.from_soup(soup, tolerance=1e-3)  # took 8.5 s here, 16 s under load
+    assert time.process_time() - t0 < 5
+    corners, pts, idx = soup.reshape(-1, 3), np.asarray(m.points), np.asarray(m.face_vertices)
+    # each corner on a kept point within the tolerance, and that the lowest-numbered one
+    sample = rng.choice(len(corners), 20000, replace=False)
+    assert np.all(np.linalg.norm(corners[sample] - pts[idx[sample]], axis=1) <= 1e-3)
+    first = [min(c) for c in cKDTree(pts).query_ball_point(corners[sample], 1e-3 * (1 + 1e-12))]
+    np.testing.assert_array_equal(idx[sample], first)
+
+
+def test_weld_far_from_the_origin_or_at_a_tiny_tolerance_is_quick():
+    import lisse
+    rng = np.random.default_rng(1)
+    soup = rng.normal(size=(10**5, 3, 3))
+    for corners, tol in [(soup + 1e20, 1e-3), (soup, 1e-200)]:  # hours: one crowded cell
+        t0 = time.process_time()
+        m = lisse.from_soup(corners, tolerance=tol)
+        assert time.process_time() - t0 < 5
+        assert m.n_vertices == len(np.unique(corners.reshape(-1, 3), axis=0))
