@@ -34,14 +34,19 @@ uint64_t hashOf(const Key& key) {
 /// Key -> the newest kept point under that key, open addressing with linear probing in one
 /// flat array (a std::unordered_map's node per cell, chased on each of the lookups of every
 /// corner, was most of the time). Slots hold the key's hash only: a match is confirmed by
-/// `keyOf(head)` (the key recomputed from the kept point, which the caller reads anyway).
+/// `keyOf(head)` (the key recomputed from the kept point, which the caller reads anyway). A bit
+/// per slot, set where some key's probe starts, answers most lookups of absent cells from a
+/// bitmap 1/128 of the table's size (in cache) instead of a table slot (in memory).
 class HeadTable {
  public:
-  HeadTable() : slots_(1024, {0, -1}) {}
-  void prefetch(uint64_t h) const { __builtin_prefetch(&slots_[h & (slots_.size() - 1)]); }
+  HeadTable() : slots_(1024, {0, -1}), starts_(1024 / 64, 0) {}
+  void prefetch(uint64_t h) const {
+    if (starts(h)) __builtin_prefetch(&slots_[h & (slots_.size() - 1)]);
+  }
   /// The head under key (hash h), or -1.
   template <class KeyOf>
   int32_t find(const Key& key, uint64_t h, KeyOf keyOf) const {
+    if (!starts(h)) return -1;
     for (size_t s = h & (slots_.size() - 1);; s = (s + 1) & (slots_.size() - 1)) {
       const Slot& x = slots_[s];
       if (x.head < 0) return -1;
@@ -56,6 +61,7 @@ class HeadTable {
       Slot& x = slots_[s];
       if (x.head < 0) {
         x = {h, head};
+        mark(h);
         ++used_;
         return -1;
       }
@@ -68,17 +74,28 @@ class HeadTable {
     uint64_t hash;
     int32_t head;  // -1: empty
   };
+  bool starts(uint64_t h) const {
+    const size_t s = h & (slots_.size() - 1);
+    return starts_[s >> 6] >> (s & 63) & 1;
+  }
+  void mark(uint64_t h) {
+    const size_t s = h & (slots_.size() - 1);
+    starts_[s >> 6] |= uint64_t(1) << (s & 63);
+  }
   void grow() {
     std::vector<Slot> old(2 * slots_.size(), {0, -1});
     old.swap(slots_);
+    starts_.assign(slots_.size() / 64, 0);
     for (const Slot& x : old)
       if (x.head >= 0) {
         size_t s = x.hash & (slots_.size() - 1);
         while (slots_[s].head >= 0) s = (s + 1) & (slots_.size() - 1);
         slots_[s] = x;
+        mark(x.hash);
       }
   }
-  std::vector<Slot> slots_;  // a power of two, at most half full
+  std::vector<Slot> slots_;      // a power of two, at most half full
+  std::vector<uint64_t> starts_;  // bit s: some key's home slot is s
   size_t used_ = 0;
 };
 
