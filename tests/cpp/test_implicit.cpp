@@ -147,3 +147,56 @@ TEST(Tape, ShortenedTapeSameBitsInsideTheBox) {
   evalPoints(*s, pts.data(), 500, v2.data());
   for (int i = 0; i < 500; ++i) ASSERT_TRUE(sameBits(v1[i], v2[i]));
 }
+
+// ---- point in polygon: the accelerated test against the brute-force PNPOLY, bit for bit -----
+
+#include "lisse/implicit/tools.hpp"
+
+namespace {
+
+void bruteForcePnpoly(const std::vector<double>& v, const std::vector<double>& p, std::vector<uint8_t>& in) {
+  const size_t n = v.size() / 2;
+  for (size_t q = 0; q < p.size() / 2; ++q) {
+    const double tx = p[2 * q], ty = p[2 * q + 1];
+    bool c = false;
+    for (size_t i = 0, j = n - 1; i < n; j = i++) {
+      const double xi = v[2 * i], yi = v[2 * i + 1], xj = v[2 * j], yj = v[2 * j + 1];
+      if ((yi > ty) != (yj > ty) && tx < (xj - xi) * (ty - yi) / (yj - yi) + xi) c = !c;
+    }
+    in[q] = c;
+  }
+}
+
+}  // namespace
+
+TEST(PointInPolygon, MatchesBruteForceOnBoundariesAndAtAnyScale) {
+  std::mt19937_64 g(13);
+  std::normal_distribution<double> normal;
+  for (int kind = 0; kind < 3; ++kind)
+    for (double scale : {1.0, 1e305, 1e-300, 1e-318}) {
+      const size_t n = 2000, m = 6000;
+      std::vector<double> v(2 * n), p(2 * m);
+      for (size_t i = 0; i < n; ++i) {
+        const double t = 3.14159 * 0.999 * i;
+        const double x = kind == 0 ? normal(g) : kind == 1 ? (g() % 6) * 0.25 : std::cos(t);
+        const double y = kind == 0 ? normal(g) : kind == 1 ? (g() % 6) * 0.25 : std::sin(t);
+        v[2 * i] = x * scale, v[2 * i + 1] = y * scale;
+      }
+      for (size_t q = 0; q < m; ++q) {
+        const size_t i = g() % n, j = (i + 1) % n;
+        switch (q % 4) {
+          case 0: p[2 * q] = v[2 * i], p[2 * q + 1] = v[2 * i + 1]; break;  // vertices
+          case 1: p[2 * q] = (v[2 * i] + v[2 * j]) / 2, p[2 * q + 1] = (v[2 * i + 1] + v[2 * j + 1]) / 2; break;
+          case 2: p[2 * q] = normal(g) * scale, p[2 * q + 1] = v[2 * i + 1]; break;  // vertex heights
+          default: p[2 * q] = normal(g) * scale, p[2 * q + 1] = normal(g) * scale;
+        }
+      }
+      std::vector<uint8_t> fast(m), slow(m);
+      pointInPolygon(v.data(), n, p.data(), m, fast.data());
+      bruteForcePnpoly(v, p, slow);
+      EXPECT_EQ(fast, slow) << "kind " << kind << " scale " << scale;
+    }
+  const double square[] = {0, 0, 1, 0, 1, 1, 0, 1}, nan[] = {0.5, NAN};
+  uint8_t out[1];
+  EXPECT_THROW(pointInPolygon(square, 4, nan, 1, out), std::invalid_argument);
+}
