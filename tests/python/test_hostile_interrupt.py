@@ -4,7 +4,8 @@ These ran in C++ with the GIL released and no poll, so SIGINT waited for the cal
 a soup of millions of corners).
 
 Each call runs in one child process, SIGINT sent 0.3 s into it; every call is sized to take
-several seconds uninterrupted."""
+over a second uninterrupted (1.2-2.4 s on this machine: length, intersect, point_in_polygon,
+from_soup; the others several)."""
 from __future__ import annotations
 
 import json
@@ -23,8 +24,8 @@ _SCRIPT = textwrap.dedent(r"""
     boxes = np.zeros((10**4, 2)), np.ones((10**4, 2))
     n = 200000
     spline = curves.BSpline(rng.normal(size=(n, 2)), curves.uniform_knots(n, 3), 3)
-    x = np.linspace(0, 1, 20000)
-    wave = lambda f: curves.BSpline(np.column_stack([x, f(300 * x)]), curves.uniform_knots(20000, 3), 3)
+    x = np.linspace(0, 1, 50000)  # (1.5 s since the sweep; 20,000 took 0.6 s, close to 0.3)
+    wave = lambda f: curves.BSpline(np.column_stack([x, f(300 * x)]), curves.uniform_knots(50000, 3), 3)
     sine, cosine = wave(np.sin), wave(np.cos)
     polygon, inside = rng.normal(size=(10**6, 2)), rng.normal(size=(10**4, 2))
     import lisse
