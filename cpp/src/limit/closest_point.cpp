@@ -71,7 +71,8 @@ constexpr int32_t kPolarValence = 8;
 // evaluations of the plain budget). Below, the sectors are wide enough for the plain search
 // (and the extra runs cost: 2,000 queries beside loop_xord_interior's vertices of valence 8
 // to 12 took 6.6 s CPU instead of 0.5 s); beyond (an open fan of 6,000) the limit ripples from
-// sector to sector and holds local minima a few candidates more do not escape (see the README).
+// sector to sector and holds local minima a few candidates more do not escape: the pole scan
+// below adds runs there (its answers are not certified; the Python layer warns).
 constexpr int32_t kMinSearchedValence = 64, kMaxSearchedValence = 1024;
 constexpr int kSearchFactor = 4, kStepFactor = 40;
 
@@ -140,6 +141,130 @@ dvec2 along(detail::Side side) {
 // the vertex's region whatever its number of points: an open fan of 6,000 quads took 3.3 s
 // for 300 queries without crossings, 20.8 s with 8 rounds of 20 steps, 5.6 s with these.
 constexpr int kCrossings = 2, kCrossingIterations = 8;
+
+// Beyond kMaxSearchedValence each sector at the vertex is scanned as well: a polar grid of limit
+// points in its domain about the vertex, kScanOctaves octaves of rho (kScanPerOctave rings of
+// cells each, from the domain's far side in) by kScanAngles cells of theta, then a fan of
+// cells to the pole. A query's cells are those nearer than its answer plus their ring's
+// deviation from the limit (measured at each cell's centre, doubled, as eps below; the largest
+// of the ring over all sectors); Newton runs from the nearest cell of each of the kScanRuns
+// sectors nearest. This is no certificate: the deviations (1e-2 near the query's ring) exceed
+// the gaps between the ripples' minima (1e-3): 279 to 300 of 300 queries had such cells in
+// more than 32 sectors, and refining them all until they were not would take millions of
+// evaluations (an estimate from their number). Measured on open fans of 6,000 faces, 300 queries 0.01 off the limit near the centre: from 22 to 279 answers up to
+// 1.4e-3 farther than 0.01 (Loop: 9.6e-3) to 0 to 9 up to 9e-8 farther, for 1.2 to 3.1 times
+// the CPU time (a sector's grid: 85 points and 63 cell centres, evaluated once a call; with
+// 8 cells of theta instead of 2 the deviations were a fifth, for twice the time).
+constexpr int kScanOctaves = 10, kScanPerOctave = 2, kScanAngles = 3, kScanRuns = 6;
+constexpr int kScanRings = kScanOctaves * kScanPerOctave;  // rings of quad cells; then the fan
+
+// The polar grids of the sectors at crowded vertices (valence above kMaxSearchedValence) among
+// the corners of `faces`, their limit points and cells (as triangles).
+struct PoleScan {
+  struct Sector {
+    int32_t face;
+    dvec2 lo, hi;  // its (sub-)face domain
+  };
+  std::vector<Sector> sectors;
+  std::vector<dvec2> uv;             // the grid, sector by sector
+  std::vector<double> points;        // its limit points, #uv by 3
+  std::vector<int32_t> tri, triCell; // the cells' triangles (3 grid points each), their cell
+  std::vector<int32_t> cellSector, cellRing;
+  std::vector<double> ringEps;       // per ring of cells (the pole's fan last)
+  double maxEps = 0;
+};
+
+template <class EvaluateAt>
+PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<int32_t>& valence,
+                  const std::vector<int32_t>& faces, EvaluateAt&& evaluateAt) {
+  PoleScan scan;
+  const auto& sizes = cage.faceSizes();
+  const auto& offsets = cage.faceOffsets();
+  const auto& faceVerts = cage.faceVertices();
+  static const dvec2 quad[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  static const dvec2 quadAxes[4] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+  std::vector<int32_t> gridFaces, cellFaces;
+  std::vector<double> cellUv;
+  const int nt = kScanAngles + 1, nr = kScanRings + 1;  // grid lines of theta, of rho
+  auto ringS = [](double i) { return std::exp2(-i / kScanPerOctave); };  // rho / the far side's
+  for (int32_t f : faces) {
+    const int32_t* fv = &faceVerts[offsets[f]];
+    const int32_t size = sizes[f];
+    const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(size))));
+    for (int32_t c = 0; c < (loop ? 3 : size); ++c) {
+      if (valence[fv[c]] <= kMaxSearchedValence) continue;
+      // the sector's domain, its pole and axes (as setPole's), its range of theta
+      dvec2 lo(0.0), hi(1.0), pole, axes;
+      double th0 = 0, th1 = M_PI / 2;
+      if (loop || size == 4) {
+        pole = quad[c], axes = quadAxes[c];
+        if (loop && c == 1) th1 = M_PI / 4;  // (u + v <= 1 about (1, 0) and (0, 1))
+        if (loop && c == 2) pole = quad[3], axes = quadAxes[3], th0 = M_PI / 4;
+      } else {
+        lo = dvec2(c % d, c / d), hi = lo + 0.5, pole = lo, axes = dvec2(1.0);
+      }
+      // the point at fraction s of the way from the pole to the domain's side, angle th
+      auto at = [&](double s, double th) {
+        const dvec2 dir = axes * dvec2(std::cos(th), std::sin(th));
+        double t = INFINITY;
+        for (int k = 0; k < 2; ++k) {
+          if (dir[k] > 1e-300) t = std::min(t, (hi[k] - pole[k]) / dir[k]);
+          if (dir[k] < -1e-300) t = std::min(t, (lo[k] - pole[k]) / dir[k]);
+        }
+        if (loop && dir.x + dir.y > 1e-300) t = std::min(t, (1 - pole.x - pole.y) / (dir.x + dir.y));
+        return glm::clamp(pole + s * t * dir, lo, hi);
+      };
+      auto angle = [&](double j) { return th0 + (th1 - th0) * j / kScanAngles; };
+      const int32_t sector = static_cast<int32_t>(scan.sectors.size());
+      scan.sectors.push_back({f, lo, hi});
+      const int32_t first = static_cast<int32_t>(scan.uv.size());
+      for (int i = 0; i < nr; ++i)
+        for (int j = 0; j < nt; ++j) scan.uv.push_back(at(ringS(i), angle(j)));
+      scan.uv.push_back(pole);
+      gridFaces.insert(gridFaces.end(), nr * nt + 1, f);
+      auto cell = [&](int ring, dvec2 centre, std::initializer_list<int32_t> corners) {
+        const int32_t id = static_cast<int32_t>(scan.cellRing.size());
+        scan.cellRing.push_back(ring), scan.cellSector.push_back(sector);
+        cellFaces.push_back(f), cellUv.push_back(centre.x), cellUv.push_back(centre.y);
+        const int32_t* k = corners.begin();
+        for (size_t t = 0; t + 2 < corners.size(); ++t)
+          scan.tri.insert(scan.tri.end(), {k[0], k[t + 1], k[t + 2]}), scan.triCell.push_back(id);
+      };
+      auto g = [&](int i, int j) { return first + i * nt + j; };
+      for (int i = 0; i < kScanRings; ++i)
+        for (int j = 0; j < kScanAngles; ++j)
+          cell(i, at(ringS(i + 0.5), angle(j + 0.5)), {g(i, j), g(i + 1, j), g(i + 1, j + 1), g(i, j + 1)});
+      for (int j = 0; j < kScanAngles; ++j)
+        cell(kScanRings, at(ringS(kScanRings + 1), angle(j + 0.5)),
+             {g(kScanRings, j), first + nr * nt, g(kScanRings, j + 1)});
+    }
+  }
+  if (scan.sectors.empty()) return scan;
+  const int64_t np = static_cast<int64_t>(scan.uv.size());
+  std::vector<double> gridUv(2 * np);
+  for (int64_t k = 0; k < np; ++k) gridUv[2 * k] = scan.uv[k].x, gridUv[2 * k + 1] = scan.uv[k].y;
+  const Evaluation grid = evaluateAt(gridFaces.data(), gridUv.data(), np, 0);
+  scan.points.assign(grid.positions.begin(), grid.positions.end());
+  const int64_t nc = static_cast<int64_t>(scan.cellRing.size());
+  const Evaluation centres = evaluateAt(cellFaces.data(), cellUv.data(), nc, 0);
+  // each cell's deviation: its centre's limit point against the mean of its corners' points
+  // (a quad cell's second triangle adds its last corner)
+  std::vector<dvec3> cornerSum(nc, dvec3(0.0));
+  std::vector<int> cornerCount(nc, 0);
+  for (size_t t = 0; t < scan.triCell.size(); ++t) {
+    const int32_t id = scan.triCell[t];
+    for (int k = (cornerCount[id] == 0 ? 0 : 2); k < 3; ++k)
+      cornerSum[id] += row3(grid.positions, scan.tri[3 * t + k]), ++cornerCount[id];
+  }
+  scan.ringEps.assign(kScanRings + 1, 0.0);
+  for (int64_t id = 0; id < nc; ++id) {
+    const double e = glm::length(row3(centres.positions, id) - cornerSum[id] / double(cornerCount[id]));
+    double& ring = scan.ringEps[scan.cellRing[id]];
+    ring = std::max(ring, 2 * e);
+  }
+  scan.maxEps = *std::max_element(scan.ringEps.begin(), scan.ringEps.end());
+  return scan;
+}
 
 }  // namespace
 
@@ -530,6 +655,63 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
     }
   };
   pickBest(0);
+
+  // The pole scan (kScanOctaves): more runs for each query, from the nearest cells of the grids
+  // at crowded vertices that may hold a limit point nearer than its answer.
+  if (std::any_of(valence.begin(), valence.end(), [](int32_t k) { return k > kMaxSearchedValence; })) {
+    std::vector<int32_t> faces(pat.polyFaces.begin(), pat.polyFaces.end());
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    const PoleScan scan = poleScan(cage, loop, valence, faces, evaluateAt);
+    std::vector<std::vector<Run>> more(scan.sectors.empty() ? 0 : n);
+    if (!scan.sectors.empty()) {
+      const detail::TriangleBvh grid(scan.points.data(), scan.tri.data(),
+                                     static_cast<int32_t>(scan.triCell.size()));
+      tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 64), [&](const auto& r) {
+        core::pollInterrupt();
+        std::vector<std::pair<int32_t, double>> near;
+        std::vector<std::pair<double, int32_t>> cells;  // (distance, triangle)
+        std::vector<int32_t> taken;                     // sectors
+        for (int64_t i = r.begin(); i < r.end(); ++i) {
+          const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+          const double found = nearest[i] == SIZE_MAX ? INFINITY : reach[nearest[i]];
+          // the cells within the answer found (within 2 maxEps of the nearest cell at most)
+          const double d0 = std::sqrt(grid.nearestAndWithin(q, 0.0, INFINITY, near));
+          grid.nearestAndWithin(q, std::max(0.0, std::min(found, d0 + 2 * scan.maxEps) - d0), INFINITY, near);
+          cells.clear(), taken.clear();
+          for (const auto& [t, d2] : near) {
+            const double dt = std::sqrt(d2);
+            if (dt - scan.ringEps[scan.cellRing[scan.triCell[t]]] <= found) cells.push_back({dt, t});
+          }
+          std::sort(cells.begin(), cells.end());
+          for (const auto& [dt, t] : cells) {
+            const int32_t sector = scan.cellSector[scan.triCell[t]];
+            if (std::find(taken.begin(), taken.end(), sector) != taken.end()) continue;
+            if (static_cast<int>(taken.size()) == kScanRuns) break;
+            taken.push_back(sector);
+            double wb, wc;
+            detail::closestOnTriangle(q, grid.corner(t, 0), grid.corner(t, 1), grid.corner(t, 2), wb, wc);
+            const int32_t* k = &scan.tri[3 * t];
+            Run run;
+            run.query = static_cast<int32_t>(i);
+            run.face = scan.sectors[sector].face;
+            run.lo = scan.sectors[sector].lo, run.hi = scan.sectors[sector].hi;
+            setPole(run);
+            run.searched = true;  // (the longer step budget: the valleys there are flat too)
+            startAt(run, (1 - wb - wc) * scan.uv[k[0]] + wb * scan.uv[k[1]] + wc * scan.uv[k[2]], loop);
+            more[i].push_back(run);
+          }
+        }
+      });
+    }
+    const size_t first = runs.size();
+    for (const auto& m : more) runs.insert(runs.end(), m.begin(), m.end());
+    if (runs.size() > first) {
+      descend(first, settings.iterations);
+      settle(first);
+      pickBest(first);
+    }
+  }
 
   // A query's nearest run that ends on a side of its domain, f falling outward, continues in
   // the domain across that side (the next sub-face of an n-gon, or the face across the cage

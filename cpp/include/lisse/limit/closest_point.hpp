@@ -50,6 +50,18 @@ struct ClosestPoints {
 /// every face for the queries left; so does the whole search when more than a quarter of the
 /// faces have no better bound than their influence's box (more than 48 points: faces at
 /// vertices of high valence, whose sector's hull is the whole fan).
+/// Beside a vertex of 64 to 1,024 edges a query takes 4 times the candidates (at most 64) and its
+/// runs up to 40 times the Newton steps (within twice the evaluations of the plain budget):
+/// there the answers are exact. Beyond 1,024 edges the limit ripples from sector to sector and
+/// each ripple holds a local minimum of the distance: every sector at such a vertex is also
+/// scanned (a polar grid of 148 limit points in its domain about the vertex, evaluated once
+/// per call), and each query runs Newton from the nearest grid cells of its 6 nearest
+/// sectors whose measured deviation leaves them nearer than its answer. Those answers are the
+/// nearest found, not certified (the cells' deviation exceeds the gaps between the minima): on
+/// open fans of 6,000 faces, of 300 queries 0.01 off the limit near the centre, 0 to 9 ended up
+/// to 9e-8 farther than 0.01 (before the scan: 22 to 279, up to 1.4e-3; Loop 9.6e-3), in 1.2 to
+/// 3.1 times the CPU time. The Python layer warns when an answer lies in a face at such a
+/// vertex; a C++ caller can test the valences of its answer faces' corners the same way.
 /// Beside vertices of high valence (at most 8 of them), the regions our evaluator refines there
 /// are kept for all of Newton's evaluation calls (prepareEvaluationBase, keepSharedLevels).
 /// Results do not depend on the thread count.
