@@ -2,6 +2,7 @@
 no silent wrong answer (issue 13). References: OpenSubdiv's Far (limit points and tangents),
 libigl (closest points of a dense tessellation), closed-form bounds."""
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -621,7 +622,8 @@ def test_closest_point_beside_a_boundary_vertex_of_6000_faces(scheme, quad):
     # and the answers on the limit (our evaluate).
     s, q = _queries_off_an_open_fan(6000, quad, scheme)
     t0 = time.process_time()
-    f, uv, pos, dist = s.closest_point(q)
+    with pytest.warns(UserWarning, match="vertex 0, valence 6000"):  # (not certified there)
+        f, uv, pos, dist = s.closest_point(q)
     assert time.process_time() - t0 < 12.0
     np.testing.assert_allclose(s.evaluate(f, uv).positions, pos, atol=1e-12)
     np.testing.assert_allclose(np.linalg.norm(pos - q, axis=1), dist, atol=1e-14)
@@ -645,3 +647,64 @@ def test_closest_point_beside_a_boundary_vertex_of_600_faces_is_exact(scheme, qu
     for d in (ev.du, ev.dv):
         along = np.abs(np.einsum("ij,ij->i", r, d)) / np.linalg.norm(d, axis=1)
         assert (along[inside] <= 1e-9 * diag).all()
+
+
+@pytest.mark.parametrize("quad", [False, True])
+def test_closest_point_at_valence_6000_no_farther_than_a_dense_limit_grid(quad):
+    # 60 queries 0.01 off an open fan of 6,000 faces (along the normal, either side) at uv in
+    # [0, 0.02]^2 of random faces, against the nearest of a grid of limit points (our evaluate)
+    # on every sector near the centre: uv in [0, 0.05]^2 of each face's (sub-)face at the centre,
+    # 41 x 41 each. The limit ripples from sector to sector there, each ripple a local minimum:
+    # answers came back up to 1.4e-3 farther than 0.01 (279 of 300 queries so, quads); each
+    # query now also runs from the nearest cells of a polar scan of every sector. Not a
+    # certificate (hence the warning): of these quads' answers one is 5.9e-8 farther than the
+    # point its query was offset from (a local minimum in the next sector, finer than the grid).
+    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    n = 6000
+    s = lisse.SubdivisionSurface(_fan(n, closed=False, quad=quad))
+    rng = np.random.default_rng(5)
+    k = 60
+    ev = s.evaluate(rng.integers(0, n - 1, k), rng.random((k, 2)) * 0.02, 1)
+    normal = np.cross(ev.du, ev.dv)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    q = ev.positions + 0.01 * normal * rng.choice([-1, 1], (k, 1))
+    t0 = time.process_time()
+    with pytest.warns(UserWarning, match=rf"{k} of {k} answers .*\(vertex 0, valence 6000"):
+        f, cuv, pos, dist = s.closest_point(q)
+    assert time.process_time() - t0 < 30.0  # a hang guard (CPU seconds), not a benchmark
+    np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
+    if not quad:
+        assert (dist <= 0.01 + 1e-12).all(), (dist - 0.01).max()
+    g = np.linspace(0, 0.05, 41)
+    grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
+    ref = np.full(k, np.inf)
+    for part in np.array_split(np.arange(s.mesh.n_faces), 12):  # (about 100 MB a piece)
+        points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
+                            np.tile(grid, (len(part), 1))).positions
+        ref = np.minimum(ref, cKDTree(points).query(q)[0])
+    assert (dist <= ref + 1e-12).all(), (dist - ref).max()
+    # orthogonal to both tangents, but on a side of the domain (the open fan's boundary
+    # edges among them, where the residual need not be)
+    ev = s.evaluate(f, cuv, 1)
+    r = (pos - q) / dist[:, None]
+    inside = ((cuv > 1e-9) & (cuv < 1 - 1e-9)).all(1)
+    assert inside.sum() >= k // 2
+    for d in (ev.du, ev.dv):
+        cos = np.abs((r * d).sum(1)) / np.linalg.norm(d, axis=1)
+        assert cos[inside].max() < 1e-9, cos[inside].max()
+
+
+def test_closest_point_warns_beside_vertices_beyond_1024_edges_only():
+    # answers in faces at a vertex of more than 1,024 edges are not certified: a warning names
+    # the vertex and its valence; none at 1,024 edges, none for answers elsewhere
+    s = lisse.SubdivisionSurface(_fan(1024))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s.closest_point([[0.1, 0.0, 0.5]], rate=2)
+    fan = _fan(1025)  # and a triangle of its own, far from it
+    p = np.vstack([np.asarray(fan.points), [[10, 0, 0], [11, 0, 0], [10, 1, 0]]])
+    f = np.vstack([np.asarray(fan.face_vertices).reshape(-1, 3), [[1026, 1027, 1028]]])
+    big = lisse.SubdivisionSurface(lisse.Mesh(p, f))
+    with pytest.warns(UserWarning, match=r"1 of 2 answers .*vertex 0, valence 1025"):
+        faces = big.closest_point([[0.01, 0.0, 0.5], [10.3, 0.3, 0.1]], rate=2)[0]
+    assert faces[1] == 1025
