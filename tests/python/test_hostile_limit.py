@@ -141,6 +141,20 @@ def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
 
 
+def _nearest_of_a_limit_grid(s, q, m, pieces):
+    """The distance from each query to the nearest of m x m limit points (our evaluate) on
+    uv in [0, 0.05]^2 of every face, the faces in `pieces` pieces (to bound memory)."""
+    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    g = np.linspace(0, 0.05, m)
+    grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
+    ref = np.full(len(q), np.inf)
+    for part in np.array_split(np.arange(s.mesh.n_faces), pieces):
+        points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
+                            np.tile(grid, (len(part), 1))).positions
+        ref = np.minimum(ref, cKDTree(points).query(q)[0])
+    return ref
+
+
 def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
     # the queries of the test above (0.01 off the limit, near the centre of a fan of 1,000),
     # against the nearest of a dense grid of limit points (our evaluate; Bfr refuses this
@@ -150,19 +164,13 @@ def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
     # closest point (9e-6 farther than this grid's); in polar coordinates about the centre it
     # ended within 1.3e-6 of the true one, pressing against a neighbouring sector, where it now
     # continues. Exact now: no farther than the grid, and orthogonal to both tangents.
-    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    pytest.importorskip("scipy.spatial")
     s, q = _queries_off_a_fan_of_1000()
     t0 = time.process_time()
     f, cuv, pos, dist = s.closest_point(q, rate=2)
     assert time.process_time() - t0 < 30.0  # a hang guard (CPU seconds), not a benchmark
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
-    g = np.linspace(0, 0.05, 101)
-    grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
-    ref = np.full(len(q), np.inf)
-    for part in np.array_split(np.arange(s.mesh.n_faces), 8):  # (peak memory a quarter of one piece's)
-        points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
-                            np.tile(grid, (len(part), 1))).positions
-        ref = np.minimum(ref, cKDTree(points).query(q)[0])
+    ref = _nearest_of_a_limit_grid(s, q, 101, 8)  # (peak memory a quarter of one piece's)
     assert (dist <= ref + 1e-12).all(), (dist - ref).max()
     ev = s.evaluate(f, cuv, 1)
     r = (pos - q) / dist[:, None]
@@ -659,7 +667,7 @@ def test_closest_point_at_valence_6000_no_farther_than_a_dense_limit_grid(quad):
     # query now also runs from the nearest cells of a polar scan of every sector. Not a
     # certificate (hence the warning): of these quads' answers one is 5.9e-8 farther than the
     # point its query was offset from (a local minimum in the next sector, finer than the grid).
-    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    pytest.importorskip("scipy.spatial")
     n = 6000
     s = lisse.SubdivisionSurface(_fan(n, closed=False, quad=quad))
     rng = np.random.default_rng(5)
@@ -675,13 +683,7 @@ def test_closest_point_at_valence_6000_no_farther_than_a_dense_limit_grid(quad):
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
     if not quad:
         assert (dist <= 0.01 + 1e-12).all(), (dist - 0.01).max()
-    g = np.linspace(0, 0.05, 41)
-    grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
-    ref = np.full(k, np.inf)
-    for part in np.array_split(np.arange(s.mesh.n_faces), 12):  # (about 100 MB a piece)
-        points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
-                            np.tile(grid, (len(part), 1))).positions
-        ref = np.minimum(ref, cKDTree(points).query(q)[0])
+    ref = _nearest_of_a_limit_grid(s, q, 41, 12)  # (about 100 MB a piece)
     assert (dist <= ref + 1e-12).all(), (dist - ref).max()
     # orthogonal to both tangents, but on a side of the domain (the open fan's boundary
     # edges among them, where the residual need not be)
