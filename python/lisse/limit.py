@@ -216,8 +216,8 @@ class SubdivisionSurface:
         vertices of up to 1,024 edges. Beyond (MAX_CERTIFIED_VALENCE) the limit ripples from
         sector to sector and each ripple holds a local minimum of the distance: every sector
         there is scanned too, but an answer in a face at such a vertex is the nearest found,
-        not certified (on open fans of 6,000 faces, of 300 queries 0.01 off the limit near the
-        centre, up to 9 end up to 9e-8 farther than the point they were offset from; without
+        not certified (on fans of 6,000 faces, of 300 queries 0.01 off the limit near the
+        centre, up to 4 end up to 3.3e-8 farther than the point they were offset from; without
         the scan up to 279, up to 1.4e-3, 9.6e-3 under Loop), and the call warns
         (UserWarning) naming the vertex, its valence and how many answers lie in its faces.
 

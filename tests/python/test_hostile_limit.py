@@ -632,9 +632,14 @@ def test_closest_point_beside_a_boundary_vertex_of_6000_faces(scheme, quad):
     t0 = time.process_time()
     with pytest.warns(UserWarning, match="vertex 0, valence 6000"):  # (not certified there)
         f, uv, pos, dist = s.closest_point(q)
-    assert time.process_time() - t0 < 12.0
+    assert time.process_time() - t0 < 20.0
     np.testing.assert_allclose(s.evaluate(f, uv).positions, pos, atol=1e-12)
     np.testing.assert_allclose(np.linalg.norm(pos - q, axis=1), dist, atol=1e-14)
+    # no answer farther than the point its query was offset from, and those off the domain's
+    # sides orthogonal to both tangents: 255 (quads) and 219 (Loop) of 300 were up to 1.4e-3
+    # and 6.5e-4 farther before the pole scan; 40 Loop answers were not converged (cosines up
+    # to 1e-2) before the larger step budget there
+    _assert_exact_off_an_open_fan(s, q, f, uv, pos, dist, quad)
 
 
 @pytest.mark.parametrize("scheme,quad", [("catmull-clark", True), ("loop", False)])
@@ -645,6 +650,12 @@ def test_closest_point_beside_a_boundary_vertex_of_600_faces_is_exact(scheme, qu
     # a query takes four times the candidates and its runs up to 40 times the steps
     s, q = _queries_off_an_open_fan(600, quad, scheme)
     f, uv, pos, dist = s.closest_point(q)
+    _assert_exact_off_an_open_fan(s, q, f, uv, pos, dist, quad)
+
+
+def _assert_exact_off_an_open_fan(s, q, f, uv, pos, dist, quad):
+    """No answer farther than 0.01 (each query's offset), and the answers off the sides of
+    their domain orthogonal to both tangents within 1e-9 of the cage's diagonal."""
     assert (dist <= 0.01 + 1e-12).all(), (dist - 0.01).max()
     ev = s.evaluate(f, uv, 1)
     r = pos - q

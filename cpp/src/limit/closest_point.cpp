@@ -51,9 +51,11 @@ struct Run {
   // iterations at valence 1,000; in (rho, theta) it is straight.)
   bool polar = false;
   dvec2 pole{0.0}, axes{1.0};
-  // The pole's valence is in [kMinSearchedValence, kMaxSearchedValence]: such runs get more
-  // candidates and Newton steps.
+  // The pole's valence is at least kMinSearchedValence: such runs get more Newton steps (and up
+  // to kMaxSearchedValence, their queries more candidates).
   bool searched = false;
+  // The pole's valence is above kMaxSearchedValence (the pole scan's vertices).
+  bool crowded = false;
   // The run started 1e-6 off this corner of its domain (startAt); the corner is its answer
   // if it is nearer than where the run ends (Newton creeps into a corner minimum).
   bool offCorner = false;
@@ -72,7 +74,8 @@ constexpr int32_t kPolarValence = 8;
 // (and the extra runs cost: 2,000 queries beside loop_xord_interior's vertices of valence 8
 // to 12 took 6.6 s CPU instead of 0.5 s); beyond (an open fan of 6,000) the limit ripples from
 // sector to sector and holds local minima a few candidates more do not escape: the pole scan
-// below adds runs there (its answers are not certified; the Python layer warns).
+// below adds runs there instead (its answers are not certified; the Python layer warns), and
+// the runs keep the longer steps (with a larger budget, see descend).
 constexpr int32_t kMinSearchedValence = 64, kMaxSearchedValence = 1024;
 constexpr int kSearchFactor = 4, kStepFactor = 40;
 
@@ -154,7 +157,8 @@ constexpr int kCrossings = 2, kCrossingIterations = 8;
 // evaluations (an estimate from their number). Measured on open fans of 6,000 faces, 300 queries 0.01 off the limit near the centre: from 22 to 279 answers up to
 // 1.4e-3 farther than 0.01 (Loop: 9.6e-3) to 0 to 9 up to 9e-8 farther, for 1.2 to 3.1 times
 // the CPU time (a sector's grid: 85 points and 63 cell centres, evaluated once a call; with
-// 8 cells of theta instead of 2 the deviations were a fifth, for twice the time).
+// 8 cells of theta instead of 2 the deviations were a fifth, for twice the time). With the
+// larger step budget there (descend), none farther under Loop, 4 of 300 (3.3e-8) for quads.
 constexpr int kScanOctaves = 10, kScanPerOctave = 2, kScanAngles = 3, kScanRuns = 6;
 constexpr int kScanRings = kScanOctaves * kScanPerOctave;  // rings of quad cells; then the fan
 
@@ -357,7 +361,8 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
       if (i >= 0 && i < size) best = valence[fv[i]], run.pole = run.lo, run.axes = dvec2(1.0);
     }
     run.polar = best >= kPolarValence;
-    run.searched = best >= kMinSearchedValence && best <= kMaxSearchedValence;
+    run.searched = best >= kMinSearchedValence;
+    run.crowded = best > kMaxSearchedValence;
   };
   const bool anySearched = std::any_of(valence.begin(), valence.end(), [](int32_t k) {
     return k >= kMinSearchedValence && k <= kMaxSearchedValence;
@@ -432,7 +437,7 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
           run.lo = glm::floor(centre), run.hi = run.lo + 0.5;
         }
         setPole(run);
-        if (cells == 1 && run.searched) limit = KPolar;  // (kMaxSearchedValence)
+        if (cells == 1 && run.searched && !run.crowded) limit = KPolar;
         startAt(run, run.uv, loop);
         if (std::none_of(mine, mine + count, [&](const Run& o) {
               return o.face == run.face && o.lo == run.lo && glm::length(o.uv - run.uv) <= 1e-12;
@@ -548,8 +553,14 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
                                        [](const Run& r) { return r.searched; });
     const int longest = anyLonger ? kStepFactor * iterations : iterations;
     // the longer runs' extra steps evaluate at most as many points again as the first
-    // `iterations` could (slow runs are few: most converge in a few steps)
-    const int64_t budget = 2 * static_cast<int64_t>(active.size()) * (iterations + 1);
+    // `iterations` could (slow runs are few: most converge in a few steps); beside a crowded
+    // vertex 7 times as many again (Loop there, 300 queries 0.01 off an open fan of 6,000 at uv
+    // in [0, 0.02]^2 of random faces: with 2 times, 9 ended up to 9e-8 farther than 0.01 and
+    // cosines to a tangent reached 3e-3, in 7.9 s CPU; 4 times: 5, 1e-8, 15 s; 8 times: none,
+    // 1e-11, 26 s. Each step is an evaluation call, which costs the vertex's region)
+    const bool anyCrowded = std::any_of(runs.begin() + first, runs.end(),
+                                        [](const Run& r) { return r.crowded; });
+    const int64_t budget = (anyCrowded ? 8 : 2) * static_cast<int64_t>(active.size()) * (iterations + 1);
     int64_t spent = 0;
     for (int it = 0; it <= longest && !active.empty(); ++it) {
       spent += static_cast<int64_t>(active.size());
@@ -697,7 +708,6 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
             run.face = scan.sectors[sector].face;
             run.lo = scan.sectors[sector].lo, run.hi = scan.sectors[sector].hi;
             setPole(run);
-            run.searched = true;  // (the longer step budget: the valleys there are flat too)
             startAt(run, (1 - wb - wc) * scan.uv[k[0]] + wb * scan.uv[k[1]] + wc * scan.uv[k[2]], loop);
             more[i].push_back(run);
           }

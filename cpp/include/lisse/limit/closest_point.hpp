@@ -56,12 +56,15 @@ struct ClosestPoints {
 /// each ripple holds a local minimum of the distance: every sector at such a vertex is also
 /// scanned (a polar grid of 148 limit points in its domain about the vertex, evaluated once
 /// per call), and each query runs Newton from the nearest grid cells of its 6 nearest
-/// sectors whose measured deviation leaves them nearer than its answer. Those answers are the
+/// sectors whose measured deviation leaves them nearer than its answer; runs there take up to
+/// 40 times the steps within 8 times the plain budget's evaluations. Those answers are the
 /// nearest found, not certified (the cells' deviation exceeds the gaps between the minima): on
-/// open fans of 6,000 faces, of 300 queries 0.01 off the limit near the centre, 0 to 9 ended up
-/// to 9e-8 farther than 0.01 (before the scan: 22 to 279, up to 1.4e-3; Loop 9.6e-3), in 1.2 to
-/// 3.1 times the CPU time. The Python layer warns when an answer lies in a face at such a
-/// vertex; a C++ caller can test the valences of its answer faces' corners the same way.
+/// fans of 6,000 faces (open and closed; Catmull-Clark triangles and quads, Loop), of 300
+/// queries 0.01 off the limit near the centre, 0 to 4 ended up to 3.3e-8 farther than 0.01
+/// (before: 22 to 279 of the open fans' up to 1.4e-3; Loop 9.6e-3), Catmull-Clark in 1.4 to 2.2
+/// times the CPU time, Loop in 2.5 to 12 times (the most for queries nearest the vertex: 26 s).
+/// The Python layer warns when an answer lies in a face at such a vertex; a C++ caller can test
+/// the valences of its answer faces' corners the same way.
 /// Beside vertices of high valence (at most 8 of them), the regions our evaluator refines there
 /// are kept for all of Newton's evaluation calls (prepareEvaluationBase, keepSharedLevels).
 /// Results do not depend on the thread count.
