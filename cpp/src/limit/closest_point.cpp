@@ -28,7 +28,8 @@ namespace {
 using glm::dvec2;
 using glm::dvec3;
 
-dvec3 row3(const Buffer& b, size_t i) { return {b[3 * i], b[3 * i + 1], b[3 * i + 2]}; }
+template <class Rows>
+dvec3 row3(const Rows& b, size_t i) { return {b[3 * i], b[3 * i + 1], b[3 * i + 2]}; }
 
 void checkSettings(const ClosestPointOptions& s) {
   if (s.rate < 1 || s.rate > 256)
@@ -161,6 +162,7 @@ constexpr int kCrossings = 2, kCrossingIterations = 8;
 // larger step budget there (descend), none farther under Loop, 4 of 300 (3.3e-8) for quads.
 constexpr int kScanOctaves = 10, kScanPerOctave = 2, kScanAngles = 3, kScanRuns = 6;
 constexpr int kScanRings = kScanOctaves * kScanPerOctave;  // rings of quad cells; then the fan
+constexpr int64_t kScanChunk = int64_t(1) << 18;
 
 // The polar grids of the sectors at crowded vertices (valence above kMaxSearchedValence) among
 // the corners of `faces`, their limit points and cells (as triangles).
@@ -244,13 +246,25 @@ PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<int32_t>& valen
     }
   }
   if (scan.sectors.empty()) return scan;
+  // limit points, kScanChunk a call (the evaluator's memory grows with a call's points: 100
+  // queries off an open fan of 20,000 quads peaked at 1.96 GB with the 3e6 in two calls, 1.81 GB
+  // so; 1.39 GB without the scan)
+  auto positions = [&](const std::vector<int32_t>& f, const std::vector<double>& uv) {
+    const int64_t count = static_cast<int64_t>(f.size());
+    std::vector<double> out(3 * count);
+    for (int64_t at = 0; at < count; at += kScanChunk) {
+      const int64_t m = std::min<int64_t>(kScanChunk, count - at);
+      const Evaluation e = evaluateAt(f.data() + at, uv.data() + 2 * at, m, 0);
+      std::copy(e.positions.begin(), e.positions.end(), out.begin() + 3 * at);
+    }
+    return out;
+  };
   const int64_t np = static_cast<int64_t>(scan.uv.size());
   std::vector<double> gridUv(2 * np);
   for (int64_t k = 0; k < np; ++k) gridUv[2 * k] = scan.uv[k].x, gridUv[2 * k + 1] = scan.uv[k].y;
-  const Evaluation grid = evaluateAt(gridFaces.data(), gridUv.data(), np, 0);
-  scan.points.assign(grid.positions.begin(), grid.positions.end());
+  scan.points = positions(gridFaces, gridUv);
   const int64_t nc = static_cast<int64_t>(scan.cellRing.size());
-  const Evaluation centres = evaluateAt(cellFaces.data(), cellUv.data(), nc, 0);
+  const std::vector<double> centres = positions(cellFaces, cellUv);
   // each cell's deviation: its centre's limit point against the mean of its corners' points
   // (a quad cell's second triangle adds its last corner)
   std::vector<dvec3> cornerSum(nc, dvec3(0.0));
@@ -258,11 +272,11 @@ PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<int32_t>& valen
   for (size_t t = 0; t < scan.triCell.size(); ++t) {
     const int32_t id = scan.triCell[t];
     for (int k = (cornerCount[id] == 0 ? 0 : 2); k < 3; ++k)
-      cornerSum[id] += row3(grid.positions, scan.tri[3 * t + k]), ++cornerCount[id];
+      cornerSum[id] += row3(scan.points, scan.tri[3 * t + k]), ++cornerCount[id];
   }
   scan.ringEps.assign(kScanRings + 1, 0.0);
   for (int64_t id = 0; id < nc; ++id) {
-    const double e = glm::length(row3(centres.positions, id) - cornerSum[id] / double(cornerCount[id]));
+    const double e = glm::length(row3(centres, id) - cornerSum[id] / double(cornerCount[id]));
     double& ring = scan.ringEps[scan.cellRing[id]];
     ring = std::max(ring, 2 * e);
   }
