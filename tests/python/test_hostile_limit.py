@@ -2,6 +2,7 @@
 no silent wrong answer (issue 13). References: OpenSubdiv's Far (limit points and tangents),
 libigl (closest points of a dense tessellation), closed-form bounds."""
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -140,6 +141,20 @@ def test_closest_point_near_a_vertex_of_high_valence_finds_the_near_surface():
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
 
 
+def _nearest_of_a_limit_grid(s, q, m, pieces):
+    """The distance from each query to the nearest of m x m limit points (our evaluate) on
+    uv in [0, 0.05]^2 of every face, the faces in `pieces` pieces (to bound memory)."""
+    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    g = np.linspace(0, 0.05, m)
+    grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
+    ref = np.full(len(q), np.inf)
+    for part in np.array_split(np.arange(s.mesh.n_faces), pieces):
+        points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
+                            np.tile(grid, (len(part), 1))).positions
+        ref = np.minimum(ref, cKDTree(points).query(q)[0])
+    return ref
+
+
 def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
     # the queries of the test above (0.01 off the limit, near the centre of a fan of 1,000),
     # against the nearest of a dense grid of limit points (our evaluate; Bfr refuses this
@@ -149,19 +164,13 @@ def test_closest_point_at_valence_1000_no_farther_than_a_dense_limit_grid():
     # closest point (9e-6 farther than this grid's); in polar coordinates about the centre it
     # ended within 1.3e-6 of the true one, pressing against a neighbouring sector, where it now
     # continues. Exact now: no farther than the grid, and orthogonal to both tangents.
-    cKDTree = pytest.importorskip("scipy.spatial").cKDTree
+    pytest.importorskip("scipy.spatial")
     s, q = _queries_off_a_fan_of_1000()
     t0 = time.process_time()
     f, cuv, pos, dist = s.closest_point(q, rate=2)
     assert time.process_time() - t0 < 30.0  # a hang guard (CPU seconds), not a benchmark
     np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
-    g = np.linspace(0, 0.05, 101)
-    grid = np.c_[np.repeat(g, len(g)), np.tile(g, len(g))]
-    ref = np.full(len(q), np.inf)
-    for part in np.array_split(np.arange(s.mesh.n_faces), 8):  # (peak memory a quarter of one piece's)
-        points = s.evaluate(np.repeat(part, len(grid)).astype(np.int32),
-                            np.tile(grid, (len(part), 1))).positions
-        ref = np.minimum(ref, cKDTree(points).query(q)[0])
+    ref = _nearest_of_a_limit_grid(s, q, 101, 8)  # (peak memory a quarter of one piece's)
     assert (dist <= ref + 1e-12).all(), (dist - ref).max()
     ev = s.evaluate(f, cuv, 1)
     r = (pos - q) / dist[:, None]
@@ -621,10 +630,16 @@ def test_closest_point_beside_a_boundary_vertex_of_6000_faces(scheme, quad):
     # and the answers on the limit (our evaluate).
     s, q = _queries_off_an_open_fan(6000, quad, scheme)
     t0 = time.process_time()
-    f, uv, pos, dist = s.closest_point(q)
-    assert time.process_time() - t0 < 12.0
+    with pytest.warns(UserWarning, match="vertex 0, valence 6000"):  # (not certified there)
+        f, uv, pos, dist = s.closest_point(q)
+    assert time.process_time() - t0 < 20.0
     np.testing.assert_allclose(s.evaluate(f, uv).positions, pos, atol=1e-12)
     np.testing.assert_allclose(np.linalg.norm(pos - q, axis=1), dist, atol=1e-14)
+    # no answer farther than the point its query was offset from, and those off the domain's
+    # sides orthogonal to both tangents: 255 (quads) and 219 (Loop) of 300 were up to 1.4e-3
+    # and 6.5e-4 farther before the pole scan; 40 Loop answers were not converged (cosines up
+    # to 1e-2) before the larger step budget there
+    _assert_exact_off_an_open_fan(s, q, f, uv, pos, dist, quad)
 
 
 @pytest.mark.parametrize("scheme,quad", [("catmull-clark", True), ("loop", False)])
@@ -635,6 +650,12 @@ def test_closest_point_beside_a_boundary_vertex_of_600_faces_is_exact(scheme, qu
     # a query takes four times the candidates and its runs up to 40 times the steps
     s, q = _queries_off_an_open_fan(600, quad, scheme)
     f, uv, pos, dist = s.closest_point(q)
+    _assert_exact_off_an_open_fan(s, q, f, uv, pos, dist, quad)
+
+
+def _assert_exact_off_an_open_fan(s, q, f, uv, pos, dist, quad):
+    """No answer farther than 0.01 (each query's offset), and the answers off the sides of
+    their domain orthogonal to both tangents within 1e-9 of the cage's diagonal."""
     assert (dist <= 0.01 + 1e-12).all(), (dist - 0.01).max()
     ev = s.evaluate(f, uv, 1)
     r = pos - q
@@ -645,3 +666,58 @@ def test_closest_point_beside_a_boundary_vertex_of_600_faces_is_exact(scheme, qu
     for d in (ev.du, ev.dv):
         along = np.abs(np.einsum("ij,ij->i", r, d)) / np.linalg.norm(d, axis=1)
         assert (along[inside] <= 1e-9 * diag).all()
+
+
+@pytest.mark.parametrize("quad", [False, True])
+def test_closest_point_at_valence_6000_no_farther_than_a_dense_limit_grid(quad):
+    # 60 queries 0.01 off an open fan of 6,000 faces (along the normal, either side) at uv in
+    # [0, 0.02]^2 of random faces, against the nearest of a grid of limit points (our evaluate)
+    # on every sector near the centre: uv in [0, 0.05]^2 of each face's (sub-)face at the centre,
+    # 41 x 41 each. The limit ripples from sector to sector there, each ripple a local minimum:
+    # answers came back up to 1.4e-3 farther than 0.01 (279 of 300 queries so, quads); each
+    # query now also runs from the nearest cells of a polar scan of every sector. Not a
+    # certificate (hence the warning): of these quads' answers one is 5.9e-8 farther than the
+    # point its query was offset from (a local minimum in the next sector, finer than the grid).
+    pytest.importorskip("scipy.spatial")
+    n = 6000
+    s = lisse.SubdivisionSurface(_fan(n, closed=False, quad=quad))
+    rng = np.random.default_rng(5)
+    k = 60
+    ev = s.evaluate(rng.integers(0, n - 1, k), rng.random((k, 2)) * 0.02, 1)
+    normal = np.cross(ev.du, ev.dv)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    q = ev.positions + 0.01 * normal * rng.choice([-1, 1], (k, 1))
+    t0 = time.process_time()
+    with pytest.warns(UserWarning, match=rf"{k} of {k} answers .*\(vertex 0, valence 6000"):
+        f, cuv, pos, dist = s.closest_point(q)
+    assert time.process_time() - t0 < 30.0  # a hang guard (CPU seconds), not a benchmark
+    np.testing.assert_allclose(s.evaluate(f, cuv).positions, pos, atol=1e-12)
+    if not quad:
+        assert (dist <= 0.01 + 1e-12).all(), (dist - 0.01).max()
+    ref = _nearest_of_a_limit_grid(s, q, 41, 12)  # (about 100 MB a piece)
+    assert (dist <= ref + 1e-12).all(), (dist - ref).max()
+    # orthogonal to both tangents, but on a side of the domain (the open fan's boundary
+    # edges among them, where the residual need not be)
+    ev = s.evaluate(f, cuv, 1)
+    r = (pos - q) / dist[:, None]
+    inside = ((cuv > 1e-9) & (cuv < 1 - 1e-9)).all(1)
+    assert inside.sum() >= k // 2
+    for d in (ev.du, ev.dv):
+        cos = np.abs((r * d).sum(1)) / np.linalg.norm(d, axis=1)
+        assert cos[inside].max() < 1e-9, cos[inside].max()
+
+
+def test_closest_point_warns_beside_vertices_beyond_1024_edges_only():
+    # answers in faces at a vertex of more than 1,024 edges are not certified: a warning names
+    # the vertex and its valence; none at 1,024 edges, none for answers elsewhere
+    s = lisse.SubdivisionSurface(_fan(1024))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        s.closest_point([[0.1, 0.0, 0.5]], rate=2)
+    fan = _fan(1025)  # and a triangle of its own, far from it
+    p = np.vstack([np.asarray(fan.points), [[10, 0, 0], [11, 0, 0], [10, 1, 0]]])
+    f = np.vstack([np.asarray(fan.face_vertices).reshape(-1, 3), [[1026, 1027, 1028]]])
+    big = lisse.SubdivisionSurface(lisse.Mesh(p, f))
+    with pytest.warns(UserWarning, match=r"1 of 2 answers .*vertex 0, valence 1025"):
+        faces = big.closest_point([[0.01, 0.0, 0.5], [10.3, 0.3, 0.1]], rate=2)[0]
+    assert faces[1] == 1025
