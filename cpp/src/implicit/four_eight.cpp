@@ -141,17 +141,39 @@ CurveResult fourEightCurve(const Tape& tape, const double box[4], const CurveOpt
   std::vector<int32_t> leaves;
   for (int32_t t = 0; t < static_cast<int32_t>(T.size()); ++t)
     if (T[t].kids < 0) leaves.push_back(t);
+  // Each corner's id is its key's rank. Where the lattice is small beside the leaves (up to 16
+  // entries per corner) the ranks come from a scan of a dense table, else from the sorted keys;
+  // a binary search per corner was 45 % of the call at depth 8, sorting the corners then 30 %.
   const uint64_t side = static_cast<uint64_t>(N) + 1;
   const auto key = [&](const int32_t* p) { return uint64_t(p[0]) * side + uint64_t(p[1]); };
+  const size_t nc = 3 * leaves.size();
   std::vector<uint64_t> keys;
-  keys.reserve(3 * leaves.size());
-  for (int32_t t : leaves)
-    for (const int32_t* p : {T[t].a, T[t].l, T[t].r}) keys.push_back(key(p));
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  const auto id = [&](const int32_t* p) {
-    return static_cast<int32_t>(std::lower_bound(keys.begin(), keys.end(), key(p)) - keys.begin());
-  };
+  std::vector<int32_t> cornerId(nc);
+  if (side * side <= 16 * static_cast<uint64_t>(nc)) {
+    std::vector<int32_t> rank(side * side, -1);
+    for (int32_t t : leaves)
+      for (const int32_t* p : {T[t].a, T[t].l, T[t].r}) rank[key(p)] = 0;
+    for (uint64_t k = 0; k < rank.size(); ++k)
+      if (rank[k] == 0) rank[k] = static_cast<int32_t>(keys.size()), keys.push_back(k);
+    for (size_t j = 0; j < leaves.size(); ++j) {
+      const Tri& t = T[leaves[j]];
+      cornerId[3 * j] = rank[key(t.a)], cornerId[3 * j + 1] = rank[key(t.l)],
+      cornerId[3 * j + 2] = rank[key(t.r)];
+    }
+  } else {
+    std::vector<std::pair<uint64_t, int32_t>> corners;  // (key, 3 * leaf + corner)
+    corners.reserve(nc);
+    for (size_t j = 0; j < leaves.size(); ++j) {
+      const Tri& t = T[leaves[j]];
+      int32_t c = static_cast<int32_t>(3 * j);
+      for (const int32_t* p : {t.a, t.l, t.r}) corners.push_back({key(p), c++});
+    }
+    std::sort(corners.begin(), corners.end());
+    for (const auto& [k, c] : corners) {
+      if (keys.empty() || keys.back() != k) keys.push_back(k);
+      cornerId[c] = static_cast<int32_t>(keys.size() - 1);
+    }
+  }
   std::vector<double> P(2 * keys.size()), fv(keys.size());
   for (size_t i = 0; i < keys.size(); ++i)
     P[2 * i] = X(int64_t(keys[i] / side)), P[2 * i + 1] = Y(int64_t(keys[i] % side));
@@ -163,8 +185,8 @@ CurveResult fourEightCurve(const Tape& tape, const double box[4], const CurveOpt
   // the negative side to the edge entering it (counter-clockwise).
   std::vector<std::pair<uint64_t, uint64_t>> segEdges;
   const uint64_t V0 = keys.size();
-  for (int32_t t : leaves) {
-    const int32_t ids[3] = {id(T[t].a), id(T[t].l), id(T[t].r)};
+  for (size_t j = 0; j < leaves.size(); ++j) {
+    const int32_t* ids = &cornerId[3 * j];
     uint64_t cross[2];
     bool leaving[2];
     int k = 0;
