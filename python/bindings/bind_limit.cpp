@@ -52,6 +52,7 @@ limit::Backend parseBackend(const std::string& word) {
 
 void bindLimit(nb::module_& root) {
   nb::module_ m = root.def_submodule("limit", "The limit surface (lisse/limit/)");
+  m.attr("MAX_CERTIFIED_VALENCE") = limit::kMaxCertifiedValence;
   m.def(
       "limit_points",
       [](const Mesh& cage, const std::string& scheme, int level, const std::string& boundary,

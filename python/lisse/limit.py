@@ -262,9 +262,9 @@ class SubdivisionSurface:
                                                   **self._options())
 
 
-# Valence up to which closest_point's search near a vertex is exhaustive (C++
-# kMaxSearchedValence in closest_point.cpp).
-MAX_CERTIFIED_VALENCE = 1024
+# Valence up to which closest_point's answers beside a vertex are exact (C++
+# limit::kMaxCertifiedValence).
+MAX_CERTIFIED_VALENCE = _lisse.limit.MAX_CERTIFIED_VALENCE
 
 
 def _warn_beside_crowded_vertices(mesh, faces) -> None:

@@ -721,3 +721,19 @@ def test_closest_point_warns_beside_vertices_beyond_1024_edges_only():
     with pytest.warns(UserWarning, match=r"1 of 2 answers .*vertex 0, valence 1025"):
         faces = big.closest_point([[0.01, 0.0, 0.5], [10.3, 0.3, 0.1]], rate=2)[0]
     assert faces[1] == 1025
+
+
+def test_the_polar_scan_at_crowded_vertices_is_sized_before_it_is_made():
+    # each sector at a vertex of more than 1,024 faces takes a grid of limit points (about
+    # 21 KB with its evaluations): 2,000 of them are refused under a 40 MB limit, in lisse's
+    # words, and answered under the default
+    s = lisse.SubdivisionSurface(_fan(2000))
+    q = [[0.01, 0.02, 0.3]]
+    try:
+        lisse.set_memory_limit(40_000_000)
+        with pytest.raises(lisse.MemoryLimitError, match="polar scan of 2000 sectors"):
+            s.closest_point(q, rate=2)
+    finally:
+        lisse.set_memory_limit(None)
+    with pytest.warns(UserWarning, match="valence 2000"):
+        assert np.isfinite(s.closest_point(q, rate=2)[3]).all()

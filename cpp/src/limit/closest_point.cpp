@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include "lisse/core/interrupt.hpp"
+#include "lisse/core/memory.hpp"
 #include "lisse/core/progress.hpp"
 
 #include <algorithm>
@@ -77,7 +78,7 @@ constexpr int32_t kPolarValence = 8;
 // sector to sector and holds local minima a few candidates more do not escape: the pole scan
 // below adds runs there instead (its answers are not certified; the Python layer warns), and
 // the runs keep the longer steps (with a larger budget, see descend).
-constexpr int32_t kMinSearchedValence = 64, kMaxSearchedValence = 1024;
+constexpr int32_t kMinSearchedValence = 64, kMaxSearchedValence = kMaxCertifiedValence;
 constexpr int kSearchFactor = 4, kStepFactor = 40;
 
 // uv clamped into the run's domain: its box, and for Loop the triangle u + v <= 1.
@@ -163,6 +164,7 @@ constexpr int kCrossings = 2, kCrossingIterations = 8;
 constexpr int kScanOctaves = 10, kScanPerOctave = 2, kScanAngles = 3, kScanRuns = 6;
 constexpr int kScanRings = kScanOctaves * kScanPerOctave;  // rings of quad cells; then the fan
 constexpr int64_t kScanChunk = int64_t(1) << 18;
+constexpr int64_t kScanBytesPerSector = 24 << 10;
 
 // The polar grids of the sectors at crowded vertices (valence above kMaxSearchedValence) among
 // the corners of `faces`, their limit points and cells (as triangles).
@@ -192,6 +194,16 @@ PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<int32_t>& valen
   std::vector<int32_t> gridFaces, cellFaces;
   std::vector<double> cellUv;
   const int nt = kScanAngles + 1, nr = kScanRings + 1;  // grid lines of theta, of rho
+  // (about 21 KB a sector with the evaluations' own: 20,000 sectors of an open fan of quads
+  // added 0.42 GB to the peak)
+  int64_t crowdedCorners = 0;
+  for (int32_t f : faces)
+    for (int32_t c = 0; c < (loop ? 3 : sizes[f]); ++c)
+      crowdedCorners += valence[faceVerts[offsets[f] + c]] > kMaxSearchedValence;
+  core::checkMemory(core::saturatingMul(crowdedCorners, kScanBytesPerSector),
+                    "closest points: the polar scan of " + std::to_string(crowdedCorners) +
+                        " sectors at vertices of more than " +
+                        std::to_string(kMaxSearchedValence) + " faces");
   auto ringS = [](double i) { return std::exp2(-i / kScanPerOctave); };  // rho / the far side's
   for (int32_t f : faces) {
     const int32_t* fv = &faceVerts[offsets[f]];

@@ -601,6 +601,15 @@ struct Item {
   double u, v;
 };
 
+// The corner of its (sub-)face a point is exactly at (a triangle's for Loop), or -1.
+int cornerAt(bool loop, const Item& it) {
+  if (it.u == 0 && it.v == 0) return 0;
+  if (it.u == 1 && it.v == 0) return 1;
+  if (loop) return it.u == 0 && it.v == 1 ? 2 : -1;
+  if (it.u == 1 && it.v == 1) return 2;
+  return it.u == 0 && it.v == 1 ? 3 : -1;
+}
+
 // Evaluates a face's points, each sub-patch (regular control grid or refined one-ring) built once
 // for all the points in it. The path of each point (sub-face choices, affine map, depth of the
 // fallback) is the one of the single-point walk, so each result is the same.
@@ -896,17 +905,10 @@ struct FaceEvaluator {
     const int n = loop ? 3 : 4;
     if (L.faceLength(f) != n) return;
     const int32_t b = L.faceBegin(f);
-    auto cornerAt = [&](const Item& it) {
-      if (it.u == 0 && it.v == 0) return 0;
-      if (it.u == 1 && it.v == 0) return 1;
-      if (loop) return it.u == 0 && it.v == 1 ? 2 : -1;
-      if (it.u == 1 && it.v == 1) return 2;
-      return it.u == 0 && it.v == 1 ? 3 : -1;
-    };
     size_t kept = 0;
     for (size_t q = 0; q < items.size(); ++q) {
       const Item it = items[q];
-      const int k = cornerAt(it);
+      const int k = cornerAt(loop, it);
       const VertexLimit* at = k < 0 ? nullptr : &limits(L.cornerVert[b + k]);
       if (!at || !at->shortcut) {
         items[kept++] = it;
@@ -940,8 +942,7 @@ struct FaceEvaluator {
     size_t kept = 0;
     for (size_t q = 0; q < items.size(); ++q) {
       const Item it = items[q];
-      const bool u0 = it.u == 0, u1 = it.u == 1, v0 = it.v == 0, v1 = it.v == 1;
-      const int k = u0 && v0 ? 0 : u1 && v0 ? 1 : u1 && v1 ? 2 : u0 && v1 ? 3 : -1;
+      const int k = cornerAt(false, it);
       if (k < 0 || (k != have && !smoothCornerBlock(S, f, k, G))) {
         items[kept++] = it;
         continue;
@@ -1548,7 +1549,7 @@ static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options
   // deeper levels go face by face). In one region, 180,000 triangles of a grid took 1.9 GB for
   // tessellate(4), 30,000 random triangles on 5,000 vertices 410 MB.
   for (size_t b0 = 0; b0 < runs.size();) {
-    std::vector<int32_t> seeds;
+    std::vector<int32_t> seeds, regionFace;  // regionFace: run - b0 -> its face in the region
     size_t irregularPoints = 0, b1 = b0;
     for (; b1 < runs.size(); ++b1) {
       const int32_t f = faces[index(runs[b1].first)];
@@ -1556,10 +1557,10 @@ static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options
         if (seeds.size() == kRegionFaces) break;
         seeds.push_back(f);
       }
+      regionFace.push_back(static_cast<int32_t>(seeds.size() - 1));
       irregularPoints += runs[b1].second - runs[b1].first;
     }
     std::vector<Stage> levels;
-    std::vector<int32_t> regionFace;  // run - b0 -> its face in the region
     ev.levels = nullptr;
     if (irregularPoints >= 4 * seeds.size()) {
       levels.push_back(extractRegion(base, seeds, options));
@@ -1570,11 +1571,6 @@ static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options
       while (levels.size() < 4 && next <= budget) {
         levels.push_back(refineStage(levels.back(), options));
         next *= 4;
-      }
-      for (size_t q = b0; q < b1; ++q) {
-        const int32_t f = faces[index(runs[q].first)];
-        regionFace.push_back(
-            static_cast<int32_t>(std::lower_bound(seeds.begin(), seeds.end(), f) - seeds.begin()));
       }
       ev.levels = &levels;
     }
@@ -1596,7 +1592,6 @@ static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options
     });
     b0 = b1;
   }
-  ev.levels = nullptr;
   return out;
 }
 

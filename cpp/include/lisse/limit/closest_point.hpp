@@ -64,10 +64,13 @@ struct ClosestPoints {
 /// (before: 22 to 279 of the open fans' up to 1.4e-3; Loop 9.6e-3), Catmull-Clark in 1.4 to 2.2
 /// times the CPU time, Loop in 2.5 to 12 times (the most for queries nearest the vertex: 26 s).
 /// The Python layer warns when an answer lies in a face at such a vertex; a C++ caller can test
-/// the valences of its answer faces' corners the same way.
+/// the valences of its answer faces' corners against kMaxCertifiedValence the same way.
 /// Beside vertices of high valence (at most 8 of them), the regions our evaluator refines there
 /// are kept for all of Newton's evaluation calls (prepareEvaluationBase, keepSharedLevels).
 /// Results do not depend on the thread count.
+/// The valence up to which answers beside a vertex are exact (see closestPoints).
+constexpr int32_t kMaxCertifiedValence = 1024;
+
 ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, const double* points,
                             int64_t n, const ClosestPointOptions& settings = {});
 
