@@ -52,14 +52,16 @@ def test_results_do_not_change_with_progress(torus):
 
 
 def test_long_calls_report_while_running():
-    # a call of about a second reports several times before its end, counting points evaluated
+    # a call of about a second reports several times before its end (at most every 0.1 s, on
+    # the calling thread), counting the points evaluated. (tessellate(48) of this torus took a
+    # second once; it now ends in 0.1-0.3 s, sometimes before a second report.)
     surface = lisse.SubdivisionSurface(shapes.torus(32, 32))
+    queries = np.random.default_rng(0).uniform(-1.5, 1.5, (100_000, 3))
     r = Recorder()
-    surface.tessellate(48, progress=r)
+    surface.closest_point(queries, progress=r)
     calls = r.check()
     assert len(calls) >= 2 and calls[0][0] < calls[-1][0], calls
-    n_points = surface.tessellate(48)[0].n_vertices
-    assert calls[-1][1] >= n_points
+    assert calls[-1][1] >= len(queries)
 
 
 def test_tqdm_bar(torus, capsys):
@@ -70,7 +72,10 @@ def test_tqdm_bar(torus, capsys):
 
 
 def test_callable_that_raises_stops_the_call():
+    # (a call of about a second, as above: tessellate(64) sometimes ended before its first
+    # report, which was then its last)
     surface = lisse.SubdivisionSurface(shapes.torus(32, 32))
+    queries = np.random.default_rng(0).uniform(-1.5, 1.5, (100_000, 3))
 
     class Stop(Exception):
         pass
@@ -78,12 +83,12 @@ def test_callable_that_raises_stops_the_call():
     seen = []
 
     def stop(done, total):
-        seen.append(done)
+        seen.append((done, total))
         raise Stop
 
     with pytest.raises(Stop):
-        surface.tessellate(64, progress=stop)
-    assert len(seen) == 1 and seen[0] < 64 * 64 * 32 * 32, seen  # stopped at the first report
+        surface.closest_point(queries, progress=stop)
+    assert len(seen) == 1 and seen[0][0] < seen[0][1], seen  # stopped at the first report
 
 
 def test_bad_progress_values_are_refused(torus):
