@@ -6,7 +6,9 @@ no step over 5 s, no allocation over 1 GB, lisse's own error naming the file, or
 (the clean twin's, for CRLF and relative indices; a refusal where an index would wrap)."""
 from __future__ import annotations
 
+import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -75,3 +77,21 @@ def test_the_battery_sees_a_wrong_answer(tmp_path):
     assert hostile_battery.judge("a.obj", "any", {"fatal": "crash (exit -11)"}, {})
     slow = dict(out, subdivide=["ok", "", 6.0])
     assert hostile_battery.judge("a.obj", "any", slow, {})
+
+
+def test_the_battery_reads_lines_that_arrive_together():
+    """Two lines in one write (a fast file's "started" and its result) from a worker that goes
+    on running are both read at once: a buffered readline() took both and the next select()
+    waited out its timeout for the second, reporting a finished file as a hang. The end of the
+    pipe reads as "", not as a timeout."""
+    b = hostile_battery.Battery()
+    b.proc = subprocess.Popen(
+        [sys.executable, "-c", "import sys, time; sys.stdout.write('a\\nb\\n'); sys.stdout.flush(); "
+         "time.sleep(60)"], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
+    b.pending = b""
+    t0 = time.monotonic()
+    assert (b._readline(20), b._readline(20)) == ("a\n", "b\n")
+    assert time.monotonic() - t0 < 10
+    b.proc.kill()
+    assert b._readline(20) == ""
+    b.proc.wait()
