@@ -3,6 +3,8 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace lisse::core {
 
@@ -21,6 +23,15 @@ void resizeLarge(Vector& v, size_t n) {
   preferHugePages(v.data(), n * sizeof(typename Vector::value_type));
   v.resize(n);
 }
+
+/// Sets the size of an empty v to n without value-initialising its elements (their values are
+/// indeterminate until written): for output arrays that the caller then fills completely, where
+/// std::vector's resize would first write zeros over all of it - a pass over fresh memory that
+/// was a tenth of a large tessellation's time. With libstdc++ the vector's end is set directly
+/// (as folly's resizeWithoutInitialization does); elsewhere it is v.resize(n). Huge pages are
+/// offered as by resizeLarge.
+void resizeUninitialised(std::vector<int32_t>& v, size_t n);
+void resizeUninitialised(std::vector<double>& v, size_t n);
 
 /// v.assign(n, value), its memory first offered huge pages.
 template <class Vector>

@@ -36,6 +36,8 @@ namespace {
 constexpr int kMaxRate = 1 << 14;
 
 using core::resizeLarge;  // (the output mesh's and the points' arrays: huge pages)
+// (the output arrays every element of which is written: polygons, corners, edges, points)
+using core::resizeUninitialised;
 
 // For a call's scratch arrays: TBB's allocator (its scalable allocator where installed, which
 // keeps freed large blocks for the next call where malloc may hand them back to the system: a
@@ -650,15 +652,15 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
   // The output arrays, filled side by side (each fill is a serial pass over fresh memory).
   tbb::parallel_invoke(
       [&] {
-        resizeLarge(out.polySizes, polyBase[nf]);
+        resizeUninitialised(out.polySizes, polyBase[nf]);
         if (polygonUv) out.polyFaces.resize(polyBase[nf]);
       },
-      [&] { resizeLarge(out.polyVertices, cornerBase[nf]); },
+      [&] { resizeUninitialised(out.polyVertices, cornerBase[nf]); },
       [&] {
-        if (first) resizeLarge(*first, cornerBase[nf]);
+        if (first) resizeUninitialised(*first, cornerBase[nf]);
       },
       [&] {
-        if (G) resizeLarge(G->edgeVerts, 2 * static_cast<size_t>(G->base[nf]));
+        if (G) resizeUninitialised(G->edgeVerts, 2 * static_cast<size_t>(G->base[nf]));
         else if (first) slots.assign(2 * (B.samples.size() + static_cast<size_t>(ne)), -1);
       },
       [&] {
@@ -1152,7 +1154,7 @@ struct PatternEvaluation {
     core::ProgressScope scope(progress);
     const int64_t np = numPoints();
     const int32_t nf = cage.numFaces();
-    if (positions.size() != 3 * static_cast<size_t>(np)) resizeLarge(positions, 3 * static_cast<size_t>(np));
+    if (positions.size() != 3 * static_cast<size_t>(np)) resizeUninitialised(positions, 3 * static_cast<size_t>(np));
     resizeLarge(normals, 3 * static_cast<size_t>(np));
     const int32_t maxRate = std::max(1, *std::max_element(q.rate.begin(), q.rate.end()));
     // about 2,048 points per task, as evaluate()'s pass 1 (so that even a small
@@ -1270,7 +1272,7 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
       });
       if (gridEdges.used)
         tasks.run([&, polygons] {
-          resizeLarge(offsets, static_cast<size_t>(polygons) + 1);
+          resizeUninitialised(offsets, static_cast<size_t>(polygons) + 1);
           tbb::parallel_for(tbb::blocked_range<size_t>(0, offsets.size(), 65536), [&](const auto& r) {
             for (size_t k = r.begin(); k < r.end(); ++k) offsets[k] = static_cast<int32_t>(4 * k);
           });
