@@ -9,6 +9,7 @@
 #include <opensubdiv/far/topologyRefinerFactory.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -269,6 +270,85 @@ void requireBfrSafe(const Far::TopologyRefiner& refiner, const Mesh& cage,
                       "use backend='lisse', linear in the valence, or fewer faces");
 }
 
+// OpenSubdiv 3.5.0 (and 3.6.0, unchanged) gives the second derivatives of a rotated triangular
+// sub-patch the wrong sign: Far::internal::EvaluatePatchBasis scales them by
+// derivSign * d1Scale * d1Scale where d1Scale = derivSign * 2^depth already holds the sign, so
+// -4^depth instead of (-2^depth)^2. Bfr evaluates an irregular Loop face through its patch tree,
+// whose middle (rotated) child triangles and their corner children are such sub-patches: there
+// duu, duv and dvv all come out negated, exactly (measured against central differences of Bfr's
+// first derivatives, which are right, on every loop_* shape: the error is -1 times the value iff
+// the sub-patch is rotated). Bfr does not expose the sub-patch, so the sign is recovered:
+//  - a location whose sub-triangles are unrotated at every depth down to the deepest one the
+//    tree can have (the corner chains, where the irregular Gregory leaves are) needs no change;
+//  - elsewhere the leaf is a rotated or unrotated box-spline triangle, smooth across its edges,
+//    and one-sided differences of Bfr's first derivatives tell the sign; if they cannot, refuse.
+// Checked in a throwaway build that read each location's sub-patch from Bfr's private tree: on
+// the 31 loop_* shapes at approximation levels 1, 2 and 10 (random locations and a grid of 153
+// per face, corners and edges included) both rules agreed with the sub-patch's rotation at
+// every one of 834,000 locations decided by the first and 413,000 by the second, whose cosines
+// were all above 0.9995; no Gregory (irregular) leaf was rotated.
+class LoopSecondDerivativeSign {
+ public:
+  explicit LoopSecondDerivativeSign(int approxSmooth, int approxSharp)
+      : deepest_(std::max({1, approxSmooth, approxSharp})) {}
+
+  // Negates (duu, duv, dvv) at st where Bfr's sign is wrong; throws if it cannot tell.
+  void correct(const Bfr::Surface<double>& surface, const double* patch, int32_t face,
+               const double st[2], const double du[3], const double dv[3], double* duu,
+               double* duv, double* dvv) const {
+    if (surface.IsRegular() || neverRotated(st)) return;  // a regular surface is one depth-0 patch
+    double second[9], nX = 0, n1 = 0;
+    for (int c = 0; c < 3; ++c) {
+      second[c] = duu[c], second[3 + c] = duv[c], second[6 + c] = dvv[c];
+      n1 += du[c] * du[c] + dv[c] * dv[c];
+    }
+    for (const double x : second) nX += x * x;
+    nX = std::sqrt(nX), n1 = std::sqrt(n1);
+    if (nX <= 1e-6 * n1) return;  // (nearly) flat: either sign is within the differences' noise
+    // The step: rounding in the first derivatives is ~1e-16 of them, so ~1e-9 of them over h;
+    // the truncation h/2 times the third derivatives, small on leaves down to 2^-10 wide.
+    constexpr double h = 1e-7;
+    double best = 0;
+    for (const double side : {h, -h}) {
+      double P[3], uDu[3], uDv[3], vDu[3], vDv[3];
+      const double su[2] = {st[0] + side, st[1]}, sv[2] = {st[0], st[1] + side};
+      surface.Evaluate(su, patch, 3, P, uDu, uDv);
+      surface.Evaluate(sv, patch, 3, P, vDu, vDv);
+      double dot = 0, nD = 0;
+      for (int c = 0; c < 3; ++c) {
+        const double d[3] = {(uDu[c] - du[c]) / side, (vDu[c] - du[c]) / side,
+                             (vDv[c] - dv[c]) / side};
+        for (int k = 0; k < 3; ++k) dot += second[3 * k + c] * d[k], nD += d[k] * d[k];
+      }
+      const double cosine = nD > 0 ? dot / (nX * std::sqrt(nD)) : 0.0;
+      if (std::fabs(cosine) > std::fabs(best)) best = cosine;
+    }
+    if (std::fabs(best) < 0.5)
+      throw std::invalid_argument(
+          "backend='opensubdiv': OpenSubdiv 3.5 returns Loop second derivatives with the wrong "
+          "sign on rotated sub-triangles, and at face " + std::to_string(face) + " (" +
+          std::to_string(st[0]) + ", " + std::to_string(st[1]) +
+          ") differences of its first derivatives cannot tell the sign; use backend='lisse'");
+    if (best < 0)
+      for (int c = 0; c < 3; ++c) duu[c] = -duu[c], duv[c] = -duv[c], dvv[c] = -dvv[c];
+  }
+
+ private:
+  // Whether st's sub-triangle is unrotated at every depth 1..deepest_, which is at least the
+  // tree's depth (its sharp level, or 1). The quadrant descent of Bfr's PatchTree::FindSubPatch
+  // and Far::PatchMap while unrotated: quadrants 1, 2 and 0 are unrotated, the middle rotated.
+  bool neverRotated(const double st[2]) const {
+    double u = st[0], v = st[1], median = 0.5;
+    for (int depth = 1; depth <= deepest_; ++depth, median *= 0.5) {
+      if (u >= median) u -= median;
+      else if (v >= median) v -= median;
+      else if (u + v >= median) return false;
+    }
+    return true;
+  }
+  int deepest_;
+};
+
 }  // namespace
 
 Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const int32_t* faces,
@@ -290,6 +370,7 @@ Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const in
   Bfr::Surface<double> surface;
   std::vector<double> patch;
   int32_t current = -1;
+  const LoopSecondDerivativeSign loopSign(approxSmooth, approxSharp);
   const double* meshPoints = cage.points().data();
   for (const int64_t at : faceOrder(faces, n)) {
     const size_t i = static_cast<size_t>(at);
@@ -310,6 +391,9 @@ Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const in
     } else {
       surface.Evaluate(st, patch.data(), 3, P, &out.du[3 * i], &out.dv[3 * i], &out.duu[3 * i],
                        &out.duv[3 * i], &out.dvv[3 * i]);
+      if (options.scheme == Scheme::Loop)
+        loopSign.correct(surface, patch.data(), current, st, &out.du[3 * i], &out.dv[3 * i],
+                         &out.duu[3 * i], &out.duv[3 * i], &out.dvv[3 * i]);
     }
   }
   return out;
