@@ -199,20 +199,20 @@ def test_evaluate_matches_bfr(path):
         return
     assert dev <= 1e-10
     assert d1 <= 1e-10
-    if surf.scheme == "catmull-clark":
-        # second derivatives: relative to their size (they grow without bound at extraordinary
-        # vertices, where both sides refine to a regular patch)
-        for k in ("duu", "duv", "dvv"):
-            x, y = getattr(a, k), getattr(b, k)
-            scale = np.maximum(np.linalg.norm(y, axis=1), d)
-            assert (np.linalg.norm(x - y, axis=1) / scale).max() <= 1e-8, k
+    # second derivatives: relative to their size (they grow without bound at extraordinary
+    # vertices, where both sides refine to a regular patch); for Loop the backend's corrected
+    # ones (Bfr negates them on rotated sub-triangles: see opensubdiv_limit.cpp)
+    for k in ("duu", "duv", "dvv"):
+        x, y = getattr(a, k), getattr(b, k)
+        scale = np.maximum(np.linalg.norm(y, axis=1), d)
+        assert (np.linalg.norm(x - y, axis=1) / scale).max() <= 1e-8, k
 
 
 @pytest.mark.parametrize("path", BFR_SHAPES, ids=[p.stem for p in BFR_SHAPES])
 def test_second_derivatives_match_differences_of_bfr(path):
-    """Second derivatives against central differences of Bfr's first derivatives (Bfr's own
-    second derivatives of Loop patches disagree with its first derivatives: they come out
-    with the wrong sign on many triangles, so for Loop this is the reference)."""
+    """Second derivatives against central differences of Bfr's first derivatives (a reference
+    independent of Bfr's own second derivatives, which OpenSubdiv 3.5 negates on the rotated
+    sub-triangles of Loop patches; the backend corrects them)."""
     m, surf = _surface(path)
     faces, uv = _random_locations(surf, m, 300, 11)
     sizes = np.asarray(m.face_sizes)[faces]
