@@ -41,12 +41,21 @@ void bindSubdiv(nb::module_& root) {
       "triangle_rule"_a, "backend"_a, "max_bytes"_a = 0, "progress"_a = nb::none());
   m.def(
       "estimate_bytes",
-      [](const Mesh& cage, const std::string& scheme, int levels) {
+      [](const Mesh& cage, const std::string& scheme, int levels, const std::string& footprint) {
         Options o;
         o.scheme = subdiv::parseScheme(scheme);
-        return subdiv::estimateBytes(cage, o, levels);
+        using F = subdiv::Footprint;
+        const F f = footprint == "output"  ? F::Output
+                    : footprint == "levels" ? F::AllLevels
+                    : footprint == "parent" ? F::OutputAndParent
+                                            : throw std::invalid_argument(
+                                                  "footprint: expected 'output', 'parent' or "
+                                                  "'levels', got '" + footprint + "'");
+        return subdiv::estimateBytes(cage, o, levels, f);
       },
-      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a);
+      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "footprint"_a = "parent",
+      "Bytes at the peak: 'output' (subdivide), 'parent' (the last parent level beside the\n"
+      "output), 'levels' (a Plan, every level kept).");
   m.def(
       "opensubdiv_stencils",
       [](const Mesh& cage, const std::string& scheme, int levels, const std::string& boundary,
@@ -88,7 +97,10 @@ void bindSubdiv(nb::module_& root) {
            },
            "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "boundary"_a, "crease_method"_a,
            "triangle_rule"_a, "max_bytes"_a = 0, "progress"_a = nb::none())
-      .def_prop_ro("mesh", [](const subdiv::Plan& p) { return p.mesh(); })
+      // The plan's own mesh, not a copy (that doubled a plan's peak); the Python object keeps
+      // the plan alive.
+      .def_prop_ro("mesh", [](const subdiv::Plan& p) -> const Mesh& { return p.mesh(); },
+                   nb::rv_policy::reference_internal)
       .def_prop_ro("n_base_vertices", &subdiv::Plan::numBaseVertices)
       .def_prop_ro("n_vertices", &subdiv::Plan::numVertices)
       .def("refine",

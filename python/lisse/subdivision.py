@@ -54,8 +54,10 @@ def scheme_of(mesh, scheme):
 
 
 def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_memory,
-             loop_weights="loop"):
+             loop_weights="loop", footprint="parent"):
     """Arguments override the mesh's tags, which override the defaults; every word checked.
+    footprint: what the call holds at its peak, for the memory check ('output': subdivide;
+    'levels': a plan; 'parent': the last parent level beside the output).
     Returns (kernel word, levels, options): the kernel word is one of OPENSUBDIV_SCHEMES, or a
     lisse.schemes word ('loop-warren' for Loop with Warren's weights)."""
     if not isinstance(mesh, _lisse.mesh.Mesh):
@@ -84,7 +86,8 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
         }
         for key, value in chosen.items():
             chosen[key] = value or DEFAULTS[key]
-        need = _lisse.subdiv.estimate_bytes(mesh, scheme=scheme, levels=int(levels))
+        need = _lisse.subdiv.estimate_bytes(mesh, scheme=scheme, levels=int(levels),
+                                            footprint=footprint)
     else:  # these schemes have no such options: refuse them rather than ignore them
         given = [k for k, v in (("boundary", boundary), ("crease_method", crease_method),
                                 ("triangle_rule", triangle_rule)) if v is not None]
@@ -133,10 +136,11 @@ def subdivide(mesh, scheme: str | None = None, levels: int = 1, *, boundary: str
     >>> lisse.subdivide(cube, levels=2).n_faces
     96
     """
-    kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
-                                 max_memory, loop_weights)
-    max_bytes = min(max_memory or 0, 2**63 - 1)  # the kernel's int64
     backend = _required_word(backend, "backend", BACKENDS)
+    kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
+                                 max_memory, loop_weights,
+                                 "output" if backend == "lisse" else "parent")
+    max_bytes = min(max_memory or 0, 2**63 - 1)  # the kernel's int64
     if kernel not in OPENSUBDIV_SCHEMES:
         if backend == "opensubdiv":
             raise ValueError(f"backend: OpenSubdiv has no {kernel!r} scheme; use backend='lisse'")
@@ -164,7 +168,7 @@ class SubdivisionPlan:
                  triangle_rule: str | None = None, loop_weights: str = "loop",
                  max_memory: int | None = None, progress=None):
         kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
-                                     max_memory, loop_weights)
+                                     max_memory, loop_weights, "levels")
         max_bytes = min(max_memory or 0, 2**63 - 1)  # the kernel's int64
         self.scheme, self.levels, self.options = scheme_of(mesh, scheme), levels, dict(o)
         self._cage = mesh

@@ -46,7 +46,7 @@ int Plan::levels() const { return static_cast<int>(kernel_->levels.size()); }
 
 Plan::Plan(const Mesh& cage, const Options& options, int levels, int64_t maxBytes)
     : options_(options), numBase_(cage.numVertices()), kernel_(std::make_unique<Kernel>()) {
-  checkRequest(cage, options, levels, maxBytes);
+  checkRequest(cage, options, levels, maxBytes, Footprint::AllLevels);
   Level base = buildBaseLevel(cage, options);
   if (levels == 0) {
     mesh_ = cage;

@@ -17,6 +17,7 @@
 
 #include <stdexcept>
 
+#include "subdiv/interpolate.hpp"
 #include "subdiv/rules.hpp"
 #include "parallel.hpp"
 
@@ -203,7 +204,7 @@ int32_t triSecondHalf(int32_t c) { return 12 * (c / 3) + 3 * ((c % 3 + 1) % 3) +
 // non-manifold edge is non-manifold, with edges [one half, the first face's interior edge(s),
 // the other half, the other faces' interior edges] and faces two (Loop: three) per parent
 // face; both halves of a non-manifold edge are non-manifold. Serial: these are few.
-void nonManifoldChildren(const Level& P, Level& C, Scheme scheme, bool last) {
+void nonManifoldChildren(const Level& P, Level& C, Scheme scheme) {
   const bool loop = scheme == Scheme::Loop;
   const int32_t firstEdgeChild = loop ? 3 * P.numFaces : static_cast<int32_t>(P.numCorners());
   const int32_t eBase = firstChildOfEdges(P, scheme);
@@ -231,7 +232,7 @@ void nonManifoldChildren(const Level& P, Level& C, Scheme scheme, bool last) {
       const int32_t c = P.nonManifoldCorners[i];
       C.nonManifoldCorners.push_back(loop ? triFirstHalf(c) : quadCorner(P, c, kV));
     }
-    if (!last) C.vertCorner[v] = -1;
+    C.vertCorner[v] = -1;
     close(v);
   }
   C.nonManifoldEdgeList.clear();
@@ -262,7 +263,7 @@ void nonManifoldChildren(const Level& P, Level& C, Scheme scheme, bool last) {
       }
       if (i == b) C.nonManifoldEdges.push_back(firstEdgeChild + 2 * e + 1 - lead);
     }
-    if (!last) C.vertCorner[eBase + e] = -1;
+    C.vertCorner[eBase + e] = -1;
     close(eBase + e);
     // The halves: child edge 2e + k, one child face per parent face.
     for (int h = 0; h < 2; ++h) {
@@ -281,32 +282,21 @@ void nonManifoldChildren(const Level& P, Level& C, Scheme scheme, bool last) {
 
 // Fresh pages are zeroed and faulted in by the first write, which for a large last level costs
 // more than computing it; sizing the arrays concurrently spreads that over the cores.
-void allocate(Level& C, bool last, std::vector<double>* points, int width) {
+// The topology (and points, when given), and for a full level its working arrays.
+void allocateTopology(Level& C, bool last, std::vector<double>* points, int width) {
   const size_t corners = static_cast<size_t>(C.faceSize) * static_cast<size_t>(C.numFaces);
   tbb::parallel_invoke(
       [&] { C.cornerVert.resize(corners); },
       [&] { C.cornerEdge.resize(corners); },
       [&] { C.edgeVerts.resize(2 * static_cast<size_t>(C.numEdges)); },
       [&] {
-        if (last) C.outEdgeSharpness.assign(C.numEdges, 0.0);
-        else C.edgeSharpness.assign(C.numEdges, 0.0f);
+        if (!last) C.edgeSharpness.assign(C.numEdges, 0.0f);
       },
       [&] {
-        if (last) {
-          C.outVertSharpness.assign(C.numVertices, 0.0);
-          C.outFaceSizes.assign(C.numFaces, C.faceSize);
-        } else {
-          C.vertSharpness.assign(C.numVertices, 0.0f);
-        }
+        if (!last) C.vertSharpness.assign(C.numVertices, 0.0f);
       },
       [&] {
-        if (last) {
-          C.outFaceOffsets.resize(static_cast<size_t>(C.numFaces) + 1);
-          for (size_t i = 0; i < C.outFaceOffsets.size(); ++i)
-            C.outFaceOffsets[i] = static_cast<int32_t>(i * C.faceSize);
-        } else {
-          C.cornerTwin.resize(corners);
-        }
+        if (!last) C.cornerTwin.resize(corners);
       },
       [&] {
         if (points) points->resize(static_cast<size_t>(C.numVertices) * width);
@@ -315,6 +305,133 @@ void allocate(Level& C, bool last, std::vector<double>* points, int width) {
       [&] {
         if (!last) C.vertCorner.resize(C.numVertices);
       });
+}
+
+// A last level's remaining output arrays (face sizes and offsets, sharpness widened to double
+// with the user's values put in), made after the topology so that the parent can be released
+// before them.
+void allocateOutput(Level& C) {
+  tbb::parallel_invoke(
+      [&] { C.outEdgeSharpness.assign(C.numEdges, 0.0); },
+      [&] { C.outVertSharpness.assign(C.numVertices, 0.0); },
+      [&] { C.outFaceSizes.assign(C.numFaces, C.faceSize); },
+      [&] {
+        C.outFaceOffsets.resize(static_cast<size_t>(C.numFaces) + 1);
+        for (size_t i = 0; i < C.outFaceOffsets.size(); ++i)
+          C.outFaceOffsets[i] = static_cast<int32_t>(i * C.faceSize);
+      });
+  for (const auto& [e, s] : C.userEdgeSharpness) C.outEdgeSharpness[e] = s;
+  for (const auto& [v, s] : C.userVertSharpness) C.outVertSharpness[v] = s;
+  C.userEdgeSharpness = {};
+  C.userVertSharpness = {};
+}
+
+// The child's counts and face size, before any array is made.
+Level childShell(const Level& P, Scheme scheme, bool last) {
+  const LevelCounts pc{P.numVertices, P.numEdges, P.numFaces, P.numCorners()};
+  const LevelCounts cc = childCounts(pc, scheme);
+  if (cc.vertices > INT32_MAX || cc.edges > INT32_MAX || 2 * cc.edges > INT32_MAX ||
+      cc.corners > INT32_MAX)
+    throw std::invalid_argument("subdivide: the refined mesh would exceed 2^31 elements");
+  Level C;
+  C.numVertices = static_cast<int32_t>(cc.vertices);
+  C.numEdges = static_cast<int32_t>(cc.edges);
+  C.numFaces = static_cast<int32_t>(cc.faces);
+  C.faceSize = scheme == Scheme::Loop ? 3 : 4;
+  C.plainEdges = last;
+  return C;
+}
+
+void childTopology(const Level& P, Level& C, Scheme scheme, bool last) {
+  if (scheme == Scheme::Loop) {
+    triTopology(P, C, last);
+  } else if (P.faceSize == 4) {
+    quadTopology<4>(P, C, last);
+  } else if (P.faceSize == 3) {
+    quadTopology<3>(P, C, last);
+  } else {
+    quadTopology<0>(P, C, last);
+  }
+}
+
+// Holes: children of a hole are holes.
+void childHoles(const Level& P, Level& C, Scheme scheme) {
+  if (!P.hasHoles()) return;
+  C.holes.resize(C.numFaces);
+  const int per = scheme == Scheme::Loop ? 4 : 0;
+  parallelFor<kGrain>(C.numFaces, [&](int32_t cf) {
+    C.holes[cf] = P.holes[per ? cf / 4 : P.faceOf(cf)];
+  });
+}
+
+// Sharpness: children of faces are smooth; the two children of a sharp edge decay (uniform)
+// or follow Chaikin at their end vertex; child vertices of sharp vertices decay. Also the
+// parentCrease flags interpolate() reads. A last level records only the user's values (derived
+// ones are derived again), as (id, value) pairs for allocateOutput().
+void childSharpness(const Level& P, Level& C, const Options& options, bool last) {
+  const int32_t firstEdgeChild =
+      options.scheme == Scheme::Loop ? 3 * P.numFaces : static_cast<int32_t>(P.numCorners());
+  const bool chaikin = options.creaseMethod == CreaseMethod::Chaikin;
+  C.parentCrease.assign(P.sharpEdges.size(), 0);
+  std::vector<int32_t> ring;
+  std::vector<float> ringSharpness;
+  for (size_t i = 0; i < P.sharpEdges.size(); ++i) {
+    const int32_t e = P.sharpEdges[i];
+    const float s = P.edgeSharpness[e];
+    int sharpChildren = 0;
+    for (int k = 0; k < 2; ++k) {
+      float child;
+      if (!chaikin || rules::isInfinite(s)) {
+        child = rules::decrement(s);
+      } else {
+        ring.clear();
+        vertexEdges(P, P.edgeVerts[2 * e + k], ring);
+        ringSharpness.resize(ring.size());
+        for (size_t i = 0; i < ring.size(); ++i) ringSharpness[i] = P.edgeSharpness[ring[i]];
+        child = rules::childEdgeSharpnessAtVertex(true, s, static_cast<int>(ring.size()),
+                                                  ringSharpness.data());
+      }
+      const int32_t id = firstEdgeChild + 2 * e + k;
+      if (last) {
+        if (!P.sharpEdgeDerived[i]) C.userEdgeSharpness.emplace_back(id, child);
+      } else {
+        C.edgeSharpness[id] = child;
+      }
+      if (child > 0.0f) {
+        ++sharpChildren;
+        if (!last) {
+          C.sharpEdges.push_back(id);
+          C.sharpEdgeDerived.push_back(P.sharpEdgeDerived[i]);
+        }
+      }
+    }
+    C.parentCrease[i] = sharpChildren == 2;
+  }
+  for (size_t i = 0; i < P.sharpVerts.size(); ++i) {
+    const int32_t v = P.sharpVerts[i];
+    const float s = rules::decrement(P.vertSharpness[v]);
+    if (last) {
+      if (!P.sharpVertDerived[i]) C.userVertSharpness.emplace_back(v, s);
+    } else {
+      C.vertSharpness[v] = s;
+      if (s > 0.0f) {
+        C.sharpVerts.push_back(v);
+        C.sharpVertDerived.push_back(P.sharpVertDerived[i]);
+      }
+    }
+  }
+}
+
+// All but what the last level's topology still reads (corner vertices and edges, edge
+// vertices, mixed faces' offsets) and its holes.
+void releaseForLastTopology(Level& P) {
+  P.cornerTwin = {}, P.edgeCorner = {}, P.vertCorner = {};
+  P.nonManifoldVerts = {}, P.nonManifoldOffsets = {}, P.nonManifoldEdges = {};
+  P.nonManifoldCornerOffsets = {}, P.nonManifoldCorners = {};
+  P.nonManifoldEdgeList = {}, P.nonManifoldEdgeCornerOffsets = {}, P.nonManifoldEdgeCorners = {};
+  P.edgeSharpness = {}, P.vertSharpness = {}, P.sharpEdges = {}, P.sharpVerts = {};
+  P.sharpEdgeDerived = {}, P.sharpVertDerived = {}, P.holes = {}, P.parentCrease = {};
+  P.vertRule = {}, P.specialVerts = {};
 }
 
 }  // namespace
@@ -338,94 +455,35 @@ LevelCounts childCounts(const LevelCounts& p, Scheme scheme) {
 Level refineLevel(const Level& P, const Options& options, bool last,
                   std::vector<double>* points, int width) {
   const Scheme scheme = options.scheme;
-  const LevelCounts pc{P.numVertices, P.numEdges, P.numFaces, P.numCorners()};
-  const LevelCounts cc = childCounts(pc, scheme);
-  if (cc.vertices > INT32_MAX || cc.edges > INT32_MAX || 2 * cc.edges > INT32_MAX ||
-      cc.corners > INT32_MAX)
-    throw std::invalid_argument("subdivide: the refined mesh would exceed 2^31 elements");
-  Level C;
-  C.numVertices = static_cast<int32_t>(cc.vertices);
-  C.numEdges = static_cast<int32_t>(cc.edges);
-  C.numFaces = static_cast<int32_t>(cc.faces);
-  C.faceSize = scheme == Scheme::Loop ? 3 : 4;
-  C.plainEdges = last;
-  allocate(C, last, points, width);
-
-  if (scheme == Scheme::Loop) {
-    triTopology(P, C, last);
-  } else if (P.faceSize == 4) {
-    quadTopology<4>(P, C, last);
-  } else if (P.faceSize == 3) {
-    quadTopology<3>(P, C, last);
-  } else {
-    quadTopology<0>(P, C, last);
-  }
-
-  // Holes: children of a hole are holes.
-  if (P.hasHoles()) {
-    C.holes.resize(C.numFaces);
-    const int per = scheme == Scheme::Loop ? 4 : 0;
-    parallelFor<kGrain>(C.numFaces, [&](int32_t cf) {
-      C.holes[cf] = P.holes[per ? cf / 4 : P.faceOf(cf)];
-    });
-  }
-
-  const int32_t firstEdgeChild =
-      scheme == Scheme::Loop ? 3 * P.numFaces : static_cast<int32_t>(P.numCorners());
-  if (!P.nonManifoldVerts.empty()) nonManifoldChildren(P, C, scheme, last);
-
-  // Sharpness: children of faces are smooth; the two children of a sharp edge decay (uniform)
-  // or follow Chaikin at their end vertex; child vertices of sharp vertices decay.
-  const bool chaikin = options.creaseMethod == CreaseMethod::Chaikin;
-  C.parentCrease.assign(P.sharpEdges.size(), 0);
-  std::vector<int32_t> ring;
-  std::vector<float> ringSharpness;
-  for (size_t i = 0; i < P.sharpEdges.size(); ++i) {
-    const int32_t e = P.sharpEdges[i];
-    const float s = P.edgeSharpness[e];
-    int sharpChildren = 0;
-    for (int k = 0; k < 2; ++k) {
-      float child;
-      if (!chaikin || rules::isInfinite(s)) {
-        child = rules::decrement(s);
-      } else {
-        ring.clear();
-        vertexEdges(P, P.edgeVerts[2 * e + k], ring);
-        ringSharpness.resize(ring.size());
-        for (size_t i = 0; i < ring.size(); ++i) ringSharpness[i] = P.edgeSharpness[ring[i]];
-        child = rules::childEdgeSharpnessAtVertex(true, s, static_cast<int>(ring.size()),
-                                                  ringSharpness.data());
-      }
-      const int32_t id = firstEdgeChild + 2 * e + k;
-      if (last) {
-        // The output keeps the user's values only (derived ones are derived again).
-        if (!P.sharpEdgeDerived[i]) C.outEdgeSharpness[id] = child;
-      } else {
-        C.edgeSharpness[id] = child;
-      }
-      if (child > 0.0f) {
-        ++sharpChildren;
-        C.sharpEdges.push_back(id);
-        C.sharpEdgeDerived.push_back(P.sharpEdgeDerived[i]);
-      }
-    }
-    C.parentCrease[i] = sharpChildren == 2;
-  }
-  for (size_t i = 0; i < P.sharpVerts.size(); ++i) {
-    const int32_t v = P.sharpVerts[i];
-    const float s = rules::decrement(P.vertSharpness[v]);
-    if (last) {
-      if (!P.sharpVertDerived[i]) C.outVertSharpness[v] = s;
-    } else {
-      C.vertSharpness[v] = s;
-    }
-    if (s > 0.0f) {
-      C.sharpVerts.push_back(v);
-      C.sharpVertDerived.push_back(P.sharpVertDerived[i]);
-    }
-  }
-  if (!last) tagRules(C);
+  Level C = childShell(P, scheme, last);
+  allocateTopology(C, last, points, width);
+  childTopology(P, C, scheme, last);
+  childHoles(P, C, scheme);
+  // A last level has no use for the non-manifold lists (the output Mesh derives its own).
+  if (!last && !P.nonManifoldVerts.empty()) nonManifoldChildren(P, C, scheme);
+  childSharpness(P, C, options, last);
+  if (last) allocateOutput(C);
+  else tagRules(C);
   return C;
+}
+
+Refined refineLastReleasing(Level&& P, std::vector<double>&& points, const Options& options) {
+  const Scheme scheme = options.scheme;
+  Level C = childShell(P, scheme, true);
+  childHoles(P, C, scheme);
+  childSharpness(P, C, options, true);
+  // The child's points and topology arrays sized together (concurrent first touch; beside the
+  // whole parent they are still less than the output, whose sharpness, face sizes and offsets
+  // come last). Points first: interpolate() is what reads the parent's whole topology.
+  std::vector<double> next;
+  allocateTopology(C, true, &next, 3);
+  interpolate(P, C, options, points.data(), next.data(), 3);
+  points = {};
+  releaseForLastTopology(P);
+  childTopology(P, C, scheme, true);
+  P = Level{};
+  allocateOutput(C);
+  return {std::move(C), std::move(next)};
 }
 
 }  // namespace lisse::subdiv

@@ -16,6 +16,7 @@
 #include "lisse/mesh/mesh.hpp"
 
 #include "lisse/subdiv/options.hpp"
+#include "lisse/subdiv/plan.hpp"
 #include "subdiv/topology.hpp"
 
 namespace lisse::subdiv {
@@ -33,12 +34,20 @@ LevelCounts childCounts(const LevelCounts& parent, Scheme scheme);
 Level refineLevel(const Level& parent, const Options& options, bool last,
                   std::vector<double>* points = nullptr, int width = 3);
 
-/// `base` refined `levels` >= 1 times with its points (#V by 3): the last level (refined with
-/// last = true) and its points. parents, when given, receives every parent level in order.
 struct Refined {
   Level last;
   std::vector<double> points;
 };
+/// The last level of `parent` refined with its points (#V by 3), as refineLevel(..., last = true)
+/// and interpolate() make it, releasing the parent as it goes: the points first (interpolate()
+/// reads the whole parent), then the topology (which reads only the parent's corners and edge
+/// vertices), then, the parent gone, the rest of the output (sharpness, face sizes and
+/// offsets), so the peak is about the output alone.
+Refined refineLastReleasing(Level&& parent, std::vector<double>&& points, const Options& options);
+
+/// `base` refined `levels` >= 1 times with its points (#V by 3): the last level (refined with
+/// last = true) and its points. parents, when given, receives every parent level in order;
+/// without it each level is released as its child is made (refineLastReleasing for the last).
 Refined refineLevels(Level base, std::vector<double> points, const Options& options, int levels,
                      std::vector<Level>* parents = nullptr);
 
@@ -50,8 +59,9 @@ Mesh toMesh(Level&& last, std::vector<double> points);
 constexpr int kMaxRefineLevels = 64;
 
 /// Throws std::invalid_argument for levels outside 0..kMaxRefineLevels, core::MemoryLimitError for an
-/// estimate above maxBytes (0: lisse::core::memoryLimit()).
-void checkRequest(const Mesh& cage, const Options& options, int levels, int64_t maxBytes);
+/// estimate above maxBytes (0: lisse::core::memoryLimit()) for that footprint.
+void checkRequest(const Mesh& cage, const Options& options, int levels, int64_t maxBytes,
+                  Footprint footprint = Footprint::OutputAndParent);
 
 /// First index of the child vertices of faces and of edges in the child level.
 inline int32_t firstChildOfFaces(const Level& parent) { return parent.numVertices; }

@@ -4,6 +4,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -16,24 +17,40 @@
 
 namespace lisse::subdiv {
 
-int64_t estimateBytes(const Mesh& cage, const Options& options, int levels) {
+int64_t estimateBytes(const Mesh& cage, const Options& options, int levels, Footprint footprint) {
   if (levels < 0) throw std::invalid_argument("levels must be >= 0, got " + std::to_string(levels));
   LevelCounts c{cage.numVertices(), cage.numEdges(), cage.numFaces(), cage.numCorners()};
   if (levels == 0) return 24 * c.vertices + 16 * c.corners + 16 * c.edges + 9 * c.faces;
+  // A full level: corner vertex, edge and twin (and face, for mixed faces), edge vertices,
+  // corner and sharpness, vertex corner and sharpness and rule, points.
+  auto full = [](const LevelCounts& l) {
+    return 16 * l.corners + 16 * l.edges + 8 * l.vertices + 24 * l.vertices;
+  };
   LevelCounts parent = c;
+  int64_t parents = 0;
   for (int l = 0; l < levels; ++l) {
     parent = c;
+    parents += full(parent);
     c = childCounts(c, options.scheme);
     if (c.corners > (int64_t(1) << 40)) break;  // absurd already; avoid overflow
   }
-  // Output mesh: points, face sizes/offsets/vertices/edges, edge vertices, sharpness (double,
-  // with the float working copy), holes.
+  // Output mesh: points, face sizes and offsets, corner vertices and edges, edge vertices,
+  // sharpness (double), vertex sharpness (double), holes.
   const int64_t out = 24 * c.vertices + 8 * c.faces + 8 * c.corners + 8 * c.edges +
-                      12 * c.edges + 12 * c.vertices + c.faces;
-  // Last parent level: corner arrays, edge and vertex arrays, points.
-  const int64_t par = 12 * parent.corners + 16 * parent.edges + 8 * parent.vertices +
-                      24 * parent.vertices + 4 * parent.corners;
-  return out + par;
+                      8 * c.edges + 8 * c.vertices + c.faces;
+  switch (footprint) {
+    case Footprint::Output:
+      // refineLastReleasing: the whole parent beside the child's points and topology, then
+      // the output alone (the parent released).
+      return std::max(out, full(parent) + 24 * c.vertices + 8 * c.corners + 8 * c.edges);
+    case Footprint::AllLevels:
+      return out + parents;
+    case Footprint::OutputAndParent:
+    default:
+      // The last parent level kept beside the output, with float working copies of the
+      // sharpness (what a caller of refineLevel holds, e.g. limitPoints).
+      return out + 4 * c.edges + 4 * c.vertices + full(parent);
+  }
 }
 
 Mesh toMesh(Level&& L, std::vector<double> points) {
@@ -46,12 +63,13 @@ Mesh toMesh(Level&& L, std::vector<double> points) {
                            std::move(L.holes));
 }
 
-void checkRequest(const Mesh& cage, const Options& options, int levels, int64_t maxBytes) {
+void checkRequest(const Mesh& cage, const Options& options, int levels, int64_t maxBytes,
+                  Footprint footprint) {
   if (levels < 0) throw std::invalid_argument("levels must be >= 0, got " + std::to_string(levels));
   if (levels > kMaxRefineLevels)
     throw std::invalid_argument("levels: " + std::to_string(levels) + " is more than " +
                                 std::to_string(kMaxRefineLevels) + " (no mesh can be refined that far)");
-  core::checkMemory(estimateBytes(cage, options, levels),
+  core::checkMemory(estimateBytes(cage, options, levels, footprint),
                     "subdivide: " + std::to_string(levels) + " levels of this mesh",
                     "; ask for fewer levels or raise the memory limit", maxBytes);
 }
@@ -66,6 +84,11 @@ Refined refineLevels(Level level, std::vector<double> points, const Options& opt
   for (int l = 1; l <= levels; ++l) {
     core::pollInterrupt();  // between levels; the kernels' loops poll per block too
     if (l > 1) core::progressAdvance(weight(l - 1));
+    if (l == levels && !parents) {
+      Refined r = refineLastReleasing(std::move(level), std::move(points), options);
+      core::progressAdvance(weight(levels));
+      return r;
+    }
     std::vector<double> next;
     Level child = refineLevel(level, options, l == levels, &next, 3);
     interpolate(level, child, options, points.data(), next.data(), 3);
@@ -78,7 +101,7 @@ Refined refineLevels(Level level, std::vector<double> points, const Options& opt
 }
 
 Mesh subdivide(const Mesh& cage, const Options& options, int levels, int64_t maxBytes) {
-  checkRequest(cage, options, levels, maxBytes);
+  checkRequest(cage, options, levels, maxBytes, Footprint::Output);
   Level base = buildBaseLevel(cage, options);
   if (levels == 0) return cage;
   Refined r = refineLevels(std::move(base), cage.points(), options, levels);

@@ -8,6 +8,7 @@
 /// c -> cornerTwin[prev(c)] turns around a vertex in OpenSubdiv's order (counter-clockwise,
 /// starting, on a boundary, at the face whose leading edge is the boundary).
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "lisse/mesh/mesh.hpp"
@@ -61,10 +62,12 @@ struct Level {
   /// Aligned with the PARENT's sharpEdges: 1 when both child edges are still sharp (the edge
   /// point then takes the crease mask, else the crease-to-smooth blend).
   std::vector<uint8_t> parentCrease;
-  /// Last levels only (plainEdges): the output Mesh's arrays, allocated concurrently with the
-  /// topology (the dense float sharpness arrays above are then left empty).
+  /// Last levels only (plainEdges): the output Mesh's arrays, made after the topology, when
+  /// the parent can be gone (the dense float sharpness arrays above are then left empty).
   std::vector<double> outEdgeSharpness, outVertSharpness;
   std::vector<int32_t> outFaceSizes, outFaceOffsets;
+  /// Last levels, until the output arrays exist: the user's (not derived) child sharpness.
+  std::vector<std::pair<int32_t, float>> userEdgeSharpness, userVertSharpness;
   /// #V: the vertex rule (rules.hpp Rule bits); empty until tagRules().
   std::vector<uint8_t> vertRule;
   /// Vertices whose rule is not Smooth (ascending); filled by tagRules().

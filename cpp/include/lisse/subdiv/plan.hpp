@@ -46,8 +46,16 @@ class Plan {
   Mesh mesh_;
 };
 
-/// Bytes that subdivide(cage, options, levels) needs at its peak (the output mesh plus the last
-/// parent level), computed from element counts before anything is allocated.
-int64_t estimateBytes(const Mesh& cage, const Options& options, int levels);
+/// What a refinement holds at its peak.
+enum class Footprint {
+  Output,           ///< subdivide(): the output mesh (each parent released as its child is made)
+  OutputAndParent,  ///< the last parent level beside the output (refineLevel's callers)
+  AllLevels,        ///< Plan: every parent level kept beside the output
+};
+/// Bytes a refinement of `levels` levels holds at its peak, computed from element counts before
+/// anything is allocated (measured peaks are within a few percent above it, the rest being
+/// the allocator's and threads' own).
+int64_t estimateBytes(const Mesh& cage, const Options& options, int levels,
+                      Footprint footprint = Footprint::OutputAndParent);
 
 }  // namespace lisse::subdiv
