@@ -48,14 +48,16 @@ void bindSubdiv(nb::module_& root) {
         const F f = footprint == "output"  ? F::Output
                     : footprint == "levels" ? F::AllLevels
                     : footprint == "parent" ? F::OutputAndParent
-                                            : throw std::invalid_argument(
-                                                  "footprint: expected 'output', 'parent' or "
-                                                  "'levels', got '" + footprint + "'");
+                    : footprint == "opensubdiv"
+                        ? F::OpenSubdiv
+                        : throw std::invalid_argument(
+                              "footprint: expected 'output', 'parent', 'levels' or "
+                              "'opensubdiv', got '" + footprint + "'");
         return subdiv::estimateBytes(cage, o, levels, f);
       },
       "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "footprint"_a = "parent",
       "Bytes at the peak: 'output' (subdivide), 'parent' (the last parent level beside the\n"
-      "output), 'levels' (a Plan, every level kept).");
+      "output), 'levels' (a Plan, every level kept), 'opensubdiv' (Far's levels and the output).");
   m.def(
       "opensubdiv_stencils",
       [](const Mesh& cage, const std::string& scheme, int levels, const std::string& boundary,

@@ -57,7 +57,8 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
              loop_weights="loop", footprint="parent"):
     """Arguments override the mesh's tags, which override the defaults; every word checked.
     footprint: what the call holds at its peak, for the memory check ('output': subdivide;
-    'levels': a plan; 'parent': the last parent level beside the output).
+    'opensubdiv': its OpenSubdiv backend; 'levels': a plan; 'parent': the last parent level
+    beside the output).
     Returns (kernel word, levels, options): the kernel word is one of OPENSUBDIV_SCHEMES, or a
     lisse.schemes word ('loop-warren' for Loop with Warren's weights)."""
     if not isinstance(mesh, _lisse.mesh.Mesh):
@@ -139,7 +140,7 @@ def subdivide(mesh, scheme: str | None = None, levels: int = 1, *, boundary: str
     backend = _required_word(backend, "backend", BACKENDS)
     kernel, levels, o = _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule,
                                  max_memory, loop_weights,
-                                 "output" if backend == "lisse" else "parent")
+                                 "output" if backend == "lisse" else "opensubdiv")
     max_bytes = min(max_memory or 0, 2**63 - 1)  # the kernel's int64
     if kernel not in OPENSUBDIV_SCHEMES:
         if backend == "opensubdiv":

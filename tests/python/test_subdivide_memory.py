@@ -43,6 +43,9 @@ WORKER = textwrap.dedent("""
         plan = lisse.SubdivisionPlan(m, scheme=scheme, levels=3)
         r = plan.mesh
         footprint = "levels"
+    elif kind == "opensubdiv":
+        r = lisse.subdivide(m, scheme=scheme, levels=3, backend="opensubdiv")
+        footprint = "opensubdiv"
     else:
         r = lisse.subdivide(m, scheme=scheme, levels=3)
         footprint = "output"
@@ -87,6 +90,18 @@ def test_a_plan_holds_its_levels_once_and_its_mesh_is_not_copied(tmp_path):
     assert r["out"] <= grown <= 1.1 * r["estimate"] + SLACK, r
     plan = lisse.SubdivisionPlan(lisse.shapes.cube(), levels=2)
     assert np.shares_memory(np.asarray(plan._plan.mesh.points), np.asarray(plan._plan.mesh.points))
+
+
+def test_the_opensubdiv_backend_is_checked_against_what_far_holds(tmp_path):
+    # Far keeps every level's full incidence (about 3.5x our output): the check of
+    # backend='opensubdiv' models it rather than reusing our kernel's estimate (909 MB for
+    # 100k quads at levels=3 against 2.35 GB measured).
+    path = tmp_path / "torus.obj"
+    lisse.write(str(path), lisse.shapes.torus(200, 125))
+    r = measure(path, "catmull-clark", "opensubdiv")
+    grown = r["peak"] - r["before"]
+    assert r["out"] <= grown <= 1.1 * r["estimate"] + SLACK, r
+    assert r["estimate"] <= 1.25 * grown, r
 
 
 @pytest.mark.parametrize("scheme", ["catmull-clark", "loop"])

@@ -26,12 +26,23 @@ int64_t estimateBytes(const Mesh& cage, const Options& options, int levels, Foot
   auto full = [](const LevelCounts& l) {
     return 16 * l.corners + 16 * l.edges + 8 * l.vertices + 24 * l.vertices;
   };
+  // OpenSubdiv's Far keeps every level's Vtr::Level (face-vertex and face-edge lists, edge-face
+  // and vertex-face/edge lists with their local indices and offsets, sharpness, tags) and each
+  // refinement's parent-child maps.
+  auto vtrLevel = [](const LevelCounts& l) {
+    return 14 * l.corners + 9 * l.faces + 45 * l.edges + 22 * l.vertices;
+  };
+  auto vtrRefinement = [](const LevelCounts& p, const LevelCounts& ch) {
+    return 8 * p.corners + 4 * p.faces + 12 * p.edges + 4 * p.vertices +
+           5 * (ch.faces + ch.edges + ch.vertices);
+  };
   LevelCounts parent = c;
-  int64_t parents = 0;
+  int64_t parents = 0, far = vtrLevel(c);
   for (int l = 0; l < levels; ++l) {
     parent = c;
     parents += full(parent);
     c = childCounts(c, options.scheme);
+    far += vtrLevel(c) + vtrRefinement(parent, c);
     if (c.corners > (int64_t(1) << 40)) break;  // absurd already; avoid overflow
   }
   // Output mesh: points, face sizes and offsets, corner vertices and edges, edge vertices,
@@ -45,6 +56,9 @@ int64_t estimateBytes(const Mesh& cage, const Options& options, int levels, Foot
       return std::max(out, full(parent) + 24 * c.vertices + 8 * c.corners + 8 * c.edges);
     case Footprint::AllLevels:
       return out + parents;
+    case Footprint::OpenSubdiv:
+      // Far's levels beside the output, and the last two levels' rows of points.
+      return far + out + 24 * (c.vertices + parent.vertices);
     case Footprint::OutputAndParent:
     default:
       // The last parent level kept beside the output, with float working copies of the

@@ -51,6 +51,7 @@ enum class Footprint {
   Output,           ///< subdivide(): the output mesh (each parent released as its child is made)
   OutputAndParent,  ///< the last parent level beside the output (refineLevel's callers)
   AllLevels,        ///< Plan: every parent level kept beside the output
+  OpenSubdiv,       ///< subdivideOpenSubdiv(): Far's every level beside the output
 };
 /// Bytes a refinement of `levels` levels holds at its peak, computed from element counts before
 /// anything is allocated (measured peaks are within a few percent above it, the rest being
