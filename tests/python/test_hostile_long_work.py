@@ -329,3 +329,71 @@ def test_weld_far_from_the_origin_or_at_a_tiny_tolerance_is_quick():
         m = lisse.from_soup(corners, tolerance=tol)
         assert time.process_time() - t0 < 5
         assert m.n_vertices == len(np.unique(corners.reshape(-1, 3), axis=0))
+
+
+# ---- closest_point on 200,000 pieces: every query measured every piece's box (6.7 s) ------------
+
+def exact_distances(P, U, queries):
+    """The distance from each query to a cubic B-spline (scipy's PPoly pieces, independent of
+    lisse): on each piece whose control-point box is no farther than the nearest piece end, the
+    squared distance is a sextic whose minimum is at a root of its quintic derivative (found as
+    companion-matrix eigenvalues; every candidate, complex ones projected, is a point of the
+    piece) or at an end."""
+    from scipy.interpolate import BSpline, PPoly
+    pp = [PPoly.from_spline(BSpline(U, P[:, k], 3)) for k in range(P.shape[1])]
+    h = np.diff(pp[0].x)
+    live = h > 0
+    h, c = h[live], np.stack([p.c[:, live] for p in pp])  # (d, 4, pieces): s^3 .. s^0 on [0, h]
+    # Bezier points of each piece: its box bounds the piece (the convex hull property)
+    a3, a2, a1, a0 = c[:, 0] * h**3, c[:, 1] * h**2, c[:, 2] * h, c[:, 3]
+    bez = np.stack([a0, a0 + a1 / 3, a0 + 2 * a1 / 3 + a2 / 3, a0 + a1 + a2 + a3])  # (4, d, pieces)
+    lo, hi = bez.min(0), bez.max(0)
+    ends = np.concatenate([a0, (a0 + a1 + a2 + a3)[:, -1:]], axis=1).T  # curve points
+    out = []
+    for q in queries:
+        upper = np.sqrt(((ends - q) ** 2).sum(1).min())
+        gap = np.maximum(lo - q[:, None], 0) + np.maximum(q[:, None] - hi, 0)
+        j = np.nonzero(np.sqrt((gap**2).sum(0)) <= upper)[0]
+        p = c[:, :, j].copy()
+        p[:, 3] -= q[:, None]
+        # (1/2) d/ds |C(s) - q|^2 = sum_k p_k p_k', coefficients from s^5 down
+        dp = np.stack([3 * p[:, 0], 2 * p[:, 1], p[:, 2]], 1)
+        g = sum(np.stack([np.convolve(p[k, :, i], dp[k, :, i]) for i in range(len(j))], 1) for k in range(len(q)))
+        comp = np.zeros((len(j), 5, 5))
+        comp[:, 1:, :-1] = np.eye(4)
+        comp[:, :, -1] = -(g[:0:-1] / g[0]).T
+        s = np.concatenate([np.clip(np.linalg.eigvals(comp).real, 0, h[j, None]), np.zeros((len(j), 1)), h[j, None]], 1)
+        pts = sum(p[:, m, :, None] * s**(3 - m) for m in range(4))  # (d, pieces, candidates)
+        out.append(np.sqrt((pts**2).sum(0).min()))
+    return np.array(out)
+
+
+@pytest.mark.parametrize("kind", ["walk", "walk3", "tangle"])
+def test_closest_point_of_200000_pieces_is_quick_and_right(kind):
+    from lisse import curves
+    rng = np.random.default_rng(13)
+    n = 200000
+    if kind == "tangle":  # thousands of piece boxes about each query inside it
+        P = rng.random((n, 2))
+    else:
+        P = np.cumsum(rng.normal(size=(n, 3 if kind == "walk3" else 2)), 0)
+    U = curves.uniform_knots(n, 3)
+    c = curves.BSpline(P, U, 3)
+    lo, hi = P.min(0), P.max(0)
+    q = lo - (hi - lo) / 2 + rng.random((3000, P.shape[1])) * 2 * (hi - lo)  # in twice the box
+    q[:1000] = c.evaluate(rng.random(1000)) + rng.normal(size=(1000, P.shape[1])) * 0.1  # and near
+    t0 = time.process_time()
+    res = c.closest_point(q)  # took 3-7 s: every query measured all 200,000 piece boxes
+    assert time.process_time() - t0 < 5
+    np.testing.assert_allclose(c.evaluate(res.t), res.point, atol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(res.point - q, axis=1), res.distance, atol=1e-13 * np.abs(P).max())
+    some = rng.choice(3000, 24, replace=False)
+    if kind != "tangle":
+        np.testing.assert_allclose(res.distance[some], exact_distances(P, U, q[some]), rtol=1e-9, atol=1e-12)
+    else:
+        # seeds=3 local minima of a sampling cannot resolve a tangle this dense (the exact
+        # distances are smaller): no answer is farther than the nearest of those samples
+        t = np.linspace(0, 1, 16 * (n - 3) + 1)
+        dense = c.evaluate(t)
+        nearest = np.array([np.sqrt(((dense - x) ** 2).sum(1).min()) for x in q[some]])
+        assert np.all(res.distance[some] <= nearest * (1 + 1e-12))

@@ -1,11 +1,13 @@
 // Closest points: seeds from the local minima of a dense sampling, then safeguarded Newton.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
 
 #include "lisse/core/interrupt.hpp"
+#include "lisse/core/memory.hpp"
 #include "bezier_detail.hpp"
 #include "lisse/curves/bspline.hpp"
 #include "lisse/curves/geometry.hpp"
@@ -89,11 +91,16 @@ double footFrom(E& e, int dimension, double lo, double hi, const double* q, doub
 /// The homogeneous Bézier points h (n+1 by dh) restricted to [u0, u1] of [0, 1] (two de
 /// Casteljau splits), written over h.
 void restrict(double* h, int n, int dh, double u0, double u1) {
+  // (the table of a long spline restricts millions of times: the left part on the stack for the
+  // usual degrees and dimensions)
+  constexpr int kStack = 64;
+  double stackLeft[kStack];
+  thread_local std::vector<double> heapLeft;
+  double* left = stackLeft;
+  if ((n + 1) * dh > kStack) heapLeft.resize(static_cast<size_t>(n + 1) * dh), left = heapLeft.data();
   auto split = [&](double u, bool keepLeft) {
     // after the triangle, h[i] is the left part's point i when keepLeft (the top of column i),
     // else the right part's point i (the bottom of column n - i)
-    thread_local std::vector<double> left;
-    left.resize(static_cast<size_t>(n + 1) * dh);
     for (int c = 0; c < dh; ++c) left[c] = h[c];
     for (int m = 1; m <= n; ++m) {
       for (int i = 0; i + m <= n; ++i)
@@ -101,7 +108,7 @@ void restrict(double* h, int n, int dh, double u0, double u1) {
       for (int c = 0; c < dh; ++c) left[m * dh + c] = h[c];
     }
     // h[i] now holds the right part's point i (the last entries of each level)
-    if (keepLeft) std::copy(left.begin(), left.end(), h);
+    if (keepLeft) std::copy(left, left + (n + 1) * dh, h);
   };
   if (u1 < 1) split(u1, true);
   if (u0 > 0) split(u0 / u1, false);
@@ -134,7 +141,7 @@ void storeInterval(double lo, double hi, double& centre, double& half) {
   half = 0.5 * (hi - lo) + 4 * 2.220446049250313e-16 * std::max(std::abs(lo), std::abs(hi));
 }
 
-SampleTable sampleCurve(const Curve& c, size_t S) {
+SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
   SampleTable tab;
   const int d = tab.d = c.dim;
   const std::vector<double> br = c.breaks();
@@ -157,15 +164,19 @@ SampleTable sampleCurve(const Curve& c, size_t S) {
   // points of the curve over the interval from the segment between its end samples. The curve
   // there lies in their convex hull, so within that distance of the segment.
   const int n = c.degree, dh = c.homogeneousDim();
-  const std::vector<Curve> bz = toBezier(c);
+  // The pieces' Bézier points as the evaluator has them (a Bézier curve's as toBezier gives them:
+  // the evaluator holds its own, which may differ from them in the last bit)
+  const std::vector<Curve> bz = c.isBezier() ? toBezier(c) : std::vector<Curve>{};
+  const std::vector<double> single = c.isBezier() ? bz[0].homogeneous() : std::vector<double>{};
+  auto bezier = [&](size_t i) { return c.isBezier() ? single.data() : pe.bezier(i); };
   tab.deviation.assign(count - 1, 0.0);
   {
     std::vector<double> h, P(static_cast<size_t>(n + 1) * d);
     for (size_t i = 0; i < pieces; ++i) {
       if ((i & 1023) == 0) core::pollInterrupt();
-      const std::vector<double> h0 = bz[i].homogeneous();
+      const double* h0 = bezier(i);
       for (size_t k = 0; k < S; ++k) {
-        h = h0;
+        h.assign(h0, h0 + (n + 1) * dh);
         restrict(h.data(), n, dh, double(k) / S, double(k + 1) / S);
         detail::project(h.data(), n + 1, dh, dh > d, P.data());
         const size_t j = i * S + k;
@@ -193,11 +204,11 @@ SampleTable sampleCurve(const Curve& c, size_t S) {
   std::vector<double> h, pieceLo(d), pieceHi(d);
   for (size_t i = 0; i < pieces; ++i) {
     if ((i & 1023) == 0) core::pollInterrupt();
-    const std::vector<double> h0 = bz[i].homogeneous();
+    const double* h0 = bezier(i);
     std::fill(pieceLo.begin(), pieceLo.end(), INFINITY);
     std::fill(pieceHi.begin(), pieceHi.end(), -INFINITY);
     for (size_t m = 0; m < runs; ++m) {
-      h = h0;
+      h.assign(h0, h0 + (n + 1) * dh);
       restrict(h.data(), n, dh, double(tab.runStart[m]) / S, double(tab.runStart[m + 1]) / S);
       for (int k = 0; k < d; ++k) {
         double lo = INFINITY, hi = -INFINITY;
@@ -257,6 +268,113 @@ size_t nearestBox(const double* v, size_t n) {
   return at;
 }
 
+/// Curves of fewer pieces, or fewer queries, are scanned: the tree costs about as much to make
+/// as 150 scans, and a query on a curve of a few hundred pieces takes as long either way
+/// (measured on random cubics; the benchmark's curves have 57 pieces).
+constexpr size_t kTreeMinPieces = 400, kTreeMinQueries = 256;
+
+/// The runs of a long curve in a bounding-volume hierarchy, for queries that would otherwise
+/// measure every piece's box. A tangled curve has thousands of piece boxes about every point,
+/// so the leaves hold runs (a quarter piece), not pieces: consecutive runs in the Morton order
+/// of their boxes' centres, kLeaf to a leaf, the leaves paired up level by level (an odd last
+/// node carried up). A query's reads are what it waits for (the tree is far larger than the
+/// caches): each node is one record, a node's two children are next to each other, a leaf's
+/// runs are one block, and a run's samples are consecutive in the table.
+struct RunTree {
+  static constexpr int kLeaf = 8;
+  /// node j at j * (2d + 1): its box's centres and half-widths, then the number of its first
+  /// child (the second follows it) or, for a leaf, -1 - the leaf's number
+  std::vector<double> nodes;
+  size_t root = 0;
+  /// leaf j at j * (2d + 2) * kLeaf: its runs' box centres (coordinate k of slot l at
+  /// k * kLeaf + l) and half-widths, then each run's sample count (0: padding, at the end) and
+  /// first sample
+  std::vector<double> leaves;
+};
+
+/// Bytes a RunTree of the table takes, with the Morton order while it is made (about).
+double runTreeBytes(const SampleTable& tab) {
+  const double runs = double(tab.pieces * tab.runs), d = tab.d;
+  return 8.0 * (runs * (2 * d + 2) + 2 * runs / RunTree::kLeaf * (4 * d + 1)) + 24.0 * runs;
+}
+
+/// x's low bits spread out to every `dims`-th bit (1 to 3 dimensions).
+uint64_t spreadBits(uint64_t x, int dims) {
+  if (dims == 1) return x;
+  if (dims == 2) {
+    x &= 0xffffffffull;
+    x = (x | x << 16) & 0x0000ffff0000ffffull, x = (x | x << 8) & 0x00ff00ff00ff00ffull;
+    x = (x | x << 4) & 0x0f0f0f0f0f0f0f0full, x = (x | x << 2) & 0x3333333333333333ull;
+    return (x | x << 1) & 0x5555555555555555ull;
+  }
+  x &= 0x1fffff;
+  x = (x | x << 32) & 0x1f00000000ffffull, x = (x | x << 16) & 0x1f0000ff0000ffull;
+  x = (x | x << 8) & 0x100f00f00f00f00full, x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+  return (x | x << 2) & 0x1249249249249249ull;
+}
+
+RunTree buildRunTree(const SampleTable& tab) {
+  RunTree tree;
+  const int d = tab.d, dims = std::min(d, 3);  // (beyond three, the order of the first three)
+  const size_t R = tab.pieces * tab.runs, L = RunTree::kLeaf, leafSize = (2 * d + 2) * L;
+  auto runC = [&](size_t r, int k) { return tab.runC[(r / tab.runs * d + k) * 4 + r % tab.runs]; };
+  auto runH = [&](size_t r, int k) { return tab.runH[(r / tab.runs * d + k) * 4 + r % tab.runs]; };
+  // The runs in the Morton order of their centres (ties by index: one order for every build).
+  std::vector<double> lo(d, INFINITY), hi(d, -INFINITY);
+  for (size_t r = 0; r < R; ++r)
+    for (int k = 0; k < dims; ++k) lo[k] = std::min(lo[k], runC(r, k)), hi[k] = std::max(hi[k], runC(r, k));
+  const double cells = std::ldexp(1.0, dims == 1 ? 62 : dims == 2 ? 32 : 21) - 1;
+  std::vector<std::pair<uint64_t, uint32_t>> order(R);
+  for (size_t r = 0; r < R; ++r) {
+    if ((r & 0xffff) == 0) core::pollInterrupt();
+    uint64_t code = 0;
+    for (int k = 0; k < dims; ++k) {
+      const double f = hi[k] > lo[k] ? (runC(r, k) - lo[k]) / (hi[k] - lo[k]) : 0.0;
+      code |= spreadBits(static_cast<uint64_t>(std::clamp(f, 0.0, 1.0) * cells), dims) << k;
+    }
+    order[r] = {code, static_cast<uint32_t>(r)};
+  }
+  std::sort(order.begin(), order.end());
+  // The leaves, filled in the runs' order (the table's reads in tree order would each miss the
+  // caches), padding boxes infinitely far away.
+  const size_t leaves = (R + L - 1) / L;
+  std::vector<uint32_t> slot(R);  // each run's place in the tree order
+  for (size_t p = 0; p < R; ++p) slot[order[p].second] = static_cast<uint32_t>(p);
+  std::vector<std::pair<uint64_t, uint32_t>>().swap(order);
+  tree.leaves.assign(leaves * leafSize, 0.0);
+  for (size_t j = 0; j < leaves; ++j) std::fill_n(&tree.leaves[j * leafSize + d * L], d * L, -1e300);
+  std::vector<double> tag(leaves);  // each node's: see RunTree::nodes
+  std::vector<double> boxLo(leaves * d, INFINITY), boxHi(leaves * d, -INFINITY);  // before widening
+  for (size_t j = 0; j < leaves; ++j) tag[j] = -1.0 - double(j);
+  for (size_t r = 0; r < R; ++r) {
+    if ((r & 0xffff) == 0) core::pollInterrupt();
+    const size_t j = slot[r] / L, l = slot[r] % L, m = r % tab.runs;
+    double* leaf = &tree.leaves[j * leafSize];
+    for (int k = 0; k < d; ++k) {
+      const double c = runC(r, k), h = runH(r, k);
+      leaf[k * L + l] = c, leaf[(d + k) * L + l] = h;
+      boxLo[j * d + k] = std::min(boxLo[j * d + k], c - h), boxHi[j * d + k] = std::max(boxHi[j * d + k], c + h);
+    }
+    leaf[2 * d * L + l] = double(tab.runStart[m + 1] - tab.runStart[m] + 1);
+    leaf[(2 * d + 1) * L + l] = double(r / tab.runs * tab.S + tab.runStart[m]);
+  }
+  for (size_t begin = 0, end = leaves; end - begin > 1; begin = end, end = tag.size())
+    for (size_t j = begin; j < end; j += 2) {
+      const size_t other = std::min(j + 1, end - 1);  // (j itself: carried up)
+      tag.push_back(other == j ? tag[j] : double(j));
+      for (int k = 0; k < d; ++k)
+        boxLo.push_back(std::min(boxLo[j * d + k], boxLo[other * d + k])), boxHi.push_back(std::max(boxHi[j * d + k], boxHi[other * d + k]));
+    }
+  tree.root = tag.size() - 1;
+  tree.nodes.resize(tag.size() * (2 * d + 1));
+  for (size_t j = 0; j < tag.size(); ++j) {
+    double* node = &tree.nodes[j * (2 * d + 1)];
+    for (int k = 0; k < d; ++k) storeInterval(boxLo[j * d + k], boxHi[j * d + k], node[k], node[d + k]);
+    node[2 * d] = tag[j];
+  }
+  return tree;
+}
+
 }  // namespace
 
 double closestParameterFrom(CurveEvaluator& e, const double* q, double t, int iterations) {
@@ -308,11 +426,18 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
   if (seeds < 1) throw std::invalid_argument("seeds must be >= 1");
   if (iterations < 0 || iterations > 10000)
     throw std::invalid_argument("iterations must be in [0, 10000]");
-  const SampleTable tab = sampleCurve(c, static_cast<size_t>(samplesPerPiece));
+  const PieceEvaluator evaluator(c);
+  const SampleTable tab = sampleCurve(c, static_cast<size_t>(samplesPerPiece), evaluator);
   const size_t pieces = tab.pieces, S = tab.S, count = tab.count, runs = tab.runs;
   const std::vector<double>& ts = tab.ts;
   const std::vector<double>& ps = tab.ps;
   const std::vector<size_t>& runStart = tab.runStart;
+  // A long curve's runs in a tree (a query then measures the runs about it, not every piece's
+  // box), for enough queries to pay for it and where it fits in the memory limit (else the
+  // scan: it needs no more than the table).
+  const bool useTree = pieces >= kTreeMinPieces && K >= kTreeMinQueries && pieces * runs < (size_t(1) << 31) &&
+                       runTreeBytes(tab) <= 0.5 * double(core::memoryLimit());
+  const RunTree tree = useTree ? buildRunTree(tab) : RunTree{};
   ClosestPoints out;
   out.t.resize(K);
   out.point.resize(K * d);
@@ -325,76 +450,151 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
     constexpr int kDim = decltype(dimension)::value;
     const int d = kDim > 0 ? kDim : c.dim;
     detail::parallelChunks(K, [&](size_t b, size_t e) {
-      PieceEvaluator ev(c);
-      std::vector<double> d2(count), pieceD2(tab.groups), D(2 * static_cast<size_t>(d)), foot(D.size());
-      double runD2[4];
-      std::vector<size_t> stamp(count, 0);           // d2[i] is this query's when stamp[i] == k + 1
+      PieceEvaluator ev = evaluator;
+      // (the exhaustive scan's distances to every sample, measured on demand)
+      std::vector<double> d2(useTree ? 0 : count), pieceD2(useTree ? 0 : tab.groups);
+      std::vector<size_t> stamp(useTree ? 0 : count, 0);  // d2[i] is this query's when stamp[i] == k + 1
+      std::vector<double> D(2 * static_cast<size_t>(d)), foot(D.size());
+      double runD2[RunTree::kLeaf];
       std::vector<std::pair<double, size_t>> minima;  // (squared distance, sample)
-      std::vector<size_t> scanned;                    // runs whose samples were measured
+      std::vector<size_t> scanned;                    // the scan's runs whose samples were measured
+      // the tree's: the runs whose samples were measured (first sample, count), their distances
+      // in turn, the nodes to visit (box distance, node)
+      std::vector<std::pair<size_t, size_t>> scannedRuns;
+      std::vector<double> scannedD2;
+      std::vector<std::pair<double, size_t>> heap;
       for (size_t k = b; k < e; ++k) {
         if ((k & 15) == 0) core::pollInterrupt();  // a query scans every piece of a long spline
         const double* x = q + k * d;
+        auto measure = [&](size_t i) { return squaredDistance(&ps[i * d], x, d); };
         auto dist2 = [&](size_t i) {
-          if (stamp[i] != k + 1) d2[i] = squaredDistance(&ps[i * d], x, d), stamp[i] = k + 1;
+          if (stamp[i] != k + 1) d2[i] = measure(i), stamp[i] = k + 1;
           return d2[i];
         };
-        auto runsOf = [&](size_t i) {
-          boxDistances<kDim>(&tab.runC[i * d * 4], &tab.runH[i * d * 4], 4, d, x, 4, runD2);
-        };
-        // The nearest sample so far: every sample is a point of the curve, so no run whose box
-        // is farther can hold the closest point.
-        double nearest = INFINITY;
-        auto scanRun = [&](size_t r) {
-          const size_t first = r / runs * S, m = r % runs;
-          for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
-          scanned.push_back(r);
-        };
-        boxDistances<kDim>(tab.pieceC.data(), tab.pieceH.data(), tab.groups, d, x, tab.groups, pieceD2.data());
-        // The samples of the run whose box is nearest (in the piece whose box is nearest) first:
-        // their distance is the first bound that prunes the other runs.
-        scanned.clear();
-        const size_t a = nearestBox(pieceD2.data(), pieces);
-        runsOf(a);
-        const size_t firstRun = a * runs + nearestBox(runD2, runs);
-        scanRun(firstRun);
-        // Then every run whose box is nearer than the nearest sample so far (which shrinks as
-        // runs are measured; sorting them by their bounds costs more than it prunes).
-        for (size_t i = 0; i < pieces; ++i) {
-          if (pieceD2[i] > nearest) continue;
-          runsOf(i);
-          for (size_t m = 0; m < runs; ++m)
-            if (runD2[m] <= nearest && i * runs + m != firstRun) scanRun(i * runs + m);
-        }
-        // The local minima of the sampled distance in the measured runs that may lead to a foot
-        // point nearer than the nearest sample (the nearest sample is one: its neighbours are
-        // measured, or in runs whose boxes are farther). Neighbours outside the measured runs
-        // are measured as needed; a sample two runs share is found twice.
-        const double reachable = std::sqrt(nearest);
-        minima.clear();
-        for (const size_t r : scanned) {
-          const size_t first = r / runs * S, m = r % runs;
-          for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) {
-            const double di = d2[i], li = reachable + tab.reach[i];
-            if (di > li * li) continue;
-            if ((i == 0 || di <= dist2(i - 1)) && (i + 1 == count || di <= dist2(i + 1))) minima.emplace_back(di, i);
-          }
-        }
-        sortSmall(minima);
-        minima.erase(std::unique(minima.begin(), minima.end()), minima.end());
-        // The deepest minima refined, each after the first skipped when no point of the curve
-        // between its neighbours can beat the best foot point found.
+        // No point of the curve between sample i's neighbours is nearer than this.
         auto basinBound = [&](size_t i) {
           double bound = INFINITY;
           for (size_t j = i > 0 ? i - 1 : 0; j <= i && j + 1 < count; ++j)
             bound = std::min(bound, std::sqrt(detail::segmentDistance2(x, &ps[j * d], &ps[(j + 1) * d], d)) - tab.deviation[j]);
           return bound;
         };
+        // The nearest sample so far: every sample is a point of the curve, so no run whose box
+        // is farther can hold the closest point.
+        double nearest = INFINITY;
+        scanned.clear(), scannedRuns.clear();
+        minima.clear();
+        if (useTree) {
+          // Best first by the boxes' distances: the nearest sample found early prunes the rest.
+          // A node is skipped only when its box is farther than the nearest sample by more
+          // than rounding; a run's own box, measured as the scan measures it, decides as there.
+          const int stride = 2 * d + 1;
+          auto nodeD2 = [&](size_t j) {
+            const double* box = &tree.nodes[j * stride];
+            double s = 0.0;
+            for (int i = 0; i < d; ++i) {
+              const double y = std::abs(x[i] - box[i]) - box[d + i];
+              if (y > 0) s += y * y;
+            }
+            return s;
+          };
+          auto beyond = [&](double bound) { return bound > nearest * (1 + 1e-12); };
+          auto later = [](const std::pair<double, size_t>& a, const std::pair<double, size_t>& b) { return a > b; };
+          constexpr size_t L = RunTree::kLeaf;
+          heap.assign(1, {nodeD2(tree.root), tree.root});
+          scannedD2.clear();
+          while (!heap.empty()) {  // (each node is pushed once, by its parent)
+            std::pop_heap(heap.begin(), heap.end(), later);
+            const auto [bound, j] = heap.back();
+            heap.pop_back();
+            if (beyond(bound)) break;
+            const double tag = tree.nodes[j * stride + 2 * d];
+            if (tag >= 0) {
+              for (size_t child = size_t(tag); child <= size_t(tag) + 1; ++child) {
+                const double b2 = nodeD2(child);
+                if (!beyond(b2)) heap.emplace_back(b2, child), std::push_heap(heap.begin(), heap.end(), later);
+              }
+              continue;
+            }
+            const double* leaf = &tree.leaves[size_t(-1.0 - tag) * (2 * d + 2) * L];
+            boxDistances<kDim>(leaf, leaf + d * L, L, d, x, L, runD2);
+            for (size_t l = 0; l < L && leaf[2 * d * L + l] > 0; ++l) {
+              if (!(runD2[l] <= nearest)) continue;
+              const size_t n = size_t(leaf[2 * d * L + l]), first = size_t(leaf[(2 * d + 1) * L + l]);
+              for (size_t i = first; i < first + n; ++i) {
+                scannedD2.push_back(measure(i));
+                nearest = std::min(nearest, scannedD2.back());
+              }
+              scannedRuns.emplace_back(first, n);
+            }
+          }
+          // The local minima as the scan finds them below, from the distances just measured.
+          // A tangled curve has hundreds about a query; those that no point between their
+          // neighbours can make nearer than the nearest sample are left out here (the
+          // refinement below skips them: its best is never farther), so that they are not
+          // sorted.
+          const double reachable = std::sqrt(nearest);
+          const double* di2 = scannedD2.data();
+          for (const auto& [first, n] : scannedRuns) {
+            for (size_t u = 0; u < n; ++u) {
+              const size_t i = first + u;
+              const double di = di2[u], li = reachable + tab.reach[i];
+              if (di > li * li && di > nearest) continue;  // (the nearest: li * li may round below it)
+              if ((i == 0 || di <= (u > 0 ? di2[u - 1] : measure(i - 1))) &&
+                  (i + 1 == count || di <= (u + 1 < n ? di2[u + 1] : measure(i + 1))) &&
+                  (di <= nearest || basinBound(i) <= reachable))
+                minima.emplace_back(di, i);
+            }
+            di2 += n;
+          }
+        } else {
+          auto runsOf = [&](size_t i) {
+            boxDistances<kDim>(&tab.runC[i * d * 4], &tab.runH[i * d * 4], 4, d, x, 4, runD2);
+          };
+          auto scanRun = [&](size_t r) {
+            const size_t first = r / runs * S, m = r % runs;
+            for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
+            scanned.push_back(r);
+          };
+          boxDistances<kDim>(tab.pieceC.data(), tab.pieceH.data(), tab.groups, d, x, tab.groups, pieceD2.data());
+          // The samples of the run whose box is nearest (in the piece whose box is nearest) first:
+          // their distance is the first bound that prunes the other runs.
+          const size_t a = nearestBox(pieceD2.data(), pieces);
+          runsOf(a);
+          const size_t firstRun = a * runs + nearestBox(runD2, runs);
+          scanRun(firstRun);
+          // Then every run whose box is nearer than the nearest sample so far (which shrinks as
+          // runs are measured; sorting them by their bounds costs more than it prunes).
+          for (size_t i = 0; i < pieces; ++i) {
+            if (pieceD2[i] > nearest) continue;
+            runsOf(i);
+            for (size_t m = 0; m < runs; ++m)
+              if (runD2[m] <= nearest && i * runs + m != firstRun) scanRun(i * runs + m);
+          }
+          // The local minima of the sampled distance in the measured runs that may lead to a foot
+          // point nearer than the nearest sample (the nearest sample is one: its neighbours are
+          // measured, or in runs whose boxes are farther). Neighbours outside the measured runs
+          // are measured as needed; a sample two runs share is found twice.
+          const double reachable = std::sqrt(nearest);
+          for (const size_t r : scanned) {
+            const size_t first = r / runs * S, m = r % runs;
+            for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) {
+              const double di = d2[i], li = reachable + tab.reach[i];
+              if (di > li * li && di > nearest) continue;  // (the nearest sample always: li * li may round below it)
+              if ((i == 0 || di <= dist2(i - 1)) && (i + 1 == count || di <= dist2(i + 1))) minima.emplace_back(di, i);
+            }
+          }
+        }
+        sortSmall(minima);
+        minima.erase(std::unique(minima.begin(), minima.end()), minima.end());
+        // The deepest minima refined, each after the first skipped when its basinBound is farther
+        // than the best foot point found.
         // Newton starts at the vertex of the parabola through the squared distances at the
         // sample and its neighbours (measured by the minima test): nearer the foot point than
         // the sample, a step saved.
+        auto sampleAt = [&](size_t i) { return useTree ? measure(i) : dist2(i); };
         auto startAt = [&](size_t i) {
           if (i == 0 || i + 1 == count) return ts[i];
-          const double t0 = ts[i - 1], t1 = ts[i], t2 = ts[i + 1], f0 = dist2(i - 1), f1 = d2[i], f2 = dist2(i + 1);
+          const double t0 = ts[i - 1], t1 = ts[i], t2 = ts[i + 1], f0 = sampleAt(i - 1), f1 = sampleAt(i), f2 = sampleAt(i + 1);
           const double a = (t1 - t0) * (f1 - f2), b = (t1 - t2) * (f1 - f0), den = a - b;
           if (!(den < 0)) return t1;  // flat: no vertex
           return std::clamp(t1 - 0.5 * ((t1 - t0) * a - (t1 - t2) * b) / den, t0, t2);

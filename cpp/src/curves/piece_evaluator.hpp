@@ -44,6 +44,8 @@ class PieceEvaluator {
     derivativesOf<0>(t, order, out);
   }
   void point(double t, double* out) { derivatives(t, 0, out); }
+  /// Piece j's homogeneous Bézier points (degree + 1 by the homogeneous dimension).
+  const double* bezier(size_t j) const { return &h0_[j * (n_ + 1) * dh_]; }
   /// The piece the next parameters are probably in (saves the search when it is).
   void expectPiece(size_t j) { piece_ = std::min(j, breaks_.size() - 2); }
 
