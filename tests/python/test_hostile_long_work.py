@@ -397,3 +397,18 @@ def test_closest_point_of_200000_pieces_is_quick_and_right(kind):
         dense = c.evaluate(t)
         nearest = np.array([np.sqrt(((dense - x) ** 2).sum(1).min()) for x in q[some]])
         assert np.all(res.distance[some] <= nearest * (1 + 1e-12))
+
+
+def test_closest_point_of_a_curve_that_is_one_point():
+    from lisse import curves
+    rng = np.random.default_rng(2)
+    p = rng.random(3)  # every sample's reach is 0: reachable**2 could round below the nearest
+    c = curves.BSpline(np.array([p, p]), [0.0, 0.0, 1.0, 1.0], 1)  # sample's distance, and none
+    q = np.concatenate([p[None], p + rng.normal(size=(60, 3)) * 10.0 ** rng.uniform(-12, 2, (60, 1))])
+    for x in q[:30]:  # was left to refine: a read past the end (a segfault when it was the first)
+        res = c.closest_point(x[None])
+        np.testing.assert_allclose(res.point[0], p, rtol=0, atol=1e-15)
+        assert res.distance[0] == pytest.approx(np.linalg.norm(x - p), rel=1e-12, abs=1e-15)
+    res = c.closest_point(q)
+    np.testing.assert_allclose(res.point, np.broadcast_to(p, q.shape), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(res.distance, np.linalg.norm(q - p, axis=1), rtol=1e-12, atol=1e-15)
