@@ -153,13 +153,15 @@ SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
   for (size_t i = 0; i < pieces; ++i)
     for (size_t k = 0; k < S; ++k) tab.ts[i * S + k] = br[i] + (br[i + 1] - br[i]) * double(k) / S;
   tab.ts[count - 1] = br.back();
-  {
-    CurveEvaluator e(c);
-    for (size_t i = 0; i < count; ++i) {
-      if ((i & 0xffff) == 0) core::pollInterrupt();  // the table of a long spline takes a while
-      e.point(tab.ts[i], &tab.ps[i * d]);
+  // (the table of a long spline takes a while: its passes are parallel, each entry computed on
+  // its own, so the table does not depend on the thread count)
+  detail::parallelChunks(count, [&](size_t b, size_t e) {
+    CurveEvaluator ev(c);
+    for (size_t i = b; i < e; ++i) {
+      if ((i & 0xffff) == 0) core::pollInterrupt();
+      ev.point(tab.ts[i], &tab.ps[i * d]);
     }
-  }
+  });
   // Each sample interval's deviation from its chord: the largest distance of the Bézier control
   // points of the curve over the interval from the segment between its end samples. The curve
   // there lies in their convex hull, so within that distance of the segment.
@@ -170,9 +172,9 @@ SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
   const std::vector<double> single = c.isBezier() ? bz[0].homogeneous() : std::vector<double>{};
   auto bezier = [&](size_t i) { return c.isBezier() ? single.data() : pe.bezier(i); };
   tab.deviation.assign(count - 1, 0.0);
-  {
+  detail::parallelChunks(pieces, [&](size_t b, size_t e) {
     std::vector<double> h, P(static_cast<size_t>(n + 1) * d);
-    for (size_t i = 0; i < pieces; ++i) {
+    for (size_t i = b; i < e; ++i) {
       if ((i & 1023) == 0) core::pollInterrupt();
       const double* h0 = bezier(i);
       for (size_t k = 0; k < S; ++k) {
@@ -186,7 +188,7 @@ SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
         tab.deviation[j] = std::sqrt(worst);
       }
     }
-  }
+  });
   // So every point of the curve between a sample's neighbours is within `reach` of the sample.
   tab.reach.assign(count, 0.0);
   for (size_t j = 0; j + 1 < count; ++j) {
@@ -201,27 +203,29 @@ SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
   // Padding boxes (the pieces past the last, the runs past `runs`) lie infinitely far away.
   tab.pieceC.assign(groups * d, 0.0), tab.pieceH.assign(groups * d, -1e300);
   tab.runC.assign(pieces * d * 4, 0.0), tab.runH.assign(pieces * d * 4, -1e300);
-  std::vector<double> h, pieceLo(d), pieceHi(d);
-  for (size_t i = 0; i < pieces; ++i) {
-    if ((i & 1023) == 0) core::pollInterrupt();
-    const double* h0 = bezier(i);
-    std::fill(pieceLo.begin(), pieceLo.end(), INFINITY);
-    std::fill(pieceHi.begin(), pieceHi.end(), -INFINITY);
-    for (size_t m = 0; m < runs; ++m) {
-      h.assign(h0, h0 + (n + 1) * dh);
-      restrict(h.data(), n, dh, double(tab.runStart[m]) / S, double(tab.runStart[m + 1]) / S);
-      for (int k = 0; k < d; ++k) {
-        double lo = INFINITY, hi = -INFINITY;
-        for (int j = 0; j <= n; ++j) {
-          const double x = dh > d ? h[j * dh + k] / h[j * dh + d] : h[j * dh + k];
-          lo = std::min(lo, x), hi = std::max(hi, x);
+  detail::parallelChunks(pieces, [&](size_t b, size_t e) {
+    std::vector<double> h, pieceLo(d), pieceHi(d);
+    for (size_t i = b; i < e; ++i) {
+      if ((i & 1023) == 0) core::pollInterrupt();
+      const double* h0 = bezier(i);
+      std::fill(pieceLo.begin(), pieceLo.end(), INFINITY);
+      std::fill(pieceHi.begin(), pieceHi.end(), -INFINITY);
+      for (size_t m = 0; m < runs; ++m) {
+        h.assign(h0, h0 + (n + 1) * dh);
+        restrict(h.data(), n, dh, double(tab.runStart[m]) / S, double(tab.runStart[m + 1]) / S);
+        for (int k = 0; k < d; ++k) {
+          double lo = INFINITY, hi = -INFINITY;
+          for (int j = 0; j <= n; ++j) {
+            const double x = dh > d ? h[j * dh + k] / h[j * dh + d] : h[j * dh + k];
+            lo = std::min(lo, x), hi = std::max(hi, x);
+          }
+          storeInterval(lo, hi, tab.runC[(i * d + k) * 4 + m], tab.runH[(i * d + k) * 4 + m]);
+          pieceLo[k] = std::min(pieceLo[k], lo), pieceHi[k] = std::max(pieceHi[k], hi);
         }
-        storeInterval(lo, hi, tab.runC[(i * d + k) * 4 + m], tab.runH[(i * d + k) * 4 + m]);
-        pieceLo[k] = std::min(pieceLo[k], lo), pieceHi[k] = std::max(pieceHi[k], hi);
       }
+      for (int k = 0; k < d; ++k) storeInterval(pieceLo[k], pieceHi[k], tab.pieceC[k * groups + i], tab.pieceH[k * groups + i]);
     }
-    for (int k = 0; k < d; ++k) storeInterval(pieceLo[k], pieceHi[k], tab.pieceC[k * groups + i], tab.pieceH[k * groups + i]);
-  }
+  });
   return tab;
 }
 
