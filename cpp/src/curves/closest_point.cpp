@@ -8,6 +8,7 @@
 
 #include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
+#include "core/huge_pages.hpp"
 #include "bezier_detail.hpp"
 #include "lisse/curves/bspline.hpp"
 #include "lisse/curves/geometry.hpp"
@@ -148,8 +149,9 @@ SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
   const size_t pieces = tab.pieces = br.size() - 1;
   tab.S = S;
   const size_t count = tab.count = pieces * S + 1;
-  tab.ts.resize(count);
-  tab.ps.resize(count * d);
+  // (a long spline's table is read at random by each query: its stores offered huge pages)
+  core::resizeLarge(tab.ts, count);
+  core::resizeLarge(tab.ps, count * d);
   for (size_t i = 0; i < pieces; ++i)
     for (size_t k = 0; k < S; ++k) tab.ts[i * S + k] = br[i] + (br[i + 1] - br[i]) * double(k) / S;
   tab.ts[count - 1] = br.back();
@@ -171,7 +173,7 @@ SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
   const std::vector<Curve> bz = c.isBezier() ? toBezier(c) : std::vector<Curve>{};
   const std::vector<double> single = c.isBezier() ? bz[0].homogeneous() : std::vector<double>{};
   auto bezier = [&](size_t i) { return c.isBezier() ? single.data() : pe.bezier(i); };
-  tab.deviation.assign(count - 1, 0.0);
+  core::assignLarge(tab.deviation, count - 1, 0.0);
   detail::parallelChunks(pieces, [&](size_t b, size_t e) {
     std::vector<double> h, P(static_cast<size_t>(n + 1) * d);
     for (size_t i = b; i < e; ++i) {
@@ -190,7 +192,7 @@ SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
     }
   });
   // So every point of the curve between a sample's neighbours is within `reach` of the sample.
-  tab.reach.assign(count, 0.0);
+  core::assignLarge(tab.reach, count, 0.0);
   for (size_t j = 0; j + 1 < count; ++j) {
     const double r = std::sqrt(squaredDistance(&tab.ps[j * d], &tab.ps[(j + 1) * d], d)) + tab.deviation[j];
     tab.reach[j] = std::max(tab.reach[j], r);
@@ -201,8 +203,8 @@ SampleTable sampleCurve(const Curve& c, size_t S, const PieceEvaluator& pe) {
   for (size_t m = 0; m <= runs; ++m) tab.runStart[m] = m * S / runs;
   const size_t groups = tab.groups = (pieces + 3) / 4 * 4;
   // Padding boxes (the pieces past the last, the runs past `runs`) lie infinitely far away.
-  tab.pieceC.assign(groups * d, 0.0), tab.pieceH.assign(groups * d, -1e300);
-  tab.runC.assign(pieces * d * 4, 0.0), tab.runH.assign(pieces * d * 4, -1e300);
+  core::assignLarge(tab.pieceC, groups * d, 0.0), core::assignLarge(tab.pieceH, groups * d, -1e300);
+  core::assignLarge(tab.runC, pieces * d * 4, 0.0), core::assignLarge(tab.runH, pieces * d * 4, -1e300);
   detail::parallelChunks(pieces, [&](size_t b, size_t e) {
     std::vector<double> h, pieceLo(d), pieceHi(d);
     for (size_t i = b; i < e; ++i) {
@@ -345,7 +347,7 @@ RunTree buildRunTree(const SampleTable& tab) {
   std::vector<uint32_t> slot(R);  // each run's place in the tree order
   for (size_t p = 0; p < R; ++p) slot[order[p].second] = static_cast<uint32_t>(p);
   std::vector<std::pair<uint64_t, uint32_t>>().swap(order);
-  tree.leaves.assign(leaves * leafSize, 0.0);
+  core::assignLarge(tree.leaves, leaves * leafSize, 0.0);
   for (size_t j = 0; j < leaves; ++j) std::fill_n(&tree.leaves[j * leafSize + d * L], d * L, -1e300);
   std::vector<double> tag(leaves);  // each node's: see RunTree::nodes
   std::vector<double> boxLo(leaves * d, INFINITY), boxHi(leaves * d, -INFINITY);  // before widening
@@ -370,7 +372,7 @@ RunTree buildRunTree(const SampleTable& tab) {
         boxLo.push_back(std::min(boxLo[j * d + k], boxLo[other * d + k])), boxHi.push_back(std::max(boxHi[j * d + k], boxHi[other * d + k]));
     }
   tree.root = tag.size() - 1;
-  tree.nodes.resize(tag.size() * (2 * d + 1));
+  core::resizeLarge(tree.nodes, tag.size() * (2 * d + 1));
   for (size_t j = 0; j < tag.size(); ++j) {
     double* node = &tree.nodes[j * (2 * d + 1)];
     for (int k = 0; k < d; ++k) storeInterval(boxLo[j * d + k], boxHi[j * d + k], node[k], node[d + k]);
@@ -456,8 +458,9 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
     detail::parallelChunks(K, [&](size_t b, size_t e) {
       PieceEvaluator ev = evaluator;
       // (the exhaustive scan's distances to every sample, measured on demand)
-      std::vector<double> d2(useTree ? 0 : count), pieceD2(useTree ? 0 : tab.groups);
-      std::vector<size_t> stamp(useTree ? 0 : count, 0);  // d2[i] is this query's when stamp[i] == k + 1
+      std::vector<double> d2, pieceD2(useTree ? 0 : tab.groups);
+      std::vector<size_t> stamp;  // d2[i] is this query's when stamp[i] == k + 1
+      if (!useTree) core::resizeLarge(d2, count), core::assignLarge(stamp, count, size_t(0));
       std::vector<double> D(2 * static_cast<size_t>(d)), foot(D.size());
       double runD2[RunTree::kLeaf];
       std::vector<std::pair<double, size_t>> minima;  // (squared distance, sample)
