@@ -99,8 +99,18 @@ def worker():
             else:
                 out["limit_points"], _ = _step(lambda: surf.limit_points())
                 out["tessellate"], _ = _step(lambda: surf.tessellate(4))
-        out["rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        out["rss_mb"] = _peak_mb()
         print(json.dumps(out), flush=True)
+
+
+def _peak_mb():
+    """This process's peak resident memory (VmHWM: ru_maxrss would also count, across exec, the
+    high-water mark of the process that spawned the worker)."""
+    try:
+        with open("/proc/self/status") as f:
+            return next(int(l.split()[1]) / 1024 for l in f if l.startswith("VmHWM:"))
+    except (OSError, StopIteration):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 
 class Battery:

@@ -2,7 +2,7 @@
 OBJ that lists one triangle 120,000 times (5.76 million output quads) is the output mesh itself
 (each parent level released as its child is made; it was the output plus the last parent level,
 1.35x), the memory estimate that guards the call is that peak, and a plan's mesh is not copied
-when Python reads it. Each peak is measured in a fresh subprocess (Linux: /proc and ru_maxrss)."""
+when Python reads it. Each peak is measured in a fresh subprocess (Linux: /proc/self/status VmHWM)."""
 from __future__ import annotations
 
 import json
@@ -31,7 +31,7 @@ def same_triangle_obj(path: Path, copies: int) -> Path:
 # Resident memory just before the call (the baseline) and the process's peak after it, the bytes
 # of every array the refined mesh holds, and the estimate of the footprint the call claims.
 WORKER = textwrap.dedent("""
-    import json, os, resource, sys
+    import json, os, sys
     import numpy as np
     import lisse
     path, scheme, kind = sys.argv[1:4]
@@ -49,7 +49,10 @@ WORKER = textwrap.dedent("""
     else:
         r = lisse.subdivide(m, scheme=scheme, levels=3)
         footprint = "output"
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    # (VmHWM, not ru_maxrss: across exec Linux keeps in ru_maxrss the high-water mark of the
+    # process that spawned this one, which inside a large test run is the larger)
+    with open("/proc/self/status") as f:
+        peak = next(int(l.split()[1]) * 1024 for l in f if l.startswith("VmHWM:"))
     names = ("points", "face_sizes", "face_offsets", "face_vertices", "face_edges", "edges",
              "edge_sharpness", "vertex_sharpness", "holes")
     out = sum(np.asarray(getattr(r, n)).nbytes for n in names)
