@@ -9,6 +9,8 @@
 namespace lisse::curves {
 namespace {
 
+constexpr int kMaxBernsteinDegree = 64;
+
 // Homogeneous control points (w P, w) when weights are given, else a copy: (n+1) by dh.
 std::vector<double> homogeneous(const double* ctrl, int n, int d, const double* w, int& dh) {
   dh = w ? d + 1 : d;
@@ -22,9 +24,8 @@ std::vector<double> homogeneous(const double* ctrl, int n, int d, const double* 
 }
 
 inline void store(const double* acc, int d, bool rational, double* o) {
-  if (rational) {
-    const double inv = 1.0 / acc[d];
-    for (int c = 0; c < d; ++c) o[c] = acc[c] * inv;
+  if (rational) {  // divided, not times 1 / w: that overflows for weights below 1e-308
+    for (int c = 0; c < d; ++c) o[c] = acc[c] / acc[d];
   } else {
     for (int c = 0; c < d; ++c) o[c] = acc[c];
   }
@@ -127,10 +128,14 @@ void bezierEvaluate(const double* ctrl, int n, int d, const double* weights, con
     if (n == 1 && dispatchFixed<1>(P.data(), dh, r, t, N, o, out)) return;
     if (n == 2 && dispatchFixed<2>(P.data(), dh, r, t, N, o, out)) return;
     if (n == 3 && dispatchFixed<3>(P.data(), dh, r, t, N, o, out)) return;
-    bernsteinGeneric(P.data(), n, dh, r, t, N, o, out);
-  } else {
-    deCasteljau(P.data(), n, dh, r, t, N, o, out);
+    // Beyond, C(n, i) t^i (1-t)^(n-i) meets an overflowing C(n, i) (n > 1029) times an
+    // underflowed power: NaN, not the curve. De Casteljau is exact there, in O(n^2).
+    if (n <= kMaxBernsteinDegree) {
+      bernsteinGeneric(P.data(), n, dh, r, t, N, o, out);
+      return;
+    }
   }
+  deCasteljau(P.data(), n, dh, r, t, N, o, out);
 }
 
 void bezierSplit(const double* ctrl, int n, int d, double t, double* left, double* right) {

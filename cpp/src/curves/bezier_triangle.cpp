@@ -65,8 +65,8 @@ void bezierTriangleEvaluate(const double* ctrl, int n, int d, const double* weig
         std::swap(A, B);
       }
       double* res = out + k * d;
-      const double inv = r ? 1.0 / A[d] : 1.0;
-      for (int c = 0; c < d; ++c) res[c] = A[c] * inv;
+      const double w = r ? A[d] : 1.0;  // divided: 1 / w overflows for w below 1e-308
+      for (int c = 0; c < d; ++c) res[c] = A[c] / w;
     }
   });
 }

@@ -23,6 +23,13 @@ void checkWeights(const double* w, size_t n) {
     }
 }
 
+void checkRationalOrder(int order, const char* name) {
+  if (order > kMaxRationalOrder)
+    throw std::invalid_argument(std::string(name) + " = " + std::to_string(order) +
+                                ": derivatives of a rational curve or surface are computed up to "
+                                "order " + std::to_string(kMaxRationalOrder));
+}
+
 std::vector<double> binomialRow(int n) {
   std::vector<double> b(n + 1);
   b[0] = 1.0;
@@ -83,6 +90,23 @@ void validateKnots(const double* U, int nKnots, int nCtrl, int p, const char* na
       s << name << ": the domain [" << name << "[" << p << "], " << name << "[" << nCtrl
         << "]] = [" << U[p] << ", " << U[nCtrl] << "] is empty";
     });
+  // The basis divides by knot gaps and multiplies by the knot range: a range beyond doubles
+  // or a gap below range * 1e-305 (a denormal one) makes inf * 0 = NaN of finite data.
+  const double range = U[nKnots - 1] - U[0];
+  if (!std::isfinite(range))
+    refuse([&](std::ostream& s) {
+      s << name << ": the knots span [" << U[0] << ", " << U[nKnots - 1]
+        << "], whose length overflows a double";
+    });
+  for (int i = 1; i < nKnots; ++i) {
+    const double gap = U[i] - U[i - 1];
+    if (gap > 0 && !(range / gap <= 1e305))
+      refuse([&](std::ostream& s) {
+        s << name << "[" << i - 1 << "] = " << U[i - 1] << " and " << name << "[" << i
+          << "] = " << U[i] << " differ by " << gap << ", below 1e-305 times the knot range "
+          << range << ": too little for double precision (make them equal)";
+      });
+  }
 }
 
 int findSpan(const double* U, int nCtrl, int p, double u, int hint) {
@@ -170,6 +194,7 @@ void bsplineBasis(const double* U, int nKnots, int p, const double* t, size_t N,
   const int nCtrl = nKnots - p - 1;
   validateKnots(U, nKnots, nCtrl, p, "knots");
   if (order < 0) throw std::invalid_argument("order must be >= 0");
+  order = std::min(order, p + 1);  // zero beyond the degree: not 2^31 rows of scratch
   const double lo = U[p], hi = U[nCtrl];
   checkParameters(t, N, lo, hi, o, "t");
   detail::parallelChunks(N, [&](size_t b, size_t e) {
@@ -206,9 +231,8 @@ void evalFixed(const double* Pw, int nCtrl, const double* U, const double* t, si
       for (int j = 1; j <= P; ++j)
         for (int c = 0; c < DH; ++c) acc[c] += Nb[j] * q[j * DH + c];
       double* res = out + k * d;
-      if constexpr (R) {
-        const double inv = 1.0 / acc[d];
-        for (int c = 0; c < d; ++c) res[c] = acc[c] * inv;
+      if constexpr (R) {  // divided: 1 / w overflows for weights below 1e-308
+        for (int c = 0; c < d; ++c) res[c] = acc[c] / acc[d];
       } else {
         for (int c = 0; c < d; ++c) res[c] = acc[c];
       }
@@ -237,6 +261,8 @@ void bsplineEvaluate(const double* ctrl, int nCtrl, int d, const double* weights
   validateKnots(U, nCtrl + p + 1, nCtrl, p, "knots");
   if (d < 1) throw std::invalid_argument("control_points: need at least one coordinate");
   if (order < 0) throw std::invalid_argument("order must be >= 0");
+  if (weights) detail::checkRationalOrder(order, "order");
+  else order = std::min(order, p + 1);  // zero beyond the degree
   detail::checkWeights(weights, nCtrl);
   const double lo = U[p], hi = U[nCtrl];
   checkParameters(t, N, lo, hi, o, "t");

@@ -72,6 +72,8 @@ struct SpanFinder {
 };
 
 void checkWeights(const double* w, size_t n);
+/// Throws std::invalid_argument naming `name` for an order above kMaxRationalOrder.
+void checkRationalOrder(int order, const char* name);
 std::vector<double> binomialRow(int n);  // C(n, 0..n)
 
 }  // namespace lisse::curves::detail

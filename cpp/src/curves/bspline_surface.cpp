@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <vector>
 
 #include "bspline_detail.hpp"
@@ -13,6 +14,13 @@ void bsplineSurfaceEvaluate(const double* ctrl, int nu, int nv, int d, const dou
   validateKnots(KV, nv + pv + 1, nv, pv, "knots_v");
   if (d < 1) throw std::invalid_argument("control_points: need at least one coordinate");
   if (du < 0 || dv < 0) throw std::invalid_argument("derivative orders must be >= 0");
+  if (weights) {
+    detail::checkRationalOrder(du, "du");
+    detail::checkRationalOrder(dv, "dv");
+  } else {  // zero beyond the degrees
+    du = std::min(du, pu + 1);
+    dv = std::min(dv, pv + 1);
+  }
   detail::checkWeights(weights, static_cast<size_t>(nu) * nv);
   const double ulo = KU[pu], uhi = KU[nu], vlo = KV[pv], vhi = KV[nv];
   checkParameters(u, N, ulo, uhi, o, "u");

@@ -49,7 +49,7 @@ void checkInsertion(const Curve& c, const std::vector<double>& U, double u, int 
   }
   if (times < 0) throw std::invalid_argument("times must be >= 0");
   const int m = multiplicity(U, u);
-  if (m + times > c.degree) {
+  if (times > c.degree - m) {  // not m + times: it wraps for times near 2^31 (then 2^31 loops)
     s << "insert_knot: multiplicity " << m << " + " << times << " would exceed the degree "
       << c.degree;
     throw std::invalid_argument(s.str());

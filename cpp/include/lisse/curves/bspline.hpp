@@ -18,6 +18,10 @@ namespace lisse::curves {
 constexpr double kKnotTolerance = 1e-10;
 /// Highest degree the B-spline kernels accept (their scratch lives on the stack).
 constexpr int kMaxDegree = 48;
+/// Highest derivative order of a rational curve or surface: the Leibniz quotient costs
+/// O(order^2) per point (O(du^2 dv^2) on a surface). Polynomial ones have no bound: past the
+/// degree their derivatives are zero, computed as those of order degree + 1.
+constexpr int kMaxRationalOrder = kMaxDegree;
 
 /// Throws std::invalid_argument naming `name` (e.g. "knots") when the count is not
 /// nCtrl + degree + 1, a value is not finite, the values decrease, a knot repeats more than
