@@ -34,10 +34,14 @@ class GenericLattice : public LatticeEvaluator {
 }  // namespace
 
 Surface::Surface(Domain domain, int dimension) : domain_(domain), dimension_(dimension) {
-  if (!(std::isfinite(domain.u0) && std::isfinite(domain.u1) && domain.u0 < domain.u1))
-    throw std::invalid_argument("domain_u: expected finite u0 < u1");
-  if (!(std::isfinite(domain.v0) && std::isfinite(domain.v1) && domain.v0 < domain.v1))
-    throw std::invalid_argument("domain_v: expected finite v0 < v1");
+  // u1 - u0 finite too: lattice parameters are lo + (hi - lo) * i / R, and an infinite width
+  // makes them NaN (a 4 x 4 grid over [-1e308, 1e308] came back as 12 faces of NaN points)
+  if (!(std::isfinite(domain.u0) && std::isfinite(domain.u1) && domain.u0 < domain.u1 &&
+        std::isfinite(domain.u1 - domain.u0)))
+    throw std::invalid_argument("domain_u: expected finite u0 < u1 whose width u1 - u0 is finite");
+  if (!(std::isfinite(domain.v0) && std::isfinite(domain.v1) && domain.v0 < domain.v1 &&
+        std::isfinite(domain.v1 - domain.v0)))
+    throw std::invalid_argument("domain_v: expected finite v0 < v1 whose width v1 - v0 is finite");
   if (dimension < 1) throw std::invalid_argument("dimension: expected >= 1");
 }
 
