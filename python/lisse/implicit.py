@@ -27,7 +27,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import as_array, real_array, shown
+from ._validate import as_array, count_argument, real_array, shown
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -266,6 +266,11 @@ def _box(box, dims):
     for a in range(dims):
         if not b[2 * a] < b[2 * a + 1]:
             raise ValueError(f"box: axis {a} has min {b[2 * a]} >= max {b[2 * a + 1]}")
+        # a width beyond doubles makes every grid point NaN: surface() over [-1e308, 1e308]
+        # returned an empty mesh for a sphere inside
+        if not math.isfinite(float(b[2 * a + 1]) - float(b[2 * a])):
+            raise ValueError(f"box: the width of axis {a}, {b[2 * a + 1]} - ({b[2 * a]}), "
+                             f"overflows a double")
     return np.ascontiguousarray(b)
 
 
@@ -791,7 +796,8 @@ def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
 
 def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int = 200) -> float:
     """A root of a one-variable f in [a, b] with f(a), f(b) of opposite signs, by bisection
-    until the bracket is shorter than tolerance (or a zero is hit)."""
+    until the bracket is shorter than tolerance (or a zero is hit); ValueError when f is NaN
+    inside the bracket or max_iterations halvings do not get there."""
     if isinstance(f, str):
         f = Function(f, "x")
     g = (lambda t: float(f(np.array([[t]]))[0])) if isinstance(f, Function) else f
@@ -800,6 +806,7 @@ def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int 
             raise ValueError(f"{name}: expected a finite number, got {shown(v)}")
     if not a < b:
         raise ValueError(f"a, b: expected a < b, got {a} >= {b}")
+    max_iterations = count_argument(max_iterations, "max_iterations")
     fa, fb = g(a), g(b)
     if fa == 0:
         return a
@@ -810,15 +817,20 @@ def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int 
     for _ in range(max_iterations):
         m = 0.5 * (a + b)
         if b - a <= tolerance or m in (a, b):
-            break
+            return m
         fm = g(m)
         if fm == 0:
             return m
+        if math.isnan(fm):  # neither side: the bracket would follow a meaningless sign
+            raise ValueError(f"f: NaN at x = {m!r} inside the bracket [{a!r}, {b!r}]")
         if (fm < 0) == (fa < 0):
             a, fa = m, fm
         else:
             b = m
-    return 0.5 * (a + b)
+    # not a root: [-1e308, 1e308] needs about 1100 halvings, and the midpoint after 200 was
+    # returned as the root of x - 0.3 (6.2e247)
+    raise ValueError(f"bisect: the bracket [{a!r}, {b!r}] is still wider than tolerance "
+                     f"{tolerance!r} after max_iterations = {max_iterations} halvings")
 
 
 # ---- command line -----------------------------------------------------------------------------
