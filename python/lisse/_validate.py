@@ -291,9 +291,9 @@ def count_argument(value, name, lo=0, hi=None, what="an integer"):
     """An integer count/index/degree argument as a Python int, checked at full width (2**32 + 3
     is not 3, 1.5 is not 1, True is not 1); ValueError in lisse's words otherwise."""
     ok = isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_))
-    if not ok or value < lo or (hi is not None and value > hi):
-        span = f"{lo}..{hi}" if hi is not None else f">= {lo}"
-        raise ValueError(f"{name}: expected {what} {span}, got {shown(value)}")
+    if not ok or (lo is not None and value < lo) or (hi is not None and value > hi):
+        span = (f" {lo}..{hi}" if hi is not None else f" >= {lo}") if lo is not None else ""
+        raise ValueError(f"{name}: expected {what}{span}, got {shown(value)}")
     return int(value)
 
 

@@ -361,6 +361,7 @@ class Bezier(_Curve):
         if self.is_rational:
             raise ValueError("hodograph: a rational curve's derivative is not a Bézier curve of "
                              "the same kind; use derivative(t, order)")
+        order = _order(order)  # -1 would hand back the curve itself, 1.5 a raw TypeError
         p = self.control_points
         for k in range(order):
             if len(p) == 1:
@@ -556,7 +557,9 @@ def hermite_spline(points, tangents):
 def uniform_knots(n_control, degree, clamped=True, domain=(0.0, 1.0)):
     """A knot vector for n_control points: clamped (end knots repeated degree+1 times, uniform
     interior) or uniform unclamped (all knots equally spaced), domain [a, b] in both cases."""
-    a, b = map(float, domain)
+    a, b = real_vector(domain, "domain", (2,))
+    if not (np.isfinite(b - a) and a < b):  # NaN or inverted: knots of no curve
+        raise ValueError(f"domain: expected finite a < b, got ({a}, {b})")
     n_control, degree = _count(n_control, "n_control", 1), _count(degree, "degree")
     check_elements(n_control + degree + 1, "uniform_knots: knots", 8)
     if n_control < degree + 1:
@@ -713,7 +716,8 @@ class BSpline(_Curve):
         """Boehm's algorithm: the same curve with knot u (domain[0] <= u < domain[1]) inserted
         `times` times; the multiplicity may not exceed the degree."""
         P, w, U = _k.insert_knot(self.control_points, self.weights, self.knots,
-                                 degree=self.degree, u=float(u), times=_count(times, "times"))
+                                 degree=self.degree, u=real_number(u, "u"),
+                                 times=_count(times, "times"))
         return BSpline._trusted(P, U, self.degree, w)
 
     def refine(self, new_knots):
@@ -762,7 +766,7 @@ def sample_adaptive(f, domain, tolerance, seed=0, initial=4, max_depth=30, probe
     if probe.ndim not in (1, 2) or len(probe) != 2:
         raise ValueError(f"f: expected an (N, d) array for N parameters, got shape {probe.shape}")
     dim = 1 if probe.ndim == 1 else probe.shape[1]
-    seed = int(seed) % 2 ** 64
+    seed = _count(seed, "seed", None) % 2 ** 64  # any integer; NaN or "x" named as `seed`
     # Warned before the work, which may end in a bound's error; the core applies the floor.
     floor = MIN_RELATIVE_TOLERANCE * float(np.abs(probe).max(initial=0.0))
     _warn_clamped(tol, floor, "sample_adaptive")
@@ -798,6 +802,9 @@ class Intersections(tuple):
     s = property(lambda self: self[0])
     t = property(lambda self: self[1])
     points = property(lambda self: self[2])
+
+    def __reduce__(self):  # tuple's own pickled the 3 items without `overlaps`: loads failed
+        return (type(self), (*self, self.overlaps))
 
 
 def _intersections(cls, s, t, points, overlaps):

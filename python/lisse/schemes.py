@@ -145,16 +145,28 @@ def subdivide_curve(points, scheme: str = "chaikin", levels: int = 1, *, closed:
     levels = _levels(levels, limit=20)
     p = _curve_points(points)
     d = _degree(scheme, degree) if scheme in ("chaikin", "cubic-bspline", "lane-riesenfeld") else 0
-    if scheme == "de-rham" and not (0 < float(ratio) < 0.5):
+    # real_number: float("x") said "could not convert string to float", float(None) a TypeError
+    ratio, tension = real_number(ratio, "ratio"), real_number(tension, "tension")
+    if scheme == "de-rham" and not (0 < ratio < 0.5):
         raise ValueError(f"ratio: expected a number in (0, 0.5), got {ratio!r}")
-    if scheme == "four-point" and not (-0.5 < float(tension) < 0.5):
+    if scheme == "four-point" and not (-0.5 < tension < 0.5):
         raise ValueError(f"tension: expected a number in (-0.5, 0.5), got {tension!r}")
     if closed and len(p) < 3:
         raise ValueError("points: a closed curve needs at least 3 points")
     cs = _corner_set(corners, len(p))
-    return _lisse.schemes.subdivide_curve(np.ascontiguousarray(p), scheme=scheme, levels=levels,
-                                          closed=bool(closed), corners=cs, degree=d or 3,
-                                          ratio=float(ratio), tension=float(tension))
+    out = _lisse.schemes.subdivide_curve(np.ascontiguousarray(p), scheme=scheme, levels=levels,
+                                         closed=bool(closed), corners=cs, degree=d or 3,
+                                         ratio=ratio, tension=tension)
+    return _finite(out, "subdivide_curve")
+
+
+def _finite(out, what):
+    """The refined points, or a ValueError where the rule's sums (2 p0 - p1 ghosts, four-point's
+    9/16 (a + b)) overflowed: points near 1e308 came back as inf without a word."""
+    if not np.isfinite(out).all():
+        raise ValueError(f"points: {what} overflows double precision (coordinates too close to "
+                         f"1.8e308); scale the points down")
+    return out
 
 
 def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False, degree: int = 3,
@@ -172,8 +184,10 @@ def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False,
     p = _curve_points(points)
     spline = scheme in ("chaikin", "cubic-bspline", "lane-riesenfeld")
     d = _degree(scheme, degree) if spline else 3
-    return _lisse.schemes.curve_limit_points(np.ascontiguousarray(p), scheme=scheme,
-                                             closed=bool(closed), degree=d, ratio=float(ratio))
+    out = _lisse.schemes.curve_limit_points(np.ascontiguousarray(p), scheme=scheme,
+                                            closed=bool(closed), degree=d,
+                                            ratio=real_number(ratio, "ratio"))
+    return _finite(out, "limit_points")
 
 
 # ----------------------------------------------------------------------------------------------

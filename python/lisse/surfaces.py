@@ -58,6 +58,8 @@ class _Surface:
 
     def grid(self, nu, nv):
         """Points on a uniform (nu+1) x (nv+1) parameter grid -> (nu+1, nv+1, d)."""
+        nu, nv = _count(nu, "nu"), _count(nv, "nv")  # not numpy's "Number of samples, -4"
+        check_elements((nu + 1) * (nv + 1), f"nu, nv: a {nu} x {nv} grid", 64)
         us = np.linspace(*self.domain_u, nu + 1)
         vs = np.linspace(*self.domain_v, nv + 1)
         U, V = np.meshgrid(us, vs, indexing="ij")
@@ -176,6 +178,7 @@ def nurbs_revolve(profile, closed_ends=None):
 
 def nurbs_sphere(center=(0.0, 0.0, 0.0), radius=1.0):
     """The exact sphere: a revolved semicircle (u from the south to the north pole, v around)."""
+    radius = real_number(radius, "radius")
     if not radius > 0:
         raise ValueError(f"radius must be > 0, got {radius}")
     c = real_vector(center, "center", (3,))
@@ -209,6 +212,8 @@ class BezierTriangle:
         m = len(P)
         if degree is None:
             degree = int(round((np.sqrt(8 * m + 1) - 3) / 2))
+        # an integer >= 0: -3 passed (-2)(-1)/2 == 1 point, 1.5 passed 4 points as degree 1
+        degree = _count(degree, "degree")
         if (degree + 1) * (degree + 2) // 2 != m:
             raise ValueError(f"control_points: {m} points is not (n+1)(n+2)/2 for degree {degree}")
         self.control_points, self.degree = P, int(degree)
@@ -304,7 +309,10 @@ class RevolutionSurface(ByConstructorArguments, _Surface):
             g = profile
             self._profile = lambda z: np.column_stack([np.asarray(g(z), float) * np.ones_like(z), z])
             self._dprofile = None
-            self.domain_u = tuple(map(float, interval))
+            lo, hi = real_vector(interval, "interval", (2,))
+            if not (np.isfinite([lo, hi]).all() and lo < hi):
+                raise ValueError(f"interval: expected finite z0 < z1, got ({lo}, {hi})")
+            self.domain_u = (float(lo), float(hi))
         else:
             raise ValueError("profile: expected a 2-D curve or a function g(z)")
         self.domain_v = (0.0, 2 * np.pi)
@@ -322,6 +330,10 @@ class RuledSurface(ByConstructorArguments, _Surface):
 
     def __init__(self, a, b):
         self.a, self.b = _curve_on_unit(a), _curve_on_unit(b)
+        da, db = (np.asarray(f([0.0])).shape[-1] for f in (self.a, self.b))
+        if da != db:  # else numpy's "operands could not be broadcast" at the first evaluation
+            raise ValueError(f"RuledSurface: the two curves must have one dimension, got {da} and "
+                             f"{db}")
 
     def evaluate(self, u, v):
         u, v, scalar = _uv(u, v)
@@ -338,6 +350,8 @@ def continuity(a, b, along="u", samples=17, tolerance=1e-9):
     "level"} (G1: equal tangent planes, i.e. parallel normals)."""
     if along not in ("u", "v"):
         raise ValueError("along: expected 'u' or 'v'")
+    samples = _count(samples, "samples", 1)
+    check_elements(samples, f"samples: {samples} points on the boundary", 256)
     s = np.linspace(0, 1, samples)
     if along == "u":
         va = a.domain_v[0] + s * (a.domain_v[1] - a.domain_v[0])

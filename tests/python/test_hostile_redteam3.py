@@ -1,0 +1,253 @@
+"""Issue 13, third red-team pass: hostile arguments the earlier passes and the sweeps
+(fuzz/api_sweep.py replaces one argument at a time) did not reach. Each test gives the input that
+crashed, hung, blew up, answered wrongly or raised in a foreign wording before, and asserts
+lisse's own error (or the right answer, from a closed form computed here). The hang and
+allocation cases run in a worker process with a 1 GB address-space margin and a timeout, so
+that a regression fails instead of stopping the suite."""
+from __future__ import annotations
+
+import pickle
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import lisse
+from lisse import curves, implicit, surfaces
+
+WORKER = """
+import resource, sys
+import numpy as np, lisse
+from lisse import curves, surfaces
+def vm():
+    for line in open("/proc/self/status"):
+        if line.startswith("VmSize"):
+            return int(line.split()[1]) * 1024
+limit = vm() + (1 << 30)
+resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+try:
+{body}
+    print("RESULT ok")
+except BaseException as e:
+    print("RESULT", type(e).__name__, str(e))
+"""
+
+
+def in_worker(body, timeout=30):
+    """(exception type name or 'ok', message) of `body` run in a fresh interpreter, 1 GB
+    above its imports; a crash or a hang fails the test."""
+    code = WORKER.format(body=textwrap.indent(textwrap.dedent(body), "    "))
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                       timeout=timeout)
+    lines = [l for l in p.stdout.splitlines() if l.startswith("RESULT")]
+    assert p.returncode == 0 and lines, (p.returncode, p.stderr[-2000:])
+    kind, _, msg = lines[-1][len("RESULT "):].partition(" ")
+    return kind, msg
+
+
+BSP = ([[0, 0], [1, 2], [2, 0], [3, 1]], [0, 0, 0, 0.5, 1, 1, 1], 2)
+
+
+# ---- hangs and blow-ups ----------------------------------------------------------------------
+
+def test_insert_knot_times_near_2_31_is_refused_not_looped():
+    """multiplicity + times wrapped past INT_MAX, the check passed and 2^31 insertions ran
+    (a hang, then memory); now the multiplicity check refuses it."""
+    kind, msg = in_worker("""
+        c = curves.BSpline(*%r)
+        c.insert_knot(0.5, 2**31 - 1)
+    """ % (BSP,))
+    assert kind == "ValueError" and "would exceed the degree 2" in msg, (kind, msg)
+
+
+@pytest.mark.parametrize("call, word", [
+    ("curves.BSpline([[0, 0], [1, 1], [2, 0]], [0, 0, 0, 1, 1, 1], 2, [1, 2, 1])"
+     ".derivative([0.5], order=10**6)", "order = 1000000"),
+    ("surfaces.BSplineSurface(np.zeros((3, 3, 3)), [0, 0, 0, 1, 1, 1], [0, 0, 0, 1, 1, 1], 2, 2,"
+     " weights=np.ones((3, 3))).derivative([0.5], [0.5], du=1000, dv=1000)", "du = 1000"),
+])
+def test_rational_derivative_orders_are_bounded(call, word):
+    """A rational curve's order-10^6 derivative was a bare std::bad_alloc after 2 s; a NURBS
+    surface's (1000, 1000) partial ran past 10 s (O(du^2 dv^2) per point)."""
+    kind, msg = in_worker(call)
+    assert kind == "ValueError" and word in msg and "up to order 48" in msg, (kind, msg)
+
+
+@pytest.mark.parametrize("order", [3, 2**31 - 1])
+def test_polynomial_derivatives_beyond_the_degree_are_zero(order):
+    """order 2**31 - 1 raised "cannot create std::vector larger than max_size()" (curve),
+    std::bad_alloc (surface, basis); past the degree every derivative is 0."""
+    kind, msg = in_worker(f"""
+        c = curves.BSpline(*{BSP!r})
+        assert (c.derivative([0.1, 0.5, 0.9], order={order}) == 0).all()
+        s = surfaces.BSplineSurface(np.ones((3, 3, 3)), [0, 0, 0, 1, 1, 1], [0, 0, 0, 1, 1, 1], 2, 2)
+        assert (s.derivative([0.5], [0.5], du={order}) == 0).all()
+        v, spans = curves.bspline_basis([0, 0, 0, 1, 1, 1], 2, [0.5], order={order})
+        assert (v == 0).all() and spans.tolist() == [2]
+    """)
+    assert kind == "ok", (kind, msg)
+
+
+# ---- silent wrong answers --------------------------------------------------------------------
+
+@pytest.mark.parametrize("n", [100, 2000])
+def test_high_degree_bezier_evaluates_without_overflow(n):
+    """The Bernstein sum met C(n, i) = inf times an underflowed power beyond degree ~1030:
+    NaN at every t. Reference: P_i = (i/n, (i/n)^2) gives (t, t^2 + t (1 - t) / n)."""
+    i = np.arange(n + 1) / n
+    c = curves.Bezier(np.c_[i, i * i])
+    t = np.array([0.0, 0.3, 0.5, 0.97, 1.0])
+    expected = np.c_[t, t * t + t * (1 - t) / n]
+    for method in ("bernstein", "de-casteljau"):
+        np.testing.assert_allclose(c.evaluate(t, method=method), expected, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("make", [
+    lambda w: curves.Bezier([[0, 0], [1, 1]], weights=w),
+    lambda w: curves.BSpline([[0, 0], [1, 1]], [0, 0, 1, 1], 1, weights=w),
+])
+def test_tiny_equal_weights_are_the_polynomial_curve(make):
+    """Weights 1e-320 (positive, finite, accepted) were projected as x * (1 / w), and 1 / w
+    overflows: NaN. Equal weights give the polynomial curve, here the line (t, t)."""
+    t = np.array([0.0, 0.25, 0.5, 1.0])
+    np.testing.assert_allclose(make([1e-320, 1e-320]).evaluate(t), np.c_[t, t], atol=1e-15)
+
+
+@pytest.mark.parametrize("knots, word", [
+    ([0, 0, 0, 5e-324, 1, 1, 1], "differ by 4.94"),
+    ([-1e308, -1e308, -1e308, 0, 1e308, 1e308, 1e308], "overflows a double"),
+])
+def test_knots_beyond_double_precision_are_refused(knots, word):
+    """A denormal knot gap (1 / gap = inf) evaluated to NaN at t = 0; a knot range beyond
+    doubles was accepted. Both are refused naming the knots."""
+    with pytest.raises(ValueError, match="^knots") as e:
+        curves.BSpline(BSP[0], knots, 2)
+    assert word in str(e.value)
+
+
+def test_surface_domain_whose_width_overflows_is_refused():
+    """A 4 x 4 grid over u in [-1e308, 1e308] (u1 - u0 = inf) came back as 10 vertices and 12
+    faces of NaN parameters instead of 25 and 16."""
+    class Plane:
+        domain_u, domain_v = (-1e308, 1e308), (0.0, 1.0)
+
+        def evaluate(self, u, v):
+            return np.c_[u, v, 0 * u]
+
+    for tess in (lambda s: surfaces.tessellate(s, 4, 4),
+                 lambda s: surfaces.tessellate_48(s, 1e-3)):
+        with pytest.raises(ValueError, match="^domain_u: .*width"):
+            tess(Plane())
+
+
+def test_implicit_surface_box_whose_width_overflows_is_refused():
+    """The unit sphere in [-1e308, 1e308] x [-1, 1]^2 came back as an empty mesh (every grid
+    point NaN); implicit.curve already refused such a box, surface now does too."""
+    f = implicit.Function("x^2 + y^2 + z^2 - 1", "xyz")
+    with pytest.raises(ValueError, match="^box: the width of axis 0"):
+        implicit.surface(f, (-1e308, 1e308, -1, 1, -1, 1), resolution=8)
+
+
+def test_bisect_that_does_not_converge_says_so():
+    """200 halvings of [-1e308, 1e308] leave a bracket 1e248 wide, whose midpoint was returned
+    as the root of x - 0.3 (6.2e247). Now a ValueError; with enough halvings, the root."""
+    with pytest.raises(ValueError, match="^bisect: the bracket .* max_iterations = 200"):
+        implicit.bisect(lambda x: x - 0.3, -1e308, 1e308)
+    assert abs(implicit.bisect(lambda x: x - 0.3, -1e308, 1e308, max_iterations=2000) - 0.3) < 1e-11
+    with pytest.raises(ValueError, match="^f: NaN at x = 0.5"):
+        implicit.bisect(lambda x: np.nan if 0.1 < x < 0.9 else x - 0.5, 0.0, 1.0)
+    with pytest.raises(ValueError, match="^max_iterations: expected an integer"):
+        implicit.bisect(lambda x: x - 0.3, 0.0, 1.0, max_iterations="x")
+
+
+def test_hodograph_order_is_checked():
+    """hodograph(-1) returned the curve itself as its derivative; 1.5 raised Python's "'float'
+    object cannot be interpreted as an integer"."""
+    c = curves.Bezier([[0, 0], [1, 2], [2, 0]])
+    for bad in (-1, 1.5, "x"):
+        with pytest.raises(ValueError, match="^order: expected an integer"):
+            c.hodograph(bad)
+
+
+# ---- lisse's words, not Python's or numpy's --------------------------------------------------
+
+def test_scalar_arguments_of_curves_and_surfaces_are_named():
+    c = curves.BSpline(*BSP)
+    for bad in ("x", None, np.array([0.5, 0.6])):  # were "could not convert string to float"
+        with pytest.raises(ValueError, match="^u: expected a real number"):
+            c.insert_knot(bad)
+    for bad in (np.nan, "x"):  # were "cannot convert float NaN to integer", "invalid literal"
+        with pytest.raises(ValueError, match="^seed: expected an integer"):
+            c.sample_adaptive(1e-3, seed=bad)
+    with pytest.raises(ValueError, match="^radius: expected a real number"):
+        surfaces.nurbs_sphere(radius="x")  # was "'>' not supported between 'str' and 'int'"
+    for bad in (-3, 1.5, "x"):  # -3 was accepted for 1 point ((-2)(-1)/2 = 1), 1.5 for 4
+        with pytest.raises(ValueError, match="^degree: expected an integer"):
+            surfaces.BezierTriangle([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 1]], degree=bad)
+    with pytest.raises(ValueError, match="^domain: expected finite a < b"):
+        curves.uniform_knots(5, 3, domain=(1, 0))  # was a knot vector running backwards
+    with pytest.raises(ValueError, match="^domain: expected a numeric array"):
+        curves.uniform_knots(5, 3, domain=("a", 0))
+
+
+def test_surface_helpers_name_their_arguments():
+    s = surfaces.nurbs_sphere()
+    with pytest.raises(ValueError, match="^nu: expected an integer"):
+        s.grid(-5, 3)  # was numpy's "Number of samples, -4, must be non-negative."
+    with pytest.raises(MemoryError, match="^nu, nv: a 1000000 x 1000000 grid"):
+        s.grid(10**6, 10**6)  # was numpy's "Unable to allocate 7.28 TiB"
+    with pytest.raises(MemoryError, match="^samples: "):
+        surfaces.continuity(s, s, samples=10**9)
+    with pytest.raises(ValueError, match="^samples: expected an integer"):
+        surfaces.continuity(s, s, samples=-1)
+    line3 = curves.Bezier([[0, 0, 0], [1, 0, 0]])
+    line2 = curves.Bezier([[0, 1], [1, 1]])
+    with pytest.raises(ValueError, match="^RuledSurface: .* got 3 and 2"):
+        surfaces.RuledSurface(line3, line2)  # was "operands could not be broadcast" later
+    with pytest.raises(ValueError, match="^interval: expected a numeric array"):
+        surfaces.RevolutionSurface(lambda z: 1 + 0 * z, interval=("a", 1))
+    with pytest.raises(ValueError, match="^interval: expected finite z0 < z1"):
+        surfaces.RevolutionSurface(lambda z: 1 + 0 * z, interval=(np.nan, 1))
+
+
+# ---- objects that travel ---------------------------------------------------------------------
+
+def test_intersections_unpickle_with_their_overlaps():
+    """pickle.dumps of an Intersections worked but loads raised "__new__() missing 3 required
+    positional arguments" (tuple's own reduce passed the 3 items, not the overlaps)."""
+    a = curves.Bezier([[0, 0], [2, 2]])
+    b = curves.Bezier([[1, 1], [3, 3]])  # overlaps a on s in [0.5, 1], t in [0, 0.5]
+    x = curves.intersect(a, b)
+    y = pickle.loads(pickle.dumps(x))
+    assert type(y) is curves.Intersections and len(x.overlaps) == 1
+    np.testing.assert_allclose(x.overlaps, [[0.5, 1.0, 0.0, 0.5]], atol=1e-9)
+    np.testing.assert_array_equal(y.overlaps, x.overlaps)
+    for u, v in zip(x, y):
+        np.testing.assert_array_equal(u, v)
+
+
+def test_python_dash_m_lisse_is_the_command():
+    """`python -m lisse` said "No module named lisse.__main__"."""
+    p = subprocess.run([sys.executable, "-m", "lisse", "--version"], capture_output=True,
+                       text=True, timeout=60)
+    assert p.returncode == 0 and p.stdout.strip() == f"lisse {lisse.__version__}"
+
+
+def test_curve_schemes_refuse_overflow_and_name_their_numbers():
+    """four-point's 9/16 (a + b) of points near 1e308 came back as inf without a word;
+    ratio="x" said "could not convert string to float", tension=None a TypeError."""
+    p = np.full((4, 2), 1e308) * [[1], [-1], [1], [-1]]
+    with pytest.raises(ValueError, match="^points: subdivide_curve overflows"):
+        lisse.subdivide_curve(p, "four-point", 2)
+    with pytest.raises(ValueError, match="^points: limit_points overflows"):
+        lisse.curve_limit_points(np.full((4, 2), 1e308) * [[1], [-1], [1], [-1]])
+    q = np.random.default_rng(1).random((4, 2))
+    with pytest.raises(ValueError, match="^ratio: expected a real number"):
+        lisse.subdivide_curve(q, "de-rham", 2, ratio="x")
+    with pytest.raises(ValueError, match="^tension: expected a real number"):
+        lisse.subdivide_curve(q, "four-point", 2, tension=None)
+    # the check costs nothing on ordinary points: Chaikin's first step, by hand
+    r = lisse.subdivide_curve([[0.0, 0], [4, 0], [4, 4]], "chaikin", 1)
+    np.testing.assert_allclose(r, [[0, 0], [1, 0], [3, 0], [4, 1], [4, 3], [4, 4]])
