@@ -534,7 +534,7 @@ def geometric_hermite(p0, d0, p1, d1, lengths=None):
     for name, d in (("d0", d0), ("d1", d1)):
         if not np.linalg.norm(d) > 0:
             raise ValueError(f"{name}: tangent direction must be non-zero")
-    a, b = (np.linalg.norm(p1 - p0),) * 2 if lengths is None else lengths
+    a, b = (np.linalg.norm(p1 - p0),) * 2 if lengths is None else real_vector(lengths, "lengths", (2,))
     return hermite(p0, a * d0 / np.linalg.norm(d0), p1, b * d1 / np.linalg.norm(d1))
 
 
@@ -578,6 +578,11 @@ def knot_vector_kind(knots, degree):
     U = real_vector(knots, "knots")
     p = _count(degree, "degree")
     n = len(U) - p - 1
+    if n < p + 1:  # a degree beyond the knots indexed past them (numpy's IndexError)
+        raise ValueError(f"degree: a degree-{p} knot vector has at least {2 * p + 2} knots, "
+                         f"got {len(U)}")
+    # NaN, decreasing or over-repeated knots were classified too
+    _k.validate_knots(np.ascontiguousarray(U), n_control=n, degree=p, name="knots")
     L = U[n] - U[p]
     tol = KNOT_TOLERANCE * L
     clamped = (np.ptp(U[:p + 1]) <= tol) and (np.ptp(U[n:]) <= tol)
@@ -653,6 +658,7 @@ class BSpline(_Curve):
         onto the end; domain [0, 1]."""
         p = _points(control_points)
         m = len(p)
+        degree = _count(degree, "degree")  # "x" met `degree + 1` as a Python TypeError
         if m < degree + 1:
             raise ValueError(f"control_points: a periodic degree-{degree} curve needs > {degree} points")
         P = np.vstack([p, p[:degree]])
@@ -860,6 +866,7 @@ def continuity(a, b, tolerance=1e-9):
             raise TypeError(f"{name}: expected a lisse.curves Bezier or BSpline, "
                             f"got {type(c).__name__}")
     ta, tb = a.domain[1], b.domain[0]
+    tolerance = real_number(tolerance, "tolerance")
 
     def same(x, y):
         return np.linalg.norm(x - y) <= tolerance * max(np.linalg.norm(x), np.linalg.norm(y), 1.0)

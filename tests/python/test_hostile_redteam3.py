@@ -251,3 +251,21 @@ def test_curve_schemes_refuse_overflow_and_name_their_numbers():
     # the check costs nothing on ordinary points: Chaikin's first step, by hand
     r = lisse.subdivide_curve([[0.0, 0], [4, 0], [4, 4]], "chaikin", 1)
     np.testing.assert_allclose(r, [[0, 0], [1, 0], [3, 0], [4, 1], [4, 3], [4, 4]])
+
+
+def test_more_curve_arguments_are_named():
+    """Each raised Python's or numpy's words before (shown beside it), or classified NaN knots."""
+    c = curves.BSpline(*BSP)
+    with pytest.raises(ValueError, match="^degree: expected an integer"):
+        curves.BSpline.periodic([[0, 0], [1, 0], [1, 1], [0, 1]], "x")  # "can only concatenate"
+    with pytest.raises(ValueError, match="^lengths: expected 2 numbers"):
+        curves.geometric_hermite([0, 0], [1, 0], [1, 1], [0, 1], lengths=(1,))  # "not enough values"
+    with pytest.raises(ValueError, match="^lengths: expected a numeric array"):
+        curves.geometric_hermite([0, 0], [1, 0], [1, 1], [0, 1], lengths="ab")  # UFuncTypeError
+    with pytest.raises(ValueError, match="^tolerance: expected a real number"):
+        curves.continuity(c, c, tolerance="x")  # "can't multiply sequence by non-int"
+    with pytest.raises(ValueError, match="^degree: a degree-10 knot vector has at least 22"):
+        curves.knot_vector_kind([0, 0, 0, 1, 1, 1], 10)  # "index 10 is out of bounds"
+    with pytest.raises(ValueError, match=r"^knots\[3\] = nan is not finite"):
+        curves.knot_vector_kind([0, 0, 0, np.nan, 1, 1, 1], 2)  # was {'clamped', 'non-uniform'}
+    assert curves.knot_vector_kind([0, 0, 0, 0.5, 1, 1, 1], 2) == {"clamped", "uniform"}
