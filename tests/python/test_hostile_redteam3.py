@@ -269,3 +269,21 @@ def test_more_curve_arguments_are_named():
     with pytest.raises(ValueError, match=r"^knots\[3\] = nan is not finite"):
         curves.knot_vector_kind([0, 0, 0, np.nan, 1, 1, 1], 2)  # was {'clamped', 'non-uniform'}
     assert curves.knot_vector_kind([0, 0, 0, 0.5, 1, 1, 1], 2) == {"clamped", "uniform"}
+
+
+@pytest.mark.parametrize("swap", [False, True])
+def test_a_curve_folding_back_along_a_line_is_two_overlaps(swap):
+    """a(s) = 2 s (1 - s) (1, 1) runs up the line b(t) = t (1, 1) to b(0.5) and back. Before:
+    a against b gave one overlap (0, 1, 0, 0), as if all of a lay at b(0); b against a one
+    intersection point (s = 0.43). Closed form: s in [0, 1/2] is t = 2 s (1 - s) in [0, 1/2],
+    s in [1/2, 1] runs back from 1/2 to 0."""
+    fold = curves.Bezier([[0, 0], [1, 1], [0, 0]])
+    line = curves.Bezier([[0, 0], [1, 1]])
+    x = curves.intersect(line, fold) if swap else curves.intersect(fold, line)
+    rows = x.overlaps[:, [2, 3, 0, 1]] if swap else x.overlaps  # (fold's s, line's t)
+    rows = np.array(sorted(rows.tolist(), key=lambda r: (r[0] + r[1], r[2] + r[3])))
+    expected = [[0, 0.5, 0, 0.5], [0.5, 1, 0.5, 0]]
+    if swap:  # each line stretch, with the fold running up or back along it
+        expected = [[0, 0.5, 0, 0.5], [1, 0.5, 0, 0.5]]
+    np.testing.assert_allclose(rows, expected, atol=1e-6)
+    assert len(x.s) == 0  # the points inside the overlaps are not repeated

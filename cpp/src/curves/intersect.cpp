@@ -376,20 +376,67 @@ struct Problem {
     return out;
   }
 
-  /// Piece ends of each curve that lie on the other, joined where the curves agree between.
+  /// Where B's parameter turns back inside a coincident stretch [s0, s1] of A (its foot
+  /// parameters t0, the five samples', t1): the s of the extreme of t(s), or NaN when t runs
+  /// one way (within merge) or jumps (a closed curve's seam, not a fold).
+  double foldOf(const Curve& A, CurveEvaluator& eA, const Curve& B, CurveEvaluator& eB, double s0,
+                double s1, double t0, double t1, const std::vector<double>& mid) const {
+    const double T[7] = {t0, mid[0], mid[1], mid[2], mid[3], mid[4], t1};
+    const double S[7] = {s0, s0 + 0.125 * (s1 - s0), s0 + 0.3 * (s1 - s0), s0 + 0.5 * (s1 - s0),
+                         s0 + 0.7 * (s1 - s0), s0 + 0.875 * (s1 - s0), s1};
+    int hi = 0, lo = 0;
+    for (int k = 1; k < 7; ++k) {
+      if (std::abs(T[k] - T[k - 1]) > 0.25 * (B.hi() - B.lo())) return NAN;  // a seam
+      if (T[k] > T[hi]) hi = k;
+      if (T[k] < T[lo]) lo = k;
+    }
+    // an interior extreme standing out from both ends by more than merge
+    int k = -1;
+    if (hi > 0 && hi < 6 && T[hi] - std::max(t0, t1) > merge) k = hi;
+    else if (lo > 0 && lo < 6 && std::min(t0, t1) - T[lo] > merge) k = lo;
+    if (k < 0) return NAN;
+    const double sign = k == hi ? 1.0 : -1.0;
+    // golden-section search of sign * t(s) between the samples beside the extreme
+    std::vector<double> P(A.dim);
+    double from = T[k];
+    auto t = [&](double s) {
+      eA.point(s, P.data());
+      from = closestParameterFrom(eB, P.data(), from);
+      return sign * from;
+    };
+    double x0 = S[k - 1], x3 = S[k + 1];
+    const double g = 0.6180339887498949;
+    double x1 = x3 - g * (x3 - x0), x2 = x0 + g * (x3 - x0);
+    double f1 = t(x1), f2 = t(x2);
+    for (int it = 0; it < 80 && x3 - x0 > 1e-15 * (A.hi() - A.lo()); ++it) {
+      if (f1 > f2) {
+        x3 = x2, x2 = x1, f2 = f1;
+        x1 = x3 - g * (x3 - x0), f1 = t(x1);
+      } else {
+        x0 = x1, x1 = x2, f1 = f2;
+        x2 = x0 + g * (x3 - x0), f2 = t(x2);
+      }
+    }
+    return 0.5 * (x0 + x3);
+  }
+
+  /// Foot points from a denser sampling than closest_point's default: a curve folding back
+  /// along itself hides the foot between samples of its other branch at 16 per piece, and
+  /// this runs only when coincidence is suspected.
+  static ClosestPoints densePoints(const Curve& c, const double* q, size_t K) {
+    constexpr int kSamples = 64;
+    return curves::closestPoints(c, q, K, kSamples);
+  }
+
+  /// Piece ends of each curve that lie on the other, joined where the curves agree between:
+  /// along a's parameter, then along b's (a stretch of b folding back along a has no piece
+  /// end at its fold on a's side: a line against 2 t (1 - t) (1, 1) was one point, s = 0.43),
+  /// a stretch found both ways kept once. Sorted by s0.
   std::vector<Overlap> findOverlaps() {
     const int d = a.dim;
     CurveEvaluator ea(a), eb(b);
-    std::vector<double> P(d);
     std::vector<glm::dvec2> cand;
     const std::vector<double> ba = a.breaks(), bb = b.breaks();
-    // Foot points from a denser sampling than closest_point's default: a curve folding back
-    // along itself hides the foot between samples of its other branch at 16 per piece, and
-    // this runs only when coincidence is suspected.
-    constexpr int kSamples = 64;
-    auto closestPoints = [&](const Curve& c, const double* q, size_t K) {
-      return curves::closestPoints(c, q, K, kSamples);
-    };
     std::vector<double> pts;
     auto onOther = [&](CurveEvaluator& e, const std::vector<double>& br, const Curve& other,
                        const Pool& P, size_t pieces, bool aFirst) {
@@ -399,39 +446,72 @@ struct Problem {
       if (near.empty()) return;
       std::vector<double> q(near.size() * d);
       for (size_t n = 0; n < near.size(); ++n) std::copy_n(&pts[near[n] * d], d, &q[n * d]);
-      const ClosestPoints on = closestPoints(other, q.data(), near.size());
+      const ClosestPoints on = densePoints(other, q.data(), near.size());
       for (size_t n = 0; n < near.size(); ++n)
         if (on.distance[n] <= keep)
           cand.push_back(aFirst ? glm::dvec2(br[near[n]], on.t[n]) : glm::dvec2(on.t[n], br[near[n]]));
     };
     onOther(ea, ba, b, pb, piecesB, true);
     onOther(eb, bb, a, pa, piecesA, false);
+    std::vector<Overlap> out = stretches(a, ea, b, eb, cand);
+    for (glm::dvec2& c : cand) std::swap(c.x, c.y);
+    for (const Overlap& o : stretches(b, eb, a, ea, cand)) {  // (s on b, t on a): turned over
+      const Overlap w = o.t0 <= o.t1 ? Overlap{o.t0, o.t1, o.s0, o.s1} : Overlap{o.t1, o.t0, o.s1, o.s0};
+      if (std::none_of(out.begin(), out.end(), [&](const Overlap& k) {
+            return k.contains(w.s0, w.s1, std::min(w.t0, w.t1), std::max(w.t0, w.t1), merge);
+          }))
+        out.push_back(w);
+    }
+    std::sort(out.begin(), out.end(), [](const Overlap& x, const Overlap& y) { return x.s0 < y.s0; });
+    return out;
+  }
+
+  /// The coincident stretches of A along B between consecutive candidates (s on A, t on B),
+  /// split where B's parameter turns back.
+  std::vector<Overlap> stretches(const Curve& A, CurveEvaluator& eA, const Curve& B,
+                                 CurveEvaluator& eB, std::vector<glm::dvec2> cand) const {
+    const int d = A.dim;
+    std::vector<double> P(d), pts;
     std::sort(cand.begin(), cand.end(), [](glm::dvec2 p, glm::dvec2 q) { return p.x < q.x; });
     std::vector<Overlap> out;
     const double fractions[] = {0.125, 0.3, 0.5, 0.7, 0.875};
+    constexpr int kMaxFolds = 1024;  // a bound on the splits (each costs a few closest points)
+    int folds = 0;
     for (size_t i = 0; i + 1 < cand.size(); ++i) {
       const double s0 = cand[i].x, s1 = cand[i + 1].x;
-      if (!(s1 - s0 > merge * (a.hi() - a.lo()) * 1e-3)) continue;
+      if (!(s1 - s0 > merge * (A.hi() - A.lo()) * 1e-3)) continue;
       pts.resize(5 * static_cast<size_t>(d));
-      for (int k = 0; k < 5; ++k) ea.point(s0 + fractions[k] * (s1 - s0), &pts[k * d]);
-      const ClosestPoints mid = closestPoints(b, pts.data(), 5);
+      for (int k = 0; k < 5; ++k) eA.point(s0 + fractions[k] * (s1 - s0), &pts[k * d]);
+      const ClosestPoints mid = densePoints(B, pts.data(), 5);
       if (*std::max_element(mid.distance.begin(), mid.distance.end()) > keep) continue;
-      // The ends' parameters on b: Newton from the nearest sample's foot, which follows the
+      // The ends' parameters on B: Newton from the nearest sample's foot, which follows the
       // stretch (at a closed curve's seam, the side it continues); where Newton cannot get
       // there (a far seed on a curve bending hard: steps of 1e-3 of the domain), the
-      // candidate's own foot point, which lies on b within keep by construction.
+      // candidate's own foot point, which lies on B within keep by construction.
       auto endOnB = [&](double s, double from, double candidate) {
-        ea.point(s, P.data());
-        const double t = closestParameterFrom(eb, P.data(), from);
+        eA.point(s, P.data());
+        const double t = closestParameterFrom(eB, P.data(), from);
         std::vector<double> Q(d);
-        eb.point(t, Q.data());
+        eB.point(t, Q.data());
         double e2 = 0.0;
         for (int k = 0; k < d; ++k) e2 += (P[k] - Q[k]) * (P[k] - Q[k]);
         return std::sqrt(e2) <= keep ? t : candidate;
       };
       const double t0 = endOnB(s0, mid.t[0], cand[i].y);
       const double t1 = endOnB(s1, mid.t[4], cand[i + 1].y);
-      if (!out.empty() && std::abs(out.back().s1 - s0) <= 1e-9 * (a.hi() - a.lo()) &&
+      // A stretch of A that runs along B and back (a folding onto a line: 2 s (1 - s) (1, 1)
+      // against t (1, 1)) was one overlap (0, 1, 0, 0), as if all of A lay at B(0). Where B's
+      // parameter turns inside the stretch, it is split there, both halves checked again.
+      const double turn = foldOf(A, eA, B, eB, s0, s1, t0, t1, mid.t);
+      if (turn > s0 && turn < s1 && folds < kMaxFolds) {
+        ++folds;
+        eA.point(turn, P.data());
+        cand.insert(cand.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                    glm::dvec2(turn, closestParameterFrom(eB, P.data(), mid.t[2])));
+        --i;  // (unsigned: wraps to the same i after ++i)
+        continue;
+      }
+      if (!out.empty() && std::abs(out.back().s1 - s0) <= 1e-9 * (A.hi() - A.lo()) &&
           std::abs(out.back().t1 - t0) <= merge &&
           (out.back().t1 - out.back().t0) * (t1 - t0) > 0) {
         out.back().s1 = s1;
