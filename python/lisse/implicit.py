@@ -843,8 +843,10 @@ def add_implicit_parser(sub):
     s.add_argument("expression")
     s.add_argument("--box", nargs="+", type=float, required=True, metavar="V")
     s.add_argument("--method", default=None)
-    s.add_argument("--depth", type=int, default=8, help="curve: 2^depth cells per axis")
-    s.add_argument("--resolution", type=int, default=64, help="surface: cells per axis")
+    s.add_argument("--depth", type=int, default=None,
+                   help="curve: 2^depth cells per axis (default 8)")
+    s.add_argument("--resolution", type=int, default=None,
+                   help="surface: cells per axis (default 64)")
     s.add_argument("--locate", default="linear", choices=LOCATE)
     s.add_argument("--oracle", default="interval", choices=ORACLES,
                    help="range oracle of the methods that prune")
@@ -856,9 +858,20 @@ def add_implicit_parser(sub):
 def _run_cli(args) -> int:
     from . import _lisse as L
 
+    # The option of the other kind and the output's extension are refused before the work:
+    # --depth 3 on a surface was ignored (64 cells per axis), and `-o c.ply` for a curve
+    # failed only after the curve was traced.
+    kind, own, other = (("curve", "--depth", "resolution") if len(args.box) == 4 else
+                        ("surface", "--resolution", "depth"))
+    if len(args.box) in (4, 6) and getattr(args, other) is not None:
+        raise ValueError(f"--{other}: applies to a {'surface' if kind == 'curve' else 'curve'} "
+                         f"({10 - len(args.box)} box numbers); a {kind} takes {own}")
     if len(args.box) == 4:
+        if not args.output.endswith((".svg", ".obj")):
+            raise ValueError("output: a curve is written as .svg or .obj")
         r = curve(Function(args.expression, "xy"), args.box, method=args.method or "interval",
-                  depth=args.depth, locate=args.locate, oracle=args.oracle)
+                  depth=8 if args.depth is None else args.depth, locate=args.locate,
+                  oracle=args.oracle)
         if args.output.endswith(".svg"):
             _write_svg(args.output, r, args.box)
         elif args.output.endswith(".obj"):
@@ -867,12 +880,14 @@ def _run_cli(args) -> int:
             write_text_atomically(args.output, "".join(map(
                 "v {!r} {!r} 0\n".format, pts[:, 0].tolist(), pts[:, 1].tolist()))
                 + _records(r, map(str, range(1, len(pts) + 1)), "l ", " ", "\n"))
-        else:
-            raise ValueError("output: a curve is written as .svg or .obj")
         print(f"{len(r.polylines)} polylines ({sum(r.closed)} closed), {r.stats} -> {args.output}")
     elif len(args.box) == 6:
+        if not args.output.lower().endswith((".obj", ".off", ".ply", ".stl")):
+            raise ValueError(f"output: a surface is written as .obj, .off, .ply or .stl, got "
+                             f"{shown(args.output)}")
         m = surface(Function(args.expression, "xyz"), args.box, method=args.method or "uniform",
-                    resolution=args.resolution, oracle=args.oracle)
+                    resolution=64 if args.resolution is None else args.resolution,
+                    oracle=args.oracle)
         L.io.write(args.output, m)
         print(f"{m.n_vertices} vertices, {m.n_faces} triangles -> {args.output}")
     else:

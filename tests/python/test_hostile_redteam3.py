@@ -287,3 +287,26 @@ def test_a_curve_folding_back_along_a_line_is_two_overlaps(swap):
         expected = [[0, 0.5, 0, 0.5], [1, 0.5, 0, 0.5]]
     np.testing.assert_allclose(rows, expected, atol=1e-6)
     assert len(x.s) == 0  # the points inside the overlaps are not repeated
+
+
+@pytest.mark.parametrize("argv, words", [
+    # an option of the other kind was ignored: a 64^3 surface for --depth 3
+    (["x^2+y^2+z^2-1", "--box", "-1", "1", "-1", "1", "-1", "1", "--depth", "3"],
+     "--depth: applies to a curve (4 box numbers); a surface takes --resolution"),
+    (["x^2+y^2-1", "--box", "-1", "1", "-1", "1", "--resolution", "5"],
+     "--resolution: applies to a surface (6 box numbers); a curve takes --depth"),
+    # the wrong extension was found only after the work (the curve traced, then refused)
+    (["x^2+y^2-1", "--box", "-1", "1", "-1", "1", "--depth", "16", "--method", "uniform"],
+     "output: a curve is written as .svg or .obj"),
+    (["x^2+y^2+z^2-1", "--box", "-1", "1", "-1", "1", "-1", "1", "--resolution", "100000"],
+     "output: a surface is written as .obj, .off, .ply or .stl, got "),
+])
+def test_implicit_command_refuses_before_the_work(tmp_path, capsys, argv, words):
+    from lisse.cli import main
+    out = tmp_path / ("c.ply" if words.startswith("output: a curve") else
+                      "c.svg" if words.startswith("output: a surface") else "c.obj")
+    assert main(["implicit", *argv, "-o", str(out)]) == 1
+    err = [l for l in capsys.readouterr().err.splitlines() if l.strip()]
+    assert err == [f"lisse implicit: error: {words}" + (repr(str(out)) if words.endswith("got ")
+                                                        else "")], err
+    assert not out.exists()
