@@ -310,3 +310,21 @@ def test_implicit_command_refuses_before_the_work(tmp_path, capsys, argv, words)
     assert err == [f"lisse implicit: error: {words}" + (repr(str(out)) if words.endswith("got ")
                                                         else "")], err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("w", [1e4, 3e7, 1e8, 1e12, 1e50, 1e100])
+def test_a_heavy_middle_weight_keeps_both_crossings(w):
+    """The conic (0, 0), (1, 1), (2, 0) with middle weight w meets y = 1/2 twice. From w = 3e7
+    one crossing was dropped (one ulp of s moved the point by more than the tolerance), from
+    1e8 both (the flat piece's chord seed sat at t = 1/2 where the crossing is at t ~ 1/w).
+    Closed form: y(s) = 1/2 where s (1 - s) = 1 / (2 w + 2)."""
+    c = curves.Bezier([[0, 0], [1, 1], [2, 0]], weights=[1, w, 1])
+    x = curves.intersect(c, curves.Bezier([[0, 0.5], [2, 0.5]]))
+    u = 1 / (2 * w + 2)
+    s0 = 2 * u / (1 + np.sqrt(1 - 4 * u))  # (1 - sqrt(1 - 4u)) / 2 without the cancellation
+    np.testing.assert_allclose(x.s, [s0, 1 - s0], rtol=1e-6)
+    np.testing.assert_allclose(c.evaluate(x.s), x.points, atol=1e-9)
+    # y = 1/2 to within what one ulp of s moves the point where the curve runs at speed ~w
+    # (near s = 1 an ulp is 1.1e-16); near s = 0 the parameters resolve it fully
+    assert abs(x.points[0, 1] - 0.5) < 1e-9
+    assert abs(x.points[1, 1] - 0.5) < max(1e-9, 8 * 2.2e-16 * w)

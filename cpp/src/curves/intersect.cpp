@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <utility>
 #include <sstream>
@@ -200,6 +201,17 @@ bool fatLineApart(const Pool& A, size_t x, const Pool& B, size_t y, double slack
 }
 
 /// Parameters (su, tv) in [0, 1]^2 of the closest approach of the chords of x and y.
+/// The parameter (in [0, 1] over piece x) at fraction lam of its chord: lam for a polynomial
+/// piece; for a rational one the degree-1 rational map through its end weights, t = lam w0 /
+/// (lam w0 + (1 - lam) wn). (A middle weight of 1e8 puts the middle of the conic's first half's
+/// chord at t ~ 1e-8, not 1/2: Newton from 1/2 found neither of its crossings with a line.)
+double chordParameter(const Pool& P, size_t x, double lam) {
+  if (!P.rational) return lam;
+  const double w0 = P.points(x)[P.dh - 1], wn = P.points(x)[P.hStride() - 1];
+  const double t = lam * w0 / (lam * w0 + (1 - lam) * wn);
+  return std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : lam;
+}
+
 glm::dvec2 chordSeed(const Pool& A, size_t x, const Pool& B, size_t y) {
   const int d = A.d;
   const double *p0 = A.projected(x), *p1 = p0 + (A.n1 - 1) * d;
@@ -213,7 +225,8 @@ glm::dvec2 chordSeed(const Pool& A, size_t x, const Pool& B, size_t y) {
   glm::dvec2 st(0.5, 0.5);
   if (glm::determinant(M) != 0.0) st = glm::inverse(M) * glm::dvec2(ur, -vr);
   if (!std::isfinite(st.x) || !std::isfinite(st.y)) st = glm::dvec2(0.5, 0.5);
-  return glm::clamp(st, 0.0, 1.0);
+  st = glm::clamp(st, 0.0, 1.0);
+  return glm::dvec2(chordParameter(A, x, st.x), chordParameter(B, y, st.y));
 }
 
 struct Problem {
@@ -555,19 +568,35 @@ struct Problem {
           const double r = A[k] - B[k], da = A[d + k], db = -B[d + k];
           g11 += da * da, g12 += da * db, g22 += db * db, r1 += da * r, r2 += db * r;
         }
-        const double lam = 1e-14 * (g11 + g22) + 1e-300;
-        const glm::dmat2 G(g11 + lam, g12, g12, g22 + lam);
+        // Marquardt's scaling, each diagonal by its own size: one term 1e-14 (g11 + g22) held
+        // the slow curve's step to 4 / 104 of its way beside a curve 1e8 times faster
+        const glm::dmat2 G(g11 * (1 + 1e-14) + 1e-300, g12, g12, g22 * (1 + 1e-14) + 1e-300);
         const glm::dvec2 step = glm::inverse(G) * glm::dvec2(r1, r2);
         if (!std::isfinite(step.x) || !std::isfinite(step.y)) break;
         s = std::clamp(s - step.x, a.lo(), a.hi());
         t = std::clamp(t - step.y, b.lo(), b.hi());
-        if (std::abs(step.x) + std::abs(step.y) <= 1e-15 * (a.hi() - a.lo() + b.hi() - b.lo())) break;
+        // converged when the steps are below the domains' resolution, or below the parameters'
+        // own (a crossing at s = 5e-51 stopped after one step at 2.5e-51)
+        const double eps = std::numeric_limits<double>::epsilon();
+        if (std::abs(step.x) + std::abs(step.y) <= 1e-15 * (a.hi() - a.lo() + b.hi() - b.lo()) &&
+            std::abs(step.x) <= eps * std::abs(s) + 1e-300 &&
+            std::abs(step.y) <= eps * std::abs(t) + 1e-300)
+          break;
       }
-      ea.point(s, A.data());
-      eb.point(t, B.data());
-      double err = 0.0;
-      for (int k = 0; k < d; ++k) err += (A[k] - B[k]) * (A[k] - B[k]);
-      if (!(std::sqrt(err) <= keep)) continue;
+      ea.derivatives(s, 1, A.data());
+      eb.derivatives(t, 1, B.data());
+      double err = 0.0, va = 0.0, vb = 0.0;
+      for (int k = 0; k < d; ++k) {
+        err += (A[k] - B[k]) * (A[k] - B[k]);
+        va += A[d + k] * A[d + k], vb += B[d + k] * B[d + k];
+      }
+      // One ulp of a parameter moves its point by the speed times that ulp: where a curve runs
+      // fast (a rational middle weight of 3e7 against ends of 1), no s reaches keep, and one of
+      // its two crossings with a line was dropped. The residual is held to keep plus that reach.
+      const double ulps = 4 * std::numeric_limits<double>::epsilon();
+      double reach = ulps * (std::sqrt(va) * std::abs(s) + std::sqrt(vb) * std::abs(t));
+      if (!std::isfinite(reach)) reach = 0.0;  // a speed beyond doubles vouches for nothing
+      if (!(std::sqrt(err) <= keep + reach)) continue;
       if (std::any_of(overlaps.begin(), overlaps.end(),
                       [&](const Overlap& o) { return o.contains(s, s, t, t, merge); }))
         continue;
