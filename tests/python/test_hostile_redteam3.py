@@ -62,6 +62,16 @@ def test_insert_knot_times_near_2_31_is_refused_not_looped():
     assert kind == "ValueError" and "would exceed the degree 2" in msg, (kind, msg)
 
 
+def test_elevate_times_near_2_31_is_refused_not_looped():
+    """degree + times wrapped past INT_MAX, the check passed and 2^31 elevations ran (past 10 s);
+    now refused by the degree bound, which still admits degree 48."""
+    kind, msg = in_worker("""
+        assert curves.Bezier([[0, 0], [1, 1]]).elevate(47).degree == 48
+        curves.Bezier([[0, 0], [1, 1]]).elevate(2**31 - 1)
+    """)
+    assert kind == "ValueError" and msg == "elevate: the degree would exceed 48", (kind, msg)
+
+
 @pytest.mark.parametrize("call, word", [
     ("curves.BSpline([[0, 0], [1, 1], [2, 0]], [0, 0, 0, 1, 1, 1], 2, [1, 2, 1])"
      ".derivative([0.5], order=10**6)", "order = 1000000"),

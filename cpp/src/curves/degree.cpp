@@ -59,7 +59,7 @@ std::vector<double> leastSquares(std::vector<double>& A, int m, int n, std::vect
 Curve elevateBezier(const Curve& c, int times) {
   needBezier(c, "elevate");
   if (times < 0) throw std::invalid_argument("elevate: times must be >= 0");
-  if (c.degree + times > kMaxDegree)
+  if (times > kMaxDegree - c.degree)  // not degree + times: it wraps for times near 2^31
     throw std::invalid_argument("elevate: the degree would exceed " + std::to_string(kMaxDegree));
   const int dh = c.homogeneousDim();
   std::vector<double> h = c.homogeneous();
