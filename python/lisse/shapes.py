@@ -5,15 +5,25 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
-from ._validate import check_elements, count_argument, real_array
+from ._validate import check_elements, count_argument, real_array, real_number
 
 # bytes per face of a procedural cage (its numpy arrays and the half-edge Mesh): huge counts are
 # refused by the memory limit before anything is built
 _FACE_BYTES = 400
 
 
+def _length(value, name):
+    """A size, radius or distance: a finite number > 0. (0 collapsed the cage to a point, a
+    negative one turned it inside out, inf made every point NaN: all without a word.)"""
+    x = real_number(value, name)
+    if not (np.isfinite(x) and x > 0):
+        raise ValueError(f"{name}: expected a finite number > 0, got {x!r}")
+    return x
+
+
 def cube(size: float = 1.0) -> "_lisse.mesh.Mesh":
     """Axis-aligned cube of side `size` centred at the origin, 6 outward quads."""
+    size = _length(size, "size")
     p = (np.array([[x, y, z] for z in (0, 1) for y in (0, 1) for x in (0, 1)], float) - 0.5) * size
     f = [[0, 2, 3, 1], [4, 5, 7, 6], [0, 1, 5, 4], [1, 3, 7, 5], [3, 2, 6, 7], [2, 0, 4, 6]]
     return _lisse.mesh.Mesh(p, np.array(f))
@@ -23,14 +33,17 @@ def creased_cube(sharpness) -> "_lisse.mesh.Mesh":
     """A cube whose 12 edges all get `sharpness` (a number, or one per edge)."""
     m = cube()
     s = real_array(sharpness, "sharpness")
-    m.edge_sharpness = np.broadcast_to(s, (m.n_edges,)).copy() if s.ndim == 0 \
-        else np.resize(s, m.n_edges)
+    if s.ndim != 0 and s.shape != (m.n_edges,):  # np.resize repeated or cut other lengths
+        raise ValueError(f"sharpness: expected a number or {m.n_edges} values (one per edge), "
+                         f"got shape {s.shape}")
+    m.edge_sharpness = np.broadcast_to(s, (m.n_edges,)).copy()
     return m
 
 
 def grid(nx: int = 3, ny: int = 3, size: float = 1.0) -> "_lisse.mesh.Mesh":
     """Open nx x ny grid of quads in the z = 0 plane."""
     nx, ny = count_argument(nx, "nx", 1), count_argument(ny, "ny", 1)
+    size = _length(size, "size")
     check_elements((nx + 1) * (ny + 1), f"grid: {nx} x {ny} quads", _FACE_BYTES)
     # int32 indices built by broadcasting, without (F,)-sized int64 temporaries: 30 million
     # quads take a few numpy passes, each short enough for Ctrl-C between them
@@ -48,6 +61,8 @@ def torus(nu: int = 32, nv: int = 16, major: float = 1.0, minor: float = 0.3,
     """Closed nu x nv quad torus. crease_ring > 0 sharpens one ring of edges around the tube
     (the nv edges at u = 0) with that sharpness."""
     nu, nv = count_argument(nu, "nu", 3), count_argument(nv, "nv", 3)
+    major, minor = _length(major, "major"), _length(minor, "minor")
+    crease_ring = real_number(crease_ring, "crease_ring")
     check_elements(nu * nv, f"torus: {nu} x {nv} quads", _FACE_BYTES)
     u = np.arange(nu) * 2 * np.pi / nu
     v = np.arange(nv) * 2 * np.pi / nv
@@ -67,6 +82,7 @@ def torus(nu: int = 32, nv: int = 16, major: float = 1.0, minor: float = 0.3,
 
 def icosahedron(radius: float = 1.0) -> "_lisse.mesh.Mesh":
     """Regular icosahedron (20 outward triangles) inscribed in a sphere of `radius`."""
+    radius = _length(radius, "radius")
     t = (1 + 5 ** 0.5) / 2
     p = np.array([[-1, t, 0], [1, t, 0], [-1, -t, 0], [1, -t, 0], [0, -1, t], [0, 1, t],
                   [0, -1, -t], [0, 1, -t], [t, 0, -1], [t, 0, 1], [-t, 0, -1], [-t, 0, 1]], float)

@@ -338,3 +338,24 @@ def test_a_heavy_middle_weight_keeps_both_crossings(w):
     # (near s = 1 an ulp is 1.1e-16); near s = 0 the parameters resolve it fully
     assert abs(x.points[0, 1] - 0.5) < 1e-9
     assert abs(x.points[1, 1] - 0.5) < max(1e-9, 8 * 2.2e-16 * w)
+
+
+def test_shape_sizes_are_checked():
+    """cube(0) was 8 vertices at the origin, cube(-1) inside out, grid(size=inf) a NaN error
+    naming a vertex, torus(major="x") numpy's words; creased_cube([1, 2, 3]) repeated the three
+    values over the 12 edges (np.resize)."""
+    from lisse import shapes
+    for call, name in [(lambda v: shapes.cube(v), "size"), (lambda v: shapes.grid(2, 2, v), "size"),
+                       (lambda v: shapes.icosahedron(v), "radius"),
+                       (lambda v: shapes.torus(8, 8, major=v), "major"),
+                       (lambda v: shapes.torus(8, 8, minor=v), "minor")]:
+        for bad in (0.0, -1.0, np.inf, np.nan):
+            with pytest.raises(ValueError, match=f"^{name}: expected a finite number > 0"):
+                call(bad)
+        with pytest.raises(ValueError, match=f"^{name}: expected a real number"):
+            call("x")
+    with pytest.raises(ValueError, match=r"^sharpness: expected a number or 12 values"):
+        shapes.creased_cube([1.0, 2.0, 3.0])
+    s = np.arange(12.0)
+    np.testing.assert_array_equal(shapes.creased_cube(s).edge_sharpness, s)
+    np.testing.assert_allclose(np.ptp(np.asarray(shapes.cube(2.0).points), axis=0), [2, 2, 2])
