@@ -359,3 +359,47 @@ def test_shape_sizes_are_checked():
     s = np.arange(12.0)
     np.testing.assert_array_equal(shapes.creased_cube(s).edge_sharpness, s)
     np.testing.assert_allclose(np.ptp(np.asarray(shapes.cube(2.0).points), axis=0), [2, 2, 2])
+
+
+PLY_HEAD = ("ply\nformat ascii 1.0\nelement vertex 3\n{vertex}element face 1\n"
+            "property list uchar {index} vertex_indices\nend_header\n")
+XYZ = "property float x\nproperty float y\nproperty float z\n"
+
+
+@pytest.mark.parametrize("vertex, index, body, words", [
+    # a vertex line of 6 numbers and a missing line read as a valid mesh of other vertices
+    (XYZ, "int", "0 0 0\n1 0 0 0 1 0\n3 0 1 2\n",
+     ":11: 3 value(s) left over on the line (one element per line) (vertex 1 of 3)"),
+    # 300 for a `char` was read as 300 (the binary encoding cannot hold it)
+    ("property char x\nproperty float y\nproperty float z\n", "int", "300 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+     ":10: integer '300' out of the range of its type char (vertex 0 of 3)"),
+    # a repeated property: the last x silently won
+    ("property float x\nproperty float x\nproperty float y\nproperty float z\n", "int",
+     "0 5 0 0\n1 5 0 0\n0 5 1 0\n3 0 1 2\n", ":5: property 'x' repeated in element 'vertex'"),
+    # a fractional index was "out of range"
+    (XYZ, "float", "0 0 0\n1 0 0\n0 1 0\n3 0 1 2.5\n",
+     ":13: vertex index 2.5 is not an integer (face 0 of 1)"),
+])
+def test_ascii_ply_elements_are_read_as_written(tmp_path, vertex, index, body, words):
+    path = tmp_path / "m.ply"
+    path.write_text(PLY_HEAD.format(vertex=vertex, index=index) + body)
+    with pytest.raises(OSError) as e:
+        lisse.read(str(path))
+    assert str(e.value) == str(path) + words
+
+
+def test_ascii_ply_still_reads_what_it_wrote(tmp_path):
+    m = lisse.shapes.cube(2.0)
+    lisse.write(str(tmp_path / "c.ply"), m)
+    r = lisse.read(str(tmp_path / "c.ply"))
+    np.testing.assert_array_equal(r.points, m.points)
+    np.testing.assert_array_equal(r.face_vertices, m.face_vertices)
+
+
+@pytest.mark.parametrize("tag", ["crease 2/1/0 1 2 -5", "corner 1/1/0 0 -1"])
+def test_negative_obj_tag_sharpness_names_its_line(tmp_path, tag):
+    """was "m.obj: crease 0: edge (1, 2): sharpness must be ..." (a ValueError, no line)"""
+    path = tmp_path / "m.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nt " + tag + "\n")
+    with pytest.raises(OSError, match=r"m\.obj:7: tag '(crease|corner)': sharpness -[15] must be >= 0$"):
+        lisse.read(str(path))

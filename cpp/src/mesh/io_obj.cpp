@@ -2,6 +2,7 @@
 // OpenSubdiv's regression shapes.
 #include <cstdint>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -184,6 +185,15 @@ class ObjParser {
                                " out of range");
       return static_cast<int32_t>(i);
     };
+    auto sharpness = [&](double v) {  // here, with its line (later, the mesh named no line)
+      if (v < 0) {
+        std::ostringstream s;
+        s.precision(17);
+        s << "tag '" << name << "': sharpness " << v << " must be >= 0";
+        fail(name_, line_, s.str());
+      }
+      return v;
+    };
     if (name == "crease") {
       // OpenSubdiv's regression reader (far_utils.h) takes the ints as disjoint pairs
       // (a0 a1) (a2 a3) ..., with one sharpness for all or one per pair.
@@ -192,7 +202,7 @@ class ObjParser {
       for (size_t p = 0; p < ni / 2; ++p) {
         d_.creaseVertices.push_back(nonNegative(ints_[2 * p], "vertex"));
         d_.creaseVertices.push_back(nonNegative(ints_[2 * p + 1], "vertex"));
-        d_.creaseSharpness.push_back(floats_[nf == 1 ? 0 : p]);
+        d_.creaseSharpness.push_back(sharpness(floats_[nf == 1 ? 0 : p]));
         creaseLines_.push_back(line_);
       }
     } else if (name == "corner") {
@@ -200,7 +210,7 @@ class ObjParser {
              "vertex ints and 1 or one-per-vertex floats");
       for (size_t i = 0; i < ni; ++i) {
         d_.cornerVertices.push_back(nonNegative(ints_[i], "vertex"));
-        d_.cornerSharpness.push_back(floats_[nf == 1 ? 0 : i]);
+        d_.cornerSharpness.push_back(sharpness(floats_[nf == 1 ? 0 : i]));
         cornerLines_.push_back(line_);
       }
     } else if (name == "hole") {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,30 @@ int sizeOf(Type t) {
 
 bool isFloat(Type t) { return t == Type::F32 || t == Type::F64; }
 
+/// Whether an ASCII integer fits its declared type (300 for a `char` was read as 300; the
+/// binary encoding cannot hold it).
+const char* typeName(Type t) {
+  switch (t) {
+    case Type::I8: return "char"; case Type::U8: return "uchar";
+    case Type::I16: return "short"; case Type::U16: return "ushort";
+    case Type::I32: return "int"; case Type::U32: return "uint";
+    case Type::F32: return "float"; case Type::F64: return "double";
+  }
+  return "?";
+}
+
+bool fits(Type t, int64_t i) {
+  switch (t) {
+    case Type::I8: return i >= INT8_MIN && i <= INT8_MAX;
+    case Type::U8: return i >= 0 && i <= UINT8_MAX;
+    case Type::I16: return i >= INT16_MIN && i <= INT16_MAX;
+    case Type::U16: return i >= 0 && i <= UINT16_MAX;
+    case Type::I32: return i >= INT32_MIN && i <= INT32_MAX;
+    case Type::U32: return i >= 0 && i <= static_cast<int64_t>(UINT32_MAX);
+    default: return true;
+  }
+}
+
 struct Property {
   std::string name;
   Type type = Type::F32;
@@ -82,6 +107,8 @@ class Body {
       bool ok = isFloat(t) ? parseDouble(w, v) : parseInt(w, i);
       if (!ok) failHere("bad " + std::string(isFloat(t) ? "number" : "integer") + " '" +
                         std::string(w) + "'");
+      if (!isFloat(t) && !fits(t, i))
+        failHere("integer '" + std::string(w) + "' out of the range of its type " + typeName(t));
       return isFloat(t) ? v : static_cast<double>(i);
     }
     int n = sizeOf(t);
@@ -109,6 +136,16 @@ class Body {
       }
     }
     return 0;
+  }
+
+  /// After an element: in ASCII, one element is one line, so values left on its line are an
+  /// error (read on, they shifted every later value: a vertex line of 6 numbers and one
+  /// missing line read as a valid mesh of other vertices).
+  void endElement() {
+    if (format_ == Format::Ascii && next_ < words_.size())
+      failHere(std::to_string(words_.size() - next_) +
+               " value(s) left over on the line (one element per line)");
+    next_ = words_.size();
   }
 
   [[noreturn]] void failHere(const std::string& what) {
@@ -191,6 +228,10 @@ MeshData parsePly(std::string_view text, const std::string& name, Warnings& warn
         p.name = std::string(w[2]);
       }
       if (!ok) fail(name, ln, "bad property line '" + std::string(line) + "'");
+      for (const Property& q : elements.back().props)  // else the last one silently won
+        if (q.name == p.name)
+          fail(name, ln, "property '" + p.name + "' repeated in element '" +
+                             elements.back().name + "'");
       elements.back().props.push_back(p);
     } else {
       fail(name, ln, "unknown header line '" + std::string(line) + "'");
@@ -264,13 +305,19 @@ MeshData parsePly(std::string_view text, const std::string& name, Warnings& warn
         for (int64_t j = 0; j < static_cast<int64_t>(count); ++j) {
           double v = body.value(p.type);
           if (!faceList) continue;
-          if (v != std::floor(v) || v < 0 || v >= static_cast<double>(nv))
-            body.failHere("vertex index " + std::to_string(v) + " out of range (the file has " +
-                          std::to_string(nv) + " vertices)");
+          if (v != std::floor(v) || v < 0 || v >= static_cast<double>(nv)) {
+            std::ostringstream s;  // (v as it is: a cast of 1e30 to an integer is undefined)
+            s.precision(17);
+            s << "vertex index " << v;
+            if (v != std::floor(v)) s << " is not an integer";
+            else s << " out of range (the file has " << nv << " vertices)";
+            body.failHere(s.str());
+          }
           d.faceVertices.push_back(static_cast<int32_t>(v));
         }
         if (faceList) d.faceSizes.push_back(static_cast<int32_t>(count));
       }
+      body.endElement();
     }
   }
   return d;
