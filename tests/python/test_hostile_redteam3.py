@@ -403,3 +403,21 @@ def test_negative_obj_tag_sharpness_names_its_line(tmp_path, tag):
     path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\nt " + tag + "\n")
     with pytest.raises(OSError, match=r"m\.obj:7: tag '(crease|corner)': sharpness -[15] must be >= 0$"):
         lisse.read(str(path))
+
+
+@pytest.mark.parametrize("backend", ["lisse", "opensubdiv"])
+def test_closest_point_on_a_cage_far_from_unit_size(backend):
+    """A cube of side 1e100 (or 1e308) queried at its centre crashed (SIGSEGV in
+    limit::closestPoints: squared sizes beyond doubles); one of side 1e-300 answered distance
+    0. The limit surface scales with its cage, so each distance / s is the unit cube's
+    (computed here at s = 1)."""
+    kind, msg = in_worker(f"""
+        cube = lisse.shapes.cube()
+        P, F = np.asarray(cube.points), np.asarray(cube.faces)
+        d1 = lisse.SubdivisionSurface(cube, backend={backend!r}).closest_point([[0, 0, 0]])[3][0]
+        for s in (1e20, 1e100, 1e200, 1e308, 1e-150, 1e-300):
+            r = lisse.SubdivisionSurface(lisse.Mesh(P * s, F), backend={backend!r}).closest_point([[0, 0, 0]])
+            assert abs(r[3][0] / s - d1) < 1e-12 * d1, (s, r[3][0] / s, d1)
+            assert abs(np.linalg.norm(r[2][0] / s) - r[3][0] / s) <= 1e-12 * d1, (s, r)
+    """, timeout=120)
+    assert kind == "ok", (kind, msg)

@@ -881,6 +881,12 @@ constexpr int64_t kFirstFaces = 4, kFacesPerQuery = 32;
 
 }  // namespace
 
+namespace {
+ClosestPoints closestPointsInFrame(const Mesh& cage, const subdiv::Options& options,
+                                   const double* points, int64_t n,
+                                   const ClosestPointOptions& settings);
+}  // namespace
+
 ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, const double* points,
                             int64_t n, const ClosestPointOptions& settings) {
   checkSettings(settings);
@@ -889,6 +895,33 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       if (!std::isfinite(points[3 * i + k]))
         throw std::invalid_argument("points: row " + std::to_string(i) +
                                     " is not finite (NaN or infinite coordinate)");
+  // Cage and queries far from unit size are searched scaled by a power of two (exact, and the
+  // limit surface scales with its cage): a cube of side 1e100 queried at its centre crashed
+  // (SIGSEGV: squared sizes beyond doubles in the search), one of side 1e-300 answered
+  // distance 0 (squares below the denormals).
+  double reach = 0.0;
+  for (double x : cage.points()) reach = std::max(reach, std::abs(x));
+  for (int64_t i = 0; i < 3 * n; ++i) reach = std::max(reach, std::abs(points[i]));
+  if (!(reach > 0x1p-64 && reach < 0x1p64) && reach > 0) {
+    const int e = std::ilogb(reach);
+    std::vector<double> p = cage.points(), q(points, points + 3 * n);
+    for (double& x : p) x = std::ldexp(x, -e);
+    for (double& x : q) x = std::ldexp(x, -e);
+    Mesh scaled(cage);
+    scaled.setPoints(std::move(p));
+    ClosestPoints out = closestPointsInFrame(scaled, options, q.data(), n, settings);
+    for (double& x : out.positions) x = std::ldexp(x, e);
+    for (double& x : out.distances) x = std::ldexp(x, e);
+    return out;
+  }
+  return closestPointsInFrame(cage, options, points, n, settings);
+}
+
+namespace {
+
+ClosestPoints closestPointsInFrame(const Mesh& cage, const subdiv::Options& options,
+                                   const double* points, int64_t n,
+                                   const ClosestPointOptions& settings) {
   // our evaluate() on a base level built once (at each of Newton's iterations it was built
   // again: 30 ms a call beside a vertex of 6,000 faces)
   const EvaluationBasePtr base = settings.backend == Backend::Lisse
@@ -959,5 +992,7 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   }
   return out;
 }
+
+}  // namespace
 
 }  // namespace lisse::limit
