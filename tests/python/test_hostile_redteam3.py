@@ -421,3 +421,24 @@ def test_closest_point_on_a_cage_far_from_unit_size(backend):
             assert abs(np.linalg.norm(r[2][0] / s) - r[3][0] / s) <= 1e-12 * d1, (s, r)
     """, timeout=120)
     assert kind == "ok", (kind, msg)
+
+
+def test_expression_literals_that_underflow_are_refused():
+    """'1e-600' was read as 0 (x^2 + y^2 - 1e-600 traced the point 0, not a circle); literals
+    that are 0 and denormal ones still read as written."""
+    with pytest.raises(ValueError, match="number '1e-600' underflows to 0 in double precision"):
+        implicit.Function("x^2 + y^2 - 1e-600", "xy")
+    f = implicit.Function("x + 0e-999 + 0.000e5 + 1e-310", "xy")
+    assert f([[1.0, 0.0]])[0] == 1.0 + 1e-310
+
+
+def test_parametric_deviation_of_a_huge_sphere_is_its_scaled_deviation():
+    """The deviation of a radius-1e300 sphere's tessellation was inf (glm::distance squared
+    its 1e300 components); the surface and the mesh scale together, so it is 1e300 times the
+    unit sphere's (computed here)."""
+    def deviation(r):
+        s = surfaces.nurbs_sphere(radius=r)
+        return surfaces.parametric_deviation(s, *surfaces.tessellate(s, 8, 8, return_uv=True))
+    unit = deviation(1.0)
+    assert 0 < unit < 1
+    assert deviation(1e300) / 1e300 == pytest.approx(unit, rel=1e-12)

@@ -210,6 +210,10 @@ class Parser {
     double v = std::strtod(text.c_str(), nullptr);
     std::fesetround(old);
     if (!std::isfinite(v)) fail("number out of range '" + text + "'", start);
+    // a literal with a non-zero digit read as 0: '1e-600' made x^2 + y^2 - 1e-600 the point 0
+    const std::string mantissa = text.substr(0, text.find_first_of("eE"));
+    if (v == 0 && mantissa.find_first_of("123456789") != std::string::npos)
+      fail("number '" + text + "' underflows to 0 in double precision", start);
     return tape_.addConst(v, lo, hi);
   }
 

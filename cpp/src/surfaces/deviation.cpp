@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -52,7 +53,11 @@ double parametricDeviation(const Surface& s, const Mesh& mesh, const double* uv,
     for (size_t k = 0; k < n; ++k) {
       glm::dvec3 p(0.0);
       for (int c = 0; c < d; ++c) p[c] = S[k * d + c];
-      worst = std::max(worst, glm::distance(p, lin[k]));
+      // scaled by the largest component: glm::distance squares it, and a sphere of radius
+      // 1e300 deviated by "inf"
+      const glm::dvec3 e = glm::abs(p - lin[k]);
+      const double m = std::max({e.x, e.y, e.z});
+      if (m > 0) worst = std::max(worst, m * glm::length(e / m));
     }
     q.clear();
     lin.clear();
