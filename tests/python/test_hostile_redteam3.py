@@ -442,3 +442,18 @@ def test_parametric_deviation_of_a_huge_sphere_is_its_scaled_deviation():
     unit = deviation(1.0)
     assert 0 < unit < 1
     assert deviation(1e300) / 1e300 == pytest.approx(unit, rel=1e-12)
+
+
+@pytest.mark.parametrize("d, at, cmd", [("m 1e308 0 l 1e308 0", 11, "l"),
+                                         ("M 1.5e308 0 h 1e308", 13, "h"),
+                                         ("M 0 0 C 1e308 0 -1.5e308 0 1.5e308 0 S 1e308 0 1e308 0",
+                                          38, "S")])
+def test_svg_points_that_add_up_past_doubles_are_refused_where_made(d, at, cmd):
+    """Relative coordinates and reflected controls summed to inf were parsed into a path
+    through inf, refused later as "control_points: values must be finite" with no position."""
+    from lisse import svg
+    with pytest.raises(ValueError, match=f"at position {at}: a point of '{cmd}' lies beyond"):
+        svg.parse_path(d)
+    p = svg.parse_path("m 1 2 l 3 4 h 5 v 6")  # relative data as before: (1,2) (4,6) (9,6) (9,12)
+    pts = np.vstack([s.control_points[-1:] for sp in p.subpaths for s in sp.segments])
+    np.testing.assert_array_equal(pts, [[4, 6], [9, 6], [9, 12]])

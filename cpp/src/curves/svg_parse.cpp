@@ -244,10 +244,19 @@ SvgPath parseSvgPath(std::string_view d) {
       continue;
     }
     const glm::dvec2 base = rel ? cur : glm::dvec2(0.0);
+    // Each point finite where it is made: relative coordinates (and reflected controls) add
+    // up, and "m 1e308 0 l 1e308 0" was a path through inf, refused later with no position.
+    const size_t at = sc.i;
+    auto finite = [&](glm::dvec2 p) {
+      if (!std::isfinite(p.x) || !std::isfinite(p.y))
+        sc.fail(at, std::string("a point of '") + cmd + "' lies beyond the range of a double "
+                    "(relative coordinates or reflected control points add up past 1.8e308)");
+      return p;
+    };
     auto pt = [&]() {
       const double x = sc.number(cmd);
       const double y = sc.number(cmd);
-      return base + glm::dvec2(x, y);
+      return finite(base + glm::dvec2(x, y));
     };
     if (C == 'M') {
       const glm::dvec2 p = pt();
@@ -268,14 +277,14 @@ SvgPath parseSvgPath(std::string_view d) {
       }
       case 'H': case 'V': {
         const double v = sc.number(cmd);
-        const glm::dvec2 p = C == 'H' ? glm::dvec2(v + (rel ? cur.x : 0.0), cur.y)
-                                      : glm::dvec2(cur.x, v + (rel ? cur.y : 0.0));
+        const glm::dvec2 p = finite(C == 'H' ? glm::dvec2(v + (rel ? cur.x : 0.0), cur.y)
+                                             : glm::dvec2(cur.x, v + (rel ? cur.y : 0.0)));
         out.segment(SvgSegment::Line, {cur, p});
         cur = p;
         break;
       }
       case 'Q': case 'T': {
-        const glm::dvec2 q1 = C == 'Q' ? pt() : (prevCmd == 'Q' || prevCmd == 'T') ? 2.0 * cur - prevCtrl : cur;
+        const glm::dvec2 q1 = C == 'Q' ? pt() : (prevCmd == 'Q' || prevCmd == 'T') ? finite(2.0 * cur - prevCtrl) : cur;
         const glm::dvec2 p = pt();
         out.segment(SvgSegment::Quadratic, {cur, q1, p});
         cur = p;
@@ -283,7 +292,7 @@ SvgPath parseSvgPath(std::string_view d) {
         break;
       }
       case 'C': case 'S': {
-        const glm::dvec2 c1 = C == 'C' ? pt() : (prevCmd == 'C' || prevCmd == 'S') ? 2.0 * cur - prevCtrl : cur;
+        const glm::dvec2 c1 = C == 'C' ? pt() : (prevCmd == 'C' || prevCmd == 'S') ? finite(2.0 * cur - prevCtrl) : cur;
         const glm::dvec2 c2 = pt();
         const glm::dvec2 p = pt();
         out.segment(SvgSegment::Cubic, {cur, c1, c2, p});
