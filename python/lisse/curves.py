@@ -673,12 +673,16 @@ class BSpline(_Curve):
         """The B-spline of `degree` through points (n, d): chord-length ("chord"),
         "centripetal" or "uniform" parameters, knots by averaging (Piegl & Tiller 9.8), the
         banded collocation system solved by LAPACK gbsv. The curve passes through point i at
-        parameter params[i]; returns (curve, params)."""
+        parameter params[i]; returns (curve, params). n points take a degree up to n - 1: a
+        higher one is lowered to it with a RuntimeWarning."""
         Q = _points(points, "points", min_rows=2)
         if parametrization not in ("chord", "centripetal", "uniform"):
             raise ValueError("parametrization: expected 'chord', 'centripetal' or 'uniform'")
-        P, knots, p, u = _k.interpolate(Q, degree=_count(degree, "degree"),
-                                        parametrization=parametrization)
+        degree = _count(degree, "degree")
+        if degree > len(Q) - 1:  # (the kernel lowered it without a word)
+            warnings.warn(f"interpolate: {len(Q)} points take a degree of at most {len(Q) - 1}; "
+                          f"using {len(Q) - 1}, not {degree}", RuntimeWarning, stacklevel=2)
+        P, knots, p, u = _k.interpolate(Q, degree=degree, parametrization=parametrization)
         return cls._trusted(P, knots, p), u
 
     @classmethod

@@ -457,3 +457,13 @@ def test_svg_points_that_add_up_past_doubles_are_refused_where_made(d, at, cmd):
     p = svg.parse_path("m 1 2 l 3 4 h 5 v 6")  # relative data as before: (1,2) (4,6) (9,6) (9,12)
     pts = np.vstack([s.control_points[-1:] for sp in p.subpaths for s in sp.segments])
     np.testing.assert_array_equal(pts, [[4, 6], [9, 6], [9, 12]])
+
+
+def test_interpolate_says_when_it_lowers_the_degree():
+    """degree=10 through 5 points silently gave a degree-4 curve; now a RuntimeWarning says so
+    (and the curve still passes through the points)."""
+    Q = np.array([[0.0, 0], [1, 2], [2, 1], [3, 3], [4, 0]])
+    with pytest.warns(RuntimeWarning, match="5 points take a degree of at most 4; using 4, not 10"):
+        c, u = curves.BSpline.interpolate(Q, degree=10)
+    assert c.degree == 4
+    np.testing.assert_allclose(c.evaluate(u), Q, atol=1e-12)
