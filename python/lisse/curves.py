@@ -361,6 +361,7 @@ class Bezier(_Curve):
         if self.is_rational:
             raise ValueError("hodograph: a rational curve's derivative is not a Bézier curve of "
                              "the same kind; use derivative(t, order)")
+        order = _order(order)  # -1 would hand back the curve itself, 1.5 a raw TypeError
         p = self.control_points
         for k in range(order):
             if len(p) == 1:
@@ -533,7 +534,7 @@ def geometric_hermite(p0, d0, p1, d1, lengths=None):
     for name, d in (("d0", d0), ("d1", d1)):
         if not np.linalg.norm(d) > 0:
             raise ValueError(f"{name}: tangent direction must be non-zero")
-    a, b = (np.linalg.norm(p1 - p0),) * 2 if lengths is None else lengths
+    a, b = (np.linalg.norm(p1 - p0),) * 2 if lengths is None else real_vector(lengths, "lengths", (2,))
     return hermite(p0, a * d0 / np.linalg.norm(d0), p1, b * d1 / np.linalg.norm(d1))
 
 
@@ -556,7 +557,9 @@ def hermite_spline(points, tangents):
 def uniform_knots(n_control, degree, clamped=True, domain=(0.0, 1.0)):
     """A knot vector for n_control points: clamped (end knots repeated degree+1 times, uniform
     interior) or uniform unclamped (all knots equally spaced), domain [a, b] in both cases."""
-    a, b = map(float, domain)
+    a, b = real_vector(domain, "domain", (2,))
+    if not (np.isfinite(b - a) and a < b):  # NaN or inverted: knots of no curve
+        raise ValueError(f"domain: expected finite a < b, got ({a}, {b})")
     n_control, degree = _count(n_control, "n_control", 1), _count(degree, "degree")
     check_elements(n_control + degree + 1, "uniform_knots: knots", 8)
     if n_control < degree + 1:
@@ -575,6 +578,11 @@ def knot_vector_kind(knots, degree):
     U = real_vector(knots, "knots")
     p = _count(degree, "degree")
     n = len(U) - p - 1
+    if n < p + 1:  # a degree beyond the knots indexed past them (numpy's IndexError)
+        raise ValueError(f"degree: a degree-{p} knot vector has at least {2 * p + 2} knots, "
+                         f"got {len(U)}")
+    # NaN, decreasing or over-repeated knots were classified too
+    _k.validate_knots(np.ascontiguousarray(U), n_control=n, degree=p, name="knots")
     L = U[n] - U[p]
     tol = KNOT_TOLERANCE * L
     clamped = (np.ptp(U[:p + 1]) <= tol) and (np.ptp(U[n:]) <= tol)
@@ -650,6 +658,7 @@ class BSpline(_Curve):
         onto the end; domain [0, 1]."""
         p = _points(control_points)
         m = len(p)
+        degree = _count(degree, "degree")  # "x" met `degree + 1` as a Python TypeError
         if m < degree + 1:
             raise ValueError(f"control_points: a periodic degree-{degree} curve needs > {degree} points")
         P = np.vstack([p, p[:degree]])
@@ -664,12 +673,16 @@ class BSpline(_Curve):
         """The B-spline of `degree` through points (n, d): chord-length ("chord"),
         "centripetal" or "uniform" parameters, knots by averaging (Piegl & Tiller 9.8), the
         banded collocation system solved by LAPACK gbsv. The curve passes through point i at
-        parameter params[i]; returns (curve, params)."""
+        parameter params[i]; returns (curve, params). n points take a degree up to n - 1: a
+        higher one is lowered to it with a RuntimeWarning."""
         Q = _points(points, "points", min_rows=2)
         if parametrization not in ("chord", "centripetal", "uniform"):
             raise ValueError("parametrization: expected 'chord', 'centripetal' or 'uniform'")
-        P, knots, p, u = _k.interpolate(Q, degree=_count(degree, "degree"),
-                                        parametrization=parametrization)
+        degree = _count(degree, "degree")
+        if degree > len(Q) - 1:  # (the kernel lowered it without a word)
+            warnings.warn(f"interpolate: {len(Q)} points take a degree of at most {len(Q) - 1}; "
+                          f"using {len(Q) - 1}, not {degree}", RuntimeWarning, stacklevel=2)
+        P, knots, p, u = _k.interpolate(Q, degree=degree, parametrization=parametrization)
         return cls._trusted(P, knots, p), u
 
     @classmethod
@@ -713,7 +726,8 @@ class BSpline(_Curve):
         """Boehm's algorithm: the same curve with knot u (domain[0] <= u < domain[1]) inserted
         `times` times; the multiplicity may not exceed the degree."""
         P, w, U = _k.insert_knot(self.control_points, self.weights, self.knots,
-                                 degree=self.degree, u=float(u), times=_count(times, "times"))
+                                 degree=self.degree, u=real_number(u, "u"),
+                                 times=_count(times, "times"))
         return BSpline._trusted(P, U, self.degree, w)
 
     def refine(self, new_knots):
@@ -762,7 +776,7 @@ def sample_adaptive(f, domain, tolerance, seed=0, initial=4, max_depth=30, probe
     if probe.ndim not in (1, 2) or len(probe) != 2:
         raise ValueError(f"f: expected an (N, d) array for N parameters, got shape {probe.shape}")
     dim = 1 if probe.ndim == 1 else probe.shape[1]
-    seed = int(seed) % 2 ** 64
+    seed = _count(seed, "seed", None) % 2 ** 64  # any integer; NaN or "x" named as `seed`
     # Warned before the work, which may end in a bound's error; the core applies the floor.
     floor = MIN_RELATIVE_TOLERANCE * float(np.abs(probe).max(initial=0.0))
     _warn_clamped(tol, floor, "sample_adaptive")
@@ -798,6 +812,9 @@ class Intersections(tuple):
     s = property(lambda self: self[0])
     t = property(lambda self: self[1])
     points = property(lambda self: self[2])
+
+    def __reduce__(self):  # tuple's own pickled the 3 items without `overlaps`: loads failed
+        return (type(self), (*self, self.overlaps))
 
 
 def _intersections(cls, s, t, points, overlaps):
@@ -853,6 +870,7 @@ def continuity(a, b, tolerance=1e-9):
             raise TypeError(f"{name}: expected a lisse.curves Bezier or BSpline, "
                             f"got {type(c).__name__}")
     ta, tb = a.domain[1], b.domain[0]
+    tolerance = real_number(tolerance, "tolerance")
 
     def same(x, y):
         return np.linalg.norm(x - y) <= tolerance * max(np.linalg.norm(x), np.linalg.norm(y), 1.0)

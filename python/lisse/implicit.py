@@ -27,7 +27,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import as_array, real_array, shown
+from ._validate import as_array, count_argument, real_array, shown
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -266,6 +266,11 @@ def _box(box, dims):
     for a in range(dims):
         if not b[2 * a] < b[2 * a + 1]:
             raise ValueError(f"box: axis {a} has min {b[2 * a]} >= max {b[2 * a + 1]}")
+        # a width beyond doubles makes every grid point NaN: surface() over [-1e308, 1e308]
+        # returned an empty mesh for a sphere inside
+        if not math.isfinite(float(b[2 * a + 1]) - float(b[2 * a])):
+            raise ValueError(f"box: the width of axis {a}, {b[2 * a + 1]} - ({b[2 * a]}), "
+                             f"overflows a double")
     return np.ascontiguousarray(b)
 
 
@@ -791,7 +796,8 @@ def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
 
 def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int = 200) -> float:
     """A root of a one-variable f in [a, b] with f(a), f(b) of opposite signs, by bisection
-    until the bracket is shorter than tolerance (or a zero is hit)."""
+    until the bracket is shorter than tolerance (or a zero is hit); ValueError when f is NaN
+    inside the bracket or max_iterations halvings do not get there."""
     if isinstance(f, str):
         f = Function(f, "x")
     g = (lambda t: float(f(np.array([[t]]))[0])) if isinstance(f, Function) else f
@@ -800,6 +806,7 @@ def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int 
             raise ValueError(f"{name}: expected a finite number, got {shown(v)}")
     if not a < b:
         raise ValueError(f"a, b: expected a < b, got {a} >= {b}")
+    max_iterations = count_argument(max_iterations, "max_iterations")
     fa, fb = g(a), g(b)
     if fa == 0:
         return a
@@ -810,15 +817,20 @@ def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int 
     for _ in range(max_iterations):
         m = 0.5 * (a + b)
         if b - a <= tolerance or m in (a, b):
-            break
+            return m
         fm = g(m)
         if fm == 0:
             return m
+        if math.isnan(fm):  # neither side: the bracket would follow a meaningless sign
+            raise ValueError(f"f: NaN at x = {m!r} inside the bracket [{a!r}, {b!r}]")
         if (fm < 0) == (fa < 0):
             a, fa = m, fm
         else:
             b = m
-    return 0.5 * (a + b)
+    # not a root: [-1e308, 1e308] needs about 1100 halvings, and the midpoint after 200 was
+    # returned as the root of x - 0.3 (6.2e247)
+    raise ValueError(f"bisect: the bracket [{a!r}, {b!r}] is still wider than tolerance "
+                     f"{tolerance!r} after max_iterations = {max_iterations} halvings")
 
 
 # ---- command line -----------------------------------------------------------------------------
@@ -831,8 +843,10 @@ def add_implicit_parser(sub):
     s.add_argument("expression")
     s.add_argument("--box", nargs="+", type=float, required=True, metavar="V")
     s.add_argument("--method", default=None)
-    s.add_argument("--depth", type=int, default=8, help="curve: 2^depth cells per axis")
-    s.add_argument("--resolution", type=int, default=64, help="surface: cells per axis")
+    s.add_argument("--depth", type=int, default=None,
+                   help="curve: 2^depth cells per axis (default 8)")
+    s.add_argument("--resolution", type=int, default=None,
+                   help="surface: cells per axis (default 64)")
     s.add_argument("--locate", default="linear", choices=LOCATE)
     s.add_argument("--oracle", default="interval", choices=ORACLES,
                    help="range oracle of the methods that prune")
@@ -844,9 +858,20 @@ def add_implicit_parser(sub):
 def _run_cli(args) -> int:
     from . import _lisse as L
 
+    # The option of the other kind and the output's extension are refused before the work:
+    # --depth 3 on a surface was ignored (64 cells per axis), and `-o c.ply` for a curve
+    # failed only after the curve was traced.
+    kind, own, other = (("curve", "--depth", "resolution") if len(args.box) == 4 else
+                        ("surface", "--resolution", "depth"))
+    if len(args.box) in (4, 6) and getattr(args, other) is not None:
+        raise ValueError(f"--{other}: applies to a {'surface' if kind == 'curve' else 'curve'} "
+                         f"({10 - len(args.box)} box numbers); a {kind} takes {own}")
     if len(args.box) == 4:
+        if not args.output.endswith((".svg", ".obj")):
+            raise ValueError("output: a curve is written as .svg or .obj")
         r = curve(Function(args.expression, "xy"), args.box, method=args.method or "interval",
-                  depth=args.depth, locate=args.locate, oracle=args.oracle)
+                  depth=8 if args.depth is None else args.depth, locate=args.locate,
+                  oracle=args.oracle)
         if args.output.endswith(".svg"):
             _write_svg(args.output, r, args.box)
         elif args.output.endswith(".obj"):
@@ -855,12 +880,14 @@ def _run_cli(args) -> int:
             write_text_atomically(args.output, "".join(map(
                 "v {!r} {!r} 0\n".format, pts[:, 0].tolist(), pts[:, 1].tolist()))
                 + _records(r, map(str, range(1, len(pts) + 1)), "l ", " ", "\n"))
-        else:
-            raise ValueError("output: a curve is written as .svg or .obj")
         print(f"{len(r.polylines)} polylines ({sum(r.closed)} closed), {r.stats} -> {args.output}")
     elif len(args.box) == 6:
+        if not args.output.lower().endswith((".obj", ".off", ".ply", ".stl")):
+            raise ValueError(f"output: a surface is written as .obj, .off, .ply or .stl, got "
+                             f"{shown(args.output)}")
         m = surface(Function(args.expression, "xyz"), args.box, method=args.method or "uniform",
-                    resolution=args.resolution, oracle=args.oracle)
+                    resolution=64 if args.resolution is None else args.resolution,
+                    oracle=args.oracle)
         L.io.write(args.output, m)
         print(f"{m.n_vertices} vertices, {m.n_faces} triangles -> {args.output}")
     else:

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <utility>
 #include <sstream>
@@ -200,6 +201,17 @@ bool fatLineApart(const Pool& A, size_t x, const Pool& B, size_t y, double slack
 }
 
 /// Parameters (su, tv) in [0, 1]^2 of the closest approach of the chords of x and y.
+/// The parameter (in [0, 1] over piece x) at fraction lam of its chord: lam for a polynomial
+/// piece; for a rational one the degree-1 rational map through its end weights, t = lam w0 /
+/// (lam w0 + (1 - lam) wn). (A middle weight of 1e8 puts the middle of the conic's first half's
+/// chord at t ~ 1e-8, not 1/2: Newton from 1/2 found neither of its crossings with a line.)
+double chordParameter(const Pool& P, size_t x, double lam) {
+  if (!P.rational) return lam;
+  const double w0 = P.points(x)[P.dh - 1], wn = P.points(x)[P.hStride() - 1];
+  const double t = lam * w0 / (lam * w0 + (1 - lam) * wn);
+  return std::isfinite(t) ? std::clamp(t, 0.0, 1.0) : lam;
+}
+
 glm::dvec2 chordSeed(const Pool& A, size_t x, const Pool& B, size_t y) {
   const int d = A.d;
   const double *p0 = A.projected(x), *p1 = p0 + (A.n1 - 1) * d;
@@ -213,7 +225,8 @@ glm::dvec2 chordSeed(const Pool& A, size_t x, const Pool& B, size_t y) {
   glm::dvec2 st(0.5, 0.5);
   if (glm::determinant(M) != 0.0) st = glm::inverse(M) * glm::dvec2(ur, -vr);
   if (!std::isfinite(st.x) || !std::isfinite(st.y)) st = glm::dvec2(0.5, 0.5);
-  return glm::clamp(st, 0.0, 1.0);
+  st = glm::clamp(st, 0.0, 1.0);
+  return glm::dvec2(chordParameter(A, x, st.x), chordParameter(B, y, st.y));
 }
 
 struct Problem {
@@ -376,20 +389,67 @@ struct Problem {
     return out;
   }
 
-  /// Piece ends of each curve that lie on the other, joined where the curves agree between.
+  /// Where B's parameter turns back inside a coincident stretch [s0, s1] of A (its foot
+  /// parameters t0, the five samples', t1): the s of the extreme of t(s), or NaN when t runs
+  /// one way (within merge) or jumps (a closed curve's seam, not a fold).
+  double foldOf(const Curve& A, CurveEvaluator& eA, const Curve& B, CurveEvaluator& eB, double s0,
+                double s1, double t0, double t1, const std::vector<double>& mid) const {
+    const double T[7] = {t0, mid[0], mid[1], mid[2], mid[3], mid[4], t1};
+    const double S[7] = {s0, s0 + 0.125 * (s1 - s0), s0 + 0.3 * (s1 - s0), s0 + 0.5 * (s1 - s0),
+                         s0 + 0.7 * (s1 - s0), s0 + 0.875 * (s1 - s0), s1};
+    int hi = 0, lo = 0;
+    for (int k = 1; k < 7; ++k) {
+      if (std::abs(T[k] - T[k - 1]) > 0.25 * (B.hi() - B.lo())) return NAN;  // a seam
+      if (T[k] > T[hi]) hi = k;
+      if (T[k] < T[lo]) lo = k;
+    }
+    // an interior extreme standing out from both ends by more than merge
+    int k = -1;
+    if (hi > 0 && hi < 6 && T[hi] - std::max(t0, t1) > merge) k = hi;
+    else if (lo > 0 && lo < 6 && std::min(t0, t1) - T[lo] > merge) k = lo;
+    if (k < 0) return NAN;
+    const double sign = k == hi ? 1.0 : -1.0;
+    // golden-section search of sign * t(s) between the samples beside the extreme
+    std::vector<double> P(A.dim);
+    double from = T[k];
+    auto t = [&](double s) {
+      eA.point(s, P.data());
+      from = closestParameterFrom(eB, P.data(), from);
+      return sign * from;
+    };
+    double x0 = S[k - 1], x3 = S[k + 1];
+    const double g = 0.6180339887498949;
+    double x1 = x3 - g * (x3 - x0), x2 = x0 + g * (x3 - x0);
+    double f1 = t(x1), f2 = t(x2);
+    for (int it = 0; it < 80 && x3 - x0 > 1e-15 * (A.hi() - A.lo()); ++it) {
+      if (f1 > f2) {
+        x3 = x2, x2 = x1, f2 = f1;
+        x1 = x3 - g * (x3 - x0), f1 = t(x1);
+      } else {
+        x0 = x1, x1 = x2, f1 = f2;
+        x2 = x0 + g * (x3 - x0), f2 = t(x2);
+      }
+    }
+    return 0.5 * (x0 + x3);
+  }
+
+  /// Foot points from a denser sampling than closest_point's default: a curve folding back
+  /// along itself hides the foot between samples of its other branch at 16 per piece, and
+  /// this runs only when coincidence is suspected.
+  static ClosestPoints densePoints(const Curve& c, const double* q, size_t K) {
+    constexpr int kSamples = 64;
+    return curves::closestPoints(c, q, K, kSamples);
+  }
+
+  /// Piece ends of each curve that lie on the other, joined where the curves agree between:
+  /// along a's parameter, then along b's (a stretch of b folding back along a has no piece
+  /// end at its fold on a's side: a line against 2 t (1 - t) (1, 1) was one point, s = 0.43),
+  /// a stretch found both ways kept once. Sorted by s0.
   std::vector<Overlap> findOverlaps() {
     const int d = a.dim;
     CurveEvaluator ea(a), eb(b);
-    std::vector<double> P(d);
     std::vector<glm::dvec2> cand;
     const std::vector<double> ba = a.breaks(), bb = b.breaks();
-    // Foot points from a denser sampling than closest_point's default: a curve folding back
-    // along itself hides the foot between samples of its other branch at 16 per piece, and
-    // this runs only when coincidence is suspected.
-    constexpr int kSamples = 64;
-    auto closestPoints = [&](const Curve& c, const double* q, size_t K) {
-      return curves::closestPoints(c, q, K, kSamples);
-    };
     std::vector<double> pts;
     auto onOther = [&](CurveEvaluator& e, const std::vector<double>& br, const Curve& other,
                        const Pool& P, size_t pieces, bool aFirst) {
@@ -399,39 +459,72 @@ struct Problem {
       if (near.empty()) return;
       std::vector<double> q(near.size() * d);
       for (size_t n = 0; n < near.size(); ++n) std::copy_n(&pts[near[n] * d], d, &q[n * d]);
-      const ClosestPoints on = closestPoints(other, q.data(), near.size());
+      const ClosestPoints on = densePoints(other, q.data(), near.size());
       for (size_t n = 0; n < near.size(); ++n)
         if (on.distance[n] <= keep)
           cand.push_back(aFirst ? glm::dvec2(br[near[n]], on.t[n]) : glm::dvec2(on.t[n], br[near[n]]));
     };
     onOther(ea, ba, b, pb, piecesB, true);
     onOther(eb, bb, a, pa, piecesA, false);
+    std::vector<Overlap> out = stretches(a, ea, b, eb, cand);
+    for (glm::dvec2& c : cand) std::swap(c.x, c.y);
+    for (const Overlap& o : stretches(b, eb, a, ea, cand)) {  // (s on b, t on a): turned over
+      const Overlap w = o.t0 <= o.t1 ? Overlap{o.t0, o.t1, o.s0, o.s1} : Overlap{o.t1, o.t0, o.s1, o.s0};
+      if (std::none_of(out.begin(), out.end(), [&](const Overlap& k) {
+            return k.contains(w.s0, w.s1, std::min(w.t0, w.t1), std::max(w.t0, w.t1), merge);
+          }))
+        out.push_back(w);
+    }
+    std::sort(out.begin(), out.end(), [](const Overlap& x, const Overlap& y) { return x.s0 < y.s0; });
+    return out;
+  }
+
+  /// The coincident stretches of A along B between consecutive candidates (s on A, t on B),
+  /// split where B's parameter turns back.
+  std::vector<Overlap> stretches(const Curve& A, CurveEvaluator& eA, const Curve& B,
+                                 CurveEvaluator& eB, std::vector<glm::dvec2> cand) const {
+    const int d = A.dim;
+    std::vector<double> P(d), pts;
     std::sort(cand.begin(), cand.end(), [](glm::dvec2 p, glm::dvec2 q) { return p.x < q.x; });
     std::vector<Overlap> out;
     const double fractions[] = {0.125, 0.3, 0.5, 0.7, 0.875};
+    constexpr int kMaxFolds = 1024;  // a bound on the splits (each costs a few closest points)
+    int folds = 0;
     for (size_t i = 0; i + 1 < cand.size(); ++i) {
       const double s0 = cand[i].x, s1 = cand[i + 1].x;
-      if (!(s1 - s0 > merge * (a.hi() - a.lo()) * 1e-3)) continue;
+      if (!(s1 - s0 > merge * (A.hi() - A.lo()) * 1e-3)) continue;
       pts.resize(5 * static_cast<size_t>(d));
-      for (int k = 0; k < 5; ++k) ea.point(s0 + fractions[k] * (s1 - s0), &pts[k * d]);
-      const ClosestPoints mid = closestPoints(b, pts.data(), 5);
+      for (int k = 0; k < 5; ++k) eA.point(s0 + fractions[k] * (s1 - s0), &pts[k * d]);
+      const ClosestPoints mid = densePoints(B, pts.data(), 5);
       if (*std::max_element(mid.distance.begin(), mid.distance.end()) > keep) continue;
-      // The ends' parameters on b: Newton from the nearest sample's foot, which follows the
+      // The ends' parameters on B: Newton from the nearest sample's foot, which follows the
       // stretch (at a closed curve's seam, the side it continues); where Newton cannot get
       // there (a far seed on a curve bending hard: steps of 1e-3 of the domain), the
-      // candidate's own foot point, which lies on b within keep by construction.
+      // candidate's own foot point, which lies on B within keep by construction.
       auto endOnB = [&](double s, double from, double candidate) {
-        ea.point(s, P.data());
-        const double t = closestParameterFrom(eb, P.data(), from);
+        eA.point(s, P.data());
+        const double t = closestParameterFrom(eB, P.data(), from);
         std::vector<double> Q(d);
-        eb.point(t, Q.data());
+        eB.point(t, Q.data());
         double e2 = 0.0;
         for (int k = 0; k < d; ++k) e2 += (P[k] - Q[k]) * (P[k] - Q[k]);
         return std::sqrt(e2) <= keep ? t : candidate;
       };
       const double t0 = endOnB(s0, mid.t[0], cand[i].y);
       const double t1 = endOnB(s1, mid.t[4], cand[i + 1].y);
-      if (!out.empty() && std::abs(out.back().s1 - s0) <= 1e-9 * (a.hi() - a.lo()) &&
+      // A stretch of A that runs along B and back (a folding onto a line: 2 s (1 - s) (1, 1)
+      // against t (1, 1)) was one overlap (0, 1, 0, 0), as if all of A lay at B(0). Where B's
+      // parameter turns inside the stretch, it is split there, both halves checked again.
+      const double turn = foldOf(A, eA, B, eB, s0, s1, t0, t1, mid.t);
+      if (turn > s0 && turn < s1 && folds < kMaxFolds) {
+        ++folds;
+        eA.point(turn, P.data());
+        cand.insert(cand.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                    glm::dvec2(turn, closestParameterFrom(eB, P.data(), mid.t[2])));
+        --i;  // (unsigned: wraps to the same i after ++i)
+        continue;
+      }
+      if (!out.empty() && std::abs(out.back().s1 - s0) <= 1e-9 * (A.hi() - A.lo()) &&
           std::abs(out.back().t1 - t0) <= merge &&
           (out.back().t1 - out.back().t0) * (t1 - t0) > 0) {
         out.back().s1 = s1;
@@ -475,19 +568,35 @@ struct Problem {
           const double r = A[k] - B[k], da = A[d + k], db = -B[d + k];
           g11 += da * da, g12 += da * db, g22 += db * db, r1 += da * r, r2 += db * r;
         }
-        const double lam = 1e-14 * (g11 + g22) + 1e-300;
-        const glm::dmat2 G(g11 + lam, g12, g12, g22 + lam);
+        // Marquardt's scaling, each diagonal by its own size: one term 1e-14 (g11 + g22) held
+        // the slow curve's step to 4 / 104 of its way beside a curve 1e8 times faster
+        const glm::dmat2 G(g11 * (1 + 1e-14) + 1e-300, g12, g12, g22 * (1 + 1e-14) + 1e-300);
         const glm::dvec2 step = glm::inverse(G) * glm::dvec2(r1, r2);
         if (!std::isfinite(step.x) || !std::isfinite(step.y)) break;
         s = std::clamp(s - step.x, a.lo(), a.hi());
         t = std::clamp(t - step.y, b.lo(), b.hi());
-        if (std::abs(step.x) + std::abs(step.y) <= 1e-15 * (a.hi() - a.lo() + b.hi() - b.lo())) break;
+        // converged when the steps are below the domains' resolution, or below the parameters'
+        // own (a crossing at s = 5e-51 stopped after one step at 2.5e-51)
+        const double eps = std::numeric_limits<double>::epsilon();
+        if (std::abs(step.x) + std::abs(step.y) <= 1e-15 * (a.hi() - a.lo() + b.hi() - b.lo()) &&
+            std::abs(step.x) <= eps * std::abs(s) + 1e-300 &&
+            std::abs(step.y) <= eps * std::abs(t) + 1e-300)
+          break;
       }
-      ea.point(s, A.data());
-      eb.point(t, B.data());
-      double err = 0.0;
-      for (int k = 0; k < d; ++k) err += (A[k] - B[k]) * (A[k] - B[k]);
-      if (!(std::sqrt(err) <= keep)) continue;
+      ea.derivatives(s, 1, A.data());
+      eb.derivatives(t, 1, B.data());
+      double err = 0.0, va = 0.0, vb = 0.0;
+      for (int k = 0; k < d; ++k) {
+        err += (A[k] - B[k]) * (A[k] - B[k]);
+        va += A[d + k] * A[d + k], vb += B[d + k] * B[d + k];
+      }
+      // One ulp of a parameter moves its point by the speed times that ulp: where a curve runs
+      // fast (a rational middle weight of 3e7 against ends of 1), no s reaches keep, and one of
+      // its two crossings with a line was dropped. The residual is held to keep plus that reach.
+      const double ulps = 4 * std::numeric_limits<double>::epsilon();
+      double reach = ulps * (std::sqrt(va) * std::abs(s) + std::sqrt(vb) * std::abs(t));
+      if (!std::isfinite(reach)) reach = 0.0;  // a speed beyond doubles vouches for nothing
+      if (!(std::sqrt(err) <= keep + reach)) continue;
       if (std::any_of(overlaps.begin(), overlaps.end(),
                       [&](const Overlap& o) { return o.contains(s, s, t, t, merge); }))
         continue;
