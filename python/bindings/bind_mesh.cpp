@@ -256,10 +256,8 @@ void bindMesh(nb::module_& root) {
       "vertices"_a.none(), "values"_a.none(), "Sets corner sharpness: vertices (K,), values (K,) or one number.");
   cls.def_prop_rw(
       "holes",
-      [](const Mesh& self) {
-        std::vector<bool> h(self.holes().begin(), self.holes().end());
-        auto np = nb::module_::import_("numpy");
-        return np.attr("array")(nb::cast(h), "dtype"_a = "bool");
+      [](const Mesh& self) {  // a copy, viewed as bool (the values are 0 or 1)
+        return owned(std::vector<uint8_t>(self.holes()), {n(self.numFaces())}).attr("view")("bool");
       },
       [](Mesh& self, nb::handle value) {
         self.setAllHoles(nb::cast<std::vector<uint8_t>>(
