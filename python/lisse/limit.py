@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _lisse
+from ._geometry import unit_normals
 from ._progress import reporter
 from ._validate import as_array, option_word, real_array, shown
 from .memory import check_memory
@@ -33,7 +34,7 @@ class LimitPoints:
 
     @property
     def normals(self) -> np.ndarray:
-        return _unit(np.cross(self.du, self.dv))
+        return unit_normals(self.du, self.dv)
 
 
 @dataclass
@@ -50,7 +51,7 @@ class SurfacePoints:
     def normals(self) -> np.ndarray:
         if self.du is None:
             raise ValueError("normals: evaluate with derivatives=1 or 2")
-        return _unit(np.cross(self.du, self.dv))
+        return unit_normals(self.du, self.dv)
 
 
 def _limit_scheme(mesh, scheme):
@@ -68,11 +69,6 @@ def _limit_scheme(mesh, scheme):
     accepted = ", ".join(repr(s) for s in OPENSUBDIV_SCHEMES)
     raise ValueError(f"scheme: SubdivisionSurface has the limit surface of {accepted}, not "
                      f"{shown(word)}{own}{hint}")
-
-
-def _unit(v):
-    n = np.linalg.norm(v, axis=1, keepdims=True)
-    return np.divide(v, n, out=np.zeros_like(v), where=n > 0)
 
 
 class SubdivisionSurface:

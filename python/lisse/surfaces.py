@@ -24,6 +24,7 @@ import warnings
 import numpy as np
 
 from . import _lisse
+from ._geometry import unit_normals
 from ._pickling import ByConstructorArguments
 from ._validate import check_elements, mesh_argument, real_array, real_number, real_vector, shown
 from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _params, _points,
@@ -93,10 +94,7 @@ class _Surface:
 
     def normal(self, u, v):
         """Unit normals Su x Sv (3-D surfaces) -> (N, 3); zero where the surface is singular."""
-        a, b = self.derivative(u, v, 1, 0), self.derivative(u, v, 0, 1)
-        n = np.cross(a, b)
-        ln = np.linalg.norm(n, axis=-1, keepdims=True)
-        return np.where(ln > 0, n / np.where(ln > 0, ln, 1), 0.0)
+        return unit_normals(self.derivative(u, v, 1, 0), self.derivative(u, v, 0, 1))
 
 
 # ------------------------------------------------------------------------- B-spline surfaces

@@ -22,6 +22,7 @@
 #include "masks.hpp"
 #include "regular_patches.hpp"
 #include "triangle_bvh.hpp"
+#include "unit_frame.hpp"
 
 namespace lisse::limit {
 namespace {
@@ -895,23 +896,18 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
       if (!std::isfinite(points[3 * i + k]))
         throw std::invalid_argument("points: row " + std::to_string(i) +
                                     " is not finite (NaN or infinite coordinate)");
-  // Cage and queries far from unit size are searched scaled by a power of two (exact, and the
-  // limit surface scales with its cage): a cube of side 1e100 queried at its centre crashed
+  // Cage and queries far from unit size are searched scaled by a power of two (unit_frame.hpp:
+  // the limit surface scales with its cage): a cube of side 1e100 queried at its centre crashed
   // (SIGSEGV: squared sizes beyond doubles in the search), one of side 1e-300 answered
   // distance 0 (squares below the denormals).
-  double reach = 0.0;
-  for (double x : cage.points()) reach = std::max(reach, std::abs(x));
-  for (int64_t i = 0; i < 3 * n; ++i) reach = std::max(reach, std::abs(points[i]));
-  if (!(reach > 0x1p-64 && reach < 0x1p64) && reach > 0) {
-    const int e = std::ilogb(reach);
-    std::vector<double> p = cage.points(), q(points, points + 3 * n);
-    for (double& x : p) x = std::ldexp(x, -e);
-    for (double& x : q) x = std::ldexp(x, -e);
-    Mesh scaled(cage);
-    scaled.setPoints(std::move(p));
-    ClosestPoints out = closestPointsInFrame(scaled, options, q.data(), n, settings);
-    for (double& x : out.positions) x = std::ldexp(x, e);
-    for (double& x : out.distances) x = std::ldexp(x, e);
+  const double reach = std::max(core::largestMagnitude(cage.points().data(), cage.points().size()),
+                                core::largestMagnitude(points, 3 * static_cast<size_t>(n)));
+  if (const int e = core::frameExponent(reach, core::kLimitWindow)) {
+    std::vector<double> q(points, points + 3 * n);
+    core::scaleByPowerOfTwo(q, -e);
+    ClosestPoints out = closestPointsInFrame(core::scaledMesh(cage, e), options, q.data(), n, settings);
+    core::scaleByPowerOfTwo(out.positions, e);
+    core::scaleByPowerOfTwo(out.distances, e);
     return out;
   }
   return closestPointsInFrame(cage, options, points, n, settings);

@@ -25,6 +25,7 @@
 #include "lisse/limit/limit.hpp"
 #include "limit/masks.hpp"
 #include "limit/regular_patches.hpp"
+#include "limit/unit_frame.hpp"
 #include "subdiv/interpolate.hpp"
 #include "subdiv/refine.hpp"
 #include "subdiv/rules.hpp"
@@ -1597,7 +1598,9 @@ static Evaluation evaluateOn(const Stage* given, const Mesh& cage, const Options
 
 Evaluation evaluate(const Mesh& cage, const Options& options, const int32_t* faces,
                     const double* uv, int64_t n, int derivatives, int maxDepth) {
-  return evaluateOn(nullptr, cage, options, faces, uv, n, derivatives, maxDepth);
+  return detail::inUnitFrame(cage, [&](const Mesh& c) {
+    return evaluateOn(nullptr, c, options, faces, uv, n, derivatives, maxDepth);
+  });
 }
 
 }  // namespace lisse::limit

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "lisse/limit/limit.hpp"
+#include "limit/unit_frame.hpp"
 #include "limit/masks.hpp"
 #include <tbb/parallel_for.h>
 
@@ -248,9 +249,7 @@ void applyFarMaskOverlap(VertexLimitMask& m, int maxValence) {
   }
 }
 
-}  // namespace
-
-LimitPoints limitPoints(const Mesh& cage, const Options& options, int level) {
+LimitPoints limitPointsInFrame(const Mesh& cage, const Options& options, int level) {
   if (level < 0) throw std::invalid_argument("level: expected >= 0, got " + std::to_string(level));
   subdiv::checkRequest(cage, options, level, 0);
   // Refine full levels with our kernel (not a base level rebuilt from the output mesh): a refined
@@ -296,6 +295,8 @@ LimitPoints limitPoints(const Mesh& cage, const Options& options, int level) {
                     });
   return out;
 }
+
+}  // namespace
 
 int subfaceGrid(int n) {
   int d = static_cast<int>(std::sqrt(static_cast<double>(n)));
@@ -364,6 +365,10 @@ void checkLocations(const Mesh& cage, const Options& options, const int32_t* fac
                                   " is outside the domain of face " + std::to_string(f) + " (" +
                                   std::to_string(size) + " vertices)");
   }
+}
+
+LimitPoints limitPoints(const Mesh& cage, const Options& options, int level) {
+  return detail::inUnitFrame(cage, [&](const Mesh& c) { return limitPointsInFrame(c, options, level); });
 }
 
 }  // namespace lisse::limit

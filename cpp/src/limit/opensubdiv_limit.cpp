@@ -18,6 +18,7 @@
 #include "lisse/core/errors.hpp"
 #include "lisse/limit/limit.hpp"
 #include "backend/opensubdiv_refiner.hpp"
+#include "limit/unit_frame.hpp"
 
 namespace lisse::limit {
 namespace {
@@ -55,9 +56,7 @@ void requireLimitBuffersFit(const Far::TopologyRefiner& refiner, int level) {
   }
 }
 
-}  // namespace
-
-LimitPoints limitPointsOpenSubdiv(const Mesh& cage, const Options& options, int level) {
+LimitPoints limitPointsOpenSubdivInFrame(const Mesh& cage, const Options& options, int level) {
   auto refiner = baseRefiner(cage, options);
   refineUniform(*refiner, level);
   Far::PrimvarRefinerReal<double> primvar(*refiner);
@@ -83,8 +82,6 @@ LimitPoints limitPointsOpenSubdiv(const Mesh& cage, const Options& options, int 
   primvar.Limit(src, p, t1, t2);
   return out;
 }
-
-namespace {
 
 // Bfr builds a face's surface at a vertex of k faces in time growing as k^2 (measured on this
 // 2-core machine under a load of 8-14: a fan of triangles under Catmull-Clark, every face asked,
@@ -349,11 +346,9 @@ class LoopSecondDerivativeSign {
   int deepest_;
 };
 
-}  // namespace
-
-Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const int32_t* faces,
-                              const double* uv, int64_t n, int derivatives, int approxSmooth,
-                              int approxSharp) {
+Evaluation evaluateOpenSubdivInFrame(const Mesh& cage, const Options& options, const int32_t* faces,
+                                     const double* uv, int64_t n, int derivatives, int approxSmooth,
+                                     int approxSharp) {
   if (derivatives < 0 || derivatives > 2)
     throw std::invalid_argument("derivatives: expected 0, 1 or 2, got " + std::to_string(derivatives));
   checkLocations(cage, options, faces, uv, n);
@@ -398,6 +393,8 @@ Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const in
   }
   return out;
 }
+
+}  // namespace
 
 FaceVaryingLevel refineFaceVaryingOpenSubdiv(const Mesh& cage, const Options& options, int level,
                                              const std::vector<double>& values, int width,
@@ -469,6 +466,18 @@ std::vector<double> evaluateFaceVaryingOpenSubdiv(const Mesh& cage, const Option
     surface.Evaluate(uv + 2 * i, patch.data(), width, &out[static_cast<size_t>(i) * width]);
   }
   return out;
+}
+
+LimitPoints limitPointsOpenSubdiv(const Mesh& cage, const Options& options, int level) {
+  return detail::inUnitFrame(cage, [&](const Mesh& c) { return limitPointsOpenSubdivInFrame(c, options, level); });
+}
+
+Evaluation evaluateOpenSubdiv(const Mesh& cage, const Options& options, const int32_t* faces,
+                              const double* uv, int64_t n, int derivatives, int approxSmooth,
+                              int approxSharp) {
+  return detail::inUnitFrame(cage, [&](const Mesh& c) {
+    return evaluateOpenSubdivInFrame(c, options, faces, uv, n, derivatives, approxSmooth, approxSharp);
+  });
 }
 
 }  // namespace lisse::limit

@@ -28,6 +28,7 @@
 #include "core/huge_pages.hpp"
 #include "limit/masks.hpp"
 #include "limit/regular_patches.hpp"
+#include "limit/unit_frame.hpp"
 #include "lisse/subdiv/subdivide.hpp"
 
 namespace lisse::limit {
@@ -1223,10 +1224,8 @@ void findPatches(const Mesh& cage, const subdiv::Options& options, EvaluationBas
   });
 }
 
-}  // namespace
-
-Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const int32_t* rates,
-                        int rate, Backend backend) {
+Tessellation tessellateInFrame(const Mesh& cage, const subdiv::Options& options, const int32_t* rates,
+                               int rate, Backend backend) {
   std::vector<int32_t> first;
   QuadGrids grids;
   TessellationPattern pat;
@@ -1344,6 +1343,13 @@ Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const 
   }
   result.normals = std::move(normals);
   return result;
+}
+
+}  // namespace
+
+Tessellation tessellate(const Mesh& cage, const subdiv::Options& options, const int32_t* rates,
+                        int rate, Backend backend) {
+  return detail::inUnitFrame(cage, [&](const Mesh& c) { return tessellateInFrame(c, options, rates, rate, backend); });
 }
 
 }  // namespace lisse::limit

@@ -13,6 +13,7 @@
 #include "lisse/core/errors.hpp"
 #include "lisse/subdiv/subdivide.hpp"
 #include "backend/opensubdiv_refiner.hpp"
+#include "core/unit_frame.hpp"
 
 namespace lisse::subdiv {
 namespace {
@@ -67,10 +68,15 @@ Mesh subdivideOpenSubdiv(const Mesh& cage, const Options& options, int levels) {
   auto refiner = refine(cage, options, levels);
   Far::PrimvarRefinerReal<double> primvar(*refiner);
 
+  // (as subdivide(): points near the ends of double's range refined scaled by a power of two)
+  const int e = core::meshFrame(cage, core::kRefinementWindow);
+  std::vector<double> cagePoints = cage.points();
+  core::scaleByPowerOfTwo(cagePoints, -e);
   std::vector<double> points = refineRows(
-      cage.points(), 3, levels,
+      cagePoints, 3, levels,
       [&](int l, const Rows& src, Rows& dst) { primvar.Interpolate(l, src, dst); },
       [&](int l) { return refiner->GetLevel(l).GetNumVertices(); });
+  core::scaleByPowerOfTwo(points, e);
 
   const Far::TopologyLevel& last = refiner->GetLevel(levels);
   const int32_t nf = last.GetNumFaces(), ne = last.GetNumEdges(), nv = last.GetNumVertices();

@@ -11,6 +11,7 @@
 #include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
 #include "lisse/core/progress.hpp"
+#include "core/unit_frame.hpp"
 #include "subdiv/interpolate.hpp"
 #include "lisse/subdiv/plan.hpp"
 #include "subdiv/refine.hpp"
@@ -116,12 +117,18 @@ Refined refineLevels(Level level, std::vector<double> points, const Options& opt
 
 Mesh subdivide(const Mesh& cage, const Options& options, int levels, int64_t maxBytes) {
   checkRequest(cage, options, levels, maxBytes, Footprint::Output);
-  Level base = buildBaseLevel(cage, options);
   if (levels == 0) return cage;
-  Refined r = refineLevels(std::move(base), cage.points(), options, levels);
-  Mesh out = toMesh(std::move(r.last), std::move(r.points));
-  out.tags() = cage.tags();  // the file's option tags travel with the mesh, as in the backend
-  return out;
+  // (points near the ends of double's range refined scaled by a power of two: the rules' sums
+  // of points near 1e308 overflowed to inf)
+  return core::inFrame(
+      cage, core::kRefinementWindow,
+      [&](const Mesh& c) {
+        Refined r = refineLevels(buildBaseLevel(c, options), c.points(), options, levels);
+        Mesh out = toMesh(std::move(r.last), std::move(r.points));
+        out.tags() = c.tags();  // the file's option tags travel with the mesh, as in the backend
+        return out;
+      },
+      [](Mesh& m, int e) { core::scaleMeshPoints(m, e); });
 }
 
 Mesh subdivide(const Mesh& cage, const Options& options, int levels) {

@@ -52,6 +52,11 @@ struct DefaultInitAllocator : Base<T> {
 };
 using Buffer = std::vector<double, DefaultInitAllocator<double>>;
 
+/// Scale: every evaluation here (and tessellate, closestPoints) treats a cage whose largest
+/// coordinate lies outside [2^-64, 2^64] in a frame scaled by a power of two and multiplies
+/// positions and derivatives back: exact, so the results scale with the cage (squared lengths
+/// and cross products no longer overflow or vanish in the denormals). Values that exceed
+/// double's range after that (a tangent of a cage near 1e308) come back infinite.
 /// Evaluation results: #N by 3 each; derivatives present as asked (else empty).
 struct Evaluation {
   Buffer positions, du, dv, duu, duv, dvv;

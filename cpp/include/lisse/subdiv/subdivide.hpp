@@ -27,7 +27,8 @@ using SparseMatrix = core::SparseMatrix;
 /// Our own kernels: the refined mesh after `levels` levels, carrying the children's edge and
 /// vertex sharpness and holes (so one level twice equals two levels once). Throws
 /// std::invalid_argument for bad options or levels, TopologyError for faces a scheme cannot take
-/// (Loop: non-triangles, naming the face).
+/// (Loop: non-triangles, naming the face). Points beyond about 1e289 (or below 1e-289) are
+/// refined scaled by a power of two, exactly, so sums near double's largest do not overflow.
 Mesh subdivide(const Mesh& cage, const Options& options, int levels);
 /// The same with an explicit memory limit in bytes (0 = lisse::core::memoryLimit()): a request
 /// whose estimate (estimateBytes in plan.hpp) exceeds it is refused up front with
