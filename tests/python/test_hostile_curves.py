@@ -168,3 +168,36 @@ def test_hermite_spline_of_many_points_is_built_at_once():
                                   [p[k], p[k] + m[k] / 3, p[k + 1] - m[k + 1] / 3, p[k + 1]])
     with pytest.raises(ValueError, match="not finite"):
         curves.hermite_spline([[1.5e308, 0], [1, 1]], [[1.5e308, 0], [1, 1]])
+
+
+def _dense_nearest(c, q, lo=0.0, hi=1.0):
+    """The nearest of a dense sampling (uniform, and logarithmic towards both ends, where a
+    rational curve's points thin out): no closest point may be farther."""
+    s = np.r_[np.linspace(0, 1, 100001), np.logspace(-16, -1, 20001), 1 - np.logspace(-16, -1, 20001)]
+    pts = c.evaluate(lo + (hi - lo) * np.clip(s, 0, 1))
+    return np.sqrt(((q[:, None, :] - pts[None]) ** 2).sum(-1)).min(1)
+
+
+@pytest.mark.parametrize("w", [10.0, 100.0, 1e3, 1e4])
+def test_closest_points_on_a_conic_of_large_middle_weight(w):
+    """A conic (0,0), (1,1), (2,0) of middle weight w crowds its points about the apex; with 16
+    samples a piece, uniform in t, half of 200 queries got a local minimum near the apex (w = 100:
+    distance 0.562 where 0.023 is reached near the end)."""
+    c = curves.Bezier(np.array([[0.0, 0], [1, 1], [2, 0]]), weights=[1, w, 1])
+    q = np.random.default_rng(0).random((200, 2)) * [2, 1.2]
+    assert (c.closest_point(q).distance <= _dense_nearest(c, q) + 1e-9).all()
+
+
+def test_closest_points_on_a_rational_spline_of_scattered_weights():
+    rng = np.random.default_rng(3)
+    n = 12
+    c = curves.BSpline(rng.random((n, 2)) * 4, curves.uniform_knots(n, 3), 3,
+                       weights=10.0 ** rng.uniform(-2, 2, n))
+    q = rng.random((300, 2)) * 5 - 0.5
+    assert (c.closest_point(q).distance <= _dense_nearest(c, q) + 1e-9).all()
+
+
+def test_closest_points_warn_where_the_weights_outrun_the_sampling():
+    c = curves.Bezier(np.array([[0.0, 0], [1, 1], [2, 0]]), weights=[1, 1e8, 1])
+    with pytest.warns(UserWarning, match="may be local minima"):
+        c.closest_point(np.array([[1.5, 0.5]]))
