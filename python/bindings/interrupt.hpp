@@ -23,15 +23,18 @@ class InterruptScope {
     previous_ = PyOS_setsig(SIGINT, [](int) { core::requestInterrupt(); });
     installed_ = true;
   }
-  ~InterruptScope() {
+  ~InterruptScope() noexcept(false) {
     if (!installed_) return;
     PyOS_setsig(SIGINT, previous_);
-    // Ctrl-C came after the kernel's last poll (the call completed, nothing was discarded):
-    // hand it to Python as if it had arrived now, so it raises KeyboardInterrupt at the next
-    // bytecode instead of being lost. When Interrupted is unwinding the call it is raised already.
-    if (core::interruptRequested() && std::uncaught_exceptions() == 0) PyErr_SetInterrupt();
+    const bool late = core::interruptRequested() && std::uncaught_exceptions() == 0;
     // The request is handed over: a later call outside any scope must not see it and stop.
     core::clearInterrupt();
+    // Ctrl-C came after the kernel's last poll: the call ends with KeyboardInterrupt (its
+    // result discarded) as if the kernel had polled once more. (Handed to Python instead, by
+    // PyErr_SetInterrupt, it was raised at whatever bytecode ran next, and one raised inside a
+    // finaliser is printed and dropped.) When Interrupted is unwinding the call it is raised
+    // already.
+    if (late) throw core::Interrupted();
   }
   InterruptScope(const InterruptScope&) = delete;
   InterruptScope& operator=(const InterruptScope&) = delete;
