@@ -283,3 +283,23 @@ def test_zero_times_overflow_is_not_claimed_defined():
         overflows = x1 > 709.78
         assert fl[0] == (1 if overflows else 0), (x0, x1)
         assert np.isnan(f([[x1, 0.0]])[0]) == overflows
+
+
+@pytest.mark.parametrize("expr", ["min(x, y, log(x), 0)", "max(y, sqrt(x))", "min(sqrt(-x), y)",
+                                  "max(log(x), sqrt(1 - y))"])
+def test_min_and_max_of_an_undefined_operand_are_undefined(expr):
+    """Where an operand of min / max is undefined (log or sqrt of a negative),
+    the point value is NaN, not the other operand's: the enclosure covers the points where
+    every operand is defined, and min(-2, log(x)) = -2 at x < 0 fell outside it (a fuzz
+    finding: f(-0.001, -2) = -2, enclosure of [-1e-3, 1e-3] x [-2, 2] below -6.9)."""
+    f = I.Function(expr, "xy")
+    rng = np.random.default_rng(11)
+    for x0, x1, y0, y1 in [(-1e-3, 1e-3, -2, 2), (-2, 2, -2, 2), (-1, 3, -0.5, 1.5)]:
+        lo, hi = f.interval([[x0, y0]], [[x1, y1]])
+        p = np.column_stack([rng.uniform(x0, x1, 3000), rng.uniform(y0, y1, 3000)])
+        p[0] = [x0, y0]
+        v = f(p)
+        ok = np.isfinite(v)
+        assert ((v[ok] >= lo[0]) & (v[ok] <= hi[0])).all(), (expr, lo, hi)
+    undefined = [-0.5, 0.5] if "(x)" in expr else [0.5, 0.5]  # log / sqrt of -0.5
+    assert np.isnan(f([undefined]))[0]

@@ -23,10 +23,12 @@ struct Add { double operator()(double x, double y) const { return x + y; } };
 struct Sub { double operator()(double x, double y) const { return x - y; } };
 struct Mul { double operator()(double x, double y) const { return x * y; } };
 struct Div { double operator()(double x, double y) const { return x / y; } };
-// (the forms of minpd / maxpd: the second operand unless the first is strictly smaller / larger,
-// so a NaN first operand or a tie of zeros returns the first)
-struct Min { double operator()(double x, double y) const { return y < x ? y : x; } };
-struct Max { double operator()(double x, double y) const { return y > x ? y : x; } };
+// (the first operand unless the second is strictly smaller / larger, so a tie of zeros returns
+// the first; a NaN operand, an undefined value such as log(-1), returns NaN either side: dropped,
+// min(-2, log(x)) at x < 0 was -2, outside the interval enclosure, which covers only the points
+// where every operand is defined)
+struct Min { double operator()(double x, double y) const { return y < x || y != y ? y : x; } };
+struct Max { double operator()(double x, double y) const { return y > x || y != y ? y : x; } };
 struct Pow { double operator()(double x, double y) const { return std::pow(x, y); } };
 struct Neg { double operator()(double x, double) const { return -x; } };
 struct Square { double operator()(double x, double) const { return x * x; } };
