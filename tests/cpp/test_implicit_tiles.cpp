@@ -27,7 +27,8 @@ bool sameBits(double a, double b) {
 }
 
 // The definition of each operation in round-to-nearest doubles (tape.hpp): min / max return the
-// second operand only when it is strictly smaller / larger; a ^ n for an integer n >= 2 by
+// second operand only when it is strictly smaller / larger or NaN (an undefined operand makes
+// them undefined); a ^ n for an integer n >= 2 by
 // binary powering (r *= b for each set bit of n, b squared in between), not std::pow.
 double reference(const Tape& t, const double* p) {
   const auto& cl = t.clauses();
@@ -53,8 +54,8 @@ double reference(const Tape& t, const double* p) {
       case Op::Cos: r = std::cos(a); break;
       case Op::Tan: r = std::tan(a); break;
       case Op::Abs: r = std::fabs(a); break;
-      case Op::Min: r = b < a ? b : a; break;
-      case Op::Max: r = b > a ? b : a; break;
+      case Op::Min: r = b < a || b != b ? b : a; break;
+      case Op::Max: r = b > a || b != b ? b : a; break;
       case Op::PowInt: {
         double base = a;
         r = 1.0;

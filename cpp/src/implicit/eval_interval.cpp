@@ -131,7 +131,7 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
         uint8_t flag = fa[l] | fb[l], choice = 0;
         r[l] = apply<R>(c, a[l], b[l], flag, choice);
         f[l] = flag;
-        if (choices) choices[(base + l) * m + k] = choice;
+        if (choices) choices[(base + l) * m + k] = definedChoice(choice, fa[l], fb[l]);
       }
     }
     const Iv* out = &regs[(m - 1) * kLanes];

@@ -216,6 +216,7 @@ void derivativesImpl(const Tape& tape, const double* lo, const double* hi, size_
           flag = fl[c.a] | fl[c.b];
           uint8_t choice = 0;
           const Iv v = apply<R>(c, regs[c.a].v, regs[c.b].v, flag, choice);
+          choice = definedChoice(choice, fl[c.a], fl[c.b]);
           if (choices) choices[p * m + k] = choice;
           r = ops.select(regs[c.a], regs[c.b], v, choice);
           break;

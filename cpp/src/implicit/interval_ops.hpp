@@ -264,6 +264,13 @@ Iv ivPow(Iv a, Iv b, uint8_t& flag) {
   return {std::min(r.lo, -m), std::max(r.hi, m)};
 }
 
+/// A min / max choice (1: the first operand, 2: the second, throughout the box) kept only when
+/// the operand it drops is defined throughout: where that one is undefined, min / max is too
+/// (point_ops.hpp), and the shortened tape would answer the kept operand there.
+inline uint8_t definedChoice(uint8_t choice, uint8_t flagA, uint8_t flagB) {
+  return (choice == 1 && flagB) || (choice == 2 && flagA) ? 0 : choice;
+}
+
 template <bool R>
 Iv apply(const Clause& c, Iv a, Iv b, uint8_t& flag, uint8_t& choice) {
   switch (c.op) {
