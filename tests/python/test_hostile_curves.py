@@ -9,6 +9,7 @@ import time
 import mpmath
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
 from lisse import curves
 
@@ -175,7 +176,7 @@ def _dense_nearest(c, q, lo=0.0, hi=1.0):
     rational curve's points thin out): no closest point may be farther."""
     s = np.r_[np.linspace(0, 1, 100001), np.logspace(-16, -1, 20001), 1 - np.logspace(-16, -1, 20001)]
     pts = c.evaluate(lo + (hi - lo) * np.clip(s, 0, 1))
-    return np.sqrt(((q[:, None, :] - pts[None]) ** 2).sum(-1)).min(1)
+    return cKDTree(pts).query(q)[0]
 
 
 @pytest.mark.parametrize("w", [10.0, 100.0, 1e3, 1e4])

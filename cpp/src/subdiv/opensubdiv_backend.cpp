@@ -70,10 +70,10 @@ Mesh subdivideOpenSubdiv(const Mesh& cage, const Options& options, int levels) {
 
   // (as subdivide(): points near the ends of double's range refined scaled by a power of two)
   const int e = core::meshFrame(cage, core::kRefinementWindow);
-  std::vector<double> cagePoints = cage.points();
-  core::scaleByPowerOfTwo(cagePoints, -e);
+  std::vector<double> scaled;
+  if (e) scaled = cage.points(), core::scaleByPowerOfTwo(scaled, -e);
   std::vector<double> points = refineRows(
-      cagePoints, 3, levels,
+      e ? scaled : cage.points(), 3, levels,
       [&](int l, const Rows& src, Rows& dst) { primvar.Interpolate(l, src, dst); },
       [&](int l) { return refiner->GetLevel(l).GetNumVertices(); });
   core::scaleByPowerOfTwo(points, e);
