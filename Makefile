@@ -22,7 +22,8 @@ test-python:
 bench: setup
 	cmake -S . -B build/dev -DLISSE_BENCH=ON > /dev/null
 	cmake --build build/dev --target osd_bench osd_tessellate_bench openmesh_bench cgal_bench implicit_phases
-	@for b in benchmarks/bench_*.py; do echo "== $$b"; .venv/bin/python $$b || exit 1; done
+	@failed=""; for b in benchmarks/bench_*.py; do echo "== $$b"; .venv/bin/python $$b || failed="$$failed $$b"; done; \
+	if [ -n "$$failed" ]; then echo "== goals missed or errors in:$$failed"; exit 1; fi
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build of the C++ tests and the fuzz targets, with
 # Debian's clang (installed when missing), in its own folder build/sanitize.

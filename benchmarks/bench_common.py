@@ -10,18 +10,87 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def median_time(fn, runs: int, warmup: bool = False) -> float:
-    """Median seconds of `runs` calls (after one untimed call with warmup); each result is freed
-    before the next call, so freeing is not part of the call being timed."""
+def retain_freed_memory() -> str:
+    """Makes glibc's malloc keep freed memory for the next call instead of handing it back to
+    the kernel (a process-wide setting, for this benchmark process only); returns a line saying
+    what was done, for the report.
+
+    By default glibc trims the top of its heap once more than 2x its mmap threshold (which it
+    adapts up to 32 MB) is free there, and serves blocks above that threshold by mmap. A call
+    whose outputs are larger than that then gets fresh pages from the kernel, which zeroes them
+    on first touch, and whether it does depends on which calls came before. Measured on the
+    256 x 256 creased torus: tessellate(4) took 50-104 ms and evaluate() of the same points
+    38-88 ms (4,300 and 19,600 page faults a call) in one process or another, so their ratio
+    ranged from 0.73 to 1.79 for the same work. With freed memory kept (as jemalloc and tcmalloc
+    do by default) both take no faults and the ratio is the work's: 1.28-1.30 there. The
+    setting is M_TRIM_THRESHOLD 1 GiB and M_MMAP_THRESHOLD 32 MiB (glibc's upper limit; larger
+    blocks are still mapped fresh, for both sides alike)."""
+    import ctypes
+    import ctypes.util
+    name = ctypes.util.find_library("c")
+    try:
+        libc = ctypes.CDLL(name) if name else None
+        mallopt = libc.mallopt if libc is not None else None
+    except (OSError, AttributeError):
+        mallopt = None
+    if mallopt is None:
+        return "allocator: malloc left as it is (no glibc mallopt here)"
+    M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+    ok = mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1 and mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1
+    return ("allocator: glibc malloc keeps freed memory between calls (M_TRIM_THRESHOLD 1 GiB, "
+            "M_MMAP_THRESHOLD 32 MiB), so neither side is timed zeroing fresh pages"
+            if ok else "allocator: mallopt refused; malloc left as it is")
+
+
+def median_time(fn, runs: int, warmup: bool = False, min_sample: float = 0.02) -> float:
+    """Median seconds per call over `runs` samples (after one untimed call with warmup).
+
+    A call shorter than `min_sample` seconds is timed in batches, as timeit's autorange does: a
+    sample is the mean of k back-to-back calls, k chosen so the sample lasts about
+    `min_sample`. A single sub-millisecond call is otherwise at the mercy of a timer tick or a
+    worker thread waking up. Each sample's results are freed after its clock stops, so freeing
+    is not part of the calls being timed."""
     if warmup:
         fn()
+    t = time.perf_counter()
+    out = fn()
+    first = time.perf_counter() - t
+    del out
+    k = 1 if first >= min_sample else max(1, min(1000, int(min_sample / max(first, 1e-7))))
     times = []
     for _ in range(runs):
         t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-        del out
+        outs = [fn() for _ in range(k)]
+        times.append((time.perf_counter() - t) / k)
+        del outs
     return statistics.median(times)
+
+
+def paired_median_times(fa, fb, runs: int, min_sample: float = 0.02) -> tuple[float, float]:
+    """(median seconds per call of fa, of fb) over `runs` samples of each, taken in turn (fa,
+    fb, fa, fb, ...) after one untimed call of each, each sample batched as median_time does.
+
+    For a ratio on a shared machine: this one's virtual CPUs lose time to other guests in spells
+    of seconds (steal time), which two separate series of samples catch unequally (the same
+    tessellate/evaluate ratio measured 1.08 to 1.54 in successive runs that way); samples taken
+    in turn see the same spells. Fair only where neither call leaves the other a better heap
+    than it would find alone: with retain_freed_memory() neither takes page faults either way."""
+    def batch(fn):
+        t = time.perf_counter()
+        out = fn()
+        first = time.perf_counter() - t
+        del out
+        return 1 if first >= min_sample else max(1, min(1000, int(min_sample / max(first, 1e-7))))
+
+    ka, kb = batch(fa), batch(fb)
+    ta, tb = [], []
+    for _ in range(runs):
+        for fn, k, times in ((fa, ka, ta), (fb, kb, tb)):
+            t = time.perf_counter()
+            outs = [fn() for _ in range(k)]
+            times.append((time.perf_counter() - t) / k)
+            del outs
+    return statistics.median(ta), statistics.median(tb)
 
 
 def cpu_seconds(fn, repeat: int = 3) -> float:

@@ -39,7 +39,7 @@ import numpy as np
 from lisse import curves as C
 from lisse import surfaces as S
 
-from bench_common import row
+from bench_common import retain_freed_memory, row
 
 
 def bumpy_sheet(n=24, seed=1):
@@ -114,6 +114,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=5)
     args = ap.parse_args(argv)
+    print(retain_freed_memory())  # (before anything is allocated: see bench_common)
     print("tessellation vs surface.evaluate (same run): (a) of the V parameters it returns, the "
           "issue's goal (unattainable: ratio >= E/V); (b) of the E parameters it evaluates")
     ok = True

@@ -13,6 +13,11 @@ Goals (issue "Native core"):
   - closest_point of 100,000 random points in twice the bounding box of the creased 512-face
     torus <= 1x libigl's point_mesh_squared_distance on the rate-8 tessellation (its tree build
     included). Its exactness is tested in tests/python/test_limit_native.py.
+
+Timed with glibc's malloc told to keep freed memory (bench_common.retain_freed_memory says why:
+by default the ratio depends on which calls came before, 0.73-1.79 for the same work), and
+tessellate and evaluate timed in turn (bench_common.paired_median_times: this machine's steal
+time otherwise moves the ratio by 0.4 from run to run).
 """
 from __future__ import annotations
 
@@ -28,7 +33,7 @@ import numpy as np
 import lisse
 from lisse import shapes
 
-from bench_common import ROOT, cpu_seconds, median_time, row
+from bench_common import ROOT, cpu_seconds, median_time, paired_median_times, retain_freed_memory, row
 sys.path.insert(0, str(ROOT / "benchmarks"))
 from bench_subdiv import anchor  # noqa: E402
 sys.path.insert(0, str(ROOT / "tests" / "python"))
@@ -52,6 +57,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     build = Path(args.build_dir)
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}")
+    # before anything is allocated: the ratios are the work's, not the heap's history
+    print(retain_freed_memory())
     ratios = {}
     cases = [("torus 32x16", shapes.torus(32, 16), (4, 8, 16)),
              ("torus 256x256 crease 2.5", shapes.torus(256, 256, crease_ring=2.5), (4,))]
@@ -63,8 +70,9 @@ def main(argv=None) -> int:
             for rate in rates:
                 tess, _ = surf.tessellate(rate)
                 faces, uv = same_points(surf, tess)
-                ours = median_time(lambda: surf.tessellate(rate), args.runs, True)
-                ev = median_time(lambda: surf.evaluate(faces, uv, derivatives=1), args.runs, True)
+                ours, ev = paired_median_times(lambda: surf.tessellate(rate),
+                                               lambda: surf.evaluate(faces, uv, derivatives=1),
+                                               args.runs)
                 print(f"{label}, rate {rate}: {tess.n_vertices:,} points, {tess.n_faces:,} quads")
                 ratios[f"tessellate{rate}/evaluate ({label})"] = row(
                     "tessellate vs evaluate(derivatives=1), same count", ours, ev, 1.5)
