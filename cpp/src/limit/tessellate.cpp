@@ -25,6 +25,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/always_inline.hpp"
 #include "core/huge_pages.hpp"
 #include "limit/masks.hpp"
 #include "limit/regular_patches.hpp"
@@ -439,7 +440,7 @@ struct GridEdges {
   Scratch<int64_t> base;  // #F + 1: the face's first edge
   std::vector<int32_t> edgeVerts;
   // The edge of face f (rate r) whose first corner is corner c of cell (i, j).
-  int64_t id(int32_t f, int64_t r, int64_t i, int64_t j, int c) const {
+  LISSE_ALWAYS_INLINE int64_t id(int32_t f, int64_t r, int64_t i, int64_t j, int c) const {
     const int o0 = own[f] & 1, o1 = own[f] >> 1 & 1, o2 = own[f] >> 2 & 1, o3 = own[f] >> 3 & 1;
     const int bottom = j == 0 ? o0 : 0, top = j + 1 < r ? 1 : o2;
     int64_t k = base[f] + j * (2 * r - 1 + o1 + o3) + (j > 0 ? r * o0 : 0) + i * (bottom + 1 + top) +
@@ -450,7 +451,7 @@ struct GridEdges {
     return k;
   }
   // The edge of segment m (from corner k) of face f's side k.
-  int64_t side(int32_t f, int64_t r, int k, int64_t m) const {
+  LISSE_ALWAYS_INLINE int64_t side(int32_t f, int64_t r, int k, int64_t m) const {
     switch (k) {
       case 0: return id(f, r, m, 0, 0);
       case 1: return id(f, r, r - 1, m, 1);
@@ -773,11 +774,12 @@ TessellationPattern buildPattern(const Mesh& cage, const subdiv::Options& option
           int32_t* E = firstHere;
           int32_t* ends = G->edgeVerts.data();
           const int own = G->own[f];
-          auto owned = [&](int c, int64_t id) {  // corner c of the cell at V is its side's first
+          // (both inlined: out of line, a call per border cell was a third of this loop's work)
+          auto owned = [&](int c, int64_t id) LISSE_INLINE_LAMBDA {  // corner c of the cell at V is its side's first
             ends[2 * id] = V[c], ends[2 * id + 1] = V[(c + 1) & 3];
             E[c] = static_cast<int32_t>(id);
           };
-          auto border = [&](int k, int m, int c) {
+          auto border = [&](int k, int m, int c) LISSE_INLINE_LAMBDA {
             if (own >> k & 1) return owned(c, G->side(f, r, k, m));
             const Across& A = across[k];
             E[c] = static_cast<int32_t>(G->side(A.face, r, A.side, A.reversed ? r - 1 - m : m));
@@ -961,8 +963,10 @@ Evaluation evaluateWith(Backend backend, const Mesh& cage, const subdiv::Options
 
 namespace {
 
-// The bicubic B-spline basis and its derivative at t (as limit::evaluate has them).
-void basis(double t, double* b, double* d) {
+// The bicubic B-spline basis and its derivative at t (as limit::evaluate has them). This and the
+// patch's kernels below are forced inline: GCC kept them out of line, a call per point (a
+// seventh of the points' instructions went to calls and spills).
+LISSE_ALWAYS_INLINE void basis(double t, double* b, double* d) {
   const double s = 1 - t, t2 = t * t, t3 = t2 * t;
   b[0] = s * s * s / 6, b[1] = (3 * t3 - 6 * t2 + 4) / 6, b[2] = (-3 * t3 + 3 * t2 + 3 * t + 1) / 6,
   b[3] = t3 / 6;
@@ -975,14 +979,14 @@ struct Patch {
   std::array<glm::dvec3, 16> G;  // (a copy: the outputs written through double* cannot alias it)
   explicit Patch(const std::array<glm::dvec3, 16>& g) : G(g) {}
   // The v basis b and its derivative d applied down each column.
-  void columns(const double* b, const double* d, glm::dvec3* C, glm::dvec3* E) const {
+  LISSE_ALWAYS_INLINE void columns(const double* b, const double* d, glm::dvec3* C, glm::dvec3* E) const {
     for (int c = 0; c < 4; ++c) {
       C[c] = b[0] * G[c] + b[1] * G[4 + c] + b[2] * G[8 + c] + b[3] * G[12 + c];
       E[c] = d[0] * G[c] + d[1] * G[4 + c] + d[2] * G[8 + c] + d[3] * G[12 + c];
     }
   }
   // The position and du x dv from the columns and the u basis.
-  static void point(const glm::dvec3* C, const glm::dvec3* E, const double* b, const double* d,
+  LISSE_ALWAYS_INLINE static void point(const glm::dvec3* C, const glm::dvec3* E, const double* b, const double* d,
                     double* position, double* cross) {
     const glm::dvec3 p = b[0] * C[0] + b[1] * C[1] + b[2] * C[2] + b[3] * C[3];
     const glm::dvec3 pu = d[0] * C[0] + d[1] * C[1] + d[2] * C[2] + d[3] * C[3];
@@ -991,7 +995,7 @@ struct Patch {
     for (int k = 0; k < 3; ++k) position[k] = p[k], cross[k] = n[k];
   }
   // The u basis b and its derivative d applied along each row (the transpose of columns()).
-  void rows(const double* b, const double* d, glm::dvec3* R, glm::dvec3* F) const {
+  LISSE_ALWAYS_INLINE void rows(const double* b, const double* d, glm::dvec3* R, glm::dvec3* F) const {
     for (int c = 0; c < 4; ++c) {
       const glm::dvec3* g = &G[4 * c];
       R[c] = b[0] * g[0] + b[1] * g[1] + b[2] * g[2] + b[3] * g[3];
@@ -999,7 +1003,7 @@ struct Patch {
     }
   }
   // The position and du x dv from the rows and the v basis.
-  static void pointFromRows(const glm::dvec3* R, const glm::dvec3* F, const double* b, const double* d,
+  LISSE_ALWAYS_INLINE static void pointFromRows(const glm::dvec3* R, const glm::dvec3* F, const double* b, const double* d,
                             double* position, double* cross) {
     const glm::dvec3 p = b[0] * R[0] + b[1] * R[1] + b[2] * R[2] + b[3] * R[3];
     const glm::dvec3 pu = b[0] * F[0] + b[1] * F[1] + b[2] * F[2] + b[3] * F[3];
