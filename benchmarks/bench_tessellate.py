@@ -80,6 +80,12 @@ def main(argv=None) -> int:
                 # still tells, where wall time also counts the other jobs' turns
                 row("  in CPU time (context)", cpu_seconds(lambda: surf.tessellate(rate), args.runs),
                     cpu_seconds(lambda: surf.evaluate(faces, uv, derivatives=1), args.runs))
+                # each series on its own, as before the calls took turns: the steal time of a
+                # shared machine falls on the two unequally, and a tessellation no longer follows
+                # an evaluation's frees (its scratch memory then takes some page faults again)
+                row("  each timed on its own (context)",
+                    median_time(lambda: surf.tessellate(rate), args.runs, True),
+                    median_time(lambda: surf.evaluate(faces, uv, derivatives=1), args.runs, True))
                 ev0 = median_time(lambda: surf.evaluate(faces, uv), args.runs)
                 row("tessellate vs evaluate(derivatives=0) (context)", ours, ev0)
                 osd = anchor(build, "osd_tessellate_bench",
