@@ -183,8 +183,10 @@ void bindCurveGeometry(nb::module_& m) {
             nb::gil_scoped_release g;
             r = curves::closestPoints(curve, q.data(), q.shape(0), samples, seeds, iterations);
           }
+          nb::list uncertified;  // (usually empty: the queries whose certification hit its bounds)
+          for (const size_t k : r.uncertified) uncertified.append(k);
           return nb::make_tuple(array1(std::move(r.t)), array2(std::move(r.point), curve.dim),
-                                array1(std::move(r.distance)), array1(std::move(r.residual)));
+                                array1(std::move(r.distance)), array1(std::move(r.residual)), uncertified);
         },
         LISSE_CURVE_ARGS, "points"_a, "samples_per_piece"_a = 16, "seeds"_a = 3, "iterations"_a = 30);
   m.def("polyline_distance",

@@ -216,25 +216,6 @@ def bernstein_basis(n, t):
 
 # ------------------------------------------------------------------------------ the curve base
 
-def _rational_samples(w, degree, n_control, samples):
-    """closest_point's samples per piece for weights w (see there): with a piece's weights
-    (degree + 1 consecutive ones) in ratio r, a uniform sampling in t leaves gaps about r^(1/2)
-    times wider where the weights are small (measured: a conic of middle weight 100 needs 64
-    samples, one of 10^4 needs 256, where 16 missed the nearest point for half the queries)."""
-    w = np.asarray(w, dtype=float)
-    windows = np.lib.stride_tricks.sliding_window_view(w, min(degree + 1, len(w)))
-    ratio = float((windows.max(axis=1) / windows.min(axis=1)).max())
-    factor = 1 << max(0, int(np.ceil(np.log2(max(1.0, np.sqrt(ratio) / 2)))))
-    pieces = max(1, n_control - degree)
-    cap = max(samples, min(1024, (1 << 21) // pieces))
-    if 16 * factor > cap:  # (16: the default density the factor was measured from)
-        warnings.warn(f"closest_point: weights in ratio {ratio:.3g} within a piece want "
-                      f"{16 * factor} samples a piece, more than the {cap} allowed; the "
-                      f"answers may be local minima, not the nearest points", UserWarning,
-                      stacklevel=3)
-    return min(samples * factor, cap)
-
-
 class _Curve:
     """Shared geometry of Bezier and BSpline, computed in C++ (lisse/curves/geometry.hpp) from
     the curve's arrays (`_arrays()`: control points, weights, knots or None, degree)."""
@@ -282,26 +263,46 @@ class _Curve:
 
     # -- closest point ------------------------------------------------------------------------
     def closest_point(self, points, samples_per_piece=16, seeds=3, iterations=30):
-        """Closest points on the curve to query points (K, d): multi-seed (the `seeds` deepest
-        local minima of a dense sampling) then safeguarded Newton on C'(t).(C(t) - P) = 0,
-        clamped to the domain. Returns ClosestPoint(t, point, distance, residual).
+        """Closest points on the curve to query points (K, d), certified: no point of the curve
+        is nearer to a query than the distance returned by more than 1e-12 (size + distance),
+        size being the curve's extent (a power of two at most twice its largest coordinate
+        difference from the first control point). Returns ClosestPoint(t, point, distance,
+        residual).
 
-        The sampling is uniform in t, so a rational piece whose weights differ a lot (its
-        points crowd where the weights are large) is sampled more densely: samples_per_piece
-        times the power of two at or above sqrt(w_max / w_min) / 2 within the piece, up to
-        1,024 a piece and 2^21 in all. Where that bound stops it, the answers may be a local
-        minimum rather than the nearest point, and a UserWarning says so."""
+        A fast path finds the answer first: the `seeds` deepest local minima of a sampling
+        (samples_per_piece + 1 samples per Bézier piece, uniform in t), each refined by
+        safeguarded Newton on C'(t).(C(t) - P) = 0, clamped to the domain. Then branch and
+        bound proves it or finds the nearer point: every stretch of the curve whose control
+        points' box is nearer than the nearest sample (the convex hull property, which holds
+        for positive weights too) is bounded below by the Bernstein coefficients of its squared
+        distance (exact for rational pieces: the numerator's against the denominator's) and
+        dropped when they show it is farther; the others are searched by Newton inside them and
+        halved. The bound is tight where the distance is nearly constant (the centre of a
+        circle), so whatever the weights, tangles or symmetry, the answer is the nearest point
+        (among the points at double parameters: where weights 1e12 apart make the curve jump
+        between neighbouring doubles t, the nearest of those). Weights more than 1e150 apart
+        are refused (ValueError naming `weights`).
+
+        Bounded: at most 2^16 halvings per query and 50 levels below a quarter piece. A query
+        that reaches them (none is known) gets the nearest point found so far, a local minimum
+        that may not be the nearest, and a UserWarning names it."""
         q = _points(points, "points")
         if q.shape[1] != self.dimension:
             raise ValueError(f"points: expected (K, {self.dimension}) for a {self.dimension}-D "
                              f"curve, got {q.shape}")
         P, w, U, p = self._arrays()
-        samples = _count(samples_per_piece, "samples_per_piece", 1)
-        if w is not None:
-            samples = _rational_samples(w, p, len(P), samples)
-        return ClosestPoint(*_k.closest_point(
-            P, w, U, degree=p, points=q, samples_per_piece=samples,
-            seeds=_count(seeds, "seeds", 1), iterations=_count(iterations, "iterations")))
+        t, point, distance, residual, uncertified = _k.closest_point(
+            P, w, U, degree=p, points=q,
+            samples_per_piece=_count(samples_per_piece, "samples_per_piece", 1),
+            seeds=_count(seeds, "seeds", 1), iterations=_count(iterations, "iterations"))
+        if uncertified:
+            shown_ = ", ".join(f"points[{k}]" for k in uncertified[:5])
+            more = f" and {len(uncertified) - 5} more" if len(uncertified) > 5 else ""
+            warnings.warn(f"closest_point: {shown_}{more} reached the certification's bound "
+                          f"(2^16 halvings): the answer there is the nearest point found, which "
+                          f"may be a local minimum, not the nearest point", UserWarning,
+                          stacklevel=2)
+        return ClosestPoint(t, point, distance, residual)
 
     def bounding_box(self):
         """Exact axis-aligned bounding box (lo (d,), hi (d,)) from the Bézier pieces' extremes."""

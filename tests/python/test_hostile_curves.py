@@ -7,6 +7,8 @@ from __future__ import annotations
 import time
 
 import mpmath
+import warnings
+
 import numpy as np
 import pytest
 from scipy.spatial import cKDTree
@@ -198,7 +200,14 @@ def test_closest_points_on_a_rational_spline_of_scattered_weights():
     assert (c.closest_point(q).distance <= _dense_nearest(c, q) + 1e-9).all()
 
 
-def test_closest_points_warn_where_the_weights_outrun_the_sampling():
+def test_closest_points_certified_where_the_weights_outrun_the_sampling():
+    """Weights 1e8 apart once outran the sampling (a UserWarning: answers may be local minima);
+    the branch and bound certifies them without a warning. Reference: the query (1.5, 0.5) is
+    on the polygon's second segment, which the curve hugs to ~1e-4."""
     c = curves.Bezier(np.array([[0.0, 0], [1, 1], [2, 0]]), weights=[1, 1e8, 1])
-    with pytest.warns(UserWarning, match="may be local minima"):
-        c.closest_point(np.array([[1.5, 0.5]]))
+    q = np.random.default_rng(1).random((100, 2)) * [2, 1.2]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        r = c.closest_point(np.vstack([[1.5, 0.5], q]))
+    assert r.distance[0] < 1e-3
+    assert (r.distance[1:] <= _dense_nearest(c, q) + 1e-9).all()

@@ -7,6 +7,7 @@
 #include "bspline_detail.hpp"
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/knots.hpp"
+#include "lisse/curves/normalise.hpp"
 
 namespace lisse::curves {
 namespace {
@@ -65,7 +66,11 @@ std::vector<double> bernsteinProduct(const std::vector<double>& a, const std::ve
 
 }  // namespace
 
-void boundingBox(const Curve& c, double* lo, double* hi) {
+void boundingBox(const Curve& original, double* lo, double* hi) {
+  // (weights near 1e300 or 1e-300 scaled to near 1: their products below neither overflow nor
+  // vanish; the curve is unchanged)
+  Curve c = original;
+  normaliseWeights(c.weights);
   const int d = c.dim;
   std::fill(lo, lo + d, INFINITY);
   std::fill(hi, hi + d, -INFINITY);

@@ -10,6 +10,7 @@
 #include "lisse/core/memory.hpp"
 #include "core/huge_pages.hpp"
 #include "bezier_detail.hpp"
+#include "closest_point_bound.hpp"
 #include "lisse/curves/bspline.hpp"
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/normalise.hpp"
@@ -449,6 +450,10 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
   out.point.resize(K * d);
   out.distance.resize(K);
   out.residual.resize(K);
+  std::vector<unsigned char> capped(K, 0);  // the queries whose certification hit its bounds
+  const std::vector<double> breaks = c.breaks();
+  const int n = c.degree, dh = c.homogeneousDim();
+  const size_t hSize = static_cast<size_t>(n + 1) * dh;
   const double lo = c.lo(), hi = c.hi();
   // The query loop with the dimension known at compile time for planar and spatial curves (its
   // distance loops then unroll), any other dimension at run time.
@@ -468,7 +473,18 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
       // the tree's: the runs whose samples were measured (first sample, count), their distances
       // in turn, the nodes to visit (box distance, node)
       std::vector<std::pair<size_t, size_t>> scannedRuns;
+      std::vector<double> scannedBox;  // the boxes' squared distances of either's runs, in turn
       std::vector<double> scannedD2;
+      // the certification's: the candidate runs (piece, local u0, u1), the survivors of the
+      // first test (bound, index into candidates), the nodes to visit and their points
+      struct Node {
+        size_t piece;
+        double u0, u1;
+      };
+      std::vector<Node> candidates, nodes;
+      std::vector<std::pair<double, size_t>> survivors;
+      std::vector<double> nodeH, h(hSize), left(hSize);
+      detail::DistanceBound bound(n, d, dh > d);
       std::vector<std::pair<double, size_t>> heap;
       for (size_t k = b; k < e; ++k) {
         if ((k & 15) == 0) core::pollInterrupt();  // a query scans every piece of a long spline
@@ -488,7 +504,7 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
         // The nearest sample so far: every sample is a point of the curve, so no run whose box
         // is farther can hold the closest point.
         double nearest = INFINITY;
-        scanned.clear(), scannedRuns.clear();
+        scanned.clear(), scannedRuns.clear(), scannedBox.clear();
         minima.clear();
         if (useTree) {
           // Best first by the boxes' distances: the nearest sample found early prunes the rest.
@@ -531,7 +547,7 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
                 scannedD2.push_back(measure(i));
                 nearest = std::min(nearest, scannedD2.back());
               }
-              scannedRuns.emplace_back(first, n);
+              scannedRuns.emplace_back(first, n), scannedBox.push_back(runD2[l]);
             }
           }
           // The local minima as the scan finds them below, from the distances just measured.
@@ -557,10 +573,10 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
           auto runsOf = [&](size_t i) {
             boxDistances<kDim>(&tab.runC[i * d * 4], &tab.runH[i * d * 4], 4, d, x, 4, runD2);
           };
-          auto scanRun = [&](size_t r) {
+          auto scanRun = [&](size_t r, double box) {
             const size_t first = r / runs * S, m = r % runs;
             for (size_t i = first + runStart[m]; i <= first + runStart[m + 1]; ++i) nearest = std::min(nearest, dist2(i));
-            scanned.push_back(r);
+            scanned.push_back(r), scannedBox.push_back(box);
           };
           boxDistances<kDim>(tab.pieceC.data(), tab.pieceH.data(), tab.groups, d, x, tab.groups, pieceD2.data());
           // The samples of the run whose box is nearest (in the piece whose box is nearest) first:
@@ -568,14 +584,14 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
           const size_t a = nearestBox(pieceD2.data(), pieces);
           runsOf(a);
           const size_t firstRun = a * runs + nearestBox(runD2, runs);
-          scanRun(firstRun);
+          scanRun(firstRun, runD2[firstRun - a * runs]);
           // Then every run whose box is nearer than the nearest sample so far (which shrinks as
           // runs are measured; sorting them by their bounds costs more than it prunes).
           for (size_t i = 0; i < pieces; ++i) {
             if (pieceD2[i] > nearest) continue;
             runsOf(i);
             for (size_t m = 0; m < runs; ++m)
-              if (runD2[m] <= nearest && i * runs + m != firstRun) scanRun(i * runs + m);
+              if (runD2[m] <= nearest && i * runs + m != firstRun) scanRun(i * runs + m, runD2[m]);
           }
           // The local minima of the sampled distance in the measured runs that may lead to a foot
           // point nearer than the nearest sample (the nearest sample is one: its neighbours are
@@ -633,6 +649,112 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
             std::swap(foot, D);
           }
         }
+        // Certified: no point of the curve nearer than the answer by more than tau (see
+        // kCertifyTolerance), by branch and bound over the runs that may hold a nearer point
+        // (those whose boxes are nearer than the nearest sample: all the others are farther
+        // than the answer).
+        candidates.clear();
+        double beta = -1.0;  // (set below)
+        if (useTree) {
+          for (const auto& [first, m] : scannedRuns) {
+            const size_t piece = first / S, at = first - piece * S;
+            candidates.push_back({piece, double(at) / S, double(at + m - 1) / S});
+          }
+        } else {
+          for (const size_t r : scanned)
+            candidates.push_back({r / runs, double(runStart[r % runs]) / S, double(runStart[r % runs + 1]) / S});
+        }
+        auto tOf = [&](const Node& v, double u) {
+          const double a = breaks[v.piece], b = breaks[v.piece + 1];
+          return a + (b - a) * (v.u0 + (v.u1 - v.u0) * u);
+        };
+        auto pointsOf = [&](const Node& v, double* out) {
+          const double* h0 = evaluator.bezier(v.piece);
+          std::copy(h0, h0 + hSize, out);
+          restrict(out, n, dh, v.u0, v.u1);
+        };
+        // beta: the squared distance a nearer point would have; none to look for when <= 0
+        auto betaOf = [&]() {
+          const double r = std::sqrt(best) - kCertifyTolerance * (1 + std::sqrt(best));
+          return r > 0 ? r * r : -1.0;
+        };
+        // The local parameter of the answer in v (where v's bound is tightest), else -1.
+        auto answerIn = [&](const Node& v) {
+          const double t0 = tOf(v, 0), t1 = tOf(v, 1);
+          return t0 <= bestT && bestT <= t1 && t1 > t0 ? (bestT - t0) / (t1 - t0) : -1.0;
+        };
+        survivors.clear();
+        beta = betaOf();
+        for (size_t j = 0; j < candidates.size() && beta > 0; ++j) {
+          if (scannedBox[j] > beta) continue;  // (the box's distance, rounded up, is the bound)
+          pointsOf(candidates[j], h.data());
+          bound.set(h.data(), x);
+          const double u = answerIn(candidates[j]);
+          if (!bound.beyond(beta, u >= 0 ? u : bound.nearestParameter())) survivors.emplace_back(bound.lower(), j);
+        }
+        sortSmall(survivors);  // the nearest first: what they find prunes the rest
+        size_t halvings = 0;
+        for (const auto& survivor : survivors) {
+          if (capped[k]) break;
+          nodes.assign(1, candidates[survivor.second]);
+          nodeH.resize(hSize);
+          pointsOf(nodes[0], nodeH.data());
+          while (!nodes.empty() && (beta = betaOf()) > 0) {
+            const Node v = nodes.back();
+            nodes.pop_back();
+            std::copy(nodeH.end() - hSize, nodeH.end(), h.begin());
+            nodeH.resize(nodeH.size() - hSize);
+            bound.set(h.data(), x);
+            double u = answerIn(v);
+            if (bound.beyond(beta, u >= 0 ? u : bound.nearestParameter())) continue;
+            // Where the distance is convex in v, Newton inside v from where it comes nearest
+            // finds v's nearest point: a nearer point is the new answer, else the bound about
+            // it proves v. Elsewhere v is halved (Newton there costs more than it proves).
+            const double t0 = tOf(v, 0), t1 = tOf(v, 1);
+            // (and the point where v's bound is lowest, a point of the curve: where the minimum
+            // is flat, Newton is not tried or settles early, and this lowers the answer as v
+            // is halved)
+            {
+              const double tm = tOf(v, bound.nearestParameter());
+              ev.expectPiece(v.piece);
+              ev.point(tm, foot.data());
+              const double dm = squaredDistance(foot.data(), x, d);
+              if (dm < best) best = dm, bestT = tm, footFound = false, beta = betaOf();
+              if (!(beta > 0)) break;
+            }
+            if (bound.convex()) {
+              ev.expectPiece(v.piece);
+              double dd;
+              const double t = footFrom<kDim>(ev, d, t0, t1, x, tOf(v, bound.nearestParameter()), iterations, &dd);
+              if (dd < best) best = dd, bestT = t, footFound = false, beta = betaOf();
+              if (!(beta > 0)) break;
+              u = t1 > t0 ? (t - t0) / (t1 - t0) : 0.0;
+              if (bound.beyond(beta, u)) continue;
+            }
+            // At the parameter's resolution (no double between v's ends), the ends are v's
+            // representable points: the nearer one is a candidate, and v is done.
+            const double mid = 0.5 * (v.u0 + v.u1);
+            if (!(std::nextafter(t0, INFINITY) < t1 && v.u0 < mid && mid < v.u1)) {
+              for (const double te : {t0, t1}) {
+                ev.point(te, foot.data());
+                const double de = squaredDistance(foot.data(), x, d);
+                if (de < best) best = de, bestT = te, footFound = false;
+              }
+              continue;
+            }
+            if (halvings >= kCertifyHalvings) {
+              capped[k] = 1;
+              break;
+            }
+            ++halvings;
+            nodeH.resize(nodeH.size() + 2 * hSize);
+            double* right = &nodeH[nodeH.size() - 2 * hSize];  // visited second
+            detail::halve(h.data(), n + 1, dh, left.data(), right);
+            std::copy(left.begin(), left.end(), right + hSize);
+            nodes.push_back({v.piece, mid, v.u1});
+            nodes.push_back({v.piece, v.u0, mid});
+          }
+        }
         if (!footFound) ev.derivatives(bestT, 1, D.data());
         double dot = 0.0, n1 = 0.0, n2 = 0.0;
         for (int i = 0; i < d; ++i) {
@@ -655,6 +777,8 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
     queries(std::integral_constant<int, 2>{});
   else
     queries(std::integral_constant<int, 0>{});
+  for (size_t k = 0; k < K; ++k)
+    if (capped[k]) out.uncertified.push_back(k);
   return out;
 }
 }  // namespace

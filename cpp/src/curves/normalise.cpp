@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 namespace lisse::curves {
 namespace {
@@ -39,11 +41,26 @@ Normalisation normalisationOf(const std::vector<const Curve*>& curves) {
   return n;
 }
 
+void normaliseWeights(std::vector<double>& w) {
+  if (w.empty()) return;
+  const auto [lo, hi] = std::minmax_element(w.begin(), w.end());
+  if (!(*hi <= kMaxWeightRatio * *lo)) {
+    std::ostringstream s;
+    s << "weights: the largest (" << *hi << ") is more than " << kMaxWeightRatio << " times the smallest ("
+      << *lo << "): products of weights, which the curve's geometry forms, overflow double precision";
+    throw std::invalid_argument(s.str());
+  }
+  int e = 0;
+  std::frexp(*hi, &e);  // *hi = f 2^e, 0.5 <= f < 1: the largest becomes f, the smallest >= 1e-150 f
+  for (double& x : w) x = std::ldexp(x, -e);
+}
+
 Curve normalised(const Curve& c, const Normalisation& n) {
   Curve out = c;
   const int d = c.dim;
   const double inv = 1.0 / n.scale;  // a power of two: exact
   for (size_t i = 0; i < out.points.size(); ++i) out.points[i] = inFrame(out.points[i], n.origin[i % d], inv);
+  normaliseWeights(out.weights);
   return out;
 }
 

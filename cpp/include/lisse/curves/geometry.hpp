@@ -51,18 +51,35 @@ void arcLengthParameters(const ArcLengthTable& table, const double* s, size_t N,
 
 struct ClosestPoints {
   std::vector<double> t, point, distance, residual;  ///< K, K by dim, K, K
+  /// The queries (ascending) whose certification hit its bounds (see closestPoints).
+  std::vector<size_t> uncertified;
 };
 
-/// Closest points on c to queries q (K by dim): the `seeds` deepest local minima of the squared
-/// distance over samplesPerPiece+1 samples per polynomial piece, each refined by safeguarded
-/// Newton on C'(t).(C(t) - q) = 0 (at most `iterations` steps, clamped to the domain).
-/// Samples are measured only in runs whose control-point box is nearer than the nearest sample
-/// so far (no farther run can hold the answer), and a minimum after the first is refined only
-/// when the curve between its neighbours (within the convex hull of its control points) may
-/// come nearer than the best foot point; the answer is never farther than the nearest sample
-/// (at a C0 corner it is that sample). residual = |C'.(C - q)| / (|C'| |C - q|) (0 at the domain
-/// ends). Parallel over queries; results do not depend on the thread count. NaN queries throw
-/// naming points[i].
+/// The closest points' certificate: no point of the curve is nearer to a query than the
+/// distance returned minus kCertifyTolerance (size + distance), size the curve's (the largest
+/// |control point - first control point|, rounded up to a power of two).
+constexpr double kCertifyTolerance = 1e-12;
+/// The certification's bound per query: halvings of the runs, in all. (Each branch also ends
+/// by itself, at the parameter's resolution: heavy weights can crowd a piece's points into
+/// 1e-12 of its parameter range, and the search goes that deep there.)
+constexpr size_t kCertifyHalvings = size_t(1) << 16;
+
+/// Closest points on c to queries q (K by dim), certified: no point of the curve (at a double
+/// parameter) is nearer to a query than the distance returned minus kCertifyTolerance (size +
+/// distance). The fast path: the `seeds` deepest local minima of the squared distance over
+/// samplesPerPiece+1 samples per polynomial piece, each refined by safeguarded Newton on
+/// C'(t).(C(t) - q) = 0 (at most `iterations` steps, clamped to the domain); samples are
+/// measured only in runs (quarter pieces) whose control-point box is nearer than the nearest
+/// sample so far (no farther run can hold the answer). Then branch and bound over those runs
+/// proves the answer or finds a nearer one: a run is dropped when the Bernstein coefficients
+/// of its squared distance (closest_point_bound.hpp; rational pieces too) show it farther, or
+/// when its distance is convex there and the quadratic minorant about its Newton foot point
+/// does; else the point where its bound is lowest and Newton (where convex) may lower the
+/// answer, and it is halved. At most kCertifyHalvings halvings per query: the queries that
+/// reach it (none known) keep the nearest point found and are listed in `uncertified`.
+/// residual = |C'.(C - q)| / (|C'| |C - q|) (0 at the domain ends). Parallel over queries;
+/// results do not depend on the thread count. NaN queries throw naming points[i]; weights in
+/// ratio above kMaxWeightRatio throw naming weights.
 ClosestPoints closestPoints(const Curve& c, const double* q, size_t K, int samplesPerPiece = 16,
                             int seeds = 3, int iterations = 30);
 

@@ -23,7 +23,18 @@ struct Normalisation {
 /// most 2 scale (1 when every control point is the origin). Never overflows.
 Normalisation normalisationOf(const std::vector<const Curve*>& curves);
 
-/// The curve in frame n (weights and knots unchanged: the same parametrisation).
+/// Weights whose ratio is above this are refused: the geometry forms products of two weights
+/// (a rational curve's squared speed, its squared distances' denominators), which would
+/// overflow or underflow.
+constexpr double kMaxWeightRatio = 1e150;
+
+/// Weights scaled by one power of two (exact; the curve is unchanged) so that the largest is in
+/// [0.5, 1): weights near 1e300 or 1e-300 then neither overflow nor underflow in products.
+/// Throws std::invalid_argument naming `weights` when max / min > kMaxWeightRatio.
+void normaliseWeights(std::vector<double>& weights);
+
+/// The curve in frame n, its weights normalised (normaliseWeights; the knots unchanged: the
+/// same parametrisation).
 Curve normalised(const Curve& c, const Normalisation& n);
 
 /// Points (K by dim) into frame n, in place.
