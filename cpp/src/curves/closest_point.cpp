@@ -687,6 +687,16 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
         beta = betaOf();
         for (size_t j = 0; j < candidates.size() && beta > 0; ++j) {
           if (scannedBox[j] > beta) continue;  // (the box's distance, rounded up, is the bound)
+          {
+            // the run's sample intervals, each within its deviation of its chord: from the
+            // samples just measured (in the caches), where the piece's points are not
+            const Node& v = candidates[j];
+            const size_t first = v.piece * S + size_t(std::lround(v.u0 * S)), last = v.piece * S + size_t(std::lround(v.u1 * S));
+            double near = INFINITY;
+            for (size_t i = first; i < last; ++i)
+              near = std::min(near, std::sqrt(detail::segmentDistance2(x, &ps[i * d], &ps[(i + 1) * d], d)) - tab.deviation[i]);
+            if (near > 0 && near * near > beta * (1 + 1e-12)) continue;
+          }
           pointsOf(candidates[j], h.data());
           bound.set(h.data(), x);
           const double u = answerIn(candidates[j]);
