@@ -178,3 +178,35 @@ def test_circle_centre_is_equidistant():
     assert 1 - h * h / 6 - 1e-15 <= r.distance[0] <= 1 + 1e-15
     ref = _spline_reference(ring, np.array([[1e-9, 0.0]]), per_piece=8)
     assert r.distance[1] <= ref[0] + EPS * 3
+
+
+# ------------------------------------------------------------ weights near 1e300 and 1e-300
+
+@pytest.mark.parametrize("scale", [1e300, 1e-300, 2.0 ** 1000, 2.0 ** -1000])
+def test_quarter_circle_of_huge_or_tiny_weights(scale):
+    """A rational curve is unchanged when all weights are scaled by one factor. The quarter
+    circle (1,0), (1,1), (0,1) of weights (1, 2^-1/2, 1) times 1e300 or 1e-300: length pi/2,
+    box [0,1]^2, distance 1 from the centre and 2 sqrt 2 - 1 from (2, 2), crossing the diagonal
+    at (1, 1) / sqrt 2 (closed forms). Products of such weights overflow or vanish."""
+    P = np.array([[1.0, 0], [1, 1], [0, 1]])
+    w = np.array([1, 2 ** -0.5, 1]) * scale
+    for c in (curves.Bezier(P, weights=w), curves.BSpline(P, [0, 0, 0, 1, 1, 1], 2, weights=w)):
+        assert abs(c.length() - np.pi / 2) <= 1e-13
+        lo, hi = c.bounding_box()
+        np.testing.assert_allclose(np.r_[lo, hi], [0, 0, 1, 1], atol=1e-15)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            r = c.closest_point([[0.0, 0.0], [2.0, 2.0]])
+        np.testing.assert_allclose(r.distance, [1, 2 * np.sqrt(2) - 1], rtol=1e-14)
+        hits = curves.intersect(c, curves.Bezier([[0.0, 0], [2, 2]]))
+        np.testing.assert_allclose(hits.points, [[2 ** -0.5, 2 ** -0.5]], atol=1e-12)
+
+
+def test_weights_too_far_apart_are_refused():
+    """Weights more than 1e150 apart: products of two overflow or vanish; a ValueError names
+    `weights` in every geometry call (not an inf or NaN answer)."""
+    c = curves.Bezier([[1.0, 0], [1, 1], [0, 1]], weights=[1e-160, 1, 1e-160])
+    for call in (c.length, c.bounding_box, lambda: c.closest_point([[0.0, 0.0]]),
+                 lambda: curves.intersect(c, curves.Bezier([[0.0, 0], [2, 2]]))):
+        with pytest.raises(ValueError, match="weights"):
+            call()
