@@ -685,6 +685,7 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
         };
         survivors.clear();
         beta = betaOf();
+        const double reach = std::sqrt(std::max(beta, 0.0)) * (1 + 1e-12);  // (rounding up)
         for (size_t j = 0; j < candidates.size() && beta > 0; ++j) {
           if (scannedBox[j] > beta) continue;  // (the box's distance, rounded up, is the bound)
           {
@@ -692,10 +693,12 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
             // samples just measured (in the caches), where the piece's points are not
             const Node& v = candidates[j];
             const size_t first = v.piece * S + size_t(std::lround(v.u0 * S)), last = v.piece * S + size_t(std::lround(v.u1 * S));
-            double near = INFINITY;
-            for (size_t i = first; i < last; ++i)
-              near = std::min(near, std::sqrt(detail::segmentDistance2(x, &ps[i * d], &ps[(i + 1) * d], d)) - tab.deviation[i]);
-            if (near > 0 && near * near > beta * (1 + 1e-12)) continue;
+            bool farther = true;  // every interval farther than reach + its deviation
+            for (size_t i = first; i < last && farther; ++i) {
+              const double r = reach + tab.deviation[i];
+              farther = detail::segmentDistance2(x, &ps[i * d], &ps[(i + 1) * d], d) > r * r;
+            }
+            if (farther) continue;
           }
           pointsOf(candidates[j], h.data());
           bound.set(h.data(), x);
