@@ -574,7 +574,9 @@ def hermite_spline(points, tangents):
     if m.shape != p.shape:
         raise ValueError(f"tangents: expected shape {p.shape}, got {m.shape}")
     # all segments' control points at once; the Bezier objects then need no checks of their own
-    ctrl = np.stack([p[:-1], p[:-1] + m[:-1] / 3, p[1:] - m[1:] / 3, p[1:]], axis=1)
+    # (an overflow is told below in lisse's words, not also as numpy's RuntimeWarning)
+    with np.errstate(over="ignore", invalid="ignore"):
+        ctrl = np.stack([p[:-1], p[:-1] + m[:-1] / 3, p[1:] - m[1:] / 3, p[1:]], axis=1)
     if not np.isfinite(ctrl).all():
         raise ValueError("points, tangents: the Hermite control points are not finite")
     return [Bezier._trusted(q) for q in ctrl]
