@@ -207,8 +207,10 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
   // all tests), in parallel with the rows of the sequential rule: a midpoint not known yet is
   // evaluated by the first tested triangle that meets it (in test order; its neighbour across
   // takes it unless the link crosses a seam), per triangle in slot order, so the same rows for
-  // any thread count.
+  // any thread count. Then each one's test (its three edge midpoints against the chords) into
+  // want[k].
   int32_t testsSoFar = 0;
+  constexpr size_t kAhead = 8;  // prefetch distance, in triangles
   std::vector<uint8_t> owns;
   std::vector<int32_t> offset;
   std::vector<int64_t> batch;
@@ -220,6 +222,11 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     const size_t grain = 2048;
     tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t k = r.begin(); k < r.end(); ++k) {
+        if (k + kAhead < r.end()) {  // the neighbours the triangle kAhead on reads
+          const Tri& A = tris[list[k + kAhead]];
+          for (int e = 0; e < 3; ++e)
+            if (A.row[3 + e] == -1 && A.nb[e] >= 0) detail::prefetch(&tris[A.nb[e]]);
+        }
         const Tri& T = tris[list[k]];
         for (int e = 0; e < 3; ++e) {
           if (T.row[3 + e] != -1) continue;
@@ -254,11 +261,22 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
       }
     });
     points.evaluateNew(batch.data(), batch.size() / 2);
+    // The midpoints taken from the neighbour across, and the test, while T is in cache; the
+    // points of the triangle kAhead on (evaluated at different times, far apart in the store)
+    // are fetched meanwhile, those it knows yet.
+    const double limit = 0.5 * o.tolerance;
     tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, grain), [&](const tbb::blocked_range<size_t>& r) {
       for (size_t k = r.begin(); k < r.end(); ++k) {
+        if (k + kAhead < r.end())
+          for (int q = 0; q < 6; ++q) points.prefetchPoint(tris[list[k + kAhead]].row[q]);
         Tri& T = tris[list[k]];
         for (int e = 0; e < 3; ++e)
           if (T.row[3 + e] == -1) T.row[3 + e] = tris[T.nb[e]].row[3 + T.nbSlot[e]];
+        auto P = [&](int q) -> const glm::dvec3& { return points.point(T.row[q]); };
+        double d = glm::distance(P(3), 0.5 * (P(1) + P(2)));
+        d = std::max(d, glm::distance(P(4), 0.5 * (P(0) + P(1))));
+        d = std::max(d, glm::distance(P(5), 0.5 * (P(2) + P(0))));
+        want[k] = T.depth < o.minDepth || d > limit;
       }
     });
   };
@@ -280,19 +298,7 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
     int64_t wanted = 0;
     for (size_t k0 = 0; k0 < tested.size(); k0 += kChunk) {
       const size_t k1 = std::min(tested.size(), k0 + kChunk);
-      gatherMidpoints(tested, k0, k1, testsSoFar + static_cast<int32_t>(k0));
-      const double limit = 0.5 * o.tolerance;
-      tbb::parallel_for(tbb::blocked_range<size_t>(k0, k1, 1024),
-                        [&](const tbb::blocked_range<size_t>& r) {
-                          for (size_t k = r.begin(); k < r.end(); ++k) {
-                            const Tri& T = tree.tris[tested[k]];
-                            auto P = [&](int q) -> const glm::dvec3& { return points.point(T.row[q]); };
-                            double e = glm::distance(P(3), 0.5 * (P(1) + P(2)));
-                            e = std::max(e, glm::distance(P(4), 0.5 * (P(0) + P(1))));
-                            e = std::max(e, glm::distance(P(5), 0.5 * (P(2) + P(0))));
-                            want[k] = T.depth < o.minDepth || e > limit;
-                          }
-                        });
+      gatherMidpoints(tested, k0, k1, testsSoFar + static_cast<int32_t>(k0));  // and tests
       for (size_t k = k0; k < k1; ++k) wanted += want[k];
       if (tree.alive() + wanted > o.maxCells)
         throw std::length_error("tessellate_48: more than max_cells = " +
@@ -327,7 +333,10 @@ Tessellation tessellateFourEight(const Surface& s, const FourEightOptions& o) {
   for (size_t b = 0; b < nb; ++b) start[b + 1] += start[b];
   tbb::parallel_for(size_t(0), nb, [&](size_t b) {
     int32_t* out = &cornerRows[3 * static_cast<size_t>(start[b])];
-    for (size_t t = b * block; t < std::min(nt, (b + 1) * block); ++t) {
+    const size_t end = std::min(nt, (b + 1) * block);
+    for (size_t t = b * block; t < end; ++t) {
+      if (t + kAhead < end && tree.tris[t + kAhead].alive)
+        for (int v = 0; v < 3; ++v) seams.prefetch(tree.tris[t + kAhead].row[v]);
       const Tri& T = tree.tris[t];
       if (!T.alive) continue;
       for (int v = 0; v < 3; ++v) *out++ = seams.known(T.row[v]);

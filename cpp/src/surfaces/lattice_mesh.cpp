@@ -265,17 +265,20 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
   // Edges: numbered in order of first appearance in the corners (the edge from a corner to the
   // next in its face), by a pass over the cleaned faces: each vertex keeps the edges it is the
   // smaller end of, the first three inline (the average in these meshes is below three) and the
-  // rest, rare, in a chain.
-  struct Inline {
+  // rest, rare, in a chain. An entry is one aligned 32-byte block, its count inside (one cache
+  // line per lookup), set to 0 when the pass first meets a vertex at or beyond those it has
+  // met (vertices are numbered in order of appearance, so only the entries used are written).
+  struct alignas(32) Inline {
     int32_t other[3], edge[3], more;  // more: first chained entry, once all three are used
+    uint8_t n;                        // entries set
   };
   struct Chained {
     int32_t other, edge, next;
   };
   const size_t maxVertices = points.evaluations() + 4;
-  std::unique_ptr<Inline[]> known(new Inline[maxVertices]);  // not zero-filled: count says
+  std::unique_ptr<Inline[]> known(new Inline[maxVertices]);  // not zero-filled: see above
   preferHugePages(known.get(), maxVertices * sizeof(Inline));
-  std::vector<uint8_t> count(maxVertices, 0);                // which entries are set
+  size_t initialised = 0;  // entries [0, initialised) have their count set
   std::vector<Chained> chain;
   std::vector<int32_t> edgeVertices, faceEdges;
   edgeVertices.reserve(nIn + 16);  // E <= corners (each edge has a corner)
@@ -284,8 +287,9 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
   preferHugePages(faceEdges.data(), faceEdges.capacity() * sizeof(int32_t));
   auto edgeOf = [&](int32_t a, int32_t b) {
     const int32_t lo = std::min(a, b), hi = std::max(a, b);
+    for (; initialised <= static_cast<size_t>(lo); ++initialised) known[initialised].n = 0;
     Inline& s = known[lo];
-    uint8_t& n = count[lo];
+    uint8_t& n = s.n;
     for (int q = 0; q < n; ++q)
       if (s.other[q] == hi) return s.edge[q];
     if (n == 3)
@@ -309,8 +313,15 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
   std::vector<int32_t>& corners = cornerRow;
   const size_t nFaces = faceSizes.size();
   std::vector<int32_t> sizes(nFaces), offsets(nFaces + 1, 0);
+  constexpr size_t kAheadFaces = 8;
+  size_t ready = 0;  // faces [0, ready) are published to the numbering (read by it only)
   auto numberEdgesOf = [&](size_t f) {  // kept face f
     const int32_t b = offsets[f], e = offsets[f + 1];
+    // Each edge's entry is that of its smaller end: the entries of a face a few ahead, when it
+    // is published (ready), are fetched while this one is numbered.
+    if (f + kAheadFaces < ready)
+      for (int32_t k = offsets[f + kAheadFaces]; k < offsets[f + kAheadFaces + 1]; ++k)
+        prefetch(&known[corners[k]]);
     for (int32_t k = b; k + 1 < e; ++k) faceEdges.push_back(edgeOf(corners[k], corners[k + 1]));
     faceEdges.push_back(edgeOf(corners[e - 1], corners[b]));
   };
@@ -328,7 +339,7 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
       try {
         for (size_t f = 0;;) {
           const bool last = allPublished.load(std::memory_order_acquire);
-          const size_t ready = published.load(std::memory_order_acquire);
+          ready = published.load(std::memory_order_acquire);
           for (; f < ready; ++f) numberEdgesOf(f);
           if (last) return;
           std::this_thread::yield();
@@ -347,11 +358,15 @@ Tessellation assemble(const LatticePoints& points, const std::vector<bool>& pole
     }
     ~Join() { (*this)(); }
   } join{edgeThread, allPublished};
+  // A corner's vertex is looked up by its row: the lookups of the corners a few ahead are
+  // fetched (they are read before the cleaning writes over them).
+  constexpr size_t kAheadCorners = 16;
   size_t c = 0, w = 0, kept = 0;
   bool dropped = false;
   for (const int32_t n : faceSizes) {
     const size_t first = w;
     for (int32_t k = 0; k < n; ++k, ++c) {
+      if (c + kAheadCorners < nIn) prefetch(&vertexOfRow[cornerRow[c + kAheadCorners]]);
       const int32_t v = vertex(c);
       if (w > first && corners[w - 1] == v) continue;
       corners[w++] = v;

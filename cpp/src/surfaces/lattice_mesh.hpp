@@ -14,6 +14,16 @@
 
 namespace lisse::surfaces::detail {
 
+/// A hint to load the cache line at p ahead of a read (the tessellators' passes read their
+/// stores at random, and wait on memory more than they compute). No effect on any value.
+inline void prefetch(const void* p) {
+#if defined(__GNUC__) || defined(__clang__)
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
+}
+
 /// int64 keys (>= -16) -> int32 values; open addressing with linear probing (the tessellators'
 /// maps hold up to a few million lattice points and are hit several times per point).
 class KeyIndex {
@@ -86,6 +96,14 @@ class LatticePoints {
   /// The row of lattice point (i, j), -1 when it is not evaluated.
   int32_t find(int64_t i, int64_t j) const { return index_ ? index_->get(i, j) : -1; }
   const glm::dvec3& point(int32_t row) const { return points_[static_cast<size_t>(row)]; }
+  /// prefetch() of row's point (row may be any value: only an evaluated row's is fetched).
+  void prefetchPoint(int32_t row) const {
+    if (row >= 0 && static_cast<size_t>(row) < points_.size()) prefetch(&points_[static_cast<size_t>(row)]);
+  }
+  /// prefetch() of row's lattice point, likewise.
+  void prefetchLattice(int32_t row) const {
+    if (row >= 0 && static_cast<size_t>(row) < points_.size()) prefetch(&ij_[2 * static_cast<size_t>(row)]);
+  }
   int64_t i(int32_t row) const { return ij_[2 * static_cast<size_t>(row)]; }
   int64_t j(int32_t row) const { return ij_[2 * static_cast<size_t>(row) + 1]; }
   size_t evaluations() const { return points_.size(); }
@@ -115,6 +133,10 @@ class SeamRows {
   /// canonical(row) when that needs no evaluation, else ~row (< 0). Reads only: callable from
   /// several threads at once (while canonical() is not).
   int32_t known(int32_t row) const;
+  /// prefetch() of what known(row) reads (nothing when no direction is closed).
+  void prefetch(int32_t row) const {
+    if (d_.closedU || d_.closedV) points_.prefetchLattice(row);
+  }
   /// Evaluates the points canonical() asked for and not known; replaces their markers in rows.
   void resolve(std::vector<int32_t>& rows);
 
