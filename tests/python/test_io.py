@@ -151,7 +151,7 @@ def test_malformed_obj_names_file_and_line(tmp_path, text, match):
 def test_crease_on_a_missing_edge_is_named(tmp_path):
     path = tmp_path / "c.obj"
     path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nt crease 2/1/0 0 3 2.0\n")
-    with pytest.raises(ValueError, match="no edge joins vertices 0 and 3"):
+    with pytest.raises(OSError, match=r"c\.obj:6: tag 'crease': no edge joins vertices 0 and 3"):
         lisse.read(str(path))
 
 

@@ -66,6 +66,7 @@ class ObjParser {
       fail(name_, std::max<size_t>(1, reader.physicalLines()),
            "no vertices (empty or truncated file?)");
     checkRanges();
+    d_.creaseLines = creaseLines_, d_.cornerLines = cornerLines_;  // for Mesh::fromData's errors
     return std::move(d_);
   }
 

@@ -127,6 +127,15 @@ Mesh Mesh::fromData(MeshData data) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(where + e.what());
   }
+  // A tag the mesh refuses: with its file line, as the readers' other errors (IoError); else
+  // by its position in the data.
+  auto refuse = [&](const char* tag, size_t i, const std::vector<size_t>& lines,
+                    const std::invalid_argument& e) {
+    if (i < lines.size() && !data.source.empty())
+      throw IoError(data.source + ":" + std::to_string(lines[i]) + ": tag '" + tag + "': " +
+                    e.what());
+    throw std::invalid_argument(where + tag + " " + std::to_string(i) + ": " + e.what());
+  };
   if (data.creaseVertices.size() != 2 * data.creaseSharpness.size())
     throw std::invalid_argument(where + "creases: need one sharpness per vertex pair");
   for (size_t i = 0; i < data.creaseSharpness.size(); ++i) {
@@ -134,7 +143,7 @@ Mesh Mesh::fromData(MeshData data) {
     try {
       m.setEdgeSharpness(a, b, data.creaseSharpness[i]);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(where + "crease " + std::to_string(i) + ": " + e.what());
+      refuse("crease", i, data.creaseLines, e);
     }
   }
   if (data.cornerVertices.size() != data.cornerSharpness.size())
@@ -143,7 +152,7 @@ Mesh Mesh::fromData(MeshData data) {
     try {
       m.setVertexSharpness(data.cornerVertices[i], data.cornerSharpness[i]);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(where + "corner " + std::to_string(i) + ": " + e.what());
+      refuse("corner", i, data.cornerLines, e);
     }
   for (int32_t f : data.holeFaces) try {
       m.setHole(f, true);

@@ -2,6 +2,7 @@
 /// MeshData: a polygon mesh and its subdivision tags exactly as a file or a caller states them
 /// (creases as vertex pairs, holes as face indices). It is what readers return and writers take;
 /// lisse::Mesh validates it and turns it into per-element arrays.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ struct MeshData {
   std::vector<int32_t> uvIndices;
 
   std::string source;  ///< where it came from (a file name), for error messages
+  /// The file line of each crease pair and corner, when a reader knows it (else empty): a tag
+  /// Mesh::fromData refuses (a pair that is no edge) is then an IoError naming file and line.
+  std::vector<size_t> creaseLines, cornerLines;
 };
 
 }  // namespace lisse
