@@ -8,7 +8,7 @@ on [c, c + 1/2] x [r, r + 1/2] with c = i % d, r = i // d, d = ceil(sqrt(n)).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -31,10 +31,11 @@ class LimitPoints:
     positions: np.ndarray
     du: np.ndarray
     dv: np.ndarray
+    _normals: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @property
     def normals(self) -> np.ndarray:
-        return unit_normals(self.du, self.dv)
+        return unit_normals(self.du, self.dv) if self._normals is None else self._normals
 
 
 @dataclass
@@ -46,12 +47,25 @@ class SurfacePoints:
     duu: np.ndarray | None = None
     duv: np.ndarray | None = None
     dvv: np.ndarray | None = None
+    _normals: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     @property
     def normals(self) -> np.ndarray:
         if self.du is None:
             raise ValueError("normals: evaluate with derivatives=1 or 2")
-        return unit_normals(self.du, self.dv)
+        return unit_normals(self.du, self.dv) if self._normals is None else self._normals
+
+
+def _normals_if_overflowed(mesh, du, dv, again):
+    """The unit normals of tangents that overflowed to inf (a cage near 1e308: its tangents
+    exceed doubles though its points do not), from again(cage) on the cage divided by 2^64
+    (exact; the limit scales with its cage, the normals not at all): (du, dv) -> normals. None
+    when du and dv are finite (the normals are theirs). A cage near 1.5e308 had NaN normals."""
+    if du is None or (np.isfinite(du).all() and np.isfinite(dv).all()):
+        return None
+    small = mesh.copy()
+    small.points = np.ldexp(np.asarray(mesh.points), -64)
+    return unit_normals(*again(small))
 
 
 def _limit_scheme(mesh, scheme):
@@ -104,9 +118,12 @@ class SubdivisionSurface:
         if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not \
                 0 <= level <= MAX_LEVELS:
             raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {shown(level)}")
-        p, du, dv = _lisse.limit.limit_points(self.mesh, level=int(level),
-                                              backend=self._backend(backend), **self._options())
-        return LimitPoints(p, du, dv)
+        def limits(mesh):
+            return _lisse.limit.limit_points(mesh, level=int(level),
+                                             backend=self._backend(backend), **self._options())
+        p, du, dv = limits(self.mesh)
+        return LimitPoints(p, du, dv, _normals_if_overflowed(self.mesh, du, dv,
+                                                             lambda m: limits(m)[1:]))
 
     limit_points = vertex_limits  # the former name, kept as an alias
 
@@ -139,11 +156,17 @@ class SubdivisionSurface:
             raise ValueError(f"approx_level: expected an integer 1..10 (Bfr's range), "
                              f"got {shown(approx_level)}")
         f, a = self._locations(faces, uv)
-        r = _lisse.limit.evaluate(self.mesh, f, a, derivatives=int(derivatives),
-                                  backend=self._backend(backend), approx_smooth=int(approx_level),
-                                  approx_sharp=int(approx_level), **self._options())
+
+        def points(mesh, derivatives):
+            return _lisse.limit.evaluate(mesh, f, a, derivatives=derivatives,
+                                         backend=self._backend(backend),
+                                         approx_smooth=int(approx_level),
+                                         approx_sharp=int(approx_level), **self._options())
+        r = points(self.mesh, int(derivatives))
         keep = [True, derivatives >= 1, derivatives >= 1] + [derivatives >= 2] * 3
-        return SurfacePoints(*[x if k else None for x, k in zip(r, keep)])
+        r = [x if k else None for x, k in zip(r, keep)]
+        return SurfacePoints(*r, _normals=_normals_if_overflowed(
+            self.mesh, r[1], r[2], lambda m: points(m, 1)[1:3]))
 
     def tessellate(self, rate=4, *, backend: str | None = None, progress=None):
         """A Mesh on the limit surface and its unit normals (V,3): rate x rate quads per quad
@@ -224,10 +247,6 @@ class SubdivisionSurface:
         if not np.isfinite(q).all():
             bad = int(np.flatnonzero(~np.isfinite(q).all(axis=1))[0])
             raise ValueError(f"points: row {bad} is not finite (NaN or infinite coordinate)")
-        if q.size and np.abs(q).max() > 1e150:  # its squared distance would overflow to inf
-            bad = int(np.flatnonzero((np.abs(q) > 1e150).any(axis=1))[0])
-            raise ValueError(f"points: row {bad} has a coordinate beyond 1e150 (its squared "
-                             f"distance to the surface cannot be represented)")
         for name, value, lo, hi in (("rate", rate, 1, 256), ("iterations", iterations, 0, 1000),
                                     ("candidates", candidates, 1, 64)):
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \

@@ -880,6 +880,10 @@ void searchSome(const Mesh& cage, const subdiv::Options& options, const double* 
 // per query below which the search tessellates only the faces near the queries.
 constexpr int64_t kFirstFaces = 4, kFacesPerQuery = 32;
 
+// Queries in the search's frame stay below 2^kQueryExponent: their squares (and sums of three)
+// far below double's largest, 2^1024.
+constexpr int kQueryExponent = 500;
+
 }  // namespace
 
 namespace {
@@ -899,10 +903,24 @@ ClosestPoints closestPoints(const Mesh& cage, const subdiv::Options& options, co
   // Cage and queries far from unit size are searched scaled by a power of two (unit_frame.hpp:
   // the limit surface scales with its cage): a cube of side 1e100 queried at its centre crashed
   // (SIGSEGV: squared sizes beyond doubles in the search), one of side 1e-300 answered
-  // distance 0 (squares below the denormals).
-  const double reach = std::max(core::largestMagnitude(cage.points().data(), cage.points().size()),
-                                core::largestMagnitude(points, 3 * static_cast<size_t>(n)));
-  if (const int e = core::frameExponent(reach, core::kLimitWindow)) {
+  // distance 0 (squares below the denormals). The frame is the cage's, shifted further while
+  // a query's square would overflow in it (the cage then shrinks, far from the denormals): so
+  // queries up to 1e150 times the cage's largest coordinate are answered, wherever the cage
+  // lies (an absolute bound of 1e150 refused a query beside a cage near 1e200).
+  const double cageMax = core::largestMagnitude(cage.points().data(), cage.points().size());
+  double queryMax = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    const double r = core::largestMagnitude(points + 3 * i, 3);
+    if (cageMax > 0 && r / 1e150 > cageMax)  // (divided: 1e150 * cageMax may overflow)
+      throw std::invalid_argument(
+          "points: row " + std::to_string(i) +
+          " lies beyond 1e150 times the cage's largest coordinate (its squared distance to the "
+          "surface, in the cage's units, cannot be represented)");
+    queryMax = std::max(queryMax, r);
+  }
+  int e = core::frameExponent(cageMax, core::kLimitWindow);
+  if (queryMax > 0) e = std::max(e, std::ilogb(queryMax) - kQueryExponent);
+  if (e != 0) {
     std::vector<double> q(points, points + 3 * n);
     core::scaleByPowerOfTwo(q, -e);
     ClosestPoints out = closestPointsInFrame(core::scaledMesh(cage, e), options, q.data(), n, settings);
