@@ -616,11 +616,24 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
 
 # ---- solids -----------------------------------------------------------------------------------
 
-def _num(v):
+def _num(v, name="parameter"):
+    """repr of the finite number v, for a solid's expression; ValueError naming `name` (a
+    string or None reached float() and raised in Python's words, not naming the argument)."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name}: expected a finite number, got {shown(v)}")
     v = float(v)
     if not math.isfinite(v):
-        raise ValueError(f"parameter: expected a finite number, got {v}")
+        raise ValueError(f"{name}: expected a finite number, got {v}")
     return repr(v)
+
+
+def _size(v, name):
+    """_num of a size that must be > 0: a negative radius (or slope, or torus radius) made an
+    empty solid whose function is no signed distance, silently."""
+    text = _num(v, name)
+    if not float(text) > 0:
+        raise ValueError(f"{name}: expected a number > 0, got {text}")
+    return text
 
 
 def _vec(v, n=3, name="center"):
@@ -633,12 +646,16 @@ def _vec(v, n=3, name="center"):
 def sphere(center=(0, 0, 0), radius=1.0) -> Function:
     """Signed distance to a sphere (negative inside)."""
     c = _vec(center)
-    return Function(f"sqrt((x-{c[0]})^2 + (y-{c[1]})^2 + (z-{c[2]})^2) - {_num(radius)}", "xyz")
+    return Function(f"sqrt((x-{c[0]})^2 + (y-{c[1]})^2 + (z-{c[2]})^2) - {_size(radius, 'radius')}",
+                    "xyz")
 
 
 def box(lo=(-1, -1, -1), hi=(1, 1, 1)) -> Function:
     """Axis-aligned box lo..hi: max over the slabs (negative inside)."""
     l, h = _vec(lo, name="lo"), _vec(hi, name="hi")
+    for a in range(3):  # lo > hi was an empty box, silently
+        if not float(l[a]) < float(h[a]):
+            raise ValueError(f"lo, hi: axis {a} has lo {l[a]} >= hi {h[a]}")
     terms = [f"max({l[a]} - {v}, {v} - {h[a]})" for a, v in enumerate("xyz")]
     return Function(f"max(max({terms[0]}, {terms[1]}), {terms[2]})", "xyz")
 
@@ -648,7 +665,7 @@ def cylinder(radius=1.0, center=(0, 0), axis="z") -> Function:
     _choice("axis", axis, ("x", "y", "z"))
     u, v = [c for c in "xyz" if c != axis]
     c = _vec(center, 2)
-    return Function(f"sqrt(({u}-{c[0]})^2 + ({v}-{c[1]})^2) - {_num(radius)}", "xyz")
+    return Function(f"sqrt(({u}-{c[0]})^2 + ({v}-{c[1]})^2) - {_size(radius, 'radius')}", "xyz")
 
 
 def cone(slope=1.0, apex=(0, 0, 0), axis="z") -> Function:
@@ -658,15 +675,15 @@ def cone(slope=1.0, apex=(0, 0, 0), axis="z") -> Function:
     i = "xyz".index(axis)
     u, v = [k for k in range(3) if k != i]
     n = "xyz"
-    return Function(f"sqrt(({n[u]}-{a[u]})^2 + ({n[v]}-{a[v]})^2) - {_num(slope)}*abs({n[i]}-{a[i]})",
+    return Function(f"sqrt(({n[u]}-{a[u]})^2 + ({n[v]}-{a[v]})^2) - {_size(slope, 'slope')}*abs({n[i]}-{a[i]})",
                     "xyz")
 
 
 def torus(major=1.0, minor=0.3, center=(0, 0, 0)) -> Function:
     """Torus around the z axis."""
     c = _vec(center)
-    return Function(f"(sqrt((x-{c[0]})^2 + (y-{c[1]})^2) - {_num(major)})^2 + (z-{c[2]})^2 - "
-                    f"{_num(minor)}^2", "xyz")
+    R, r = _size(major, "major"), _size(minor, "minor")
+    return Function(f"(sqrt((x-{c[0]})^2 + (y-{c[1]})^2) - {R})^2 + (z-{c[2]})^2 - {r}^2", "xyz")
 
 
 def capsule(a=(0, 0, -1), b=(0, 0, 1), radius=0.5) -> Function:
@@ -680,10 +697,12 @@ def capsule(a=(0, 0, -1), b=(0, 0, 1), radius=0.5) -> Function:
     t = (f"min(max(((x-{pa[0]})*{dd[0]} + (y-{pa[1]})*{dd[1]} + (z-{pa[2]})*{dd[2]})"
          f"/{_num(d @ d)}, 0), 1)")
     return Function(f"sqrt((x-{pa[0]}-{t}*{dd[0]})^2 + (y-{pa[1]}-{t}*{dd[1]})^2 + "
-                    f"(z-{pa[2]}-{t}*{dd[2]})^2) - {_num(radius)}", "xyz")
+                    f"(z-{pa[2]}-{t}*{dd[2]})^2) - {_size(radius, 'radius')}", "xyz")
 
 
 def _smooth(a, b, k, sign):
+    if isinstance(k, (bool, np.bool_)) or not isinstance(k, (int, float, np.integer, np.floating)):
+        raise ValueError(f"k: expected a blend radius > 0, got {shown(k)}")
     k = float(k)
     if not (math.isfinite(k) and k > 0):
         raise ValueError(f"k: expected a blend radius > 0, got {k!r}")
@@ -712,7 +731,9 @@ def smooth_difference(a, b, k=0.1) -> Function:
 def plane(normal=(0, 0, 1), offset=0.0) -> Function:
     """Half-space n . p <= offset."""
     n = _vec(normal, name="normal")
-    return Function(f"{n[0]}*x + {n[1]}*y + {n[2]}*z - {_num(offset)}", "xyz")
+    if not any(float(c) != 0 for c in n):  # 0 . p - offset is a constant, no half-space
+        raise ValueError(f"normal: expected a non-zero vector, got {normal!r}")
+    return Function(f"{n[0]}*x + {n[1]}*y + {n[2]}*z - {_num(offset, 'offset')}", "xyz")
 
 
 def union(a, b) -> Function:

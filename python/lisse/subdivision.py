@@ -10,6 +10,7 @@ import numbers
 import numpy as np
 
 from . import _lisse
+from ._pickling import ByConstructorArguments, _rebuild
 from ._progress import reporter
 from ._validate import _int_array, _ragged_rows, as_array, option_word, real_array, shown
 from .memory import check_memory
@@ -155,8 +156,10 @@ def subdivide(mesh, scheme: str | None = None, levels: int = 1, *, boundary: str
                                        max_bytes=max_bytes, progress=report)
 
 
-class SubdivisionPlan:
+class SubdivisionPlan(ByConstructorArguments):
     """Topology refined once; then any per-vertex data refined many times (the animation case).
+    Pickled and copied as the plan built again from its arguments (progress left out); its
+    kernel plan alone cannot be pickled.
 
     >>> plan = lisse.SubdivisionPlan(cage, scheme="catmull-clark", levels=2)
     >>> plan.refine(new_points)      # (V0, k) -> (VL, k): positions, colours, any vertex data
@@ -182,6 +185,11 @@ class SubdivisionPlan:
                                                  max_bytes=max_bytes)
                 _report_done(report)
         self._mesh = None
+
+    def __reduce__(self):
+        # copy.deepcopy, pickle: "cannot pickle 'Plan' object" before
+        args, kwargs = self._constructor_arguments
+        return (_rebuild, (type(self), args, {k: v for k, v in kwargs.items() if k != "progress"}))
 
     @property
     def mesh(self) -> "_lisse.mesh.Mesh":

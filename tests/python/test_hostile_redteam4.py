@@ -1,0 +1,147 @@
+"""Issue 13, fourth red-team pass: inputs the earlier passes (test_hostile*.py) did not reach.
+Each test gives the input that crashed, answered wrongly or silently, or raised in a foreign
+wording before, and asserts lisse's own error or the right answer (from a closed form or an
+exact scaling computed here)."""
+from __future__ import annotations
+
+import copy
+import pickle
+
+import numpy as np
+import pytest
+
+import lisse
+from lisse import implicit
+
+
+def _cube_times(e):
+    """lisse.shapes.cube() (side 1) with its points multiplied by 2^e (exact)."""
+    cube = lisse.shapes.cube()
+    return lisse.Mesh(np.ldexp(np.asarray(cube.points), e), np.asarray(cube.faces))
+
+
+# ---- files -----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("tag, words", [
+    ("crease 2/1/0 0 3 1", "crease': no edge joins vertices 0 and 3"),
+    ("crease 2/1/0 1 1 2", "crease': no edge joins vertices 1 and 1"),
+])
+def test_obj_crease_that_is_no_edge_names_its_line(tmp_path, tag, words):
+    """was "m.obj: crease 0: no edge joins ..." (a ValueError, no line), while the OBJ reader's
+    other errors are OSErrors naming file and line"""
+    path = tmp_path / "m.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nf 1 2 3\nt " + tag + "\n")
+    with pytest.raises(OSError) as e:
+        lisse.read(str(path))
+    assert str(e.value) == f"{path}:6: tag '{words}"
+
+
+# ---- the limit near the ends of the double range ---------------------------------------------
+
+@pytest.mark.parametrize("backend", ["lisse", "opensubdiv"])
+def test_normals_of_a_cage_near_1e308_are_the_unit_cages(backend):
+    """A cube of corners (+-1.5e308, ...) has tangents beyond doubles (inf, as documented), and
+    its normals were NaN; the limit scales with its cage and the normals not at all, so they are
+    the unit cube's."""
+    faces, uv = [0, 1, 3, 5, 2], [[0.5, 0.5], [0.1, 0.2], [0.0, 0.0], [1.0, 0.3], [0.7, 0.9]]
+    unit = lisse.SubdivisionSurface(lisse.shapes.cube(), backend=backend)
+    cube = lisse.shapes.cube()
+    huge = lisse.SubdivisionSurface(lisse.Mesh(np.sign(cube.points) * 1.5e308, cube.faces),
+                                    backend=backend)
+    r = huge.evaluate(faces, uv, derivatives=1)
+    assert not np.isfinite(r.du).all()  # the premise: tangents beyond doubles
+    np.testing.assert_allclose(r.normals, unit.evaluate(faces, uv, derivatives=1).normals,
+                               atol=1e-14)
+    v = huge.vertex_limits()
+    assert not np.isfinite(v.du).all()
+    np.testing.assert_allclose(v.normals, unit.vertex_limits().normals, atol=1e-14)
+    np.testing.assert_allclose(v.positions / 1.5e308 * 0.5, unit.vertex_limits().positions, rtol=1e-14)
+
+
+def test_surface_points_still_pickle():
+    cube = lisse.shapes.cube()
+    r = lisse.SubdivisionSurface(lisse.Mesh(np.sign(cube.points) * 1.5e308, cube.faces)).evaluate([0], [[0.3, 0.4]], 1)
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(r)).normals, r.normals)
+
+
+@pytest.mark.parametrize("backend", ["lisse", "opensubdiv"])
+def test_closest_point_to_queries_near_a_cage_near_1e200(backend):
+    """A query beside a cage of side 1e200 was refused ("a coordinate beyond 1e150"): the bound
+    was absolute. The limit scales with its cage: each answer / s is the unit cube's."""
+    q = np.array([[3.0, 0.1, 0.2], [0.1, 0.2, 0.3], [-0.4, 2.0, 7.0]])
+    unit = lisse.SubdivisionSurface(lisse.shapes.cube(), backend=backend).closest_point(q)
+    s = 2.0**664  # 1.2e200, a power of two: the scaling is exact
+    big = lisse.SubdivisionSurface(_cube_times(664), backend=backend).closest_point(q * s)
+    np.testing.assert_array_equal(big[0], unit[0])
+    np.testing.assert_allclose(big[2] / s, unit[2], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(big[3] / s, unit[3], rtol=1e-12)
+
+
+def test_closest_point_refuses_only_queries_too_far_for_the_cages_units():
+    """The refusal is relative to the cage (1e150 times its largest coordinate), in lisse's
+    words; a query 1e140 away from a unit cube is answered: its distance is |q| to double
+    precision (the cube is 1e-140 of it)."""
+    s = lisse.SubdivisionSurface(lisse.shapes.cube())
+    with pytest.raises(ValueError, match=r"^points: row 1 lies beyond 1e150 times the cage's "
+                                         r"largest coordinate"):
+        s.closest_point([[0, 0, 0], [0, 1e151, 0]])
+    d = s.closest_point([[0, 0, 1e140]])[3]
+    assert d[0] == pytest.approx(1e140, rel=1e-15)
+    tiny = lisse.SubdivisionSurface(_cube_times(-1000))
+    with pytest.raises(ValueError, match="beyond 1e150 times"):
+        tiny.closest_point([[1e-100, 0, 0]])
+
+
+# ---- pickling and copying --------------------------------------------------------------------
+
+def test_subdivision_plans_pickle_and_copy():
+    """pickle, copy.copy and copy.deepcopy of a SubdivisionPlan raised "cannot pickle 'Plan'
+    object"; the copy refines as the plan does."""
+    cube = lisse.shapes.cube()
+    plan = lisse.SubdivisionPlan(cube, levels=2, boundary="edge-only", progress=lambda d, t: None)
+    values = np.arange(24.0).reshape(8, 3)
+    for other in (pickle.loads(pickle.dumps(plan)), copy.copy(plan), copy.deepcopy(plan)):
+        assert other.levels == 2 and other.options == plan.options
+        np.testing.assert_array_equal(other.refine(values), plan.refine(values))
+
+
+# ---- implicit solids -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("make, words", [
+    (lambda: implicit.sphere(radius=-1.0), "radius: expected a number > 0, got -1.0"),
+    (lambda: implicit.cylinder(radius=0), "radius: expected a number > 0, got 0.0"),
+    (lambda: implicit.capsule(radius=-0.5), "radius: expected a number > 0, got -0.5"),
+    (lambda: implicit.cone(slope=-2), "slope: expected a number > 0, got -2.0"),
+    (lambda: implicit.torus(-1.0, 0.3), "major: expected a number > 0, got -1.0"),
+    (lambda: implicit.torus(1.0, -0.3), "minor: expected a number > 0, got -0.3"),
+    (lambda: implicit.box((0, 0, 0), (1, -1, 1)), "lo, hi: axis 1 has lo 0.0 >= hi -1.0"),
+    (lambda: implicit.plane((0, 0, 0)), "normal: expected a non-zero vector"),
+])
+def test_solids_of_meaningless_sizes_are_refused(make, words):
+    """Each was a Function whose zero set is empty (or everything, or a constant): no signed
+    distance, and no word said so."""
+    with pytest.raises(ValueError, match="^" + words.replace("(", r"\(").replace(")", r"\)")):
+        make()
+
+
+@pytest.mark.parametrize("make, name", [
+    (lambda: implicit.sphere(radius="a"), "radius"),
+    (lambda: implicit.sphere(radius=None), "radius"),
+    (lambda: implicit.torus(1.0, [0.3]), "minor"),
+    (lambda: implicit.plane(offset="x"), "offset"),
+    (lambda: implicit.smooth_union(implicit.sphere(), implicit.box(), "k"), "k"),
+])
+def test_solid_parameters_that_are_not_numbers_are_named(make, name):
+    """were float()'s words ("could not convert string to float: 'a'", a TypeError for None)"""
+    with pytest.raises(ValueError, match=f"^{name}: expected a"):
+        make()
+
+
+def test_solids_of_positive_sizes_are_signed_distances():
+    # closed forms: the distance from (2, 0, 0) to the unit sphere is 1, to the torus (1, 0.25)
+    # (tube circle (1, 0, 0), radius 0.25) is (2 - 1)^2 - 0.25^2 in its implicit form
+    p = [[2.0, 0.0, 0.0]]
+    assert implicit.sphere(radius=1.0)(p)[0] == pytest.approx(1.0, abs=1e-15)
+    assert implicit.torus(1.0, 0.25)(p)[0] == pytest.approx(1 - 0.0625, abs=1e-15)
+    assert implicit.plane((0, 0, 2), 1.0)([[0, 0, 3.0]])[0] == pytest.approx(5.0)
+    assert implicit.box((0, 0, 0), (1, 1, 1))([[0.5, 0.5, 3.0]])[0] == pytest.approx(2.0)
