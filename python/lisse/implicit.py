@@ -636,6 +636,34 @@ def _size(v, name):
     return text
 
 
+def _frame(size):
+    """2^e near `size` when it lies outside [2^-64, 2^64], else None: a solid far from unit size
+    is written in units of 2^e (exact scalings), since its squares overflowed (a sphere of
+    radius 1e200 was inf at every point of its box but the centre: its surface was 8 triangles
+    at the centre) or vanished in the denormals (radius 1e-300: an empty surface)."""
+    e = math.frexp(float(size))[1]
+    return None if abs(e) <= 64 else repr(math.ldexp(1.0, e))
+
+
+def _offsets(names, centre, size):
+    """(x-c0), (y-c1), ...: the coordinates from the centre, in units of _frame(size)."""
+    s = _frame(size)
+    return [f"({v}-{c})" if s is None else f"(({v}-{c})/{s})" for v, c in zip(names, centre)]
+
+
+def _over(value, size):
+    """value (text) in units of _frame(size)."""
+    s = _frame(size)
+    return value if s is None else repr(float(value) / float(s))
+
+
+def _scaled(expression, size):
+    """The Function of `expression` (a length) written in units of _frame(size), multiplied
+    back into the caller's."""
+    s = _frame(size)
+    return Function(expression if s is None else f"{s}*({expression})", "xyz")
+
+
 def _vec(v, n=3, name="center"):
     a = real_array(v, name).ravel()
     if a.size != n or not np.isfinite(a).all():
@@ -645,9 +673,9 @@ def _vec(v, n=3, name="center"):
 
 def sphere(center=(0, 0, 0), radius=1.0) -> Function:
     """Signed distance to a sphere (negative inside)."""
-    c = _vec(center)
-    return Function(f"sqrt((x-{c[0]})^2 + (y-{c[1]})^2 + (z-{c[2]})^2) - {_size(radius, 'radius')}",
-                    "xyz")
+    c, r = _vec(center), _size(radius, "radius")
+    d = _offsets("xyz", c, r)
+    return _scaled(f"sqrt({d[0]}^2 + {d[1]}^2 + {d[2]}^2) - {_over(r, r)}", r)
 
 
 def box(lo=(-1, -1, -1), hi=(1, 1, 1)) -> Function:
@@ -664,8 +692,9 @@ def cylinder(radius=1.0, center=(0, 0), axis="z") -> Function:
     """Infinite cylinder around an axis-parallel line."""
     _choice("axis", axis, ("x", "y", "z"))
     u, v = [c for c in "xyz" if c != axis]
-    c = _vec(center, 2)
-    return Function(f"sqrt(({u}-{c[0]})^2 + ({v}-{c[1]})^2) - {_size(radius, 'radius')}", "xyz")
+    c, r = _vec(center, 2), _size(radius, "radius")
+    d = _offsets(u + v, c, r)
+    return _scaled(f"sqrt({d[0]}^2 + {d[1]}^2) - {_over(r, r)}", r)
 
 
 def cone(slope=1.0, apex=(0, 0, 0), axis="z") -> Function:
@@ -683,6 +712,12 @@ def torus(major=1.0, minor=0.3, center=(0, 0, 0)) -> Function:
     """Torus around the z axis."""
     c = _vec(center)
     R, r = _size(major, "major"), _size(minor, "minor")
+    for name, v in (("major", R), ("minor", r)):
+        # its implicit form is quadratic in lengths: beyond, every value near the torus over-
+        # or underflows (a torus of radii 1e-300 was an empty surface, of 1e200 one of inf)
+        if not 1e-150 <= float(v) <= 1e150:
+            raise ValueError(f"{name}: expected a size in [1e-150, 1e150] (the torus's function "
+                             f"is quadratic in lengths), got {v}; scale the torus and the box")
     return Function(f"(sqrt((x-{c[0]})^2 + (y-{c[1]})^2) - {R})^2 + (z-{c[2]})^2 - {r}^2", "xyz")
 
 

@@ -145,3 +145,49 @@ def test_solids_of_positive_sizes_are_signed_distances():
     assert implicit.torus(1.0, 0.25)(p)[0] == pytest.approx(1 - 0.0625, abs=1e-15)
     assert implicit.plane((0, 0, 2), 1.0)([[0, 0, 3.0]])[0] == pytest.approx(5.0)
     assert implicit.box((0, 0, 0), (1, 1, 1))([[0.5, 0.5, 3.0]])[0] == pytest.approx(2.0)
+
+
+@pytest.mark.parametrize("s", [1e200, 1e300, 1e-300])
+def test_spheres_and_cylinders_far_from_unit_size_are_meshed_as_the_unit_ones(s):
+    """A sphere of radius 1e200 meshed into 8 triangles of NaN points (its squares overflowed
+    at every grid point but the centre), one of radius 1e-300 into nothing (its squares
+    vanished); the solids are now written in units of a power of two near their size, so the
+    mesh is the unit solid's times s (to rounding), and the function's values are distances."""
+    def mesh(f, r):
+        m = implicit.surface(f, box=(-2 * r, 2 * r, -2 * r, 2 * r, -2 * r, 2 * r), resolution=16)
+        return np.asarray(m.points) / r, np.asarray(m.face_vertices)
+    for make in (lambda r: implicit.sphere(center=(r, 0, 0), radius=r),
+                 lambda r: implicit.cylinder(radius=r)):
+        unit, big = mesh(make(1.0), 1.0), mesh(make(s), s)
+        np.testing.assert_array_equal(big[1], unit[1])
+        np.testing.assert_allclose(big[0], unit[0], rtol=0, atol=1e-12)
+        assert make(s)([[3 * s, 0, 0]])[0] / s == pytest.approx(make(1.0)([[3.0, 0, 0]])[0],
+                                                                 rel=1e-15)
+
+
+def test_a_function_that_overflows_in_its_box_makes_no_nan_vertices():
+    """sqrt(x^2 + y^2 + z^2) - 1e200 is inf wherever x^2 overflows; an edge from inf to a
+    negative value had its crossing at inf / inf = NaN. The crossing is now at the finite end
+    (the mesh is degenerate, as the function's double values are)."""
+    m = implicit.surface("sqrt(x^2 + y^2 + z^2) - 1e200", box=(-2e200, 2e200) * 3, resolution=16)
+    assert np.isfinite(np.asarray(m.points)).all()
+
+
+@pytest.mark.parametrize("major, minor, name", [(1e200, 0.3, "major"), (1.0, 1e-300, "minor")])
+def test_a_torus_whose_squares_over_or_underflow_is_refused(major, minor, name):
+    """The torus's implicit form is quadratic in lengths: radii 1e-300 gave an empty surface,
+    1e200 one of inf values; refused, naming the radius."""
+    with pytest.raises(ValueError, match=f"^{name}: expected a size in \\[1e-150, 1e150\\]"):
+        implicit.torus(major, minor)
+
+
+# ---- crease by angle -------------------------------------------------------------------------
+
+@pytest.mark.parametrize("s", [5e-324, 1e-310, 1.7e308])
+def test_crease_by_angle_of_a_cube_at_the_ends_of_the_double_range(s):
+    """A cube of corners (+-5e-324, ...) had no crease at 30 degrees (its face normals, cross
+    products of denormals, were 0); its 12 edges are at 90 degrees at every scale."""
+    cube = lisse.shapes.cube()
+    m = lisse.Mesh(np.sign(cube.points) * s, cube.faces)
+    m.crease_by_angle(30)
+    np.testing.assert_array_equal(m.edge_sharpness, np.full(12, 10.0))

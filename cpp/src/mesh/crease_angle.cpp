@@ -20,21 +20,29 @@ void checkSharpness(double s, const char* name) {
 
 // Newell's normal of every face: twice the vector area, exact for planar polygons and a stated,
 // orientation-consistent choice for non-planar ones. Not normalised (a zero vector marks a
-// degenerate face).
+// degenerate face); only its direction is used. Each face is taken from its first corner and
+// divided by the power of two of its largest coordinate (exact): cross products of coordinates
+// near 1e308 overflowed, of denormal ones vanished (a cube of side 1e-323 had no crease at
+// 90 degrees), and of a small face far from the origin cancelled.
 std::vector<glm::dvec3> newellNormals(const Mesh& mesh) {
   const auto& p = mesh.points();
   const auto& offsets = mesh.faceOffsets();
   const auto& fv = mesh.faceVertices();
   std::vector<glm::dvec3> normals(mesh.numFaces());
   for (int32_t f = 0; f < mesh.numFaces(); ++f) {
-    glm::dvec3 n(0.0);
     const int32_t begin = offsets[f], end = offsets[f + 1];
-    for (int32_t c = begin; c < end; ++c) {
-      const int32_t a = fv[c], b = fv[c + 1 < end ? c + 1 : begin];
-      const glm::dvec3 pa(p[3 * a], p[3 * a + 1], p[3 * a + 2]);
-      const glm::dvec3 pb(p[3 * b], p[3 * b + 1], p[3 * b + 2]);
-      n += glm::cross(pa, pb);
-    }
+    double largest = 0;
+    for (int32_t c = begin; c < end; ++c)
+      for (int k = 0; k < 3; ++k) largest = std::max(largest, std::abs(p[3 * fv[c] + k]));
+    const int e = largest > 0 && std::isfinite(largest) ? std::ilogb(largest) : 0;
+    auto at = [&](int32_t v) {
+      return glm::dvec3(std::ldexp(p[3 * v], -e), std::ldexp(p[3 * v + 1], -e),
+                        std::ldexp(p[3 * v + 2], -e));
+    };
+    const glm::dvec3 origin = at(fv[begin]);
+    glm::dvec3 n(0.0);
+    for (int32_t c = begin; c < end; ++c)
+      n += glm::cross(at(fv[c]) - origin, at(fv[c + 1 < end ? c + 1 : begin]) - origin);
     normals[f] = n;
   }
   return normals;
