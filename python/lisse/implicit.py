@@ -542,7 +542,13 @@ def _exact(parts, exponent) -> Fraction:
 
 
 def _round(q: Fraction, up: bool) -> float:
-    v = float(q)
+    try:
+        v = float(q)
+    except OverflowError:  # beyond doubles (a box 4e200 wide has an area of 1.6e401): inf
+        # on the side it is rounded to, the largest double on the other (region raised
+        # Python's "integer division result too large for a float")
+        big = math.ldexp(1 - 2.0**-53, 1024)
+        return (math.inf if up else big) if q > 0 else (-big if up else -math.inf)
     if up and Fraction(v) < q:
         v = math.nextafter(v, math.inf)
     if not up and Fraction(v) > q:

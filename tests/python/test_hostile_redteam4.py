@@ -191,3 +191,21 @@ def test_crease_by_angle_of_a_cube_at_the_ends_of_the_double_range(s):
     m = lisse.Mesh(np.sign(cube.points) * s, cube.faces)
     m.crease_by_angle(30)
     np.testing.assert_array_equal(m.edge_sharpness, np.full(12, 10.0))
+
+
+def test_a_curve_that_overflows_in_its_box_has_no_nan_points():
+    """the 2-D twin: a circle of radius 1e200 written by hand was a polyline with NaN points"""
+    r = implicit.curve("sqrt(x^2 + y^2) - 1e200", box=[-2e200, 2e200, -2e200, 2e200])
+    assert r.polylines and all(np.isfinite(p).all() for p in r.polylines)
+
+
+def test_region_area_bounds_beyond_doubles_are_infinite_not_a_python_error():
+    """A box 4e200 wide has an area of 1.6e401: region raised OverflowError ("integer division
+    result too large for a float") turning its exact sums into doubles; the bounds are now
+    rounded outward (inf above). The disc of radius 1e140 (area pi 1e280) keeps finite bounds
+    around its area."""
+    r = implicit.region("x^2 + y^2 - 1e280", box=[-4e200, 4e200, -4e200, 4e200], depth=4)
+    lo, hi = r.area_bounds
+    assert lo <= np.pi * 1e280 and hi == np.inf
+    lo, hi = implicit.region("x^2 + y^2 - 1e280", box=[-2e140, 2e140, -2e140, 2e140]).area_bounds
+    assert lo <= np.pi * 1e280 <= hi and np.isfinite(hi)

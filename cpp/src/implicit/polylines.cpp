@@ -14,7 +14,7 @@ void locateCrossings(const Tape& tape, Locate locate, double tolerance, std::vec
   const size_t V = fa.size();
   if (locate == Locate::Midpoint || locate == Locate::Linear) {
     for (size_t q = 0; q < V; ++q) {
-      const double t = locate == Locate::Midpoint ? 0.5 : fa[q] / (fa[q] - fb[q]);
+      const double t = locate == Locate::Midpoint ? 0.5 : crossingFraction(fa[q], fb[q]);
       for (int c = 0; c < 2; ++c) out[2 * q + c] = pa[2 * q + c] + t * (pb[2 * q + c] - pa[2 * q + c]);
     }
     return;

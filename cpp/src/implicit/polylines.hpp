@@ -1,6 +1,7 @@
 #pragma once
 // What the curve methods share once their cells are known: locating the sign changes on the
 // crossing edges and joining the directed segments into chains (private to the implicit layer).
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -8,6 +9,18 @@
 #include "lisse/implicit/enumerate.hpp"
 
 namespace lisse::implicit::detail {
+
+/// Where along an edge from value fa to value fb (of opposite signs) the linear interpolant
+/// vanishes: fa / (fa - fb), on halves where fa - fb overflows (values near 1e308). An
+/// infinite value (an expression that overflows, sqrt(x^2 + ...) beyond 1e154) puts the crossing
+/// at the other, finite end, two at the middle: inf / inf made NaN vertices (a sphere of radius
+/// 1e200 was 8 triangles of NaN points, a circle of radius 1e200 a polyline of NaN points).
+inline double crossingFraction(double fa, double fb) {
+  const bool ia = std::isinf(fa), ib = std::isinf(fb);
+  if (ia || ib) return ia && ib ? 0.5 : (ia ? 1.0 : 0.0);
+  const double d = fa - fb;
+  return std::isfinite(d) ? fa / d : (0.5 * fa) / (0.5 * fa - 0.5 * fb);
+}
 
 /// The zero of f on each of V edges pa -> pb (V by 2 each) with values fa, fb of opposite signs:
 /// the midpoint, the linear interpolation, or bisection until |f| <= tolerance or the bracket

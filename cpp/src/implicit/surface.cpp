@@ -21,23 +21,11 @@
 #include "lisse/mesh/mesh.hpp"
 #include "buckets.hpp"
 #include "mc_table.hpp"
+#include "polylines.hpp"
 #include "tile_program.hpp"
 
 namespace lisse::implicit {
 
-namespace {
-/// Where along an edge from value fa to value fb (of opposite signs) the linear interpolant
-/// vanishes: fa / (fa - fb), taken on halves (fa - fb of values near 1e308 overflowed). An
-/// infinite value (an expression that overflows, sqrt(x^2 + ...) beyond 1e154) puts the crossing
-/// at the other, finite end, two at the middle: inf / inf made NaN vertices (a sphere of radius
-/// 1e200 was 8 triangles of NaN points).
-double crossingFraction(double fa, double fb) {
-  const bool ia = std::isinf(fa), ib = std::isinf(fb);
-  if (ia || ib) return ia && ib ? 0.5 : (ia ? 1.0 : 0.0);
-  const double a = 0.5 * fa, b = 0.5 * fb;
-  return a / (a - b);
-}
-}  // namespace
 namespace {
 
 struct Grid {
@@ -262,7 +250,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       const double z = zs[p];
       auto push = [&](int64_t r, int64_t r2, double xa, double ya, double xb, double yb) {
         double fa = f[r], fb = f[r2];
-        const double sc = crossingFraction(fa, fb);
+        const double sc = detail::crossingFraction(fa, fb);
         q.pts.insert(q.pts.end(), {xa + sc * (xb - xa), ya + sc * (yb - ya), z + sc * (z - z)});
       };
       if constexpr (Sparse) {
@@ -366,7 +354,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       auto zedge = [&](int64_t r) {
         idz[r] = cnt++;
         double fa = A.f[r], fb = B.f[r];
-        const double sc = crossingFraction(fa, fb);
+        const double sc = detail::crossingFraction(fa, fb);
         const double x = xs[r % W], y = ys[r / W];
         zpts.insert(zpts.end(), {x + sc * (x - x), y + sc * (y - y), za + sc * (zb - za)});
       };
