@@ -208,7 +208,9 @@ class SubdivisionSurface:
         # the samples and the output mesh: about 400 bytes per sample point (the memory limit
         # speaks first, so a huge rate is told what it would cost)
         samples = ((rates + 1) ** 2 * np.asarray(self.mesh.face_sizes)).sum()
-        check_memory(samples * 400, f"tessellate at rate {int(rates.max())}", "; use a lower rate")
+        # (an empty rate array has no max: numpy's "zero-size array to reduction" leaked out)
+        top = int(rates.max()) if rates.size else 0
+        check_memory(samples * 400, f"tessellate at rate {top}", "; use a lower rate")
         if (rates > 1 << 14).any():
             raise ValueError(f"rate: expected integers 1..{1 << 14}")
         rates = np.ascontiguousarray(rates, dtype=np.int32)

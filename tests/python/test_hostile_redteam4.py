@@ -209,3 +209,12 @@ def test_region_area_bounds_beyond_doubles_are_infinite_not_a_python_error():
     assert lo <= np.pi * 1e280 and hi == np.inf
     lo, hi = implicit.region("x^2 + y^2 - 1e280", box=[-2e140, 2e140, -2e140, 2e140]).area_bounds
     assert lo <= np.pi * 1e280 <= hi and np.isfinite(hi)
+
+
+@pytest.mark.parametrize("rate", [[], np.zeros(0, dtype=np.int64)])
+def test_tessellating_a_mesh_without_faces_by_an_empty_rate_array_says_so(rate):
+    """was numpy's "zero-size array to reduction operation maximum which has no identity"
+    (one rate for every face already said "every face is a hole")"""
+    s = lisse.SubdivisionSurface(lisse.Mesh(np.zeros((3, 3)), []))
+    with pytest.raises(ValueError, match="^tessellate: every face is a hole"):
+        s.tessellate(rate)
