@@ -13,6 +13,8 @@ polylines within a tolerance. Malformed data raises ValueError with the position
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from . import _lisse
@@ -153,9 +155,23 @@ def polygon_area(polylines):
     # relative to each polyline's first point (the area does not move with it): far from the
     # origin the products x*y of the absolute coordinates cancelled every digit (a unit square
     # at 1e8 had area 0)
+    p = p[:, :2]
+    if not np.isfinite(p).all():  # (NaN or inf made a NaN area)
+        raise ValueError(f"polylines: point {int(np.flatnonzero(~np.isfinite(p).all(axis=1))[0])}"
+                         f" (counting through the polylines) is not finite")
+    # each axis divided by the power of two of its largest coordinate (exact; the area scales
+    # by their product): differences of coordinates near 1e308 overflowed (an area of NaN), and
+    # products of denormal ones vanished
+    e = np.frexp(np.abs(p).max(axis=0) if p.size else np.zeros(2))[1]
+    p = np.ldexp(p, -e)
     p = p - np.repeat(p[(ends - sizes + 1)[sizes > 0]], sizes[sizes > 0], axis=0)
     x, y = p[:, 0], p[:, 1]
-    return 0.5 * float(np.sum(x * y[nxt] - x[nxt] * y))
+    area = 0.5 * float(np.sum(x * y[nxt] - x[nxt] * y))
+    try:
+        return math.ldexp(area, int(e.sum()))
+    except OverflowError:
+        raise ValueError(f"polylines: the area, {area:.6g} * 2^{int(e.sum())}, exceeds double "
+                         f"precision; scale the polylines down") from None
 
 
 __all__ = ["Path", "Subpath", "flatten_path", "parse_path", "polygon_area", "write_path"]

@@ -218,3 +218,20 @@ def test_tessellating_a_mesh_without_faces_by_an_empty_rate_array_says_so(rate):
     s = lisse.SubdivisionSurface(lisse.Mesh(np.zeros((3, 3)), []))
     with pytest.raises(ValueError, match="^tessellate: every face is a hole"):
         s.tessellate(rate)
+
+
+def test_polygon_area_at_the_ends_of_the_double_range():
+    """A 3e308 x 1e-300 rectangle (area 3e8) had area NaN (its width overflowed), a 1e-160
+    square area 0 (its products vanished), a polygon with NaN a NaN area; an area beyond
+    doubles (a triangle of legs 1e200) was inf. Closed forms: width * height."""
+    from lisse import svg
+
+    def rect(x0, x1, h):
+        return [np.array([[x0, 0], [x1, 0], [x1, h], [x0, h]], dtype=float)]
+    assert svg.polygon_area(rect(-1.5e308, 1.5e308, 1e-300)) == pytest.approx(3e8, rel=1e-15)
+    assert svg.polygon_area(rect(0, 1e-160, 1e-160)) == pytest.approx(1e-320, rel=1e-3)  # denormal
+    assert svg.polygon_area(rect(0, 3, 2)) == 6.0
+    with pytest.raises(ValueError, match="area, .* exceeds double precision"):
+        svg.polygon_area([np.array([[0, 0], [1e200, 0], [0, 1e200]])])
+    with pytest.raises(ValueError, match="^polylines: point 4 .* is not finite"):
+        svg.polygon_area(rect(0, 1, 1) + [np.array([[np.nan, 0], [1, 0], [0, 1]])])
