@@ -50,6 +50,10 @@ ORACLES = ("interval", "affine", "mean-value", "taylor", "best")
 
 # ---- expressions ------------------------------------------------------------------------------
 
+# The longest text the Python operators and solids build (about 0.5 s to compile).
+MAX_EXPRESSION_LENGTH = 8_000_000
+
+
 class Function:
     """A compiled expression f of 1-3 variables.
 
@@ -198,6 +202,15 @@ class Function:
         e, v = self._wrap(other)
         if len(v) > 3:
             raise ValueError("variables: more than 3 in total")
+        # the text, not the tape (which shares repeated operands), grows with each combination:
+        # a smooth blend repeats its operands, so nesting them doubled it each time (18 nested
+        # smooth_unions were 93 MB of text and 6.5 s to build, 24 would be 6 GB); refused first
+        size = len(fmt) + fmt.count("{a}") * len(self.expression) + fmt.count("{b}") * len(e)
+        if size > MAX_EXPRESSION_LENGTH:
+            raise ValueError(f"expression: combining these functions makes an expression of "
+                             f"{size:,} characters, more than {MAX_EXPRESSION_LENGTH:,} (smooth "
+                             f"blends repeat their operands, so nesting them doubles it each "
+                             f"time); combine fewer")
         return Function(fmt.format(a=self.expression, b=e), v)
 
     def __add__(self, o): return self._bin(o, "({a}) + ({b})")

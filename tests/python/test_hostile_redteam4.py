@@ -6,6 +6,10 @@ from __future__ import annotations
 
 import copy
 import pickle
+import re
+import subprocess
+import sys
+import textwrap
 
 import numpy as np
 import pytest
@@ -235,3 +239,29 @@ def test_polygon_area_at_the_ends_of_the_double_range():
         svg.polygon_area([np.array([[0, 0], [1e200, 0], [0, 1e200]])])
     with pytest.raises(ValueError, match="^polylines: point 4 .* is not finite"):
         svg.polygon_area(rect(0, 1, 1) + [np.array([[np.nan, 0], [1, 0], [0, 1]])])
+
+
+def test_nested_smooth_blends_are_refused_before_their_text_explodes():
+    """Each smooth blend repeats its operands in the expression text: 18 nested smooth_unions
+    were 93 MB of text and 6.5 s to build, 24 would be 6 GB. The combination is refused, in
+    lisse's words, once the text would pass MAX_EXPRESSION_LENGTH. Run in a worker 1 GB above
+    its imports, so that a regression fails instead of exhausting the machine."""
+    code = textwrap.dedent("""
+        import resource
+        from lisse import implicit
+        vm = [int(l.split()[1]) * 1024 for l in open("/proc/self/status") if l.startswith("VmSize")][0]
+        resource.setrlimit(resource.RLIMIT_AS, (vm + (1 << 30), vm + (1 << 30)))
+        f, built = implicit.sphere(), []
+        try:
+            for i in range(40):
+                f = implicit.smooth_union(f, implicit.sphere(center=(0.01 * i, 0, 0)), 0.1)
+                built.append(len(f.expression))
+        except ValueError as e:
+            assert built[-1] <= implicit.MAX_EXPRESSION_LENGTH < 2 * built[-1] + 200, built
+            assert f([[0.0, 0.0, 0.0]])[0] < 0  # the last one built still evaluates
+            print("REFUSED", e)
+    """)
+    p = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert re.match(r"REFUSED expression: combining these functions makes an expression of "
+                    r"[0-9,]+ characters, more than 8,000,000", p.stdout), p.stdout
