@@ -50,6 +50,10 @@ ORACLES = ("interval", "affine", "mean-value", "taylor", "best")
 
 # ---- expressions ------------------------------------------------------------------------------
 
+# The longest text the Python operators and solids build (about 0.5 s to compile).
+MAX_EXPRESSION_LENGTH = 8_000_000
+
+
 class Function:
     """A compiled expression f of 1-3 variables.
 
@@ -198,6 +202,15 @@ class Function:
         e, v = self._wrap(other)
         if len(v) > 3:
             raise ValueError("variables: more than 3 in total")
+        # the text, not the tape (which shares repeated operands), grows with each combination:
+        # a smooth blend repeats its operands, so nesting them doubled it each time (18 nested
+        # smooth_unions were 93 MB of text and 6.5 s to build, 24 would be 6 GB); refused first
+        size = len(fmt) + fmt.count("{a}") * len(self.expression) + fmt.count("{b}") * len(e)
+        if size > MAX_EXPRESSION_LENGTH:
+            raise ValueError(f"expression: combining these functions makes an expression of "
+                             f"{size:,} characters, more than {MAX_EXPRESSION_LENGTH:,} (smooth "
+                             f"blends repeat their operands, so nesting them doubles it each "
+                             f"time); combine fewer")
         return Function(fmt.format(a=self.expression, b=e), v)
 
     def __add__(self, o): return self._bin(o, "({a}) + ({b})")
@@ -542,7 +555,13 @@ def _exact(parts, exponent) -> Fraction:
 
 
 def _round(q: Fraction, up: bool) -> float:
-    v = float(q)
+    try:
+        v = float(q)
+    except OverflowError:  # beyond doubles (a box 4e200 wide has an area of 1.6e401): inf
+        # on the side it is rounded to, the largest double on the other (region raised
+        # Python's "integer division result too large for a float")
+        big = math.ldexp(1 - 2.0**-53, 1024)
+        return (math.inf if up else big) if q > 0 else (-big if up else -math.inf)
     if up and Fraction(v) < q:
         v = math.nextafter(v, math.inf)
     if not up and Fraction(v) > q:
@@ -616,11 +635,52 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
 
 # ---- solids -----------------------------------------------------------------------------------
 
-def _num(v):
+def _num(v, name="parameter"):
+    """repr of the finite number v, for a solid's expression; ValueError naming `name` (a
+    string or None reached float() and raised in Python's words, not naming the argument)."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name}: expected a finite number, got {shown(v)}")
     v = float(v)
     if not math.isfinite(v):
-        raise ValueError(f"parameter: expected a finite number, got {v}")
+        raise ValueError(f"{name}: expected a finite number, got {v}")
     return repr(v)
+
+
+def _size(v, name):
+    """_num of a size that must be > 0: a negative radius (or slope, or torus radius) made an
+    empty solid whose function is no signed distance, silently."""
+    text = _num(v, name)
+    if not float(text) > 0:
+        raise ValueError(f"{name}: expected a number > 0, got {text}")
+    return text
+
+
+def _frame(size):
+    """2^e near `size` when it lies outside [2^-64, 2^64], else None: a solid far from unit size
+    is written in units of 2^e (exact scalings), since its squares overflowed (a sphere of
+    radius 1e200 was inf at every point of its box but the centre: its surface was 8 triangles
+    at the centre) or vanished in the denormals (radius 1e-300: an empty surface)."""
+    e = math.frexp(float(size))[1]
+    return None if abs(e) <= 64 else repr(math.ldexp(1.0, e))
+
+
+def _offsets(names, centre, size):
+    """(x-c0), (y-c1), ...: the coordinates from the centre, in units of _frame(size)."""
+    s = _frame(size)
+    return [f"({v}-{c})" if s is None else f"(({v}-{c})/{s})" for v, c in zip(names, centre)]
+
+
+def _over(value, size):
+    """value (text) in units of _frame(size)."""
+    s = _frame(size)
+    return value if s is None else repr(float(value) / float(s))
+
+
+def _scaled(expression, size):
+    """The Function of `expression` (a length) written in units of _frame(size), multiplied
+    back into the caller's."""
+    s = _frame(size)
+    return Function(expression if s is None else f"{s}*({expression})", "xyz")
 
 
 def _vec(v, n=3, name="center"):
@@ -632,13 +692,17 @@ def _vec(v, n=3, name="center"):
 
 def sphere(center=(0, 0, 0), radius=1.0) -> Function:
     """Signed distance to a sphere (negative inside)."""
-    c = _vec(center)
-    return Function(f"sqrt((x-{c[0]})^2 + (y-{c[1]})^2 + (z-{c[2]})^2) - {_num(radius)}", "xyz")
+    c, r = _vec(center), _size(radius, "radius")
+    d = _offsets("xyz", c, r)
+    return _scaled(f"sqrt({d[0]}^2 + {d[1]}^2 + {d[2]}^2) - {_over(r, r)}", r)
 
 
 def box(lo=(-1, -1, -1), hi=(1, 1, 1)) -> Function:
     """Axis-aligned box lo..hi: max over the slabs (negative inside)."""
     l, h = _vec(lo, name="lo"), _vec(hi, name="hi")
+    for a in range(3):  # lo > hi was an empty box, silently
+        if not float(l[a]) < float(h[a]):
+            raise ValueError(f"lo, hi: axis {a} has lo {l[a]} >= hi {h[a]}")
     terms = [f"max({l[a]} - {v}, {v} - {h[a]})" for a, v in enumerate("xyz")]
     return Function(f"max(max({terms[0]}, {terms[1]}), {terms[2]})", "xyz")
 
@@ -647,8 +711,9 @@ def cylinder(radius=1.0, center=(0, 0), axis="z") -> Function:
     """Infinite cylinder around an axis-parallel line."""
     _choice("axis", axis, ("x", "y", "z"))
     u, v = [c for c in "xyz" if c != axis]
-    c = _vec(center, 2)
-    return Function(f"sqrt(({u}-{c[0]})^2 + ({v}-{c[1]})^2) - {_num(radius)}", "xyz")
+    c, r = _vec(center, 2), _size(radius, "radius")
+    d = _offsets(u + v, c, r)
+    return _scaled(f"sqrt({d[0]}^2 + {d[1]}^2) - {_over(r, r)}", r)
 
 
 def cone(slope=1.0, apex=(0, 0, 0), axis="z") -> Function:
@@ -658,15 +723,21 @@ def cone(slope=1.0, apex=(0, 0, 0), axis="z") -> Function:
     i = "xyz".index(axis)
     u, v = [k for k in range(3) if k != i]
     n = "xyz"
-    return Function(f"sqrt(({n[u]}-{a[u]})^2 + ({n[v]}-{a[v]})^2) - {_num(slope)}*abs({n[i]}-{a[i]})",
+    return Function(f"sqrt(({n[u]}-{a[u]})^2 + ({n[v]}-{a[v]})^2) - {_size(slope, 'slope')}*abs({n[i]}-{a[i]})",
                     "xyz")
 
 
 def torus(major=1.0, minor=0.3, center=(0, 0, 0)) -> Function:
     """Torus around the z axis."""
     c = _vec(center)
-    return Function(f"(sqrt((x-{c[0]})^2 + (y-{c[1]})^2) - {_num(major)})^2 + (z-{c[2]})^2 - "
-                    f"{_num(minor)}^2", "xyz")
+    R, r = _size(major, "major"), _size(minor, "minor")
+    for name, v in (("major", R), ("minor", r)):
+        # its implicit form is quadratic in lengths: beyond, every value near the torus over-
+        # or underflows (a torus of radii 1e-300 was an empty surface, of 1e200 one of inf)
+        if not 1e-150 <= float(v) <= 1e150:
+            raise ValueError(f"{name}: expected a size in [1e-150, 1e150] (the torus's function "
+                             f"is quadratic in lengths), got {v}; scale the torus and the box")
+    return Function(f"(sqrt((x-{c[0]})^2 + (y-{c[1]})^2) - {R})^2 + (z-{c[2]})^2 - {r}^2", "xyz")
 
 
 def capsule(a=(0, 0, -1), b=(0, 0, 1), radius=0.5) -> Function:
@@ -680,10 +751,12 @@ def capsule(a=(0, 0, -1), b=(0, 0, 1), radius=0.5) -> Function:
     t = (f"min(max(((x-{pa[0]})*{dd[0]} + (y-{pa[1]})*{dd[1]} + (z-{pa[2]})*{dd[2]})"
          f"/{_num(d @ d)}, 0), 1)")
     return Function(f"sqrt((x-{pa[0]}-{t}*{dd[0]})^2 + (y-{pa[1]}-{t}*{dd[1]})^2 + "
-                    f"(z-{pa[2]}-{t}*{dd[2]})^2) - {_num(radius)}", "xyz")
+                    f"(z-{pa[2]}-{t}*{dd[2]})^2) - {_size(radius, 'radius')}", "xyz")
 
 
 def _smooth(a, b, k, sign):
+    if isinstance(k, (bool, np.bool_)) or not isinstance(k, (int, float, np.integer, np.floating)):
+        raise ValueError(f"k: expected a blend radius > 0, got {shown(k)}")
     k = float(k)
     if not (math.isfinite(k) and k > 0):
         raise ValueError(f"k: expected a blend radius > 0, got {k!r}")
@@ -712,7 +785,9 @@ def smooth_difference(a, b, k=0.1) -> Function:
 def plane(normal=(0, 0, 1), offset=0.0) -> Function:
     """Half-space n . p <= offset."""
     n = _vec(normal, name="normal")
-    return Function(f"{n[0]}*x + {n[1]}*y + {n[2]}*z - {_num(offset)}", "xyz")
+    if not any(float(c) != 0 for c in n):  # 0 . p - offset is a constant, no half-space
+        raise ValueError(f"normal: expected a non-zero vector, got {normal!r}")
+    return Function(f"{n[0]}*x + {n[1]}*y + {n[2]}*z - {_num(offset, 'offset')}", "xyz")
 
 
 def union(a, b) -> Function:

@@ -21,9 +21,11 @@
 #include "lisse/mesh/mesh.hpp"
 #include "buckets.hpp"
 #include "mc_table.hpp"
+#include "polylines.hpp"
 #include "tile_program.hpp"
 
 namespace lisse::implicit {
+
 namespace {
 
 struct Grid {
@@ -248,7 +250,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       const double z = zs[p];
       auto push = [&](int64_t r, int64_t r2, double xa, double ya, double xb, double yb) {
         double fa = f[r], fb = f[r2];
-        double sc = fa / (fa - fb);
+        const double sc = detail::crossingFraction(fa, fb);
         q.pts.insert(q.pts.end(), {xa + sc * (xb - xa), ya + sc * (yb - ya), z + sc * (z - z)});
       };
       if constexpr (Sparse) {
@@ -352,7 +354,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       auto zedge = [&](int64_t r) {
         idz[r] = cnt++;
         double fa = A.f[r], fb = B.f[r];
-        double sc = fa / (fa - fb);
+        const double sc = detail::crossingFraction(fa, fb);
         const double x = xs[r % W], y = ys[r / W];
         zpts.insert(zpts.end(), {x + sc * (x - x), y + sc * (y - y), za + sc * (zb - za)});
       };
