@@ -82,7 +82,30 @@ class Function:
                              f"{exc.start + 1} is not valid text") from None
         self.expression = expression
         self.variables = variables
-        self._tape = _lisse.implicit.compile(expression, variables=variables)
+        self._compiled = _lisse.implicit.compile(expression, variables=variables)
+
+    @property
+    def _tape(self):
+        # Functions combined by operators compile on first use: each combination re-parsed the
+        # whole text, so a chain of n unions built one by one cost O(n^2) (1,000 spheres: 4 s).
+        # Their text is valid by construction; only a nesting deeper than the parser's limit
+        # can still fail, then, with the parser's message.
+        if self._compiled is None:
+            try:
+                self._compiled = _lisse.implicit.compile(self.expression, variables=self.variables)
+            except ValueError as exc:
+                if "nested too deeply" not in str(exc):
+                    raise
+                raise ValueError(f"{exc} (a Function combined one operand at a time nests as "
+                                 f"deep as the chain is long: pass the operands at once, as "
+                                 f"union(*solids), to nest them as a balanced tree)") from None
+        return self._compiled
+
+    @classmethod
+    def _combined(cls, expression, variables):
+        f = cls.__new__(cls)
+        f.expression, f.variables, f._compiled = expression, variables, None
+        return f
 
     def __reduce__(self):
         # The compiled tape is a C++ object: travel as the source, compiled again on arrival.
@@ -91,7 +114,7 @@ class Function:
     @classmethod
     def _from_tape(cls, tape):
         f = cls.__new__(cls)
-        f.expression, f.variables, f._tape = tape.source, tape.variables, tape
+        f.expression, f.variables, f._compiled = tape.source, tape.variables, tape
         return f
 
     @property
@@ -211,7 +234,7 @@ class Function:
                              f"{size:,} characters, more than {MAX_EXPRESSION_LENGTH:,} (smooth "
                              f"blends repeat their operands, so nesting them doubles it each "
                              f"time); combine fewer")
-        return Function(fmt.format(a=self.expression, b=e), v)
+        return Function._combined(fmt.format(a=self.expression, b=e), v)
 
     def __add__(self, o): return self._bin(o, "({a}) + ({b})")
     def __radd__(self, o): return self._bin(o, "({b}) + ({a})")
@@ -222,9 +245,9 @@ class Function:
     def __truediv__(self, o): return self._bin(o, "({a}) / ({b})")
     def __rtruediv__(self, o): return self._bin(o, "({b}) / ({a})")
     def __pow__(self, o): return self._bin(o, "({a}) ^ ({b})")
-    def __neg__(self): return Function(f"-({self.expression})", self.variables)
+    def __neg__(self): return Function._combined(f"-({self.expression})", self.variables)
     def __pos__(self): return self
-    def __abs__(self): return Function(f"abs({self.expression})", self.variables)
+    def __abs__(self): return Function._combined(f"abs({self.expression})", self.variables)
 
     def union(self, other): return union(self, other)
     def intersection(self, other): return intersection(self, other)
@@ -256,16 +279,31 @@ def _unary(name):
 sqrt, exp, log, sin, cos, tan = (_unary(n) for n in ("sqrt", "exp", "log", "sin", "cos", "tan"))
 
 
-def minimum(a, b):
-    """min(a, b) (a union of solids)."""
-    a = _as_function(a, b.variables if isinstance(b, Function) else "xyz")
-    return a._bin(b, "min({a}, {b})")
+def _balanced(op, operands):
+    """op over all operands as a balanced tree (nesting log2 n deep, not n: a chain of 3,000
+    would pass the parser's nesting limit of 2,000)."""
+    if len(operands) < 2:
+        raise ValueError(f"{op}: expected at least two operands, got {len(operands)}")
+    fs = list(operands)
+    while len(fs) > 1:
+        pairs = [_pair(op, fs[i], fs[i + 1]) for i in range(0, len(fs) - 1, 2)]
+        fs = pairs + fs[len(fs) - len(fs) % 2:]
+    return fs[0]
 
 
-def maximum(a, b):
-    """max(a, b) (an intersection of solids)."""
+def _pair(op, a, b):
     a = _as_function(a, b.variables if isinstance(b, Function) else "xyz")
-    return a._bin(b, "max({a}, {b})")
+    return a._bin(b, op + "({a}, {b})")
+
+
+def minimum(a, b, *more):
+    """min(a, b, ...) (a union of solids); many operands nest as a balanced tree."""
+    return _balanced("min", (a, b, *more))
+
+
+def maximum(a, b, *more):
+    """max(a, b, ...) (an intersection of solids); many operands nest as a balanced tree."""
+    return _balanced("max", (a, b, *more))
 
 
 # ---- validation -------------------------------------------------------------------------------
@@ -790,14 +828,15 @@ def plane(normal=(0, 0, 1), offset=0.0) -> Function:
     return Function(f"{n[0]}*x + {n[1]}*y + {n[2]}*z - {_num(offset, 'offset')}", "xyz")
 
 
-def union(a, b) -> Function:
-    """CSG union: min(a, b)."""
-    return minimum(a, b)
+def union(a, b, *more) -> Function:
+    """CSG union: min(a, b, ...). Pass many solids at once (``union(*spheres)``): they nest as
+    a balanced tree, where a loop of pairwise unions nests as deep as it is long."""
+    return minimum(a, b, *more)
 
 
-def intersection(a, b) -> Function:
-    """CSG intersection: max(a, b)."""
-    return maximum(a, b)
+def intersection(a, b, *more) -> Function:
+    """CSG intersection: max(a, b, ...), many operands as a balanced tree (see union)."""
+    return maximum(a, b, *more)
 
 
 def difference(a, b) -> Function:

@@ -265,6 +265,34 @@ def test_solids_and_csg():
         assert len(g(np.zeros((1, 3)))) == 1
 
 
+def test_csg_of_many_solids():
+    """union / intersection of thousands of solids, all at once or one at a time, are the min
+    / max of their distances (numpy); building them costs no re-parse per step (a chain of
+    1,000 pairwise unions took 4 s), and a chain beyond the parser's nesting limit says how to
+    build it instead."""
+    import time
+    rng = np.random.default_rng(3)
+    centres, q = rng.random((3000, 3)) * 10, rng.random((300, 3)) * 10
+    spheres = [I.sphere(tuple(c), 0.3) for c in centres]
+    dist = np.linalg.norm(q[:, None, :] - centres[None, :, :], axis=2) - 0.3
+    t = time.process_time()
+    chain = spheres[0]
+    for s in spheres[1:1500]:
+        chain = I.union(chain, s)
+    assert time.process_time() - t < 2.0  # (generous: about 0.02 s here)
+    np.testing.assert_array_equal(chain(q), dist[:, :1500].min(axis=1))
+    np.testing.assert_array_equal(I.union(*spheres)(q), dist.min(axis=1))
+    np.testing.assert_array_equal(I.intersection(*spheres[:777])(q), dist[:, :777].max(axis=1))
+    np.testing.assert_array_equal(I.minimum(spheres[0], 0.5, spheres[1])(q),
+                                  np.minimum(dist[:, :2].min(axis=1), 0.5))
+    for s in spheres[1500:2500]:
+        chain = I.union(chain, s)
+    with pytest.raises(ValueError, match=r"(?s)nested too deeply.*union\(\*solids\)") as err:
+        chain(q)
+    # the message shows the text around the column, not the 230 kB of it
+    assert len(str(err.value)) < 600 and "\n  ..." in str(err.value)
+
+
 # ---- trees -----------------------------------------------------------------------------------
 
 def random_image(rng, k, d=2):

@@ -59,10 +59,16 @@ class Parser {
   }
 
  private:
+  // The message shows the text around the column (at most 60 characters before it and 20
+  // after, "..." where cut): a Function built from thousands of solids is megabytes of text,
+  // all of which the message once repeated.
   [[noreturn]] void fail(const std::string& what, size_t at) const {
+    const size_t from = at > 60 ? at - 60 : 0, to = std::min(s_.size(), at + 20);
+    const std::string before = from > 0 ? "..." : "", after = to < s_.size() ? "..." : "";
     std::ostringstream o;
-    o << "expression: " << what << " at column " << at + 1 << "\n  " << s_ << "\n  "
-      << std::string(at, ' ') << "^";
+    o << "expression: " << what << " at column " << at + 1 << "\n  " << before
+      << s_.substr(from, to - from) << after << "\n  " << std::string(before.size() + at - from, ' ')
+      << "^";
     throw std::invalid_argument(o.str());
   }
   void skip() {
