@@ -142,8 +142,10 @@ def test_svg_lazy_path_round_trip_and_area():
 
 
 def test_svg_write_refuses_numbers_it_cannot_spell():
-    # found by fuzz/fuzz_svg_path.py: the SVG rules scale these radii up to inf; writing "inf"
-    # gave path data that parse_path (rightly) refuses
-    path = svg.parse_path("M 0 0 A 0 0 0 0 0 1 1 A 1e300 1e-300 90 1 1 2 2")
+    # found by fuzz/fuzz_svg_path.py: the SVG rules scaled the radii of "A 1e300 1e-300 90 1 1 2 2"
+    # up to inf; writing "inf" gave path data that parse_path (rightly) refuses. parse_path now
+    # refuses that arc itself (test_fuzz_findings4), so here the radius is set by hand
+    path = svg.parse_path("M 0 0 A 1 1 0 0 1 2 0")
+    path.subpaths[0].segments[0].svg_arc = (float("inf"), 1.0, 0.0, 1.0)
     with pytest.raises(ValueError, match="not finite"):
         svg.write_path(path)

@@ -122,12 +122,23 @@ struct Builder {
   }
 };
 
+/// An arc SVG allows but doubles cannot draw: refused (std::domain_error; ValueError in Python).
+[[noreturn]] void beyondDoubles(const char* arc, const char* what, double rx, double ry,
+                                glm::dvec2 p0, glm::dvec2 p1) {
+  std::ostringstream m;
+  m.precision(17);
+  m << "SVG arc: " << arc << " of radii " << rx << ", " << ry << " from (" << p0.x << ", " << p0.y
+    << ") to (" << p1.x << ", " << p1.y << ") " << what << " beyond the range of doubles";
+  throw std::domain_error(m.str());
+}
+
 /// Endpoint arc (SVG implementation notes F.6.5) as exact rational quadratic pieces.
 void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool large, bool sweep,
          glm::dvec2 p1) {
   if (p0 == p1) return;
   rx = std::abs(rx);
   ry = std::abs(ry);
+  const double rx0 = rx, ry0 = ry;  // as given, for messages
   if (rx == 0 || ry == 0) {
     out.segment(SvgSegment::Line, {p0, p1});
     return;
@@ -136,7 +147,7 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
   double deg = std::fmod(phiDeg, 360.0);
   if (deg < 0) deg += 360.0;
   const double phi = deg * pi / 180, c = std::cos(phi), s = std::sin(phi);
-  const glm::dvec2 h = (p0 - p1) / 2.0;
+  const glm::dvec2 h = p0 / 2.0 - p1 / 2.0;  // halves first: -1e308 to 1e308 is a chord of 2e308
   const double x1 = c * h.x + s * h.y, y1 = -s * h.x + c * h.y;
   // In ratios to the radii (F.6.5's rx^2 ry^2 products overflowed for radii near 1e300, giving
   // the chord's midpoint as the centre, and for radii near 1e-300 the scale-up was inf):
@@ -145,8 +156,18 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
   const double root = std::hypot(x1 / rx, y1 / ry);  // sqrt(lam)
   double coef = 0.0;
   if (root >= 1) {  // radii too small: scaled up, the centre is the chord's midpoint exactly
-    rx *= root;
-    ry *= root;
+    if (std::isfinite(root)) {
+      rx *= root;
+      ry *= root;
+    } else {  // a ratio overflowed (radii 1e-320): rx root = hypot(x1, y1 rx / ry), likewise ry
+      const double ax = y1 == 0 ? 0.0 : y1 * (rx / ry), ay = x1 == 0 ? 0.0 : x1 * (ry / rx);
+      rx = std::hypot(x1, ax);
+      ry = std::hypot(ay, y1);
+    }
+    // A radius scaled past the doubles (rx 1e300 with ry 1e-300 across the chord: 5e599) is a
+    // half ellipse reaching that far; drawn, its control points were -inf (fuzz finding).
+    if (!std::isfinite(rx) || !std::isfinite(ry))
+      beyondDoubles("an arc", "scaled up to reach its end point (F.6.6) reaches", rx0, ry0, p0, p1);
   } else {
     if (!(root > 0) && !large) {  // the chord vanishes next to the radii: the arc is the chord
       out.segment(SvgSegment::Line, {p0, p1});
@@ -161,17 +182,12 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
   // A centre beyond doubles: a short arc is its chord; a large one goes around that centre,
   // beyond doubles too, and is refused.
   if (!std::isfinite(cxp) || !std::isfinite(cyp)) {
-    if (large) {
-      std::ostringstream m;
-      m.precision(17);
-      m << "SVG arc: a large arc of radii " << rx << ", " << ry << " from (" << p0.x << ", " << p0.y
-        << ") to (" << p1.x << ", " << p1.y << ") goes around a centre beyond the range of doubles";
-      throw std::domain_error(m.str());
-    }
+    if (large) beyondDoubles("a large arc", "goes around a centre", rx, ry, p0, p1);
     out.segment(SvgSegment::Line, {p0, p1});
     return;
   }
-  const glm::dvec2 center(c * cxp - s * cyp + (p0.x + p1.x) / 2, s * cxp + c * cyp + (p0.y + p1.y) / 2);
+  const glm::dvec2 mid = p0 / 2.0 + p1 / 2.0;
+  const glm::dvec2 center(c * cxp - s * cyp + mid.x, s * cxp + c * cyp + mid.y);
   const double t1 = std::atan2((y1 - cyp) / ry, (x1 - cxp) / rx);
   const double t2 = std::atan2((-y1 - cyp) / ry, (-x1 - cxp) / rx);
   double dt = t2 - t1;
@@ -194,6 +210,8 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
     // the centre is 1e300 away and the difference lost every digit of a short arc.
     const glm::dvec2 q1 = q0 + M * glm::dvec2(-std::sin(a), std::cos(a)) * std::tan(step / 2);
     const glm::dvec2 q2 = i == k - 1 ? p1 : on(a + step, 1.0);
+    if (!std::isfinite(q1.x) || !std::isfinite(q1.y) || !std::isfinite(q2.x) || !std::isfinite(q2.y))
+      beyondDoubles("an arc", "has control points", rx, ry, p0, p1);
     out.segment(SvgSegment::ArcPiece, {q0, q1, q2}, std::cos(step / 2),
                 glm::dvec4(rx, ry, phiDeg, sweep ? 1.0 : 0.0));
   }

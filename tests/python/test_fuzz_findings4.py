@@ -1,0 +1,40 @@
+"""Findings of the long fuzzing runs (issue 13: each libFuzzer target about 5 minutes instead of
+CI's 15 s, with invariants beyond "no crash": read data valid and read back as written, parsed SVG
+paths finite and continuous). Each test states the symptom it had; the minimised inputs are seeds
+under fuzz/seeds/."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lisse import svg
+
+
+@pytest.mark.parametrize("d", [
+    "M 0 0 A 0 0 0 0 0 1 1 A 1e300 1e-300 90 1 1 2 2",  # fuzz/seeds/svg_path/arc_radii_scaled_to_inf
+    "M 0 0 A 1e-300 1e300 0 0 1 1 0",
+])
+def test_arcs_whose_radii_scale_up_past_the_doubles_are_refused(d):
+    # the radius across the chord, scaled up until the arc reaches its end (F.6.6), is 5e599: the
+    # half ellipse leaves the doubles. parse_path returned arc pieces with control points -inf
+    # (then flatten_path: "control_points: values must be finite"), a silent wrong path
+    with pytest.raises(ValueError, match="beyond the range of doubles"):
+        svg.parse_path(d)
+
+
+def test_arcs_whose_chord_is_beyond_the_doubles_are_drawn():
+    # the chord from -1e308 to 1e308 is 2e308 long; halved first, the half circle of radius 1e308
+    # about the origin is within the doubles
+    p = svg.flatten_path(svg.parse_path("M -1e308 0 A 1e308 1e308 0 0 1 1e308 0"), 1e300)[0]
+    assert np.isfinite(p).all()
+    np.testing.assert_allclose(np.hypot(p[:, 0] / 1e308, p[:, 1] / 1e308), 1, rtol=1e-12)
+    assert p[:, 1].min() < -0.99e308   # sweep 1 from (-r, 0) to (r, 0) passes through (0, -r)
+
+
+@pytest.mark.parametrize("r", [1e-320, 5e-324])
+def test_arcs_on_subnormal_radii_are_half_circles_on_their_chord(r):
+    # the ratio chord / radius overflowed to inf and so did the scaled radii: control points
+    # NaN (flatten_path: "values must be finite"); the radii scale up to the half chord (F.6.6)
+    p = svg.flatten_path(svg.parse_path(f"M 3 3 A {r} {r} 0 1 1 4 4"), 1e-9)[0]
+    np.testing.assert_allclose(np.hypot(*(p - 3.5).T), np.sqrt(0.5), rtol=1e-12)
+    assert len(p) > 10 and tuple(p[-1]) == (4.0, 4.0)
