@@ -38,3 +38,23 @@ def test_arcs_on_subnormal_radii_are_half_circles_on_their_chord(r):
     p = svg.flatten_path(svg.parse_path(f"M 3 3 A {r} {r} 0 1 1 4 4"), 1e-9)[0]
     np.testing.assert_allclose(np.hypot(*(p - 3.5).T), np.sqrt(0.5), rtol=1e-12)
     assert len(p) > 10 and tuple(p[-1]) == (4.0, 4.0)
+
+
+def test_obj_tags_ending_in_a_backslash_are_written_so_that_they_read_back(tmp_path):
+    # an unknown tag is kept verbatim and written back; one whose last word ends in '\' then
+    # continued onto the next line when read: the next tag was swallowed (OSError "tag 'a'
+    # declares 0/0/1 arguments but has 5") and the last one lost its backslash
+    import lisse
+    src = tmp_path / "tags.obj"
+    src.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"
+                   "t a 0/0/1 x\\ \nt b 0/0/1 y\\ \n")
+    with pytest.warns(UserWarning, match="kept verbatim"):
+        first = lisse.read(str(src))
+    out1, out2 = tmp_path / "once.obj", tmp_path / "twice.obj"
+    lisse.write(str(out1), first)
+    with pytest.warns(UserWarning, match="kept verbatim"):
+        again = lisse.read(str(out1))
+    lisse.write(str(out2), again)
+    assert out2.read_bytes() == out1.read_bytes()
+    assert b"t a 0/0/1 x\\" in out1.read_bytes() and b"t b 0/0/1 y\\" in out1.read_bytes()
+    np.testing.assert_array_equal(np.asarray(again.points), np.asarray(first.points))

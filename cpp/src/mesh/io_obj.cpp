@@ -369,7 +369,13 @@ void formatObjTo(const MeshData& d, std::string& out) {
   if (t.triangleRule)
     out += std::string("t smoothtriangles 0/0/1 ") +
            (*t.triangleRule == TriangleRule::Smooth ? "smooth" : "catmark") + '\n';
-  for (const std::string& line : t.unknown) out += line + '\n';
+  for (const std::string& line : t.unknown) {
+    out += line;
+    // A tag whose last word ends in '\' would, read back, continue onto the next line and
+    // swallow it (fuzz finding: a vertex lost); a space ends the line (not part of the tag).
+    if (!line.empty() && line.back() == '\\') out += ' ';
+    out += '\n';
+  }
 }
 
 }  // namespace detail
