@@ -1,7 +1,11 @@
 // libFuzzer target: the expression parser (lisse::implicit::compile) and, for what compiles,
-// the rigour of the interval evaluator: at points of a box, every finite value of the point
-// evaluator must lie in the box's interval enclosure. A violation aborts (a silent wrong answer
-// is a finding like a crash).
+// the evaluators' promises at points of boxes (a violation aborts: a silent wrong answer is a
+// finding like a crash):
+//  - every finite value of the point evaluator lies in the box's interval enclosure (the
+//    natural extension contains the rounded point values too, so this holds bit for bit);
+//  - the tape shortened by the box's min/max choices (Tape::shorten) has the full tape's values
+//    at the box's points (a decided min/max is its kept operand there; NaN where the full is);
+//  - evalGrid on the box's sample lines has the same bits as evalPoints (documented).
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -9,6 +13,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "lisse/implicit/eval.hpp"
 #include "lisse/implicit/tape.hpp"
@@ -21,6 +26,13 @@ constexpr double kCorners[][2] = {{-2.0, 2.0}, {-1.0, 0.0}, {0.0, 1.0}, {0.5, 3.
 constexpr int kBoxes = sizeof(kCorners) / sizeof(kCorners[0]);
 constexpr int kSamples = 5;  // per axis: the corners, the middle, quarter points
 
+// The same bits, or both NaN (a NaN's payload may differ between evaluators).
+bool same(double a, double b) {
+  return std::isnan(a) ? std::isnan(b) : std::memcmp(&a, &b, sizeof a) == 0;
+}
+// Equal values (a decided min(-0, 0) may keep either zero), or both NaN.
+bool equal(double a, double b) { return std::isnan(a) ? std::isnan(b) : a == b; }
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -32,27 +44,45 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const std::invalid_argument&) {
     return 0;
   }
+  std::vector<uint8_t> choices;
   for (int bx = 0; bx < kBoxes; ++bx)
     for (int by = 0; by < kBoxes; by += 3) {
       const double lo[2] = {kCorners[bx][0], kCorners[by][0]};
       const double hi[2] = {kCorners[bx][1], kCorners[by][1]};
       double ilo, ihi;
-      lisse::implicit::evalIntervals(*tape, lo, hi, 1, &ilo, &ihi);
-      double pts[2 * kSamples * kSamples], vals[kSamples * kSamples];
+      choices.assign(tape->size(), 0);
+      lisse::implicit::evalIntervals(*tape, lo, hi, 1, &ilo, &ihi, nullptr, choices.data());
+      // the samples: row-major over (x index j, y index i), as evalGrid's out[i * nx + j]
+      double xs[kSamples], ys[kSamples], pts[2 * kSamples * kSamples], vals[kSamples * kSamples];
+      for (int j = 0; j < kSamples; ++j) {
+        xs[j] = lisse::implicit::lattice(lo[0], hi[0], j, kSamples - 1);
+        ys[j] = lisse::implicit::lattice(lo[1], hi[1], j, kSamples - 1);
+      }
       for (int i = 0; i < kSamples; ++i)
         for (int j = 0; j < kSamples; ++j) {
-          const double s = i / double(kSamples - 1), t = j / double(kSamples - 1);
-          pts[2 * (i * kSamples + j)] = i == kSamples - 1 ? hi[0] : lo[0] + (hi[0] - lo[0]) * s;
-          pts[2 * (i * kSamples + j) + 1] = j == kSamples - 1 ? hi[1] : lo[1] + (hi[1] - lo[1]) * t;
+          pts[2 * (i * kSamples + j)] = xs[j];
+          pts[2 * (i * kSamples + j) + 1] = ys[i];
         }
       lisse::implicit::evalPoints(*tape, pts, kSamples * kSamples, vals);
+      auto fail = [&](const char* what, int k, double got) {
+        std::fprintf(stderr, "%s: f(%.17g, %.17g) = %.17g, got %.17g; interval [%.17g, %.17g]"
+                     " for box [%g, %g] x [%g, %g]\n  %s\n", what, pts[2 * k], pts[2 * k + 1],
+                     vals[k], got, ilo, ihi, lo[0], hi[0], lo[1], hi[1], text.c_str());
+        std::abort();
+      };
       for (int k = 0; k < kSamples * kSamples; ++k)
-        if (std::isfinite(vals[k]) && !(ilo <= vals[k] && vals[k] <= ihi)) {
-          std::fprintf(stderr, "enclosure violated: f(%.17g, %.17g) = %.17g not in [%.17g, %.17g]"
-                       " for box [%g, %g] x [%g, %g]\n  %s\n", pts[2 * k], pts[2 * k + 1],
-                       vals[k], ilo, ihi, lo[0], hi[0], lo[1], hi[1], text.c_str());
-          std::abort();
-        }
+        if (std::isfinite(vals[k]) && !(ilo <= vals[k] && vals[k] <= ihi))
+          fail("enclosure violated", k, vals[k]);
+      double other[kSamples * kSamples];
+      if (const lisse::implicit::TapePtr shorter = tape->shorten(choices.data())) {
+        lisse::implicit::evalPoints(*shorter, pts, kSamples * kSamples, other);
+        for (int k = 0; k < kSamples * kSamples; ++k)
+          if (!equal(vals[k], other[k])) fail("shortened tape differs", k, other[k]);
+      }
+      const double z = 0.0;
+      lisse::implicit::evalGrid(*tape, xs, kSamples, ys, kSamples, &z, 1, other);
+      for (int k = 0; k < kSamples * kSamples; ++k)
+        if (!same(vals[k], other[k])) fail("evalGrid differs from evalPoints", k, other[k]);
     }
   return 0;
 }
