@@ -58,3 +58,23 @@ def test_obj_tags_ending_in_a_backslash_are_written_so_that_they_read_back(tmp_p
     assert out2.read_bytes() == out1.read_bytes()
     assert b"t a 0/0/1 x\\" in out1.read_bytes() and b"t b 0/0/1 y\\" in out1.read_bytes()
     np.testing.assert_array_equal(np.asarray(again.points), np.asarray(first.points))
+
+
+def _gaps(d):
+    segs = [s for sp in svg.parse_path(d).subpaths for s in sp.segments]
+    return [(a.control_points[-1].tolist(), b.control_points[0].tolist())
+            for a, b in zip(segs, segs[1:]) if tuple(a.control_points[-1]) != tuple(b.control_points[0])]
+
+
+def test_arc_pieces_start_exactly_where_the_last_ended():
+    # a piece's start was recomputed at t1 + i step, the last one's end at t1 + (i-1) step + step:
+    # an ulp apart (1.1248444488869593 then ...596), a path with gaps
+    assert _gaps("M0 0a1 1 0 11-0 1a1 1 0 00-10 0") == []   # fuzz/seeds/svg_path/arc_piece_gap
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        rx, ry, phi, x, y = (float(v) for v in np.concatenate(
+            [10 ** rng.uniform(-3, 3, 2), rng.uniform(-720, 720, 1),
+             rng.normal(size=2) * 10 ** rng.uniform(-3, 3)]))
+        for large in (0, 1):
+            d = f"M 0 0 A {rx!r} {ry!r} {phi!r} {large} 1 {x!r} {y!r} a 1 2 0 {large} 0 3 -1"
+            assert _gaps(d) == [], d

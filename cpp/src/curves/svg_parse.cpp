@@ -202,18 +202,21 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
   const double step = dt / k;
   const glm::dmat2 M(c * rx, s * rx, -s * ry, c * ry);  // columns: the ellipse's axes
   auto on = [&](double a, double r) { return center + M * (glm::dvec2(std::cos(a), std::sin(a)) * r); };
+  glm::dvec2 q0 = p0;
   for (int i = 0; i < k; ++i) {
     const double a = t1 + i * step;
-    const glm::dvec2 q0 = i == 0 ? p0 : on(a, 1.0);
     // The tangents' intersection, from the piece's start rather than from the centre
     // (centre + M (cos, sin)(a + step/2) / cos(step/2), the same point): for radii near 1e300
     // the centre is 1e300 away and the difference lost every digit of a short arc.
     const glm::dvec2 q1 = q0 + M * glm::dvec2(-std::sin(a), std::cos(a)) * std::tan(step / 2);
-    const glm::dvec2 q2 = i == k - 1 ? p1 : on(a + step, 1.0);
+    // A piece starts where the last ended (q0 recomputed at t1 + i step was an ulp off the
+    // last piece's end at t1 + (i - 1) step + step: a fuzz finding).
+    const glm::dvec2 q2 = i == k - 1 ? p1 : on(t1 + (i + 1) * step, 1.0);
     if (!std::isfinite(q1.x) || !std::isfinite(q1.y) || !std::isfinite(q2.x) || !std::isfinite(q2.y))
       beyondDoubles("an arc", "has control points", rx, ry, p0, p1);
     out.segment(SvgSegment::ArcPiece, {q0, q1, q2}, std::cos(step / 2),
                 glm::dvec4(rx, ry, phiDeg, sweep ? 1.0 : 0.0));
+    q0 = q2;
   }
 }
 
