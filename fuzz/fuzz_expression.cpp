@@ -4,7 +4,9 @@
 //  - every finite value of the point evaluator lies in the box's interval enclosure (the
 //    natural extension contains the rounded point values too, so this holds bit for bit);
 //  - the tape shortened by the box's min/max choices (Tape::shorten) has the full tape's values
-//    at the box's points (a decided min/max is its kept operand there; NaN where the full is);
+//    at the box's points (a decided min/max is its kept operand there), NaN included where the
+//    box may be undefined (log, sqrt of negatives...); a NaN of overflow (inf / inf in an operand
+//    the box drops, which the intervals hold as [0, inf]) may become the kept operand's value;
 //  - evalGrid on the box's sample lines has the same bits as evalPoints (documented).
 #include <cmath>
 #include <cstdint>
@@ -50,8 +52,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const double lo[2] = {kCorners[bx][0], kCorners[by][0]};
       const double hi[2] = {kCorners[bx][1], kCorners[by][1]};
       double ilo, ihi;
+      uint8_t flags = 0;
       choices.assign(tape->size(), 0);
-      lisse::implicit::evalIntervals(*tape, lo, hi, 1, &ilo, &ihi, nullptr, choices.data());
+      lisse::implicit::evalIntervals(*tape, lo, hi, 1, &ilo, &ihi, &flags, choices.data());
       // the samples: row-major over (x index j, y index i), as evalGrid's out[i * nx + j]
       double xs[kSamples], ys[kSamples], pts[2 * kSamples * kSamples], vals[kSamples * kSamples];
       for (int j = 0; j < kSamples; ++j) {
@@ -77,7 +80,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (const lisse::implicit::TapePtr shorter = tape->shorten(choices.data())) {
         lisse::implicit::evalPoints(*shorter, pts, kSamples * kSamples, other);
         for (int k = 0; k < kSamples * kSamples; ++k)
-          if (!equal(vals[k], other[k])) fail("shortened tape differs", k, other[k]);
+          if (!equal(vals[k], other[k]) &&
+              (!std::isnan(vals[k]) || (flags & lisse::implicit::kUndefined)))
+            fail("shortened tape differs", k, other[k]);
       }
       const double z = 0.0;
       lisse::implicit::evalGrid(*tape, xs, kSamples, ys, kSamples, &z, 1, other);

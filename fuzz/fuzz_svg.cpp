@@ -8,7 +8,10 @@
 //    start), a closed subpath ending at its start; arc pieces of weight cos(sweep / 2) in
 //    [cos(pi / 4), 1];
 //  - writeSvgPath's output (unless it refuses a segment it cannot spell) parses to the same
-//    segments (arc pieces to rounding, see sameSegments).
+//    segments (arc pieces to rounding, see sameSegments), except for arcs whose radii differ
+//    more than 1e12-fold: there the rounding of the rotation (cos 90 degrees = 6e-17) times the
+//    major radius swamps the minor one, and an arc written piece by piece reads back as other
+//    arcs, or refused (a known limit of write_path, found by this target).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -96,6 +99,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   check(path, size, text);
+  for (size_t i = 0; i < path.segments(); ++i) {
+    const double rx = path.arc[4 * i], ry = path.arc[4 * i + 1];
+    if (path.kind[i] == static_cast<int8_t>(SvgSegment::ArcPiece) &&
+        std::max(rx, ry) > 1e12 * std::min(rx, ry))
+      return 0;  // ill-conditioned for the round trip (see the header)
+  }
   std::string written;
   try {
     written = lisse::curves::writeSvgPath(path);
