@@ -78,3 +78,17 @@ def test_arc_pieces_start_exactly_where_the_last_ended():
         for large in (0, 1):
             d = f"M 0 0 A {rx!r} {ry!r} {phi!r} {large} 1 {x!r} {y!r} a 1 2 0 {large} 0 3 -1"
             assert _gaps(d) == [], d
+
+
+def test_arcs_rotated_by_quarter_turns_read_back_as_written():
+    # radii 1 and 1e-300 scale to 5e299 and 0.5; rotated 90 degrees with cos = 6e-17, the minor
+    # axis moved 3e283 and each written piece read back as another arc (its middle control point
+    # at half the distance). Quarter turns are now exact.
+    d = "M 0 0 A 0 0 0 0 0 1 1 A 1 1e-300 90 1 1 2 2"   # fuzz/seeds/svg_path/arc_eccentric_round_trip
+    for phi in (90, 180, 270, -90, 450):
+        p = svg.parse_path(d.replace(" 90 ", f" {phi} "))
+        q = svg.parse_path(svg.write_path(p))
+        a = np.array([s.control_points for s in p.subpaths[0].segments[1:]])
+        b = np.array([s.control_points for s in q.subpaths[0].segments[1:]])
+        assert a.shape == b.shape
+        np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-300)

@@ -146,7 +146,12 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
   const double pi = std::acos(-1.0);
   double deg = std::fmod(phiDeg, 360.0);
   if (deg < 0) deg += 360.0;
-  const double phi = deg * pi / 180, c = std::cos(phi), s = std::sin(phi);
+  const double phi = deg * pi / 180;
+  // Quarter turns exactly: cos(pi / 2) is 6e-17 in doubles, and with radii 5e299 and 0.5 that
+  // tilt moved the minor axis 3e283 (an arc written piece by piece read back as other arcs).
+  const bool quarter = deg == 0 || deg == 90 || deg == 180 || deg == 270;
+  const double c = quarter ? (deg == 0 ? 1.0 : deg == 180 ? -1.0 : 0.0) : std::cos(phi);
+  const double s = quarter ? (deg == 90 ? 1.0 : deg == 270 ? -1.0 : 0.0) : std::sin(phi);
   const glm::dvec2 h = p0 / 2.0 - p1 / 2.0;  // halves first: -1e308 to 1e308 is a chord of 2e308
   const double x1 = c * h.x + s * h.y, y1 = -s * h.x + c * h.y;
   // In ratios to the radii (F.6.5's rx^2 ry^2 products overflowed for radii near 1e300, giving
