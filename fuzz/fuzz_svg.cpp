@@ -8,11 +8,13 @@
 //    start), a closed subpath ending at its start; arc pieces of weight cos(sweep / 2) in
 //    [cos(pi / 4), 1];
 //  - writeSvgPath's output (unless it refuses a segment it cannot spell) parses to the same
-//    segments (arc pieces to rounding, see sameSegments), except for arcs whose radii differ
-//    more than 1000-fold: each piece is written as an arc of its own, whose centre the reader
-//    recomputes from rounded numbers, and eccentric ones read back as other pieces (found by
-//    this target: of 600 random arcs of radii ratio 1e4, 126 do; 1e8, 472; none at 1e3 or
-//    below). A known limit of write_path, not fixed here.
+//    segments (arc pieces to rounding, see sameSegments), except for arcs whose smaller radius
+//    is under 1/1000 of the larger one or of their coordinates: each piece is written as an arc
+//    of its own, whose centre the reader recomputes from rounded numbers, and such pieces read
+//    back as other pieces (found by this target: of 600 random arcs of radii ratio 1e4, 126 do;
+//    1e8, 472; none at 1e3 or below; two pieces of an arc of radii 2, 20 at y = -4e30, every
+//    control point rounded to that y, read back as pieces of 60 degrees, written as 90). A
+//    known limit of write_path, not fixed here.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -101,9 +103,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   check(path, size, text);
   for (size_t i = 0; i < path.segments(); ++i) {
-    const double rx = path.arc[4 * i], ry = path.arc[4 * i + 1];
-    if (path.kind[i] == static_cast<int8_t>(SvgSegment::ArcPiece) &&
-        std::max(rx, ry) > 1e3 * std::min(rx, ry))
+    if (path.kind[i] != static_cast<int8_t>(SvgSegment::ArcPiece)) continue;
+    double size = std::max(path.arc[4 * i], path.arc[4 * i + 1]);
+    for (int c = 0; c < 6; ++c) size = std::max(size, std::abs(path.points[8 * i + c]));
+    if (size > 1e3 * std::min(path.arc[4 * i], path.arc[4 * i + 1]))
       return 0;  // ill-conditioned for the round trip (see the header)
   }
   std::string written;

@@ -3,12 +3,26 @@ implementation is behind it), then write_path and parse_path again on what it wr
 
 Only ValueError (lisse's message for bad path data) is accepted; any other exception, a hang
 (-timeout) or a blow-up (-rss_limit_mb) is a finding. Run by fuzz/run."""
+import inspect
 import sys
 
 import atheris
 
-with atheris.instrument_imports():
-    import lisse.svg
+import lisse.svg
+
+# atheris.instrument_imports() does nothing to modules an editable install's loader brings in
+# (lisse's; "imported by a custom loader"): the target ran blind, its corpus one input of one
+# byte. The functions of the Python layer are instrumented in place instead. The C++ parser
+# behind them has its own coverage-guided target, fuzz_svg.
+for module in (lisse.svg, lisse.curves):
+    for _, obj in inspect.getmembers(module):
+        if getattr(obj, "__module__", None) != module.__name__:
+            continue
+        functions = [obj] if inspect.isfunction(obj) else \
+            [f for _, f in inspect.getmembers(obj, inspect.isfunction)] if inspect.isclass(obj) else []
+        for f in functions:
+            if f.__module__ == module.__name__:
+                atheris.instrument_func(f)
 
 
 def test_one(data: bytes) -> None:
