@@ -4,10 +4,12 @@
 //  - every finite value of the point evaluator lies in the box's interval enclosure (the
 //    natural extension contains the rounded point values too, so this holds bit for bit);
 //  - the tape shortened by the box's min/max choices (Tape::shorten) has the full tape's values
-//    at the box's points (a decided min/max is its kept operand there), NaN included where f is
-//    undefined at the point (log, sqrt of negatives...: the point's own interval is flagged); a
-//    NaN of overflow (inf / inf in an operand the box drops, which the intervals hold as
-//    [0, inf]) may become the kept operand's value;
+//    at the box's points where the full tape is not NaN (a decided min/max is its kept operand
+//    there). Where it is NaN the shortened tape may answer: a NaN of overflow (inf / inf in an
+//    operand the box drops, which the intervals hold as [0, inf]) is no domain error, and
+//    neither the box's flags nor the point's own interval tell the two apart (the widened
+//    intervals flag a pow of a negative base; found by the long runs, see the seeds
+//    *_overflow_nan*);
 //  - evalGrid on the box's sample lines has the same bits as evalPoints (documented).
 #include <cmath>
 #include <cstdint>
@@ -33,16 +35,6 @@ constexpr int kSamples = 5;  // per axis: the corners, the middle, quarter point
 bool same(double a, double b) {
   return std::isnan(a) ? std::isnan(b) : std::memcmp(&a, &b, sizeof a) == 0;
 }
-// Whether f is undefined at point p (a domain error, not an overflow): its interval flags it.
-bool undefinedAt(const lisse::implicit::Tape& tape, const double* p) {
-  double lo, hi;
-  uint8_t flags = 0;
-  lisse::implicit::evalIntervals(tape, p, p, 1, &lo, &hi, &flags);
-  return flags & lisse::implicit::kUndefined;
-}
-
-// Equal values (a decided min(-0, 0) may keep either zero), or both NaN.
-bool equal(double a, double b) { return std::isnan(a) ? std::isnan(b) : a == b; }
 
 }  // namespace
 
@@ -88,7 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (const lisse::implicit::TapePtr shorter = tape->shorten(choices.data())) {
         lisse::implicit::evalPoints(*shorter, pts, kSamples * kSamples, other);
         for (int k = 0; k < kSamples * kSamples; ++k)
-          if (!equal(vals[k], other[k]) && (!std::isnan(vals[k]) || undefinedAt(*tape, &pts[2 * k])))
+          if (!std::isnan(vals[k]) && vals[k] != other[k])  // (a min(-0, 0) may keep either 0)
             fail("shortened tape differs", k, other[k]);
       }
       const double z = 0.0;
