@@ -91,6 +91,7 @@ int runMeshTarget(const uint8_t* data, size_t size, Parse parse, RoundTrip round
     Mesh m = Mesh::fromData(std::move(d));
     (void)m.numFaces();
   } catch (const std::invalid_argument&) {  // TopologyError, MemoryLimitError, bad data
+  } catch (const IoError&) {  // a crease or corner tag the mesh refuses, with its file line
   }
   return 0;
 }

@@ -39,7 +39,10 @@ class Mesh {
   Mesh(std::vector<double> points, std::vector<int32_t> faceSizes,
        std::vector<int32_t> faceVertices);
   /// From what a file or caller states: creases by vertex pairs (an edge that does not exist is
-  /// an error naming it), corners, holes, tags and UVs, all validated.
+  /// an error naming it), corners, holes, tags and UVs, all validated. Throws
+  /// std::invalid_argument (TopologyError among them); a crease or corner tag refused where
+  /// the data names its file and line (MeshData::source, creaseLines, cornerLines) is an
+  /// IoError naming them, as the readers' own errors are.
   static Mesh fromData(MeshData data);
 
   /// For kernels whose output is valid by construction: no validation, and the kernel's edge
