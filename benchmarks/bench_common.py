@@ -42,6 +42,16 @@ def retain_freed_memory() -> str:
             if ok else "allocator: mallopt refused; malloc left as it is")
 
 
+def _batch_size(fn, min_sample: float) -> int:
+    """How many back-to-back calls of fn make a sample of about min_sample seconds (1 for a
+    call that long already, at most 1,000), from one untimed-for-the-result call."""
+    t = time.perf_counter()
+    out = fn()
+    first = time.perf_counter() - t
+    del out
+    return 1 if first >= min_sample else max(1, min(1000, int(min_sample / max(first, 1e-7))))
+
+
 def median_time(fn, runs: int, warmup: bool = False, min_sample: float = 0.02) -> float:
     """Median seconds per call over `runs` samples (after one untimed call with warmup).
 
@@ -52,11 +62,7 @@ def median_time(fn, runs: int, warmup: bool = False, min_sample: float = 0.02) -
     is not part of the calls being timed."""
     if warmup:
         fn()
-    t = time.perf_counter()
-    out = fn()
-    first = time.perf_counter() - t
-    del out
-    k = 1 if first >= min_sample else max(1, min(1000, int(min_sample / max(first, 1e-7))))
+    k = _batch_size(fn, min_sample)
     times = []
     for _ in range(runs):
         t = time.perf_counter()
@@ -75,14 +81,7 @@ def paired_median_times(fa, fb, runs: int, min_sample: float = 0.02) -> tuple[fl
     tessellate/evaluate ratio measured 1.08 to 1.54 in successive runs that way); samples taken
     in turn see the same spells. Fair only where neither call leaves the other a better heap
     than it would find alone: with retain_freed_memory() neither takes page faults either way."""
-    def batch(fn):
-        t = time.perf_counter()
-        out = fn()
-        first = time.perf_counter() - t
-        del out
-        return 1 if first >= min_sample else max(1, min(1000, int(min_sample / max(first, 1e-7))))
-
-    ka, kb = batch(fa), batch(fb)
+    ka, kb = _batch_size(fa, min_sample), _batch_size(fb, min_sample)
     ta, tb = [], []
     for _ in range(runs):
         for fn, k, times in ((fa, ka, ta), (fb, kb, tb)):

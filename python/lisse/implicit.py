@@ -282,9 +282,7 @@ sqrt, exp, log, sin, cos, tan = (_unary(n) for n in ("sqrt", "exp", "log", "sin"
 def _balanced(op, operands):
     """op over all operands as a balanced tree (nesting log2 n deep, not n: a chain of 3,000
     would pass the parser's nesting limit of 2,000)."""
-    if len(operands) < 2:
-        raise ValueError(f"{op}: expected at least two operands, got {len(operands)}")
-    fs = list(operands)
+    fs = list(operands)  # (two at least: the callers' signatures ask for a and b)
     while len(fs) > 1:
         pairs = [_pair(op, fs[i], fs[i + 1]) for i in range(0, len(fs) - 1, 2)]
         fs = pairs + fs[len(fs) - len(fs) % 2:]

@@ -16,6 +16,9 @@
 #include <cmath>
 #include <vector>
 
+#include "bspline_detail.hpp"
+#include "lisse/curves/bspline.hpp"
+
 namespace lisse::curves::detail {
 
 class DistanceBound {
@@ -23,9 +26,10 @@ class DistanceBound {
   /// Degree n, dimension d, rational: h holds (w_i P_i, w_i) rows of d + 1, else P_i rows of d.
   DistanceBound(int n, int d, bool rational) : n_(n), d_(d), rational_(rational) {
     const int m = 2 * n + 1;
+    const std::vector<double> cn = binomialRow(n), c2n = binomialRow(2 * n);
     c_.resize(static_cast<size_t>(n + 1) * (n + 1));
     for (int i = 0; i <= n; ++i)
-      for (int j = 0; j <= n; ++j) c_[i * (n + 1) + j] = (i == j ? 1.0 : 2.0) * binomial(n, i) * binomial(n, j) / binomial(2 * n, i + j);
+      for (int j = 0; j <= n; ++j) c_[i * (n + 1) + j] = (i == j ? 1.0 : 2.0) * cn[i] * cn[j] / c2n[i + j];
     N_.resize(m), D_.resize(m), E_.resize(m), G_.resize(m), a_.resize(static_cast<size_t>(n + 1) * d), norm_.resize(n + 1);
   }
 
@@ -118,15 +122,10 @@ class DistanceBound {
     for (int k = 0; k < m; ++k) E[k] *= gamma_;
   }
 
-  static double binomial(int n, int k) {
-    double r = 1.0;
-    for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
-    return r;
-  }
   /// G and dG/du at u (de Casteljau on G's 2n + 1 coefficients).
   void valueAndSlope(double u, double& value, double& slope) const {
     const int m = 2 * n_ + 1;
-    double b[2 * 48 + 1];
+    double b[2 * kMaxDegree + 1];  // (a Curve's degree is at most kMaxDegree)
     std::copy(G_.begin(), G_.end(), b);
     for (int r = m - 1; r >= 1; --r) {
       if (r == 1) slope = (m - 1) * (b[1] - b[0]);

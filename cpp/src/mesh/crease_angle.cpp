@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/unit_frame.hpp"
 #include "lisse/mesh/manifold.hpp"
 
 namespace lisse {
@@ -21,7 +22,7 @@ void checkSharpness(double s, const char* name) {
 // Newell's normal of every face: twice the vector area, exact for planar polygons and a stated,
 // orientation-consistent choice for non-planar ones. Not normalised (a zero vector marks a
 // degenerate face); only its direction is used. Each face is taken from its first corner and
-// divided by the power of two of its largest coordinate (exact): cross products of coordinates
+// divided by the power of two of its largest coordinate (core::frameExponent; exact): cross products of coordinates
 // near 1e308 overflowed, of denormal ones vanished (a cube of side 1e-323 had no crease at
 // 90 degrees), and of a small face far from the origin cancelled.
 std::vector<glm::dvec3> newellNormals(const Mesh& mesh) {
@@ -34,7 +35,7 @@ std::vector<glm::dvec3> newellNormals(const Mesh& mesh) {
     double largest = 0;
     for (int32_t c = begin; c < end; ++c)
       for (int k = 0; k < 3; ++k) largest = std::max(largest, std::abs(p[3 * fv[c] + k]));
-    const int e = largest > 0 && std::isfinite(largest) ? std::ilogb(largest) : 0;
+    const int e = core::frameExponent(largest, 0);
     auto at = [&](int32_t v) {
       return glm::dvec3(std::ldexp(p[3 * v], -e), std::ldexp(p[3 * v + 1], -e),
                         std::ldexp(p[3 * v + 2], -e));
