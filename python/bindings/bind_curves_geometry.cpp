@@ -71,10 +71,12 @@ nb::tuple curveArrays(curves::Curve&& c) {
 
 curves::SvgPath svgOf(const CArray<int8_t>& kind, const CArray<double>& points,
                       const CArray<double>& weight, const CArray<double>& arc,
-                      const CArray<uint8_t>& closing, const CArray<int64_t>& offsets,
-                      const CArray<double>& starts, const CArray<uint8_t>& closed) {
+                      const CArray<uint8_t>& closing, const CArray<double>& source,
+                      const CArray<int64_t>& offsets, const CArray<double>& starts,
+                      const CArray<uint8_t>& closed) {
   const size_t S = kind.size(), P = closed.size();
-  need(points.size() == 8 * S && weight.size() == S && arc.size() == 4 * S && closing.size() == S,
+  need(points.size() == 8 * S && weight.size() == S && arc.size() == 4 * S && closing.size() == S &&
+           source.size() == 4 * S,
        "path: inconsistent segment arrays");
   need(offsets.size() == P + 1 && starts.size() == 2 * P, "path: inconsistent subpath arrays");
   for (size_t i = 0; i < S; ++i) need(kind.data()[i] >= 1 && kind.data()[i] <= 4, "path: bad segment kind");
@@ -86,6 +88,7 @@ curves::SvgPath svgOf(const CArray<int8_t>& kind, const CArray<double>& points,
   p.weight = toVector(weight);
   p.arc = toVector(arc);
   p.closing = toVector(closing);
+  p.source = toVector(source);
   p.offsets = toVector(offsets);
   p.starts = toVector(starts);
   p.closed = toVector(closed);
@@ -290,6 +293,7 @@ void bindCurveGeometry(nb::module_& m) {
           out["weight"] = owned(std::move(p.weight), {S});
           out["arc"] = owned(std::move(p.arc), {S, 4});
           out["closing"] = owned(std::move(p.closing), {S});
+          out["source"] = owned(std::move(p.source), {S, 4});
           out["offsets"] = owned(std::move(p.offsets), {P + 1});
           out["starts"] = owned(std::move(p.starts), {P, 2});
           out["closed"] = owned(std::move(p.closed), {P});
@@ -298,17 +302,17 @@ void bindCurveGeometry(nb::module_& m) {
         "d"_a, "SVG path data (UTF-8 bytes) -> dict of flat arrays (see lisse/curves/svg.hpp).");
   m.def("svg_write",
         [](const CArray<int8_t>& kind, const CArray<double>& points, const CArray<double>& weight,
-           const CArray<double>& arc, const CArray<uint8_t>& closing, const CArray<int64_t>& offsets,
-           const CArray<double>& starts, const CArray<uint8_t>& closed) {
-          return curves::writeSvgPath(svgOf(kind, points, weight, arc, closing, offsets, starts, closed));
+           const CArray<double>& arc, const CArray<uint8_t>& closing, const CArray<double>& source,
+           const CArray<int64_t>& offsets, const CArray<double>& starts, const CArray<uint8_t>& closed) {
+          return curves::writeSvgPath(svgOf(kind, points, weight, arc, closing, source, offsets, starts, closed));
         },
-        nb::kw_only(), "kind"_a, "points"_a, "weight"_a, "arc"_a, "closing"_a, "offsets"_a,
-        "starts"_a, "closed"_a, "The flat arrays (svg_parse's dict, by keyword) -> SVG path data.");
+        nb::kw_only(), "kind"_a, "points"_a, "weight"_a, "arc"_a, "closing"_a, "source"_a,
+        "offsets"_a, "starts"_a, "closed"_a, "The flat arrays (svg_parse's dict, by keyword) -> SVG path data.");
   m.def("svg_flatten",
         [](const CArray<int8_t>& kind, const CArray<double>& points, const CArray<double>& weight,
-           const CArray<double>& arc, const CArray<uint8_t>& closing, const CArray<int64_t>& offsets,
-           const CArray<double>& starts, const CArray<uint8_t>& closed, double tol, size_t maxPoints) {
-          const curves::SvgPath p = svgOf(kind, points, weight, arc, closing, offsets, starts, closed);
+           const CArray<double>& arc, const CArray<uint8_t>& closing, const CArray<double>& source,
+           const CArray<int64_t>& offsets, const CArray<double>& starts, const CArray<uint8_t>& closed, double tol, size_t maxPoints) {
+          const curves::SvgPath p = svgOf(kind, points, weight, arc, closing, source, offsets, starts, closed);
           std::vector<int64_t> off;
           double used = 0;
           std::vector<double> pts;
@@ -320,8 +324,8 @@ void bindCurveGeometry(nb::module_& m) {
           const size_t n = off.size();
           return nb::make_tuple(array2(std::move(pts), 2), owned(std::move(off), {n}), used);
         },
-        nb::kw_only(), "kind"_a, "points"_a, "weight"_a, "arc"_a, "closing"_a, "offsets"_a,
-        "starts"_a, "closed"_a, "tolerance"_a, "max_points"_a);
+        nb::kw_only(), "kind"_a, "points"_a, "weight"_a, "arc"_a, "closing"_a, "source"_a,
+        "offsets"_a, "starts"_a, "closed"_a, "tolerance"_a, "max_points"_a);
   m.attr("MIN_RELATIVE_TOLERANCE") = curves::kMinRelativeTolerance;
   m.attr("DEFAULT_MAX_POINTS") = curves::kDefaultMaxPoints;
 }

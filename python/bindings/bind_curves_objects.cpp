@@ -65,12 +65,13 @@ void bindCurveObjects(nb::module_& m) {
           const auto weight = nb::cast<CArray<double>>(arrays["weight"]);
           const auto arc = nb::cast<CArray<double>>(arrays["arc"]);
           const auto closing = nb::cast<CArray<uint8_t>>(arrays["closing"]);
+          const auto source = nb::cast<CArray<double>>(arrays["source"]);
           const auto offsets = nb::cast<CArray<int64_t>>(arrays["offsets"]);
           const auto closed = nb::cast<CArray<uint8_t>>(arrays["closed"]);
           nb::object points = arrays["points"], starts = arrays["starts"];
           const size_t S = kind.size(), P = closed.size();
           if (offsets.size() != P + 1 || offsets.data()[0] != 0 || offsets.data()[P] != int64_t(S) ||
-              weight.size() != S || arc.size() != 4 * S || closing.size() != S || length(points) != S ||
+              weight.size() != S || arc.size() != 4 * S || closing.size() != S || source.size() != 4 * S || length(points) != S ||
               length(starts) != P)
             throw std::invalid_argument("path: inconsistent flat arrays");
           nb::module_ np = nb::module_::import_("numpy");
@@ -91,6 +92,11 @@ void bindCurveObjects(nb::module_& m) {
                 nb::object w = array(nb::make_tuple(1.0, weight.data()[i], 1.0));
                 nb::object seg = trustedBezier(bezier, P_i, w);
                 nb::setattr(seg, "svg_arc", nb::make_tuple(a[0], a[1], a[2], a[3] != 0.0));
+                // the A command it came from: write_path emits the command whole (its pieces
+                // rewritten one by one are other arcs when eccentric)
+                const double* o = source.data() + 4 * i;
+                if (o[3] != 0)
+                  nb::setattr(seg, "svg_source", nb::make_tuple(o[0], o[1], o[2] != 0.0, int64_t(o[3])));
                 segments.append(seg);
               } else {
                 nb::object seg = trustedBezier(bezier, P_i, nb::none());
@@ -118,7 +124,7 @@ void bindCurveObjects(nb::module_& m) {
             return nb::cast<CArray<double>>(contiguous(value, f64));
           };
           std::vector<int8_t> kind;
-          std::vector<double> points, weight, arc, starts;
+          std::vector<double> points, weight, arc, source, starts;
           std::vector<uint8_t> closing, closed;
           std::vector<int64_t> offsets{0};
           for (nb::handle sp : subpaths) {
@@ -138,7 +144,7 @@ void bindCurveObjects(nb::module_& m) {
               // a Bezier's degree and is_rational, read off its arrays
               const int64_t degree = static_cast<int64_t>(P.shape(0)) - 1;
               nb::object weights = s.attr("weights");
-              double w1 = 1.0, a[4] = {0, 0, 0, 0};
+              double w1 = 1.0, a[4] = {0, 0, 0, 0}, o[4] = {0, 0, 0, 0};
               int8_t k;
               if (!weights.is_none()) {
                 nb::object svgArc = nb::getattr(s, "svg_arc", nb::none());
@@ -148,6 +154,10 @@ void bindCurveObjects(nb::module_& m) {
                   throw std::invalid_argument(
                       "write_path: rational segments other than arc pieces cannot be written as SVG");
                 for (int c = 0; c < 4; ++c) a[c] = number(svgArc[nb::int_(c)]);
+                // (rx, ry, large, piece): the writer checks it still parses to these pieces
+                nb::object svgSource = nb::getattr(s, "svg_source", nb::none());
+                if (!svgSource.is_none())
+                  for (int c = 0; c < 4; ++c) o[c] = number(svgSource[nb::int_(c)]);
                 k = 4, w1 = w.data()[1];
               } else if (degree >= 1 && degree <= 3) {
                 k = static_cast<int8_t>(degree);
@@ -158,6 +168,7 @@ void bindCurveObjects(nb::module_& m) {
               kind.push_back(k);
               weight.push_back(w1);
               arc.insert(arc.end(), a, a + 4);
+              source.insert(source.end(), o, o + 4);
               const size_t row = points.size();
               points.resize(row + 8, 0.0);
               std::copy(P.data(), P.data() + P.size(), points.begin() + static_cast<ptrdiff_t>(row));
@@ -168,7 +179,8 @@ void bindCurveObjects(nb::module_& m) {
           const size_t S = kind.size(), Pn = closed.size();
           return nb::make_tuple(owned(std::move(kind), {S}), owned(std::move(points), {S, 4, 2}),
                                 owned(std::move(weight), {S}), owned(std::move(arc), {S, 4}),
-                                owned(std::move(closing), {S}), owned(std::move(offsets), {Pn + 1}),
+                                owned(std::move(closing), {S}), owned(std::move(source), {S, 4}),
+                                owned(std::move(offsets), {Pn + 1}),
                                 owned(std::move(starts), {Pn, 2}), owned(std::move(closed), {Pn}));
         },
         "subpaths"_a,

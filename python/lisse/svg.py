@@ -31,9 +31,10 @@ def _path(path):
 _k = _lisse.curves
 # The flat arrays a parsed path is kept in (lisse/curves/svg.hpp): per segment kind (1 line,
 # 2 quadratic, 3 cubic, 4 arc piece), points (S, 4, 2), weight, arc (rx, ry, phi, sweep),
-# closing; per subpath offsets (P+1,), starts (P, 2), closed. (dtypes: int8, float64, float64,
-# float64, uint8; int64, float64, uint8)
-_FIELDS = ("kind", "points", "weight", "arc", "closing", "offsets", "starts", "closed")
+# closing, source (S, 4: the A command of an arc piece, rx ry large piece-number); per subpath
+# offsets (P+1,), starts (P, 2), closed. (dtypes: int8, float64, float64, float64, uint8,
+# float64; int64, float64, uint8)
+_FIELDS = ("kind", "points", "weight", "arc", "closing", "source", "offsets", "starts", "closed")
 
 
 class Subpath:
@@ -67,7 +68,8 @@ class Path:
     def subpaths(self):
         if self._subpaths is None:
             # Segments are Bezier objects over views of the flat arrays; arc pieces carry
-            # svg_arc (rx, ry, phi, sweep), the line a Z adds carries svg_close = True.
+            # svg_arc (rx, ry, phi, sweep) and svg_source (the A command's rx, ry as written,
+            # large-arc flag, and the piece's number in it), the line a Z adds svg_close = True.
             out = _k.svg_subpaths(Bezier, Subpath, self._arrays)
             # The objects may now be edited: they, not the arrays, are the path from here on.
             self._subpaths, self._arrays = out, None
@@ -108,8 +110,14 @@ def parse_path(d):
 
 
 def write_path(path):
-    """Path -> SVG path data (absolute commands M L Q C A Z, shortest round-trip numbers):
-    parse_path(write_path(p)) has the same segments."""
+    """Path -> SVG path data (absolute commands M L Q C A Z, shortest round-trip numbers).
+
+    parse_path(write_path(p)) of a parsed path has the same segments bit for bit: the pieces of
+    one A command (svg_source) are written as that command with its own numbers. An arc piece
+    without svg_source, or edited since (it no longer parses from its command), is written as
+    an arc of its svg_arc radii when that reads back within 1e-12 of the path's size, else as
+    cubics within that distance. ValueError for a segment SVG cannot express (a number that is
+    not finite, a gap between segments, a rational segment that is no elliptic arc)."""
     if isinstance(path, (str, bytes, bytearray)):
         path = parse_path(path)
     return _k.svg_write(**dict(zip(_FIELDS, _path(path)._flat())))

@@ -103,7 +103,8 @@ class Scanner {
 struct Builder {
   SvgPath path;
   void segment(SvgSegment k, std::initializer_list<glm::dvec2> pts, double w = 1.0,
-               glm::dvec4 arc = glm::dvec4(0.0), bool closing = false) {
+               glm::dvec4 arc = glm::dvec4(0.0), bool closing = false,
+               glm::dvec4 source = glm::dvec4(0.0)) {
     path.kind.push_back(static_cast<int8_t>(k));
     size_t n = 0;
     for (glm::dvec2 p : pts) path.points.insert(path.points.end(), {p.x, p.y}), ++n;
@@ -111,6 +112,7 @@ struct Builder {
     path.weight.push_back(w);
     path.arc.insert(path.arc.end(), {arc.x, arc.y, arc.z, arc.w});
     path.closing.push_back(closing);
+    path.source.insert(path.source.end(), {source.x, source.y, source.z, source.w});
   }
   void openSubpath(glm::dvec2 start) {
     path.starts.insert(path.starts.end(), {start.x, start.y});
@@ -138,7 +140,7 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
   if (p0 == p1) return;
   rx = std::abs(rx);
   ry = std::abs(ry);
-  const double rx0 = rx, ry0 = ry;  // as given, for messages
+  const double rx0 = rx, ry0 = ry;  // as given, for messages and the pieces' source
   if (rx == 0 || ry == 0) {
     out.segment(SvgSegment::Line, {p0, p1});
     return;
@@ -220,7 +222,8 @@ void arc(Builder& out, glm::dvec2 p0, double rx, double ry, double phiDeg, bool 
     if (!std::isfinite(q1.x) || !std::isfinite(q1.y) || !std::isfinite(q2.x) || !std::isfinite(q2.y))
       beyondDoubles("an arc", "has control points", rx, ry, p0, p1);
     out.segment(SvgSegment::ArcPiece, {q0, q1, q2}, std::cos(step / 2),
-                glm::dvec4(rx, ry, phiDeg, sweep ? 1.0 : 0.0));
+                glm::dvec4(rx, ry, phiDeg, sweep ? 1.0 : 0.0), false,
+                glm::dvec4(rx0, ry0, large ? 1.0 : 0.0, i + 1.0));
     q0 = q2;
   }
 }

@@ -27,6 +27,13 @@ struct SvgPath {
   std::vector<double> weight;     ///< the middle weight of arc pieces, 1 for the others
   std::vector<double> arc;        ///< segments by 4: rx, ry, x-axis rotation (degrees), sweep
   std::vector<uint8_t> closing;   ///< 1 for the line a Z adds back to the subpath start
+  /// segments by 4: the A command an arc piece came from, as written (rx, ry before the F.6.6
+  /// scale-up, the large-arc flag) and the piece's number in it (1, 2, ...); all 0 for a segment
+  /// of no A command. The writer emits a run of pieces 1, 2, ... of one command as that command
+  /// with its own numbers (re-deriving an arc from each piece's rounded control points is
+  /// ill-conditioned for eccentric arcs), but only when it reproduces the pieces: a piece that
+  /// was edited since is written on its own.
+  std::vector<double> source;
   // One entry per subpath.
   std::vector<int64_t> offsets = {0};  ///< subpaths + 1: segments of subpath i are [o[i], o[i+1])
   std::vector<double> starts;          ///< subpaths by 2
@@ -45,8 +52,14 @@ class SvgSyntaxError : public std::invalid_argument {
 
 SvgPath parseSvgPath(std::string_view d);
 
-/// Absolute commands M L Q C A Z with shortest round-trip numbers: parsing the result gives the
-/// same segments. Throws std::invalid_argument for a segment SVG cannot express.
+/// Absolute commands M L Q C A Z with shortest round-trip numbers. Every arc command or piece
+/// written is checked by parsing it back: a run of pieces with their `source` reads back as the
+/// same pieces bit for bit; a piece with no (or stale) source is written as an arc when that
+/// reads back within 1e-12 of the path's size, else (an eccentric piece whose centre the reader
+/// cannot recover from rounded numbers) as cubics within that distance. Lines, quadratics and
+/// cubics are written exactly. Throws std::invalid_argument for a segment SVG cannot express
+/// (a number that is not finite, a rational piece that is no elliptic arc, a segment that does
+/// not start where the one before ends).
 std::string writeSvgPath(const SvgPath& path);
 
 /// One polyline per subpath (starting at its start; closed subpaths end at the start point),
