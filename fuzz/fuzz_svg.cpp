@@ -7,14 +7,12 @@
 //  - finite control points, each segment starting where the one before ends (a subpath at its
 //    start), a closed subpath ending at its start; arc pieces of weight cos(sweep / 2) in
 //    [cos(pi / 4), 1];
+//  - each arc piece with the source of its A command (piece number 1, 2, ...), no other;
 //  - writeSvgPath's output (unless it refuses a segment it cannot spell) parses to the same
-//    segments (arc pieces to rounding, see sameSegments), except for arcs whose smaller radius
-//    is under 1/1000 of the larger one or of their coordinates: each piece is written as an arc
-//    of its own, whose centre the reader recomputes from rounded numbers, and such pieces read
-//    back as other pieces (found by this target: of 600 random arcs of radii ratio 1e4, 126 do;
-//    1e8, 472; none at 1e3 or below; two pieces of an arc of radii 2, 20 at y = -4e30, every
-//    control point rounded to that y, read back as pieces of 60 degrees, written as 90). A
-//    known limit of write_path, not fixed here.
+//    segments bit for bit, arc pieces and their source included: the writer emits each A
+//    command whole with its own numbers. (Before it did, each piece was written as an arc of its
+//    own, whose centre the reader recomputed from rounded numbers: of 600 random arcs of radii
+//    ratio 1e4, 126 read back as other pieces; 1e8, 472; this target skipped such arcs.)
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -40,7 +38,7 @@ using lisse::curves::SvgSegment;
 void check(const SvgPath& p, size_t bytes, std::string_view text) {
   const size_t n = p.segments(), m = p.subpaths();
   if (p.points.size() != 8 * n || p.weight.size() != n || p.arc.size() != 4 * n ||
-      p.closing.size() != n || p.offsets.size() != m + 1 || p.starts.size() != 2 * m)
+      p.closing.size() != n || p.source.size() != 4 * n || p.offsets.size() != m + 1 || p.starts.size() != 2 * m)
     violated("array sizes disagree", text);
   if (n > 4 * bytes) violated("more than four segments per input byte", text);
   if (p.offsets[0] != 0 || p.offsets[m] != static_cast<int64_t>(n))
@@ -60,6 +58,12 @@ void check(const SvgPath& p, size_t bytes, std::string_view text) {
       if (k == static_cast<int>(SvgSegment::ArcPiece) ? !(w >= std::cos(M_PI / 4) - 1e-12 && w <= 1)
                                                       : w != 1)
         violated("a weight outside [cos(pi / 4), 1] (arcs) or not 1 (others)", text);
+      // an arc piece names its A command (piece 1, 2, ... of it); no other segment does
+      const double* o = &p.source[4 * i];
+      if (k == static_cast<int>(SvgSegment::ArcPiece)
+              ? !(o[3] >= 1 && o[3] == std::floor(o[3]) && (o[2] == 0 || o[2] == 1))
+              : (o[0] != 0 || o[1] != 0 || o[2] != 0 || o[3] != 0))
+        violated("an arc piece without its command's source, or a source on another segment", text);
       at = P + 2 * SvgPath::degree(static_cast<SvgSegment>(k));
     }
     if (p.closed[s] && (at[0] != p.starts[2 * s] || at[1] != p.starts[2 * s + 1]))
@@ -67,26 +71,11 @@ void check(const SvgPath& p, size_t bytes, std::string_view text) {
   }
 }
 
-// The same segments: lines and Béziers bit for bit; an arc piece is written as an arc of its own
-// (rx ry rotation, small, its sweep, its end), whose centre the reader recomputes, so its middle
-// control point and weight agree to rounding (relative to the piece's size and radii).
+// The same segments, bit for bit.
 bool sameSegments(const SvgPath& a, const SvgPath& b) {
-  if (a.kind != b.kind || a.offsets != b.offsets || a.starts != b.starts || a.closed != b.closed)
-    return false;
-  for (size_t i = 0; i < a.segments(); ++i) {
-    const double *P = &a.points[8 * i], *Q = &b.points[8 * i];
-    if (a.kind[i] != static_cast<int8_t>(SvgSegment::ArcPiece)) {
-      if (!std::equal(P, P + 8, Q)) return false;
-      continue;
-    }
-    double scale = 1;
-    for (int c = 0; c < 6; ++c) scale = std::max(scale, std::abs(P[c]));
-    if (P[0] != Q[0] || P[1] != Q[1] || P[4] != Q[4] || P[5] != Q[5] ||
-        std::abs(P[2] - Q[2]) > 1e-9 * scale || std::abs(P[3] - Q[3]) > 1e-9 * scale ||
-        std::abs(a.weight[i] - b.weight[i]) > 1e-9)
-      return false;
-  }
-  return true;
+  return a.kind == b.kind && a.points == b.points && a.weight == b.weight && a.arc == b.arc &&
+         a.closing == b.closing && a.source == b.source && a.offsets == b.offsets &&
+         a.starts == b.starts && a.closed == b.closed;
 }
 
 }  // namespace
@@ -102,13 +91,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   check(path, size, text);
-  for (size_t i = 0; i < path.segments(); ++i) {
-    if (path.kind[i] != static_cast<int8_t>(SvgSegment::ArcPiece)) continue;
-    double size = std::max(path.arc[4 * i], path.arc[4 * i + 1]);
-    for (int c = 0; c < 6; ++c) size = std::max(size, std::abs(path.points[8 * i + c]));
-    if (size > 1e3 * std::min(path.arc[4 * i], path.arc[4 * i + 1]))
-      return 0;  // ill-conditioned for the round trip (see the header)
-  }
   std::string written;
   try {
     written = lisse::curves::writeSvgPath(path);

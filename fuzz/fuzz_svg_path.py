@@ -1,5 +1,6 @@
 """atheris target: SVG path data through lisse.svg.parse_path (the public API, whichever
-implementation is behind it), then write_path and parse_path again on what it wrote.
+implementation is behind it), then write_path and parse_path again on what it wrote, which must
+give the same segments (through the flat arrays and through the Subpath / Bezier objects).
 
 Only ValueError (lisse's message for bad path data) is accepted; any other exception, a hang
 (-timeout) or a blow-up (-rss_limit_mb) is a finding. Run by fuzz/run."""
@@ -35,7 +36,15 @@ def test_one(data: bytes) -> None:
         again = lisse.svg.write_path(path)
     except ValueError:  # segments SVG cannot spell (documented)
         return
-    lisse.svg.parse_path(again)  # what lisse writes, lisse reads back
+    # what lisse writes, lisse reads back: the same segments bit for bit (each A command is
+    # written whole, with its own numbers), also through the Subpath / Bezier objects
+    first = path._flat()
+    objects = lisse.svg.parse_path(text)
+    objects.subpaths  # (builds the objects; write_path then packs them)
+    for written in (again, lisse.svg.write_path(objects)):
+        back = lisse.svg.parse_path(written)._flat()
+        if not all(a.shape == b.shape and (a == b).all() for a, b in zip(first, back)):
+            raise AssertionError(f"write_path wrote {written!r}, which parses to other segments")
 
 
 if __name__ == "__main__":
