@@ -124,7 +124,9 @@ void conicAsCubics(std::string& out, const double* P, double w, double tol, size
   for (double angle = a;; angle /= 2, ++depth) {
     const double s4 = std::sin(angle / 4), c4 = std::cos(angle / 4);
     if (2 * std::pow(s4, 6) / (27 * c4 * c4) * stretch <= tol / 2) break;
-    if (depth == 16)  // 65536 cubics: tol is below what doubles resolve of this piece
+    // (a piece of at most 180 degrees within 1e-12 of its own size needs 64 cubics, depth 6:
+    // past 1024 the bound is beyond what doubles resolve of the piece, and output is bounded)
+    if (depth == 10)
       throw std::invalid_argument("write_path: arc piece " + std::to_string(index) +
                                   " cannot be written within 1e-12 of the path's size");
   }
