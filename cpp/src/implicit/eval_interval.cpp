@@ -82,14 +82,14 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
       if (c.op == Op::Add) {  // the common cases, branch-free loops
         for (size_t l = 0; l < L; ++l) {
           r[l] = {addD<R>(a[l].lo, b[l].lo), a[l].hi + b[l].hi};
-          f[l] = fa[l] | fb[l];
+          f[l] = fa[l] | fb[l] | oppositeInfinities(a[l], b[l]);
         }
         continue;
       }
       if (c.op == Op::Sub) {
         for (size_t l = 0; l < L; ++l) {
           r[l] = {subD<R>(a[l].lo, b[l].hi), a[l].hi - b[l].lo};
-          f[l] = fa[l] | fb[l];
+          f[l] = fa[l] | fb[l] | oppositeInfinities(a[l], negated(b[l]));
         }
         continue;
       }
@@ -109,7 +109,7 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
       }
       if (c.op == Op::Neg) {
         for (size_t l = 0; l < L; ++l) {
-          r[l] = {-a[l].hi, -a[l].lo};
+          r[l] = negated(a[l]);
           f[l] = fa[l];
         }
         continue;

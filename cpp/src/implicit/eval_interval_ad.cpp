@@ -31,7 +31,6 @@ inline Iv clean(Iv a) {  // NaN bounds (inf - inf) mean "no information"
 template <bool R> inline Iv add(Iv a, Iv b) { return clean({addD<R>(a.lo, b.lo), a.hi + b.hi}); }
 template <bool R> inline Iv sub(Iv a, Iv b) { return clean({subD<R>(a.lo, b.hi), a.hi - b.lo}); }
 template <bool R> inline Iv mul(Iv a, Iv b) { return ivMul<R>(a, b); }
-inline Iv neg(Iv a) { return {-a.hi, -a.lo}; }
 inline Iv hull(Iv a, Iv b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; }
 inline Iv point(double v) { return {v, v}; }
 // 1 / p for p >= 0 (p.lo = 0 gives +inf)
@@ -103,7 +102,7 @@ struct JetOps {
   }
   Jet absolute(const Jet& a) const {
     if (a.v.lo >= 0) return a;
-    if (a.v.hi <= 0) return chain(a, neg(a.v), point(-1.0), kZero);
+    if (a.v.hi <= 0) return chain(a, negated(a.v), point(-1.0), kZero);
     Jet r = chain(a, {0.0, std::max(-a.v.lo, a.v.hi)}, {-1.0, 1.0}, kZero);
     for (int k = 0; k < nh; ++k) r.h[k] = kEntire;
     return r;
@@ -112,7 +111,7 @@ struct JetOps {
     const Iv x = a.v;
     uint8_t ignored = 0;
     switch (c.op) {
-      case Op::Neg: return chain(a, neg(x), point(-1.0), kZero);
+      case Op::Neg: return chain(a, negated(x), point(-1.0), kZero);
       case Op::Square: return chain(a, ivSquare<R>(x), {mulD<R>(2.0, x.lo), 2.0 * x.hi}, point(2.0));
       case Op::PowInt: {
         const int n = c.b;
@@ -125,7 +124,7 @@ struct JetOps {
         const Iv y = ivSqrt<R>(x, flag);
         // 1 / (2 sqrt x) and -1 / (4 sqrt(x)^3)
         const Iv d1 = mul<R>(point(0.5), recipNonNeg<R>(y));
-        const Iv d2 = neg(mul<R>(point(0.25), recipNonNeg<R>(ivPowInt<R>(y, 3))));
+        const Iv d2 = negated(mul<R>(point(0.25), recipNonNeg<R>(ivPowInt<R>(y, 3))));
         return chain(a, y, d1, d2);
       }
       case Op::Exp: {
@@ -136,16 +135,16 @@ struct JetOps {
         const Iv y = ivLog<R>(x, flag);
         const Iv xp{std::max(x.lo, 0.0), std::max(x.hi, 0.0)};
         const Iv d1 = recipNonNeg<R>(xp);
-        const Iv d2 = neg(recipNonNeg<R>(ivSquare<R>(xp)));
+        const Iv d2 = negated(recipNonNeg<R>(ivSquare<R>(xp)));
         return chain(a, y, d1, d2);
       }
       case Op::Sin: {
-        const Iv y = ivTrig<R>(x, false);
-        return chain(a, y, ivTrig<R>(x, true), neg(y));
+        const Iv y = ivTrig<R>(x, false, flag);
+        return chain(a, y, ivTrig<R>(x, true, ignored), negated(y));
       }
       case Op::Cos: {
-        const Iv y = ivTrig<R>(x, true);
-        return chain(a, y, neg(ivTrig<R>(x, false)), neg(y));
+        const Iv y = ivTrig<R>(x, true, flag);
+        return chain(a, y, negated(ivTrig<R>(x, false, ignored)), negated(y));
       }
       case Op::Tan: {
         const Iv y = ivTan<R>(x, flag);
@@ -153,7 +152,7 @@ struct JetOps {
         return chain(a, y, d1, mul<R>(mul<R>(point(2.0), y), d1));
       }
       case Op::Abs: return absolute(a);
-      default: (void)ignored; return a;
+      default: return a;
     }
   }
   // 1 / b as a jet: -1 / b^2 and 2 / b^3
@@ -161,7 +160,7 @@ struct JetOps {
     const Iv x = b.v;
     const Iv y = ivDiv<R>(point(1.0), x, flag);
     if (x.lo <= 0 && x.hi >= 0) return chain(b, y, kEntire, kEntire);
-    const Iv d1 = neg(recipNonNeg<R>(ivSquare<R>(x)));
+    const Iv d1 = negated(recipNonNeg<R>(ivSquare<R>(x)));
     uint8_t ignored = 0;
     const Iv d2 = ivDiv<R>(point(2.0), ivPowInt<R>(x, 3), ignored);
     return chain(b, y, d1, d2);
@@ -196,12 +195,15 @@ void derivativesImpl(const Tape& tape, const double* lo, const double* hi, size_
           r.g[c.a] = point(1.0);
           break;
         case Op::Add:
-        case Op::Sub:
-          flag = fl[c.a] | fl[c.b];
+        case Op::Sub: {
+          // NaN of overflow as the interval evaluator flags it (interval_ops.hpp)
+          const Iv a = regs[c.a].v, b = regs[c.b].v;
+          flag = fl[c.a] | fl[c.b] | oppositeInfinities(a, c.op == Op::Sub ? negated(b) : b);
           r = ops.sum(regs[c.a], regs[c.b], c.op == Op::Sub);
           break;
+        }
         case Op::Mul:
-          flag = fl[c.a] | fl[c.b];
+          flag = fl[c.a] | fl[c.b] | zeroTimesInfinity(regs[c.a].v, regs[c.b].v);
           r = ops.product(regs[c.a], regs[c.b]);
           break;
         case Op::Div: {

@@ -105,13 +105,28 @@ Iv ivMul(Iv a, Iv b) {
   return {l, h};
 }
 
+// NaN of overflow. The point evaluator makes NaN of operands that are not NaN where a value
+// overflowed to an infinity: inf - inf, 0 * inf, inf / inf, sin / cos / tan of inf. The
+// enclosures hold the rounded point values, infinities included (an infinite point value has an
+// infinite bound), so these tests on the bounds flag every such point; the bounds themselves say
+// nothing of the NaN (an overflowing quotient is [0, inf]). Flagged, a min / max keeps both
+// operands (definedChoice): the shortened tape is NaN where the whole one is.
+inline bool mayBeInfinite(Iv a) { return (a.lo == -kInf) | (a.hi == kInf); }
+inline uint8_t flagIf(bool undefined) { return undefined ? static_cast<uint8_t>(kUndefined) : 0; }
+
 // kUndefined when a product can be 0 * inf: its bound is 0, but the point evaluator gives NaN
 // there (exp overflowing beside a zero factor), so the box is not one where f is defined.
 inline uint8_t zeroTimesInfinity(Iv a, Iv b) {
-  const bool r = (a.lo <= 0 && a.hi >= 0 && (b.lo == -kInf || b.hi == kInf)) ||
-                 (b.lo <= 0 && b.hi >= 0 && (a.lo == -kInf || a.hi == kInf));
-  return r ? static_cast<uint8_t>(kUndefined) : static_cast<uint8_t>(0);
+  return flagIf((a.lo <= 0 && a.hi >= 0 && mayBeInfinite(b)) ||
+                (b.lo <= 0 && b.hi >= 0 && mayBeInfinite(a)));
 }
+// kUndefined when a sum a + b can be inf + (-inf) (a difference: a + (-b)), i.e. when a sum of
+// opposite bounds is NaN. Two additions and one unordered compare: it runs in the interval
+// evaluator's vectorised loops of every sum (four compares cost 10-20% there).
+inline uint8_t oppositeInfinities(Iv a, Iv b) {
+  return flagIf(std::isunordered(a.hi + b.lo, a.lo + b.hi));
+}
+inline Iv negated(Iv a) { return {-a.hi, -a.lo}; }
 
 template <bool R>
 Iv ivSquare(Iv a) {
@@ -126,6 +141,7 @@ Iv ivDiv(Iv a, Iv b, uint8_t& flag) {
     flag |= kUndefined;
     return {-kInf, kInf};
   }
+  flag |= flagIf(mayBeInfinite(a) && mayBeInfinite(b));  // inf / inf at a point: NaN there
   // inf / inf is NaN, which std::min / std::max may silently drop (found by fuzz_expression:
   // [1e8, inf] / [-inf, -1] lost its -inf). Such a corner stands for quotients of any size with
   // the sign of the product of its operands' signs.
@@ -209,8 +225,9 @@ bool hitsInteger(double ta, double tb) {
 // sin or cos: extrema located by the phase t = (x - phase) / (2 pi); the maximum at phase
 // pMax, the minimum at pMin.
 template <bool R>
-Iv ivTrig(Iv a, bool cosine) {
+Iv ivTrig(Iv a, bool cosine, uint8_t& flag) {
   const double twoPi = 2 * M_PI;
+  flag |= flagIf(mayBeInfinite(a));  // sin / cos of an infinity: NaN
   if (!(std::fabs(a.lo) < 1e15 && std::fabs(a.hi) < 1e15) || a.hi - a.lo >= 6.2)
     return {-1.0, 1.0};
   double pMax = cosine ? 0.0 : M_PI / 2, pMin = cosine ? M_PI : -M_PI / 2;
@@ -274,19 +291,23 @@ inline uint8_t definedChoice(uint8_t choice, uint8_t flagA, uint8_t flagB) {
 template <bool R>
 Iv apply(const Clause& c, Iv a, Iv b, uint8_t& flag, uint8_t& choice) {
   switch (c.op) {
-    case Op::Add: return {addD<R>(a.lo, b.lo), a.hi + b.hi};
-    case Op::Sub: return {subD<R>(a.lo, b.hi), a.hi - b.lo};
+    case Op::Add:
+      flag |= oppositeInfinities(a, b);
+      return {addD<R>(a.lo, b.lo), a.hi + b.hi};
+    case Op::Sub:
+      flag |= oppositeInfinities(a, negated(b));
+      return {subD<R>(a.lo, b.hi), a.hi - b.lo};
     case Op::Mul:
       flag |= zeroTimesInfinity(a, b);
       return ivMul<R>(a, b);
     case Op::Div: return ivDiv<R>(a, b, flag);
-    case Op::Neg: return {-a.hi, -a.lo};
+    case Op::Neg: return negated(a);
     case Op::Square: return ivSquare<R>(a);
     case Op::Sqrt: return ivSqrt<R>(a, flag);
     case Op::Exp: return ivExp<R>(a);
     case Op::Log: return ivLog<R>(a, flag);
-    case Op::Sin: return ivTrig<R>(a, false);
-    case Op::Cos: return ivTrig<R>(a, true);
+    case Op::Sin: return ivTrig<R>(a, false, flag);
+    case Op::Cos: return ivTrig<R>(a, true, flag);
     case Op::Tan: return ivTan<R>(a, flag);
     case Op::Abs:
       if (a.lo >= 0) return a;

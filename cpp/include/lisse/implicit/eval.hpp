@@ -69,7 +69,10 @@ class GridEvaluator {
 
 /// Flag bits of an interval result.
 enum IntervalFlag : uint8_t {
-  kUndefined = 1,  ///< f is undefined somewhere in the box (sqrt/log of negatives, x/0, ...)
+  /// f may be NaN somewhere in the box: undefined (sqrt/log of negatives, x/0, ...) or NaN of
+  /// overflow (inf / inf, inf - inf, 0 * inf, sin/cos of inf). Sound: every box holding a point
+  /// where evalPoints answers NaN has it (it may also be set where no point is NaN).
+  kUndefined = 1,
 };
 
 /// Rigorous interval enclosures of f over n boxes: lo, hi n by dims (box corners) ->
@@ -78,9 +81,12 @@ enum IntervalFlag : uint8_t {
 /// outward (upward rounding mode plus negation for lower bounds; libm results widened by a few
 /// ulps; sin/cos/tan extrema and poles located conservatively). rounded = false is the same
 /// evaluator in round-to-nearest: not rigorous, kept to measure the cost of rounding and to show
-/// that the containment tests can fail. flags (n, optional): IntervalFlag bits. choices
-/// (n by tape.size(), optional): per min/max clause 1 if its first operand is the result over the
-/// whole box, 2 if the second, 0 if undecided (input to Tape::shorten).
+/// that the containment tests can fail. The enclosures also hold the rounded point values of
+/// evalPoints, infinities included, except NaN, which the flags report. flags (n, optional):
+/// IntervalFlag bits. choices (n by tape.size(), optional): per min/max clause 1 if its first
+/// operand is the result over the whole box, 2 if the second, 0 if undecided or if the operand
+/// it would drop may be NaN in the box (a min/max of a NaN is NaN, point_ops.hpp): the tape
+/// shortened by them (Tape::shorten) has the whole tape's values in the box, NaN included.
 void evalIntervals(const Tape& tape, const double* lo, const double* hi, size_t n, double* outLo,
                    double* outHi, uint8_t* flags = nullptr, uint8_t* choices = nullptr,
                    bool rounded = true);

@@ -57,6 +57,8 @@ class Tape {
 
   /// A shorter tape for a region where the interval evaluator recorded `choices` (one byte per
   /// clause: 0 = both branches possible, 1 = first operand always the min/max, 2 = second).
+  /// With the choices of evalIntervals / evalIntervalDerivatives it has the same values as this
+  /// tape at every point of the box, NaN included (a branch that may be NaN there is kept).
   /// Returns nullptr when nothing would change.
   std::shared_ptr<const Tape> shorten(const uint8_t* choices) const;
 
