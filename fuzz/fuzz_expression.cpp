@@ -1,15 +1,14 @@
 // libFuzzer target: the expression parser (lisse::implicit::compile) and, for what compiles,
 // the evaluators' promises at points of boxes (a violation aborts: a silent wrong answer is a
 // finding like a crash):
-//  - every finite value of the point evaluator lies in the box's interval enclosure (the
-//    natural extension contains the rounded point values too, so this holds bit for bit);
+//  - every value of the point evaluator that is not NaN lies in the box's interval enclosure
+//    (the natural extension contains the rounded point values too, infinities included, so this
+//    holds bit for bit), and a NaN point value has the box flagged kUndefined (domain errors and
+//    NaN of overflow alike: inf / inf, inf - inf, 0 * inf, sin(inf));
 //  - the tape shortened by the box's min/max choices (Tape::shorten) has the full tape's values
-//    at the box's points where the full tape is not NaN (a decided min/max is its kept operand
-//    there). Where it is NaN the shortened tape may answer: a NaN of overflow (inf / inf in an
-//    operand the box drops, which the intervals hold as [0, inf]) is no domain error, and
-//    neither the box's flags nor the point's own interval tell the two apart (the widened
-//    intervals flag a pow of a negative base; found by the long runs, see the seeds
-//    *_overflow_nan*);
+//    at the box's points, NaN included (a decided min/max is its kept operand there, and a
+//    branch that may be NaN somewhere in the box is never dropped; the seeds *_overflow_nan*
+//    are the long runs' findings from before NaN of overflow was flagged);
 //  - evalGrid on the box's sample lines has the same bits as evalPoints (documented).
 #include <cmath>
 #include <cstdint>
@@ -53,8 +52,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       const double lo[2] = {kCorners[bx][0], kCorners[by][0]};
       const double hi[2] = {kCorners[bx][1], kCorners[by][1]};
       double ilo, ihi;
+      uint8_t flag = 0;
       choices.assign(tape->size(), 0);
-      lisse::implicit::evalIntervals(*tape, lo, hi, 1, &ilo, &ihi, nullptr, choices.data());
+      lisse::implicit::evalIntervals(*tape, lo, hi, 1, &ilo, &ihi, &flag, choices.data());
       // the samples: row-major over (x index j, y index i), as evalGrid's out[i * nx + j]
       double xs[kSamples], ys[kSamples], pts[2 * kSamples * kSamples], vals[kSamples * kSamples];
       for (int j = 0; j < kSamples; ++j) {
@@ -69,18 +69,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       lisse::implicit::evalPoints(*tape, pts, kSamples * kSamples, vals);
       auto fail = [&](const char* what, int k, double got) {
         std::fprintf(stderr, "%s: f(%.17g, %.17g) = %.17g, got %.17g; interval [%.17g, %.17g]"
-                     " for box [%g, %g] x [%g, %g]\n  %s\n", what, pts[2 * k], pts[2 * k + 1],
-                     vals[k], got, ilo, ihi, lo[0], hi[0], lo[1], hi[1], text.c_str());
+                     " flags %d for box [%g, %g] x [%g, %g]\n  %s\n", what, pts[2 * k],
+                     pts[2 * k + 1], vals[k], got, ilo, ihi, flag, lo[0], hi[0], lo[1], hi[1],
+                     text.c_str());
         std::abort();
       };
-      for (int k = 0; k < kSamples * kSamples; ++k)
-        if (std::isfinite(vals[k]) && !(ilo <= vals[k] && vals[k] <= ihi))
+      for (int k = 0; k < kSamples * kSamples; ++k) {
+        if (std::isnan(vals[k]) && !(flag & lisse::implicit::kUndefined))
+          fail("NaN point value in a box not flagged undefined", k, vals[k]);
+        if (!std::isnan(vals[k]) && !(ilo <= vals[k] && vals[k] <= ihi))
           fail("enclosure violated", k, vals[k]);
+      }
       double other[kSamples * kSamples];
       if (const lisse::implicit::TapePtr shorter = tape->shorten(choices.data())) {
         lisse::implicit::evalPoints(*shorter, pts, kSamples * kSamples, other);
-        for (int k = 0; k < kSamples * kSamples; ++k)
-          if (!std::isnan(vals[k]) && vals[k] != other[k])  // (a min(-0, 0) may keep either 0)
+        for (int k = 0; k < kSamples * kSamples; ++k)  // (a min(-0, 0) may keep either 0)
+          if (std::isnan(vals[k]) ? !std::isnan(other[k]) : vals[k] != other[k])
             fail("shortened tape differs", k, other[k]);
       }
       const double z = 0.0;
