@@ -33,7 +33,9 @@ inline int soleAxis(uint8_t mask) { return mask == 1 ? 0 : mask == 2 ? 1 : mask 
 
 // tables: read one-axis clauses from them (lo, hi unused then); clauseOut (n by m lo, hi
 // pairs) / clauseFlags (n by m), optional: every clause's interval and flag, to build them.
-template <bool R>
+// F: the clauses' flags are wanted (flags, choices or clauseFlags); without them the hot loops
+// (sums, products) skip the flag tests (the meshers' lattice enclosures ask for no flags).
+template <bool R, bool F>
 void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t n, double* outLo,
                    double* outHi, uint8_t* flags, uint8_t* choices,
                    const AxisTables* tables = nullptr, double* clauseOut = nullptr,
@@ -55,20 +57,21 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
         for (size_t l = 0; l < L; ++l) {
           const size_t row = static_cast<size_t>(tables->keys[(base + l) * d + a]) * m + k;
           r[l] = {tables->values[a][2 * row], tables->values[a][2 * row + 1]};
-          f[l] = tables->flags[a][row];
+          if constexpr (F) f[l] = tables->flags[a][row];
         }
         continue;
       }
       if (c.op == Op::Const) {
         Iv v{tape.constLo()[c.a], tape.constHi()[c.a]};
-        for (size_t l = 0; l < L; ++l) r[l] = v, f[l] = 0;
+        for (size_t l = 0; l < L; ++l) r[l] = v;
+        if constexpr (F) std::fill(f, f + L, uint8_t(0));
         continue;
       }
       if (c.op == Op::Var) {
         for (size_t l = 0; l < L; ++l) {
           r[l] = {lo[(base + l) * d + c.a], hi[(base + l) * d + c.a]};
-          f[l] = 0;
         }
+        if constexpr (F) std::fill(f, f + L, uint8_t(0));
         continue;
       }
       const Iv* a = &regs[c.a * kLanes];
@@ -82,35 +85,35 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
       if (c.op == Op::Add) {  // the common cases, branch-free loops
         for (size_t l = 0; l < L; ++l) {
           r[l] = {addD<R>(a[l].lo, b[l].lo), a[l].hi + b[l].hi};
-          f[l] = fa[l] | fb[l] | oppositeInfinities(a[l], b[l]);
+          if constexpr (F) f[l] = fa[l] | fb[l] | oppositeInfinities(a[l], b[l]);
         }
         continue;
       }
       if (c.op == Op::Sub) {
         for (size_t l = 0; l < L; ++l) {
           r[l] = {subD<R>(a[l].lo, b[l].hi), a[l].hi - b[l].lo};
-          f[l] = fa[l] | fb[l] | oppositeInfinities(a[l], negated(b[l]));
+          if constexpr (F) f[l] = fa[l] | fb[l] | oppositeInfinities(a[l], negated(b[l]));
         }
         continue;
       }
       if (c.op == Op::Square) {
         for (size_t l = 0; l < L; ++l) {
           r[l] = ivSquare<R>(a[l]);
-          f[l] = fa[l];
+          if constexpr (F) f[l] = fa[l];
         }
         continue;
       }
       if (c.op == Op::Mul) {
         for (size_t l = 0; l < L; ++l) {
           r[l] = ivMul<R>(a[l], b[l]);
-          f[l] = fa[l] | fb[l] | zeroTimesInfinity(a[l], b[l]);
+          if constexpr (F) f[l] = fa[l] | fb[l] | zeroTimesInfinity(a[l], b[l]);
         }
         continue;
       }
       if (c.op == Op::Neg) {
         for (size_t l = 0; l < L; ++l) {
           r[l] = negated(a[l]);
-          f[l] = fa[l];
+          if constexpr (F) f[l] = fa[l];
         }
         continue;
       }
@@ -118,19 +121,19 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
         if (c.op == Op::Min)
           for (size_t l = 0; l < L; ++l) {
             r[l] = {std::min(a[l].lo, b[l].lo), std::min(a[l].hi, b[l].hi)};
-            f[l] = fa[l] | fb[l];
+            if constexpr (F) f[l] = fa[l] | fb[l];
           }
         else
           for (size_t l = 0; l < L; ++l) {
             r[l] = {std::max(a[l].lo, b[l].lo), std::max(a[l].hi, b[l].hi)};
-            f[l] = fa[l] | fb[l];
+            if constexpr (F) f[l] = fa[l] | fb[l];
           }
         continue;
       }
       for (size_t l = 0; l < L; ++l) {
-        uint8_t flag = fa[l] | fb[l], choice = 0;
+        uint8_t flag = F ? fa[l] | fb[l] : 0, choice = 0;
         r[l] = apply<R>(c, a[l], b[l], flag, choice);
-        f[l] = flag;
+        if constexpr (F) f[l] = flag;
         if (choices) choices[(base + l) * m + k] = definedChoice(choice, fa[l], fb[l]);
       }
     }
@@ -289,8 +292,11 @@ void affineImpl(const Tape& tape, const double* lo, const double* hi, size_t n, 
 void evalIntervals(const Tape& tape, const double* lo, const double* hi, size_t n, double* outLo,
                    double* outHi, uint8_t* flags, uint8_t* choices, bool rounded) {
   UpwardScope scope(rounded);
-  if (rounded) intervalsImpl<true>(tape, lo, hi, n, outLo, outHi, flags, choices);
-  else intervalsImpl<false>(tape, lo, hi, n, outLo, outHi, flags, choices);
+  const bool f = flags || choices;
+  if (rounded && f) intervalsImpl<true, true>(tape, lo, hi, n, outLo, outHi, flags, choices);
+  else if (rounded) intervalsImpl<true, false>(tape, lo, hi, n, outLo, outHi, nullptr, nullptr);
+  else if (f) intervalsImpl<false, true>(tape, lo, hi, n, outLo, outHi, flags, choices);
+  else intervalsImpl<false, false>(tape, lo, hi, n, outLo, outHi, nullptr, nullptr);
 }
 
 IntervalLattice::IntervalLattice(const Tape& tape, const std::vector<double> axisLo[3],
@@ -310,7 +316,7 @@ IntervalLattice::IntervalLattice(const Tape& tape, const std::vector<double> axi
       }
     values_[a].resize(2 * na * m);
     flags_[a].resize(na * m);
-    intervalsImpl<true>(tape, lo.data(), hi.data(), na, rlo.data(), rhi.data(), nullptr, nullptr,
+    intervalsImpl<true, true>(tape, lo.data(), hi.data(), na, rlo.data(), rhi.data(), nullptr, nullptr,
                         nullptr, values_[a].data(), flags_[a].data());
   }
 }
@@ -324,7 +330,8 @@ void IntervalLattice::eval(const int32_t* keys, size_t n, double* outLo, double*
     tables.values[a] = values_[a].data();
     tables.flags[a] = flags_[a].data();
   }
-  intervalsImpl<true>(tape_, nullptr, nullptr, n, outLo, outHi, flags, nullptr, &tables);
+  if (flags) intervalsImpl<true, true>(tape_, nullptr, nullptr, n, outLo, outHi, flags, nullptr, &tables);
+  else intervalsImpl<true, false>(tape_, nullptr, nullptr, n, outLo, outHi, nullptr, nullptr, &tables);
 }
 
 void evalAffine(const Tape& tape, const double* lo, const double* hi, size_t n, double* outLo,
