@@ -47,7 +47,32 @@ def hostile_values():
         "bool-array": np.ones((4, 3), bool), "0d-array": np.array(1.0),
         "structured-array": np.zeros(4, dtype=[("x", float), ("y", float), ("z", float)]),
         "datetime-array": np.zeros((4, 3), "datetime64[s]"), "ragged-3": [[1.0, 2, 3], [4.0, 5]],
+        # pass 5: dtypes, layouts and scalar types the earlier values did not reach
+        "float16-array": np.ones((4, 3), np.float16), "big-endian-array": a.astype(">f8"),
+        "negative-strides": a[::-1, ::-1], "read-only": _read_only(a),
+        "zero-stride-huge": np.broadcast_to(np.ones(3), (10**8, 3)),
+        "zero-stride-huge-1d": np.broadcast_to(np.ones(1), (10**9,)),
+        "ndarray-subclass": a.view(_sub_class()), "matrix": np.asmatrix(a),
+        "denormal-array": np.full((4, 3), 5e-324), "np.float32-nan": np.float32("nan"),
+        "np.int64-2**40": np.int64(2**40), "np.uint64-max": np.uint64(2**64 - 1),
+        "np.bool_": np.bool_(True), "np.float64-1.5": np.float64(1.5), "5e-324": 5e-324,
+        "uint64-array-huge": np.full((4, 3), 2**64 - 1, np.uint64),
+        "int64-array-2**32+3": np.full((4, 3), 2**32 + 3, np.int64),
     }
+
+
+def _read_only(a):
+    b = a.copy()
+    b.flags.writeable = False
+    return b
+
+
+def _sub_class():
+    import numpy as np
+
+    class Sub(np.ndarray):
+        """an ndarray subclass whose __array_finalize__ does nothing special"""
+    return Sub
 
 
 # numpy's (and Python's conversion) wording: a sign that an array reached numpy unchecked
@@ -200,13 +225,17 @@ def _restoring_limit(n):
 ACCEPTED = ("TypeError", "ValueError", "IndexError", "OverflowError", "OSError",
             "FileNotFoundError", "IsADirectoryError", "PermissionError", "MemoryError",
             "MemoryLimitError", "TopologyError", "ArrayTypeError", "UnicodeEncodeError_never")
-SUSPICIOUS_ACCEPT = {"2**32+3", "2**63", "2**64+1", "-2**63", "nan", "inf", "-inf", "1.5"}
+SUSPICIOUS_ACCEPT = {"2**32+3", "2**63", "2**64+1", "-2**63", "nan", "inf", "-inf", "1.5",
+                     "np.float32-nan", "np.int64-2**40", "np.uint64-max", "np.float64-1.5",
+                     "int64-array-2**32+3", "uint64-array-huge", "zero-stride-huge",
+                     "zero-stride-huge-1d"}
 
 
-def plan(filter_text):
+def plan(filter_text, value_filter=""):
     """(case, argument slot, value name) for every substitution."""
     out = []
-    values = list(hostile_values())
+    wanted = value_filter.split(",")
+    values = [v for v in hostile_values() if any(w in v for w in wanted)]
     for name, (fn, args, kwargs) in cases().items():
         if filter_text and filter_text not in name:
             continue
@@ -260,12 +289,13 @@ def judge(case, kind, msg):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--filter", default="")
+    ap.add_argument("--values", default="", help="only the hostile values whose name has one of these comma-separated texts")
     ap.add_argument("--accepted", action="store_true")
     ap.add_argument("--worker", action="store_true")
     a = ap.parse_args()
     if a.worker:
         return worker()
-    todo = plan(a.filter)
+    todo = plan(a.filter, a.values)
     findings = []
     proc = None
     import select

@@ -118,6 +118,18 @@ def _params(t, name="t"):
     return np.ascontiguousarray(a.reshape(-1)), a.ndim == 0
 
 
+def _overflow_checked(out, what):
+    """out, or OverflowError naming the first parameter whose derivative exceeds doubles: a
+    knot gap of 1e-200 makes the 2nd derivative ~1e400, which came back inf (and 0 * inf NaN)
+    without a word."""
+    bad = ~np.isfinite(out)
+    if bad.any():
+        i = int(np.argmax(bad.reshape(len(out), -1).any(axis=1)))
+        raise OverflowError(f"{what}: the derivative at parameter {i} exceeds the largest double "
+                            f"(knot gaps too small or control points too large for this order)")
+    return out
+
+
 def _outside(outside):
     if outside not in OUTSIDE:
         raise ValueError(f"outside: expected one of {OUTSIDE}, got {outside!r}")
@@ -742,6 +754,7 @@ class BSpline(_Curve):
         out = _k.bspline_evaluate(self.control_points, self.weights, self.knots,
                                   degree=self.degree, t=t, order=_order(order),
                                   outside=_outside(outside))
+        out = _overflow_checked(out, "derivative")
         return out[0] if scalar else out
 
     def basis(self, t, order=0):

@@ -214,8 +214,11 @@ def icosphere_table(levels=range(5), radius: float = 1.0):
     over the whole surface (radius minus the closest approach of any triangle to the centre);
     vertex_deviation = the same measured only at vertices (0: they are on the sphere)."""
     levels = _int_array(levels, "levels").ravel().tolist()  # lisse's words for text, objects
-    return [dict(level=int(level), **_lisse.schemes.sphere_fit(icosphere(level, radius),
-                                                               radius=float(radius)))
+    # every level checked before the first sphere is built: [0, ..., 10, 11] built levels 0..10
+    # (5 s, 2.2 GB) before refusing 11
+    levels = [_levels(level, limit=10) for level in levels]
+    return [dict(level=level, **_lisse.schemes.sphere_fit(icosphere(level, radius),
+                                                          radius=float(radius)))
             for level in levels]
 
 

@@ -27,8 +27,8 @@ from . import _lisse
 from ._geometry import unit_normals
 from ._pickling import ByConstructorArguments
 from ._validate import check_elements, mesh_argument, real_array, real_number, real_vector, shown
-from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _params, _points,
-                     _weights, circular_arc, nurbs_circle)
+from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _overflow_checked,
+                     _params, _points, _weights, circular_arc, nurbs_circle)
 
 _k = _lisse.curves
 
@@ -138,6 +138,7 @@ class BSplineSurface(_Surface):
                                           degree_u=self.degree_u, knots_v=self.knots_v,
                                           degree_v=self.degree_v, u=u, v=v, du=_count(du, "du"),
                                           dv=_count(dv, "dv"), outside=_outside(outside))
+        out = _overflow_checked(out, "derivative")
         return out[0] if scalar else out
 
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -100,11 +101,12 @@ void validateKnots(const double* U, int nKnots, int nCtrl, int p, const char* na
     });
   for (int i = 1; i < nKnots; ++i) {
     const double gap = U[i] - U[i - 1];
-    if (gap > 0 && !(range / gap <= 1e305))
+    // a gap below DBL_MIN (a denormal one): 1 / gap overflows and the basis came back NaN
+    if (gap > 0 && !(range / gap <= 1e305 && gap >= std::numeric_limits<double>::min()))
       refuse([&](std::ostream& s) {
         s << name << "[" << i - 1 << "] = " << U[i - 1] << " and " << name << "[" << i
           << "] = " << U[i] << " differ by " << gap << ", below 1e-305 times the knot range "
-          << range << ": too little for double precision (make them equal)";
+          << range << " or below 2.2e-308: too little for double precision (make them equal)";
       });
   }
 }

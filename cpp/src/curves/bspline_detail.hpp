@@ -50,20 +50,21 @@ inline std::vector<double> homogeneousPoints(const double* ctrl, size_t n, int d
 struct SpanFinder {
   const double* U;
   int nCtrl, p;
-  double lo, hi, scale;
+  double lo, hi;
+  int buckets;
   std::vector<int> table;
   SpanFinder(const double* knots, int n, int degree)
-      : U(knots), nCtrl(n), p(degree), lo(knots[degree]), hi(knots[n]) {
-    const int buckets = 4 * n + 4;
-    scale = buckets / (hi - lo);
+      : U(knots), nCtrl(n), p(degree), lo(knots[degree]), hi(knots[n]), buckets(4 * n + 4) {
     table.resize(buckets + 1);
     for (int b = 0; b <= buckets; ++b)
       table[b] = findSpan(U, nCtrl, p, lo + (hi - lo) * b / buckets, p);
   }
   int operator()(double u) const {
     if (!(u >= lo && u < hi)) return findSpan(U, nCtrl, p, u, p);
-    int b = static_cast<int>((u - lo) * scale);
-    if (b >= static_cast<int>(table.size())) b = static_cast<int>(table.size()) - 1;
+    // (u - lo) / (hi - lo) is in [0, 1]: a precomputed buckets / (hi - lo) was inf for a
+    // denormal domain, and 0 * inf = NaN cast to int indexed far outside the table (a crash)
+    const double x = (u - lo) / (hi - lo) * buckets;
+    const int b = x < buckets ? static_cast<int>(x) : buckets;
     int k = table[b];
     while (k > p && u < U[k]) --k;  // rounding of the bucket index
     while (k < nCtrl - 1 && u >= U[k + 1]) ++k;

@@ -113,7 +113,11 @@ double TriangleBvh::nearestAndWithin(const glm::dvec3& p, double slack, double b
   if (nodes_.empty()) return best;
   // reach: the squared radius (sqrt(best) + slack)^2 within which triangles are kept; it only
   // shrinks, so a node or triangle beyond it when met is never needed again
-  auto reachOf = [slack](double b) { return (std::sqrt(b) + slack) * (std::sqrt(b) + slack); };
+  // (never below b itself: far away, sqrt(b) + slack rounds to sqrt(b), whose square may round
+  // below b, and the nearest triangle was dropped too: no candidate at all, then a crash)
+  auto reachOf = [slack](double b) {
+    return std::max(b, (std::sqrt(b) + slack) * (std::sqrt(b) + slack));
+  };
   double reach = reachOf(best);
   struct Entry {
     int32_t node;

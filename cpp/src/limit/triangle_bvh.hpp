@@ -24,7 +24,7 @@ class TriangleBvh {
   /// The squared distance d2 from p to the nearest triangle (`bound`, an upper bound of it such
   /// as the squared distance to any one triangle, only prunes the search), and in out (cleared
   /// first) every triangle whose distance is at most sqrt(d2) + slack, as (triangle, squared
-  /// distance), in no set order. One descent, nearer child first.
+  /// distance), in no set order (the nearest always among them). One descent, nearer child first.
   double nearestAndWithin(const glm::dvec3& p, double slack, double bound,
                           std::vector<std::pair<int32_t, double>>& out) const;
 

@@ -25,7 +25,9 @@ constexpr int kMaxRationalOrder = kMaxDegree;
 
 /// Throws std::invalid_argument naming `name` (e.g. "knots") when the count is not
 /// nCtrl + degree + 1, a value is not finite, the values decrease, a knot repeats more than
-/// degree + 1 times or the domain is empty; also for degree < 0 or > kMaxDegree, nCtrl < degree+1.
+/// degree + 1 times or the domain is empty, the knot range overflows, or two knots differ by
+/// less than 1e-305 times the range or by a denormal amount (< 2.2e-308: 1 / gap overflows and
+/// the basis would be NaN); also for degree < 0 or > kMaxDegree, nCtrl < degree+1.
 void validateKnots(const double* knots, int nKnots, int nCtrl, int degree, const char* name);
 
 /// Span index k in [degree, nCtrl-1] with knots[k] <= u < knots[k+1] (the last non-empty span

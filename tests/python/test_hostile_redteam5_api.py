@@ -1,0 +1,110 @@
+"""Red-team pass 5 over the in-memory API (issue 13): hostile inputs the earlier passes
+(test_hostile*.py, test_pickle.py, test_validate_types.py, fuzz/api_sweep.py) did not reach.
+Each test failed before its fix; inputs that crashed run in a subprocess. References are closed
+forms or brute force computed here."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import textwrap
+import time
+
+import numpy as np
+import pytest
+
+import lisse
+from lisse import curves, surfaces
+
+
+def run_isolated(code, timeout=60):
+    """Runs code in a fresh interpreter (address space capped at 4 GB): a crash is a failed
+    test, not a dead test run. -> the CompletedProcess."""
+    wrapped = f"import resource\nresource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))\n" \
+              f"{textwrap.dedent(code)}"
+    out = subprocess.run([sys.executable, "-c", wrapped], capture_output=True, text=True,
+                         timeout=timeout)
+    assert out.returncode == 0, f"exit {out.returncode}: {out.stderr[-2000:]}"
+    return out
+
+
+# --- B-spline knots of denormal gaps -----------------------------------------------------------
+
+def test_a_denormal_knot_domain_is_refused_not_a_crash():
+    # knots [0, 0, 0, d, d, d] with d = 5e-324: the span finder's buckets / (hi - lo) was inf,
+    # 0 * inf = NaN cast to int indexed far outside its table (SIGSEGV); with d = 1e-310 the
+    # basis divided by the gap and every point came back NaN without a word
+    out = run_isolated("""
+        from lisse import curves, surfaces
+        import numpy as np
+        for d in (5e-324, 1e-310, 1e-308):
+            try:
+                b = curves.BSpline([[0, 0], [1, 2], [2, 0]], [0, 0, 0, d, d, d], 2)
+                print("accepted", d, b.evaluate([0.0, d]).tolist())
+            except ValueError as e:
+                print("refused", e)
+            try:
+                surfaces.BSplineSurface(np.zeros((3, 3, 3)), [0, 0, 0, d, d, d],
+                                        [0, 0, 0, 1, 1, 1], 2, 2)
+                print("accepted surface", d)
+            except ValueError as e:
+                print("refused", e)
+    """)
+    lines = out.stdout.splitlines()
+    assert len(lines) == 6 and all(line.startswith("refused knots") for line in lines), out.stdout
+    assert "2.2e-308" in lines[0]
+
+
+def test_the_smallest_normal_knot_gap_still_evaluates():
+    # the refusal is of denormal gaps only: a gap of 1e-307 is a Bezier curve on [0, 1e-307],
+    # whose midpoint is (P0 + 2 P1 + P2) / 4 (closed form)
+    h = 1e-307
+    b = curves.BSpline([[0, 0], [1, 2], [2, 0]], [0, 0, 0, h, h, h], 2)
+    np.testing.assert_allclose(b.evaluate([0.5 * h]), [[1.0, 1.0]], rtol=1e-15)
+
+
+def test_a_derivative_beyond_doubles_is_an_overflow_error():
+    # knots [0, 0, 0, h, h, h]: the quadratic Bezier curve on [0, h]; C'(0) = 2 (P1 - P0) / h,
+    # C'' = 2 (P0 - 2 P1 + P2) / h^2 = -8e400 in y for h = 1e-200: it came back inf (x: 0 * inf,
+    # NaN) silently
+    h = 1e-200
+    b = curves.BSpline([[0, 0], [1, 2], [2, 0]], [0, 0, 0, h, h, h], 2)
+    np.testing.assert_allclose(b.derivative([0.0]), [[2 / h, 4 / h]], rtol=1e-14)
+    with pytest.raises(OverflowError, match="derivative: the derivative at parameter 0"):
+        b.derivative([0.0, 0.5 * h], order=2)
+    s = surfaces.BSplineSurface(np.random.default_rng(0).random((3, 3, 3)), [0, 0, 0, h, h, h],
+                                [0, 0, 0, 1, 1, 1], 2, 2)
+    with pytest.raises(OverflowError, match="derivative"):
+        s.derivative([0.0], [0.5], 2, 0)
+
+
+# --- closest points far from the surface -------------------------------------------------------
+
+def test_closest_point_of_a_query_near_2_to_the_64_does_not_crash():
+    # the candidate search kept triangles within (sqrt(d2) + slack)^2, which rounds below d2
+    # itself this far away: no candidate at all, then SIGSEGV (2^64, 3e19, 2^70; 1e20 happened
+    # to round up). Any answer lies on the limit surface, inside the cage's box [-1/2, 1/2]^3:
+    # its distance is |q| within sqrt(3)/2
+    out = run_isolated("""
+        import json
+        import numpy as np, lisse
+        surf = lisse.SubdivisionSurface(lisse.shapes.cube())
+        q = np.array([[2.0**64] * 3, [3e19] * 3, [2.0**70] * 3, [2.0**64, -2.0**64, 1.0]])
+        print(json.dumps([a.tolist() for a in surf.closest_point(q)]))
+    """)
+    faces, uv, points, d = (np.array(a) for a in json.loads(out.stdout))
+    q = np.array([[2.0**64] * 3, [3e19] * 3, [2.0**70] * 3, [2.0**64, -2.0**64, 1.0]])
+    assert ((faces >= 0) & (faces < 6)).all()
+    assert ((uv >= 0) & (uv <= 1)).all()
+    assert (np.abs(points) <= 0.5).all()
+    np.testing.assert_allclose(d, np.linalg.norm(q, axis=1), rtol=1e-15, atol=np.sqrt(3) / 2)
+
+
+# --- checks before work ---------------------------------------------------------------------
+
+def test_icosphere_table_checks_every_level_before_building_any():
+    # levels [0, ..., 11]: levels 0..10 were built (5.5 s, 2.2 GB) before 11 was refused
+    t0 = time.perf_counter()
+    with pytest.raises(ValueError, match="levels: expected an integer 0..10, got 11"):
+        lisse.icosphere_table(np.arange(12))
+    assert time.perf_counter() - t0 < 2.0
