@@ -71,8 +71,14 @@ NB_MODULE(_lisse, m) {
       lisse::py::setError(topologyType, e.what());
     } catch (const lisse::IoError& e) {
       lisse::py::setError(PyExc_OSError, e.what());
-    } catch (const std::bad_alloc& e) {
-      lisse::py::setError(PyExc_MemoryError, e.what());
+    } catch (const std::bad_alloc&) {
+      // A MemoryError still (not MemoryLimitError, which refuses a request before it starts:
+      // this one was not foreseen), in words that say what to do; what() is "std::bad_alloc"
+      lisse::py::setError(PyExc_MemoryError,
+                          "std::bad_alloc: out of memory (an allocation the memory limit allowed "
+                          "but the system refused); ask for less, or lower the limit "
+                          "(lisse.set_memory_limit, LISSE_MEMORY_LIMIT) so that such requests are "
+                          "refused before they start");
     } catch (const std::out_of_range& e) {
       lisse::py::setError(PyExc_IndexError, e.what());
     } catch (const std::overflow_error& e) {

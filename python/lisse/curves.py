@@ -110,12 +110,17 @@ def _weights(w, shape, name="weights"):
     return np.ascontiguousarray(w)
 
 
-def _params(t, name="t"):
-    """-> (contiguous 1-D float64, was_scalar)."""
+def _params(t, name="t", finite=False):
+    """-> (contiguous 1-D float64, was_scalar). finite: NaN and infinities refused (for the
+    functions with no domain to check t against, which answered NaN for a NaN t)."""
     a = real_array(t, name)
     if a.ndim > 1:
         raise ValueError(f"{name}: expected a scalar or a 1-D array, got shape {a.shape}")
-    return np.ascontiguousarray(a.reshape(-1)), a.ndim == 0
+    flat = np.ascontiguousarray(a.reshape(-1))
+    if finite and not np.isfinite(flat).all():
+        i = int(np.argmax(~np.isfinite(flat)))
+        raise ValueError(f"{name}[{i}] = {flat[i]} is not finite")
+    return flat, a.ndim == 0
 
 
 def _overflow_checked(out, what):
@@ -159,7 +164,7 @@ def poly_evaluate(coeffs, t, method="horner"):
     array([[5.]])
     """
     c = _points(coeffs, "coeffs")
-    t, _ = _params(t)
+    t, _ = _params(t, finite=True)
     return _k.poly_evaluate(c, t, method=method)
 
 
@@ -219,7 +224,7 @@ def bernstein_basis(n, t):
     """The n+1 Bernstein polynomials of degree n at t (N,) -> (N, n+1); n <= 1000 (beyond,
     the binomial coefficients overflow double precision)."""
     n = _count(n, "n", 0, MAX_BASIS_DEGREE)
-    t, _ = _params(t)
+    t, _ = _params(t, finite=True)
     check_elements(t.size * (n + 1), "bernstein_basis: (N, n+1) values", 8)
     i = np.arange(n + 1)
     binom = _binomials(n)[n]

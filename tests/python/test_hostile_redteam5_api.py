@@ -108,3 +108,37 @@ def test_icosphere_table_checks_every_level_before_building_any():
     with pytest.raises(ValueError, match="levels: expected an integer 0..10, got 11"):
         lisse.icosphere_table(np.arange(12))
     assert time.perf_counter() - t0 < 2.0
+
+
+@pytest.mark.parametrize("call", [lambda t: curves.poly_evaluate([1.0, 2.0], t),
+                                  lambda t: curves.bernstein_basis(3, t)],
+                         ids=["poly_evaluate", "bernstein_basis"])
+@pytest.mark.parametrize("bad", [np.nan, np.inf])
+def test_polynomial_bases_refuse_a_non_finite_parameter(call, bad):
+    # they answered [[nan]] for t = NaN (no domain check, as the curves' evaluate has)
+    with pytest.raises(ValueError, match=r"t\[1\] = (nan|inf) is not finite"):
+        call([0.5, bad])
+    # and still answer the closed forms: 1 + 2 t, C(3, i) t^i (1 - t)^(3 - i)
+    np.testing.assert_allclose(curves.poly_evaluate([1.0, 2.0], [0.25]), [[1.5]], rtol=1e-15)
+    np.testing.assert_allclose(curves.bernstein_basis(3, [0.25]),
+                               [[27 / 64, 27 / 64, 9 / 64, 1 / 64]], rtol=1e-15)
+
+
+def test_running_out_of_memory_says_what_to_do():
+    # a request the memory limit allows but the process cannot hold (its address space capped
+    # at 1.5 GB): 11 levels of the cube, 25 million faces. It raised MemoryError('std::bad_alloc'),
+    # C++'s words with nothing to act on. Still a MemoryError, not a MemoryLimitError (that one
+    # refuses a request before it starts; fuzz/hostile_battery.py tells the two apart)
+    out = run_isolated("""
+        import resource
+        resource.setrlimit(resource.RLIMIT_AS, (1500 << 20, 1500 << 20))
+        import lisse
+        lisse.set_memory_limit(1 << 62)
+        try:
+            lisse.subdivide(lisse.shapes.cube(), levels=11)
+            print("no error")
+        except MemoryError as e:
+            print(type(e).__name__, isinstance(e, lisse.MemoryLimitError), e)
+    """)
+    assert out.stdout.startswith("MemoryError False std::bad_alloc: out of memory"), out.stdout
+    assert "lisse.set_memory_limit" in out.stdout
