@@ -68,11 +68,11 @@ def real_array(value, name, dtype=np.float64, convert=True):
 
 def real_vector(value, name, sizes=None):
     """A 1-D float64 array (a point, a center, a knot vector); `sizes`: the lengths accepted."""
-    a = real_array(value, name)
+    a = real_array(value, name, convert=False)  # the shape before any copy
     if a.ndim != 1 or (sizes is not None and a.shape[0] not in sizes):
         want = "a 1-D array" if sizes is None else " or ".join(map(str, sizes)) + " numbers"
         raise ValueError(f"{name}: expected {want}, got shape {a.shape}")
-    return a
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def real_number(value, name):
@@ -104,11 +104,12 @@ def _int_array(value, name):
 
 
 def points_array(points, expected=None):
-    p = real_array(points, "points")
+    p = real_array(points, "points", convert=False)  # the shape before any copy
     if p.ndim != 2 or p.shape[1] != 3:
         raise ValueError(f"points: expected shape (V, 3), got {p.shape}")
     if expected is not None and p.shape[0] != expected:
         raise ValueError(f"points: expected {expected} vertices, got {p.shape[0]}")
+    p = np.ascontiguousarray(p, dtype=np.float64)
     bad = ~np.isfinite(p)
     if bad.any():
         v = int(np.argmax(bad.any(axis=1)))
@@ -201,19 +202,20 @@ def bool_vector(value, count, name):
 def _values_for(values, count, name):
     if isinstance(values, numbers.Real):
         return np.full(count, float(values))
-    v = real_array(values, name)  # None, strings and objects: ValueError naming `name`
+    v = real_array(values, name, convert=False)  # None, strings and objects: ValueError naming `name`
+    if v.ndim and v.size != count:  # (before a copy: a huge broadcast view was copied first)
+        raise ValueError(f"{name}: expected {count} values, got {v.size}")
     v = v.reshape(-1) if v.ndim else np.full(count, float(v))
-    if v.shape != (count,):
-        raise ValueError(f"{name}: expected {count} values, got {v.shape[0]}")
-    return v
+    return np.ascontiguousarray(v, dtype=np.float64)
 
 
 def edge_values(edges, values):
-    e = _int_array(edges, "edges")
+    e = as_array(edges, "edges")  # the shape before _int_array's copy
     if e.ndim == 1 and e.size == 2:
         e = e.reshape(1, 2)
     if e.ndim != 2 or e.shape[1] != 2:
         raise ValueError(f"edges: expected shape (K, 2) vertex pairs, got {e.shape}")
+    e = _int_array(e, "edges")
     return np.ascontiguousarray(e), np.ascontiguousarray(_values_for(values, e.shape[0], "values"))
 
 

@@ -75,12 +75,13 @@ def _count(value, name, lo=0, hi=_INT32_MAX):
 # ----------------------------------------------------------------------------- validation helpers
 
 def _points(a, name="control_points", ndim=2, min_rows=1):
-    p = real_array(a, name)
+    p = real_array(a, name, convert=False)  # (converted once its shape is right, as _params)
     if ndim == 2 and p.ndim == 1:
         p = p[:, None]
     if p.ndim != ndim:
         shape = "(n, d)" if ndim == 2 else "(nu, nv, d)"
         raise ValueError(f"{name}: expected a {shape} array, got shape {p.shape}")
+    p = p.astype(np.float64, copy=False)
     if p.shape[0] < min_rows or p.size == 0:
         raise ValueError(f"{name}: expected at least {min_rows} point(s), got shape {p.shape}")
     if not np.all(np.isfinite(p)):
@@ -113,10 +114,10 @@ def _weights(w, shape, name="weights"):
 def _params(t, name="t", finite=False):
     """-> (contiguous 1-D float64, was_scalar). finite: NaN and infinities refused (for the
     functions with no domain to check t against, which answered NaN for a NaN t)."""
-    a = real_array(t, name)
-    if a.ndim > 1:
+    a = real_array(t, name, convert=False)  # the shape first: a huge broadcast view of the
+    if a.ndim > 1:                          # wrong shape was copied (2.4 GB) before refusal
         raise ValueError(f"{name}: expected a scalar or a 1-D array, got shape {a.shape}")
-    flat = np.ascontiguousarray(a.reshape(-1))
+    flat = np.ascontiguousarray(a.reshape(-1), dtype=np.float64)
     if finite and not np.isfinite(flat).all():
         i = int(np.argmax(~np.isfinite(flat)))
         raise ValueError(f"{name}[{i}] = {flat[i]} is not finite")

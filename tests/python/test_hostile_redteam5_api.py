@@ -142,3 +142,42 @@ def test_running_out_of_memory_says_what_to_do():
     """)
     assert out.stdout.startswith("MemoryError False std::bad_alloc: out of memory"), out.stdout
     assert "lisse.set_memory_limit" in out.stdout
+
+
+# --- huge broadcast views refused by shape before they are copied -------------------------------
+
+HUGE = np.broadcast_to(np.ones(3), (10**8, 3))  # 24 bytes held, 2.4 GB once copied
+
+
+@pytest.mark.parametrize("call,match", [
+    (lambda: curves.Bezier([[0, 0], [1, 2], [2, 0]]).evaluate(HUGE), "t: expected a scalar"),
+    (lambda: curves.BSpline([[0, 0], [1, 2], [2, 0]], HUGE, 2), "knots: expected a 1-D"),
+    (lambda: surfaces.BezierPatch(HUGE), r"control_points: expected a \(nu, nv, d\)"),
+    (lambda: curves.conic(HUGE, (1, 1), (2, 0), 0.5), "p0: expected a 1-D array"),
+    (lambda: lisse.shapes.cube().copy().set_edge_sharpness(HUGE, 1.0), r"edges: expected shape \(K, 2\)"),
+    (lambda: lisse.shapes.cube().copy().set_vertex_sharpness([0], HUGE), "values: expected 1 values"),
+], ids=["t", "knots", "patch", "conic", "edges", "values"])
+def test_a_huge_broadcast_view_of_the_wrong_shape_is_refused_before_a_copy(call, match):
+    # each was copied whole (2.3 to 2.6 GB peak, 1 to 6 s) before its shape was refused
+    # (fuzz/api_sweep.py --values zero-stride); the peak is measured in a fresh process below
+    with pytest.raises(ValueError, match=match):
+        call()
+
+
+def test_the_broadcast_view_refusals_hold_no_copy():
+    out = run_isolated("""
+        import resource
+        import numpy as np, lisse
+        from lisse import curves
+        huge = np.broadcast_to(np.ones(3), (10**8, 3))
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        for call in (lambda: curves.Bezier([[0, 0], [1, 2]]).evaluate(huge),
+                     lambda: curves.BSpline([[0, 0], [1, 2], [2, 0]], huge, 2),
+                     lambda: lisse.shapes.cube().copy().set_edge_sharpness(huge, 1.0)):
+            try:
+                call()
+            except ValueError:
+                pass
+        print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) // 1024)
+    """)
+    assert int(out.stdout) < 200, f"{out.stdout} MB more at the peak"
