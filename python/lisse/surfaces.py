@@ -141,6 +141,18 @@ class BSplineSurface(_Surface):
         out = _overflow_checked(out, "derivative")
         return out[0] if scalar else out
 
+    def normal(self, u, v):
+        """Unit normals Su x Sv -> (N, 3); zero where the surface is singular. Normals do not
+        change with the scale of the control points, tangents do: they are taken on the points
+        divided by a power of two (exact) when those exceed 2^100 (a sphere of radius 1e308
+        had tangents beyond doubles: its normals came back 0)."""
+        big = float(np.abs(self.control_points).max())
+        if big <= 2.0**100:
+            return super().normal(u, v)
+        cls, args = self.__reduce__()[:2]
+        scaled = cls(np.ldexp(self.control_points, -np.frexp(big)[1]), *args[1:])
+        return scaled.normal(u, v)
+
 
 class BezierPatch(BSplineSurface):
     """Tensor-product Bézier patch of degrees (m, n): control_points (m+1, n+1, d), optional
@@ -240,6 +252,13 @@ class BezierTriangle:
         lam = real_array(lam, "lam")
         if lam.ndim != 2 or lam.shape[1] != 3:
             raise ValueError(f"lam: expected shape (N, 3), got {lam.shape}")
+        # lam[:, 0] was never read: (NaN, 1/2, 1/2) and (1/2, 1/2, 1/2) answered the point at
+        # (0, 1/2, 1/2) without a word
+        bad = ~(np.isfinite(lam).all(axis=1) & (np.abs(lam.sum(axis=1) - 1) <= 1e-12))
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise ValueError(f"lam[{i}] = {lam[i].tolist()}: expected finite barycentric "
+                             f"coordinates summing to 1")
         return self.evaluate(lam[:, 1], lam[:, 2])
 
 

@@ -181,3 +181,28 @@ def test_the_broadcast_view_refusals_hold_no_copy():
         print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) // 1024)
     """)
     assert int(out.stdout) < 200, f"{out.stdout} MB more at the peak"
+
+
+# --- surfaces --------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("radius", [1.0, 1e300, 1e308])
+def test_normals_of_a_sphere_near_the_largest_double_are_its_radial_directions(radius):
+    # a sphere's normal is +-p/|p| (closed form); at radius 1e308 the tangents exceed doubles
+    # and the normals came back (0, 0, 0) without a word
+    s = surfaces.nurbs_sphere(radius=radius)
+    u, v = np.array([0.3, 0.7, 0.55]), np.array([0.3, 0.1, 0.8])
+    p = s.evaluate(u, v) / radius
+    radial = p / np.linalg.norm(p, axis=1, keepdims=True)
+    n = s.normal(u, v)
+    np.testing.assert_allclose(np.abs(np.einsum("ij,ij->i", n, radial)), 1.0, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("lam", [[[np.nan, 0.5, 0.5]], [[0.5, 0.5, 0.5]], [[0.2, 0.3, 0.5], [1.0, 0.0, 0.5]]])
+def test_barycentric_coordinates_must_be_finite_and_sum_to_1(lam):
+    # lam[:, 0] was never read: these answered the point at (s, t) = (lam1, lam2) silently
+    tri = surfaces.BezierTriangle([[0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    with pytest.raises(ValueError, match=r"lam\[\d\] = .*summing to 1"):
+        tri.evaluate_barycentric(lam)
+    # the linear triangle's point is lam . corners (closed form)
+    np.testing.assert_allclose(tri.evaluate_barycentric([[0.2, 0.3, 0.5]]), [[0.3, 0.5, 0.0]],
+                               atol=1e-15)
