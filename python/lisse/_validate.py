@@ -299,6 +299,16 @@ def count_argument(value, name, lo=0, hi=None, what="an integer"):
     return int(value)
 
 
+def flag_argument(value, name):
+    """A yes/no argument as a Python bool: True, False (numpy's too) or the integers 0 / 1;
+    ValueError naming it otherwise (bool() made NaN, 1.5, 2**40 and "no" silently True)."""
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, numbers.Integral) and value in (0, 1):
+        return bool(value)
+    raise ValueError(f"{name}: expected True or False, got {shown(value)}")
+
+
 def check_elements(n, name, bytes_per_element=64):
     """Refuses, before any allocation, a request for n elements the memory limit cannot hold
     (lisse.MemoryLimitError naming `name`)."""

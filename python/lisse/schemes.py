@@ -33,7 +33,7 @@ import numbers
 import numpy as np
 
 from . import _lisse
-from ._validate import _int_array, real_array, real_number, shown
+from ._validate import _int_array, flag_argument, real_array, real_number, shown
 
 SURFACE_SCHEMES = ("doo-sabin", "sqrt3", "four-eight", "butterfly", "midpoint", "loop-warren")
 CURVE_SCHEMES = ("chaikin", "de-rham", "lane-riesenfeld", "cubic-bspline", "four-point")
@@ -151,11 +151,12 @@ def subdivide_curve(points, scheme: str = "chaikin", levels: int = 1, *, closed:
         raise ValueError(f"ratio: expected a number in (0, 0.5), got {ratio!r}")
     if scheme == "four-point" and not (-0.5 < tension < 0.5):
         raise ValueError(f"tension: expected a number in (-0.5, 0.5), got {tension!r}")
+    closed = flag_argument(closed, "closed")
     if closed and len(p) < 3:
         raise ValueError("points: a closed curve needs at least 3 points")
     cs = _corner_set(corners, len(p))
     out = _lisse.schemes.subdivide_curve(np.ascontiguousarray(p), scheme=scheme, levels=levels,
-                                         closed=bool(closed), corners=cs, degree=d or 3,
+                                         closed=closed, corners=cs, degree=d or 3,
                                          ratio=ratio, tension=tension)
     return _finite(out, "subdivide_curve")
 
@@ -185,7 +186,7 @@ def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False,
     spline = scheme in ("chaikin", "cubic-bspline", "lane-riesenfeld")
     d = _degree(scheme, degree) if spline else 3
     out = _lisse.schemes.curve_limit_points(np.ascontiguousarray(p), scheme=scheme,
-                                            closed=bool(closed), degree=d,
+                                            closed=flag_argument(closed, "closed"), degree=d,
                                             ratio=real_number(ratio, "ratio"))
     return _finite(out, "limit_points")
 

@@ -26,7 +26,8 @@ import numpy as np
 from . import _lisse
 from ._geometry import unit_normals
 from ._pickling import ByConstructorArguments
-from ._validate import check_elements, mesh_argument, real_array, real_number, real_vector, shown
+from ._validate import (check_elements, flag_argument, mesh_argument, real_array, real_number,
+                        real_vector, shown)
 from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _overflow_checked,
                      _params, _points, _weights, circular_arc, nurbs_circle)
 
@@ -118,7 +119,8 @@ class BSplineSurface(_Surface):
         self.weights = _weights(weights, (nu, nv))
         self.domain_u = (float(self.knots_u[self.degree_u]), float(self.knots_u[nu]))
         self.domain_v = (float(self.knots_v[self.degree_v]), float(self.knots_v[nv]))
-        self.closed_u, self.closed_v = bool(closed_u), bool(closed_v)
+        self.closed_u = flag_argument(closed_u, "closed_u")
+        self.closed_v = flag_argument(closed_v, "closed_v")
 
     dimension = property(lambda self: self.control_points.shape[2])
     is_rational = property(lambda self: self.weights is not None)
@@ -457,7 +459,8 @@ def tessellate(surface, nu=32, nv=32, triangles=False, return_uv=False):
     gives a closed mesh. return_uv=True also returns the (V, 2) parameters of the vertices."""
     nu, nv = _count(nu, "nu", 1), _count(nv, "nv", 1)
     check_elements((nu + 1) * (nv + 1), f"tessellate: {nu} x {nv} cells", 128)
-    mesh, uv = _ks.tessellate(_kernel(surface), nu=nu, nv=nv, triangles=bool(triangles))
+    mesh, uv = _ks.tessellate(_kernel(surface), nu=nu, nv=nv,
+                              triangles=flag_argument(triangles, "triangles"))
     return (mesh, uv) if return_uv else mesh
 
 
@@ -481,7 +484,7 @@ def tessellate_quadtree(surface, tolerance, max_depth=8, min_depth=1, conforming
     mesh, uv = _ks.tessellate_quadtree(kernel, tolerance=tolerance,
                                        max_depth=_depth(max_depth, "max_depth"),
                                        min_depth=_depth(min_depth, "min_depth"),
-                                       conforming=bool(conforming),
+                                       conforming=flag_argument(conforming, "conforming"),
                                        max_cells=_depth(max_cells, "max_cells"))
     return (mesh, uv) if return_uv else mesh
 

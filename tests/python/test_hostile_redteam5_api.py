@@ -206,3 +206,33 @@ def test_barycentric_coordinates_must_be_finite_and_sum_to_1(lam):
     # the linear triangle's point is lam . corners (closed form)
     np.testing.assert_allclose(tri.evaluate_barycentric([[0.2, 0.3, 0.5]]), [[0.3, 0.5, 0.0]],
                                atol=1e-15)
+
+
+# --- yes/no arguments --------------------------------------------------------------------------
+
+SQUARE = [[0.0, 0], [1, 0], [1, 1], [0, 1]]
+
+
+@pytest.mark.parametrize("bad", [float("nan"), np.float32("nan"), 1.5, 2**40, "no", None])
+@pytest.mark.parametrize("call", [
+    lambda c: lisse.subdivide_curve(SQUARE, "chaikin", 1, closed=c),
+    lambda c: lisse.curve_limit_points(SQUARE, closed=c),
+    lambda c: surfaces.BSplineSurface(np.zeros((3, 3, 3)), [0, 0, 0, 1, 1, 1], [0, 0, 0, 1, 1, 1],
+                                      2, 2, closed_u=c),
+    lambda c: surfaces.tessellate(surfaces.nurbs_sphere(), 4, 4, triangles=c),
+    lambda c: surfaces.tessellate_quadtree(surfaces.nurbs_sphere(), 1e-2, max_depth=4,
+                                           conforming=c),
+], ids=["subdivide_curve", "curve_limit_points", "BSplineSurface", "tessellate", "quadtree"])
+def test_yes_no_arguments_refuse_what_is_not_true_or_false(call, bad):
+    # bool(x) made NaN, 1.5, 2**40 and even "no" silently True (a closed curve: another answer)
+    with pytest.raises(ValueError, match=r"(closed|closed_u|triangles|conforming): expected True or False"):
+        call(bad)
+
+
+def test_yes_no_arguments_take_numpy_booleans_and_0_1():
+    # closed Chaikin of the unit square, one step: the 1/4, 3/4 points of each edge (closed form)
+    expected = [[0.25, 0], [0.75, 0], [1, 0.25], [1, 0.75], [0.75, 1], [0.25, 1], [0, 0.75], [0, 0.25]]
+    for yes in (True, np.bool_(True), 1):
+        out = lisse.subdivide_curve(SQUARE, "chaikin", 1, closed=yes)
+        np.testing.assert_allclose(np.roll(out, -int(np.argmin(np.abs(out - [0.25, 0]).sum(1))), 0),
+                                   expected, atol=1e-15)
