@@ -1,6 +1,8 @@
 """Hostile-argument sweep of the public Python API (issue 13): every public entry point, each of its
 arguments in turn replaced by each hostile value (huge, negative, wrapping and fractional
-counts, NaN/inf, bools, None, wrong types, non-UTF-8 text, wrong/empty/non-contiguous arrays).
+counts, NaN/inf, bools, None, wrong types, non-UTF-8 text, wrong/empty/non-contiguous arrays;
+since pass 5 also float16, big-endian, negative-stride, read-only, subclassed and huge zero-stride
+(np.broadcast_to) arrays, denormals and numpy scalars: --values zero-stride,np. picks those).
 
 A case passes when it returns or raises one of lisse's exceptions (TypeError, ValueError,
 IndexError, OverflowError, OSError, MemoryError, lisse.TopologyError) in lisse's words. It fails
@@ -10,7 +12,7 @@ string to float", "inhomogeneous shape", UFuncTypeError), or any other exception
 (AttributeError, ZeroDivisionError, RuntimeError, ...).
 Each case runs in a worker process that is restarted after a crash or hang.
 
-    .venv/bin/python fuzz/api_sweep.py [--filter SUBSTRING] [--accepted]
+    .venv/bin/python fuzz/api_sweep.py [--filter SUBSTRING] [--values A,B] [--accepted]
 
 --accepted also lists the hostile values a call accepted silently (to review by hand)."""
 from __future__ import annotations
@@ -127,7 +129,6 @@ def cases():
         "mesh.set_edge_sharpness": (cube.copy().set_edge_sharpness, ([[0, 1]], [1.0]), {}),
         "mesh.set_vertex_sharpness": (cube.copy().set_vertex_sharpness, ([0], [1.0]), {}),
         "mesh.find_edge": (cube.find_edge, (0, 1), {}),
-        "mesh.valence": (cube.valence, (0,), {}),
         "mesh.crease_by_angle": (cube.copy().crease_by_angle, (30.0,), {}),
         "mesh.set_uv": (cube.copy().set_uv, (np.zeros((24, 2)), np.arange(24)), {}),
         "surface": (lisse.SubdivisionSurface, (cube,), {"scheme": "catmull-clark"}),
@@ -148,7 +149,7 @@ def cases():
         "bez.elevate": (bez.elevate, (1,), {}),
         "bez.segment": (bez.segment, (0.2, 0.8), {}),
         "bez.length": (bez.length, (), {}),
-        "bez.closest_point": (bez.closest_point, ([1.0, 1.0],), {}),
+        "bez.closest_point": (bez.closest_point, ([[1.0, 1.0]],), {}),
         "bez.flatten": (bez.flatten, (1e-3,), {}),
         "bez.sample_uniform": (bez.sample_uniform, (10,), {}),
         "bez.sample_adaptive": (bez.sample_adaptive, (1e-3,), {}),
@@ -157,7 +158,7 @@ def cases():
         "bez.intersect-self": (bez.intersect, (bez,), {}),
         "bsp.evaluate": (bsp.evaluate, ([0.0, 0.5, 1.0],), {}),
         "bsp.to_bezier": (bsp.to_bezier, (), {}),
-        "bsp.closest_point": (bsp.closest_point, ([1.0, 1.0],), {}),
+        "bsp.closest_point": (bsp.closest_point, ([[1.0, 1.0]],), {}),
         "curves.intersect": (curves.intersect, (bez, bsp), {"tolerance": 1e-10, "max_depth": 64,
                                                            "max_pairs": 10000}),
         "curves.sample_adaptive": (curves.sample_adaptive, (bez.evaluate, (0, 1), 1e-3), {}),

@@ -304,10 +304,12 @@ class _Curve:
         Bounded: at most 2^16 halvings per query and 50 levels below a quarter piece. A query
         that reaches them (none is known) gets the nearest point found so far, a local minimum
         that may not be the nearest, and a UserWarning names it."""
-        q = _points(points, "points")
-        if q.shape[1] != self.dimension:
+        q = real_array(points, "points", convert=False)  # the shape before any copy
+        if q.ndim != 2 or q.shape[1] != self.dimension:
+            one = " (one point is [[x, y, ...]])" if q.ndim == 1 else ""
             raise ValueError(f"points: expected (K, {self.dimension}) for a {self.dimension}-D "
-                             f"curve, got {q.shape}")
+                             f"curve, got shape {q.shape}{one}")
+        q = _points(q, "points")
         P, w, U, p = self._arrays()
         t, point, distance, residual, uncertified = _k.closest_point(
             P, w, U, degree=p, points=q,

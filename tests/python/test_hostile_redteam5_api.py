@@ -156,7 +156,8 @@ HUGE = np.broadcast_to(np.ones(3), (10**8, 3))  # 24 bytes held, 2.4 GB once cop
     (lambda: curves.conic(HUGE, (1, 1), (2, 0), 0.5), "p0: expected a 1-D array"),
     (lambda: lisse.shapes.cube().copy().set_edge_sharpness(HUGE, 1.0), r"edges: expected shape \(K, 2\)"),
     (lambda: lisse.shapes.cube().copy().set_vertex_sharpness([0], HUGE), "values: expected 1 values"),
-], ids=["t", "knots", "patch", "conic", "edges", "values"])
+    (lambda: curves.Bezier([[0, 0], [1, 2]]).closest_point(HUGE), r"got shape \(100000000, 3\)"),
+], ids=["t", "knots", "patch", "conic", "edges", "values", "closest_point"])
 def test_a_huge_broadcast_view_of_the_wrong_shape_is_refused_before_a_copy(call, match):
     # each was copied whole (2.3 to 2.6 GB peak, 1 to 6 s) before its shape was refused
     # (fuzz/api_sweep.py --values zero-stride); the peak is measured in a fresh process below
@@ -173,7 +174,8 @@ def test_the_broadcast_view_refusals_hold_no_copy():
         before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
         for call in (lambda: curves.Bezier([[0, 0], [1, 2]]).evaluate(huge),
                      lambda: curves.BSpline([[0, 0], [1, 2], [2, 0]], huge, 2),
-                     lambda: lisse.shapes.cube().copy().set_edge_sharpness(huge, 1.0)):
+                     lambda: lisse.shapes.cube().copy().set_edge_sharpness(huge, 1.0),
+                     lambda: curves.Bezier([[0, 0], [1, 2]]).closest_point(huge)):
             try:
                 call()
             except ValueError:
@@ -236,3 +238,13 @@ def test_yes_no_arguments_take_numpy_booleans_and_0_1():
         out = lisse.subdivide_curve(SQUARE, "chaikin", 1, closed=yes)
         np.testing.assert_allclose(np.roll(out, -int(np.argmin(np.abs(out - [0.25, 0]).sum(1))), 0),
                                    expected, atol=1e-15)
+
+
+def test_one_point_for_a_curve_closest_point_is_named_as_such():
+    # [x, y] read as two 1-D points: "expected (K, 2) for a 2-D curve, got (2, 1)", a shape the
+    # caller never gave
+    with pytest.raises(ValueError, match=r"got shape \(2,\) \(one point is \[\[x, y, \.\.\.\]\]\)"):
+        curves.Bezier([[0, 0], [1, 2], [2, 0]]).closest_point([1.0, 1.0])
+    # and [[x, y]] is answered: (1, 1) is the curve's point at t = 1/2 (P0/4 + P1/2 + P2/4)
+    res = curves.Bezier([[0, 0], [1, 2], [2, 0]]).closest_point([[1.0, 1.0]])
+    np.testing.assert_allclose(res.distance, [0.0], atol=1e-15)
