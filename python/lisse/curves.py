@@ -414,7 +414,11 @@ class Bezier(_Curve):
         for k in range(order):
             if len(p) == 1:
                 return Bezier(np.zeros((1, self.dimension)))
-            p = (len(p) - 1) * np.diff(p, axis=0)
+            with np.errstate(over="ignore"):  # (refused just below, in lisse's words)
+                p = (len(p) - 1) * np.diff(p, axis=0)
+        if not np.isfinite(p).all():  # (Bezier(p) said "control_points: values must be finite")
+            raise OverflowError(f"hodograph: the order-{order} derivative's control points exceed "
+                                f"the largest double (control points too large for this order)")
         return Bezier(p)
 
     def split(self, t=0.5):

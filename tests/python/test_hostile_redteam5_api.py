@@ -248,3 +248,13 @@ def test_one_point_for_a_curve_closest_point_is_named_as_such():
     # and [[x, y]] is answered: (1, 1) is the curve's point at t = 1/2 (P0/4 + P1/2 + P2/4)
     res = curves.Bezier([[0, 0], [1, 2], [2, 0]]).closest_point([[1.0, 1.0]])
     np.testing.assert_allclose(res.distance, [0.0], atol=1e-15)
+
+
+def test_a_bezier_derivative_beyond_doubles_is_an_overflow_error():
+    # C'(t) = P1 - P0 = 2e308 for the segment from -1e308 to 1e308: the hodograph's control
+    # point overflowed and the refusal named control_points, which the caller's are not
+    seg = curves.Bezier([[-1e308, 0.0], [1e308, 0.0]])
+    with pytest.raises(OverflowError, match="hodograph: the order-1 derivative"):
+        seg.derivative([0.5])
+    np.testing.assert_allclose(curves.Bezier([[-1e307, 0.0], [1e307, 0.0]]).derivative([0.5]),
+                               [[2e307, 0.0]], rtol=1e-15)
