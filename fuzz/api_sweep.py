@@ -1,6 +1,8 @@
 """Hostile-argument sweep of the public Python API (issue 13): every public entry point, each of its
 arguments in turn replaced by each hostile value (huge, negative, wrapping and fractional
-counts, NaN/inf, bools, None, wrong types, non-UTF-8 text, wrong/empty/non-contiguous arrays).
+counts, NaN/inf, bools, None, wrong types, non-UTF-8 text, wrong/empty/non-contiguous arrays;
+since pass 5 also float16, big-endian, negative-stride, read-only, subclassed and huge zero-stride
+(np.broadcast_to) arrays, denormals and numpy scalars: --values zero-stride,np. picks those).
 
 A case passes when it returns or raises one of lisse's exceptions (TypeError, ValueError,
 IndexError, OverflowError, OSError, MemoryError, lisse.TopologyError) in lisse's words. It fails
@@ -10,7 +12,7 @@ string to float", "inhomogeneous shape", UFuncTypeError), or any other exception
 (AttributeError, ZeroDivisionError, RuntimeError, ...).
 Each case runs in a worker process that is restarted after a crash or hang.
 
-    .venv/bin/python fuzz/api_sweep.py [--filter SUBSTRING] [--accepted]
+    .venv/bin/python fuzz/api_sweep.py [--filter SUBSTRING] [--values A,B] [--accepted]
 
 --accepted also lists the hostile values a call accepted silently (to review by hand)."""
 from __future__ import annotations
@@ -47,7 +49,32 @@ def hostile_values():
         "bool-array": np.ones((4, 3), bool), "0d-array": np.array(1.0),
         "structured-array": np.zeros(4, dtype=[("x", float), ("y", float), ("z", float)]),
         "datetime-array": np.zeros((4, 3), "datetime64[s]"), "ragged-3": [[1.0, 2, 3], [4.0, 5]],
+        # pass 5: dtypes, layouts and scalar types the earlier values did not reach
+        "float16-array": np.ones((4, 3), np.float16), "big-endian-array": a.astype(">f8"),
+        "negative-strides": a[::-1, ::-1], "read-only": _read_only(a),
+        "zero-stride-huge": np.broadcast_to(np.ones(3), (10**8, 3)),
+        "zero-stride-huge-1d": np.broadcast_to(np.ones(1), (10**9,)),
+        "ndarray-subclass": a.view(_sub_class()), "matrix": np.asmatrix(a),
+        "denormal-array": np.full((4, 3), 5e-324), "np.float32-nan": np.float32("nan"),
+        "np.int64-2**40": np.int64(2**40), "np.uint64-max": np.uint64(2**64 - 1),
+        "np.bool_": np.bool_(True), "np.float64-1.5": np.float64(1.5), "5e-324": 5e-324,
+        "uint64-array-huge": np.full((4, 3), 2**64 - 1, np.uint64),
+        "int64-array-2**32+3": np.full((4, 3), 2**32 + 3, np.int64),
     }
+
+
+def _read_only(a):
+    b = a.copy()
+    b.flags.writeable = False
+    return b
+
+
+def _sub_class():
+    import numpy as np
+
+    class Sub(np.ndarray):
+        """an ndarray subclass whose __array_finalize__ does nothing special"""
+    return Sub
 
 
 # numpy's (and Python's conversion) wording: a sign that an array reached numpy unchecked
@@ -102,7 +129,6 @@ def cases():
         "mesh.set_edge_sharpness": (cube.copy().set_edge_sharpness, ([[0, 1]], [1.0]), {}),
         "mesh.set_vertex_sharpness": (cube.copy().set_vertex_sharpness, ([0], [1.0]), {}),
         "mesh.find_edge": (cube.find_edge, (0, 1), {}),
-        "mesh.valence": (cube.valence, (0,), {}),
         "mesh.crease_by_angle": (cube.copy().crease_by_angle, (30.0,), {}),
         "mesh.set_uv": (cube.copy().set_uv, (np.zeros((24, 2)), np.arange(24)), {}),
         "surface": (lisse.SubdivisionSurface, (cube,), {"scheme": "catmull-clark"}),
@@ -123,7 +149,7 @@ def cases():
         "bez.elevate": (bez.elevate, (1,), {}),
         "bez.segment": (bez.segment, (0.2, 0.8), {}),
         "bez.length": (bez.length, (), {}),
-        "bez.closest_point": (bez.closest_point, ([1.0, 1.0],), {}),
+        "bez.closest_point": (bez.closest_point, ([[1.0, 1.0]],), {}),
         "bez.flatten": (bez.flatten, (1e-3,), {}),
         "bez.sample_uniform": (bez.sample_uniform, (10,), {}),
         "bez.sample_adaptive": (bez.sample_adaptive, (1e-3,), {}),
@@ -132,7 +158,7 @@ def cases():
         "bez.intersect-self": (bez.intersect, (bez,), {}),
         "bsp.evaluate": (bsp.evaluate, ([0.0, 0.5, 1.0],), {}),
         "bsp.to_bezier": (bsp.to_bezier, (), {}),
-        "bsp.closest_point": (bsp.closest_point, ([1.0, 1.0],), {}),
+        "bsp.closest_point": (bsp.closest_point, ([[1.0, 1.0]],), {}),
         "curves.intersect": (curves.intersect, (bez, bsp), {"tolerance": 1e-10, "max_depth": 64,
                                                            "max_pairs": 10000}),
         "curves.sample_adaptive": (curves.sample_adaptive, (bez.evaluate, (0, 1), 1e-3), {}),
@@ -200,13 +226,17 @@ def _restoring_limit(n):
 ACCEPTED = ("TypeError", "ValueError", "IndexError", "OverflowError", "OSError",
             "FileNotFoundError", "IsADirectoryError", "PermissionError", "MemoryError",
             "MemoryLimitError", "TopologyError", "ArrayTypeError", "UnicodeEncodeError_never")
-SUSPICIOUS_ACCEPT = {"2**32+3", "2**63", "2**64+1", "-2**63", "nan", "inf", "-inf", "1.5"}
+SUSPICIOUS_ACCEPT = {"2**32+3", "2**63", "2**64+1", "-2**63", "nan", "inf", "-inf", "1.5",
+                     "np.float32-nan", "np.int64-2**40", "np.uint64-max", "np.float64-1.5",
+                     "int64-array-2**32+3", "uint64-array-huge", "zero-stride-huge",
+                     "zero-stride-huge-1d"}
 
 
-def plan(filter_text):
+def plan(filter_text, value_filter=""):
     """(case, argument slot, value name) for every substitution."""
     out = []
-    values = list(hostile_values())
+    wanted = value_filter.split(",")
+    values = [v for v in hostile_values() if any(w in v for w in wanted)]
     for name, (fn, args, kwargs) in cases().items():
         if filter_text and filter_text not in name:
             continue
@@ -260,12 +290,13 @@ def judge(case, kind, msg):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--filter", default="")
+    ap.add_argument("--values", default="", help="only the hostile values whose name has one of these comma-separated texts")
     ap.add_argument("--accepted", action="store_true")
     ap.add_argument("--worker", action="store_true")
     a = ap.parse_args()
     if a.worker:
         return worker()
-    todo = plan(a.filter)
+    todo = plan(a.filter, a.values)
     findings = []
     proc = None
     import select

@@ -75,12 +75,13 @@ def _count(value, name, lo=0, hi=_INT32_MAX):
 # ----------------------------------------------------------------------------- validation helpers
 
 def _points(a, name="control_points", ndim=2, min_rows=1):
-    p = real_array(a, name)
+    p = real_array(a, name, convert=False)  # (converted once its shape is right, as _params)
     if ndim == 2 and p.ndim == 1:
         p = p[:, None]
     if p.ndim != ndim:
         shape = "(n, d)" if ndim == 2 else "(nu, nv, d)"
         raise ValueError(f"{name}: expected a {shape} array, got shape {p.shape}")
+    p = p.astype(np.float64, copy=False)
     if p.shape[0] < min_rows or p.size == 0:
         raise ValueError(f"{name}: expected at least {min_rows} point(s), got shape {p.shape}")
     if not np.all(np.isfinite(p)):
@@ -110,12 +111,29 @@ def _weights(w, shape, name="weights"):
     return np.ascontiguousarray(w)
 
 
-def _params(t, name="t"):
-    """-> (contiguous 1-D float64, was_scalar)."""
-    a = real_array(t, name)
-    if a.ndim > 1:
+def _params(t, name="t", finite=False):
+    """-> (contiguous 1-D float64, was_scalar). finite: NaN and infinities refused (for the
+    functions with no domain to check t against, which answered NaN for a NaN t)."""
+    a = real_array(t, name, convert=False)  # the shape first: a huge broadcast view of the
+    if a.ndim > 1:                          # wrong shape was copied (2.4 GB) before refusal
         raise ValueError(f"{name}: expected a scalar or a 1-D array, got shape {a.shape}")
-    return np.ascontiguousarray(a.reshape(-1)), a.ndim == 0
+    flat = np.ascontiguousarray(a.reshape(-1), dtype=np.float64)
+    if finite and not np.isfinite(flat).all():
+        i = int(np.argmax(~np.isfinite(flat)))
+        raise ValueError(f"{name}[{i}] = {flat[i]} is not finite")
+    return flat, a.ndim == 0
+
+
+def _overflow_checked(out, what):
+    """out, or OverflowError naming the first parameter whose derivative exceeds doubles: a
+    knot gap of 1e-200 makes the 2nd derivative ~1e400, which came back inf (and 0 * inf NaN)
+    without a word."""
+    bad = ~np.isfinite(out)
+    if bad.any():
+        i = int(np.argmax(bad.reshape(len(out), -1).any(axis=1)))
+        raise OverflowError(f"{what}: the derivative at parameter {i} exceeds the largest double "
+                            f"(knot gaps too small or control points too large for this order)")
+    return out
 
 
 def _outside(outside):
@@ -147,7 +165,7 @@ def poly_evaluate(coeffs, t, method="horner"):
     array([[5.]])
     """
     c = _points(coeffs, "coeffs")
-    t, _ = _params(t)
+    t, _ = _params(t, finite=True)
     return _k.poly_evaluate(c, t, method=method)
 
 
@@ -207,7 +225,7 @@ def bernstein_basis(n, t):
     """The n+1 Bernstein polynomials of degree n at t (N,) -> (N, n+1); n <= 1000 (beyond,
     the binomial coefficients overflow double precision)."""
     n = _count(n, "n", 0, MAX_BASIS_DEGREE)
-    t, _ = _params(t)
+    t, _ = _params(t, finite=True)
     check_elements(t.size * (n + 1), "bernstein_basis: (N, n+1) values", 8)
     i = np.arange(n + 1)
     binom = _binomials(n)[n]
@@ -286,10 +304,12 @@ class _Curve:
         Bounded: at most 2^16 halvings per query and 50 levels below a quarter piece. A query
         that reaches them (none is known) gets the nearest point found so far, a local minimum
         that may not be the nearest, and a UserWarning names it."""
-        q = _points(points, "points")
-        if q.shape[1] != self.dimension:
+        q = real_array(points, "points", convert=False)  # the shape before any copy
+        if q.ndim != 2 or q.shape[1] != self.dimension:
+            one = " (one point is [[x, y, ...]])" if q.ndim == 1 else ""
             raise ValueError(f"points: expected (K, {self.dimension}) for a {self.dimension}-D "
-                             f"curve, got {q.shape}")
+                             f"curve, got shape {q.shape}{one}")
+        q = _points(q, "points")
         P, w, U, p = self._arrays()
         t, point, distance, residual, uncertified = _k.closest_point(
             P, w, U, degree=p, points=q,
@@ -394,7 +414,11 @@ class Bezier(_Curve):
         for k in range(order):
             if len(p) == 1:
                 return Bezier(np.zeros((1, self.dimension)))
-            p = (len(p) - 1) * np.diff(p, axis=0)
+            with np.errstate(over="ignore"):  # (refused just below, in lisse's words)
+                p = (len(p) - 1) * np.diff(p, axis=0)
+        if not np.isfinite(p).all():  # (Bezier(p) said "control_points: values must be finite")
+            raise OverflowError(f"hodograph: the order-{order} derivative's control points exceed "
+                                f"the largest double (control points too large for this order)")
         return Bezier(p)
 
     def split(self, t=0.5):
@@ -742,6 +766,7 @@ class BSpline(_Curve):
         out = _k.bspline_evaluate(self.control_points, self.weights, self.knots,
                                   degree=self.degree, t=t, order=_order(order),
                                   outside=_outside(outside))
+        out = _overflow_checked(out, "derivative")
         return out[0] if scalar else out
 
     def basis(self, t, order=0):

@@ -26,9 +26,10 @@ import numpy as np
 from . import _lisse
 from ._geometry import unit_normals
 from ._pickling import ByConstructorArguments
-from ._validate import check_elements, mesh_argument, real_array, real_number, real_vector, shown
-from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _params, _points,
-                     _weights, circular_arc, nurbs_circle)
+from ._validate import (check_elements, flag_argument, mesh_argument, real_array, real_number,
+                        real_vector, shown)
+from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _overflow_checked,
+                     _params, _points, _weights, circular_arc, nurbs_circle)
 
 _k = _lisse.curves
 
@@ -118,7 +119,8 @@ class BSplineSurface(_Surface):
         self.weights = _weights(weights, (nu, nv))
         self.domain_u = (float(self.knots_u[self.degree_u]), float(self.knots_u[nu]))
         self.domain_v = (float(self.knots_v[self.degree_v]), float(self.knots_v[nv]))
-        self.closed_u, self.closed_v = bool(closed_u), bool(closed_v)
+        self.closed_u = flag_argument(closed_u, "closed_u")
+        self.closed_v = flag_argument(closed_v, "closed_v")
 
     dimension = property(lambda self: self.control_points.shape[2])
     is_rational = property(lambda self: self.weights is not None)
@@ -138,7 +140,20 @@ class BSplineSurface(_Surface):
                                           degree_u=self.degree_u, knots_v=self.knots_v,
                                           degree_v=self.degree_v, u=u, v=v, du=_count(du, "du"),
                                           dv=_count(dv, "dv"), outside=_outside(outside))
+        out = _overflow_checked(out, "derivative")
         return out[0] if scalar else out
+
+    def normal(self, u, v):
+        """Unit normals Su x Sv -> (N, 3); zero where the surface is singular. Normals do not
+        change with the scale of the control points, tangents do: they are taken on the points
+        divided by a power of two (exact) when those exceed 2^100 (a sphere of radius 1e308
+        had tangents beyond doubles: its normals came back 0)."""
+        big = float(np.abs(self.control_points).max())
+        if big <= 2.0**100:
+            return super().normal(u, v)
+        cls, args = self.__reduce__()[:2]
+        scaled = cls(np.ldexp(self.control_points, -np.frexp(big)[1]), *args[1:])
+        return scaled.normal(u, v)
 
 
 class BezierPatch(BSplineSurface):
@@ -239,6 +254,13 @@ class BezierTriangle:
         lam = real_array(lam, "lam")
         if lam.ndim != 2 or lam.shape[1] != 3:
             raise ValueError(f"lam: expected shape (N, 3), got {lam.shape}")
+        # lam[:, 0] was never read: (NaN, 1/2, 1/2) and (1/2, 1/2, 1/2) answered the point at
+        # (0, 1/2, 1/2) without a word
+        bad = ~(np.isfinite(lam).all(axis=1) & (np.abs(lam.sum(axis=1) - 1) <= 1e-12))
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise ValueError(f"lam[{i}] = {lam[i].tolist()}: expected finite barycentric "
+                             f"coordinates summing to 1")
         return self.evaluate(lam[:, 1], lam[:, 2])
 
 
@@ -437,7 +459,8 @@ def tessellate(surface, nu=32, nv=32, triangles=False, return_uv=False):
     gives a closed mesh. return_uv=True also returns the (V, 2) parameters of the vertices."""
     nu, nv = _count(nu, "nu", 1), _count(nv, "nv", 1)
     check_elements((nu + 1) * (nv + 1), f"tessellate: {nu} x {nv} cells", 128)
-    mesh, uv = _ks.tessellate(_kernel(surface), nu=nu, nv=nv, triangles=bool(triangles))
+    mesh, uv = _ks.tessellate(_kernel(surface), nu=nu, nv=nv,
+                              triangles=flag_argument(triangles, "triangles"))
     return (mesh, uv) if return_uv else mesh
 
 
@@ -461,7 +484,7 @@ def tessellate_quadtree(surface, tolerance, max_depth=8, min_depth=1, conforming
     mesh, uv = _ks.tessellate_quadtree(kernel, tolerance=tolerance,
                                        max_depth=_depth(max_depth, "max_depth"),
                                        min_depth=_depth(min_depth, "min_depth"),
-                                       conforming=bool(conforming),
+                                       conforming=flag_argument(conforming, "conforming"),
                                        max_cells=_depth(max_cells, "max_cells"))
     return (mesh, uv) if return_uv else mesh
 
