@@ -247,6 +247,21 @@ def files():
         "usd_deep_nesting.usda": (_usda(nesting=2000), "any"),
         "usd_non_utf8.usda": (_usda().replace(b'"mesh"', b'"m\xff\xfe"'), "error"),
         "usd_truncated.usda": (_usda()[:-40], "error"),
+        # attributes of the wrong type: 4.5 read as a quad, a hole 0.9 as hole 0, a flat float[]
+        # reshaped into points, a token that is not UTF-8 taken as "not authored"
+        "usd_counts_float.usda": (_usda(counts="[4.5, 4, 4, 4, 4, 4]").replace(
+            b"int[] faceVertexCounts", b"float[] faceVertexCounts"), "error"),
+        "usd_hole_float.usda": (_usda().replace(b"  point3f[]", b"  float[] holeIndices = [0.9]\n  point3f[]"), "error"),
+        "usd_points_flat_floats.usda": (_usda(points="[" + ", ".join("%g, %g, %g" % v for v in CUBE_V) + "]").replace(
+            b"point3f[] points", b"float[] points"), "error"),
+        "usd_points_float2.usda": (_usda(points="[" + ", ".join("(%g, %g)" % v[:2] for v in CUBE_V) + "]").replace(
+            b"point3f[] points", b"float2[] points"), "error"),
+        "usd_orientation_unknown.usda": (_usda().replace(b"  point3f[]", b'  uniform token orientation = "sideways"\n  point3f[]'), "error"),
+        "usd_token_non_utf8.usda": (_usda().replace(b"  point3f[]", b'  token interpolateBoundary = "\\xff"\n  point3f[]'), "error"),
+        "usd_st_scalar.usda": (_usda().replace(b"  point3f[]", b'  float primvars:st = 1 (interpolation = "constant")\n  point3f[]'), "error"),
+        "usd_points_time_samples_only.usda": (_usda().replace(b"point3f[] points = ", b"point3f[] points.timeSamples = { 1: ").replace(b")]\n}", b")] }\n}", 1), "error"),
+        # a reference that does not open: USD composed the stage without it (a warning)
+        "usd_reference_missing.usda": (_usda().replace(b'def Mesh "mesh" {', b'def Mesh "mesh" (references = @./no_such_layer.usda@) {'), "error"),
     }
     for name, (data, _) in f.items():
         assert len(data) < 1 << 20, name

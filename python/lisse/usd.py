@@ -32,6 +32,7 @@ BOUNDARIES = {"edgeAndCorner": "edge-and-corner", "edgeOnly": "edge-only", "none
 FVAR_LINEAR = {"cornersPlus1": "corners-plus1", "none": "none", "cornersOnly": "corners-only",
                "cornersPlus2": "corners-plus2", "boundaries": "boundaries", "all": "all"}
 TRIANGLE_RULES = {"catmullClark": "catmull-clark", "smooth": "smooth"}
+ORIENTATIONS = {"rightHanded": False, "leftHanded": True}  # -> whether the faces are reversed
 # What lisse assumes when a mesh (say from OBJ) states nothing: written out explicitly, since
 # USD's defaults would otherwise change the meaning (face-varying 'all' is not USD's default).
 LISSE_DEFAULTS = {"scheme": "catmull-clark", "boundary": "edge-and-corner",
@@ -59,23 +60,71 @@ def _error_text(exc) -> str:
         return "the file holds bytes that are not UTF-8 where USD expects text"
 
 
+MAX_LAYERS = 10_000  # layers one stage may pull in (sublayers, references, payloads)
+
+
 def _open(path):
     _, Usd, _, _ = _pxr()
+    from ._validate import regular_file
     name = os.fspath(path)
-    if not os.path.isfile(name):
+    if not os.path.exists(name):
         raise FileNotFoundError(f"{name}: no such file")
+    if os.path.isdir(name):
+        raise IsADirectoryError(f"cannot read '{name}': a directory, not a USD file")
+    regular_file(name)
     try:
+        _check_layers(name)
         stage = Usd.Stage.Open(name)
+    except OSError:
+        raise
     except Exception as exc:  # pxr.Tf.ErrorException: a parse error with USD's own location
         raise OSError(f"{name}: cannot be read as USD ({_error_text(exc)})") from None
     if stage is None:
         raise OSError(f"{name}: cannot be read as USD")
+    # A sublayer, reference or payload that cannot be opened (missing, a folder, not USD, a
+    # cycle) is only a warning to USD, which composes the stage without it: the mesh read
+    # would silently lack what that layer says (its points, its creases, the mesh itself).
+    errors = stage.GetCompositionErrors()
+    if errors:
+        more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+        raise OSError(f"{name}: cannot compose the stage: {_error_text(errors[0])}{more}")
     return stage
 
 
+def _check_layers(name):
+    """Every layer the stage will open (sublayers, references, payloads, recursively) must be a
+    regular file: Usd.Stage.Open waited forever on a reference to a FIFO. Each layer is opened
+    alone (Sdf) before the stage is; missing ones are left to the composition errors."""
+    Sdf, _, _, _ = _pxr()
+    from ._validate import regular_file
+    seen, todo = set(), [os.path.abspath(name)]
+    while todo:
+        layer_path = todo.pop()
+        if layer_path in seen:
+            continue
+        seen.add(layer_path)
+        if len(seen) > MAX_LAYERS:
+            raise OSError(f"{name}: the stage pulls in more than {MAX_LAYERS} layers")
+        layer = Sdf.Layer.FindOrOpen(layer_path)
+        if layer is None:
+            continue
+        for asset in layer.GetCompositionAssetDependencies():
+            target = layer.ComputeAbsolutePath(asset)
+            if not target or not os.path.exists(target) or os.path.isdir(target):
+                continue  # USD reports it as a composition error, refused after opening
+            try:
+                regular_file(target)
+            except OSError as exc:
+                raise OSError(f"{name}: layer {layer.identifier} refers to @{asset}@: "
+                              f"{exc}") from None
+            todo.append(target)
+
+
 def _mesh_prims(stage):
-    _, _, UsdGeom, _ = _pxr()
-    return [p for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)]
+    _, Usd, UsdGeom, _ = _pxr()
+    # Instance proxies too: a mesh under an instanceable prim is a mesh of the stage (plain
+    # Traverse() skips it, and such a file "held no UsdGeomMesh")
+    return [p for p in stage.Traverse(Usd.TraverseInstanceProxies()) if p.IsA(UsdGeom.Mesh)]
 
 
 def _time(time):
@@ -85,16 +134,53 @@ def _time(time):
 
 # ---- reading ------------------------------------------------------------------------------------
 
-def _get(attr, t, dtype, shape_tail=()):
-    """An attribute's value as a numpy array (empty when not authored)."""
+def _value(attr, t, where, name):
+    """An attribute's value at t; None when it has none (not authored, no fallback). An
+    authored value USD cannot hand over is an error, not "not authored": one at time samples
+    only, read at the default time, and text that is not UTF-8 (pxr printed a
+    UnicodeDecodeError and returned None)."""
     value = attr.Get(t) if attr else None
+    if value is None and attr and attr.HasAuthoredValue():
+        samples = attr.GetTimeSamples()
+        if samples and t.IsDefault():
+            raise ValueError(f"{where}: {name} has no default value, only time samples "
+                             f"({samples[0]:g} .. {samples[-1]:g}); pass time=")
+        raise ValueError(f"{where}: {name}: its value cannot be read (text that is not UTF-8?)")
+    return value
+
+
+# what each kind of array attribute must hold: numpy kinds, dimensions, words for messages
+_KINDS = {"int": ("iu", 1, "an array of integers (int[])"),
+          "real": ("iuf", 1, "an array of numbers (float[])"),
+          "vec3": ("iuf", 2, "an array of 3-vectors (point3f[])")}
+
+
+def _get(attr, t, dtype, where, name, kind="int"):
+    """An attribute's value as a numpy array (empty when not authored), of the kind its schema
+    says: a float faceVertexCounts or holeIndices was truncated to integers, a float[] points
+    reshaped into triples, without a word."""
+    value = _value(attr, t, where, name)
+    kinds, ndim, words = _KINDS[kind]
     if value is None:
-        return np.zeros((0,) + shape_tail, dtype)
-    return np.asarray(value, dtype=dtype).reshape((-1,) + shape_tail)
+        return np.zeros((0, 3) if ndim == 2 else (0,), dtype)
+    try:
+        a = np.asarray(value)
+    except Exception:  # noqa: BLE001 - whatever pxr hands over, the message says what it is
+        a = np.zeros((1, 1, 1), object)
+    if a.dtype.kind not in kinds or a.ndim != ndim or (ndim == 2 and a.shape[1] != 3):
+        raise ValueError(f"{where}: {name}: expected {words}, got {_authored_type(attr)}")
+    return a.astype(dtype)
+
+
+def _authored_type(attr):
+    """The type the file gives an attribute (attr.GetTypeName() is the schema's, int[] for a
+    float[] faceVertexCounts)."""
+    stack = attr.GetPropertyStack()
+    return str(stack[0].typeName) if stack else str(attr.GetTypeName())
 
 
 def _token(attr, t, table, where, name):
-    value = attr.Get(t) if attr else None
+    value = _value(attr, t, where, name)
     if value is None:  # not authored and no fallback: USD's default, the table's first entry
         return next(iter(table.values()))
     if value not in table:
@@ -166,15 +252,19 @@ def _uv(prim, t, counts, face_vertices, n_points, where):
     pv = UsdGeom.PrimvarsAPI(prim).GetPrimvar("st")
     if not pv or not pv.HasValue():
         return None
+    raw = _value(pv.GetAttr(), t, where, "primvars:st")
     try:
-        values = np.asarray(pv.Get(t), dtype=np.float64)
+        values = np.asarray(raw, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ValueError(f"{where}: primvars:st: expected numeric values, got "
-                         f"{pv.GetTypeName()}") from None
-    if values.ndim == 1:
+        values = None
+    if values is not None and values.ndim == 1:
         values = values.reshape(-1, 1)
+    if values is None or values.ndim != 2:  # text; a scalar st (len() of unsized object)
+        raise ValueError(f"{where}: primvars:st: expected numeric values, got "
+                         f"{_authored_type(pv.GetAttr())}")
     indexed = pv.IsIndexed()
-    indices = np.asarray(pv.GetIndices(t), dtype=np.int64) if indexed else np.arange(len(values))
+    indices = (_get(pv.GetIndicesAttr(), t, np.int64, where, "primvars:st:indices") if indexed
+               else np.arange(len(values)))
     name = "primvars:st:indices" if indexed else "primvars:st"
     if indexed:
         _check_indices(indices, len(values), where, name, "st values")
@@ -200,9 +290,9 @@ def _mesh_of(prim, time, world_space, where):
     _, _, UsdGeom, _ = _pxr()
     t = _time(time)
     g = UsdGeom.Mesh(prim)
-    points = _get(g.GetPointsAttr(), t, np.float64, (3,))
-    counts = _get(g.GetFaceVertexCountsAttr(), t, np.int64)
-    face_vertices = _get(g.GetFaceVertexIndicesAttr(), t, np.int64)
+    points = _get(g.GetPointsAttr(), t, np.float64, where, "points", "vec3")
+    counts = _get(g.GetFaceVertexCountsAttr(), t, np.int64, where, "faceVertexCounts")
+    face_vertices = _get(g.GetFaceVertexIndicesAttr(), t, np.int64, where, "faceVertexIndices")
     _check_runs(counts, face_vertices, len(points), where,
                 ("faceVertexCounts", "faceVertexIndices"), 3, "a face")
 
@@ -211,7 +301,7 @@ def _mesh_of(prim, time, world_space, where):
         m = np.array(UsdGeom.Xformable(prim).ComputeLocalToWorldTransform(t), dtype=np.float64)
         points = points @ m[:3, :3] + m[3, :3]  # USD's row-vector convention
         mirrored = np.linalg.det(m[:3, :3]) < 0
-    left_handed = g.GetOrientationAttr().Get(t) == UsdGeom.Tokens.leftHanded
+    left_handed = _token(g.GetOrientationAttr(), t, ORIENTATIONS, where, "orientation")
     uv = _uv(prim, t, counts, face_vertices, len(points), where)
     if left_handed != mirrored:  # a mirroring transform flips the handedness once more
         order = _reversal(counts)
@@ -220,16 +310,19 @@ def _mesh_of(prim, time, world_space, where):
             uv = (uv[0], uv[1][order])
 
     pairs, edge_sharpness = _crease_edges(
-        _get(g.GetCreaseIndicesAttr(), t, np.int64), _get(g.GetCreaseLengthsAttr(), t, np.int64),
-        _get(g.GetCreaseSharpnessesAttr(), t, np.float64), len(points), where)
-    corners = _get(g.GetCornerIndicesAttr(), t, np.int64)
-    corner_sharpness = _get(g.GetCornerSharpnessesAttr(), t, np.float64)
+        _get(g.GetCreaseIndicesAttr(), t, np.int64, where, "creaseIndices"),
+        _get(g.GetCreaseLengthsAttr(), t, np.int64, where, "creaseLengths"),
+        _get(g.GetCreaseSharpnessesAttr(), t, np.float64, where, "creaseSharpnesses", "real"),
+        len(points), where)
+    corners = _get(g.GetCornerIndicesAttr(), t, np.int64, where, "cornerIndices")
+    corner_sharpness = _get(g.GetCornerSharpnessesAttr(), t, np.float64, where,
+                            "cornerSharpnesses", "real")
     _check_indices(corners, len(points), where, "cornerIndices", "points")
     if corner_sharpness.size != corners.size:
         raise ValueError(f"{where}: cornerSharpnesses has {corner_sharpness.size} values for "
                          f"{corners.size} cornerIndices")
     _check_sharpness(corner_sharpness, where, "cornerSharpnesses")
-    holes = _get(g.GetHoleIndicesAttr(), t, np.int64)
+    holes = _get(g.GetHoleIndicesAttr(), t, np.int64, where, "holeIndices")
     _check_indices(holes, counts.size, where, "holeIndices", "faces")
 
     try:
@@ -252,7 +345,7 @@ def _mesh_of(prim, time, world_space, where):
     method = prim.GetAttribute(CREASE_METHOD_ATTRIBUTE)
     if method and method.HasValue():
         try:
-            mesh.crease_method = str(method.Get(t))
+            mesh.crease_method = str(_value(method, t, where, CREASE_METHOD_ATTRIBUTE))
         except ValueError as exc:
             raise ValueError(f"{where}: {CREASE_METHOD_ATTRIBUTE}: {exc}") from None
     if uv is not None:
