@@ -190,6 +190,12 @@ def files():
         "off_fractional_index.off": (_off().replace(b"\n4 0 2 3 1", b"\n4 0 2.5 3 1"), "error"),
         "off_nan.off": (_off().replace(b"\n0.0 0.0 0.0", b"\nnan 0.0 0.0", 1), "any"),
         "off_truncated.off": (_off()[:-20], "error"),
+        # 4OFF's x y z w read as x y z; any word ending in OFF was OFF; a face count one short
+        # read five faces of six; more data after the faces was ignored
+        "off_4off_homogeneous.off": (_off(header=b"4OFF\n8 6 0").replace(b"\n1.0 1.0 1.0", b"\n1.0 1.0 1.0 2.0"), "error"),
+        "off_garbage_header.off": (_off(header=b"GARBAGEOFF\n8 6 0"), "error"),
+        "off_face_count_low.off": (_off(header=b"OFF\n8 5 0"), "error"),
+        "off_trailing_face.off": (_off() + b"3 0 1 2\n", "error"),
         "off_non_utf8.off": (_off().replace(b"\n0.0 0.0 0.0", b"\n0.0 \xff\xfe 0.0", 1), "error"),
         # ---- PLY ascii
         "ply_crlf.ply": (_ply_ascii(nl=b"\r\n"), "same:clean_ascii.ply"),
@@ -206,7 +212,14 @@ def files():
         "ply_truncated_ascii.ply": (_ply_ascii()[:-30], "error"),
         "ply_many_elements.ply": (b"ply\nformat ascii 1.0\n" + b"element e 0\nproperty float a\n" * 20000
                                   + _ply_ascii()[len(b"ply\nformat ascii 1.0\n"):], "any"),
+        "ply_face_count_low.ply": (_ply_ascii(nf=b"5"), "error"),
+        "ply_trailing_garbage.ply": (_ply_ascii() + b"hello\n", "error"),
+        "ply_two_vertex_elements.ply": (_ply_ascii().replace(b"format ascii 1.0\n", b"format ascii 1.0\nelement vertex 2\n"
+                                                             b"property float x\nproperty float y\nproperty float z\n").replace(
+            b"end_header\n", b"end_header\n9 9 9\n9 9 9\n"), "error"),
         # ---- PLY binary
+        "ply_bin_face_count_low.ply": (_ply_binary(nf=5), "error"),
+        "ply_bin_trailing_newline.ply": (_ply_binary() + b"\n", "same:clean_binary.ply"),
         "ply_bin_truncated.ply": (_ply_binary()[:-7], "error"),
         "ply_bin_header_only.ply": (_ply_binary(nv=10**9, nf=10**9).split(b"end_header\n")[0] + b"end_header\n", "error"),
         "ply_bin_huge_count.ply": (_ply_binary(nv=10**9), "error"),
@@ -236,6 +249,11 @@ def files():
         "stl_bin_nan.stl": (_stl_binary(coords=lambda k, t: [(float("nan"), 0, 0)] * 3 if k == 0 else [CUBE_V[i] for i in t]), "any"),
         "stl_bin_zero_count.stl": (_stl_binary(count=0), "error"),
         "stl_bin_only_header.stl": (b"\0" * 80, "error"),
+        # ASCII STL in capitals, after a byte-order mark, or with a NUL byte: all were "truncated
+        # binary STL" of a billion triangles
+        "stl_ascii_capitals.stl": (_stl_ascii().upper(), "same:clean_ascii.stl"),
+        "stl_ascii_utf8_bom.stl": (b"\xef\xbb\xbf" + _stl_ascii(), "same:clean_ascii.stl"),
+        "stl_ascii_nul_byte.stl": (_stl_ascii().replace(b"endsolid", b"\0endsolid"), "error"),
         # ---- USD
         "usd_counts_huge.usda": (_usda(counts="[1000000000]"), "error"),
         "usd_counts_negative.usda": (_usda(counts="[-4, 4, 4, 4, 4, 4]"), "error"),

@@ -78,6 +78,11 @@ def run_batch(run, args, inputs, folder, extension=None, stderr=None,
     if len(set(names)) != len(names):
         dup = next(n for n in names if names.count(n) > 1)
         raise ValueError(f"two inputs would both write {dup}; give them different names")
+    for source, target in zip(inputs, names):
+        # `lisse subdivide *.obj -o .` wrote each result over its own input (the input lost)
+        if _same_file(source, target):
+            raise ValueError(f"{source}: its output {target} is the input itself; pick another "
+                             f"output folder or --to")
     os.makedirs(folder, exist_ok=True)
     tasks = []
     for source, target in zip(inputs, names):
@@ -102,6 +107,13 @@ def run_batch(run, args, inputs, folder, extension=None, stderr=None,
     if failed:
         print(f"{failed} of {len(inputs)} files failed", file=stderr)
     return 1 if failed else 0
+
+
+def _same_file(a, b) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):  # either missing (reported per file), or not a path
+        return False
 
 
 def _batch_or_one(args) -> int:

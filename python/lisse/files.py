@@ -50,19 +50,8 @@ def write_text_atomically(path, text: str) -> None:
     does: a failed write (disk full, a folder, no permission) leaves nothing half-written, and
     the error names `path`, not the temporary file."""
     import os
-    import tempfile
-    folder = os.path.dirname(os.path.abspath(os.fsdecode(path)))
+    fd, tmp = temporary_beside(path)
     try:
-        if os.path.isdir(path):
-            raise IsADirectoryError(21, "Is a directory", path)
-        fd, tmp = tempfile.mkstemp(prefix=".lisse-", suffix=".tmp", dir=folder)
-    except OSError as exc:
-        raise OSError(f"cannot open '{os.fsdecode(path)}' for writing: "
-                      f"{exc.strerror or exc}") from None
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.fchmod(fd, 0o666 & ~umask)  # as open() would make it (mkstemp's is 0600)
         with os.fdopen(fd, "w") as fh:
             fh.write(text)
         os.replace(tmp, path)
@@ -71,3 +60,24 @@ def write_text_atomically(path, text: str) -> None:
         if isinstance(exc, OSError):
             raise OSError(f"cannot write '{os.fsdecode(path)}': {exc.strerror or exc}") from None
         raise
+
+
+def temporary_beside(path, suffix: str = ".tmp"):
+    """-> (fd, name) of a new file in path's folder, `.lisse-XXXXXXXX<suffix>`, made as open()
+    would make it (0666 less the umask; mkstemp's is 0600). A unique name: two threads writing
+    one path do not share it, and it is short (`<name>.<pid>.tmp` went past NAME_MAX for a
+    long valid name). OSError naming path (not the temporary file) when it cannot be made."""
+    import os
+    import tempfile
+    folder = os.path.dirname(os.path.abspath(os.fsdecode(path)))
+    try:
+        if os.path.isdir(path):
+            raise IsADirectoryError(21, "Is a directory", path)
+        fd, tmp = tempfile.mkstemp(prefix=".lisse-", suffix=suffix, dir=folder)
+    except OSError as exc:
+        raise OSError(f"cannot open '{os.fsdecode(path)}' for writing: "
+                      f"{exc.strerror or exc}") from None
+    umask = os.umask(0)
+    os.umask(umask)
+    os.fchmod(fd, 0o666 & ~umask)
+    return fd, tmp

@@ -510,9 +510,9 @@ def _new_stage():
 
 
 def _save(stage, name):
-    folder, base = os.path.split(os.path.abspath(name))
-    stem, ext = os.path.splitext(base)
-    tmp = os.path.join(folder, f".{stem}.{os.getpid()}.tmp{ext}")  # same extension: same format
+    from .files import temporary_beside
+    fd, tmp = temporary_beside(name, os.path.splitext(name)[1])  # same extension: same format
+    os.close(fd)
     try:
         if not stage.GetRootLayer().Export(tmp):
             raise OSError(f"{name}: USD could not write the file")

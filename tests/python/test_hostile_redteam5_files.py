@@ -165,3 +165,198 @@ def test_usd_directory_is_not_called_missing(tmp_path):
     folder.mkdir()
     with pytest.raises(IsADirectoryError, match="a directory, not a USD file"):
         lisse.usd.read(str(folder))
+
+
+# ---- OFF / PLY / STL: headers and counts that were read as something else -----------------------
+
+def _off_text(header="OFF", nf=None, tail=""):
+    faces = "".join(f"4 {' '.join(map(str, q))}\n" for q in QUADS)
+    return (f"{header}\n8 {len(QUADS) if nf is None else nf} 0\n"
+            + "".join(f"{x} {y} {z}\n" for x, y, z in CUBE) + faces + tail)
+
+
+def _ply_head(fmt="ascii", nf=len(QUADS), extra=""):
+    return (f"ply\nformat {fmt} 1.0\nelement vertex 8\nproperty double x\nproperty double y\n"
+            f"property double z\n{extra}element face {nf}\nproperty list uchar int vertex_indices\n"
+            "end_header\n").encode()
+
+
+def _ply_ascii(nf=len(QUADS), extra_head="", body_head="", tail=""):
+    return _ply_head(nf=nf, extra=extra_head) + (body_head + "".join(
+        f"{x} {y} {z}\n" for x, y, z in CUBE) + "".join(
+        f"4 {' '.join(map(str, q))}\n" for q in QUADS) + tail).encode()
+
+
+def _ply_binary(nf=len(QUADS), tail=b""):
+    import struct
+    return _ply_head("binary_little_endian", nf) + b"".join(
+        struct.pack("<3d", *p) for p in CUBE) + b"".join(
+        struct.pack("<B4i", 4, *q) for q in QUADS) + tail
+
+
+@pytest.mark.parametrize("header, words", [
+    ("4OFF", "homogeneous"),  # x y z w read as x y z: every point off by its w
+    ("nOFF", "n-dimensional"),
+    ("GARBAGEOFF", r"expected an 'OFF' header \(\[ST\]\[C\]\[N\]OFF\), got 'GARBAGEOFF'"),
+])
+def test_off_headers_lisse_cannot_read_as_off_are_refused(tmp_path, header, words):
+    text = _off_text(header)
+    if header == "4OFF":
+        text = text.replace("\n0 0 0\n", "\n0 0 0 2\n")
+    path = tmp_path / "m.off"
+    path.write_text(text)
+    with pytest.raises(OSError, match=rf"m\.off:1: .*{words}"):
+        lisse.read(str(path))
+
+
+def test_off_variant_headers_still_read(tmp_path):
+    for header in ("OFF", "COFF", "NOFF", "STOFF", "STCNOFF"):
+        path = tmp_path / f"{header}.off"
+        path.write_text(_off_text(header))
+        assert lisse.read(str(path)).n_faces == 6
+
+
+@pytest.mark.parametrize("name, data, where", [
+    # the header's face count one short: five faces read, the sixth dropped without a word
+    ("low.off", _off_text(nf=5).encode(), r"low\.off:16: more data after the 8 vertices and 5 faces"),
+    ("extra.off", _off_text(tail="3 0 1 2\n").encode(), r"extra\.off:17: more data"),
+    ("low.ply", _ply_ascii(nf=5), r"low\.ply:23: more data after the elements the header declares"),
+    ("garbage.ply", _ply_ascii(tail="hello\n"), r"garbage\.ply:24: more data"),
+    ("low_binary.ply", _ply_binary(nf=5), r"low_binary\.ply: byte offset \d+: 17 bytes after the elements"),
+])
+def test_data_after_the_declared_elements_is_refused(tmp_path, name, data, where):
+    path = tmp_path / name
+    path.write_bytes(data)
+    with pytest.raises(OSError, match=where):
+        lisse.read(str(path))
+
+
+@pytest.mark.parametrize("name, data", [
+    ("spaces.off", _off_text(tail="\n\n  # a comment\n").encode()),
+    ("spaces.ply", _ply_ascii(tail="\n \n")),
+    ("newline_binary.ply", _ply_binary(tail=b"\r\n")),
+])
+def test_white_space_after_the_elements_is_fine(tmp_path, name, data):
+    path = tmp_path / name
+    path.write_bytes(data)
+    m = lisse.read(str(path))
+    np.testing.assert_array_equal(np.asarray(m.points), np.array(CUBE, float))
+    assert np.asarray(m.face_vertices).reshape(-1, 4).tolist() == [list(q) for q in QUADS]
+
+
+@pytest.mark.parametrize("element", ["vertex", "face"])
+def test_ply_vertex_or_face_declared_twice_is_refused(tmp_path, element):
+    # a second 'vertex' overwrote the first one's points (silently, when it came first and was
+    # shorter), a second 'face' added its faces
+    extra = ("element vertex 2\nproperty double x\nproperty double y\nproperty double z\n"
+             if element == "vertex" else "element face 0\nproperty list uchar int vertex_indices\n")
+    path = tmp_path / "twice.ply"
+    path.write_bytes(_ply_ascii(extra_head=extra, body_head="9 9 9\n9 9 9\n" if element == "vertex" else ""))
+    with pytest.raises(OSError, match=rf"twice\.ply:\d+: element '{element}' declared twice"):
+        lisse.read(str(path))
+
+
+def _stl_ascii(case=str.lower, bom=b""):
+    tris = [t for q in QUADS for t in ((q[0], q[1], q[2]), (q[0], q[2], q[3]))]
+    lines = ["solid cube"]
+    for t in tris:
+        lines += ["facet normal 0 0 0", "outer loop"] + [
+            "vertex %r %r %r" % tuple(map(float, CUBE[i])) for i in t] + ["endloop", "endfacet"]
+    lines.append("endsolid cube")
+    return bom + "\n".join(case(l) for l in lines).encode() + b"\n"
+
+
+@pytest.mark.parametrize("case, bom", [(str.upper, b""), (str.lower, b"\xef\xbb\xbf")])
+def test_ascii_stl_in_capitals_or_after_a_byte_order_mark_reads(tmp_path, case, bom):
+    # both were taken for binary files: "truncated binary STL: the header ... says 1480938578
+    # triangles"
+    ref, path = tmp_path / "ref.stl", tmp_path / "odd.stl"
+    ref.write_bytes(_stl_ascii())
+    path.write_bytes(_stl_ascii(case, bom))
+    a, b = lisse.read(str(ref)), lisse.read(str(path))
+    np.testing.assert_array_equal(np.asarray(a.points), np.asarray(b.points))
+    np.testing.assert_array_equal(np.asarray(a.face_vertices), np.asarray(b.face_vertices))
+    assert a.n_vertices == 8 and a.n_faces == 12
+
+
+def test_ascii_stl_with_a_nul_byte_says_so(tmp_path):
+    data = _stl_ascii()
+    at = data.index(b"endsolid")
+    path = tmp_path / "nul.stl"
+    path.write_bytes(data[:at] + b"\0" + data[at:])
+    with pytest.raises(OSError, match=rf"nul\.stl: begins with 'solid' but holds a NUL byte at "
+                                      rf"byte offset {at}, so it is not ASCII STL; truncated binary"):
+        lisse.read(str(path))
+
+
+# ---- paths: FIFOs at the open itself, temporary names, concurrent writes, batch outputs ----------
+
+def test_the_reader_itself_refuses_a_fifo_without_blocking(tmp_path):
+    # lisse.read refuses it by name before reading; the C++ reader (C++ callers, a path swapped
+    # in between) blocked in open() for a writer that never came
+    fifo = tmp_path / "pipe.obj"
+    os.mkfifo(fifo)
+    code = f"import lisse\ntry:\n    lisse._lisse.io.read({str(fifo)!r})\nexcept OSError as e:\n    print(e)\n"
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert f"cannot read '{fifo}': a FIFO, not a regular file" in run.stdout, run.stderr[-300:]
+
+
+def test_an_output_name_near_the_longest_a_folder_takes_is_written(tmp_path):
+    # the temporary name was "<name>.tmp-<pid>": 10 bytes longer, beyond NAME_MAX (255) for a
+    # name of 250 bytes, so the write failed with "File name too long" for a valid name
+    name = "m" * (250 - len(".obj")) + ".obj"
+    path = tmp_path / name
+    mesh = lisse.Mesh(np.array(CUBE, float), np.array(QUADS))
+    lisse.write(str(path), mesh)
+    assert lisse.read(str(path)).n_faces == mesh.n_faces
+    assert sorted(os.listdir(tmp_path)) == [name]
+
+
+def test_threads_writing_one_path_leave_one_whole_file(tmp_path):
+    # the threads shared one temporary name (one pid): one truncated what another was writing,
+    # and the file renamed into place could hold parts of several meshes (or a rename failed)
+    from concurrent.futures import ThreadPoolExecutor
+    base = lisse.Mesh(np.array(CUBE, float), np.array(QUADS))
+    meshes = [lisse.subdivide(base, levels=5) for _ in range(6)]
+    for k, m in enumerate(meshes):
+        m.points = np.asarray(m.points) + k  # six different files of equal length
+    path = str(tmp_path / "one.obj")
+    for _ in range(5):
+        with ThreadPoolExecutor(6) as pool:
+            list(pool.map(lambda m: lisse.write(path, m), meshes))
+        got = np.asarray(lisse.read(path).points)
+        assert any(np.array_equal(got, np.asarray(m.points)) for m in meshes)
+        assert os.listdir(tmp_path) == ["one.obj"]  # no temporary file left
+
+
+def test_batch_output_that_is_its_own_input_is_refused(tmp_path, capsys):
+    # `lisse convert a.obj b.obj -o <their folder>` wrote each result over its own input
+    from lisse.cli import main
+    paths = []
+    for k in range(2):
+        p = tmp_path / f"m{k}.obj"
+        lisse.write(str(p), lisse.Mesh(np.array(CUBE, float) + k, np.array(QUADS)))
+        p.write_text("# my notes\n" + p.read_text())
+        paths.append(str(p))
+    before = [open(p).read() for p in paths]
+    status = main(["subdivide", *paths, "-o", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert status == 1 and f"{paths[0]}: its output {paths[0]} is the input itself" in err
+    assert [open(p).read() for p in paths] == before
+
+
+@needs_usd
+def test_usd_output_name_near_the_longest_a_folder_takes_is_written(tmp_path):
+    # the temporary name was ".<stem>.<pid>.tmp<ext>": past NAME_MAX for a valid 250-byte name
+    name = "u" * (250 - len(".usda")) + ".usda"
+    path = tmp_path / name
+    lisse.write(str(path), lisse.Mesh(np.array(CUBE, float), np.array(QUADS)))
+    assert lisse.read(str(path)).n_faces == 6
+    assert sorted(os.listdir(tmp_path)) == [name]
+    assert os.stat(path).st_mode & 0o777 == 0o666 & ~_umask()
+
+
+def _umask():
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask

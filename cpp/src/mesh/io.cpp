@@ -1,10 +1,12 @@
 // Mesh file dispatch by extension, atomic writes and the helpers shared by the format files.
 #include "lisse/mesh/io.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -26,13 +28,32 @@ void fail(const std::string& name, size_t line, const std::string& what) {
 }
 
 std::string readFile(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw IoError("cannot open '" + path + "': " + std::strerror(errno));
+  // Opened without blocking and examined before any read: a FIFO waited forever in open() for
+  // a writer, /dev/zero or /dev/urandom filled memory (lisse.read refuses them by name first;
+  // this is the same check at the open itself, for C++ callers and a path swapped in between).
+  int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) throw IoError("cannot open '" + path + "': " + std::strerror(errno));
+  struct stat st;
+  if (::fstat(fd, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
+    ::close(fd);
+    const char* kind = S_ISCHR(st.st_mode)    ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw IoError("cannot read '" + path + "': " + kind + ", not a regular file");
+  }
+  ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+  std::FILE* f = ::fdopen(fd, "rb");
+  if (!f) {
+    int err = errno;
+    ::close(fd);
+    throw IoError("cannot open '" + path + "': " + std::strerror(err));
+  }
   std::string bytes;
   // The whole file is held in memory: its size is a request like any other (regular files
-  // only: a directory or a pipe has no meaningful size).
-  struct stat st;
-  if (::fstat(::fileno(f), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+  // only: a directory has no meaningful size).
+  if (S_ISREG(st.st_mode) && st.st_size > 0) {
     try {
       core::checkMemory(static_cast<int64_t>(st.st_size), "reading '" + path + "'", "");
     } catch (...) {
@@ -246,13 +267,36 @@ Format formatOf(const std::string& path) {
                 "' (accepted: .obj, .off, .ply, .stl)");
 }
 
-/// Writes bytes to `<path>.tmp-<pid>` and renames it over path, so readers never see a partial
-/// file and a failure leaves the old target (if any) untouched.
-void writeAtomically(const std::string& path, const std::string& bytes) {
-  std::string tmp = path + ".tmp-" + std::to_string(static_cast<long>(::getpid()));
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+/// A new file beside path, `.lisse-<pid>-<n>.tmp`, created exclusively (O_EXCL, mode 0666 less
+/// the umask, as fopen makes it). Was `<path>.tmp-<pid>`: two threads writing one path shared
+/// it (one truncated what the other wrote), and a name within 10 bytes of NAME_MAX could not
+/// be written at all (ENAMETOOLONG for the temporary name, reported for the path).
+std::FILE* createTemporary(const std::string& path, std::string& tmp) {
+  static std::atomic<unsigned long> counter{0};
+  const size_t slash = path.find_last_of('/');
+  const std::string folder = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    tmp = folder + ".lisse-" + std::to_string(static_cast<long>(::getpid())) + "-" +
+          std::to_string(counter++) + ".tmp";
+    int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno == EEXIST) continue;  // left by an earlier process of this pid
+    if (fd < 0) break;
+    if (std::FILE* f = ::fdopen(fd, "wb")) return f;
+    int err = errno;
+    ::close(fd);
+    std::remove(tmp.c_str());
+    errno = err;
+    break;
+  }
   // Errors name the target the caller asked for; the temporary file is an implementation detail.
-  if (!f) throw IoError("cannot open '" + path + "' for writing: " + std::strerror(errno));
+  throw IoError("cannot open '" + path + "' for writing: " + std::strerror(errno));
+}
+
+/// Writes bytes to a temporary file beside path and renames it over path, so readers never see
+/// a partial file and a failure leaves the old target (if any) untouched.
+void writeAtomically(const std::string& path, const std::string& bytes) {
+  std::string tmp;
+  std::FILE* f = createTemporary(path, tmp);
   int err = 0;
   // In blocks, polling Ctrl-C: an interrupted write removes the temporary file (nothing
   // half-written is left, the target is untouched).

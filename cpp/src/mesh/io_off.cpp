@@ -27,10 +27,22 @@ MeshData parseOff(std::string_view text, const std::string& name) {
 
   if (!nextWords()) fail(name, lastLine(), "empty file (expected an 'OFF' header)");
   std::string_view header = words[0];
-  // OFF, and its variants with per-vertex colours / normals / texture coordinates (COFF, NOFF,
-  // STOFF...): the extra per-vertex numbers are ignored.
-  if (header.size() < 3 || header.substr(header.size() - 3) != "OFF")
-    fail(name, reader.lineNumber(), "expected an 'OFF' header, got '" + std::string(header) + "'");
+  // OFF, and its variants with per-vertex texture coordinates / colours / normals
+  // ([ST][C][N]OFF): the extra per-vertex numbers are ignored. Not 4OFF (homogeneous x y z w:
+  // read as x y z, every point off by its w) nor nOFF (a dimension before the counts, read as
+  // the vertex count); and nothing else ending in OFF ("GARBAGEOFF" was read as OFF).
+  {
+    std::string_view h = header;
+    for (std::string_view prefix : {"ST", "C", "N"})
+      if (h.substr(0, prefix.size()) == prefix) h.remove_prefix(prefix.size());
+    if (h == "4OFF" || h == "nOFF" || h == "4nOFF")
+      fail(name, reader.lineNumber(), "'" + std::string(header) +
+                                          "': homogeneous (4OFF) and n-dimensional (nOFF) "
+                                          "vertices are not supported");
+    if (h != "OFF")
+      fail(name, reader.lineNumber(),
+           "expected an 'OFF' header ([ST][C][N]OFF), got '" + std::string(header) + "'");
+  }
   if (words.size() > 1 && words[1] == "BINARY")
     fail(name, reader.lineNumber(), "binary OFF is not supported");
   size_t first = 1;  // the counts may follow the header on the same line
@@ -82,6 +94,12 @@ MeshData parseOff(std::string_view text, const std::string& name) {
     }
     d.faceSizes.push_back(static_cast<int32_t>(k));
   }
+  // More after the declared faces means the counts are wrong (a face count of 5 for 6 faces read
+  // 5 silently): refused, not guessed.
+  if (nextWords())
+    fail(name, reader.lineNumber(), "more data after the " + std::to_string(nv) +
+                                        " vertices and " + std::to_string(nf) +
+                                        " faces the header declares (wrong counts?)");
   return d;
 }
 

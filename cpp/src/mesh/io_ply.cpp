@@ -148,6 +148,26 @@ class Body {
     next_ = words_.size();
   }
 
+  /// After the last element: more values mean the counts are wrong (a face count of 5 for 6
+  /// faces read 5 silently). Whitespace may follow, in either encoding.
+  void endBody() {
+    element_ = nullptr;
+    if (format_ == Format::Ascii) {
+      std::string_view line;
+      while (lines_.next(line)) {
+        splitWords(line, words_);
+        if (words_.empty()) continue;
+        line_ = lines_.lineNumber();
+        failHere("more data after the elements the header declares (wrong counts?)");
+      }
+      return;
+    }
+    size_t end = bytes_.find_last_not_of(" \t\r\n");
+    if (end != std::string_view::npos && end >= pos_)
+      failHere(std::to_string(bytes_.size() - pos_) +
+               " bytes after the elements the header declares (wrong counts?)");
+  }
+
   [[noreturn]] void failHere(const std::string& what) {
     std::string ctx = element_ ? " (" + element_->name + " " + std::to_string(index_) + " of " +
                                      std::to_string(element_->count) + ")"
@@ -213,6 +233,12 @@ MeshData parsePly(std::string_view text, const std::string& name, Warnings& warn
       if (w.size() != 3) fail(name, ln, "bad element line");
       int64_t n = integer(w[2], name, ln, "element count");
       if (n < 0 || n > INT32_MAX) fail(name, ln, "bad element count");
+      // A second 'vertex' overwrote the first one's points, a second 'face' added its faces:
+      // which one the file means is anyone's guess.
+      if (w[1] == "vertex" || w[1] == "face")
+        for (const Element& e : elements)
+          if (e.name == w[1])
+            fail(name, ln, "element '" + std::string(w[1]) + "' declared twice");
       elements.push_back({std::string(w[1]), n, {}});
     } else if (w[0] == "property") {
       if (elements.empty()) fail(name, ln, "property before any element");
@@ -297,7 +323,9 @@ MeshData parsePly(std::string_view text, const std::string& name, Warnings& warn
         }
         double count = body.value(p.countType);
         if (count < 0) body.failHere("negative list length");
-        if (count > INT32_MAX) body.failHere("list length " + std::to_string(count) + " too large");
+        if (count > INT32_MAX)  // (an integer type's value: the cast is exact)
+          body.failHere("list length " + std::to_string(static_cast<int64_t>(count)) +
+                        " too large");
         const bool faceList = static_cast<int>(k) == list;
         if (faceList && count < 3)
           body.failHere("face with " + std::to_string(static_cast<int64_t>(count)) +
@@ -320,6 +348,7 @@ MeshData parsePly(std::string_view text, const std::string& name, Warnings& warn
       body.endElement();
     }
   }
+  body.endBody();
   return d;
 }
 

@@ -1,5 +1,6 @@
 // STL, ASCII and binary. STL is a triangle soup: corners are welded (exact duplicates) on read.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -13,6 +14,16 @@
 
 namespace lisse::io::detail {
 namespace {
+
+/// STL keywords in any case: some writers put "SOLID" / "FACET NORMAL" (read as a truncated
+/// binary file before).
+bool keyword(std::string_view w, const char* word) {
+  size_t n = std::strlen(word);
+  if (w.size() != n) return false;
+  for (size_t i = 0; i < n; ++i)
+    if (std::tolower(static_cast<unsigned char>(w[i])) != word[i]) return false;
+  return true;
+}
 
 /// Words of a text with the line each came from.
 class Words {
@@ -32,7 +43,7 @@ class Words {
   size_t line() const { return std::max<size_t>(1, lines_.lineNumber()); }
   void expect(const char* word) {
     std::string_view w = next();
-    if (w != word) {
+    if (!keyword(w, word)) {
       if (w.empty()) fail(name_, lastLine(), std::string("unexpected end of file, expected '") +
                                                  word + "'");
       fail(name_, line(), std::string("expected '") + word + "', got '" + std::string(w) + "'");
@@ -55,28 +66,28 @@ void parseAscii(std::string_view text, const std::string& name, std::vector<doub
   for (;;) {
     std::string_view w = in.next();
     if (w.empty()) fail(name, in.lastLine(), "unexpected end of file, expected 'endsolid'");
-    if (w == "endsolid") {
+    if (keyword(w, "endsolid")) {
       in.skipLine();
       w = in.next();
       if (w.empty()) break;
-      if (w != "solid") fail(name, in.line(), "expected 'solid' after 'endsolid'");
+      if (!keyword(w, "solid")) fail(name, in.line(), "expected 'solid' after 'endsolid'");
       in.skipLine();  // several solids in one file are read as one mesh
       continue;
     }
-    if (w != "facet")
+    if (!keyword(w, "facet"))
       fail(name, in.line(), "expected 'facet' or 'endsolid', got '" + std::string(w) + "'");
     in.expect("normal");
     for (int k = 0; k < 3; ++k) in.next();  // the normal is recomputed from the vertices
     in.expect("outer");
     in.expect("loop");
     int32_t n = 0;
-    for (w = in.next(); w == "vertex"; w = in.next(), ++n)
+    for (w = in.next(); keyword(w, "vertex"); w = in.next(), ++n)
       for (int k = 0; k < 3; ++k) {
         std::string_view x = in.next();
         if (x.empty()) fail(name, in.lastLine(), "unexpected end of file in a vertex");
         corners.push_back(finiteNumber(x, name, in.line(), "vertex coordinate"));
       }
-    if (w != "endloop")
+    if (!keyword(w, "endloop"))
       fail(name, w.empty() ? in.lastLine() : in.line(),
            "expected 'vertex' or 'endloop', got '" + std::string(w) + "'");
     if (n < 3) fail(name, in.line(), "facet with " + std::to_string(n) + " vertices");
@@ -116,21 +127,31 @@ MeshData parseStl(std::string_view text, const std::string& name, Warnings& warn
         loadUnsigned(reinterpret_cast<const unsigned char*>(text.data()) + 80, 4, false));
     binary = text.size() == 84 + 50 * static_cast<uint64_t>(n);
   }
-  size_t start = text.find_first_not_of(" \t\r\n");
-  bool looksAscii = start != std::string_view::npos && text.substr(start, 5) == "solid" &&
-                    text.find('\0') == std::string_view::npos;
+  // ASCII: "solid" first, after white space and a UTF-8 byte-order mark (which the other text
+  // formats drop before parsing; here only once the size has ruled binary out).
+  std::string_view ascii = text;
+  if (!binary && ascii.substr(0, 3) == "\xEF\xBB\xBF") ascii.remove_prefix(3);
+  size_t start = ascii.find_first_not_of(" \t\r\n");
+  const bool solid = start != std::string_view::npos && keyword(ascii.substr(start, 5), "solid");
+  const size_t nul = text.find('\0');
+  bool looksAscii = solid && nul == std::string_view::npos;
   if (!binary && !looksAscii) {
+    // "solid" and a NUL byte: a binary file whose header begins with "solid", or a damaged
+    // ASCII one (reported as a truncated binary STL of 2019914866 triangles before)
+    const std::string notAscii = solid ? "begins with 'solid' but holds a NUL byte at byte offset " +
+                                          std::to_string(nul) + ", so it is not ASCII STL; " : "";
     if (text.size() < 84)
-      fail(name, 0, "truncated binary STL: " + std::to_string(text.size()) +
+      fail(name, 0, notAscii + "truncated binary STL: " + std::to_string(text.size()) +
                         " bytes, the header alone needs 84");
-    fail(name, 0, "truncated binary STL: the header at byte offset 80 says " + std::to_string(n) +
-                      " triangles (" + std::to_string(84 + 50 * static_cast<uint64_t>(n)) +
+    fail(name, 0, notAscii + "truncated binary STL: the header at byte offset 80 says " +
+                      std::to_string(n) + " triangles (" +
+                      std::to_string(84 + 50 * static_cast<uint64_t>(n)) +
                       " bytes) but the file has " + std::to_string(text.size()) + " bytes");
   }
   std::vector<double> corners;
   std::vector<int32_t> sizes;
   if (binary) parseBinary(text, name, n, corners, sizes);
-  else parseAscii(text, name, corners, sizes);
+  else parseAscii(ascii, name, corners, sizes);
 
   WeldResult welded = weldCorners(corners, 0.0);
   MeshData d;
