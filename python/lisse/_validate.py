@@ -262,17 +262,26 @@ def regular_file(path):
     /dev/urandom never end (a reader would fill memory or never return), a FIFO may block
     forever. A path that cannot be examined is left to the reader, whose message names it."""
     import os
+    kind = special_kind(path)
+    if kind is None:
+        return path
+    raise OSError(f"cannot read '{os.fsdecode(path)}': {kind}, not a regular file")
+
+
+def special_kind(path):
+    """'a FIFO', 'a character device', ... for a path that exists and is neither a regular file
+    nor a folder; None otherwise (also when it cannot be examined)."""
+    import os
     import stat
     try:
         mode = os.stat(path).st_mode
     except (OSError, ValueError):
-        return path
+        return None
     if stat.S_ISREG(mode) or stat.S_ISDIR(mode):
-        return path
-    kind = ("a character device" if stat.S_ISCHR(mode) else "a block device" if stat.S_ISBLK(mode)
+        return None
+    return ("a character device" if stat.S_ISCHR(mode) else "a block device" if stat.S_ISBLK(mode)
             else "a FIFO" if stat.S_ISFIFO(mode) else "a socket" if stat.S_ISSOCK(mode)
             else "not a regular file")
-    raise OSError(f"cannot read '{os.fsdecode(path)}': {kind}, not a regular file")
 
 
 def shown(value, limit=80):

@@ -69,7 +69,11 @@ def temporary_beside(path, suffix: str = ".tmp"):
     long valid name). OSError naming path (not the temporary file) when it cannot be made."""
     import os
     import tempfile
+    from ._validate import special_kind
     folder = os.path.dirname(os.path.abspath(os.fsdecode(path)))
+    kind = special_kind(path)
+    if kind is not None:  # the rename would replace the device or FIFO itself
+        raise OSError(f"cannot write '{os.fsdecode(path)}': {kind}, not a regular file")
     try:
         if os.path.isdir(path):
             raise IsADirectoryError(21, "Is a directory", path)

@@ -360,3 +360,22 @@ def _umask():
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+@pytest.mark.parametrize("ext", ["obj", "ply", "stl"] + (["usda"] if HAVE_USD else []))
+def test_writing_over_a_fifo_or_device_is_refused_not_replaced(tmp_path, ext):
+    # the temporary file was renamed over the target, whatever it was: a FIFO became a regular
+    # file, and `-o /dev/null` run as root replaced /dev/null itself
+    fifo = tmp_path / f"pipe.{ext}"
+    os.mkfifo(fifo)
+    link = tmp_path / f"null.{ext}"
+    os.symlink("/dev/null", link)
+    mesh = lisse.Mesh(np.array(CUBE, float), np.array(QUADS))
+    for target, kind in ((fifo, "a FIFO"), (link, "a character device")):
+        with pytest.raises(OSError, match=rf"cannot write '{re.escape(str(target))}': {kind}, "
+                                          r"not a regular file"):
+            lisse.write(str(target), mesh)
+    assert os.path.islink(link) and os.readlink(link) == "/dev/null"
+    import stat
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+    assert sorted(os.listdir(tmp_path)) == sorted([fifo.name, link.name])

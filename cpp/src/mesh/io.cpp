@@ -27,6 +27,15 @@ void fail(const std::string& name, size_t line, const std::string& what) {
   throw IoError(name + ":" + std::to_string(line) + ": " + what);
 }
 
+/// What a path that is neither a regular file nor a folder is, for messages.
+static const char* specialKind(mode_t mode) {
+  return S_ISCHR(mode)    ? "a character device"
+         : S_ISBLK(mode)  ? "a block device"
+         : S_ISFIFO(mode) ? "a FIFO"
+         : S_ISSOCK(mode) ? "a socket"
+                          : "not a regular file";
+}
+
 std::string readFile(const std::string& path) {
   // Opened without blocking and examined before any read: a FIFO waited forever in open() for
   // a writer, /dev/zero or /dev/urandom filled memory (lisse.read refuses them by name first;
@@ -36,12 +45,8 @@ std::string readFile(const std::string& path) {
   struct stat st;
   if (::fstat(fd, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
     ::close(fd);
-    const char* kind = S_ISCHR(st.st_mode)    ? "a character device"
-                       : S_ISBLK(st.st_mode)  ? "a block device"
-                       : S_ISFIFO(st.st_mode) ? "a FIFO"
-                       : S_ISSOCK(st.st_mode) ? "a socket"
-                                              : "not a regular file";
-    throw IoError("cannot read '" + path + "': " + kind + ", not a regular file");
+    throw IoError("cannot read '" + path + "': " + specialKind(st.st_mode) +
+                  ", not a regular file");
   }
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   std::FILE* f = ::fdopen(fd, "rb");
@@ -295,6 +300,12 @@ std::FILE* createTemporary(const std::string& path, std::string& tmp) {
 /// Writes bytes to a temporary file beside path and renames it over path, so readers never see
 /// a partial file and a failure leaves the old target (if any) untouched.
 void writeAtomically(const std::string& path, const std::string& bytes) {
+  // The rename would replace a device or FIFO with a regular file: `-o /dev/null` run as root
+  // replaced /dev/null itself. Refused (a symbolic link to a regular file is replaced, as ever).
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+    throw IoError("cannot write '" + path + "': " + detail::specialKind(st.st_mode) +
+                  ", not a regular file");
   std::string tmp;
   std::FILE* f = createTemporary(path, tmp);
   int err = 0;
