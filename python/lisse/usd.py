@@ -16,7 +16,9 @@ Points and UVs are float32 in USD, so they round-trip at float32 precision.
 """
 from __future__ import annotations
 
+import glob
 import os
+import re
 import warnings
 
 import numpy as np
@@ -108,16 +110,46 @@ def _check_layers(name):
         layer = Sdf.Layer.FindOrOpen(layer_path)
         if layer is None:
             continue
-        for asset in layer.GetCompositionAssetDependencies():
+        for asset in [*layer.GetCompositionAssetDependencies(), *_clip_assets(layer)]:
             target = layer.ComputeAbsolutePath(asset)
-            if not target or not os.path.exists(target) or os.path.isdir(target):
-                continue  # USD reports it as a composition error, refused after opening
-            try:
-                regular_file(target)
-            except OSError as exc:
-                raise OSError(f"{name}: layer {layer.identifier} refers to @{asset}@: "
-                              f"{exc}") from None
-            todo.append(target)
+            # a clip template (clip.###.usda) stands for the files it matches
+            targets = sorted(glob.glob(re.sub(r"#+", "*", glob.escape(target))))[:MAX_LAYERS] \
+                if "#" in asset else [target]
+            for target in targets:
+                if not target or not os.path.exists(target) or os.path.isdir(target):
+                    continue  # USD reports it as a composition error, refused after opening
+                try:
+                    regular_file(target)
+                except OSError as exc:
+                    raise OSError(f"{name}: layer {layer.identifier} refers to @{asset}@: "
+                                  f"{exc}") from None
+                todo.append(target)
+
+
+def _clip_assets(layer):
+    """The layers a layer's value clips name (clip sets and the older clip* fields): USD opens
+    them while composing the stage, so a FIFO among them hung Usd.Stage.Open too."""
+    found = []
+
+    def visit(path):
+        spec = layer.GetPrimAtPath(path) if path.IsPrimPath() or path.IsPrimVariantSelectionPath() \
+            else None
+        if not spec:
+            return
+        sets = list(spec.GetInfo("clips").values()) if spec.HasInfo("clips") else []
+        legacy = {k[4].lower() + k[5:]: spec.GetInfo(k) for k in (
+            "clipAssetPaths", "clipManifestAssetPath", "clipTemplateAssetPath") if spec.HasInfo(k)}
+        for clip_set in sets + [legacy]:
+            found.extend(a.path for a in clip_set.get("assetPaths", []))
+            manifest = clip_set.get("manifestAssetPath")
+            if manifest and manifest.path:
+                found.append(manifest.path)
+            if clip_set.get("templateAssetPath"):
+                found.append(str(clip_set["templateAssetPath"]))
+
+    Sdf, _, _, _ = _pxr()
+    layer.Traverse(Sdf.Path.absoluteRootPath, visit)
+    return found
 
 
 def _mesh_prims(stage):

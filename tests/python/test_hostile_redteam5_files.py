@@ -379,3 +379,54 @@ def test_writing_over_a_fifo_or_device_is_refused_not_replaced(tmp_path, ext):
     import stat
     assert stat.S_ISFIFO(os.stat(fifo).st_mode)
     assert sorted(os.listdir(tmp_path)) == sorted([fifo.name, link.name])
+
+
+def _clip_stage(clips):
+    clips = ("\n" + " " * 20).join(line.strip() for line in clips.splitlines())  # for dedent
+    return textwrap.dedent(f"""\
+        #usda 1.0
+        (
+            startTimeCode = 0
+            endTimeCode = 1
+        )
+        def Mesh "mesh" (
+            clips = {{
+                dictionary default = {{
+                    {clips}
+                    string primPath = "/mesh"
+                    double2[] active = [(0, 0)]
+                    double2[] times = [(0, 0)]
+                }}
+            }}
+        )
+        {{
+            int[] faceVertexCounts = [4, 4, 4, 4, 4, 4]
+            int[] faceVertexIndices = [{", ".join(str(i) for q in QUADS for i in q)}]
+        }}
+        """)
+
+
+@needs_usd
+@pytest.mark.parametrize("clips, fifo_name", [
+    ("asset[] assetPaths = [@./clip.usda@]", "clip.usda"),
+    ('string templateAssetPath = "./clip.#.usda"\n double templateStartTime = 1\n'
+     ' double templateEndTime = 1\n double templateStride = 1', "clip.1.usda"),
+])
+def test_usd_value_clips_that_are_fifos_are_refused_before_opening(tmp_path, clips, fifo_name):
+    # USD opens value clips while composing the stage: Usd.Stage.Open waited on the FIFO forever
+    os.mkfifo(tmp_path / fifo_name)
+    path = _write(tmp_path, _clip_stage(clips))
+    code = f"import lisse\ntry:\n    lisse.read({path!r})\nexcept OSError as e:\n    print(e)\n"
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert f"cannot read '{tmp_path / fifo_name}': a FIFO, not a regular file" in run.stdout, \
+        run.stderr[-500:]
+
+
+@needs_usd
+def test_usd_value_clips_that_are_files_still_give_the_points(tmp_path):
+    (tmp_path / "clip.usda").write_text(
+        '#usda 1.0\ndef Mesh "mesh" {\n    point3f[] points.timeSamples = { 0: [' +
+        ", ".join("(%g, %g, %g)" % p for p in CUBE) + "] }\n}\n")
+    path = _write(tmp_path, _clip_stage("asset[] assetPaths = [@./clip.usda@]"))
+    m = lisse.usd.read(path, time=0)
+    np.testing.assert_array_equal(np.asarray(m.points), np.array(CUBE, float))
