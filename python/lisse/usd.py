@@ -42,7 +42,9 @@ LISSE_DEFAULTS = {"scheme": "catmull-clark", "boundary": "edge-and-corner",
 
 
 def is_usd_path(path) -> bool:
-    return isinstance(path, (str, os.PathLike)) and os.fspath(path).lower().endswith(EXTENSIONS)
+    # bytes too, as the other formats take them (b"scene.usda" was "unknown extension '.usda'")
+    return isinstance(path, (str, bytes, os.PathLike)) and \
+        os.fsdecode(path).lower().endswith(EXTENSIONS)
 
 
 def _pxr():
@@ -68,7 +70,7 @@ MAX_LAYERS = 10_000  # layers one stage may pull in (sublayers, references, payl
 def _open(path):
     _, Usd, _, _ = _pxr()
     from ._validate import regular_file
-    name = os.fspath(path)
+    name = os.fsdecode(path)
     if not os.path.exists(name):
         raise FileNotFoundError(f"{name}: no such file")
     if os.path.isdir(name):
@@ -409,7 +411,7 @@ def meshes(path, time=None, world_space: bool = False):
     time: a time code (None: the default time); world_space: apply each prim's world transform."""
     stage = _open(path)
     for prim in _mesh_prims(stage):
-        where = f"{os.fspath(path)}:{prim.GetPath()}"
+        where = f"{os.fsdecode(path)}:{prim.GetPath()}"
         yield str(prim.GetPath()), _mesh_of(prim, time, world_space, where)
 
 
@@ -419,7 +421,7 @@ def read(path, prim: str | None = None, time=None, world_space: bool = False):
     world_space: apply the prim's local-to-world transform (a mirroring one reverses the faces).
     Bad data raises ValueError naming the file, the prim, the attribute and the element."""
     stage = _open(path)
-    name = os.fspath(path)
+    name = os.fsdecode(path)
     if prim is None:
         found = _mesh_prims(stage)
         if not found:
@@ -528,7 +530,7 @@ def write(stage_or_path, prim_path: str, mesh, normals=None):
     if not is_usd_path(stage_or_path):
         raise ValueError(f"stage_or_path: expected a Usd.Stage or a .usd/.usda/.usdc path, "
                          f"got {stage_or_path!r}")
-    name = os.fspath(stage_or_path)
+    name = os.fsdecode(stage_or_path)
     stage = _open(name) if os.path.exists(name) else _new_stage()
     define(stage, prim_path, mesh, normals)
     _save(stage, name)
@@ -562,4 +564,4 @@ def write_file(path, mesh, prim_path: str = "/mesh", normals=None):
     stage = _new_stage()
     define(stage, prim_path, mesh, normals)
     stage.SetDefaultPrim(stage.GetPrimAtPath(prim_path))
-    _save(stage, os.fspath(path))
+    _save(stage, os.fsdecode(path))

@@ -430,3 +430,13 @@ def test_usd_value_clips_that_are_files_still_give_the_points(tmp_path):
     path = _write(tmp_path, _clip_stage("asset[] assetPaths = [@./clip.usda@]"))
     m = lisse.usd.read(path, time=0)
     np.testing.assert_array_equal(np.asarray(m.points), np.array(CUBE, float))
+
+
+@needs_usd
+def test_usd_paths_given_as_bytes_read_and_write(tmp_path):
+    # b"scene.usda" went to the C++ readers: "unknown mesh file extension '.usda'"
+    path = os.fsencode(tmp_path / "scene.usda")
+    lisse.write(path, lisse.Mesh(np.array(CUBE, float), np.array(QUADS)))
+    m = lisse.read(path)
+    assert (m.n_vertices, m.n_faces) == (8, 6)
+    assert lisse.usd.read(path).n_faces == 6
