@@ -440,3 +440,24 @@ def test_usd_paths_given_as_bytes_read_and_write(tmp_path):
     m = lisse.read(path)
     assert (m.n_vertices, m.n_faces) == (8, 6)
     assert lisse.usd.read(path).n_faces == 6
+
+
+@pytest.mark.skipif(not os.access("/proc/self/pagemap", os.R_OK), reason="no /proc/self/pagemap")
+def test_a_file_that_gives_bytes_without_end_is_refused(tmp_path):
+    # /proc/self/pagemap behind a mesh name: a "regular file" of size 0 that gives 8 bytes per
+    # page of the address space; the reader took them until memory ran out (std::bad_alloc).
+    # In a child capped at 2 GB, so that the unfixed reader cannot take the machine's memory.
+    link = tmp_path / "pagemap.obj"
+    os.symlink("/proc/self/pagemap", link)
+    code = textwrap.dedent(f"""
+        import resource
+        resource.setrlimit(resource.RLIMIT_AS, (2 << 30, resource.RLIM_INFINITY))
+        import lisse
+        try:
+            lisse.read({str(link)!r})
+        except BaseException as e:
+            print(type(e).__name__, e)
+    """)
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert run.stdout.startswith(f"OSError cannot read '{link}': it gives more than the 0 bytes "
+                                 "its size says"), (run.stdout, run.stderr[-300:])

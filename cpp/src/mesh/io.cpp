@@ -71,9 +71,18 @@ std::string readFile(const std::string& path) {
   core::progressAddTotal(static_cast<int64_t>(bytes.capacity()));
   char buf[1 << 16];
   size_t n;
+  // Reading stops 64 MiB past the size the file said it has: /proc/self/pagemap (behind a
+  // mesh name, a "regular file" of size 0) gave bytes until memory ran out (std::bad_alloc
+  // after 4 GB in 4.7 s under a 4 GB cap; without one, the machine's memory).
+  const size_t said = S_ISREG(st.st_mode) ? static_cast<size_t>(st.st_size) : 0;
+  constexpr size_t kBeyond = size_t(64) << 20;
   try {
     while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
       bytes.append(buf, n);
+      if (bytes.size() > said + kBeyond)
+        throw IoError("cannot read '" + path + "': it gives more than the " +
+                      std::to_string(said) + " bytes its size says, without end (a /proc or " +
+                      "/sys file, or one still being written?)");
       core::pollInterrupt();
       core::progressAdvance(static_cast<int64_t>(n));
     }
