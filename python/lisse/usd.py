@@ -77,8 +77,9 @@ def _open(path):
         raise IsADirectoryError(f"cannot read '{name}': a directory, not a USD file")
     regular_file(name)
     try:
-        _check_layers(name)
+        held = _check_layers(name)  # kept open: the stage finds them parsed already
         stage = Usd.Stage.Open(name)
+        del held
     except OSError:
         raise
     except Exception as exc:  # pxr.Tf.ErrorException: a parse error with USD's own location
@@ -98,10 +99,11 @@ def _open(path):
 def _check_layers(name):
     """Every layer the stage will open (sublayers, references, payloads, recursively) must be a
     regular file: Usd.Stage.Open waited forever on a reference to a FIFO. Each layer is opened
-    alone (Sdf) before the stage is; missing ones are left to the composition errors."""
+    alone (Sdf) before the stage is; missing ones are left to the composition errors. Returns
+    the layers opened."""
     Sdf, _, _, _ = _pxr()
     from ._validate import regular_file
-    seen, todo = set(), [os.path.abspath(name)]
+    seen, todo, layers = set(), [os.path.abspath(name)], []
     while todo:
         layer_path = todo.pop()
         if layer_path in seen:
@@ -112,6 +114,7 @@ def _check_layers(name):
         layer = Sdf.Layer.FindOrOpen(layer_path)
         if layer is None:
             continue
+        layers.append(layer)
         for asset in [*layer.GetCompositionAssetDependencies(), *_clip_assets(layer)]:
             target = layer.ComputeAbsolutePath(asset)
             # a clip template (clip.###.usda) stands for the files it matches
@@ -126,6 +129,7 @@ def _check_layers(name):
                     raise OSError(f"{name}: layer {layer.identifier} refers to @{asset}@: "
                                   f"{exc}") from None
                 todo.append(target)
+    return layers
 
 
 def _clip_assets(layer):
