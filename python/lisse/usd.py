@@ -16,7 +16,9 @@ Points and UVs are float32 in USD, so they round-trip at float32 precision.
 """
 from __future__ import annotations
 
+import glob
 import os
+import re
 import warnings
 
 import numpy as np
@@ -32,6 +34,7 @@ BOUNDARIES = {"edgeAndCorner": "edge-and-corner", "edgeOnly": "edge-only", "none
 FVAR_LINEAR = {"cornersPlus1": "corners-plus1", "none": "none", "cornersOnly": "corners-only",
                "cornersPlus2": "corners-plus2", "boundaries": "boundaries", "all": "all"}
 TRIANGLE_RULES = {"catmullClark": "catmull-clark", "smooth": "smooth"}
+ORIENTATIONS = {"rightHanded": False, "leftHanded": True}  # -> whether the faces are reversed
 # What lisse assumes when a mesh (say from OBJ) states nothing: written out explicitly, since
 # USD's defaults would otherwise change the meaning (face-varying 'all' is not USD's default).
 LISSE_DEFAULTS = {"scheme": "catmull-clark", "boundary": "edge-and-corner",
@@ -39,7 +42,9 @@ LISSE_DEFAULTS = {"scheme": "catmull-clark", "boundary": "edge-and-corner",
 
 
 def is_usd_path(path) -> bool:
-    return isinstance(path, (str, os.PathLike)) and os.fspath(path).lower().endswith(EXTENSIONS)
+    # bytes too, as the other formats take them (b"scene.usda" was "unknown extension '.usda'")
+    return isinstance(path, (str, bytes, os.PathLike)) and \
+        os.fsdecode(path).lower().endswith(EXTENSIONS)
 
 
 def _pxr():
@@ -59,23 +64,105 @@ def _error_text(exc) -> str:
         return "the file holds bytes that are not UTF-8 where USD expects text"
 
 
+MAX_LAYERS = 10_000  # layers one stage may pull in (sublayers, references, payloads)
+
+
 def _open(path):
     _, Usd, _, _ = _pxr()
-    name = os.fspath(path)
-    if not os.path.isfile(name):
+    from ._validate import regular_file
+    name = os.fsdecode(path)
+    if not os.path.exists(name):
         raise FileNotFoundError(f"{name}: no such file")
+    if os.path.isdir(name):
+        raise IsADirectoryError(f"cannot read '{name}': a directory, not a USD file")
+    regular_file(name)
     try:
+        held = _check_layers(name)  # kept open: the stage finds them parsed already
         stage = Usd.Stage.Open(name)
+        del held
+    except OSError:
+        raise
     except Exception as exc:  # pxr.Tf.ErrorException: a parse error with USD's own location
         raise OSError(f"{name}: cannot be read as USD ({_error_text(exc)})") from None
     if stage is None:
         raise OSError(f"{name}: cannot be read as USD")
+    # A sublayer, reference or payload that cannot be opened (missing, a folder, not USD, a
+    # cycle) is only a warning to USD, which composes the stage without it: the mesh read
+    # would silently lack what that layer says (its points, its creases, the mesh itself).
+    errors = stage.GetCompositionErrors()
+    if errors:
+        more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+        raise OSError(f"{name}: cannot compose the stage: {_error_text(errors[0])}{more}")
     return stage
 
 
+def _check_layers(name):
+    """Every layer the stage will open (sublayers, references, payloads, recursively) must be a
+    regular file: Usd.Stage.Open waited forever on a reference to a FIFO. Each layer is opened
+    alone (Sdf) before the stage is; missing ones are left to the composition errors. Returns
+    the layers opened."""
+    Sdf, _, _, _ = _pxr()
+    from ._validate import regular_file
+    seen, todo, layers = set(), [os.path.abspath(name)], []
+    while todo:
+        layer_path = todo.pop()
+        if layer_path in seen:
+            continue
+        seen.add(layer_path)
+        if len(seen) > MAX_LAYERS:
+            raise OSError(f"{name}: the stage pulls in more than {MAX_LAYERS} layers")
+        layer = Sdf.Layer.FindOrOpen(layer_path)
+        if layer is None:
+            continue
+        layers.append(layer)
+        for asset in [*layer.GetCompositionAssetDependencies(), *_clip_assets(layer)]:
+            target = layer.ComputeAbsolutePath(asset)
+            # a clip template (clip.###.usda) stands for the files it matches
+            targets = sorted(glob.glob(re.sub(r"#+", "*", glob.escape(target))))[:MAX_LAYERS] \
+                if "#" in asset else [target]
+            for target in targets:
+                if not target or not os.path.exists(target) or os.path.isdir(target):
+                    continue  # USD reports it as a composition error, refused after opening
+                try:
+                    regular_file(target)
+                except OSError as exc:
+                    raise OSError(f"{name}: layer {layer.identifier} refers to @{asset}@: "
+                                  f"{exc}") from None
+                todo.append(target)
+    return layers
+
+
+def _clip_assets(layer):
+    """The layers a layer's value clips name (clip sets and the older clip* fields): USD opens
+    them while composing the stage, so a FIFO among them hung Usd.Stage.Open too."""
+    found = []
+
+    def visit(path):
+        spec = layer.GetPrimAtPath(path) if path.IsPrimPath() or path.IsPrimVariantSelectionPath() \
+            else None
+        if not spec:
+            return
+        sets = list(spec.GetInfo("clips").values()) if spec.HasInfo("clips") else []
+        legacy = {k[4].lower() + k[5:]: spec.GetInfo(k) for k in (
+            "clipAssetPaths", "clipManifestAssetPath", "clipTemplateAssetPath") if spec.HasInfo(k)}
+        for clip_set in sets + [legacy]:
+            found.extend(a.path for a in clip_set.get("assetPaths", []))
+            manifest = clip_set.get("manifestAssetPath")
+            if manifest and manifest.path:
+                found.append(manifest.path)
+            if clip_set.get("templateAssetPath"):
+                found.append(str(clip_set["templateAssetPath"]))
+
+    Sdf, _, _, _ = _pxr()
+    layer.Traverse(Sdf.Path.absoluteRootPath, visit)
+    return found
+
+
 def _mesh_prims(stage):
-    _, _, UsdGeom, _ = _pxr()
-    return [p for p in stage.Traverse() if p.IsA(UsdGeom.Mesh)]
+    _, Usd, UsdGeom, _ = _pxr()
+    # Instance proxies too: a mesh under an instanceable prim is a mesh of the stage (plain
+    # Traverse() skips it, and such a file "held no UsdGeomMesh")
+    return [p for p in stage.Traverse(Usd.TraverseInstanceProxies()) if p.IsA(UsdGeom.Mesh)]
 
 
 def _time(time):
@@ -85,16 +172,53 @@ def _time(time):
 
 # ---- reading ------------------------------------------------------------------------------------
 
-def _get(attr, t, dtype, shape_tail=()):
-    """An attribute's value as a numpy array (empty when not authored)."""
+def _value(attr, t, where, name):
+    """An attribute's value at t; None when it has none (not authored, no fallback). An
+    authored value USD cannot hand over is an error, not "not authored": one at time samples
+    only, read at the default time, and text that is not UTF-8 (pxr printed a
+    UnicodeDecodeError and returned None)."""
     value = attr.Get(t) if attr else None
+    if value is None and attr and attr.HasAuthoredValue():
+        samples = attr.GetTimeSamples()
+        if samples and t.IsDefault():
+            raise ValueError(f"{where}: {name} has no default value, only time samples "
+                             f"({samples[0]:g} .. {samples[-1]:g}); pass time=")
+        raise ValueError(f"{where}: {name}: its value cannot be read (text that is not UTF-8?)")
+    return value
+
+
+# what each kind of array attribute must hold: numpy kinds, dimensions, words for messages
+_KINDS = {"int": ("iu", 1, "an array of integers (int[])"),
+          "real": ("iuf", 1, "an array of numbers (float[])"),
+          "vec3": ("iuf", 2, "an array of 3-vectors (point3f[])")}
+
+
+def _get(attr, t, dtype, where, name, kind="int"):
+    """An attribute's value as a numpy array (empty when not authored), of the kind its schema
+    says: a float faceVertexCounts or holeIndices was truncated to integers, a float[] points
+    reshaped into triples, without a word."""
+    value = _value(attr, t, where, name)
+    kinds, ndim, words = _KINDS[kind]
     if value is None:
-        return np.zeros((0,) + shape_tail, dtype)
-    return np.asarray(value, dtype=dtype).reshape((-1,) + shape_tail)
+        return np.zeros((0, 3) if ndim == 2 else (0,), dtype)
+    try:
+        a = np.asarray(value)
+    except Exception:  # noqa: BLE001 - whatever pxr hands over, the message says what it is
+        a = np.zeros((1, 1, 1), object)
+    if a.dtype.kind not in kinds or a.ndim != ndim or (ndim == 2 and a.shape[1] != 3):
+        raise ValueError(f"{where}: {name}: expected {words}, got {_authored_type(attr)}")
+    return a.astype(dtype)
+
+
+def _authored_type(attr):
+    """The type the file gives an attribute (attr.GetTypeName() is the schema's, int[] for a
+    float[] faceVertexCounts)."""
+    stack = attr.GetPropertyStack()
+    return str(stack[0].typeName) if stack else str(attr.GetTypeName())
 
 
 def _token(attr, t, table, where, name):
-    value = attr.Get(t) if attr else None
+    value = _value(attr, t, where, name)
     if value is None:  # not authored and no fallback: USD's default, the table's first entry
         return next(iter(table.values()))
     if value not in table:
@@ -166,15 +290,19 @@ def _uv(prim, t, counts, face_vertices, n_points, where):
     pv = UsdGeom.PrimvarsAPI(prim).GetPrimvar("st")
     if not pv or not pv.HasValue():
         return None
+    raw = _value(pv.GetAttr(), t, where, "primvars:st")
     try:
-        values = np.asarray(pv.Get(t), dtype=np.float64)
+        values = np.asarray(raw, dtype=np.float64)
     except (TypeError, ValueError):
-        raise ValueError(f"{where}: primvars:st: expected numeric values, got "
-                         f"{pv.GetTypeName()}") from None
-    if values.ndim == 1:
+        values = None
+    if values is not None and values.ndim == 1:
         values = values.reshape(-1, 1)
+    if values is None or values.ndim != 2:  # text; a scalar st (len() of unsized object)
+        raise ValueError(f"{where}: primvars:st: expected numeric values, got "
+                         f"{_authored_type(pv.GetAttr())}")
     indexed = pv.IsIndexed()
-    indices = np.asarray(pv.GetIndices(t), dtype=np.int64) if indexed else np.arange(len(values))
+    indices = (_get(pv.GetIndicesAttr(), t, np.int64, where, "primvars:st:indices") if indexed
+               else np.arange(len(values)))
     name = "primvars:st:indices" if indexed else "primvars:st"
     if indexed:
         _check_indices(indices, len(values), where, name, "st values")
@@ -200,9 +328,9 @@ def _mesh_of(prim, time, world_space, where):
     _, _, UsdGeom, _ = _pxr()
     t = _time(time)
     g = UsdGeom.Mesh(prim)
-    points = _get(g.GetPointsAttr(), t, np.float64, (3,))
-    counts = _get(g.GetFaceVertexCountsAttr(), t, np.int64)
-    face_vertices = _get(g.GetFaceVertexIndicesAttr(), t, np.int64)
+    points = _get(g.GetPointsAttr(), t, np.float64, where, "points", "vec3")
+    counts = _get(g.GetFaceVertexCountsAttr(), t, np.int64, where, "faceVertexCounts")
+    face_vertices = _get(g.GetFaceVertexIndicesAttr(), t, np.int64, where, "faceVertexIndices")
     _check_runs(counts, face_vertices, len(points), where,
                 ("faceVertexCounts", "faceVertexIndices"), 3, "a face")
 
@@ -211,7 +339,7 @@ def _mesh_of(prim, time, world_space, where):
         m = np.array(UsdGeom.Xformable(prim).ComputeLocalToWorldTransform(t), dtype=np.float64)
         points = points @ m[:3, :3] + m[3, :3]  # USD's row-vector convention
         mirrored = np.linalg.det(m[:3, :3]) < 0
-    left_handed = g.GetOrientationAttr().Get(t) == UsdGeom.Tokens.leftHanded
+    left_handed = _token(g.GetOrientationAttr(), t, ORIENTATIONS, where, "orientation")
     uv = _uv(prim, t, counts, face_vertices, len(points), where)
     if left_handed != mirrored:  # a mirroring transform flips the handedness once more
         order = _reversal(counts)
@@ -220,16 +348,19 @@ def _mesh_of(prim, time, world_space, where):
             uv = (uv[0], uv[1][order])
 
     pairs, edge_sharpness = _crease_edges(
-        _get(g.GetCreaseIndicesAttr(), t, np.int64), _get(g.GetCreaseLengthsAttr(), t, np.int64),
-        _get(g.GetCreaseSharpnessesAttr(), t, np.float64), len(points), where)
-    corners = _get(g.GetCornerIndicesAttr(), t, np.int64)
-    corner_sharpness = _get(g.GetCornerSharpnessesAttr(), t, np.float64)
+        _get(g.GetCreaseIndicesAttr(), t, np.int64, where, "creaseIndices"),
+        _get(g.GetCreaseLengthsAttr(), t, np.int64, where, "creaseLengths"),
+        _get(g.GetCreaseSharpnessesAttr(), t, np.float64, where, "creaseSharpnesses", "real"),
+        len(points), where)
+    corners = _get(g.GetCornerIndicesAttr(), t, np.int64, where, "cornerIndices")
+    corner_sharpness = _get(g.GetCornerSharpnessesAttr(), t, np.float64, where,
+                            "cornerSharpnesses", "real")
     _check_indices(corners, len(points), where, "cornerIndices", "points")
     if corner_sharpness.size != corners.size:
         raise ValueError(f"{where}: cornerSharpnesses has {corner_sharpness.size} values for "
                          f"{corners.size} cornerIndices")
     _check_sharpness(corner_sharpness, where, "cornerSharpnesses")
-    holes = _get(g.GetHoleIndicesAttr(), t, np.int64)
+    holes = _get(g.GetHoleIndicesAttr(), t, np.int64, where, "holeIndices")
     _check_indices(holes, counts.size, where, "holeIndices", "faces")
 
     try:
@@ -252,7 +383,7 @@ def _mesh_of(prim, time, world_space, where):
     method = prim.GetAttribute(CREASE_METHOD_ATTRIBUTE)
     if method and method.HasValue():
         try:
-            mesh.crease_method = str(method.Get(t))
+            mesh.crease_method = str(_value(method, t, where, CREASE_METHOD_ATTRIBUTE))
         except ValueError as exc:
             raise ValueError(f"{where}: {CREASE_METHOD_ATTRIBUTE}: {exc}") from None
     if uv is not None:
@@ -284,7 +415,7 @@ def meshes(path, time=None, world_space: bool = False):
     time: a time code (None: the default time); world_space: apply each prim's world transform."""
     stage = _open(path)
     for prim in _mesh_prims(stage):
-        where = f"{os.fspath(path)}:{prim.GetPath()}"
+        where = f"{os.fsdecode(path)}:{prim.GetPath()}"
         yield str(prim.GetPath()), _mesh_of(prim, time, world_space, where)
 
 
@@ -294,7 +425,7 @@ def read(path, prim: str | None = None, time=None, world_space: bool = False):
     world_space: apply the prim's local-to-world transform (a mirroring one reverses the faces).
     Bad data raises ValueError naming the file, the prim, the attribute and the element."""
     stage = _open(path)
-    name = os.fspath(path)
+    name = os.fsdecode(path)
     if prim is None:
         found = _mesh_prims(stage)
         if not found:
@@ -403,7 +534,7 @@ def write(stage_or_path, prim_path: str, mesh, normals=None):
     if not is_usd_path(stage_or_path):
         raise ValueError(f"stage_or_path: expected a Usd.Stage or a .usd/.usda/.usdc path, "
                          f"got {stage_or_path!r}")
-    name = os.fspath(stage_or_path)
+    name = os.fsdecode(stage_or_path)
     stage = _open(name) if os.path.exists(name) else _new_stage()
     define(stage, prim_path, mesh, normals)
     _save(stage, name)
@@ -417,9 +548,9 @@ def _new_stage():
 
 
 def _save(stage, name):
-    folder, base = os.path.split(os.path.abspath(name))
-    stem, ext = os.path.splitext(base)
-    tmp = os.path.join(folder, f".{stem}.{os.getpid()}.tmp{ext}")  # same extension: same format
+    from .files import temporary_beside
+    fd, tmp = temporary_beside(name, os.path.splitext(name)[1])  # same extension: same format
+    os.close(fd)
     try:
         if not stage.GetRootLayer().Export(tmp):
             raise OSError(f"{name}: USD could not write the file")
@@ -437,4 +568,4 @@ def write_file(path, mesh, prim_path: str = "/mesh", normals=None):
     stage = _new_stage()
     define(stage, prim_path, mesh, normals)
     stage.SetDefaultPrim(stage.GetPrimAtPath(prim_path))
-    _save(stage, os.fspath(path))
+    _save(stage, os.fsdecode(path))
