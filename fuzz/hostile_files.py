@@ -252,6 +252,9 @@ def files():
         # ASCII STL in capitals, after a byte-order mark, or with a NUL byte: all were "truncated
         # binary STL" of a billion triangles
         "stl_ascii_capitals.stl": (_stl_ascii().upper(), "same:clean_ascii.stl"),
+        # one face listing its 3 vertices 10,000 times (60 KB): tessellate(4) took 6.4 s and
+        # 2.1 GB (extractRegion took each listed corner's faces again)
+        "obj_face_repeating_its_vertices.obj": (_obj(verts=CUBE_V[:3], faces=[(0, 1, 2) * 10000]), "any"),
         "stl_ascii_utf8_bom.stl": (b"\xef\xbb\xbf" + _stl_ascii(), "same:clean_ascii.stl"),
         "stl_ascii_nul_byte.stl": (_stl_ascii().replace(b"endsolid", b"\0endsolid"), "error"),
         # ---- USD

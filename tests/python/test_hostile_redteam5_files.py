@@ -461,3 +461,39 @@ def test_a_file_that_gives_bytes_without_end_is_refused(tmp_path):
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert run.stdout.startswith(f"OSError cannot read '{link}': it gives more than the 0 bytes "
                                  "its size says"), (run.stdout, run.stderr[-300:])
+
+
+def test_a_face_listing_its_vertices_many_times_tessellates_in_bounded_memory(tmp_path):
+    # `f 1 2 3 1 2 3 ...`: one face of 30,000 corners on 3 vertices (60 KB). The evaluator took
+    # each listed corner's faces again when it gathered the face's one-ring: tessellate(4) took
+    # 6.4 s and 2.1 GB (k = 20,000: std::bad_alloc). In a child whose address space is what it
+    # holds after importing lisse plus 1 GB (as fuzz/hostile_battery.py).
+    path = tmp_path / "repeating.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf " + " ".join(["1 2 3"] * 10000) + "\n")
+    code = textwrap.dedent(f"""
+        import resource, re
+        import numpy as np, lisse
+        held = int(re.search(r"VmSize:\\s+(\\d+)", open("/proc/self/status").read()).group(1))
+        resource.setrlimit(resource.RLIMIT_AS, (held * 1024 + (1 << 30), resource.RLIM_INFINITY))
+        mesh, normals = lisse.SubdivisionSurface(lisse.read({str(path)!r})).tessellate(4)
+        p = np.asarray(mesh.points)
+        t = np.linspace(0, 2 * np.pi, 30000, endpoint=False)
+        ngon = lisse.Mesh(np.c_[np.cos(t), np.sin(t), 0 * t], [list(range(30000))])
+        print(len(p), bool(np.isfinite(p).all()), ngon.n_faces and
+              lisse.SubdivisionSurface(ngon).tessellate(4)[0].n_vertices)
+    """)
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr[-500:]
+    count, finite, ngon = run.stdout.split()
+    # as many points as the tessellation of a 30,000-gon of distinct vertices, less the 29,997
+    # corners that are the same 3 vertices; all finite
+    assert finite == "True" and int(count) == int(ngon) - 29997, run.stdout
+
+
+def test_a_face_listing_its_vertices_again_matches_opensubdiv():
+    # The same shape small enough for OpenSubdiv's Bfr (at most 368 corners): both backends'
+    # tessellations agree (so the one-ring gathered once per vertex is the whole one-ring).
+    m = lisse.Mesh(np.array([(0, 0, 0), (1, 0, 0), (0, 1, 0.5)], float), [[0, 1, 2] * 40])
+    s = lisse.SubdivisionSurface(m)
+    ours, theirs = s.tessellate(4)[0], s.tessellate(4, backend="opensubdiv")[0]
+    np.testing.assert_allclose(np.asarray(ours.points), np.asarray(theirs.points), atol=1e-12)

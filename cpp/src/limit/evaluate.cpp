@@ -246,16 +246,16 @@ Stage extractRegion(const Stage& S, const std::vector<int32_t>& seeds, const Opt
   const Level& L = S.L;
   std::vector<int32_t> faces(seeds);
   const size_t ns = seeds.size();
-  // each vertex's faces once (seeds sharing a vertex of many faces would repeat them)
+  // each vertex's faces once (seeds sharing a vertex of many faces would repeat them, and so
+  // would one face listing a vertex many times: `f 1 2 3 1 2 3 ...` of 30,000 corners pushed
+  // 3e8 faces here, 1.2 GB, from a 60 KB file)
   std::vector<int32_t> verts;
   for (int32_t f : seeds) {
     const int32_t b = L.faceBegin(f), n = L.faceLength(f);
     for (int32_t c = b; c < b + n; ++c) verts.push_back(L.cornerVert[c]);
   }
-  if (ns > 1) {
-    std::sort(verts.begin(), verts.end());
-    verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
-  }
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
   for (int32_t v : verts)
     for (int32_t i = S.vcOffsets[v]; i < S.vcOffsets[v + 1]; ++i)
       faces.push_back(L.faceOf(S.vcCorners[i]));
