@@ -324,3 +324,27 @@ def check_elements(n, name, bytes_per_element=64):
     from . import _lisse  # lisse.memory.check_memory's call (memory imports this module)
     _lisse.core.check_memory(min(int(n) * bytes_per_element, 2**63 - 1), what=name,
                              hint=f"; use a smaller {name.split(':')[0]}", limit=0)
+
+
+def temporary_beside(path, suffix: str = ".tmp"):
+    """-> (fd, name) of a new file in path's folder, `.lisse-XXXXXXXX<suffix>`, made as open()
+    would make it (0666 less the umask; mkstemp's is 0600). A unique name: two threads writing
+    one path do not share it, and it is short (`<name>.<pid>.tmp` went past NAME_MAX for a
+    long valid name). OSError naming path (not the temporary file) when it cannot be made."""
+    import os
+    import tempfile
+    folder = os.path.dirname(os.path.abspath(os.fsdecode(path)))
+    kind = special_kind(path)
+    if kind is not None:  # the rename would replace the device or FIFO itself
+        raise OSError(f"cannot write '{os.fsdecode(path)}': {kind}, not a regular file")
+    try:
+        if os.path.isdir(path):
+            raise IsADirectoryError(21, "Is a directory", path)
+        fd, tmp = tempfile.mkstemp(prefix=".lisse-", suffix=suffix, dir=folder)
+    except OSError as exc:
+        raise OSError(f"cannot open '{os.fsdecode(path)}' for writing: "
+                      f"{exc.strerror or exc}") from None
+    umask = os.umask(0)
+    os.umask(umask)
+    os.fchmod(fd, 0o666 & ~umask)
+    return fd, tmp

@@ -548,7 +548,7 @@ def _new_stage():
 
 
 def _save(stage, name):
-    from .files import temporary_beside
+    from ._validate import temporary_beside
     fd, tmp = temporary_beside(name, os.path.splitext(name)[1])  # same extension: same format
     os.close(fd)
     try:
