@@ -150,9 +150,11 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
       cellLattice(nodes[id], &I0, &J0, &s);
       double v[4] = {corners.at(I0, J0), corners.at(I0 + s, J0), corners.at(I0, J0 + s),
                      corners.at(I0 + s, J0 + s)};
-      int neg = 0;
-      for (double q : v) neg += q < 0;
-      nodes[id].sign = neg != 0 && neg != 4;
+      int neg = 0, undefined = 0;
+      for (double q : v) neg += q < 0, undefined += std::isnan(q);
+      // a NaN corner: the samples exclude nothing (the cell is refined like a sign change;
+      // at the finest level it emits nothing, "undefined = no surface")
+      nodes[id].sign = undefined || (neg != 0 && neg != 4);
       if (!nodes[id].sign) nodes[id].cls = neg == 4 ? kFull : kEmpty;  // by samples only
     }
   };
@@ -342,6 +344,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
                    corners.at(n.i, n.j + 1)};
     int neg = 0;
     for (int c = 0; c < 4; ++c) neg |= (v[c] < 0) << c;
+    if (detail::hasNaN(v)) continue;  // f undefined at a corner: no segment (and no centre sample)
     if (neg == 5 || neg == 10) {
       saddles.push_back(id);
       centrePts.push_back(0.5 * (corners.x(n.i) + corners.x(n.i + 1)));
@@ -358,6 +361,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
     const int64_t I = n.i, J = n.j;
     double v[4] = {corners.at(I, J), corners.at(I + 1, J), corners.at(I + 1, J + 1),
                    corners.at(I, J + 1)};
+    if (detail::hasNaN(v)) continue;
     uint64_t e[4] = {hkey(I, J), vkey(I + 1, J), hkey(I, J + 1), vkey(I, J)};
     // crossings in counter-clockwise order: leaving (neg -> pos) or entering
     uint64_t key[4];

@@ -187,6 +187,8 @@ CurveResult fourEightCurve(const Tape& tape, const double box[4], const CurveOpt
   const uint64_t V0 = keys.size();
   for (size_t j = 0; j < leaves.size(); ++j) {
     const int32_t* ids = &cornerId[3 * j];
+    const double v[3] = {fv[ids[0]], fv[ids[1]], fv[ids[2]]};
+    if (detail::hasNaN(v)) continue;  // f undefined at a corner: no segment
     uint64_t cross[2];
     bool leaving[2];
     int k = 0;

@@ -38,6 +38,11 @@ void locateCrossings(const Tape& tape, Locate locate, double tolerance, std::vec
       out[2 * q] = m0, out[2 * q + 1] = m1;
       const bool collapsed = (m0 == pa[2 * q] && m1 == pa[2 * q + 1]) ||
                              (m0 == pb[2 * q] && m1 == pb[2 * q + 1]);
+      if (std::isnan(fv[r])) {  // f undefined inside the bracket: keep it (its ends are
+        const double t = crossingFraction(fa[q], fb[q]);  // finite, of opposite signs)
+        for (int c = 0; c < 2; ++c) out[2 * q + c] = pa[2 * q + c] + t * (pb[2 * q + c] - pa[2 * q + c]);
+        continue;
+      }
       if (std::fabs(fv[r]) <= tolerance || collapsed) continue;
       if ((fv[r] < 0) == (fa[q] < 0)) pa[2 * q] = m0, pa[2 * q + 1] = m1, fa[q] = fv[r];
       else pb[2 * q] = m0, pb[2 * q + 1] = m1, fb[q] = fv[r];

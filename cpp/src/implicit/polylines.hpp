@@ -2,6 +2,7 @@
 // What the curve methods share once their cells are known: locating the sign changes on the
 // crossing edges and joining the directed segments into chains (private to the implicit layer).
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -22,9 +23,25 @@ inline double crossingFraction(double fa, double fb) {
   return std::isfinite(d) ? fa / d : (0.5 * fa) / (0.5 * fa - 0.5 * fb);
 }
 
-/// The zero of f on each of V edges pa -> pb (V by 2 each) with values fa, fb of opposite signs:
-/// the midpoint, the linear interpolation, or bisection until |f| <= tolerance or the bracket
-/// is one ulp (at most 80 halvings). Writes V by 2 points; counts the evaluations.
+/// The sign code of a corner value under "undefined = no surface" (enumerate.hpp): 1 if
+/// negative, 0 if >= 0, 2 if NaN. An edge crosses iff its ends' codes differ by exactly 1
+/// (code a ^ code b == 1): both defined, of opposite signs.
+inline uint8_t signCode(double v) { return v < 0 ? 1 : (v >= 0 ? 0 : 2); }
+/// Whether a cell's corner values hold a NaN: such a cell emits nothing (enumerate.hpp).
+template <size_t N>
+inline bool hasNaN(const double (&v)[N]) {
+  bool any = false;
+  for (double q : v) any |= std::isnan(q);
+  return any;
+}
+/// Whether a cell with these corner codes (OR-ed) emits nothing because f is undefined there.
+inline bool undefinedCorner(uint8_t orOfCodes) { return orOfCodes & 2; }
+
+/// The zero of f on each of V edges pa -> pb (V by 2 each) with values fa, fb of opposite signs
+/// (finite or infinite, never NaN): the midpoint, the linear interpolation, or bisection until
+/// |f| <= tolerance or the bracket is one ulp (at most 80 halvings); a NaN midpoint ends the
+/// bisection with the linear interpolation of the last bracket (whose ends are defined, of
+/// opposite signs). Writes V by 2 points; counts the evaluations.
 void locateCrossings(const Tape& tape, Locate locate, double tolerance, std::vector<double> pa,
                      std::vector<double> pb, std::vector<double> fa, std::vector<double> fb,
                      double* out, int64_t* pointEvals);

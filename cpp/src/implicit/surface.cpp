@@ -45,8 +45,8 @@ struct Grid {
 
 struct PlaneState {
   std::vector<double> f;     // P values
-  std::vector<uint8_t> s;    // P signs (f < 0)
-  std::vector<uint8_t> row;  // per row: 0 all >= 0, 1 all < 0, 2 mixed
+  std::vector<uint8_t> s;    // P sign codes (detail::signCode: 1 if f < 0, 2 if NaN)
+  std::vector<uint8_t> row;  // per row: 0 all >= 0, 1 all < 0, 2 mixed or with a NaN
   std::vector<int32_t> id;   // 2P: local slot index of crossing x- and y-edges
   std::vector<uint32_t> stamp;  // with known corners: the load that last wrote each value
   uint32_t loads = 0;
@@ -124,6 +124,21 @@ inline void setBits(uint64_t* row, int64_t a, int64_t b, bool on) {
   }
 }
 
+// Removes the points no triangle refers to, renumbering the others in their order.
+void dropUnusedVertices(SurfaceResult& res) {
+  const size_t V = res.points.size() / 3;
+  std::vector<int32_t> id(V, 0);
+  for (int32_t v : res.triangles) id[v] = 1;
+  int32_t n = 0;
+  for (size_t v = 0; v < V; ++v) {
+    if (!id[v]) continue;
+    for (int d = 0; d < 3; ++d) res.points[3 * n + d] = res.points[3 * v + d];
+    id[v] = n++;
+  }
+  res.points.resize(3 * static_cast<size_t>(n));
+  for (int32_t& v : res.triangles) v = id[v];
+}
+
 template <bool Sparse>
 SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>& xs,
                       const std::vector<double>& ys, const std::vector<double>& zs,
@@ -139,6 +154,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
   std::vector<std::vector<double>> slotPts(nz + 1), extras(nz);
   std::vector<std::vector<int32_t>> tris(nz);
   std::vector<int64_t> slotSize(nz + 1, 0), cellsMeshed(nz, 0), evals;
+  std::vector<uint8_t> undefinedCells(nz, 0);  // per layer: a cell skipped for a NaN corner
   const int64_t CH = std::max<int64_t>(2, std::min<int64_t>(8, (nz + 15) / 16));
   const int64_t nChunks = (nz + CH - 1) / CH;
   evals.assign(nChunks, 0);
@@ -271,7 +287,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           for (size_t t = 0; t < nk; ++t) {
             const int64_t r = keys[t];
             if (q.stamp[r] != load) throw std::logic_error("surface: a leaf corner was not evaluated");
-            q.s[r] = q.f[r] < 0;
+            q.s[r] = detail::signCode(q.f[r]);
           }
         } else {
           kvals.resize(nk);
@@ -279,7 +295,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           evals[c] += static_cast<int64_t>(nk);
           for (size_t t = 0; t < nk; ++t) {
             q.f[keys[t]] = kvals[t];
-            q.s[keys[t]] = kvals[t] < 0;
+            q.s[keys[t]] = detail::signCode(kvals[t]);
           }
         }
         // x-edges of row j: cells i of rows j - 1, j; then y-edges of row j: cells i - 1, i of
@@ -287,7 +303,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         for (int64_t j = 0; j <= ny; ++j)
           forBits(&cst.edgeRows[j * wpr], wpr, nx, [&](int64_t i) {
             const int64_t r = j * W + i;
-            if (sg[r] == sg[r + 1]) return;
+            if ((sg[r] ^ sg[r + 1]) != 1) return;  // (NaN ends: no vertex)
             q.id[r] = cnt++;
             push(r, r + 1, xs[i], ys[j], xs[i + 1], ys[j]);
           });
@@ -297,7 +313,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           dilateRow(cst.edgeRows.data(), Y, wpr);
           forBits(Y, wpr, W, [&](int64_t i) {
             const int64_t r = j * W + i;
-            if (sg[r] == sg[r + W]) return;
+            if ((sg[r] ^ sg[r + W]) != 1) return;
             q.id[P + r] = cnt++;
             push(r, r + W, xs[i], ys[j], xs[i], ys[j + 1]);
           });
@@ -310,7 +326,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       for (int64_t j = 0; j <= ny; ++j) {
         uint8_t any = 0, all = 1;
         for (int64_t i = 0; i < W; ++i) {
-          const uint8_t b = f[j * W + i] < 0;
+          const uint8_t b = detail::signCode(f[j * W + i]);
           sg[j * W + i] = b;
           any |= b;
           all &= b;
@@ -321,7 +337,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         if (q.row[j] != 2) continue;
         for (int64_t i = 0; i < nx; ++i) {
           const int64_t r = j * W + i;
-          if (sg[r] != sg[r + 1]) {
+          if ((sg[r] ^ sg[r + 1]) == 1) {
             q.id[r] = cnt++;
             push(r, r + 1, xs[i], ys[j], xs[i + 1], ys[j]);
           }
@@ -331,7 +347,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         if (q.row[j] != 2 && q.row[j] == q.row[j + 1]) continue;
         for (int64_t i = 0; i <= nx; ++i) {
           const int64_t r = j * W + i;
-          if (sg[r] != sg[r + W]) {
+          if ((sg[r] ^ sg[r + W]) == 1) {
             q.id[P + r] = cnt++;
             push(r, r + W, xs[i], ys[j], xs[i], ys[j + 1]);
           }
@@ -363,14 +379,14 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         planeRows(k, k);
         for (int64_t j = 0; j <= ny; ++j)
           forBits(&cst.cornerRows[j * wpr], wpr, W, [&](int64_t i) {
-            if (A.s[j * W + i] != B.s[j * W + i]) zedge(j * W + i);
+            if ((A.s[j * W + i] ^ B.s[j * W + i]) == 1) zedge(j * W + i);
           });
       } else {
         for (int64_t j = 0; j <= ny; ++j) {
           if (A.row[j] != 2 && A.row[j] == B.row[j]) continue;
           for (int64_t i = 0; i <= nx; ++i) {
             const int64_t r = j * W + i;
-            if (A.s[r] != B.s[r]) zedge(r);
+            if ((A.s[r] ^ B.s[r]) == 1) zedge(r);
           }
         }
       }
@@ -386,7 +402,14 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       const double *lo = A.f.data(), *hi = B.f.data();
       const uint8_t *s0 = A.s.data(), *s1 = B.s.data();
       int64_t meshed = 0;
+      // the cell's case; 0 (nothing) with a NaN corner, "undefined = no surface"
       auto caseOf = [&](int64_t r) {
+        const uint8_t any = s0[r] | s0[r + 1] | s0[r + W] | s0[r + W + 1] | s1[r] | s1[r + 1] |
+                            s1[r + W] | s1[r + W + 1];
+        if (detail::undefinedCorner(any)) {
+          undefinedCells[k] = 1;
+          return uint8_t(0);
+        }
         return static_cast<uint8_t>(s0[r] | (s0[r + 1] << 1) | (s0[r + W] << 2) |
                                     (s0[r + W + 1] << 3) | (s1[r] << 4) | (s1[r + 1] << 5) |
                                     (s1[r + W] << 6) | (s1[r + W + 1] << 7));
@@ -482,6 +505,10 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
   });
   for (int64_t k = 0; k < nz; ++k) res.cellsMeshed += cellsMeshed[k];
   for (int64_t e : evals) res.pointEvals += e;
+  // A crossing edge whose cells all have a NaN corner made a vertex no triangle uses: dropped
+  // (keeping the order), so that the output is the same whichever cells were visited.
+  if (std::find(undefinedCells.begin(), undefinedCells.end(), 1) != undefinedCells.end())
+    dropUnusedVertices(res);
   return res;
 }
 

@@ -3,6 +3,21 @@
 /// f(x, y, z) = 0 by marching cubes. Cells live on the lattice of the finest level (2^depth cells
 /// per axis for curves, `resolution` cells per axis for surfaces); every corner value is computed
 /// once and shared. Convention everywhere: inside <=> f < 0, outside <=> f >= 0.
+///
+/// Undefined = no surface. Where f is NaN (log or sqrt of a negative, 0/0, inf/inf, inf - inf,
+/// ...) there is neither inside nor outside: a cell (square, cube or 4-8 triangle: the cell
+/// each method meshes) with a NaN corner value emits nothing, and an edge with a NaN end carries
+/// no vertex. So no output point is NaN, and every output point lies on an edge of the lattice
+/// whose two ends are defined (finite or infinite) and of opposite signs: at the linear
+/// interpolation (crossingFraction), the midpoint, or the root bisection located inside that
+/// edge; a bisection sample that is NaN ends the bisection with the linear interpolation of the
+/// bracket reached (whose ends are defined, of opposite signs). Marching cubes drops the vertices
+/// of edges whose every cell has a NaN corner, so no point is left without a triangle. The
+/// interval pruning needs no special case: an enclosure encloses the defined values, so a box
+/// it excludes holds no defined corner of the other sign, only cells that would emit nothing.
+/// The curve methods that refine by corner samples (semi-adaptive, pruned, optimistic, hybrid)
+/// refine a cell with a NaN corner like one with a sign change (its class at the finest level:
+/// boundary, though it emits no segment).
 #include <cstdint>
 #include <string>
 #include <vector>
