@@ -26,7 +26,7 @@ inline double crossingFraction(double fa, double fb) {
 /// The sign code of a corner value under "undefined = no surface" (enumerate.hpp): 1 if
 /// negative, 0 if >= 0, 2 if NaN. An edge crosses iff its ends' codes differ by exactly 1
 /// (code a ^ code b == 1): both defined, of opposite signs.
-inline uint8_t signCode(double v) { return v < 0 ? 1 : (v >= 0 ? 0 : 2); }
+inline uint8_t signCode(double v) { return static_cast<uint8_t>((v < 0) | ((v != v) << 1)); }
 /// Whether a cell's corner values hold a NaN: such a cell emits nothing (enumerate.hpp).
 template <size_t N>
 inline bool hasNaN(const double (&v)[N]) {

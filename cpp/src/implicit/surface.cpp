@@ -46,7 +46,7 @@ struct Grid {
 struct PlaneState {
   std::vector<double> f;     // P values
   std::vector<uint8_t> s;    // P sign codes (detail::signCode: 1 if f < 0, 2 if NaN)
-  std::vector<uint8_t> row;  // per row: 0 all >= 0, 1 all < 0, 2 mixed or with a NaN
+  std::vector<uint8_t> row;  // per row: 0 all >= 0, 1 all < 0, 2 mixed, 3 with a NaN
   std::vector<int32_t> id;   // 2P: local slot index of crossing x- and y-edges
   std::vector<uint32_t> stamp;  // with known corners: the load that last wrote each value
   uint32_t loads = 0;
@@ -331,10 +331,10 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           any |= b;
           all &= b;
         }
-        q.row[j] = all ? 1 : (any ? 2 : 0);
+        q.row[j] = all ? 1 : (any & 2 ? 3 : (any ? 2 : 0));
       }
       for (int64_t j = 0; j <= ny; ++j) {
-        if (q.row[j] != 2) continue;
+        if (q.row[j] < 2) continue;
         for (int64_t i = 0; i < nx; ++i) {
           const int64_t r = j * W + i;
           if ((sg[r] ^ sg[r + 1]) == 1) {
@@ -344,7 +344,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         }
       }
       for (int64_t j = 0; j < ny; ++j) {
-        if (q.row[j] != 2 && q.row[j] == q.row[j + 1]) continue;
+        if (q.row[j] < 2 && q.row[j] == q.row[j + 1]) continue;
         for (int64_t i = 0; i <= nx; ++i) {
           const int64_t r = j * W + i;
           if ((sg[r] ^ sg[r + W]) == 1) {
@@ -383,7 +383,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           });
       } else {
         for (int64_t j = 0; j <= ny; ++j) {
-          if (A.row[j] != 2 && A.row[j] == B.row[j]) continue;
+          if (A.row[j] < 2 && A.row[j] == B.row[j]) continue;
           for (int64_t i = 0; i <= nx; ++i) {
             const int64_t r = j * W + i;
             if ((A.s[r] ^ B.s[r]) == 1) zedge(r);
@@ -402,17 +402,21 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       const double *lo = A.f.data(), *hi = B.f.data();
       const uint8_t *s0 = A.s.data(), *s1 = B.s.data();
       int64_t meshed = 0;
-      // the cell's case; 0 (nothing) with a NaN corner, "undefined = no surface"
+      // the cell's case, of corners known to be defined
       auto caseOf = [&](int64_t r) {
+        return static_cast<uint8_t>(s0[r] | (s0[r + 1] << 1) | (s0[r + W] << 2) |
+                                    (s0[r + W + 1] << 3) | (s1[r] << 4) | (s1[r + 1] << 5) |
+                                    (s1[r + W] << 6) | (s1[r + W + 1] << 7));
+      };
+      // the case, 0 (nothing) with a NaN corner: "undefined = no surface"
+      auto definedCaseOf = [&](int64_t r) {
         const uint8_t any = s0[r] | s0[r + 1] | s0[r + W] | s0[r + W + 1] | s1[r] | s1[r + 1] |
                             s1[r + W] | s1[r + W + 1];
         if (detail::undefinedCorner(any)) {
           undefinedCells[k] = 1;
           return uint8_t(0);
         }
-        return static_cast<uint8_t>(s0[r] | (s0[r + 1] << 1) | (s0[r + W] << 2) |
-                                    (s0[r + W + 1] << 3) | (s1[r] << 4) | (s1[r + 1] << 5) |
-                                    (s1[r + W] << 6) | (s1[r + W + 1] << 7));
+        return caseOf(r);
       };
       auto cell = [&](int64_t i, int64_t j, int cse) {
           if (cse == 0 || cse == 255) return;
@@ -458,13 +462,16 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       };
       if constexpr (Sparse) {
         for (int64_t j = 0; j < ny; ++j)
-          forBits(cellRow(k, j), wpr, nx, [&](int64_t i) { cell(i, j, caseOf(j * W + i)); });
+          forBits(cellRow(k, j), wpr, nx, [&](int64_t i) { cell(i, j, definedCaseOf(j * W + i)); });
       } else {
         for (int64_t j = 0; j < ny; ++j) {
           const uint8_t ra = A.row[j];
-          if (ra != 2 && ra == A.row[j + 1] && ra == B.row[j] && ra == B.row[j + 1]) continue;
+          if (ra < 2 && ra == A.row[j + 1] && ra == B.row[j] && ra == B.row[j + 1]) continue;
           const int64_t rj = j * W;
-          for (int64_t i = 0; i < nx; ++i) cs[i] = caseOf(rj + i);
+          if (std::max({ra, A.row[j + 1], B.row[j], B.row[j + 1]}) == 3)
+            for (int64_t i = 0; i < nx; ++i) cs[i] = definedCaseOf(rj + i);
+          else
+            for (int64_t i = 0; i < nx; ++i) cs[i] = caseOf(rj + i);
           for (int64_t i = 0; i < nx; ++i) cell(i, j, cs[i]);
         }
       }
