@@ -324,10 +324,15 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       evp->plane(zs[p], q.f.data(), scratch);
       evals[c] += P;
       for (int64_t j = 0; j <= ny; ++j) {
+        // (local row pointers and width: through the captures W was reloaded per value, since
+        // a byte store may alias anything)
+        const double* fr = f + j * W;
+        uint8_t* sr = sg + j * W;
+        const int64_t w = W;
         uint8_t any = 0, all = 1;
-        for (int64_t i = 0; i < W; ++i) {
-          const uint8_t b = detail::signCode(f[j * W + i]);
-          sg[j * W + i] = b;
+        for (int64_t i = 0; i < w; ++i) {
+          const uint8_t b = detail::signCode(fr[i]);
+          sr[i] = b;
           any |= b;
           all &= b;
         }
