@@ -11,7 +11,11 @@ empty with those enclosures; marching squares / cubes draw what remains.
 >>> len(r.polylines), r.closed[0]
 (1, True)
 
-Convention everywhere: inside <=> f < 0, outside <=> f >= 0.
+Convention everywhere: inside <=> f < 0, outside <=> f >= 0. Undefined = no surface: where f is
+NaN (log or sqrt of a negative, 0/0, inf/inf of overflow, ...) it is neither inside nor outside;
+a cell (square, cube or 4-8 triangle) with a NaN corner emits nothing, so no output point is NaN
+and every point lies on a lattice edge whose two ends are defined, of opposite signs
+(lisse/implicit/enumerate.hpp).
 """
 from __future__ import annotations
 
@@ -529,7 +533,9 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     crack-free by conforming bisection). locate: midpoint, linear or bisection (until
     |f| <= tolerance). oracle: the range oracle of the methods that consult one (interval,
     pruned, hybrid, optimistic, four-eight), one of ORACLES; method="affine" is interval with
-    oracle="affine". progress: True for a tqdm bar, or a callable(done, total) (see
+    oracle="affine". Where f is NaN: no curve (a cell with a NaN corner emits no segment; a
+    NaN bisection sample ends the bisection with the linear interpolation of the bracket
+    reached). progress: True for a tqdm bar, or a callable(done, total) (see
     lisse._progress); Ctrl-C stops the call with KeyboardInterrupt."""
     f = _as_function(f, "xy")
     if f.dims != 2:
@@ -642,7 +648,9 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     ORACLES; only "interval" guarantees the uniform mesh exactly (the others enclose exact
     values, not rounded ones). shorten: each octree box drops the min/max branches its
     enclosure proves inactive, for its whole sub-tree, and the leaf blocks' corners are
-    evaluated on their shortened tapes (same values, bit for bit).
+    evaluated on their shortened tapes (same values, bit for bit). Where f is NaN: no surface
+    (a cube with a NaN corner emits no triangle, and the points only such cubes would use are
+    dropped), the same for both methods, with or without shorten.
     return_stats=True -> (mesh, {point_evaluations, interval_evaluations, cells_meshed,
     root_tape_length, level_boxes, level_clauses_per_box (per octree level), leaf_points,
     leaf_clauses_per_point}). progress: True for a tqdm bar, or a callable(done, total) (see

@@ -289,3 +289,19 @@ def test_bisection_never_steps_into_nan():
     assert a == 0.28125 and b == 0.3125  # (the NaN sample was reached)
     assert len(np.unique(p, axis=0)) == 17  # one vertex per row of the lattice
     assert np.isfinite(p).all() and (p[:, 0] == x).all(), np.unique(p[:, 0])
+
+
+@pytest.mark.parametrize("oracle", implicit.ORACLES)
+@pytest.mark.parametrize("name,cut", [("log", 0.3), ("sqrt", 0.2)])
+def test_region_bounds_exclude_undefined_points(name, cut, oracle):
+    """NaN points are not in {f < 0}: a box proved negative but flagged undefined is not counted
+    inside. Closed form: the disc of radius sqrt(0.8) less its segment beyond the cut (x > 0.3,
+    resp. y < -0.2). Before: [2.484, 2.540] around the whole disc's 2.513, not 1.783."""
+    expr = CURVES[name][0]
+    r2 = 0.8
+    seg = r2 * np.arccos(cut / np.sqrt(r2)) - cut * np.sqrt(r2 - cut * cut)
+    area = np.pi * r2 - seg
+    lo, hi = implicit.region(implicit.Function(expr, "xy"), (-1, 1, -1, 1), depth=7,
+                             oracle=oracle).area_bounds
+    assert lo <= area <= hi, (lo, area, hi)
+    assert area - lo < 0.1  # (the lower bound is still tight: the defined inside is proved)

@@ -178,15 +178,41 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
       std::vector<uint8_t> choices;
       // (affine forms decide no min/max: the tape stays whole, as it always has for them)
       if (t.numChoices() && which != Oracle::Affine) choices.assign(n * t.size(), 0);
-      enclose(t, lo.data(), hi.data(), n, which, rlo.data(), rhi.data(),
-              choices.empty() ? nullptr : choices.data());
+      // Region: a box proved negative may still hold NaN points, which are not inside (the
+      // area bounds are of {f < 0}): flagged undefined, it stays undecided. The interval
+      // oracle flags its boxes as it goes; the others' negative boxes are flagged by one more
+      // interval pass. (Curves need no flags: such a box holds no defined corner of the other
+      // sign.)
+      std::vector<uint8_t> undefined(o.region ? n : 0, 0);
+      if (o.region && which == Oracle::Interval)
+        evalIntervals(t, lo.data(), hi.data(), n, rlo.data(), rhi.data(), undefined.data(),
+                      choices.empty() ? nullptr : choices.data());
+      else
+        enclose(t, lo.data(), hi.data(), n, which, rlo.data(), rhi.data(),
+                choices.empty() ? nullptr : choices.data());
       st.oracleEvals += static_cast<int64_t>(n);
       if (which == Oracle::Interval) st.intervalEvals += static_cast<int64_t>(n);
       if (which == Oracle::Affine) st.affineEvals += static_cast<int64_t>(n);
+      if (o.region && which != Oracle::Interval) {
+        std::vector<double> flo, fhi;
+        std::vector<size_t> full;
+        for (size_t q = 0; q < n; ++q)
+          if (rhi[q] < 0) {
+            full.push_back(q);
+            flo.insert(flo.end(), {lo[2 * q], lo[2 * q + 1]});
+            fhi.insert(fhi.end(), {hi[2 * q], hi[2 * q + 1]});
+          }
+        std::vector<double> elo(full.size()), ehi(full.size());
+        std::vector<uint8_t> flags(full.size(), 0);
+        if (!full.empty())
+          evalIntervals(t, flo.data(), fhi.data(), full.size(), elo.data(), ehi.data(), flags.data());
+        st.intervalEvals += static_cast<int64_t>(full.size());
+        for (size_t r = 0; r < full.size(); ++r) undefined[full[r]] = flags[r];
+      }
       for (size_t q = 0; q < n; ++q) {
         Node& nd = nodes[ids[g + q]];
         if (rlo[q] > 0) nd.cls = kEmpty;
-        else if (rhi[q] < 0) nd.cls = kFull;
+        else if (rhi[q] < 0 && !(o.region && (undefined[q] & kUndefined))) nd.cls = kFull;
         else {
           nd.cls = kUndecided;
           keep.push_back(ids[g + q]);
