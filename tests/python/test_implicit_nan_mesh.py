@@ -169,6 +169,31 @@ def faces(m):
     return np.asarray(m.face_vertices).reshape(-1, 3)
 
 
+def check_triangles_in_defined_cubes(p, T, fnum, axes):
+    """each triangle's three points lie on the edges of one cube whose 8 corners are all
+    defined (numpy): no triangle of a cube with a NaN corner"""
+    idx = on_lattice(p, axes)
+    lo, hi = idx.copy(), idx.copy()
+    for a, t in enumerate(axes):
+        free = idx[:, a] < 0
+        k = np.searchsorted(t, p[free, a])
+        lo[free, a], hi[free, a] = k - 1, k
+    grids = np.meshgrid(*axes, indexing="ij")
+    D = ~np.isnan(quiet(fnum, *grids))
+    n = [len(t) - 1 for t in axes]
+    cell = np.ones(n, bool)
+    for off in np.ndindex(2, 2, 2):
+        cell &= D[tuple(slice(o, o + m) for o, m in zip(off, n))]
+    cmax = np.minimum(lo[T].min(axis=1), np.array(n) - 1)  # cube c: hi - 1 <= c <= lo
+    cmin = np.maximum(hi[T].max(axis=1) - 1, 0)
+    assert (cmin <= cmax).all(), "a triangle spanning more than one cube"
+    ok = np.zeros(len(T), bool)
+    for off in np.ndindex(2, 2, 2):
+        c = np.minimum(cmin + np.array(off), cmax)
+        ok |= cell[c[:, 0], c[:, 1], c[:, 2]]
+    assert ok.all(), f"{(~ok).sum()} triangles in cubes with a NaN corner"
+
+
 SURFACE_RUNS = [("uniform", "interval", True)] + [
     ("interval", o, s) for o in implicit.ORACLES for s in (True, False)]
 
@@ -187,6 +212,7 @@ def test_surface_points_defined_and_on_crossing_edges(name):
         T = faces(m)
         # every point used by a triangle (none left over from an undefined cell)
         assert len(np.unique(T)) == len(p)
+        check_triangles_in_defined_cubes(p, T, fnum, axes)
         # the defined part is the closed-form surface's: same vertices, brute force
         same_point_sets(p, ref)
 
