@@ -917,7 +917,7 @@ def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
 def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int = 200) -> float:
     """A root of a one-variable f in [a, b] with f(a), f(b) of opposite signs, by bisection
     until the bracket is shorter than tolerance (or a zero is hit); ValueError when f is NaN
-    inside the bracket or max_iterations halvings do not get there."""
+    at an end or inside the bracket or max_iterations halvings do not get there."""
     if isinstance(f, str):
         f = Function(f, "x")
     g = (lambda t: float(f(np.array([[t]]))[0])) if isinstance(f, Function) else f
@@ -928,6 +928,9 @@ def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int 
         raise ValueError(f"a, b: expected a < b, got {a} >= {b}")
     max_iterations = count_argument(max_iterations, "max_iterations")
     fa, fb = g(a), g(b)
+    for name, x, v in (("a", a, fa), ("b", b, fb)):
+        if math.isnan(v):  # no sign: f(a) = NaN < 0 is False, so it bracketed as if >= 0
+            raise ValueError(f"{name}: f is NaN at {name} = {x!r} (undefined there)")
     if fa == 0:
         return a
     if fb == 0:

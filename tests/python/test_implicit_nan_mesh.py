@@ -331,3 +331,14 @@ def test_region_bounds_exclude_undefined_points(name, cut, oracle):
                              oracle=oracle).area_bounds
     assert lo <= area <= hi, (lo, area, hi)
     assert area - lo < 0.1  # (the lower bound is still tight: the defined inside is proved)
+
+
+def test_bisect_refuses_a_nan_end():
+    """bisect: f NaN at an end has no sign (it bracketed as if >= 0: x - 2 + 0*log(0.5 - x) on
+    [-1, 0.5] is NaN at 0.5 only and < 0 elsewhere, no root, and 0.5 was returned as one). A
+    defined bracket still works; the root of x - 0.1 is 0.1."""
+    with pytest.raises(ValueError, match="b: f is NaN"):
+        implicit.bisect("x - 2 + 0*log(0.5-x)", -1, 0.5)
+    with pytest.raises(ValueError, match="a: f is NaN"):
+        implicit.bisect("x - 2 + 0*log(x+0.3)", -1, 3)
+    assert abs(implicit.bisect("x - 0.1 + 0*log(0.3-x)", -1, 0.25) - 0.1) <= 1e-12
