@@ -872,11 +872,14 @@ def point_in_polygon(polygon, points):
 
 def classify(f, lo, hi=None, rounded=True):
     """Certified classification against the region f < 0: -1 inside, +1 outside, 0 undecided.
-    points (N, d), or boxes lo, hi (N, d) each."""
+    points (N, d), or boxes lo, hi (N, d) each. Where f may be NaN (flagged undefined) nothing
+    is inside ("undefined = no surface": NaN is not < 0), so such a box is never -1."""
     f = _as_function(f)
     hi = lo if hi is None else hi
-    l, h = f.interval(lo, hi, rounded=rounded)
-    return np.where(h < 0, -1, np.where(l > 0, 1, 0)).astype(np.int8)
+    # (the enclosure holds the defined values only: a NaN point of log(0.3 - x) enclosed in
+    # [-0.55, -0.55] was classified inside)
+    l, h, undefined = f.interval(lo, hi, rounded=rounded, flags=True)
+    return np.where((h < 0) & (undefined == 0), -1, np.where(l > 0, 1, 0)).astype(np.int8)
 
 
 def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):

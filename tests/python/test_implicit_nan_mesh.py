@@ -342,3 +342,17 @@ def test_bisect_refuses_a_nan_end():
     with pytest.raises(ValueError, match="a: f is NaN"):
         implicit.bisect("x - 2 + 0*log(x+0.3)", -1, 3)
     assert abs(implicit.bisect("x - 0.1 + 0*log(0.3-x)", -1, 0.25) - 0.1) <= 1e-12
+
+
+def test_classify_nan_is_not_inside():
+    """implicit.classify: a point or box where f may be NaN is not certified inside (NaN is not
+    < 0); brute force: numpy says f is NaN at (0.5, 0) and (0.9, 0.9), -0.8 at the origin."""
+    expr, fnum = CURVES["log"][0], CURVES["log"][1]
+    f = implicit.Function(expr, "xy")
+    p = np.array([[0.5, 0.0], [0.0, 0.0], [0.9, 0.9]])
+    v = quiet(fnum, p[:, 0], p[:, 1])
+    assert np.isnan(v[0]) and v[1] < 0 and np.isnan(v[2])
+    c = implicit.classify(f, p)
+    assert c[0] != -1 and c[1] == -1 and c[2] != -1
+    # a box reaching into the undefined part: not inside either
+    assert implicit.classify(f, np.array([[0.0, 0.0]]), np.array([[0.5, 0.1]]))[0] != -1
