@@ -46,7 +46,8 @@ struct Grid {
 struct PlaneState {
   std::vector<double> f;     // P values
   std::vector<uint8_t> s;    // P sign codes (detail::signCode: 1 if f < 0, 2 if NaN)
-  std::vector<uint8_t> row;  // per row: 0 all >= 0, 1 all < 0, 2 mixed, 3 with a NaN
+  std::vector<uint8_t> row;  // per row: bit 0 a value < 0, bit 1 a value >= 0, bit 2 a NaN
+                             // (a run of rows whose bits 0 | 1 OR to less than 3 crosses nothing)
   std::vector<int32_t> id;   // 2P: local slot index of crossing x- and y-edges
   std::vector<uint32_t> stamp;  // with known corners: the load that last wrote each value
   uint32_t loads = 0;
@@ -336,10 +337,16 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           any |= b;
           all &= b;
         }
-        q.row[j] = all ? 1 : (any & 2 ? 3 : (any ? 2 : 0));
+        if (any & 2) {  // with a NaN (rare): which signs the defined values have
+          uint8_t nonneg = 0;
+          for (int64_t i = 0; i < w; ++i) nonneg |= sr[i] == 0;
+          q.row[j] = static_cast<uint8_t>(4 | (any & 1) | (nonneg << 1));
+        } else {
+          q.row[j] = static_cast<uint8_t>(any | (all ? 0 : 2));
+        }
       }
       for (int64_t j = 0; j <= ny; ++j) {
-        if (q.row[j] < 2) continue;
+        if ((q.row[j] & 3) != 3) continue;
         for (int64_t i = 0; i < nx; ++i) {
           const int64_t r = j * W + i;
           if ((sg[r] ^ sg[r + 1]) == 1) {
@@ -349,7 +356,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         }
       }
       for (int64_t j = 0; j < ny; ++j) {
-        if (q.row[j] < 2 && q.row[j] == q.row[j + 1]) continue;
+        if (((q.row[j] | q.row[j + 1]) & 3) != 3) continue;
         for (int64_t i = 0; i <= nx; ++i) {
           const int64_t r = j * W + i;
           if ((sg[r] ^ sg[r + W]) == 1) {
@@ -388,7 +395,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           });
       } else {
         for (int64_t j = 0; j <= ny; ++j) {
-          if (A.row[j] < 2 && A.row[j] == B.row[j]) continue;
+          if (((A.row[j] | B.row[j]) & 3) != 3) continue;
           for (int64_t i = 0; i <= nx; ++i) {
             const int64_t r = j * W + i;
             if ((A.s[r] ^ B.s[r]) == 1) zedge(r);
@@ -470,10 +477,10 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           forBits(cellRow(k, j), wpr, nx, [&](int64_t i) { cell(i, j, definedCaseOf(j * W + i)); });
       } else {
         for (int64_t j = 0; j < ny; ++j) {
-          const uint8_t ra = A.row[j];
-          if (ra < 2 && ra == A.row[j + 1] && ra == B.row[j] && ra == B.row[j + 1]) continue;
+          const uint8_t rows = A.row[j] | A.row[j + 1] | B.row[j] | B.row[j + 1];
+          if ((rows & 3) != 3) continue;
           const int64_t rj = j * W;
-          if (std::max({ra, A.row[j + 1], B.row[j], B.row[j + 1]}) == 3)
+          if (rows & 4)
             for (int64_t i = 0; i < nx; ++i) cs[i] = definedCaseOf(rj + i);
           else
             for (int64_t i = 0; i < nx; ++i) cs[i] = caseOf(rj + i);

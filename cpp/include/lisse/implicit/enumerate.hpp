@@ -89,7 +89,9 @@ CurveResult enumerateCurve(const Tape& tape, const double box[4], const CurveOpt
 /// cells (their 27 corners cost less as points than 8 more boxes) and meshes only the cells of
 /// the surviving blocks. With the Interval oracle the mesh is the same as the uniform one (same
 /// vertices, triangles and order): an interval enclosure without 0 also excludes 0 from the
-/// rounded point values, so a pruned block holds no sign change the uniform grid would see. The
+/// rounded point values, so a pruned block holds no sign change the uniform grid would see (NaN
+/// included: the enclosure holds the defined values, and a cell with a NaN corner emits nothing
+/// on either; an entirely undefined box is not pruned, the enclosures not telling it). The
 /// other oracles enclose the exact values only: their mesh can differ from the uniform one where
 /// a grid value lies within rounding error of 0.
 /// Tape shortening (options.shorten, tapes with min/max): every box carries the tape of its
