@@ -143,7 +143,7 @@ void dropUnusedVertices(SurfaceResult& res) {
 template <bool Sparse>
 SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>& xs,
                       const std::vector<double>& ys, const std::vector<double>& zs,
-                      const LeafBlocks* leaves) {
+                      const LeafBlocks* leaves, bool mayBeNaN) {
   const mc::Table& T = mc::table();
   const bool known = Sparse && leaves->known;
   const int64_t nx = g.nx, ny = g.ny, nz = g.nz, W = nx + 1, P = g.P();
@@ -288,7 +288,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           for (size_t t = 0; t < nk; ++t) {
             const int64_t r = keys[t];
             if (q.stamp[r] != load) throw std::logic_error("surface: a leaf corner was not evaluated");
-            q.s[r] = detail::signCode(q.f[r]);
+            q.s[r] = mayBeNaN ? detail::signCode(q.f[r]) : q.f[r] < 0;
           }
         } else {
           kvals.resize(nk);
@@ -296,7 +296,7 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
           evals[c] += static_cast<int64_t>(nk);
           for (size_t t = 0; t < nk; ++t) {
             q.f[keys[t]] = kvals[t];
-            q.s[keys[t]] = detail::signCode(kvals[t]);
+            q.s[keys[t]] = mayBeNaN ? detail::signCode(kvals[t]) : kvals[t] < 0;
           }
         }
         // x-edges of row j: cells i of rows j - 1, j; then y-edges of row j: cells i - 1, i of
@@ -331,11 +331,20 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
         uint8_t* sr = sg + j * W;
         const int64_t w = W;
         uint8_t any = 0, all = 1;
-        for (int64_t i = 0; i < w; ++i) {
-          const uint8_t b = detail::signCode(fr[i]);
-          sr[i] = b;
-          any |= b;
-          all &= b;
+        if (mayBeNaN) {
+          for (int64_t i = 0; i < w; ++i) {
+            const uint8_t b = detail::signCode(fr[i]);
+            sr[i] = b;
+            any |= b;
+            all &= b;
+          }
+        } else {  // (the same codes: no value is NaN)
+          for (int64_t i = 0; i < w; ++i) {
+            const uint8_t b = fr[i] < 0;
+            sr[i] = b;
+            any |= b;
+            all &= b;
+          }
         }
         if (any & 2) {  // with a NaN (rare): which signs the defined values have
           uint8_t nonneg = 0;
@@ -474,7 +483,9 @@ SurfaceResult fusedMC(const Tape& tape, const Grid& g, const std::vector<double>
       };
       if constexpr (Sparse) {
         for (int64_t j = 0; j < ny; ++j)
-          forBits(cellRow(k, j), wpr, nx, [&](int64_t i) { cell(i, j, definedCaseOf(j * W + i)); });
+          forBits(cellRow(k, j), wpr, nx, [&](int64_t i) {
+            cell(i, j, mayBeNaN ? definedCaseOf(j * W + i) : caseOf(j * W + i));
+          });
       } else {
         for (int64_t j = 0; j < ny; ++j) {
           const uint8_t rows = A.row[j] | A.row[j + 1] | B.row[j] | B.row[j + 1];
@@ -557,8 +568,16 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   for (int64_t i = 0; i <= g.nx; ++i) xs[i] = g.x(i);
   for (int64_t j = 0; j <= g.ny; ++j) ys[j] = g.y(j);
   for (int64_t k = 0; k <= g.nz; ++k) zs[k] = g.z(k);
+  // Whether f may be NaN in the box at all (the interval flags are sound: a box holding a NaN
+  // point is flagged): if not, the corners take the plain signs, one comparison per value, and
+  // the cubes skip the NaN test.
+  const double lo[3] = {box[0], box[2], box[4]}, hi[3] = {box[1], box[3], box[5]};
+  double elo, ehi;
+  uint8_t flags = 0;
+  evalIntervals(tape, lo, hi, 1, &elo, &ehi, &flags);
+  const bool mayBeNaN = flags & kUndefined;
   if (!options.interval) {
-    SurfaceResult r = fusedMC<false>(tape, g, xs, ys, zs, nullptr);
+    SurfaceResult r = fusedMC<false>(tape, g, xs, ys, zs, nullptr, mayBeNaN);
     r.rootTape = static_cast<int64_t>(tape.size());
     return r;
   }
@@ -775,7 +794,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   leaves.byLayer = gather(blockLists, g.nz);
   leaves.span = leafCells;
   leaves.known = perBox;
-  SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &leaves);
+  SurfaceResult r = fusedMC<true>(tape, g, xs, ys, zs, &leaves, mayBeNaN);
   r.intervalEvals = out.intervalEvals;
   r.levelBoxes = std::move(out.levelBoxes);
   r.levelClauses = std::move(out.levelClauses);
