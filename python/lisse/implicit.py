@@ -11,7 +11,11 @@ empty with those enclosures; marching squares / cubes draw what remains.
 >>> len(r.polylines), r.closed[0]
 (1, True)
 
-Convention everywhere: inside <=> f < 0, outside <=> f >= 0.
+Convention everywhere: inside <=> f < 0, outside <=> f >= 0. Undefined = no surface: where f is
+NaN (log or sqrt of a negative, 0/0, inf/inf of overflow, ...) it is neither inside nor outside;
+a cell (square, cube or 4-8 triangle) with a NaN corner emits nothing, so no output point is NaN
+and every point lies on a lattice edge whose two ends are defined, of opposite signs
+(lisse/implicit/enumerate.hpp).
 """
 from __future__ import annotations
 
@@ -529,7 +533,9 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     crack-free by conforming bisection). locate: midpoint, linear or bisection (until
     |f| <= tolerance). oracle: the range oracle of the methods that consult one (interval,
     pruned, hybrid, optimistic, four-eight), one of ORACLES; method="affine" is interval with
-    oracle="affine". progress: True for a tqdm bar, or a callable(done, total) (see
+    oracle="affine". Where f is NaN: no curve (a cell with a NaN corner emits no segment; a
+    NaN bisection sample ends the bisection with the linear interpolation of the bracket
+    reached). progress: True for a tqdm bar, or a callable(done, total) (see
     lisse._progress); Ctrl-C stops the call with KeyboardInterrupt."""
     f = _as_function(f, "xy")
     if f.dims != 2:
@@ -642,7 +648,9 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     ORACLES; only "interval" guarantees the uniform mesh exactly (the others enclose exact
     values, not rounded ones). shorten: each octree box drops the min/max branches its
     enclosure proves inactive, for its whole sub-tree, and the leaf blocks' corners are
-    evaluated on their shortened tapes (same values, bit for bit).
+    evaluated on their shortened tapes (same values, bit for bit). Where f is NaN: no surface
+    (a cube with a NaN corner emits no triangle, and the points only such cubes would use are
+    dropped), the same for both methods, with or without shorten.
     return_stats=True -> (mesh, {point_evaluations, interval_evaluations, cells_meshed,
     root_tape_length, level_boxes, level_clauses_per_box (per octree level), leaf_points,
     leaf_clauses_per_point}). progress: True for a tqdm bar, or a callable(done, total) (see
@@ -864,11 +872,14 @@ def point_in_polygon(polygon, points):
 
 def classify(f, lo, hi=None, rounded=True):
     """Certified classification against the region f < 0: -1 inside, +1 outside, 0 undecided.
-    points (N, d), or boxes lo, hi (N, d) each."""
+    points (N, d), or boxes lo, hi (N, d) each. Where f may be NaN (flagged undefined) nothing
+    is inside ("undefined = no surface": NaN is not < 0), so such a box is never -1."""
     f = _as_function(f)
     hi = lo if hi is None else hi
-    l, h = f.interval(lo, hi, rounded=rounded)
-    return np.where(h < 0, -1, np.where(l > 0, 1, 0)).astype(np.int8)
+    # (the enclosure holds the defined values only: a NaN point of log(0.3 - x) enclosed in
+    # [-0.55, -0.55] was classified inside)
+    l, h, undefined = f.interval(lo, hi, rounded=rounded, flags=True)
+    return np.where((h < 0) & (undefined == 0), -1, np.where(l > 0, 1, 0)).astype(np.int8)
 
 
 def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
@@ -909,7 +920,7 @@ def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
 def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int = 200) -> float:
     """A root of a one-variable f in [a, b] with f(a), f(b) of opposite signs, by bisection
     until the bracket is shorter than tolerance (or a zero is hit); ValueError when f is NaN
-    inside the bracket or max_iterations halvings do not get there."""
+    at an end or inside the bracket or max_iterations halvings do not get there."""
     if isinstance(f, str):
         f = Function(f, "x")
     g = (lambda t: float(f(np.array([[t]]))[0])) if isinstance(f, Function) else f
@@ -920,6 +931,9 @@ def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int 
         raise ValueError(f"a, b: expected a < b, got {a} >= {b}")
     max_iterations = count_argument(max_iterations, "max_iterations")
     fa, fb = g(a), g(b)
+    for name, x, v in (("a", a, fa), ("b", b, fb)):
+        if math.isnan(v):  # no sign: f(a) = NaN < 0 is False, so it bracketed as if >= 0
+            raise ValueError(f"{name}: f is NaN at {name} = {x!r} (undefined there)")
     if fa == 0:
         return a
     if fb == 0:
