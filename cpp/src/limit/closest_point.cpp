@@ -164,6 +164,9 @@ constexpr int kCrossings = 2, kCrossingIterations = 8;
 // larger step budget there (descend), none farther under Loop, 4 of 300 (3.3e-8) for quads.
 constexpr int kScanOctaves = 10, kScanPerOctave = 2, kScanAngles = 3, kScanRuns = 6;
 constexpr int kScanRings = kScanOctaves * kScanPerOctave;  // rings of quad cells; then the fan
+// A query scans at most kScanSectors sectors, those of its nearest seed cells (see the scan's
+// use in searchSeeds): the scan's cost follows the queries, not the valence.
+constexpr size_t kScanSectors = 1024;
 constexpr int64_t kScanChunk = int64_t(1) << 18;
 constexpr int64_t kScanBytesPerSector = 24 << 10;
 
@@ -183,13 +186,29 @@ struct PoleScan {
   double maxEps = 0;
 };
 
+// Limit points at (faces, uv), kScanChunk a call (the evaluator's memory grows with a call's
+// points: 100 queries off an open fan of 20,000 quads peaked at 1.96 GB with the pole scan's 3e6
+// in two calls, 1.81 GB so; 1.39 GB without the scan).
 template <class EvaluateAt>
-PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<int32_t>& valence,
-                  const std::vector<int32_t>& faces, EvaluateAt&& evaluateAt) {
+std::vector<double> positionsInChunks(EvaluateAt&& evaluateAt, const int32_t* faces,
+                                      const double* uv, int64_t count) {
+  std::vector<double> out(3 * count);
+  for (int64_t at = 0; at < count; at += kScanChunk) {
+    const int64_t m = std::min<int64_t>(kScanChunk, count - at);
+    const Evaluation e = evaluateAt(faces + at, uv + 2 * at, m, 0);
+    std::copy(e.positions.begin(), e.positions.end(), out.begin() + 3 * at);
+  }
+  return out;
+}
+
+// A sector: a face and its corner at a crowded vertex (an n-gon's sub-face of that corner).
+using SectorKey = std::pair<int32_t, int32_t>;
+
+template <class EvaluateAt>
+PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<SectorKey>& keys,
+                  EvaluateAt&& evaluateAt) {
   PoleScan scan;
   const auto& sizes = cage.faceSizes();
-  const auto& offsets = cage.faceOffsets();
-  const auto& faceVerts = cage.faceVertices();
   static const dvec2 quad[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   static const dvec2 quadAxes[4] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
   std::vector<int32_t> gridFaces, cellFaces;
@@ -197,80 +216,63 @@ PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<int32_t>& valen
   const int nt = kScanAngles + 1, nr = kScanRings + 1;  // grid lines of theta, of rho
   // (about 21 KB a sector with the evaluations' own: 20,000 sectors of an open fan of quads
   // added 0.42 GB to the peak)
-  int64_t crowdedCorners = 0;
-  for (int32_t f : faces)
-    for (int32_t c = 0; c < (loop ? 3 : sizes[f]); ++c)
-      crowdedCorners += valence[faceVerts[offsets[f] + c]] > kMaxSearchedValence;
-  core::checkMemory(core::saturatingMul(crowdedCorners, kScanBytesPerSector),
-                    "closest points: the polar scan of " + std::to_string(crowdedCorners) +
+  const int64_t numSectors = static_cast<int64_t>(keys.size());
+  core::checkMemory(core::saturatingMul(numSectors, kScanBytesPerSector),
+                    "closest points: the polar scan of " + std::to_string(numSectors) +
                         " sectors at vertices of more than " +
                         std::to_string(kMaxSearchedValence) + " faces");
   auto ringS = [](double i) { return std::exp2(-i / kScanPerOctave); };  // rho / the far side's
-  for (int32_t f : faces) {
-    const int32_t* fv = &faceVerts[offsets[f]];
-    const int32_t size = sizes[f];
+  for (const SectorKey& key : keys) {
+    const int32_t f = key.first, c = key.second, size = sizes[f];
     const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(size))));
-    for (int32_t c = 0; c < (loop ? 3 : size); ++c) {
-      if (valence[fv[c]] <= kMaxSearchedValence) continue;
-      // the sector's domain, its pole and axes (as setPole's), its range of theta
-      dvec2 lo(0.0), hi(1.0), pole, axes;
-      double th0 = 0, th1 = M_PI / 2;
-      if (loop || size == 4) {
-        pole = quad[c], axes = quadAxes[c];
-        if (loop && c == 1) th1 = M_PI / 4;  // (u + v <= 1 about (1, 0) and (0, 1))
-        if (loop && c == 2) pole = quad[3], axes = quadAxes[3], th0 = M_PI / 4;
-      } else {
-        lo = dvec2(c % d, c / d), hi = lo + 0.5, pole = lo, axes = dvec2(1.0);
-      }
-      // the point at fraction s of the way from the pole to the domain's side, angle th
-      auto at = [&](double s, double th) {
-        const dvec2 dir = axes * dvec2(std::cos(th), std::sin(th));
-        double t = INFINITY;
-        for (int k = 0; k < 2; ++k) {
-          if (dir[k] > 1e-300) t = std::min(t, (hi[k] - pole[k]) / dir[k]);
-          if (dir[k] < -1e-300) t = std::min(t, (lo[k] - pole[k]) / dir[k]);
-        }
-        if (loop && dir.x + dir.y > 1e-300) t = std::min(t, (1 - pole.x - pole.y) / (dir.x + dir.y));
-        return glm::clamp(pole + s * t * dir, lo, hi);
-      };
-      auto angle = [&](double j) { return th0 + (th1 - th0) * j / kScanAngles; };
-      const int32_t sector = static_cast<int32_t>(scan.sectors.size());
-      scan.sectors.push_back({f, lo, hi});
-      const int32_t first = static_cast<int32_t>(scan.uv.size());
-      for (int i = 0; i < nr; ++i)
-        for (int j = 0; j < nt; ++j) scan.uv.push_back(at(ringS(i), angle(j)));
-      scan.uv.push_back(pole);
-      gridFaces.insert(gridFaces.end(), nr * nt + 1, f);
-      auto cell = [&](int ring, dvec2 centre, std::initializer_list<int32_t> corners) {
-        const int32_t id = static_cast<int32_t>(scan.cellRing.size());
-        scan.cellRing.push_back(ring), scan.cellSector.push_back(sector);
-        cellFaces.push_back(f), cellUv.push_back(centre.x), cellUv.push_back(centre.y);
-        const int32_t* k = corners.begin();
-        for (size_t t = 0; t + 2 < corners.size(); ++t)
-          scan.tri.insert(scan.tri.end(), {k[0], k[t + 1], k[t + 2]}), scan.triCell.push_back(id);
-      };
-      auto g = [&](int i, int j) { return first + i * nt + j; };
-      for (int i = 0; i < kScanRings; ++i)
-        for (int j = 0; j < kScanAngles; ++j)
-          cell(i, at(ringS(i + 0.5), angle(j + 0.5)), {g(i, j), g(i + 1, j), g(i + 1, j + 1), g(i, j + 1)});
-      for (int j = 0; j < kScanAngles; ++j)
-        cell(kScanRings, at(ringS(kScanRings + 1), angle(j + 0.5)),
-             {g(kScanRings, j), first + nr * nt, g(kScanRings, j + 1)});
+    // the sector's domain, its pole and axes (as setPole's), its range of theta
+    dvec2 lo(0.0), hi(1.0), pole, axes;
+    double th0 = 0, th1 = M_PI / 2;
+    if (loop || size == 4) {
+      pole = quad[c], axes = quadAxes[c];
+      if (loop && c == 1) th1 = M_PI / 4;  // (u + v <= 1 about (1, 0) and (0, 1))
+      if (loop && c == 2) pole = quad[3], axes = quadAxes[3], th0 = M_PI / 4;
+    } else {
+      lo = dvec2(c % d, c / d), hi = lo + 0.5, pole = lo, axes = dvec2(1.0);
     }
+    // the point at fraction s of the way from the pole to the domain's side, angle th
+    auto at = [&](double s, double th) {
+      const dvec2 dir = axes * dvec2(std::cos(th), std::sin(th));
+      double t = INFINITY;
+      for (int k = 0; k < 2; ++k) {
+        if (dir[k] > 1e-300) t = std::min(t, (hi[k] - pole[k]) / dir[k]);
+        if (dir[k] < -1e-300) t = std::min(t, (lo[k] - pole[k]) / dir[k]);
+      }
+      if (loop && dir.x + dir.y > 1e-300) t = std::min(t, (1 - pole.x - pole.y) / (dir.x + dir.y));
+      return glm::clamp(pole + s * t * dir, lo, hi);
+    };
+    auto angle = [&](double j) { return th0 + (th1 - th0) * j / kScanAngles; };
+    const int32_t sector = static_cast<int32_t>(scan.sectors.size());
+    scan.sectors.push_back({f, lo, hi});
+    const int32_t first = static_cast<int32_t>(scan.uv.size());
+    for (int i = 0; i < nr; ++i)
+      for (int j = 0; j < nt; ++j) scan.uv.push_back(at(ringS(i), angle(j)));
+    scan.uv.push_back(pole);
+    gridFaces.insert(gridFaces.end(), nr * nt + 1, f);
+    auto cell = [&](int ring, dvec2 centre, std::initializer_list<int32_t> corners) {
+      const int32_t id = static_cast<int32_t>(scan.cellRing.size());
+      scan.cellRing.push_back(ring), scan.cellSector.push_back(sector);
+      cellFaces.push_back(f), cellUv.push_back(centre.x), cellUv.push_back(centre.y);
+      const int32_t* k = corners.begin();
+      for (size_t t = 0; t + 2 < corners.size(); ++t)
+        scan.tri.insert(scan.tri.end(), {k[0], k[t + 1], k[t + 2]}), scan.triCell.push_back(id);
+    };
+    auto g = [&](int i, int j) { return first + i * nt + j; };
+    for (int i = 0; i < kScanRings; ++i)
+      for (int j = 0; j < kScanAngles; ++j)
+        cell(i, at(ringS(i + 0.5), angle(j + 0.5)), {g(i, j), g(i + 1, j), g(i + 1, j + 1), g(i, j + 1)});
+    for (int j = 0; j < kScanAngles; ++j)
+      cell(kScanRings, at(ringS(kScanRings + 1), angle(j + 0.5)),
+           {g(kScanRings, j), first + nr * nt, g(kScanRings, j + 1)});
   }
   if (scan.sectors.empty()) return scan;
-  // limit points, kScanChunk a call (the evaluator's memory grows with a call's points: 100
-  // queries off an open fan of 20,000 quads peaked at 1.96 GB with the 3e6 in two calls, 1.81 GB
-  // so; 1.39 GB without the scan)
   auto positions = [&](const std::vector<int32_t>& f, const std::vector<double>& uv) {
-    const int64_t count = static_cast<int64_t>(f.size());
-    std::vector<double> out(3 * count);
-    for (int64_t at = 0; at < count; at += kScanChunk) {
-      const int64_t m = std::min<int64_t>(kScanChunk, count - at);
-      const Evaluation e = evaluateAt(f.data() + at, uv.data() + 2 * at, m, 0);
-      std::copy(e.positions.begin(), e.positions.end(), out.begin() + 3 * at);
-    }
-    return out;
+    return positionsInChunks(evaluateAt, f.data(), uv.data(), static_cast<int64_t>(f.size()));
   };
   const int64_t np = static_cast<int64_t>(scan.uv.size());
   std::vector<double> gridUv(2 * np);
@@ -314,7 +316,9 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
     return base ? evaluate(*base, cage, options, faces, uv, count, derivatives)
                 : evaluateWith(backend, cage, options, faces, uv, count, derivatives);
   };
-  const Evaluation pe = evaluateAt(pat.faces.data(), pat.uv.data(), np, 0);
+  // (in chunks: one query beside an open fan of 30,000 Loop triangles peaked at 1.17 GB with
+  // the seeds' points in one call)
+  std::vector<double> pts = positionsInChunks(evaluateAt, pat.faces.data(), pat.uv.data(), np);
   const size_t npoly = pat.polySizes.size();
   std::vector<int64_t> polyStart(npoly + 1, 0), triStart(npoly + 1, 0);
   for (size_t p = 0; p < npoly; ++p) {
@@ -323,46 +327,53 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
   }
   const int64_t nt = triStart[npoly];
   std::vector<int32_t> tri(3 * nt), triPoly(nt);
-  std::vector<dvec2> triUv(3 * nt);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, npoly, 4096), [&](const auto& r) {
     for (size_t p = r.begin(); p < r.end(); ++p) {
       const int64_t c0 = polyStart[p];
       for (int64_t k = 0; k + 2 < pat.polySizes[p]; ++k) {
         const int64_t t = triStart[p] + k;
         const int64_t c[3] = {c0, c0 + k + 1, c0 + k + 2};
-        for (int j = 0; j < 3; ++j) {
-          tri[3 * t + j] = pat.polyVertices[c[j]];
-          triUv[3 * t + j] = {pat.polyUv[2 * c[j]], pat.polyUv[2 * c[j] + 1]};
-        }
+        for (int j = 0; j < 3; ++j) tri[3 * t + j] = pat.polyVertices[c[j]];
         triPoly[t] = static_cast<int32_t>(p);
       }
     }
   });
 
+  // the uv of triangle t's corner j (held by its polygon: a copy per triangle took 92 MB of
+  // an open fan of 30,000 Loop triangles' 1 GB)
+  auto triUv = [&](int64_t t, int j) {
+    const int32_t p = triPoly[t];
+    const int64_t c = polyStart[p] + (j == 0 ? 0 : t - triStart[p] + j);
+    return dvec2(pat.polyUv[2 * c], pat.polyUv[2 * c + 1]);
+  };
   // eps: how far the tessellation strays from the limit, measured at each polygon's centre
   // (the centroid of its corners' uv against the centroid of its corners' points), doubled.
   double eps = 0;
   {
-    std::vector<int32_t> cf(npoly);
-    std::vector<double> cuv(2 * npoly);
-    for (size_t p = 0; p < npoly; ++p) {
-      dvec2 s(0.0);
-      for (int64_t c = polyStart[p]; c < polyStart[p + 1]; ++c)
-        s += dvec2(pat.polyUv[2 * c], pat.polyUv[2 * c + 1]);
-      s /= static_cast<double>(pat.polySizes[p]);
-      cf[p] = pat.polyFaces[p], cuv[2 * p] = s.x, cuv[2 * p + 1] = s.y;
-    }
-    const Evaluation ce = evaluateAt(cf.data(), cuv.data(), static_cast<int64_t>(npoly), 0);
-    for (size_t p = 0; p < npoly; ++p) {
-      dvec3 m(0.0);
-      for (int64_t c = polyStart[p]; c < polyStart[p + 1]; ++c)
-        m += row3(pe.positions, pat.polyVertices[c]);
-      m /= static_cast<double>(pat.polySizes[p]);
-      eps = std::max(eps, glm::length(row3(ce.positions, p) - m));
+    // (the centres kScanChunk a call: see positionsInChunks)
+    std::vector<int32_t> cf;
+    std::vector<double> cuv;
+    for (size_t p0 = 0; p0 < npoly; p0 += kScanChunk) {
+      const size_t p1 = std::min<size_t>(npoly, p0 + kScanChunk);
+      cf.resize(p1 - p0), cuv.resize(2 * (p1 - p0));
+      for (size_t p = p0; p < p1; ++p) {
+        dvec2 s(0.0);
+        for (int64_t c = polyStart[p]; c < polyStart[p + 1]; ++c)
+          s += dvec2(pat.polyUv[2 * c], pat.polyUv[2 * c + 1]);
+        s /= static_cast<double>(pat.polySizes[p]);
+        cf[p - p0] = pat.polyFaces[p], cuv[2 * (p - p0)] = s.x, cuv[2 * (p - p0) + 1] = s.y;
+      }
+      const Evaluation ce = evaluateAt(cf.data(), cuv.data(), static_cast<int64_t>(p1 - p0), 0);
+      for (size_t p = p0; p < p1; ++p) {
+        dvec3 m(0.0);
+        for (int64_t c = polyStart[p]; c < polyStart[p + 1]; ++c)
+          m += row3(pts, pat.polyVertices[c]);
+        m /= static_cast<double>(pat.polySizes[p]);
+        eps = std::max(eps, glm::length(row3(ce.positions, p - p0) - m));
+      }
     }
     eps *= 2;
   }
-  std::vector<double> pts(pe.positions.begin(), pe.positions.end());
   detail::TriangleBvh bvh(pts.data(), tri.data(), static_cast<int32_t>(nt));
 
   // Candidates: the nearest cells within (distance + 2 eps), at most settings.candidates each.
@@ -455,9 +466,9 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
         Run run;
         run.query = static_cast<int32_t>(i);
         run.face = pat.polyFaces[p];
-        run.uv = (1 - wb - wc) * triUv[3 * t] + wb * triUv[3 * t + 1] + wc * triUv[3 * t + 2];
+        run.uv = (1 - wb - wc) * triUv(t, 0) + wb * triUv(t, 1) + wc * triUv(t, 2);
         // the domain: a quad's [0,1]^2, an n-gon sub-face's tile, Loop's triangle (box [0,1]^2)
-        const dvec2 centre = (triUv[3 * t] + triUv[3 * t + 1] + triUv[3 * t + 2]) / 3.0;
+        const dvec2 centre = (triUv(t, 0) + triUv(t, 1) + triUv(t, 2)) / 3.0;
         if (loop || sizes[run.face] == 4) {
           run.lo = dvec2(0.0), run.hi = dvec2(1.0);
         } else {
@@ -697,10 +708,54 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
   // The pole scan (kScanOctaves): more runs for each query, from the nearest cells of the grids
   // at crowded vertices that may hold a limit point nearer than its answer.
   if (std::any_of(valence.begin(), valence.end(), [](int32_t k) { return k > kMaxSearchedValence; })) {
-    std::vector<int32_t> faces(pat.polyFaces.begin(), pat.polyFaces.end());
-    std::sort(faces.begin(), faces.end());
-    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-    const PoleScan scan = poleScan(cage, loop, valence, faces, evaluateAt);
+    // The sectors each query scans: those whose seed cells come within its answer plus the
+    // seeds' deviation (eps), at most kScanSectors of them, nearest first (ties by sector); the
+    // grids of their union only (scanning every sector of the seed faces cost the valence
+    // whatever the queries: one query beside an open fan of 30,000 Loop triangles took 51 s
+    // and 1.9 GB, 10 queries at a 30,000-gon of 3 repeated vertices 4.1 s and 1.26 GB).
+    auto crowdedAt = [&](int32_t f, int32_t c) { return valence[faceVerts[offsets[f] + c]] > kMaxSearchedValence; };
+    std::vector<std::vector<SectorKey>> wanted(n);
+    tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 16), [&](const auto& r) {
+      core::pollInterrupt();
+      std::vector<std::pair<int32_t, double>> near;
+      std::vector<std::pair<double, SectorKey>> ranked;  // (seed distance, sector)
+      for (int64_t i = r.begin(); i < r.end(); ++i) {
+        const dvec3 q(points[3 * i], points[3 * i + 1], points[3 * i + 2]);
+        const double found = nearest[i] == SIZE_MAX ? INFINITY : reach[nearest[i]];
+        const double d0 = std::sqrt(bvh.nearestAndWithin(q, 0.0, INFINITY, near));
+        bvh.nearestAndWithin(q, std::max(0.0, found + eps - d0), INFINITY, near);
+        ranked.clear();
+        for (const auto& [t, d2] : near) {
+          const double dt = std::sqrt(d2);
+          if (dt - eps > found) continue;
+          const int32_t p = triPoly[t], f = pat.polyFaces[p];
+          if (loop || sizes[f] == 4) {
+            for (int32_t c = 0; c < (loop ? 3 : 4); ++c)
+              if (crowdedAt(f, c)) ranked.push_back({dt, {f, c}});
+          } else {
+            const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(sizes[f]))));
+            const dvec2 lo = glm::floor((triUv(t, 0) + triUv(t, 1) + triUv(t, 2)) / 3.0);
+            const int32_t c = static_cast<int32_t>(lo.x) + d * static_cast<int32_t>(lo.y);
+            if (c >= 0 && c < sizes[f] && crowdedAt(f, c)) ranked.push_back({dt, {f, c}});
+          }
+        }
+        // each sector at its nearest seed cell, then the nearest sectors
+        std::sort(ranked.begin(), ranked.end(), [](const auto& a, const auto& b) {
+          return a.second < b.second || (a.second == b.second && a.first < b.first);
+        });
+        ranked.erase(std::unique(ranked.begin(), ranked.end(),
+                                 [](const auto& a, const auto& b) { return a.second == b.second; }),
+                     ranked.end());
+        std::sort(ranked.begin(), ranked.end());
+        const size_t keep = std::min<size_t>(ranked.size(), kScanSectors);
+        for (size_t k = 0; k < keep; ++k) wanted[i].push_back(ranked[k].second);
+      }
+    });
+    std::vector<SectorKey> keys;
+    for (const auto& w : wanted) keys.insert(keys.end(), w.begin(), w.end());
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    const PoleScan scan = poleScan(cage, loop, keys, evaluateAt);
     std::vector<std::vector<Run>> more(scan.sectors.empty() ? 0 : n);
     if (!scan.sectors.empty()) {
       const detail::TriangleBvh grid(scan.points.data(), scan.tri.data(),
