@@ -235,8 +235,10 @@ class SubdivisionSurface:
 
         Exact (orthogonal to both tangents, no farther than a dense grid of limit points) beside
         vertices of up to 1,024 edges. Beyond (MAX_CERTIFIED_VALENCE) the limit ripples from
-        sector to sector and each ripple holds a local minimum of the distance: every sector
-        there is scanned too, but an answer in a face at such a vertex is the nearest found,
+        sector to sector and each ripple holds a local minimum of the distance: the sectors
+        there near each point are scanned too (those whose tessellated cells come within its
+        answer plus the tessellation's measured deviation, at most 1,024 a point, nearest
+        first), but an answer in a face at such a vertex is the nearest found,
         not certified (on fans of 6,000 faces, of 300 queries 0.01 off the limit near the
         centre, up to 4 end up to 3.3e-8 farther than the point they were offset from; without
         the scan up to 279, up to 1.4e-3, 9.6e-3 under Loop), and the call warns

@@ -68,3 +68,42 @@ def test_one_query_beside_an_open_fan_of_30000_triangles_in_bounded_memory():
     on, dist = out[0::2], out[1::2]
     assert np.all(on <= 1e-12), on
     assert np.all(dist <= 0.01 + 1e-12), dist - 0.01
+
+
+_OPEN_FAN = """
+import sys, warnings
+import numpy as np, lisse
+warnings.simplefilter("ignore")
+n = 2000  # open: n + 1 points on the circle
+t = np.linspace(0, 2 * np.pi, n + 1, endpoint=False)
+p = np.vstack([[0, 0, 0.2], np.c_[np.cos(t), np.sin(t), 0 * t]])
+s = lisse.SubdivisionSurface(lisse.Mesh(p, [[0, i, i + 1] for i in range(1, n + 1)]), "loop")
+rng = np.random.default_rng(11)
+ev = s.evaluate(rng.integers(0, n, 12), rng.random((12, 2)) * 0.05, 1)
+normal = np.cross(ev.du, ev.dv)
+normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+q = ev.positions + 0.01 * normal * rng.choice([-1, 1], (12, 1))
+"""
+
+
+def test_queries_one_a_call_beside_a_vertex_of_2000_faces_end_no_farther_than_their_offset(tmp_path):
+    # a query alone beside an open fan of 2,000 triangles scans at most its 1,024 nearest sectors
+    # (of 2,000): each of 12 queries 0.01 off a limit point near the vertex, one call each,
+    # ends no farther than 0.01, as all together do (their union of sectors is larger)
+    out = _run(_OPEN_FAN + """
+alone = [s.closest_point(q[i:i + 1])[3][0] for i in range(len(q))]
+print(*alone, *s.closest_point(q)[3])
+""")
+    alone, together = out[:12], out[12:]
+    assert np.all(alone <= 0.01 + 1e-12), alone - 0.01
+    assert np.all(together <= 0.01 + 1e-12), together - 0.01
+
+
+def test_the_crowded_scan_does_not_depend_on_the_thread_count(tmp_path):
+    from conftest import on_one_core_and_on_all
+    script = _OPEN_FAN + """
+f, uv, pos, dist = s.closest_point(q)
+np.save(sys.argv[1], np.c_[f, uv, pos, dist])
+"""
+    one, every = on_one_core_and_on_all(script, tmp_path)
+    np.testing.assert_array_equal(one, every)

@@ -148,9 +148,10 @@ dvec2 along(detail::Side side) {
 // for 300 queries without crossings, 20.8 s with 8 rounds of 20 steps, 5.6 s with these.
 constexpr int kCrossings = 2, kCrossingIterations = 8;
 
-// Beyond kMaxSearchedValence each sector at the vertex is scanned as well: a polar grid of limit
-// points in its domain about the vertex, kScanOctaves octaves of rho (kScanPerOctave rings of
-// cells each, from the domain's far side in) by kScanAngles cells of theta, then a fan of
+// Beyond kMaxSearchedValence the sectors at the vertex near a query (kScanSectors) are scanned
+// as well: a polar grid of limit points in each one's domain about the vertex, kScanOctaves
+// octaves of rho (kScanPerOctave rings of cells each, from the domain's far side in) by
+// kScanAngles cells of theta, then a fan of
 // cells to the pole. A query's cells are those nearer than its answer plus their ring's
 // deviation from the limit (measured at each cell's centre, doubled, as eps below; the largest
 // of the ring over all sectors); Newton runs from the nearest cell of each of the kScanRuns
@@ -170,8 +171,8 @@ constexpr size_t kScanSectors = 1024;
 constexpr int64_t kScanChunk = int64_t(1) << 18;
 constexpr int64_t kScanBytesPerSector = 24 << 10;
 
-// The polar grids of the sectors at crowded vertices (valence above kMaxSearchedValence) among
-// the corners of `faces`, their limit points and cells (as triangles).
+// The polar grids of sectors at crowded vertices (valence above kMaxSearchedValence), their
+// limit points and cells (as triangles).
 struct PoleScan {
   struct Sector {
     int32_t face;

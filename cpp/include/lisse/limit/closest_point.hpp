@@ -53,9 +53,13 @@ struct ClosestPoints {
 /// Beside a vertex of 64 to 1,024 edges a query takes 4 times the candidates (at most 64) and its
 /// runs up to 40 times the Newton steps (within twice the evaluations of the plain budget):
 /// there the answers are exact. Beyond 1,024 edges the limit ripples from sector to sector and
-/// each ripple holds a local minimum of the distance: every sector at such a vertex is also
-/// scanned (a polar grid of 148 limit points in its domain about the vertex, evaluated once
-/// per call), and each query runs Newton from the nearest grid cells of its 6 nearest
+/// each ripple holds a local minimum of the distance: the sectors at such a vertex near each
+/// query are also scanned (a polar grid of 148 limit points in the sector's domain about the
+/// vertex, evaluated once per call for the union of the queries' sectors): a query's sectors
+/// are those whose seed cells come within its answer plus the seeds' measured deviation, at
+/// most 1,024 of them, nearest first (so the scan costs the queries, not the valence: one
+/// query beside an open fan of 30,000 Loop triangles took 51 s and 1.9 GB when every sector
+/// was scanned). Each query runs Newton from the nearest grid cells of its 6 nearest
 /// sectors whose measured deviation leaves them nearer than its answer; runs there take up to
 /// 40 times the steps within 8 times the plain budget's evaluations. Those answers are the
 /// nearest found, not certified (the cells' deviation exceeds the gaps between the minima): on
