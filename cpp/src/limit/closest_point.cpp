@@ -10,6 +10,7 @@
 #include "lisse/core/progress.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -714,8 +715,11 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
     // grids of their union only (scanning every sector of the seed faces cost the valence
     // whatever the queries: one query beside an open fan of 30,000 Loop triangles took 51 s
     // and 1.9 GB, 10 queries at a 30,000-gon of 3 repeated vertices 4.1 s and 1.26 GB).
-    auto crowdedAt = [&](int32_t f, int32_t c) { return valence[faceVerts[offsets[f] + c]] > kMaxSearchedValence; };
-    std::vector<std::vector<SectorKey>> wanted(n);
+    auto crowdedAt = [&](int32_t f, int32_t c) {
+      return valence[faceVerts[offsets[f] + c]] > kMaxSearchedValence;
+    };
+    // (marked per face corner: a list per query took up to 8 KB a query)
+    std::vector<std::atomic<uint8_t>> wanted(faceVerts.size());
     tbb::parallel_for(tbb::blocked_range<int64_t>(0, n, 16), [&](const auto& r) {
       core::pollInterrupt();
       std::vector<std::pair<int32_t, double>> near;
@@ -749,13 +753,16 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
                      ranked.end());
         std::sort(ranked.begin(), ranked.end());
         const size_t keep = std::min<size_t>(ranked.size(), kScanSectors);
-        for (size_t k = 0; k < keep; ++k) wanted[i].push_back(ranked[k].second);
+        for (size_t k = 0; k < keep; ++k) {
+          const auto& [f, c] = ranked[k].second;
+          wanted[offsets[f] + c].store(1, std::memory_order_relaxed);
+        }
       }
     });
-    std::vector<SectorKey> keys;
-    for (const auto& w : wanted) keys.insert(keys.end(), w.begin(), w.end());
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    std::vector<SectorKey> keys;  // (in order of face and corner)
+    for (int32_t f = 0; f < static_cast<int32_t>(sizes.size()); ++f)
+      for (int32_t c = 0; c < sizes[f]; ++c)
+        if (wanted[offsets[f] + c].load(std::memory_order_relaxed)) keys.push_back({f, c});
     const PoleScan scan = poleScan(cage, loop, keys, evaluateAt);
     std::vector<std::vector<Run>> more(scan.sectors.empty() ? 0 : n);
     if (!scan.sectors.empty()) {
