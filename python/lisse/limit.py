@@ -149,7 +149,8 @@ class SubdivisionSurface:
         faces (N,) ints, uv (N,2); derivatives 0, 1 (du, dv) or 2 (also duu, duv, dvv).
         (u,v) outside a face's domain, a face out of range or a hole raise ValueError.
         approx_level: Bfr's approximation levels (backend='opensubdiv' only)."""
-        if derivatives not in (0, 1, 2) or isinstance(derivatives, bool):
+        if isinstance(derivatives, bool) or not isinstance(derivatives, (int, np.integer)) \
+                or derivatives not in (0, 1, 2):
             raise ValueError(f"derivatives: expected 0, 1 or 2, got {shown(derivatives)}")
         if isinstance(approx_level, bool) or not isinstance(approx_level, (int, np.integer)) \
                 or not 1 <= approx_level <= 10:

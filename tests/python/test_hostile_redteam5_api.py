@@ -258,3 +258,12 @@ def test_a_bezier_derivative_beyond_doubles_is_an_overflow_error():
         seg.derivative([0.5])
     np.testing.assert_allclose(curves.Bezier([[-1e307, 0.0], [1e307, 0.0]]).derivative([0.5]),
                                [[2e307, 0.0]], rtol=1e-15)
+
+
+@pytest.mark.parametrize("value", [np.array([1, 2]), np.array(1), 1.0, "1", None, True])
+def test_evaluate_derivatives_takes_an_integer_0_1_or_2(value):
+    # an array raised numpy's "truth value of an array ... is ambiguous"; 1.0 passed as 1
+    surf = lisse.SubdivisionSurface(lisse.shapes.cube())
+    with pytest.raises(ValueError, match=r"^derivatives: expected 0, 1 or 2, got "):
+        surf.evaluate([0], [[0.5, 0.5]], value)
+    assert surf.evaluate([0], [[0.5, 0.5]], np.int64(1)).du.shape == (1, 3)
