@@ -220,7 +220,7 @@ def _restoring_limit(n):
     try:
         lisse.set_memory_limit(n)
     finally:
-        lisse.set_memory_limit(None)
+        lisse.set_memory_limit(RSS_LIMIT_MB << 20)  # the worker's limit
 
 
 ACCEPTED = ("TypeError", "ValueError", "IndexError", "OverflowError", "OSError",
@@ -249,11 +249,20 @@ def plan(filter_text, value_filter=""):
 
 
 def worker():
+    import re
     import resource
     import warnings
+    import lisse
     warnings.simplefilter("ignore")
     table = cases()
     values = hostile_values()
+    # lisse's limit at the sweep's RSS bound: a legitimate request above it is refused in lisse's
+    # words (MemoryLimitError); and an address space of what the worker holds plus 2 GB, so that an
+    # unguarded copy of a huge zero-stride view fails (numpy's MemoryError, a finding) instead of
+    # taking 8 GB of the shared machine
+    lisse.set_memory_limit(RSS_LIMIT_MB << 20)
+    held = int(re.search(r"VmSize:\s+(\d+)", open("/proc/self/status").read()).group(1))
+    resource.setrlimit(resource.RLIMIT_AS, (held * 1024 + (2 << 30), resource.RLIM_INFINITY))
     for line in sys.stdin:
         name, slot, vname = json.loads(line)
         fn, args, kwargs = table[name]
@@ -282,6 +291,8 @@ def judge(case, kind, msg):
         return "accepted" if slot is not None and vname in SUSPICIOUS_ACCEPT else None
     if kind not in ACCEPTED:
         return "foreign-exception"
+    if kind == "MemoryError":  # numpy's "Unable to allocate", or std::bad_alloc: an unguarded copy
+        return "unguarded-allocation"
     if any(w in msg for w in NUMPY_WORDING):
         return "numpy-wording"
     return None

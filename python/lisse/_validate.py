@@ -63,16 +63,32 @@ def real_array(value, name, dtype=np.float64, convert=True):
         _refuse_kind(a, name)
     if not convert:
         return a
-    return a.astype(dtype, order="C", copy=False)  # keeps a 0-d array 0-d
+    return converted(a, name, dtype)
 
 
-def real_vector(value, name, sizes=None):
-    """A 1-D float64 array (a point, a center, a knot vector); `sizes`: the lengths accepted."""
+def converted(a, name, dtype=np.float64):
+    """a (a real array whose shape the caller has checked) as a C-contiguous `dtype` array (a
+    0-d array stays 0-d). A copy, when one is made, is refused by the memory limit before it is
+    made (MemoryLimitError naming `name`): a huge zero-stride view (np.broadcast_to) holds a few
+    bytes, its copy as many as its shape says, and the checks that read every value (finiteness,
+    sorted knots) then run on that copy."""
+    dtype = np.dtype(dtype)
+    if a.dtype != dtype or not a.flags.c_contiguous:
+        # the copy and one bool per value (np.isfinite's answer) beside it
+        check_elements(a.size, f"{name}: a copy of {a.size} numbers", dtype.itemsize + 1)
+    return a.astype(dtype, order="C", copy=False)
+
+
+def real_vector(value, name, sizes=None, max_size=None):
+    """A 1-D float64 array (a point, a center, a knot vector); `sizes`: the lengths accepted,
+    `max_size`: the longest (both checked on the shape, before any copy)."""
     a = real_array(value, name, convert=False)  # the shape before any copy
     if a.ndim != 1 or (sizes is not None and a.shape[0] not in sizes):
         want = "a 1-D array" if sizes is None else " or ".join(map(str, sizes)) + " numbers"
         raise ValueError(f"{name}: expected {want}, got shape {a.shape}")
-    return np.ascontiguousarray(a, dtype=np.float64)
+    if max_size is not None and a.shape[0] > max_size:
+        raise ValueError(f"{name}: expected at most {max_size} numbers, got {a.shape[0]}")
+    return converted(a, name)
 
 
 def real_number(value, name):
@@ -90,6 +106,9 @@ def _int_array(value, name):
     a = as_array(value, name)
     if a.size == 0 and a.dtype.kind in "iufO":  # [] is float64, [[]] too: no indices at all
         return np.zeros(a.shape, dtype=np.int32)
+    if a.dtype.kind in "iuf" and (a.dtype != np.int32 or not a.flags.c_contiguous):
+        # the int32 copy, and the float checks' bool and rounded arrays, before any is made
+        check_elements(a.size, f"{name}: a copy of {a.size} indices", 4 + (9 if a.dtype.kind == "f" else 0))
     if a.dtype.kind == "f":
         if not np.all(np.isfinite(a)) or np.any(a != np.round(a)):
             raise ValueError(f"{name}: expected integer indices, got non-integral values")
@@ -109,7 +128,7 @@ def points_array(points, expected=None):
         raise ValueError(f"points: expected shape (V, 3), got {p.shape}")
     if expected is not None and p.shape[0] != expected:
         raise ValueError(f"points: expected {expected} vertices, got {p.shape[0]}")
-    p = np.ascontiguousarray(p, dtype=np.float64)
+    p = converted(p, "points")
     bad = ~np.isfinite(p)
     if bad.any():
         v = int(np.argmax(bad.any(axis=1)))
@@ -206,7 +225,7 @@ def _values_for(values, count, name):
     if v.ndim and v.size != count:  # (before a copy: a huge broadcast view was copied first)
         raise ValueError(f"{name}: expected {count} values, got {v.size}")
     v = v.reshape(-1) if v.ndim else np.full(count, float(v))
-    return np.ascontiguousarray(v, dtype=np.float64)
+    return converted(v, name)
 
 
 def edge_values(edges, values):
@@ -225,12 +244,12 @@ def index_values(indices, values, name):
 
 
 def uv_arrays(values, indices):
-    v = real_array(values, "uv")
+    v = real_array(values, "uv", convert=False)  # the shape before any copy
     if v.ndim != 2:
         raise ValueError(f"uv: expected shape (T, d), got {v.shape}")
     if indices is None:
         raise ValueError("uv indices: missing (one index per face corner)")
-    return v, _int_array(indices, "uv indices").reshape(-1)
+    return converted(v, "uv"), _int_array(indices, "uv indices").reshape(-1)
 
 
 def option_word(value, name, accepted):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
-from ._validate import _int_array, mesh_argument, real_array, real_number
+from ._validate import _int_array, converted, mesh_argument, real_array, real_number
 
 
 def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.mesh.Mesh":
@@ -17,17 +17,18 @@ def from_soup(corners, face_sizes=None, tolerance: float = 0.0) -> "_lisse.mesh.
     >>> lisse.from_soup(tri).n_vertices
     4
     """
-    c = real_array(corners, "corners")
+    c = real_array(corners, "corners", convert=False)  # the shape before any copy
     if c.ndim == 3 and c.shape[2] == 3:
         if face_sizes is not None:
             raise ValueError("face_sizes: not needed for an (F, k, 3) soup")
         face_sizes = np.full(c.shape[0], c.shape[1], dtype=np.int32)
-        c = c.reshape(-1, 3)
+        c = converted(c, "corners").reshape(-1, 3)
     elif c.ndim != 2 or c.shape[1] != 3 or face_sizes is None:
         raise ValueError(f"corners: expected (F, k, 3), or (C, 3) with face_sizes; got {c.shape}")
     sizes = _int_array(face_sizes, "face_sizes").reshape(-1)  # checked at full width
     if int(sizes.sum()) != c.shape[0]:
         raise ValueError(f"face_sizes: sum {int(sizes.sum())} != {c.shape[0]} corners")
+    c = converted(c, "corners")
     tolerance = real_number(tolerance, "tolerance")
     if not np.isfinite(tolerance) or tolerance < 0:
         raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance}")

@@ -26,7 +26,8 @@ from collections import namedtuple
 import numpy as np
 
 from . import _lisse
-from ._validate import check_elements, count_argument, real_array, real_number, real_vector, shown
+from ._validate import (check_elements, converted, count_argument, real_array, real_number,
+                        real_vector, shown)
 
 _k = _lisse.curves
 _INT32_MAX = 2**31 - 1  # the kernels take int
@@ -74,16 +75,28 @@ def _count(value, name, lo=0, hi=_INT32_MAX):
 
 # ----------------------------------------------------------------------------- validation helpers
 
-def _points(a, name="control_points", ndim=2, min_rows=1):
-    p = real_array(a, name, convert=False)  # (converted once its shape is right, as _params)
+def _point_view(a, name="control_points", ndim=2, min_rows=1):
+    """The points' shape checked on the argument as given, before any copy (a huge zero-stride
+    view of the wrong shape, or of a shape that disagrees with another argument, is refused
+    without the copy its shape implies)."""
+    p = real_array(a, name, convert=False)
     if ndim == 2 and p.ndim == 1:
         p = p[:, None]
     if p.ndim != ndim:
         shape = "(n, d)" if ndim == 2 else "(nu, nv, d)"
         raise ValueError(f"{name}: expected a {shape} array, got shape {p.shape}")
-    p = p.astype(np.float64, copy=False)
     if p.shape[0] < min_rows or p.size == 0:
         raise ValueError(f"{name}: expected at least {min_rows} point(s), got shape {p.shape}")
+    return p
+
+
+def _points(a, name="control_points", ndim=2, min_rows=1, check=None):
+    """Finite float64 points (n, d) (or (nu, nv, d)); check(view): a structural check of the
+    shape (a degree cap) before the copy."""
+    p = _point_view(a, name, ndim, min_rows)
+    if check is not None:
+        check(p)
+    p = converted(p, name)
     if not np.all(np.isfinite(p)):
         raise ValueError(f"{name}: values must be finite")
     return np.ascontiguousarray(p)
@@ -91,33 +104,44 @@ def _points(a, name="control_points", ndim=2, min_rows=1):
 
 def _same_shape_points(*named):
     """Points given one by one (name, value): 1-D real arrays of one length."""
-    out = [real_vector(v, n) for n, v in named]
+    out = [real_array(v, n, convert=False) for n, v in named]  # the shapes before any copy
+    for (n, _), a in zip(named, out):
+        if a.ndim != 1:
+            raise ValueError(f"{n}: expected a 1-D array, got shape {a.shape}")
     for (n, _), a in zip(named[1:], out[1:]):
         if a.shape != out[0].shape:
             raise ValueError(f"{n}: expected {out[0].shape[0]} coordinates like {named[0][0]}, "
                              f"got {a.shape[0]}")
-    return out
+    return [converted(a, n) for (n, _), a in zip(named, out)]
 
 
 def _weights(w, shape, name="weights"):
     if w is None:
         return None
-    w = real_array(w, name)
+    w = real_array(w, name, convert=False)  # the shape before any copy
     if w.shape != tuple(shape):
         raise ValueError(f"{name}: expected shape {tuple(shape)}, got {w.shape}")
+    w = converted(w, name)
     if not np.all(np.isfinite(w)) or np.any(w <= 0):
         i = int(np.argmax(~(np.isfinite(w) & (w > 0))))
         raise ValueError(f"{name}: weights must be finite and > 0 (weights.flat[{i}] = {w.flat[i]})")
     return np.ascontiguousarray(w)
 
 
+def _param_view(t, name):
+    """t as given, a scalar or 1-D (checked before any copy: a huge broadcast view of the wrong
+    shape was copied, 2.4 GB, before it was refused)."""
+    a = real_array(t, name, convert=False)
+    if a.ndim > 1:
+        raise ValueError(f"{name}: expected a scalar or a 1-D array, got shape {a.shape}")
+    return a
+
+
 def _params(t, name="t", finite=False):
     """-> (contiguous 1-D float64, was_scalar). finite: NaN and infinities refused (for the
     functions with no domain to check t against, which answered NaN for a NaN t)."""
-    a = real_array(t, name, convert=False)  # the shape first: a huge broadcast view of the
-    if a.ndim > 1:                          # wrong shape was copied (2.4 GB) before refusal
-        raise ValueError(f"{name}: expected a scalar or a 1-D array, got shape {a.shape}")
-    flat = np.ascontiguousarray(a.reshape(-1), dtype=np.float64)
+    a = _param_view(t, name)
+    flat = converted(a.reshape(-1), name)  # (a 0-d or 1-D view: reshape makes no copy)
     if finite and not np.isfinite(flat).all():
         i = int(np.argmax(~np.isfinite(flat)))
         raise ValueError(f"{name}[{i}] = {flat[i]} is not finite")
@@ -193,8 +217,8 @@ def _basis_degree(a, what):
 def power_to_bernstein(coeffs):
     """Power coefficients a_0..a_n ((n+1,) or (n+1, d)) -> Bernstein coefficients on [0, 1]:
     b_j = sum_{i<=j} C(j,i)/C(n,i) a_i; n <= 1000."""
-    a = _points(coeffs, "coeffs")
-    n = _basis_degree(a, "power_to_bernstein")
+    a = _points(coeffs, "coeffs", check=lambda v: _basis_degree(v, "power_to_bernstein"))
+    n = len(a) - 1
     # C(j,i)/C(n,i) = prod_{k<i} (j-k)/(n-k): running products along i, each factor <= 1 (no
     # overflow); the factor k = j is 0, so the entries i > j are 0
     j = np.arange(n + 1, dtype=float)[:, None]
@@ -208,8 +232,8 @@ def bernstein_to_power(coeffs):
     a_i = C(n,i) sum_{j<=i} (-1)^(i-j) C(i,j) b_j. Ill-conditioned as the degree grows (the
     terms reach about 3^n / n and cancel); ValueError where they overflow double precision
     (from about degree 640)."""
-    b = _points(coeffs, "coeffs")
-    n = _basis_degree(b, "bernstein_to_power")
+    b = _points(coeffs, "coeffs", check=lambda v: _basis_degree(v, "bernstein_to_power"))
+    n = len(b) - 1
     B = _binomials(n)
     i = np.arange(n + 1)
     with np.errstate(over="ignore", invalid="ignore"):
@@ -501,9 +525,10 @@ def conic(p0, p1, p2, w):
 def circular_arc(center, radius, start_angle, end_angle):
     """An exact circular arc in the plane (angles in radians, end > start, sweep <= 2 pi) as a
     quadratic NURBS (one rational piece per quarter turn or less)."""
-    c = real_array(center, "center").reshape(-1)
-    if c.shape != (2,):
+    c = real_array(center, "center", convert=False)  # the size before any copy
+    if c.size != 2:
         raise ValueError("center: circular_arc takes a 2-D center")
+    c = converted(c, "center").reshape(-1)
     radius, start_angle, end_angle = (real_number(v, n) for v, n in (
         (radius, "radius"), (start_angle, "start_angle"), (end_angle, "end_angle")))
     if not radius > 0:
@@ -538,9 +563,10 @@ def nurbs_circle(center=(0.0, 0.0), radius=1.0, normal=None):
     >>> float(np.abs(np.linalg.norm(c.evaluate(np.linspace(0, 1, 1001)), axis=1) - 1).max()) < 1e-15
     True
     """
-    c = real_array(center, "center").reshape(-1)
-    if c.shape not in ((2,), (3,)):
-        raise ValueError(f"center: expected 2 or 3 coordinates, got {c.shape}")
+    c = real_array(center, "center", convert=False)  # the size before any copy
+    if c.size not in (2, 3):
+        raise ValueError(f"center: expected 2 or 3 coordinates, got {c.shape if c.ndim == 1 else (c.size,)}")
+    c = converted(c, "center").reshape(-1)
     radius = real_number(radius, "radius")
     if not (np.isfinite(radius) and radius > 0):
         raise ValueError(f"radius must be finite and > 0, got {radius}")
@@ -551,8 +577,8 @@ def nurbs_circle(center=(0.0, 0.0), radius=1.0, normal=None):
     knots = np.array([0, 0, 0, .25, .25, .5, .5, .75, .75, 1, 1, 1])
     if c.shape == (2,):
         return BSpline(c + radius * unit, knots, 2, w)
-    n = np.array([0, 0, 1.0]) if normal is None else real_array(normal, "normal")
-    if n.shape != (3,) or not np.linalg.norm(n) > 0:
+    n = np.array([0, 0, 1.0]) if normal is None else real_array(normal, "normal", convert=False)
+    if n.shape != (3,) or not np.linalg.norm(n := converted(n, "normal")) > 0:
         raise ValueError("normal: expected a non-zero 3-vector")
     n = n / np.linalg.norm(n)
     e1 = np.cross(n, [1.0, 0, 0]) if abs(n[0]) < 0.9 else np.cross(n, [0, 1.0, 0])
@@ -593,10 +619,10 @@ def geometric_hermite(p0, d0, p1, d1, lengths=None):
 def hermite_spline(points, tangents):
     """A C1 piecewise Hermite curve through points (n, d) with tangents (n, d): a list of n-1
     cubic Bezier segments, segment i over [0, 1]."""
-    p = _points(points, "points", min_rows=2)
-    m = _points(tangents, "tangents")
-    if m.shape != p.shape:
+    p, m = _point_view(points, "points", min_rows=2), _point_view(tangents, "tangents")
+    if m.shape != p.shape:  # (on the shapes, before any copy)
         raise ValueError(f"tangents: expected shape {p.shape}, got {m.shape}")
+    p, m = _points(p, "points"), _points(m, "tangents")
     # all segments' control points at once; the Bezier objects then need no checks of their own
     # (an overflow is told below in lisse's words, not also as numpy's RuntimeWarning)
     with np.errstate(over="ignore", invalid="ignore"):
@@ -847,11 +873,10 @@ def sample_adaptive(f, domain, tolerance, seed=0, initial=4, max_depth=30, probe
 
 def polyline_distance(points, polyline):
     """Distance of each point (K, d) to a polyline (M, d): (K,). Used to measure flattening."""
-    q = _points(points, "points")
-    P = _points(polyline, "polyline")
-    if q.shape[1] != P.shape[1]:
+    q, P = _point_view(points, "points"), _point_view(polyline, "polyline")
+    if q.shape[1] != P.shape[1]:  # (on the shapes, before any copy)
         raise ValueError(f"points {q.shape} and polyline {P.shape} differ in dimension")
-    return _k.polyline_distance(q, P)
+    return _k.polyline_distance(_points(q, "points"), _points(P, "polyline"))
 
 
 # ------------------------------------------------------------------------------- intersection

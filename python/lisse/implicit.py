@@ -31,7 +31,7 @@ import numpy as np
 
 from . import _lisse
 from ._progress import reporter
-from ._validate import as_array, count_argument, real_array, shown
+from ._validate import as_array, converted, count_argument, real_array, shown
 
 __all__ = [
     "Function", "variables", "curve", "region", "surface", "Quadtree", "Bintree", "CurveResult",
@@ -141,7 +141,12 @@ class Function:
         return self.expression
 
     def _points(self, points, name="points"):
-        p = real_array(points, name)
+        return converted(self._point_view(points, name), name)
+
+    def _point_view(self, points, name):
+        """The argument as given (N, d), its shape checked before any copy (a huge zero-stride
+        view of the wrong shape was copied, 7.6 GB, before it was refused)."""
+        p = real_array(points, name, convert=False)
         if p.ndim == 1 and self.dims > 1 and p.shape[0] == self.dims:
             p = p.reshape(1, -1)
         if p.ndim == 1:
@@ -173,9 +178,10 @@ class Function:
 
     def _boxes(self, lo, hi):
         """Validated box corners (N, d) each."""
-        a, b = self._points(lo, "lo"), self._points(hi, "hi")
+        a, b = self._point_view(lo, "lo"), self._point_view(hi, "hi")
         if a.shape != b.shape:
             raise ValueError(f"hi: shape {b.shape} differs from lo {a.shape}")
+        a, b = converted(a, "lo"), converted(b, "hi")
         if np.isnan(a).any() or np.isnan(b).any():
             raise ValueError("lo, hi: NaN in a box corner")
         if (a > b).any():
@@ -311,9 +317,10 @@ def maximum(a, b, *more):
 # ---- validation -------------------------------------------------------------------------------
 
 def _box(box, dims):
-    b = real_array(box, "box").ravel()
+    b = real_array(box, "box", convert=False)  # the size before any copy
     if b.size != 2 * dims:
         raise ValueError(f"box: expected {2 * dims} numbers (min, max per axis), got {b.size}")
+    b = converted(b, "box").ravel()
     if not np.isfinite(b).all():
         raise ValueError(f"box: NaN or infinite bound in {b.tolist()}")
     for a in range(dims):
@@ -584,10 +591,10 @@ class RegionResult(_LazyQuadtree):
 
     def classify(self, points):
         """-1 inside, +1 outside, 0 boundary / undecided for points (N, 2), by the cells."""
-        p = real_array(points, "points")
+        p = real_array(points, "points", convert=False)  # the shape before any copy
         if p.ndim != 2 or p.shape[1] != 2:
             raise ValueError(f"points: expected shape (N, 2), got {np.shape(points)}")
-        return self.quadtree._tree.classify(p)
+        return self.quadtree._tree.classify(converted(p, "points"))
 
 
 def _exact(parts, exponent) -> Fraction:
@@ -728,8 +735,8 @@ def _scaled(expression, size):
 
 
 def _vec(v, n=3, name="center"):
-    a = real_array(v, name).ravel()
-    if a.size != n or not np.isfinite(a).all():
+    a = real_array(v, name, convert=False)
+    if a.size != n or not np.isfinite(a := converted(a, name).ravel()).all():
         raise ValueError(f"{name}: expected {n} finite numbers, got {v!r}")
     return [_num(c) for c in a]
 
@@ -786,9 +793,12 @@ def torus(major=1.0, minor=0.3, center=(0, 0, 0)) -> Function:
 
 def capsule(a=(0, 0, -1), b=(0, 0, 1), radius=0.5) -> Function:
     """Signed distance to the segment a-b minus radius (a capsule, negative inside); a != b."""
-    A, B = real_array(a, "a").ravel(), real_array(b, "b").ravel()
-    pa, d = _vec(A, name="a"), B - A
-    if d.size != 3 or not np.isfinite(d).all() or not (d @ d) > 0:
+    pa = _vec(a, name="a")  # (its size before any copy)
+    B = real_array(b, "b", convert=False)
+    if B.size != 3:
+        raise ValueError(f"a, b: expected two distinct finite points, got {a!r}, {b!r}")
+    d = converted(B, "b").ravel() - converted(real_array(a, "a"), "a").ravel()
+    if not np.isfinite(d).all() or not (d @ d) > 0:
         raise ValueError(f"a, b: expected two distinct finite points, got {a!r}, {b!r}")
     dd = [_num(v) for v in d]
     # t = clamp(((p - a) . d) / (d . d), 0, 1); distance |p - a - t d|
@@ -858,13 +868,13 @@ def point_in_polygon(polygon, points):
     (m,) bool. Even-odd rule; the half-open test (yi > ty) != (yj > ty) counts a vertex on the
     ray once; points exactly on an edge get an unspecified (but deterministic) answer. Several
     loops (holes) can be concatenated with returns to each loop's start."""
-    v = real_array(polygon, "polygon")
-    p = real_array(points, "points")
+    v = real_array(polygon, "polygon", convert=False)  # the shapes before any copy
+    p = real_array(points, "points", convert=False)
     if p.size % 2:
         raise ValueError(f"points: expected shape (m, 2), got {p.shape}")
-    p = p.reshape(-1, 2)
     if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
         raise ValueError("polygon: expected (n >= 3, 2)")
+    v, p = converted(v, "polygon"), converted(p, "points").reshape(-1, 2)
     if not (np.isfinite(v).all() and np.isfinite(p).all()):
         raise ValueError("polygon, points: NaN or infinite coordinate")
     return _lisse.implicit.point_in_polygon(np.ascontiguousarray(v), np.ascontiguousarray(p)).view(bool)
@@ -891,8 +901,8 @@ def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):
     where order is the least-squares slope of log(w(F) - w(f)) against log(h) (1 for Moore's
     form, 2 for the centred forms in theory)."""
     f = _as_function(f)
-    c = real_array(point, "point").ravel()
-    if c.size != f.dims or not np.isfinite(c).all():
+    c = real_array(point, "point", convert=False)
+    if c.size != f.dims or not np.isfinite(c := converted(c, "point").ravel()).all():
         raise ValueError(f"point: expected {f.dims} finite coordinates, got {point!r}")
     hs = real_array(sizes, "sizes").ravel()
     if not (hs.size >= 2 and np.isfinite(hs).all() and (hs > 0).all()):

@@ -33,7 +33,7 @@ import numbers
 import numpy as np
 
 from . import _lisse
-from ._validate import _int_array, flag_argument, real_array, real_number, shown
+from ._validate import _int_array, converted, flag_argument, real_array, real_number, shown
 
 SURFACE_SCHEMES = ("doo-sabin", "sqrt3", "four-eight", "butterfly", "midpoint", "loop-warren")
 CURVE_SCHEMES = ("chaikin", "de-rham", "lane-riesenfeld", "cubic-bspline", "four-point")
@@ -96,10 +96,10 @@ holes or bad words;
 
 
 def _curve_points(points):
-    p = real_array(points, "points")
+    p = real_array(points, "points", convert=False)  # the shape before any copy
     if p.ndim != 2 or p.shape[0] < 2 or not 1 <= p.shape[1] <= 4:
         raise ValueError(f"points: expected shape (N, d) with N >= 2 and d in 1..4, got {p.shape}")
-    if not np.isfinite(p).all():
+    if not np.isfinite(p := converted(p, "points")).all():
         raise ValueError("points: expected finite coordinates")
     return p
 

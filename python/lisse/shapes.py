@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _lisse
-from ._validate import check_elements, count_argument, real_array, real_number
+from ._validate import check_elements, converted, count_argument, real_array, real_number
 
 # bytes per face of a procedural cage (its numpy arrays and the half-edge Mesh): huge counts are
 # refused by the memory limit before anything is built
@@ -32,10 +32,11 @@ def cube(size: float = 1.0) -> "_lisse.mesh.Mesh":
 def creased_cube(sharpness) -> "_lisse.mesh.Mesh":
     """A cube whose 12 edges all get `sharpness` (a number, or one per edge)."""
     m = cube()
-    s = real_array(sharpness, "sharpness")
+    s = real_array(sharpness, "sharpness", convert=False)  # the shape before any copy
     if s.ndim != 0 and s.shape != (m.n_edges,):  # np.resize repeated or cut other lengths
         raise ValueError(f"sharpness: expected a number or {m.n_edges} values (one per edge), "
                          f"got shape {s.shape}")
+    s = converted(s, "sharpness")
     m.edge_sharpness = np.broadcast_to(s, (m.n_edges,)).copy()
     return m
 
@@ -98,8 +99,8 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.mesh
     capped by a single pole vertex at each end whose radius is 0. ring_sharpness: one value per
     profile point (0 = smooth) to sharpen the ring of edges at that height."""
     segments = count_argument(segments, "segments", 3)
-    prof = real_array(profile, "profile")
-    if prof.ndim != 2 or prof.shape[1] != 2 or not np.isfinite(prof).all():
+    prof = real_array(profile, "profile", convert=False)  # the shape before any copy
+    if prof.ndim != 2 or prof.shape[1] != 2 or not np.isfinite(prof := converted(prof, "profile")).all():
         raise ValueError(f"profile: expected finite (radius, z) pairs, got shape {prof.shape}")
     check_elements(len(prof) * segments, f"revolution: {segments} segments", _FACE_BYTES)
     # one ring of `segments` points per profile point, or one pole point where the radius is 0;

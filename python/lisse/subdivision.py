@@ -12,7 +12,8 @@ import numpy as np
 from . import _lisse
 from ._pickling import ByConstructorArguments, _rebuild
 from ._progress import reporter
-from ._validate import _int_array, _ragged_rows, as_array, option_word, real_array, shown
+from ._validate import (_int_array, _ragged_rows, as_array, check_elements, converted, option_word,
+                        real_array, shown)
 from .memory import check_memory
 
 OPENSUBDIV_SCHEMES = ("catmull-clark", "loop", "bilinear")
@@ -306,17 +307,21 @@ def _fvar_data(mesh, values, indices):
         values, indices = mesh.uv, mesh.uv_indices
         if values is None:
             raise ValueError("values: the mesh has no face-varying data (OBJ vt)")
-    v = real_array(values, "values")
+    v = real_array(values, "values", convert=False)  # the shape before any copy
     if v.ndim == 1:
         v = v[:, None]
     if v.ndim != 2 or v.shape[1] < 1:
         raise ValueError(f"values: expected shape (T, d), got {v.shape}")
+    v = converted(v, "values")
     idx = indices
     if isinstance(idx, (list, tuple)) and idx and not np.isscalar(idx[0]):  # one row per face
         joined = _ragged_rows(idx)
         idx = joined[1] if joined is not None else \
             np.concatenate([as_array(x, "indices").ravel() for x in idx])
-    idx = as_array(idx, "indices").ravel()
+    idx = as_array(idx, "indices")
+    # (ravel copies a non-contiguous view, then the int32 copy: both refused by the limit first)
+    check_elements(idx.size, f"indices: a copy of {idx.size} indices", idx.dtype.itemsize + 4)
+    idx = idx.ravel()
     if idx.size and not np.issubdtype(idx.dtype, np.integer):
         _int_array(idx, "indices")  # lisse's words for text, objects, booleans, fractions
         raise ValueError(f"indices: expected integers, got dtype {idx.dtype}")

@@ -26,15 +26,18 @@ import numpy as np
 from . import _lisse
 from ._geometry import unit_normals
 from ._pickling import ByConstructorArguments
-from ._validate import (check_elements, flag_argument, mesh_argument, real_array, real_number,
+from ._validate import (check_elements, converted, flag_argument, mesh_argument, real_array, real_number,
                         real_vector, shown)
 from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _overflow_checked,
-                     _params, _points, _weights, circular_arc, nurbs_circle)
+                     _param_view, _params, _point_view, _points, _weights, circular_arc, nurbs_circle)
 
 _k = _lisse.curves
 
 
 def _uv(u, v):
+    nu, nv = (_param_view(x, n).size for x, n in ((u, "u"), (v, "v")))
+    if nu != nv and 1 not in (nu, nv):  # (the lengths before any copy)
+        raise ValueError(f"u and v: expected equal lengths (or one scalar), got {nu} and {nv}")
     u, su = _params(u, "u")
     v, sv = _params(v, "v")
     if len(u) != len(v):
@@ -221,7 +224,7 @@ class BezierTriangle:
     `bezier` package); optional weights. Parameters (s, t) with s, t >= 0, s + t <= 1."""
 
     def __init__(self, control_points, degree=None, weights=None):
-        P = _points(control_points)
+        P = _point_view(control_points)  # the count checked before any copy
         m = len(P)
         if degree is None:
             degree = int(round((np.sqrt(8 * m + 1) - 3) / 2))
@@ -229,7 +232,7 @@ class BezierTriangle:
         degree = _count(degree, "degree")
         if (degree + 1) * (degree + 2) // 2 != m:
             raise ValueError(f"control_points: {m} points is not (n+1)(n+2)/2 for degree {degree}")
-        self.control_points, self.degree = P, int(degree)
+        self.control_points, self.degree = _points(P), int(degree)
         self.weights = _weights(weights, (m,))
 
     dimension = property(lambda self: self.control_points.shape[1])
@@ -251,9 +254,10 @@ class BezierTriangle:
 
     def evaluate_barycentric(self, lam):
         """Points at barycentric coordinates lam (N, 3) summing to 1 (lam[:, 1] = s, lam[:, 2] = t)."""
-        lam = real_array(lam, "lam")
+        lam = real_array(lam, "lam", convert=False)  # the shape before any copy
         if lam.ndim != 2 or lam.shape[1] != 3:
             raise ValueError(f"lam: expected shape (N, 3), got {lam.shape}")
+        lam = converted(lam, "lam")
         # lam[:, 0] was never read: (NaN, 1/2, 1/2) and (1/2, 1/2, 1/2) answered the point at
         # (0, 1/2, 1/2) without a word
         bad = ~(np.isfinite(lam).all(axis=1) & (np.abs(lam.sum(axis=1) - 1) <= 1e-12))
@@ -534,8 +538,10 @@ def parametric_deviation(surface, mesh, uv, samples=4):
     sample points of every triangle (fan-triangulated faces) mapped through the parameters:
     |S(sum b_i uv_i) - sum b_i P_i|. The measure the adaptive tessellators' tolerance bounds."""
     mesh_argument(mesh)
-    return _ks.parametric_deviation(_kernel(surface), mesh,
-                                    real_array(uv, "uv"),
+    a = real_array(uv, "uv", convert=False)  # the shape before any copy (as the kernel words it)
+    if a.shape != (mesh.n_vertices, 2):
+        raise ValueError(f"uv: expected shape ({mesh.n_vertices}, 2), one row per mesh vertex")
+    return _ks.parametric_deviation(_kernel(surface), mesh, converted(a, "uv"),
                                     samples=_count(samples, "samples", 1))
 
 

@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from . import _lisse
-from ._validate import _ragged_rows, real_array
+from ._validate import _ragged_rows, check_elements, real_array
 from .curves import DEFAULT_MAX_POINTS, Bezier, _count, _tolerance, _warn_clamped
 
 
@@ -145,8 +145,13 @@ def polygon_area(polylines):
     if not isinstance(polylines, (list, tuple, np.ndarray)) or \
             isinstance(polylines, np.ndarray) and polylines.ndim == 0:
         raise TypeError(f"polylines: expected a list of (k, 2) arrays, got {type(polylines).__name__}")
+    if isinstance(polylines, np.ndarray) and polylines.ndim != 3:  # rows that are not (k, 2)
+        raise ValueError(f"polylines: expected (k, 2) arrays, got an array of shape {polylines.shape}")
     if len(polylines) == 0:
         return 0.0
+    # the polylines are joined in one float64 copy: refused by the memory limit before it is made
+    check_elements(sum(x.size for x in polylines if isinstance(x, np.ndarray)),
+                   "polylines: a copy of their points", 8)
     joined = _ragged_rows(polylines, ndim=2)
     if joined is not None and joined[1].dtype.kind in "iuf" and joined[1].shape[1] >= 2:
         sizes, p = joined[0], joined[1].astype(np.float64)
