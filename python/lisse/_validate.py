@@ -75,7 +75,8 @@ def converted(a, name, dtype=np.float64):
     dtype = np.dtype(dtype)
     if a.dtype != dtype or not a.flags.c_contiguous:
         # the copy and one bool per value (np.isfinite's answer) beside it
-        check_elements(a.size, f"{name}: a copy of {a.size} numbers", dtype.itemsize + 1)
+        check_elements(a.size, f"{name}: a copy of {a.size} numbers", dtype.itemsize + 1,
+                       "; pass fewer values (or raise the limit: lisse.set_memory_limit)")
     return a.astype(dtype, order="C", copy=False)
 
 
@@ -108,7 +109,8 @@ def _int_array(value, name):
         return np.zeros(a.shape, dtype=np.int32)
     if a.dtype.kind in "iuf" and (a.dtype != np.int32 or not a.flags.c_contiguous):
         # the int32 copy, and the float checks' bool and rounded arrays, before any is made
-        check_elements(a.size, f"{name}: a copy of {a.size} indices", 4 + (9 if a.dtype.kind == "f" else 0))
+        check_elements(a.size, f"{name}: a copy of {a.size} indices", 4 + (9 if a.dtype.kind == "f" else 0),
+                       "; pass fewer indices (or raise the limit: lisse.set_memory_limit)")
     if a.dtype.kind == "f":
         if not np.all(np.isfinite(a)) or np.any(a != np.round(a)):
             raise ValueError(f"{name}: expected integer indices, got non-integral values")
@@ -337,12 +339,13 @@ def flag_argument(value, name):
     raise ValueError(f"{name}: expected True or False, got {shown(value)}")
 
 
-def check_elements(n, name, bytes_per_element=64):
+def check_elements(n, name, bytes_per_element=64, hint=None):
     """Refuses, before any allocation, a request for n elements the memory limit cannot hold
     (lisse.MemoryLimitError naming `name`)."""
     from . import _lisse  # lisse.memory.check_memory's call (memory imports this module)
     _lisse.core.check_memory(min(int(n) * bytes_per_element, 2**63 - 1), what=name,
-                             hint=f"; use a smaller {name.split(':')[0]}", limit=0)
+                             hint=f"; use a smaller {name.split(':')[0]}" if hint is None else hint,
+                             limit=0)
 
 
 def temporary_beside(path, suffix: str = ".tmp"):

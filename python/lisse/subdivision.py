@@ -320,7 +320,8 @@ def _fvar_data(mesh, values, indices):
             np.concatenate([as_array(x, "indices").ravel() for x in idx])
     idx = as_array(idx, "indices")
     # (ravel copies a non-contiguous view, then the int32 copy: both refused by the limit first)
-    check_elements(idx.size, f"indices: a copy of {idx.size} indices", idx.dtype.itemsize + 4)
+    check_elements(idx.size, f"indices: a copy of {idx.size} indices", idx.dtype.itemsize + 4,
+                   "; pass fewer indices (or raise the limit: lisse.set_memory_limit)")
     idx = idx.ravel()
     if idx.size and not np.issubdtype(idx.dtype, np.integer):
         _int_array(idx, "indices")  # lisse's words for text, objects, booleans, fractions
