@@ -197,12 +197,12 @@ def _ragged_rows(rows, ndim=1):
 
 
 def float_vector(value, count, name):
-    a = real_array(value, name)
+    a = real_array(value, name, convert=False)  # the shape before any copy
     if a.ndim == 0:
         a = np.full(count, float(a))
     if a.shape != (count,):
         raise ValueError(f"{name}: expected shape ({count},), got {a.shape}")
-    return a.tolist()
+    return converted(a, name).tolist()
 
 
 def bool_vector(value, count, name):

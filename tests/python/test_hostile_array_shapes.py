@@ -72,6 +72,8 @@ WRONG_SHAPES = [
      "ValueError box: expected 4 numbers (min, max per axis), got 1000000000"),
     (f"lisse.from_soup({H1})",
      "ValueError corners: expected (F, k, 3), or (C, 3) with face_sizes; got (1000000000,)"),
+    (f"m = shapes.cube(); m.edge_sharpness = {H1}",
+     "ValueError edge_sharpness: expected shape (12,), got (1000000000,)"),
     (f"shapes.cube().set_uv({H1}, np.arange(24))",
      "ValueError uv: expected shape (T, d), got (1000000000,)"),
     (f"lisse.subdivide_curve({H1}, 'chaikin', 1)",
