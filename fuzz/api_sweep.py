@@ -6,10 +6,10 @@ since pass 5 also float16, big-endian, negative-stride, read-only, subclassed an
 
 A case passes when it returns or raises one of lisse's exceptions (TypeError, ValueError,
 IndexError, OverflowError, OSError, lisse.MemoryLimitError, lisse.TopologyError) in lisse's
-words. It fails on a crash (signal), a hang over 5 s, a peak RSS over 1 GB, nanobind's raw "incompatible function
-arguments", numpy's own wording for arrays of text, objects or records ("could not convert
-string to float", "inhomogeneous shape", UFuncTypeError), or any other exception type
-(AttributeError, ZeroDivisionError, RuntimeError, ...).
+words. It fails on a crash (signal), a hang over 5 s, a peak RSS over 1 GB, nanobind's raw
+"incompatible function arguments", numpy's own wording for arrays of text, objects or records
+("could not convert string to float", "inhomogeneous shape", UFuncTypeError), or any other
+exception type (AttributeError, ZeroDivisionError, RuntimeError, ...).
 Each case runs in a worker process that is restarted after a crash or hang. The worker sets
 lisse's memory limit to the 1 GB RSS bound (a legitimate request above it must be refused in
 lisse's words, MemoryLimitError) and caps its address space at what it holds + 2 GB: an

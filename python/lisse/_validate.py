@@ -80,15 +80,13 @@ def converted(a, name, dtype=np.float64):
     return a.astype(dtype, order="C", copy=False)
 
 
-def real_vector(value, name, sizes=None, max_size=None):
-    """A 1-D float64 array (a point, a center, a knot vector); `sizes`: the lengths accepted,
-    `max_size`: the longest (both checked on the shape, before any copy)."""
+def real_vector(value, name, sizes=None):
+    """A 1-D float64 array (a point, a center, a knot vector); `sizes`: the lengths accepted
+    (checked on the shape, before any copy)."""
     a = real_array(value, name, convert=False)  # the shape before any copy
     if a.ndim != 1 or (sizes is not None and a.shape[0] not in sizes):
         want = "a 1-D array" if sizes is None else " or ".join(map(str, sizes)) + " numbers"
         raise ValueError(f"{name}: expected {want}, got shape {a.shape}")
-    if max_size is not None and a.shape[0] > max_size:
-        raise ValueError(f"{name}: expected at most {max_size} numbers, got {a.shape[0]}")
     return converted(a, name)
 
 
@@ -109,8 +107,8 @@ def _int_array(value, name):
         return np.zeros(a.shape, dtype=np.int32)
     if a.dtype.kind in "iuf" and (a.dtype != np.int32 or not a.flags.c_contiguous):
         # the int32 copy, and the float checks' bool and rounded arrays, before any is made
-        check_elements(a.size, f"{name}: a copy of {a.size} indices", 4 + (9 if a.dtype.kind == "f" else 0),
-                       "; pass fewer indices (or raise the limit: lisse.set_memory_limit)")
+        check_elements(a.size, f"{name}: a copy of {a.size} indices",
+                       4 + (9 if a.dtype.kind == "f" else 0), "; pass fewer indices (or raise the limit: lisse.set_memory_limit)")
     if a.dtype.kind == "f":
         if not np.all(np.isfinite(a)) or np.any(a != np.round(a)):
             raise ValueError(f"{name}: expected integer indices, got non-integral values")

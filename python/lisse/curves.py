@@ -565,7 +565,7 @@ def nurbs_circle(center=(0.0, 0.0), radius=1.0, normal=None):
     """
     c = real_array(center, "center", convert=False)  # the size before any copy
     if c.size not in (2, 3):
-        raise ValueError(f"center: expected 2 or 3 coordinates, got {c.shape if c.ndim == 1 else (c.size,)}")
+        raise ValueError(f"center: expected 2 or 3 coordinates, got {(c.size,)}")
     c = converted(c, "center").reshape(-1)
     radius = real_number(radius, "radius")
     if not (np.isfinite(radius) and radius > 0):

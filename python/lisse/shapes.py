@@ -100,7 +100,8 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.mesh
     profile point (0 = smooth) to sharpen the ring of edges at that height."""
     segments = count_argument(segments, "segments", 3)
     prof = real_array(profile, "profile", convert=False)  # the shape before any copy
-    if prof.ndim != 2 or prof.shape[1] != 2 or not np.isfinite(prof := converted(prof, "profile")).all():
+    if (prof.ndim != 2 or prof.shape[1] != 2
+            or not np.isfinite(prof := converted(prof, "profile")).all()):
         raise ValueError(f"profile: expected finite (radius, z) pairs, got shape {prof.shape}")
     check_elements(len(prof) * segments, f"revolution: {segments} segments", _FACE_BYTES)
     # one ring of `segments` points per profile point, or one pole point where the radius is 0;

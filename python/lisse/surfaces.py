@@ -26,10 +26,11 @@ import numpy as np
 from . import _lisse
 from ._geometry import unit_normals
 from ._pickling import ByConstructorArguments
-from ._validate import (check_elements, converted, flag_argument, mesh_argument, real_array, real_number,
-                        real_vector, shown)
+from ._validate import (check_elements, converted, flag_argument, mesh_argument, real_array,
+                        real_number, real_vector, shown)
 from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _overflow_checked,
-                     _param_view, _params, _point_view, _points, _weights, circular_arc, nurbs_circle)
+                     _param_view, _params, _point_view, _points, _weights, circular_arc,
+                     nurbs_circle)
 
 _k = _lisse.curves
 

@@ -146,7 +146,8 @@ def polygon_area(polylines):
             isinstance(polylines, np.ndarray) and polylines.ndim == 0:
         raise TypeError(f"polylines: expected a list of (k, 2) arrays, got {type(polylines).__name__}")
     if isinstance(polylines, np.ndarray) and polylines.ndim != 3:  # rows that are not (k, 2)
-        raise ValueError(f"polylines: expected (k, 2) arrays, got an array of shape {polylines.shape}")
+        raise ValueError(f"polylines: expected (k, 2) arrays, got an array of shape "
+                         f"{polylines.shape}")
     if len(polylines) == 0:
         return 0.0
     # the polylines are joined in one float64 copy: refused by the memory limit before it is made
