@@ -84,7 +84,8 @@ def _sub_class():
 # numpy's (and Python's conversion) wording: a sign that an array reached numpy unchecked
 NUMPY_WORDING = ("could not convert", "ufunc", "Cannot cast", "only length-1", "only 0-dimensional",
                  "setting an array element", "inhomogeneous", "invalid literal", "np.str_",
-                 "did not contain a loop", "unsupported operand", "not supported between")
+                 "did not contain a loop", "unsupported operand", "not supported between",
+                 "truth value of an array")  # (an array compared where a number was expected)
 
 
 def _deep(n):

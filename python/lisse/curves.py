@@ -928,7 +928,10 @@ def intersect(a, b, tolerance=1e-10, max_depth=64, max_pairs=1 << 22):
     if a.control_points.shape[1] != b.control_points.shape[1]:
         raise ValueError("intersect: curves of different dimensions")
     tol = _tolerance(tolerance)
-    if max_depth != 64 or max_pairs != 1 << 22:
+    # (the defaults skip the check; an array is not compared with them: numpy's "truth value
+    # of an array is ambiguous")
+    if type(max_depth) is not int or type(max_pairs) is not int or max_depth != 64 \
+            or max_pairs != 1 << 22:
         max_depth, max_pairs = _count(max_depth, "max_depth"), _count(max_pairs, "max_pairs", 1)
     (P, w, U, p), (Q, v, V, q) = a._arrays(), b._arrays()
     rows, overlaps = _k.intersect(P, Q, a_weights=w, a_knots=U, a_degree=p, b_weights=v,

@@ -113,3 +113,15 @@ def test_a_huge_view_of_a_valid_shape_is_refused_by_the_memory_limit_before_its_
 def test_huge_integer_views_are_refused_by_the_memory_limit_before_their_int32_copy():
     out = _outcome(f"shapes.cube().set_vertex_sharpness({H1}, 1.0)", memory_limit=1 << 30)
     assert out.startswith(f"MemoryLimitError vertices: a copy of {10**9} indices needs about "), out
+
+
+def test_an_array_where_a_count_is_expected_is_refused_in_lisse_words():
+    # intersect's fast path compared max_depth with its default: numpy's "The truth value of an
+    # array with more than one element is ambiguous" (fuzz/api_sweep.py now counts that wording)
+    import numpy as np
+    from lisse import curves
+    a = curves.Bezier([[0, 0], [1, 2], [2, 0]])
+    b = curves.Bezier([[0, 1], [2, 1]])
+    for name in ("max_depth", "max_pairs"):
+        with pytest.raises(ValueError, match=f"^{name}: expected an integer"):
+            curves.intersect(a, b, **{name: np.ones((4, 3))})
