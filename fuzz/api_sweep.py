@@ -5,12 +5,16 @@ since pass 5 also float16, big-endian, negative-stride, read-only, subclassed an
 (np.broadcast_to) arrays, denormals and numpy scalars: --values zero-stride,np. picks those).
 
 A case passes when it returns or raises one of lisse's exceptions (TypeError, ValueError,
-IndexError, OverflowError, OSError, MemoryError, lisse.TopologyError) in lisse's words. It fails
-on a crash (signal), a hang over 5 s, a peak RSS over 1 GB, nanobind's raw "incompatible function
-arguments", numpy's own wording for arrays of text, objects or records ("could not convert
-string to float", "inhomogeneous shape", UFuncTypeError), or any other exception type
-(AttributeError, ZeroDivisionError, RuntimeError, ...).
-Each case runs in a worker process that is restarted after a crash or hang.
+IndexError, OverflowError, OSError, lisse.MemoryLimitError, lisse.TopologyError) in lisse's
+words. It fails on a crash (signal), a hang over 5 s, a peak RSS over 1 GB, nanobind's raw
+"incompatible function arguments", numpy's own wording for arrays of text, objects or records
+("could not convert string to float", "inhomogeneous shape", UFuncTypeError), or any other
+exception type (AttributeError, ZeroDivisionError, RuntimeError, ...).
+Each case runs in a worker process that is restarted after a crash or hang. The worker sets
+lisse's memory limit to the 1 GB RSS bound (a legitimate request above it must be refused in
+lisse's words, MemoryLimitError) and caps its address space at what it holds + 2 GB: an
+allocation no check guarded (numpy's "Unable to allocate", std::bad_alloc) fails there as a plain
+MemoryError, reported as unguarded-allocation, instead of taking 8 GB of the machine.
 
     .venv/bin/python fuzz/api_sweep.py [--filter SUBSTRING] [--values A,B] [--accepted]
 
@@ -80,7 +84,8 @@ def _sub_class():
 # numpy's (and Python's conversion) wording: a sign that an array reached numpy unchecked
 NUMPY_WORDING = ("could not convert", "ufunc", "Cannot cast", "only length-1", "only 0-dimensional",
                  "setting an array element", "inhomogeneous", "invalid literal", "np.str_",
-                 "did not contain a loop", "unsupported operand", "not supported between")
+                 "did not contain a loop", "unsupported operand", "not supported between",
+                 "truth value of an array")  # (an array compared where a number was expected)
 
 
 def _deep(n):
@@ -220,7 +225,7 @@ def _restoring_limit(n):
     try:
         lisse.set_memory_limit(n)
     finally:
-        lisse.set_memory_limit(None)
+        lisse.set_memory_limit(RSS_LIMIT_MB << 20)  # the worker's limit
 
 
 ACCEPTED = ("TypeError", "ValueError", "IndexError", "OverflowError", "OSError",
@@ -249,11 +254,20 @@ def plan(filter_text, value_filter=""):
 
 
 def worker():
+    import re
     import resource
     import warnings
+    import lisse
     warnings.simplefilter("ignore")
     table = cases()
     values = hostile_values()
+    # lisse's limit at the sweep's RSS bound: a legitimate request above it is refused in lisse's
+    # words (MemoryLimitError); and an address space of what the worker holds plus 2 GB, so that an
+    # unguarded copy of a huge zero-stride view fails (numpy's MemoryError, a finding) instead of
+    # taking 8 GB of the shared machine
+    lisse.set_memory_limit(RSS_LIMIT_MB << 20)
+    held = int(re.search(r"VmSize:\s+(\d+)", open("/proc/self/status").read()).group(1))
+    resource.setrlimit(resource.RLIMIT_AS, (held * 1024 + (2 << 30), resource.RLIM_INFINITY))
     for line in sys.stdin:
         name, slot, vname = json.loads(line)
         fn, args, kwargs = table[name]
@@ -282,6 +296,8 @@ def judge(case, kind, msg):
         return "accepted" if slot is not None and vname in SUSPICIOUS_ACCEPT else None
     if kind not in ACCEPTED:
         return "foreign-exception"
+    if kind == "MemoryError":  # numpy's "Unable to allocate", or std::bad_alloc: an unguarded copy
+        return "unguarded-allocation"
     if any(w in msg for w in NUMPY_WORDING):
         return "numpy-wording"
     return None
