@@ -15,7 +15,7 @@ import numpy as np
 from . import _lisse
 from ._geometry import unit_normals
 from ._progress import reporter
-from ._validate import as_array, option_word, real_array, shown
+from ._validate import as_array, converted, option_word, real_array, shown
 from .memory import check_memory
 from .subdivision import (BACKENDS, FVAR_MODES, MAX_LEVELS, OPENSUBDIV_SCHEMES, OTHER_SCHEMES,
                           _fvar_data, _fvar_mode, _required_word, _resolve, refine_face_varying,
@@ -131,9 +131,10 @@ class SubdivisionSurface:
         f = as_array(faces, "faces")
         if f.ndim != 1 or not (np.issubdtype(f.dtype, np.integer) or f.size == 0):
             raise ValueError(f"faces: expected a 1-D integer array, got shape {f.shape} dtype {f.dtype}")
-        a = real_array(uv, "uv")
+        a = real_array(uv, "uv", convert=False)  # the shape before any copy
         if a.ndim != 2 or a.shape != (f.shape[0], 2):
             raise ValueError(f"uv: expected shape ({f.shape[0]}, 2), got {a.shape}")
+        a = converted(a, "uv")
         # range-checked at full width (int64 / uint64) before the int32 the kernel takes
         outside = (f < 0) | (f >= self.mesh.n_faces)
         if outside.any():
@@ -246,9 +247,10 @@ class SubdivisionSurface:
         (UserWarning) naming the vertex, its valence and how many answers lie in its faces.
 
         Returns (faces (P,), uv (P,2), positions (P,3), distances (P,))."""
-        q = real_array(points, "points")
+        q = real_array(points, "points", convert=False)  # the shape before any copy
         if q.ndim != 2 or q.shape[1] != 3:
             raise ValueError(f"points: expected shape (P, 3), got {q.shape}")
+        q = converted(q, "points")
         if not np.isfinite(q).all():
             bad = int(np.flatnonzero(~np.isfinite(q).all(axis=1))[0])
             raise ValueError(f"points: row {bad} is not finite (NaN or infinite coordinate)")

@@ -43,6 +43,10 @@ def _outcome(call, memory_limit=None):
 
 # (call, the start of the expected "<type> <message>"): refused on the shape, no copy made
 WRONG_SHAPES = [
+    (f"lisse.SubdivisionSurface(shapes.cube()).evaluate([0], {H2})",
+     "ValueError uv: expected shape (1, 2), got (100000000, 3)"),
+    (f"lisse.SubdivisionSurface(shapes.cube()).closest_point({H1})",
+     "ValueError points: expected shape (P, 3), got (1000000000,)"),
     (f"implicit.classify({F2}, {H1}, [1, 1])",
      "ValueError lo: expected shape (N, 2), got (1000000000,)"),
     (f"implicit.point_in_polygon({H1}, [[0.5, 0.2]])", "ValueError polygon: expected (n >= 3, 2)"),
@@ -125,3 +129,4 @@ def test_an_array_where_a_count_is_expected_is_refused_in_lisse_words():
     for name in ("max_depth", "max_pairs"):
         with pytest.raises(ValueError, match=f"^{name}: expected an integer"):
             curves.intersect(a, b, **{name: np.ones((4, 3))})
+
