@@ -108,7 +108,8 @@ def _int_array(value, name):
     if a.dtype.kind in "iuf" and (a.dtype != np.int32 or not a.flags.c_contiguous):
         # the int32 copy, and the float checks' bool and rounded arrays, before any is made
         check_elements(a.size, f"{name}: a copy of {a.size} indices",
-                       4 + (9 if a.dtype.kind == "f" else 0), "; pass fewer indices (or raise the limit: lisse.set_memory_limit)")
+                       4 + (9 if a.dtype.kind == "f" else 0),
+                       "; pass fewer indices (or raise the limit: lisse.set_memory_limit)")
     if a.dtype.kind == "f":
         if not np.all(np.isfinite(a)) or np.any(a != np.round(a)):
             raise ValueError(f"{name}: expected integer indices, got non-integral values")
@@ -221,7 +222,8 @@ def bool_vector(value, count, name):
 def _values_for(values, count, name):
     if isinstance(values, numbers.Real):
         return np.full(count, float(values))
-    v = real_array(values, name, convert=False)  # None, strings and objects: ValueError naming `name`
+    # None, strings and objects: ValueError naming `name`; the size before any copy
+    v = real_array(values, name, convert=False)
     if v.ndim and v.size != count:  # (before a copy: a huge broadcast view was copied first)
         raise ValueError(f"{name}: expected {count} values, got {v.size}")
     v = v.reshape(-1) if v.ndim else np.full(count, float(v))

@@ -60,5 +60,3 @@ def write_text_atomically(path, text: str) -> None:
         if isinstance(exc, OSError):
             raise OSError(f"cannot write '{os.fsdecode(path)}': {exc.strerror or exc}") from None
         raise
-
-

@@ -152,8 +152,7 @@ constexpr int kCrossings = 2, kCrossingIterations = 8;
 // Beyond kMaxSearchedValence the sectors at the vertex near a query (kScanSectors) are scanned
 // as well: a polar grid of limit points in each one's domain about the vertex, kScanOctaves
 // octaves of rho (kScanPerOctave rings of cells each, from the domain's far side in) by
-// kScanAngles cells of theta, then a fan of
-// cells to the pole. A query's cells are those nearer than its answer plus their ring's
+// kScanAngles cells of theta, then a fan of cells to the pole. A query's cells are those nearer than its answer plus their ring's
 // deviation from the limit (measured at each cell's centre, doubled, as eps below; the largest
 // of the ring over all sectors); Newton runs from the nearest cell of each of the kScanRuns
 // sectors nearest. This is no certificate: the deviations (1e-2 near the query's ring) exceed
