@@ -1,10 +1,10 @@
 // SVG path data out of the flat arrays: writing it back, and flattening into polylines.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
-#include <algorithm>
 
 #include "lisse/curves/geometry.hpp"
 #include "lisse/curves/svg.hpp"
@@ -12,15 +12,19 @@
 namespace lisse::curves {
 namespace {
 
-/// Integers as integers (up to 1e15), everything else as the shortest round-trip form.
-void number(std::string& out, double x) {
-  char buf[64];
-  // An arc whose radii the SVG rules scaled past the doubles (rx 1e300 with ry 1e-300, found by
-  // the svg_path fuzz target) has no spelling a reader would take back: refuse it.
+/// An arc whose radii the SVG rules scaled past the doubles (rx 1e300 with ry 1e-300, found by
+/// the svg_path fuzz target) has no spelling a reader would take back: refused.
+void requireFinite(double x) {
   if (!std::isfinite(x))
     throw std::invalid_argument("write_path: a segment holds a number that is not finite (" +
                                 std::string(std::isnan(x) ? "nan" : "inf") +
                                 "); SVG path data cannot spell it");
+}
+
+/// Integers as integers (up to 1e15), everything else as the shortest round-trip form.
+void number(std::string& out, double x) {
+  char buf[64];
+  requireFinite(x);
   if (x == 0.0) {
     out += '0';
     return;
@@ -191,7 +195,7 @@ std::string writeSvgPath(const SvgPath& path) {
         const double* a = &path.arc[4 * i];
         // (every arc number, also those of the form not taken: a path holding inf is refused
         // whichever form its piece is written in)
-        for (int c = 0; c < 4; ++c) number(probe, a[c]), number(probe, path.source[4 * i + c]);
+        for (int c = 0; c < 4; ++c) requireFinite(a[c]), requireFinite(path.source[4 * i + c]);
         // A whole A command with its own numbers, when the pieces are still what it parses to.
         const size_t last = path.source[4 * i + 3] == 1 ? commandRun(path, i, end) : i;
         if (last > i) {

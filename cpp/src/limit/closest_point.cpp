@@ -347,6 +347,7 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
     const int64_t c = polyStart[p] + (j == 0 ? 0 : t - triStart[p] + j);
     return dvec2(pat.polyUv[2 * c], pat.polyUv[2 * c + 1]);
   };
+  auto triCentre = [&](int64_t t) { return (triUv(t, 0) + triUv(t, 1) + triUv(t, 2)) / 3.0; };
   // eps: how far the tessellation strays from the limit, measured at each polygon's centre
   // (the centroid of its corners' uv against the centroid of its corners' points), doubled.
   double eps = 0;
@@ -469,11 +470,10 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
         run.face = pat.polyFaces[p];
         run.uv = (1 - wb - wc) * triUv(t, 0) + wb * triUv(t, 1) + wc * triUv(t, 2);
         // the domain: a quad's [0,1]^2, an n-gon sub-face's tile, Loop's triangle (box [0,1]^2)
-        const dvec2 centre = (triUv(t, 0) + triUv(t, 1) + triUv(t, 2)) / 3.0;
         if (loop || sizes[run.face] == 4) {
           run.lo = dvec2(0.0), run.hi = dvec2(1.0);
         } else {
-          run.lo = glm::floor(centre), run.hi = run.lo + 0.5;
+          run.lo = glm::floor(triCentre(t)), run.hi = run.lo + 0.5;
         }
         setPole(run);
         if (cells == 1 && run.searched && !run.crowded) limit = KPolar;
@@ -738,7 +738,7 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
               if (crowdedAt(f, c)) ranked.push_back({dt, {f, c}});
           } else {
             const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(sizes[f]))));
-            const dvec2 lo = glm::floor((triUv(t, 0) + triUv(t, 1) + triUv(t, 2)) / 3.0);
+            const dvec2 lo = glm::floor(triCentre(t));
             const int32_t c = static_cast<int32_t>(lo.x) + d * static_cast<int32_t>(lo.y);
             if (c >= 0 && c < sizes[f] && crowdedAt(f, c)) ranked.push_back({dt, {f, c}});
           }
