@@ -258,6 +258,9 @@ def test_non_utf8_in_warnings_tags_and_paths(tmp_path):
 
 _INTERRUPT_SCRIPT = r"""
 import os, signal, sys, threading, time
+# a Ctrl-C as in an interactive Python: a job started in the background (`cmd &`)
+# inherits SIGINT ignored, which Python then keeps, and a late Ctrl-C was lost there
+signal.signal(signal.SIGINT, signal.default_int_handler)
 import lisse
 m = lisse.shapes.torus(64, 64)
 t0 = time.perf_counter()

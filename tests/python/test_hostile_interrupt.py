@@ -17,6 +17,9 @@ import pytest
 
 _SCRIPT = textwrap.dedent(r"""
     import json, os, signal, threading, time
+    # a Ctrl-C as in an interactive Python: a job started in the background (`cmd &`)
+    # inherits SIGINT ignored, which Python then keeps, and a late Ctrl-C was lost there
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     import numpy as np
     from lisse import curves, implicit
     rng = np.random.default_rng(0)

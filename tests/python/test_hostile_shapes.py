@@ -15,6 +15,9 @@ from lisse import shapes
 
 _MESH_INTERRUPT = textwrap.dedent(r"""
     import json, os, signal, threading, time
+    # a Ctrl-C as in an interactive Python: a job started in the background (`cmd &`)
+    # inherits SIGINT ignored, which Python then keeps, and a late Ctrl-C was lost there
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     import numpy as np
     import lisse
     nx, ny = 1500, 2000                      # 3 million quads, about 1 GB at the peak

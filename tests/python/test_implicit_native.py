@@ -163,6 +163,9 @@ def test_memory_limit_applies_to_curves_and_trees(memory_limit):
 
 _INTERRUPT_SCRIPT = r"""
 import os, signal, threading, time
+# a Ctrl-C as in an interactive Python: a job started in the background (`cmd &`)
+# inherits SIGINT ignored, which Python then keeps, and a late Ctrl-C was lost there
+signal.signal(signal.SIGINT, signal.default_int_handler)
 from lisse import implicit as I
 g = "sin(3*x)*cos(3*y) + sin(3*y)*cos(3*z) + sin(3*z)*cos(3*x)"
 w = "sin(20*x)*cos(20*y) - 0.1"

@@ -15,6 +15,9 @@ import pytest
 
 _SCRIPT = textwrap.dedent(r"""
     import json, os, signal, sys, threading, time
+    # a Ctrl-C as in an interactive Python: a job started in the background (`cmd &`)
+    # inherits SIGINT ignored, which Python then keeps, and a late Ctrl-C was lost there
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     import numpy as np
     import lisse
     tmp = sys.argv[1]
