@@ -280,6 +280,11 @@ size_t nearestBox(const double* v, size_t n) {
 /// (measured on random cubics; the benchmark's curves have 57 pieces).
 constexpr size_t kTreeMinPieces = 400, kTreeMinQueries = 256;
 
+/// Queries per parallel block: one query costs microseconds on a short curve and milliseconds
+/// beside a long tangled one (where a block of the evaluators' 16,384 left one thread with all
+/// of 3,000 queries); a block's scratch is made once per block.
+constexpr size_t kQueryGrain = 32;
+
 /// The runs of a long curve in a bounding-volume hierarchy, for queries that would otherwise
 /// measure every piece's box. A tangled curve has thousands of piece boxes about every point,
 /// so the leaves hold runs (a quarter piece), not pieces: consecutive runs in the Morton order
@@ -782,7 +787,7 @@ ClosestPoints closestPointsInFrame(const Curve& c, const double* q, size_t K, in
         out.distance[k] = dist;
         out.residual[k] = (bestT <= lo || bestT >= hi || !(denom > 0)) ? 0.0 : std::abs(dot) / denom;
       }
-    });
+    }, kQueryGrain);
   };
   if (d == 3)
     queries(std::integral_constant<int, 3>{});
