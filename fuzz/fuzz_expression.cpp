@@ -5,6 +5,8 @@
 //    (the natural extension contains the rounded point values too, infinities included, so this
 //    holds bit for bit), and a NaN point value has the box flagged kUndefined (domain errors and
 //    NaN of overflow alike: inf / inf, inf - inf, 0 * inf, sin(inf));
+//  - a box flagged kNowhere (f proved NaN throughout) is flagged kUndefined too, and every
+//    sample point of it is NaN;
 //  - the tape shortened by the box's min/max choices (Tape::shorten) has the full tape's values
 //    at the box's points, NaN included (a decided min/max is its kept operand there, and a
 //    branch that may be NaN somewhere in the box is never dropped; the seeds *_overflow_nan*
@@ -74,9 +76,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                      text.c_str());
         std::abort();
       };
+      if ((flag & lisse::implicit::kNowhere) && !(flag & lisse::implicit::kUndefined))
+        fail("a box flagged nowhere defined but not undefined", 0, vals[0]);
       for (int k = 0; k < kSamples * kSamples; ++k) {
         if (std::isnan(vals[k]) && !(flag & lisse::implicit::kUndefined))
           fail("NaN point value in a box not flagged undefined", k, vals[k]);
+        if (!std::isnan(vals[k]) && (flag & lisse::implicit::kNowhere))
+          fail("defined point value in a box flagged nowhere defined", k, vals[k]);
         if (!std::isnan(vals[k]) && !(ilo <= vals[k] && vals[k] <= ihi))
           fail("enclosure violated", k, vals[k]);
       }

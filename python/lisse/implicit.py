@@ -39,7 +39,7 @@ __all__ = [
     "intersection", "difference", "point_in_polygon", "classify", "bisect", "sqrt", "exp", "log",
     "sin", "cos", "tan", "minimum", "maximum", "CURVE_METHODS", "LOCATE", "ORACLES",
     "main_implicit", "add_implicit_parser", "capsule", "smooth_union", "smooth_intersection",
-    "smooth_difference",
+    "smooth_difference", "UNDEFINED", "NOWHERE",
 ]
 
 CURVE_METHODS = ("uniform", "semi-adaptive", "pruned", "interval", "affine", "hybrid",
@@ -50,6 +50,8 @@ SURFACE_METHODS = ("uniform", "interval")
 # the second-order Taylor form (both centred forms on interval automatic differentiation), and the
 # intersection of all four
 ORACLES = ("interval", "affine", "mean-value", "taylor", "best")
+# the bits of Function.interval's flags: f may be NaN somewhere in the box / f is NaN throughout it
+UNDEFINED, NOWHERE = 1, 2
 
 
 # ---- expressions ------------------------------------------------------------------------------
@@ -165,8 +167,13 @@ class Function:
 
     def interval(self, lo, hi, rounded: bool = True, flags: bool = False):
         """Rigorous enclosures over boxes: lo, hi (N, d) -> (lo (N,), hi (N,)) [, flags (N,)
-        uint8, 1 where f is undefined somewhere in the box]. rounded=False is the same evaluator
-        without outward rounding (not rigorous; for measurements and the mutation test)."""
+        uint8: bit 1 (UNDEFINED) where f may be undefined (NaN) somewhere in the box, bit 2
+        (NOWHERE, always with bit 1) where it is proved NaN at every point of the box: log or
+        sqrt of an argument negative throughout, pow of a negative base with no integer
+        exponent, and whatever takes such an operand (pow(NaN, 0) = pow(1, NaN) = 1 excepted);
+        such a box has no defined value and its lo, hi mean nothing]. rounded=False is the same
+        evaluator without outward rounding (not rigorous; for measurements and the mutation
+        test)."""
         a, b = self._boxes(lo, hi)
         l, h, fl = self._tape.interval(a, b, rounded=rounded)
         return (l, h, fl) if flags else (l, h)
@@ -542,7 +549,8 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
     pruned, hybrid, optimistic, four-eight), one of ORACLES; method="affine" is interval with
     oracle="affine". Where f is NaN: no curve (a cell with a NaN corner emits no segment; a
     NaN bisection sample ends the bisection with the linear interpolation of the bracket
-    reached). progress: True for a tqdm bar, or a callable(done, total) (see
+    reached; the methods with an oracle do not refine a cell where f is proved NaN
+    throughout, see Function.interval's NOWHERE). progress: True for a tqdm bar, or a callable(done, total) (see
     lisse._progress); Ctrl-C stops the call with KeyboardInterrupt."""
     f = _as_function(f, "xy")
     if f.dims != 2:
@@ -577,7 +585,8 @@ def curve(f, box, method: str = "interval", depth: int = 8, locate: str = "linea
 @dataclass
 class RegionResult(_LazyQuadtree):
     """inside / outside / boundary: (K, 4) cell boxes (x0, x1, y0, y1) proven inside (f < 0),
-    proven outside (f > 0) and unresolved at the finest level; area_bounds: rigorous
+    proven outside (f > 0, or f NaN throughout the cell: not in {f < 0}) and unresolved at the
+    finest level; area_bounds: rigorous
     (lower, upper) bounds on the area of {f < 0} within the box; quadtree: the classification
     tree, built from its DF-expression df on first use."""
     inside: np.ndarray
@@ -621,7 +630,8 @@ def _round(q: Fraction, up: bool) -> float:
 def region(f, box, depth: int = 8, oracle: str = "interval", progress=None) -> RegionResult:
     """Cells proven inside f < 0, proven outside and boundary on a quadtree of enclosures by
     `oracle` (one of ORACLES), and rigorous bounds on the area of {f < 0} in the box (cell
-    areas summed exactly). progress: True (tqdm bar) or a callable(done, total), as for curve."""
+    areas summed exactly). A cell where f may be NaN is not inside; one where f is proved NaN
+    throughout (Function.interval's NOWHERE) is outside, not refined. progress: True (tqdm bar) or a callable(done, total), as for curve."""
     f = _as_function(f, "xy")
     if f.dims != 2:
         raise ValueError(f"f: a region needs 2 variables, got {f.variables!r}")
@@ -657,7 +667,8 @@ def surface(f, box=(-1.0, 1.0, -1.0, 1.0, -1.0, 1.0), method: str = "uniform", r
     enclosure proves inactive, for its whole sub-tree, and the leaf blocks' corners are
     evaluated on their shortened tapes (same values, bit for bit). Where f is NaN: no surface
     (a cube with a NaN corner emits no triangle, and the points only such cubes would use are
-    dropped), the same for both methods, with or without shorten.
+    dropped), the same for both methods, with or without shorten; the octree drops a box where
+    f is proved NaN throughout (Function.interval's NOWHERE).
     return_stats=True -> (mesh, {point_evaluations, interval_evaluations, cells_meshed,
     root_tape_length, level_boxes, level_clauses_per_box (per octree level), leaf_points,
     leaf_clauses_per_point}). progress: True for a tqdm bar, or a callable(done, total) (see
@@ -883,13 +894,15 @@ def point_in_polygon(polygon, points):
 def classify(f, lo, hi=None, rounded=True):
     """Certified classification against the region f < 0: -1 inside, +1 outside, 0 undecided.
     points (N, d), or boxes lo, hi (N, d) each. Where f may be NaN (flagged undefined) nothing
-    is inside ("undefined = no surface": NaN is not < 0), so such a box is never -1."""
+    is inside ("undefined = no surface": NaN is not < 0), so such a box is never -1; a box
+    where f is proved NaN throughout (flagged nowhere) is +1, as region() counts it."""
     f = _as_function(f)
     hi = lo if hi is None else hi
     # (the enclosure holds the defined values only: a NaN point of log(0.3 - x) enclosed in
     # [-0.55, -0.55] was classified inside)
-    l, h, undefined = f.interval(lo, hi, rounded=rounded, flags=True)
-    return np.where((h < 0) & (undefined == 0), -1, np.where(l > 0, 1, 0)).astype(np.int8)
+    l, h, fl = f.interval(lo, hi, rounded=rounded, flags=True)
+    out = np.where((h < 0) & (fl & UNDEFINED == 0), -1, np.where(l > 0, 1, 0))
+    return np.where(fl & NOWHERE, 1, out).astype(np.int8)
 
 
 def overestimation(f, point, sizes, oracles=ORACLES, samples: int = 401):

@@ -30,6 +30,7 @@ struct Node {
   int32_t tape = 0;
   uint8_t cls = kUndecided;
   bool sign = false;  // corner sign change seen
+  bool nan = false;   // a NaN corner seen
 };
 
 class Corners {
@@ -102,6 +103,10 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
   Corners corners(root, box, N);
   std::vector<TapePtr> tapes{TapePtr(TapePtr(), &root)};  // non-owning alias of the root
   st.rootTape = static_cast<int64_t>(root.size());
+  // The oracle's boxes are flagged (kUndefined, kNowhere) for a region, and for a curve of an f
+  // that may be NaN in the box at all.
+  const double boxLo[2] = {box[0], box[2]}, boxHi[2] = {box[1], box[3]};
+  const bool flagged = o.region || mayBeUndefined(root, boxLo, boxHi);
 
   if (M == CurveMethod::Uniform) {  // the whole lattice in one grid evaluation
     std::vector<double> xs(N + 1), ys(N + 1);
@@ -154,6 +159,7 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
       for (double q : v) neg += q < 0, undefined += std::isnan(q);
       // a NaN corner: the samples exclude nothing (the cell is refined like a sign change;
       // at the finest level it emits nothing, "undefined = no surface")
+      nodes[id].nan = undefined;
       nodes[id].sign = undefined || (neg != 0 && neg != 4);
       if (!nodes[id].sign) nodes[id].cls = neg == 4 ? kFull : kEmpty;  // by samples only
     }
@@ -178,41 +184,25 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
       std::vector<uint8_t> choices;
       // (affine forms decide no min/max: the tape stays whole, as it always has for them)
       if (t.numChoices() && which != Oracle::Affine) choices.assign(n * t.size(), 0);
-      // Region: a box proved negative may still hold NaN points, which are not inside (the
-      // area bounds are of {f < 0}): flagged undefined, it stays undecided. The interval
-      // oracle flags its boxes as it goes; the others' negative boxes are flagged by one more
-      // interval pass. (Curves need no flags: such a box holds no defined corner of the other
-      // sign.)
-      std::vector<uint8_t> undefined(o.region ? n : 0, 0);
-      if (o.region && which == Oracle::Interval)
-        evalIntervals(t, lo.data(), hi.data(), n, rlo.data(), rhi.data(), undefined.data(),
-                      choices.empty() ? nullptr : choices.data());
-      else
-        enclose(t, lo.data(), hi.data(), n, which, rlo.data(), rhi.data(),
-                choices.empty() ? nullptr : choices.data());
+      // Flags: a box where f is NaN throughout holds no curve and no point of {f < 0} (NaN is
+      // not < 0): empty, and not refined. Region: a box proved negative may still hold NaN
+      // points, which are not inside (the area bounds are of {f < 0}): flagged undefined, it
+      // stays undecided. (A curve needs no kUndefined: such a box holds no defined corner of
+      // the other sign.)
+      std::vector<uint8_t> flags(flagged ? n : 0, 0);
+      enclose(t, lo.data(), hi.data(), n, which, rlo.data(), rhi.data(),
+              choices.empty() ? nullptr : choices.data(), true,
+              flags.empty() ? nullptr : flags.data());
       st.oracleEvals += static_cast<int64_t>(n);
-      if (which == Oracle::Interval) st.intervalEvals += static_cast<int64_t>(n);
+      // (the flags of the affine oracle come from an interval pass)
+      if (which == Oracle::Interval || (which == Oracle::Affine && flagged))
+        st.intervalEvals += static_cast<int64_t>(n);
       if (which == Oracle::Affine) st.affineEvals += static_cast<int64_t>(n);
-      if (o.region && which != Oracle::Interval) {
-        std::vector<double> flo, fhi;
-        std::vector<size_t> full;
-        for (size_t q = 0; q < n; ++q)
-          if (rhi[q] < 0) {
-            full.push_back(q);
-            flo.insert(flo.end(), {lo[2 * q], lo[2 * q + 1]});
-            fhi.insert(fhi.end(), {hi[2 * q], hi[2 * q + 1]});
-          }
-        std::vector<double> elo(full.size()), ehi(full.size());
-        std::vector<uint8_t> flags(full.size(), 0);
-        if (!full.empty())
-          evalIntervals(t, flo.data(), fhi.data(), full.size(), elo.data(), ehi.data(), flags.data());
-        st.intervalEvals += static_cast<int64_t>(full.size());
-        for (size_t r = 0; r < full.size(); ++r) undefined[full[r]] = flags[r];
-      }
       for (size_t q = 0; q < n; ++q) {
         Node& nd = nodes[ids[g + q]];
-        if (rlo[q] > 0) nd.cls = kEmpty;
-        else if (rhi[q] < 0 && !(o.region && (undefined[q] & kUndefined))) nd.cls = kFull;
+        const uint8_t fq = flagged ? flags[q] : 0;
+        if (rlo[q] > 0 || (fq & kNowhere)) nd.cls = kEmpty;
+        else if (rhi[q] < 0 && !(o.region && (fq & kUndefined))) nd.cls = kFull;
         else {
           nd.cls = kUndecided;
           keep.push_back(ids[g + q]);
@@ -254,8 +244,9 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
         case CurveMethod::Pruned:
         case CurveMethod::Optimistic: {
           sampleCorners(rest);
+          // (a cell with a NaN corner goes to the oracle too: f may be NaN throughout it)
           std::vector<int32_t> same, r;
-          for (int32_t id : rest) (nodes[id].sign ? r : same).push_back(id);
+          for (int32_t id : rest) (nodes[id].sign && !nodes[id].nan ? r : same).push_back(id);
           for (int32_t id : oracle(same, false)) r.push_back(id);
           std::sort(r.begin(), r.end());
           rest = r;

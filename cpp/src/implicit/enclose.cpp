@@ -35,12 +35,13 @@ struct Forms {
   }
   Iv add(Iv a, Iv b) const { return {addD<R>(a.lo, b.lo), a.hi + b.hi}; }
   // The requested centred forms of one box; natural = the natural extension from the same pass.
+  // flag: the natural extension's IntervalFlag bits.
   void box(const double* lo, const double* hi, bool meanValue, bool taylor, Iv* natural,
-           Iv* mv, Iv* ty, uint8_t* choices) const {
+           Iv* mv, Iv* ty, uint8_t* choices, uint8_t& flag) const {
     const int order = taylor ? 2 : 1;
     double v[2], g[6], h[18], c[3];
     Iv delta[3];
-    uint8_t flag = 0;
+    flag = 0;
     jet(lo, hi, order, v, g, h, &flag, choices);
     *natural = {v[0], v[1]};
     *mv = *ty = *natural;
@@ -78,17 +79,17 @@ struct Forms {
 
 template <bool R>
 void encloseImpl(const Tape& tape, const double* lo, const double* hi, size_t n, Oracle oracle,
-                 double* outLo, double* outHi, uint8_t* choices, bool rounded) {
+                 double* outLo, double* outHi, uint8_t* choices, bool rounded, uint8_t* flags) {
   const size_t d = static_cast<size_t>(tape.dims()), m = tape.size();
   if (oracle == Oracle::Interval) {
-    evalIntervals(tape, lo, hi, n, outLo, outHi, nullptr, choices, rounded);
+    evalIntervals(tape, lo, hi, n, outLo, outHi, flags, choices, rounded);
     return;
   }
   if (oracle == Oracle::Affine) {
     evalAffine(tape, lo, hi, n, outLo, outHi, rounded);
-    if (choices) {
+    if (choices || flags) {
       std::vector<double> a(n), b(n);
-      evalIntervals(tape, lo, hi, n, a.data(), b.data(), nullptr, choices, rounded);
+      evalIntervals(tape, lo, hi, n, a.data(), b.data(), flags, choices, rounded);
     }
     return;
   }
@@ -104,7 +105,10 @@ void encloseImpl(const Tape& tape, const double* lo, const double* hi, size_t n,
   for (size_t p = 0; p < n; ++p) {
     if ((p & 63) == 0) core::pollInterrupt();  // Ctrl-C (the rounding mode is restored)
     Iv nat, a, b;
-    forms.box(lo + p * d, hi + p * d, mv, ty, &nat, &a, &b, choices ? choices + p * m : nullptr);
+    uint8_t flag;
+    forms.box(lo + p * d, hi + p * d, mv, ty, &nat, &a, &b, choices ? choices + p * m : nullptr,
+              flag);
+    if (flags) flags[p] = flag;
     Iv r = oracle == Oracle::MeanValue ? a : oracle == Oracle::Taylor ? b : meet(a, b);
     if (oracle == Oracle::Best) r = meet(r, {alo[p], ahi[p]});
     outLo[p] = r.lo, outHi[p] = r.hi;
@@ -122,9 +126,9 @@ Oracle oracleFromName(const std::string& name) {
 }
 
 void enclose(const Tape& tape, const double* lo, const double* hi, size_t n, Oracle oracle,
-             double* outLo, double* outHi, uint8_t* choices, bool rounded) {
-  if (rounded) encloseImpl<true>(tape, lo, hi, n, oracle, outLo, outHi, choices, rounded);
-  else encloseImpl<false>(tape, lo, hi, n, oracle, outLo, outHi, choices, rounded);
+             double* outLo, double* outHi, uint8_t* choices, bool rounded, uint8_t* flags) {
+  if (rounded) encloseImpl<true>(tape, lo, hi, n, oracle, outLo, outHi, choices, rounded, flags);
+  else encloseImpl<false>(tape, lo, hi, n, oracle, outLo, outHi, choices, rounded, flags);
 }
 
 }  // namespace lisse::implicit

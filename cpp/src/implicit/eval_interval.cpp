@@ -131,7 +131,10 @@ void intervalsImpl(const Tape& tape, const double* lo, const double* hi, size_t 
         continue;
       }
       for (size_t l = 0; l < L; ++l) {
-        uint8_t flag = F ? fa[l] | fb[l] : 0, choice = 0;
+        uint8_t flag = F ? (c.op == Op::Pow ? powOperandFlags(a[l], fa[l], b[l], fb[l])
+                                            : static_cast<uint8_t>(fa[l] | fb[l]))
+                         : 0;
+        uint8_t choice = 0;
         r[l] = apply<R>(c, a[l], b[l], flag, choice);
         if constexpr (F) f[l] = flag;
         if (choices) choices[(base + l) * m + k] = definedChoice(choice, fa[l], fb[l]);
@@ -297,6 +300,13 @@ void evalIntervals(const Tape& tape, const double* lo, const double* hi, size_t 
   else if (rounded) intervalsImpl<true, false>(tape, lo, hi, n, outLo, outHi, nullptr, nullptr);
   else if (f) intervalsImpl<false, true>(tape, lo, hi, n, outLo, outHi, flags, choices);
   else intervalsImpl<false, false>(tape, lo, hi, n, outLo, outHi, nullptr, nullptr);
+}
+
+bool mayBeUndefined(const Tape& tape, const double* lo, const double* hi) {
+  double elo, ehi;
+  uint8_t flag = 0;
+  evalIntervals(tape, lo, hi, 1, &elo, &ehi, &flag);
+  return flag & kUndefined;
 }
 
 IntervalLattice::IntervalLattice(const Tape& tape, const std::vector<double> axisLo[3],

@@ -224,7 +224,7 @@ void derivativesImpl(const Tape& tape, const double* lo, const double* hi, size_
           break;
         }
         case Op::Pow: {  // exp(b log a); the value by ivPow (which knows 0^b)
-          flag = fl[c.a] | fl[c.b];
+          flag = powOperandFlags(regs[c.a].v, fl[c.a], regs[c.b].v, fl[c.b]);
           const Clause logC{Op::Log, 0, 0}, expC{Op::Exp, 0, 0};
           uint8_t ignored = 0;
           Jet e = ops.unary(expC, ops.product(regs[c.b], ops.unary(logC, regs[c.a], ignored)),

@@ -98,6 +98,9 @@ CurveResult fourEightCurve(const Tape& tape, const double box[4], const CurveOpt
   CurveResult res;
   CurveStats& st = res.stats;
   st.rootTape = static_cast<int64_t>(tape.size());
+  // flags (kNowhere) only for an f that may be NaN in the box at all
+  const double boxLo[2] = {box[0], box[2]}, boxHi[2] = {box[1], box[3]};
+  const bool flagged = mayBeUndefined(tape, boxLo, boxHi);
   FourEightMesh mesh(N);
   std::vector<Tri>& T = mesh.tris();
   const int64_t limit = core::memoryLimit();
@@ -127,13 +130,19 @@ CurveResult fourEightCurve(const Tape& tape, const double box[4], const CurveOpt
       hi[2 * q + 1] = Y(std::max({t.a[1], t.l[1], t.r[1]}));
     }
     core::progressAddTotal(static_cast<int64_t>(n));
-    enclose(tape, lo.data(), hi.data(), n, o.oracle, rlo.data(), rhi.data());
+    std::vector<uint8_t> flags(flagged ? n : 0, 0);
+    enclose(tape, lo.data(), hi.data(), n, o.oracle, rlo.data(), rhi.data(), nullptr, true,
+            flagged ? flags.data() : nullptr);
     core::progressAdvance(static_cast<int64_t>(n));
     st.oracleEvals += static_cast<int64_t>(n);
-    if (o.oracle == Oracle::Interval) st.intervalEvals += static_cast<int64_t>(n);
+    if (o.oracle == Oracle::Interval || (o.oracle == Oracle::Affine && flagged))
+      st.intervalEvals += static_cast<int64_t>(n);  // (affine: the flags' interval pass)
     if (o.oracle == Oracle::Affine) st.affineEvals += static_cast<int64_t>(n);
+    // (a triangle whose box is nowhere defined holds no curve: not split past level 4)
     for (size_t q = 0; q < n; ++q)
-      if (T[batch[q]].level < 4 || (rlo[q] <= 0 && 0 <= rhi[q])) mesh.split(batch[q]);
+      if (T[batch[q]].level < 4 ||
+          (rlo[q] <= 0 && 0 <= rhi[q] && !(flagged && (flags[q] & kNowhere))))
+        mesh.split(batch[q]);
   }
   st.nodes = static_cast<int64_t>(T.size());
 

@@ -128,6 +128,24 @@ inline uint8_t oppositeInfinities(Iv a, Iv b) {
 }
 inline Iv negated(Iv a) { return {-a.hi, -a.lo}; }
 
+// Defined nowhere in the box (kNowhere, which implies kUndefined): the operation's argument is
+// outside its domain throughout. A NaN operand makes every operation NaN, min / max included
+// (point_ops.hpp), so the callers pass kNowhere on by or-ing the operands' flags; pow alone
+// has exceptions (powOperandFlags).
+constexpr uint8_t kNowhereFlags = kUndefined | kNowhere;
+inline uint8_t nowhereIf(bool nowhere) { return nowhere ? kNowhereFlags : 0; }
+
+// The operand flags of pow(a, b): pow(NaN, 0) = 1 and pow(1, NaN) = 1, so a nowhere-defined
+// operand makes the power nowhere defined only if the other cannot be that value (its defined
+// values lie in its interval; at its NaN points the power is NaN too).
+inline uint8_t powOperandFlags(Iv a, uint8_t fa, Iv b, uint8_t fb) {
+  const uint8_t f = fa | fb;
+  if (!(f & kNowhere)) return f;
+  const bool an = fa & kNowhere, bn = fb & kNowhere;
+  const bool nowhere = (an && (bn || b.lo > 0 || b.hi < 0)) || (bn && (a.lo > 1 || a.hi < 1));
+  return nowhere ? f : static_cast<uint8_t>(f & ~kNowhere);
+}
+
 template <bool R>
 Iv ivSquare(Iv a) {
   double mig = a.lo > 0 ? a.lo : (a.hi < 0 ? -a.hi : 0.0);
@@ -201,7 +219,8 @@ Iv ivExp(Iv a) {
 template <bool R>
 Iv ivLog(Iv a, uint8_t& flag) {
   if (a.lo <= 0) flag |= kUndefined;
-  if (a.hi <= 0) return {-kInf, kInf};  // undefined everywhere: no information
+  flag |= nowhereIf(a.hi < 0);  // (log(-0) = log(0) = -inf: defined)
+  if (a.hi <= 0) return {-kInf, kInf};  // no information
   double l = a.lo <= 0 ? -kInf : widenDown<R>(std::log(a.lo), kUlps);
   double h = a.hi == kInf ? kInf : widenUp<R>(std::log(a.hi), kUlps);
   return {l, h};
@@ -210,7 +229,10 @@ Iv ivLog(Iv a, uint8_t& flag) {
 template <bool R>
 Iv ivSqrt(Iv a, uint8_t& flag) {
   if (a.lo < 0) flag |= kUndefined;
-  if (a.hi < 0) return {-kInf, kInf};
+  if (a.hi < 0) {  // (sqrt(-0) = -0: defined)
+    flag |= kNowhereFlags;
+    return {-kInf, kInf};
+  }
   double l = a.lo <= 0 ? 0.0 : sqrtD<R>(a.lo);
   return {l, std::sqrt(a.hi)};
 }
@@ -274,7 +296,12 @@ Iv ivPow(Iv a, Iv b, uint8_t& flag) {
   flag |= kUndefined;
   Iv r{kInf, -kInf};  // empty
   if (a.hi >= 0) r = ivPowNonNegative<R>({0.0, a.hi}, b, flag);
-  if (!hitsInteger<R>(b.lo, b.hi)) return a.hi < 0 ? Iv{-kInf, kInf} : r;
+  if (!hitsInteger<R>(b.lo, b.hi)) {
+    // a negative base throughout and no integer exponent: NaN everywhere, unless the base may
+    // be -inf (pow(-inf, 0.5) = inf; an infinite exponent holds integers, pow(-2, inf) = inf)
+    flag |= nowhereIf(a.hi < 0 && a.lo > -kInf);
+    return a.hi < 0 ? Iv{-kInf, kInf} : r;
+  }
   const Iv magnitude{a.hi < 0 ? -a.hi : 0.0, -a.lo};
   uint8_t ignored = 0;
   const double m = ivPowNonNegative<R>(magnitude, b, ignored).hi;

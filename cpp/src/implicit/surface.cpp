@@ -572,10 +572,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   // point is flagged): if not, the corners take the plain signs, one comparison per value, and
   // the cubes skip the NaN test.
   const double lo[3] = {box[0], box[2], box[4]}, hi[3] = {box[1], box[3], box[5]};
-  double elo, ehi;
-  uint8_t flags = 0;
-  evalIntervals(tape, lo, hi, 1, &elo, &ehi, &flags);
-  const bool mayBeNaN = flags & kUndefined;
+  const bool mayBeNaN = mayBeUndefined(tape, lo, hi);
   if (!options.interval) {
     SurfaceResult r = fusedMC<false>(tape, g, xs, ys, zs, nullptr, mayBeNaN);
     r.rootTape = static_cast<int64_t>(tape.size());
@@ -616,7 +613,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   struct Batch {
     std::vector<int32_t> keys;
     std::vector<double> lo, hi, rlo, rhi, pts;
-    std::vector<uint8_t> choices;
+    std::vector<uint8_t> choices, flags;  // flags: only where f may be NaN (mayBeNaN)
     std::vector<Range> next;
     std::vector<TapePtr> newTapes;                     // referred to as -1 - index by `next`
     std::vector<std::pair<int32_t, LeafBlock>> leaves;  // (k0, block)
@@ -659,6 +656,8 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         const size_t a = c * kChunk, m = std::min(n, a + kChunk) - a;
         Batch& bt = batches[c];
         bt.rlo.resize(m), bt.rhi.resize(m);
+        bt.flags.assign(mayBeNaN ? m : 0, 0);
+        uint8_t* flags = mayBeNaN ? bt.flags.data() : nullptr;
         bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.values.clear();
         bt.clauses = bt.points = bt.pointClauses = 0;
         bt.progTape = -1;  // (tape numbers are per level)
@@ -671,7 +670,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
             bt.keys[3 * q + 1] = rangeOf[1][b.j0];
             bt.keys[3 * q + 2] = rangeOf[2][b.k0];
           }
-          lattice->eval(bt.keys.data(), m, bt.rlo.data(), bt.rhi.data());
+          lattice->eval(bt.keys.data(), m, bt.rlo.data(), bt.rhi.data(), flags);
           bt.clauses += static_cast<int64_t>(m * tape.size());
         } else {
           // runs of boxes sharing a tape (siblings are contiguous), one oracle call per run
@@ -695,11 +694,13 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
             const bool choose = options.shorten && t.numChoices() > 0 && inner;
             if (choose) bt.choices.assign(len * ts, 0);
             enclose(t, bt.lo.data(), bt.hi.data(), len, options.oracle, bt.rlo.data() + q0,
-                    bt.rhi.data() + q0, choose ? bt.choices.data() : nullptr);
+                    bt.rhi.data() + q0, choose ? bt.choices.data() : nullptr, true,
+                    flags ? flags + q0 : nullptr);
             bt.clauses += static_cast<int64_t>(len * ts);
             for (size_t q = 0; q < len; ++q) {
               boxTape[q0 + q] = tid;
-              if (!choose || bt.rlo[q0 + q] > 0 || bt.rhi[q0 + q] < 0 || isLeaf(level[a + q0 + q]))
+              if (!choose || bt.rlo[q0 + q] > 0 || bt.rhi[q0 + q] < 0 ||
+                  (flags && (flags[q0 + q] & kNowhere)) || isLeaf(level[a + q0 + q]))
                 continue;
               if (TapePtr sh = t.shorten(&bt.choices[q * ts])) {
                 bt.newTapes.push_back(std::move(sh));
@@ -710,7 +711,8 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
           }
         }
         for (size_t q = 0; q < m; ++q) {
-          if (bt.rlo[q] > 0 || bt.rhi[q] < 0) continue;
+          // (f NaN throughout the box: no surface, as the uniform grid's NaN corners give)
+          if (bt.rlo[q] > 0 || bt.rhi[q] < 0 || (flags && (flags[q] & kNowhere))) continue;
           const Range& b = level[a + q];
           if (isLeaf(b)) {
             const int64_t at = static_cast<int64_t>(bt.values.size());

@@ -73,6 +73,13 @@ enum IntervalFlag : uint8_t {
   /// overflow (inf / inf, inf - inf, 0 * inf, sin/cos of inf). Sound: every box holding a point
   /// where evalPoints answers NaN has it (it may also be set where no point is NaN).
   kUndefined = 1,
+  /// f is NaN at every point of the box (defined nowhere in it), where that can be proved:
+  /// log / sqrt of an argument negative throughout (log(0) = -inf and sqrt(-0) = -0 are
+  /// defined), pow of a finite negative base with an exponent that holds no integer, and any
+  /// operation with such an operand (min / max too: they answer NaN for a NaN operand,
+  /// point_ops.hpp), except pow(NaN, 0) = pow(1, NaN) = 1. Rigorous: evalPoints answers NaN at
+  /// every point of a box so flagged. Always set with kUndefined.
+  kNowhere = 2,
 };
 
 /// Rigorous interval enclosures of f over n boxes: lo, hi n by dims (box corners) ->
@@ -83,13 +90,18 @@ enum IntervalFlag : uint8_t {
 /// evaluator in round-to-nearest: not rigorous, kept to measure the cost of rounding and to show
 /// that the containment tests can fail. The enclosures also hold the rounded point values of
 /// evalPoints, infinities included, except NaN, which the flags report. flags (n, optional):
-/// IntervalFlag bits. choices (n by tape.size(), optional): per min/max clause 1 if its first
+/// IntervalFlag bits (a kNowhere box has no defined value: its [outLo, outHi] means nothing). choices (n by tape.size(), optional): per min/max clause 1 if its first
 /// operand is the result over the whole box, 2 if the second, 0 if undecided or if the operand
 /// it would drop may be NaN in the box (a min/max of a NaN is NaN, point_ops.hpp): the tape
 /// shortened by them (Tape::shorten) has the whole tape's values in the box, NaN included.
 void evalIntervals(const Tape& tape, const double* lo, const double* hi, size_t n, double* outLo,
                    double* outHi, uint8_t* flags = nullptr, uint8_t* choices = nullptr,
                    bool rounded = true);
+
+/// Whether f may be NaN somewhere in the box lo..hi (dims each; kUndefined over it). Where not,
+/// no box inside it is flagged either: the meshers then ask for no flags (their tests cost
+/// 10-20% of an interval evaluation).
+bool mayBeUndefined(const Tape& tape, const double* lo, const double* hi);
 
 /// evalIntervals (rounded, no choices) for boxes of a lattice: along axis a a box is one of the
 /// ranges [axisLo[a][r], axisHi[a][r]]. The clauses over one variable (sin(x), y^2, ...) are
@@ -123,8 +135,8 @@ void evalAffine(const Tape& tape, const double* lo, const double* hi, size_t n, 
 /// hull of the branches' (it contains Clarke's generalised gradient, which is what the mean-value
 /// theorem of a Lipschitz function needs) and the Hessian enclosure is (-inf, inf).
 /// lo, hi n by dims; value n by 2 (lo, hi); grad n by dims by 2; hess (order 2, else unused)
-/// n by dims by dims by 2 (symmetric, both halves written). flags (optional, n): kUndefined when
-/// f may be undefined somewhere in the box; choices as evalIntervals.
+/// n by dims by dims by 2 (symmetric, both halves written). flags (optional, n): IntervalFlag
+/// bits as evalIntervals'; choices as evalIntervals.
 void evalIntervalDerivatives(const Tape& tape, const double* lo, const double* hi, size_t n,
                              int order, double* value, double* grad, double* hess,
                              uint8_t* flags = nullptr, uint8_t* choices = nullptr,
@@ -145,8 +157,11 @@ Oracle oracleFromName(const std::string& name);
 /// (optional, n by tape.size()) as evalIntervals, from the natural extension the oracle computes
 /// (for Affine: from the interval evaluator, run for them only when asked). rounded = false: the
 /// same arithmetic without outward rounding (not rigorous; the mutation tests).
+/// flags (optional, n): IntervalFlag bits of the natural extension (for Affine: an interval
+/// pass run for them, shared with the choices').
 void enclose(const Tape& tape, const double* lo, const double* hi, size_t n, Oracle oracle,
-             double* outLo, double* outHi, uint8_t* choices = nullptr, bool rounded = true);
+             double* outLo, double* outHi, uint8_t* choices = nullptr, bool rounded = true,
+             uint8_t* flags = nullptr);
 
 /// x0 + (x1 - x0) * i / n, exactly x1 at i = n: the one formula every grid and tree uses so
 /// that neighbouring cells and methods agree bit for bit.
