@@ -189,7 +189,7 @@ def log_region_area():
 # (expression, box, closed-form area, bound on upper - area): the undefined parts pruned, the
 # upper bound exceeds the area by about the band of boundary cells along the boundary curve
 # (depth 7: cells 1/64 wide; length of the boundary at most 6: 6 * 2 / 64 ~ 0.19). Before the
-# flag the undefined part stayed boundary: upper - area was 0.757, 0.634 and 2.79.
+# flag the undefined part stayed boundary: upper - area was 0.78, 0.95 and 3.04 (interval).
 REGIONS = [
     ("x^2+y^2-0.8 + 0*log(0.3-x)", (-1, 1, -1, 1), disc_cut_area(0.8, 0.3), 0.2),
     ("x^2+y^2-0.8 + 0*sqrt(0.2-x)", (-1, 1, -1, 1), disc_cut_area(0.8, 0.2), 0.2),
@@ -243,26 +243,30 @@ def test_curve_of_a_nowhere_function_visits_one_cell(method):
 
 
 def test_curve_beside_an_undefined_half_plane_is_unchanged():
-    """The curve of a circle cut by log(0.3 - x) by the interval quadtree: the same polylines
-    as the uniform grid (the pruned cells held no segment), with fewer nodes than the cells
-    of the undefined part alone would need refined."""
+    """The circle x^2 + y^2 = 0.8 cut by log(0.3 - x): the oracle methods trace the uniform
+    grid's polylines (the pruned cells held no segment) and refine only near the defined arc.
+    39% of the circle (angle 2 acos(0.3 / sqrt(0.8))) lies in x > 0.3, where f is NaN: the
+    quadtree has about 0.61 of the whole circle's nodes (before the flag: 1.0 for interval and
+    hybrid, 9.1 for pruned, 8.8 for affine)."""
     f = I.Function("x^2+y^2-0.8 + 0*log(0.3-x)", "xy")
     u = I.curve(f, (-1, 1, -1, 1), method="uniform", depth=8)
-    for method in ["interval", "hybrid", "pruned"]:
+    for method, most in [("interval", 0.75), ("hybrid", 0.75), ("pruned", 0.75), ("affine", 0.9)]:
         c = I.curve(f, (-1, 1, -1, 1), method=method, depth=8)
         assert len(c.polylines) == len(u.polylines)
         for a, b in zip(c.polylines, u.polylines):
             np.testing.assert_array_equal(a, b)
-    c = I.curve(f, (-1, 1, -1, 1), method="interval", depth=8)
-    # the part x > 0.3 + 1/128 holds 0.69 * 2 / (2 / 256)^2 > 22,000 finest cells
-    assert c.stats["nodes"] < 10_000, c.stats
+        whole = I.curve("x^2+y^2-0.8", (-1, 1, -1, 1), method=method, depth=8)
+        assert c.stats["nodes"] < most * whole.stats["nodes"], (method, c.stats, whole.stats)
+        # a finest cell's parent was refined, so not NaN throughout: it reaches x <= 0.3
+        finest = c.cells[c.cells[:, 1] - c.cells[:, 0] < 1.5 * 2 / 256]
+        assert len(finest) and (finest[:, 0] <= 0.3 + 2 / 256).all(), method
 
 
 def test_four_eight_does_not_refine_nowhere_triangles():
     f = I.Function("x^2+y^2-1 + log(-1-x^2)", "xy")
     c = I.curve(f, (-2, 2, -2, 2), method="four-eight", depth=7)
     assert c.polylines == []
-    # level 4 is always reached (2 * 2^4 triangles of the first levels), nothing below it
+    # level 4 is always reached (2 * 2^4 leaf triangles), nothing below it (before: 32,768)
     assert len(c.triangles) == 32
 
 
@@ -275,12 +279,15 @@ def test_surface_interval_of_a_nowhere_function_is_one_box():
 
 @pytest.mark.parametrize("oracle", ["interval", "affine", "mean-value"])
 def test_surface_interval_beside_an_undefined_half_space_equals_uniform(oracle):
-    """A sphere cut by log(0.3 - x): the interval octree (nowhere boxes dropped) meshes the
-    uniform grid's mesh exactly, and evaluates fewer boxes than without the undefined half's
-    pruning would (the half x > 0.3 holds 0.35 * 64^3 cells)."""
+    """A sphere of radius sqrt(0.8) cut by log(0.3 - x): the interval octree (nowhere boxes
+    dropped) meshes the uniform grid's mesh exactly, and evaluates fewer boxes than on the whole
+    sphere: the cap x > 0.3, where f is NaN, is (r - 0.3) / 2r = 33% of its area (measured
+    ratio 0.72 to 0.86; before the flag 1.0, or 1.28 for affine)."""
     f = I.Function("x^2+y^2+z^2-0.8 + 0*log(0.3-x)", "xyz")
     mu = I.surface(f, resolution=64)
     mi, st = I.surface(f, method="interval", resolution=64, oracle=oracle, return_stats=True)
     np.testing.assert_array_equal(np.asarray(mi.points), np.asarray(mu.points))
     np.testing.assert_array_equal(np.asarray(mi.face_vertices), np.asarray(mu.face_vertices))
-    assert st["cells_meshed"] < 0.1 * 64**3, st
+    _, whole = I.surface("x^2+y^2+z^2-0.8", method="interval", resolution=64, oracle=oracle,
+                         return_stats=True)
+    assert st["interval_evaluations"] < 0.9 * whole["interval_evaluations"], (st, whole)
