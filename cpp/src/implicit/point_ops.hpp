@@ -27,7 +27,8 @@ struct Div { double operator()(double x, double y) const { return x / y; } };
 // the first; a NaN operand, an undefined value such as log(-1), returns NaN either side: dropped,
 // min(-2, log(x)) at x < 0 was -2, outside the interval enclosure, which covers only the points
 // where every operand is defined; the interval evaluator flags a box where an operand may be
-// NaN, undefined or overflowed, and then never drops that operand: interval_ops.hpp)
+// NaN, undefined or overflowed, and then never drops that operand: interval_ops.hpp; its
+// kNowhere relies on it too: a min / max with an operand NaN throughout a box is NaN there)
 struct Min { double operator()(double x, double y) const { return y < x || y != y ? y : x; } };
 struct Max { double operator()(double x, double y) const { return y > x || y != y ? y : x; } };
 struct Pow { double operator()(double x, double y) const { return std::pow(x, y); } };
