@@ -17,7 +17,11 @@
 /// it excludes holds no defined corner of the other sign, only cells that would emit nothing.
 /// The curve methods that refine by corner samples (semi-adaptive, pruned, optimistic, hybrid)
 /// refine a cell with a NaN corner like one with a sign change (its class at the finest level:
-/// boundary, though it emits no segment).
+/// boundary, though it emits no segment), unless their oracle proves f NaN throughout it
+/// (kNowhere: pruned and optimistic send such cells to the oracle too). Every method with an
+/// oracle drops a box flagged kNowhere: empty (W; for a region outside, as NaN is not < 0), not
+/// refined; it holds only NaN corners, cells that would emit nothing. The flags are asked for
+/// only where the whole box may be NaN (mayBeUndefined), so other functions pay nothing.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -91,7 +95,7 @@ CurveResult enumerateCurve(const Tape& tape, const double box[4], const CurveOpt
 /// vertices, triangles and order): an interval enclosure without 0 also excludes 0 from the
 /// rounded point values, so a pruned block holds no sign change the uniform grid would see (NaN
 /// included: the enclosure holds the defined values, and a cell with a NaN corner emits nothing
-/// on either; an entirely undefined box is not pruned, the enclosures not telling it). The
+/// on either; a box flagged kNowhere, where f is NaN throughout, is pruned too). The
 /// other oracles enclose the exact values only: their mesh can differ from the uniform one where
 /// a grid value lies within rounding error of 0.
 /// Tape shortening (options.shorten, tapes with min/max): every box carries the tape of its
