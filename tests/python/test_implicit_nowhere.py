@@ -103,6 +103,35 @@ def test_nowhere_flag_holds_no_defined_point_random_expressions():
     assert flagged > 500, flagged
 
 
+def cell_samples(cells, k=5):
+    """k x k points of each cell (x0, x1, y0, y1), corners included: (K * k * k, 2)."""
+    t = np.linspace(0, 1, k)
+    x = cells[:, :1] + (cells[:, 1:2] - cells[:, :1]) * t
+    y = cells[:, 2:3] + (cells[:, 3:4] - cells[:, 2:3]) * t
+    return np.stack([np.repeat(x, k, axis=1), np.tile(y, (1, k))], axis=-1).reshape(-1, 2)
+
+
+@pytest.mark.parametrize("oracle", I.ORACLES)
+def test_region_cells_of_random_expressions_are_sound(oracle):
+    """region() on 40 random expressions over [-3, 3]^2 (depth 4): at the samples of every
+    outside cell (proved f > 0, or NaN throughout by the flags of the oracle's own pass: the
+    centred forms' interval jets, the affine oracle's interval pass) numpy's f is NaN or > 0,
+    and at those of every inside cell it is a number < 0."""
+    rng = np.random.default_rng(11)
+    undefined = 0  # outside cells NaN at every sample (375 of 962 to 1260)
+    for _ in range(40):
+        text, fnum = random_expression(rng, 4)
+        r = I.region(text, (-3, 3, -3, 3), depth=4, oracle=oracle)
+        p = cell_samples(r.outside)
+        v = quiet(fnum, p[:, 0], p[:, 1])
+        assert (np.isnan(v) | (v > 0)).all(), (text, p[~(np.isnan(v) | (v > 0))])
+        undefined += int(np.isnan(v.reshape(len(r.outside), 25)).all(axis=1).sum())
+        p = cell_samples(r.inside)
+        v = quiet(fnum, p[:, 0], p[:, 1])
+        assert (v < 0).all(), (text, p[~(v < 0)])
+    assert undefined > 100, undefined
+
+
 # (expression, box x0, x1, y0, y1, NOWHERE expected): the domain edges, decided by hand
 EDGES = [
     ("log(x)", (-1, -1e-300, 0, 1), True),
