@@ -104,9 +104,9 @@ CurveResult enumerateCurve(const Tape& root, const double box[4], const CurveOpt
   std::vector<TapePtr> tapes{TapePtr(TapePtr(), &root)};  // non-owning alias of the root
   st.rootTape = static_cast<int64_t>(root.size());
   // The oracle's boxes are flagged (kUndefined, kNowhere) for a region, and for a curve of an f
-  // that may be NaN in the box at all.
+  // that may be NaN throughout some box.
   const double boxLo[2] = {box[0], box[2]}, boxHi[2] = {box[1], box[3]};
-  const bool flagged = o.region || mayBeUndefined(root, boxLo, boxHi);
+  const bool flagged = o.region || mayBeNowhere(root, boxLo, boxHi);
 
   if (M == CurveMethod::Uniform) {  // the whole lattice in one grid evaluation
     std::vector<double> xs(N + 1), ys(N + 1);

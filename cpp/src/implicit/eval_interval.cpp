@@ -309,6 +309,14 @@ bool mayBeUndefined(const Tape& tape, const double* lo, const double* hi) {
   return flag & kUndefined;
 }
 
+bool mayBeNowhere(const Tape& tape, const double* lo, const double* hi) {
+  const auto& cl = tape.clauses();
+  const bool source = std::any_of(cl.begin(), cl.end(), [](const Clause& c) {
+    return c.op == Op::Log || c.op == Op::Sqrt || c.op == Op::Pow;
+  });
+  return source && mayBeUndefined(tape, lo, hi);
+}
+
 IntervalLattice::IntervalLattice(const Tape& tape, const std::vector<double> axisLo[3],
                                  const std::vector<double> axisHi[3])
     : tape_(tape) {

@@ -98,9 +98,9 @@ CurveResult fourEightCurve(const Tape& tape, const double box[4], const CurveOpt
   CurveResult res;
   CurveStats& st = res.stats;
   st.rootTape = static_cast<int64_t>(tape.size());
-  // flags (kNowhere) only for an f that may be NaN in the box at all
+  // flags (kNowhere) only for an f that may be NaN throughout some box
   const double boxLo[2] = {box[0], box[2]}, boxHi[2] = {box[1], box[3]};
-  const bool flagged = mayBeUndefined(tape, boxLo, boxHi);
+  const bool flagged = mayBeNowhere(tape, boxLo, boxHi);
   FourEightMesh mesh(N);
   std::vector<Tri>& T = mesh.tris();
   const int64_t limit = core::memoryLimit();

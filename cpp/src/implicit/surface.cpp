@@ -588,6 +588,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   // was enclosed on (its parent's shortened tape), one tile program per run of sibling leaves.
   if (g.nx * g.ny > std::numeric_limits<int32_t>::max())
     throw std::length_error("resolution: more than 2^31 - 1 cells per layer");
+  const bool nowhere = mayBeNaN && mayBeNowhere(tape, lo, hi);  // boxes to drop: flags wanted
   const bool perBox = options.oracle != Oracle::Interval ||
                       (options.shorten && tape.numChoices() > 0);
   struct Range { int32_t i0, i1, j0, j1, k0, k1, tape; };
@@ -613,7 +614,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   struct Batch {
     std::vector<int32_t> keys;
     std::vector<double> lo, hi, rlo, rhi, pts;
-    std::vector<uint8_t> choices, flags;  // flags: only where f may be NaN (mayBeNaN)
+    std::vector<uint8_t> choices, flags;  // flags: only where some box may be kNowhere
     std::vector<Range> next;
     std::vector<TapePtr> newTapes;                     // referred to as -1 - index by `next`
     std::vector<std::pair<int32_t, LeafBlock>> leaves;  // (k0, block)
@@ -656,8 +657,8 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         const size_t a = c * kChunk, m = std::min(n, a + kChunk) - a;
         Batch& bt = batches[c];
         bt.rlo.resize(m), bt.rhi.resize(m);
-        bt.flags.assign(mayBeNaN ? m : 0, 0);
-        uint8_t* flags = mayBeNaN ? bt.flags.data() : nullptr;
+        bt.flags.assign(nowhere ? m : 0, 0);
+        uint8_t* flags = nowhere ? bt.flags.data() : nullptr;
         bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.values.clear();
         bt.clauses = bt.points = bt.pointClauses = 0;
         bt.progTape = -1;  // (tape numbers are per level)

@@ -99,9 +99,13 @@ void evalIntervals(const Tape& tape, const double* lo, const double* hi, size_t 
                    bool rounded = true);
 
 /// Whether f may be NaN somewhere in the box lo..hi (dims each; kUndefined over it). Where not,
-/// no box inside it is flagged either: the meshers then ask for no flags (their tests cost
-/// 10-20% of an interval evaluation).
+/// no box inside it is flagged either.
 bool mayBeUndefined(const Tape& tape, const double* lo, const double* hi);
+/// Whether some box inside lo..hi may be flagged kNowhere: f may be NaN in it and the tape has
+/// a log, sqrt or pow clause (the sources of kNowhere). Where not, the meshers that use the
+/// flags only to drop kNowhere boxes ask for none (their tests cost 10-20% of an interval
+/// evaluation: 1 / (x - 0.25) alone is undefined somewhere, never throughout a box).
+bool mayBeNowhere(const Tape& tape, const double* lo, const double* hi);
 
 /// evalIntervals (rounded, no choices) for boxes of a lattice: along axis a a box is one of the
 /// ranges [axisLo[a][r], axisHi[a][r]]. The clauses over one variable (sin(x), y^2, ...) are
