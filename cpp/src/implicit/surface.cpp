@@ -588,7 +588,10 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
   // was enclosed on (its parent's shortened tape), one tile program per run of sibling leaves.
   if (g.nx * g.ny > std::numeric_limits<int32_t>::max())
     throw std::length_error("resolution: more than 2^31 - 1 cells per layer");
-  const bool nowhere = mayBeNaN && mayBeNowhere(tape, lo, hi);  // boxes to drop: flags wanted
+  // Flags, to drop the boxes where f is NaN throughout (kNowhere), for a level only while a box
+  // of the level above that was split may be NaN (a kNowhere box lies in a kUndefined one):
+  // log(x^2 + y^2 + z^2) + 0.5 is undefined only about the origin, whose boxes soon drop out.
+  bool nowhere = mayBeNaN && mayBeNowhere(tape, lo, hi);
   const bool perBox = options.oracle != Oracle::Interval ||
                       (options.shorten && tape.numChoices() > 0);
   struct Range { int32_t i0, i1, j0, j1, k0, k1, tape; };
@@ -620,6 +623,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     std::vector<std::pair<int32_t, LeafBlock>> leaves;  // (k0, block)
     std::vector<double> values;  // the leaves' corner values, at their blocks' offsets
     int64_t clauses = 0, points = 0, pointClauses = 0;
+    bool splitUndefined = false;  // a box split may be NaN: the next level wants flags
     // the leaf blocks' corners: the program of the tape of the current run of leaves
     int32_t progTape = -1;
     std::optional<TileProgram> prog;
@@ -661,6 +665,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
         uint8_t* flags = nowhere ? bt.flags.data() : nullptr;
         bt.next.clear(), bt.leaves.clear(), bt.newTapes.clear(), bt.values.clear();
         bt.clauses = bt.points = bt.pointClauses = 0;
+        bt.splitUndefined = false;
         bt.progTape = -1;  // (tape numbers are per level)
         std::vector<int32_t> boxTape(m, 0);  // the tape each surviving box hands down
         if (!perBox) {
@@ -737,6 +742,7 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
             }
             continue;
           }
+          bt.splitUndefined |= flags && (flags[q] & kUndefined);
           const int32_t is[3] = {b.i0, halfway(b.i0, b.i1), b.i1};
           const int32_t js[3] = {b.j0, halfway(b.j0, b.j1), b.j1};
           const int32_t ks[3] = {b.k0, halfway(b.k0, b.k1), b.k1};
@@ -755,6 +761,8 @@ SurfaceResult marchingCubes(const Tape& tape, const double box[6], const int res
     size_t total = 0;
     for (size_t c = 0; c < nb; ++c) total += batches[c].next.size();
     next.reserve(total);
+    nowhere = false;
+    for (size_t c = 0; c < nb; ++c) nowhere |= batches[c].splitUndefined;
     // the tapes still in use: those the next level refers to (older ones are released)
     std::vector<TapePtr> nextTapes;
     std::vector<int32_t> renumber(tapes.size(), -1);
