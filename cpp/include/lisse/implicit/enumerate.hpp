@@ -21,7 +21,7 @@
 /// (kNowhere: pruned and optimistic send such cells to the oracle too). Every method with an
 /// oracle drops a box flagged kNowhere: empty (W; for a region outside, as NaN is not < 0), not
 /// refined; it holds only NaN corners, cells that would emit nothing. The flags are asked for
-/// only where the whole box may be NaN (mayBeUndefined), so other functions pay nothing.
+/// only where some box may be NaN throughout (mayBeNowhere), so other functions pay nothing.
 #include <cstdint>
 #include <string>
 #include <vector>
