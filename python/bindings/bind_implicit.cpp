@@ -223,7 +223,7 @@ void bindImplicit(nb::module_& root) {
            },
            "lo"_a.noconvert(), "hi"_a.noconvert(), nb::kw_only(), "rounded"_a = true,
            "box corners (N, d) each -> (lo (N,), hi (N,), flags (N,) uint8; 1 = undefined "
-           "somewhere)")
+           "somewhere, 2 = nowhere defined (NaN throughout, always with 1))")
       .def("affine",
            [](const Tape& t, const CArray<double>& lo, const CArray<double>& hi, bool rounded) {
              size_t n = rowsOf(lo, t, "lo");
