@@ -3,7 +3,8 @@
 // released the GIL would run to its end. While an InterruptScope is alive (made with the GIL
 // held, around the gil_scoped_release), SIGINT instead requests a stop that the kernels poll
 // (lisse/core/interrupt.hpp); their core::Interrupted reaches Python as KeyboardInterrupt
-// (module.cpp's translator). Python's own handler is restored afterwards.
+// (module.cpp's translator). Python's own handler is restored afterwards. SIGINT ignored
+// (SIG_IGN) is left alone.
 #include <Python.h>
 
 #include <csignal>
@@ -20,6 +21,9 @@ class InterruptScope {
     // Only the main thread's calls: Python delivers SIGINT there, and a worker thread's call
     // must not take Ctrl-C away from the main thread.
     if (PyThread_get_thread_ident() != mainThread()) return;
+    // A program that ignores Ctrl-C (signal.signal(SIGINT, SIG_IGN)) keeps ignoring it: a
+    // handler of ours would have stopped the call with KeyboardInterrupt.
+    if (PyOS_getsig(SIGINT) == SIG_IGN) return;
     previous_ = PyOS_setsig(SIGINT, [](int) { core::requestInterrupt(); });
     installed_ = true;
   }

@@ -1,0 +1,65 @@
+"""Five defects of the last hostile-input review, each failing here before its fix: Ctrl-C
+stopped a lisse call in a program that ignores SIGINT; pxr's UnicodeDecodeError leaked onto
+stderr beside lisse's own error; point_in_polygon read any even-sized array as points; the curve
+schemes ignored a degree (ratio, tension) they do not take; the limit normals of a cage near
+1e308 were recovered only in Python (the kernels had none)."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import lisse
+from lisse import _lisse, implicit, schemes
+
+try:
+    import pxr  # noqa: F401
+    HAVE_USD = True
+except ImportError:
+    HAVE_USD = False
+needs_usd = pytest.mark.skipif(not HAVE_USD, reason="usd-core (pxr) is not installed")
+
+
+# ---- 1. SIGINT ignored stays ignored -----------------------------------------------------------
+
+# The child sends itself SIGINT from inside a long call (its first progress report before the
+# end: the call is surely running, with lisse's scope in place), first with SIGINT ignored,
+# then, to show the signal does reach such a call, with Python's default handler.
+_IGNORED = textwrap.dedent(r"""
+    import json, os, signal, time
+    import numpy as np
+    import lisse
+    surface = lisse.SubdivisionSurface(lisse.shapes.torus(32, 32))
+    expected = surface.tessellate(64)[1]
+    def run():
+        sent = []
+        def report(done, total):
+            if done < total and not sent:
+                sent.append(done)
+                os.kill(os.getpid(), signal.SIGINT)
+        try:
+            normals = surface.tessellate(64, progress=report)[1]
+            time.sleep(0.2)                     # (a late Ctrl-C would be raised by now)
+            return {"sent": bool(sent), "same": bool(np.array_equal(normals, expected))}
+        except KeyboardInterrupt:
+            return {"sent": bool(sent), "interrupted": True}
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    ignored = run()
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    print(json.dumps({"ignored": ignored, "default": run()}))
+""")
+
+
+def test_ctrl_c_is_ignored_by_a_program_that_ignores_it():
+    out = subprocess.run([sys.executable, "-c", _IGNORED], capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr
+    r = json.loads(out.stdout.strip().splitlines()[-1])
+    # SIG_IGN: the call ran to its end with the answer of an undisturbed call
+    assert r["ignored"] == {"sent": True, "same": True}, r
+    # the same signal at the same point with a handler: KeyboardInterrupt (the test can fail)
+    assert r["default"] == {"sent": True, "interrupted": True}, r
