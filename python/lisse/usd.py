@@ -16,7 +16,9 @@ Points and UVs are float32 in USD, so they round-trip at float32 precision.
 """
 from __future__ import annotations
 
+import contextlib
 import glob
+import io
 import os
 import re
 import warnings
@@ -172,18 +174,30 @@ def _time(time):
 
 # ---- reading ------------------------------------------------------------------------------------
 
+def _get_quietly(attr, t):
+    """attr.Get(t), and what pxr printed meanwhile. Text that is not UTF-8 (a token "\xff")
+    cannot become a Python str: pxr prints the UnicodeDecodeError on sys.stderr itself (as
+    PyErr_Print does; it leaked past lisse's error onto the caller's stderr) and returns None.
+    (sys.stderr is swapped for the call: another thread's writes to it then land here too.)"""
+    with contextlib.redirect_stderr(io.StringIO()) as printed:
+        value = attr.Get(t)
+    return value, printed.getvalue().strip()
+
+
 def _value(attr, t, where, name):
     """An attribute's value at t; None when it has none (not authored, no fallback). An
     authored value USD cannot hand over is an error, not "not authored": one at time samples
-    only, read at the default time, and text that is not UTF-8 (pxr printed a
-    UnicodeDecodeError and returned None)."""
-    value = attr.Get(t) if attr else None
+    only, read at the default time, and text that is not UTF-8 (pxr's UnicodeDecodeError, kept
+    off stderr, is quoted in the error)."""
+    value, printed = _get_quietly(attr, t) if attr else (None, "")
     if value is None and attr and attr.HasAuthoredValue():
         samples = attr.GetTimeSamples()
         if samples and t.IsDefault():
             raise ValueError(f"{where}: {name} has no default value, only time samples "
                              f"({samples[0]:g} .. {samples[-1]:g}); pass time=")
-        raise ValueError(f"{where}: {name}: its value cannot be read (text that is not UTF-8?)")
+        said = f": {printed.splitlines()[-1]}" if printed else "?"
+        raise ValueError(f"{where}: {name}: its value cannot be read (text that is not "
+                         f"UTF-8{said})")
     return value
 
 

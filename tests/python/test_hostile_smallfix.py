@@ -63,3 +63,35 @@ def test_ctrl_c_is_ignored_by_a_program_that_ignores_it():
     assert r["ignored"] == {"sent": True, "same": True}, r
     # the same signal at the same point with a handler: KeyboardInterrupt (the test can fail)
     assert r["default"] == {"sent": True, "interrupted": True}, r
+
+
+# ---- 2. pxr's own UnicodeDecodeError kept off stderr -------------------------------------------
+
+_CUBE = ('    int[] faceVertexCounts = [4, 4, 4, 4, 4, 4]\n'
+         '    int[] faceVertexIndices = [0, 2, 3, 1, 4, 5, 7, 6, 0, 1, 5, 4, 2, 6, 7, 3, 0, 4, 6, 2, '
+         '1, 3, 7, 5]\n'
+         '    point3f[] points = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0), (0, 0, 1), (1, 0, 1), '
+         '(0, 1, 1), (1, 1, 1)]\n')
+
+
+@needs_usd
+@pytest.mark.parametrize("line, name", [
+    ('token interpolateBoundary = "\\xff"', "interpolateBoundary"),
+    ('uniform token orientation = "a\\xfeb"', "orientation"),
+    ('uniform token subdivisionScheme = "\\xc3"', "subdivisionScheme"),
+])
+def test_usd_text_that_is_not_utf8_is_one_error_and_nothing_on_stderr(tmp_path, capfd, line, name):
+    path = tmp_path / "bad.usda"
+    # (the usda escape \xff makes the token's byte 0xff, which is not UTF-8)
+    path.write_text(f'#usda 1.0\n\ndef Mesh "mesh" {{\n{_CUBE}    {line}\n}}\n')
+    capfd.readouterr()
+    with pytest.raises(ValueError) as e:
+        lisse.read(str(path))
+    out, err = capfd.readouterr()
+    assert err == "" and out == ""
+    message = str(e.value)
+    assert message.startswith(f"{path}:/mesh: {name}: its value cannot be read"), message
+    assert "not UTF-8" in message and "UnicodeDecodeError" in message, message
+    with pytest.raises(ValueError, match=name):
+        list(lisse.usd.meshes(str(path)))
+    assert capfd.readouterr() == ("", "")
