@@ -864,17 +864,22 @@ def difference(a, b) -> Function:
 # ---- small tools ------------------------------------------------------------------------------
 
 def point_in_polygon(polygon, points):
-    """W. Randolph Franklin's crossing test (PNPOLY): polygon (n, 2) vertices, points (m, 2) ->
-    (m,) bool. Even-odd rule; the half-open test (yi > ty) != (yj > ty) counts a vertex on the
-    ray once; points exactly on an edge get an unspecified (but deterministic) answer. Several
-    loops (holes) can be concatenated with returns to each loop's start."""
+    """W. Randolph Franklin's crossing test (PNPOLY): polygon (n, 2) vertices, points (m, 2)
+    (or one point (2,)) -> (m,) bool. Even-odd rule; the half-open test (yi > ty) != (yj > ty)
+    counts a vertex on the ray once; points exactly on an edge get an unspecified (but
+    deterministic) answer. Several loops (holes) can be concatenated with returns to each
+    loop's start."""
     v = real_array(polygon, "polygon", convert=False)  # the shapes before any copy
     p = real_array(points, "points", convert=False)
-    if p.size % 2:
-        raise ValueError(f"points: expected shape (m, 2), got {p.shape}")
     if v.ndim != 2 or v.shape[1] != 2 or len(v) < 3:
-        raise ValueError("polygon: expected (n >= 3, 2)")
-    v, p = converted(v, "polygon"), converted(p, "points").reshape(-1, 2)
+        raise ValueError(f"polygon: expected (n >= 3, 2), got shape {v.shape}")
+    # only (2,) is one point: any other even size was reshaped to (m, 2), so that a (3, 4) or
+    # (8,) array was read as points without a word
+    if p.shape == (2,):
+        p = p.reshape(1, 2)
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise ValueError(f"points: expected shape (m, 2) or (2,), got {p.shape}")
+    v, p = converted(v, "polygon"), converted(p, "points")
     if not (np.isfinite(v).all() and np.isfinite(p).all()):
         raise ValueError("polygon, points: NaN or infinite coordinate")
     return _lisse.implicit.point_in_polygon(np.ascontiguousarray(v), np.ascontiguousarray(p)).view(bool)

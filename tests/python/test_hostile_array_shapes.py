@@ -102,7 +102,10 @@ OVER_THE_LIMIT = [
     (f"curves.BSpline([[0, 0], [1, 2], [2, 0], [3, 1]], {H1}, 2)", "knots", 10**9),
     (f"curves.Bezier({H2})", "control_points", 3 * 10**8),
     (f"lisse.Mesh({H2}, [[0, 1, 2]])", "points", 3 * 10**8),
-    (f"implicit.point_in_polygon([[0, 0], [1, 0], [1, 1]], {H2})", "points", 3 * 10**8),
+    # ((N, 2) points: a (10**8, 3) view was read as 1.5e8 points until point_in_polygon
+    # refused shapes other than (m, 2) and (2,))
+    ("implicit.point_in_polygon([[0, 0], [1, 0], [1, 1]], np.broadcast_to(np.ones(2), "
+     "(15 * 10**7, 2)))", "points", 3 * 10**8),
     (f"lisse.refine_face_varying(shapes.cube(), {H1}, np.arange(24))", "values", 10**9),
 ]
 

@@ -95,3 +95,37 @@ def test_usd_text_that_is_not_utf8_is_one_error_and_nothing_on_stderr(tmp_path, 
     with pytest.raises(ValueError, match=name):
         list(lisse.usd.meshes(str(path)))
     assert capfd.readouterr() == ("", "")
+
+
+# ---- 3. point_in_polygon takes (2,) or (m, 2) points only --------------------------------------
+
+SQUARE = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]
+
+
+@pytest.mark.parametrize("shape", [(3, 4), (8,), (4,), (2, 2, 2), (4, 1), (1, 4), (2, 3)])
+def test_point_in_polygon_refuses_points_of_any_other_shape(shape):
+    # (3, 4) was read as 6 points, (8,) as 4, without a word
+    pts = np.full(shape, 0.5)
+    with pytest.raises(ValueError, match=rf"^points: expected shape \(m, 2\) or \(2,\), got "
+                                         rf"{__import__('re').escape(str(shape))}$"):
+        implicit.point_in_polygon(SQUARE, pts)
+
+
+@pytest.mark.parametrize("shape", [(8,), (4, 3), (2, 4, 2), (2, 2)])
+def test_point_in_polygon_refuses_a_polygon_of_another_shape(shape):
+    with pytest.raises(ValueError, match=rf"^polygon: expected \(n >= 3, 2\), got shape "
+                                         rf"{__import__('re').escape(str(shape))}$"):
+        implicit.point_in_polygon(np.zeros(shape), [[0.5, 0.5]])
+
+
+def test_point_in_polygon_takes_one_point_or_rows_of_points():
+    # the unit square: inside iff 0 < x < 1 and 0 < y < 1 (closed form, off the boundary)
+    rng = np.random.default_rng(3)
+    pts = rng.uniform(-0.5, 1.5, size=(200, 2))
+    pts = pts[np.abs(pts - np.round(pts)).min(axis=1) > 1e-6]
+    inside = ((pts > 0) & (pts < 1)).all(axis=1)
+    np.testing.assert_array_equal(implicit.point_in_polygon(SQUARE, pts), inside)
+    for p, want in zip(pts[:10], inside[:10]):
+        got = implicit.point_in_polygon(SQUARE, p)           # (2,): one point
+        assert got.shape == (1,) and bool(got[0]) == want
+    assert implicit.point_in_polygon(SQUARE, np.zeros((0, 2))).shape == (0,)
