@@ -1,6 +1,7 @@
 // _lisse.schemes, lisse::schemes for Python: subdivide (-> Mesh), Plan (topology once, the
 // per-level matrices, refine and the total matrix as CSR arrays), estimate_bytes,
 // level_matrices; curve subdivision, curve limit points, the icosphere and its fit.
+#include <nanobind/stl/optional.h>
 #include <nanobind/stl/string.h>
 #include <nanobind/stl/vector.h>
 
@@ -39,8 +40,9 @@ nb::object rows(std::vector<double> v, size_t d) {
   return owned(std::move(v), {n, d});
 }
 
-ls::CurveOptions curveOptions(bool closed, std::vector<int64_t> corners, int degree, double ratio,
-                              double tension) {
+// degree, ratio, tension: None is the scheme's own (a value it does not take is refused)
+ls::CurveOptions curveOptions(bool closed, std::vector<int64_t> corners, std::optional<int> degree,
+                              std::optional<double> ratio, std::optional<double> tension) {
   ls::CurveOptions o;
   o.closed = closed, o.corners = std::move(corners), o.degree = degree;
   o.ratio = ratio, o.tension = tension;
@@ -56,7 +58,8 @@ void bindCurveSchemes(nb::module_ m) {
   m.def(
       "subdivide_curve",
       [](const CArray<double>& p, const std::string& scheme, int levels, bool closed,
-         std::vector<int64_t> corners, int degree, double ratio, double tension) {
+         std::vector<int64_t> corners, std::optional<int> degree, std::optional<double> ratio,
+         std::optional<double> tension) {
         needRows(p);
         const ls::CurveScheme s = ls::curveSchemeFromString(scheme);
         const ls::CurveOptions o = curveOptions(closed, std::move(corners), degree, ratio, tension);
@@ -68,18 +71,19 @@ void bindCurveSchemes(nb::module_ m) {
         return rows(std::move(out), p.shape(1));
       },
       "points"_a, nb::kw_only(), "scheme"_a, "levels"_a, "closed"_a = false, "corners"_a = std::vector<int64_t>{},
-      "degree"_a = 3, "ratio"_a = 0.25, "tension"_a = 1.0 / 16,
+      "degree"_a = nb::none(), "ratio"_a = nb::none(), "tension"_a = nb::none(),
       "(N, d) float64 C-contiguous -> the refined (M, d) points.");
   m.def(
       "curve_limit_points",
-      [](const CArray<double>& p, const std::string& scheme, bool closed, int degree,
-         double ratio) {
+      [](const CArray<double>& p, const std::string& scheme, bool closed,
+         std::optional<int> degree, std::optional<double> ratio) {
         needRows(p);
         const ls::CurveScheme s = ls::curveSchemeFromString(scheme);
-        const ls::CurveOptions o = curveOptions(closed, {}, degree, ratio, 1.0 / 16);
+        const ls::CurveOptions o = curveOptions(closed, {}, degree, ratio, std::nullopt);
         return rows(ls::curveLimitPoints(p.data(), p.shape(0), int(p.shape(1)), s, o), p.shape(1));
       },
-      "points"_a, nb::kw_only(), "scheme"_a, "closed"_a = false, "degree"_a = 3, "ratio"_a = 0.25,
+      "points"_a, nb::kw_only(), "scheme"_a, "closed"_a = false, "degree"_a = nb::none(),
+      "ratio"_a = nb::none(),
       "Exact limit points of the B-spline curve schemes (see lisse.schemes.limit_points).");
   m.def(
       "icosphere",

@@ -68,7 +68,8 @@ def subdivide(mesh, scheme: str, levels: int = 1, *, sqrt3_first_step: int = 0) 
     lisse.subdivide(..., scheme='loop', loop_weights='warren')).
 
     sqrt3_first_step: sqrt3 steps already applied to `mesh` (the boundary rule runs on odd
-    steps counted from the start of the whole refinement; 0 for a fresh cage, as CGAL).
+    steps counted from the start of the whole refinement; 0 for a fresh cage, as CGAL); sqrt3
+    only (another scheme refuses any but 0).
     Faces come out in the kernel's order, vertices too (old vertices first where the scheme
     keeps them). UVs are not carried. Errors: ValueError for sharpness the scheme has no rule
 for (any on doo-sabin / sqrt3 / four-eight / midpoint, semi-sharp on loop-warren / butterfly),
@@ -86,6 +87,9 @@ holes or bad words;
     if isinstance(sqrt3_first_step, bool) or not isinstance(sqrt3_first_step, numbers.Integral) \
             or sqrt3_first_step < 0:
         raise ValueError(f"sqrt3_first_step: expected an integer >= 0, got {shown(sqrt3_first_step)}")
+    if sqrt3_first_step and scheme != "sqrt3":  # (it was ignored)
+        raise ValueError(f"sqrt3_first_step: only sqrt3 takes it, not {scheme} "
+                         f"(got {int(sqrt3_first_step)})")
     # only its parity matters (the boundary rule's odd steps), so any count fits the kernel's int
     return _lisse.schemes.subdivide(_mesh(mesh), scheme=scheme, levels=_levels(levels),
                                     sqrt3_first_step=int(sqrt3_first_step) % 2)
@@ -113,26 +117,44 @@ def _corner_set(corners, n):
     return c.tolist()  # Python ints
 
 
-def _degree(scheme, degree):
-    if scheme == "chaikin":
-        return 2
-    if scheme == "cubic-bspline":
-        return 3
+class _Own:
+    """The default of degree, ratio and tension: the scheme's own value. One given to a scheme
+    without that parameter (a degree to chaikin other than its 2, a ratio to four-point) is
+    refused by the kernel, naming it; it was silently ignored."""
+
+    def __repr__(self):
+        return "<the scheme's own>"
+
+
+_OWN = _Own()
+
+
+def _degree(degree):
+    """None (the scheme's own) or the integer 1..15 given; which schemes take it, the kernel
+    says."""
+    if degree is _OWN:
+        return None
     if isinstance(degree, bool) or not isinstance(degree, numbers.Integral) or not 1 <= degree <= 15:
         raise ValueError(f"degree: expected an integer 1..15, got {degree!r}")
     return int(degree)
 
 
+def _real(value, name):
+    return None if value is _OWN else real_number(value, name)
+
+
 def subdivide_curve(points, scheme: str = "chaikin", levels: int = 1, *, closed: bool = False,
-                    corners=None, degree: int = 3, ratio: float = 0.25,
-                    tension: float = 1.0 / 16) -> np.ndarray:
+                    corners=None, degree: int = _OWN, ratio: float = _OWN,
+                    tension: float = _OWN) -> np.ndarray:
     """Subdivides a polyline `levels` times; returns the refined points (M, d) float64.
 
     scheme: 'chaikin' (corner cutting 1/4-3/4; limit: uniform quadratic B-spline),
     'de-rham' (corner cutting at `ratio` in (0, 1/2); 1/4 is Chaikin), 'lane-riesenfeld'
-    (uniform B-spline of `degree`: duplicate, then `degree` averagings), 'cubic-bspline'
-    (degree 3), 'four-point' (Dyn-Levin-Gregory, interpolating; `tension` w, new point
-    -w, 1/2 + w, 1/2 + w, -w; 1/16 is the cubic-precision value).
+    (uniform B-spline of `degree`, 3 when not given: duplicate, then `degree` averagings),
+    'cubic-bspline' (degree 3), 'four-point' (Dyn-Levin-Gregory, interpolating; `tension` w,
+    new point -w, 1/2 + w, 1/2 + w, -w; 1/16, the cubic-precision value, when not given).
+    degree, ratio, tension: only for the schemes that take them (a degree for chaikin or
+    cubic-bspline only their own, 2 or 3, and 2 for de-rham at ratio 1/4); ValueError else.
     closed: the last point joins the first. Open curves keep their end points (ghost points:
     doubled ends for degree 2, reflected 2 p0 - p1 for degree 3 and four-point).
     corners: indices of points that stay sharp: the curve is split there into open pieces,
@@ -144,19 +166,19 @@ def subdivide_curve(points, scheme: str = "chaikin", levels: int = 1, *, closed:
     scheme = _word(scheme, "scheme", CURVE_SCHEMES)
     levels = _levels(levels, limit=20)
     p = _curve_points(points)
-    d = _degree(scheme, degree) if scheme in ("chaikin", "cubic-bspline", "lane-riesenfeld") else 0
+    d = _degree(degree)
     # real_number: float("x") said "could not convert string to float", float(None) a TypeError
-    ratio, tension = real_number(ratio, "ratio"), real_number(tension, "tension")
-    if scheme == "de-rham" and not (0 < ratio < 0.5):
+    ratio, tension = _real(ratio, "ratio"), _real(tension, "tension")
+    if scheme == "de-rham" and ratio is not None and not (0 < ratio < 0.5):
         raise ValueError(f"ratio: expected a number in (0, 0.5), got {ratio!r}")
-    if scheme == "four-point" and not (-0.5 < tension < 0.5):
+    if scheme == "four-point" and tension is not None and not (-0.5 < tension < 0.5):
         raise ValueError(f"tension: expected a number in (-0.5, 0.5), got {tension!r}")
     closed = flag_argument(closed, "closed")
     if closed and len(p) < 3:
         raise ValueError("points: a closed curve needs at least 3 points")
     cs = _corner_set(corners, len(p))
     out = _lisse.schemes.subdivide_curve(np.ascontiguousarray(p), scheme=scheme, levels=levels,
-                                         closed=closed, corners=cs, degree=d or 3,
+                                         closed=closed, corners=cs, degree=d,
                                          ratio=ratio, tension=tension)
     return _finite(out, "subdivide_curve")
 
@@ -170,8 +192,8 @@ def _finite(out, what):
     return out
 
 
-def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False, degree: int = 3,
-                 ratio: float = 0.25) -> np.ndarray:
+def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False,
+                 degree: int = _OWN, ratio: float = _OWN) -> np.ndarray:
     """Exact points of the limit curve of the B-spline schemes, from a control polygon.
 
     Odd degree (cubic-bspline: (p[i-1] + 4 p[i] + p[i+1]) / 6): the limit of every control
@@ -179,15 +201,15 @@ def limit_points(points, scheme: str = "cubic-bspline", *, closed: bool = False,
     knots, one per edge; open curves add their end points. Open curves use the same ghost points
     as subdivide_curve, so the ends are the end points. de-rham is accepted with ratio 1/4
     (= chaikin) only: other ratios have no spline limit. four-point interpolates: its limit
-    points are the points themselves.
+    points are the points themselves. degree and ratio as subdivide_curve's: a degree that is
+    not the scheme's own (chaikin 2, cubic-bspline 3; lane-riesenfeld any, 3 when not given)
+    is a ValueError, as is any for four-point.
     """
     scheme = _word(scheme, "scheme", CURVE_SCHEMES)
     p = _curve_points(points)
-    spline = scheme in ("chaikin", "cubic-bspline", "lane-riesenfeld")
-    d = _degree(scheme, degree) if spline else 3
     out = _lisse.schemes.curve_limit_points(np.ascontiguousarray(p), scheme=scheme,
-                                            closed=flag_argument(closed, "closed"), degree=d,
-                                            ratio=real_number(ratio, "ratio"))
+                                            closed=flag_argument(closed, "closed"),
+                                            degree=_degree(degree), ratio=_real(ratio, "ratio"))
     return _finite(out, "limit_points")
 
 

@@ -351,6 +351,35 @@ TEST(CurveSchemes, BoundsAndErrors) {
   EXPECT_THROW(subdivideCurve(nan.data(), 2, 2, CurveScheme::Chaikin, 1), std::invalid_argument);
 }
 
+// A degree, ratio or tension a scheme does not take is refused, not ignored (chaikin at degree 5
+// was chaikin); the scheme's own degree is accepted.
+TEST(CurveSchemes, OptionsTheSchemeDoesNotTakeAreRefused) {
+  const size_t n = kPolygon.size() / 2;
+  auto refused = [&](CurveScheme s, const CurveOptions& o) {
+    EXPECT_THROW(subdivideCurve(kPolygon.data(), n, 2, s, 1, o), std::invalid_argument) << toString(s);
+    EXPECT_THROW(curveLimitPoints(kPolygon.data(), n, 2, s, o), std::invalid_argument) << toString(s);
+  };
+  CurveOptions o;
+  o.degree = 5;
+  for (CurveScheme s : {CurveScheme::Chaikin, CurveScheme::CubicBSpline, CurveScheme::DeRham, CurveScheme::FourPoint})
+    refused(s, o);
+  o.degree = 2;
+  refused(CurveScheme::CubicBSpline, o);
+  EXPECT_EQ(subdivideCurve(kPolygon.data(), n, 2, CurveScheme::Chaikin, 2, o),
+            subdivideCurve(kPolygon.data(), n, 2, CurveScheme::Chaikin, 2));
+  EXPECT_EQ(curveLimitPoints(kPolygon.data(), n, 2, CurveScheme::DeRham, o),  // de-rham at 1/4
+            curveLimitPoints(kPolygon.data(), n, 2, CurveScheme::Chaikin));
+  o.ratio = 0.1;
+  EXPECT_THROW(subdivideCurve(kPolygon.data(), n, 2, CurveScheme::DeRham, 1, o), std::invalid_argument);
+  o = CurveOptions();
+  o.ratio = 0.25;
+  refused(CurveScheme::Chaikin, o);
+  o = CurveOptions();
+  o.tension = 1.0 / 16;
+  EXPECT_THROW(subdivideCurve(kPolygon.data(), n, 2, CurveScheme::CubicBSpline, 1, o), std::invalid_argument);
+  EXPECT_NO_THROW(subdivideCurve(kPolygon.data(), n, 2, CurveScheme::FourPoint, 1, o));
+}
+
 // -------------------------------------------------------------------------------- icosphere
 
 TEST(Icosphere, CountsRadiiAndTheIcosahedronsClosedForms) {

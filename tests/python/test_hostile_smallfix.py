@@ -129,3 +129,85 @@ def test_point_in_polygon_takes_one_point_or_rows_of_points():
         got = implicit.point_in_polygon(SQUARE, p)           # (2,): one point
         assert got.shape == (1,) and bool(got[0]) == want
     assert implicit.point_in_polygon(SQUARE, np.zeros((0, 2))).shape == (0,)
+
+
+# ---- 4. the curve schemes refuse a degree (ratio, tension) they do not take --------------------
+
+POLY = np.array([[0.0, 0.0], [2.0, -0.5], [3.0, 1.0], [2.2, 2.4], [1.0, 1.6], [-0.4, 2.2]])
+
+
+@pytest.mark.parametrize("scheme, degree, words", [
+    ("chaikin", 3, "chaikin is of degree 2, got 3"),
+    ("chaikin", 5, "chaikin is of degree 2, got 5"),
+    ("cubic-bspline", 2, "cubic-bspline is of degree 3, got 2"),
+    ("cubic-bspline", 4, "cubic-bspline is of degree 3, got 4"),
+    ("four-point", 3, "four-point has no degree"),
+    ("de-rham", 3, "de-rham is of degree 2, got 3"),       # (at its ratio 1/4: chaikin)
+])
+@pytest.mark.parametrize("call", ["subdivide_curve", "curve_limit_points"])
+def test_a_degree_the_scheme_is_not_of_is_refused(scheme, degree, words, call):
+    with pytest.raises(ValueError, match=rf"^degree: {words}"):
+        if call == "subdivide_curve":
+            lisse.subdivide_curve(POLY, scheme, 1, closed=True, degree=degree)
+        else:
+            lisse.curve_limit_points(POLY, scheme, closed=True, degree=degree)
+
+
+def test_de_rham_away_from_a_quarter_has_no_degree():
+    with pytest.raises(ValueError, match=r"^degree: de-rham has no degree"):
+        lisse.subdivide_curve(POLY, "de-rham", 1, closed=True, ratio=0.1, degree=2)
+
+
+@pytest.mark.parametrize("scheme, kwargs, words", [
+    ("chaikin", {"ratio": 0.3}, "ratio: only de-rham takes a ratio, not chaikin"),
+    ("four-point", {"ratio": 0.25}, "ratio: only de-rham takes a ratio, not four-point"),
+    ("cubic-bspline", {"tension": 0.1}, "tension: only four-point takes a tension, not cubic-bspline"),
+    ("de-rham", {"tension": 1 / 16}, "tension: only four-point takes a tension, not de-rham"),
+])
+def test_a_ratio_or_tension_the_scheme_does_not_take_is_refused(scheme, kwargs, words):
+    with pytest.raises(ValueError, match=rf"^{words}"):
+        lisse.subdivide_curve(POLY, scheme, 1, closed=True, **kwargs)
+    if "ratio" in kwargs:
+        with pytest.raises(ValueError, match=rf"^{words}"):
+            lisse.curve_limit_points(POLY, scheme, closed=True, **kwargs)
+
+
+def test_the_schemes_own_degree_is_accepted_and_means_the_scheme():
+    p, n = POLY, len(POLY)
+    nxt, prv = np.roll(p, -1, axis=0), np.roll(p, 1, axis=0)
+    # closed forms: one Chaikin step cuts each edge at 1/4 and 3/4; the closed quadratic
+    # B-spline's limit points are the edge midpoints, the cubic's (p[i-1] + 4 p[i] + p[i+1]) / 6
+    chaikin = np.empty((2 * n, 2))
+    chaikin[0::2], chaikin[1::2] = 0.75 * p + 0.25 * nxt, 0.25 * p + 0.75 * nxt
+    for degree in ({}, {"degree": 2}):
+        np.testing.assert_allclose(lisse.subdivide_curve(p, "chaikin", 1, closed=True, **degree),
+                                   chaikin, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(lisse.curve_limit_points(p, "chaikin", closed=True, **degree),
+                                   0.5 * (p + nxt), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(lisse.curve_limit_points(p, "de-rham", closed=True, **degree),
+                                   0.5 * (p + nxt), rtol=0, atol=1e-15)
+    for degree in ({}, {"degree": 3}):
+        np.testing.assert_allclose(lisse.curve_limit_points(p, "cubic-bspline", closed=True, **degree),
+                                   (prv + 4 * p + nxt) / 6, rtol=0, atol=1e-15)
+    # lane-riesenfeld takes any degree: 1 is the midpoint insertion
+    lin = lisse.subdivide_curve(p, "lane-riesenfeld", 1, closed=True, degree=1)
+    np.testing.assert_allclose(lin[1::2], 0.5 * (p + nxt), rtol=0, atol=1e-15)
+    # four-point interpolates: its limit points are the points
+    np.testing.assert_array_equal(lisse.curve_limit_points(p, "four-point", closed=True), p)
+
+
+def test_the_schemes_defaults_show_in_the_signature():
+    import inspect
+    for f in (schemes.subdivide_curve, schemes.limit_points):
+        params = inspect.signature(f).parameters
+        assert repr(params["degree"].default) == "<the scheme's own>", params
+        assert repr(params["ratio"].default) == "<the scheme's own>", params
+
+
+def test_sqrt3_first_step_is_for_sqrt3_only():
+    ico = lisse.shapes.icosahedron()
+    with pytest.raises(ValueError, match=r"^sqrt3_first_step: only sqrt3 takes it, not loop-warren"):
+        schemes.subdivide(ico, "loop-warren", 1, sqrt3_first_step=1)
+    # 0 (its default) is accepted by every scheme; sqrt3 takes any step: 20 -> 60 triangles
+    assert schemes.subdivide(ico, "loop-warren", 1, sqrt3_first_step=0).n_faces == 80
+    assert schemes.subdivide(ico, "sqrt3", 1, sqrt3_first_step=1).n_faces == 60

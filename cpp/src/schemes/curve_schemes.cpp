@@ -28,9 +28,44 @@ bool isSpline(CurveScheme s) {
          s == CurveScheme::LaneRiesenfeld;
 }
 
-int splineDegree(CurveScheme s, int degree) {
+double ratioOf(const CurveOptions& o) { return o.ratio.value_or(0.25); }
+double tensionOf(const CurveOptions& o) { return o.tension.value_or(1.0 / 16.0); }
+
+// The one degree a scheme is of: 0 for lane-riesenfeld (any), -1 for none: the limits of de-rham
+// (but at 1/4, where it is chaikin) and four-point are no B-splines.
+int ownDegree(CurveScheme s, const CurveOptions& o) {
+  switch (s) {
+    case CurveScheme::LaneRiesenfeld: return 0;
+    case CurveScheme::Chaikin: return 2;
+    case CurveScheme::CubicBSpline: return 3;
+    case CurveScheme::DeRham: return ratioOf(o) == 0.25 ? 2 : -1;
+    case CurveScheme::FourPoint: return -1;
+  }
+  return -1;
+}
+
+// The options a scheme does not take, refused by name: a degree 5 given to chaikin, or a ratio
+// to four-point, was silently ignored (the scheme's own was used).
+void checkApplicable(CurveScheme s, const CurveOptions& o) {
+  const std::string name = toString(s);
+  const int own = ownDegree(s, o);
+  if (o.degree && own < 0)
+    throw std::invalid_argument("degree: " + name + " has no degree (its limit is no B-spline), got " +
+                                std::to_string(*o.degree));
+  if (o.degree && own > 0 && *o.degree != own)
+    throw std::invalid_argument("degree: " + name + " is of degree " + std::to_string(own) + ", got " +
+                                std::to_string(*o.degree) + " (lane-riesenfeld takes any degree)");
+  if (o.ratio && s != CurveScheme::DeRham)
+    throw std::invalid_argument("ratio: only de-rham takes a ratio, not " + name);
+  if (o.tension && s != CurveScheme::FourPoint)
+    throw std::invalid_argument("tension: only four-point takes a tension, not " + name);
+}
+
+// (after checkApplicable)
+int splineDegree(CurveScheme s, const CurveOptions& o) {
   if (s == CurveScheme::Chaikin) return 2;
   if (s == CurveScheme::CubicBSpline) return 3;
+  const int degree = o.degree.value_or(3);
   if (degree < 1 || degree > 15)
     throw std::invalid_argument("degree: expected an integer 1..15, got " + std::to_string(degree));
   return degree;
@@ -142,8 +177,8 @@ Poly fourPoint(const Poly& p, double w, bool closed) {
 
 Poly oneLevel(const Poly& p, CurveScheme s, bool closed, int degree, const CurveOptions& o) {
   if (isSpline(s)) return closed ? laneRiesenfeldClosed(p, degree) : laneRiesenfeldOpen(p, degree);
-  if (s == CurveScheme::DeRham) return deRham(p, o.ratio, closed);
-  return fourPoint(p, o.tension, closed);
+  if (s == CurveScheme::DeRham) return deRham(p, ratioOf(o), closed);
+  return fourPoint(p, tensionOf(o), closed);
 }
 
 Poly refine(Poly p, CurveScheme s, bool closed, int degree, int levels, const CurveOptions& o) {
@@ -199,12 +234,13 @@ std::vector<double> subdivideCurve(const double* points, size_t n, int d, CurveS
   if (levels < 0 || levels > kMaxCurveLevels)
     throw std::invalid_argument("levels: expected an integer 0.." +
                                 std::to_string(kMaxCurveLevels) + ", got " + std::to_string(levels));
-  const int degree = isSpline(s) ? splineDegree(s, o.degree) : 0;
-  if (s == CurveScheme::DeRham && !(o.ratio > 0 && o.ratio < 0.5))
-    throw std::invalid_argument("ratio: expected a number in (0, 0.5), got " + std::to_string(o.ratio));
-  if (s == CurveScheme::FourPoint && !(o.tension > -0.5 && o.tension < 0.5))
+  checkApplicable(s, o);
+  const int degree = isSpline(s) ? splineDegree(s, o) : 0;
+  if (s == CurveScheme::DeRham && !(ratioOf(o) > 0 && ratioOf(o) < 0.5))
+    throw std::invalid_argument("ratio: expected a number in (0, 0.5), got " + std::to_string(ratioOf(o)));
+  if (s == CurveScheme::FourPoint && !(tensionOf(o) > -0.5 && tensionOf(o) < 0.5))
     throw std::invalid_argument("tension: expected a number in (-0.5, 0.5), got " +
-                                std::to_string(o.tension));
+                                std::to_string(tensionOf(o)));
   if (o.closed && n < 3) throw std::invalid_argument("points: a closed curve needs at least 3 points");
   std::set<int64_t> cs;
   for (const int64_t c : o.corners) {
@@ -272,15 +308,18 @@ double cardinalBSpline(int degree, double x) {
 std::vector<double> curveLimitPoints(const double* points, size_t n, int d, CurveScheme s,
                                      const CurveOptions& o) {
   checkPoints(points, n, d);
+  checkApplicable(s, o);
   const std::vector<double> p(points, points + n * d);
   if (s == CurveScheme::FourPoint) return p;
+  int degree;
   if (s == CurveScheme::DeRham) {
-    if (o.ratio != 0.25)
+    if (ratioOf(o) != 0.25)
       throw std::invalid_argument("limit_points: de-rham has a closed-form limit only at ratio "
                                   "0.25 (chaikin)");
-    s = CurveScheme::Chaikin;
+    degree = 2;
+  } else {
+    degree = splineDegree(s, o);
   }
-  const int degree = splineDegree(s, o.degree);
   auto row = [&](size_t i) { return &p[i * d]; };
   std::vector<double> out;
   if (!o.closed) {

@@ -18,6 +18,7 @@
 /// argument (points, levels, degree, ratio, tension, corners, scheme).
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,12 +31,16 @@ enum class CurveScheme { Chaikin, DeRham, LaneRiesenfeld, CubicBSpline, FourPoin
 CurveScheme curveSchemeFromString(const std::string& word);
 std::string toString(CurveScheme s);
 
+/// degree, ratio and tension left unset are the scheme's own. A value for a scheme that has no
+/// such parameter is refused (std::invalid_argument naming it), not ignored: degree only for
+/// the B-spline schemes, and for chaikin (2) and cubic-bspline (3) only their own degree;
+/// ratio for de-rham only, tension for four-point only.
 struct CurveOptions {
   bool closed = false;           ///< the last point joins the first (then n >= 3)
   std::vector<int64_t> corners;  ///< indices in [0, n) that stay sharp (any order, repeats ok)
-  int degree = 3;                ///< lane-riesenfeld only; chaikin is 2, cubic-bspline 3
-  double ratio = 0.25;           ///< de-rham
-  double tension = 1.0 / 16.0;   ///< four-point
+  std::optional<int> degree;     ///< lane-riesenfeld's (unset: 3); chaikin is 2, cubic-bspline 3
+  std::optional<double> ratio;   ///< de-rham's (unset: 1/4)
+  std::optional<double> tension; ///< four-point's (unset: 1/16)
 };
 
 /// At most this many levels, and at most kMaxCurvePoints points out (checked before allocating).
