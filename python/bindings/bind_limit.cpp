@@ -66,7 +66,7 @@ void bindLimit(nb::module_& root) {
                                       : limit::limitPoints(cage, o, level);
         }
         return nb::make_tuple(rows3(std::move(r.positions)), rows3(std::move(r.du)),
-                              rows3(std::move(r.dv)));
+                              rows3(std::move(r.dv)), rows3(std::move(r.normals)));
       },
       "mesh"_a, nb::kw_only(), "scheme"_a, "level"_a, "boundary"_a, "crease_method"_a,
       "triangle_rule"_a, "backend"_a);
@@ -90,7 +90,8 @@ void bindLimit(nb::module_& root) {
         }
         return nb::make_tuple(rows3(std::move(r.positions)), rows3(std::move(r.du)),
                               rows3(std::move(r.dv)), rows3(std::move(r.duu)),
-                              rows3(std::move(r.duv)), rows3(std::move(r.dvv)));
+                              rows3(std::move(r.duv)), rows3(std::move(r.dvv)),
+                              rows3(std::move(r.normals)));
       },
       "mesh"_a, "faces"_a.noconvert(), "uv"_a.noconvert(), nb::kw_only(), "scheme"_a,
       "boundary"_a, "crease_method"_a, "triangle_rule"_a, "derivatives"_a, "backend"_a,

@@ -56,18 +56,6 @@ class SurfacePoints:
         return unit_normals(self.du, self.dv) if self._normals is None else self._normals
 
 
-def _normals_if_overflowed(mesh, du, dv, again):
-    """The unit normals of tangents that overflowed to inf (a cage near 1e308: its tangents
-    exceed doubles though its points do not), from again(cage) on the cage divided by 2^64
-    (exact; the limit scales with its cage, the normals not at all): (du, dv) -> normals. None
-    when du and dv are finite (the normals are theirs). A cage near 1.5e308 had NaN normals."""
-    if du is None or (np.isfinite(du).all() and np.isfinite(dv).all()):
-        return None
-    small = mesh.copy()
-    small.points = np.ldexp(np.asarray(mesh.points), -64)
-    return unit_normals(*again(small))
-
-
 def _limit_scheme(mesh, scheme):
     """ValueError naming `scheme` unless it (or the mesh's own scheme) has a limit surface here:
     the lisse.schemes words subdivide but have no limit evaluation, and the kernels would refuse
@@ -118,12 +106,11 @@ class SubdivisionSurface:
         if isinstance(level, bool) or not isinstance(level, (int, np.integer)) or not \
                 0 <= level <= MAX_LEVELS:
             raise ValueError(f"level: expected an integer 0..{MAX_LEVELS}, got {shown(level)}")
-        def limits(mesh):
-            return _lisse.limit.limit_points(mesh, level=int(level),
-                                             backend=self._backend(backend), **self._options())
-        p, du, dv = limits(self.mesh)
-        return LimitPoints(p, du, dv, _normals_if_overflowed(self.mesh, du, dv,
-                                                             lambda m: limits(m)[1:]))
+        # the kernel's normals: made in its unit frame, finite and unit where the tangents of a
+        # cage near 1e308 overflow
+        p, du, dv, normals = _lisse.limit.limit_points(
+            self.mesh, level=int(level), backend=self._backend(backend), **self._options())
+        return LimitPoints(p, du, dv, normals)
 
     limit_points = vertex_limits  # the former name, kept as an alias
 
@@ -159,16 +146,14 @@ class SubdivisionSurface:
                              f"got {shown(approx_level)}")
         f, a = self._locations(faces, uv)
 
-        def points(mesh, derivatives):
-            return _lisse.limit.evaluate(mesh, f, a, derivatives=derivatives,
-                                         backend=self._backend(backend),
-                                         approx_smooth=int(approx_level),
-                                         approx_sharp=int(approx_level), **self._options())
-        r = points(self.mesh, int(derivatives))
-        keep = [True, derivatives >= 1, derivatives >= 1] + [derivatives >= 2] * 3
+        r = _lisse.limit.evaluate(self.mesh, f, a, derivatives=int(derivatives),
+                                  backend=self._backend(backend),
+                                  approx_smooth=int(approx_level),
+                                  approx_sharp=int(approx_level), **self._options())
+        # positions, du, dv, duu, duv, dvv, and the kernel's normals (as vertex_limits')
+        keep = [True] + [derivatives >= 1] * 2 + [derivatives >= 2] * 3 + [derivatives >= 1]
         r = [x if k else None for x, k in zip(r, keep)]
-        return SurfacePoints(*r, _normals=_normals_if_overflowed(
-            self.mesh, r[1], r[2], lambda m: points(m, 1)[1:3]))
+        return SurfacePoints(*r[:6], _normals=r[6])
 
     def tessellate(self, rate=4, *, backend: str | None = None, progress=None):
         """A Mesh on the limit surface and its unit normals (V,3): rate x rate quads per quad

@@ -181,6 +181,47 @@ TEST(LimitPoints, MatchFar) {
   EXPECT_LT(maxAbsDiff(ours.positions.data(), far.positions.data(), ours.positions.size()), 1e-12);
 }
 
+// A cage near 1.5e308 has tangents beyond double's range (inf, as documented) but unit normals:
+// the limit scales with its cage and its normals not at all, so they are those of the same cage
+// divided by 2^64 (exact; OpenSubdiv's there), through either backend. (C++ had no normals:
+// made from the overflowed tangents they were NaN, and Python re-evaluated the scaled cage.)
+TEST(LimitNormals, FiniteForACageNearTheLargestDouble) {
+  const Mesh unit = corpus("catmark_cube_creases1");
+  for (const double s : {1e308, 1.5e308}) {
+    std::vector<double> p = unit.points();
+    const double largest = *std::max_element(p.begin(), p.end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
+    for (double& x : p) x *= s / std::abs(largest);
+    Mesh huge(unit), small(unit);
+    huge.setPoints(p);
+    for (double& x : p) x = std::ldexp(x, -64);
+    small.setPoints(p);
+    const Options o;
+    const std::vector<int32_t> faces = {0, 1, 2, 3, 4, 5};
+    const std::vector<double> uv = {0.5, 0.5, 0.1, 0.2, 0.0, 0.0, 1.0, 0.3, 0.7, 0.9, 0.25, 0.0};
+    for (const bool far : {false, true}) {
+      const LimitPoints a = far ? limitPointsOpenSubdiv(huge, o, 3) : limitPoints(huge, o, 3);
+      const Evaluation c = far ? evaluateOpenSubdiv(huge, o, faces.data(), uv.data(), 6, 1)
+                               : evaluate(huge, o, faces.data(), uv.data(), 6, 1);
+      // the references: OpenSubdiv's, of the cage divided by 2^64; and the same backend's
+      const LimitPoints b = limitPointsOpenSubdiv(small, o, 3);
+      const Evaluation d = evaluateOpenSubdiv(small, o, faces.data(), uv.data(), 6, 1);
+      const Evaluation e = far ? d : evaluate(small, o, faces.data(), uv.data(), 6, 1);
+      EXPECT_FALSE(std::all_of(a.du.begin(), a.du.end(), [](double x) { return std::isfinite(x); }))
+          << "the premise: tangents beyond doubles";
+      ASSERT_EQ(a.normals.size(), a.du.size());
+      ASSERT_EQ(c.normals.size(), c.du.size());
+      EXPECT_LE(maxAbsDiff(a.normals.data(), b.normals.data(), a.normals.size()), 1e-12) << s << far;
+      // (Bfr approximates the limit at the extraordinary corners, uv (0, 0): 3e-12 off ours)
+      EXPECT_LE(maxAbsDiff(c.normals.data(), d.normals.data(), c.normals.size()), 1e-10) << s << far;
+      EXPECT_LE(maxAbsDiff(c.normals.data(), e.normals.data(), c.normals.size()), 1e-12) << s << far;
+      for (size_t i = 0; i < a.normals.size(); i += 3)
+        EXPECT_NEAR(std::hypot(a.normals[i], a.normals[i + 1], a.normals[i + 2]), 1.0, 1e-14);
+      for (size_t i = 0; i < c.normals.size(); i += 3)
+        EXPECT_NEAR(std::hypot(c.normals[i], c.normals[i + 1], c.normals[i + 2]), 1.0, 1e-14);
+    }
+  }
+}
+
 TEST(FaceVarying, RefinementAndEvaluationMatchOpenSubdivInEveryMode) {
   const Mesh cage = corpus("catmark_fvar_bound1");
   ASSERT_TRUE(cage.faceVarying().has_value());

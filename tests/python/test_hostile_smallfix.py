@@ -211,3 +211,73 @@ def test_sqrt3_first_step_is_for_sqrt3_only():
     # 0 (its default) is accepted by every scheme; sqrt3 takes any step: 20 -> 60 triangles
     assert schemes.subdivide(ico, "loop-warren", 1, sqrt3_first_step=0).n_faces == 80
     assert schemes.subdivide(ico, "sqrt3", 1, sqrt3_first_step=1).n_faces == 60
+
+
+# ---- 5. the limit normals of a cage near 1e308, from the kernels -------------------------------
+
+def _scaled(cage, largest=None, exponent=None):
+    """cage with its largest coordinate `largest`, or multiplied by 2^exponent (exact)."""
+    m = cage.copy()
+    p = np.asarray(cage.points)
+    m.points = np.ldexp(p, exponent) if exponent is not None else p / np.abs(p).max() * largest
+    return m
+
+
+def _unit(du, dv, exponent=-900):
+    # numpy's cross product of the reference tangents, brought near 1 first (an exact power of
+    # two: the cage / 2^64 still has tangents near 1e289, whose cross product overflows)
+    n = np.cross(np.ldexp(du, exponent), np.ldexp(dv, exponent))
+    return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+
+@pytest.mark.parametrize("backend", ["lisse", "opensubdiv"])
+@pytest.mark.parametrize("size", [1e308, 1.5e308])
+def test_limit_normals_of_a_cage_near_the_largest_double(backend, size):
+    cube = lisse.shapes.creased_cube(1.5)
+    huge = _scaled(cube, size)
+    small = _scaled(huge, exponent=-64)   # exact: the normals are the same surface's
+    faces = np.array([0, 1, 2, 3, 4, 5, 0], dtype=np.int32)
+    uv = np.array([[0.5, 0.5], [0.1, 0.2], [0.0, 0.0], [1.0, 0.3], [0.7, 0.9], [0.25, 0.0],
+                   [1.0, 1.0]])
+    surf = lisse.SubdivisionSurface(huge, backend=backend)
+    ref_surf = lisse.SubdivisionSurface(small, backend=backend)
+    opts = surf._options()
+    # the kernels' own normals (the C++ contract: they had none, and the tangents are inf);
+    # level 2: the creases (1.5) have decayed, so both backends' limits are exact
+    p, du, dv, normals = _lisse.limit.limit_points(huge, level=2, backend=backend, **opts)
+    assert not np.isfinite(du).all()            # the premise: tangents beyond doubles
+    # the reference: OpenSubdiv's tangents of the cage / 2^64, crossed in numpy
+    ref = _unit(*_lisse.limit.limit_points(small, level=2, backend="opensubdiv", **opts)[1:3])
+    np.testing.assert_allclose(normals, ref, rtol=0, atol=1e-12)
+    e = _lisse.limit.evaluate(huge, faces, uv, derivatives=1, backend=backend, **opts)
+    assert not np.isfinite(e[1]).all()
+    ref_e = _unit(*_lisse.limit.evaluate(small, faces, uv, derivatives=1, backend="opensubdiv",
+                                         **opts)[1:3])
+    # (Bfr approximates the limit at extraordinary corners, (0, 0) and (1, 1) here: 1e-11 off)
+    np.testing.assert_allclose(e[6], ref_e, rtol=0, atol=1e-10)
+    # and through the public API (vertex_limits, evaluate, tessellate): finite, unit, and the
+    # normals of the cage / 2^64
+    v = surf.vertex_limits(2).normals
+    np.testing.assert_allclose(v, ref, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(v, ref_surf.vertex_limits(2).normals, rtol=0, atol=1e-12)
+    n = surf.evaluate(faces, uv, derivatives=1).normals
+    np.testing.assert_allclose(n, ref_e, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(n, ref_surf.evaluate(faces, uv, derivatives=1).normals,
+                               rtol=0, atol=1e-12)
+    (_, nt), (_, nts) = surf.tessellate(4), ref_surf.tessellate(4)
+    assert np.isfinite(nt).all()
+    np.testing.assert_allclose(np.linalg.norm(nt, axis=1), 1.0, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(nt, nts, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("backend", ["lisse", "opensubdiv"])
+def test_limit_normals_of_a_unit_cage_are_numpys_cross_product(backend):
+    cube = lisse.shapes.creased_cube(1.5)
+    faces, uv = np.array([0, 1, 2, 3]), np.array([[0.5, 0.5], [0.1, 0.2], [0.0, 0.0], [1.0, 0.3]])
+    surf = lisse.SubdivisionSurface(cube, backend=backend)
+    r = surf.evaluate(faces, uv, derivatives=1)
+    np.testing.assert_allclose(r.normals, _unit(r.du, r.dv, 0),
+                               rtol=0, atol=1e-15)
+    v = surf.vertex_limits(1)
+    np.testing.assert_allclose(v.normals, _unit(v.du, v.dv, 0),
+                               rtol=0, atol=1e-15)

@@ -18,9 +18,11 @@
 
 namespace lisse::limit {
 
-/// Limit positions and (unnormalised) tangents: each #N by 3.
+/// Limit positions, (unnormalised) tangents and unit normals du x dv / |du x dv| (0 where the
+/// tangents are parallel): each #N by 3. The normals are made in the unit frame (see Scale
+/// below), so they are finite and unit where the tangents of a cage near 1e308 are not.
 struct LimitPoints {
-  std::vector<double> positions, du, dv;
+  std::vector<double> positions, du, dv, normals;
 };
 
 /// The limit of every vertex of the cage refined `level` times (vertex order of
@@ -57,9 +59,10 @@ using Buffer = std::vector<double, DefaultInitAllocator<double>>;
 /// positions and derivatives back: exact, so the results scale with the cage (squared lengths
 /// and cross products no longer overflow or vanish in the denormals). Values that exceed
 /// double's range after that (a tangent of a cage near 1e308) come back infinite.
-/// Evaluation results: #N by 3 each; derivatives present as asked (else empty).
+/// Evaluation results: #N by 3 each; derivatives present as asked (else empty), and with the
+/// first derivatives the unit normals (as LimitPoints', finite for such a cage too).
 struct Evaluation {
-  Buffer positions, du, dv, duu, duv, dvv;
+  Buffer positions, du, dv, duu, duv, dvv, normals;
 };
 
 /// Our own exact evaluation. Catmull-Clark: regular bicubic B-spline patches (with boundary /
