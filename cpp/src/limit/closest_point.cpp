@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "closest_point_crowded.hpp"
 #include "domain_crossing.hpp"
 #include "patch_bounds.hpp"
 #include "masks.hpp"
@@ -209,9 +210,6 @@ template <class EvaluateAt>
 PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<SectorKey>& keys,
                   EvaluateAt&& evaluateAt) {
   PoleScan scan;
-  const auto& sizes = cage.faceSizes();
-  static const dvec2 quad[4] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  static const dvec2 quadAxes[4] = {{1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
   std::vector<int32_t> gridFaces, cellFaces;
   std::vector<double> cellUv;
   const int nt = kScanAngles + 1, nr = kScanRings + 1;  // grid lines of theta, of rho
@@ -224,36 +222,19 @@ PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<SectorKey>& key
                         std::to_string(kMaxSearchedValence) + " faces");
   auto ringS = [](double i) { return std::exp2(-i / kScanPerOctave); };  // rho / the far side's
   for (const SectorKey& key : keys) {
-    const int32_t f = key.first, c = key.second, size = sizes[f];
-    const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(size))));
+    const int32_t f = key.first;
     // the sector's domain, its pole and axes (as setPole's), its range of theta
-    dvec2 lo(0.0), hi(1.0), pole, axes;
-    double th0 = 0, th1 = M_PI / 2;
-    if (loop || size == 4) {
-      pole = quad[c], axes = quadAxes[c];
-      if (loop && c == 1) th1 = M_PI / 4;  // (u + v <= 1 about (1, 0) and (0, 1))
-      if (loop && c == 2) pole = quad[3], axes = quadAxes[3], th0 = M_PI / 4;
-    } else {
-      lo = dvec2(c % d, c / d), hi = lo + 0.5, pole = lo, axes = dvec2(1.0);
-    }
+    const detail::SectorFrame frame(cage, loop, f, key.second);
+    const dvec2 lo = frame.lo, hi = frame.hi;
     // the point at fraction s of the way from the pole to the domain's side, angle th
-    auto at = [&](double s, double th) {
-      const dvec2 dir = axes * dvec2(std::cos(th), std::sin(th));
-      double t = INFINITY;
-      for (int k = 0; k < 2; ++k) {
-        if (dir[k] > 1e-300) t = std::min(t, (hi[k] - pole[k]) / dir[k]);
-        if (dir[k] < -1e-300) t = std::min(t, (lo[k] - pole[k]) / dir[k]);
-      }
-      if (loop && dir.x + dir.y > 1e-300) t = std::min(t, (1 - pole.x - pole.y) / (dir.x + dir.y));
-      return glm::clamp(pole + s * t * dir, lo, hi);
-    };
-    auto angle = [&](double j) { return th0 + (th1 - th0) * j / kScanAngles; };
+    auto at = [&](double s, double th) { return frame.at(s, th, loop); };
+    auto angle = [&](double j) { return frame.angle(j / kScanAngles); };
     const int32_t sector = static_cast<int32_t>(scan.sectors.size());
     scan.sectors.push_back({f, lo, hi});
     const int32_t first = static_cast<int32_t>(scan.uv.size());
     for (int i = 0; i < nr; ++i)
       for (int j = 0; j < nt; ++j) scan.uv.push_back(at(ringS(i), angle(j)));
-    scan.uv.push_back(pole);
+    scan.uv.push_back(frame.pole);
     gridFaces.insert(gridFaces.end(), nr * nt + 1, f);
     auto cell = [&](int ring, dvec2 centre, std::initializer_list<int32_t> corners) {
       const int32_t id = static_cast<int32_t>(scan.cellRing.size());
@@ -304,6 +285,16 @@ PoleScan poleScan(const Mesh& cage, bool loop, const std::vector<SectorKey>& key
 
 namespace {
 
+// evaluate() at (faces, uv): ours on the base level (base), else the backend's.
+auto evaluatorOn(const Mesh& cage, const subdiv::Options& options, Backend backend,
+                 const EvaluationBase* base) {
+  return [&cage, &options, backend, base](const int32_t* faces, const double* uv, int64_t count,
+                                          int derivatives) {
+    return base ? evaluate(*base, cage, options, faces, uv, count, derivatives)
+                : evaluateWith(backend, cage, options, faces, uv, count, derivatives);
+  };
+}
+
 // The search on the seed points of `pat` (a tessellation of the faces that may hold the
 // answers): candidates, Newton, crossings. base: our evaluator's base level (null for another
 // backend).
@@ -311,12 +302,8 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
                           int64_t n, const ClosestPointOptions& settings,
                           const EvaluationBase* base, const TessellationPattern& pat) {
   const bool loop = options.scheme == subdiv::Scheme::Loop;
-  const Backend backend = settings.backend;
   const int64_t np = static_cast<int64_t>(pat.faces.size());
-  auto evaluateAt = [&](const int32_t* faces, const double* uv, int64_t count, int derivatives) {
-    return base ? evaluate(*base, cage, options, faces, uv, count, derivatives)
-                : evaluateWith(backend, cage, options, faces, uv, count, derivatives);
-  };
+  const auto evaluateAt = evaluatorOn(cage, options, settings.backend, base);
   // (in chunks: one query beside an open fan of 30,000 Loop triangles peaked at 1.17 GB with
   // the seeds' points in one call)
   std::vector<double> pts = positionsInChunks(evaluateAt, pat.faces.data(), pat.uv.data(), np);
@@ -762,8 +749,8 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
     for (int32_t f = 0; f < static_cast<int32_t>(sizes.size()); ++f)
       for (int32_t c = 0; c < sizes[f]; ++c)
         if (wanted[offsets[f] + c].load(std::memory_order_relaxed)) keys.push_back({f, c});
-    const PoleScan scan = poleScan(cage, loop, keys, evaluateAt);
-    std::vector<std::vector<Run>> more(scan.sectors.empty() ? 0 : n);
+      const PoleScan scan = poleScan(cage, loop, keys, evaluateAt);
+      std::vector<std::vector<Run>> more(scan.sectors.empty() ? 0 : n);
     if (!scan.sectors.empty()) {
       const detail::TriangleBvh grid(scan.points.data(), scan.tri.data(),
                                      static_cast<int32_t>(scan.triCell.size()));
@@ -1018,11 +1005,31 @@ ClosestPoints closestPointsInFrame(const Mesh& cage, const subdiv::Options& opti
   // those searched (the bound is a lower one). (One round with every face within the distance
   // found by a first round took 2,000 faces for a query whose first four faces were loose
   // bounds of 0: hulls the query is inside.)
-  const detail::PatchBounds bounds(cage, options, skip);
+  // Faces at vertices of more than kMaxSearchedValence edges (crowded: their bound is the
+  // vertex's whole fan, see closest_point_crowded.hpp) are not ranked by bound: each query
+  // takes those of its nearest sectors there (CrowdedSearch) in its first round.
+  const std::vector<int32_t> valence = cage.valences();
+  const auto& sizes = cage.faceSizes();
+  const auto& offsets = cage.faceOffsets();
+  const auto& faceVerts = cage.faceVertices();
+  std::vector<uint8_t> crowded(sizes.size(), 0), plain = skip;
+  for (size_t f = 0; f < sizes.size(); ++f)
+    for (int32_t c = 0; c < sizes[f] && !skip[f]; ++c)
+      if (valence[faceVerts[offsets[f] + c]] > kMaxSearchedValence) crowded[f] = plain[f] = 1;
+  const int64_t livePlain = std::count(plain.begin(), plain.end(), 0);
+  const detail::PatchBounds bounds(cage, options, plain);
   // (most faces at vertices of high valence, where a face's bound is its sector's box, all of
   // the fan: rounds would reach half the surface before they end; 10 queries off an open fan
   // of 6,000 triangles took 6.3 s so, 3 s on every face)
-  if (4 * static_cast<int64_t>(bounds.numBoxOnly()) > live) return onEveryFace();
+  if (4 * static_cast<int64_t>(bounds.numBoxOnly()) > livePlain) return onEveryFace();
+  std::vector<std::vector<int32_t>> crowdedFaces;
+  if (livePlain < live) {
+    const auto evaluateAt = evaluatorOn(cage, options, settings.backend, base.get());
+    detail::CrowdedSearch search(cage, options.scheme == subdiv::Scheme::Loop, crowded, valence);
+    crowdedFaces = search.faces(points, n, [&](const int32_t* f, const double* uv, int64_t m) {
+      return positionsInChunks(evaluateAt, f, uv, m);
+    });
+  }
   auto query = [&](int64_t i) { return glm::dvec3(points[3 * i], points[3 * i + 1], points[3 * i + 2]); };
   ClosestPoints out;
   out.faces.assign(n, -1), out.uv.assign(2 * n, 0.0), out.positions.assign(3 * n, 0.0);
@@ -1040,9 +1047,11 @@ ClosestPoints closestPointsInFrame(const Mesh& cage, const subdiv::Options& opti
       for (size_t a = r.begin(); a < r.end(); ++a) {
         const int64_t i = active[a];
         ranked.clear();
-        bounds.nearest(query(i), static_cast<int>(std::min<int64_t>(k, live)), ranked);
+        bounds.nearest(query(i), static_cast<int>(std::min<int64_t>(k, livePlain)), ranked);
         std::reverse(ranked.begin(), ranked.end());  // (nearest gives the largest first)
         fresh[i].assign(ranked.begin() + std::min<int64_t>(searched, ranked.size()), ranked.end());
+        if (searched == 0 && !crowdedFaces.empty())
+          fresh[i].insert(fresh[i].end(), crowdedFaces[i].begin(), crowdedFaces[i].end());
         if (static_cast<int64_t>(ranked.size()) == k)
           last[i] = bounds.lowerBound(ranked.back(), query(i));
       }
