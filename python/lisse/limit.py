@@ -245,6 +245,9 @@ class SubdivisionSurface:
         centre, up to 4 end up to 3.3e-8 farther than the point they were offset from; without
         the scan up to 279, up to 1.4e-3, 9.6e-3 under Loop), and the call warns
         (UserWarning) naming the vertex, its valence and how many answers lie in its faces.
+        With few points on many faces, the faces at such vertices that are searched are each
+        point's nearest 256 sectors there by limit points sampled on a tree of the sectors (not
+        every face: one point beside an open fan of 10,000 triangles took 4.9 s, now 1.5 s).
 
         Returns (faces (P,), uv (P,2), positions (P,3), distances (P,))."""
         q = real_array(points, "points", convert=False)  # the shape before any copy

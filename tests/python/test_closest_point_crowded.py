@@ -88,7 +88,7 @@ q = ev.positions + 0.01 * normal * rng.choice([-1, 1], (12, 1))
 
 
 def test_queries_one_a_call_beside_a_vertex_of_2000_faces_end_no_farther_than_their_offset(tmp_path):
-    # a query alone beside an open fan of 2,000 triangles scans at most its 1,024 nearest sectors
+    # a query alone beside an open fan of 2,000 triangles scans at most its 256 nearest sectors
     # (of 2,000): each of 12 queries 0.01 off a limit point near the vertex, one call each,
     # ends no farther than 0.01, as all together do (their union of sectors is larger)
     out = _run(_OPEN_FAN + """

@@ -726,13 +726,13 @@ def test_closest_point_warns_beside_vertices_beyond_1024_edges_only():
 def test_the_polar_scan_at_crowded_vertices_is_sized_before_it_is_made():
     # each sector a query scans at a vertex of more than 1,024 faces takes a grid of limit
     # points (about 21 KB with its evaluations): a query beside the vertex of 2,000 scans at
-    # most 1,024 of them (its nearest sectors), refused under a 10 MB limit, in lisse's words,
-    # and answered under the default
+    # most 256 of them (the sectors of the faces searched there, its nearest), refused under a
+    # 5 MB limit, in lisse's words, and answered under the default
     s = lisse.SubdivisionSurface(_fan(2000))
     q = [[0.01, 0.02, 0.3]]
     try:
-        lisse.set_memory_limit(10_000_000)
-        with pytest.raises(lisse.MemoryLimitError, match="polar scan of 1024 sectors"):
+        lisse.set_memory_limit(5_000_000)
+        with pytest.raises(lisse.MemoryLimitError, match="polar scan of 256 sectors"):
             s.closest_point(q, rate=2)
     finally:
         lisse.set_memory_limit(None)

@@ -4,18 +4,21 @@
 //
 // The hull of the cage points a face at such a vertex depends on is the vertex's whole fan
 // (patch_bounds.hpp), so no face there can be excluded by its bound: the search tessellated
-// every face (one query beside an open fan of 30,000 Loop triangles: 11 to 15 s and 0.93 GB;
-// 100,000: 50 s and 2.4 GB). Here the faces' sectors about the vertex (a face's domain in
-// polar coordinates about its corner there, as the pole scan's) are grouped in a tree by
-// place (median splits of their cage corners), and each query descends it best first on
+// every face (one query beside an open fan of 10,000 Loop triangles: 4.9 s CPU and 479 MB;
+// 30,000: 47 s and 945 MB). Here the faces' sectors about the vertex (a face's domain in polar
+// coordinates about its corner there, as the pole scan's) are grouped in a tree by place
+// (median splits of their cage corners), one tree per vertex, and each query descends it on
 // measured bounds: a cell (a node's sectors, a range of the polar radius) is sampled at limit
 // points (our evaluate), and its bound is the distance to the polygon of its samples less
 // twice their largest second difference (how far the limit bends between samples: across its
-// angle, its radius and its sectors). Cells come in order of bound while it is below the
-// nearest sample found (a limit point: an upper bound of the answer's distance); a sector's
-// face is taken when its own cell comes, at most kCrowdedSectors a query. Neither the bound
-// nor the cap is a certificate (the answers there are already the nearest found, not
-// certified: see closestPoints), but the cost follows the queries, not the valence.
+// angle, its radius and its sectors). The cells whose bound is below the nearest sample found
+// (a limit point: an upper bound of the answer's distance) split, nearest bound first, in
+// rounds (each one evaluate() call for all the queries); a sector's own cells are noted with
+// the distance to their samples' polygon, and the query takes the faces of the kCrowdedSectors
+// nearest so. Neither the bound nor the cap is a certificate (the answers there are already
+// the nearest found, not certified: see closestPoints), but the cost follows the queries, not
+// the valence (on the open fan of 6,000 triangles of test_hostile_limit.py, 60 queries got
+// the same answers as on every face).
 #include <glm/glm.hpp>
 
 #include <algorithm>

@@ -48,8 +48,18 @@ struct ClosestPoints {
 /// until the next face's bound exceeds the distance found (its answer's face is then among
 /// them). Rounds that would tessellate more than half of the surface give way to the above on
 /// every face for the queries left; so does the whole search when more than a quarter of the
-/// faces have no better bound than their influence's box (more than 48 points: faces at
-/// vertices of high valence, whose sector's hull is the whole fan).
+/// faces not at a crowded vertex (below) have no better bound than their influence's box (more
+/// than 48 points: faces at vertices of high valence, whose sector's hull is the whole fan).
+/// The faces at crowded vertices (more than 1,024 edges) are not ranked by that bound: each
+/// query's first round takes the faces of its nearest kCrowdedSectors (256) sectors there,
+/// found by a best-first descent of a tree of the sectors (median splits by place; polar radius
+/// caps and rings about the vertex) on bounds measured from sampled limit points (the distance
+/// to the samples' polygon less twice their largest second difference), pruned by the nearest
+/// sample found (closest_point_crowded.hpp). Neither bound nor cap is a certificate, as the
+/// answers there are not (below). One query beside an open fan of 10,000 Loop triangles took
+/// 4.9 s CPU and 479 MB on every face, 1.5 s and 289 MB so; at 30,000, 47 s and 945 MB, 42 s
+/// and 364 MB: there Newton's evaluation calls, each about 0.1 s beside such a vertex
+/// whatever its number of points, take most of it.
 /// Beside a vertex of 64 to 1,024 edges a query takes 4 times the candidates (at most 64) and its
 /// runs up to 40 times the Newton steps (within twice the evaluations of the plain budget):
 /// there the answers are exact. Beyond 1,024 edges the limit ripples from sector to sector and
