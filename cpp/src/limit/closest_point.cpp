@@ -1075,6 +1075,11 @@ ClosestPoints closestPointsInFrame(const Mesh& cage, const subdiv::Options& opti
                                 [&](int64_t i) { return !(last[i] <= out.distances[i]); }),
                  active.end());
   }
+  // (a query left without an answer, none of its faces evaluable: every face; none known)
+  std::vector<int64_t> unanswered;
+  for (int64_t i = 0; i < n; ++i)
+    if (!(out.distances[i] < INFINITY)) unanswered.push_back(i);
+  if (!unanswered.empty()) searchSome(cage, options, points, unanswered, settings, base.get(), {}, out, true);
   return out;
 }
 

@@ -203,10 +203,14 @@ class CrowdedSearch {
       return bounds[a].first < bounds[b].first || (bounds[a].first == bounds[b].first && a < b);
     });
     for (size_t k : byBound) {
-      if (bounds[k].first > q.best || q.cells >= kCrowdedCells) break;
-      ++q.cells;
+      if (bounds[k].first > q.best) break;
       const auto [node, radial] = cells[k];
       const Node& n = nodes_[node];
+      if (q.cells >= kCrowdedCells) {  // (out of cells: the sectors sampled stand for the cell)
+        for (int32_t s : reps(node)) q.leaves.push_back({bounds[k].second, s});
+        continue;
+      }
+      ++q.cells;
       if (radial % 2 == 1 && radial / 2 < kCrowdedDepth) {
         for (int j = radial / 2; j < kCrowdedDepth; ++j) q.pending.push_back({node, ring(j)});
         q.pending.push_back({node, cap(kCrowdedDepth)});
