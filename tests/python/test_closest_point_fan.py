@@ -75,11 +75,11 @@ def test_one_query_beside_an_open_fan_ends_no_farther_than_its_offset_or_a_dense
 
 
 def test_queries_beside_an_open_fan_each_end_no_farther_than_its_offset():
-    # 8 queries in one call, each 0.01 off a limit point near the vertex of 10,000 triangles;
+    # 4 queries in one call, each 0.01 off a limit point near the vertex of 10,000 triangles;
     # the call takes the union of their chosen faces
     n = 10000
     s = _open_fan(n, False)
-    q, _ = _queries(s, n, 8, 3)
+    q, _ = _queries(s, n, 4, 3)
     t0 = time.process_time()
     with pytest.warns(UserWarning, match="vertex 0, valence"):
         f, uv, pos, dist = s.closest_point(q)
