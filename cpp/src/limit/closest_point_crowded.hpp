@@ -158,6 +158,9 @@ class CrowdedSearch {
         for (const Cell& c : q.pending)
           for (int32_t s : reps(c.node)) request(s, c.radial, needF, needUv, needKey);
       if (std::all_of(qs.begin(), qs.end(), [](const Query& q) { return q.pending.empty(); })) break;
+      int64_t held = 0;  // (the queries' cells and sectors noted: at most 8 and 3 a cell split)
+      for (const auto& q : qs) held += static_cast<int64_t>(q.pending.size() + 2 * q.leaves.size());
+      core::checkMemory(core::saturatingMul(held, 16), "closest points: the cells of sectors at crowded vertices");
       if (!needKey.empty()) {
         core::checkMemory(core::saturatingMul(static_cast<int64_t>(samples_.size() + 3 * needF.size()), 8),
                           "closest points: the samples of sectors at crowded vertices");
