@@ -122,10 +122,10 @@ void bindSchemes(nb::module_& root) {
       "'butterfly', 'midpoint', 'loop-warren'. Returns the refined Mesh.");
   m.def(
       "estimate_bytes",
-      [](const Mesh& mesh, const std::string& scheme, int levels) {
-        return ls::estimateBytes(mesh, ls::schemeFromString(scheme), levels);
+      [](const Mesh& mesh, const std::string& scheme, int levels, bool matrices) {
+        return ls::estimateBytes(mesh, ls::schemeFromString(scheme), levels, matrices);
       },
-      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a);
+      "mesh"_a, nb::kw_only(), "scheme"_a, "levels"_a, "matrices"_a = true);
   m.def(
       "level_matrices",
       [](const Mesh& mesh, const std::string& scheme, int levels, int sqrt3FirstStep) {

@@ -98,7 +98,9 @@ def _resolve(mesh, scheme, levels, boundary, crease_method, triangle_rule, max_m
             raise ValueError(f"{', '.join(given)}: not an option of the {kernel!r} scheme (only of "
                              f"{', '.join(repr(s) for s in OPENSUBDIV_SCHEMES)})")
         chosen = {}
-        need = _lisse.schemes.estimate_bytes(mesh, scheme=kernel, levels=int(levels))
+        # (subdivide builds no matrices: a Doo-Sabin n-gon's n^2 entries are a plan's only)
+        need = _lisse.schemes.estimate_bytes(mesh, scheme=kernel, levels=int(levels),
+                                             matrices=footprint == "levels")
     check_memory(need, f"subdividing {mesh.n_faces} faces {levels} levels ({scheme})",
                  "; pass max_memory= (bytes) or raise lisse.set_memory_limit to allow it",
                  max_memory)
@@ -273,6 +275,9 @@ class SubdivisionPlan(ByConstructorArguments):
                     parts = self._plan.matrix()
                     _report_done(report)
         else:
+            if self.levels == 0:  # ("expected an integer 0..-1" before)
+                raise ValueError(f"level: a plan of 0 levels has no level matrices, got "
+                                 f"{shown(level)}")
             if isinstance(level, bool) or not isinstance(level, numbers.Integral) or not 0 <= level < self.levels:
                 raise ValueError(f"level: expected an integer 0..{self.levels - 1}, got {shown(level)}")
             parts = self._plan.level_matrix(int(level))

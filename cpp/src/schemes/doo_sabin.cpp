@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lisse/core/errors.hpp"
+#include "lisse/core/interrupt.hpp"
 
 #include "topo.hpp"
 
@@ -26,8 +27,13 @@ StepOut dooSabinStep(const Topo& t, const StepIn& in) {
   // Weights per face size, computed once per size present (as CGAL: from 5/n + 1 and cos).
   int32_t maxSize = 0;
   for (int32_t f = 0; f < t.nf; ++f) maxSize = std::max(maxSize, t.size(f));
+  // (every size up to the largest, present or not, was n cosines each: a 16,000-gon cost 1.3e8
+  // cosines, 5 s)
   std::vector<std::vector<double>> w(static_cast<size_t>(maxSize) + 1);
+  std::vector<uint8_t> present(static_cast<size_t>(maxSize) + 1, 0);
+  for (int32_t f = 0; f < t.nf; ++f) present[t.size(f)] = 1;
   for (int32_t n = 3; n <= maxSize; ++n) {
+    if (!present[n]) continue;
     w[n].resize(n);
     if (n == 4) {
       w[n] = {9.0 / 16, 3.0 / 16, 1.0 / 16, 3.0 / 16};
@@ -36,16 +42,56 @@ StepOut dooSabinStep(const Topo& t, const StepIn& in) {
     for (int32_t j = 0; j < n; ++j)
       w[n][j] = (j == 0 ? 5.0 / n + 1 : (3 + 2 * std::cos(2 * j * M_PI / n)) / n) / 4;
   }
-  computeRows(
-      o, nc, t.nv, [&](int32_t c) { return t.size(t.cface[c]); },
-      [&](int32_t c, int32_t* cols, double* ws) {
-        const int32_t f = t.cface[c], b = t.off[f], n = t.size(f), k = c - b;
-        for (int32_t j = 0; j < n; ++j) {
-          cols[j] = t.fv[b + (k + j) % n];
-          ws[j] = w[n][j];
+  // A face's mask is dense (each of its n corners weighs all n vertices): n^2 terms, minutes
+  // for one 100,000-gon. Without a matrix to build, a face above kDense sides sums its points
+  // once instead: with S = sum v_m, C = sum cos(2 pi m / n) v_m, Sn = sum sin(2 pi m / n) v_m,
+  // corner k is v_k / 4 + (3 S + 2 (cos(2 pi k / n) C + sin(2 pi k / n) Sn)) / (4 n), the
+  // same weights regrouped (equal up to rounding).
+  constexpr int32_t kDense = 64;
+  auto row = [&](int32_t c, int32_t* cols, double* ws) {
+    const int32_t f = t.cface[c], b = t.off[f], n = t.size(f), k = c - b;
+    for (int32_t j = 0; j < n; ++j) {
+      cols[j] = t.fv[b + (k + j) % n];
+      ws[j] = w[n][j];
+    }
+    return n;
+  };
+  if (in.matrix || maxSize <= kDense) {
+    computeRows(o, nc, t.nv, [&](int32_t c) { return t.size(t.cface[c]); }, row, in);
+  } else {
+    const double* p = in.points->data();
+    o.points.resize(3 * static_cast<size_t>(nc));
+    parallelFor(t.nf, [&](int64_t f) {
+      const int32_t b = t.off[f], n = t.size(static_cast<int32_t>(f));
+      double* out = o.points.data() + 3 * static_cast<size_t>(b);
+      if (n <= kDense) {
+        std::vector<int32_t> cols(n);
+        std::vector<double> ws(n);
+        for (int32_t k = 0; k < n; ++k) {
+          row(b + k, cols.data(), ws.data());
+          for (int a = 0; a < 3; ++a) {
+            double x = 0;
+            for (int32_t j = 0; j < n; ++j) x += ws[j] * p[3 * static_cast<size_t>(cols[j]) + a];
+            out[3 * k + a] = x;
+          }
         }
-        return n;
-      }, in);
+        return;
+      }
+      double S[3] = {0, 0, 0}, C[3] = {0, 0, 0}, Sn[3] = {0, 0, 0};
+      for (int32_t m = 0; m < n; ++m) {
+        if (m % 65536 == 0) core::pollInterrupt();
+        const double* q = p + 3 * static_cast<size_t>(t.fv[b + m]);
+        const double cm = std::cos(2 * m * M_PI / n), sm = std::sin(2 * m * M_PI / n);
+        for (int a = 0; a < 3; ++a) S[a] += q[a], C[a] += cm * q[a], Sn[a] += sm * q[a];
+      }
+      for (int32_t k = 0; k < n; ++k) {
+        const double* q = p + 3 * static_cast<size_t>(t.fv[b + k]);
+        const double ck = std::cos(2 * k * M_PI / n), sk = std::sin(2 * k * M_PI / n);
+        for (int a = 0; a < 3; ++a)
+          out[3 * k + a] = q[a] / 4 + (3 * S[a] + 2 * (ck * C[a] + sk * Sn[a])) / (4.0 * n);
+      }
+    });
+  }
   // Faces: F-faces (the corners of each face), E-faces (interior edges), V-faces (interior
   // vertices, corners in ring order). Child vertex = parent corner. Child edges: A(c) = c ->
   // next(c) (F-face side, id c), and per interior edge e (index ie) the E-face sides at its two

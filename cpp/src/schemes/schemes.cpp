@@ -213,18 +213,25 @@ SparseMatrix Result::total() const {
   return t;
 }
 
-int64_t estimateBytes(const Mesh& mesh, Scheme scheme, int levels) {
+int64_t estimateBytes(const Mesh& mesh, Scheme scheme, int levels, bool matrices) {
   double corners = static_cast<double>(mesh.numCorners());
   for (int l = 0; l < levels; ++l) corners *= scheme == Scheme::Sqrt3 ? 3.0 : 4.0;
   if (scheme == Scheme::DooSabin && levels > 0) corners *= 1.5;  // E- and V-faces of level 1
   // Topology (~12 ints per corner), points and matrix rows (~10 entries of 12 bytes per vertex).
-  const double bytes = corners * 48 + (corners / 3) * (24 + 120) + mesh.numCorners() * 64.0;
+  double bytes = corners * 48 + (corners / 3) * (24 + 120) + mesh.numCorners() * 64.0;
+  if (scheme == Scheme::DooSabin && matrices) {
+    // An n-gon's rows hold n^2 entries (its dense mask), level after level (the face stays):
+    // one 20,000-gon's plan asked 4.8 GB per level past this estimate.
+    double dense = 0;
+    for (const int32_t n : mesh.faceSizes()) dense += n > 10 ? double(n) * n : 0.0;
+    bytes += dense * 12 * levels;
+  }
   return bytes < 9e18 ? static_cast<int64_t>(bytes) : INT64_MAX;  // no overflow for absurd levels
 }
 
 Result subdivide(const Mesh& mesh, Scheme scheme, int levels, const SchemeOptions& options) {
   validate(mesh, scheme, levels);
-  core::checkMemory(estimateBytes(mesh, scheme, levels),
+  core::checkMemory(estimateBytes(mesh, scheme, levels, options.buildMatrices),
                     toString(scheme) + ": " + std::to_string(levels) + " levels of this mesh",
                     "; ask for fewer levels or raise the memory limit", options.maxBytes);
   Topo topo = buildTopo(mesh, true, /*ringExtras=*/scheme != Scheme::Sqrt3);

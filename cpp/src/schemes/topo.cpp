@@ -28,13 +28,31 @@ Topo buildTopo(int32_t nv, std::vector<int32_t> off, std::vector<int32_t> fv, bo
     std::vector<int32_t> fill(outOff.begin(), outOff.end() - 1);
     for (int32_t c = 0; c < nc; ++c) out[fill[t.fv[c]]++] = c;
   }
+  // The twin of corner c (a -> b) is the first corner of b's bucket that runs back to a. A
+  // bucket longer than kScan is sorted by (far vertex, corner) and searched by bisection, with
+  // the same answer: scanned, the centre of an n-gon's fan (valence n) cost n^2, and the first
+  // four-eight step of one 100,000-gon took minutes.
+  constexpr int32_t kScan = 32;
+  auto far = [&t](int32_t d) { return t.fv[t.next(d)]; };
+  parallelFor(nv, [&](int64_t v) {
+    if (outOff[v + 1] - outOff[v] > kScan)
+      std::sort(out.begin() + outOff[v], out.begin() + outOff[v + 1], [&](int32_t d, int32_t e) {
+        return far(d) < far(e) || (far(d) == far(e) && d < e);
+      });
+  });
   t.twin.assign(nc, -1);
   parallelFor(nc, [&](int64_t ci) {
     const int32_t c = static_cast<int32_t>(ci);
     const int32_t a = t.fv[c], b = t.fv[t.next(c)];
+    if (outOff[b + 1] - outOff[b] > kScan) {
+      const auto first = out.begin() + outOff[b], last = out.begin() + outOff[b + 1];
+      const auto it = std::lower_bound(first, last, a, [&](int32_t d, int32_t x) { return far(d) < x; });
+      if (it != last && far(*it) == a) t.twin[c] = *it;
+      return;
+    }
     for (int32_t i = outOff[b]; i < outOff[b + 1]; ++i) {
       const int32_t d = out[i];
-      if (t.fv[t.next(d)] == a) {
+      if (far(d) == a) {
         t.twin[c] = d;
         break;
       }
@@ -75,7 +93,8 @@ Topo buildTopo(int32_t nv, std::vector<int32_t> off, std::vector<int32_t> fv, bo
         start[v] = c;
       }
     }
-    if (start[v] < 0 && outOff[v] < outOff[v + 1]) start[v] = out[outOff[v]];
+    if (start[v] < 0 && outOff[v] < outOff[v + 1])  // the lowest corner (sorted buckets too)
+      start[v] = *std::min_element(out.begin() + outOff[v], out.begin() + outOff[v + 1]);
   });
   t.vstart = start;
   if (!rings) return t;

@@ -86,7 +86,8 @@ struct Result {
 Result subdivide(const Mesh& mesh, Scheme scheme, int levels,
                  const SchemeOptions& options = SchemeOptions());
 
-/// Bytes a request is expected to need (topology + points + matrices), for memory limits.
-int64_t estimateBytes(const Mesh& mesh, Scheme scheme, int levels);
+/// Bytes a request is expected to need (topology + points + matrices when `matrices`; a
+/// Doo-Sabin n-gon's rows hold n^2 entries), for memory limits.
+int64_t estimateBytes(const Mesh& mesh, Scheme scheme, int levels, bool matrices = true);
 
 }  // namespace lisse::schemes
