@@ -28,9 +28,9 @@ from ._geometry import unit_normals
 from ._pickling import ByConstructorArguments
 from ._validate import (check_elements, converted, flag_argument, mesh_argument, real_array,
                         real_number, real_vector, shown)
-from .curves import (MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside, _overflow_checked,
-                     _param_view, _params, _point_view, _points, _weights, circular_arc,
-                     nurbs_circle)
+from .curves import (MAX_DEGREE, MIN_RELATIVE_TOLERANCE, BSpline, _count, _outside,
+                     _overflow_checked, _param_view, _params, _point_view, _points, _weights,
+                     circular_arc, nurbs_circle)
 
 _k = _lisse.curves
 
@@ -73,6 +73,8 @@ class _Surface:
 
     def derivative(self, u, v, du=1, dv=0):
         """Partial derivative by central differences (surfaces with a kernel override this)."""
+        # integers >= 0: (du, dv) = (-1, 1) or (0.5, 0.5) answered the mixed derivative
+        du, dv = _count(du, "du"), _count(dv, "dv")
         u, v, scalar = _uv(u, v)
         if du == 0 and dv == 0:
             out = self.evaluate(u, v)
@@ -233,6 +235,9 @@ class BezierTriangle:
         degree = _count(degree, "degree")
         if (degree + 1) * (degree + 2) // 2 != m:
             raise ValueError(f"control_points: {m} points is not (n+1)(n+2)/2 for degree {degree}")
+        if degree > MAX_DEGREE:  # as Bézier patches: de Casteljau costs degree^3 / 6 per point,
+            # and one of degree 300 took minutes to tessellate
+            raise ValueError(f"degree: expected an integer 0..{MAX_DEGREE}, got {degree}")
         self.control_points, self.degree = _points(P), int(degree)
         self.weights = _weights(weights, (m,))
 
@@ -288,6 +293,9 @@ class CoonsPatch(ByConstructorArguments, _Surface):
     S = (1-v) c0 + v c1 + (1-u) d0 + u d1 - bilinear(corners)."""
 
     def __init__(self, bottom, top, left, right, tolerance=1e-9):
+        tolerance = real_number(tolerance, "tolerance")
+        if not (np.isfinite(tolerance) and tolerance >= 0):  # NaN let any corners through
+            raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance!r}")
         self.c0, self.c1 = _curve_on_unit(bottom), _curve_on_unit(top)
         self.d0, self.d1 = _curve_on_unit(left), _curve_on_unit(right)
         dims = {f([0.0]).shape[-1] for f in (self.c0, self.c1, self.d0, self.d1)}
@@ -341,6 +349,11 @@ class RevolutionSurface(ByConstructorArguments, _Surface):
         else:
             raise ValueError("profile: expected a 2-D curve or a function g(z)")
         self.domain_v = (0.0, 2 * np.pi)
+        # (r, z) pairs: a 3-D profile's third coordinate was dropped, a 1-D one an IndexError
+        shape = np.shape(self._profile(np.array([self.domain_u[0]])))
+        if shape != (1, 2):
+            raise ValueError(f"profile: expected a curve in the (r, z) plane, (N, 2) points, got "
+                             f"shape {shape} for one parameter")
 
     def evaluate(self, u, v):
         u, v, scalar = _uv(u, v)
@@ -375,6 +388,13 @@ def continuity(a, b, along="u", samples=17, tolerance=1e-9):
     "level"} (G1: equal tangent planes, i.e. parallel normals)."""
     if along not in ("u", "v"):
         raise ValueError("along: expected 'u' or 'v'")
+    for name, x in (("a", a), ("b", b)):  # (AttributeError: 'int' object has no 'domain_v')
+        if not all(hasattr(x, k) for k in ("evaluate", "derivative", "normal", "domain_u",
+                                           "domain_v")):
+            raise TypeError(f"{name}: expected a lisse.surfaces surface, got {type(x).__name__}")
+    tolerance = real_number(tolerance, "tolerance")
+    if not (np.isfinite(tolerance) and tolerance >= 0):  # NaN made every level "none"
+        raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance!r}")
     samples = _count(samples, "samples", 1)
     check_elements(samples, f"samples: {samples} points on the boundary", 256)
     s = np.linspace(0, 1, samples)
@@ -411,6 +431,16 @@ _ks = _lisse.surfaces
 MAX_CELLS = 1 << 19  # default output budget (leaves / triangles), = kDefaultMaxCells
 
 
+def _callback_dimension(surface, u, v):
+    """The number of coordinates surface.evaluate answers at (u, v); ValueError in lisse's words
+    when it is no (1, d) array (a scalar met "tuple index out of range")."""
+    shape = np.shape(surface.evaluate(np.array([float(u)]), np.array([float(v)])))
+    if len(shape) != 2 or shape[0] != 1:
+        raise ValueError(f"surface.evaluate(u, v): expected an (N, d) array for N parameters, "
+                         f"got shape {shape} for one")
+    return shape[1]
+
+
 def _kernel(surface):
     """The lisse::surfaces::Surface that evaluates `surface`."""
     if isinstance(surface, BSplineSurface) and type(surface).evaluate is BSplineSurface.evaluate:
@@ -424,8 +454,13 @@ def _kernel(surface):
     if not callable(getattr(surface, "evaluate", None)):
         raise ValueError(f"surface: expected an object with evaluate(u, v), got "
                          f"{type(surface).__name__}")
-    (u0, u1), (v0, v1) = surface.domain_u, surface.domain_v
-    dim = np.asarray(surface.evaluate(np.array([float(u0)]), np.array([float(v0)]))).shape[-1]
+    try:  # (an AttributeError, or numpy's "could not convert string to float", before)
+        (u0, u1), (v0, v1) = ((real_number(x, f"surface.{name}") for x in getattr(surface, name))
+                              for name in ("domain_u", "domain_v"))
+    except (AttributeError, TypeError, ValueError) as exc:
+        raise ValueError(f"surface: expected domain_u and domain_v, two numbers each ({exc})") \
+            from None
+    dim = _callback_dimension(surface, u0, v0)
     return _ks.CallbackSurface(surface.evaluate, domain_u=(float(u0), float(u1)),
                                domain_v=(float(v0), float(v1)),
                                closed_u=bool(getattr(surface, "closed_u", False)),
@@ -528,9 +563,8 @@ def tessellate_triangle(tri, n=16):
                                       degree=tri.degree,
                                       weights=None if w is None else np.ascontiguousarray(w, float))
     else:
-        dim = np.asarray(tri.evaluate(np.array([0.0]), np.array([0.0]))).shape[-1]
         k = _ks.CallbackSurface(tri.evaluate, domain_u=(0.0, 1.0), domain_v=(0.0, 1.0),
-                                dimension=int(dim))
+                                dimension=int(_callback_dimension(tri, 0.0, 0.0)))
     return _ks.tessellate_triangle(k, n=n)[0]
 
 

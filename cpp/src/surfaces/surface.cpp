@@ -60,7 +60,20 @@ CallbackSurface::CallbackSurface(Domain domain, int dimension, Function f)
 }
 
 void CallbackSurface::evaluate(const double* uv, size_t n, double* out) const {
-  if (n > 0) f_(uv, n, out);
+  if (n == 0) return;
+  f_(uv, n, out);
+  // The tessellators make meshes of these values, and a Mesh holds finite points only: a NaN
+  // (a profile sqrt(z - 0.5) below its zero) came back as a Mesh of NaN vertices, which the
+  // Mesh constructor itself refuses, and an inf as a cell refined down to max_cells.
+  const size_t d = static_cast<size_t>(dimension());
+  for (size_t i = 0; i < n * d; ++i)
+    if (!std::isfinite(out[i])) {
+      const size_t k = i / d;
+      throw std::invalid_argument("surface.evaluate(u, v): a non-finite value (" +
+                                  std::to_string(out[i]) + ") at (u, v) = (" +
+                                  std::to_string(uv[2 * k]) + ", " +
+                                  std::to_string(uv[2 * k + 1]) + ")");
+    }
 }
 
 BezierTriangleSurface::BezierTriangleSurface(std::vector<double> ctrl, int degree, int d,

@@ -58,7 +58,8 @@ class Surface {
 };
 
 /// A surface given by a batched function (uv: n by 2, out: n by dimension). Errors the function
-/// throws propagate out of the tessellator that called it.
+/// throws propagate out of the tessellator that called it; a non-finite value it returns is a
+/// std::invalid_argument naming the (u, v) where it came from.
 class CallbackSurface : public Surface {
  public:
   using Function = std::function<void(const double* uv, size_t n, double* out)>;
