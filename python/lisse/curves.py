@@ -190,10 +190,26 @@ def poly_evaluate(coeffs, t, method="horner"):
     """
     c = _points(coeffs, "coeffs")
     t, _ = _params(t, finite=True)
-    return _k.poly_evaluate(c, t, method=method)
+    out = _k.poly_evaluate(c, t, method=method)
+    bad = ~np.isfinite(out)
+    if bad.any():  # (1 + 2 t + 3 t^2 at t = 1e200 came back inf without a word)
+        i = int(np.argmax(bad.reshape(len(out), -1).any(axis=1)))
+        raise OverflowError(f"poly_evaluate: the value at t[{i}] = {t[i]!r} exceeds the largest "
+                            f"double")
+    return out
 
 
 MAX_BASIS_DEGREE = 1000  # beyond, binomial coefficients overflow double precision
+#: Highest degree a Bézier curve is evaluated or split at: both are de Casteljau's degree^2
+#: steps (per point; Bernstein sums are used up to degree 64 only, beyond they overflow), and
+#: one split or evaluation of degree 200,000 took minutes.
+MAX_DE_CASTELJAU_DEGREE = 10_000
+
+
+def _de_casteljau_degree(curve, what):
+    if curve.degree > MAX_DE_CASTELJAU_DEGREE:
+        raise ValueError(f"{what}: degree {curve.degree} is above {MAX_DE_CASTELJAU_DEGREE} (de "
+                         f"Casteljau's degree^2 steps per point)")
 
 
 def _binomials(n):
@@ -403,6 +419,7 @@ class Bezier(_Curve):
         """Points at t: scalar -> (d,), (N,) -> (N, d). method "bernstein" (fast) or
         "de-casteljau" (most accurate)."""
         t, scalar = _params(t)
+        _de_casteljau_degree(self, "evaluate")
         out = _k.bezier_evaluate(self.control_points, self.weights, t, method=method,
                                  outside=_outside(outside))
         return out[0] if scalar else out
@@ -436,9 +453,13 @@ class Bezier(_Curve):
         order = _order(order)  # -1 would hand back the curve itself, 1.5 a raw TypeError
         p = self.control_points
         for k in range(order):
-            if len(p) == 1:
-                return Bezier(np.zeros((1, self.dimension)))
-            with np.errstate(over="ignore"):  # (refused just below, in lisse's words)
+            # all zero: so are the higher ones; overflowed: refused below (each step is O(n):
+            # order 40,000 of degree 50,000 took 4 s, most of it past the overflow)
+            if len(p) == 1 or not p.any():
+                return Bezier(np.zeros((max(len(p) - (order - k), 1), self.dimension)))
+            if not np.isfinite(p).all():
+                break
+            with np.errstate(over="ignore", invalid="ignore"):  # (refused just below)
                 p = (len(p) - 1) * np.diff(p, axis=0)
         if not np.isfinite(p).all():  # (Bezier(p) said "control_points: values must be finite")
             raise OverflowError(f"hodograph: the order-{order} derivative's control points exceed "
@@ -450,6 +471,7 @@ class Bezier(_Curve):
         t = real_number(t, "t")
         if not 0 < t < 1:
             raise ValueError(f"t = {t} must be inside (0, 1) to split")
+        _de_casteljau_degree(self, "split")
         h = np.ascontiguousarray(self.homogeneous())
         l, r = _k.bezier_split(h, t=t)
         return Bezier._from_h(l, self.is_rational), Bezier._from_h(r, self.is_rational)
@@ -952,8 +974,13 @@ def continuity(a, b, tolerance=1e-9):
         if not isinstance(c, _Curve):
             raise TypeError(f"{name}: expected a lisse.curves Bezier or BSpline, "
                             f"got {type(c).__name__}")
+    if a.dimension != b.dimension:  # (numpy's "operands could not be broadcast" before)
+        raise ValueError(f"a, b: curves of different dimensions ({a.dimension} and "
+                         f"{b.dimension})")
     ta, tb = a.domain[1], b.domain[0]
     tolerance = real_number(tolerance, "tolerance")
+    if not (np.isfinite(tolerance) and tolerance >= 0):  # NaN made every level "none"
+        raise ValueError(f"tolerance: expected a finite number >= 0, got {tolerance!r}")
 
     def same(x, y):
         return np.linalg.norm(x - y) <= tolerance * max(np.linalg.norm(x), np.linalg.norm(y), 1.0)
@@ -978,6 +1005,7 @@ def continuity(a, b, tolerance=1e-9):
 
 def continuity_report(segments, tolerance=1e-9):
     """Continuity at each joint of consecutive segments: a list of `continuity` dicts."""
+    segments = list(segments)  # any iterable (a generator had "no len()")
     return [continuity(segments[i], segments[i + 1], tolerance) for i in range(len(segments) - 1)]
 
 
