@@ -117,17 +117,24 @@ void bindCurveObjects(nb::module_& m) {
   // The inverse of svg_subpaths, for a path built or edited as objects: the flat arrays
   // (svg_parse's fields, in its order) of a list of Subpath objects of Bezier segments.
   m.def("svg_pack",
-        [](nb::handle subpaths) {
+        [](nb::handle subpaths, nb::handle bezier) {
           nb::module_ np = nb::module_::import_("numpy");
           nb::object contiguous = np.attr("ascontiguousarray"), f64 = np.attr("float64");
           auto doubles = [&](nb::handle value) {  // np.ascontiguousarray(value, float), as C++
             return nb::cast<CArray<double>>(contiguous(value, f64));
           };
+          auto typeName = [](nb::handle x) { return std::string(nb::type_name(x.type()).c_str()); };
           std::vector<int8_t> kind;
           std::vector<double> points, weight, arc, source, starts;
           std::vector<uint8_t> closing, closed;
           std::vector<int64_t> offsets{0};
           for (nb::handle sp : subpaths) {
+            // (AttributeError named no argument; a BSpline segment was written as the cubic of
+            // its control points, another curve than the one in the path)
+            for (const char* field : {"start", "closed", "segments"})
+              if (!nb::hasattr(sp, field))
+                throw std::invalid_argument("path: subpath " + std::to_string(closed.size()) +
+                                            " is a " + typeName(sp) + ", not a lisse.svg.Subpath");
             const CArray<double> start = doubles(sp.attr("start"));
             if (start.size() != 2)
               throw std::invalid_argument("path: subpath " + std::to_string(closed.size()) +
@@ -137,6 +144,10 @@ void bindCurveObjects(nb::module_& m) {
             closed.push_back(isClosed);
             for (nb::handle s : sp.attr("segments")) {
               if (kind.size() % 4096 == 0 && PyErr_CheckSignals() != 0) throw nb::python_error();
+              if (!PyObject_TypeCheck(s.ptr(), reinterpret_cast<PyTypeObject*>(bezier.ptr())))
+                throw std::invalid_argument("path: segment " + std::to_string(kind.size()) +
+                                            " is a " + typeName(s) +
+                                            ", not a lisse.curves.Bezier (B-splines: to_bezier())");
               const CArray<double> P = doubles(s.attr("control_points"));
               if (P.ndim() != 2 || P.shape(1) != 2)
                 throw std::invalid_argument("path: segment " + std::to_string(kind.size()) +
@@ -183,8 +194,9 @@ void bindCurveObjects(nb::module_& m) {
                                 owned(std::move(offsets), {Pn + 1}),
                                 owned(std::move(starts), {Pn, 2}), owned(std::move(closed), {Pn}));
         },
-        "subpaths"_a,
-        "The flat arrays (svg_parse's fields, in its order) of a list of Subpath objects.");
+        "subpaths"_a, "bezier"_a,
+        "The flat arrays (svg_parse's fields, in its order) of a list of Subpath objects of\n"
+        "`bezier` segments (ValueError naming a subpath or segment of another kind).");
 
   m.def("svg_segments",
         [](nb::handle subpaths) {

@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from . import _lisse
-from ._validate import _ragged_rows, check_elements, real_array
+from ._validate import _ragged_rows, check_elements, real_array, real_vector
 from .curves import DEFAULT_MAX_POINTS, Bezier, _count, _tolerance, _warn_clamped
 
 
@@ -41,7 +41,10 @@ class Subpath:
     """segments: list of Bezier (2-D); closed: whether it ended with Z."""
 
     def __init__(self, start):
-        self.start = np.asarray(start, float)
+        # (the parser's rows pass as they are; other values are checked: "ab" met numpy's
+        # "could not convert string to float")
+        fast = isinstance(start, np.ndarray) and start.dtype == np.float64
+        self.start = start if fast else real_vector(start, "start", (2,))
         self.segments = []
         self.closed = False
 
@@ -94,7 +97,7 @@ class Path:
         if self._arrays is not None:
             return [self._arrays[f] for f in _FIELDS]
         # walked in C++ (bind_curves_objects.cpp): no Python loop per segment
-        return list(_k.svg_pack(self._subpaths))
+        return list(_k.svg_pack(self._subpaths, Bezier))
 
 
 def parse_path(d):
