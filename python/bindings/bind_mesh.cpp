@@ -38,6 +38,16 @@ nb::object perCorner(const Mesh& m, std::vector<T>&& values) {
   return owned(std::move(values), {count});
 }
 
+// A tag setter's value: None or a str (any other type met nanobind's raw "incompatible
+// function arguments"); the parse functions name an unknown word and list the accepted ones.
+std::optional<std::string> tagWord(nb::handle value, const char* name) {
+  if (value.is_none()) return std::nullopt;
+  if (!nb::isinstance<nb::str>(value))
+    throw nb::type_error((std::string(name) + ": expected a word (str) or None, got " +
+                          nb::type_name(value.type()).c_str()).c_str());
+  return nb::cast<std::string>(value);
+}
+
 template <typename Enum>
 std::optional<std::string> word(const std::optional<Enum>& v) {
   if (!v) return std::nullopt;
@@ -268,33 +278,43 @@ void bindMesh(nb::module_& root) {
   // Options from the file's tags (None when the file does not say).
   cls.def_prop_rw(
       "boundary", [](const Mesh& self) { return word(self.tags().boundary); },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "boundary");
         self.tags().boundary = w ? std::optional(parseBoundary(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Boundary rule from the file's tags ('none', 'edge-only', 'edge-and-corner') or None.");
   cls.def_prop_rw(
       "crease_method", [](const Mesh& self) { return word(self.tags().creaseMethod); },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "crease_method");
         self.tags().creaseMethod = w ? std::optional(parseCreaseMethod(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Crease method from the file's tags ('uniform', 'chaikin') or None.");
   cls.def_prop_rw(
       "triangle_rule", [](const Mesh& self) { return word(self.tags().triangleRule); },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "triangle_rule");
         self.tags().triangleRule = w ? std::optional(parseTriangleRule(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Triangle rule from the file's tags ('catmull-clark', 'smooth') or None.");
   cls.def_prop_rw(
       "fvar_interpolation", [](const Mesh& self) { return word(self.tags().fvarBoundary); },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "fvar_interpolation");
         self.tags().fvarBoundary = w ? std::optional(parseFVarLinear(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Face-varying interpolation from the file's tags or None.");
   cls.def_prop_rw(
       "scheme", [](const Mesh& self) { return self.tags().scheme; },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "scheme");
         self.tags().scheme = w ? std::optional(parseSchemeTag(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Subdivision scheme the file states (USD's subdivisionScheme: 'catmull-clark', 'loop',\n"
       "'bilinear', or 'none' for plain polygons) or None (OBJ and the other formats).");
   cls.def_prop_ro("unknown_tags", [](const Mesh& self) {

@@ -79,6 +79,10 @@ def from_pyvista(poly) -> "_lisse.mesh.Mesh":
 
     if not callable(getattr(poly, "GetPolys", None)):
         raise TypeError(f"poly: expected a pyvista.PolyData, got {type(poly).__name__}")
+    strips = poly.GetNumberOfStrips()
+    if strips:  # (they were dropped: a stripped sphere came back with no faces)
+        raise ValueError(f"poly: {strips} triangle strips, which lisse reads as no polygons; "
+                         f"poly.triangulate() makes them triangles")
     cells = poly.GetPolys()
     offsets = vtk_to_numpy(cells.GetOffsetsArray()).astype(np.int64)
     fv = vtk_to_numpy(cells.GetConnectivityArray())
@@ -97,4 +101,6 @@ def to_trimesh(mesh):
 
 def from_trimesh(tm) -> "_lisse.mesh.Mesh":
     """A Mesh from a trimesh.Trimesh."""
+    if not (hasattr(tm, "vertices") and hasattr(tm, "faces")):  # (an AttributeError before)
+        raise TypeError(f"tm: expected a trimesh.Trimesh, got {type(tm).__name__}")
     return _lisse.mesh.Mesh(np.asarray(tm.vertices, dtype=np.float64), np.asarray(tm.faces))

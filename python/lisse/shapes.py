@@ -64,6 +64,8 @@ def torus(nu: int = 32, nv: int = 16, major: float = 1.0, minor: float = 0.3,
     nu, nv = count_argument(nu, "nu", 3), count_argument(nv, "nv", 3)
     major, minor = _length(major, "major"), _length(minor, "minor")
     crease_ring = real_number(crease_ring, "crease_ring")
+    if not (np.isfinite(crease_ring) and crease_ring >= 0):  # NaN made no crease, silently
+        raise ValueError(f"crease_ring: expected a finite sharpness >= 0, got {crease_ring!r}")
     check_elements(nu * nv, f"torus: {nu} x {nv} quads", _FACE_BYTES)
     u = np.arange(nu) * 2 * np.pi / nu
     v = np.arange(nv) * 2 * np.pi / nv
@@ -100,9 +102,12 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.mesh
     profile point (0 = smooth) to sharpen the ring of edges at that height."""
     segments = count_argument(segments, "segments", 3)
     prof = real_array(profile, "profile", convert=False)  # the shape before any copy
-    if (prof.ndim != 2 or prof.shape[1] != 2
+    if (prof.ndim != 2 or prof.shape[1] != 2 or len(prof) == 0
             or not np.isfinite(prof := converted(prof, "profile")).all()):
         raise ValueError(f"profile: expected finite (radius, z) pairs, got shape {prof.shape}")
+    if (prof[:, 0] < 0).any():  # (a negative radius turned its rings inside out, silently)
+        i = int(np.argmax(prof[:, 0] < 0))
+        raise ValueError(f"profile[{i}]: radius {float(prof[i, 0])!r} is negative; expected radii >= 0")
     check_elements(len(prof) * segments, f"revolution: {segments} segments", _FACE_BYTES)
     # one ring of `segments` points per profile point, or one pole point where the radius is 0;
     # whole rings and bands at a time (no Python loop over the profile)
@@ -130,8 +135,17 @@ def revolution(profile, segments: int = 16, ring_sharpness=None) -> "_lisse.mesh
     sizes = keep.sum(axis=1)
     m = _lisse.mesh.Mesh(points, face_sizes=sizes, face_vertices=quad[keep])
     if ring_sharpness is not None:
-        s = real_array(ring_sharpness, "ring_sharpness").ravel()[:len(prof)]
-        sharp = np.nonzero((s > 0) & ~pole[:len(s)])[0]
+        # one finite value >= 0 per profile point (other lengths were cut or ignored, NaN and
+        # negative values dropped, all silently)
+        s = real_array(ring_sharpness, "ring_sharpness")
+        if s.shape != (len(prof),):
+            raise ValueError(f"ring_sharpness: expected {len(prof)} values (one per profile "
+                             f"point), got shape {s.shape}")
+        if not (np.isfinite(s) & (s >= 0)).all():
+            i = int(np.argmax(~(np.isfinite(s) & (s >= 0))))
+            raise ValueError(f"ring_sharpness[{i}] = {float(s[i])!r}: expected a finite sharpness "
+                             f">= 0")
+        sharp = np.nonzero((s > 0) & ~pole)[0]
         if len(sharp):
             ids = first[sharp][:, None] + k
             edges = np.stack([ids, np.roll(ids, -1, axis=1)], axis=-1).reshape(-1, 2)
