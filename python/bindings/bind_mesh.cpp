@@ -197,6 +197,7 @@ void bindMesh(nb::module_& root) {
             nb::module_::import_("lisse._validate").attr("points_array")(value, self.numVertices()));
         self.setPoints(toVector(a));
       },
+      nb::for_setter(nb::arg("value").none()),  // (None: lisse's words, not nanobind's)
       "(V, 3) float64, read-only view; assign a new (V, 3) array to move the points.");
   cls.def_prop_ro("face_sizes", [](nb::handle_t<Mesh> h) {
     const Mesh& self = nb::cast<const Mesh&>(h);
@@ -231,6 +232,7 @@ void bindMesh(nb::module_& root) {
         self.setAllEdgeSharpness(nb::cast<std::vector<double>>(
             nb::module_::import_("lisse._validate").attr("float_vector")(value, self.numEdges(), "edge_sharpness")));
       },
+      nb::for_setter(nb::arg("value").none()),  // (None: lisse's words, not nanobind's)
       "(E,) float64 crease sharpness per edge (0 smooth, >= 10 infinitely sharp).");
   cls.def(
       "set_edge_sharpness",
@@ -254,6 +256,7 @@ void bindMesh(nb::module_& root) {
         self.setAllVertexSharpness(nb::cast<std::vector<double>>(
             nb::module_::import_("lisse._validate").attr("float_vector")(value, self.numVertices(), "vertex_sharpness")));
       },
+      nb::for_setter(nb::arg("value").none()),  // (None: lisse's words, not nanobind's)
       "(V,) float64 corner sharpness per vertex.");
   cls.def(
       "set_vertex_sharpness",
@@ -273,6 +276,7 @@ void bindMesh(nb::module_& root) {
         self.setAllHoles(nb::cast<std::vector<uint8_t>>(
             nb::module_::import_("lisse._validate").attr("bool_vector")(value, self.numFaces(), "holes")));
       },
+      nb::for_setter(nb::arg("value").none()),  // (None: lisse's words, not nanobind's)
       "(F,) bool: faces that are holes (refined, but not part of the surface).");
 
   // Options from the file's tags (None when the file does not say).

@@ -1005,8 +1005,14 @@ def continuity(a, b, tolerance=1e-9):
 
 def continuity_report(segments, tolerance=1e-9):
     """Continuity at each joint of consecutive segments: a list of `continuity` dicts."""
-    segments = list(segments)  # any iterable (a generator had "no len()")
-    return [continuity(segments[i], segments[i + 1], tolerance) for i in range(len(segments) - 1)]
+    # any iterable, walked once (a generator had "no len()"; a list() of it copied a huge
+    # array's rows before the first was found to be no curve)
+    out, before = [], None
+    for i, segment in enumerate(segments):
+        if i:
+            out.append(continuity(before, segment, tolerance))
+        before = segment
+    return out
 
 
 __all__ = ["Bezier", "BSpline", "ClosestPoint", "DEFAULT_MAX_POINTS", "Intersections",

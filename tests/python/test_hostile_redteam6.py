@@ -245,6 +245,13 @@ def test_curve_continuity_checks_its_tolerance_and_dimensions():
     # any iterable of segments (a generator had "no len()"); two lines in a row join C2
     assert curves.continuity_report(x for x in (a, b)) == curves.continuity_report([a, b])
     assert curves.continuity(a, b)["level"] == "C2"
+    # walked once, not copied: a list() of a huge zero-stride view's rows took 1.3 GB before its
+    # first row was found to be no curve
+    huge = np.broadcast_to(np.ones(3), (10**8, 3))
+    t0 = time.perf_counter()
+    with pytest.raises(TypeError, match="a: expected a lisse.curves"):
+        curves.continuity_report(huge)
+    assert time.perf_counter() - t0 < 1
 
 
 # --- SVG paths built or edited as objects ------------------------------------------------------
@@ -284,6 +291,18 @@ def test_tag_setters_name_a_value_that_is_no_word(tag):
     assert "incompatible" not in str(info.value)
     setattr(m, tag, None)
     assert getattr(m, tag) is None
+
+
+@pytest.mark.parametrize("name, words", [("points", "points"),
+                                         ("edge_sharpness", "edge_sharpness"),
+                                         ("vertex_sharpness", "vertex_sharpness"),
+                                         ("holes", "holes")])
+def test_array_setters_name_none(name, words):
+    # the setters refused None as nanobind ("incompatible function arguments"), found by the
+    # pass-6 sweep cases (fuzz/api_sweep.py "mesh.holes=" ...)
+    with pytest.raises(ValueError, match=words) as info:
+        setattr(lisse.shapes.cube(), name, None)
+    assert "incompatible" not in str(info.value)
 
 
 def test_revolution_profiles_and_ring_sharpness_are_checked():
