@@ -2,7 +2,9 @@
 arguments in turn replaced by each hostile value (huge, negative, wrapping and fractional
 counts, NaN/inf, bools, None, wrong types, non-UTF-8 text, wrong/empty/non-contiguous arrays;
 since pass 5 also float16, big-endian, negative-stride, read-only, subclassed and huge zero-stride
-(np.broadcast_to) arrays, denormals and numpy scalars: --values zero-stride,np. picks those).
+(np.broadcast_to) arrays, denormals and numpy scalars: --values zero-stride,np. picks those;
+since pass 6 surfaces and functions that answer NaN or a scalar, a B-spline where a Bézier
+segment goes, and a Mesh of non-finite points returned is a finding).
 
 A case passes when it returns or raises one of lisse's exceptions (TypeError, ValueError,
 IndexError, OverflowError, OSError, lisse.MemoryLimitError, lisse.TopologyError) in lisse's
@@ -64,7 +66,30 @@ def hostile_values():
         "np.bool_": np.bool_(True), "np.float64-1.5": np.float64(1.5), "5e-324": 5e-324,
         "uint64-array-huge": np.full((4, 3), 2**64 - 1, np.uint64),
         "int64-array-2**32+3": np.full((4, 3), 2**32 + 3, np.int64),
+        # pass 6: callbacks and curves that answer badly where a function or a surface is taken
+        "nan-surface": _NanSurface(), "scalar-surface": _ScalarSurface(),
+        "nan-function": lambda *a: np.full((len(np.atleast_1d(a[0])), 2), nan),
+        "bspline-curve": _bspline(),
     }
+
+
+class _NanSurface:
+    """A surface (domain, evaluate) whose values are NaN past u = 0.5."""
+    domain_u = domain_v = (0.0, 1.0)
+
+    def evaluate(self, u, v):
+        import numpy as np
+        return np.c_[u, v, np.where(np.asarray(u) > 0.5, np.nan, 0.0)]
+
+
+class _ScalarSurface(_NanSurface):
+    def evaluate(self, u, v):
+        return 1.0
+
+
+def _bspline():
+    from lisse import curves
+    return curves.BSpline([[0, 0], [1, 1], [2, 0], [1, 1]], [0, 0, 0, .5, 1, 1, 1], 2)
 
 
 def _read_only(a):
@@ -85,7 +110,9 @@ def _sub_class():
 NUMPY_WORDING = ("could not convert", "ufunc", "Cannot cast", "only length-1", "only 0-dimensional",
                  "setting an array element", "inhomogeneous", "invalid literal", "np.str_",
                  "did not contain a loop", "unsupported operand", "not supported between",
-                 "truth value of an array")  # (an array compared where a number was expected)
+                 "truth value of an array",  # (an array compared where a number was expected)
+                 "operands could not be broadcast", "negative dimensions are not allowed",
+                 "tuple index out of range", "can't multiply sequence", "can only concatenate")
 
 
 def _deep(n):
@@ -97,6 +124,7 @@ def _deep(n):
 
 def cases():
     """name -> (function, args, kwargs): a valid call whose arguments the sweep replaces."""
+    import functools
     import numpy as np
     import lisse
     from lisse import curves, implicit, schemes, shapes, surfaces, svg
@@ -111,6 +139,9 @@ def cases():
     f2 = implicit.Function("x^2 + y^2 - 1", "xy")
     f3 = implicit.Function("x^2 + y^2 + z^2 - 1", "xyz")
     path = svg.parse_path("M 0 0 C 1 1 2 1 3 0 Z")
+    coons = (curves.Bezier([[0, 0, 0], [1, 0, 0]]), curves.Bezier([[0, 1, 0], [1, 1, 1]]),
+             curves.Bezier([[0, 0, 0], [0, 1, 0]]), curves.Bezier([[1, 0, 0], [1, 1, 1]]))
+    tri_patch = surfaces.BezierTriangle([[0, 0, 0], [1, 0, 0], [0, 1, 0]])
     pts = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]])
     c = {
         "subdivide": (lisse.subdivide, (cube,), {"scheme": "catmull-clark", "levels": 1,
@@ -216,8 +247,61 @@ def cases():
         "shapes.grid": (shapes.grid, (3, 3), {}),
         "shapes.revolution": (shapes.revolution, ([[1, 0], [1, 1]],), {"segments": 8}),
         "shapes.creased_cube": (shapes.creased_cube, (2.0,), {}),
+        # pass 6: entry points the sweep did not call
+        "bez.hodograph": (bez.hodograph, (1,), {}),
+        "bsp.insert_knot": (bsp.insert_knot, (0.25,), {"times": 1}),
+        "bsp.refine": (bsp.refine, ([0.25],), {}),
+        "BSpline.periodic": (curves.BSpline.periodic, ([[0, 0], [1, 0], [1, 1], [0, 1]], 2), {}),
+        "BSpline.interpolate": (curves.BSpline.interpolate, ([[0, 0], [1, 0], [1, 1]],),
+                                {"degree": 2}),
+        "knot_vector_kind": (curves.knot_vector_kind, ([0, 0, 0, 1, 1, 1], 2), {}),
+        "geometric_hermite": (curves.geometric_hermite, ((0, 0), (1, 0), (1, 1), (0, 1)), {}),
+        "continuity_report": (curves.continuity_report, ([bez, bez.split(0.5)[1]],),
+                              {"tolerance": 1e-9}),
+        "CoonsPatch": (surfaces.CoonsPatch, coons, {"tolerance": 1e-9}),
+        "coons.derivative": (surfaces.CoonsPatch(*coons).derivative, (0.5, 0.5, 1, 0), {}),
+        "RevolutionSurface": (surfaces.RevolutionSurface, (curves.Bezier([[1, 0], [1, 1]]),), {}),
+        "surfaces.continuity": (surfaces.continuity, (bss, bss), {"samples": 5,
+                                                                  "tolerance": 1e-9}),
+        "patch.grid": (patch.grid, (4, 4), {}),
+        "tri.evaluate_barycentric": (tri_patch.evaluate_barycentric, ([[0.2, 0.3, 0.5]],), {}),
+        "svg.Subpath": (svg.Subpath, ((0, 0),), {}),
+        "svg.write_path-edited": (_write_edited, (bez,), {}),
+        "from_trimesh": (lisse.from_trimesh, (_TrimeshLike(),), {}),
+        "to_soup": (lisse.to_soup, (cube,), {}),
+        "mesh.boundary=": (functools.partial(setattr, cube.copy(), "boundary"), ("none",), {}),
+        "mesh.scheme=": (functools.partial(setattr, cube.copy(), "scheme"), ("loop",), {}),
+        "mesh.holes=": (functools.partial(setattr, cube.copy(), "holes"), (np.zeros(6, bool),),
+                        {}),
+        "mesh.edge_sharpness=": (functools.partial(setattr, cube.copy(), "edge_sharpness"),
+                                 (np.zeros(12),), {}),
+        "mesh.points=": (functools.partial(setattr, cube.copy(), "points"),
+                         (np.asarray(cube.points),), {}),
+        "shapes.torus-crease": (shapes.torus, (8, 8), {"crease_ring": 1.0}),
+        "shapes.revolution-rings": (shapes.revolution, ([[1, 0], [1, 1]],),
+                                    {"ring_sharpness": [1.0, 0.0]}),
+        "plan.refine_face_varying": (plan.refine_face_varying, (np.zeros((8, 2)),
+                                                                np.asarray(cube.face_vertices)),
+                                     {}),
+        "surface.evaluate_face_varying": (surf.evaluate_face_varying,
+                                          ([0], [[0.5, 0.5]], np.zeros((8, 2)),
+                                           np.asarray(cube.face_vertices)), {}),
+        "opensubdiv_stencils": (lisse.subdivision.opensubdiv_stencils, (cube,), {"levels": 1}),
     }
     return c
+
+
+def _write_edited(segment):
+    """write_path of a parsed path whose first segment was replaced by `segment`."""
+    from lisse import svg
+    p = svg.parse_path("M 0 0 L 2 0")
+    p.subpaths[0].segments[0] = segment
+    return svg.write_path(p)
+
+
+class _TrimeshLike:
+    vertices = [[0.0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    faces = [[0, 1, 2]]
 
 
 def _restoring_limit(n):
@@ -257,6 +341,7 @@ def worker():
     import re
     import resource
     import warnings
+    import numpy as np
     import lisse
     warnings.simplefilter("ignore")
     table = cases()
@@ -278,8 +363,13 @@ def worker():
             kwargs[slot] = values[vname]
         t0 = time.perf_counter()
         try:
-            fn(*args, **kwargs)
+            result = fn(*args, **kwargs)
             kind, msg = "ok", ""
+            # lisse never hands out a Mesh of non-finite points (the Mesh constructor refuses
+            # them): a callback's NaN came back as one before pass 6
+            for m in result if isinstance(result, tuple) else (result,):
+                if isinstance(m, lisse.Mesh) and not np.isfinite(m.points).all():
+                    kind, msg = "nonfinite-mesh", "a Mesh of non-finite points"
         except BaseException as e:  # noqa: BLE001 - the sweep classifies every outcome
             kind, msg = type(e).__name__, str(e)[:300]
         rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
@@ -288,7 +378,7 @@ def worker():
 
 def judge(case, kind, msg):
     name, slot, vname = case
-    if kind in ("crash", "hang", "rss"):
+    if kind in ("crash", "hang", "rss", "nonfinite-mesh"):
         return kind
     if "incompatible function arguments" in msg:
         return "raw-binding-error"
