@@ -4,9 +4,6 @@ before its fix. References are closed forms or brute force computed here; the wa
 are the hostile tests' generous "< 5 s" (the inputs took minutes before)."""
 from __future__ import annotations
 
-import subprocess
-import sys
-import textwrap
 import time
 
 import numpy as np
@@ -14,17 +11,7 @@ import pytest
 
 import lisse
 from lisse import curves, surfaces, svg
-
-
-def run_isolated(code, timeout=60):
-    """Runs code in a fresh interpreter (address space capped at 4 GB): an allocation past it
-    fails there, not on the machine. -> the CompletedProcess."""
-    wrapped = f"import resource\nresource.setrlimit(resource.RLIMIT_AS, (4 << 30, 4 << 30))\n" \
-              f"{textwrap.dedent(code)}"
-    out = subprocess.run([sys.executable, "-c", wrapped], capture_output=True, text=True,
-                         timeout=timeout)
-    assert out.returncode == 0, f"exit {out.returncode}: {out.stderr[-2000:]}"
-    return out
+from test_hostile_redteam5_api import run_isolated  # a fresh interpreter capped at 4 GB
 
 
 def ngon(n, wave=0.1):
