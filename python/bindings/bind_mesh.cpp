@@ -7,6 +7,7 @@
 #include <nanobind/stl/vector.h>
 
 #include <algorithm>
+#include <typeinfo>
 
 #include "arrays.hpp"
 #include "interrupt.hpp"
@@ -45,7 +46,12 @@ std::optional<std::string> tagWord(nb::handle value, const char* name) {
   if (!nb::isinstance<nb::str>(value))
     throw nb::type_error((std::string(name) + ": expected a word (str) or None, got " +
                           nb::type_name(value.type()).c_str()).c_str());
-  return nb::cast<std::string>(value);
+  try {
+    return nb::cast<std::string>(value);
+  } catch (const std::bad_cast&) {  // a lone surrogate ("\udcff") has no UTF-8: std::bad_cast
+    PyErr_Clear();
+    throw std::invalid_argument(std::string(name) + ": unknown value (text that is not UTF-8)");
+  }
 }
 
 template <typename Enum>

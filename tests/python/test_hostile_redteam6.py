@@ -276,6 +276,8 @@ def test_tag_setters_name_a_value_that_is_no_word(tag):
     with pytest.raises(TypeError, match=f"{tag}: expected a word") as info:
         setattr(m, tag, 5)  # nanobind's "incompatible function arguments" before
     assert "incompatible" not in str(info.value)
+    with pytest.raises(ValueError, match=f"{tag}: unknown value"):
+        setattr(m, tag, "\udcff")  # RuntimeError std::bad_cast (found by the pass-6 sweep)
     setattr(m, tag, None)
     assert getattr(m, tag) is None
 
