@@ -318,6 +318,9 @@ def _fvar_data(mesh, values, indices):
     if v.ndim != 2 or v.shape[1] < 1:
         raise ValueError(f"values: expected shape (T, d), got {v.shape}")
     v = converted(v, "values")
+    if not np.isfinite(v).all():  # (Mesh.set_uv refuses them; here they came back as NaN)
+        bad = int(np.flatnonzero(~np.isfinite(v).all(axis=1))[0])
+        raise ValueError(f"values: row {bad} is not finite ({v[bad].tolist()})")
     idx = indices
     if isinstance(idx, (list, tuple)) and idx and not np.isscalar(idx[0]):  # one row per face
         joined = _ragged_rows(idx)

@@ -576,7 +576,18 @@ def parametric_deviation(surface, mesh, uv, samples=4):
     a = real_array(uv, "uv", convert=False)  # the shape before any copy (as the kernel words it)
     if a.shape != (mesh.n_vertices, 2):
         raise ValueError(f"uv: expected shape ({mesh.n_vertices}, 2), one row per mesh vertex")
-    return _ks.parametric_deviation(_kernel(surface), mesh, converted(a, "uv"),
+    a = converted(a, "uv")
+    kernel = _kernel(surface)
+    for k, (lo, hi) in enumerate((kernel.domain_u, kernel.domain_v)):
+        # (uv = 5 on the unit square answered a deviation of 2.0, measured off the surface;
+        # a tessellator's lo + (hi - lo) * i / n may round an ulp past hi: 1e-9 of the width)
+        slack = 1e-9 * (hi - lo)
+        out = ~((a[:, k] >= lo - slack) & (a[:, k] <= hi + slack)) & np.isfinite(a[:, k])
+        if out.any():
+            i = int(np.argmax(out))
+            raise ValueError(f"uv[{i}] = {a[i].tolist()}: outside the surface's domain "
+                             f"{'uv'[k]} in [{lo}, {hi}]")
+    return _ks.parametric_deviation(kernel, mesh, a,
                                     samples=_count(samples, "samples", 1))
 
 

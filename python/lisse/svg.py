@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 from . import _lisse
-from ._validate import _ragged_rows, check_elements, real_array, real_vector
+from ._validate import _ragged_rows, check_elements, real_array
 from .curves import DEFAULT_MAX_POINTS, Bezier, _count, _tolerance, _warn_clamped
 
 
@@ -44,7 +44,7 @@ class Subpath:
         # (the parser's rows pass as they are; other values are checked: "ab" met numpy's
         # "could not convert string to float")
         fast = isinstance(start, np.ndarray) and start.dtype == np.float64
-        self.start = start if fast else real_vector(start, "start", (2,))
+        self.start = start if fast else real_array(start, "start")  # (its shape: write_path)
         self.segments = []
         self.closed = False
 

@@ -166,6 +166,27 @@ def test_surface_continuity_names_what_is_no_surface_and_a_nan_tolerance():
         surfaces.continuity(s, s, tolerance=np.nan)  # every level "none" before
 
 
+def test_parametric_deviation_refuses_parameters_off_the_domain():
+    # uv = 5 on the sphere's unit square answered a deviation of 2.0, measured off the surface
+    s = surfaces.nurbs_sphere()
+    m, uv = surfaces.tessellate(s, 4, 4, return_uv=True)
+    assert np.isfinite(surfaces.parametric_deviation(s, m, uv))  # its own uv: measured
+    uv[3] = 5.0
+    with pytest.raises(ValueError, match=r"uv\[3\] = \[5.0, 5.0\]: outside the surface's domain"):
+        surfaces.parametric_deviation(s, m, uv)
+
+
+def test_face_varying_values_must_be_finite():
+    # Mesh.set_uv refuses them; refine_face_varying and evaluate_face_varying answered NaN
+    cube = lisse.shapes.cube()
+    v = np.random.default_rng(0).random((24, 2))
+    v[3] = np.nan
+    with pytest.raises(ValueError, match="values: row 3 is not finite"):
+        lisse.refine_face_varying(cube, v, np.arange(24))
+    with pytest.raises(ValueError, match="values: row 3 is not finite"):
+        lisse.SubdivisionSurface(cube).evaluate_face_varying([0], [[0.5, 0.5]], v, np.arange(24))
+
+
 def test_bezier_triangles_are_held_to_the_kernels_degree():
     # de Casteljau on a triangle is degree^3 / 6 per point: degree 300 took minutes to
     # tessellate at the default n = 16
