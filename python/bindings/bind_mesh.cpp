@@ -110,7 +110,22 @@ nb::tuple stateOf(const Mesh& m) {
       uv, uvIndices);
 }
 
+Mesh fromStateChecked(const nb::tuple& state);
+
+// A state whose items are not of the pickled types (a hand-made or corrupted pickle) was
+// RuntimeError "std::bad_cast"; now ValueError in lisse's words.
 Mesh fromState(const nb::tuple& state) {
+  try {
+    return fromStateChecked(state);
+  } catch (const std::bad_cast&) {
+    PyErr_Clear();
+    throw std::invalid_argument("Mesh state: an item is not of the type Mesh.__getstate__ gives "
+                                "(arrays of points, sizes, indices, sharpness, holes; a tuple "
+                                "of tag words)");
+  }
+}
+
+Mesh fromStateChecked(const nb::tuple& state) {
   if (state.size() != 11) throw std::invalid_argument("Mesh state: expected 11 items");
   Mesh m = construct(state[0], nb::none(), state[1], state[2]);
   auto edges = nb::cast<CArray<int32_t>>(state[3]);

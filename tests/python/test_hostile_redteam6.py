@@ -315,6 +315,18 @@ def test_array_setters_name_none(name, words):
     assert "incompatible" not in str(info.value)
 
 
+@pytest.mark.parametrize("item, value, words", [
+    (5, "abc", "Mesh state: an item is not of the type"),  # RuntimeError std::bad_cast before
+    (7, np.full(6, 7, np.uint8), "holes: face 0 has 7"),   # held as is, shown as True
+])
+def test_a_hand_made_mesh_state_is_refused_in_lisses_words(item, value, words):
+    state = list(lisse.shapes.cube().__getstate__())
+    state[item] = value
+    m = lisse.Mesh.__new__(lisse.Mesh)
+    with pytest.raises(ValueError, match=words):
+        m.__setstate__(tuple(state))
+
+
 def test_revolution_profiles_and_ring_sharpness_are_checked():
     prof = [[1, 0], [1, 1], [1, 2]]
     # a negative radius turned its rings inside out; no profile at all met numpy's words

@@ -343,6 +343,12 @@ void Mesh::setAllHoles(std::vector<uint8_t> values) {
   if (values.size() != static_cast<size_t>(numFaces()))
     throw std::invalid_argument("holes: expected " + std::to_string(numFaces()) + " values, got " +
                                 std::to_string(values.size()));
+  // (a pickle state of 7s was held as is: the bool view of `holes` then showed bytes numpy's
+  // bool does not define)
+  for (size_t f = 0; f < values.size(); ++f)
+    if (values[f] > 1)
+      throw std::invalid_argument("holes: face " + std::to_string(f) + " has " +
+                                  std::to_string(values[f]) + " (expected 0 or 1)");
   std::copy(values.begin(), values.end(), holes_.begin());
 }
 

@@ -106,7 +106,7 @@ class Mesh {
   void setHole(int32_t face, bool hole);
   void setAllEdgeSharpness(std::vector<double> values);    ///< #E
   void setAllVertexSharpness(std::vector<double> values);  ///< #V
-  void setAllHoles(std::vector<uint8_t> values);           ///< #F
+  void setAllHoles(std::vector<uint8_t> values);           ///< #F, each 0 or 1
 
   const MeshTags& tags() const { return tags_; }
   MeshTags& tags() { return tags_; }
