@@ -262,6 +262,19 @@ def test_curve_continuity_checks_its_tolerance_and_dimensions():
     assert time.perf_counter() - t0 < 1
 
 
+@pytest.mark.parametrize("scale", [1e307, 1e-300])
+def test_interpolation_through_points_near_the_ends_of_the_double_range(scale):
+    # The chord lengths' squares overflowed ("t[1] = -nan is NaN", naming a t the caller never
+    # gave) or vanished ("consecutive points coincide" for distinct points). The parameters
+    # are scale-free: those of the unit points, and the curve passes through the points.
+    unit = np.array([[0.0, 0], [1, 0], [-1, 1], [0.5, -1.75]])
+    c, u = curves.BSpline.interpolate(unit * scale, 2)
+    np.testing.assert_allclose(u, curves.BSpline.interpolate(unit, 2)[1], rtol=1e-14)
+    np.testing.assert_allclose(c.evaluate(u) / scale, unit, rtol=1e-12, atol=1e-12)
+    c, u = curves.BSpline.interpolate([[0, 0], [1.7e308, 0], [-1.7e308, 0.5]], 1)
+    np.testing.assert_allclose(u, [0, 1.7 / (1.7 + 3.4), 1], rtol=1e-14)
+
+
 # --- SVG paths built or edited as objects ------------------------------------------------------
 
 def test_write_path_refuses_a_segment_that_is_no_bezier():

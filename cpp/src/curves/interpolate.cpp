@@ -30,12 +30,20 @@ Curve interpolatePoints(const double* Q, size_t n, int d, int degree, Parametriz
                                 std::to_string(kMaxDegree) + "]");
   const int p = static_cast<int>(std::min<size_t>(degree, n - 1));
   // Parameters.
+  // Chord lengths of the points divided by a power of two (exact) that brings the largest
+  // coordinate to [1/2, 1): the parameters are ratios of lengths, and the squares of the
+  // differences overflowed from about 1e154 ("t[1] = -nan is NaN" for points 1e307 apart) and
+  // vanished below about 1e-154 ("consecutive points coincide" for distinct ones).
+  double largest = 0.0;
+  for (size_t i = 0; i < n * d; ++i) largest = std::max(largest, std::abs(Q[i]));
+  int e = 0;
+  std::frexp(largest, &e);
   std::vector<double> seg(n - 1);
   double total = 0.0;
   for (size_t i = 0; i + 1 < n; ++i) {
     double s = 0.0;
     for (int c = 0; c < d; ++c) {
-      const double x = Q[(i + 1) * d + c] - Q[i * d + c];
+      const double x = std::ldexp(Q[(i + 1) * d + c], -e) - std::ldexp(Q[i * d + c], -e);
       s += x * x;
     }
     s = std::sqrt(s);
