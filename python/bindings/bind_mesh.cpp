@@ -7,6 +7,7 @@
 #include <nanobind/stl/vector.h>
 
 #include <algorithm>
+#include <typeinfo>
 
 #include "arrays.hpp"
 #include "interrupt.hpp"
@@ -36,6 +37,21 @@ nb::object perCorner(const Mesh& m, std::vector<T>&& values) {
   if (uniform) return owned(std::move(values), {sizes.size(), n(sizes[0])});
   const size_t count = values.size();
   return owned(std::move(values), {count});
+}
+
+// A tag setter's value: None or a str (any other type met nanobind's raw "incompatible
+// function arguments"); the parse functions name an unknown word and list the accepted ones.
+std::optional<std::string> tagWord(nb::handle value, const char* name) {
+  if (value.is_none()) return std::nullopt;
+  if (!nb::isinstance<nb::str>(value))
+    throw nb::type_error((std::string(name) + ": expected a word (str) or None, got " +
+                          nb::type_name(value.type()).c_str()).c_str());
+  try {
+    return nb::cast<std::string>(value);
+  } catch (const std::bad_cast&) {  // a lone surrogate ("\udcff") has no UTF-8: std::bad_cast
+    PyErr_Clear();
+    throw std::invalid_argument(std::string(name) + ": unknown value (text that is not UTF-8)");
+  }
 }
 
 template <typename Enum>
@@ -94,7 +110,22 @@ nb::tuple stateOf(const Mesh& m) {
       uv, uvIndices);
 }
 
+Mesh fromStateChecked(const nb::tuple& state);
+
+// A state whose items are not of the pickled types (a hand-made or corrupted pickle) was
+// RuntimeError "std::bad_cast"; now ValueError in lisse's words.
 Mesh fromState(const nb::tuple& state) {
+  try {
+    return fromStateChecked(state);
+  } catch (const std::bad_cast&) {
+    PyErr_Clear();
+    throw std::invalid_argument("Mesh state: an item is not of the type Mesh.__getstate__ gives "
+                                "(arrays of points, sizes, indices, sharpness, holes; a tuple "
+                                "of tag words)");
+  }
+}
+
+Mesh fromStateChecked(const nb::tuple& state) {
   if (state.size() != 11) throw std::invalid_argument("Mesh state: expected 11 items");
   Mesh m = construct(state[0], nb::none(), state[1], state[2]);
   auto edges = nb::cast<CArray<int32_t>>(state[3]);
@@ -187,6 +218,7 @@ void bindMesh(nb::module_& root) {
             nb::module_::import_("lisse._validate").attr("points_array")(value, self.numVertices()));
         self.setPoints(toVector(a));
       },
+      nb::for_setter(nb::arg("value").none()),  // (None: lisse's words, not nanobind's)
       "(V, 3) float64, read-only view; assign a new (V, 3) array to move the points.");
   cls.def_prop_ro("face_sizes", [](nb::handle_t<Mesh> h) {
     const Mesh& self = nb::cast<const Mesh&>(h);
@@ -221,6 +253,7 @@ void bindMesh(nb::module_& root) {
         self.setAllEdgeSharpness(nb::cast<std::vector<double>>(
             nb::module_::import_("lisse._validate").attr("float_vector")(value, self.numEdges(), "edge_sharpness")));
       },
+      nb::for_setter(nb::arg("value").none()),  // (None: lisse's words, not nanobind's)
       "(E,) float64 crease sharpness per edge (0 smooth, >= 10 infinitely sharp).");
   cls.def(
       "set_edge_sharpness",
@@ -244,6 +277,7 @@ void bindMesh(nb::module_& root) {
         self.setAllVertexSharpness(nb::cast<std::vector<double>>(
             nb::module_::import_("lisse._validate").attr("float_vector")(value, self.numVertices(), "vertex_sharpness")));
       },
+      nb::for_setter(nb::arg("value").none()),  // (None: lisse's words, not nanobind's)
       "(V,) float64 corner sharpness per vertex.");
   cls.def(
       "set_vertex_sharpness",
@@ -263,38 +297,49 @@ void bindMesh(nb::module_& root) {
         self.setAllHoles(nb::cast<std::vector<uint8_t>>(
             nb::module_::import_("lisse._validate").attr("bool_vector")(value, self.numFaces(), "holes")));
       },
+      nb::for_setter(nb::arg("value").none()),  // (None: lisse's words, not nanobind's)
       "(F,) bool: faces that are holes (refined, but not part of the surface).");
 
   // Options from the file's tags (None when the file does not say).
   cls.def_prop_rw(
       "boundary", [](const Mesh& self) { return word(self.tags().boundary); },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "boundary");
         self.tags().boundary = w ? std::optional(parseBoundary(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Boundary rule from the file's tags ('none', 'edge-only', 'edge-and-corner') or None.");
   cls.def_prop_rw(
       "crease_method", [](const Mesh& self) { return word(self.tags().creaseMethod); },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "crease_method");
         self.tags().creaseMethod = w ? std::optional(parseCreaseMethod(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Crease method from the file's tags ('uniform', 'chaikin') or None.");
   cls.def_prop_rw(
       "triangle_rule", [](const Mesh& self) { return word(self.tags().triangleRule); },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "triangle_rule");
         self.tags().triangleRule = w ? std::optional(parseTriangleRule(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Triangle rule from the file's tags ('catmull-clark', 'smooth') or None.");
   cls.def_prop_rw(
       "fvar_interpolation", [](const Mesh& self) { return word(self.tags().fvarBoundary); },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "fvar_interpolation");
         self.tags().fvarBoundary = w ? std::optional(parseFVarLinear(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Face-varying interpolation from the file's tags or None.");
   cls.def_prop_rw(
       "scheme", [](const Mesh& self) { return self.tags().scheme; },
-      [](Mesh& self, std::optional<std::string> w) {
+      [](Mesh& self, nb::handle value) {
+        const auto w = tagWord(value, "scheme");
         self.tags().scheme = w ? std::optional(parseSchemeTag(*w)) : std::nullopt;
       },
+      nb::for_setter(nb::arg("value").none()),
       "Subdivision scheme the file states (USD's subdivisionScheme: 'catmull-clark', 'loop',\n"
       "'bilinear', or 'none' for plain polygons) or None (OBJ and the other formats).");
   cls.def_prop_ro("unknown_tags", [](const Mesh& self) {
