@@ -951,7 +951,15 @@ def bisect(f, a: float, b: float, tolerance: float = 1e-12, max_iterations: int 
     at an end or inside the bracket or max_iterations halvings do not get there."""
     if isinstance(f, str):
         f = Function(f, "x")
-    g = (lambda t: float(f(np.array([[t]]))[0])) if isinstance(f, Function) else f
+    if isinstance(f, Function):
+        g = lambda t: float(f(np.array([[t]]))[0])  # noqa: E731
+    else:
+        def g(t):
+            v = f(t)
+            try:
+                return float(v)
+            except (TypeError, ValueError):
+                raise TypeError(f"f: expected one number from f({t!r}), got {shown(v)}") from None
     for name, v in (("a", a), ("b", b), ("tolerance", tolerance)):
         if not isinstance(v, (int, float)) or not math.isfinite(v):
             raise ValueError(f"{name}: expected a finite number, got {shown(v)}")

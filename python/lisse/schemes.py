@@ -135,7 +135,7 @@ def _degree(degree):
     if degree is _OWN:
         return None
     if isinstance(degree, bool) or not isinstance(degree, numbers.Integral) or not 1 <= degree <= 15:
-        raise ValueError(f"degree: expected an integer 1..15, got {degree!r}")
+        raise ValueError(f"degree: expected an integer 1..15, got {shown(degree)}")
     return int(degree)
 
 
@@ -170,9 +170,9 @@ def subdivide_curve(points, scheme: str = "chaikin", levels: int = 1, *, closed:
     # real_number: float("x") said "could not convert string to float", float(None) a TypeError
     ratio, tension = _real(ratio, "ratio"), _real(tension, "tension")
     if scheme == "de-rham" and ratio is not None and not (0 < ratio < 0.5):
-        raise ValueError(f"ratio: expected a number in (0, 0.5), got {ratio!r}")
+        raise ValueError(f"ratio: expected a number in (0, 0.5), got {shown(ratio)}")
     if scheme == "four-point" and tension is not None and not (-0.5 < tension < 0.5):
-        raise ValueError(f"tension: expected a number in (-0.5, 0.5), got {tension!r}")
+        raise ValueError(f"tension: expected a number in (-0.5, 0.5), got {shown(tension)}")
     closed = flag_argument(closed, "closed")
     if closed and len(p) < 3:
         raise ValueError("points: a closed curve needs at least 3 points")
@@ -227,7 +227,7 @@ def icosphere(level: int = 0, radius: float = 1.0) -> "_lisse.mesh.Mesh":
     level = _levels(level, limit=10)
     radius = real_number(radius, "radius")
     if not (radius > 0 and math.isfinite(radius)):
-        raise ValueError(f"radius: expected a positive number, got {radius!r}")
+        raise ValueError(f"radius: expected a positive number, got {shown(radius)}")
     return _lisse.schemes.icosphere(level, radius=float(radius))
 
 

@@ -376,3 +376,19 @@ def test_the_level_matrices_of_a_plan_of_no_levels():
     with pytest.raises(ValueError, match="a plan of 0 levels has no level matrices"):
         plan.matrix(0)  # "expected an integer 0..-1, got 0" before
     np.testing.assert_array_equal(plan.matrix().toarray(), np.eye(8))  # no levels: identity
+
+
+def test_bisect_names_a_callable_that_does_not_answer_one_number():
+    from lisse import implicit
+    for f in (lambda t: np.full((1, 2), np.nan), lambda t: "x", lambda t: np.array([t - 0.3])):
+        with pytest.raises(TypeError, match=r"f: expected one number from f\(0.0\)"):
+            implicit.bisect(f, 0.0, 1.0)  # numpy's "only 0-dimensional arrays ..." before
+    assert implicit.bisect(lambda t: np.float64(t - 0.3), 0.0, 1.0) == pytest.approx(0.3, abs=1e-12)
+
+
+def test_a_deeply_nested_degree_is_named_not_a_recursion_error():
+    deep = 0
+    for _ in range(5000):
+        deep = [deep]
+    with pytest.raises(ValueError, match=r"degree: expected an integer 1\.\.15, got \[\[\["):
+        lisse.curve_limit_points(np.random.default_rng(0).random((5, 2)), "chaikin", degree=deep)
