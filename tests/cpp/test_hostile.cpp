@@ -159,11 +159,11 @@ TEST(HostileExpressions, PowEnclosesNegativeBasesWithIntegerExponents) {
         EXPECT_GE(h, v) << x << "^" << y;
       }
     }
-  // A negative base with only non-integer exponents has no values: anything goes, flagged.
+  // A negative base with only non-integer exponents has no values: anything goes, flagged NaN
   const double lo2[2] = {-3, 0.25}, hi2[2] = {-1, 0.75};
   flag = 0;
   lisse::implicit::evalIntervals(*tape, lo2, hi2, 1, &l, &h, &flag);
-  EXPECT_EQ(flag, 1);
+  EXPECT_EQ(flag, lisse::implicit::kUndefined | lisse::implicit::kNowhere);  // NaN throughout
   // Entirely negative base, exponents [2, 3]: values 1..27 (even) and -27..-1 (odd).
   const double lo3[2] = {-3, 2}, hi3[2] = {-1, 3};
   lisse::implicit::evalIntervals(*tape, lo3, hi3, 1, &l, &h, &flag);
