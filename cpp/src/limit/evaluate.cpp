@@ -1385,11 +1385,14 @@ struct FaceEvaluator {
     if (S != (depth == 0 ? &base : (depth <= static_cast<int>(depths.size()) ? &depths[depth - 1]->child : nullptr)))
       return nullptr;
     if (static_cast<int>(depths.size()) == depth) {
+      // (full: asked before the scan of the level's faces, which every call would otherwise
+      // repeat for nothing, 30% of a call's time beside an open fan of 30,000 quads)
+      if (cache->faces > SharedLevels::kFaces) return nullptr;
       auto d = std::make_unique<SharedLevels::Depth>();
       const Level& L = S->L;
       for (int32_t f = 0; f < L.numFaces; ++f)
         if ((!L.hasHoles() || !L.holes[f]) && nearHighValence(*S, f)) d->seeds.push_back(f);
-      if (d->seeds.empty() || cache->faces > SharedLevels::kFaces) return nullptr;
+      if (d->seeds.empty()) return nullptr;
       d->region = extractRegion(*S, d->seeds, options);
       cache->faces += d->region.L.numFaces;
       d->child = refineStage(d->region, options);
