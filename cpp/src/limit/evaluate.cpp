@@ -1040,28 +1040,47 @@ struct FaceEvaluator {
     std::vector<Item> items;  // (u, v) in the turned frame
     Affine A;
   };
+  // An open fan: V on the boundary (the crease rule on its two boundary edges, V - E[0] and
+  // V - E[n]; its n faces in one fan, n + 1 edge neighbours). Its faces 0 and n - 1 stay on
+  // the general walk (their grids reach beyond the boundary); the others' grids are all in the
+  // fan. (An open fan of 30,000 quads refined its ring's region per level and per Newton step.)
   struct Fan {
     int32_t n = 0;
+    bool open = false;
     dvec3 V{0.0};
-    std::vector<dvec3> E, D;  // E[j], D[j]: face j is (V, E[j], D[j], E[j+1])
+    std::vector<dvec3> E, D;  // E[j], D[j]: face j is (V, E[j], D[j], E[j+1]) (j + 1 mod n if closed)
     std::vector<int32_t> corners;  // the corner at V of face j
   };
 
-  // V's ring when V is a smooth interior vertex whose faces are n distinct quads in one fan.
+  // V's ring when V is a smooth interior vertex, or a boundary one of the crease rule (open),
+  // whose faces are n distinct quads in one fan.
   static bool buildFan(const Stage& S, int32_t c0, Fan& fan) {
     const Level& L = S.L;
     const int32_t V = L.cornerVert[c0];
     const int32_t n = S.vcOffsets[V + 1] - S.vcOffsets[V];
-    if (L.vertRule[V] != rules::kRuleSmooth || L.vertSharpness[V] != 0) return false;
+    fan.open = L.vertRule[V] == rules::kRuleCrease;
+    if ((L.vertRule[V] != rules::kRuleSmooth && !fan.open) || L.vertSharpness[V] != 0) return false;
+    if (fan.open) {  // from the fan's first face (the one whose edge V - E[0] has no twin)
+      for (int32_t j = 0; L.cornerTwin[c0] >= 0; ++j) {
+        if (j == n) return false;
+        c0 = L.next(L.cornerTwin[c0]);
+      }
+    }
     fan.n = n, fan.V = S.point(V);
-    fan.E.resize(n), fan.D.resize(n), fan.corners.resize(n);
+    fan.E.resize(fan.open ? n + 1 : n), fan.D.resize(n), fan.corners.resize(n);
     int32_t c = c0;
     for (int32_t j = 0; j < n; ++j) {
       if (c < 0 || (j > 0 && c == c0) || L.faceLength(L.faceOf(c)) != 4) return false;
       fan.corners[j] = c;
       fan.E[j] = S.point(L.cornerVert[L.next(c)]);
       fan.D[j] = S.point(L.cornerVert[L.next(L.next(c))]);
-      c = L.cornerTwin[L.prev(c)];
+      if (fan.open && j == n - 1) {
+        fan.E[n] = S.point(L.cornerVert[L.prev(c)]);
+        if (L.cornerTwin[L.prev(c)] >= 0) return false;
+        c = c0;
+      } else {
+        c = L.cornerTwin[L.prev(c)];
+      }
     }
     if (c != c0) return false;
     std::vector<int32_t> faces(n);
@@ -1087,27 +1106,34 @@ struct FaceEvaluator {
     return true;
   }
 
-  // V's ring one level down: F (the face points, D's successors), E' and V' (smooth rules).
+  // V's ring one level down: F (the face points, D's successors), E' and V' (smooth rules;
+  // open: the boundary edges' midpoints and the crease rule at V).
   static Fan refineFan(const Fan& fan) {
     const int32_t n = fan.n;
-    std::vector<dvec3> F(n), E(n);
+    std::vector<dvec3> F(n), E(fan.E.size());
     const dvec3 V = fan.V;
     auto add4 = [](const dvec3& a, const dvec3& b, const dvec3& c, const dvec3& d) {
       return 0.25 * (a + b + c + d);
     };
-    for (int32_t j = 0; j < n; ++j) F[j] = add4(V, fan.E[j], fan.D[j], fan.E[(j + 1) % n]);
+    for (int32_t j = 0; j < n; ++j)
+      F[j] = add4(V, fan.E[j], fan.D[j], fan.E[fan.open ? j + 1 : (j + 1) % n]);
+    if (fan.open) {
+      for (int32_t j = 1; j < n; ++j) E[j] = add4(V, fan.E[j], F[j - 1], F[j]);
+      E[0] = 0.5 * (V + fan.E[0]), E[n] = 0.5 * (V + fan.E[n]);
+      return {n, true, 0.75 * V + 0.125 * (fan.E[0] + fan.E[n]), std::move(E), std::move(F), {}};
+    }
     dvec3 sum(0.0);
     for (int32_t j = 0; j < n; ++j) {
       E[j] = add4(V, fan.E[j], F[(j + n - 1) % n], F[j]);
       sum += fan.E[j] + F[j];
     }
     const double w = 1.0 / (static_cast<double>(n) * n);
-    return {n, ((n - 2.0) / n) * V + w * sum, std::move(E), std::move(F), {}};
+    return {n, false, ((n - 2.0) / n) * V + w * sum, std::move(E), std::move(F), {}};
   }
 
-  // f's ring entries in its grid, from the fan.
+  // f's ring entries in its grid, from the fan (open: 0 < j < n - 1).
   static void ringIntoGrid(const Fan& fan, int32_t j, dvec3* g, int stride) {
-    const int32_t n = fan.n;
+    const int32_t n = fan.open ? fan.n + 2 : fan.n;  // (open: no index wraps)
     auto at = [&](int X, int Y) -> dvec3& { return g[stride * Y + X]; };
     at(1, 1) = fan.V;
     at(2, 1) = fan.E[j], at(2, 2) = fan.D[j], at(1, 2) = fan.E[(j + 1) % n];
@@ -1186,10 +1212,11 @@ struct FaceEvaluator {
     };
     const int32_t n = fan.n;
     dvec3 ring(0.0);
-    for (int32_t j = 0; j < n; ++j) ring += 4.0 * fan.E[j] + fan.D[j];
+    for (int32_t j = 0; j < n && !fan.open; ++j) ring += 4.0 * fan.E[j] + fan.D[j];
     const double nn = static_cast<double>(n);
-    const dvec3 P[4] = {(nn / (nn + 5)) * fan.V + (1 / (nn * (nn + 5))) * ring, regularLimit(2, 1),
-                       regularLimit(2, 2), regularLimit(1, 2)};
+    const dvec3 atV = fan.open ? (4.0 * fan.V + fan.E[0] + fan.E[n]) / 6.0
+                               : (nn / (nn + 5)) * fan.V + (1 / (nn * (nn + 5))) * ring;
+    const dvec3 P[4] = {atV, regularLimit(2, 1), regularLimit(2, 2), regularLimit(1, 2)};
     for (const Item& it : q.items) put(it.i, bilinearBlend(P, it.u, it.v), q.A);
   }
 
@@ -1236,7 +1263,7 @@ struct FaceEvaluator {
                                            std::make_pair(w.f, int32_t{-1}))->second;
         FanFace ff{j, {}, {}, w.A};
         const int32_t c = corners[j], k = c - L.faceBegin(w.f);
-        if (!fanGrid(S, c, ff.g)) continue;
+        if ((fan.open && (j == 0 || j == fan.n - 1)) || !fanGrid(S, c, ff.g)) continue;
         ringIntoGrid(fan, j, ff.g.data(), 4);
         // the frame turned so that corner k (V) is at (0, 0) and corner k + 1 at (1, 0)
         static const double turn[4][4] = {{1, 0, 0, 1}, {0, 1, -1, 0}, {-1, 0, 0, -1}, {0, -1, 1, 0}};
