@@ -4,30 +4,15 @@ Newton step refined the vertex's whole region per level (one query: 9.8 s CPU; 1
 References as in test_closest_point_fan: the query's 0.01 offset off a limit point along the
 normal, and a dense polar grid of limit points on the faces around the answer and the query's
 own face; no answer may be farther than either."""
-import time
-
 import numpy as np
-import pytest
 
-import lisse
-from test_closest_point_fan import _open_fan, _polar_grid_distance, _queries
+from test_closest_point_fan import _open_fan
+from test_closest_point_fan import (  # (aliased: not collected again here)
+    test_one_query_beside_an_open_fan_ends_no_farther_than_its_offset_or_a_dense_grid as _one_query)
 
 
 def test_one_query_beside_an_open_fan_of_30000_quads_is_no_farther_than_its_references():
-    n = 30000
-    s = _open_fan(n, True)
-    q, origin = _queries(s, n, 1, 7)
-    t0 = time.process_time()
-    with pytest.warns(UserWarning, match="vertex 0, valence"):  # (not certified there)
-        f, uv, pos, dist = s.closest_point(q)
-    assert time.process_time() - t0 < 5.0  # a hang guard (CPU seconds), not a benchmark
-    np.testing.assert_allclose(s.evaluate(f, uv).positions, pos, atol=1e-12)
-    np.testing.assert_allclose(np.linalg.norm(pos - q, axis=1), dist, atol=1e-14)
-    assert dist[0] <= 0.01 + 1e-12, dist[0] - 0.01
-    near = np.unique(np.clip(np.r_[np.arange(f[0] - 20, f[0] + 21),
-                                   np.arange(origin[0] - 20, origin[0] + 21)], 0, n - 1))
-    ref = _polar_grid_distance(s, q[0], near, True)
-    assert dist[0] <= ref + 1e-12, dist[0] - ref
+    _one_query(True, 30000)  # (its hang guard: 5 s CPU)
 
 
 def test_the_fan_walk_at_an_open_fans_vertex_meets_the_one_ring_walk_on_their_edge():
