@@ -392,3 +392,17 @@ def test_a_deeply_nested_degree_is_named_not_a_recursion_error():
         deep = [deep]
     with pytest.raises(ValueError, match=r"degree: expected an integer 1\.\.15, got \[\[\["):
         lisse.curve_limit_points(np.random.default_rng(0).random((5, 2)), "chaikin", degree=deep)
+
+
+@pytest.mark.parametrize("n", [101, 1000])
+def test_a_long_curve_against_itself_is_one_overlap_quickly(n):
+    # quadratic B-splines of random points: 101 ran past 120 s (a million seeds along the
+    # diagonal, each compared with every kept one), 1,000 about 17 s after that was fixed (a
+    # closest-point table of the whole curve made per stretch); the answer is the whole domain
+    knots = np.r_[0, 0, np.arange(n), n - 1, n - 1]
+    c = curves.BSpline(np.random.default_rng(0).random((n + 1, 2)), knots, 2)
+    t0 = time.process_time()
+    r = c.intersect(c)
+    assert time.process_time() - t0 < 5  # a hang guard (CPU seconds): 0.01 and 0.5 s here
+    np.testing.assert_allclose(r.overlaps, [[0, n - 1, 0, n - 1]], atol=1e-9)
+    assert len(r.s) == 0  # (isolated points inside an overlap are not repeated)

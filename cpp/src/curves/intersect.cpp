@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
+#include <unordered_map>
 
 #include <glm/glm.hpp>
 
@@ -275,8 +276,10 @@ struct Problem {
     return a.dim == 2 && (fatLineApart(pa, x, pb, y, slack) || fatLineApart(pb, y, pa, x, slack));
   }
 
-  /// Seeds (s, t) from the subdivision; false when it stopped at `budget` pairs.
-  bool subdivide(const std::vector<Overlap>& overlaps, size_t budget, std::vector<glm::dvec2>& seeds) {
+  /// Seeds (s, t) from the subdivision; false when it stopped at `budget` pairs, or at the
+  /// first flat pieces alongside each other when stopAlongside.
+  bool subdivide(const std::vector<Overlap>& overlaps, size_t budget, std::vector<glm::dvec2>& seeds,
+                 bool stopAlongside = false) {
     const double slack = 1e-9 * scale;
     struct Pair { size_t x, y; int depth; };
     // Pieces made by an earlier run are dropped (the pools keep only the curves' own pieces).
@@ -328,7 +331,10 @@ struct Problem {
       if ((xf && yf) || pr.depth >= maxDepth || crossing(pr.x, pr.y)) {
         // Flat pieces side by side: a tangency, or coincident stretches that stay under the
         // budget (two equal lines meet here at depth 0).
-        if (xf && yf && !crossing(pr.x, pr.y)) flatAlongside = true;
+        if (xf && yf && !crossing(pr.x, pr.y)) {
+          flatAlongside = true;
+          if (stopAlongside) return false;
+        }
         const glm::dvec2 st = chordSeed(pa, pr.x, pb, pr.y);
         seeds.emplace_back(ix.t0 + st.x * (ix.t1 - ix.t0), iy.t0 + st.y * (iy.t1 - iy.t0));
         continue;
@@ -479,6 +485,8 @@ struct Problem {
     return out;
   }
 
+  static constexpr size_t kSplit = static_cast<size_t>(-1);  // (see stretches)
+
   /// The coincident stretches of A along B between consecutive candidates (s on A, t on B),
   /// split where B's parameter turns back.
   std::vector<Overlap> stretches(const Curve& A, CurveEvaluator& eA, const Curve& B,
@@ -490,12 +498,33 @@ struct Problem {
     const double fractions[] = {0.125, 0.3, 0.5, 0.7, 0.875};
     constexpr int kMaxFolds = 1024;  // a bound on the splits (each costs a few closest points)
     int folds = 0;
+    // The feet on B of five points between each pair of consecutive candidates, pair i's at
+    // 5 i: for the candidates as given in one call (a call per pair made B's sample table
+    // anew each time: a curve of 1,000 pieces against itself took 17 s), for a pair a split
+    // made in a call of its own.
+    auto between = [&](size_t first, size_t pairs) {
+      if (pairs == 0) return ClosestPoints{};
+      pts.resize(5 * pairs * static_cast<size_t>(d));
+      for (size_t i = 0; i < pairs; ++i) {
+        const double s0 = cand[first + i].x, s1 = cand[first + i + 1].x;
+        for (int k = 0; k < 5; ++k) eA.point(s0 + fractions[k] * (s1 - s0), &pts[(5 * i + k) * d]);
+      }
+      return densePoints(B, pts.data(), 5 * pairs);
+    };
+    const ClosestPoints given = between(0, cand.size() > 1 ? cand.size() - 1 : 0);
+    std::vector<size_t> givenPair(cand.size() > 1 ? cand.size() - 1 : 0);  // cand pair -> given's
+    std::iota(givenPair.begin(), givenPair.end(), size_t(0));
     for (size_t i = 0; i + 1 < cand.size(); ++i) {
       const double s0 = cand[i].x, s1 = cand[i + 1].x;
       if (!(s1 - s0 > merge * (A.hi() - A.lo()) * 1e-3)) continue;
-      pts.resize(5 * static_cast<size_t>(d));
-      for (int k = 0; k < 5; ++k) eA.point(s0 + fractions[k] * (s1 - s0), &pts[k * d]);
-      const ClosestPoints mid = densePoints(B, pts.data(), 5);
+      ClosestPoints mid;
+      if (givenPair[i] != kSplit) {
+        const size_t g = 5 * givenPair[i];
+        mid.t.assign(given.t.begin() + g, given.t.begin() + g + 5);
+        mid.distance.assign(given.distance.begin() + g, given.distance.begin() + g + 5);
+      } else {
+        mid = between(i, 1);
+      }
       if (*std::max_element(mid.distance.begin(), mid.distance.end()) > keep) continue;
       // The ends' parameters on B: Newton from the nearest sample's foot, which follows the
       // stretch (at a closed curve's seam, the side it continues); where Newton cannot get
@@ -521,6 +550,8 @@ struct Problem {
         eA.point(turn, P.data());
         cand.insert(cand.begin() + static_cast<std::ptrdiff_t>(i) + 1,
                     glm::dvec2(turn, closestParameterFrom(eB, P.data(), mid.t[2])));
+        givenPair[i] = kSplit;  // (the pairs either side of the split are new)
+        givenPair.insert(givenPair.begin() + static_cast<std::ptrdiff_t>(i) + 1, kSplit);
         --i;  // (unsigned: wraps to the same i after ++i)
         continue;
       }
@@ -604,18 +635,45 @@ struct Problem {
       points.insert(points.end(), A.begin(), A.begin() + d);
     }
     std::stable_sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.s < y.s; });
+    // A duplicate of a kept hit has the same parameters (within merge in both: among the kept
+    // hits within merge in s, kept in the order of s) or the same point (a closed curve's seam
+    // gives two parameters: the kept points hashed in cells of merge * scale by their first
+    // three coordinates, a duplicate in its own cell or a neighbour). A curve of 110 pieces
+    // against itself left a million hits along the diagonal, each compared with every kept
+    // one: minutes.
+    const double cell = merge * scale;
+    const int dims = std::min(d, 3);
+    auto cellsOf = [&](const double* p, int64_t* c) {
+      for (int k = 0; k < dims; ++k) c[k] = static_cast<int64_t>(std::clamp(std::floor(p[k] / cell), -1e15, 1e15));
+    };
+    auto keyOf = [&](const int64_t* c) {
+      uint64_t h = 0;
+      for (int k = 0; k < dims; ++k) h = h * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(c[k]);
+      return h;
+    };
+    std::unordered_map<uint64_t, std::vector<size_t>> grid;  // cell -> kept hits
     std::vector<size_t> kept;
     for (size_t i = 0; i < hits.size(); ++i) {
+      if ((i & 0xffff) == 0) core::pollInterrupt();
       const double* p = &points[hits[i].p];
-      // Same parameters, or the same point (a closed curve's seam gives two parameters).
-      const bool dup = std::any_of(kept.begin(), kept.end(), [&](size_t j) {
-        const double* q = &points[hits[j].p];
-        double dist = 0.0;
-        for (int k = 0; k < d; ++k) dist += (p[k] - q[k]) * (p[k] - q[k]);
-        return (std::abs(hits[i].s - hits[j].s) < merge && std::abs(hits[i].t - hits[j].t) < merge) ||
-               std::sqrt(dist) < merge * scale;
-      });
+      bool dup = false;
+      for (size_t m = kept.size(); m-- > 0 && hits[i].s - hits[kept[m]].s < merge && !dup;)
+        dup = std::abs(hits[i].t - hits[kept[m]].t) < merge;
+      int64_t c[3], near[3];
+      cellsOf(p, c);
+      for (int o = 0, neighbours = dims == 1 ? 3 : dims == 2 ? 9 : 27; o < neighbours && !dup; ++o) {
+        for (int k = 0, r = o; k < dims; ++k, r /= 3) near[k] = c[k] + r % 3 - 1;
+        const auto at = grid.find(keyOf(near));
+        if (at == grid.end()) continue;
+        for (const size_t j : at->second) {
+          const double* q = &points[hits[j].p];
+          double dist = 0.0;
+          for (int k = 0; k < d; ++k) dist += (p[k] - q[k]) * (p[k] - q[k]);
+          if (std::sqrt(dist) < cell) dup = true;
+        }
+      }
       if (dup) continue;
+      grid[keyOf(c)].push_back(i);
       kept.push_back(i);
       out.s.push_back(hits[i].s);
       out.t.push_back(hits[i].t);
@@ -658,21 +716,24 @@ Intersections intersectInFrame(const Curve& a, const Curve& b, double tolerance,
   const size_t budget = 4096 + 64 * pr.pa.size() * pr.pb.size() * (a.degree + 1) * (b.degree + 1);
   std::vector<glm::dvec2> seeds;
   std::vector<Overlap> overlaps;
-  const bool withinBudget = pr.subdivide(overlaps, budget, seeds);
-  if (!withinBudget) {
+  // Coincidence can also stay within the budget: nearly straight stretches turn flat early,
+  // so a curve folding back along itself, or a line against itself, meets few pairs. Then
+  // flat pieces lie alongside each other (as at a tangency), or more distinct points than
+  // Bézout allows (m n per pair of pieces, also for rational pieces) are found: the curves are
+  // checked for coincidence (cheap next to the subdivision that found them), at the first
+  // flat pieces alongside, so that the pairs inside an overlap are not subdivided to the end
+  // (a curve of 200 pieces against itself: millions of pairs and seeds along the diagonal).
+  // The subdivision is then run again, as it would have gone on, without those pairs.
+  const bool checkFirst = !pr.subdivide(overlaps, budget, seeds, true);
+  if (checkFirst) {
     overlaps = pr.findOverlaps();
     seeds.clear();
     pr.subdivide(overlaps, static_cast<size_t>(-1), seeds);
   }
   Intersections out = pr.refine(seeds, overlaps);
-  // Coincidence can also stay within the budget: nearly straight stretches turn flat early,
-  // so a curve folding back along itself, or a line against itself, meets few pairs. Then
-  // either more distinct points than Bézout allows (m n per pair of pieces, also for rational
-  // pieces) were found, or flat pieces lay alongside each other (as at a tangency): the
-  // curves are checked for coincidence (cheap next to the subdivision that found them).
   const size_t bezout = pr.piecesA * pr.piecesB * static_cast<size_t>(std::max(a.degree, 1)) *
                         static_cast<size_t>(std::max(b.degree, 1));
-  if (withinBudget && (out.s.size() > bezout || pr.flatAlongside)) {
+  if (!checkFirst && out.s.size() > bezout) {
     overlaps = pr.findOverlaps();
     if (!overlaps.empty()) {
       seeds.clear();
