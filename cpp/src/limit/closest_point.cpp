@@ -749,8 +749,8 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
     for (int32_t f = 0; f < static_cast<int32_t>(sizes.size()); ++f)
       for (int32_t c = 0; c < sizes[f]; ++c)
         if (wanted[offsets[f] + c].load(std::memory_order_relaxed)) keys.push_back({f, c});
-      const PoleScan scan = poleScan(cage, loop, keys, evaluateAt);
-      std::vector<std::vector<Run>> more(scan.sectors.empty() ? 0 : n);
+    const PoleScan scan = poleScan(cage, loop, keys, evaluateAt);
+    std::vector<std::vector<Run>> more(scan.sectors.empty() ? 0 : n);
     if (!scan.sectors.empty()) {
       const detail::TriangleBvh grid(scan.points.data(), scan.tri.data(),
                                      static_cast<int32_t>(scan.triCell.size()));
