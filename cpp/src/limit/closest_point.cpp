@@ -383,8 +383,7 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
       for (int c = 0; c < (loop ? 3 : 4); ++c)
         if (valence[fv[c]] > best) best = valence[fv[c]], run.pole = quad[c], run.axes = quadAxes[c];
     } else {
-      const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(size))));
-      const int32_t i = static_cast<int32_t>(run.lo.x) + d * static_cast<int32_t>(run.lo.y);
+      const int32_t i = detail::subFaceAt(size, run.lo);
       if (i >= 0 && i < size) best = valence[fv[i]], run.pole = run.lo, run.axes = dvec2(1.0);
     }
     run.polar = best >= kPolarValence;
@@ -724,9 +723,7 @@ ClosestPoints searchSeeds(const Mesh& cage, const subdiv::Options& options, cons
             for (int32_t c = 0; c < (loop ? 3 : 4); ++c)
               if (crowdedAt(f, c)) ranked.push_back({dt, {f, c}});
           } else {
-            const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(sizes[f]))));
-            const dvec2 lo = glm::floor(triCentre(t));
-            const int32_t c = static_cast<int32_t>(lo.x) + d * static_cast<int32_t>(lo.y);
+            const int32_t c = detail::subFaceAt(sizes[f], glm::floor(triCentre(t)));
             if (c >= 0 && c < sizes[f] && crowdedAt(f, c)) ranked.push_back({dt, {f, c}});
           }
         }
@@ -895,8 +892,10 @@ TessellationPattern seedPattern(const Mesh& cage, bool loop, const std::vector<i
     } else if (sizes[f] == 4) {
       grid(f, 0, 0, 1, rate);
     } else {
-      const int d = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(sizes[f]))));
-      for (int k = 0; k < sizes[f]; ++k) grid(f, k % d, k / d, 0.5, std::max(1, (rate + 1) / 2));
+      for (int k = 0; k < sizes[f]; ++k) {
+        const dvec2 lo = detail::tileOf(sizes[f], k);
+        grid(f, lo.x, lo.y, 0.5, std::max(1, (rate + 1) / 2));
+      }
     }
   }
   return pat;

@@ -34,6 +34,7 @@
 #include "lisse/core/interrupt.hpp"
 #include "lisse/core/memory.hpp"
 #include "lisse/mesh/mesh.hpp"
+#include "domain_crossing.hpp"
 #include "triangle_bvh.hpp"
 
 namespace lisse::limit::detail {
@@ -54,8 +55,7 @@ struct SectorFrame {
       if (loop && c == 1) th1 = M_PI / 4;  // (u + v <= 1 about (1, 0) and (0, 1))
       if (loop && c == 2) pole = quad[3], axes = quadAxes[3], th0 = M_PI / 4;
     } else {
-      const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(size))));
-      lo = glm::dvec2(c % d, c / d), hi = lo + 0.5, pole = lo;
+      lo = tileOf(size, c), hi = lo + 0.5, pole = lo;
     }
   }
   /// The point at fraction s of the way from the pole to the domain's far side, angle th.
@@ -180,8 +180,7 @@ class CrowdedSearch {
         const int32_t f = sectors_[s].first;
         if (std::find(out[i].begin(), out[i].end(), f) == out[i].end()) out[i].push_back(f);
       }
-      std::sort(out[i].begin(), out[i].end());
-      out[i].erase(std::unique(out[i].begin(), out[i].end()), out[i].end());
+      std::sort(out[i].begin(), out[i].end());  // (unique already)
     }
     return out;
   }
@@ -249,20 +248,18 @@ class CrowdedSearch {
     const int32_t id = static_cast<int32_t>(nodes_.size());
     nodes_.push_back({first, count, -1, -1});
     if (count == 1) return id;
-    int axis = depth % 3;
+    const int32_t half = count / 2;
     if (depth < 60) {
       glm::dvec3 lo(INFINITY), hi(-INFINITY);
       for (int32_t k = first; k < first + count; ++k)
         lo = glm::min(lo, place_[order_[k]]), hi = glm::max(hi, place_[order_[k]]);
       const glm::dvec3 e = hi - lo;
-      axis = e.x >= e.y && e.x >= e.z ? 0 : e.y >= e.z ? 1 : 2;
-      const int32_t half = count / 2;
+      const int axis = e.x >= e.y && e.x >= e.z ? 0 : e.y >= e.z ? 1 : 2;
       std::nth_element(order_.begin() + first, order_.begin() + first + half, order_.begin() + first + count,
                        [&](int32_t a, int32_t b) {
                          return place_[a][axis] < place_[b][axis] || (place_[a][axis] == place_[b][axis] && a < b);
                        });
     }
-    const int32_t half = count / 2;
     const int32_t left = build(first, half, depth + 1);
     const int32_t right = build(first + half, count - half, depth + 1);
     nodes_[id].left = left, nodes_[id].right = right;

@@ -28,11 +28,7 @@ DomainCrossing::DomainCrossing(const Mesh& cage, bool loop, const std::vector<ui
     }
 }
 
-dvec2 DomainCrossing::tile(int32_t f, int32_t i) const {
-  const double n = cage_.faceSizes()[f];
-  const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(n)));
-  return {static_cast<double>(i % d), static_cast<double>(i / d)};
-}
+dvec2 DomainCrossing::tile(int32_t f, int32_t i) const { return tileOf(cage_.faceSizes()[f], i); }
 
 DomainPoint DomainCrossing::onEdge(int32_t f, int32_t k, double t) const {
   const int32_t n = cage_.faceSizes()[f];
@@ -80,8 +76,7 @@ bool DomainCrossing::cross(const DomainPoint& p, Side side, DomainPoint& out) co
       default: k = 3, t = 1.0 - uv.y; break;
     }
   } else {
-    const int32_t d = static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(n))));
-    const int32_t i = static_cast<int32_t>(p.lo.x) + d * static_cast<int32_t>(p.lo.y);
+    const int32_t i = subFaceAt(n, p.lo);
     const dvec2 st = 2.0 * (uv - p.lo);
     switch (side) {
       case Side::VMin: k = i, t = st.x / 2; break;

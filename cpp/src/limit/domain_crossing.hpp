@@ -12,12 +12,28 @@
 // fraction along the edge linearly.
 #include <glm/glm.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "lisse/mesh/mesh.hpp"
 
 namespace lisse::limit::detail {
+
+/// An n-gon's tiles per row: d = ceil(sqrt(n)).
+inline int32_t tileColumns(int32_t n) {
+  return static_cast<int32_t>(std::ceil(std::sqrt(static_cast<double>(n))));
+}
+/// The low corner lo of sub-face i's tile.
+inline glm::dvec2 tileOf(int32_t n, int32_t i) {
+  const int32_t d = tileColumns(n);
+  return {static_cast<double>(i % d), static_cast<double>(i / d)};
+}
+/// The sub-face whose tile has its low corner at lo (a corner of the tile lattice; it may be
+/// past n - 1 where the last row is short: callers check).
+inline int32_t subFaceAt(int32_t n, glm::dvec2 lo) {
+  return static_cast<int32_t>(lo.x) + tileColumns(n) * static_cast<int32_t>(lo.y);
+}
 
 /// A point of a (sub-)face domain: face, the domain's box [lo, hi] and uv in it.
 struct DomainPoint {
