@@ -34,7 +34,10 @@ _IGNORED = textwrap.dedent(r"""
     import numpy as np
     import lisse
     surface = lisse.SubdivisionSurface(lisse.shapes.torus(32, 32))
-    expected = surface.tessellate(64)[1]
+    # (closest points: about 1 s and a report every 0.1 s; a tessellation of 0.1 s, its base
+    # kept from the first call, ended before its first report on a quiet machine)
+    queries = np.random.default_rng(0).uniform(-2, 2, (100000, 3))
+    expected = surface.closest_point(queries)
     def run():
         sent = []
         def report(done, total):
@@ -42,9 +45,10 @@ _IGNORED = textwrap.dedent(r"""
                 sent.append(done)
                 os.kill(os.getpid(), signal.SIGINT)
         try:
-            normals = surface.tessellate(64, progress=report)[1]
+            answer = surface.closest_point(queries, progress=report)
             time.sleep(0.2)                     # (a late Ctrl-C would be raised by now)
-            return {"sent": bool(sent), "same": bool(np.array_equal(normals, expected))}
+            same = all(np.array_equal(a, b) for a, b in zip(answer, expected))
+            return {"sent": bool(sent), "same": bool(same)}
         except KeyboardInterrupt:
             return {"sent": bool(sent), "interrupted": True}
     signal.signal(signal.SIGINT, signal.SIG_IGN)
